@@ -1,0 +1,107 @@
+# stickslip: top-level GNU Makefile.  Plain source, not tangled.
+#   make            library (static and shared) and the CLI under build/
+#   make check      build and run every test (cmocka)
+#   make figures    the paper's figures and ours, build/figures/*.pdf
+#   make report     build/report.pdf
+#   make install PREFIX=/usr/local
+# Missing Debian packages are installed when run as root (see .ci/deps).
+
+PREFIX  ?= /usr/local
+CC      ?= cc
+CFLAGS  ?= -O2 -g
+WERROR  ?=
+SAN     ?=
+B       ?= build
+
+VERSION := 0.1.0
+SOVER   := 0
+
+DEBS_BUILD  := pkg-config libgsl-dev liblapacke-dev libcmocka-dev libyajl-dev \
+               libreadline-dev
+DEBS_REPORT := gnuplot-nox noweb texlive-latex-base texlive-latex-recommended \
+               texlive-fonts-recommended latexmk
+
+ALL_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic \
+              $(WERROR) $(SAN) $(CFLAGS) -fPIC -Iinclude -Isrc -MMD -MP
+LDLIBS     := -lyajl -lgsl -lgslcblas -llapacke -llapack -lblas -lm
+ALL_LDFLAGS := $(SAN) $(LDFLAGS)
+
+LIB_SRC  := $(sort $(wildcard src/*.c))
+CLI_SRC  := $(sort $(wildcard src/cli/*.c))
+LIB_OBJ  := $(LIB_SRC:src/%.c=$(B)/obj/%.o)
+CLI_OBJ  := $(CLI_SRC:src/cli/%.c=$(B)/obj/cli/%.o)
+TEST_SRC := $(sort $(wildcard tests/test_*.c))
+TEST_SUPPORT_SRC := $(sort $(wildcard tests/support/*.c))
+TEST_SUPPORT_OBJ := $(TEST_SUPPORT_SRC:tests/support/%.c=$(B)/obj/tests/support/%.o)
+TEST_BIN := $(TEST_SRC:tests/%.c=$(B)/tests/%)
+
+STATIC := $(B)/libstickslip.a
+SHARED := $(B)/libstickslip.so.$(VERSION)
+CLI    := $(B)/stickslip
+
+.PHONY: all check check-cli figures report install clean bench
+.DELETE_ON_ERROR:
+
+all: $(STATIC) $(SHARED) $(CLI)
+
+# Package check, once per build tree (order-only: never forces a rebuild).
+$(B)/.deps-build:
+	@mkdir -p $(B) && sh .ci/deps $(DEBS_BUILD) && touch $@
+$(B)/.deps-report:
+	@mkdir -p $(B) && sh .ci/deps $(DEBS_REPORT) && touch $@
+
+$(B)/obj/%.o: src/%.c | $(B)/.deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -c $< -o $@
+$(B)/obj/cli/%.o: src/cli/%.c | $(B)/.deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -c $< -o $@
+$(B)/obj/tests/%.o: tests/%.c | $(B)/.deps-build
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CFLAGS) -Itests -c $< -o $@
+
+$(STATIC): $(LIB_OBJ)
+	@rm -f $@
+	ar rcs $@ $^
+$(SHARED): $(LIB_OBJ)
+	$(CC) -shared -Wl,-soname,libstickslip.so.$(SOVER) $(ALL_LDFLAGS) -o $@ $^ $(LDLIBS)
+	ln -sf libstickslip.so.$(VERSION) $(B)/libstickslip.so.$(SOVER)
+	ln -sf libstickslip.so.$(VERSION) $(B)/libstickslip.so
+$(CLI): $(CLI_OBJ) $(STATIC)
+	$(CC) $(ALL_LDFLAGS) -o $@ $(CLI_OBJ) $(STATIC) -lreadline $(LDLIBS)
+
+$(B)/tests/%: $(B)/obj/tests/%.o $(TEST_SUPPORT_OBJ) $(STATIC)
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_LDFLAGS) -o $@ $< $(TEST_SUPPORT_OBJ) $(STATIC) -lcmocka $(LDLIBS)
+
+# Every test program, then the CLI contract tests (shell, against build/).
+check: $(TEST_BIN) $(CLI)
+	@fail=0; for t in $(TEST_BIN); do \
+	    echo "== $$t"; $$t || fail=1; done; \
+	echo "== tests/cli.sh"; sh tests/cli.sh $(CLI) || fail=1; \
+	exit $$fail
+
+bench: all
+
+# Figures and report: rules live beside the analyses and the report.
+-include analysis/analysis.mk
+-include doc/doc.mk
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/stickslip \
+	    $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig \
+	    $(DESTDIR)$(PREFIX)/share/man/man1
+	install -m 644 $(STATIC) $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 $(SHARED) $(DESTDIR)$(PREFIX)/lib/
+	ln -sf libstickslip.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libstickslip.so.$(SOVER)
+	ln -sf libstickslip.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libstickslip.so
+	install -m 644 include/stickslip/*.h $(DESTDIR)$(PREFIX)/include/stickslip/
+	install -m 755 $(CLI) $(DESTDIR)$(PREFIX)/bin/
+	install -m 644 doc/stickslip.1 $(DESTDIR)$(PREFIX)/share/man/man1/
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' \
+	    doc/stickslip.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/stickslip.pc
+
+clean:
+	rm -rf $(B)
+
+-include $(shell find $(B)/obj -name '*.d' 2>/dev/null)

@@ -1,0 +1,53 @@
+/* stickslip/eig.h: slip-phase eigen-structure, paper eqs. (18)-(22).
+ *
+ * In slip the friction is the constant W C_f sgn(theta_dot), so (1)-(4) are
+ * linear.  With p = alpha - Omega_0 t and q = theta - Omega_0 t the
+ * first-order state y = (p, p', q, q') obeys y' = A y + b.  The eigenvalues
+ * of A are the four roots lambda_r of det f(lambda) = 0, eq. (19); the
+ * eigenvector of A for lambda_r is (k0_1, lambda k0_1, k0_2, lambda k0_2)
+ * with k0 = k0(lambda_r) of eq. (20).  The particular solution is
+ * e t + d with e = (Omega_0, Omega_0), eq. (22), and, correcting the sign
+ * of eq. (21) (ERRATA item 2),
+ *     d = -(1/kappa_i, 1/kappa_i + 1/k) W C_f sgn(theta_dot).
+ * ss_slip_modes reports d for sgn(theta_dot) = +1; SLP- uses -d.
+ *
+ * The modal basis is ill-conditioned near repeated roots.  `condition` is
+ * the 2-norm condition number of the matrix of unit eigenvectors of A; above
+ * SS_MODAL_CONDITION_MAX the slip phase switches to the matrix exponential
+ * (scaling and squaring), and `modal` is 0.
+ */
+#ifndef STICKSLIP_EIG_H
+#define STICKSLIP_EIG_H
+
+#include "params.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SS_MODAL_CONDITION_MAX 1e4
+
+typedef struct ss_slip_modes {
+    double lambda_re[4], lambda_im[4];   /* roots of det f(lambda), eq. (19) */
+    double k0_re[4][2], k0_im[4][2];     /* k0(lambda_r), unit 2-norm, eq. (20) */
+    double d[2];                         /* eq. (21) corrected, SLP+ */
+    double e[2];                         /* eq. (22) */
+    double condition;                    /* cond_2 of the eigenvector matrix */
+    int modal;                           /* 1: modal form used; 0: expm */
+} ss_slip_modes;
+
+/* Eigen-structure by LAPACK dgeev on the 4x4 first-order matrix.  Roots are
+ * sorted by real part, then imaginary part.  Fails with SS_EDOMAIN when
+ * kappa_i = 0 (no constant particular solution). */
+int ss_slip_modes_compute(const ss_params *p, ss_slip_modes *m, ss_error *err);
+
+/* The first-order slip matrix A (row-major 4x4) of y' = A y + b. */
+void ss_slip_matrix(const ss_params *p, double A[16]);
+
+/* Coefficients a[0..4] (ascending powers) of det f(lambda), eq. (19). */
+void ss_slip_quartic(const ss_params *p, double a[5]);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,33 @@
+/* stickslip/stickslip.h: libstickslip, friction-induced torsional vibration
+ * of a drill-string's bottom-hole assembly.
+ *
+ * One include for the whole library.  Names carry the prefix ss_.  The model
+ * and its notation are those of "On the modelling of Coulomb friction"
+ * (equation numbers in comments refer to it); its defects are listed in the
+ * report's errata chapter.
+ */
+#ifndef STICKSLIP_STICKSLIP_H
+#define STICKSLIP_STICKSLIP_H
+
+#define SS_VERSION_MAJOR 0
+#define SS_VERSION_MINOR 1
+#define SS_VERSION_PATCH 0
+#define SS_VERSION_STRING "0.1.0"
+
+#include "status.h"
+#include "params.h"
+#include "eig.h"
+#include "piecewise.h"
+#include "friction.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Version of the library actually linked (may differ from the header). */
+const char *ss_version(void);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,253 @@
+/* params.c: the parameter set of Table 2 (plus J_T), named access and
+ * validation.  Every refusal names the input. */
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "stickslip/stickslip.h"
+
+enum sign_rule { POSITIVE, NONNEGATIVE };
+
+static const struct {
+    const char *name;
+    size_t offset;
+    enum sign_rule rule;
+    const char *unit;
+} param_table[SS_NPARAMS] = {
+    {"J_T", offsetof(ss_params, J_T), POSITIVE, "kg m^2"},
+    {"J_B", offsetof(ss_params, J_B), POSITIVE, "kg m^2"},
+    {"k", offsetof(ss_params, k), POSITIVE, "N m/rad"},
+    {"W", offsetof(ss_params, W), POSITIVE, "N"},
+    {"Omega_0", offsetof(ss_params, Omega_0), NONNEGATIVE, "rad/s"},
+    {"kappa_p", offsetof(ss_params, kappa_p), NONNEGATIVE, "N m s"},
+    {"kappa_i", offsetof(ss_params, kappa_i), NONNEGATIVE, "N m"},
+    {"beta_v", offsetof(ss_params, beta_v), NONNEGATIVE, "N m s"},
+    {"C_f", offsetof(ss_params, C_f), POSITIVE, "m"},
+    {"S_f", offsetof(ss_params, S_f), POSITIVE, "m"},
+    {"beta", offsetof(ss_params, beta), POSITIVE, "m"},
+    {"A", offsetof(ss_params, A), NONNEGATIVE, "1"},
+    {"B", offsetof(ss_params, B), NONNEGATIVE, "1"},
+};
+
+const char *ss_param_name(int index)
+{
+    return index >= 0 && index < SS_NPARAMS ? param_table[index].name : NULL;
+}
+
+int ss_param_index(const char *name)
+{
+    if (!name)
+        return -1;
+    for (int i = 0; i < SS_NPARAMS; i++)
+        if (strcmp(param_table[i].name, name) == 0)
+            return i;
+    return -1;
+}
+
+static double *field(ss_params *p, int i)
+{
+    return (double *)((char *)p + param_table[i].offset);
+}
+
+void ss_params_default(ss_params *p)
+{
+    /* Table 2; J_T identified in doc/J_T.md (ERRATA item 1). */
+    p->J_T = SS_DEFAULT_J_T;
+    p->J_B = 446.0;
+    p->k = 315.0;
+    p->W = 1e5;
+    p->Omega_0 = 13.09;
+    p->kappa_p = 750.0;
+    p->kappa_i = 50.0;
+    p->beta_v = 0.0;
+    p->C_f = 0.041;
+    p->S_f = 0.100;
+    p->beta = 1.0 / 27.0;
+    p->A = 20.0;
+    p->B = 20.0;
+}
+
+static int unknown(const char *name, ss_error *err)
+{
+    return ss_error_set(err, SS_EINVAL,
+                        "unknown parameter '%s' (known: J_T J_B k W Omega_0 "
+                        "kappa_p kappa_i beta_v C_f S_f beta A B)",
+                        name ? name : "(null)");
+}
+
+int ss_params_get(const ss_params *p, const char *name, double *value,
+                  ss_error *err)
+{
+    int i = ss_param_index(name);
+    if (i < 0)
+        return unknown(name, err);
+    *value = *field((ss_params *)p, i);
+    return SS_OK;
+}
+
+static int check_value(int i, double v, ss_error *err)
+{
+    const char *n = param_table[i].name;
+    if (!isfinite(v))
+        return ss_error_set(err, SS_EINVAL, "parameter %s = %g is not finite",
+                            n, v);
+    if (param_table[i].rule == POSITIVE && !(v > 0))
+        return ss_error_set(err, SS_EINVAL,
+                            "parameter %s = %g must be positive (%s)", n, v,
+                            param_table[i].unit);
+    if (param_table[i].rule == NONNEGATIVE && v < 0)
+        return ss_error_set(err, SS_EINVAL,
+                            "parameter %s = %g must not be negative (%s)", n,
+                            v, param_table[i].unit);
+    return SS_OK;
+}
+
+int ss_params_set(ss_params *p, const char *name, double value, ss_error *err)
+{
+    int i = ss_param_index(name);
+    if (i < 0)
+        return unknown(name, err);
+    int st = check_value(i, value, err);
+    if (st == SS_OK)
+        *field(p, i) = value;
+    return st;
+}
+
+/* Parse a whole string as a finite double; leading/trailing blanks allowed. */
+static int parse_number(const char *text, double *v)
+{
+    char *end;
+    if (!text)
+        return -1;
+    while (isspace((unsigned char)*text))
+        text++;
+    if (*text == '\0')
+        return -1;
+    errno = 0;
+    *v = strtod(text, &end);
+    if (end == text)
+        return -1;
+    while (isspace((unsigned char)*end))
+        end++;
+    if (*end != '\0')
+        return -1;
+    if (errno == ERANGE && fabs(*v) > 1.0)
+        return -2; /* overflow: 1e309 */
+    return 0;
+}
+
+int ss_params_set_text(ss_params *p, const char *name, const char *text,
+                       ss_error *err)
+{
+    int i = ss_param_index(name);
+    if (i < 0)
+        return unknown(name, err);
+    double v;
+    int r = parse_number(text, &v);
+    if (r == -2)
+        return ss_error_set(err, SS_EINVAL,
+                            "parameter %s = '%s' is out of range", name, text);
+    if (r < 0)
+        return ss_error_set(err, SS_EINVAL,
+                            "parameter %s = '%s' is not a number", name,
+                            text ? text : "");
+    return ss_params_set(p, name, v, err);
+}
+
+/* Split "NAME = VALUE" into trimmed name and value (modifies buf). */
+static int split_assignment(char *buf, char **name, char **value)
+{
+    char *eq = strchr(buf, '=');
+    if (!eq)
+        return -1;
+    *eq = '\0';
+    char *n = buf, *v = eq + 1;
+    while (isspace((unsigned char)*n))
+        n++;
+    char *e = n + strlen(n);
+    while (e > n && isspace((unsigned char)e[-1]))
+        *--e = '\0';
+    *name = n;
+    *value = v;
+    return 0;
+}
+
+int ss_params_assign(ss_params *p, const char *assignment, ss_error *err)
+{
+    char buf[256];
+    if (!assignment || strlen(assignment) >= sizeof buf)
+        return ss_error_set(err, SS_EINVAL,
+                            "assignment '%.40s' is too long or missing",
+                            assignment ? assignment : "");
+    strcpy(buf, assignment);
+    char *name, *value;
+    if (split_assignment(buf, &name, &value) < 0)
+        return ss_error_set(err, SS_EINVAL,
+                            "'%s' is not of the form NAME=VALUE", assignment);
+    return ss_params_set_text(p, name, value, err);
+}
+
+int ss_params_read_file(ss_params *p, const char *path, ss_error *err)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return ss_error_set(err, SS_EIO, "cannot open parameter file '%s'",
+                            path);
+    char line[512];
+    int lineno = 0, st = SS_OK;
+    ss_params trial = *p; /* all or nothing */
+    while (st == SS_OK && fgets(line, sizeof line, f)) {
+        lineno++;
+        size_t len = strlen(line);
+        if (len == sizeof line - 1 && line[len - 1] != '\n' && !feof(f)) {
+            st = ss_error_set(err, SS_EINVAL, "%s:%d: line too long", path,
+                              lineno);
+            break;
+        }
+        if (memchr(line, '\0', len + 1) != line + len) {
+            st = ss_error_set(err, SS_EINVAL, "%s:%d: binary data", path,
+                              lineno);
+            break;
+        }
+        char *hash = strchr(line, '#');
+        if (hash)
+            *hash = '\0';
+        char *s = line;
+        while (isspace((unsigned char)*s))
+            s++;
+        if (*s == '\0')
+            continue;
+        char *name, *value;
+        ss_error e1;
+        if (split_assignment(s, &name, &value) < 0)
+            st = ss_error_set(err, SS_EINVAL,
+                              "%s:%d: expected NAME = VALUE", path, lineno);
+        else if ((st = ss_params_set_text(&trial, name, value, &e1)) != SS_OK)
+            ss_error_set(err, st, "%s:%d: %s", path, lineno, e1.message);
+    }
+    if (st == SS_OK && ferror(f))
+        st = ss_error_set(err, SS_EIO, "cannot read parameter file '%s'",
+                          path);
+    fclose(f);
+    if (st == SS_OK)
+        *p = trial;
+    return st;
+}
+
+int ss_params_check(const ss_params *p, ss_error *err)
+{
+    for (int i = 0; i < SS_NPARAMS; i++) {
+        int st = check_value(i, *field((ss_params *)p, i), err);
+        if (st != SS_OK)
+            return st;
+    }
+    if (!(p->S_f > p->C_f))
+        return ss_error_set(err, SS_EINVAL,
+                            "static friction S_f = %g must exceed kinetic "
+                            "friction C_f = %g",
+                            p->S_f, p->C_f);
+    return SS_OK;
+}
