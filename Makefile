@@ -84,8 +84,13 @@ check: $(TEST_BIN) $(CLI)
 bench: all
 
 # Figures and report: rules live beside the analyses and the report.
--include analysis/analysis.mk
--include doc/doc.mk
+ifneq ($(wildcard doc/doc.mk),)
+include analysis/analysis.mk
+include doc/doc.mk
+else
+figures report: all
+	@echo "$@: the report machinery is not in this tree yet"
+endif
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/lib $(DESTDIR)$(PREFIX)/include/stickslip \

@@ -1,0 +1,91 @@
+/* cli.h: shared pieces of the stickslip command-line interface.
+ * The CLI is a thin layer: it parses, calls libstickslip, and prints.
+ * Exit statuses: 0 success, 1 a computation failed (named status on
+ * stderr), 2 bad input (nothing on stdout). */
+#ifndef SS_CLI_H
+#define SS_CLI_H
+
+#include <stdio.h>
+#include <getopt.h>
+#include <yajl/yajl_gen.h>
+#include "stickslip/stickslip.h"
+
+#define EXIT_FAIL 1
+#define EXIT_USAGE 2
+
+typedef enum { MODEL_PIECEWISE, MODEL_SMOOTH } cli_model;
+
+/* Options every command shares. */
+typedef struct cli_common {
+    const char *cmd;        /* command name, for messages */
+    ss_params p;
+    double ic[4];
+    ss_rule rule;
+    cli_model model;
+    int json;
+    const char *output;     /* -o FILE, or NULL for stdout */
+} cli_common;
+
+/* getopt_long codes of the shared options (values above 255). */
+enum {
+    OPT_PARAMS = 256, OPT_IC, OPT_RULE, OPT_MODEL, OPT_JSON, OPT_HELP,
+    OPT_FIRST_COMMAND_OPTION = 300
+};
+
+#define CLI_COMMON_LONGOPTS                                                \
+    {"set", required_argument, NULL, 's'},                                 \
+    {"params", required_argument, NULL, OPT_PARAMS},                       \
+    {"ic", required_argument, NULL, OPT_IC},                               \
+    {"rule", required_argument, NULL, OPT_RULE},                           \
+    {"model", required_argument, NULL, OPT_MODEL},                         \
+    {"json", no_argument, NULL, OPT_JSON},                                 \
+    {"output", required_argument, NULL, 'o'},                              \
+    {"help", no_argument, NULL, OPT_HELP}
+
+#define CLI_COMMON_SHORTOPTS "s:o:"
+
+void cli_common_init(cli_common *c, const char *cmd);
+/* Handle one shared option; returns 0 if handled, 1 if not a shared option,
+ * EXIT_USAGE after printing a message on error. */
+int cli_common_option(cli_common *c, int opt, const char *arg);
+/* After parsing: cross-checks (S_f > C_f, ...); EXIT_USAGE on error. */
+int cli_common_finish(cli_common *c);
+
+/* Message helpers: "stickslip CMD: ..." on stderr. */
+int cli_usage_error(const cli_common *c, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+int cli_fail(const cli_common *c, const ss_error *err);
+/* Report an unknown option or a missing argument from getopt. */
+int cli_bad_option(const cli_common *c, char **argv);
+
+/* Parse a whole string as a finite number; 0 on success. */
+int cli_parse_double(const char *text, double *v);
+/* Parse a comma-separated list of exactly n numbers. */
+int cli_parse_list(const char *text, double *v, int n);
+
+/* Output: stdout, or a temporary file renamed into place on success. */
+typedef struct cli_out {
+    FILE *f;
+    char *final_path, *tmp_path;
+} cli_out;
+int cli_out_open(cli_out *o, const cli_common *c);
+int cli_out_close(cli_out *o, int ok);    /* rename if ok, else remove */
+
+/* Number as %.17g; JSON generator writing to a FILE. */
+void cli_tsv_num(FILE *f, double v, int last);
+yajl_gen cli_json_open(FILE *f);
+void cli_json_num(yajl_gen g, double v);
+void cli_json_str(yajl_gen g, const char *s);
+void cli_json_key(yajl_gen g, const char *key);
+void cli_json_close(yajl_gen g);
+
+/* Help text of the shared options. */
+extern const char cli_common_help[];
+
+int cmd_eig(int argc, char **argv);
+int cmd_simulate(int argc, char **argv);
+
+#endif

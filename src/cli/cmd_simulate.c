@@ -1,0 +1,237 @@
+/* cmd_simulate.c: `stickslip simulate`: a trajectory of the piecewise model
+ * sampled every --dt-out and at every event, or its events only. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+
+enum { OPT_TEND = OPT_FIRST_COMMAND_OPTION, OPT_DTOUT, OPT_EVENTS };
+
+static const char help[] =
+    "usage: stickslip simulate [-s NAME=VALUE]... [--params FILE]\n"
+    "         [--ic A,AD,TH,THD] [--rule paper|static] [--t-end T]\n"
+    "         [--dt-out H] [--events] [--json]\n\n"
+    "Trajectory from the initial state (at t = 0) to T (default 30 s):\n"
+    "columns t alpha alpha_dot theta theta_dot u phase, sampled every H\n"
+    "(default 0.01 s) and at every event (phase: the one beginning).\n"
+    "--events prints only the events: t from to u.  JSON:\n"
+    "{\"events\":[{\"t\",\"from\",\"to\",\"u\",\"grazing\",\"state\"}...],"
+    " \"samples\":[...]}.\n\nOptions:\n"
+    "      --t-end T          end time, s (default 30)\n"
+    "      --dt-out H         sampling interval, s (default 0.01)\n"
+    "      --events           events only\n";
+
+typedef struct sampler {
+    FILE *f;
+    yajl_gen g;             /* JSON generator, or NULL for TSV */
+    int events_only;
+    double t0, h;
+    long k;                 /* next grid index: t = t0 + k h */
+    ss_event *ev;           /* events kept for JSON */
+    size_t nev, cap;
+    int nomem;
+} sampler;
+
+static void sample_row(sampler *s, double t, const double x[4], double u,
+                       const char *phase)
+{
+    if (s->g) {
+        static const char *const keys[6] = {"t", "alpha", "alpha_dot",
+                                             "theta", "theta_dot", "u"};
+        double v[6] = {t, x[0], x[1], x[2], x[3], u};
+        yajl_gen_map_open(s->g);
+        for (int i = 0; i < 6; i++) {
+            cli_json_key(s->g, keys[i]);
+            cli_json_num(s->g, v[i]);
+        }
+        cli_json_key(s->g, "phase");
+        cli_json_str(s->g, phase);
+        yajl_gen_map_close(s->g);
+        return;
+    }
+    double v[6] = {t, x[0], x[1], x[2], x[3], u};
+    for (int i = 0; i < 6; i++)
+        cli_tsv_num(s->f, v[i], 0);
+    fprintf(s->f, "%s\n", phase);
+}
+
+static int on_phase(const ss_piecewise *pw, const ss_event *ev, double t_stop,
+                    void *ctx)
+{
+    sampler *s = ctx;
+    const ss_params *p = ss_piecewise_params(pw);
+    const char *name = ss_phase_name(ss_piecewise_phase(pw));
+    if (!s->events_only) {
+        for (;; s->k++) {
+            double t = s->t0 + (double)s->k * s->h, x[4];
+            if (ev ? t >= t_stop : t > t_stop)
+                break;
+            if (ss_piecewise_state(pw, t, x) != SS_OK)
+                return SS_ENUMERIC;
+            sample_row(s, t, x, ss_transmitted_torque(p, x), name);
+        }
+        if (ev) {
+            if (s->t0 + (double)s->k * s->h == ev->t)
+                s->k++;
+            sample_row(s, ev->t, ev->x, ev->u, ss_phase_name(ev->to));
+        } else if (s->t0 + (double)(s->k - 1) * s->h < t_stop) {
+            double x[4];
+            if (ss_piecewise_state(pw, t_stop, x) != SS_OK)
+                return SS_ENUMERIC;
+            sample_row(s, t_stop, x, ss_transmitted_torque(p, x), name);
+        }
+    }
+    if (ev && s->events_only && !s->g) {
+        cli_tsv_num(s->f, ev->t, 0);
+        fprintf(s->f, "%s\t%s\t", ss_phase_name(ev->from),
+                ss_phase_name(ev->to));
+        cli_tsv_num(s->f, ev->u, 1);
+    }
+    if (ev && s->g) {
+        if (s->nev == s->cap) {
+            size_t cap = s->cap ? 2 * s->cap : 64;
+            ss_event *e = realloc(s->ev, cap * sizeof *e);
+            if (!e) {
+                s->nomem = 1;
+                return SS_ENOMEM;
+            }
+            s->ev = e;
+            s->cap = cap;
+        }
+        s->ev[s->nev++] = *ev;
+    }
+    return 0;
+}
+
+static void json_events(sampler *s)
+{
+    static const char *const keys[4] = {"alpha", "alpha_dot", "theta",
+                                         "theta_dot"};
+    cli_json_key(s->g, "events");
+    yajl_gen_array_open(s->g);
+    for (size_t i = 0; i < s->nev; i++) {
+        const ss_event *e = &s->ev[i];
+        yajl_gen_map_open(s->g);
+        cli_json_key(s->g, "t");
+        cli_json_num(s->g, e->t);
+        cli_json_key(s->g, "from");
+        cli_json_str(s->g, ss_phase_name(e->from));
+        cli_json_key(s->g, "to");
+        cli_json_str(s->g, ss_phase_name(e->to));
+        cli_json_key(s->g, "u");
+        cli_json_num(s->g, e->u);
+        cli_json_key(s->g, "grazing");
+        yajl_gen_bool(s->g, e->grazing);
+        for (int j = 0; j < 4; j++) {
+            cli_json_key(s->g, keys[j]);
+            cli_json_num(s->g, e->x[j]);
+        }
+        yajl_gen_map_close(s->g);
+    }
+    yajl_gen_array_close(s->g);
+}
+
+int cmd_simulate(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        CLI_COMMON_LONGOPTS,
+        {"t-end", required_argument, NULL, OPT_TEND},
+        {"dt-out", required_argument, NULL, OPT_DTOUT},
+        {"events", no_argument, NULL, OPT_EVENTS},
+        {0, 0, 0, 0}};
+    cli_common c;
+    cli_common_init(&c, "simulate");
+    double t_end = 30, h = 0.01;
+    int events_only = 0, opt;
+    optind = 1;
+    opterr = 0;
+    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
+                              NULL)) != -1) {
+        if (opt == OPT_HELP) {
+            printf("%s%s", help, cli_common_help);
+            return 0;
+        }
+        int r = cli_common_option(&c, opt, optarg);
+        if (r == EXIT_USAGE)
+            return r;
+        if (r == 0)
+            continue;
+        switch (opt) {
+        case OPT_TEND:
+            if (cli_parse_double(optarg, &t_end) || !(t_end >= 0))
+                return cli_usage_error(&c, "--t-end '%s': expected a "
+                                          "non-negative number of seconds",
+                                       optarg);
+            break;
+        case OPT_DTOUT:
+            if (cli_parse_double(optarg, &h) || !(h > 0))
+                return cli_usage_error(&c, "--dt-out '%s': expected a "
+                                          "positive number of seconds",
+                                       optarg);
+            break;
+        case OPT_EVENTS:
+            events_only = 1;
+            break;
+        default:
+            return cli_bad_option(&c, argv);
+        }
+    }
+    if (optind < argc)
+        return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    if (cli_common_finish(&c))
+        return EXIT_USAGE;
+    if (!events_only && t_end / h > 1e8)
+        return cli_usage_error(&c, "--t-end/--dt-out: %.3g samples is too "
+                                  "many (at most 1e8)", t_end / h);
+    if (c.model == MODEL_SMOOTH)
+        return cli_usage_error(&c, "--model smooth: not available in this "
+                                  "build yet");
+
+    ss_error err;
+    ss_piecewise *pw = ss_piecewise_alloc(&c.p, c.rule, &err);
+    if (!pw)
+        return cli_fail(&c, &err);
+    if (ss_piecewise_reset(pw, 0.0, c.ic, &err) != SS_OK) {
+        ss_piecewise_free(pw);
+        return cli_fail(&c, &err);
+    }
+    cli_out o;
+    if (cli_out_open(&o, &c)) {
+        ss_piecewise_free(pw);
+        return EXIT_USAGE;
+    }
+    sampler s = {.f = o.f, .events_only = events_only, .h = h, .t0 = 0};
+    if (c.json) {
+        s.g = cli_json_open(o.f);
+        yajl_gen_map_open(s.g);
+        if (!events_only) {
+            cli_json_key(s.g, "samples");
+            yajl_gen_array_open(s.g);
+        }
+    } else if (events_only)
+        fprintf(o.f, "#t\tfrom\tto\tu\n");
+    else
+        fprintf(o.f, "#t\talpha\talpha_dot\ttheta\ttheta_dot\tu\tphase\n");
+
+    int st = ss_piecewise_run(pw, t_end, on_phase, &s, &err);
+    if (st != SS_OK && err.status != st)
+        ss_error_set(&err, st, "%s", ss_status_message(st));
+    if (s.g) {
+        if (!events_only)
+            yajl_gen_array_close(s.g);
+        json_events(&s);
+        yajl_gen_map_close(s.g);
+        cli_json_close(s.g);
+        fputc('\n', o.f);
+    }
+    free(s.ev);
+    ss_piecewise_free(pw);
+    int rc = 0;
+    if (st != SS_OK)
+        rc = cli_fail(&c, &err) == EXIT_USAGE ? EXIT_USAGE : EXIT_FAIL;
+    if (cli_out_close(&o, st == SS_OK) && rc == 0) {
+        fprintf(stderr, "stickslip simulate: cannot write the output\n");
+        rc = EXIT_FAIL;
+    }
+    return rc;
+}

@@ -1,0 +1,51 @@
+/* main.c: the stickslip command: dispatch to sub-commands. */
+#include <stdio.h>
+#include <string.h>
+#include "cli.h"
+
+static const struct {
+    const char *name;
+    int (*run)(int, char **);
+    const char *summary;
+} commands[] = {
+    {"eig", cmd_eig, "slip-phase eigen-structure, eqs. (19)-(22)"},
+    {"simulate", cmd_simulate, "trajectory and events from an initial state"},
+};
+
+#define NCOMMANDS (sizeof commands / sizeof commands[0])
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: stickslip COMMAND [OPTIONS]\n"
+               "       stickslip COMMAND --help | --help | --version\n\n"
+               "Slip-stick of a drill-string's bottom-hole assembly: exact "
+               "piecewise solution\nand smooth-friction integration.\n\n"
+               "Commands:\n");
+    for (size_t i = 0; i < NCOMMANDS; i++)
+        fprintf(f, "  %-10s %s\n", commands[i].name, commands[i].summary);
+    fprintf(f, "\nExit status: 0 success, 1 computation failed, 2 bad input."
+               "\nSee stickslip(1).\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return EXIT_USAGE;
+    }
+    if (strcmp(argv[1], "--help") == 0 || strcmp(argv[1], "-h") == 0) {
+        usage(stdout);
+        return 0;
+    }
+    if (strcmp(argv[1], "--version") == 0) {
+        printf("stickslip %s (libstickslip %s)\n", SS_VERSION_STRING,
+               ss_version());
+        return 0;
+    }
+    for (size_t i = 0; i < NCOMMANDS; i++)
+        if (strcmp(argv[1], commands[i].name) == 0)
+            return commands[i].run(argc - 1, argv + 1);
+    fprintf(stderr, "stickslip: unknown command '%s' (see stickslip --help)\n",
+            argv[1]);
+    return EXIT_USAGE;
+}

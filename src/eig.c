@@ -1,0 +1,209 @@
+/* eig.c: slip-phase eigen-structure, eqs. (18)-(22), by LAPACK.
+ *
+ * The first-order form of (10)-(11) in rotating-frame deviations
+ * y = (p, p', q, q') is y' = A y + b with
+ *   J_T p'' = -kappa_p p' - kappa_i p - u,   J_B q'' = u - W C_f sgn,
+ *   u = k (p - q) + beta_v (p' - q'),
+ * whose characteristic polynomial is det f(lambda) of eq. (19) divided by
+ * J_T J_B.  dgeev gives the roots and the modes; their condition decides
+ * whether the slip phase uses the modal form (18) or the matrix exponential.
+ */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_linalg.h>
+#include <lapacke.h>
+#include "piecewise_impl.h"
+
+void ss_slip_matrix(const ss_params *p, double A[16])
+{
+    double JT = p->J_T, JB = p->J_B, k = p->k, bv = p->beta_v;
+    double rows[16] = {
+        0, 1, 0, 0,
+        -(p->kappa_i + k) / JT, -(p->kappa_p + bv) / JT, k / JT, bv / JT,
+        0, 0, 0, 1,
+        k / JB, bv / JB, -k / JB, -bv / JB,
+    };
+    memcpy(A, rows, sizeof rows);
+}
+
+void ss_slip_quartic(const ss_params *p, double a[5])
+{
+    /* det f = f11 f22 - (beta_v lambda + k)^2, f from eq. (19). */
+    double JT = p->J_T, JB = p->J_B, k = p->k, bv = p->beta_v;
+    double kp = p->kappa_p, ki = p->kappa_i;
+    a[4] = JT * JB;
+    a[3] = JT * bv + (kp + bv) * JB;
+    a[2] = JT * k + kp * bv + (ki + k) * JB;
+    a[1] = kp * k + ki * bv;
+    a[0] = ki * k;
+}
+
+/* Squared dual energy norm l^T Q^{-1} l, Q the slip energy metric:
+ * position block [[ki + k, -k], [-k, k]] (inverse [[k, k], [k, ki + k]] /
+ * (ki k)), velocity block diag(J_T, J_B). */
+static double slip_dual_norm(const ss_params *p, const double l[4])
+{
+    double k = p->k, ki = p->kappa_i;
+    double pos = (k * l[0] * l[0] + 2 * k * l[0] * l[2] + (ki + k) * l[2] * l[2])
+                 / (ki * k);
+    return sqrt(pos + l[1] * l[1] / p->J_T + l[3] * l[3] / p->J_B);
+}
+
+static int cmp_root(double complex a, double complex b)
+{
+    if (creal(a) != creal(b))
+        return creal(a) < creal(b) ? -1 : 1;
+    if (cimag(a) != cimag(b))
+        return cimag(a) < cimag(b) ? -1 : 1;
+    return 0;
+}
+
+int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
+                        ss_error *err)
+{
+    if (!(p->kappa_i > 0))
+        return ss_error_set(err, SS_EDOMAIN,
+                            "kappa_i = 0: the slip phase has no constant "
+                            "particular solution (eq. (21) divides by "
+                            "kappa_i); the closed form needs kappa_i > 0");
+    memset(b, 0, sizeof *b);
+    memset(m, 0, sizeof *m);
+    ss_slip_matrix(p, b->A);
+
+    double a[16], wr[4], wi[4], vr[16];
+    memcpy(a, b->A, sizeof a);
+    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', 4, a, 4, wr,
+                                    wi, NULL, 4, vr, 4);
+    if (info != 0)
+        return ss_error_set(err, SS_ELAPACK, "dgeev failed (info = %d)",
+                            (int)info);
+
+    /* Unpack LAPACK's real storage of conjugate pairs into complex modes. */
+    double complex lam[4], V[16];
+    for (int j = 0; j < 4; j++) {
+        lam[j] = wr[j] + I * wi[j];
+        if (wi[j] > 0 && j < 3) {
+            for (int i = 0; i < 4; i++) {
+                V[4 * i + j] = vr[4 * i + j] + I * vr[4 * i + j + 1];
+                V[4 * i + j + 1] = vr[4 * i + j] - I * vr[4 * i + j + 1];
+            }
+            lam[j + 1] = wr[j + 1] + I * wi[j + 1];
+            j++;
+        } else {
+            for (int i = 0; i < 4; i++)
+                V[4 * i + j] = vr[4 * i + j];
+        }
+    }
+    /* Sort modes by (re, im); insertion sort on 4 columns. */
+    for (int j = 1; j < 4; j++)
+        for (int r = j; r > 0 && cmp_root(lam[r], lam[r - 1]) < 0; r--) {
+            double complex t = lam[r];
+            lam[r] = lam[r - 1];
+            lam[r - 1] = t;
+            for (int i = 0; i < 4; i++) {
+                t = V[4 * i + r];
+                V[4 * i + r] = V[4 * i + r - 1];
+                V[4 * i + r - 1] = t;
+            }
+        }
+    /* Unit columns (dgeev already gives them; renormalise after unpacking). */
+    for (int r = 0; r < 4; r++) {
+        double nrm = 0;
+        for (int i = 0; i < 4; i++)
+            nrm += creal(V[4 * i + r] * conj(V[4 * i + r]));
+        nrm = sqrt(nrm);
+        for (int i = 0; i < 4; i++)
+            V[4 * i + r] /= nrm;
+    }
+
+    /* 2-norm condition number of V from its singular values. */
+    lapack_complex_double vs[16], u1[1], vt1[1];
+    double sv[4], superb[3];
+    memcpy(vs, V, sizeof vs);
+    info = LAPACKE_zgesvd(LAPACK_ROW_MAJOR, 'N', 'N', 4, 4, vs, 4, sv, u1, 1,
+                          vt1, 1, superb);
+    if (info != 0)
+        return ss_error_set(err, SS_ELAPACK, "zgesvd failed (info = %d)",
+                            (int)info);
+    double cond = sv[3] > 0 ? sv[0] / sv[3] : INFINITY;
+
+    memcpy(b->lam, lam, sizeof lam);
+    memcpy(b->V, V, sizeof V);
+    b->modal = cond <= SS_MODAL_CONDITION_MAX;
+    if (b->modal) {
+        lapack_int ipiv[4];
+        memcpy(b->Vinv, V, sizeof V);
+        info = LAPACKE_zgetrf(LAPACK_ROW_MAJOR, 4, 4, b->Vinv, 4, ipiv);
+        if (info == 0)
+            info = LAPACKE_zgetri(LAPACK_ROW_MAJOR, 4, b->Vinv, 4, ipiv);
+        if (info != 0)
+            b->modal = 0; /* singular in practice: use the exponential */
+    }
+
+    /* Corrected particular solution, eq. (21) with ERRATA item 2. */
+    double wcf = p->W * p->C_f;
+    b->d1 = -wcf / p->kappa_i;
+    b->d2 = -wcf * (1.0 / p->kappa_i + 1.0 / p->k);
+
+    /* Event functional bounds: g = Omega_0 + q' is e4 . z, g'' = (A^2 z)_4. */
+    double e4[4] = {0, 0, 0, 1}, r2[4] = {0, 0, 0, 0};
+    for (int j = 0; j < 4; j++)
+        for (int l = 0; l < 4; l++)
+            r2[j] += b->A[12 + l] * b->A[4 * l + j];
+    b->n_g = slip_dual_norm(p, e4);
+    b->n_g2 = slip_dual_norm(p, r2);
+
+    if (m) {
+        for (int r = 0; r < 4; r++) {
+            m->lambda_re[r] = creal(lam[r]);
+            m->lambda_im[r] = cimag(lam[r]);
+            /* k0 = (alpha, theta) components, unit norm, larger one real > 0 */
+            double complex k1 = V[r], k2 = V[8 + r];
+            double complex ph = cabs(k1) >= cabs(k2) ? k1 : k2;
+            ph = ph / cabs(ph);
+            k1 /= ph;
+            k2 /= ph;
+            double nk = sqrt(creal(k1 * conj(k1)) + creal(k2 * conj(k2)));
+            m->k0_re[r][0] = creal(k1) / nk;
+            m->k0_im[r][0] = cimag(k1) / nk;
+            m->k0_re[r][1] = creal(k2) / nk;
+            m->k0_im[r][1] = cimag(k2) / nk;
+        }
+        m->d[0] = b->d1;
+        m->d[1] = b->d2;
+        m->e[0] = m->e[1] = p->Omega_0;
+        m->condition = cond;
+        m->modal = b->modal;
+    }
+    return SS_OK;
+}
+
+int ss_slip_modes_compute(const ss_params *p, ss_slip_modes *m, ss_error *err)
+{
+    slip_basis b;
+    int st = ss_params_check(p, err);
+    if (st != SS_OK)
+        return st;
+    return ss__slip_basis_init(p, &b, m, err);
+}
+
+int ss__slip_expm_apply(const slip_basis *b, double s, const double z0[4],
+                        double z[4])
+{
+    double as[16], ea[16];
+    for (int i = 0; i < 16; i++)
+        as[i] = b->A[i] * s;
+    gsl_matrix_view A = gsl_matrix_view_array(as, 4, 4);
+    gsl_matrix_view E = gsl_matrix_view_array(ea, 4, 4);
+    int st = gsl_linalg_exponential_ss(&A.matrix, &E.matrix, GSL_PREC_DOUBLE);
+    if (st != GSL_SUCCESS)
+        return SS_EGSL;
+    for (int i = 0; i < 4; i++) {
+        z[i] = 0;
+        for (int j = 0; j < 4; j++)
+            z[i] += ea[4 * i + j] * z0[j];
+    }
+    return SS_OK;
+}

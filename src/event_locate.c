@@ -1,0 +1,168 @@
+/* event_locate.c: first root of an event function, never missed.
+ *
+ * The caller supplies g(s), g'(s) and m2 >= sup_{s' >= s} |g''(s')| (the
+ * phases get it from an energy norm that the homogeneous flow does not
+ * increase).  With G = sigma g >= 0 just after the start, Taylor's theorem
+ * gives for h >= 0
+ *     L(h) = G0 + G1 h - m2 h^2 / 2  <=  G(s + h)  <=  G0 + G1 h + m2 h^2 / 2 = U(h).
+ * The first root h_L of L is a step that cannot pass a root.  When U has a
+ * root h_U (G1 < 0, G1^2 > 2 m2 G0), G(s + h_U) <= 0 and G' <= G1 + m2 h
+ * < 0 on [0, h_U]: [s + h_L, s + h_U] holds exactly one, simple, root, which
+ * Brent's method (GSL) then polishes.  Near a tangency the safe steps close
+ * in on the minimum geometrically; once G0 is within rounding of zero with
+ * a slope that cannot be told from zero, the root is a grazing (double)
+ * root.  No sampling step is ever guessed.
+ */
+#include <float.h>
+#include <math.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+#include "piecewise_impl.h"
+
+#define MAX_SAFE_STEPS 100000
+#define MAX_BRENT_ITERS 200
+#define ROUNDING 64.0 /* rounding tolerance on g: ROUNDING eps scale */
+
+typedef struct brent_ctx {
+    event_eval_fn f;
+    const void *ctx;
+    ss_piecewise_stats *stats;
+} brent_ctx;
+
+static double brent_g(double s, void *vp)
+{
+    brent_ctx *b = vp;
+    double g, dg, m2, sc;
+    b->f(b->ctx, s, &g, &dg, &m2, &sc);
+    b->stats->g_evals++;
+    return g;
+}
+
+/* First root of L(h) = G0 + G1 h - m2 h^2/2, G0 >= 0, without cancellation. */
+static double lower_root(double G0, double G1, double m2)
+{
+    if (m2 <= 0)
+        return G1 < 0 ? G0 / -G1 : INFINITY;
+    double r = sqrt(G1 * G1 + 2 * m2 * G0);
+    return G1 >= 0 ? (G1 + r) / m2 : 2 * G0 / (r - G1);
+}
+
+static int polish(event_eval_fn f, const void *ctx, double lo, double hi,
+                  double t0, double rtol, double *root,
+                  ss_piecewise_stats *stats, ss_error *err)
+{
+    brent_ctx bc = {f, ctx, stats};
+    gsl_function F = {brent_g, &bc};
+    gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    if (!solver)
+        return ss_error_set(err, SS_ENOMEM, "cannot allocate root solver");
+    int st = gsl_root_fsolver_set(solver, &F, lo, hi);
+    if (st != GSL_SUCCESS) {
+        gsl_root_fsolver_free(solver);
+        return ss_error_set(err, SS_EGSL, "root bracket [%.17g, %.17g] "
+                            "rejected by GSL: %s", t0 + lo, t0 + hi,
+                            gsl_strerror(st));
+    }
+    int it = 0;
+    st = GSL_CONTINUE;
+    while (st == GSL_CONTINUE && it++ < MAX_BRENT_ITERS) {
+        stats->root_iters++;
+        if ((st = gsl_root_fsolver_iterate(solver)) != GSL_SUCCESS)
+            break;
+        lo = gsl_root_fsolver_x_lower(solver);
+        hi = gsl_root_fsolver_x_upper(solver);
+        double tol = fmax(rtol * (fabs(t0) + fabs(lo)), 2 * DBL_EPSILON * lo);
+        st = (hi - lo <= tol) ? GSL_SUCCESS : GSL_CONTINUE;
+    }
+    *root = gsl_root_fsolver_root(solver);
+    gsl_root_fsolver_free(solver);
+    if (st == GSL_CONTINUE)
+        return ss_error_set(err, SS_EMAXITER, "root polishing did not "
+                            "converge in %d iterations near t = %.17g",
+                            MAX_BRENT_ITERS, t0 + *root);
+    if (st != GSL_SUCCESS)
+        return ss_error_set(err, SS_EGSL, "root polishing failed near "
+                            "t = %.17g: %s", t0 + *root, gsl_strerror(st));
+    return SS_OK;
+}
+
+int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
+                          double s_max, double t0, double rtol,
+                          locate_result *res, ss_piecewise_stats *stats,
+                          ss_error *err)
+{
+    double s = 0;
+    res->found = res->grazing = 0;
+    res->s = s_max;
+    for (int it = 0; it < MAX_SAFE_STEPS; it++) {
+        double g, dg, m2, scale;
+        f(ctx, s, &g, &dg, &m2, &scale);
+        stats->g_evals++;
+        if (!isfinite(g) || !isfinite(dg) || !isfinite(m2))
+            return ss_error_set(err, SS_ENUMERIC, "event function not finite "
+                                "at t = %.17g", t0 + s);
+        double G0 = sigma * g, G1 = sigma * dg;
+        double tau = ROUNDING * DBL_EPSILON * scale;
+        double slope_tol = sqrt(2 * m2 * tau);
+        if (G0 <= tau && (s > 0 || G1 <= 0)) {
+            /* At a root within rounding (or already past it at the start). */
+            if (G0 < -tau && s > 0)
+                return ss_error_set(err, SS_ESTATE, "event function changed "
+                                    "sign unseen before t = %.17g", t0 + s);
+            res->found = 1;
+            res->s = s;
+            res->grazing = G1 > -slope_tol;
+            return SS_OK;
+        }
+        if (G0 < 0)
+            G0 = 0; /* rounding at the start of a phase */
+        double hL = lower_root(G0, G1, m2);
+        if (s + hL > s_max || !isfinite(hL))
+            return SS_HORIZON; /* the interval to s_max is root-free */
+        double disc = G1 * G1 - 2 * m2 * G0;
+        if (G1 < 0 && disc > 0) {
+            double hU = 2 * G0 / (-G1 + sqrt(disc));
+            if (!(hU >= hL))
+                hU = hL;
+            double glo, ghi, d1, d2, d3;
+            f(ctx, s + hL, &glo, &d1, &d2, &d3);
+            f(ctx, s + hU, &ghi, &d1, &d2, &d3);
+            stats->g_evals += 2;
+            if (sigma * glo <= 0) { /* the bound was attained */
+                res->found = 1;
+                res->s = s + hL;
+                res->grazing = G1 > -slope_tol;
+                return SS_OK;
+            }
+            if (sigma * ghi <= 0) {
+                double r = s + hL;
+                int st = polish(f, ctx, s + hL, s + hU, t0, rtol, &r, stats,
+                                err);
+                if (st != SS_OK)
+                    return st;
+                if (r > s_max)
+                    return SS_HORIZON;
+                double gr, dgr, m2r, scr;
+                f(ctx, r, &gr, &dgr, &m2r, &scr);
+                stats->g_evals++;
+                res->found = 1;
+                res->s = r;
+                res->grazing = fabs(dgr) < sqrt(2 * m2r * ROUNDING
+                                                * DBL_EPSILON * scr);
+                return SS_OK;
+            }
+            /* Rounding defeated the bound: keep stepping safely. */
+        }
+        if (hL <= 4 * DBL_EPSILON * fmax(s, DBL_MIN)) {
+            /* Steps no longer move s: the root is within rounding here. */
+            res->found = 1;
+            res->s = s;
+            res->grazing = 1;
+            return SS_OK;
+        }
+        s += hL;
+        stats->safe_steps++;
+    }
+    return ss_error_set(err, SS_EMAXITER, "event search exhausted %d safe "
+                        "steps near t = %.17g", MAX_SAFE_STEPS, t0 + s);
+}

@@ -1,0 +1,501 @@
+/* piecewise.c: the piecewise-constructed solution of sec. 3: phases, their
+ * closed forms, events and the transition rules (12)-(17). */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <gsl/gsl_errno.h>
+#include "piecewise_impl.h"
+
+/* Zero-length phases in a row tolerated before SS_ECASCADE. */
+#define CASCADE_MAX 16
+
+struct ss_piecewise {
+    ss_params p;
+    ss_rule rule;
+    ss_slip_modes modes;
+    slip_basis slip;
+    stick_basis stick;
+    double rtol;
+
+    /* current phase, started at t0 from deviation state y0 */
+    ss_phase_kind kind;
+    double t0, y0[4];
+    double complex c[4];     /* slip, modal: coefficients V^{-1} z0 */
+    double z0[4];            /* slip: y0 - dstar */
+    double dstar[4];         /* slip: particular solution, eq. (21) */
+    double theta_a;          /* stick: frozen theta, eq. (14)/(24) */
+    double P0, P1, w0[2];    /* stick: particular p = P0 + P1 s, eq. (26) */
+    double U0, U1;           /* stick: particular part of u, linear in s */
+
+    /* event found by find_event, waiting for apply */
+    int pending;
+    double pend_t, pend_y[4];
+
+    int short_run;
+    ss_piecewise_stats stats;
+};
+
+static const char *const phase_names[3] = {"slip-", "stick", "slip+"};
+
+const char *ss_phase_name(ss_phase_kind kind)
+{
+    return kind >= -1 && kind <= 1 ? phase_names[kind + 1] : "unknown";
+}
+
+int ss_phase_parse(const char *name, ss_phase_kind *kind)
+{
+    for (int i = 0; i < 3; i++)
+        if (name && strcmp(name, phase_names[i]) == 0) {
+            *kind = (ss_phase_kind)(i - 1);
+            return SS_OK;
+        }
+    return SS_EINVAL;
+}
+
+const char *ss_rule_name(ss_rule rule)
+{
+    return rule == SS_RULE_STATIC ? "static" : "paper";
+}
+
+int ss_rule_parse(const char *name, ss_rule *rule)
+{
+    if (name && strcmp(name, "paper") == 0)
+        *rule = SS_RULE_PAPER;
+    else if (name && strcmp(name, "static") == 0)
+        *rule = SS_RULE_STATIC;
+    else
+        return SS_EINVAL;
+    return SS_OK;
+}
+
+double ss_transmitted_torque(const ss_params *p, const double x[4])
+{
+    /* eq. (4) */
+    return p->k * (x[0] - x[2]) + p->beta_v * (x[1] - x[3]);
+}
+
+ss_piecewise *ss_piecewise_alloc(const ss_params *p, ss_rule rule,
+                                 ss_error *err)
+{
+    gsl_set_error_handler_off(); /* GSL must report, never abort */
+    if (ss_params_check(p, err) != SS_OK)
+        return NULL;
+    if (rule != SS_RULE_PAPER && rule != SS_RULE_STATIC) {
+        ss_error_set(err, SS_EINVAL, "unknown transition rule %d", (int)rule);
+        return NULL;
+    }
+    ss_piecewise *pw = calloc(1, sizeof *pw);
+    if (!pw) {
+        ss_error_set(err, SS_ENOMEM, "cannot allocate the piecewise solver");
+        return NULL;
+    }
+    pw->p = *p;
+    pw->rule = rule;
+    pw->rtol = 1e-15;
+    if (ss__slip_basis_init(p, &pw->slip, &pw->modes, err) != SS_OK) {
+        free(pw);
+        return NULL;
+    }
+    ss__stick_basis_init(p, &pw->stick);
+    double x0[4] = {0, 0, 0, 0};
+    ss_piecewise_reset(pw, 0.0, x0, NULL);
+    return pw;
+}
+
+void ss_piecewise_free(ss_piecewise *pw) { free(pw); }
+
+const ss_params *ss_piecewise_params(const ss_piecewise *pw) { return &pw->p; }
+const ss_slip_modes *ss_piecewise_modes(const ss_piecewise *pw)
+{
+    return &pw->modes;
+}
+ss_rule ss_piecewise_rule(const ss_piecewise *pw) { return pw->rule; }
+ss_phase_kind ss_piecewise_phase(const ss_piecewise *pw) { return pw->kind; }
+double ss_piecewise_phase_start(const ss_piecewise *pw) { return pw->t0; }
+
+void ss_piecewise_get_stats(const ss_piecewise *pw, ss_piecewise_stats *s)
+{
+    *s = pw->stats;
+}
+
+int ss_piecewise_set_event_tol(ss_piecewise *pw, double rtol)
+{
+    if (!(rtol >= 1e-16 && rtol <= 1e-2))
+        return SS_EINVAL;
+    pw->rtol = rtol;
+    return SS_OK;
+}
+
+/* ---- slip phase, eq. (18) ------------------------------------------- */
+
+static double slip_energy_norm(const ss_params *p, const double z[4])
+{
+    double pq = z[0] - z[2];
+    return sqrt(p->kappa_i * z[0] * z[0] + p->k * pq * pq
+                + p->J_T * z[1] * z[1] + p->J_B * z[3] * z[3]);
+}
+
+/* z(s) = y(s) - dstar; in the modal form also returns mode terms. */
+static int slip_z(const ss_piecewise *pw, double s, double z[4],
+                  double complex term[4])
+{
+    if (pw->slip.modal) {
+        for (int r = 0; r < 4; r++)
+            term[r] = pw->c[r] * cexp(pw->slip.lam[r] * s);
+        for (int i = 0; i < 4; i++) {
+            double complex acc = 0;
+            for (int r = 0; r < 4; r++)
+                acc += pw->slip.V[4 * i + r] * term[r];
+            z[i] = creal(acc);
+        }
+        return SS_OK;
+    }
+    return ss__slip_expm_apply(&pw->slip, s, pw->z0, z);
+}
+
+/* g = theta_dot = Omega_0 + q' (the end of slip, sec. 3.1.1). */
+static void slip_event(const void *ctx, double s, double *g, double *dg,
+                       double *m2, double *scale)
+{
+    const ss_piecewise *pw = ctx;
+    double z[4];
+    double complex term[4];
+    if (slip_z(pw, s, z, term) != SS_OK) {
+        *g = *dg = *m2 = *scale = NAN;
+        return;
+    }
+    *g = pw->p.Omega_0 + z[3];
+    double sc = fabs(pw->p.Omega_0);
+    if (pw->slip.modal) {
+        double complex acc = 0;
+        for (int r = 0; r < 4; r++) {
+            double complex v = pw->slip.V[12 + r] * term[r];
+            acc += pw->slip.lam[r] * v;
+            sc += cabs(v);
+        }
+        *dg = creal(acc);
+    } else {
+        double acc = 0;
+        for (int j = 0; j < 4; j++) {
+            acc += pw->slip.A[12 + j] * z[j];
+            sc += fabs(z[j]);
+        }
+        *dg = acc;
+        sc *= 4; /* expm's error grows with the terms it combines */
+    }
+    *scale = sc;
+    *m2 = pw->slip.n_g2 * slip_energy_norm(&pw->p, z);
+}
+
+static void slip_start(ss_piecewise *pw, int sigma)
+{
+    const slip_basis *b = &pw->slip;
+    pw->dstar[0] = sigma * b->d1;
+    pw->dstar[1] = 0;
+    pw->dstar[2] = sigma * b->d2;
+    pw->dstar[3] = 0;
+    for (int i = 0; i < 4; i++)
+        pw->z0[i] = pw->y0[i] - pw->dstar[i];
+    if (b->modal)
+        for (int r = 0; r < 4; r++) {
+            double complex acc = 0;
+            for (int j = 0; j < 4; j++)
+                acc += b->Vinv[4 * r + j] * pw->z0[j];
+            pw->c[r] = acc;
+        }
+}
+
+/* ---- stick phase, eqs. (23)-(26) ------------------------------------ */
+
+static void stick_start(ss_piecewise *pw)
+{
+    const ss_params *p = &pw->p;
+    double kk = p->kappa_i + p->k, W0 = p->Omega_0, q0 = pw->y0[2];
+    /* Particular solution of (15) in deviations: p = P0 + P1 s; the same as
+     * h(t) of eq. (26) with alpha = Omega_0 t + p. */
+    pw->P1 = -p->k * W0 / kk;
+    pw->P0 = (p->k * q0 - p->beta_v * W0 - (p->kappa_p + p->beta_v) * pw->P1)
+             / kk;
+    pw->w0[0] = pw->y0[0] - pw->P0;
+    pw->w0[1] = pw->y0[1] - pw->P1;
+    pw->U0 = p->k * (pw->P0 - q0) + p->beta_v * (pw->P1 + W0);
+    pw->U1 = p->k * (pw->P1 + W0);
+    pw->theta_a = W0 * pw->t0 + q0;
+}
+
+/* u(s) and its derivative in stick; bounds for u''. */
+static void stick_torque(const ss_piecewise *pw, double s, double *u,
+                         double *du, double *m2, double *scale)
+{
+    const ss_params *p = &pw->p;
+    double E[4], w1, w2;
+    ss__stick_propagator(&pw->stick, s, E);
+    w1 = E[0] * pw->w0[0] + E[1] * pw->w0[1];
+    w2 = E[2] * pw->w0[0] + E[3] * pw->w0[1];
+    *u = pw->U0 + pw->U1 * s + p->k * w1 + p->beta_v * w2;
+    *du = pw->U1 + p->k * w2
+          + p->beta_v * (-pw->stick.omega2 * w1 - 2 * pw->stick.gamma * w2);
+    *m2 = pw->stick.n_u2
+          * sqrt((p->kappa_i + p->k) * w1 * w1 + p->J_T * w2 * w2);
+    *scale = fabs(pw->U0) + fabs(pw->U1 * s) + fabs(p->k * w1)
+             + fabs(p->beta_v * w2) + p->W * p->S_f;
+}
+
+/* Release at |u| = W S_f, either sign (eq. (16), ERRATA item 4). */
+static void stick_event_pos(const void *ctx, double s, double *g, double *dg,
+                            double *m2, double *scale)
+{
+    const ss_piecewise *pw = ctx;
+    double u, du;
+    stick_torque(pw, s, &u, &du, m2, scale);
+    *g = pw->p.W * pw->p.S_f - u;
+    *dg = -du;
+}
+
+static void stick_event_neg(const void *ctx, double s, double *g, double *dg,
+                            double *m2, double *scale)
+{
+    const ss_piecewise *pw = ctx;
+    double u, du;
+    stick_torque(pw, s, &u, &du, m2, scale);
+    *g = pw->p.W * pw->p.S_f + u;
+    *dg = du;
+}
+
+/* ---- phases ----------------------------------------------------------- */
+
+static void deviation_state(const ss_params *p, double t, const double x[4],
+                            double y[4])
+{
+    y[0] = x[0] - p->Omega_0 * t;
+    y[1] = x[1] - p->Omega_0;
+    y[2] = x[2] - p->Omega_0 * t;
+    y[3] = x[3] - p->Omega_0;
+}
+
+/* Deviation state of the current phase at relative time s. */
+static int phase_deviation(const ss_piecewise *pw, double s, double y[4])
+{
+    if (pw->kind == SS_STICK) {
+        double E[4];
+        ss__stick_propagator(&pw->stick, s, E);
+        y[0] = pw->P0 + pw->P1 * s + E[0] * pw->w0[0] + E[1] * pw->w0[1];
+        y[1] = pw->P1 + E[2] * pw->w0[0] + E[3] * pw->w0[1];
+        y[2] = pw->y0[2] - pw->p.Omega_0 * s;
+        y[3] = -pw->p.Omega_0;
+        return SS_OK;
+    }
+    double z[4];
+    double complex term[4];
+    int st = slip_z(pw, s, z, term);
+    for (int i = 0; i < 4; i++)
+        y[i] = pw->dstar[i] + z[i];
+    return st;
+}
+
+static void begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
+                        const double y[4])
+{
+    pw->kind = kind;
+    pw->t0 = t;
+    memcpy(pw->y0, y, sizeof pw->y0);
+    pw->pending = 0;
+    pw->stats.phases++;
+    if (kind == SS_STICK)
+        stick_start(pw);
+    else
+        slip_start(pw, kind == SS_SLIP_POS ? 1 : -1);
+}
+
+int ss_piecewise_reset(ss_piecewise *pw, double t0, const double x0[4],
+                       ss_error *err)
+{
+    for (int i = 0; i < 4; i++)
+        if (!isfinite(x0[i]))
+            return ss_error_set(err, SS_EINVAL, "initial state component %d "
+                                "is not finite", i + 1);
+    if (!isfinite(t0))
+        return ss_error_set(err, SS_EINVAL, "initial time is not finite");
+    double y[4];
+    deviation_state(&pw->p, t0, x0, y);
+    ss_phase_kind kind;
+    if (x0[3] != 0)
+        kind = x0[3] > 0 ? SS_SLIP_POS : SS_SLIP_NEG;
+    else {
+        /* Sec. 3.2 with ERRATA item 5: slip only if |u| > W S_f. */
+        double u = ss_transmitted_torque(&pw->p, x0);
+        double ws = pw->p.W * pw->p.S_f;
+        kind = fabs(u) > ws ? (u > 0 ? SS_SLIP_POS : SS_SLIP_NEG) : SS_STICK;
+    }
+    pw->short_run = 0;
+    begin_phase(pw, kind, t0, y);
+    if (kind == SS_STICK)
+        pw->theta_a = x0[2]; /* exactly the given theta */
+    return SS_OK;
+}
+
+static void absolute_state(const ss_piecewise *pw, double t, const double y[4],
+                           double x[4])
+{
+    double W0 = pw->p.Omega_0;
+    x[0] = W0 * t + y[0];
+    x[1] = W0 + y[1];
+    if (pw->kind == SS_STICK) {
+        x[2] = pw->theta_a;
+        x[3] = 0;
+    } else {
+        x[2] = W0 * t + y[2];
+        x[3] = W0 + y[3];
+    }
+}
+
+int ss_piecewise_state(const ss_piecewise *pw, double t, double x[4])
+{
+    double y[4];
+    if (!(t >= pw->t0))
+        return SS_EINVAL;
+    int st = phase_deviation(pw, t - pw->t0, y);
+    if (st != SS_OK)
+        return st;
+    absolute_state(pw, t, y, x);
+    for (int i = 0; i < 4; i++)
+        if (!isfinite(x[i]))
+            return SS_ENUMERIC;
+    return SS_OK;
+}
+
+/* Proof that slip+ never ends: |q'(s')| <= n_g |z(s)|_Q < Omega_0. */
+static int slip_never_ends(const ss_piecewise *pw, double s)
+{
+    if (pw->kind != SS_SLIP_POS)
+        return 0;
+    double z[4];
+    double complex term[4];
+    if (slip_z(pw, s, z, term) != SS_OK)
+        return 0;
+    return pw->slip.n_g * slip_energy_norm(&pw->p, z) < pw->p.Omega_0;
+}
+
+int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
+                            ss_error *err)
+{
+    double s_max = t_max - pw->t0;
+    if (!(s_max >= 0))
+        return ss_error_set(err, SS_EINVAL, "horizon t = %.17g precedes the "
+                            "phase start %.17g", t_max, pw->t0);
+    locate_result r;
+    int st;
+    if (pw->kind != SS_STICK) {
+        if (slip_never_ends(pw, 0))
+            return SS_NEVER;
+        st = ss__locate_first_root(slip_event, pw, pw->kind, s_max, pw->t0,
+                                   pw->rtol, &r, &pw->stats, err);
+        if (st == SS_HORIZON && slip_never_ends(pw, s_max))
+            return SS_NEVER;
+    } else {
+        locate_result rn;
+        st = ss__locate_first_root(stick_event_pos, pw, 1, s_max, pw->t0,
+                                   pw->rtol, &r, &pw->stats, err);
+        if (st < 0)
+            return st;
+        double s2 = st == SS_OK ? r.s : s_max;
+        int st2 = ss__locate_first_root(stick_event_neg, pw, 1, s2, pw->t0,
+                                        pw->rtol, &rn, &pw->stats, err);
+        if (st2 < 0)
+            return st2;
+        if (st2 == SS_OK && (st != SS_OK || rn.s < r.s)) {
+            r = rn;
+            st = SS_OK;
+        }
+    }
+    if (st != SS_OK)
+        return st;
+
+    double y[4];
+    if ((st = phase_deviation(pw, r.s, y)) != SS_OK)
+        return ss_error_set(err, st, "cannot evaluate the phase at "
+                            "t = %.17g", pw->t0 + r.s);
+    y[3] = -pw->p.Omega_0; /* theta_dot = 0 exactly on the switching surface */
+    ev->t = pw->t0 + r.s;
+    ev->from = pw->kind;
+    ev->grazing = r.grazing;
+    absolute_state(pw, ev->t, y, ev->x);
+    ev->x[3] = 0;
+    ev->u = ss_transmitted_torque(&pw->p, ev->x);
+    for (int i = 0; i < 4; i++)
+        if (!isfinite(ev->x[i]) || !isfinite(ev->u))
+            return ss_error_set(err, SS_ENUMERIC, "non-finite state at "
+                                "t = %.17g", ev->t);
+    if (pw->kind == SS_STICK)
+        ev->to = ev->u > 0 ? SS_SLIP_POS : SS_SLIP_NEG; /* sgn u(t_b) */
+    else {
+        /* Rule (12)-(13), or the static rule (ERRATA item 7).  A grazing
+         * end of slip has theta'' = 0, i.e. |u| = W C_f: it sticks. */
+        double lim = pw->p.W * (pw->rule == SS_RULE_PAPER ? pw->p.C_f
+                                                           : pw->p.S_f);
+        if (r.grazing || fabs(ev->u) <= lim)
+            ev->to = SS_STICK;
+        else
+            ev->to = ev->u > 0 ? SS_SLIP_POS : SS_SLIP_NEG;
+    }
+    pw->pending = 1;
+    pw->pend_t = ev->t;
+    memcpy(pw->pend_y, y, sizeof y);
+    return SS_OK;
+}
+
+int ss_piecewise_apply(ss_piecewise *pw, const ss_event *ev, ss_error *err)
+{
+    double y[4];
+    if (pw->pending && ev->t == pw->pend_t)
+        memcpy(y, pw->pend_y, sizeof y);
+    else {
+        if (!(ev->t >= pw->t0))
+            return ss_error_set(err, SS_EINVAL, "event at t = %.17g precedes "
+                                "the phase start %.17g", ev->t, pw->t0);
+        deviation_state(&pw->p, ev->t, ev->x, y);
+        y[3] = -pw->p.Omega_0;
+    }
+    double dur = ev->t - pw->t0;
+    if (dur <= 1e-12 * (1 + fabs(ev->t)))
+        pw->short_run++;
+    else
+        pw->short_run = 0;
+    double theta = ev->x[2];
+    begin_phase(pw, ev->to, ev->t, y);
+    if (ev->to == SS_STICK)
+        pw->theta_a = theta;
+    pw->stats.events++;
+    if (pw->short_run > CASCADE_MAX)
+        return ss_error_set(err, SS_ECASCADE, "event cascade: %d events at "
+                            "t = %.17g, state (%.17g, %.17g, %.17g, %.17g), "
+                            "u = %.17g", pw->short_run, ev->t, ev->x[0],
+                            ev->x[1], ev->x[2], ev->x[3], ev->u);
+    return SS_OK;
+}
+
+int ss_piecewise_run(ss_piecewise *pw, double t_end, ss_phase_fn fn,
+                     void *ctx, ss_error *err)
+{
+    if (!(t_end >= pw->t0))
+        return ss_error_set(err, SS_EINVAL, "t_end = %.17g precedes the "
+                            "start %.17g", t_end, pw->t0);
+    for (;;) {
+        ss_event ev;
+        int st = ss_piecewise_find_event(pw, t_end, &ev, err);
+        if (st < 0)
+            return st;
+        if (st != SS_OK) {
+            int r = fn ? fn(pw, NULL, t_end, ctx) : 0;
+            return r ? r : SS_OK;
+        }
+        if (fn) {
+            int r = fn(pw, &ev, ev.t, ctx);
+            if (r)
+                return r;
+        }
+        if ((st = ss_piecewise_apply(pw, &ev, err)) != SS_OK)
+            return st;
+    }
+}

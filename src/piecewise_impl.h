@@ -1,0 +1,67 @@
+/* piecewise_impl.h: private structures of the closed-form piecewise solver.
+ *
+ * Internally states are deviations from the rotating frame,
+ *     y = (p, p', q, q'),  p = alpha - Omega_0 t,  q = theta - Omega_0 t,
+ * so that long runs do not carry the growing ramp Omega_0 t through the
+ * closed forms.  Phases are evaluated at s = t - t0 (relative time).
+ */
+#ifndef SS_PIECEWISE_IMPL_H
+#define SS_PIECEWISE_IMPL_H
+
+#include <complex.h>
+#include "stickslip/stickslip.h"
+
+/* Slip phase, eq. (18): y' = A y + b_sigma; z = y - dstar_sigma obeys z' = A z
+ * and does not increase E(z) = z^T Q z / 2 (energy: dE/dt = -kappa_p p'^2 -
+ * beta_v (p' - q')^2).  That bounds every linear functional of z for all
+ * later times, which the event locator uses. */
+typedef struct slip_basis {
+    double A[16];             /* row-major first-order matrix */
+    int modal;                /* 1: z(s) = V e^{Lambda s} V^{-1} z0 */
+    double complex lam[4];
+    double complex V[16];     /* V[4 i + r]: component i of mode r */
+    double complex Vinv[16];
+    double d1, d2;            /* dstar for sigma = +1: (d1, 0, d2, 0) */
+    double n_g;               /* dual energy norm of z -> q' */
+    double n_g2;              /* dual energy norm of z -> q''' */
+} slip_basis;
+
+/* Stick phase, eqs. (23)-(26): theta frozen; w = (p - P0 - P1 s, p' - P1)
+ * obeys w' = B w with B = [[0, 1], [-omega2, -2 gamma]], and does not
+ * increase (kappa_i + k) w1^2 + J_T w2^2. */
+typedef struct stick_basis {
+    double omega2, gamma;     /* (kappa_i + k)/J_T, (kappa_p + beta_v)/(2 J_T) */
+    double n_u2;              /* dual energy norm of w -> u'' */
+} stick_basis;
+
+/* Locator interface: g and g' at s, m2 >= sup |g''| on [s, inf), and scale,
+ * the magnitude of the terms summed in g (for the rounding tolerance). */
+typedef void (*event_eval_fn)(const void *ctx, double s, double *g,
+                              double *dg, double *m2, double *scale);
+
+typedef struct locate_result {
+    double s;       /* root (relative time) */
+    int found;      /* 1: root at s; 0: none up to s_max */
+    int grazing;    /* 1: double root within rounding */
+} locate_result;
+
+struct ss_piecewise;
+int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
+                          double s_max, double t0, double rtol,
+                          locate_result *res, ss_piecewise_stats *stats,
+                          ss_error *err);
+
+/* Eigen-structure and bases (eig.c, stick_phase.c). */
+int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
+                        ss_error *err);
+void ss__stick_basis_init(const ss_params *p, stick_basis *b);
+
+/* 2x2 stick propagator E = exp(B s), uniform across under-, critically and
+ * over-damped cases (stick_phase.c). */
+void ss__stick_propagator(const stick_basis *b, double s, double E[4]);
+
+/* exp(A s) z0 for the slip phase without the modal basis (eig.c). */
+int ss__slip_expm_apply(const slip_basis *b, double s, const double z0[4],
+                        double z[4]);
+
+#endif

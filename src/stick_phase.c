@@ -1,0 +1,69 @@
+/* stick_phase.c: the stick-phase propagator, eqs. (23)-(26).
+ *
+ * With theta frozen the top drive obeys (15).  Its homogeneous part
+ * w' = B w, B = [[0, 1], [-omega2, -2 gamma]], has the modes
+ * exp(-lambda_pm t / 2) of eq. (25) (ERRATA item 8): s = -gamma +- delta,
+ * delta^2 = gamma^2 - omega2.  Writing
+ *     exp(B s) = e^{-gamma s} [C(s) I + S(s) (B + gamma I)],
+ *     C = cosh(delta s),  S = sinh(delta s) / delta,
+ * covers the under-damped (delta imaginary: cos, sin / omega_d), critically
+ * damped (C = 1, S = s) and over-damped cases with one formula; C and S are
+ * entire functions of x = delta^2 s^2, evaluated by their series near x = 0
+ * so that nearly critical damping loses no digits.
+ */
+#include <math.h>
+#include "piecewise_impl.h"
+
+void ss__stick_basis_init(const ss_params *p, stick_basis *b)
+{
+    b->omega2 = (p->kappa_i + p->k) / p->J_T;
+    b->gamma = (p->kappa_p + p->beta_v) / (2.0 * p->J_T);
+    /* u'' = (k, beta_v) B^2 w; dual norm in the metric diag(kappa_i + k, J_T). */
+    double B[4] = {0, 1, -b->omega2, -2 * b->gamma};
+    double l[2] = {p->k, p->beta_v}, lb[2], lbb[2];
+    lb[0] = l[0] * B[0] + l[1] * B[2];
+    lb[1] = l[0] * B[1] + l[1] * B[3];
+    lbb[0] = lb[0] * B[0] + lb[1] * B[2];
+    lbb[1] = lb[0] * B[1] + lb[1] * B[3];
+    b->n_u2 = sqrt(lbb[0] * lbb[0] / (p->kappa_i + p->k)
+                   + lbb[1] * lbb[1] / p->J_T);
+}
+
+void ss__stick_propagator(const stick_basis *b, double s, double E[4])
+{
+    double g = b->gamma, d2 = g * g - b->omega2, x = d2 * s * s;
+    double C, S;
+    if (fabs(x) < 1e-2) {
+        /* C = sum x^n/(2n)!, S = s sum x^n/(2n+1)!; 7 terms reach 1e-17. */
+        double tc = 1, ts = 1, c = 1, sn = 1;
+        for (int n = 1; n <= 7; n++) {
+            tc *= x / ((2 * n - 1) * (2 * n));
+            ts *= x / ((2 * n) * (2 * n + 1));
+            c += tc;
+            sn += ts;
+        }
+        double e = exp(-g * s);
+        C = e * c;
+        S = e * s * sn;
+    } else if (d2 > 0) {
+        double d = sqrt(d2);
+        if (d * s < 20) {
+            double e = exp(-g * s);
+            C = e * cosh(d * s);
+            S = e * sinh(d * s) / d;
+        } else { /* split to avoid overflow of cosh on long sticks */
+            double ep = exp((d - g) * s), em = exp(-(g + d) * s);
+            C = 0.5 * (ep + em);
+            S = 0.5 * (ep - em) / d;
+        }
+    } else {
+        double wd = sqrt(-d2), e = exp(-g * s);
+        C = e * cos(wd * s);
+        S = e * sin(wd * s) / wd;
+    }
+    /* C I + S (B + gamma I), B + gamma I = [[gamma, 1], [-omega2, -gamma]] */
+    E[0] = C + S * g;
+    E[1] = S;
+    E[2] = -S * b->omega2;
+    E[3] = C - S * g;
+}

@@ -1,0 +1,82 @@
+#!/bin/sh
+# tests/cli.sh CLI: the command-line contract (names, columns, exit
+# statuses, bad input).  Prints "N passed, M failed".
+S=${1:-build/stickslip}
+pass=0 fail=0
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+ok() { pass=$((pass + 1)); }
+ko() { fail=$((fail + 1)); echo "FAIL: $*"; }
+
+# expect_status STATUS CMD...: exit status, and for 2 nothing on stdout and a
+# message on stderr.
+expect_status() {
+    want=$1; shift
+    "$@" >"$tmp/out" 2>"$tmp/err"; got=$?
+    if [ "$got" != "$want" ]; then ko "status $got != $want: $*"; return; fi
+    if [ "$want" = 2 ]; then
+        [ -s "$tmp/out" ] && { ko "stdout not empty: $*"; return; }
+        [ -s "$tmp/err" ] || { ko "no message: $*"; return; }
+    fi
+    ok
+}
+# expect_message TEXT CMD...: stderr names the input.
+expect_message() {
+    text=$1; shift
+    "$@" >/dev/null 2>"$tmp/err"
+    grep -q -- "$text" "$tmp/err" && ok || ko "message lacks '$text': $*"
+}
+
+expect_status 0 $S --help
+expect_status 0 $S --version
+expect_status 0 $S eig --help
+expect_status 0 $S simulate --help
+expect_status 2 $S
+expect_status 2 $S nosuchcommand
+expect_status 2 $S simulate -s nosuch=1
+expect_message nosuch $S simulate -s nosuch=1
+expect_status 2 $S simulate -s J_T=-5
+expect_message J_T $S simulate -s J_T=-5
+expect_status 2 $S simulate -s k=abc
+expect_status 2 $S simulate -s k=nan
+expect_status 2 $S simulate -s W=1e309
+expect_status 2 $S simulate -s S_f=0.01
+expect_message S_f $S simulate -s S_f=0.01
+expect_status 2 $S simulate -s beta_v=-1
+expect_status 2 $S simulate --ic 1,2,3
+expect_status 2 $S simulate --ic 1,2,3,x
+expect_status 2 $S simulate --rule sometimes
+expect_status 2 $S simulate --model magic
+expect_status 2 $S simulate --t-end -1
+expect_status 2 $S simulate --dt-out 0
+expect_status 2 $S simulate --bogus
+expect_status 2 $S simulate --params /nonexistent/file
+expect_message /nonexistent/file $S simulate --params /nonexistent/file
+expect_status 2 $S simulate -o /nonexistent/dir/out.tsv
+printf 'kappa_p = 50\nnot a line\n' >"$tmp/bad.par"
+expect_status 2 $S eig --params "$tmp/bad.par"
+expect_message ':2:' $S eig --params "$tmp/bad.par"
+
+# Tables: one '#' header naming the columns, then tab-separated rows.
+$S simulate --t-end 1 --dt-out 0.5 >"$tmp/sim" 2>/dev/null
+head -1 "$tmp/sim" | grep -q '^#t	alpha	alpha_dot	theta	theta_dot	u	phase$' && ok || ko "simulate header"
+[ "$(grep -vc '^#' "$tmp/sim")" = 3 ] && ok || ko "simulate rows at 0, 0.5, 1"
+$S simulate --events --t-end 10 >"$tmp/ev" 2>/dev/null
+head -1 "$tmp/ev" | grep -q '^#t	from	to	u$' && ok || ko "events header"
+awk 'NR==2 && $2=="stick" && $3=="slip+" {f=1} END{exit !f}' "$tmp/ev" && ok || ko "first event stick -> slip+"
+$S eig >"$tmp/eig" 2>/dev/null
+[ "$(grep -vc '^#' "$tmp/eig")" = 4 ] && ok || ko "eig has four roots"
+# JSON: one document, with the contract's keys.
+$S eig --json | grep -q '"eigenvalues":\[{"re":' && ok || ko "eig json"
+$S simulate --json --events --t-end 10 | grep -q '"events":\[{"t":[-0-9.e]*,"from":"stick","to":"slip+","u":' && ok || ko "events json"
+# -o writes atomically: the file appears complete, no temporary is left.
+$S simulate --t-end 2 -o "$tmp/o.tsv" && cmp -s "$tmp/o.tsv" "$($S simulate --t-end 2 >"$tmp/o2.tsv"; echo "$tmp/o2.tsv")" && ok || ko "-o output"
+[ -z "$(ls "$tmp" | grep '\.tmp\.')" ] && ok || ko "temporary left behind"
+# -s and --params agree.
+printf '# gains\nkappa_p = 50\nkappa_i=750 # integral\n' >"$tmp/p.par"
+a=$($S simulate --events --t-end 20 --params "$tmp/p.par" | md5sum)
+b=$($S simulate --events --t-end 20 -s kappa_p=50 -s kappa_i=750 | md5sum)
+[ "$a" = "$b" ] && ok || ko "--params equals -s"
+
+echo "cli: $pass passed, $fail failed"
+[ "$fail" = 0 ]
