@@ -1,0 +1,200 @@
+/* test_eig.c: slip-phase eigen-structure (19)-(22) against independent
+ * computations: the quartic's roots by gsl_poly_complex_solve, the residual
+ * f(lambda_r) k0 = 0 of eq. (20), and the particular solution substituted
+ * into (10)-(11).  Also the switch from the modal basis to the matrix
+ * exponential near a repeated root. */
+#include <complex.h>
+#include <math.h>
+#include <string.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <gsl/gsl_poly.h>
+#include "stickslip/stickslip.h"
+
+static void quartic_roots(const ss_params *p, double complex z[4])
+{
+    double a[5], zz[8];
+    ss_slip_quartic(p, a);
+    gsl_poly_complex_workspace *w = gsl_poly_complex_workspace_alloc(5);
+    assert_int_equal(gsl_poly_complex_solve(a, 5, w, zz), 0);
+    gsl_poly_complex_workspace_free(w);
+    for (int i = 0; i < 4; i++)
+        z[i] = zz[2 * i] + I * zz[2 * i + 1];
+}
+
+/* Every eigenvalue equals a distinct quartic root within rtol relative. */
+static void check_roots(const ss_params *p, double rtol)
+{
+    ss_slip_modes m;
+    assert_int_equal(ss_slip_modes_compute(p, &m, NULL), SS_OK);
+    double complex z[4];
+    quartic_roots(p, z);
+    int used[4] = {0, 0, 0, 0};
+    for (int r = 0; r < 4; r++) {
+        double complex l = m.lambda_re[r] + I * m.lambda_im[r];
+        int best = -1;
+        double bd = INFINITY;
+        for (int j = 0; j < 4; j++)
+            if (!used[j] && cabs(z[j] - l) < bd)
+                bd = cabs(z[j] - l), best = j;
+        used[best] = 1;
+        if (bd > rtol * cabs(l))
+            fail_msg("root %d: |%.17g%+.17gi - quartic| = %g (rel %g)", r,
+                     creal(l), cimag(l), bd, bd / cabs(l));
+    }
+}
+
+/* Sum of the magnitudes of the monomials of entry (i, j) of f(lambda): the
+ * scale of its rounding error. */
+static double f_scale(const ss_params *p, int i, int j, double complex l)
+{
+    double a = cabs(l), kp = p->kappa_p, ki = p->kappa_i, k = p->k;
+    double bv = p->beta_v;
+    if (i == 0 && j == 0)
+        return p->J_T * a * a + (kp + bv) * a + (ki + k);
+    if (i == 1 && j == 1)
+        return p->J_B * a * a + bv * a + k;
+    return bv * a + k;
+}
+
+static double complex f_entry(const ss_params *p, int i, int j,
+                              double complex l)
+{
+    /* eq. (19) */
+    double kp = p->kappa_p, ki = p->kappa_i, k = p->k, bv = p->beta_v;
+    if (i == 0 && j == 0)
+        return p->J_T * l * l + (kp + bv) * l + (ki + k);
+    if (i == 1 && j == 1)
+        return p->J_B * l * l + bv * l + k;
+    return -bv * l - k;
+}
+
+static void check_vectors(const ss_params *p, double tol)
+{
+    ss_slip_modes m;
+    assert_int_equal(ss_slip_modes_compute(p, &m, NULL), SS_OK);
+    for (int r = 0; r < 4; r++) {
+        double complex l = m.lambda_re[r] + I * m.lambda_im[r];
+        double complex k0[2] = {m.k0_re[r][0] + I * m.k0_im[r][0],
+                                m.k0_re[r][1] + I * m.k0_im[r][1]};
+        assert_true(fabs(cabs(k0[0]) * cabs(k0[0]) + cabs(k0[1]) * cabs(k0[1])
+                         - 1) < 1e-14);
+        for (int i = 0; i < 2; i++) {
+            double complex res = f_entry(p, i, 0, l) * k0[0]
+                                 + f_entry(p, i, 1, l) * k0[1];
+            /* scale: the size of the terms in row i */
+            double sc = f_scale(p, i, 0, l) + f_scale(p, i, 1, l);
+            if (cabs(res) > tol * sc)
+                fail_msg("f(lambda_%d) k0 row %d residual %g (scale %g)", r, i,
+                         cabs(res), sc);
+        }
+    }
+}
+
+static void table2_and_others(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    double sets[][4] = {/* kappa_p, kappa_i, beta_v, J_T */
+                        {750, 50, 0, p.J_T},  {50, 750, 0, p.J_T},
+                        {50, 750, 150, p.J_T}, {50, 750, 250, 300},
+                        {2000, 5, 1e4, 50},   {1, 1e4, 0, 1e4}};
+    for (size_t i = 0; i < sizeof sets / sizeof sets[0]; i++) {
+        p.kappa_p = sets[i][0];
+        p.kappa_i = sets[i][1];
+        p.beta_v = sets[i][2];
+        p.J_T = sets[i][3];
+        check_roots(&p, 1e-12);
+        check_vectors(&p, 1e-13);
+    }
+}
+
+/* d of eq. (21), corrected: alpha = Omega t + d1, theta = Omega t + d2 solve
+ * (10)-(11) with sgn = +1: kappa_i d1 + u = 0 and u = W C_f. */
+static void particular_solution(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.beta_v = 77;
+    ss_slip_modes m;
+    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+    double u = p.k * (m.d[0] - m.d[1]); /* velocities equal: no beta_v term */
+    assert_true(fabs(p.kappa_i * m.d[0] + u) < 1e-12 * p.W * p.C_f);
+    assert_true(fabs(-u + p.W * p.C_f) < 1e-12 * p.W * p.C_f);
+    assert_true(m.d[0] < 0 && m.d[1] < m.d[0]); /* the top drive lags */
+    assert_true(m.e[0] == p.Omega_0 && m.e[1] == p.Omega_0);
+}
+
+/* kappa_p* where the slower pair of roots is double (complex -> real). */
+static double double_root_gain(ss_params *p)
+{
+    double lo = 600, hi = 700; /* complex at lo, real at hi (J_T = 2000) */
+    ss_slip_modes m;
+    for (int it = 0; it < 200; it++) {
+        double mid = 0.5 * (lo + hi);
+        p->kappa_p = mid;
+        assert_int_equal(ss_slip_modes_compute(p, &m, NULL), SS_OK);
+        int complex_pair = m.lambda_im[0] != 0 || m.lambda_im[1] != 0;
+        /* the real pair sits at indices 0,1 once sorted (left of -0.03) */
+        if (complex_pair && fabs(m.lambda_im[0]) < 0.5)
+            lo = mid;
+        else
+            hi = mid;
+        if (hi - lo < 1e-13 * hi)
+            break;
+    }
+    return 0.5 * (lo + hi);
+}
+
+static void modal_switch(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 2000;
+    double kstar = double_root_gain(&p);
+    ss_slip_modes m;
+    p.kappa_p = kstar;
+    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+    assert_true(m.condition > SS_MODAL_CONDITION_MAX);
+    assert_int_equal(m.modal, 0);
+    p.kappa_p = kstar + 1e-4; /* cond ~ 1.8e4: just past the switch */
+    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+    assert_int_equal(m.modal, 0);
+    p.kappa_p = kstar + 1e-3; /* cond ~ 5.6e3: just before it */
+    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+    assert_true(m.condition < SS_MODAL_CONDITION_MAX);
+    assert_int_equal(m.modal, 1);
+    /* roots stay accurate on the modal side; near the double root the
+     * quartic's own roots lose half the digits, so compare at sqrt(eps) */
+    check_roots(&p, 1e-12);
+    p.kappa_p = kstar;
+    check_roots(&p, 1e-6);
+}
+
+static void kappa_i_zero_is_named(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_error e;
+    ss_params_default(&p);
+    p.kappa_i = 0;
+    ss_slip_modes m;
+    assert_int_equal(ss_slip_modes_compute(&p, &m, &e), SS_EDOMAIN);
+    assert_non_null(strstr(e.message, "kappa_i"));
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(table2_and_others),
+        cmocka_unit_test(particular_solution),
+        cmocka_unit_test(modal_switch),
+        cmocka_unit_test(kappa_i_zero_is_named),
+    };
+    return cmocka_run_group_tests_name("eig", tests, NULL, NULL);
+}

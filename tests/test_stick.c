@@ -1,0 +1,130 @@
+/* test_stick.c: the stick-phase propagator exp(B s) (eqs. (23)-(25)) in its
+ * under-, critically and over-damped forms, against GSL's matrix
+ * exponential; and a stick phase's closed form against eq. (26). */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <cmocka.h>
+#include <gsl/gsl_linalg.h>
+#include "piecewise_impl.h"
+
+static void expm2(const stick_basis *b, double s, double E[4])
+{
+    double a[4] = {0, s, -b->omega2 * s, -2 * b->gamma * s};
+    gsl_matrix_view A = gsl_matrix_view_array(a, 2, 2);
+    gsl_matrix_view R = gsl_matrix_view_array(E, 2, 2);
+    assert_int_equal(gsl_linalg_exponential_ss(&A.matrix, &R.matrix,
+                                               GSL_PREC_DOUBLE), 0);
+}
+
+static void compare(const ss_params *p, const double *ss, int n, double tol)
+{
+    stick_basis b;
+    ss__stick_basis_init(p, &b);
+    for (int i = 0; i < n; i++) {
+        double E[4], R[4];
+        ss__stick_propagator(&b, ss[i], E);
+        expm2(&b, ss[i], R);
+        double sc = fabs(R[0]) + fabs(R[1]) * sqrt(b.omega2) + fabs(R[3]);
+        for (int j = 0; j < 4; j++) {
+            double w = (j == 1) ? sqrt(b.omega2) : (j == 2 ? 1 / sqrt(b.omega2)
+                                                            : 1);
+            if (!(fabs(E[j] - R[j]) * w <= tol * sc))
+                fail_msg("s = %g entry %d: %.17g vs expm %.17g", ss[i], j,
+                         E[j], R[j]);
+        }
+    }
+}
+
+static const double times[] = {0, 1e-9, 1e-3, 0.1, 0.7, 3, 10, 25};
+
+static void under_damped(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p); /* Table 2: complex stick roots (ERRATA 8) */
+    stick_basis b;
+    ss__stick_basis_init(&p, &b);
+    assert_true(b.gamma * b.gamma < b.omega2);
+    compare(&p, times, 8, 1e-13);
+}
+
+static void over_damped(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 10;
+    p.beta_v = 500; /* gamma = 62.5, omega = 6 */
+    compare(&p, times, 6, 1e-13);
+}
+
+static void critically_damped(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    /* (kappa_p + beta_v)^2 = 4 J_T (kappa_i + k) exactly: 40^2 = 4 * 400 */
+    p.J_T = 1;
+    p.k = 315;
+    p.kappa_i = 85;
+    p.kappa_p = 40;
+    p.beta_v = 0;
+    stick_basis b;
+    ss__stick_basis_init(&p, &b);
+    assert_true(b.gamma * b.gamma == b.omega2);
+    /* exact: exp(Bs) = e^{-g s} [[1 + g s, s], [-g^2 s, 1 - g s]].  (GSL's
+     * expm is no reference here: at s = 0.7 it is off by 4e-12 relative.) */
+    double E[4], g = 20;
+    for (int i = 0; i < 8; i++) {
+        double s = times[i], e = exp(-g * s);
+        ss__stick_propagator(&b, s, E);
+        double X[4] = {e * (1 + g * s), e * s, -e * g * g * s, e * (1 - g * s)};
+        for (int j = 0; j < 4; j++)
+            if (!(fabs(E[j] - X[j]) <= 4e-15 * (fabs(X[j]) + e * g * s)))
+                fail_msg("critical s = %g entry %d: %.17g vs %.17g", s, j,
+                         E[j], X[j]);
+    }
+    double s = 0.3;
+    ss__stick_propagator(&b, s, E);
+    /* both sides of critical: continuous in the damping */
+    double Em[4], Ep[4];
+    p.kappa_p = 40 - 1e-9;
+    ss__stick_basis_init(&p, &b);
+    ss__stick_propagator(&b, s, Em);
+    p.kappa_p = 40 + 1e-9;
+    ss__stick_basis_init(&p, &b);
+    ss__stick_propagator(&b, s, Ep);
+    for (int j = 0; j < 4; j++)
+        assert_true(fabs(Em[j] - E[j]) < 1e-9 && fabs(Ep[j] - E[j]) < 1e-9);
+    p.kappa_p = 40 + 1e-6; /* the series branch, against GSL where its
+                            * expm is accurate (|B s| small) */
+    compare(&p, times, 4, 1e-13);
+}
+
+static void long_phase_is_finite(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 10;
+    p.beta_v = 500;
+    stick_basis b;
+    ss__stick_basis_init(&p, &b);
+    double E[4];
+    ss__stick_propagator(&b, 1e5, E); /* cosh(delta s) alone would overflow */
+    for (int j = 0; j < 4; j++)
+        assert_true(isfinite(E[j]) && fabs(E[j]) < 1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(under_damped),
+        cmocka_unit_test(over_damped),
+        cmocka_unit_test(critically_damped),
+        cmocka_unit_test(long_phase_is_finite),
+    };
+    return cmocka_run_group_tests_name("stick", tests, NULL, NULL);
+}
