@@ -47,12 +47,21 @@ static double lower_root(double G0, double G1, double m2)
     return G1 >= 0 ? (G1 + r) / m2 : 2 * G0 / (r - G1);
 }
 
-static int polish(event_eval_fn f, const void *ctx, double lo, double hi,
-                  double t0, double rtol, double *root,
+static double brent_dg(double s, void *vp)
+{
+    brent_ctx *b = vp;
+    double g, dg, m2, sc;
+    b->f(b->ctx, s, &g, &dg, &m2, &sc);
+    b->stats->g_evals++;
+    return dg;
+}
+
+static int polish(event_eval_fn f, const void *ctx, int derivative,
+                  double lo, double hi, double t0, double rtol, double *root,
                   ss_piecewise_stats *stats, ss_error *err)
 {
     brent_ctx bc = {f, ctx, stats};
-    gsl_function F = {brent_g, &bc};
+    gsl_function F = {derivative ? brent_dg : brent_g, &bc};
     gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!solver)
         return ss_error_set(err, SS_ENOMEM, "cannot allocate root solver");
@@ -86,6 +95,26 @@ static int polish(event_eval_fn f, const void *ctx, double lo, double hi,
     return SS_OK;
 }
 
+/* A grazing root found at s is only known to within sqrt(tau / m2); the
+ * tangency itself is the simple root of g' nearby, located to rounding. */
+static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
+                              double s, double m2, double tau, double t0,
+                              double rtol, ss_piecewise_stats *stats)
+{
+    if (!(m2 > 0))
+        return s;
+    double d = 4 * sqrt(2 * tau / m2) + 4 * DBL_EPSILON * s;
+    double lo = fmax(0, s - d), hi = s + d, g, dlo, dhi, m, sc, r;
+    f(ctx, lo, &g, &dlo, &m, &sc);
+    f(ctx, hi, &g, &dhi, &m, &sc);
+    stats->g_evals += 2;
+    if (!(sigma * dlo < 0 && sigma * dhi > 0))
+        return s;
+    if (polish(f, ctx, 1, lo, hi, t0, rtol, &r, stats, NULL) != SS_OK)
+        return s;
+    return r;
+}
+
 int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
                           double s_max, double t0, double rtol,
                           locate_result *res, ss_piecewise_stats *stats,
@@ -110,8 +139,11 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
                 return ss_error_set(err, SS_ESTATE, "event function changed "
                                     "sign unseen before t = %.17g", t0 + s);
             res->found = 1;
-            res->s = s;
             res->grazing = G1 > -slope_tol;
+            res->s = res->grazing && s > 0
+                         ? refine_tangency(f, ctx, sigma, s, m2, tau, t0,
+                                           rtol, stats)
+                         : s;
             return SS_OK;
         }
         if (G0 < 0)
@@ -136,8 +168,8 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
             }
             if (sigma * ghi <= 0) {
                 double r = s + hL;
-                int st = polish(f, ctx, s + hL, s + hU, t0, rtol, &r, stats,
-                                err);
+                int st = polish(f, ctx, 0, s + hL, s + hU, t0, rtol, &r,
+                                stats, err);
                 if (st != SS_OK)
                     return st;
                 if (r > s_max)
@@ -156,8 +188,9 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
         if (hL <= 4 * DBL_EPSILON * fmax(s, DBL_MIN)) {
             /* Steps no longer move s: the root is within rounding here. */
             res->found = 1;
-            res->s = s;
             res->grazing = 1;
+            res->s = refine_tangency(f, ctx, sigma, s, m2, tau, t0, rtol,
+                                     stats);
             return SS_OK;
         }
         s += hL;

@@ -1,0 +1,230 @@
+/* test_events.c: event location on hostile cases: exact grazing (double
+ * roots) in slip and in stick, built by integrating a tangency state
+ * backwards with GSL's matrix exponential; near-grazing on both sides of
+ * zero; event cascades; a long horizon against the rk8pd reference. */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
+#include <gsl/gsl_linalg.h>
+#include "stickslip/stickslip.h"
+#include "support/ref_discontinuous.h"
+
+/* z(s) = expm(M s) z0 for an n x n row-major M (n <= 5). */
+static void expm_apply(int n, const double *M, double s, const double *z0,
+                       double *z)
+{
+    double a[25], e[25];
+    for (int i = 0; i < n * n; i++)
+        a[i] = M[i] * s;
+    gsl_matrix_view A = gsl_matrix_view_array(a, n, n);
+    gsl_matrix_view E = gsl_matrix_view_array(e, n, n);
+    assert_int_equal(gsl_linalg_exponential_ss(&A.matrix, &E.matrix,
+                                               GSL_PREC_DOUBLE), 0);
+    for (int i = 0; i < n; i++) {
+        z[i] = 0;
+        for (int j = 0; j < n; j++)
+            z[i] += e[n * i + j] * z0[j];
+    }
+}
+
+/* Slip+ in deviations, augmented with a constant: (p, p', q, q', 1). */
+static void slip_plus_matrix(const ss_params *p, double M[25])
+{
+    double JT = p->J_T, JB = p->J_B, k = p->k, bv = p->beta_v;
+    double m[25] = {
+        0, 1, 0, 0, 0,
+        -(p->kappa_i + k) / JT, -(p->kappa_p + bv) / JT, k / JT, bv / JT, 0,
+        0, 0, 0, 1, 0,
+        k / JB, bv / JB, -k / JB, -bv / JB, -p->W * p->C_f / JB,
+        0, 0, 0, 0, 0};
+    memcpy(M, m, sizeof m);
+}
+
+/* Initial state at t = 0 whose slip+ reaches, at t = 1, theta_dot = m with
+ * theta'' = 0 and theta''' > 0: a tangency to theta_dot = 0 when m = 0. */
+static void slip_tangency_start(const ss_params *p, double m, double x0[4])
+{
+    double M[25], ystar[5], y0[5];
+    slip_plus_matrix(p, M);
+    /* u = W C_f (theta'' = 0), alpha' = Omega_0 > theta' (u' > 0) */
+    double y[5] = {p->W * p->C_f / p->k, 0, 0, -p->Omega_0 + m, 1};
+    memcpy(ystar, y, sizeof y);
+    expm_apply(5, M, -1.0, ystar, y0);
+    /* theta_dot > 0 on [0, 1): checked on a fine grid */
+    for (int i = 0; i < (m >= 0 ? 1000 : 900); i++) {
+        double z[5];
+        expm_apply(5, M, i * 1e-3, y0, z);
+        assert_true(p->Omega_0 + z[3] > 0);
+    }
+    x0[0] = y0[0];
+    x0[1] = p->Omega_0 + y0[1];
+    x0[2] = y0[2];
+    x0[3] = p->Omega_0 + y0[3];
+}
+
+static int first_event(const ss_params *p, const double x0[4], double t_end,
+                       ss_event *ev)
+{
+    ss_piecewise *pw = ss_piecewise_alloc(p, SS_RULE_PAPER, NULL);
+    assert_non_null(pw);
+    assert_int_equal(ss_piecewise_reset(pw, 0, x0, NULL), SS_OK);
+    int st = ss_piecewise_find_event(pw, t_end, ev, NULL);
+    ss_piecewise_free(pw);
+    return st;
+}
+
+static void slip_grazing(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    double x0[4];
+    ss_event ev;
+    slip_tangency_start(&p, 0, x0);
+    assert_int_equal(first_event(&p, x0, 5, &ev), SS_OK);
+    assert_true(ev.grazing);
+    assert_int_equal(ev.from, SS_SLIP_POS);
+    assert_int_equal(ev.to, SS_STICK);
+    assert_true(fabs(ev.t - 1) < 1e-6); /* a double root: sqrt(eps) */
+    /* within rounding of zero, either side: grazing, decided the same way */
+    for (int s = -1; s <= 1; s += 2) {
+        slip_tangency_start(&p, s * 1e-14, x0);
+        assert_int_equal(first_event(&p, x0, 5, &ev), SS_OK);
+        assert_true(ev.grazing);
+        assert_int_equal(ev.to, SS_STICK);
+        assert_true(fabs(ev.t - 1) < 1e-5);
+    }
+    /* clearly above zero: no event at t = 1 */
+    slip_tangency_start(&p, 1e-6, x0);
+    int st = first_event(&p, x0, 5, &ev);
+    assert_true(st != SS_OK || ev.t > 1.1);
+    /* clearly below: a simple crossing just before t = 1, not grazing */
+    slip_tangency_start(&p, -1e-6, x0);
+    assert_int_equal(first_event(&p, x0, 5, &ev), SS_OK);
+    assert_false(ev.grazing);
+    assert_true(ev.t < 1 && ev.t > 0.99);
+}
+
+/* Stick, absolute (alpha, alpha', t, 1) with theta frozen at 0 (eq. (15)). */
+static void stick_matrix(const ss_params *p, double M[16])
+{
+    double JT = p->J_T, W0 = p->Omega_0;
+    double m[16] = {
+        0, 1, 0, 0,
+        -(p->kappa_i + p->k) / JT, -(p->kappa_p + p->beta_v) / JT,
+        p->kappa_i * W0 / JT, p->kappa_p * W0 / JT,
+        0, 0, 0, 1,
+        0, 0, 0, 0};
+    memcpy(M, m, sizeof m);
+}
+
+/* Start in stick such that u reaches max W S_f (1 - m) at t = 1 with u' = 0;
+ * theta frozen at 0. */
+static void stick_tangency_start(const ss_params *p, double m, double x0[4])
+{
+    double M[16], z0[4];
+    stick_matrix(p, M);
+    double zs[4] = {p->W * p->S_f * (1 - m) / p->k, 0, 1, 1};
+    expm_apply(4, M, -1.0, zs, z0);
+    for (int i = 0; i < (m >= 0 ? 1000 : 900); i++) {
+        double z[4];
+        expm_apply(4, M, i * 1e-3, z0, z);
+        assert_true(fabs(p->k * z[0]) < p->W * p->S_f);
+    }
+    x0[0] = z0[0];
+    x0[1] = z0[1];
+    x0[2] = x0[3] = 0;
+}
+
+static void stick_grazing(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p); /* beta_v = 0: u = k alpha, u'' = k alpha'' < 0 */
+    double x0[4];
+    ss_event ev;
+    stick_tangency_start(&p, 0, x0);
+    assert_int_equal(first_event(&p, x0, 5, &ev), SS_OK);
+    assert_int_equal(ev.from, SS_STICK);
+    assert_int_equal(ev.to, SS_SLIP_POS);
+    assert_true(ev.grazing);
+    assert_true(fabs(ev.t - 1) < 1e-6);
+    stick_tangency_start(&p, 1e-6, x0); /* stays stuck past t = 1 */
+    assert_int_equal(first_event(&p, x0, 10, &ev), SS_OK);
+    assert_true(ev.t > 1.1 && !ev.grazing);
+    stick_tangency_start(&p, -1e-6, x0); /* releases just before */
+    assert_int_equal(first_event(&p, x0, 10, &ev), SS_OK);
+    assert_true(ev.t < 1 && ev.t > 0.98 && !ev.grazing); /* 1 - sqrt(0.01/88) */
+}
+
+/* Events piling up at one instant end with SS_ECASCADE, time and state. */
+static void cascade_is_named(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    double x0[4] = {0, 0, 0, 0};
+    ss_piecewise_reset(pw, 2.5, x0, NULL);
+    ss_error e;
+    int st = SS_OK, i;
+    for (i = 0; i < 100 && st == SS_OK; i++) {
+        ss_event ev = {.t = 2.5, .from = ss_piecewise_phase(pw),
+                       .to = (i % 2) ? SS_STICK : SS_SLIP_POS, .x = {0, 0, 0, 0}};
+        st = ss_piecewise_apply(pw, &ev, &e);
+    }
+    assert_int_equal(st, SS_ECASCADE);
+    assert_true(i < 100);
+    assert_non_null(strstr(e.message, "t = 2.5"));
+    ss_piecewise_free(pw);
+}
+
+/* A long horizon: 2000 s of slip-stick (about 280 cycles) against the
+ * reference; the closed form neither drifts nor overflows. */
+static void long_horizon(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_p = 50;
+    p.kappa_i = 750;
+    double x0[4] = {0, 0, 0, 0}, xr[4], x[4];
+    size_t nref;
+    static ref_event re[2000];
+    assert_int_equal(ref_simulate(&p, 0, 0, x0, 2000, 1e-12, re, 2000, &nref,
+                                  xr), 0);
+    assert_true(nref < 2000);
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    ss_piecewise_reset(pw, 0, x0, NULL);
+    assert_int_equal(ss_piecewise_run(pw, 2000, NULL, NULL, NULL), SS_OK);
+    assert_int_equal(ss_piecewise_state(pw, 2000, x), SS_OK);
+    ss_piecewise_stats st;
+    ss_piecewise_get_stats(pw, &st);
+    assert_int_equal(st.events, nref);
+    assert_true(nref > 100);
+    for (int j = 0; j < 4; j++) {
+        double err = fabs(x[j] - xr[j]) / fmax(1, fabs(xr[j]));
+        if (err > 1e-8)
+            fail_msg("x[%d] = %.17g, reference %.17g", j, x[j], xr[j]);
+    }
+    print_message("    %zu events; %.1f safe steps and %.1f Brent "
+                  "iterations per event\n", nref,
+                  (double)st.safe_steps / st.events,
+                  (double)st.root_iters / st.events);
+    ss_piecewise_free(pw);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(slip_grazing),
+        cmocka_unit_test(stick_grazing),
+        cmocka_unit_test(cascade_is_named),
+        cmocka_unit_test(long_horizon),
+    };
+    return cmocka_run_group_tests_name("events", tests, NULL, NULL);
+}

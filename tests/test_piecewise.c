@@ -1,0 +1,183 @@
+/* test_piecewise.c: the closed-form piecewise solution against an
+ * independent method: direct integration of the same discontinuous model by
+ * GSL's rk8pd at 1e-12 with event bisection (tests/support/ref_*).  Same
+ * event sequence, event times within 1e-8 relative, states within 1e-8
+ * (relative to max(1, |x|)). */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+#include "stickslip/stickslip.h"
+#include "support/ref_discontinuous.h"
+
+#define MAXEV 512
+
+typedef struct run {
+    ss_event ev[MAXEV];
+    size_t n;
+    double x_end[4];
+    double max_jump;     /* largest discontinuity of the state at an event */
+} run;
+
+static int collect(const ss_piecewise *pw, const ss_event *ev, double t_stop,
+                   void *ctx)
+{
+    run *r = ctx;
+    double x[4];
+    assert_int_equal(ss_piecewise_state(pw, t_stop, x), SS_OK);
+    if (!ev) {
+        memcpy(r->x_end, x, sizeof x);
+        return 0;
+    }
+    /* continuity: the ending phase at t_stop equals the event state */
+    for (int i = 0; i < 3; i++)
+        r->max_jump = fmax(r->max_jump,
+                           fabs(x[i] - ev->x[i]) / fmax(1, fabs(x[i])));
+    r->max_jump = fmax(r->max_jump, fabs(x[3]) / (1 + fabs(x[1])));
+    if (r->n < MAXEV)
+        r->ev[r->n++] = *ev;
+    return 0;
+}
+
+static void closed_form(const ss_params *p, ss_rule rule, const double x0[4],
+                        double t_end, run *r)
+{
+    ss_error e;
+    memset(r, 0, sizeof *r);
+    ss_piecewise *pw = ss_piecewise_alloc(p, rule, &e);
+    assert_non_null(pw);
+    assert_int_equal(ss_piecewise_reset(pw, 0, x0, &e), SS_OK);
+    int st = ss_piecewise_run(pw, t_end, collect, r, &e);
+    if (st != SS_OK)
+        fail_msg("run: %s: %s", ss_status_name(st), e.message);
+    /* the next phase starts where the last event left it */
+    ss_piecewise_free(pw);
+}
+
+static void against_reference(const ss_params *p, ss_rule rule,
+                              const double x0[4], double t_end,
+                              size_t min_events)
+{
+    static run r;
+    static ref_event re[MAXEV];
+    size_t nref = 0;
+    double xr[4];
+    closed_form(p, rule, x0, t_end, &r);
+    assert_int_equal(ref_simulate(p, rule == SS_RULE_STATIC, 0, x0, t_end,
+                                  1e-12, re, MAXEV, &nref, xr), 0);
+    if (nref != r.n)
+        fail_msg("%zu events, reference %zu", r.n, nref);
+    assert_true(r.n >= min_events);
+    double worst_t = 0, worst_x = 0;
+    for (size_t i = 0; i < r.n; i++) {
+        if ((int)r.ev[i].from != re[i].from || (int)r.ev[i].to != re[i].to)
+            fail_msg("event %zu: %s -> %s, reference %d -> %d", i,
+                     ss_phase_name(r.ev[i].from), ss_phase_name(r.ev[i].to),
+                     re[i].from, re[i].to);
+        worst_t = fmax(worst_t, fabs(r.ev[i].t - re[i].t) / re[i].t);
+        for (int j = 0; j < 4; j++)
+            worst_x = fmax(worst_x, fabs(r.ev[i].x[j] - re[i].x[j])
+                                        / fmax(1, fabs(re[i].x[j])));
+    }
+    for (int j = 0; j < 4; j++)
+        worst_x = fmax(worst_x, fabs(r.x_end[j] - xr[j]) / fmax(1, fabs(xr[j])));
+    print_message("    %zu events; max rel event-time error %.2e, state "
+                  "%.2e, jump %.1e\n", r.n, worst_t, worst_x, r.max_jump);
+    assert_true(worst_t <= 1e-8);
+    assert_true(worst_x <= 1e-8);
+    assert_true(r.max_jump <= 1e-12);
+}
+
+static const double rest[4] = {0, 0, 0, 0};
+
+static void table2(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    against_reference(&p, SS_RULE_PAPER, rest, 40, 1);
+}
+
+static void slip_stick_gains(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_p = 50;
+    p.kappa_i = 750;
+    against_reference(&p, SS_RULE_PAPER, rest, 60, 8);
+}
+
+/* C_f = 0.02: backward slip (reversal) under the paper's rule; the static
+ * rule sticks instead (ERRATA item 7). */
+static void reversal_paper_and_static(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.C_f = 0.02;
+    static run r;
+    closed_form(&p, SS_RULE_PAPER, rest, 60, &r);
+    int reversals = 0;
+    for (size_t i = 0; i < r.n; i++)
+        reversals += r.ev[i].from != SS_STICK && r.ev[i].to != SS_STICK;
+    assert_true(reversals >= 2);
+    against_reference(&p, SS_RULE_PAPER, rest, 60, 10);
+    closed_form(&p, SS_RULE_STATIC, rest, 60, &r);
+    for (size_t i = 0; i < r.n; i++)
+        assert_true(r.ev[i].from == SS_STICK || r.ev[i].to == SS_STICK);
+    against_reference(&p, SS_RULE_STATIC, rest, 60, 2);
+}
+
+static void nonzero_initial_state(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_p = 50;
+    p.kappa_i = 750;
+    double x0[4] = {1.5, 20, -0.5, 4};
+    against_reference(&p, SS_RULE_PAPER, x0, 50, 4);
+    double x1[4] = {0.3, -2, 0.1, -6}; /* starts in slip- */
+    against_reference(&p, SS_RULE_PAPER, x1, 50, 4);
+    double x2[4] = {40, 5, 0, 0};      /* theta' = 0, |u| > W S_f: slips */
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    assert_int_equal(ss_piecewise_reset(pw, 0, x2, NULL), SS_OK);
+    assert_int_equal(ss_piecewise_phase(pw), SS_SLIP_POS);
+    ss_piecewise_free(pw);
+    against_reference(&p, SS_RULE_PAPER, x2, 50, 4);
+}
+
+/* Both sides of the modal/expm switch and the double root itself. */
+static void near_repeated_roots(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 2000;
+    const double kstar = 697.61430520235012; /* double root, test_eig.c */
+    const double dk[3] = {0, 1e-4, 1e-3};
+    for (int i = 0; i < 3; i++) {
+        p.kappa_p = kstar + dk[i];
+        ss_slip_modes m;
+        assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+        assert_int_equal(m.modal, i == 2);
+        against_reference(&p, SS_RULE_PAPER, rest, 40, 1);
+    }
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(table2),
+        cmocka_unit_test(slip_stick_gains),
+        cmocka_unit_test(reversal_paper_and_static),
+        cmocka_unit_test(nonzero_initial_state),
+        cmocka_unit_test(near_repeated_roots),
+    };
+    return cmocka_run_group_tests_name("piecewise vs rk8pd", tests, NULL, NULL);
+}
