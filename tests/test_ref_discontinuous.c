@@ -125,6 +125,8 @@ static void exact_stick(const ss_params *p, double t0, const double x0[4],
     }
     x[2] = x0[2];
     x[3] = 0;
+    gsl_matrix_free(A);
+    gsl_matrix_free(E);
 }
 
 /* Exact state at t in phase m (-1, 0, +1) started at (t0, x0). */
