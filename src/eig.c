@@ -189,16 +189,22 @@ int ss_slip_modes_compute(const ss_params *p, ss_slip_modes *m, ss_error *err)
     return ss__slip_basis_init(p, &b, m, err);
 }
 
+int ss__expm(const double M[16], double s, double E[16])
+{
+    double as[16];
+    for (int i = 0; i < 16; i++)
+        as[i] = M[i] * s;
+    gsl_matrix_view A = gsl_matrix_view_array(as, 4, 4);
+    gsl_matrix_view R = gsl_matrix_view_array(E, 4, 4);
+    int st = gsl_linalg_exponential_ss(&A.matrix, &R.matrix, GSL_PREC_DOUBLE);
+    return st == GSL_SUCCESS ? SS_OK : SS_EGSL;
+}
+
 int ss__slip_expm_apply(const slip_basis *b, double s, const double z0[4],
                         double z[4])
 {
-    double as[16], ea[16];
-    for (int i = 0; i < 16; i++)
-        as[i] = b->A[i] * s;
-    gsl_matrix_view A = gsl_matrix_view_array(as, 4, 4);
-    gsl_matrix_view E = gsl_matrix_view_array(ea, 4, 4);
-    int st = gsl_linalg_exponential_ss(&A.matrix, &E.matrix, GSL_PREC_DOUBLE);
-    if (st != GSL_SUCCESS)
+    double ea[16];
+    if (ss__expm(b->A, s, ea) != SS_OK)
         return SS_EGSL;
     for (int i = 0; i < 4; i++) {
         z[i] = 0;

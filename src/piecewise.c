@@ -275,7 +275,7 @@ static void deviation_state(const ss_params *p, double t, const double x[4],
 }
 
 /* Deviation state of the current phase at relative time s. */
-static int phase_deviation(const ss_piecewise *pw, double s, double y[4])
+int ss__phase_deviation(const ss_piecewise *pw, double s, double y[4])
 {
     if (pw->kind == SS_STICK) {
         double E[4];
@@ -294,8 +294,8 @@ static int phase_deviation(const ss_piecewise *pw, double s, double y[4])
     return st;
 }
 
-static void begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
-                        const double y[4])
+void ss__begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
+                     const double y[4])
 {
     pw->kind = kind;
     pw->t0 = t;
@@ -306,6 +306,53 @@ static void begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
         stick_start(pw);
     else
         slip_start(pw, kind == SS_SLIP_POS ? 1 : -1);
+}
+
+/* Vector field of phase `kind` in deviations (for saltation matrices):
+ * slip: J_B q'' = u - W C_f sgn; stick: q'' = 0 (theta frozen). */
+void ss__field(const ss_piecewise *pw, ss_phase_kind kind, const double y[4],
+               double f[4])
+{
+    const ss_params *p = &pw->p;
+    double u = p->k * (y[0] - y[2]) + p->beta_v * (y[1] - y[3]);
+    f[0] = y[1];
+    f[1] = (-p->kappa_p * y[1] - p->kappa_i * y[0] - u) / p->J_T;
+    f[2] = y[3];
+    f[3] = kind == SS_STICK ? 0 : (u - p->W * p->C_f * (double)kind) / p->J_B;
+}
+
+/* State-transition matrix d y(s) / d y0 of the current phase (row-major).
+ * Slip: V e^{Lambda s} V^{-1} or exp(A s); stick: exp(A_st s), A_st the slip
+ * matrix with its last row zeroed (q' frozen at -Omega_0). */
+int ss__phase_stm(const ss_piecewise *pw, double s, double Phi[16])
+{
+    const slip_basis *b = &pw->slip;
+    if (pw->kind != SS_STICK && b->modal) {
+        double complex e[4];
+        for (int r = 0; r < 4; r++)
+            e[r] = cexp(b->lam[r] * s);
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) {
+                double complex acc = 0;
+                for (int r = 0; r < 4; r++)
+                    acc += b->V[4 * i + r] * e[r] * b->Vinv[4 * r + j];
+                Phi[4 * i + j] = creal(acc);
+            }
+        return SS_OK;
+    }
+    double A[16];
+    memcpy(A, b->A, sizeof A);
+    if (pw->kind == SS_STICK)
+        A[12] = A[13] = A[14] = A[15] = 0;
+    return ss__expm(A, s, Phi);
+}
+
+ss_phase_kind ss__rule_after_slip(const ss_piecewise *pw, double u, int grazing)
+{
+    double lim = pw->p.W * (pw->rule == SS_RULE_PAPER ? pw->p.C_f : pw->p.S_f);
+    if (grazing || fabs(u) <= lim)
+        return SS_STICK;
+    return u > 0 ? SS_SLIP_POS : SS_SLIP_NEG;
 }
 
 int ss_piecewise_reset(ss_piecewise *pw, double t0, const double x0[4],
@@ -329,7 +376,7 @@ int ss_piecewise_reset(ss_piecewise *pw, double t0, const double x0[4],
         kind = fabs(u) > ws ? (u > 0 ? SS_SLIP_POS : SS_SLIP_NEG) : SS_STICK;
     }
     pw->short_run = 0;
-    begin_phase(pw, kind, t0, y);
+    ss__begin_phase(pw, kind, t0, y);
     if (kind == SS_STICK)
         pw->theta_a = x0[2]; /* exactly the given theta */
     return SS_OK;
@@ -355,7 +402,7 @@ int ss_piecewise_state(const ss_piecewise *pw, double t, double x[4])
     double y[4];
     if (!(t >= pw->t0))
         return SS_EINVAL;
-    int st = phase_deviation(pw, t - pw->t0, y);
+    int st = ss__phase_deviation(pw, t - pw->t0, y);
     if (st != SS_OK)
         return st;
     absolute_state(pw, t, y, x);
@@ -413,7 +460,7 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
         return st;
 
     double y[4];
-    if ((st = phase_deviation(pw, r.s, y)) != SS_OK)
+    if ((st = ss__phase_deviation(pw, r.s, y)) != SS_OK)
         return ss_error_set(err, st, "cannot evaluate the phase at "
                             "t = %.17g", pw->t0 + r.s);
     y[3] = -pw->p.Omega_0; /* theta_dot = 0 exactly on the switching surface */
@@ -432,12 +479,7 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
     else {
         /* Rule (12)-(13), or the static rule (ERRATA item 7).  A grazing
          * end of slip has theta'' = 0, i.e. |u| = W C_f: it sticks. */
-        double lim = pw->p.W * (pw->rule == SS_RULE_PAPER ? pw->p.C_f
-                                                           : pw->p.S_f);
-        if (r.grazing || fabs(ev->u) <= lim)
-            ev->to = SS_STICK;
-        else
-            ev->to = ev->u > 0 ? SS_SLIP_POS : SS_SLIP_NEG;
+        ev->to = ss__rule_after_slip(pw, ev->u, r.grazing);
     }
     pw->pending = 1;
     pw->pend_t = ev->t;
@@ -463,7 +505,7 @@ int ss_piecewise_apply(ss_piecewise *pw, const ss_event *ev, ss_error *err)
     else
         pw->short_run = 0;
     double theta = ev->x[2];
-    begin_phase(pw, ev->to, ev->t, y);
+    ss__begin_phase(pw, ev->to, ev->t, y);
     if (ev->to == SS_STICK)
         pw->theta_a = theta;
     pw->stats.events++;

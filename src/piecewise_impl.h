@@ -45,7 +45,6 @@ typedef struct locate_result {
     int grazing;    /* 1: double root within rounding */
 } locate_result;
 
-struct ss_piecewise;
 int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
                           double s_max, double t0, double rtol,
                           locate_result *res, ss_piecewise_stats *stats,
@@ -63,5 +62,18 @@ void ss__stick_propagator(const stick_basis *b, double s, double E[4]);
 /* exp(A s) z0 for the slip phase without the modal basis (eig.c). */
 int ss__slip_expm_apply(const slip_basis *b, double s, const double z0[4],
                         double z[4]);
+
+/* exp(M s) for a row-major 4x4 M (GSL, scaling and squaring). */
+int ss__expm(const double M[16], double s, double E[16]);
+
+/* Hooks for the return map (piecewise.c). */
+int ss__phase_deviation(const ss_piecewise *pw, double s, double y[4]);
+void ss__begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
+                     const double y[4]);
+void ss__field(const ss_piecewise *pw, ss_phase_kind kind, const double y[4],
+               double f[4]);
+int ss__phase_stm(const ss_piecewise *pw, double s, double Phi[16]);
+ss_phase_kind ss__rule_after_slip(const ss_piecewise *pw, double u,
+                                  int grazing);
 
 #endif

@@ -19,6 +19,8 @@
 #include "eig.h"
 #include "piecewise.h"
 #include "friction.h"
+#include "returnmap.h"
+#include "orbit.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -1,0 +1,56 @@
+/* stickslip/returnmap.h: the Poincare return map of the piecewise model at
+ * stick onset (theta_dot = 0), its analytic Jacobian, and limit cycles.
+ *
+ * Section: the instants at which a slip phase ends in stick.  A point of the
+ * section is x = (alpha - Omega_0 t, alpha_dot, theta - Omega_0 t) there
+ * (theta_dot = 0); the model is autonomous in these coordinates.  The map P
+ * runs the stick phase (duration tau), the slip phases that follow (with any
+ * reversals), and stops at the next stick onset.
+ *
+ * DP is the product of the phases' state-transition matrices, a saltation
+ * matrix S = I + (f+ - f-) grad h^T / (grad h . f-) at every intermediate
+ * event, and at the return the projection I - f grad h^T / (grad h . f)
+ * onto the section.  Because every release happens on |u| = W S_f, the image
+ * of P is two-dimensional: one multiplier is exactly 0 (trivial, "stick").
+ */
+#ifndef STICKSLIP_RETURNMAP_H
+#define STICKSLIP_RETURNMAP_H
+
+#include "piecewise.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SS_SEQ_MAX 32
+
+typedef struct ss_return {
+    double x[3];                /* section state at the return */
+    double period;              /* time from section to section */
+    double tau;                 /* stick duration at the start */
+    int nphases;                /* phases run, stick first */
+    ss_phase_kind seq[SS_SEQ_MAX];
+    double max_theta_dot;       /* largest theta_dot on the way */
+    double min_slip_theta_dot;  /* smallest |theta_dot| inside slip phases,
+                                 * away from their ends (grazing monitor) */
+    int grazing;                /* an event on the way grazed */
+} ss_return;
+
+/* Section coordinates of an absolute state x at time t (theta_dot = 0). */
+void ss_section_from_state(const ss_params *p, double t, const double x[4],
+                           double xs[3]);
+
+/* One return from section state x.  DP (3x3 row-major, may be NULL)
+ * receives the analytic Jacobian.  max_period bounds the search: SS_NEVER
+ * or SS_HORIZON when no stick onset follows (the motion converges to steady
+ * rotation or takes longer).  Resets pw's trajectory. */
+int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
+                  ss_return *r, double DP[9], ss_error *err);
+
+/* A phase sequence as text, e.g. "stick slip+" (buf of n bytes). */
+const char *ss_sequence_text(const ss_return *r, char *buf, size_t n);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,176 @@
+/* orbit.c: limit cycles as fixed points of the return map (Newton with the
+ * analytic Jacobian), Floquet multipliers by LAPACK. */
+#include <float.h>
+#include <math.h>
+#include <string.h>
+#include <lapacke.h>
+#include "piecewise_impl.h"
+#include "stickslip/orbit.h"
+
+#define NEWTON_MAX 60
+
+static void matmul3(const double A[9], const double B[9], double C[9])
+{
+    double T[9];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            T[3 * i + j] = A[3 * i] * B[j] + A[3 * i + 1] * B[3 + j]
+                           + A[3 * i + 2] * B[6 + j];
+    memcpy(C, T, sizeof T);
+}
+
+int ss_return_map_m(ss_piecewise *pw, const double x[3], int m,
+                    double max_period, ss_orbit *o, double Px[3],
+                    double DP[9], ss_error *err)
+{
+    double xc[3], D[9], Di[9];
+    memcpy(xc, x, sizeof xc);
+    for (int i = 0; i < 9; i++)
+        D[i] = (i % 4 == 0);
+    o->m = m;
+    o->period = o->stick_duration = 0;
+    o->nphases = 0;
+    o->max_theta_dot = 0;
+    for (int leg = 0; leg < m; leg++) {
+        int st = ss_return_map(pw, xc, max_period, &o->last, DP ? Di : NULL,
+                               err);
+        if (st != SS_OK)
+            return st;
+        if (DP)
+            matmul3(Di, D, D);
+        o->period += o->last.period;
+        o->stick_duration += o->last.tau;
+        o->max_theta_dot = fmax(o->max_theta_dot, o->last.max_theta_dot);
+        for (int i = 0; i < o->last.nphases && o->nphases < SS_SEQ_MAX; i++)
+            o->seq[o->nphases++] = o->last.seq[i];
+        memcpy(xc, o->last.x, sizeof xc);
+    }
+    memcpy(Px, xc, sizeof xc);
+    if (DP)
+        memcpy(DP, D, sizeof D);
+    return SS_OK;
+}
+
+int ss_orbit_multipliers(const double DP[9], ss_orbit *o, ss_error *err)
+{
+    double a[9], vl[1], vr[1];
+    memcpy(a, DP, sizeof a);
+    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 3, a, 3,
+                                    o->mult_re, o->mult_im, vl, 1, vr, 1);
+    if (info != 0)
+        return ss_error_set(err, SS_ELAPACK, "dgeev on the monodromy failed "
+                            "(info = %d)", (int)info);
+    int tr = 0;
+    for (int i = 1; i < 3; i++)
+        if (hypot(o->mult_re[i], o->mult_im[i])
+            < hypot(o->mult_re[tr], o->mult_im[tr]))
+            tr = i;
+    o->stable = 1;
+    for (int i = 0; i < 3; i++) {
+        o->trivial[i] = (i == tr);
+        if (i != tr && hypot(o->mult_re[i], o->mult_im[i]) >= 1)
+            o->stable = 0;
+    }
+    return SS_OK;
+}
+
+/* Solve (DP - I) d = -r by LU (LAPACK). */
+static int newton_step(const double DP[9], const double r[3], double d[3])
+{
+    double a[9];
+    lapack_int ipiv[3];
+    for (int i = 0; i < 9; i++)
+        a[i] = DP[i] - (i % 4 == 0);
+    for (int i = 0; i < 3; i++)
+        d[i] = -r[i];
+    return LAPACKE_dgesv(LAPACK_ROW_MAJOR, 3, 1, a, 3, ipiv, d, 1) == 0
+               ? SS_OK
+               : SS_EDOMAIN;
+}
+
+static double norm3(const double v[3])
+{
+    return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+}
+
+int ss_orbit_newton(ss_piecewise *pw, const double guess[3], int m,
+                    double max_period, ss_orbit *o, ss_error *err)
+{
+    double x[3], Px[3], DP[9], r[3], d[3];
+    if (m < 1)
+        return ss_error_set(err, SS_EINVAL, "returns per cycle m = %d", m);
+    memset(o, 0, sizeof *o);
+    memcpy(x, guess, sizeof x);
+    for (int it = 0; it < NEWTON_MAX; it++) {
+        int st = ss_return_map_m(pw, x, m, max_period, o, Px, DP, err);
+        if (st != SS_OK)
+            return st == SS_NEVER || st == SS_HORIZON
+                       ? ss_error_set(err, st, "no stick onset follows the "
+                                      "section state (%.17g, %.17g, %.17g): "
+                                      "no slip-stick cycle there", x[0], x[1],
+                                      x[2])
+                       : st;
+        for (int i = 0; i < 3; i++)
+            r[i] = Px[i] - x[i];
+        double scale = 1 + norm3(x);
+        o->iterations = it;
+        o->residual = norm3(r);
+        if (o->residual <= 1e-12 * scale) {
+            memcpy(o->x, x, sizeof x);
+            return ss_orbit_multipliers(DP, o, err);
+        }
+        if (newton_step(DP, r, d) != SS_OK)
+            return ss_error_set(err, SS_EDOMAIN, "singular Newton matrix "
+                                "(a multiplier equals 1: fold?) at "
+                                "(%.17g, %.17g, %.17g)", x[0], x[1], x[2]);
+        /* damped step: halve until the map is defined and the residual
+         * decreases (the map is piecewise smooth) */
+        double lam = 1, rn = o->residual;
+        for (int k = 0; k < 30; k++, lam *= 0.5) {
+            double xt[3], Pt[3], rt[3];
+            ss_orbit tmp;
+            for (int i = 0; i < 3; i++)
+                xt[i] = x[i] + lam * d[i];
+            if (ss_return_map_m(pw, xt, m, max_period, &tmp, Pt, NULL, NULL)
+                != SS_OK)
+                continue;
+            for (int i = 0; i < 3; i++)
+                rt[i] = Pt[i] - xt[i];
+            if (norm3(rt) < rn || k == 29) {
+                memcpy(x, xt, sizeof x);
+                break;
+            }
+        }
+    }
+    return ss_error_set(err, SS_EMAXITER, "Newton did not converge in %d "
+                        "iterations (residual %.3g)", NEWTON_MAX, o->residual);
+}
+
+int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
+                            int m, double max_period, ss_orbit *o,
+                            ss_error *err)
+{
+    int st = ss_piecewise_reset(pw, 0, x0, err), seen = 0;
+    if (st != SS_OK)
+        return st;
+    const ss_params *p = ss_piecewise_params(pw);
+    double xs[3], horizon = max_period;
+    for (;;) {
+        ss_event ev;
+        st = ss_piecewise_find_event(pw, horizon, &ev, err);
+        if (st != SS_OK)
+            return ss_error_set(err, st == SS_NEVER || st == SS_HORIZON
+                                         ? SS_NEVER : st,
+                                "the motion from the initial state reaches "
+                                "no slip-stick cycle (%d stick onsets seen)",
+                                seen);
+        if (ev.to == SS_STICK && ev.from != SS_STICK && ++seen > skip) {
+            ss_section_from_state(p, ev.t, ev.x, xs);
+            break;
+        }
+        horizon = ev.t + max_period;
+        if ((st = ss_piecewise_apply(pw, &ev, err)) != SS_OK)
+            return st;
+    }
+    return ss_orbit_newton(pw, xs, m, max_period, o, err);
+}

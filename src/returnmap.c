@@ -1,0 +1,162 @@
+/* returnmap.c: the Poincare map at stick onset and its Jacobian with
+ * saltation corrections (see stickslip/returnmap.h). */
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+#include "piecewise_impl.h"
+#include "stickslip/returnmap.h"
+
+void ss_section_from_state(const ss_params *p, double t, const double x[4],
+                           double xs[3])
+{
+    xs[0] = x[0] - p->Omega_0 * t;
+    xs[1] = x[1];
+    xs[2] = x[2] - p->Omega_0 * t;
+}
+
+const char *ss_sequence_text(const ss_return *r, char *buf, size_t n)
+{
+    size_t len = 0;
+    if (n)
+        buf[0] = '\0';
+    for (int i = 0; i < r->nphases && len + 8 < n; i++)
+        len += (size_t)snprintf(buf + len, n - len, "%s%s", i ? " " : "",
+                                ss_phase_name(r->seq[i]));
+    return buf;
+}
+
+static void matmul4(const double A[16], const double B[16], double C[16])
+{
+    double T[16];
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double acc = 0;
+            for (int k = 0; k < 4; k++)
+                acc += A[4 * i + k] * B[4 * k + j];
+            T[4 * i + j] = acc;
+        }
+    memcpy(C, T, sizeof T);
+}
+
+/* I + (fp - fm) g^T / (g . fm): saltation at an event with gradient g
+ * (fp = fm gives the identity; fp = 0 the projection onto the section). */
+static int saltation(const double fm[4], const double fp[4], const double g[4],
+                     double S[16])
+{
+    double gf = 0;
+    for (int i = 0; i < 4; i++)
+        gf += g[i] * fm[i];
+    if (!(fabs(gf) > 0))
+        return SS_EDOMAIN;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            S[4 * i + j] = (i == j) + (fp[i] - fm[i]) * g[j] / gf;
+    return SS_OK;
+}
+
+/* Largest theta_dot and smallest interior |theta_dot| of a slip phase on
+ * [0, dur]: sampled, then refined by a parabola through the best sample. */
+static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
+                         double *maxv, double *minv)
+{
+    enum { N = 64 };
+    double y[4], best = -INFINITY, bs = 0, h = dur / N;
+    for (int i = 0; i <= N; i++) {
+        ss__phase_deviation(pw, i * h, y);
+        double v = W0 + y[3];
+        if (v > best)
+            best = v, bs = i * h;
+        if (i > 0 && i < N)
+            *minv = fmin(*minv, fabs(v));
+    }
+    if (bs > 0 && bs < dur) { /* parabola through bs - h, bs, bs + h */
+        double ym[4], yp[4];
+        ss__phase_deviation(pw, bs - h, ym);
+        ss__phase_deviation(pw, bs + h, yp);
+        double a = ym[3], b = best - W0, c = yp[3], den = a - 2 * b + c;
+        if (den < 0) {
+            double sv = bs + 0.5 * h * (a - c) / den;
+            ss__phase_deviation(pw, sv, y);
+            best = fmax(best, W0 + y[3]);
+        }
+    }
+    *maxv = fmax(*maxv, best);
+}
+
+int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
+                  ss_return *r, double DP[9], ss_error *err)
+{
+    const ss_params *p = ss_piecewise_params(pw);
+    double W0 = p->Omega_0, y[4] = {x[0], x[1] - W0, x[2], -W0};
+    double M[16];
+    memset(r, 0, sizeof *r);
+    r->max_theta_dot = 0;
+    r->min_slip_theta_dot = INFINITY;
+    for (int i = 0; i < 16; i++)
+        M[i] = (i % 5 == 0);
+    ss__begin_phase(pw, SS_STICK, 0.0, y);
+    for (;;) {
+        ss_event ev;
+        ss_phase_kind kind = ss_piecewise_phase(pw);
+        double t0 = ss_piecewise_phase_start(pw);
+        int st = ss_piecewise_find_event(pw, max_period, &ev, err);
+        if (st != SS_OK)
+            return st; /* SS_NEVER / SS_HORIZON: no return */
+        if (r->nphases == SS_SEQ_MAX)
+            return ss_error_set(err, SS_EMAXITER, "more than %d phases "
+                                "before the next stick onset", SS_SEQ_MAX);
+        r->seq[r->nphases++] = kind;
+        r->grazing |= ev.grazing;
+        double dur = ev.t - t0;
+        if (kind == SS_STICK)
+            r->tau = dur;
+        else
+            slip_extrema(pw, dur, W0, &r->max_theta_dot,
+                         &r->min_slip_theta_dot);
+        if (DP) {
+            double Phi[16], fm[4], fp[4], g[4], S[16], ye[4];
+            if ((st = ss__phase_stm(pw, dur, Phi)) != SS_OK)
+                return ss_error_set(err, st, "phase transition matrix "
+                                    "failed at t = %.17g", ev.t);
+            ye[0] = ev.x[0] - W0 * ev.t;
+            ye[1] = ev.x[1] - W0;
+            ye[2] = ev.x[2] - W0 * ev.t;
+            ye[3] = -W0;
+            ss__field(pw, kind, ye, fm);
+            if (kind == SS_STICK) { /* h = u -+ W S_f */
+                g[0] = p->k, g[1] = p->beta_v, g[2] = -p->k, g[3] = -p->beta_v;
+            } else { /* h = theta_dot */
+                g[0] = g[1] = g[2] = 0, g[3] = 1;
+            }
+            if (ev.to == SS_STICK) /* the return: project onto the section */
+                memset(fp, 0, sizeof fp);
+            else
+                ss__field(pw, ev.to, ye, fp);
+            if (ev.to == SS_STICK && kind != SS_STICK) {
+                /* Poincare projection I - f g^T/(g.f) */
+                if (saltation(fm, fp, g, S) != SS_OK)
+                    return ss_error_set(err, SS_EDOMAIN, "the return at "
+                                        "t = %.17g is tangent to the section",
+                                        ev.t);
+            } else if (saltation(fm, fp, g, S) != SS_OK)
+                return ss_error_set(err, SS_EDOMAIN, "grazing event at "
+                                    "t = %.17g: the map is not "
+                                    "differentiable there", ev.t);
+            matmul4(Phi, M, M);
+            matmul4(S, M, M);
+        }
+        if (ev.to == SS_STICK && kind != SS_STICK) {
+            ss_section_from_state(p, ev.t, ev.x, r->x);
+            r->period = ev.t;
+            break;
+        }
+        if ((st = ss_piecewise_apply(pw, &ev, err)) != SS_OK)
+            return st;
+    }
+    if (DP)
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++)
+                DP[3 * i + j] = M[4 * i + j];
+    return SS_OK;
+}
