@@ -21,6 +21,7 @@
 #include "friction.h"
 #include "returnmap.h"
 #include "orbit.h"
+#include "continuation.h"
 
 #ifdef __cplusplus
 extern "C" {

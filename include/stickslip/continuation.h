@@ -1,0 +1,100 @@
+/* stickslip/continuation.h: pseudo-arclength continuation of limit cycles
+ * (fixed points of a section map P(x; mu)) in one parameter, through folds,
+ * with detection and localisation of special points.
+ *
+ * The problem is a section map of dimension n <= 4 given by a callback; the
+ * piecewise model provides one (ss_pw_cycle_map_init), the smooth model
+ * another.  Unknowns Z = (x, mu); F(Z) = P(x; mu) - x.  Each step predicts
+ * along the tangent (the null vector of [DP - I | dF/dmu]) and corrects by
+ * Newton on [F; T.(Z - Z_pred)] = 0; the step adapts to the corrector's
+ * work.  dF/dmu is a central difference of P (the state Jacobian DP is the
+ * model's own, analytic for the piecewise model).
+ *
+ * Special points, localised by bisection on the arclength to 1e-8 relative
+ * in mu:
+ *   fold             the tangent's mu component changes sign
+ *   period-doubling  det(DP + I) changes sign (a multiplier crosses -1)
+ *   torus            a complex pair crosses the unit circle (Neimark-Sacker)
+ *   sequence-change  the phase sequence of the cycle changes
+ *   grazing          ... because theta_dot grazes 0 inside a slip phase
+ */
+#ifndef STICKSLIP_CONTINUATION_H
+#define STICKSLIP_CONTINUATION_H
+
+#include <signal.h>
+#include "orbit.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define SS_CONT_NMAX 4
+
+typedef struct ss_cont_point {
+    double param;
+    double x[SS_CONT_NMAX];
+    double period, stick_duration, max_theta_dot;
+    int nmult;
+    double mult_re[SS_CONT_NMAX], mult_im[SS_CONT_NMAX];
+    int trivial[SS_CONT_NMAX];
+    double max_abs_multiplier;        /* over the non-trivial ones */
+    int stable;
+    char sequence[160];
+    double min_slip_theta_dot;
+    const char *label;                /* NULL, or the special point's type */
+} ss_cont_point;
+
+/* The section map: P(x; mu) into Px, DP (n x n row-major, NULL when not
+ * wanted), and the cycle's description into info (may be NULL). */
+typedef int (*ss_cycle_map_fn)(void *ctx, double mu, const double *x,
+                               double *Px, double *DP, ss_cont_point *info,
+                               ss_error *err);
+
+typedef struct ss_cycle_map {
+    int n;
+    ss_cycle_map_fn eval;
+    void *ctx;
+} ss_cycle_map;
+
+typedef struct ss_cont_opts {
+    double from, to;          /* the branch heads from `from` toward `to` */
+    int max_points;           /* regular points, default 200 */
+    double h0, hmin, hmax;    /* arclength steps in scaled units (0: default) */
+    volatile sig_atomic_t *stop;  /* set asynchronously to stop cleanly */
+    /* called for every point (special ones with label set) as computed;
+     * a non-zero return stops the continuation */
+    int (*on_point)(const ss_cont_point *pt, void *ctx);
+    void *cb_ctx;
+} ss_cont_opts;
+
+typedef struct ss_cont_result {
+    ss_cont_point *points;    /* regular and special, in branch order */
+    size_t npoints, cap;
+    size_t nspecial;
+    int stop_reason;          /* SS_OK: left [from, to]; SS_HORIZON: max
+                               * points; SS_EINTERRUPT; or a failure */
+} ss_cont_result;
+
+/* Continue from a cycle x0 at mu0 (a fixed point of P(.; mu0)). */
+int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
+                       const ss_cont_opts *opts, ss_cont_result *res,
+                       ss_error *err);
+void ss_cont_result_free(ss_cont_result *res);
+
+/* Piecewise model's section map (returnmap.h) with parameter `name`. */
+typedef struct ss_pw_cycle_ctx {
+    ss_params base;
+    ss_rule rule;
+    int index;                /* parameter index (ss_param_index) */
+    int m;                    /* returns per cycle */
+    double max_period;
+} ss_pw_cycle_ctx;
+
+int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
+                         const ss_params *p, ss_rule rule, const char *name,
+                         ss_error *err);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,468 @@
+/* continuation.c: pseudo-arclength continuation of cycles with special
+ * point detection (see stickslip/continuation.h). */
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lapacke.h>
+#include "stickslip/continuation.h"
+
+#define NMAX SS_CONT_NMAX
+#define CORRECTOR_MAX 8
+#define LOCATE_MAX 80
+
+typedef struct point {
+    double Z[NMAX + 1];        /* x (n), scaled mu */
+    double T[NMAX + 1];        /* unit tangent */
+    double DP[NMAX * NMAX];
+    ss_cont_point info;
+} point;
+
+typedef struct cont {
+    const ss_cycle_map *map;
+    int n;
+    double sigma;              /* mu = sigma Z[n] */
+    ss_error *err;
+} cont;
+
+static int eval(const cont *c, const double *Z, double *F, double *DP,
+                ss_cont_point *info)
+{
+    double Px[NMAX];
+    int st = c->map->eval(c->map->ctx, c->sigma * Z[c->n], Z, Px, DP, info,
+                          c->err);
+    if (st != SS_OK)
+        return st;
+    for (int i = 0; i < c->n; i++)
+        F[i] = Px[i] - Z[i];
+    return SS_OK;
+}
+
+/* J = [DP - I | dF/dZ_n], n x (n + 1), by a central difference in mu. */
+static int jacobian(const cont *c, const double *Z, const double *DP,
+                    double *J)
+{
+    int n = c->n;
+    double Zp[NMAX + 1], Zm[NMAX + 1], Fp[NMAX], Fm[NMAX];
+    double h = 1e-6 * fmax(1.0, fabs(Z[n]));
+    memcpy(Zp, Z, sizeof Zp);
+    memcpy(Zm, Z, sizeof Zm);
+    Zp[n] += h;
+    Zm[n] -= h;
+    /* central difference; one-sided at the edge of the parameter's domain
+     * (beta_v = 0, say) */
+    double den = 2 * h;
+    int st = eval(c, Zp, Fp, NULL, NULL);
+    if (st != SS_OK) {
+        memcpy(Zp, Z, sizeof Zp);
+        den = h;
+        st = eval(c, Zp, Fp, NULL, NULL);
+    }
+    if (st == SS_OK && eval(c, Zm, Fm, NULL, NULL) != SS_OK) {
+        memcpy(Zm, Z, sizeof Zm);
+        den = den == h ? 0 : h;
+        st = den > 0 ? eval(c, Zm, Fm, NULL, NULL) : SS_EDOMAIN;
+    }
+    if (st != SS_OK)
+        return st;
+    for (int i = 0; i < n; i++) {
+        for (int j = 0; j < n; j++)
+            J[(n + 1) * i + j] = DP[n * i + j] - (i == j);
+        J[(n + 1) * i + n] = (Fp[i] - Fm[i]) / den;
+    }
+    return SS_OK;
+}
+
+/* Solve the bordered system [[J], [b^T]] y = rhs ((n+1) x (n+1)). */
+static int bordered_solve(int n, const double *J, const double *b,
+                          double *rhs)
+{
+    double A[(NMAX + 1) * (NMAX + 1)];
+    lapack_int ipiv[NMAX + 1];
+    int m = n + 1;
+    for (int i = 0; i < n; i++)
+        memcpy(A + m * i, J + m * i, (size_t)m * sizeof *A);
+    memcpy(A + m * n, b, (size_t)m * sizeof *A);
+    return LAPACKE_dgesv(LAPACK_ROW_MAJOR, m, 1, A, m, ipiv, rhs, 1) == 0
+               ? SS_OK : SS_EDOMAIN;
+}
+
+static double dot(int m, const double *a, const double *b)
+{
+    double s = 0;
+    for (int i = 0; i < m; i++)
+        s += a[i] * b[i];
+    return s;
+}
+
+static int tangent(int n, const double *J, const double *Tprev, double *T)
+{
+    int m = n + 1;
+    double y[NMAX + 1] = {0};
+    y[n] = 1;
+    if (bordered_solve(n, J, Tprev, y) != SS_OK)
+        return SS_EDOMAIN;
+    double nrm = sqrt(dot(m, y, y));
+    double sgn = dot(m, y, Tprev) < 0 ? -1 : 1;
+    for (int i = 0; i < m; i++)
+        T[i] = sgn * y[i] / nrm;
+    return SS_OK;
+}
+
+/* Newton on [F(Z); Tref.(Z - Zp)] = 0 from the prediction Zp. */
+static int correct(const cont *c, const double *Zp, const double *Tref,
+                   point *out, int *iters)
+{
+    int n = c->n, m = n + 1;
+    double Z[NMAX + 1], F[NMAX], J[NMAX * (NMAX + 1)];
+    memcpy(Z, Zp, sizeof Z);
+    for (int it = 0; it < CORRECTOR_MAX; it++) {
+        int st = eval(c, Z, F, out->DP, &out->info);
+        if (st != SS_OK)
+            return st;
+        if ((st = jacobian(c, Z, out->DP, J)) != SS_OK)
+            return st;
+        double r[NMAX + 1], dZ = 0, scale = 1 + sqrt(dot(m, Z, Z));
+        for (int i = 0; i < n; i++)
+            r[i] = -F[i];
+        double arc = 0;
+        for (int i = 0; i < m; i++)
+            arc += Tref[i] * (Z[i] - Zp[i]);
+        r[n] = -arc;
+        double fn = sqrt(dot(n, F, F));
+        if (bordered_solve(n, J, Tref, r) != SS_OK)
+            return SS_EDOMAIN;
+        for (int i = 0; i < m; i++) {
+            Z[i] += r[i];
+            dZ += r[i] * r[i];
+        }
+        if (sqrt(dZ) <= 1e-10 * scale && fn <= 1e-9 * scale) {
+            st = eval(c, Z, F, out->DP, &out->info);
+            if (st == SS_OK)
+                st = jacobian(c, Z, out->DP, J);
+            if (st == SS_OK)
+                st = tangent(n, J, Tref, out->T);
+            if (st != SS_OK)
+                return st;
+            memcpy(out->Z, Z, sizeof Z);
+            out->info.param = c->sigma * Z[n];
+            *iters = it + 1;
+            return SS_OK;
+        }
+    }
+    return SS_EMAXITER;
+}
+
+/* ---- test functions ---------------------------------------------------- */
+
+enum { TF_FOLD, TF_PD, TF_TORUS, TF_SEQ, TF_N };
+static const char *const tf_names[TF_N] = {"fold", "period-doubling",
+                                           "torus", "sequence-change"};
+
+static double complex mult(const ss_cont_point *p, int i)
+{
+    return p->mult_re[i] + I * p->mult_im[i];
+}
+
+static double test_function(int n, int k, const point *p, const point *ref)
+{
+    const ss_cont_point *q = &p->info;
+    double complex acc = 1;
+    switch (k) {
+    case TF_FOLD:
+        return p->T[n];
+    case TF_PD: /* det(DP + I) = prod (1 + lambda_i) */
+        for (int i = 0; i < q->nmult; i++)
+            acc *= 1 + mult(q, i);
+        return creal(acc);
+    case TF_TORUS: /* bialternate: prod_{i<j} (lambda_i lambda_j - 1) */
+        for (int i = 0; i < q->nmult; i++)
+            for (int j = i + 1; j < q->nmult; j++)
+                acc *= mult(q, i) * mult(q, j) - 1;
+        return creal(acc);
+    default:
+        return strcmp(q->sequence, ref->info.sequence) == 0 ? 1 : -1;
+    }
+}
+
+static int push(ss_cont_result *res, const ss_cont_point *p, ss_error *err)
+{
+    if (res->npoints == res->cap) {
+        size_t cap = res->cap ? 2 * res->cap : 256;
+        ss_cont_point *q = realloc(res->points, cap * sizeof *q);
+        if (!q)
+            return ss_error_set(err, SS_ENOMEM, "out of memory after %zu "
+                                "continuation points", res->npoints);
+        res->points = q;
+        res->cap = cap;
+    }
+    res->points[res->npoints++] = *p;
+    return SS_OK;
+}
+
+/* Bisect on the arclength from a (tangent a->T) to b, where test k changes
+ * sign, until mu is known to 1e-8 relative; returns the point found. */
+static int locate(const cont *c, int k, const point *a, const point *b,
+                  double h, point *out)
+{
+    int n = c->n, m = n + 1;
+    double lo = 0, hi = h, flo = test_function(n, k, a, a);
+    double mulo = a->info.param, muhi = b->info.param;
+    *out = *b;
+    for (int it = 0; it < LOCATE_MAX; it++) {
+        if (fabs(muhi - mulo) <= 1e-8 * fmax(1.0, fabs(muhi)) && it > 0)
+            break;
+        double mid = 0.5 * (lo + hi), Zp[NMAX + 1];
+        for (int i = 0; i < m; i++)
+            Zp[i] = a->Z[i] + mid * a->T[i];
+        point p;
+        int iters, st = correct(c, Zp, a->T, &p, &iters);
+        if (st != SS_OK)
+            return st;
+        double fm = test_function(n, k, &p, a);
+        if ((fm > 0) == (flo > 0))
+            lo = mid, mulo = p.info.param, flo = fm;
+        else
+            hi = mid, muhi = p.info.param, *out = p;
+    }
+    return SS_OK;
+}
+
+void ss_cont_result_free(ss_cont_result *res)
+{
+    free(res->points);
+    memset(res, 0, sizeof *res);
+}
+
+static int emit(const ss_cont_opts *o, ss_cont_result *res,
+                const ss_cont_point *p, ss_error *err)
+{
+    int st = push(res, p, err);
+    if (st == SS_OK && o->on_point && o->on_point(p, o->cb_ctx))
+        st = SS_EINTERRUPT;
+    return st;
+}
+
+int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
+                       const ss_cont_opts *opts, ss_cont_result *res,
+                       ss_error *err)
+{
+    int n = map->n, m = n + 1;
+    memset(res, 0, sizeof *res);
+    if (n < 1 || n > NMAX)
+        return ss_error_set(err, SS_EINVAL, "section dimension %d", n);
+    double lo = fmin(opts->from, opts->to), hi = fmax(opts->from, opts->to);
+    cont c = {map, n, fmax((hi - lo) / 10, 1e-6 * fmax(1, fabs(mu0))), err};
+    int maxpts = opts->max_points > 0 ? opts->max_points : 200;
+    double h = opts->h0 > 0 ? opts->h0 : 0.05;
+    double hmin = opts->hmin > 0 ? opts->hmin : 1e-7;
+    double hmax = opts->hmax > 0 ? opts->hmax : 0.5;
+
+    /* first point: correct at fixed mu, then the tangent toward `to` */
+    point a;
+    double T0[NMAX + 1] = {0};
+    T0[n] = opts->to >= opts->from ? 1 : -1;
+    double Z0[NMAX + 1];
+    memcpy(Z0, x0, (size_t)n * sizeof *Z0);
+    Z0[n] = mu0 / c.sigma;
+    int iters, st = correct(&c, Z0, T0, &a, &iters);
+    if (st != SS_OK) {
+        char why[sizeof err->message];
+        snprintf(why, sizeof why, "%s", err->message);
+        return res->stop_reason = ss_error_set(err, st, "the starting cycle "
+                                 "does not converge at %.17g: %s", mu0, why);
+    }
+    if (dot(m, a.T, T0) < 0)
+        for (int i = 0; i < m; i++)
+            a.T[i] = -a.T[i];
+    a.info.label = NULL;
+    if ((st = emit(opts, res, &a.info, err)) != SS_OK)
+        return res->stop_reason = st;
+
+    int regular = 1;
+    while (regular < maxpts) {
+        if (opts->stop && *opts->stop)
+            return res->stop_reason = ss_error_set(err, SS_EINTERRUPT,
+                                                   "interrupted after %zu "
+                                                   "points", res->npoints);
+        point b;
+        double Zp[NMAX + 1];
+        for (int i = 0; i < m; i++)
+            Zp[i] = a.Z[i] + h * a.T[i];
+        st = correct(&c, Zp, a.T, &b, &iters);
+        if (st == SS_NEVER || st == SS_EDOMAIN) {
+            /* The map ceases to exist ahead.  If a cycle still exists at
+             * the predicted mu (fixed-mu Newton from a), the prediction was
+             * poor: shorten the step.  Otherwise the branch ends at an
+             * existence boundary (a slip phase's end grazes theta_dot = 0):
+             * bisect on mu with fixed-mu Newton to 1e-9 relative. */
+            double muhi = Zp[n], mulo = a.Z[n], Tm[NMAX + 1] = {0};
+            Tm[n] = 1;
+            point q = a, t;
+            double Zq[NMAX + 1];
+            memcpy(Zq, a.Z, sizeof Zq);
+            Zq[n] = muhi;
+            if (correct(&c, Zq, Tm, &t, &iters) == SS_OK) {
+                h *= 0.5;
+                continue;
+            }
+            for (int it = 0; it < 200; it++) {
+                if (fabs(muhi - mulo) * c.sigma
+                    <= 1e-9 * fmax(1.0, fabs(c.sigma * mulo)))
+                    break;
+                memcpy(Zq, q.Z, sizeof Zq);
+                Zq[n] = 0.5 * (mulo + muhi);
+                if (correct(&c, Zq, Tm, &t, &iters) == SS_OK)
+                    q = t, mulo = Zq[n];
+                else
+                    muhi = Zq[n];
+            }
+            q.info.label = "grazing";
+            if ((st = emit(opts, res, &q.info, err)) != SS_OK)
+                return res->stop_reason = st;
+            res->nspecial++;
+            return res->stop_reason = ss_error_set(err, SS_NEVER,
+                   "the branch ends at %.17g: beyond it no cycle of this "
+                   "kind exists (a slip phase's end grazes theta_dot = 0)",
+                   q.info.param);
+        }
+        if (st != SS_OK) {
+            h *= 0.5;
+            if (h < hmin) {
+                char why[sizeof err->message];
+                snprintf(why, sizeof why, "%s", st == SS_EMAXITER
+                         ? "the corrector does not converge" : err->message);
+                return res->stop_reason = ss_error_set(err, SS_EMAXITER,
+                       "the branch cannot be continued past %.17g (step "
+                       "below %g): %s", a.info.param, hmin, why);
+            }
+            continue;
+        }
+        if (b.info.param < lo || b.info.param > hi) {
+            res->stop_reason = SS_OK;
+            return SS_OK;
+        }
+        /* special points between a and b, in arclength order */
+        point sp[TF_N];
+        double spos[TF_N];
+        int ns = 0;
+        for (int k = 0; k < TF_N; k++) {
+            double fa = test_function(n, k, &a, &a);
+            double fb = test_function(n, k, &b, &a);
+            if ((fa > 0) == (fb > 0) || fa == 0)
+                continue;
+            if ((st = locate(&c, k, &a, &b, h, &sp[ns])) != SS_OK)
+                continue; /* could not localise: skip the label */
+            if (k == TF_TORUS) { /* a real pair with product 1 is no torus */
+                int complex_pair = 0;
+                for (int i = 0; i < sp[ns].info.nmult; i++)
+                    complex_pair |= sp[ns].info.mult_im[i] != 0;
+                if (!complex_pair)
+                    continue;
+            }
+            sp[ns].info.label = tf_names[k];
+            if (k == TF_SEQ && (sp[ns].info.min_slip_theta_dot < 1e-6
+                                || a.info.min_slip_theta_dot < 1e-6))
+                sp[ns].info.label = "grazing";
+            double d[NMAX + 1];
+            for (int i = 0; i < m; i++)
+                d[i] = sp[ns].Z[i] - a.Z[i];
+            spos[ns++] = dot(m, d, a.T);
+        }
+        for (int i = 1; i < ns; i++) /* insertion sort by position */
+            for (int j = i; j > 0 && spos[j] < spos[j - 1]; j--) {
+                point t = sp[j];
+                double tp = spos[j];
+                sp[j] = sp[j - 1], spos[j] = spos[j - 1];
+                sp[j - 1] = t, spos[j - 1] = tp;
+            }
+        for (int i = 0; i < ns; i++) {
+            if ((st = emit(opts, res, &sp[i].info, err)) != SS_OK)
+                return res->stop_reason = st;
+            res->nspecial++;
+        }
+        b.info.label = NULL;
+        if ((st = emit(opts, res, &b.info, err)) != SS_OK)
+            return res->stop_reason = st;
+        regular++;
+        a = b;
+        if (iters <= 3)
+            h = fmin(1.5 * h, hmax);
+        else if (iters >= 6)
+            h *= 0.7;
+    }
+    res->stop_reason = SS_HORIZON;
+    return SS_OK;
+}
+
+/* ---- the piecewise model's section map --------------------------------- */
+
+static int pw_eval(void *vctx, double mu, const double *x, double *Px,
+                   double *DP, ss_cont_point *info, ss_error *err)
+{
+    ss_pw_cycle_ctx *c = vctx;
+    ss_params p = c->base;
+    int st = ss_params_set(&p, ss_param_name(c->index), mu, err);
+    if (st == SS_OK)
+        st = ss_params_check(&p, err);
+    if (st != SS_OK)
+        return st;
+    ss_piecewise *pw = ss_piecewise_alloc(&p, c->rule, err);
+    if (!pw)
+        return err ? err->status : SS_EINVAL;
+    ss_orbit o;
+    st = ss_return_map_m(pw, x, c->m, c->max_period, &o, Px, DP, err);
+    if (st == SS_OK && info) {
+        memset(info, 0, sizeof *info);
+        memcpy(info->x, x, 3 * sizeof *x);
+        info->param = mu;
+        info->period = o.period;
+        info->stick_duration = o.stick_duration;
+        info->max_theta_dot = o.max_theta_dot;
+        info->min_slip_theta_dot = o.last.min_slip_theta_dot;
+        info->nmult = 3;
+        if (DP && (st = ss_orbit_multipliers(DP, &o, err)) == SS_OK) {
+            info->max_abs_multiplier = 0;
+            for (int i = 0; i < 3; i++) {
+                info->mult_re[i] = o.mult_re[i];
+                info->mult_im[i] = o.mult_im[i];
+                info->trivial[i] = o.trivial[i];
+                if (!o.trivial[i])
+                    info->max_abs_multiplier =
+                        fmax(info->max_abs_multiplier,
+                             hypot(o.mult_re[i], o.mult_im[i]));
+            }
+            info->stable = o.stable;
+        }
+        ss_return seqr = o.last;
+        seqr.nphases = o.nphases;
+        memcpy(seqr.seq, o.seq, sizeof seqr.seq);
+        ss_sequence_text(&seqr, info->sequence, sizeof info->sequence);
+    }
+    ss_piecewise_free(pw);
+    if (st == SS_NEVER || st == SS_HORIZON)
+        st = ss_error_set(err, SS_NEVER, "no stick onset follows at "
+                          "%s = %.17g", ss_param_name(c->index), mu);
+    return st;
+}
+
+int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
+                         const ss_params *p, ss_rule rule, const char *name,
+                         ss_error *err)
+{
+    int idx = ss_param_index(name);
+    if (idx < 0)
+        return ss_error_set(err, SS_EINVAL, "unknown parameter '%s'",
+                            name ? name : "(null)");
+    ctx->base = *p;
+    ctx->rule = rule;
+    ctx->index = idx;
+    ctx->m = 1;
+    ctx->max_period = 1e4;
+    map->n = 3;
+    map->eval = pw_eval;
+    map->ctx = ctx;
+    return SS_OK;
+}
