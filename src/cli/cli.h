@@ -85,7 +85,31 @@ void cli_json_close(yajl_gen g);
 /* Help text of the shared options. */
 extern const char cli_common_help[];
 
+/* Continuation arguments shared by both models. */
+typedef struct cli_continue_args {
+    const char *param;
+    double from, to;
+    int equilibrium, hopf;
+    int max_points, skip;
+} cli_continue_args;
+
+int cli_write_orbit(FILE *f, int json, const ss_orbit *o);
+int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
+                         const ss_cycle_map *map, const double *x0);
+void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
+                      const char *stop_message);
+
+/* Smooth-model variants (cmd_smooth*.c). */
+int cli_smooth_simulate(cli_common *c, double t_end, double h,
+                        int events_only);
+int cli_smooth_poincare(cli_common *c, long returns);
+int cli_smooth_orbit(cli_common *c);
+int cli_smooth_continue(cli_common *c, const cli_continue_args *a);
+
 int cmd_eig(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
+int cmd_poincare(int argc, char **argv);
+int cmd_orbit(int argc, char **argv);
+int cmd_continue(int argc, char **argv);
 
 #endif

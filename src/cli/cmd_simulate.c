@@ -184,8 +184,7 @@ int cmd_simulate(int argc, char **argv)
         return cli_usage_error(&c, "--t-end/--dt-out: %.3g samples is too "
                                   "many (at most 1e8)", t_end / h);
     if (c.model == MODEL_SMOOTH)
-        return cli_usage_error(&c, "--model smooth: not available in this "
-                                  "build yet");
+        return cli_smooth_simulate(&c, t_end, h, events_only);
 
     ss_error err;
     ss_piecewise *pw = ss_piecewise_alloc(&c.p, c.rule, &err);

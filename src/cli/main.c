@@ -10,6 +10,9 @@ static const struct {
 } commands[] = {
     {"eig", cmd_eig, "slip-phase eigen-structure, eqs. (19)-(22)"},
     {"simulate", cmd_simulate, "trajectory and events from an initial state"},
+    {"poincare", cmd_poincare, "returns to the section theta_dot = 0 at stick onset"},
+    {"orbit", cmd_orbit, "the slip-stick limit cycle and its multipliers"},
+    {"continue", cmd_continue, "a branch of cycles in one parameter"},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])

@@ -1,0 +1,175 @@
+/* cmd_orbit.c: `stickslip orbit`: the slip-stick limit cycle (a fixed point
+ * of the return map), its period, stick duration, phase sequence and Floquet
+ * multipliers. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+
+enum { OPT_SKIP = OPT_FIRST_COMMAND_OPTION, OPT_GUESS, OPT_MULTIPLE };
+
+static const char help[] =
+    "usage: stickslip orbit [-s NAME=VALUE]... [--params FILE] [--ic ...]\n"
+    "         [--rule paper|static] [--skip N] [--guess P,AD,Q]\n"
+    "         [--multiple M] [--json]\n\n"
+    "The limit cycle as a fixed point of the return map at stick onset (P^M),\n"
+    "by Newton's method with the analytic Jacobian, started from the state\n"
+    "reached after N stick onsets (default 20) from the initial state, or\n"
+    "from the section state --guess (alpha - Omega_0 t, alpha_dot,\n"
+    "theta - Omega_0 t).  Prints the period, the stick duration, the phase\n"
+    "sequence, max theta_dot, the Floquet multipliers (eigenvalues of the\n"
+    "section map's Jacobian; the trivial one, exactly 0 because releases lie\n"
+    "on |u| = W S_f, is marked) and stability.\n\nOptions:\n"
+    "      --skip N           transient stick onsets before Newton (20)\n"
+    "      --guess P,AD,Q     start Newton from this section state\n"
+    "      --multiple M       returns per cycle (default 1)\n";
+
+int cli_write_orbit(FILE *f, int json, const ss_orbit *o)
+{
+    char seq[256];
+    ss_return r = o->last;
+    r.nphases = o->nphases;
+    memcpy(r.seq, o->seq, sizeof r.seq);
+    ss_sequence_text(&r, seq, sizeof seq);
+    if (json) {
+        yajl_gen g = cli_json_open(f);
+        yajl_gen_map_open(g);
+        cli_json_key(g, "period");
+        cli_json_num(g, o->period);
+        cli_json_key(g, "stick_duration");
+        cli_json_num(g, o->stick_duration);
+        cli_json_key(g, "sequence");
+        yajl_gen_array_open(g);
+        for (int i = 0; i < o->nphases; i++)
+            cli_json_str(g, ss_phase_name(o->seq[i]));
+        yajl_gen_array_close(g);
+        cli_json_key(g, "max_theta_dot");
+        cli_json_num(g, o->max_theta_dot);
+        cli_json_key(g, "multipliers");
+        yajl_gen_array_open(g);
+        for (int i = 0; i < 3; i++) {
+            yajl_gen_map_open(g);
+            cli_json_key(g, "re");
+            cli_json_num(g, o->mult_re[i]);
+            cli_json_key(g, "im");
+            cli_json_num(g, o->mult_im[i]);
+            cli_json_key(g, "abs");
+            cli_json_num(g, hypot(o->mult_re[i], o->mult_im[i]));
+            cli_json_key(g, "trivial");
+            if (o->trivial[i])
+                cli_json_str(g, "stick");
+            else
+                yajl_gen_bool(g, 0);
+            yajl_gen_map_close(g);
+        }
+        yajl_gen_array_close(g);
+        cli_json_key(g, "stable");
+        yajl_gen_bool(g, o->stable);
+        cli_json_key(g, "returns");
+        yajl_gen_integer(g, o->m);
+        cli_json_key(g, "section_state");
+        yajl_gen_array_open(g);
+        for (int i = 0; i < 3; i++)
+            cli_json_num(g, o->x[i]);
+        yajl_gen_array_close(g);
+        cli_json_key(g, "newton_iterations");
+        yajl_gen_integer(g, o->iterations);
+        cli_json_key(g, "residual");
+        cli_json_num(g, o->residual);
+        yajl_gen_map_close(g);
+        cli_json_close(g);
+        fputc('\n', f);
+        return 0;
+    }
+    fprintf(f, "#period\tstick_duration\tmax_theta_dot\tstable\tsequence\t"
+               "alpha_dev\talpha_dot\ttheta_dev");
+    for (int i = 1; i <= 3; i++)
+        fprintf(f, "\tmult%d_re\tmult%d_im\tmult%d_trivial", i, i, i);
+    fputc('\n', f);
+    cli_tsv_num(f, o->period, 0);
+    cli_tsv_num(f, o->stick_duration, 0);
+    cli_tsv_num(f, o->max_theta_dot, 0);
+    fprintf(f, "%d\t%s\t", o->stable, seq);
+    for (int i = 0; i < 3; i++)
+        cli_tsv_num(f, o->x[i], 0);
+    for (int i = 0; i < 3; i++) {
+        cli_tsv_num(f, o->mult_re[i], 0);
+        cli_tsv_num(f, o->mult_im[i], 0);
+        fprintf(f, "%d%c", o->trivial[i], i == 2 ? '\n' : '\t');
+    }
+    return 0;
+}
+
+int cmd_orbit(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        CLI_COMMON_LONGOPTS,
+        {"skip", required_argument, NULL, OPT_SKIP},
+        {"guess", required_argument, NULL, OPT_GUESS},
+        {"multiple", required_argument, NULL, OPT_MULTIPLE},
+        {0, 0, 0, 0}};
+    cli_common c;
+    cli_common_init(&c, "orbit");
+    double skip = 20, mult = 1, guess[3];
+    int have_guess = 0, opt;
+    optind = 1;
+    opterr = 0;
+    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
+                              NULL)) != -1) {
+        if (opt == OPT_HELP) {
+            printf("%s%s", help, cli_common_help);
+            return 0;
+        }
+        int r = cli_common_option(&c, opt, optarg);
+        if (r == EXIT_USAGE)
+            return r;
+        if (r == 0)
+            continue;
+        switch (opt) {
+        case OPT_SKIP:
+            if (cli_parse_double(optarg, &skip) || skip < 0 || skip > 1e6
+                || skip != floor(skip))
+                return cli_usage_error(&c, "--skip '%s': expected a whole "
+                                          "number from 0 to 1e6", optarg);
+            break;
+        case OPT_MULTIPLE:
+            if (cli_parse_double(optarg, &mult) || mult < 1 || mult > 64
+                || mult != floor(mult))
+                return cli_usage_error(&c, "--multiple '%s': expected a "
+                                          "whole number from 1 to 64", optarg);
+            break;
+        case OPT_GUESS:
+            if (cli_parse_list(optarg, guess, 3))
+                return cli_usage_error(&c, "--guess '%s': expected three "
+                                          "finite numbers P,AD,Q", optarg);
+            have_guess = 1;
+            break;
+        default:
+            return cli_bad_option(&c, argv);
+        }
+    }
+    if (optind < argc)
+        return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    if (cli_common_finish(&c))
+        return EXIT_USAGE;
+    if (c.model == MODEL_SMOOTH)
+        return cli_smooth_orbit(&c);
+
+    ss_error err;
+    ss_piecewise *pw = ss_piecewise_alloc(&c.p, c.rule, &err);
+    if (!pw)
+        return cli_fail(&c, &err);
+    ss_orbit o;
+    int st = have_guess
+                 ? ss_orbit_newton(pw, guess, (int)mult, 1e4, &o, &err)
+                 : ss_orbit_from_attractor(pw, c.ic, (int)skip, (int)mult,
+                                           1e4, &o, &err);
+    ss_piecewise_free(pw);
+    if (st != SS_OK)
+        return cli_fail(&c, &err);
+    cli_out out;
+    if (cli_out_open(&out, &c))
+        return EXIT_USAGE;
+    cli_write_orbit(out.f, c.json, &o);
+    return cli_out_close(&out, 1) ? EXIT_FAIL : 0;
+}

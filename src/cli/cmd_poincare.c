@@ -1,0 +1,137 @@
+/* cmd_poincare.c: `stickslip poincare`: successive returns to the section
+ * theta_dot = 0 at stick onset, with the stick durations tau_n. */
+#include <math.h>
+#include <stdlib.h>
+#include "cli.h"
+
+enum { OPT_RETURNS = OPT_FIRST_COMMAND_OPTION };
+
+static const char help[] =
+    "usage: stickslip poincare [-s NAME=VALUE]... [--params FILE]\n"
+    "         [--ic A,AD,TH,THD] [--rule paper|static] [--returns N] [--json]\n\n"
+    "From the initial state, the first N (default 50) returns to the section\n"
+    "theta_dot = 0 at stick onset.  One row per return: n, its time t, the\n"
+    "duration tau of the stick that begins there, and the section state\n"
+    "(alpha - Omega_0 t, alpha_dot, theta - Omega_0 t).  Stops early, with a\n"
+    "note on stderr, when the motion settles into steady rotation.\n\n"
+    "Options:\n"
+    "      --returns N        number of returns (default 50)\n";
+
+int cmd_poincare(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        CLI_COMMON_LONGOPTS,
+        {"returns", required_argument, NULL, OPT_RETURNS},
+        {0, 0, 0, 0}};
+    cli_common c;
+    cli_common_init(&c, "poincare");
+    double nret = 50;
+    int opt;
+    optind = 1;
+    opterr = 0;
+    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
+                              NULL)) != -1) {
+        if (opt == OPT_HELP) {
+            printf("%s%s", help, cli_common_help);
+            return 0;
+        }
+        int r = cli_common_option(&c, opt, optarg);
+        if (r == EXIT_USAGE)
+            return r;
+        if (r == 0)
+            continue;
+        if (opt == OPT_RETURNS) {
+            if (cli_parse_double(optarg, &nret) || nret < 1 || nret > 1e7
+                || nret != floor(nret))
+                return cli_usage_error(&c, "--returns '%s': expected a whole "
+                                          "number from 1 to 1e7", optarg);
+        } else
+            return cli_bad_option(&c, argv);
+    }
+    if (optind < argc)
+        return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    if (cli_common_finish(&c))
+        return EXIT_USAGE;
+    if (c.model == MODEL_SMOOTH)
+        return cli_smooth_poincare(&c, (long)nret);
+
+    ss_error err;
+    ss_piecewise *pw = ss_piecewise_alloc(&c.p, c.rule, &err);
+    if (!pw)
+        return cli_fail(&c, &err);
+    cli_out o;
+    if (cli_out_open(&o, &c)) {
+        ss_piecewise_free(pw);
+        return EXIT_USAGE;
+    }
+    yajl_gen g = NULL;
+    if (c.json) {
+        g = cli_json_open(o.f);
+        yajl_gen_map_open(g);
+        cli_json_key(g, "returns");
+        yajl_gen_array_open(g);
+    } else
+        fprintf(o.f, "#n\tt\ttau\talpha_dev\talpha_dot\ttheta_dev\n");
+
+    /* first stick onset from the initial state */
+    int st = ss_piecewise_reset(pw, 0, c.ic, &err);
+    double xs[3] = {0, 0, 0}, t = 0;
+    const double horizon = 1e4;
+    while (st == SS_OK) {
+        ss_event ev;
+        st = ss_piecewise_find_event(pw, t + horizon, &ev, &err);
+        if (st != SS_OK)
+            break;
+        if (ev.to == SS_STICK && ev.from != SS_STICK) {
+            ss_section_from_state(&c.p, ev.t, ev.x, xs);
+            t = ev.t;
+            break;
+        }
+        t = ev.t;
+        st = ss_piecewise_apply(pw, &ev, &err);
+    }
+    long n = 0;
+    int settled = st == SS_NEVER || st == SS_HORIZON;
+    while (st == SS_OK && n < (long)nret) {
+        ss_return r;
+        st = ss_return_map(pw, xs, horizon, &r, NULL, &err);
+        if (st == SS_NEVER || st == SS_HORIZON) {
+            settled = 1;
+            break;
+        }
+        if (st != SS_OK)
+            break;
+        double row[6] = {(double)n, t, r.tau, xs[0], xs[1], xs[2]};
+        static const char *const keys[6] = {"n", "t", "tau", "alpha_dev",
+                                             "alpha_dot", "theta_dev"};
+        if (g) {
+            yajl_gen_map_open(g);
+            for (int i = 0; i < 6; i++) {
+                cli_json_key(g, keys[i]);
+                cli_json_num(g, row[i]);
+            }
+            yajl_gen_map_close(g);
+        } else
+            for (int i = 0; i < 6; i++)
+                cli_tsv_num(o.f, row[i], i == 5);
+        t += r.period;
+        for (int i = 0; i < 3; i++)
+            xs[i] = r.x[i];
+        n++;
+    }
+    if (settled) {
+        fprintf(stderr, "stickslip poincare: after %ld returns the motion "
+                        "reaches no further stick (steady rotation)\n", n);
+        st = SS_OK;
+    }
+    if (g) {
+        yajl_gen_array_close(g);
+        yajl_gen_map_close(g);
+        cli_json_close(g);
+        fputc('\n', o.f);
+    }
+    ss_piecewise_free(pw);
+    int rc = st == SS_OK ? 0 : cli_fail(&c, &err);
+    cli_out_close(&o, st == SS_OK);
+    return rc;
+}
