@@ -78,5 +78,26 @@ a=$($S simulate --events --t-end 20 --params "$tmp/p.par" | md5sum)
 b=$($S simulate --events --t-end 20 -s kappa_p=50 -s kappa_i=750 | md5sum)
 [ "$a" = "$b" ] && ok || ko "--params equals -s"
 
+# Cycles: poincare, orbit, continue (J_T = 500, kappa_p = 50, kappa_i = 750).
+G="-s J_T=500 -s kappa_p=50 -s kappa_i=750"
+$S poincare $G --returns 4 >"$tmp/pc" 2>/dev/null
+head -1 "$tmp/pc" | grep -q '^#n	t	tau	alpha_dev	alpha_dot	theta_dev$' && ok || ko "poincare header"
+[ "$(grep -vc '^#' "$tmp/pc")" = 4 ] && ok || ko "poincare rows"
+$S orbit $G --json >"$tmp/orb" 2>/dev/null
+grep -q '"period":10.55' "$tmp/orb" && grep -q '"stable":true' "$tmp/orb" && grep -q '"sequence":\["stick","slip+"\]' "$tmp/orb" && ok || ko "orbit json"
+grep -q '"multipliers":\[{"re":' "$tmp/orb" && ok || ko "orbit multipliers"
+$S continue $G --param beta_v --from 0 --to 300 >"$tmp/br" 2>"$tmp/br.err"
+head -1 "$tmp/br" | grep -q '^#beta_v	period	stick_duration	max_theta_dot	max_abs_multiplier	stable	label$' && ok || ko "continue header"
+tail -1 "$tmp/br" | grep -q 'grazing$' && ok || ko "branch ends in grazing"
+grep -q 'branch ends at 130.25' "$tmp/br.err" && ok || ko "end reported"
+$S continue $G --param beta_v --from 0 --to 300 --json 2>/dev/null | grep -q '"special":\[{"type":"grazing","param":130.25' && ok || ko "continue json"
+expect_status 2 $S continue $G --param nosuch --from 0 --to 1
+expect_status 2 $S continue $G --param beta_v --from 0
+expect_status 2 $S continue $G --param beta_v --from -5 --to 10
+expect_status 2 $S continue $G --param beta_v --from 0 --to 10 --branch equilibrium
+expect_status 2 $S orbit --guess 1,2
+expect_status 2 $S poincare --returns 0
+expect_status 1 $S orbit -s J_T=500
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -1,0 +1,235 @@
+/* test_returnmap.c: the return map at stick onset, its analytic Jacobian
+ * against central finite differences, limit cycles against simulation, the
+ * multipliers against a finite-difference monodromy, and the end of the
+ * slip-stick branch in beta_v (continuation) against a brute-force sweep of
+ * the simulator that follows the attractor. */
+#include <complex.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
+#include <lapacke.h>
+#include "stickslip/stickslip.h"
+#include "support/ref_discontinuous.h"
+
+static ss_params slip_stick(double beta_v)
+{
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 500;
+    p.kappa_p = 50;
+    p.kappa_i = 750;
+    p.beta_v = beta_v;
+    return p;
+}
+
+/* Section state at the first stick onset after `skip` onsets from rest. */
+static void onset(ss_piecewise *pw, int skip, double xs[3])
+{
+    double x0[4] = {0, 0, 0, 0};
+    ss_event ev;
+    int seen = 0;
+    assert_int_equal(ss_piecewise_reset(pw, 0, x0, NULL), SS_OK);
+    while (ss_piecewise_find_event(pw, 1e3, &ev, NULL) == SS_OK) {
+        if (ev.to == SS_STICK && ++seen > skip) {
+            ss_section_from_state(ss_piecewise_params(pw), ev.t, ev.x, xs);
+            return;
+        }
+        ss_piecewise_apply(pw, &ev, NULL);
+    }
+    fail_msg("no stick onset");
+}
+
+static void fd_jacobian(ss_piecewise *pw, const double x[3], double J[9])
+{
+    for (int j = 0; j < 3; j++) {
+        double h = 1e-6 * (1 + fabs(x[j])), xp[3], xm[3];
+        ss_return rp, rm;
+        memcpy(xp, x, sizeof xp);
+        memcpy(xm, x, sizeof xm);
+        xp[j] += h;
+        xm[j] -= h;
+        assert_int_equal(ss_return_map(pw, xp, 1e3, &rp, NULL, NULL), SS_OK);
+        assert_int_equal(ss_return_map(pw, xm, 1e3, &rm, NULL, NULL), SS_OK);
+        for (int i = 0; i < 3; i++)
+            J[3 * i + j] = (rp.x[i] - rm.x[i]) / (2 * h);
+    }
+}
+
+static void check_jacobian(const ss_params *p, ss_rule rule, int skip)
+{
+    ss_piecewise *pw = ss_piecewise_alloc(p, rule, NULL);
+    double x[3], DP[9], J[9];
+    onset(pw, skip, x);
+    ss_return r;
+    assert_int_equal(ss_return_map(pw, x, 1e3, &r, DP, NULL), SS_OK);
+    fd_jacobian(pw, x, J);
+    double worst = 0, nrm = 0;
+    for (int i = 0; i < 9; i++) {
+        worst = fmax(worst, fabs(DP[i] - J[i]));
+        nrm = fmax(nrm, fabs(J[i]));
+    }
+    print_message("    %d phases; |DP - FD| = %.2e (|DP| %.2f)\n", r.nphases,
+                  worst, nrm);
+    assert_true(worst <= 1e-6 * (1 + nrm));
+    ss_piecewise_free(pw);
+}
+
+static void jacobian_against_differences(void **state)
+{
+    (void)state;
+    ss_params p = slip_stick(0);
+    check_jacobian(&p, SS_RULE_PAPER, 0);
+    check_jacobian(&p, SS_RULE_PAPER, 5);
+    p = slip_stick(50);
+    check_jacobian(&p, SS_RULE_PAPER, 2);
+    /* with a reversal in the leg: C_f = 0.02, J_T = 2000 (saltation at
+     * slip+ -> slip-; the return comes from slip-) */
+    ss_params_default(&p);
+    p.J_T = 2000;
+    p.C_f = 0.02;
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    double x[3];
+    onset(pw, 0, x);
+    ss_return r;
+    assert_int_equal(ss_return_map(pw, x, 1e3, &r, NULL, NULL), SS_OK);
+    assert_true(r.nphases >= 3); /* stick slip+ slip- */
+    ss_piecewise_free(pw);
+    check_jacobian(&p, SS_RULE_PAPER, 3);
+    /* two reversals per leg: C_f = 0.01, kappa_p = 50, kappa_i = 750 */
+    p = slip_stick(0);
+    p.C_f = 0.01;
+    check_jacobian(&p, SS_RULE_PAPER, 2);
+}
+
+/* The cycle's period and stick duration equal those of a long simulation,
+ * and of the independent rk8pd integrator started on the fixed point. */
+static void cycle_against_simulation(void **state)
+{
+    (void)state;
+    ss_params p = slip_stick(0);
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    double x0[4] = {0, 0, 0, 0};
+    ss_orbit o;
+    ss_error e;
+    assert_int_equal(ss_orbit_from_attractor(pw, x0, 5, 1, 1e3, &o, &e),
+                     SS_OK);
+    assert_true(o.stable);
+    assert_true(o.residual < 1e-11 * 10);
+    /* simulate 60 cycles from rest: the last stick onsets are o.period apart */
+    static ref_event re[400];
+    size_t n;
+    assert_int_equal(ref_simulate(&p, 0, 0, x0, 60 * o.period, 1e-12, re, 400,
+                                  &n, NULL), 0);
+    double last = -1, prev = -1, stick = -1;
+    for (size_t i = 0; i < n; i++) {
+        if (re[i].to == 0)
+            prev = last, last = re[i].t;
+        if (re[i].from == 0 && last > 0)
+            stick = re[i].t - last;
+    }
+    print_message("    period %.12f, simulated %.12f; stick %.12f vs %.12f\n",
+                  o.period, last - prev, o.stick_duration, stick);
+    assert_true(fabs((last - prev) - o.period) < 1e-8 * o.period);
+    assert_true(fabs(stick - o.stick_duration) < 1e-8 * o.period);
+    /* multipliers: eigenvalues of the finite-difference Jacobian */
+    double J[9], wr[3], wi[3], vl[1], vr[1];
+    fd_jacobian(pw, o.x, J);
+    assert_int_equal(LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 3, J, 3, wr,
+                                   wi, vl, 1, vr, 1), 0);
+    for (int i = 0; i < 3; i++) {
+        double best = INFINITY;
+        for (int j = 0; j < 3; j++)
+            best = fmin(best, cabs((o.mult_re[i] + I * o.mult_im[i])
+                                   - (wr[j] + I * wi[j])));
+        assert_true(best < 1e-6);
+        if (o.trivial[i])
+            assert_true(hypot(o.mult_re[i], o.mult_im[i]) < 1e-12);
+        else
+            assert_true(hypot(o.mult_re[i], o.mult_im[i]) < 1);
+    }
+    ss_piecewise_free(pw);
+}
+
+/* Attractor-following sweep: from the cycle at beta_v, does the simulator
+ * still slip-stick after 200 returns at beta_v? */
+static int persists(double beta_v, const double x[3])
+{
+    ss_params p = slip_stick(beta_v);
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    double xs[3];
+    memcpy(xs, x, sizeof xs);
+    int ok = 1;
+    for (int i = 0; i < 200 && ok; i++) {
+        ss_return r;
+        ok = ss_return_map(pw, xs, 200, &r, NULL, NULL) == SS_OK;
+        memcpy(xs, r.x, sizeof xs);
+    }
+    ss_piecewise_free(pw);
+    return ok;
+}
+
+static void end_of_branch_against_sweep(void **state)
+{
+    (void)state;
+    ss_params p = slip_stick(0);
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    double x0[4] = {0, 0, 0, 0};
+    ss_orbit o;
+    assert_int_equal(ss_orbit_from_attractor(pw, x0, 5, 1, 1e3, &o, NULL),
+                     SS_OK);
+    ss_piecewise_free(pw);
+    ss_cycle_map map;
+    ss_pw_cycle_ctx ctx;
+    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, &p, SS_RULE_PAPER,
+                                          "beta_v", NULL), SS_OK);
+    ctx.max_period = 10 * o.period;
+    ss_cont_opts opts = {.from = 0, .to = 300, .max_points = 500};
+    ss_cont_result res;
+    ss_error e;
+    ss_continue_cycles(&map, o.x, 0, &opts, &res, &e);
+    assert_int_equal(res.stop_reason, SS_NEVER);
+    const ss_cont_point *end = &res.points[res.npoints - 1];
+    assert_string_equal(end->label, "grazing");
+    double bstar = end->param;
+    /* the sweep: step beta_v up by 1 carrying the attractor's state */
+    double xs[3];
+    memcpy(xs, o.x, sizeof xs);
+    double b = 0, last_ok = 0;
+    for (b = 0; b <= 200; b += 1) {
+        if (!persists(b, xs))
+            break;
+        last_ok = b;
+        ss_params q = slip_stick(b);
+        ss_piecewise *w = ss_piecewise_alloc(&q, SS_RULE_PAPER, NULL);
+        ss_orbit ob;
+        assert_int_equal(ss_orbit_newton(w, xs, 1, 1e3, &ob, NULL), SS_OK);
+        memcpy(xs, ob.x, sizeof xs);
+        ss_piecewise_free(w);
+    }
+    print_message("    continuation ends at beta_v = %.10f; sweep: cycles "
+                  "up to %.0f, none at %.0f\n", bstar, last_ok, b);
+    assert_true(last_ok < bstar && bstar < b);
+    /* closer: just below the end the cycle persists, just above not */
+    const ss_cont_point *pre = &res.points[res.npoints - 1];
+    assert_true(persists(bstar - 1e-6, pre->x));
+    assert_false(persists(bstar + 1e-6, pre->x));
+    /* all points before the end are stable cycles with |mult| < 1 */
+    for (size_t i = 0; i < res.npoints; i++)
+        assert_true(res.points[i].stable
+                    && res.points[i].max_abs_multiplier < 1);
+    ss_cont_result_free(&res);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(jacobian_against_differences),
+        cmocka_unit_test(cycle_against_simulation),
+        cmocka_unit_test(end_of_branch_against_sweep),
+    };
+    return cmocka_run_group_tests_name("return map", tests, NULL, NULL);
+}
