@@ -39,7 +39,7 @@ STATIC := $(B)/libstickslip.a
 SHARED := $(B)/libstickslip.so.$(VERSION)
 CLI    := $(B)/stickslip
 
-.PHONY: all check check-cli figures report install clean bench
+.PHONY: all check check-cli figures report install clean bench fuzz
 .DELETE_ON_ERROR:
 
 all: $(STATIC) $(SHARED) $(CLI)
@@ -83,6 +83,10 @@ check: $(TEST_BIN) $(CLI)
 	exit $$fail
 
 bench: all
+
+# Fuzz targets (tests/fuzz/fuzz.mk) and benchmarks (bench rules) live beside
+# their sources.
+-include tests/fuzz/fuzz.mk
 
 # Figures and report: rules live beside the analyses and the report.
 ifneq ($(wildcard doc/doc.mk),)
