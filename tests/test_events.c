@@ -122,17 +122,19 @@ static void stick_matrix(const ss_params *p, double M[16])
     memcpy(M, m, sizeof m);
 }
 
-/* Start in stick such that u reaches max W S_f (1 - m) at t = 1 with u' = 0;
- * theta frozen at 0. */
+/* Start in stick such that u reaches max W S_f (1 - m) at t = TS with u' = 0;
+ * theta frozen at 0.  (TS = 0.5: going back further, GSL's expm error in
+ * the construction exceeds the grazing tolerance.) */
+#define TS 0.5
 static void stick_tangency_start(const ss_params *p, double m, double x0[4])
 {
     double M[16], z0[4];
     stick_matrix(p, M);
-    double zs[4] = {p->W * p->S_f * (1 - m) / p->k, 0, 1, 1};
-    expm_apply(4, M, -1.0, zs, z0);
+    double zs[4] = {p->W * p->S_f * (1 - m) / p->k, 0, TS, 1};
+    expm_apply(4, M, -TS, zs, z0);
     for (int i = 0; i < (m >= 0 ? 1000 : 900); i++) {
         double z[4];
-        expm_apply(4, M, i * 1e-3, z0, z);
+        expm_apply(4, M, i * 1e-3 * TS, z0, z);
         assert_true(fabs(p->k * z[0]) < p->W * p->S_f);
     }
     x0[0] = z0[0];
@@ -152,13 +154,15 @@ static void stick_grazing(void **state)
     assert_int_equal(ev.from, SS_STICK);
     assert_int_equal(ev.to, SS_SLIP_POS);
     assert_true(ev.grazing);
-    assert_true(fabs(ev.t - 1) < 1e-6);
-    stick_tangency_start(&p, 1e-6, x0); /* stays stuck past t = 1 */
+    assert_true(fabs(ev.t - TS) < 1e-6);
+    stick_tangency_start(&p, 1e-6, x0); /* stays stuck past TS */
     assert_int_equal(first_event(&p, x0, 10, &ev), SS_OK);
-    assert_true(ev.t > 1.1 && !ev.grazing);
+    assert_true(ev.t > TS + 0.1 && !ev.grazing);
     stick_tangency_start(&p, -1e-6, x0); /* releases just before */
     assert_int_equal(first_event(&p, x0, 10, &ev), SS_OK);
-    assert_true(ev.t < 1 && ev.t > 0.98 && !ev.grazing); /* 1 - sqrt(0.01/88) */
+    /* u peaks 0.01 N m above W S_f with u'' = k alpha'' = -702 N m/s^2:
+     * crossing sqrt(2 * 0.01 / 702) = 5.3e-3 s early */
+    assert_true(ev.t < TS && ev.t > TS - 0.02 && !ev.grazing);
 }
 
 /* Events piling up at one instant end with SS_ECASCADE, time and state. */

@@ -112,13 +112,15 @@ static void slip_stick_gains(void **state)
     against_reference(&p, SS_RULE_PAPER, rest, 60, 8);
 }
 
-/* C_f = 0.02: backward slip (reversal) under the paper's rule; the static
- * rule sticks instead (ERRATA item 7). */
+/* kappa_p = 50, kappa_i = 750, C_f = 0.02: backward slip (reversal) under
+ * the paper's rule; the static rule sticks instead (ERRATA item 7). */
 static void reversal_paper_and_static(void **state)
 {
     (void)state;
     ss_params p;
     ss_params_default(&p);
+    p.kappa_p = 50;
+    p.kappa_i = 750;
     p.C_f = 0.02;
     static run r;
     closed_form(&p, SS_RULE_PAPER, rest, 60, &r);
@@ -140,16 +142,18 @@ static void nonzero_initial_state(void **state)
     ss_params_default(&p);
     p.kappa_p = 50;
     p.kappa_i = 750;
-    double x0[4] = {1.5, 20, -0.5, 4};
-    against_reference(&p, SS_RULE_PAPER, x0, 50, 4);
+    double x0[4] = {1.5, 2, -0.5, 1};
+    against_reference(&p, SS_RULE_PAPER, x0, 50, 8);
     double x1[4] = {0.3, -2, 0.1, -6}; /* starts in slip- */
-    against_reference(&p, SS_RULE_PAPER, x1, 50, 4);
+    against_reference(&p, SS_RULE_PAPER, x1, 50, 8);
+    double xq[4] = {1.5, 20, -0.5, 4}; /* fast start: straight to steady */
+    against_reference(&p, SS_RULE_PAPER, xq, 50, 0);
     double x2[4] = {40, 5, 0, 0};      /* theta' = 0, |u| > W S_f: slips */
     ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
     assert_int_equal(ss_piecewise_reset(pw, 0, x2, NULL), SS_OK);
     assert_int_equal(ss_piecewise_phase(pw), SS_SLIP_POS);
     ss_piecewise_free(pw);
-    against_reference(&p, SS_RULE_PAPER, x2, 50, 4);
+    against_reference(&p, SS_RULE_PAPER, x2, 50, 6);
 }
 
 /* Both sides of the modal/expm switch and the double root itself. */

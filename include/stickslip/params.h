@@ -27,7 +27,7 @@ extern "C" {
 #endif
 
 /* Identified default for the top-drive inertia; see doc/J_T.md. */
-#define SS_DEFAULT_J_T 2000.0
+#define SS_DEFAULT_J_T 500.0
 
 typedef struct ss_params {
     double J_T, J_B, k, W, Omega_0, kappa_p, kappa_i, beta_v, C_f, S_f;
