@@ -133,6 +133,7 @@ $(eval $(call ss_analysis,errata,))
 $(eval $(call ss_analysis,jt,JT))
 $(eval $(call ss_analysis,friction,01 06 07 08))
 $(eval $(call ss_analysis,piecewise,02 03 04 05,$(friction_DIR)/linestyles.gp))
+$(eval $(call ss_analysis,cycles,RM BD))
 $(eval $(call ss_analysis,support,))
 
 figures: $(ANALYSIS_FIGURES)
