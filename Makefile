@@ -79,6 +79,7 @@ check: $(TEST_BIN) $(CLI)
 	@fail=0; for t in $(TEST_BIN); do \
 	    echo "== $$t"; $$t || fail=1; done; \
 	echo "== tests/cli.sh"; sh tests/cli.sh $(CLI) || fail=1; \
+	echo "== tests/shell.sh"; sh tests/shell.sh $(CLI) || fail=1; \
 	echo "== tests/install.sh"; SAN="$(SAN)" sh tests/install.sh $(B) || fail=1; \
 	exit $$fail
 

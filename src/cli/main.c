@@ -1,6 +1,7 @@
 /* main.c: the stickslip command: dispatch to sub-commands. */
 #include <stdio.h>
 #include <string.h>
+#include <unistd.h>
 #include "cli.h"
 
 static const struct {
@@ -13,6 +14,7 @@ static const struct {
     {"poincare", cmd_poincare, "returns to the section theta_dot = 0 at stick onset"},
     {"orbit", cmd_orbit, "the slip-stick limit cycle and its multipliers"},
     {"continue", cmd_continue, "a branch of cycles in one parameter"},
+    {"shell", cmd_shell, "an interactive continuation session, or a script on stdin"},
 };
 
 #define NCOMMANDS (sizeof commands / sizeof commands[0])
@@ -33,6 +35,8 @@ static void usage(FILE *f)
 int main(int argc, char **argv)
 {
     if (argc < 2) {
+        if (isatty(0) && isatty(1)) /* on a terminal: the shell */
+            return cmd_shell(argc, argv);
         usage(stderr);
         return EXIT_USAGE;
     }

@@ -1,0 +1,967 @@
+/* shell_cmds.c: the commands of `stickslip shell` (see shell.h).
+ *
+ * Every command takes the session and its words, prints its table on
+ * stdout and its messages on stderr, and returns 0 or 1 (failed).  A
+ * failing command leaves the session as it was.  The numerics are the
+ * library's, called exactly as the one-shot commands call them, so that a
+ * shell session and `stickslip continue ...` give the same numbers to the
+ * last digit. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "shell.h"
+
+const char *const sh_setting_names[] = {"max_points", "skip", "returns",
+                                        "t_end", "dt_out", NULL};
+const char *const sh_model_words[] = {"piecewise", "smooth", NULL};
+const char *const sh_rule_words[] = {"paper", "static", NULL};
+const char *const sh_plot_words[] = {"branch", "orbit", "trajectory",
+                                     "returnmap", NULL};
+
+/* The section map's search horizon, as in cmd_orbit.c and cmd_continue.c. */
+#define MAX_PERIOD 1e4
+
+void sh_session_init(sh_session *s)
+{
+    memset(s, 0, sizeof *s);
+    ss_params_default(&s->p);
+    s->rule = SS_RULE_PAPER;
+    s->model = MODEL_PIECEWISE;
+    s->max_points = 200;  /* as stickslip continue */
+    s->skip = 20;         /* as stickslip orbit and continue */
+    s->returns = 50;      /* as stickslip poincare */
+    s->t_end = 30;        /* as stickslip simulate */
+    s->dt_out = 0.01;
+}
+
+void sh_session_free(sh_session *s)
+{
+    for (size_t i = 0; i < s->nbranches; i++)
+        ss_cont_result_free(&s->branches[i].res);
+    free(s->branches);
+    free(s->labels);
+    for (size_t i = 0; i < s->nlog; i++)
+        free(s->log[i]);
+    free(s->log);
+    memset(s, 0, sizeof *s);
+}
+
+void sh_common(const sh_session *s, cli_common *c, const char *cmd)
+{
+    cli_common_init(c, cmd);
+    c->p = s->p;
+    memcpy(c->ic, s->ic, sizeof c->ic);
+    c->rule = s->rule;
+    c->model = s->model;
+}
+
+int sh_parse_int(const char *text, long lo, long hi, long *v)
+{
+    double d;
+    if (cli_parse_double(text, &d) || d < (double)lo || d > (double)hi
+        || d != floor(d))
+        return -1;
+    *v = (long)d;
+    return 0;
+}
+
+const sh_label *sh_find_label(const sh_session *s, long lab)
+{
+    for (size_t i = 0; i < s->nlabels; i++)
+        if (s->labels[i].lab == lab)
+            return &s->labels[i];
+    return NULL;
+}
+
+static int check_params(sh_session *s, const ss_params *p)
+{
+    ss_error err;
+    if (ss_params_check(p, &err) != SS_OK)
+        return sh_fail(s, &err);
+    return 0;
+}
+
+/* The CLI's smooth entry points install their own SIGINT handling and
+ * restore the default when done: take SIGINT back. */
+static int after_cli(int rc)
+{
+    sh_sigint_install();
+    return rc;
+}
+
+/* ---- set, show, model, rule, ic, params -------------------------------- */
+
+static int is_setting(const char *name)
+{
+    for (int i = 0; sh_setting_names[i]; i++)
+        if (strcmp(name, sh_setting_names[i]) == 0)
+            return 1;
+    return 0;
+}
+
+static int set_setting(sh_session *s, const char *name, const char *text)
+{
+    long n;
+    double v;
+    if (strcmp(name, "max_points") == 0) {
+        if (sh_parse_int(text, 1, 1000000, &n))
+            return sh_error(s, "max_points '%s': expected a whole number "
+                               "from 1 to 1e6", text);
+        s->max_points = (int)n;
+    } else if (strcmp(name, "skip") == 0) {
+        if (sh_parse_int(text, 0, 1000000, &n))
+            return sh_error(s, "skip '%s': expected a whole number from 0 "
+                               "to 1e6", text);
+        s->skip = (int)n;
+    } else if (strcmp(name, "returns") == 0) {
+        if (sh_parse_int(text, 1, 10000000, &n))
+            return sh_error(s, "returns '%s': expected a whole number from "
+                               "1 to 1e7", text);
+        s->returns = (int)n;
+    } else if (strcmp(name, "t_end") == 0) {
+        if (cli_parse_double(text, &v) || !(v >= 0))
+            return sh_error(s, "t_end '%s': expected a non-negative number "
+                               "of seconds", text);
+        s->t_end = v;
+    } else {
+        if (cli_parse_double(text, &v) || !(v > 0))
+            return sh_error(s, "dt_out '%s': expected a positive number of "
+                               "seconds", text);
+        s->dt_out = v;
+    }
+    return 0;
+}
+
+static int do_set(sh_session *s, int argc, char **argv)
+{
+    char buf[256];
+    const char *name, *value;
+    if (argc == 2 && strchr(argv[1], '=') && strlen(argv[1]) < sizeof buf) {
+        strcpy(buf, argv[1]);
+        char *eq = strchr(buf, '=');
+        *eq = '\0';
+        name = buf;
+        value = eq + 1;
+    } else if (argc == 3) {
+        name = argv[1];
+        value = argv[2];
+    } else
+        return sh_error(s, "usage: set NAME VALUE");
+    if (is_setting(name))
+        return set_setting(s, name, value);
+    if (ss_param_index(name) < 0)
+        return sh_error(s, "unknown name '%s' (parameters: J_T J_B k W "
+                           "Omega_0 kappa_p kappa_i beta_v C_f S_f beta A B; "
+                           "settings: max_points skip returns t_end dt_out)",
+                        name);
+    ss_error err;
+    if (ss_params_set_text(&s->p, name, value, &err) != SS_OK)
+        return sh_fail(s, &err);
+    return 0;
+}
+
+static int show_one(const sh_session *s, const char *name)
+{
+    if (ss_param_index(name) >= 0) {
+        double v;
+        ss_params_get(&s->p, name, &v, NULL);
+        printf("%s\t%.17g\n", name, v);
+    } else if (strcmp(name, "max_points") == 0)
+        printf("%s\t%d\n", name, s->max_points);
+    else if (strcmp(name, "skip") == 0)
+        printf("%s\t%d\n", name, s->skip);
+    else if (strcmp(name, "returns") == 0)
+        printf("%s\t%d\n", name, s->returns);
+    else if (strcmp(name, "t_end") == 0)
+        printf("%s\t%.17g\n", name, s->t_end);
+    else if (strcmp(name, "dt_out") == 0)
+        printf("%s\t%.17g\n", name, s->dt_out);
+    else if (strcmp(name, "model") == 0)
+        printf("model\t%s\n", s->model == MODEL_SMOOTH ? "smooth"
+                                                       : "piecewise");
+    else if (strcmp(name, "rule") == 0)
+        printf("rule\t%s\n", ss_rule_name(s->rule));
+    else if (strcmp(name, "ic") == 0)
+        printf("ic\t%.17g,%.17g,%.17g,%.17g\n", s->ic[0], s->ic[1], s->ic[2],
+               s->ic[3]);
+    else
+        return -1;
+    return 0;
+}
+
+static int do_show(sh_session *s, int argc, char **argv)
+{
+    for (int i = 1; i < argc; i++)
+        if (ss_param_index(argv[i]) < 0 && !is_setting(argv[i])
+            && strcmp(argv[i], "model") && strcmp(argv[i], "rule")
+            && strcmp(argv[i], "ic"))
+            return sh_error(s, "unknown name '%s' (show lists them all)",
+                            argv[i]);
+    printf("#name\tvalue\n");
+    if (argc > 1) {
+        for (int i = 1; i < argc; i++)
+            show_one(s, argv[i]);
+        return 0;
+    }
+    for (int i = 0; i < SS_NPARAMS; i++)
+        show_one(s, ss_param_name(i));
+    show_one(s, "model");
+    show_one(s, "rule");
+    show_one(s, "ic");
+    for (int i = 0; sh_setting_names[i]; i++)
+        show_one(s, sh_setting_names[i]);
+    return 0;
+}
+
+static int do_model(sh_session *s, int argc, char **argv)
+{
+    if (argc != 2)
+        return sh_error(s, "usage: model piecewise|smooth");
+    if (strcmp(argv[1], "piecewise") == 0)
+        s->model = MODEL_PIECEWISE;
+    else if (strcmp(argv[1], "smooth") == 0)
+        s->model = MODEL_SMOOTH;
+    else
+        return sh_error(s, "'%s': expected piecewise or smooth", argv[1]);
+    return 0;
+}
+
+static int do_rule(sh_session *s, int argc, char **argv)
+{
+    ss_rule r;
+    if (argc != 2)
+        return sh_error(s, "usage: rule paper|static");
+    if (ss_rule_parse(argv[1], &r) != SS_OK)
+        return sh_error(s, "'%s': expected paper or static", argv[1]);
+    s->rule = r;
+    return 0;
+}
+
+static int do_ic(sh_session *s, int argc, char **argv)
+{
+    double v[4];
+    int ok = 0;
+    if (argc == 2)
+        ok = cli_parse_list(argv[1], v, 4) == 0;
+    else if (argc == 5) {
+        ok = 1;
+        for (int i = 0; i < 4; i++) {
+            char buf[128];
+            size_t n = strlen(argv[i + 1]);
+            if (n >= sizeof buf) {
+                ok = 0;
+                break;
+            }
+            strcpy(buf, argv[i + 1]);
+            if (n && buf[n - 1] == ',') /* "ic 1, 2, 3, 4" */
+                buf[n - 1] = '\0';
+            ok &= cli_parse_double(buf, &v[i]) == 0;
+        }
+    }
+    if (!ok)
+        return sh_error(s, "expected four finite numbers alpha alpha_dot "
+                           "theta theta_dot (or a comma list)");
+    memcpy(s->ic, v, sizeof v);
+    return 0;
+}
+
+static int do_params(sh_session *s, int argc, char **argv)
+{
+    ss_error err;
+    if (argc != 2)
+        return sh_error(s, "usage: params FILE");
+    ss_params before = s->p;
+    if (ss_params_read_file(&s->p, argv[1], &err) != SS_OK)
+        return sh_fail(s, &err);
+    /* The file may change before a replay: log the values it set. */
+    size_t len = (size_t)snprintf(s->record, sizeof s->record,
+                                  "# params %s", argv[1]);
+    for (int i = 0; i < SS_NPARAMS && len < sizeof s->record; i++) {
+        double a, b;
+        ss_params_get(&before, ss_param_name(i), &a, NULL);
+        ss_params_get(&s->p, ss_param_name(i), &b, NULL);
+        if (memcmp(&a, &b, sizeof a) != 0)
+            len += (size_t)snprintf(s->record + len, sizeof s->record - len,
+                                    "\nset %s %.17g", ss_param_name(i), b);
+    }
+    return 0;
+}
+
+/* ---- simulate, eig, orbit ---------------------------------------------- */
+
+typedef struct sim_ctx {
+    unsigned long events;
+} sim_ctx;
+
+static int sim_phase(const ss_piecewise *pw, const ss_event *ev,
+                     double t_stop, void *vctx)
+{
+    sim_ctx *c = vctx;
+    (void)pw, (void)t_stop;
+    if (sh_interrupted)
+        return SS_EINTERRUPT;
+    if (ev) {
+        cli_tsv_num(stdout, ev->t, 0);
+        printf("%s\t%s\t", ss_phase_name(ev->from), ss_phase_name(ev->to));
+        cli_tsv_num(stdout, ev->u, 1);
+        c->events++;
+    }
+    return 0;
+}
+
+static int do_simulate(sh_session *s, int argc, char **argv)
+{
+    double t_end = s->t_end;
+    if (argc > 2)
+        return sh_error(s, "usage: simulate [T]");
+    if (argc == 2 && (cli_parse_double(argv[1], &t_end) || !(t_end >= 0)))
+        return sh_error(s, "T '%s': expected a non-negative number of "
+                           "seconds", argv[1]);
+    if (check_params(s, &s->p))
+        return 1;
+    if (s->model == MODEL_SMOOTH) {
+        cli_common c;
+        sh_common(s, &c, "simulate");
+        return after_cli(cli_smooth_simulate(&c, t_end, s->dt_out, 1)) ? 1
+                                                                       : 0;
+    }
+    ss_error err;
+    ss_piecewise *pw = ss_piecewise_alloc(&s->p, s->rule, &err);
+    if (!pw)
+        return sh_fail(s, &err);
+    if (ss_piecewise_reset(pw, 0.0, s->ic, &err) != SS_OK) {
+        ss_piecewise_free(pw);
+        return sh_fail(s, &err);
+    }
+    printf("#t\tfrom\tto\tu\n");
+    sim_ctx c = {0};
+    int st = ss_piecewise_run(pw, t_end, sim_phase, &c, &err);
+    if (st == SS_EINTERRUPT)
+        ss_error_set(&err, st, "interrupted at t = %.17g after %lu events",
+                     ss_piecewise_phase_start(pw), c.events);
+    else if (st != SS_OK && err.status != st)
+        ss_error_set(&err, st, "%s", ss_status_message(st));
+    double x[4];
+    if (st == SS_OK && ss_piecewise_state(pw, t_end, x) == SS_OK)
+        sh_note(s, "%lu events to t = %.17g; then %s, theta_dot = %.17g, "
+                   "u = %.17g", c.events, t_end,
+                ss_phase_name(ss_piecewise_phase(pw)), x[3],
+                ss_transmitted_torque(&s->p, x));
+    ss_piecewise_free(pw);
+    return st == SS_OK ? 0 : sh_fail(s, &err);
+}
+
+static int do_eig(sh_session *s, int argc, char **argv)
+{
+    (void)argv;
+    if (argc != 1)
+        return sh_error(s, "usage: eig");
+    if (check_params(s, &s->p))
+        return 1;
+    ss_slip_modes m;
+    ss_error err;
+    if (ss_slip_modes_compute(&s->p, &m, &err) != SS_OK)
+        return sh_fail(s, &err);
+    /* the columns of stickslip eig */
+    printf("#lambda_re\tlambda_im\tk0_alpha_re\tk0_alpha_im\tk0_theta_re\t"
+           "k0_theta_im\td_alpha\td_theta\te_alpha\te_theta\tcondition\n");
+    for (int r = 0; r < 4; r++) {
+        double row[11] = {m.lambda_re[r], m.lambda_im[r], m.k0_re[r][0],
+                          m.k0_im[r][0], m.k0_re[r][1], m.k0_im[r][1],
+                          m.d[0], m.d[1], m.e[0], m.e[1], m.condition};
+        for (int j = 0; j < 11; j++)
+            cli_tsv_num(stdout, row[j], j == 10);
+    }
+    return 0;
+}
+
+/* The parameters of labelled point lab: its branch's, with the continued
+ * parameter at the point's value. */
+static const ss_cont_point *label_point(const sh_session *s, const char *text,
+                                        const sh_branch **br, ss_params *p)
+{
+    long lab;
+    const sh_label *l = NULL;
+    if (sh_parse_int(text, 1, 1000000000, &lab) == 0)
+        l = sh_find_label(s, lab);
+    if (!l) {
+        sh_error(s, "no label '%s' (special lists them)", text);
+        return NULL;
+    }
+    *br = &s->branches[l->branch];
+    const ss_cont_point *pt = &(*br)->res.points[l->point];
+    *p = (*br)->base;
+    ss_params_set(p, (*br)->param, pt->param, NULL);
+    return pt;
+}
+
+int sh_orbit(sh_session *s, const char *label, ss_params *p, ss_rule *rule,
+             ss_orbit *o)
+{
+    const ss_cont_point *pt = NULL;
+    const sh_branch *br = NULL;
+    double max_period = MAX_PERIOD;
+    *p = s->p;
+    *rule = s->rule;
+    if (label) {
+        if (!(pt = label_point(s, label, &br, p)))
+            return 1;
+        *rule = br->rule;
+        max_period = br->max_period;
+    }
+    if (check_params(s, p))
+        return 1;
+    ss_error err;
+    ss_piecewise *pw = ss_piecewise_alloc(p, *rule, &err);
+    if (!pw)
+        return sh_fail(s, &err);
+    int st;
+    if (pt) { /* the cycle as the continuation converged it: no Newton,
+               * which need not converge at a grazing point */
+        double Px[3], DP[9];
+        memset(o, 0, sizeof *o);
+        st = ss_return_map_m(pw, pt->x, 1, max_period, o, Px, DP, &err);
+        if (st == SS_NEVER || st == SS_HORIZON)
+            st = ss_error_set(&err, SS_NEVER, "no stick onset follows the "
+                              "labelled point's section state");
+        if (st == SS_OK) {
+            memcpy(o->x, pt->x, sizeof o->x);
+            o->residual = sqrt((Px[0] - o->x[0]) * (Px[0] - o->x[0])
+                               + (Px[1] - o->x[1]) * (Px[1] - o->x[1])
+                               + (Px[2] - o->x[2]) * (Px[2] - o->x[2]));
+            st = ss_orbit_multipliers(DP, o, &err);
+        }
+    } else
+        st = ss_orbit_from_attractor(pw, s->ic, s->skip, 1, MAX_PERIOD, o,
+                                     &err);
+    ss_piecewise_free(pw);
+    return st == SS_OK ? 0 : sh_fail(s, &err);
+}
+
+static int do_orbit(sh_session *s, int argc, char **argv)
+{
+    if (argc > 2)
+        return sh_error(s, "usage: orbit [LABEL]");
+    if (argc == 1 && s->model == MODEL_SMOOTH) {
+        cli_common c;
+        if (check_params(s, &s->p))
+            return 1;
+        sh_common(s, &c, "orbit");
+        return after_cli(cli_smooth_orbit(&c)) ? 1 : 0;
+    }
+    ss_params p;
+    ss_rule rule;
+    ss_orbit o;
+    if (sh_orbit(s, argc == 2 ? argv[1] : NULL, &p, &rule, &o))
+        return 1;
+    cli_write_orbit(stdout, 0, &o);
+    return 0;
+}
+
+/* ---- continue, from, branches, special --------------------------------- */
+
+typedef struct progress {
+    const sh_session *s;
+    time_t start, last;
+    size_t count;
+} progress;
+
+static int on_point(const ss_cont_point *pt, void *ctx)
+{
+    progress *pr = ctx;
+    pr->count++;
+    if (!pr->s->interactive)
+        return 0;
+    time_t now = time(NULL);
+    if (now - pr->start >= 1 && now != pr->last) {
+        sh_note(pr->s, "%zu points, at %.9g (Ctrl-C stops, keeping them)",
+                pr->count, pt->param);
+        pr->last = now;
+    }
+    return 0;
+}
+
+static int add_label(sh_session *s, size_t branch, size_t point,
+                     const char *type)
+{
+    if (s->nlabels == s->capl) {
+        size_t cap = s->capl ? 2 * s->capl : 32;
+        sh_label *l = realloc(s->labels, cap * sizeof *l);
+        if (!l)
+            return -1;
+        s->labels = l;
+        s->capl = cap;
+    }
+    sh_label *l = &s->labels[s->nlabels];
+    l->lab = s->nlabels ? s->labels[s->nlabels - 1].lab + 1 : 1;
+    l->branch = branch;
+    l->point = point;
+    l->type = type;
+    s->nlabels++;
+    return 0;
+}
+
+static void special_header(void)
+{
+    printf("#label\tbranch\tpoint\ttype\tparameter\tvalue\tperiod\t"
+           "stick_duration\tmax_theta_dot\tmax_abs_multiplier\tstable\t"
+           "sequence\n");
+}
+
+static void special_row(const sh_session *s, const sh_label *l)
+{
+    const sh_branch *b = &s->branches[l->branch];
+    const ss_cont_point *p = &b->res.points[l->point];
+    printf("%d\t%d\t%zu\t%s\t%s\t", l->lab, b->id, l->point + 1, l->type,
+           b->param);
+    double v[5] = {p->param, p->period, p->stick_duration, p->max_theta_dot,
+                   p->max_abs_multiplier};
+    for (int i = 0; i < 5; i++)
+        cli_tsv_num(stdout, v[i], 0);
+    printf("%d\t%s\n", p->stable, p->sequence);
+}
+
+static const char *stop_text(const sh_branch *b, char *buf, size_t n)
+{
+    switch (b->stop_status) {
+    case SS_OK:
+        snprintf(buf, n, "left [%.17g, %.17g]", fmin(b->from, b->to),
+                 fmax(b->from, b->to));
+        break;
+    case SS_HORIZON:
+        snprintf(buf, n, "%d regular points computed (max_points)",
+                 b->max_points);
+        break;
+    default:
+        snprintf(buf, n, "%s: %s", ss_status_name(b->stop_status),
+                 b->stop_message);
+    }
+    return buf;
+}
+
+/* Run a piecewise continuation and keep its branch with labels: the start,
+ * every special point, and the last point ("end") unless special.  Fails
+ * only when no point was computed.  as_interrupted: the replay of a branch
+ * stopped by Ctrl-C after max_points regular points (save logs it so), which
+ * ends the same way. */
+static int run_branch(sh_session *s, const ss_cycle_map *map,
+                      const double *x0, const char *param, const ss_params *base,
+                      ss_rule rule, double max_period, double from, double to,
+                      int max_points, const char *origin, int as_interrupted,
+                      int *regular)
+{
+    if (s->nbranches == s->capb) {
+        size_t cap = s->capb ? 2 * s->capb : 8;
+        sh_branch *b = realloc(s->branches, cap * sizeof *b);
+        if (!b)
+            return sh_error(s, "out of memory");
+        s->branches = b;
+        s->capb = cap;
+    }
+    progress pr = {s, time(NULL), 0, 0};
+    ss_cont_opts opts = {.from = from, .to = to, .max_points = max_points,
+                         .stop = &sh_interrupted, .on_point = on_point,
+                         .cb_ctx = &pr};
+    ss_cont_result res;
+    ss_error err = {0, ""};
+    ss_continue_cycles(map, x0, from, &opts, &res, &err);
+    if (as_interrupted && res.stop_reason == SS_HORIZON) /* a replay */
+        res.stop_reason = ss_error_set(&err, SS_EINTERRUPT, "interrupted "
+                                       "after %zu points", res.npoints);
+    if (res.npoints == 0) {
+        ss_cont_result_free(&res);
+        return sh_fail(s, &err);
+    }
+    size_t bi = s->nbranches, nl = s->nlabels;
+    sh_branch *b = &s->branches[bi];
+    memset(b, 0, sizeof *b);
+    b->id = bi ? s->branches[bi - 1].id + 1 : 1;
+    snprintf(b->param, sizeof b->param, "%s", param);
+    b->base = *base;
+    b->rule = rule;
+    b->from = from;
+    b->to = to;
+    b->max_period = max_period;
+    b->max_points = max_points;
+    snprintf(b->origin, sizeof b->origin, "%s", origin);
+    b->res = res;
+    b->stop_status = res.stop_reason;
+    snprintf(b->stop_message, sizeof b->stop_message, "%s", err.message);
+    int bad = add_label(s, bi, 0, "start");
+    *regular = 0;
+    for (size_t i = 0; i < res.npoints; i++) {
+        if (!res.points[i].label)
+            ++*regular;
+        else if (i > 0 && !bad)
+            bad = add_label(s, bi, i, res.points[i].label);
+    }
+    if (!bad && res.npoints > 1 && !res.points[res.npoints - 1].label)
+        bad = add_label(s, bi, res.npoints - 1, "end");
+    if (bad) {
+        s->nlabels = nl;
+        ss_cont_result_free(&b->res);
+        return sh_error(s, "out of memory");
+    }
+    s->nbranches++;
+    special_header();
+    for (size_t i = nl; i < s->nlabels; i++)
+        special_row(s, &s->labels[i]);
+    char why[400];
+    const ss_cont_point *last = &res.points[res.npoints - 1];
+    sh_note(s, "branch %d: %zu points, %s from %.17g to %.17g; %s", b->id,
+            res.npoints, param, res.points[0].param, last->param,
+            stop_text(b, why, sizeof why));
+    return 0;
+}
+
+static int do_continue(sh_session *s, int argc, char **argv)
+{
+    if (argc < 4 || argc > 8)
+        return sh_error(s, "usage: continue NAME A B [N] (smooth model: "
+                           "[equilibrium] [hopf] after B)");
+    const char *name = argv[1];
+    double a, b;
+    long n = s->max_points;
+    int equilibrium = 0, hopf = 0, have_n = 0, as_interrupted = 0;
+    if (ss_param_index(name) < 0)
+        return sh_error(s, "'%s': unknown parameter", name);
+    if (cli_parse_double(argv[2], &a) || cli_parse_double(argv[3], &b))
+        return sh_error(s, "A and B: expected finite numbers");
+    if (a == b)
+        return sh_error(s, "A and B must differ");
+    for (int i = 4; i < argc; i++) {
+        if (strcmp(argv[i], "equilibrium") == 0)
+            equilibrium = 1;
+        else if (strcmp(argv[i], "hopf") == 0)
+            hopf = 1;
+        else if (strcmp(argv[i], "interrupted") == 0 && have_n)
+            as_interrupted = 1;
+        else if (!have_n && sh_parse_int(argv[i], 1, 1000000, &n) == 0)
+            have_n = 1;
+        else
+            return sh_error(s, "'%s': expected N (points, 1 to 1e6), "
+                               "equilibrium or hopf", argv[i]);
+    }
+    ss_params p = s->p;
+    ss_error err;
+    if (ss_params_set(&p, name, a, &err) != SS_OK)
+        return sh_fail(s, &err);
+    if (check_params(s, &p))
+        return 1;
+    if (s->model == MODEL_SMOOTH) {
+        cli_common c;
+        sh_common(s, &c, "continue");
+        c.p = p;
+        cli_continue_args ca = {.param = name, .from = a, .to = b,
+                                .equilibrium = equilibrium, .hopf = hopf,
+                                .max_points = (int)n, .skip = s->skip};
+        int rc = after_cli(cli_smooth_continue(&c, &ca));
+        if (rc == 130)
+            sh_note(s, "the smooth model's branches are printed, not kept: "
+                       "an interrupted one is not replayed exactly");
+        return rc && rc != 130 ? 1 : 0;
+    }
+    if (equilibrium || hopf)
+        return sh_error(s, "equilibrium and hopf need model smooth (the "
+                           "piecewise model's steady rotation is always "
+                           "stable)");
+    /* as cmd_continue.c: the attracting cycle at A, then the branch */
+    ss_piecewise *pw = ss_piecewise_alloc(&p, s->rule, &err);
+    if (!pw)
+        return sh_fail(s, &err);
+    ss_orbit o;
+    int st = ss_orbit_from_attractor(pw, s->ic, s->skip, 1, MAX_PERIOD, &o,
+                                     &err);
+    ss_piecewise_free(pw);
+    if (st != SS_OK)
+        return sh_fail(s, &err);
+    ss_cycle_map map;
+    ss_pw_cycle_ctx ctx;
+    if (ss_pw_cycle_map_init(&map, &ctx, &p, s->rule, name, &err) != SS_OK)
+        return sh_fail(s, &err);
+    ctx.max_period = 10 * o.period;
+    int regular;
+    if (run_branch(s, &map, o.x, name, &p, s->rule, ctx.max_period, a, b,
+                   (int)n, "continue", as_interrupted, &regular))
+        return 1;
+    if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
+        && !as_interrupted) {
+        /* the same branch, replayed: stop after as many regular points */
+        snprintf(s->record, sizeof s->record, "continue %s %s %s %d "
+                 "interrupted", name, argv[2], argv[3], regular);
+        sh_note(s, "interrupted: %d regular points kept (logged for save "
+                   "as: %s)", regular, s->record);
+    }
+    return 0;
+}
+
+static int do_from(sh_session *s, int argc, char **argv)
+{
+    if (argc < 2 || argc > 6)
+        return sh_error(s, "usage: from LABEL [NAME] [B] [N]");
+    const sh_branch *br;
+    ss_params p;
+    const ss_cont_point *pt = label_point(s, argv[1], &br, &p);
+    if (!pt)
+        return 1;
+    char name[sizeof br->param]; /* br moves when a branch is added */
+    snprintf(name, sizeof name, "%s", br->param);
+    double target = br->from, mu0 = pt->param;
+    int have_target = 0, as_interrupted = 0, i = 2;
+    long n = s->max_points;
+    if (i < argc && ss_param_index(argv[i]) >= 0)
+        snprintf(name, sizeof name, "%s", argv[i++]);
+    if (i < argc) {
+        if (cli_parse_double(argv[i], &target))
+            return sh_error(s, "'%s': expected the target value B of %s",
+                            argv[i], name);
+        have_target = 1;
+        i++;
+    }
+    if (i < argc && sh_parse_int(argv[i++], 1, 1000000, &n))
+        return sh_error(s, "'%s': expected N (points, 1 to 1e6)", argv[i - 1]);
+    if (i < argc && i == 5 && strcmp(argv[i], "interrupted") == 0)
+        as_interrupted = 1, i++;
+    if (i < argc)
+        return sh_error(s, "unexpected '%s'", argv[i]);
+    if (strcmp(name, br->param) != 0) {
+        ss_params_get(&p, name, &mu0, NULL);
+        if (!have_target)
+            return sh_error(s, "continuing %s from label %s: give the target "
+                               "value (from %s %s B)", name, argv[1],
+                            argv[1], name);
+    }
+    if (target == mu0)
+        return sh_error(s, "label %s is at %s = %.17g already: give another "
+                           "target (from %s [NAME] B)", argv[1], name, mu0,
+                        argv[1]);
+    if (check_params(s, &p))
+        return 1;
+    ss_cycle_map map;
+    ss_pw_cycle_ctx ctx;
+    ss_error err;
+    if (ss_pw_cycle_map_init(&map, &ctx, &p, br->rule, name, &err) != SS_OK)
+        return sh_fail(s, &err);
+    ctx.max_period = 10 * pt->period;
+    char origin[48];
+    snprintf(origin, sizeof origin, "from %s", argv[1]);
+    double x0[SS_CONT_NMAX];
+    memcpy(x0, pt->x, sizeof x0);
+    ss_params base = p;
+    ss_rule rule = br->rule;
+    int regular;
+    if (run_branch(s, &map, x0, name, &base, rule, ctx.max_period, mu0,
+                   target, (int)n, origin, as_interrupted, &regular))
+        return 1;
+    if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
+        && !as_interrupted) {
+        snprintf(s->record, sizeof s->record, "from %s %s %.17g %d "
+                 "interrupted", argv[1], name, target, regular);
+        sh_note(s, "interrupted: %d regular points kept (logged for save "
+                   "as: %s)", regular, s->record);
+    }
+    return 0;
+}
+
+static const sh_branch *find_branch(const sh_session *s, const char *text)
+{
+    long id;
+    if (sh_parse_int(text, 1, 1000000000, &id) == 0)
+        for (size_t i = 0; i < s->nbranches; i++)
+            if (s->branches[i].id == id)
+                return &s->branches[i];
+    sh_error(s, "no branch '%s' (branches lists them)", text);
+    return NULL;
+}
+
+static int do_branches(sh_session *s, int argc, char **argv)
+{
+    if (argc > 2)
+        return sh_error(s, "usage: branches [N]");
+    if (argc == 2) { /* one branch, in the columns of stickslip continue */
+        const sh_branch *b = find_branch(s, argv[1]);
+        if (!b)
+            return 1;
+        printf("#%s\tperiod\tstick_duration\tmax_theta_dot\t"
+               "max_abs_multiplier\tstable\tlabel\tx1\tx2\tx3\n", b->param);
+        for (size_t i = 0; i < b->res.npoints; i++) {
+            const ss_cont_point *p = &b->res.points[i];
+            double v[5] = {p->param, p->period, p->stick_duration,
+                           p->max_theta_dot, p->max_abs_multiplier};
+            for (int j = 0; j < 5; j++)
+                cli_tsv_num(stdout, v[j], 0);
+            printf("%d\t%s\t", p->stable, p->label ? p->label : "-");
+            for (int j = 0; j < 3; j++) /* the section state */
+                cli_tsv_num(stdout, p->x[j], j == 2);
+        }
+        return 0;
+    }
+    printf("#branch\tparameter\tpoints\tspecial\tstart\tend\tend_type\tstop\t"
+           "origin\n");
+    for (size_t i = 0; i < s->nbranches; i++) {
+        const sh_branch *b = &s->branches[i];
+        const ss_cont_point *last = &b->res.points[b->res.npoints - 1];
+        printf("%d\t%s\t%zu\t%zu\t", b->id, b->param, b->res.npoints,
+               b->res.nspecial);
+        cli_tsv_num(stdout, b->res.points[0].param, 0);
+        cli_tsv_num(stdout, last->param, 0);
+        printf("%s\t%s\t%s\n", last->label ? last->label : "end",
+               ss_status_name(b->stop_status), b->origin);
+    }
+    return 0;
+}
+
+static int do_special(sh_session *s, int argc, char **argv)
+{
+    const sh_branch *only = NULL;
+    if (argc > 2)
+        return sh_error(s, "usage: special [BRANCH]");
+    if (argc == 2 && !(only = find_branch(s, argv[1])))
+        return 1;
+    special_header();
+    for (size_t i = 0; i < s->nlabels; i++)
+        if (!only || &s->branches[s->labels[i].branch] == only)
+            special_row(s, &s->labels[i]);
+    return 0;
+}
+
+/* ---- save, load, help, quit -------------------------------------------- */
+
+static int do_save(sh_session *s, int argc, char **argv)
+{
+    s->norecord = 1;
+    if (argc != 2)
+        return sh_error(s, "usage: save FILE");
+    return sh_save(s, argv[1]);
+}
+
+static int do_load(sh_session *s, int argc, char **argv)
+{
+    if (argc != 2)
+        return sh_error(s, "usage: load FILE");
+    int rc = sh_run_file(s, argv[1]);
+    s->norecord = 1; /* its commands are logged one by one (after them:
+                      * they reset the flag) */
+    return rc;
+}
+
+static int do_quit(sh_session *s, int argc, char **argv)
+{
+    (void)argc, (void)argv;
+    s->norecord = 1;
+    s->quit = 1;
+    return 0;
+}
+
+static int do_help(sh_session *s, int argc, char **argv)
+{
+    if (argc > 2)
+        return sh_error(s, "usage: help [COMMAND]");
+    if (argc == 2) {
+        const sh_command *c = sh_find_command(argv[1]);
+        if (!c)
+            return sh_error(s, "no command '%s'", argv[1]);
+        printf("%s %s\n  %s\n%s", c->name, c->synopsis, c->summary, c->help);
+        return 0;
+    }
+    printf("Commands (help COMMAND for more; TAB completes):\n");
+    for (size_t i = 0; i < sh_ncommands; i++) {
+        char head[64];
+        snprintf(head, sizeof head, "%s %s", sh_commands[i].name,
+                 sh_commands[i].synopsis);
+        printf("  %-32s %s\n", head, sh_commands[i].summary);
+    }
+    printf("Lines: words separated by blanks, '...' or \"...\" quote, '#' "
+           "begins a comment.\n");
+    return 0;
+}
+
+const sh_command sh_commands[] = {
+    {"set", "NAME VALUE", "set a parameter or a setting",
+     "  Parameters: J_T J_B k W Omega_0 kappa_p kappa_i beta_v C_f S_f beta A"
+     " B\n  (SI units, Table 2 defaults).  Settings: max_points (200), skip"
+     " (20),\n  returns (50), t_end (30), dt_out (0.01).  Relations between"
+     " values\n  (S_f > C_f) are checked when a computation starts.  NAME=VALUE"
+     " works too.\n", do_set},
+    {"show", "[NAME]...", "the parameters, model, rule, ic and settings",
+     "  A table name/value; with names, only those.\n", do_show},
+    {"model", "piecewise|smooth", "the friction model of later commands",
+     "  smooth: simulate, orbit and continue call the smooth model's CLI"
+     " code\n  (its branches are printed, not kept).\n", do_model},
+    {"rule", "paper|static", "the stick rule at theta_dot = 0",
+     "  paper: stick iff |u| <= W C_f (eq. 13); static: |u| <= W S_f.\n",
+     do_rule},
+    {"ic", "A AD TH THD", "the initial state (alpha, alpha_dot, theta, "
+     "theta_dot)",
+     "  Four numbers, or one comma list A,AD,TH,THD.  Default 0,0,0,0.\n",
+     do_ic},
+    {"params", "FILE", "read NAME = VALUE lines ('#' comments)",
+     "  All or nothing, as --params.\n", do_params},
+    {"simulate", "[T]", "the events from the initial state up to T",
+     "  Table t from to u (as stickslip simulate --events), T default"
+     " t_end;\n  the final phase and state on stderr.\n", do_simulate},
+    {"eig", "", "the slip-phase eigen-structure, eqs. (19)-(22)",
+     "  The table of stickslip eig.\n", do_eig},
+    {"orbit", "[LABEL]", "the slip-stick cycle, its period and multipliers",
+     "  The attracting cycle from the initial state after `skip` stick"
+     " onsets\n  (Newton), or, with LABEL, the cycle at that labelled point"
+     " as the\n  continuation converged it.  The table of stickslip orbit.\n",
+     do_orbit},
+    {"continue", "NAME A B [N]", "a branch of cycles in NAME from A to B",
+     "  As stickslip continue --param NAME --from A --to B: the attracting"
+     " cycle\n  at NAME = A, followed through folds, at most N regular"
+     " points\n  (default max_points).  Prints the new labelled points; the"
+     " branch is\n  kept (branches, special, from, plot branch).  Ctrl-C stops"
+     " it, keeping\n  its points.  Smooth model: [equilibrium] [hopf] after"
+     " B.\n  (save logs a continuation stopped by Ctrl-C as `continue NAME A B"
+     " N\n  interrupted`: the same N regular points, reported as"
+     " interrupted.)\n", do_continue},
+    {"from", "LABEL [NAME] [B] [N]", "restart a continuation at a labelled "
+     "point",
+     "  Newton from the point's section state at its parameters, then a new"
+     " branch:\n  in the same parameter back toward its branch's start"
+     " value (from a\n  grazing or fold end: the opposite direction), or"
+     " toward B; or in\n  another parameter NAME toward B.\n", do_from},
+    {"branches", "[N]", "the branches computed, or branch N's points",
+     "  Without N: branch, parameter, points, special, start, end, end"
+     " type,\n  stop status, origin.  With N: its points in the columns of"
+     "\n  stickslip continue (x1 x2 x3: the cycle's section state).\n",
+     do_branches},
+    {"special", "[BRANCH]", "the labelled points of all branches",
+     "  Label (1, 2, ...; AUTO's LAB), branch, point, type (start, end,"
+     " fold,\n  period-doubling, torus, sequence-change, grazing), parameter,"
+     " value,\n  period, stick duration, max theta_dot, max |multiplier|,"
+     " stable,\n  phase sequence.\n", do_special},
+    {"plot", "WHAT [ARGS] [to FILE.pdf]", "plot with gnuplot",
+     "  branch [N] [period|stick_duration|max_theta_dot|max_abs_multiplier]\n"
+     "      the branches in the last branch's parameter (or branch N), with"
+     "\n      their labels; unstable parts dashed\n"
+     "  orbit [LABEL]      the cycle's phase portrait (theta - Omega_0 t,"
+     "\n                     theta_dot)\n"
+     "  trajectory [T]     alpha_dot and theta_dot from the initial state\n"
+     "  returnmap [N]      stick durations tau_{n+1} against tau_n\n"
+     "  A window when DISPLAY is set; otherwise `to FILE.pdf` is needed"
+     " (pdfcairo).\n", sh_cmd_plot},
+    {"save", "FILE", "write the session's commands as a script",
+     "  Every command that succeeded (load's commands one by one; an"
+     " interrupted\n  continuation with its point count), so that"
+     " `stickslip shell < FILE`\n  or `load FILE` replays the session"
+     " exactly.\n", do_save},
+    {"load", "FILE", "run the commands of a script",
+     "  Stops at the first failing command (unless --keep-going).\n",
+     do_load},
+    {"help", "[COMMAND]", "this list, or a command's help", "", do_help},
+    {"quit", "", "leave the shell (also exit, Ctrl-D)", "", do_quit},
+    {"exit", "", "leave the shell", "", do_quit},
+};
+
+const size_t sh_ncommands = sizeof sh_commands / sizeof sh_commands[0];
+
+const sh_command *sh_find_command(const char *name)
+{
+    for (size_t i = 0; i < sh_ncommands; i++)
+        if (strcmp(sh_commands[i].name, name) == 0)
+            return &sh_commands[i];
+    return NULL;
+}

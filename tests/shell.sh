@@ -1,0 +1,394 @@
+#!/bin/sh
+# tests/shell.sh: `stickslip shell` through a pipe and through a
+# pseudo-terminal (tests/shell/pty_drive.py, python3's pty module).
+# usage: sh tests/shell.sh [build/stickslip]; prints "shell: N passed, M
+# failed" and exits non-zero on failure.
+S=${1:-build/stickslip}
+case $S in /*) ;; *) S=$PWD/$S ;; esac
+here=$(cd "$(dirname "$0")" && pwd)
+if [ ! -x "$S" ]; then
+    echo "shell: no program $S"
+    echo "shell: 0 passed, 1 failed"
+    exit 1
+fi
+pass=0 fail=0
+tmp=$(mktemp -d)
+trap '[ -n "$KEEP" ] || rm -rf "$tmp"' EXIT
+ok() { pass=$((pass + 1)); }
+ko() { fail=$((fail + 1)); echo "FAIL: $*"; }
+tab=$(printf '\t')
+# No window, no user configuration, no user history.
+unset DISPLAY
+INPUTRC=/dev/null TERM=dumb STICKSLIP_HISTORY=$tmp/history
+export INPUTRC TERM STICKSLIP_HISTORY
+
+# sh_run NAME [OPTIONS]: run the shell on $tmp/NAME.in, stdout to
+# $tmp/NAME.out, stderr to $tmp/NAME.err, status in $rc.
+sh_run() {
+    name=$1; shift
+    "$S" shell "$@" <"$tmp/$name.in" >"$tmp/$name.out" 2>"$tmp/$name.err"
+    rc=$?
+}
+
+# ---- through a pipe -----------------------------------------------------
+
+# Tables on stdout, no prompt, nothing on stderr.
+printf 'show kappa_p\n# a comment\n\n  show   "J_B"  # trailing\n' >"$tmp/a.in"
+sh_run a
+[ "$rc" = 0 ] && ok || ko "pipe: status $rc"
+printf '#name\tvalue\nkappa_p\t750\n#name\tvalue\nJ_B\t446\n' >"$tmp/a.want"
+cmp -s "$tmp/a.out" "$tmp/a.want" && ok || ko "pipe: show table"
+[ -s "$tmp/a.err" ] && ko "pipe: stderr not empty" || ok
+grep -q 'stickslip>' "$tmp/a.out" && ko "pipe: prompt printed" || ok
+
+# set / show, NAME=VALUE, settings, ic forms, model and rule words.
+cat >"$tmp/b.in" <<'EOF'
+set kappa_p 50
+set kappa_i=750
+set max_points 7
+ic 1, 2, 3, 4
+rule static
+model smooth
+show kappa_p kappa_i max_points ic rule model
+ic 0.5,0,0,0
+model piecewise
+show ic model
+EOF
+sh_run b
+printf '#name\tvalue\nkappa_p\t50\nkappa_i\t750\nmax_points\t7\nic\t1,2,3,4\nrule\tstatic\nmodel\tsmooth\n#name\tvalue\nic\t0.5,0,0,0\nmodel\tpiecewise\n' >"$tmp/b.want"
+[ "$rc" = 0 ] && cmp -s "$tmp/b.out" "$tmp/b.want" && ok || ko "set/show/ic/rule/model"
+
+# A failing command stops a script with status 1; the message names the
+# line, the command and what went wrong.
+printf 'show k\nset nosuch 1\nshow kappa_p\n' >"$tmp/c.in"
+sh_run c
+[ "$rc" = 1 ] && ok || ko "failing command: status $rc != 1"
+[ "$(grep -c . "$tmp/c.out")" = 2 ] && ok || ko "failing command: stops there"
+grep -q '<stdin>:2: set: .*nosuch' "$tmp/c.err" && ok || ko "failing command: message"
+# --keep-going runs everything and still exits 1.
+sh_run c --keep-going
+[ "$rc" = 1 ] && ok || ko "--keep-going: status $rc != 1"
+grep -q "^kappa_p${tab}750$" "$tmp/c.out" && ok || ko "--keep-going: later commands run"
+printf 'show k\nshow W\n' >"$tmp/c2.in"
+sh_run c2 --keep-going
+[ "$rc" = 0 ] && ok || ko "--keep-going, all good: status $rc"
+
+# Bad values and unknown words carry the library's status name and
+# message; the session goes on (--keep-going) unchanged.
+cat >"$tmp/d.in" <<'EOF'
+frobnicate
+set kappa_p abc
+set J_B -5
+ic 1,2,3
+model magic
+continue nosuch 0 1
+from 99
+plot nothing to x.pdf
+show kappa_p J_B
+EOF
+sh_run d --keep-going
+[ "$rc" = 1 ] && ok || ko "bad input: status $rc"
+grep -q "unknown command 'frobnicate'" "$tmp/d.err" && ok || ko "unknown command message"
+grep -q "set: SS_EINVAL: parameter kappa_p = 'abc' is not a number" "$tmp/d.err" && ok || ko "bad number message"
+grep -q "set: SS_EINVAL: parameter J_B = -5 must be positive" "$tmp/d.err" && ok || ko "bad value message"
+[ "$(grep -c 'stickslip shell: <stdin>:' "$tmp/d.err")" -ge 8 ] && ok || ko "one message per bad command"
+printf '#name\tvalue\nkappa_p\t750\nJ_B\t446\n' >"$tmp/d.want"
+cmp -s "$tmp/d.out" "$tmp/d.want" && ok || ko "bad input leaves the state"
+# A computation that fails (no cycle: Newton / no stick onset) keeps the
+# session and says why, with the status name.
+printf 'set J_T 500\norbit\nshow J_T\n' >"$tmp/e.in"
+sh_run e --keep-going
+[ "$rc" = 1 ] && ok || ko "failing orbit: status $rc"
+grep -q 'orbit: SS_[A-Z]*: ' "$tmp/e.err" && ok || ko "failing orbit: status name"
+grep -q "^J_T${tab}500$" "$tmp/e.out" && ok || ko "failing orbit: session kept"
+# S_f > C_f is checked when a computation starts.
+printf 'set S_f 0.01\neig\n' >"$tmp/e2.in"
+sh_run e2
+[ "$rc" = 1 ] && grep -q 'eig: SS_EINVAL: static friction S_f' "$tmp/e2.err" && ok || ko "S_f <= C_f refused at eig"
+
+# The beta_v continuation: the same special points as stickslip continue
+# --json, to every printed digit (type, parameter value, period).
+G="-s J_T=500 -s kappa_p=50 -s kappa_i=750"
+# shellcheck disable=SC2086
+"$S" continue $G --param beta_v --from 0 --to 300 --json 2>/dev/null \
+    | grep -o '"special":\[.*\],"stop"' \
+    | grep -o '"type":"[a-z-]*","param":[^,]*,"period":[^,]*' \
+    | sed 's/"type":"\([a-z-]*\)","param":\([^,]*\),"period":\(.*\)/\1 \2 \3/' \
+    >"$tmp/f.want"
+cat >"$tmp/f.in" <<'EOF'
+set J_T 500
+set kappa_p 50
+set kappa_i 750
+continue beta_v 0 300
+special
+EOF
+sh_run f
+[ "$rc" = 0 ] && ok || ko "beta_v continuation: status $rc"
+awk -F'\t' '/^#label/ {n++; next}
+    n == 2 && $4 != "start" && $4 != "end" {print $4, $6, $7}' \
+    "$tmp/f.out" >"$tmp/f.got"
+[ -s "$tmp/f.want" ] && ok || ko "beta_v: the CLI gives special points"
+cmp -s "$tmp/f.got" "$tmp/f.want" && ok || { ko "beta_v special points differ from the CLI"; diff "$tmp/f.got" "$tmp/f.want"; }
+grep -q '^grazing 130\.25' "$tmp/f.got" && ok || ko "beta_v: grazing at 130.25"
+grep -q "branch 1: 49 points, beta_v from 0 to 130.2576831054954; SS_NEVER" "$tmp/f.err" && ok || ko "beta_v: branch end reported"
+# Labels 1, 2, ... with start and end; branches lists points and ends.
+awk -F'\t' '$1 ~ /^[0-9]+$/ {print $1, $4}' "$tmp/f.out" | tail -2 >"$tmp/f.lab"
+printf '1 start\n2 grazing\n' | cmp -s - "$tmp/f.lab" && ok || ko "labels 1 start, 2 grazing"
+printf 'branches\nbranches 1\n' >>"$tmp/f.in"
+sh_run f
+grep -q "^1${tab}beta_v${tab}49${tab}1${tab}0${tab}130.2576831054954${tab}grazing${tab}SS_NEVER${tab}continue$" "$tmp/f.out" && ok || ko "branches row"
+# (the columns the two have in common: param ... label)
+"$S" continue $G --param beta_v --from 0 --to 300 2>/dev/null | cut -f1-7 >"$tmp/f.cli"
+sed -n '/^#beta_v/,$p' "$tmp/f.out" | cut -f1-7 | cmp -s - "$tmp/f.cli" && ok || ko "branches 1 equals stickslip continue's table"
+
+# from LABEL: back from the grazing end (opposite direction), and in
+# another parameter; orbit at a label.
+cat >"$tmp/g.in" <<'EOF'
+set J_T 500
+set kappa_p 50
+set kappa_i 750
+continue beta_v 0 300
+from 2 beta_v 100
+from 1 kappa_p 100
+orbit 2
+branches
+EOF
+sh_run g
+[ "$rc" = 0 ] && ok || { ko "from: status $rc"; cat "$tmp/g.err"; }
+grep -q "^2${tab}beta_v${tab}[0-9]*${tab}0${tab}130.2576831054954${tab}1[0-9][0-9][.0-9]*${tab}end${tab}SS_OK${tab}from 2$" "$tmp/g.out" && ok || ko "from 2 beta_v 100: a branch back to 100"
+grep -q "^3${tab}kappa_p${tab}.*${tab}from 1$" "$tmp/g.out" && ok || ko "from 1 kappa_p: a branch in kappa_p"
+grep -q "^9.9376254723131652${tab}1.9992189798682889${tab}" "$tmp/g.out" && ok || ko "orbit 2: the grazing cycle"
+printf 'from 1\n' >"$tmp/g2.in"
+sh_run g2
+[ "$rc" = 1 ] && grep -q "from: no label '1'" "$tmp/g2.err" && ok || ko "from: no such label"
+
+# save writes a script that replays the session exactly (stdout
+# identical), through a pipe and through load; failed commands are left
+# out, load's commands are logged one by one.
+cat >"$tmp/h1.scr" <<'EOF'
+set J_T 500
+set kappa_p 50
+EOF
+cat >"$tmp/h.in" <<EOF
+load $tmp/h1.scr
+set kappa_i 750
+set nosuch 3
+eig
+simulate 25
+continue beta_v 0 300
+from 2 beta_v 50 10
+special
+branches
+show
+save $tmp/h.save
+EOF
+sh_run h --keep-going
+[ "$rc" = 1 ] && ok || ko "save session: status $rc (one command failed)"
+grep -q nosuch "$tmp/h.save" && ko "save: a failed command logged" || ok
+grep -q '^load' "$tmp/h.save" && ko "save: load logged instead of its commands" || ok
+grep -q '^set J_T 500$' "$tmp/h.save" && ok || ko "save: load's commands logged"
+"$S" shell <"$tmp/h.save" >"$tmp/h.replay" 2>"$tmp/h.replay.err"
+[ "$?" = 0 ] && ok || ko "replay: status"
+cmp -s "$tmp/h.out" "$tmp/h.replay" && ok || ko "replay through a pipe: output differs"
+printf 'load %s\n' "$tmp/h.save" >"$tmp/h2.in"
+sh_run h2
+cmp -s "$tmp/h.out" "$tmp/h2.out" && ok || ko "replay through load: output differs"
+printf 'save /nonexistent/dir/x\n' >"$tmp/h3.in"
+sh_run h3
+[ "$rc" = 1 ] && grep -q "SS_EIO: cannot write '/nonexistent/dir/x'" "$tmp/h3.err" && ok || ko "save to an unwritable place"
+printf 'load /nonexistent/x\n' >"$tmp/h4.in"
+sh_run h4
+[ "$rc" = 1 ] && ok || ko "load of a missing file"
+# Options give the initial state, and save starts with it.
+printf 'show kappa_p\nsave %s/h5.save\n' "$tmp" >"$tmp/h5.in"
+sh_run h5 -s kappa_p=50 --rule static
+grep -q "^kappa_p${tab}50$" "$tmp/h5.out" && grep -q '^set kappa_p 50$' "$tmp/h5.save" && grep -q '^rule static$' "$tmp/h5.save" && ok || ko "options and save"
+
+# SIGINT stops a running continuation, keeping its points; a script
+# stops with status 130.
+cat >"$tmp/i.in" <<'EOF'
+set J_T 500
+set kappa_p 50
+set kappa_i 750
+set max_points 1000000
+continue W 100000 1e12
+show W
+EOF
+"$S" shell <"$tmp/i.in" >"$tmp/i.out" 2>"$tmp/i.err" &
+pid=$!
+sleep 1
+kill -INT "$pid"
+wait "$pid"
+rc=$?
+[ "$rc" = 130 ] && ok || ko "SIGINT in a script: status $rc != 130"
+grep -q 'SS_EINTERRUPT' "$tmp/i.err" && grep -q 'regular points kept' "$tmp/i.err" && ok || ko "SIGINT: points kept"
+grep -q "${tab}end${tab}W${tab}" "$tmp/i.out" && ok || ko "SIGINT: the branch's end labelled"
+grep -q '^W' "$tmp/i.out" && ko "SIGINT: the script went on" || ok
+
+# plot: a PDF with pdfcairo; no DISPLAY and no file is an error.
+if command -v gnuplot >/dev/null 2>&1; then
+    cat >"$tmp/j.in" <<EOF
+set J_T 500
+set kappa_p 50
+set kappa_i 750
+continue beta_v 0 300
+plot branch to $tmp/x.pdf
+plot orbit 2 to $tmp/o.pdf
+plot trajectory 20 to $tmp/t.pdf
+plot returnmap 10 to $tmp/r.pdf
+EOF
+    sh_run j
+    [ "$rc" = 0 ] && ok || { ko "plot: status $rc"; cat "$tmp/j.err"; }
+    for f in x o t r; do
+        [ "$(head -c 4 "$tmp/$f.pdf" 2>/dev/null)" = "%PDF" ] && ok || ko "plot: $f.pdf is no PDF"
+    done
+    ls "$tmp" | grep -q '\.tmp\.' && ko "plot: temporary file left" || ok
+    printf 'plot trajectory\n' >"$tmp/j2.in"
+    sh_run j2
+    [ "$rc" = 1 ] && grep -q 'no DISPLAY' "$tmp/j2.err" && ok || ko "plot without DISPLAY or file"
+    printf 'plot branch to %s/y.pdf\n' "$tmp" >"$tmp/j3.in"
+    sh_run j3
+    [ "$rc" = 1 ] && [ ! -e "$tmp/y.pdf" ] && ok || ko "plot branch without branches"
+else
+    echo "SKIP: plot tests (no gnuplot)"
+fi
+
+# Usage of the command itself.
+"$S" shell --help >"$tmp/l.out" 2>&1 && grep -q '^usage: stickslip shell' "$tmp/l.out" && ok || ko "shell --help"
+"$S" shell script.txt </dev/null >"$tmp/l.out" 2>"$tmp/l.err"
+[ "$?" = 2 ] && [ ! -s "$tmp/l.out" ] && grep -q 'stickslip shell < script.txt' "$tmp/l.err" && ok || ko "shell FILE: usage error"
+"$S" </dev/null >"$tmp/l.out" 2>&1
+[ "$?" = 2 ] && grep -q '^usage: stickslip COMMAND' "$tmp/l.out" && ok || ko "stickslip alone, not on a terminal: usage"
+
+# Help and quit.
+printf 'help\nhelp continue\nquit\nshow k\n' >"$tmp/k.in"
+sh_run k
+[ "$rc" = 0 ] && ok || ko "help/quit: status $rc"
+grep -q '^  continue NAME A B' "$tmp/k.out" && grep -q '^continue NAME A B \[N\]' "$tmp/k.out" && ok || ko "help text"
+grep -q "^k${tab}" "$tmp/k.out" && ko "quit did not stop" || ok
+
+# ---- through a pseudo-terminal -----------------------------------------
+
+PY=$(command -v python3)
+if [ -z "$PY" ]; then
+    echo "SKIP: pseudo-terminal tests (no python3)"
+else
+    # pty STEPS NAME [ARGS...]: transcript in $tmp/NAME.tty (CR removed).
+    pty() {
+        steps=$1 name=$2; shift 2
+        "$PY" "$here/shell/pty_drive.py" "$steps" "$tmp/$name.raw" "$@"
+        rc=$?
+        tr -d '\r' <"$tmp/$name.raw" >"$tmp/$name.tty"
+    }
+    cat >"$tmp/p.steps" <<'EOF'
+expect stickslip> 
+send show kapp\t
+expect show kappa_
+send \t
+expect kappa_i +kappa_p
+send p\n
+expect kappa_p\t750
+expect stickslip> 
+send set nosuch 1\n
+expect unknown name 'nosuch'
+expect stickslip> 
+send show J_B\n
+expect J_B\t446
+expect stickslip> 
+send set kappa_p 5
+expect set kappa_p 5
+send \x03
+expect stickslip> 
+send show kappa_p\n
+expect kappa_p\t750
+expect stickslip> 
+send rule st\t
+expect rule static
+send \n
+expect stickslip> 
+send show ru\t\n
+expect rule\tstatic
+expect stickslip> 
+send quit\n
+eof
+EOF
+    rm -f "$STICKSLIP_HISTORY"
+    pty "$tmp/p.steps" p "$S" shell
+    [ "$rc" = 0 ] && ok || { ko "pty: status $rc"; cat "$tmp/p.tty"; }
+    grep -q '^stickslip> show kappa_$' "$tmp/p.tty" && ok || ko "pty: kapp TAB completes to kappa_"
+    grep -q 'kappa_i  *kappa_p' "$tmp/p.tty" && ok || ko "pty: TAB lists kappa_i kappa_p"
+    grep -q "^kappa_p${tab}750$" "$tmp/p.tty" && ok || ko "pty: completed command ran"
+    grep -q "^J_B${tab}446$" "$tmp/p.tty" && ok || ko "pty: session kept after a failing command"
+    grep -q '^stickslip> set kappa_p 5^C$' "$tmp/p.tty" && ok || ko "pty: Ctrl-C at the prompt"
+    grep -q "^kappa_p${tab}5$" "$tmp/p.tty" && ko "pty: Ctrl-C ran the line" || ok
+    grep -q "^rule${tab}static$" "$tmp/p.tty" && ok || ko "pty: rule and show words completed"
+    # history: the lines entered, not the one cleared by Ctrl-C
+    printf 'show kappa_p\nset nosuch 1\nshow J_B\nshow kappa_p\nrule static \nshow rule \nquit\n' | cmp -s - "$STICKSLIP_HISTORY" && ok || { ko "pty: history file"; cat "$STICKSLIP_HISTORY"; }
+
+    # history from the previous session: Up-arrow (ESC [ A) twice recalls
+    # "show rule " (a completed word ends in a space)
+    cat >"$tmp/q.steps" <<'EOF'
+expect stickslip> 
+send \x1b[A\x1b[A
+send \n
+expect rule\tpaper
+expect stickslip> 
+send \x04
+eof
+EOF
+    pty "$tmp/q.steps" q "$S" shell
+    [ "$rc" = 0 ] && ok || { ko "pty: history recall: status $rc"; cat "$tmp/q.tty"; }
+
+    # an unwritable history file is no failure; HOME's default location
+    cat >"$tmp/r.steps" <<'EOF'
+expect stickslip> 
+send show W\n
+expect W\t100000
+expect stickslip> 
+send \x04
+eof
+EOF
+    STICKSLIP_HISTORY=/nonexistent/dir/history pty "$tmp/r.steps" r "$S" shell
+    [ "$rc" = 0 ] && ok || ko "pty: unwritable history: status $rc"
+    mkdir "$tmp/home"
+    HOME=$tmp/home STICKSLIP_HISTORY= pty "$tmp/r.steps" r2 "$S" shell
+    [ "$rc" = 0 ] && grep -q '^show W$' "$tmp/home/.stickslip_history" && ok || ko "pty: ~/.stickslip_history"
+
+    # `stickslip` alone on a terminal opens the shell
+    pty "$tmp/r.steps" r3 "$S"
+    [ "$rc" = 0 ] && ok || ko "pty: stickslip alone opens the shell"
+
+    # Ctrl-C during a continuation: back at the prompt with its points;
+    # save then replays the same branch (stopped after as many points).
+    cat >"$tmp/s.steps" <<EOF
+expect stickslip> 
+send set J_T 500\n
+send set kappa_p 50\n
+send set kappa_i 750\n
+send set max_points 1000000\n
+send continue W 100000 1e12\n
+sleep 1.5
+send \x03
+expect interrupted: [0-9]+ regular points kept
+expect stickslip> 
+send special\n
+expect stickslip> 
+send branches\n
+expect SS_EINTERRUPT
+expect stickslip> 
+send save $tmp/s.save\n
+expect stickslip> 
+send quit\n
+eof
+EOF
+    pty "$tmp/s.steps" s "$S" shell
+    [ "$rc" = 0 ] && ok || { ko "pty: interrupted continuation: status $rc"; cat "$tmp/s.tty"; }
+    grep -q '^continue W 100000 1e12 [0-9][0-9]* interrupted$' "$tmp/s.save" && ok || ko "pty: interrupted continuation logged with its point count"
+    "$S" shell <"$tmp/s.save" >"$tmp/s.replay" 2>/dev/null
+    sed 's/\^C//g' "$tmp/s.tty" | grep -E '^(#|[0-9])' >"$tmp/s.tty.tab"
+    grep -E '^(#|[0-9])' "$tmp/s.replay" >"$tmp/s.replay.tab"
+    [ -s "$tmp/s.tty.tab" ] && cmp -s "$tmp/s.tty.tab" "$tmp/s.replay.tab" && ok || { ko "pty: replay of the interrupted branch differs"; diff "$tmp/s.tty.tab" "$tmp/s.replay.tab" | head; }
+fi
+
+echo "shell: $pass passed, $fail failed"
+[ "$fail" = 0 ]
