@@ -292,6 +292,13 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
         for (int i = 0; i < m; i++)
             Zp[i] = a.Z[i] + h * a.T[i];
         st = correct(&c, Zp, a.T, &b, &iters);
+        if (st == SS_EINVAL
+            && (c.sigma * Zp[n] < lo || c.sigma * Zp[n] > hi)) {
+            /* the parameter's own domain ends where the interval does
+             * (beta_v < 0, say): the branch has left [from, to] */
+            res->stop_reason = SS_OK;
+            return SS_OK;
+        }
         if (st == SS_NEVER || st == SS_EDOMAIN) {
             /* The map ceases to exist ahead.  If a cycle still exists at
              * the predicted mu (fixed-mu Newton from a), the prediction was
