@@ -20,6 +20,7 @@
 #include "piecewise.h"
 #include "friction.h"
 #include "returnmap.h"
+#include "smooth.h"
 #include "orbit.h"
 #include "continuation.h"
 

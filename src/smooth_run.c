@@ -1,0 +1,876 @@
+/* smooth_run.c: adaptive integration of the smooth model, eqs. (1)-(4) with
+ * (6), with GSL's evolve layer; samples on a time grid, events located by
+ * re-integration and Brent's method, work statistics.
+ *
+ * One accepted step [ta, tb] at a time:
+ *   1. gsl_odeiv2_evolve_apply advances the rotating-frame deviations y
+ *      (error per step atol + rtol |y_i|, GSL's y control);
+ *   2. with an event callback, the step is split at the extremum of
+ *      theta_dot if theta'' changes sign over it, and each level l of
+ *      theta_dot (0, +eps, -eps) is checked for a change of side on each
+ *      piece (or for a double crossing predicted by the cubic Hermite
+ *      interpolant); each crossing is bracketed and located by Brent's
+ *      method, the trial states coming from the polisher (below);
+ *   3. samples on the grid t0 + k dt_out inside (ta, tb] are computed by the
+ *      polisher, and samples and events go to the callbacks in time order.
+ * The polisher is a second GSL driver (unless chosen, rk8pd after an
+ * explicit stepper and rk4imp after an implicit one; tolerances 1/100 of the
+ * run's, relative tolerance at least 1e-14) that integrates from the latest
+ * known state at or before the requested time: the step start, or an
+ * earlier trial of the same step.
+ * The main integration never sees the polisher, so the trajectory does not
+ * depend on the sampling or on the events.
+ *
+ * Counting: the gsl_odeiv2_system's params point at a `counted` record that
+ * holds the model parameters and the counters to bump; the main driver and
+ * the polisher have one each.  No globals.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+#include "stickslip/smooth.h"
+
+/* ---- Counted callbacks for GSL ------------------------------------------- */
+
+typedef struct counted {
+    const ss_params *p;
+    unsigned long *rhs, *jac; /* counters to bump */
+    int nonfinite;            /* set when f or its Jacobian was not finite */
+} counted;
+
+static int finite4(const double v[4])
+{
+    return isfinite(v[0]) && isfinite(v[1]) && isfinite(v[2]) &&
+           isfinite(v[3]);
+}
+
+/* Non-finite values cannot recover by shrinking the step here (F is
+ * bounded, the rest linear), so they end the integration at once:
+ * GSL_EBADFUNC makes GSL return without retrying. */
+static int counted_f(double t, const double y[], double dydt[], void *vc)
+{
+    counted *c = vc;
+    (void)t;
+    ++*c->rhs;
+    if (!finite4(y) || ss_smooth_rotating_rhs(c->p, y, dydt) != SS_OK) {
+        c->nonfinite = 1;
+        return GSL_EBADFUNC;
+    }
+    return GSL_SUCCESS;
+}
+
+static int counted_j(double t, const double y[], double *dfdy, double dfdt[],
+                     void *vc)
+{
+    counted *c = vc;
+    (void)t;
+    ++*c->jac;
+    ss_smooth_rotating_jacobian(c->p, y, dfdy);
+    dfdt[0] = dfdt[1] = dfdt[2] = dfdt[3] = 0.0; /* autonomous */
+    for (int i = 0; i < 16; i++)
+        if (!isfinite(dfdy[i])) {
+            c->nonfinite = 1;
+            return GSL_EBADFUNC;
+        }
+    return GSL_SUCCESS;
+}
+
+/* ---- Options --------------------------------------------------------------- */
+
+void ss_smooth_options_default(ss_smooth_options *o)
+{
+    memset(o, 0, sizeof *o);
+    o->stepper = NULL;
+    o->rtol = 1e-8;
+    o->atol = 1e-8;
+    o->eps_stick = SS_SMOOTH_EPS_STICK_AUTO;
+    o->event_rtol = 1e-12;
+    o->polisher = NULL;
+    o->on_sample = NULL;
+    o->on_event = NULL;
+    o->ctx = NULL;
+    o->stop = NULL;
+}
+
+/* ---- The run's state ------------------------------------------------------- */
+
+#define NANCHOR 64           /* known states inside the current step */
+#define POLISH_MAX_STEPS 100000UL
+#define ROOT_MAX_ITER 200
+#define MAX_STEP_EVENTS 8    /* 3 levels, at most 2 crossings each */
+
+typedef struct anchor {
+    double t, y[4];
+} anchor;
+
+typedef struct run {
+    const ss_params *p;
+    const ss_smooth_options *o;
+    ss_smooth_stats *stats;
+    ss_error *err;
+    counted cmain, caux;
+    gsl_odeiv2_system smain, saux;
+    gsl_odeiv2_driver *dmain, *dpol;
+    gsl_root_fsolver *root;
+    double eps;
+    double levels[3];
+    int nlevels;
+    double t0, t_end;
+    /* current step */
+    double ta, tb, ya[4], yb[4], fa[4], fb[4];
+    anchor an[NANCHOR];
+    int nanchor, anchor_next;
+    /* sampling */
+    unsigned long k_next; /* next grid index */
+    int end_done;         /* sample at t_end delivered */
+    /* root search */
+    double level;
+    int search_status;
+} run;
+
+static double theta_dot(const run *r, const double y[4])
+{
+    return y[3] + r->p->Omega_0;
+}
+
+/* Side of a level: the classification's boundaries belong to the slip
+ * phases (|theta_dot| >= eps is slip), so for l >= 0 the level itself is on
+ * the upper side and for l < 0 on the lower side. */
+static int side(double v, double level)
+{
+    return level < 0 ? v > level : v >= level;
+}
+
+static ss_phase_kind classify_y(const run *r, const double y[4])
+{
+    double x[4] = {0.0, 0.0, 0.0, theta_dot(r, y)};
+    return ss_smooth_classify(x, r->eps);
+}
+
+static void anchors_reset(run *r)
+{
+    r->an[0].t = r->ta;
+    memcpy(r->an[0].y, r->ya, sizeof r->ya);
+    r->an[1].t = r->tb;
+    memcpy(r->an[1].y, r->yb, sizeof r->yb);
+    r->nanchor = 2;
+    r->anchor_next = 2;
+}
+
+static void anchor_add(run *r, double t, const double y[4])
+{
+    int i;
+    if (r->nanchor < NANCHOR) {
+        i = r->nanchor++;
+    } else { /* overwrite the oldest trial, keep the step's ends */
+        i = r->anchor_next;
+        r->anchor_next = r->anchor_next + 1 < NANCHOR ? r->anchor_next + 1 : 2;
+    }
+    r->an[i].t = t;
+    memcpy(r->an[i].y, y, 4 * sizeof y[0]);
+}
+
+/* Map a failed GSL call to a status and message; `what` names the part. */
+static int gsl_failure(run *r, int gst, const counted *c, const char *what,
+                       double t, double h)
+{
+    if (c->nonfinite || gst == GSL_EBADFUNC)
+        return ss_error_set(r->err, SS_ENUMERIC,
+                            "%s: non-finite right-hand side or Jacobian at "
+                            "t = %.17g (step %g)",
+                            what, t, h);
+    if (gst == GSL_EFAULT || gst == GSL_EINVAL || gst == GSL_ENOMEM)
+        return ss_error_set(r->err, SS_EGSL, "%s: GSL failed at t = %.17g: %s",
+                            what, t, gsl_strerror(gst));
+    /* GSL_FAILURE, or a stepper failure that halving could not cure: the
+     * step would no longer change t. */
+    return ss_error_set(r->err, SS_ESTEP,
+                        "%s: step size underflow at t = %.17g (step %g, "
+                        "tolerance not attainable; GSL: %s)",
+                        what, t, h, gsl_strerror(gst));
+}
+
+/* State at time t in [ta, tb] of the current step: from the latest anchor
+ * at or before t, re-integrated by the polisher. */
+static int polish_to(run *r, double t, double y[4])
+{
+    int best = -1;
+    for (int i = 0; i < r->nanchor; i++)
+        if (r->an[i].t <= t && (best < 0 || r->an[i].t > r->an[best].t))
+            best = i;
+    if (best < 0)
+        return ss_error_set(r->err, SS_EINVAL,
+                            "internal: no state known before t = %.17g", t);
+    double tt = r->an[best].t;
+    memcpy(y, r->an[best].y, 4 * sizeof y[0]);
+    if (tt == t)
+        return SS_OK;
+    gsl_odeiv2_driver *d = r->dpol;
+    int gst = gsl_odeiv2_driver_reset_hstart(d, t - tt);
+    if (gst != GSL_SUCCESS)
+        return gsl_failure(r, gst, &r->caux, "re-integration", tt, t - tt);
+    unsigned long n = 0;
+    while (tt < t) {
+        double t_prev = tt, y_prev[4];
+        memcpy(y_prev, y, sizeof y_prev);
+        gst = gsl_odeiv2_evolve_apply(d->e, d->c, d->s, &r->saux, &tt, t,
+                                      &d->h, y);
+        if (gst != GSL_SUCCESS || !finite4(y)) {
+            if (gst == GSL_SUCCESS)
+                r->caux.nonfinite = 1;
+            memcpy(y, y_prev, sizeof y_prev);
+            return gsl_failure(r, gst, &r->caux, "re-integration", t_prev,
+                               d->h);
+        }
+        if (++n > POLISH_MAX_STEPS)
+            return ss_error_set(r->err, SS_EMAXITER,
+                                "re-integration from t = %.17g to %.17g took "
+                                "more than %lu steps",
+                                r->an[best].t, t, POLISH_MAX_STEPS);
+    }
+    anchor_add(r, t, y);
+    return SS_OK;
+}
+
+/* ---- Events ---------------------------------------------------------------- */
+
+static double event_fn(double t, void *vr)
+{
+    run *r = vr;
+    double y[4];
+    r->stats->event_evals++;
+    int st = polish_to(r, t, y);
+    if (st != SS_OK) {
+        r->search_status = st;
+        return NAN; /* makes GSL's Brent return GSL_EBADFUNC */
+    }
+    return theta_dot(r, y) - r->level;
+}
+
+/* Brent's method (GSL) on fn over [tl, tr], whose ends have function
+ * values of opposite signs (or one zero), to a bracket [lo, hi] of width
+ * event_rtol * (step length + |t|). */
+static int bracket_root(run *r, gsl_function *fn, double tl, double tr,
+                        double *lo, double *hi)
+{
+    r->search_status = SS_OK;
+    int gst = gsl_root_fsolver_set(r->root, fn, tl, tr);
+    double epsabs = r->o->event_rtol * (r->tb - r->ta);
+    int iter = 0;
+    while (gst == GSL_SUCCESS) {
+        if (++iter > ROOT_MAX_ITER)
+            return ss_error_set(r->err, SS_EMAXITER,
+                                "root search in [%.17g, %.17g] did not "
+                                "converge in %d iterations",
+                                tl, tr, ROOT_MAX_ITER);
+        gst = gsl_root_fsolver_iterate(r->root);
+        r->stats->root_iters++;
+        if (gst != GSL_SUCCESS)
+            break;
+        gst = gsl_root_test_interval(gsl_root_fsolver_x_lower(r->root),
+                                     gsl_root_fsolver_x_upper(r->root),
+                                     epsabs, r->o->event_rtol);
+        if (gst == GSL_SUCCESS)
+            break;
+        if (gst == GSL_CONTINUE)
+            gst = GSL_SUCCESS;
+        else
+            break;
+    }
+    if (r->search_status != SS_OK)
+        return r->search_status;
+    if (gst != GSL_SUCCESS)
+        return ss_error_set(r->err, SS_EGSL,
+                            "root search in [%.17g, %.17g]: %s", tl, tr,
+                            gsl_strerror(gst));
+    *lo = gsl_root_fsolver_x_lower(r->root);
+    *hi = gsl_root_fsolver_x_upper(r->root);
+    return SS_OK;
+}
+
+/* theta'' at time t of the current step (for the extremum of theta'). */
+static double accel_fn(double t, void *vr)
+{
+    run *r = vr;
+    double y[4], f[4];
+    r->stats->event_evals++;
+    int st = polish_to(r, t, y);
+    if (st == SS_OK && counted_f(t, y, f, &r->caux) != GSL_SUCCESS)
+        st = gsl_failure(r, GSL_EBADFUNC, &r->caux, "acceleration", t, 0.0);
+    if (st != SS_OK) {
+        r->search_status = st;
+        return NAN;
+    }
+    return f[3];
+}
+
+static int anchor_state(const run *r, double t, double y[4])
+{
+    for (int i = 0; i < r->nanchor; i++)
+        if (r->an[i].t == t) {
+            memcpy(y, r->an[i].y, 4 * sizeof y[0]);
+            return 1;
+        }
+    return 0;
+}
+
+/* Locate the crossing of `level` in [tl, tr] (states known at both ends,
+ * on different sides) and fill *ev. */
+static int locate(run *r, double level, double tl, double tr,
+                  ss_smooth_event *ev)
+{
+    double yl[4], yr[4];
+    int st;
+    if (!anchor_state(r, tl, yl) && (st = polish_to(r, tl, yl)) != SS_OK)
+        return st;
+    if (!anchor_state(r, tr, yr) && (st = polish_to(r, tr, yr)) != SS_OK)
+        return st;
+    int sl = side(theta_dot(r, yl), level);
+
+    r->level = level;
+    gsl_function fn = {event_fn, r};
+    double lo, hi;
+    if ((st = bracket_root(r, &fn, tl, tr, &lo, &hi)) != SS_OK)
+        return st;
+
+    /* Report the bracket's end on the new side of the level; the phases
+     * are those of the two ends, just before and just after the crossing
+     * (not those of the piece's ends: another level may lie in between). */
+    double ylo[4], yhi[4], te = hi, *ye = yhi, *yo = ylo;
+    if ((st = polish_to(r, lo, ylo)) != SS_OK ||
+        (st = polish_to(r, hi, yhi)) != SS_OK)
+        return st;
+    if (side(theta_dot(r, ylo), level) != sl) { /* crossing at lo itself */
+        te = lo;
+        ye = ylo;
+        yo = lo == tl ? yl : ylo;
+    }
+    ev->t = te;
+    ev->kind = level == 0 ? SS_SMOOTH_REVERSAL : SS_SMOOTH_THRESHOLD;
+    ev->level = level;
+    ev->direction = sl ? -1 : 1;
+    ev->from = classify_y(r, side(theta_dot(r, yo), level) == sl ? yo : yl);
+    ev->to = classify_y(r, ye);
+    ss_smooth_from_rotating(r->p, te, ye, ev->x);
+    ev->u = r->p->k * (ev->x[0] - ev->x[2]) +
+            r->p->beta_v * (ev->x[1] - ev->x[3]); /* (4) */
+    return SS_OK;
+}
+
+static int aux_rhs(run *r, const double y[4], double f[4], double t)
+{
+    int gst = counted_f(t, y, f, &r->caux);
+    if (gst != GSL_SUCCESS)
+        return gsl_failure(r, gst, &r->caux, "acceleration", t, 0.0);
+    return SS_OK;
+}
+
+/* Interior extremum of the cubic Hermite interpolant of theta_dot on the
+ * step that lies on the other side of `level` than both ends: the time of
+ * the extremum, or NAN. */
+static double hermite_excursion(const run *r, double level, int s_end)
+{
+    double h = r->tb - r->ta;
+    double va = theta_dot(r, r->ya), vb = theta_dot(r, r->yb);
+    double ha = h * r->fa[3], hb = h * r->fb[3]; /* h theta'' */
+    /* H(s) = h00 va + h10 ha + h01 vb + h11 hb, s in [0, 1];
+     * H'(s) = a2 s^2 + a1 s + a0. */
+    double a2 = 6 * va + 3 * ha - 6 * vb + 3 * hb;
+    double a1 = -6 * va - 4 * ha + 6 * vb - 2 * hb;
+    double a0 = ha;
+    double roots[2];
+    int nr = 0;
+    double scale = fabs(a2) + fabs(a1) + fabs(a0);
+    if (scale == 0)
+        return NAN;
+    if (fabs(a2) <= 1e-12 * scale) {
+        if (a1 != 0)
+            roots[nr++] = -a0 / a1;
+    } else {
+        double disc = a1 * a1 - 4 * a2 * a0;
+        if (disc >= 0) {
+            double q = -0.5 * (a1 + copysign(sqrt(disc), a1));
+            roots[nr++] = q / a2;
+            if (q != 0)
+                roots[nr++] = a0 / q;
+        }
+    }
+    for (int i = 0; i < nr; i++) {
+        double s = roots[i];
+        if (!(s > 0 && s < 1))
+            continue;
+        double s2 = s * s, s3 = s2 * s;
+        double H = (2 * s3 - 3 * s2 + 1) * va + (s3 - 2 * s2 + s) * ha +
+                   (-2 * s3 + 3 * s2) * vb + (s3 - s2) * hb;
+        if (side(H, level) != s_end)
+            return r->ta + s * h;
+    }
+    return NAN;
+}
+
+static int cmp_event(const void *a, const void *b)
+{
+    double ta = ((const ss_smooth_event *)a)->t;
+    double tb = ((const ss_smooth_event *)b)->t;
+    return ta < tb ? -1 : ta > tb;
+}
+
+/* All crossings in the current step, sorted by time.
+ *
+ * When theta'' changes sign over the step, theta_dot has an extremum
+ * inside it: it is located (Brent on theta'') and splits the step into two
+ * pieces on which theta_dot is monotone if the extremum is the only one, so
+ * a level crossed twice (into backspin and out again, or a brief excursion
+ * across eps) is seen as a change of side on each piece.  Otherwise the
+ * step is one piece, and a double crossing through two extrema of theta'' is
+ * caught only when the Hermite interpolant predicts it. */
+static int find_events(run *r, ss_smooth_event *evs, int *nev)
+{
+    int n = 0, st, np = 1;
+    double tp[3] = {r->ta, r->tb, r->tb}, vp[3];
+    vp[0] = theta_dot(r, r->ya);
+    vp[1] = theta_dot(r, r->yb);
+    r->stats->event_evals++;
+    if ((r->fa[3] < 0 && r->fb[3] > 0) || (r->fa[3] > 0 && r->fb[3] < 0)) {
+        gsl_function fn = {accel_fn, r};
+        double lo, hi, ym[4];
+        if ((st = bracket_root(r, &fn, r->ta, r->tb, &lo, &hi)) != SS_OK)
+            return st;
+        double tm = 0.5 * (lo + hi);
+        if (tm > r->ta && tm < r->tb) {
+            if ((st = polish_to(r, tm, ym)) != SS_OK)
+                return st;
+            np = 2;
+            tp[1] = tm;
+            tp[2] = r->tb;
+            vp[2] = vp[1];
+            vp[1] = theta_dot(r, ym);
+        }
+    }
+    for (int i = 0; i < r->nlevels; i++) {
+        double l = r->levels[i];
+        int found = 0;
+        for (int k = 0; k < np; k++) {
+            if (side(vp[k], l) == side(vp[k + 1], l))
+                continue;
+            if ((st = locate(r, l, tp[k], tp[k + 1], &evs[n])) != SS_OK)
+                return st;
+            n++;
+            found = 1;
+        }
+        if (found || np == 2)
+            continue;
+        int sa = side(vp[0], l);
+        double te = hermite_excursion(r, l, sa);
+        if (isnan(te))
+            continue;
+        double ye[4];
+        r->stats->event_evals++;
+        if ((st = polish_to(r, te, ye)) != SS_OK)
+            return st;
+        if (side(theta_dot(r, ye), l) == sa)
+            continue; /* the interpolant was wrong: no crossing */
+        if ((st = locate(r, l, r->ta, te, &evs[n])) != SS_OK)
+            return st;
+        n++;
+        if ((st = locate(r, l, te, r->tb, &evs[n])) != SS_OK)
+            return st;
+        n++;
+    }
+    qsort(evs, (size_t)n, sizeof evs[0], cmp_event);
+    *nev = n;
+    return SS_OK;
+}
+
+/* ---- Samples and delivery ---------------------------------------------- */
+
+/* Time of the next sample due in (ta, tb], or NAN. */
+static double next_sample_time(const run *r)
+{
+    const ss_smooth_options *o = r->o;
+    if (!o->on_sample)
+        return NAN;
+    if (o->dt_out == 0)
+        return r->k_next == 0 ? r->tb : NAN; /* k_next: 0 = step end due */
+    double t = r->t0 + (double)r->k_next * o->dt_out;
+    if (fabs(t - r->t_end) <= 1e-9 * o->dt_out)
+        t = r->t_end;
+    if (t > r->t_end) {
+        if (r->end_done)
+            return NAN;
+        t = r->t_end;
+    }
+    return t <= r->tb ? t : NAN;
+}
+
+static void sample_taken(run *r, double t)
+{
+    if (r->o->dt_out == 0) {
+        r->k_next = 1;
+        return;
+    }
+    if (t == r->t_end)
+        r->end_done = 1;
+    r->k_next++;
+}
+
+typedef struct stop_point {
+    double t, x[4];
+} stop_point;
+
+/* Deliver the step's events and samples in time order (events first at
+ * equal times).  A callback's non-zero return is passed up. */
+static int deliver(run *r, ss_smooth_event *evs, int nev, ss_phase_kind *phase,
+                   stop_point *sp, int *by_callback)
+{
+    int ie = 0, st;
+    for (;;) {
+        double ts = next_sample_time(r);
+        double te = ie < nev ? evs[ie].t : NAN;
+        if (isnan(ts) && isnan(te))
+            return SS_OK;
+        if (!isnan(te) && (isnan(ts) || te <= ts)) {
+            ss_smooth_event *ev = &evs[ie++];
+            *phase = ev->to;
+            r->stats->events++;
+            st = r->o->on_event(ev, r->o->ctx);
+            if (st != 0) {
+                *by_callback = 1;
+                sp->t = ev->t;
+                memcpy(sp->x, ev->x, sizeof sp->x);
+                return st;
+            }
+            continue;
+        }
+        double y[4], x[4];
+        if (ts == r->tb)
+            memcpy(y, r->yb, sizeof y);
+        else if ((st = polish_to(r, ts, y)) != SS_OK)
+            return st;
+        ss_smooth_from_rotating(r->p, ts, y, x);
+        sample_taken(r, ts);
+        r->stats->samples++;
+        st = r->o->on_sample(ts, x, classify_y(r, y), r->o->ctx);
+        if (st != 0) {
+            *by_callback = 1;
+            sp->t = ts;
+            memcpy(sp->x, x, sizeof sp->x);
+            return st;
+        }
+    }
+}
+
+/* ---- Validation and set-up ------------------------------------------------- */
+
+static int check_inputs(const ss_params *p, double t0, const double x0[4],
+                        double t_end, const ss_smooth_options *o,
+                        ss_error *err)
+{
+    if (!p || !x0)
+        return ss_error_set(err, SS_EINVAL, "smooth run: NULL parameters "
+                                            "or initial state");
+    int st = ss_params_check(p, err);
+    if (st != SS_OK)
+        return st;
+    if (!finite4(x0))
+        return ss_error_set(err, SS_EINVAL,
+                            "smooth run: initial state is not finite");
+    if (!isfinite(t0) || !isfinite(t_end) || t_end < t0)
+        return ss_error_set(err, SS_EINVAL,
+                            "smooth run: need finite t0 <= t_end (t0 = %g, "
+                            "t_end = %g)",
+                            t0, t_end);
+    /* Below 1e-15 the error estimate is rounding noise: GSL then accepts
+     * steps whose estimate happens to round to zero, and the tolerance is
+     * silently not met, so refuse it. */
+    if (!(o->rtol == 0 || (o->rtol >= 1e-15 && o->rtol < 1)) ||
+        !(o->atol >= 0) || !isfinite(o->atol) ||
+        (o->rtol == 0 && o->atol == 0))
+        return ss_error_set(err, SS_EINVAL,
+                            "smooth run: tolerances rtol = %g, atol = %g: "
+                            "need rtol = 0 or 1e-15 <= rtol < 1, finite "
+                            "atol >= 0, not both zero",
+                            o->rtol, o->atol);
+    if (!(o->h0 >= 0) || !isfinite(o->h0) || !(o->hmin >= 0) ||
+        !isfinite(o->hmin) || !(o->hmax >= 0) || !isfinite(o->hmax))
+        return ss_error_set(err, SS_EINVAL,
+                            "smooth run: h0 = %g, hmin = %g, hmax = %g must "
+                            "be finite and non-negative",
+                            o->h0, o->hmin, o->hmax);
+    if (o->hmax > 0 && o->hmin > o->hmax)
+        return ss_error_set(err, SS_EINVAL,
+                            "smooth run: hmin = %g exceeds hmax = %g", o->hmin,
+                            o->hmax);
+    if (!(o->dt_out >= 0) || !isfinite(o->dt_out))
+        return ss_error_set(err, SS_EINVAL,
+                            "smooth run: dt_out = %g must be finite and "
+                            "non-negative",
+                            o->dt_out);
+    if (!(o->eps_stick == SS_SMOOTH_EPS_STICK_AUTO ||
+          (o->eps_stick >= 0 && isfinite(o->eps_stick))))
+        return ss_error_set(err, SS_EINVAL,
+                            "smooth run: eps_stick = %g must be >= 0 or "
+                            "SS_SMOOTH_EPS_STICK_AUTO",
+                            o->eps_stick);
+    if (!(o->event_rtol >= 1e-15 && o->event_rtol <= 1e-3))
+        return ss_error_set(err, SS_EINVAL,
+                            "smooth run: event_rtol = %g must lie in "
+                            "[1e-15, 1e-3]",
+                            o->event_rtol);
+    const char *names[2] = {o->stepper, o->polisher};
+    const char *what[2] = {"stepper", "polishing stepper"};
+    for (int i = 0; i < 2; i++)
+        if (names[i] && !ss_smooth_stepper_find(names[i]))
+            return ss_error_set(err, SS_EINVAL,
+                                "smooth run: unknown %s '%s' (known: rk2 rk4 "
+                                "rkf45 rkck rk8pd rk1imp rk2imp rk4imp bsimp "
+                                "msadams msbdf)",
+                                what[i], names[i]);
+    return SS_OK;
+}
+
+/* Starting step (Hairer, Norsett & Wanner, Solving ODEs I, sec. II.4):
+ * h0 = 0.01 |y| / |f| in the error norm, refined by the size of f' so that
+ * the local error of an order-q method is about the tolerance. */
+static int initial_step(run *r, const double y[4], int order, double *h)
+{
+    const ss_smooth_options *o = r->o;
+    double f0[4], f1[4], y1[4], d0 = 0, d1 = 0, d2 = 0;
+    int st = aux_rhs(r, y, f0, r->t0);
+    if (st != SS_OK)
+        return st;
+    for (int i = 0; i < 4; i++) {
+        double sc = o->atol + o->rtol * fabs(y[i]);
+        d0 += (y[i] / sc) * (y[i] / sc);
+        d1 += (f0[i] / sc) * (f0[i] / sc);
+    }
+    d0 = sqrt(d0 / 4);
+    d1 = sqrt(d1 / 4);
+    double ha = d0 < 1e-5 || d1 < 1e-5 ? 1e-6 : 0.01 * d0 / d1;
+    for (int i = 0; i < 4; i++)
+        y1[i] = y[i] + ha * f0[i];
+    if ((st = aux_rhs(r, y1, f1, r->t0 + ha)) != SS_OK)
+        return st;
+    for (int i = 0; i < 4; i++) {
+        double sc = o->atol + o->rtol * fabs(y[i]);
+        double e = (f1[i] - f0[i]) / sc;
+        d2 += e * e;
+    }
+    d2 = sqrt(d2 / 4) / ha;
+    double m = d1 > d2 ? d1 : d2;
+    double hb = m <= 1e-15 ? fmax(1e-6, ha * 1e-3)
+                           : pow(0.01 / m, 1.0 / (order + 1));
+    double hh = fmin(100 * ha, hb);
+    if (o->h0 > 0)
+        hh = o->h0;
+    if (o->hmax > 0 && hh > o->hmax)
+        hh = o->hmax;
+    if (hh > r->t_end - r->t0)
+        hh = r->t_end - r->t0;
+    *h = hh;
+    return SS_OK;
+}
+
+/* ---- The run --------------------------------------------------------------- */
+
+int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
+                  double t_end, const ss_smooth_options *opt,
+                  ss_smooth_result *result, ss_error *err)
+{
+    ss_smooth_options defaults;
+    ss_smooth_result res;
+    run r;
+    int st;
+    memset(&res, 0, sizeof res);
+    memset(&r, 0, sizeof r);
+    if (!opt) {
+        ss_smooth_options_default(&defaults);
+        opt = &defaults;
+    }
+    if ((st = check_inputs(p, t0, x0, t_end, opt, err)) != SS_OK) {
+        if (result)
+            *result = res;
+        return st;
+    }
+    gsl_error_handler_t *old_handler = gsl_set_error_handler_off();
+
+    r.p = p;
+    r.o = opt;
+    r.stats = &res.stats;
+    r.err = err;
+    r.t0 = t0;
+    r.t_end = t_end;
+    r.cmain = (counted){p, &res.stats.rhs_evals, &res.stats.jac_evals, 0};
+    r.caux = (counted){p, &res.stats.aux_rhs_evals, &res.stats.aux_jac_evals,
+                       0};
+    r.smain = (gsl_odeiv2_system){counted_f, counted_j, 4, &r.cmain};
+    r.saux = (gsl_odeiv2_system){counted_f, counted_j, 4, &r.caux};
+
+    /* Quasi-stick threshold. */
+    r.eps = opt->eps_stick;
+    if (r.eps == SS_SMOOTH_EPS_STICK_AUTO &&
+        ss_smooth_friction_peak(p, &r.eps, NULL, NULL) != SS_OK)
+        r.eps = SS_SMOOTH_EPS_STICK_FALLBACK;
+    if (r.eps > 0) {
+        r.levels[0] = r.eps;
+        r.levels[1] = 0.0;
+        r.levels[2] = -r.eps;
+        r.nlevels = 3;
+    } else {
+        r.levels[0] = 0.0;
+        r.nlevels = 1;
+    }
+    res.eps_stick = r.eps;
+
+    double t = t0, y[4], h = 0;
+    ss_smooth_to_rotating(p, t0, x0, y);
+    ss_phase_kind phase = classify_y(&r, y);
+    res.t = t0;
+    memcpy(res.x, x0, sizeof res.x);
+    res.phase = phase;
+
+    const ss_smooth_stepper *sm =
+        ss_smooth_stepper_find(opt->stepper ? opt->stepper
+                                            : SS_SMOOTH_DEFAULT_STEPPER);
+    const char *pname = opt->polisher;
+    if (!pname)
+        pname = sm->flags & SS_SMOOTH_IMPLICIT
+                    ? SS_SMOOTH_DEFAULT_POLISHER_IMPLICIT
+                    : SS_SMOOTH_DEFAULT_POLISHER;
+    const ss_smooth_stepper *sp = ss_smooth_stepper_find(pname);
+    stop_point stop = {0};
+    int stopped = 0;
+
+    if (t_end == t0) {
+        if (opt->on_sample) {
+            res.stats.samples++;
+            st = opt->on_sample(t0, x0, phase, opt->ctx);
+        }
+        goto done;
+    }
+    if ((st = initial_step(&r, y, sm->order, &h)) != SS_OK)
+        goto done;
+    r.dmain = gsl_odeiv2_driver_alloc_y_new(&r.smain, *sm->type, h,
+                                            opt->atol, opt->rtol);
+    double rtol_p = fmax(opt->rtol * 0.01, 1e-14), atol_p = opt->atol * 0.01;
+    r.dpol = gsl_odeiv2_driver_alloc_y_new(&r.saux, *sp->type, h, atol_p,
+                                           rtol_p);
+    r.root = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    if (!r.dmain || !r.dpol || !r.root) {
+        st = ss_error_set(err, SS_ENOMEM,
+                          "smooth run: cannot allocate the GSL driver, "
+                          "polisher or root solver");
+        goto done;
+    }
+
+    /* The first sample, at t0. */
+    r.ta = r.tb = t0;
+    memcpy(r.ya, y, sizeof y);
+    memcpy(r.yb, y, sizeof y);
+    if (opt->on_sample) {
+        res.stats.samples++;
+        r.k_next = 1;
+        if ((st = opt->on_sample(t0, x0, phase, opt->ctx)) != 0) {
+            stop.t = t0;
+            memcpy(stop.x, x0, sizeof stop.x);
+            stopped = 1;
+            goto done;
+        }
+    }
+    if (opt->on_event && (st = aux_rhs(&r, y, r.fb, t0)) != SS_OK)
+        goto done;
+
+    gsl_odeiv2_driver *d = r.dmain;
+    while (t < t_end) {
+        if (opt->stop && *opt->stop) {
+            st = ss_error_set(err, SS_EINTERRUPT,
+                              "smooth run interrupted at t = %.17g", t);
+            goto done;
+        }
+        if (opt->max_steps && res.stats.steps >= opt->max_steps) {
+            st = ss_error_set(err, SS_EMAXITER,
+                              "smooth run: %lu steps reached at t = %.17g",
+                              opt->max_steps, t);
+            goto done;
+        }
+        if (opt->hmax > 0 && h > opt->hmax)
+            h = opt->hmax;
+        r.ta = t;
+        memcpy(r.ya, y, sizeof y);
+        memcpy(r.fa, r.fb, sizeof r.fb);
+        int gst = gsl_odeiv2_evolve_apply(d->e, d->c, d->s, &r.smain, &t,
+                                          t_end, &h, y);
+        res.stats.rejected = d->e->failed_steps;
+        res.h = h;
+        if (gst == GSL_SUCCESS && !finite4(y)) {
+            r.cmain.nonfinite = 1;
+            gst = GSL_EBADFUNC;
+        }
+        if (gst != GSL_SUCCESS) {
+            st = gsl_failure(&r, gst, &r.cmain, "smooth run", r.ta, h);
+            t = r.ta;
+            memcpy(y, r.ya, sizeof y);
+            goto done;
+        }
+        res.stats.steps++;
+        if (opt->hmin > 0 && t - r.ta < opt->hmin && t < t_end) {
+            st = ss_error_set(err, SS_ESTEP,
+                              "smooth run: step %g from t = %.17g is below "
+                              "hmin = %g",
+                              t - r.ta, r.ta, opt->hmin);
+            t = r.ta;
+            memcpy(y, r.ya, sizeof y);
+            goto done;
+        }
+        r.tb = t;
+        memcpy(r.yb, y, sizeof y);
+        if (opt->dt_out == 0)
+            r.k_next = 0; /* the step end is due */
+        if (!opt->on_event && !opt->on_sample)
+            continue;
+        anchors_reset(&r);
+        ss_smooth_event evs[MAX_STEP_EVENTS];
+        int nev = 0;
+        if (opt->on_event) {
+            if ((st = aux_rhs(&r, y, r.fb, t)) != SS_OK ||
+                (st = find_events(&r, evs, &nev)) != SS_OK) {
+                t = r.ta;
+                memcpy(y, r.ya, sizeof y);
+                goto done;
+            }
+        }
+        if ((st = deliver(&r, evs, nev, &phase, &stop, &stopped)) != SS_OK) {
+            if (!stopped) { /* re-integration failed: back to the start */
+                t = r.ta;
+                memcpy(y, r.ya, sizeof y);
+            }
+            goto done;
+        }
+    }
+    st = SS_OK;
+
+done:
+    if (stopped) {
+        res.t = stop.t;
+        memcpy(res.x, stop.x, sizeof res.x);
+    } else if (res.stats.steps == 0 || t == t0) {
+        res.t = t0; /* no step taken: x0 itself, not its round trip */
+        memcpy(res.x, x0, sizeof res.x);
+    } else {
+        res.t = t;
+        ss_smooth_from_rotating(p, t, y, res.x);
+    }
+    res.phase = ss_smooth_classify(res.x, r.eps);
+    if (result)
+        *result = res;
+    if (r.root)
+        gsl_root_fsolver_free(r.root);
+    if (r.dpol)
+        gsl_odeiv2_driver_free(r.dpol);
+    if (r.dmain)
+        gsl_odeiv2_driver_free(r.dmain);
+    gsl_set_error_handler(old_handler);
+    return st;
+}
