@@ -99,5 +99,23 @@ expect_status 2 $S orbit --guess 1,2
 expect_status 2 $S poincare --returns 0
 expect_status 1 $S orbit -s J_T=500
 
+# Smooth model behind the same contract.
+$S simulate --model smooth --t-end 1 --dt-out 0.5 >"$tmp/sm" 2>/dev/null
+head -1 "$tmp/sm" | grep -q '^#t	alpha	alpha_dot	theta	theta_dot	u	phase$' && ok || ko "smooth header"
+[ "$(grep -vc '^#' "$tmp/sm")" = 3 ] && ok || ko "smooth rows"
+$S simulate --model smooth --events --t-end 10 --stats >"$tmp/sev" 2>"$tmp/sst"
+awk 'NR==2 && $2=="stick" && $3=="slip+" {f=1} END{exit !f}' "$tmp/sev" && ok || ko "smooth first event"
+grep -q 'steps [0-9]*, rejected [0-9]*, rhs [0-9]*' "$tmp/sst" && ok || ko "smooth --stats"
+$S simulate --model smooth --events --json --t-end 10 | grep -q '"stats":{"steps":' && ok || ko "smooth json stats"
+for st in rk2 rk4 rkf45 rkck rk8pd rk1imp rk2imp rk4imp bsimp msadams msbdf; do
+    $S simulate --model smooth --stepper $st --rtol 1e-6 --atol 1e-6 --events --t-end 6 >"$tmp/st" 2>/dev/null \
+        && awk 'NR==2 && $3=="slip+" {f=1} END{exit !f}' "$tmp/st" && ok || ko "stepper $st"
+done
+expect_status 2 $S simulate --model smooth --stepper euler
+expect_message euler $S simulate --model smooth --stepper euler
+expect_status 2 $S simulate --model smooth --rtol 0
+expect_status 2 $S simulate --model smooth --eps-stick -1
+expect_status 2 $S simulate --stats
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

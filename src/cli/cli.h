@@ -24,6 +24,12 @@ typedef struct cli_common {
     cli_model model;
     int json;
     const char *output;     /* -o FILE, or NULL for stdout */
+    /* smooth model (--model smooth) */
+    const char *stepper;    /* --stepper NAME, NULL: the default */
+    double rtol, atol;      /* --rtol, --atol; 0: the default */
+    double eps_stick;       /* --eps-stick; < 0: automatic */
+    int stats;              /* --stats */
+    int smooth_opts_given;  /* any of the above was given */
 } cli_common;
 
 /* getopt_long codes of the shared options (values above 255). */
@@ -50,6 +56,21 @@ void cli_common_init(cli_common *c, const char *cmd);
 int cli_common_option(cli_common *c, int opt, const char *arg);
 /* After parsing: cross-checks (S_f > C_f, ...); EXIT_USAGE on error. */
 int cli_common_finish(cli_common *c);
+
+/* The smooth-model options of simulate and compare: --stepper, --rtol,
+ * --atol, --eps-stick, --stats.  Same return convention as
+ * cli_common_option. */
+enum { OPT_STEPPER = 280, OPT_RTOL, OPT_ATOL, OPT_EPS_STICK, OPT_STATS };
+#define CLI_SMOOTH_LONGOPTS                                                \
+    {"stepper", required_argument, NULL, OPT_STEPPER},                     \
+    {"rtol", required_argument, NULL, OPT_RTOL},                           \
+    {"atol", required_argument, NULL, OPT_ATOL},                           \
+    {"eps-stick", required_argument, NULL, OPT_EPS_STICK},                 \
+    {"stats", no_argument, NULL, OPT_STATS}
+int cli_smooth_option(cli_common *c, int opt, const char *arg);
+/* Options of a smooth run from the command line's. */
+void cli_smooth_options_from(const cli_common *c, ss_smooth_options *o);
+extern const char cli_smooth_help[];
 
 /* Message helpers: "stickslip CMD: ..." on stderr. */
 int cli_usage_error(const cli_common *c, const char *fmt, ...)

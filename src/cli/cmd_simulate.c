@@ -135,6 +135,7 @@ int cmd_simulate(int argc, char **argv)
 {
     static const struct option longopts[] = {
         CLI_COMMON_LONGOPTS,
+        CLI_SMOOTH_LONGOPTS,
         {"t-end", required_argument, NULL, OPT_TEND},
         {"dt-out", required_argument, NULL, OPT_DTOUT},
         {"events", no_argument, NULL, OPT_EVENTS},
@@ -148,10 +149,12 @@ int cmd_simulate(int argc, char **argv)
     while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
                               NULL)) != -1) {
         if (opt == OPT_HELP) {
-            printf("%s%s", help, cli_common_help);
+            printf("%s%s%s", help, cli_common_help, cli_smooth_help);
             return 0;
         }
         int r = cli_common_option(&c, opt, optarg);
+        if (r == 1)
+            r = cli_smooth_option(&c, opt, optarg);
         if (r == EXIT_USAGE)
             return r;
         if (r == 0)
@@ -185,6 +188,9 @@ int cmd_simulate(int argc, char **argv)
                                   "many (at most 1e8)", t_end / h);
     if (c.model == MODEL_SMOOTH)
         return cli_smooth_simulate(&c, t_end, h, events_only);
+    if (c.smooth_opts_given)
+        return cli_usage_error(&c, "--stepper, --rtol, --atol, --eps-stick "
+                                  "and --stats need --model smooth");
 
     ss_error err;
     ss_piecewise *pw = ss_piecewise_alloc(&c.p, c.rule, &err);

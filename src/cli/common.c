@@ -27,6 +27,7 @@ void cli_common_init(cli_common *c, const char *cmd)
     ss_params_default(&c->p);
     c->rule = SS_RULE_PAPER;
     c->model = MODEL_PIECEWISE;
+    c->eps_stick = -1;
 }
 
 int cli_usage_error(const cli_common *c, const char *fmt, ...)
