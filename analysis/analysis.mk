@@ -134,6 +134,8 @@ $(eval $(call ss_analysis,jt,JT))
 $(eval $(call ss_analysis,friction,01 06 07 08))
 $(eval $(call ss_analysis,piecewise,02 03 04 05,$(friction_DIR)/linestyles.gp))
 $(eval $(call ss_analysis,cycles,RM BD))
+$(eval $(call ss_analysis,compare,09 10 11 12,$(friction_DIR)/linestyles.gp))
+$(eval $(call ss_analysis,damping,13 14 15,$(friction_DIR)/linestyles.gp))
 $(eval $(call ss_analysis,support,))
 
 figures: $(ANALYSIS_FIGURES)

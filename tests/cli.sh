@@ -117,5 +117,13 @@ expect_status 2 $S simulate --model smooth --rtol 0
 expect_status 2 $S simulate --model smooth --eps-stick -1
 expect_status 2 $S simulate --stats
 
+# compare: both models from one initial state.
+$S compare --t-end 20 >"$tmp/cmp" 2>/dev/null
+head -1 "$tmp/cmp" | grep -q '^#model	sticks	stick_total	first_release	final_phase	max_delta_theta_dot	max_delta_alpha_dot$' && ok || ko "compare header"
+[ "$(grep -vc '^#' "$tmp/cmp")" = 2 ] && ok || ko "compare rows"
+$S compare --t-end 20 --json | grep -q '"max_delta_theta_dot":' && ok || ko "compare json"
+expect_status 2 $S compare --model smooth
+expect_status 2 $S compare --t-end -3
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

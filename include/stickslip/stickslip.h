@@ -23,6 +23,7 @@
 #include "smooth.h"
 #include "orbit.h"
 #include "continuation.h"
+#include "compare.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -132,6 +132,7 @@ int cmd_simulate(int argc, char **argv);
 int cmd_poincare(int argc, char **argv);
 int cmd_orbit(int argc, char **argv);
 int cmd_continue(int argc, char **argv);
+int cmd_compare(int argc, char **argv);
 int cmd_shell(int argc, char **argv);
 
 #endif

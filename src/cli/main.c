@@ -14,6 +14,7 @@ static const struct {
     {"poincare", cmd_poincare, "returns to the section theta_dot = 0 at stick onset"},
     {"orbit", cmd_orbit, "the slip-stick limit cycle and its multipliers"},
     {"continue", cmd_continue, "a branch of cycles in one parameter"},
+    {"compare", cmd_compare, "the piecewise model against the smooth one"},
     {"shell", cmd_shell, "an interactive continuation session, or a script on stdin"},
 };
 
