@@ -17,7 +17,7 @@ VERSION := 0.1.0
 SOVER   := 0
 
 DEBS_BUILD  := pkg-config libgsl-dev liblapacke-dev libcmocka-dev libyajl-dev \
-               libreadline-dev
+               libreadline-dev auto-07p gfortran
 DEBS_REPORT := gnuplot-nox noweb texlive-latex-base texlive-latex-recommended \
                texlive-fonts-recommended latexmk
 
@@ -81,6 +81,7 @@ check: $(TEST_BIN) $(CLI)
 	echo "== tests/cli.sh"; sh tests/cli.sh $(CLI) || fail=1; \
 	echo "== tests/shell.sh"; sh tests/shell.sh $(CLI) || fail=1; \
 	echo "== tests/install.sh"; SAN="$(SAN)" sh tests/install.sh $(B) || fail=1; \
+	echo "== tests/auto.sh"; sh tests/auto.sh $(CLI) || fail=1; \
 	exit $$fail
 
 bench: all

@@ -24,6 +24,7 @@
 #include "orbit.h"
 #include "continuation.h"
 #include "compare.h"
+#include "smooth_cycles.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -1,0 +1,36 @@
+#!/bin/sh
+# tests/auto.sh STICKSLIP: the smooth model's Hopf point (equilibrium branch
+# in beta_v) and the fold of the cycle branch, stickslip against AUTO-07p
+# on the same rotating-frame ODE (tests/auto/ss.f90), to 1e-4 relative in
+# the parameter and the period.  Skipped (exit 0, with a note) when
+# auto-07p or gfortran is not installed.
+set -u
+bin=${1:-build/stickslip}
+case $bin in /*) ;; *) bin=$PWD/$bin ;; esac
+here=$(cd "$(dirname "$0")" && pwd)
+if ! command -v auto-07p >/dev/null 2>&1 || ! command -v gfortran >/dev/null 2>&1; then
+    echo "auto.sh: SKIP: auto-07p and gfortran are needed (apt-get install auto-07p gfortran)"
+    exit 0
+fi
+dir=$(mktemp -d) || exit 1
+trap 'rm -rf "$dir"' EXIT
+cp "$here/auto/ss.f90" "$here/auto/c.ss_eq" "$here/auto/c.ss_po" "$here/auto/ss.auto" "$dir/"
+(cd "$dir" && auto-07p ss.auto >auto.log 2>&1) || {
+    echo "auto.sh: FAIL: AUTO did not run:"; tail -20 "$dir/auto.log"; exit 1; }
+ahopf=$(awk '$1 == "HOPF" {print $2; exit}' "$dir/auto.log")
+afold=$(awk '$1 == "FOLD" {print $2; exit}' "$dir/auto.log")
+aper=$(awk '$1 == "FOLD" {print $3; exit}' "$dir/auto.log")
+set -- -s kappa_p=50 -s kappa_i=750 --model smooth --param beta_v
+shopf=$("$bin" continue "$@" --from 0 --to 100 --branch equilibrium --max-points 11 |
+        awk -F'\t' '$7 == "hopf" {print $1; exit}')
+"$bin" continue "$@" --from 100 --to 300 --max-points 60 >"$dir/cyc.tsv" 2>/dev/null
+sfold=$(awk -F'\t' '$7 == "fold" {print $1; exit}' "$dir/cyc.tsv")
+sper=$(awk -F'\t' '$7 == "fold" {print $2; exit}' "$dir/cyc.tsv")
+echo "auto.sh: Hopf beta_v: AUTO $ahopf stickslip $shopf"
+echo "auto.sh: fold beta_v: AUTO $afold stickslip $sfold; period AUTO $aper stickslip $sper"
+awk -v a="$ahopf" -v b="$shopf" -v c="$afold" -v d="$sfold" -v e="$aper" -v f="$sper" '
+    function rel(x, y) { return (x - y) / y < 0 ? (y - x) / y : (x - y) / y }
+    BEGIN { if (a == "" || b == "" || c == "" || d == "" || e == "" || f == "") exit 1
+            exit !(rel(b, a) <= 1e-4 && rel(d, c) <= 1e-4 && rel(f, e) <= 1e-4) }' || {
+    echo "auto.sh: FAIL: stickslip and AUTO disagree beyond 1e-4"; exit 1; }
+echo "auto.sh: OK"
