@@ -21,6 +21,7 @@ int cmd_poincare(int argc, char **argv)
 {
     static const struct option longopts[] = {
         CLI_COMMON_LONGOPTS,
+        CLI_SMOOTH_LONGOPTS,
         {"returns", required_argument, NULL, OPT_RETURNS},
         {0, 0, 0, 0}};
     cli_common c;
@@ -32,10 +33,12 @@ int cmd_poincare(int argc, char **argv)
     while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
                               NULL)) != -1) {
         if (opt == OPT_HELP) {
-            printf("%s%s", help, cli_common_help);
+            printf("%s%s%s", help, cli_common_help, cli_smooth_help);
             return 0;
         }
         int r = cli_common_option(&c, opt, optarg);
+        if (r == 1 && opt != OPT_STATS)
+            r = cli_smooth_option(&c, opt, optarg);
         if (r == EXIT_USAGE)
             return r;
         if (r == 0)
@@ -52,6 +55,9 @@ int cmd_poincare(int argc, char **argv)
         return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
     if (cli_common_finish(&c))
         return EXIT_USAGE;
+    if (c.smooth_opts_given && c.model != MODEL_SMOOTH)
+        return cli_usage_error(&c, "--stepper, --rtol, --atol and "
+                                  "--eps-stick need --model smooth");
     if (c.model == MODEL_SMOOTH)
         return cli_smooth_poincare(&c, (long)nret);
 
