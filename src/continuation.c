@@ -138,7 +138,11 @@ static int correct(const cont *c, const double *Zp, const double *Tref,
             Z[i] += r[i];
             dZ += r[i] * r[i];
         }
-        if (sqrt(dZ) <= 1e-10 * scale && fn <= 1e-9 * scale) {
+        /* converged: a small step with a small residual, or (near a Hopf
+         * point or a fold, where J is nearly singular and the step is
+         * noise) a residual at rounding level */
+        if ((sqrt(dZ) <= 1e-10 * scale && fn <= 1e-9 * scale)
+            || fn <= 1e-12 * scale) {
             st = eval(c, Z, F, out->DP, &out->info);
             if (st == SS_OK)
                 st = jacobian(c, Z, out->DP, J);
