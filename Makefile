@@ -18,6 +18,9 @@ SOVER   := 0
 
 DEBS_BUILD  := pkg-config libgsl-dev liblapacke-dev libcmocka-dev libyajl-dev \
                libreadline-dev auto-07p gfortran
+DEBS_BENCH  := libsundials-dev
+BENCH_LDLIBS := -lsundials_cvode -lsundials_nvecserial \
+                -lsundials_sunlinsoldense -lsundials_sunmatrixdense
 DEBS_REPORT := gnuplot-nox noweb texlive-latex-base texlive-latex-recommended \
                texlive-fonts-recommended latexmk
 
@@ -89,6 +92,7 @@ bench: all
 # Fuzz targets (tests/fuzz/fuzz.mk) and benchmarks (bench rules) live beside
 # their sources.
 -include tests/fuzz/fuzz.mk
+-include tests/bench/bench.mk
 
 # Figures and report: rules live beside the analyses and the report.
 ifneq ($(wildcard doc/doc.mk),)

@@ -1,0 +1,841 @@
+/* test_stiff.c: numerical stability on stiff and extreme cases.
+ *
+ * Each case runs the library's method on parameters far from Table 2 and
+ * checks, against an independent reference where one is feasible:
+ *   - every status is SS_OK or a named failure that the case expects (an
+ *     explicit stepper on a stiff smooth profile must stop on its step
+ *     budget with SS_EMAXITER, never hang);
+ *   - no state, event time or torque is NaN or infinite;
+ *   - no event is missed or extra: the closed form (ss_piecewise_*) and the
+ *     rk8pd reference of tests/support (hmax-capped, bisection) see the same
+ *     sequence of transitions;
+ *   - event times agree within a bound relative to 1 + |t|, states (at every
+ *     event and at the end) within a bound relative to 1 + |x_i|.
+ * Smooth-model cases compare each stepper with two implicit references at
+ * tight tolerances (bsimp and msbdf), whose own disagreement must lie well
+ * inside the bound.
+ *
+ * The tests assert; they do not time.  With SS_STIFF_TABLE=FILE set, the
+ * program also writes one row per check to FILE (tab-separated, '#' header):
+ * the report's work-precision chapter shows it.  Set STIFF_VERBOSE=1 to
+ * print the rows. */
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+#include "stickslip/stickslip.h"
+#include "stickslip/smooth.h"
+#include "support/ref_discontinuous.h"
+
+#define MAXEV 8192
+#define REF_TOL 1e-12
+
+/* ---- the table of results ---------------------------------------------- */
+
+#define TABLE_MAX 128
+
+typedef struct row {
+    char name[64], method[48], status[40];
+    long nev, nref;
+    double ev_err, state_err, ev_bound, state_bound;
+    int pass;
+    char note[120];
+} row;
+
+static row g_rows[TABLE_MAX];
+static int g_nrows;
+
+static row *table_row(const char *name, const char *method)
+{
+    row *r = &g_rows[g_nrows < TABLE_MAX - 1 ? g_nrows++ : TABLE_MAX - 1];
+    memset(r, 0, sizeof *r);
+    snprintf(r->name, sizeof r->name, "%s", name);
+    snprintf(r->method, sizeof r->method, "%s", method);
+    r->nev = r->nref = -1;
+    r->ev_err = r->state_err = r->ev_bound = r->state_bound = NAN;
+    return r;
+}
+
+static void row_note(row *r, const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(r->note, sizeof r->note, fmt, ap);
+    va_end(ap);
+}
+
+static int verbose(void)
+{
+    const char *v = getenv("STIFF_VERBOSE");
+    return v && *v && strcmp(v, "0") != 0;
+}
+
+static void print_row(FILE *f, const row *r)
+{
+    fprintf(f, "%s\t%s\t%s\t%ld\t%ld\t%.3g\t%.3g\t%.3g\t%.3g\t%s\t%s\n",
+            r->name, r->method, r->status, r->nev, r->nref, r->ev_err,
+            r->state_err, r->ev_bound, r->state_bound,
+            r->pass == 2 ? "named failure" : r->pass ? "pass" : "FAIL",
+            r->note);
+}
+
+/* Record a verdict, then assert it (so a failure still leaves its row). */
+static void row_finish(row *r, int pass)
+{
+    r->pass = pass;
+    if (verbose())
+        print_row(stderr, r);
+    if (!pass)
+        fail_msg("%s / %s: %s, events %ld vs %ld, event error %.3g "
+                 "(bound %.3g), state error %.3g (bound %.3g): %s", r->name,
+                 r->method, r->status, r->nev, r->nref, r->ev_err,
+                 r->ev_bound, r->state_err, r->state_bound, r->note);
+}
+
+static void table_write(void)
+{
+    const char *path = getenv("SS_STIFF_TABLE");
+    if (!path || !*path)
+        return;
+    FILE *f = fopen(path, "w");
+    if (!f) {
+        fprintf(stderr, "test_stiff: cannot write %s\n", path);
+        return;
+    }
+    fprintf(f, "# case\tmethod\tstatus\tevents\tref_events\tev_err\t"
+               "state_err\tev_bound\tstate_bound\tverdict\tnote\n");
+    for (int i = 0; i < g_nrows; i++)
+        print_row(f, &g_rows[i]);
+    if (fclose(f) != 0)
+        fprintf(stderr, "test_stiff: error writing %s\n", path);
+}
+
+/* ---- helpers ---------------------------------------------------------- */
+
+static ss_params slipstick(void)
+{
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_p = 50.0;          /* paper, figures 4-5 */
+    p.kappa_i = 750.0;
+    return p;
+}
+
+static int finite4(const double x[4])
+{
+    return isfinite(x[0]) && isfinite(x[1]) && isfinite(x[2])
+           && isfinite(x[3]);
+}
+
+/* |a_i - b_i| / (1 + |b_i|), maximised over i. */
+static double state_err(const double a[4], const double b[4])
+{
+    double e = 0;
+    for (int i = 0; i < 4; i++)
+        e = fmax(e, fabs(a[i] - b[i]) / (1 + fabs(b[i])));
+    return e;
+}
+
+/* The closed form, event by event. */
+typedef struct pwrun {
+    int status;
+    char msg[256];
+    size_t n;
+    ss_event *ev;
+    double x_end[4];
+    int finite, grazing;
+    ss_piecewise_stats stats;
+} pwrun;
+
+static void pw_simulate(const ss_params *p, ss_rule rule, const double x0[4],
+                        double t_end, pwrun *r)
+{
+    ss_error err = {0, ""};
+    r->n = 0;
+    r->finite = 1;
+    r->grazing = 0;
+    r->msg[0] = '\0';
+    memset(r->x_end, 0, sizeof r->x_end);
+    ss_piecewise *pw = ss_piecewise_alloc(p, rule, &err);
+    int st = pw ? ss_piecewise_reset(pw, 0.0, x0, &err) : err.status;
+    while (st == SS_OK) {
+        ss_event ev;
+        st = ss_piecewise_find_event(pw, t_end, &ev, &err);
+        if (st == SS_HORIZON || st == SS_NEVER) {
+            st = ss_piecewise_state(pw, t_end, r->x_end);
+            r->finite &= st == SS_OK && finite4(r->x_end);
+            break;
+        }
+        if (st != SS_OK)
+            break;
+        r->finite &= finite4(ev.x) && isfinite(ev.t) && isfinite(ev.u);
+        r->grazing += ev.grazing;
+        if (r->n < MAXEV)
+            r->ev[r->n] = ev;
+        r->n++;
+        st = ss_piecewise_apply(pw, &ev, &err);
+    }
+    if (pw)
+        ss_piecewise_get_stats(pw, &r->stats);
+    ss_piecewise_free(pw);
+    r->status = st;
+    if (st != SS_OK)
+        snprintf(r->msg, sizeof r->msg, "%s", err.message);
+}
+
+static pwrun *pwrun_new(void)
+{
+    pwrun *r = calloc(1, sizeof *r);
+    assert_non_null(r);
+    r->ev = calloc(MAXEV, sizeof *r->ev);
+    assert_non_null(r->ev);
+    return r;
+}
+
+static void pwrun_free(pwrun *r)
+{
+    if (r)
+        free(r->ev);
+    free(r);
+}
+
+typedef struct refrun {
+    int status;
+    size_t n;
+    ref_event *ev;
+    double x_end[4];
+} refrun;
+
+static refrun *ref_run(const ss_params *p, int rule, const double x0[4],
+                       double t_end)
+{
+    refrun *r = calloc(1, sizeof *r);
+    assert_non_null(r);
+    r->ev = calloc(MAXEV, sizeof *r->ev);
+    assert_non_null(r->ev);
+    r->status = ref_simulate(p, rule, 0.0, x0, t_end, REF_TOL, r->ev, MAXEV,
+                             &r->n, r->x_end);
+    return r;
+}
+
+static void refrun_free(refrun *r)
+{
+    if (r)
+        free(r->ev);
+    free(r);
+}
+
+/* Closed form against the reference: one row, then the verdict.  A
+ * failure of the closed form with status `named` (0: none allowed) is
+ * accepted as a named failure when the reference succeeds: the row says
+ * so, and the test passes, since the library reported it rather than
+ * returning a wrong answer. */
+static void check_disc_named(const char *name, const ss_params *p,
+                             ss_rule rule, const double x0[4], double t_end,
+                             double ev_bound, double state_bound, int named,
+                             pwrun *pwout)
+{
+    pwrun *a = pwout ? pwout : pwrun_new();
+    pw_simulate(p, rule, x0, t_end, a);
+    refrun *b = ref_run(p, rule == SS_RULE_PAPER ? 0 : 1, x0, t_end);
+    row *r = table_row(name, "closed form vs rk8pd ref");
+    r->ev_bound = ev_bound;
+    r->state_bound = state_bound;
+    r->nev = (long)a->n;
+    r->nref = (long)b->n;
+    if (a->status != SS_OK || b->status != SS_OK) {
+        snprintf(r->status, sizeof r->status, "%s/%s",
+                 ss_status_name(a->status), ss_status_name(b->status));
+        row_note(r, "%s", a->msg);
+        int ok = named && a->status == named && b->status == SS_OK
+                 && a->finite;
+        refrun_free(b);
+        if (!pwout)
+            pwrun_free(a);
+        row_finish(r, ok ? 2 : 0);
+        return;
+    }
+    snprintf(r->status, sizeof r->status, "SS_OK");
+    int same = a->n == b->n && a->n <= MAXEV;
+    double ee = 0, se = state_err(a->x_end, b->x_end);
+    for (size_t i = 0; same && i < a->n; i++) {
+        same = (int)a->ev[i].from == b->ev[i].from
+               && (int)a->ev[i].to == b->ev[i].to;
+        ee = fmax(ee, fabs(a->ev[i].t - b->ev[i].t) / (1 + fabs(b->ev[i].t)));
+        se = fmax(se, state_err(a->ev[i].x, b->ev[i].x));
+    }
+    r->ev_err = same ? ee : NAN;
+    r->state_err = se;
+    row_note(r, "t_end %g s, %lu g evals, %lu safe steps, %d grazing%s",
+             t_end, a->stats.g_evals, a->stats.safe_steps, a->grazing,
+             a->finite ? "" : ", NON-FINITE");
+    int pass = a->finite && finite4(b->x_end) && same && ee <= ev_bound
+               && se <= state_bound;
+    if (!same)
+        row_note(r, "event sequences differ (%zu vs %zu events)", a->n, b->n);
+    refrun_free(b);
+    if (!pwout)
+        pwrun_free(a);
+    row_finish(r, pass);
+}
+
+static void check_disc(const char *name, const ss_params *p, ss_rule rule,
+                       const double x0[4], double t_end, double ev_bound,
+                       double state_bound, pwrun *pwout)
+{
+    check_disc_named(name, p, rule, x0, t_end, ev_bound, state_bound, 0,
+                     pwout);
+}
+
+/* ---- smooth model ------------------------------------------------------ */
+
+typedef struct smev {
+    double t;
+    int level, direction;
+} smev;
+
+typedef struct smrun {
+    int status;
+    char msg[256];
+    size_t n;
+    smev ev[MAXEV];
+    double x_end[4], t_end;
+    int finite;
+    ss_smooth_stats stats;
+} smrun;
+
+static int sm_on_event(const ss_smooth_event *ev, void *ctx)
+{
+    smrun *r = ctx;
+    r->finite &= finite4(ev->x) && isfinite(ev->t);
+    if (r->n < MAXEV)
+        r->ev[r->n] = (smev){ev->t, (ev->level > 0) - (ev->level < 0),
+                             ev->direction};
+    r->n++;
+    return 0;
+}
+
+static smrun *sm_simulate(const ss_params *p, const char *stepper, double tol,
+                          unsigned long max_steps, const double x0[4],
+                          double t_end)
+{
+    smrun *r = calloc(1, sizeof *r);
+    assert_non_null(r);
+    ss_smooth_options o;
+    ss_smooth_result res;
+    ss_error err = {0, ""};
+    ss_smooth_options_default(&o);
+    o.stepper = stepper;
+    o.rtol = o.atol = tol;
+    o.event_rtol = fmax(1e-15, 1e-2 * tol);
+    o.max_steps = max_steps;
+    o.on_event = sm_on_event;
+    o.ctx = r;
+    r->finite = 1;
+    r->status = ss_smooth_run(p, 0.0, x0, t_end, &o, &res, &err);
+    r->finite &= finite4(res.x);
+    memcpy(r->x_end, res.x, sizeof r->x_end);
+    r->t_end = res.t;
+    r->stats = res.stats;
+    snprintf(r->msg, sizeof r->msg, "%s", err.message);
+    return r;
+}
+
+/* Errors of a against b: events (same sequence, else NAN) and final state. */
+static void sm_compare(const smrun *a, const smrun *b, double *ee, double *se)
+{
+    int same = a->n == b->n && a->n <= MAXEV;
+    double e = 0;
+    for (size_t i = 0; same && i < a->n; i++) {
+        same = a->ev[i].level == b->ev[i].level
+               && a->ev[i].direction == b->ev[i].direction;
+        e = fmax(e, fabs(a->ev[i].t - b->ev[i].t) / (1 + fabs(b->ev[i].t)));
+    }
+    *ee = same ? e : NAN;
+    *se = state_err(a->x_end, b->x_end);
+}
+
+#define SMOOTH_BUDGET 20000UL      /* accepted steps per run */
+
+/* A steep smooth profile: implicit references, explicit steppers stopped by
+ * the step budget (or accurate), implicit steppers accurate. */
+static void check_steep_smooth(const char *name, double A, double B,
+                               double t_end)
+{
+    ss_params p = slipstick();
+    p.A = A;
+    p.B = B;
+    static const double x0[4] = {0, 0, 0, 0};
+    const double ev_bound = 1e-6, state_bound = 1e-5, tol = 1e-9;
+
+    smrun *ref = sm_simulate(&p, "bsimp", 1e-12, 0, x0, t_end);
+    smrun *alt = sm_simulate(&p, "msbdf", 1e-12, 0, x0, t_end);
+    row *r = table_row(name, "refs bsimp/msbdf 1e-12");
+    double ee, se;
+    snprintf(r->status, sizeof r->status, "%s/%s", ss_status_name(ref->status),
+             ss_status_name(alt->status));
+    sm_compare(alt, ref, &ee, &se);
+    r->nev = (long)alt->n;
+    r->nref = (long)ref->n;
+    r->ev_err = ee;
+    r->state_err = se;
+    r->ev_bound = ev_bound / 10;
+    r->state_bound = state_bound / 10;
+    row_note(r, "A = %g, B = %g, 0-%g s: the two references agree", A, B,
+             t_end);
+    row_finish(r, ref->status == SS_OK && alt->status == SS_OK && ref->finite
+                      && alt->finite && ee <= ev_bound / 10
+                      && se <= state_bound / 10);
+    free(alt);
+
+    static const char *const explicit_st[] = {"rk8pd", "rkf45"};
+    for (int i = 0; i < 2; i++) {
+        smrun *s = sm_simulate(&p, explicit_st[i], tol, SMOOTH_BUDGET, x0,
+                               t_end);
+        char m[40];
+        snprintf(m, sizeof m, "%s %.0e, budget %lu", explicit_st[i], tol,
+                 SMOOTH_BUDGET);
+        r = table_row(name, m);
+        snprintf(r->status, sizeof r->status, "%s",
+                 ss_status_name(s->status));
+        r->nev = (long)s->n;
+        r->nref = (long)ref->n;
+        r->ev_bound = ev_bound;
+        r->state_bound = state_bound;
+        int pass;
+        if (s->status == SS_OK) {
+            sm_compare(s, ref, &ee, &se);
+            r->ev_err = ee;
+            r->state_err = se;
+            row_note(r, "explicit, %lu steps", s->stats.steps);
+            pass = s->finite && ee <= ev_bound && se <= state_bound;
+        } else {
+            row_note(r, "too slow: stopped at t = %.4g s of %g (%lu steps)",
+                     s->t_end, t_end, s->stats.steps);
+            pass = s->status == SS_EMAXITER && s->finite
+                   && s->stats.steps <= SMOOTH_BUDGET;
+        }
+        free(s);
+        row_finish(r, pass);
+    }
+
+    static const char *const implicit_st[] = {"msbdf", "bsimp", "rk4imp"};
+    for (int i = 0; i < 3; i++) {
+        smrun *s = sm_simulate(&p, implicit_st[i], tol, SMOOTH_BUDGET, x0,
+                               t_end);
+        char m[40];
+        snprintf(m, sizeof m, "%s %.0e, budget %lu", implicit_st[i], tol,
+                 SMOOTH_BUDGET);
+        r = table_row(name, m);
+        snprintf(r->status, sizeof r->status, "%s",
+                 ss_status_name(s->status));
+        sm_compare(s, ref, &ee, &se);
+        r->nev = (long)s->n;
+        r->nref = (long)ref->n;
+        r->ev_err = ee;
+        r->state_err = se;
+        r->ev_bound = ev_bound;
+        r->state_bound = state_bound;
+        row_note(r, "implicit, %lu steps, %lu Jacobians", s->stats.steps,
+                 s->stats.jac_evals);
+        int pass = s->status == SS_OK && s->finite && ee <= ev_bound
+                   && se <= state_bound;
+        free(s);
+        row_finish(r, pass);
+    }
+    free(ref);
+}
+
+static void steep_friction_A1e3_B1e3(void **state)
+{
+    (void)state;
+    check_steep_smooth("steep smooth A=1e3 B=1e3", 1e3, 1e3, 30.0);
+}
+
+static void steep_friction_A1e3_B1e4(void **state)
+{
+    (void)state;
+    check_steep_smooth("steep smooth A=1e3 B=1e4", 1e3, 1e4, 30.0);
+}
+
+static void steep_friction_A1e4_B1e4(void **state)
+{
+    (void)state;
+    check_steep_smooth("steep smooth A=1e4 B=1e4", 1e4, 1e4, 60.0);
+}
+
+/* ---- the discontinuous model on extreme parameters -------------------- */
+
+static const double REST[4] = {0, 0, 0, 0};
+
+static void static_much_above_kinetic(void **state)
+{
+    (void)state;
+    ss_params p = slipstick();
+    p.C_f = 0.05 * p.S_f;       /* C_f / S_f = 0.05 */
+    check_disc("C_f/S_f = 0.05", &p, SS_RULE_PAPER, REST, 60.0, 1e-8, 1e-8,
+               NULL);
+    check_disc("C_f/S_f = 0.05, static rule", &p, SS_RULE_STATIC, REST, 60.0,
+               1e-8, 1e-8, NULL);
+}
+
+static void heavy_damping(void **state)
+{
+    (void)state;
+    ss_params p = slipstick();
+    p.beta_v = 1e4;
+    check_disc("beta_v = 1e4", &p, SS_RULE_PAPER, REST, 60.0, 1e-8, 1e-8,
+               NULL);
+    /* started in fast slip, so the damped string has something to damp */
+    const double x0[4] = {0, 30, 0, 30};
+    check_disc("beta_v = 1e4, from slip", &p, SS_RULE_PAPER, x0, 60.0, 1e-8,
+               1e-8, NULL);
+    /* Heavier still: the event locator's bound on g'' (the stick phase's
+     * energy norm times |(k, beta_v) B^2|) is set by the fast, overdamped
+     * mode (kappa_p + beta_v) / J_T long after it has decayed, so the safe
+     * steps shrink like 1 / beta_v: 7e4 of them for 100 s at beta_v = 1e5,
+     * and at 1e6 the search exhausts its budget in the first stick, which
+     * the reference leaves at t = 0.9529 s.  The library reports it
+     * (SS_EMAXITER), a named failure, not a wrong answer. */
+    p.beta_v = 1e5;
+    check_disc("beta_v = 1e5", &p, SS_RULE_PAPER, REST, 100.0, 1e-8, 1e-8,
+               NULL);
+    p.beta_v = 1e6;
+    check_disc_named("beta_v = 1e6", &p, SS_RULE_PAPER, REST, 100.0, 1e-8,
+                     1e-8, SS_EMAXITER, NULL);
+}
+
+static void tiny_bha_inertia(void **state)
+{
+    (void)state;
+    ss_params p = slipstick();
+    p.J_B = 1e-3;               /* slip frequency sqrt(k / J_B) = 561 rad/s */
+    check_disc("J_B = 1e-3", &p, SS_RULE_PAPER, REST, 20.0, 1e-8, 1e-8,
+               NULL);
+}
+
+static void very_stiff_string(void **state)
+{
+    (void)state;
+    ss_params p = slipstick();
+    p.k = 1e6;
+    check_disc("k = 1e6", &p, SS_RULE_PAPER, REST, 30.0, 1e-8, 1e-8, NULL);
+    ss_params q;
+    ss_params_default(&q);
+    q.k = 1e6;
+    check_disc("k = 1e6, Table 2", &q, SS_RULE_PAPER, REST, 30.0, 1e-8, 1e-8,
+               NULL);
+}
+
+/* Omega_0 = 0.01: the string winds up for 4500 s before each release.  The
+ * reference covers the first two cycles; the closed form then runs 40
+ * cycles, which must repeat (a stable cycle: no drift of period or stick). */
+static void slow_rotation(void **state)
+{
+    (void)state;
+    ss_params p = slipstick();
+    p.Omega_0 = 0.01;
+    check_disc("Omega_0 = 0.01", &p, SS_RULE_PAPER, REST, 1.1e4, 1e-9, 1e-8,
+               NULL);
+
+    pwrun *a = pwrun_new();
+    pw_simulate(&p, SS_RULE_PAPER, REST, 2.1e5, a);
+    row *r = table_row("Omega_0 = 0.01, 2.1e5 s", "closed form, periodicity");
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(a->status));
+    r->nev = (long)a->n;
+    r->ev_bound = 1e-9;
+    int ok = a->status == SS_OK && a->finite && a->n >= 40 && a->n <= MAXEV;
+    double dev = 0, period = NAN;
+    if (ok) {
+        /* events alternate release (stick -> slip+) and stick onset */
+        size_t n = a->n - a->n % 2;
+        period = a->ev[n - 2].t - a->ev[n - 4].t;
+        double stick = a->ev[n - 2].t - a->ev[n - 3].t;
+        for (size_t i = 4; i + 1 < n; i += 2) {
+            ok &= a->ev[i].from == SS_STICK && a->ev[i + 1].to == SS_STICK;
+            dev = fmax(dev, fabs(a->ev[i].t - a->ev[i - 2].t - period)
+                                / period);
+            dev = fmax(dev, fabs(a->ev[i].t - a->ev[i - 1].t - stick)
+                                / period);
+        }
+    }
+    r->ev_err = dev;
+    row_note(r, "period %.10g s; largest deviation of period and stick "
+             "duration, relative to the period", period);
+    pwrun_free(a);
+    row_finish(r, ok && dev <= 1e-9);
+}
+
+/* Near-grazing: a slip+ whose theta_dot has a minimum m at t = 1 (theta'' =
+ * 0 there, theta''' > 0), built by integrating the tangency state backwards
+ * (RK4, below); and initial states on or next to the switching surfaces. */
+static void slip_dip_start(const ss_params *p, double m, double x0[4])
+{
+    /* The tangency state y* at t = 1 in deviations (p, p', q, q'): u = W C_f
+     * (theta'' = 0), p' = 0 and q' = m - Omega_0 (alpha' = Omega_0 exceeds
+     * theta', so theta''' > 0).  Integrated back to t = 0 in slip+ by
+     * classical RK4 with 20000 fixed steps: independent of the library, its
+     * error (about 1e-17) far below the depths tested. */
+    const double JT = p->J_T, JB = p->J_B, k = p->k, bv = p->beta_v;
+    double y[4] = {p->W * p->C_f / k, 0, 0, -p->Omega_0 + m};
+    const int n = 20000;
+    const double h = -1.0 / n;
+    for (int s = 0; s < n; s++) {
+        double kk[4][4], yt[4];
+        for (int st = 0; st < 4; st++) {
+            const double c = st == 0 ? 0 : st == 3 ? 1 : 0.5;
+            for (int i = 0; i < 4; i++)
+                yt[i] = y[i] + (st ? c * h * kk[st - 1][i] : 0);
+            double u = k * (yt[0] - yt[2]) + bv * (yt[1] - yt[3]);
+            kk[st][0] = yt[1];
+            kk[st][1] = -(p->kappa_p * yt[1] + p->kappa_i * yt[0] + u) / JT;
+            kk[st][2] = yt[3];
+            kk[st][3] = (u - p->W * p->C_f) / JB;
+        }
+        for (int i = 0; i < 4; i++)
+            y[i] += h / 6 * (kk[0][i] + 2 * kk[1][i] + 2 * kk[2][i]
+                             + kk[3][i]);
+    }
+    x0[0] = y[0];
+    x0[1] = p->Omega_0 + y[1];
+    x0[2] = y[2];
+    x0[3] = p->Omega_0 + y[3];
+}
+
+static void near_grazing(void **state)
+{
+    (void)state;
+    ss_params p = slipstick();
+    double x0[4];
+    char name[64];
+    /* Dips deep enough for the reference's 0.01 s steps to see: both sides.
+     * The root pair is 2 sqrt(2 |m| / theta''') ~ 0.03 s wide at 1e-3. */
+    for (int s = -1; s <= 1; s += 2) {
+        slip_dip_start(&p, s * 1e-3, x0);
+        snprintf(name, sizeof name, "dip %+g rad/s at t = 1", s * 1e-3);
+        check_disc(name, &p, SS_RULE_PAPER, x0, 20.0, 1e-8, 1e-8, NULL);
+    }
+    /* Shallow dips, beyond any step-end sign check: the closed form alone,
+     * against the construction (first event before t = 1 iff m < 0). */
+    static const double depth[] = {1e-6, 1e-9};
+    for (int d = 0; d < 2; d++)
+        for (int s = -1; s <= 1; s += 2) {
+            double m = s * depth[d];
+            slip_dip_start(&p, m, x0);
+            ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+            assert_non_null(pw);
+            assert_int_equal(ss_piecewise_reset(pw, 0, x0, NULL), SS_OK);
+            ss_event ev;
+            ss_error err = {0, ""};
+            int st = ss_piecewise_find_event(pw, 20.0, &ev, &err);
+            ss_piecewise_free(pw);
+            snprintf(name, sizeof name, "dip %+g rad/s at t = 1", m);
+            row *r = table_row(name, "closed form vs construction");
+            snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+            r->nev = st == SS_OK;
+            /* the pair of roots: 1 -+ sqrt(2 |m| / theta''') */
+            double u0 = ss_transmitted_torque(&p, x0);
+            double w = 2 * sqrt(2 * fabs(m) * p.J_B / (p.k * p.Omega_0));
+            int pass;
+            if (m < 0) {
+                r->nref = 1;
+                r->ev_err = st == SS_OK ? fabs(ev.t - (1 - w / 2)) : NAN;
+                r->ev_bound = w / 2;
+                pass = st == SS_OK && ev.t < 1 && ev.t > 1 - w
+                       && finite4(ev.x);
+                row_note(r, "first root expected in (1 - %.2g, 1)%s", w,
+                         st == SS_OK && ev.grazing ? ", grazing" : "");
+            } else {
+                r->nref = 0;
+                pass = st == SS_HORIZON || st == SS_NEVER
+                       || (st == SS_OK && ev.t > 1 && finite4(ev.x));
+                row_note(r, "no root before t = 1 (first event at %.6g s, "
+                         "u0 = %.6g)", st == SS_OK ? ev.t : NAN, u0);
+            }
+            row_finish(r, pass);
+        }
+    /* Initial states on the switching surfaces. */
+    const double WS = p.W * p.S_f;
+    double xs[4] = {WS / p.k * (1 + 1e-12), 0, 0, 0};   /* just above W S_f */
+    check_disc("start at u = W S_f (1 + 1e-12)", &p, SS_RULE_PAPER, xs, 20.0,
+               1e-8, 1e-8, NULL);
+    xs[0] = WS / p.k * (1 - 1e-12);                     /* just below */
+    check_disc("start at u = W S_f (1 - 1e-12)", &p, SS_RULE_PAPER, xs, 20.0,
+               1e-8, 1e-8, NULL);
+    double xt[4] = {0, 0, 0, 1e-12};                    /* creeping slip+ */
+    check_disc("start in slip, theta_dot = 1e-12", &p, SS_RULE_PAPER, xt,
+               20.0, 1e-8, 1e-8, NULL);
+    xt[3] = -1e-12;
+    check_disc("start in slip, theta_dot = -1e-12", &p, SS_RULE_PAPER, xt,
+               20.0, 1e-8, 1e-8, NULL);
+}
+
+/* 1e4 s: the closed form against the reference over the whole horizon,
+ * the rotating-frame deviations bounded (no drift, no overflow), and the
+ * last cycle equal to the periodic orbit found by Newton's method. */
+static void long_horizon(void **state)
+{
+    (void)state;
+    ss_params p = slipstick();
+    /* The reference integrates absolute angles (alpha ~ 1.3e5 rad at the
+     * end) with the error control 1e-12 (1 + |y|): its own event times
+     * drift by ~1.3e-7 s over 1e4 s (a rotating-frame rk8pd at 1e-13 agrees
+     * with the closed form to 3e-10 s), hence the state bound 1e-6; the
+     * period check below is the strict test of drift. */
+    pwrun *a = pwrun_new();
+    check_disc("1e4 s horizon, slip-stick", &p, SS_RULE_PAPER, REST, 1e4,
+               1e-9, 1e-6, a);
+    row *r = table_row("1e4 s horizon, slip-stick", "closed form vs orbit");
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(a->status));
+    r->nev = (long)a->n;
+    ss_orbit o;
+    ss_error err = {0, ""};
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
+    assert_non_null(pw);
+    int st = ss_orbit_from_attractor(pw, REST, 3, 1, 100.0, &o, &err);
+    ss_piecewise_free(pw);
+    int ok = st == SS_OK && a->n >= 100 && a->n <= MAXEV;
+    double dev = NAN, drift = 0;
+    if (ok) {
+        size_t i = a->n - 1;
+        while (i > 0 && a->ev[i].from != SS_STICK)
+            i--;                            /* last release */
+        size_t j = i - 1;
+        while (j > 0 && a->ev[j].from != SS_STICK)
+            j--;                            /* the release before */
+        dev = fabs(a->ev[i].t - a->ev[j].t - o.period) / o.period;
+        for (size_t k = 0; k < a->n; k++)
+            drift = fmax(drift, fabs(a->ev[k].x[0]
+                                     - p.Omega_0 * a->ev[k].t));
+        drift = fmax(drift, fabs(a->x_end[0] - p.Omega_0 * 1e4));
+    }
+    r->ev_err = dev;
+    r->ev_bound = 1e-9;
+    row_note(r, "last period vs Newton's %.10g s; max |alpha - Omega_0 t| "
+             "%.4g rad", st == SS_OK ? o.period : NAN, drift);
+    pwrun_free(a);
+    row_finish(r, ok && dev <= 1e-9 && drift < 100);
+
+    /* Table 2: one stick, then slip converging to steady rotation. */
+    ss_params q;
+    ss_params_default(&q);
+    check_disc("1e4 s horizon, Table 2", &q, SS_RULE_PAPER, REST, 1e4, 1e-9,
+               1e-8, NULL);
+    ss_slip_modes m;
+    assert_int_equal(ss_slip_modes_compute(&q, &m, NULL), SS_OK);
+    a = pwrun_new();
+    pw_simulate(&q, SS_RULE_PAPER, REST, 1e4, a);
+    r = table_row("1e4 s horizon, Table 2", "closed form vs steady state");
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(a->status));
+    r->nev = (long)a->n;
+    const double dp = a->x_end[0] - q.Omega_0 * 1e4 - m.d[0];
+    const double dq = a->x_end[2] - q.Omega_0 * 1e4 - m.d[1];
+    r->state_err = fmax(fmax(fabs(dp), fabs(dq)),
+                        fmax(fabs(a->x_end[1] - q.Omega_0),
+                             fabs(a->x_end[3] - q.Omega_0)));
+    r->state_bound = 1e-8;
+    row_note(r, "deviation from the steady offsets d (eq. 21') at 1e4 s");
+    ok = a->status == SS_OK && a->finite && r->state_err <= 1e-8;
+    pwrun_free(a);
+    row_finish(r, ok);
+
+    /* The smooth model over 1e4 s: finite, settled on its steady state. */
+    ss_smooth_steady ss;
+    assert_int_equal(ss_smooth_steady_state(&q, &ss, NULL), SS_OK);
+    smrun *s = sm_simulate(&q, "rk8pd", 1e-10, 0, REST, 1e4);
+    r = table_row("1e4 s horizon, Table 2", "smooth rk8pd 1e-10");
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(s->status));
+    r->nev = (long)s->n;
+    r->state_err = fmax(fabs(s->x_end[0] - q.Omega_0 * 1e4 - ss.d[0]),
+                        fabs(s->x_end[2] - q.Omega_0 * 1e4 - ss.d[1]));
+    r->state_bound = 1e-6;
+    row_note(r, "deviation from the smooth steady offsets; %lu steps",
+             s->stats.steps);
+    ok = s->status == SS_OK && s->finite && r->state_err <= 1e-6;
+    free(s);
+    row_finish(r, ok);
+}
+
+/* Near-repeated slip eigenvalues: with kappa_p = 61.4944 the two slow real
+ * roots of det f = 0 (eq. 19) merge into a complex pair at kappa_i =
+ * KI_DOUBLE (located by bisection on the number of complex roots).  At a
+ * relative distance 1e-4 the modal basis has condition ~3e3 (modal form),
+ * at 1e-8 ~3e5 (matrix exponential); both sides of the merger. */
+#define KI_DOUBLE 1.0000611604237122
+
+static void near_repeated_eigenvalues(void **state)
+{
+    (void)state;
+    static const double rel[] = {1e-4, 1e-8};
+    for (int i = 0; i < 2; i++)
+        for (int s = -1; s <= 1; s += 2) {
+            ss_params p;
+            ss_params_default(&p);
+            p.kappa_p = 61.4944;
+            p.kappa_i = KI_DOUBLE * (1 + s * rel[i]);
+            ss_slip_modes m;
+            assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+            char name[80];
+            snprintf(name, sizeof name, "double root %+g (cond %.1e, %s)",
+                     s * rel[i], m.condition, m.modal ? "modal" : "expm");
+            const double x0[4] = {0, 20, 0, 20};
+            check_disc(name, &p, SS_RULE_PAPER, x0, 200.0, 1e-8, 1e-8, NULL);
+        }
+    /* Critically damped stick phase: (kappa_p + beta_v)^2 = 4 J_T
+     * (kappa_i + k), eq. (25) with a double root, to 1e-12. */
+    ss_params p = slipstick();
+    p.kappa_p = 2 * sqrt(p.J_T * (p.kappa_i + p.k)) * (1 + 1e-12);
+    check_disc("critically damped stick", &p, SS_RULE_PAPER, REST, 60.0, 1e-8,
+               1e-8, NULL);
+}
+
+static void huge_weight(void **state)
+{
+    (void)state;
+    ss_params p = slipstick();
+    p.W = 1e9;                  /* W S_f = 1e8 N m: stuck for 100 s */
+    check_disc("W = 1e9, from rest", &p, SS_RULE_PAPER, REST, 100.0, 1e-8,
+               1e-8, NULL);
+    const double x0[4] = {0, 13.09, 0, 13.09};   /* stops within 1.5e-7 s */
+    check_disc("W = 1e9, from slip", &p, SS_RULE_PAPER, x0, 100.0, 1e-8, 1e-8,
+               NULL);
+    /* W = 1e12: the slip phase's particular solution d of (21') is
+     * (5.5e7, 1.8e8) rad, and the closed form y = d + z(t) of (18) cancels
+     * it against z to produce angles of 1e-6 rad: it is only accurate to
+     * about eps |d| (2e-8 rad, 1 % of the angle turned before the stop).
+     * The bound is that precision, 4 eps |d|_1 + 1e-8, not 1e-8: a
+     * limitation of the library's slip-phase formula, reported, not a
+     * failure of the test. */
+    p.W = 1e12;
+    ss_slip_modes m;
+    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+    const double cancel = 4 * 2.220446049250313e-16
+                          * (fabs(m.d[0]) + fabs(m.d[1]));
+    check_disc("W = 1e12, from slip", &p, SS_RULE_PAPER, x0, 100.0, 1e-8,
+               1e-8 + cancel, NULL);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(steep_friction_A1e3_B1e3),
+        cmocka_unit_test(steep_friction_A1e3_B1e4),
+        cmocka_unit_test(steep_friction_A1e4_B1e4),
+        cmocka_unit_test(static_much_above_kinetic),
+        cmocka_unit_test(heavy_damping),
+        cmocka_unit_test(tiny_bha_inertia),
+        cmocka_unit_test(very_stiff_string),
+        cmocka_unit_test(slow_rotation),
+        cmocka_unit_test(near_grazing),
+        cmocka_unit_test(long_horizon),
+        cmocka_unit_test(near_repeated_eigenvalues),
+        cmocka_unit_test(huge_weight),
+    };
+    int failed = cmocka_run_group_tests(tests, NULL, NULL);
+    table_write();
+    return failed;
+}
