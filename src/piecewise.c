@@ -136,22 +136,50 @@ static double slip_energy_norm(const ss_params *p, const double z[4])
                 + p->J_T * z[1] * z[1] + p->J_B * z[3] * z[3]);
 }
 
-/* z(s) = y(s) - dstar; in the modal form also returns mode terms. */
-static int slip_z(const ss_piecewise *pw, double s, double z[4],
-                  double complex term[4])
+/* e^{l s} - 1 without cancellation for small |l s|. */
+static double complex cexpm1(double complex ls)
+{
+    double a = creal(ls), b = cimag(ls), sh = sin(0.5 * b);
+    return expm1(a) * cos(b) - 2 * sh * sh + I * exp(a) * sin(b);
+}
+
+/* The change dz(s) = z(s) - z0 = y(s) - y0 of the slip state since the
+ * phase start, evaluated as sum V c (e^{lambda s} - 1) so that the state
+ * y0 + dz keeps its digits when the particular solution d is huge (huge W)
+ * and z nearly cancels it; the modal form also returns the mode terms
+ * c e^{lambda s}. */
+static int slip_dz(const ss_piecewise *pw, double s, double dz[4],
+                   double complex term[4])
 {
     if (pw->slip.modal) {
-        for (int r = 0; r < 4; r++)
-            term[r] = pw->c[r] * cexp(pw->slip.lam[r] * s);
+        double complex em1[4];
+        for (int r = 0; r < 4; r++) {
+            double complex e = cexpm1(pw->slip.lam[r] * s);
+            em1[r] = pw->c[r] * e;
+            term[r] = pw->c[r] + em1[r];
+        }
         for (int i = 0; i < 4; i++) {
             double complex acc = 0;
             for (int r = 0; r < 4; r++)
-                acc += pw->slip.V[4 * i + r] * term[r];
-            z[i] = creal(acc);
+                acc += pw->slip.V[4 * i + r] * em1[r];
+            dz[i] = creal(acc);
         }
         return SS_OK;
     }
-    return ss__slip_expm_apply(&pw->slip, s, pw->z0, z);
+    int st = ss__slip_expm_apply(&pw->slip, s, pw->z0, dz);
+    for (int i = 0; i < 4; i++)
+        dz[i] -= pw->z0[i];
+    return st;
+}
+
+/* z(s) = y(s) - dstar = z0 + dz(s). */
+static int slip_z(const ss_piecewise *pw, double s, double z[4],
+                  double complex term[4])
+{
+    int st = slip_dz(pw, s, z, term);
+    for (int i = 0; i < 4; i++)
+        z[i] += pw->z0[i];
+    return st;
 }
 
 /* g = theta_dot = Omega_0 + q' (the end of slip, sec. 3.1.1). */
@@ -166,13 +194,18 @@ static void slip_event(const void *ctx, double s, double *g, double *dg,
         return;
     }
     *g = pw->p.Omega_0 + z[3];
-    double sc = fabs(pw->p.Omega_0);
+    double sc = fabs(pw->p.Omega_0), modal_m2 = INFINITY;
     if (pw->slip.modal) {
         double complex acc = 0;
+        modal_m2 = 0;
         for (int r = 0; r < 4; r++) {
             double complex v = pw->slip.V[12 + r] * term[r];
+            double l = cabs(pw->slip.lam[r]);
             acc += pw->slip.lam[r] * v;
             sc += cabs(v);
+            /* |v lambda^2 e^{lambda h}| <= |v| |lambda|^2 for h >= 0, since
+             * Re lambda <= 0: a bound that decays mode by mode */
+            modal_m2 += cabs(v) * l * l;
         }
         *dg = creal(acc);
     } else {
@@ -185,7 +218,10 @@ static void slip_event(const void *ctx, double s, double *g, double *dg,
         sc *= 4; /* expm's error grows with the terms it combines */
     }
     *scale = sc;
-    *m2 = pw->slip.n_g2 * slip_energy_norm(&pw->p, z);
+    /* Both bounds hold for all later times; the energy bound is immune to
+     * the modal basis' conditioning, the modal one forgets decayed fast
+     * modes (stiff settings).  Take the smaller. */
+    *m2 = fmin(pw->slip.n_g2 * slip_energy_norm(&pw->p, z), modal_m2);
 }
 
 static void slip_start(ss_piecewise *pw, int sigma)
@@ -238,6 +274,19 @@ static void stick_torque(const ss_piecewise *pw, double s, double *u,
           + p->beta_v * (-pw->stick.omega2 * w1 - 2 * pw->stick.gamma * w2);
     *m2 = pw->stick.n_u2
           * sqrt((p->kappa_i + p->k) * w1 * w1 + p->J_T * w2 * w2);
+    double d2 = pw->stick.gamma * pw->stick.gamma - pw->stick.omega2;
+    if (d2 > 0) {
+        /* over-damped: w = a+ (1, r+) e^{r+ s} + a- (1, r-) e^{r- s} with
+         * real r+- <= 0, and u'' <= sum |a (k + beta_v r)| r^2 e^{r s}
+         * for all later times; once the fast mode has decayed this is far
+         * smaller than the energy bound (stiff damping) */
+        double d = sqrt(d2), rp = -pw->stick.gamma + d,
+               rm = -pw->stick.gamma - d;
+        double ap = (w2 - rm * w1) / (rp - rm), am = (rp * w1 - w2) / (rp - rm);
+        double mb = fabs(ap * (p->k + p->beta_v * rp)) * rp * rp
+                    + fabs(am * (p->k + p->beta_v * rm)) * rm * rm;
+        *m2 = fmin(*m2, mb);
+    }
     *scale = fabs(pw->U0) + fabs(pw->U1 * s) + fabs(p->k * w1)
              + fabs(p->beta_v * w2) + p->W * p->S_f;
 }
@@ -286,11 +335,11 @@ int ss__phase_deviation(const ss_piecewise *pw, double s, double y[4])
         y[3] = -pw->p.Omega_0;
         return SS_OK;
     }
-    double z[4];
+    double dz[4];
     double complex term[4];
-    int st = slip_z(pw, s, z, term);
+    int st = slip_dz(pw, s, dz, term);
     for (int i = 0; i < 4; i++)
-        y[i] = pw->dstar[i] + z[i];
+        y[i] = pw->y0[i] + dz[i];
     return st;
 }
 
