@@ -83,6 +83,8 @@ check: $(TEST_BIN) $(CLI)
 	    echo "== $$t"; $$t || fail=1; done; \
 	echo "== tests/cli.sh"; sh tests/cli.sh $(CLI) || fail=1; \
 	echo "== tests/shell.sh"; sh tests/shell.sh $(CLI) || fail=1; \
+	echo "== tests/bad_inputs.sh"; sh tests/bad_inputs.sh $(CLI) || fail=1; \
+	echo "== tests/integrity.sh"; sh tests/integrity.sh $(CLI) || fail=1; \
 	echo "== tests/install.sh"; SAN="$(SAN)" sh tests/install.sh $(B) || fail=1; \
 	echo "== tests/auto.sh"; sh tests/auto.sh $(CLI) || fail=1; \
 	exit $$fail

@@ -7,6 +7,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <sys/types.h>
+#include <unistd.h>
 #include "stickslip/stickslip.h"
 
 enum sign_rule { POSITIVE, NONNEGATIVE };
@@ -170,6 +174,11 @@ static int split_assignment(char *buf, char **name, char **value)
     char *e = n + strlen(n);
     while (e > n && isspace((unsigned char)e[-1]))
         *--e = '\0';
+    while (isspace((unsigned char)*v))
+        v++;
+    e = v + strlen(v);
+    while (e > v && isspace((unsigned char)e[-1]))
+        *--e = '\0';
     *name = n;
     *value = v;
     return 0;
@@ -190,25 +199,50 @@ int ss_params_assign(ss_params *p, const char *assignment, ss_error *err)
     return ss_params_set_text(p, name, value, err);
 }
 
+/* At most this many bytes are read from a parameter file: a device such as
+ * /dev/zero or a runaway file is refused instead of read forever. */
+#define PARAMS_FILE_MAX (1L << 20)
+
 int ss_params_read_file(ss_params *p, const char *path, ss_error *err)
 {
-    FILE *f = fopen(path, "r");
-    if (!f)
+    /* Non-blocking open, so that a FIFO cannot hang us; only regular files */
+    int fd = open(path, O_RDONLY | O_NONBLOCK);
+    if (fd < 0)
         return ss_error_set(err, SS_EIO, "cannot open parameter file '%s'",
                             path);
-    char line[512];
+    struct stat sb;
+    if (fstat(fd, &sb) != 0 || !S_ISREG(sb.st_mode)) {
+        close(fd);
+        return ss_error_set(err, SS_EIO, "parameter file '%s' is not a "
+                            "regular file", path);
+    }
+    FILE *f = fdopen(fd, "r");
+    if (!f) {
+        close(fd);
+        return ss_error_set(err, SS_EIO, "cannot read parameter file '%s'",
+                            path);
+    }
+    char *line = NULL;
+    size_t cap = 0;
+    long total = 0;
     int lineno = 0, st = SS_OK;
     ss_params trial = *p; /* all or nothing */
-    while (st == SS_OK && fgets(line, sizeof line, f)) {
+    ssize_t got;
+    while (st == SS_OK && (got = getline(&line, &cap, f)) >= 0) {
         lineno++;
-        size_t len = strlen(line);
-        if (len == sizeof line - 1 && line[len - 1] != '\n' && !feof(f)) {
-            st = ss_error_set(err, SS_EINVAL, "%s:%d: line too long", path,
-                              lineno);
+        total += got;
+        if (total > PARAMS_FILE_MAX) {
+            st = ss_error_set(err, SS_EINVAL, "%s: larger than %ld bytes",
+                              path, PARAMS_FILE_MAX);
             break;
         }
-        if (memchr(line, '\0', len + 1) != line + len) {
-            st = ss_error_set(err, SS_EINVAL, "%s:%d: binary data", path,
+        if ((size_t)got != strlen(line)) {
+            st = ss_error_set(err, SS_EINVAL, "%s:%d: binary data (a NUL "
+                              "byte)", path, lineno);
+            break;
+        }
+        if (got > 255) {
+            st = ss_error_set(err, SS_EINVAL, "%s:%d: line too long", path,
                               lineno);
             break;
         }
@@ -231,6 +265,7 @@ int ss_params_read_file(ss_params *p, const char *path, ss_error *err)
     if (st == SS_OK && ferror(f))
         st = ss_error_set(err, SS_EIO, "cannot read parameter file '%s'",
                           path);
+    free(line);
     fclose(f);
     if (st == SS_OK)
         *p = trial;

@@ -417,10 +417,13 @@ int ss_smooth_return_map(const ss_params *p, const ss_smooth_cycle_opts *opt,
     resolve_opts(p, opt, &o);
     ss_smooth_return rloc, *r = rout ? rout : &rloc;
     flow F;
-    int st = flow_init(&F, p, DP ? 20 : 4, o.rtol, o.atol, err);
-    if (st != SS_OK)
-        return st;
+    /* GSL must report, never abort: off before any GSL allocation */
     gsl_error_handler_t *old = gsl_set_error_handler_off();
+    int st = flow_init(&F, p, DP ? 20 : 4, o.rtol, o.atol, err);
+    if (st != SS_OK) {
+        gsl_set_error_handler(old);
+        return st;
+    }
     double y[20] = {x[0], x[1], x[2], o.level - p->Omega_0};
     if (DP)
         for (int i = 0; i < 4; i++)
@@ -468,10 +471,13 @@ int ss_smooth_flow_to_section(const ss_params *p,
     ss_smooth_cycle_opts o;
     resolve_opts(p, opt, &o);
     flow F;
-    int st = flow_init(&F, p, 4, o.rtol, o.atol, err);
-    if (st != SS_OK)
-        return st;
+    /* GSL must report, never abort: off before any GSL allocation */
     gsl_error_handler_t *old = gsl_set_error_handler_off();
+    int st = flow_init(&F, p, 4, o.rtol, o.atol, err);
+    if (st != SS_OK) {
+        gsl_set_error_handler(old);
+        return st;
+    }
     double y[4];
     memcpy(y, y0, sizeof y);
     double T = 0;

@@ -87,8 +87,8 @@ $S orbit $G --json >"$tmp/orb" 2>/dev/null
 grep -q '"period":10.55' "$tmp/orb" && grep -q '"stable":true' "$tmp/orb" && grep -q '"sequence":\["stick","slip+"\]' "$tmp/orb" && ok || ko "orbit json"
 grep -q '"multipliers":\[{"re":' "$tmp/orb" && ok || ko "orbit multipliers"
 $S continue $G --param beta_v --from 0 --to 300 >"$tmp/br" 2>"$tmp/br.err"
-head -1 "$tmp/br" | grep -q '^#beta_v	period	stick_duration	max_theta_dot	max_abs_multiplier	stable	label$' && ok || ko "continue header"
-tail -1 "$tmp/br" | grep -q 'grazing$' && ok || ko "branch ends in grazing"
+head -1 "$tmp/br" | grep -q '^#beta_v	period	stick_duration	max_theta_dot	max_abs_multiplier	stable	label	x1	x2	x3$' && ok || ko "continue header"
+tail -1 "$tmp/br" | cut -f7 | grep -qx grazing && ok || ko "branch ends in grazing"
 grep -q 'branch ends at 130.25' "$tmp/br.err" && ok || ko "end reported"
 $S continue $G --param beta_v --from 0 --to 300 --json 2>/dev/null | grep -q '"special":\[{"type":"grazing","param":130.25' && ok || ko "continue json"
 expect_status 2 $S continue $G --param nosuch --from 0 --to 1

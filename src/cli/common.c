@@ -1,11 +1,25 @@
 /* common.c: options shared by every command: -s, --params, --ic, --rule,
- * --model, --json, -o. */
+ * --model, --json, -o.
+ *
+ * Bad input is refused before any computation, with a message naming it:
+ * a parameter file must be a regular file of at most 1 MiB without NUL
+ * bytes (a pipe or a device such as /dev/zero could be read forever, and
+ * the library's line reader cannot see a NUL); -o must name a place where
+ * a file can be created, checked by creating and removing a temporary
+ * there, so that an unwritable output is reported before a long run, not
+ * after it. */
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
+#include <signal.h>
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include "cli.h"
+
+#define PARAMS_FILE_MAX (1L << 20)
 
 const char cli_common_help[] =
     "  -s, --set NAME=VALUE   set a parameter (repeatable); names:\n"
@@ -48,12 +62,40 @@ int cli_fail(const cli_common *c, const ss_error *err)
     return err->status == SS_EINVAL ? EXIT_USAGE : EXIT_FAIL;
 }
 
+/* Is the short option ch in the cluster arg ("-xs")? */
+static int in_cluster(const char *arg, int ch)
+{
+    return arg && arg[0] == '-' && arg[1] != '-' && arg[1]
+           && strchr(arg + 1, ch);
+}
+
+/* getopt_long leaves optind past the element for a long option, but on it
+ * for a short one inside a cluster ("-xs"); optopt is the short option, the
+ * long option's value, or 0 for an unknown long option. */
 int cli_bad_option(const cli_common *c, char **argv)
 {
-    const char *o = argv[optind - 1];
-    return cli_usage_error(c, "unknown option or missing argument '%s' "
-                              "(see stickslip %s --help)", o ? o : "?",
-                           c->cmd);
+    const char *prev = optind > 0 ? argv[optind - 1] : NULL;
+    const char *cur = argv[optind];
+    if (optopt > 0 && optopt < 256
+        && (in_cluster(prev, optopt) || in_cluster(cur, optopt))) {
+        if (strchr(CLI_COMMON_SHORTOPTS, optopt))
+            return cli_usage_error(c, "option -%c needs an argument (see "
+                                      "stickslip %s --help)", optopt,
+                                   c->cmd);
+        return cli_usage_error(c, "unknown option -%c (see stickslip %s "
+                                  "--help)", optopt, c->cmd);
+    }
+    if (!prev)
+        prev = "?";
+    int n = (int)strcspn(prev, "=");
+    if (optopt == 0)
+        return cli_usage_error(c, "unknown or ambiguous option '%.*s' (see "
+                                  "stickslip %s --help)", n, prev, c->cmd);
+    if (prev[n] == '=')
+        return cli_usage_error(c, "option '%.*s' takes no argument (see "
+                                  "stickslip %s --help)", n, prev, c->cmd);
+    return cli_usage_error(c, "option '%s' needs an argument (see "
+                              "stickslip %s --help)", prev, c->cmd);
 }
 
 int cli_parse_double(const char *text, double *v)
@@ -69,10 +111,12 @@ int cli_parse_double(const char *text, double *v)
     return 0;
 }
 
+/* All or nothing: v is written only when the whole list is good. */
 int cli_parse_list(const char *text, double *v, int n)
 {
     char buf[512];
-    if (!text || strlen(text) >= sizeof buf)
+    double w[16];
+    if (!text || strlen(text) >= sizeof buf || n < 1 || n > 16)
         return -1;
     strcpy(buf, text);
     char *s = buf;
@@ -82,10 +126,99 @@ int cli_parse_list(const char *text, double *v, int n)
             return -1;
         if (comma)
             *comma = '\0';
-        if (cli_parse_double(s, &v[i]) != 0)
+        if (cli_parse_double(s, &w[i]) != 0)
             return -1;
         s = comma ? comma + 1 : s;
     }
+    memcpy(v, w, (size_t)n * sizeof *v);
+    return 0;
+}
+
+/* Refuse what ss_params_read_file should not be given: anything but a
+ * regular file, a file over PARAMS_FILE_MAX, a NUL byte (binary data). */
+static int check_params_file(const cli_common *c, const char *path)
+{
+    /* O_NONBLOCK: opening a FIFO must not wait for a writer */
+    int fd = open(path, O_RDONLY | O_NOCTTY | O_NONBLOCK);
+    FILE *f = fd >= 0 ? fdopen(fd, "r") : NULL;
+    if (!f) {
+        int e = errno;
+        if (fd >= 0)
+            close(fd);
+        return cli_usage_error(c, "--params %s: cannot open: %s", path,
+                               strerror(e));
+    }
+    struct stat sb;
+    int r = 0;
+    if (fstat(fd, &sb) != 0)
+        r = cli_usage_error(c, "--params %s: %s", path, strerror(errno));
+    else if (S_ISDIR(sb.st_mode))
+        r = cli_usage_error(c, "--params %s: is a directory", path);
+    else if (!S_ISREG(sb.st_mode))
+        r = cli_usage_error(c, "--params %s: not a regular file (pipes and "
+                               "devices are not read)", path);
+    else if (sb.st_size > PARAMS_FILE_MAX)
+        r = cli_usage_error(c, "--params %s: %lld bytes is too large for a "
+                               "parameter file (at most %ld)", path,
+                            (long long)sb.st_size, PARAMS_FILE_MAX);
+    long line = 1;
+    int ch;
+    while (r == 0 && (ch = getc(f)) != EOF) {
+        if (ch == '\n')
+            line++;
+        else if (ch == '\0')
+            r = cli_usage_error(c, "--params %s:%ld: binary data (a NUL "
+                                   "byte)", path, line);
+    }
+    if (r == 0 && ferror(f))
+        r = cli_usage_error(c, "--params %s: cannot read: %s", path,
+                            strerror(errno));
+    fclose(f);
+    return r;
+}
+
+/* Can -o's file be written?  A directory cannot; a device or a pipe is
+ * written directly (output.c); otherwise a temporary is created beside it
+ * and removed (with the signals that would leave it behind blocked). */
+static int check_output(const cli_common *c)
+{
+    const char *path = c->output;
+    struct stat sb;
+    if (stat(path, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+        if (S_ISDIR(sb.st_mode))
+            return cli_usage_error(c, "-o %s: is a directory", path);
+        if (S_ISFIFO(sb.st_mode))
+            return 0;
+        int fd = open(path, O_WRONLY | O_NOCTTY | O_NONBLOCK);
+        if (fd < 0)
+            return cli_usage_error(c, "-o %s: cannot write: %s", path,
+                                   strerror(errno));
+        close(fd);
+        return 0;
+    }
+    size_t n = strlen(path);
+    if (n + 16 > 4096)
+        return cli_usage_error(c, "-o %.40s...: file name too long", path);
+    char *probe = malloc(n + 16);
+    if (!probe)
+        return cli_usage_error(c, "out of memory");
+    snprintf(probe, n + 16, "%s.tmp.XXXXXX", path);
+    sigset_t set, old;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    sigaddset(&set, SIGHUP);
+    sigprocmask(SIG_BLOCK, &set, &old);
+    int fd = mkstemp(probe), e = errno;
+    if (fd >= 0) {
+        close(fd);
+        unlink(probe);
+    }
+    sigprocmask(SIG_SETMASK, &old, NULL);
+    free(probe);
+    if (fd < 0)
+        return cli_usage_error(c, "-o %s: cannot create a file there: %s",
+                               path, strerror(e));
     return 0;
 }
 
@@ -98,6 +231,8 @@ int cli_common_option(cli_common *c, int opt, const char *arg)
             return cli_usage_error(c, "-s %s: %s", arg, err.message);
         return 0;
     case OPT_PARAMS:
+        if (check_params_file(c, arg))
+            return EXIT_USAGE;
         if (ss_params_read_file(&c->p, arg, &err) != SS_OK)
             return cli_usage_error(c, "--params: %s", err.message);
         return 0;
@@ -127,6 +262,9 @@ int cli_common_option(cli_common *c, int opt, const char *arg)
     case 'o':
         if (!*arg)
             return cli_usage_error(c, "-o: empty file name");
+        if (c->output)
+            return cli_usage_error(c, "-o given twice ('%s' and '%s')",
+                                   c->output, arg);
         c->output = arg;
         return 0;
     default:
@@ -139,5 +277,7 @@ int cli_common_finish(cli_common *c)
     ss_error err;
     if (ss_params_check(&c->p, &err) != SS_OK)
         return cli_usage_error(c, "%s", err.message);
+    if (c->output && check_output(c))
+        return EXIT_USAGE;
     return 0;
 }

@@ -1,25 +1,54 @@
 /* output.c: tables, JSON and atomic files for the CLI.
  *
  * Numbers leave as %.17g.  A file given with -o is written to a temporary
- * name in the same directory and renamed into place only when the command
- * succeeds; SIGINT/SIGTERM remove the temporary file, so an interrupted run
- * never leaves half a file. */
+ * name in the same directory (FILE.tmp.XXXXXX) and renamed into place only
+ * when the command succeeds, after its data are flushed, checked and synced;
+ * SIGINT, SIGTERM and SIGHUP remove the temporary file and then end the
+ * process as the signal would, so an interrupted or failed run never leaves
+ * half a file, nor a temporary one.  The signals are blocked from the
+ * temporary's creation to the installation of the handler, so that no
+ * instant is uncovered.  The file gets the mode a shell's `>` would give
+ * (0666 less the umask), not mkstemp's 0600.
+ *
+ * An existing -o target that is not a regular file (/dev/null, /dev/stdout,
+ * a FIFO) is written directly: renaming over it would replace a device node
+ * with a regular file.  A directory is refused.
+ *
+ * JSON strings are written as valid UTF-8 whatever the bytes given: a byte
+ * that does not begin a well-formed sequence (Unicode, Table 3-7) becomes
+ * U+FFFD, so that every document the CLI writes parses. */
+#include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include "cli.h"
 
 static volatile sig_atomic_t have_tmp;
 static char tmp_for_signal[4096];
 
+static const int cleanup_signals[] = {SIGINT, SIGTERM, SIGHUP};
+#define NCLEANUP (sizeof cleanup_signals / sizeof cleanup_signals[0])
+static struct sigaction saved_action[NCLEANUP];
+
 static void remove_tmp_and_die(int sig)
 {
     if (have_tmp)
         unlink(tmp_for_signal);
     signal(sig, SIG_DFL);
-    raise(sig);
+    raise(sig); /* delivered, with the default action, on return */
+}
+
+static void block_cleanup_signals(sigset_t *old)
+{
+    sigset_t set;
+    sigemptyset(&set);
+    for (size_t i = 0; i < NCLEANUP; i++)
+        sigaddset(&set, cleanup_signals[i]);
+    sigprocmask(SIG_BLOCK, &set, old);
 }
 
 int cli_out_open(cli_out *o, const cli_common *c)
@@ -29,22 +58,46 @@ int cli_out_open(cli_out *o, const cli_common *c)
         o->f = stdout;
         return 0;
     }
+    struct stat sb;
+    if (stat(c->output, &sb) == 0 && !S_ISREG(sb.st_mode)) {
+        if (S_ISDIR(sb.st_mode))
+            return cli_usage_error(c, "-o %s: is a directory", c->output);
+        o->f = fopen(c->output, "w"); /* a device or a pipe: no rename */
+        if (!o->f)
+            return cli_usage_error(c, "-o %s: cannot write: %s", c->output,
+                                   strerror(errno));
+        return 0;
+    }
     size_t n = strlen(c->output);
     if (n + 16 > sizeof tmp_for_signal)
-        return cli_usage_error(c, "-o: file name too long");
+        return cli_usage_error(c, "-o %s: file name too long", c->output);
     o->final_path = strdup(c->output);
     o->tmp_path = malloc(n + 16);
     if (!o->final_path || !o->tmp_path) {
         free(o->final_path);
         free(o->tmp_path);
+        memset(o, 0, sizeof *o);
         return cli_usage_error(c, "out of memory");
     }
     snprintf(o->tmp_path, n + 16, "%s.tmp.XXXXXX", c->output);
-    int fd = mkstemp(o->tmp_path);
-    if (fd < 0 || !(o->f = fdopen(fd, "w"))) {
-        if (fd >= 0)
-            close(fd), unlink(o->tmp_path);
-        int r = cli_usage_error(c, "-o %s: cannot write there", c->output);
+
+    sigset_t old;
+    block_cleanup_signals(&old);
+    int fd = mkstemp(o->tmp_path), e = errno;
+    if (fd >= 0) {
+        mode_t mask = umask(0);
+        umask(mask);
+        if (fchmod(fd, 0666 & ~mask) != 0 || !(o->f = fdopen(fd, "w"))) {
+            e = errno;
+            close(fd);
+            unlink(o->tmp_path);
+            fd = -1;
+        }
+    }
+    if (fd < 0) {
+        sigprocmask(SIG_SETMASK, &old, NULL);
+        int r = cli_usage_error(c, "-o %s: cannot create a file there: %s",
+                                c->output, strerror(e));
         free(o->final_path);
         free(o->tmp_path);
         memset(o, 0, sizeof *o);
@@ -52,8 +105,15 @@ int cli_out_open(cli_out *o, const cli_common *c)
     }
     strcpy(tmp_for_signal, o->tmp_path);
     have_tmp = 1;
-    signal(SIGINT, remove_tmp_and_die);
-    signal(SIGTERM, remove_tmp_and_die);
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = remove_tmp_and_die;
+    sigemptyset(&sa.sa_mask);
+    for (size_t i = 0; i < NCLEANUP; i++)
+        sigaddset(&sa.sa_mask, cleanup_signals[i]);
+    for (size_t i = 0; i < NCLEANUP; i++)
+        sigaction(cleanup_signals[i], &sa, &saved_action[i]);
+    sigprocmask(SIG_SETMASK, &old, NULL);
     return 0;
 }
 
@@ -63,17 +123,32 @@ int cli_out_close(cli_out *o, int ok)
     if (!o->f)
         return 0;
     if (o->f == stdout) {
-        if (fflush(stdout) != 0)
+        if (fflush(stdout) != 0 || ferror(stdout))
             r = -1;
         return r;
     }
+    if (fflush(o->f) != 0 || ferror(o->f))
+        ok = 0, r = -1;
+    if (!o->tmp_path) { /* written directly */
+        if (fclose(o->f) != 0)
+            r = -1;
+        memset(o, 0, sizeof *o);
+        return r;
+    }
+    if (ok && fsync(fileno(o->f)) != 0 && errno != EINVAL)
+        ok = 0, r = -1;
     if (fclose(o->f) != 0)
         ok = 0, r = -1;
     if (ok && rename(o->tmp_path, o->final_path) != 0)
-        r = -1, ok = 0;
+        ok = 0, r = -1;
+    sigset_t old;
+    block_cleanup_signals(&old);
     if (!ok)
         unlink(o->tmp_path);
     have_tmp = 0;
+    for (size_t i = 0; i < NCLEANUP; i++)
+        sigaction(cleanup_signals[i], &saved_action[i], NULL);
+    sigprocmask(SIG_SETMASK, &old, NULL);
     free(o->final_path);
     free(o->tmp_path);
     memset(o, 0, sizeof *o);
@@ -109,9 +184,62 @@ void cli_json_num(yajl_gen g, double v)
     yajl_gen_number(g, buf, (size_t)n);
 }
 
+/* Length of the well-formed UTF-8 sequence that starts s (Unicode,
+ * Table 3-7: no overlong forms, no surrogates, nothing above U+10FFFF), or
+ * 0 if none does.  s is NUL-terminated, so a truncated sequence stops at
+ * the NUL, which is no continuation byte. */
+static size_t utf8_sequence(const unsigned char *s)
+{
+    unsigned c = s[0], lo = 0x80, hi = 0xBF;
+    if (c < 0x80)
+        return 1;
+    if (c < 0xC2 || c > 0xF4)
+        return 0;
+    size_t n = c < 0xE0 ? 2 : c < 0xF0 ? 3 : 4;
+    if (c == 0xE0)
+        lo = 0xA0;
+    else if (c == 0xED)
+        hi = 0x9F;
+    else if (c == 0xF0)
+        lo = 0x90;
+    else if (c == 0xF4)
+        hi = 0x8F;
+    if (s[1] < lo || s[1] > hi)
+        return 0;
+    for (size_t i = 2; i < n; i++)
+        if ((s[i] & 0xC0) != 0x80)
+            return 0;
+    return n;
+}
+
 void cli_json_str(yajl_gen g, const char *s)
 {
-    yajl_gen_string(g, (const unsigned char *)s, strlen(s));
+    static const unsigned char replacement[3] = {0xEF, 0xBF, 0xBD};
+    const unsigned char *u = (const unsigned char *)s;
+    size_t n = strlen(s), bad = 0;
+    for (size_t i = 0, k; i < n; i += k ? k : 1)
+        bad += (k = utf8_sequence(u + i)) == 0;
+    if (bad == 0) {
+        yajl_gen_string(g, u, n);
+        return;
+    }
+    unsigned char *t = malloc(n + 2 * bad);
+    if (!t) {
+        yajl_gen_string(g, replacement, sizeof replacement);
+        return;
+    }
+    size_t m = 0;
+    for (size_t i = 0, k; i < n; i += k ? k : 1) {
+        if ((k = utf8_sequence(u + i)) != 0) {
+            memcpy(t + m, u + i, k);
+            m += k;
+        } else {
+            memcpy(t + m, replacement, sizeof replacement);
+            m += sizeof replacement;
+        }
+    }
+    yajl_gen_string(g, t, m);
+    free(t);
 }
 
 void cli_json_key(yajl_gen g, const char *key) { cli_json_str(g, key); }
