@@ -320,6 +320,8 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                 continue;
             }
             for (int it = 0; it < 200; it++) {
+                if (opts->stop && *opts->stop)
+                    break;
                 if (fabs(muhi - mulo) * c.sigma
                     <= 1e-9 * fmax(1.0, fabs(c.sigma * mulo)))
                     break;
@@ -349,6 +351,12 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                        "the branch cannot be continued past %.17g (step "
                        "below %g): %s", a.info.param, hmin, why);
             }
+            continue;
+        }
+        if (dot(m, a.T, b.T) < 0.9 && h > 1e-4) {
+            /* the tangent turned sharply: the corrector may have jumped to
+             * another part of the branch; retry with a shorter step */
+            h *= 0.5;
             continue;
         }
         if (b.info.param < lo || b.info.param > hi) {
