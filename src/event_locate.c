@@ -149,8 +149,10 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
         if (G0 < 0)
             G0 = 0; /* rounding at the start of a phase */
         double hL = lower_root(G0, G1, m2);
-        if (s + hL > s_max || !isfinite(hL))
-            return SS_HORIZON; /* the interval to s_max is root-free */
+        if (s + hL > s_max || !isfinite(hL)) {
+            res->s = s; /* the last point reached: root-free up to s_max */
+            return SS_HORIZON;
+        }
         double disc = G1 * G1 - 2 * m2 * G0;
         if (G1 < 0 && disc > 0) {
             double hU = 2 * G0 / (-G1 + sqrt(disc));

@@ -487,7 +487,9 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
             return SS_NEVER;
         st = ss__locate_first_root(slip_event, pw, pw->kind, s_max, pw->t0,
                                    pw->rtol, &r, &pw->stats, err);
-        if (st == SS_HORIZON && slip_never_ends(pw, s_max))
+        /* no root up to s_max: a proof at the last point the search
+         * reached (finite even for an infinite horizon) that none follows */
+        if (st == SS_HORIZON && slip_never_ends(pw, r.s))
             return SS_NEVER;
     } else {
         locate_result rn;

@@ -40,7 +40,8 @@ typedef void (*event_eval_fn)(const void *ctx, double s, double *g,
                               double *dg, double *m2, double *scale);
 
 typedef struct locate_result {
-    double s;       /* root (relative time) */
+    double s;       /* root (relative time); with SS_HORIZON the last
+                     * point reached, root-free from the start to s_max */
     int found;      /* 1: root at s; 0: none up to s_max */
     int grazing;    /* 1: double root within rounding */
 } locate_result;
