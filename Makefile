@@ -17,7 +17,7 @@ VERSION := 0.1.0
 SOVER   := 0
 
 DEBS_BUILD  := pkg-config libgsl-dev liblapacke-dev libcmocka-dev libyajl-dev \
-               libreadline-dev auto-07p gfortran
+               libreadline-dev auto-07p gfortran parallel
 DEBS_BENCH  := libsundials-dev
 BENCH_LDLIBS := -lsundials_cvode -lsundials_nvecserial \
                 -lsundials_sunlinsoldense -lsundials_sunmatrixdense
@@ -25,9 +25,9 @@ DEBS_REPORT := gnuplot-nox noweb texlive-latex-base texlive-latex-recommended \
                texlive-fonts-recommended latexmk
 
 ALL_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic \
-              $(WERROR) $(SAN) $(CFLAGS) -fPIC -Iinclude -Isrc -MMD -MP
+              $(WERROR) $(SAN) $(CFLAGS) -fopenmp -fPIC -Iinclude -Isrc -MMD -MP
 LDLIBS     := -lyajl -lgsl -lgslcblas -llapacke -llapack -lblas -lm
-ALL_LDFLAGS := $(SAN) $(LDFLAGS)
+ALL_LDFLAGS := $(SAN) $(LDFLAGS) -fopenmp
 
 LIB_SRC  := $(sort $(wildcard src/*.c))
 CLI_SRC  := $(sort $(wildcard src/cli/*.c))
@@ -87,6 +87,7 @@ check: $(TEST_BIN) $(CLI)
 	echo "== tests/integrity.sh"; sh tests/integrity.sh $(CLI) || fail=1; \
 	echo "== tests/install.sh"; SAN="$(SAN)" sh tests/install.sh $(B) || fail=1; \
 	echo "== tests/auto.sh"; sh tests/auto.sh $(CLI) || fail=1; \
+	echo "== tests/map.sh"; sh tests/map.sh $(CLI) || fail=1; \
 	exit $$fail
 
 bench: all

@@ -25,6 +25,7 @@
 #include "continuation.h"
 #include "compare.h"
 #include "smooth_cycles.h"
+#include "opmap.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -133,6 +133,8 @@ int cmd_poincare(int argc, char **argv);
 int cmd_orbit(int argc, char **argv);
 int cmd_continue(int argc, char **argv);
 int cmd_compare(int argc, char **argv);
+int cmd_map(int argc, char **argv);
+int cmd_merge(int argc, char **argv);
 int cmd_shell(int argc, char **argv);
 
 #endif

@@ -15,6 +15,8 @@ static const struct {
     {"orbit", cmd_orbit, "the slip-stick limit cycle and its multipliers"},
     {"continue", cmd_continue, "a branch of cycles in one parameter"},
     {"compare", cmd_compare, "the piecewise model against the smooth one"},
+    {"map", cmd_map, "the attractor over a two-parameter grid (operating map)"},
+    {"merge", cmd_merge, "join the parts of a sharded map"},
     {"shell", cmd_shell, "an interactive continuation session, or a script on stdin"},
 };
 

@@ -1,0 +1,680 @@
+/* cmd_map.c: `stickslip map` (the attractor at every point of a
+ * two-parameter grid: steady rotation, slip-stick, backspin, other) and
+ * `stickslip merge` (join the parts of a sharded map into the table of an
+ * unsharded run).
+ *
+ * Grid order: point k = j nx + i is (x_i, y_j), x varying fastest.  Every
+ * point is computed independently of the others (a neighbour's cycle, used
+ * by --bistable, is recomputed when the neighbour lies in another shard),
+ * so a point's row does not depend on threads or shards, and the rows are
+ * written in grid order: the output of a parallel or sharded run is the
+ * serial run's, byte for byte.
+ *
+ * A part (--shard I/N) is self-describing: lines beginning "## " name the
+ * grid, the shard and everything the rows depend on, then the column
+ * header with a leading "index" column, then its rows.  merge checks that
+ * the parts agree on every "## " line but the shard's, that the shards
+ * 0..N-1 each occur once and that the rows cover the grid exactly once. */
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <gsl/gsl_errno.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+#include "cli.h"
+#include "stickslip/opmap.h"
+
+enum {
+    OPT_X = OPT_FIRST_COMMAND_OPTION, OPT_Y, OPT_BISTABLE, OPT_TEND, OPT_SHARD
+};
+
+static const char help[] =
+    "usage: stickslip map --x NAME:A:B:N --y NAME:A:B:N [-s NAME=VALUE]...\n"
+    "         [--params FILE] [--model piecewise|smooth] [--rule paper|static]\n"
+    "         [--ic A,AD,TH,THD] [--bistable] [--t-end T] [--shard I/N]\n"
+    "         [-o FILE]\n\n"
+    "The attractor reached from the initial state at every point of an N x N\n"
+    "grid of two parameters (A to B in N equal steps, x fastest): steady\n"
+    "rotation, slip-stick, backspin (a slip- phase in the cycle) or other (no\n"
+    "convergence within the horizon).  Piecewise: the cycle by Newton on the\n"
+    "return map from the last stick onset of the run; smooth: the quasi-stick\n"
+    "phases of the run's last third.  One row per point:\n"
+    "  X Y class period stick_duration max_theta_dot bistable_class\n"
+    "  bistable_period bistable_stick_duration bistable_max_theta_dot sequence\n"
+    "(X and Y named after the parameters; NaN where a number does not apply).\n"
+    "--bistable: also the attractor reached from the other kind of start,\n"
+    "from near the steady rotation when the first is a cycle, else from the\n"
+    "cycle of the first neighbouring grid point (x-1, x+1, y-1, y+1) that has\n"
+    "one ('-' when none has).  Points run in parallel (OpenMP) when built\n"
+    "with -fopenmp; OMP_NUM_THREADS sets the number of threads.\n\n"
+    "Options:\n"
+    "      --x NAME:A:B:N     first parameter (columns of the heat map)\n"
+    "      --y NAME:A:B:N     second parameter\n"
+    "      --bistable         also the second start (coexisting attractors)\n"
+    "      --t-end T          horizon of the approach, s (default 300)\n"
+    "      --shard I/N        only the points k with k %% N == I, as a part\n"
+    "                         for `stickslip merge`\n";
+
+static const char merge_help[] =
+    "usage: stickslip merge [-o FILE] PART...\n\n"
+    "Join the parts written by `stickslip map --shard I/N` (I = 0..N-1, in\n"
+    "any order) into the table an unsharded run writes.  The parts must\n"
+    "describe the same grid, model and parameters, and together cover every\n"
+    "point exactly once.\n";
+
+typedef struct axis {
+    const char *name;
+    int index;
+    double a, b;
+    int n;
+} axis;
+
+static int parse_axis(cli_common *c, const char *opt, const char *text,
+                      axis *ax)
+{
+    static char buf[2][128];
+    int slot = strcmp(opt, "--x") == 0 ? 0 : 1;
+    if (strlen(text) >= sizeof buf[0])
+        return cli_usage_error(c, "%s '%s': too long", opt, text);
+    strcpy(buf[slot], text);
+    char *f[4], *s = buf[slot];
+    for (int i = 0; i < 4; i++) {
+        f[i] = s;
+        s = strchr(s, ':');
+        if (i < 3) {
+            if (!s)
+                return cli_usage_error(c, "%s '%s': expected NAME:A:B:N", opt,
+                                       text);
+            *s++ = '\0';
+        } else if (s)
+            return cli_usage_error(c, "%s '%s': expected NAME:A:B:N", opt,
+                                   text);
+    }
+    ax->name = f[0];
+    ax->index = ss_param_index(f[0]);
+    if (ax->index < 0)
+        return cli_usage_error(c, "%s '%s': unknown parameter '%s'", opt, text,
+                               f[0]);
+    double n;
+    if (cli_parse_double(f[1], &ax->a) || cli_parse_double(f[2], &ax->b))
+        return cli_usage_error(c, "%s '%s': A and B must be numbers", opt,
+                               text);
+    if (cli_parse_double(f[3], &n) || n < 1 || n > 1e5 || n != floor(n))
+        return cli_usage_error(c, "%s '%s': N must be a whole number from 1 "
+                                  "to 1e5", opt, text);
+    ax->n = (int)n;
+    if (ax->n > 1 && ax->a == ax->b)
+        return cli_usage_error(c, "%s '%s': A = B with N > 1", opt, text);
+    return 0;
+}
+
+static double axis_value(const axis *ax, int i)
+{
+    if (ax->n == 1)
+        return ax->a;
+    return ax->a + (ax->b - ax->a) * i / (ax->n - 1);
+}
+
+/* ---- the computation at one point --------------------------------------- */
+
+typedef struct map_job {
+    cli_common *c;
+    axis x, y;
+    ss_opmap_opts o;
+    ss_smooth_options so;
+    int bistable;
+} map_job;
+
+typedef struct map_row {
+    ss_opmap_point first, second;
+    int have_second;
+    int status;                 /* negative: the point failed */
+    ss_error err;
+} map_row;
+
+static int point_params(const map_job *jb, int i, int j, ss_params *p,
+                        ss_error *err)
+{
+    *p = jb->c->p;
+    int st = ss_params_set(p, jb->x.name, axis_value(&jb->x, i), err);
+    if (st == SS_OK)
+        st = ss_params_set(p, jb->y.name, axis_value(&jb->y, j), err);
+    if (st == SS_OK)
+        st = ss_params_check(p, err);
+    return st;
+}
+
+static int classify(const map_job *jb, const ss_params *p, const double x0[4],
+                    ss_opmap_point *pt, ss_error *err)
+{
+    if (jb->c->model == MODEL_SMOOTH)
+        return ss_opmap_classify_smooth(p, &jb->o, x0, pt, err);
+    return ss_opmap_classify_piecewise(p, &jb->o, x0, pt, err);
+}
+
+static int is_cycle(const ss_opmap_point *pt)
+{
+    return pt->cls == SS_OPMAP_SLIPSTICK || pt->cls == SS_OPMAP_BACKSPIN;
+}
+
+/* A state near the steady rotation: alpha' = theta' = Omega_0, offsets
+ * from (1)-(4) with u the steady friction torque, the bit 1 % faster. */
+static void near_steady(const map_job *jb, const ss_params *p, double x0[4])
+{
+    double u = p->W * p->C_f;
+    if (jb->c->model == MODEL_SMOOTH) {
+        ss_smooth_steady s;
+        if (ss_smooth_steady_state(p, &s, NULL) == SS_OK)
+            u = s.u;
+    }
+    double d0 = p->kappa_i > 0 ? -u / p->kappa_i : 0;
+    x0[0] = d0;
+    x0[1] = p->Omega_0;
+    x0[2] = d0 - u / p->k;
+    x0[3] = 1.01 * p->Omega_0;
+}
+
+/* The second start at point k (pass 2, after every first start of this
+ * shard is in rows[]): writes only r->second, r->have_second and, on a
+ * failure, r->status and r->err. */
+static void compute_second(const map_job *jb, long k, const map_row *rows,
+                           const char *own, map_row *r)
+{
+    int i = (int)(k % jb->x.n), j = (int)(k / jb->x.n);
+    ss_params p;
+    if (r->status != SS_OK || point_params(jb, i, j, &p, &r->err) != SS_OK)
+        return;
+    double x0[4];
+    if (is_cycle(&r->first)) {
+        near_steady(jb, &p, x0);
+        r->have_second = 1;
+    } else {
+        static const int di[4] = {-1, 1, 0, 0}, dj[4] = {0, 0, -1, 1};
+        for (int q = 0; q < 4 && !r->have_second; q++) {
+            int ni = i + di[q], nj = j + dj[q];
+            if (ni < 0 || nj < 0 || ni >= jb->x.n || nj >= jb->y.n)
+                continue;
+            int nk = nj * jb->x.n + ni;
+            ss_opmap_point nb;
+            if (own[nk] == 2 && rows[nk].status == SS_OK)
+                nb = rows[nk].first;
+            else {
+                ss_params np;
+                ss_error e;
+                if (point_params(jb, ni, nj, &np, &e) != SS_OK
+                    || classify(jb, &np, jb->c->ic, &nb, &e) != SS_OK)
+                    continue;
+            }
+            if (!is_cycle(&nb))
+                continue;
+            memcpy(x0, nb.start, sizeof x0);
+            r->have_second = 1;
+        }
+    }
+    if (r->have_second) {
+        ss_error e;
+        int st = classify(jb, &p, x0, &r->second, &e);
+        if (st != SS_OK) {
+            r->err = e;
+            r->status = st;
+        }
+    }
+}
+
+/* ---- output ------------------------------------------------------------- */
+
+static void write_header(FILE *f, const map_job *jb, int index_column)
+{
+    fprintf(f, "#%s%s\t%s\tclass\tperiod\tstick_duration\tmax_theta_dot\t"
+               "bistable_class\tbistable_period\tbistable_stick_duration\t"
+               "bistable_max_theta_dot\tsequence\n",
+            index_column ? "index\t" : "", jb->x.name, jb->y.name);
+}
+
+static void write_row(FILE *f, const map_job *jb, int k, const map_row *r,
+                      int index_column)
+{
+    int i = k % jb->x.n, j = k / jb->x.n;
+    if (index_column)
+        fprintf(f, "%d\t", k);
+    cli_tsv_num(f, axis_value(&jb->x, i), 0);
+    cli_tsv_num(f, axis_value(&jb->y, j), 0);
+    fprintf(f, "%s\t", ss_opmap_class_name(r->first.cls));
+    cli_tsv_num(f, r->first.period, 0);
+    cli_tsv_num(f, r->first.stick_duration, 0);
+    cli_tsv_num(f, r->first.max_theta_dot, 0);
+    if (r->have_second) {
+        fprintf(f, "%s\t", ss_opmap_class_name(r->second.cls));
+        cli_tsv_num(f, r->second.period, 0);
+        cli_tsv_num(f, r->second.stick_duration, 0);
+        cli_tsv_num(f, r->second.max_theta_dot, 0);
+    } else
+        fprintf(f, "-\tnan\tnan\tnan\t");
+    fprintf(f, "%s\n", r->first.sequence);
+}
+
+/* Everything a row depends on, as "## " lines. */
+static void write_description(FILE *f, const map_job *jb, int shard,
+                              int nshards)
+{
+    const cli_common *c = jb->c;
+    fprintf(f, "## stickslip map part\n");
+    fprintf(f, "## x %s %.17g %.17g %d\n", jb->x.name, jb->x.a, jb->x.b,
+            jb->x.n);
+    fprintf(f, "## y %s %.17g %.17g %d\n", jb->y.name, jb->y.a, jb->y.b,
+            jb->y.n);
+    fprintf(f, "## model %s rule %s t_end %.17g bistable %d\n",
+            c->model == MODEL_SMOOTH ? "smooth" : "piecewise",
+            ss_rule_name(c->rule), jb->o.t_end, jb->bistable);
+    fprintf(f, "## ic %.17g %.17g %.17g %.17g\n", c->ic[0], c->ic[1],
+            c->ic[2], c->ic[3]);
+    if (c->model == MODEL_SMOOTH)
+        fprintf(f, "## smooth stepper %s rtol %.17g atol %.17g eps_stick "
+                   "%.17g\n", jb->so.stepper ? jb->so.stepper
+                                             : SS_SMOOTH_DEFAULT_STEPPER,
+                jb->so.rtol, jb->so.atol, jb->so.eps_stick);
+    fprintf(f, "## params");
+    for (int i = 0; i < SS_NPARAMS; i++) {
+        double v;
+        ss_params_get(&c->p, ss_param_name(i), &v, NULL);
+        fprintf(f, " %s=%.17g", ss_param_name(i), v);
+    }
+    fprintf(f, "\n## shard %d %d\n", shard, nshards);
+}
+
+/* ---- map ---------------------------------------------------------------- */
+
+int cmd_map(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        CLI_COMMON_LONGOPTS,
+        CLI_SMOOTH_LONGOPTS,
+        {"x", required_argument, NULL, OPT_X},
+        {"y", required_argument, NULL, OPT_Y},
+        {"bistable", no_argument, NULL, OPT_BISTABLE},
+        {"t-end", required_argument, NULL, OPT_TEND},
+        {"shard", required_argument, NULL, OPT_SHARD},
+        {0, 0, 0, 0}};
+    cli_common c;
+    cli_common_init(&c, "map");
+    map_job jb;
+    memset(&jb, 0, sizeof jb);
+    jb.c = &c;
+    ss_opmap_opts_default(&jb.o);
+    int have_x = 0, have_y = 0, shard = 0, nshards = 0;
+    int opt;
+    optind = 1;
+    opterr = 0;
+    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
+                              NULL)) != -1) {
+        if (opt == OPT_HELP) {
+            printf("%s%s%s", help, cli_common_help, cli_smooth_help);
+            return 0;
+        }
+        int r = cli_common_option(&c, opt, optarg);
+        if (r == 1 && opt != OPT_STATS)
+            r = cli_smooth_option(&c, opt, optarg);
+        if (r == EXIT_USAGE)
+            return r;
+        if (r == 0)
+            continue;
+        if (opt == OPT_X) {
+            if (parse_axis(&c, "--x", optarg, &jb.x))
+                return EXIT_USAGE;
+            have_x = 1;
+        } else if (opt == OPT_Y) {
+            if (parse_axis(&c, "--y", optarg, &jb.y))
+                return EXIT_USAGE;
+            have_y = 1;
+        } else if (opt == OPT_BISTABLE)
+            jb.bistable = 1;
+        else if (opt == OPT_TEND) {
+            if (cli_parse_double(optarg, &jb.o.t_end) || !(jb.o.t_end > 0))
+                return cli_usage_error(&c, "--t-end '%s': expected a "
+                                          "positive number", optarg);
+        } else if (opt == OPT_SHARD) {
+            char tail;
+            if (sscanf(optarg, "%d/%d%c", &shard, &nshards, &tail) != 2
+                || nshards < 1 || shard < 0 || shard >= nshards)
+                return cli_usage_error(&c, "--shard '%s': expected I/N with "
+                                          "0 <= I < N", optarg);
+        } else
+            return cli_bad_option(&c, argv);
+    }
+    if (optind < argc)
+        return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    if (!have_x || !have_y)
+        return cli_usage_error(&c, "--x and --y are required");
+    if (jb.x.index == jb.y.index)
+        return cli_usage_error(&c, "--x and --y name the same parameter");
+    if (c.json)
+        return cli_usage_error(&c, "--json is not supported by map");
+    if (cli_common_finish(&c))
+        return EXIT_USAGE;
+    if (c.smooth_opts_given && c.model != MODEL_SMOOTH)
+        return cli_usage_error(&c, "--stepper, --rtol, --atol and "
+                                  "--eps-stick need --model smooth");
+    long npoints = (long)jb.x.n * jb.y.n;
+    if (npoints > 10000000L)
+        return cli_usage_error(&c, "%ld grid points is too many (at most "
+                                  "1e7)", npoints);
+    /* every grid point's parameters must be valid: refuse before computing */
+    for (int j = 0; j < jb.y.n; j += jb.y.n > 1 ? jb.y.n - 1 : 1)
+        for (int i = 0; i < jb.x.n; i += jb.x.n > 1 ? jb.x.n - 1 : 1) {
+            ss_params p;
+            ss_error e;
+            if (point_params(&jb, i, j, &p, &e) != SS_OK)
+                return cli_usage_error(&c, "grid point (%s = %g, %s = %g): "
+                                           "%s", jb.x.name,
+                                       axis_value(&jb.x, i), jb.y.name,
+                                       axis_value(&jb.y, j), e.message);
+        }
+    jb.o.rule = c.rule;
+    cli_smooth_options_from(&c, &jb.so);
+    jb.o.smooth = &jb.so;
+
+    map_row *rows = calloc((size_t)npoints, sizeof *rows);
+    char *own = calloc((size_t)npoints, 1);   /* 1 mine, 2 mine and done */
+    if (!rows || !own) {
+        free(rows);
+        free(own);
+        ss_error e;
+        ss_error_set(&e, SS_ENOMEM, "%ld grid points", npoints);
+        return cli_fail(&c, &e);
+    }
+    int n = nshards ? nshards : 1;
+    long nmine = 0;
+    for (long k = shard; k < npoints; k += n) {
+        own[k] = 1;
+        nmine++;
+    }
+    /* ss_smooth_run saves and restores GSL's process-wide error handler;
+     * with it off already, every thread writes back the same value. */
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    /* Pass 1: the first start at my points; pass 2: the second start,
+     * which may use the neighbours' first results. */
+    long m;
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic)
+#endif
+    for (m = 0; m < nmine; m++) {
+        long k = shard + m * n;
+        int i = (int)(k % jb.x.n), j = (int)(k / jb.x.n);
+        ss_params p;
+        map_row *r = &rows[k];
+        r->status = point_params(&jb, i, j, &p, &r->err);
+        if (r->status == SS_OK)
+            r->status = classify(&jb, &p, c.ic, &r->first, &r->err);
+    }
+    for (long k = shard; k < npoints; k += n)
+        own[k] = 2;
+    if (jb.bistable) {
+#ifdef _OPENMP
+#pragma omp parallel for schedule(dynamic)
+#endif
+        for (m = 0; m < nmine; m++) {
+            long k = shard + m * n;
+            compute_second(&jb, k, rows, own, &rows[k]);
+        }
+    }
+    gsl_set_error_handler(old);
+
+    int rc = 0;
+    for (long k = 0; k < npoints && !rc; k++)
+        if (own[k] && rows[k].status < 0) {
+            int i = (int)(k % jb.x.n), j = (int)(k / jb.x.n);
+            fprintf(stderr, "stickslip map: at %s = %.17g, %s = %.17g:\n",
+                    jb.x.name, axis_value(&jb.x, i), jb.y.name,
+                    axis_value(&jb.y, j));
+            rc = cli_fail(&c, &rows[k].err);
+        }
+    cli_out o;
+    if (!rc && cli_out_open(&o, &c))
+        rc = EXIT_USAGE;
+    else if (!rc) {
+        if (nshards)
+            write_description(o.f, &jb, shard, nshards);
+        write_header(o.f, &jb, nshards > 0);
+        for (long k = shard; k < npoints; k += n)
+            write_row(o.f, &jb, (int)k, &rows[k], nshards > 0);
+        int ok = !ferror(o.f);
+        if (cli_out_close(&o, ok) || !ok) {
+            ss_error e;
+            ss_error_set(&e, SS_EIO, "writing the map failed");
+            rc = cli_fail(&c, &e);
+        }
+    }
+    free(rows);
+    free(own);
+    return rc;
+}
+
+/* ---- merge -------------------------------------------------------------- */
+
+typedef struct part {
+    char *desc;           /* the "## " lines but the shard's */
+    char *header;         /* the column header, without "index\t" */
+    int shard, nshards;
+    long nx, ny;
+    char **rows;          /* rows without the index column */
+    long *index;
+    long nrows;
+} part;
+
+static char *read_line(FILE *f)
+{
+    size_t cap = 0;
+    char *line = NULL;
+    ssize_t len = getline(&line, &cap, f);
+    if (len < 0) {
+        free(line);
+        return NULL;
+    }
+    return line;
+}
+
+static int append(char **s, const char *t)
+{
+    size_t a = *s ? strlen(*s) : 0, b = strlen(t);
+    char *r = realloc(*s, a + b + 1);
+    if (!r)
+        return -1;
+    memcpy(r + a, t, b + 1);
+    *s = r;
+    return 0;
+}
+
+static void part_free(part *pt)
+{
+    free(pt->desc);
+    free(pt->header);
+    for (long i = 0; i < pt->nrows; i++)
+        free(pt->rows[i]);
+    free(pt->rows);
+    free(pt->index);
+}
+
+/* Read one part; 0, or a message in msg. */
+static int part_read(const char *path, part *pt, char *msg, size_t nmsg)
+{
+    memset(pt, 0, sizeof *pt);
+    pt->shard = -1;
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(msg, nmsg, "%s: %s", path, strerror(errno));
+        return -1;
+    }
+    char *line;
+    int ok = 1, have_x = 0, have_y = 0;
+    long cap = 0;
+    while (ok && (line = read_line(f))) {
+        if (strncmp(line, "## ", 3) == 0) {
+            if (strncmp(line, "## shard ", 9) == 0) {
+                if (sscanf(line + 9, "%d %d", &pt->shard, &pt->nshards) != 2)
+                    ok = 0;
+            } else {
+                if (strncmp(line, "## x ", 5) == 0)
+                    have_x = sscanf(line + 5, "%*s %*s %*s %ld", &pt->nx) == 1;
+                if (strncmp(line, "## y ", 5) == 0)
+                    have_y = sscanf(line + 5, "%*s %*s %*s %ld", &pt->ny) == 1;
+                if (append(&pt->desc, line))
+                    ok = 0;
+            }
+        } else if (strncmp(line, "#index\t", 7) == 0) {
+            pt->header = malloc(strlen(line));
+            if (pt->header) {
+                pt->header[0] = '#';
+                strcpy(pt->header + 1, line + 7);
+            } else
+                ok = 0;
+        } else if (line[0] != '#' && pt->header) {
+            char *end;
+            errno = 0;
+            long k = strtol(line, &end, 10);
+            if (errno || end == line || *end != '\t') {
+                snprintf(msg, nmsg, "%s: row %ld has no index", path,
+                         pt->nrows + 1);
+                free(line);
+                fclose(f);
+                return -1;
+            }
+            if (pt->nrows == cap) {
+                cap = cap ? 2 * cap : 256;
+                char **r = realloc(pt->rows, (size_t)cap * sizeof *r);
+                long *x = r ? realloc(pt->index, (size_t)cap * sizeof *x)
+                            : NULL;
+                if (r)
+                    pt->rows = r;
+                if (!r || !x) {
+                    free(line);
+                    fclose(f);
+                    snprintf(msg, nmsg, "%s: out of memory", path);
+                    return -1;
+                }
+                pt->index = x;
+            }
+            pt->index[pt->nrows] = k;
+            pt->rows[pt->nrows] = strdup(end + 1);
+            if (!pt->rows[pt->nrows])
+                ok = 0;
+            pt->nrows++;
+        } else
+            ok = 0;
+        free(line);
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (!ok || bad || !pt->desc || !pt->header || pt->shard < 0 || !have_x
+        || !have_y || strncmp(pt->desc, "## stickslip map part\n", 22) != 0) {
+        snprintf(msg, nmsg, "%s: not a part written by `stickslip map "
+                            "--shard`", path);
+        return -1;
+    }
+    return 0;
+}
+
+int cmd_merge(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"output", required_argument, NULL, 'o'},
+        {"help", no_argument, NULL, OPT_HELP},
+        {0, 0, 0, 0}};
+    cli_common c;
+    cli_common_init(&c, "merge");
+    int opt;
+    optind = 1;
+    opterr = 0;
+    while ((opt = getopt_long(argc, argv, "o:", longopts, NULL)) != -1) {
+        if (opt == OPT_HELP) {
+            printf("%s", merge_help);
+            return 0;
+        }
+        if (opt == 'o')
+            c.output = optarg;
+        else
+            return cli_bad_option(&c, argv);
+    }
+    int nparts = argc - optind;
+    if (nparts < 1)
+        return cli_usage_error(&c, "no parts given");
+    part *parts = calloc((size_t)nparts, sizeof *parts);
+    if (!parts)
+        return cli_usage_error(&c, "out of memory");
+    char msg[512] = "";
+    int rc = 0, nread = 0;
+    for (int i = 0; i < nparts && !rc; i++, nread++)
+        if (part_read(argv[optind + i], &parts[i], msg, sizeof msg))
+            rc = EXIT_USAGE;
+    if (rc)
+        nread++;        /* free the half-read one too */
+    long npoints = 0;
+    char **table = NULL;
+    int *seen = NULL;
+    if (!rc) {
+        part *p0 = &parts[0];
+        npoints = p0->nx * p0->ny;
+        seen = calloc((size_t)p0->nshards, sizeof *seen);
+        table = calloc((size_t)(npoints > 0 ? npoints : 1), sizeof *table);
+        if (!seen || !table) {
+            snprintf(msg, sizeof msg, "out of memory");
+            rc = EXIT_USAGE;
+        }
+        for (int i = 0; i < nparts && !rc; i++) {
+            part *pi = &parts[i];
+            const char *path = argv[optind + i];
+            if (strcmp(pi->desc, p0->desc) || strcmp(pi->header, p0->header)
+                || pi->nshards != p0->nshards)
+                snprintf(msg, sizeof msg, "%s: not a part of the same map as "
+                                          "%s", path, argv[optind]), rc = 2;
+            else if (seen[pi->shard]++)
+                snprintf(msg, sizeof msg, "%s: shard %d/%d given twice", path,
+                         pi->shard, pi->nshards), rc = 2;
+            for (long r = 0; r < pi->nrows && !rc; r++) {
+                long k = pi->index[r];
+                if (k < 0 || k >= npoints || k % pi->nshards != pi->shard)
+                    snprintf(msg, sizeof msg, "%s: point %ld does not belong "
+                                              "to shard %d/%d", path, k,
+                             pi->shard, pi->nshards), rc = 2;
+                else if (table[k])
+                    snprintf(msg, sizeof msg, "%s: point %ld given twice",
+                             path, k), rc = 2;
+                else
+                    table[k] = pi->rows[r];
+            }
+        }
+        for (int s = 0; s < p0->nshards && !rc; s++)
+            if (!seen[s])
+                snprintf(msg, sizeof msg, "shard %d/%d is missing", s,
+                         p0->nshards), rc = 2;
+        for (long k = 0; k < npoints && !rc; k++)
+            if (!table[k])
+                snprintf(msg, sizeof msg, "point %ld is missing (a truncated "
+                                          "part?)", k), rc = 2;
+    }
+    if (rc)
+        cli_usage_error(&c, "%s", msg);
+    else {
+        cli_out o;
+        if (cli_out_open(&o, &c))
+            rc = EXIT_USAGE;
+        else {
+            fputs(parts[0].header, o.f);
+            for (long k = 0; k < npoints; k++)
+                fputs(table[k], o.f);
+            int ok = !ferror(o.f);
+            if (cli_out_close(&o, ok) || !ok) {
+                ss_error e;
+                ss_error_set(&e, SS_EIO, "writing the merged map failed");
+                rc = cli_fail(&c, &e);
+            }
+        }
+    }
+    for (int i = 0; i < nread && i < nparts; i++)
+        part_free(&parts[i]);
+    free(parts);
+    free(table);
+    free(seen);
+    return rc;
+}
