@@ -494,19 +494,18 @@ static void heavy_damping(void **state)
     const double x0[4] = {0, 30, 0, 30};
     check_disc("beta_v = 1e4, from slip", &p, SS_RULE_PAPER, x0, 60.0, 1e-8,
                1e-8, NULL);
-    /* Heavier still: the event locator's bound on g'' (the stick phase's
-     * energy norm times |(k, beta_v) B^2|) is set by the fast, overdamped
-     * mode (kappa_p + beta_v) / J_T long after it has decayed, so the safe
-     * steps shrink like 1 / beta_v: 7e4 of them for 100 s at beta_v = 1e5,
-     * and at 1e6 the search exhausts its budget in the first stick, which
-     * the reference leaves at t = 0.9529 s.  The library reports it
-     * (SS_EMAXITER), a named failure, not a wrong answer. */
+    /* Heavier still.  The event locator bounds g'' mode by mode as well as
+     * by the energy norm, so the fast overdamped mode (kappa_p + beta_v) /
+     * J_T stops limiting the safe steps once it has decayed (with the
+     * energy bound alone, 1e5 took 7e4 safe steps and 1e6 exhausted the
+     * budget in the first stick, which the reference leaves at
+     * t = 0.9529 s). */
     p.beta_v = 1e5;
     check_disc("beta_v = 1e5", &p, SS_RULE_PAPER, REST, 100.0, 1e-8, 1e-8,
                NULL);
     p.beta_v = 1e6;
-    check_disc_named("beta_v = 1e6", &p, SS_RULE_PAPER, REST, 100.0, 1e-8,
-                     1e-8, SS_EMAXITER, NULL);
+    check_disc("beta_v = 1e6", &p, SS_RULE_PAPER, REST, 100.0, 1e-8, 1e-8,
+               NULL);
 }
 
 static void tiny_bha_inertia(void **state)
