@@ -37,10 +37,13 @@ $(WPBENCH): $(BENCH_OBJ) $(TEST_SUPPORT_OBJ) $(STATIC)
 bench-build: $(WPBENCH)
 
 # The full benchmark, always rerun (a measurement, not a build product).
-bench: $(WPBENCH)
+bench: $(WPBENCH) $(CLI)
 	@mkdir -p $(BENCH_DIR)
 	$(WPBENCH) --out $(BENCH_DIR) >$(BENCH_DIR)/table.txt
 	@cat $(BENCH_DIR)/table.txt
+	@echo "== grid throughput of stickslip map"
+	sh tests/bench/map_throughput.sh $(CLI) >$(BENCH_DIR)/map-throughput.tsv
+	@cat $(BENCH_DIR)/map-throughput.tsv
 
 # Data of the report's chapter: the reduced benchmark and the stiff suite.
 $(BENCH_REPORT)/bench.stamp: $(WPBENCH) $(B)/tests/test_stiff
