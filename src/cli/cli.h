@@ -115,6 +115,10 @@ typedef struct cli_continue_args {
 } cli_continue_args;
 
 int cli_write_orbit(FILE *f, int json, const ss_orbit *o);
+/* One row of the poincare table (n t tau alpha_dev alpha_dot theta_dev),
+ * as TSV on f or, when g is non-NULL, as a JSON object; row NULL: the
+ * TSV header line naming the columns. */
+void cli_poincare_row(FILE *f, yajl_gen g, const double row[6]);
 int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
                          const ss_cycle_map *map, const double *x0);
 void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,

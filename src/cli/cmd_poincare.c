@@ -17,6 +17,27 @@ static const char help[] =
     "Options:\n"
     "      --returns N        number of returns (default 50)\n";
 
+void cli_poincare_row(FILE *f, yajl_gen g, const double row[6])
+{
+    static const char *const keys[6] = {"n", "t", "tau", "alpha_dev",
+                                         "alpha_dot", "theta_dev"};
+    if (!row) {
+        for (int i = 0; i < 6; i++)
+            fprintf(f, "%s%s%c", i ? "" : "#", keys[i], i == 5 ? '\n' : '\t');
+        return;
+    }
+    if (g) {
+        yajl_gen_map_open(g);
+        for (int i = 0; i < 6; i++) {
+            cli_json_key(g, keys[i]);
+            cli_json_num(g, row[i]);
+        }
+        yajl_gen_map_close(g);
+    } else
+        for (int i = 0; i < 6; i++)
+            cli_tsv_num(f, row[i], i == 5);
+}
+
 int cmd_poincare(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -77,7 +98,7 @@ int cmd_poincare(int argc, char **argv)
         cli_json_key(g, "returns");
         yajl_gen_array_open(g);
     } else
-        fprintf(o.f, "#n\tt\ttau\talpha_dev\talpha_dot\ttheta_dev\n");
+        cli_poincare_row(o.f, NULL, NULL); /* the header */
 
     /* first stick onset from the initial state */
     int st = ss_piecewise_reset(pw, 0, c.ic, &err);
@@ -108,18 +129,7 @@ int cmd_poincare(int argc, char **argv)
         if (st != SS_OK)
             break;
         double row[6] = {(double)n, t, r.tau, xs[0], xs[1], xs[2]};
-        static const char *const keys[6] = {"n", "t", "tau", "alpha_dev",
-                                             "alpha_dot", "theta_dev"};
-        if (g) {
-            yajl_gen_map_open(g);
-            for (int i = 0; i < 6; i++) {
-                cli_json_key(g, keys[i]);
-                cli_json_num(g, row[i]);
-            }
-            yajl_gen_map_close(g);
-        } else
-            for (int i = 0; i < 6; i++)
-                cli_tsv_num(o.f, row[i], i == 5);
+        cli_poincare_row(o.f, g, row);
         t += r.period;
         for (int i = 0; i < 3; i++)
             xs[i] = r.x[i];

@@ -41,7 +41,7 @@ int cli_smooth_poincare(cli_common *c, long returns)
         cli_json_key(g, "returns");
         yajl_gen_array_open(g);
     } else
-        fprintf(o.f, "#n\tt\ttau\talpha_dev\talpha_dot\ttheta_dev\n");
+        cli_poincare_row(o.f, NULL, NULL); /* the header */
     double y[4], xs[3], t = 0;
     ss_smooth_to_rotating(&c->p, 0, c->ic, y);
     int st = ss_smooth_flow_to_section(&c->p, &so, y, 0, xs, &t, &err);
@@ -60,18 +60,7 @@ int cli_smooth_poincare(cli_common *c, long returns)
         /* alpha_dot absolute, as the piecewise table has it */
         double row[6] = {(double)n, t, r.stick_duration, xs[0],
                          xs[1] + c->p.Omega_0, xs[2]};
-        static const char *const keys[6] = {"n", "t", "tau", "alpha_dev",
-                                             "alpha_dot", "theta_dev"};
-        if (g) {
-            yajl_gen_map_open(g);
-            for (int i = 0; i < 6; i++) {
-                cli_json_key(g, keys[i]);
-                cli_json_num(g, row[i]);
-            }
-            yajl_gen_map_close(g);
-        } else
-            for (int i = 0; i < 6; i++)
-                cli_tsv_num(o.f, row[i], i == 5);
+        cli_poincare_row(o.f, g, row);
         t += r.period;
         memcpy(xs, Px, sizeof xs);
         n++;
