@@ -7,8 +7,13 @@
  *     L(h) = G0 + G1 h - m2 h^2 / 2  <=  G(s + h)  <=  G0 + G1 h + m2 h^2 / 2 = U(h).
  * The first root h_L of L is a step that cannot pass a root.  When U has a
  * root h_U (G1 < 0, G1^2 > 2 m2 G0), G(s + h_U) <= 0 and G' <= G1 + m2 h
- * < 0 on [0, h_U]: [s + h_L, s + h_U] holds exactly one, simple, root, which
- * Brent's method (GSL) then polishes.  Near a tangency the safe steps close
+ * < 0 on [0, h_U]: [s + h_L, s + h_U] holds exactly one, simple, root.
+ * G is monotone there, so Newton's method with the analytic G' (which the
+ * caller returns anyway) converges from the tangent root h_t = G0 / -G1,
+ * which lies in [h_L, h_U] (L(h_t) < 0 < U(h_t) and h_t < -G1 / (2 m2));
+ * every iterate that would leave the bracket, shrunk by the sign of each
+ * value, is replaced by bisection, so the polish cannot fail to converge
+ * and never leaves the proven bracket.  Near a tangency the safe steps close
  * in on the minimum geometrically; once G0 is within rounding of zero with
  * a slope that cannot be told from zero, the root is a grazing (double)
  * root.  No sampling step is ever guessed.
@@ -21,6 +26,7 @@
 
 #define MAX_SAFE_STEPS 100000
 #define MAX_BRENT_ITERS 200
+#define MAX_POLISH_ITERS 200 /* Newton or, failing it, bisection */
 #define ROUNDING 64.0 /* rounding tolerance on g: ROUNDING eps scale */
 
 typedef struct brent_ctx {
@@ -115,6 +121,64 @@ static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
     return r;
 }
 
+/* Newton's method in the proven bracket [a, b] (G(a) >= 0 >= G(b), G' < 0,
+ * |G''| <= m2), from x.  With e = x - r and dx = -G(x) / G'(x), the mean
+ * value theorem gives |x + dx - r| <= m2 e^2 / |G'(x)|, so once
+ * 4 m2 |dx| <= |G'(x)| (then |e| <= 2 |dx|) the step's own end is within
+ * |dx| of the root and is taken without evaluating it.  Returns 1 with the
+ * root in *root and the values of the last evaluation in *at, 0 if rounding
+ * defeated the bound (G > 0 up to b), or a negative status. */
+static int polish_newton(event_eval_fn f, const void *ctx, int sigma,
+                         double a, double b, double x, double t0,
+                         double rtol, double *root, double at[4],
+                         ss_piecewise_stats *stats, ss_error *err)
+{
+    int below = 0; /* some value G <= 0 was seen: b is confirmed */
+    for (int it = 0; it < MAX_POLISH_ITERS; it++) {
+        double g, dg, m2, sc;
+        f(ctx, x, &g, &dg, &m2, &sc);
+        stats->g_evals++;
+        stats->root_iters++;
+        if (!isfinite(g) || !isfinite(dg))
+            return ss_error_set(err, SS_ENUMERIC, "event function not finite "
+                                "at t = %.17g", t0 + x);
+        at[0] = g;
+        at[1] = dg;
+        at[2] = m2;
+        at[3] = sc;
+        double G = sigma * g, G1 = sigma * dg;
+        double tau = ROUNDING * DBL_EPSILON * sc;
+        double tol = fmax(rtol * (fabs(t0) + fabs(x)), 2 * DBL_EPSILON * x);
+        if (G > 0)
+            a = x;
+        else {
+            b = x;
+            below = 1;
+        }
+        double dx = G1 < 0 ? -G / G1 : NAN, xn = x + dx;
+        int newton = xn >= a && xn <= b; /* false for NaN */
+        if (fabs(G) <= tau) {
+            /* x is a root within rounding; the step from it only refines */
+            *root = newton ? xn : x;
+            return 1;
+        }
+        if (newton && fabs(dx) <= tol && 4 * m2 * fabs(dx) <= -G1) {
+            *root = xn;
+            return 1;
+        }
+        if (b - a <= tol) {
+            if (!below)
+                return 0;
+            *root = b;
+            return 1;
+        }
+        x = newton ? xn : 0.5 * (a + b);
+    }
+    return ss_error_set(err, SS_EMAXITER, "root polishing did not converge "
+                        "in %d iterations near t = %.17g", MAX_POLISH_ITERS,
+                        t0 + x);
+}
+
 int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
                           double s_max, double t0, double rtol,
                           locate_result *res, ss_piecewise_stats *stats,
@@ -158,31 +222,20 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
             double hU = 2 * G0 / (-G1 + sqrt(disc));
             if (!(hU >= hL))
                 hU = hL;
-            double glo, ghi, d1, d2, d3;
-            f(ctx, s + hL, &glo, &d1, &d2, &d3);
-            f(ctx, s + hU, &ghi, &d1, &d2, &d3);
-            stats->g_evals += 2;
-            if (sigma * glo <= 0) { /* the bound was attained */
-                res->found = 1;
-                res->s = s + hL;
-                res->grazing = G1 > -slope_tol;
-                return SS_OK;
-            }
-            if (sigma * ghi <= 0) {
-                double r = s + hL;
-                int st = polish(f, ctx, 0, s + hL, s + hU, t0, rtol, &r,
-                                stats, err);
-                if (st != SS_OK)
-                    return st;
+            /* the tangent root, in [hL, hU] but for rounding */
+            double ht = fmin(fmax(G0 / -G1, hL), hU), r, at[4];
+            int st = polish_newton(f, ctx, sigma, s + hL, s + hU, s + ht, t0,
+                                   rtol, &r, at, stats, err);
+            if (st < 0)
+                return st;
+            if (st == 1) {
                 if (r > s_max)
                     return SS_HORIZON;
-                double gr, dgr, m2r, scr;
-                f(ctx, r, &gr, &dgr, &m2r, &scr);
-                stats->g_evals++;
                 res->found = 1;
                 res->s = r;
-                res->grazing = fabs(dgr) < sqrt(2 * m2r * ROUNDING
-                                                * DBL_EPSILON * scr);
+                /* at a point within rounding (or |dx| <= tol) of r */
+                res->grazing = fabs(at[1]) < sqrt(2 * at[2] * ROUNDING
+                                                  * DBL_EPSILON * at[3]);
                 return SS_OK;
             }
             /* Rounding defeated the bound: keep stepping safely. */

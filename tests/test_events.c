@@ -215,7 +215,7 @@ static void long_horizon(void **state)
         if (err > 1e-8)
             fail_msg("x[%d] = %.17g, reference %.17g", j, x[j], xr[j]);
     }
-    print_message("    %zu events; %.1f safe steps and %.1f Brent "
+    print_message("    %zu events; %.1f safe steps and %.1f polishing "
                   "iterations per event\n", nref,
                   (double)st.safe_steps / st.events,
                   (double)st.root_iters / st.events);

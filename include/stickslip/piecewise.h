@@ -67,7 +67,7 @@ typedef struct ss_piecewise_stats {
     unsigned long phases;        /* phases started */
     unsigned long g_evals;       /* event-function evaluations */
     unsigned long safe_steps;    /* root-free steps of the locator */
-    unsigned long root_iters;    /* Brent iterations */
+    unsigned long root_iters;    /* root-polishing (Newton) iterations */
 } ss_piecewise_stats;
 
 typedef struct ss_piecewise ss_piecewise;
