@@ -137,7 +137,7 @@ $(eval $(call ss_analysis,cycles,RM BD))
 $(eval $(call ss_analysis,compare,09 10 11 12,$(friction_DIR)/linestyles.gp))
 $(eval $(call ss_analysis,damping,13 14 15,$(friction_DIR)/linestyles.gp))
 $(eval $(call ss_analysis,workprecision,WP1 WP2 WP3,$(B)/bench/report/bench.stamp))
-$(eval $(call ss_analysis,opmap,OM))
+$(eval $(call ss_analysis,opmap,OM OS))
 $(eval $(call ss_analysis,support,))
 
 figures: $(ANALYSIS_FIGURES)

@@ -309,14 +309,19 @@ int ss_opmap_classify_smooth(const ss_params *p, const ss_opmap_opts *o,
 typedef struct edge_watch {
     double edge;
     const char *label;
+    int smooth;
 } edge_watch;
 
+/* The smooth branch ends at its fold (the stable slip-stick cycle meets the
+ * unstable one); the piecewise branch ends at a grazing, and its folds are
+ * turns of an S inside the family (two cycles coexist between them). */
 static int watch_special(const ss_cont_point *pt, void *ctx)
 {
     edge_watch *w = ctx;
     if (!pt->label)
         return 0;
-    if (strcmp(pt->label, "grazing") == 0 || strcmp(pt->label, "fold") == 0
+    if (strcmp(pt->label, "grazing") == 0
+        || (w->smooth && strcmp(pt->label, "fold") == 0)
         || strcmp(pt->label, "sequence-change") == 0) {
         w->edge = pt->param;
         w->label = pt->label;
@@ -373,8 +378,8 @@ int ss_opmap_edge(const ss_params *p, int smooth, ss_rule rule,
         memcpy(xs, o.x, sizeof xs);
         pctx.max_period = 10 * o.period;
     }
-    edge_watch w = {NAN, NULL};
-    ss_cont_opts opts = {.from = from, .to = to, .max_points = 400,
+    edge_watch w = {NAN, NULL, smooth};
+    ss_cont_opts opts = {.from = from, .to = to, .max_points = 600,
                          .on_point = watch_special, .cb_ctx = &w};
     ss_cont_result res;
     st = ss_continue_cycles(&map, xs, from, &opts, &res, err);

@@ -98,8 +98,10 @@ int ss_opmap_classify_smooth(const ss_params *p, const ss_opmap_opts *o,
  * cycle through the start state x0 (a start on a cycle, the `start` field
  * of a classified point at parameter value `from`) is continued by
  * ss_continue_cycles from `from` toward `to`; *edge is the first special
- * point where the branch ends or turns: grazing or sequence-change (the
- * piecewise branch's end) or fold (the smooth model), *label its type.
+ * point where the branch ends: grazing or sequence-change (the piecewise
+ * branch's end; its folds are turns inside the family and are passed) or
+ * fold (the smooth model), *label its type.  curve2.h follows such a
+ * point in two parameters.
  * SS_OK with the edge; SS_HORIZON when the branch leaves [from, to] or
  * runs out of points without one (*edge NAN); negative on failure. */
 int ss_opmap_edge(const ss_params *p, int smooth, ss_rule rule,

@@ -26,6 +26,7 @@
 #include "compare.h"
 #include "smooth_cycles.h"
 #include "opmap.h"
+#include "curve2.h"
 
 #ifdef __cplusplus
 extern "C" {
