@@ -125,5 +125,18 @@ $S compare --t-end 20 --json | grep -q '"max_delta_theta_dot":' && ok || ko "com
 expect_status 2 $S compare --model smooth
 expect_status 2 $S compare --t-end -3
 
+# curve: the piecewise grazing curve in (Omega_0, W) is a ray (the model is
+# invariant under (Omega_0, W, x) -> c (Omega_0, W, x)).
+$S curve grazing --x Omega_0:2:20 --y W:1e4:4e4 -s kappa_p=50 -s kappa_i=750 -s W=2e4 --max-points 20 >"$tmp/cv" 2>/dev/null
+head -1 "$tmp/cv" | grep -q '^#Omega_0	W	period	residual	branch	x1	x2	x3$' && ok || ko "curve header"
+awk '!/^#/ {r = $1 / $2; if (n++ == 0) r0 = r; if ((r / r0 - 1) ^ 2 > 1e-18) bad = 1} END{exit bad || n < 30}' "$tmp/cv" && ok || ko "curve ray"
+$S curve hopf --model smooth --x Omega_0:2:40 --y W:1e4:3e4 -s kappa_p=50 -s kappa_i=750 -s W=2e4 --max-points 2 --json 2>/dev/null | grep -q '"stop":\["SS_HORIZON","SS_HORIZON"\]' && ok || ko "curve json"
+expect_status 2 $S curve hopf --x Omega_0:2:40 --y W:1e4:3e4
+expect_status 2 $S curve cusp --x Omega_0:2:40 --y W:1e4:3e4
+expect_status 2 $S curve fold --x Omega_0:2:40 --y Omega_0:1:3
+expect_status 2 $S curve fold --x Omega_0:4:2 --y W:1:3
+expect_status 2 $S curve fold --x Nope:1:2 --y W:1:3
+expect_status 2 $S curve fold --y W:1:3
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -132,6 +132,7 @@ int cli_smooth_orbit(cli_common *c);
 int cli_smooth_continue(cli_common *c, const cli_continue_args *a);
 
 int cmd_eig(int argc, char **argv);
+int cmd_curve(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
 int cmd_poincare(int argc, char **argv);
 int cmd_orbit(int argc, char **argv);

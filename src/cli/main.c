@@ -14,6 +14,7 @@ static const struct {
     {"poincare", cmd_poincare, "returns to the section theta_dot = 0 at stick onset"},
     {"orbit", cmd_orbit, "the slip-stick limit cycle and its multipliers"},
     {"continue", cmd_continue, "a branch of cycles in one parameter"},
+    {"curve", cmd_curve, "a fold, grazing or Hopf curve in two parameters"},
     {"compare", cmd_compare, "the piecewise model against the smooth one"},
     {"map", cmd_map, "the attractor over a two-parameter grid (operating map)"},
     {"merge", cmd_merge, "join the parts of a sharded map"},

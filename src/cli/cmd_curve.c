@@ -1,0 +1,248 @@
+/* cmd_curve.c: `stickslip curve`: two-parameter continuation of a fold,
+ * grazing or Hopf curve (curve2.h). */
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "cli.h"
+
+static const char help[] =
+    "usage: stickslip curve fold|grazing|hopf --x NAME:A:B --y NAME:A:B\n"
+    "         [--nth K] [--max-points N] [-s NAME=VALUE]... [--params FILE]\n"
+    "         [--ic ...] [--model piecewise|smooth] [--rule paper|static]\n"
+    "         [--json]\n\n"
+    "Two-parameter continuation of a curve of special points: fold (a\n"
+    "cycle with multiplier 1), grazing (the piecewise cycle's slip comes\n"
+    "to rest tangentially: the end of its branch, the edge of slip-stick\n"
+    "existence) or hopf (smooth model: the steady rotation's Hopf point).\n"
+    "The start: with the y parameter at its value (-s, --params), the\n"
+    "cycle reached from --ic at x = A is continued in x toward B and the\n"
+    "K-th special point of the kind (default 0, the first) is taken; hopf:\n"
+    "the K-th sign change of the leading eigenvalue's real part.  The\n"
+    "curve is then followed both ways until it leaves the box [A,B]x[A,B]\n"
+    "or ends.  Rows: x y period residual branch x1 x2 x3 (branch -1, 0:\n"
+    "the start, +1; x1..x3 the cycle's section state).  JSON:\n"
+    "{\"points\":[...], \"stop\":[...]}.\n\n"
+    "Options:\n"
+    "      --x NAME:A:B       first parameter and its range\n"
+    "      --y NAME:A:B       second parameter and its range\n"
+    "      --nth K            take the K-th special point of the start row\n"
+    "      --max-points N     points per direction (default 200)\n";
+
+enum { OPT_X = OPT_FIRST_COMMAND_OPTION, OPT_Y, OPT_NTH, OPT_MAXPTS };
+
+typedef struct range {
+    char name[32];
+    double a, b;
+} range;
+
+static int parse_range(cli_common *c, const char *opt, const char *text,
+                       range *r)
+{
+    const char *colon = strchr(text, ':');
+    if (!colon || colon == text || (size_t)(colon - text) >= sizeof r->name)
+        return cli_usage_error(c, "%s '%s': expected NAME:A:B", opt, text);
+    memcpy(r->name, text, (size_t)(colon - text));
+    r->name[colon - text] = '\0';
+    if (ss_param_index(r->name) < 0)
+        return cli_usage_error(c, "%s: unknown parameter '%s'", opt, r->name);
+    double v[2] = {0, 0};
+    char num[64];
+    const char *second = strchr(colon + 1, ':');
+    size_t len = second ? (size_t)(second - colon - 1) : 0;
+    int bad = !second || len >= sizeof num;
+    if (!bad) {
+        memcpy(num, colon + 1, len);
+        num[len] = '\0';
+        bad = cli_parse_double(num, &v[0]) || cli_parse_double(second + 1, &v[1]);
+    }
+    if (bad || !(v[0] < v[1]))
+        return cli_usage_error(c, "%s '%s': expected NAME:A:B with A < B",
+                               opt, text);
+    r->a = v[0];
+    r->b = v[1];
+    return 0;
+}
+
+static volatile sig_atomic_t stop_flag;
+static void on_sigint(int sig)
+{
+    (void)sig;
+    stop_flag = 1;
+}
+
+static void write_tsv(FILE *f, const range *x, const range *y,
+                      const ss_curve_result *r)
+{
+    fprintf(f, "#%s\t%s\tperiod\tresidual\tbranch\tx1\tx2\tx3\n", x->name,
+            y->name);
+    for (size_t i = 0; i < r->npoints; i++) {
+        const ss_curve_point *q = &r->points[i];
+        double row[8] = {q->mu1, q->mu2, q->period, q->residual, q->branch,
+                         q->x[0], q->x[1], q->x[2]};
+        for (int j = 0; j < 8; j++)
+            cli_tsv_num(f, row[j], j == 7);
+    }
+}
+
+static void write_json(FILE *f, const ss_curve_result *r)
+{
+    yajl_gen g = cli_json_open(f);
+    yajl_gen_map_open(g);
+    cli_json_key(g, "points");
+    yajl_gen_array_open(g);
+    for (size_t i = 0; i < r->npoints; i++) {
+        const ss_curve_point *q = &r->points[i];
+        yajl_gen_map_open(g);
+        cli_json_key(g, "x");
+        cli_json_num(g, q->mu1);
+        cli_json_key(g, "y");
+        cli_json_num(g, q->mu2);
+        cli_json_key(g, "period");
+        cli_json_num(g, q->period);
+        cli_json_key(g, "residual");
+        cli_json_num(g, q->residual);
+        cli_json_key(g, "branch");
+        yajl_gen_integer(g, q->branch);
+        cli_json_key(g, "state");
+        yajl_gen_array_open(g);
+        for (int j = 0; j < 3; j++)
+            cli_json_num(g, q->x[j]);
+        yajl_gen_array_close(g);
+        yajl_gen_map_close(g);
+    }
+    yajl_gen_array_close(g);
+    cli_json_key(g, "stop");
+    yajl_gen_array_open(g);
+    for (int d = 0; d < 2; d++)
+        cli_json_str(g, ss_status_name(r->stop_reason[d]));
+    yajl_gen_array_close(g);
+    yajl_gen_map_close(g);
+    cli_json_close(g);
+    fputc('\n', f);
+}
+
+int cmd_curve(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        {"x", required_argument, NULL, OPT_X},
+        {"y", required_argument, NULL, OPT_Y},
+        {"nth", required_argument, NULL, OPT_NTH},
+        {"max-points", required_argument, NULL, OPT_MAXPTS},
+        CLI_COMMON_LONGOPTS, {0, 0, 0, 0}};
+    cli_common c;
+    cli_common_init(&c, "curve");
+    range x = {"", 0, 0}, y = {"", 0, 0};
+    int have_x = 0, have_y = 0, nth = 0, maxpts = 200, opt;
+    double v;
+    optind = 1;
+    opterr = 0;
+    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
+                              NULL)) != -1) {
+        switch (opt) {
+        case OPT_HELP:
+            printf("%s%s", help, cli_common_help);
+            return 0;
+        case OPT_X:
+            if (parse_range(&c, "--x", optarg, &x))
+                return EXIT_USAGE;
+            have_x = 1;
+            continue;
+        case OPT_Y:
+            if (parse_range(&c, "--y", optarg, &y))
+                return EXIT_USAGE;
+            have_y = 1;
+            continue;
+        case OPT_NTH:
+        case OPT_MAXPTS:
+            if (cli_parse_double(optarg, &v) || v != (int)v
+                || v < (opt == OPT_NTH ? 0 : 1) || v > 100000)
+                return cli_usage_error(&c, "%s '%s': expected an integer "
+                                       "%s", opt == OPT_NTH ? "--nth"
+                                       : "--max-points", optarg,
+                                       opt == OPT_NTH ? ">= 0" : ">= 1");
+            *(opt == OPT_NTH ? &nth : &maxpts) = (int)v;
+            continue;
+        }
+        int r = cli_common_option(&c, opt, optarg);
+        if (r == EXIT_USAGE)
+            return r;
+        if (r != 0)
+            return cli_bad_option(&c, argv);
+    }
+    if (optind >= argc)
+        return cli_usage_error(&c, "missing the curve's kind (fold, "
+                               "grazing, hopf)");
+    ss_curve_kind kind;
+    if (ss_curve_kind_parse(argv[optind], &kind) != SS_OK)
+        return cli_usage_error(&c, "unknown curve kind '%s' (fold, grazing, "
+                               "hopf)", argv[optind]);
+    if (optind + 1 < argc)
+        return cli_usage_error(&c, "unexpected argument '%s'",
+                               argv[optind + 1]);
+    if (!have_x || !have_y)
+        return cli_usage_error(&c, "--x and --y are required");
+    if (strcmp(x.name, y.name) == 0)
+        return cli_usage_error(&c, "--x and --y name the same parameter");
+    int smooth = c.model == MODEL_SMOOTH;
+    if (kind == SS_CURVE_HOPF && !smooth)
+        return cli_usage_error(&c, "hopf needs --model smooth (the piecewise "
+                               "steady rotation is always stable)");
+    if (kind == SS_CURVE_GRAZING && smooth)
+        return cli_usage_error(&c, "grazing is the piecewise model's");
+    if (cli_common_finish(&c))
+        return EXIT_USAGE;
+
+    ss_error err = {0, ""};
+    double mu, xs[3], start[4];
+    memcpy(start, c.ic, sizeof start);
+    if (kind != SS_CURVE_HOPF) {
+        ss_params q = c.p;
+        ss_opmap_point pt;
+        ss_opmap_opts oo;
+        ss_opmap_opts_default(&oo);
+        oo.rule = c.rule;
+        int st = ss_params_set(&q, x.name, x.a, &err);
+        if (st == SS_OK)
+            st = smooth ? ss_opmap_classify_smooth(&q, &oo, c.ic, &pt, &err)
+                        : ss_opmap_classify_piecewise(&q, &oo, c.ic, &pt,
+                                                      &err);
+        if (st != SS_OK)
+            return cli_fail(&c, &err);
+        if (pt.cls != SS_OPMAP_SLIPSTICK && pt.cls != SS_OPMAP_BACKSPIN) {
+            ss_error_set(&err, SS_NEVER, "no slip-stick cycle is reached "
+                         "from the initial state at %s = %g (%s)", x.name,
+                         x.a, ss_opmap_class_name(pt.cls));
+            return cli_fail(&c, &err);
+        }
+        memcpy(start, pt.start, sizeof start);
+    }
+    if (ss_curve_start(&c.p, smooth, c.rule, kind, x.name, x.a, x.b, start,
+                       nth, &mu, xs, &err) != SS_OK)
+        return cli_fail(&c, &err);
+    ss_curve_opts o = {{x.a, x.b, y.a, y.b}, maxpts, 0, 0, &stop_flag};
+    ss_curve_result r;
+    signal(SIGINT, on_sigint);
+    int st = ss_curve_continue(&c.p, smooth, c.rule, kind, x.name, y.name,
+                               mu, xs, &o, &r, &err);
+    signal(SIGINT, SIG_DFL);
+    if (st != SS_OK && st != SS_EINTERRUPT) {
+        ss_curve_result_free(&r);
+        return cli_fail(&c, &err);
+    }
+    for (int d = 0; d < 2; d++)
+        if (r.stop_reason[d] != SS_OK)
+            fprintf(stderr, "stickslip curve: the %s direction stopped: "
+                    "%s\n", d ? "+1" : "-1", ss_status_name(r.stop_reason[d]));
+    cli_out out;
+    if (cli_out_open(&out, &c)) {
+        ss_curve_result_free(&r);
+        return EXIT_USAGE;
+    }
+    if (c.json)
+        write_json(out.f, &r);
+    else
+        write_tsv(out.f, &x, &y, &r);
+    ss_curve_result_free(&r);
+    return cli_out_close(&out, 1) ? EXIT_FAIL : (st == SS_OK ? 0 : EXIT_FAIL);
+}
