@@ -273,7 +273,107 @@ static void test_fold_smooth(void **state)
     assert_int_equal(ss_opmap_edge(&q, 1, SS_RULE_PAPER, "Omega_0", 20, 45,
                                    start, &edge, &label, &e), SS_OK);
     assert_string_equal(label, "fold");
-    assert_true(fabs(cr / edge - 1) < 1e-5);
+    assert_true(fabs(cr / edge - 1) < 1e-7); /* locator: 1e-8 */
+}
+
+/* The smooth Hopf curve against simulation on a grid of spacing 0.5 rad/s
+ * in Omega_0 at W = 2e4: from the steady rotation perturbed by 1e-5 rad/s
+ * (linear regime) the oscillation decays from [50, 100] s to [250, 300] s
+ * at the grid point right of the curve and grows at the one left of it. */
+typedef struct envelope_ctx {
+    double Omega_0, early, late;
+} envelope_ctx;
+
+static int on_sample(double t, const double x[4], ss_phase_kind ph, void *v)
+{
+    (void)ph;
+    envelope_ctx *c = v;
+    double a = fabs(x[3] - c->Omega_0);
+    if (t >= 50 && t <= 100)
+        c->early = fmax(c->early, a);
+    if (t >= 250)
+        c->late = fmax(c->late, a);
+    return 0;
+}
+
+static void test_hopf_against_grid(void **state)
+{
+    (void)state;
+    const double h = 0.5;
+    ss_params p = envelope(2e4);
+    double mu, x[3];
+    assert_int_equal(ss_curve_start(&p, 1, SS_RULE_PAPER, SS_CURVE_HOPF,
+                                     "Omega_0", 2, 40, rest, 0, &mu, x, NULL),
+                     SS_OK);
+    ss_curve_opts o = {{1, 40, 1.5e4, 2.5e4}, 50, 0, 0, NULL};
+    ss_curve_result r;
+    assert_int_equal(ss_curve_continue(&p, 1, SS_RULE_PAPER, SS_CURVE_HOPF,
+                                       "Omega_0", "W", mu, x, &o, &r, NULL),
+                     SS_OK);
+    double hopf = crossing(&r, 2e4);
+    ss_curve_result_free(&r);
+    double below = h * floor(hopf / h), grow[2];
+    for (int k = 0; k < 2; k++) {
+        ss_params q = envelope(2e4);
+        q.Omega_0 = below + k * h;
+        ss_smooth_steady s;
+        assert_int_equal(ss_smooth_steady_state(&q, &s, NULL), SS_OK);
+        double x0[4] = {s.d[0], q.Omega_0, s.d[1], q.Omega_0 + 1e-5};
+        envelope_ctx c = {q.Omega_0, 0, 0};
+        ss_smooth_options so;
+        ss_smooth_options_default(&so);
+        so.rtol = so.atol = 1e-12;
+        so.dt_out = 0.05;
+        so.on_sample = on_sample;
+        so.ctx = &c;
+        ss_smooth_result res;
+        assert_int_equal(ss_smooth_run(&q, 0, x0, 300, &so, &res, NULL),
+                         SS_OK);
+        grow[k] = c.late / c.early;
+    }
+    /* near the curve |Re lambda| ~ 3e-4/s: a factor e^{+-0.06} in 200 s */
+    assert_true(grow[0] > 1.02);   /* unstable left of the curve */
+    assert_true(grow[1] < 0.98);   /* stable right of it */
+}
+
+/* The smooth fold curve against a grid of spacing 1 rad/s in Omega_0 at
+ * W = 2.1e4 that follows the cycle from point to point: the curve lies
+ * between the grid's last cycle and the first point without one. */
+static void test_fold_smooth_against_grid(void **state)
+{
+    (void)state;
+    const double h = 1, W = 2.1e4;
+    ss_params p = envelope(2e4);
+    p.Omega_0 = 20;
+    double start[4], mu, x[3];
+    cycle_start(&p, 1, start);
+    assert_int_equal(ss_curve_start(&p, 1, SS_RULE_PAPER, SS_CURVE_FOLD,
+                                     "Omega_0", 20, 40, start, 0, &mu, x,
+                                     NULL), SS_OK);
+    ss_curve_opts o = {{15, 45, 1.9e4, 2.15e4}, 60, 0, 0, NULL};
+    ss_curve_result r;
+    assert_int_equal(ss_curve_continue(&p, 1, SS_RULE_PAPER, SS_CURVE_FOLD,
+                                       "Omega_0", "W", mu, x, &o, &r, NULL),
+                     SS_OK);
+    double fold = crossing(&r, W);
+    ss_curve_result_free(&r);
+    assert_true(isfinite(fold));
+    ss_params q = envelope(W);
+    q.Omega_0 = 20;
+    cycle_start(&q, 1, start);
+    double last = 0;
+    for (double w0 = 20; w0 <= 45; w0 += h) {
+        q.Omega_0 = w0;
+        ss_opmap_point pt;
+        assert_int_equal(ss_opmap_classify_smooth(&q, NULL, start, &pt,
+                                                  NULL), SS_OK);
+        if (pt.cls != SS_OPMAP_SLIPSTICK && pt.cls != SS_OPMAP_BACKSPIN)
+            break;
+        last = w0;
+        memcpy(start, pt.start, sizeof start);
+    }
+    assert_true(last >= 20);
+    assert_true(fold >= last && fold < last + h);
 }
 
 static void test_refusals(void **state)
@@ -309,6 +409,8 @@ int main(void)
         cmocka_unit_test(test_fold_pw),
         cmocka_unit_test(test_hopf_smooth),
         cmocka_unit_test(test_fold_smooth),
+        cmocka_unit_test(test_hopf_against_grid),
+        cmocka_unit_test(test_fold_smooth_against_grid),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
