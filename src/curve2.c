@@ -269,7 +269,9 @@ static int correct(const problem *pr, const double *Zp, const double *Tref,
 {
     int n = pr->n, m = n + 2;
     double Z[NZ], H[NZ], DP[9], J[NZ * NZ], per = NAN;
-    double htol = pr->smooth ? 1e-8 : 1e-10;
+    /* the smooth map is integrated to rtol 1e-11 and differenced with
+     * steps 1e-5: its Newton steps stop shrinking near 1e-8 */
+    double htol = pr->smooth ? 1e-8 : 1e-10, ztol = pr->smooth ? 1e-8 : 1e-10;
     memcpy(Z, Zp, sizeof Z);
     int st = eval(pr, Z, H, DP, &per);
     if (st != SS_OK)
@@ -300,7 +302,8 @@ static int correct(const problem *pr, const double *Zp, const double *Tref,
         memcpy(H, Hn, sizeof H);
         memcpy(DP, DPn, sizeof DP);
         per = pn;
-        if ((step <= 1e-10 * (1 + sqrt(dot(m, Z, Z))) && maxabs(n + 1, H) <= 1e2 * htol)
+        if ((step <= ztol * (1 + sqrt(dot(m, Z, Z)))
+             && maxabs(n + 1, H) <= 1e2 * htol)
             || maxabs(n + 1, H) <= htol * 1e-2) {
             if ((st = jacobian(pr, Z, H, pr->kind == SS_CURVE_FOLD ? DP : NULL, J)) != SS_OK
                 || (st = tangent(n, J, Tref, out->T)) != SS_OK)
@@ -352,7 +355,7 @@ static int follow(const problem *pr, const cpoint *a0, int dir,
                   const ss_curve_opts *o, ss_curve_result *res)
 {
     int m = pr->n + 2, maxpts = o->max_points > 0 ? o->max_points : 200;
-    double h = o->h0 > 0 ? o->h0 : 0.01, hmax = o->hmax > 0 ? o->hmax : 0.05;
+    double h = o->h0 > 0 ? o->h0 : 0.01, hmax = o->hmax > 0 ? o->hmax : 0.5;
     cpoint a = *a0;
     for (int i = 0; i < m; i++)
         a.T[i] *= dir;

@@ -279,6 +279,18 @@ int ss_opmap_classify_smooth(const ss_params *p, const ss_opmap_opts *o,
             point_steady(pt, p);
             return SS_OK;
         }
+        /* Not yet close, but converging: the steady rotation is linearly
+         * stable and the deviation fell over the last sixth by at least
+         * half (in the exponent) the decay its leading eigenvalue predicts.
+         * A lightly damped steady state (Re lambda ~ -0.007/s at high speed
+         * and light W) takes thousands of seconds to come within 1e-3;
+         * an approach to a cycle keeps its deviation instead. */
+        ss_smooth_steady s;
+        if (ss_smooth_steady_state(p, &s, NULL) == SS_OK && s.stable
+            && w.dev_b <= w.dev_a * exp(0.5 * s.lambda_re[3] * t_end / 6)) {
+            point_steady(pt, p);
+            return SS_OK;
+        }
         point_other(pt, SS_HORIZON, w.max_window);
         return SS_OK;
     }

@@ -244,7 +244,7 @@ static void test_hopf_smooth(void **state)
 }
 
 /* The smooth fold curve meets the one-parameter branch's fold (tangent
- * sign change, bisection) at another W. */
+ * sign change, bisection to 1e-8) at a curve point's own W, about 2.1e4. */
 static void test_fold_smooth(void **state)
 {
     (void)state;
@@ -257,15 +257,19 @@ static void test_fold_smooth(void **state)
                                      "Omega_0", 20, 40, start, 0, &mu, x, &e),
                      SS_OK);
     assert_true(mu > 25 && mu < 35);
-    ss_curve_opts o = {{15, 45, 1.9e4, 2.15e4}, 60, 0, 0, NULL};
+    ss_curve_opts o = {{15, 45, 1.7e4, 2.3e4}, 60, 0, 0, NULL};
     ss_curve_result r;
     assert_int_equal(ss_curve_continue(&p, 1, SS_RULE_PAPER, SS_CURVE_FOLD,
                                        "Omega_0", "W", mu, x, &o, &r, &e),
                      SS_OK);
-    double cr = crossing(&r, 2.1e4);
+    size_t k = 0;
+    for (size_t i = 1; i < r.npoints; i++)
+        if (fabs(r.points[i].mu2 - 2.1e4) < fabs(r.points[k].mu2 - 2.1e4))
+            k = i;
+    ss_curve_point c = r.points[k];
     ss_curve_result_free(&r);
-    assert_true(isfinite(cr));
-    ss_params q = envelope(2.1e4);
+    assert_true(fabs(c.mu2 - 2.1e4) < 1e3);
+    ss_params q = envelope(c.mu2);
     q.Omega_0 = 20;
     cycle_start(&q, 1, start);
     double edge;
@@ -273,7 +277,7 @@ static void test_fold_smooth(void **state)
     assert_int_equal(ss_opmap_edge(&q, 1, SS_RULE_PAPER, "Omega_0", 20, 45,
                                    start, &edge, &label, &e), SS_OK);
     assert_string_equal(label, "fold");
-    assert_true(fabs(cr / edge - 1) < 1e-7); /* locator: 1e-8 */
+    assert_true(fabs(c.mu1 / edge - 1) < 1e-7);
 }
 
 /* The smooth Hopf curve against simulation on a grid of spacing 0.5 rad/s

@@ -66,7 +66,7 @@ typedef struct ss_curve_point {
 typedef struct ss_curve_opts {
     double box[4];            /* mu1 in [box0, box1], mu2 in [box2, box3] */
     int max_points;           /* per direction, default 200 */
-    double h0, hmax;          /* scaled arclength steps (0: 0.01, 0.05) */
+    double h0, hmax;          /* scaled arclength steps (0: 0.01, 0.5) */
     volatile sig_atomic_t *stop;
 } ss_curve_opts;
 

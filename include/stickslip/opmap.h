@@ -20,7 +20,10 @@
  * threshold crossings |theta_dot| = v* (smooth.h).  The last third of the
  * horizon decides: no quasi-stick, and |theta_dot - Omega_0| below
  * 1e-3 Omega_0 over the last sixth and no larger than over the sixth
- * before: SS_OPMAP_STEADY; at least three stick
+ * before, or (a lightly damped approach) the steady rotation linearly
+ * stable and that maximum fallen from the sixth before by at least
+ * exp(Re lambda t_end / 12), half the decay its leading eigenvalue lambda
+ * predicts: SS_OPMAP_STEADY; at least three stick
  * onsets (slip -> quasi-stick) whose last two periods agree to 1e-3
  * relative: SS_OPMAP_SLIPSTICK (BACKSPIN when slip- occurs in the last
  * cycle), period and stick duration of that last cycle, max theta_dot over
