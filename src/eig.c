@@ -60,6 +60,51 @@ static int cmp_root(double complex a, double complex b)
     return 0;
 }
 
+/* 2-norm condition number of a real 4 x 4 matrix (row-major, overwritten)
+ * from its singular values: one-sided Jacobi (Hestenes) rotates pairs of
+ * columns until all are orthogonal to rounding, when the singular values
+ * are the column norms, small ones to high relative accuracy. */
+static double real_condition(double M[16])
+{
+    for (int sweep = 0; sweep < 30; sweep++) {
+        int rotated = 0;
+        for (int p = 0; p < 3; p++)
+            for (int q = p + 1; q < 4; q++) {
+                double al = 0, be = 0, ga = 0;
+                for (int i = 0; i < 4; i++) {
+                    al += M[4 * i + p] * M[4 * i + p];
+                    be += M[4 * i + q] * M[4 * i + q];
+                    ga += M[4 * i + p] * M[4 * i + q];
+                }
+                if (!(fabs(ga) > DBL_EPSILON * sqrt(al * be)))
+                    continue;
+                rotated = 1;
+                double ze = (be - al) / (2 * ga), az = fabs(ze);
+                /* the smaller root of t^2 + 2 ze t - 1 = 0 */
+                double t = (ze >= 0 ? 1 : -1)
+                           / (az < 1e150 ? az + sqrt(1 + az * az) : 2 * az);
+                double c = 1 / sqrt(1 + t * t), sn = c * t;
+                for (int i = 0; i < 4; i++) {
+                    double x = M[4 * i + p], y = M[4 * i + q];
+                    M[4 * i + p] = c * x - sn * y;
+                    M[4 * i + q] = sn * x + c * y;
+                }
+            }
+        if (!rotated)
+            break;
+    }
+    double smax = 0, smin = INFINITY;
+    for (int j = 0; j < 4; j++) {
+        double nrm = 0;
+        for (int i = 0; i < 4; i++)
+            nrm += M[4 * i + j] * M[4 * i + j];
+        nrm = sqrt(nrm);
+        smax = fmax(smax, nrm);
+        smin = fmin(smin, nrm);
+    }
+    return smin > 0 ? smax / smin : INFINITY;
+}
+
 int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
                         ss_error *err)
 {
@@ -72,13 +117,26 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     memset(m, 0, sizeof *m);
     ss_slip_matrix(p, b->A);
 
-    double a[16], wr[4], wi[4], vr[16];
-    memcpy(a, b->A, sizeof a);
-    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', 4, a, 4, wr,
-                                    wi, NULL, 4, vr, 4);
+    /* dgeev through the Fortran interface: LAPACKE's row-major wrapper
+     * would query the workspace (a second dgeev call) and transpose both
+     * matrices, about as long as the decomposition itself on a 4 x 4.
+     * A goes in column-major; LWORK = 4 N is the documented minimum with
+     * right eigenvectors (for N = 4 the blocked code is never used). */
+    double a[16], wr[4], wi[4], vr[16], vc[16], work[16];
+    lapack_int n4 = 4, one = 1, lwork = 16, info = 0;
+    for (int i = 0; i < 16; i++) {
+        if (!isfinite(b->A[i]))
+            return ss_error_set(err, SS_ELAPACK, "dgeev: the slip matrix "
+                                "is not finite");
+        a[4 * (i % 4) + i / 4] = b->A[i];
+    }
+    LAPACK_dgeev("N", "V", &n4, a, &n4, wr, wi, NULL, &one, vc, &n4, work,
+                 &lwork, &info);
     if (info != 0)
         return ss_error_set(err, SS_ELAPACK, "dgeev failed (info = %d)",
                             (int)info);
+    for (int i = 0; i < 16; i++)
+        vr[i] = vc[4 * (i % 4) + i / 4]; /* back to row-major */
 
     /* Unpack LAPACK's real storage of conjugate pairs into complex modes. */
     double complex lam[4], V[16];
@@ -118,26 +176,61 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
             V[4 * i + r] /= nrm;
     }
 
-    /* 2-norm condition number of V from its singular values. */
-    lapack_complex_double vs[16], u1[1], vt1[1];
-    double sv[4], superb[3];
-    memcpy(vs, V, sizeof vs);
-    info = LAPACKE_zgesvd(LAPACK_ROW_MAJOR, 'N', 'N', 4, 4, vs, 4, sv, u1, 1,
-                          vt1, 1, superb);
-    if (info != 0)
-        return ss_error_set(err, SS_ELAPACK, "zgesvd failed (info = %d)",
-                            (int)info);
-    double cond = sv[3] > 0 ? sv[0] / sv[3] : INFINITY;
-
     memcpy(b->lam, lam, sizeof lam);
     memcpy(b->V, V, sizeof V);
+    /* Kept modes: dgeev returns a conjugate pair with exactly equal real
+     * parts and opposite imaginary parts, and the unpacking above makes
+     * their columns exact conjugates. */
+    b->nm = 0;
+    int unpaired = 0;
+    for (int r = 0; r < 4; r++) {
+        int pair = 0;
+        for (int q = 0; q < 4; q++)
+            pair |= q != r && lam[q] == conj(lam[r]) && cimag(lam[r]) != 0;
+        unpaired |= !pair && cimag(lam[r]) != 0;
+        if (pair && cimag(lam[r]) < 0)
+            continue; /* summed with its conjugate */
+        int j = b->nm++;
+        b->mode[j] = r;
+        b->wt[j] = pair ? 2 : 1;
+        b->sig[j] = creal(lam[r]);
+        b->om[j] = pair ? cimag(lam[r]) : 0;
+        b->lam2[j] = creal(lam[r] * conj(lam[r]));
+    }
+
+    /* 2-norm condition number of V.  A pair's columns are
+     * [v, conj v] = [sqrt2 Re v, sqrt2 Im v] U with U = [[1, 1], [i, -i]]
+     * / sqrt2 unitary, so V has the singular values of the real matrix R
+     * of those columns (a real root's column as it is). */
+    double R[16];
+    for (int j = 0, c = 0; j < b->nm; j++) {
+        int r = b->mode[j];
+        double w = b->wt[j] == 2 ? sqrt(2.0) : 1;
+        for (int i = 0; i < 4; i++)
+            R[4 * i + c] = w * creal(V[4 * i + r]);
+        c++;
+        if (b->wt[j] == 2) {
+            for (int i = 0; i < 4; i++)
+                R[4 * i + c] = w * cimag(V[4 * i + r]);
+            c++;
+        }
+    }
+    /* (a complex root without its conjugate cannot come from dgeev; if it
+     * did, the sums over kept modes would be wrong: no modal form) */
+    double cond = unpaired ? INFINITY : real_condition(R);
+
     b->modal = cond <= SS_MODAL_CONDITION_MAX;
     if (b->modal) {
-        lapack_int ipiv[4];
+        /* V^{-1} by LU (zgetrf, zgetri).  The row-major V is V^T to
+         * column-major LAPACK, and (V^T)^{-1} read row-major is V^{-1}. */
+        lapack_int ipiv[4], lw = 16;
+        lapack_complex_double zwork[16];
         memcpy(b->Vinv, V, sizeof V);
-        info = LAPACKE_zgetrf(LAPACK_ROW_MAJOR, 4, 4, b->Vinv, 4, ipiv);
+        LAPACK_zgetrf(&n4, &n4, (lapack_complex_double *)b->Vinv, &n4, ipiv,
+                      &info);
         if (info == 0)
-            info = LAPACKE_zgetri(LAPACK_ROW_MAJOR, 4, b->Vinv, 4, ipiv);
+            LAPACK_zgetri(&n4, (lapack_complex_double *)b->Vinv, &n4, ipiv,
+                          zwork, &lw, &info);
         if (info != 0)
             b->modal = 0; /* singular in practice: use the exponential */
     }

@@ -110,7 +110,7 @@ static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
     if (!(m2 > 0))
         return s;
     double d = 4 * sqrt(2 * tau / m2) + 4 * DBL_EPSILON * s;
-    double lo = fmax(0, s - d), hi = s + d, g, dlo, dhi, m, sc, r;
+    double lo = fmax(0, s - d), hi = s + d, g, dlo, dhi, m, sc, r = s;
     f(ctx, lo, &g, &dlo, &m, &sc);
     f(ctx, hi, &g, &dhi, &m, &sc);
     stats->g_evals += 2;
@@ -121,22 +121,25 @@ static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
     return r;
 }
 
-/* Newton's method in the proven bracket [a, b] (G(a) >= 0 >= G(b), G' < 0,
- * |G''| <= m2), from x.  With e = x - r and dx = -G(x) / G'(x), the mean
- * value theorem gives |x + dx - r| <= m2 e^2 / |G'(x)|, so once
- * 4 m2 |dx| <= |G'(x)| (then |e| <= 2 |dx|) the step's own end is within
- * |dx| of the root and is taken without evaluating it.  Returns 1 with the
- * root in *root and the values of the last evaluation in *at, 0 if rounding
- * defeated the bound (G > 0 up to b), or a negative status. */
+/* Newton's method in the proven bracket [a, b] (G(a) >= 0 >= G(b)), from x.
+ * m2 bounds |G''| and mu > 0 bounds |G'| from below on the whole bracket
+ * (from its start s: |G'(s + h)| >= -G1 - m2 h >= sqrt(disc) up to h_U).
+ * For the root r, e = x - r obeys |e| <= |G(x)| / mu', mu' >= mu the bound
+ * on the current, smaller bracket, and the Newton point xn = x + dx,
+ * dx = -G(x) / G'(x), obeys |xn - r| <= m2 e^2 / |G'(x)| (G(x) = G'(xi) e,
+ * |G'(xi) - G'(x)| <= m2 |e|).  Once that bound is below the tolerance, xn
+ * is the root and is not evaluated.  Returns 1 with the root in *root and
+ * the values of the last evaluation in *at, 0 if rounding defeated the
+ * bound (G > 0 up to b), or a negative status. */
 static int polish_newton(event_eval_fn f, const void *ctx, int sigma,
-                         double a, double b, double x, double t0,
-                         double rtol, double *root, double at[4],
+                         double a, double b, double x, double m2, double mu,
+                         double t0, double rtol, double *root, double at[4],
                          ss_piecewise_stats *stats, ss_error *err)
 {
     int below = 0; /* some value G <= 0 was seen: b is confirmed */
     for (int it = 0; it < MAX_POLISH_ITERS; it++) {
-        double g, dg, m2, sc;
-        f(ctx, x, &g, &dg, &m2, &sc);
+        double g, dg, m2x, sc;
+        f(ctx, x, &g, &dg, &m2x, &sc);
         stats->g_evals++;
         stats->root_iters++;
         if (!isfinite(g) || !isfinite(dg))
@@ -144,7 +147,7 @@ static int polish_newton(event_eval_fn f, const void *ctx, int sigma,
                                 "at t = %.17g", t0 + x);
         at[0] = g;
         at[1] = dg;
-        at[2] = m2;
+        at[2] = m2x;
         at[3] = sc;
         double G = sigma * g, G1 = sigma * dg;
         double tau = ROUNDING * DBL_EPSILON * sc;
@@ -162,7 +165,9 @@ static int polish_newton(event_eval_fn f, const void *ctx, int sigma,
             *root = newton ? xn : x;
             return 1;
         }
-        if (newton && fabs(dx) <= tol && 4 * m2 * fabs(dx) <= -G1) {
+        double mux = fmax(mu, -G1 - m2 * fmax(x - a, b - x));
+        double e = fabs(G) / mux;
+        if (newton && m2 * e * e <= -G1 * tol) {
             *root = xn;
             return 1;
         }
@@ -223,9 +228,11 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
             if (!(hU >= hL))
                 hU = hL;
             /* the tangent root, in [hL, hU] but for rounding */
-            double ht = fmin(fmax(G0 / -G1, hL), hU), r, at[4];
-            int st = polish_newton(f, ctx, sigma, s + hL, s + hU, s + ht, t0,
-                                   rtol, &r, at, stats, err);
+            double ht = fmin(fmax(G0 / -G1, hL), hU), r = s + ht;
+            double at[4] = {0, 0, 0, 0};
+            int st = polish_newton(f, ctx, sigma, s + hL, s + hU, s + ht, m2,
+                                   sqrt(disc), t0, rtol, &r, at, stats,
+                                   err);
             if (st < 0)
                 return st;
             if (st == 1) {

@@ -22,6 +22,14 @@ struct ss_piecewise {
     ss_phase_kind kind;
     double t0, y0[4];
     double complex c[4];     /* slip, modal: coefficients V^{-1} z0 */
+    /* slip, modal, per kept mode j (eq. (18)): z_i(s) = z0_i
+     * + sum_j Re(vc[i][j] (e^{lambda_j s} - 1)), vc = wt V c; the event
+     * row i = 3 also as vc lambda (g') and as |vc|, |vc| |lambda|^2 (the
+     * scale of g and the bound on g'' at s = 0, decaying as e^{sigma s}) */
+    double complex vc[4][4];
+    double complex wl[4];
+    double wabs[4], wl2[4], dg0;
+    double m2_energy;        /* slip: n_g2 |z0|_Q, see slip_event */
     double z0[4];            /* slip: y0 - dstar */
     double dstar[4];         /* slip: particular solution, eq. (21) */
     double theta_a;          /* stick: frozen theta, eq. (14)/(24) */
@@ -136,34 +144,57 @@ static double slip_energy_norm(const ss_params *p, const double z[4])
                 + p->J_T * z[1] * z[1] + p->J_B * z[3] * z[3]);
 }
 
-/* e^{l s} - 1 without cancellation for small |l s|. */
-static double complex cexpm1(double complex ls)
+/* e^{lambda s} - 1 of the kept modes, and e^{sigma s}: expm1 of the decay
+ * and one sin/cos pair of the half angle, h = om s / 2,
+ *     e^{lambda s} - 1 = expm1(sig s) cos(2h) - 2 sin^2 h + i e^{sig s} sin(2h),
+ * so that nothing cancels for small |lambda s| (huge W, where z0 nearly
+ * cancels the particular solution; tests/test_stiff.c). */
+static void mode_expm1(const slip_basis *b, double s, double em1r[4],
+                       double em1i[4], double ed[4])
 {
-    double a = creal(ls), b = cimag(ls), sh = sin(0.5 * b);
-    return expm1(a) * cos(b) - 2 * sh * sh + I * exp(a) * sin(b);
+    if (s == 0) { /* the phase start, where every search begins */
+        for (int j = 0; j < b->nm; j++) {
+            em1r[j] = em1i[j] = 0;
+            ed[j] = 1;
+        }
+        return;
+    }
+    for (int j = 0; j < b->nm; j++) {
+        double e1 = expm1(b->sig[j] * s);
+        ed[j] = 1 + e1;
+        if (b->om[j] == 0) {
+            em1r[j] = e1;
+            em1i[j] = 0;
+            continue;
+        }
+        double h = 0.5 * b->om[j] * s, sh = sin(h), ch = cos(h);
+        double cm1 = -2 * sh * sh; /* cos(2h) - 1 */
+        em1r[j] = e1 * (1 + cm1) + cm1;
+        em1i[j] = ed[j] * 2 * sh * ch;
+    }
+}
+
+/* Re(v (e^{lambda s} - 1)) summed over the kept modes. */
+static double mode_sum(const double complex *v, int nm, const double em1r[4],
+                       const double em1i[4])
+{
+    double acc = 0;
+    for (int j = 0; j < nm; j++)
+        acc += creal(v[j]) * em1r[j] - cimag(v[j]) * em1i[j];
+    return acc;
 }
 
 /* The change dz(s) = z(s) - z0 = y(s) - y0 of the slip state since the
  * phase start, evaluated as sum V c (e^{lambda s} - 1) so that the state
  * y0 + dz keeps its digits when the particular solution d is huge (huge W)
- * and z nearly cancels it; the modal form also returns the mode terms
- * c e^{lambda s}. */
-static int slip_dz(const ss_piecewise *pw, double s, double dz[4],
-                   double complex term[4])
+ * and z nearly cancels it. */
+static int slip_dz(const ss_piecewise *pw, double s, double dz[4])
 {
     if (pw->slip.modal) {
-        double complex em1[4];
-        for (int r = 0; r < 4; r++) {
-            double complex e = cexpm1(pw->slip.lam[r] * s);
-            em1[r] = pw->c[r] * e;
-            term[r] = pw->c[r] + em1[r];
-        }
-        for (int i = 0; i < 4; i++) {
-            double complex acc = 0;
-            for (int r = 0; r < 4; r++)
-                acc += pw->slip.V[4 * i + r] * em1[r];
-            dz[i] = creal(acc);
-        }
+        double em1r[4], em1i[4], ed[4];
+        mode_expm1(&pw->slip, s, em1r, em1i, ed);
+        for (int i = 0; i < 4; i++)
+            dz[i] = mode_sum(pw->vc[i], pw->slip.nm, em1r, em1i);
         return SS_OK;
     }
     int st = ss__slip_expm_apply(&pw->slip, s, pw->z0, dz);
@@ -173,10 +204,9 @@ static int slip_dz(const ss_piecewise *pw, double s, double dz[4],
 }
 
 /* z(s) = y(s) - dstar = z0 + dz(s). */
-static int slip_z(const ss_piecewise *pw, double s, double z[4],
-                  double complex term[4])
+static int slip_z(const ss_piecewise *pw, double s, double z[4])
 {
-    int st = slip_dz(pw, s, z, term);
+    int st = slip_dz(pw, s, z);
     for (int i = 0; i < 4; i++)
         z[i] += pw->z0[i];
     return st;
@@ -187,41 +217,41 @@ static void slip_event(const void *ctx, double s, double *g, double *dg,
                        double *m2, double *scale)
 {
     const ss_piecewise *pw = ctx;
+    const slip_basis *b = &pw->slip;
     double z[4];
-    double complex term[4];
-    if (slip_z(pw, s, z, term) != SS_OK) {
+    if (b->modal) {
+        /* Only the exponentials are costly; every row is a cheap sum. */
+        double em1r[4], em1i[4], ed[4], sc = fabs(pw->p.Omega_0), mb = 0;
+        mode_expm1(b, s, em1r, em1i, ed);
+        z[3] = pw->z0[3] + mode_sum(pw->vc[3], b->nm, em1r, em1i);
+        for (int j = 0; j < b->nm; j++) {
+            sc += pw->wabs[j] * ed[j];
+            /* |v lambda^2 e^{lambda h}| <= |v| |lambda|^2 for h >= 0, since
+             * Re lambda <= 0: a bound that decays mode by mode */
+            mb += pw->wl2[j] * ed[j];
+        }
+        *g = pw->p.Omega_0 + z[3];
+        *dg = pw->dg0 + mode_sum(pw->wl, b->nm, em1r, em1i);
+        *scale = sc;
+        /* Both bounds hold for all later times; the energy bound is immune
+         * to the modal basis' conditioning, the modal one forgets decayed
+         * fast modes (stiff settings).  Take the smaller. */
+        *m2 = fmin(pw->m2_energy, mb);
+        return;
+    }
+    if (slip_z(pw, s, z) != SS_OK) {
         *g = *dg = *m2 = *scale = NAN;
         return;
     }
     *g = pw->p.Omega_0 + z[3];
-    double sc = fabs(pw->p.Omega_0), modal_m2 = INFINITY;
-    if (pw->slip.modal) {
-        double complex acc = 0;
-        modal_m2 = 0;
-        for (int r = 0; r < 4; r++) {
-            double complex v = pw->slip.V[12 + r] * term[r];
-            double l = cabs(pw->slip.lam[r]);
-            acc += pw->slip.lam[r] * v;
-            sc += cabs(v);
-            /* |v lambda^2 e^{lambda h}| <= |v| |lambda|^2 for h >= 0, since
-             * Re lambda <= 0: a bound that decays mode by mode */
-            modal_m2 += cabs(v) * l * l;
-        }
-        *dg = creal(acc);
-    } else {
-        double acc = 0;
-        for (int j = 0; j < 4; j++) {
-            acc += pw->slip.A[12 + j] * z[j];
-            sc += fabs(z[j]);
-        }
-        *dg = acc;
-        sc *= 4; /* expm's error grows with the terms it combines */
+    double sc = fabs(pw->p.Omega_0), acc = 0;
+    for (int j = 0; j < 4; j++) {
+        acc += b->A[12 + j] * z[j];
+        sc += fabs(z[j]);
     }
-    *scale = sc;
-    /* Both bounds hold for all later times; the energy bound is immune to
-     * the modal basis' conditioning, the modal one forgets decayed fast
-     * modes (stiff settings).  Take the smaller. */
-    *m2 = fmin(pw->slip.n_g2 * slip_energy_norm(&pw->p, z), modal_m2);
+    *dg = acc;
+    *scale = 4 * sc; /* expm's error grows with the terms it combines */
+    *m2 = b->n_g2 * slip_energy_norm(&pw->p, z);
 }
 
 static void slip_start(ss_piecewise *pw, int sigma)
@@ -233,13 +263,28 @@ static void slip_start(ss_piecewise *pw, int sigma)
     pw->dstar[3] = 0;
     for (int i = 0; i < 4; i++)
         pw->z0[i] = pw->y0[i] - pw->dstar[i];
-    if (b->modal)
-        for (int r = 0; r < 4; r++) {
-            double complex acc = 0;
-            for (int j = 0; j < 4; j++)
-                acc += b->Vinv[4 * r + j] * pw->z0[j];
-            pw->c[r] = acc;
-        }
+    /* E(z) does not increase in slip: the bound n_g2 |z|_Q on g'' taken at
+     * the phase start holds for all of it */
+    pw->m2_energy = b->n_g2 * slip_energy_norm(&pw->p, pw->z0);
+    if (!b->modal)
+        return;
+    for (int r = 0; r < 4; r++) {
+        double complex acc = 0;
+        for (int j = 0; j < 4; j++)
+            acc += b->Vinv[4 * r + j] * pw->z0[j];
+        pw->c[r] = acc;
+    }
+    /* The per-mode terms of eq. (18) for this phase, once. */
+    pw->dg0 = 0;
+    for (int j = 0; j < b->nm; j++) {
+        int r = b->mode[j];
+        for (int i = 0; i < 4; i++)
+            pw->vc[i][j] = b->wt[j] * b->V[4 * i + r] * pw->c[r];
+        pw->wl[j] = pw->vc[3][j] * b->lam[r];
+        pw->dg0 += creal(pw->wl[j]);
+        pw->wabs[j] = cabs(pw->vc[3][j]);
+        pw->wl2[j] = pw->wabs[j] * b->lam2[j];
+    }
 }
 
 /* ---- stick phase, eqs. (23)-(26) ------------------------------------ */
@@ -336,8 +381,7 @@ int ss__phase_deviation(const ss_piecewise *pw, double s, double y[4])
         return SS_OK;
     }
     double dz[4];
-    double complex term[4];
-    int st = slip_dz(pw, s, dz, term);
+    int st = slip_dz(pw, s, dz);
     for (int i = 0; i < 4; i++)
         y[i] = pw->y0[i] + dz[i];
     return st;
@@ -467,8 +511,9 @@ static int slip_never_ends(const ss_piecewise *pw, double s)
     if (pw->kind != SS_SLIP_POS)
         return 0;
     double z[4];
-    double complex term[4];
-    if (slip_z(pw, s, z, term) != SS_OK)
+    if (s == 0)
+        memcpy(z, pw->z0, sizeof z);
+    else if (slip_z(pw, s, z) != SS_OK)
         return 0;
     return pw->slip.n_g * slip_energy_norm(&pw->p, z) < pw->p.Omega_0;
 }

@@ -21,6 +21,14 @@ typedef struct slip_basis {
     double complex lam[4];
     double complex V[16];     /* V[4 i + r]: component i of mode r */
     double complex Vinv[16];
+    /* Modal: the modes kept in sums over modes.  z0 is real, so the terms
+     * of a conjugate pair are conjugate: the pair is summed once, as twice
+     * the real part of its member with Im lambda > 0 (mode[j], wt[j] = 2);
+     * a real root has wt[j] = 1. */
+    int nm, mode[4];
+    double wt[4];
+    double sig[4], om[4];     /* kept lambda = sig + i om */
+    double lam2[4];           /* |lambda|^2 */
     double d1, d2;            /* dstar for sigma = +1: (d1, 0, d2, 0) */
     double n_g;               /* dual energy norm of z -> q' */
     double n_g2;              /* dual energy norm of z -> q''' */

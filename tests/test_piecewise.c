@@ -174,6 +174,35 @@ static void near_repeated_roots(void **state)
     }
 }
 
+/* The slip phase sums a conjugate pair of modes once, as twice the real
+ * part of one member, and a real root once with weight 1: mixed real and
+ * complex roots, and all four real, against the reference. */
+static void real_and_complex_modes(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_p = 50;
+    p.kappa_i = 750;
+    p.beta_v = 2000; /* two real roots and a pair */
+    ss_slip_modes m;
+    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+    assert_true(m.modal && m.lambda_im[0] == 0 && m.lambda_im[1] == 0
+                && m.lambda_im[3] > 0);
+    against_reference(&p, SS_RULE_PAPER, rest, 60, 1);
+    double x1[4] = {0.3, -2, 0.1, -6}; /* starts in slip- */
+    against_reference(&p, SS_RULE_PAPER, x1, 60, 2);
+    ss_params_default(&p);
+    p.beta_v = 1e4; /* four real roots */
+    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+    for (int r = 0; r < 4; r++)
+        assert_true(m.lambda_im[r] == 0);
+    assert_true(m.modal);
+    against_reference(&p, SS_RULE_PAPER, rest, 40, 1);
+    double x2[4] = {1.5, 20, -0.5, 4}; /* slips throughout */
+    against_reference(&p, SS_RULE_PAPER, x2, 40, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -182,6 +211,7 @@ int main(void)
         cmocka_unit_test(reversal_paper_and_static),
         cmocka_unit_test(nonzero_initial_state),
         cmocka_unit_test(near_repeated_roots),
+        cmocka_unit_test(real_and_complex_modes),
     };
     return cmocka_run_group_tests_name("piecewise vs rk8pd", tests, NULL, NULL);
 }
