@@ -79,7 +79,8 @@ atomic TERM 143 0.2 $SIM
 atomic HUP 129 0.2 $SIM
 atomic TERM 143 0.5 $SIM --json
 atomic INT 130 0.3 poincare -s J_T=500 -s kappa_p=50 -s kappa_i=750 --returns 1e7
-atomic TERM 143 0.3 simulate --t-end 1e6 --events -s J_T=500 -s kappa_p=50 -s kappa_i=750
+# (1e7 s: some 2e6 events, seconds of output, long after the signal)
+atomic TERM 143 0.3 simulate --t-end 1e7 --events -s J_T=500 -s kappa_p=50 -s kappa_i=750
 
 # an existing FILE keeps its contents when the run that replaces it dies
 echo "old contents" >"$T/keep.tsv"
@@ -242,7 +243,10 @@ branch() {
     pid=$!
     if wait_for "$f" $k1 $pid; then
         kill -TERM $pid; wait $pid 2>/dev/null; st=$?
-        if [ "$st" = 143 ] && [ -z "$(tmpname "$f")" ] &&
+        if [ "$st" = 0 ] && cmp -s "$f" "$ref" && [ -z "$(tmpname "$f")" ]; then
+            # the same race as with SIGINT above: the branch was done
+            echo "SKIP: $name SIGTERM -o: the run finished before the signal"
+        elif [ "$st" = 143 ] && [ -z "$(tmpname "$f")" ] &&
            { [ ! -e "$f" ] || cmp -s "$f" "$ref"; }; then
             ok
         else
@@ -253,9 +257,12 @@ branch() {
     fi
 }
 
-# folds (W); a period doubling and a branch end at a grazing (S_f)
+# folds (W); folds and a branch end at a grazing (S_f).  The branches must
+# last long enough for the polling above to land its signals mid-run: at
+# Omega_0 = 5 the S_f branch (66 rows, no grazing) took some 40 ms, too
+# short once the closed form got faster; at Omega_0 = 2 it has 107 rows.
 branch W --param W --from 1e5 --to 1e6
-branch S_f -s Omega_0=5 --param S_f --from 0.1 --to 0.5
+branch S_f -s Omega_0=2 --param S_f --from 0.1 --to 0.5
 
 echo "integrity: $pass passed, $fail failed"
 [ "$fail" = 0 ]

@@ -130,13 +130,15 @@ awk -F'\t' '/^#label/ {n++; next}
 [ -s "$tmp/f.want" ] && ok || ko "beta_v: the CLI gives special points"
 cmp -s "$tmp/f.got" "$tmp/f.want" && ok || { ko "beta_v special points differ from the CLI"; diff "$tmp/f.got" "$tmp/f.want"; }
 grep -q '^grazing 130\.25' "$tmp/f.got" && ok || ko "beta_v: grazing at 130.25"
-grep -q "branch 1: 49 points, beta_v from 0 to 130\.257683105[0-9]*; SS_NEVER" "$tmp/f.err" && ok || ko "beta_v: branch end reported"
+# The end is bisected to 1e-9 relative (src/continuation.c), 1.3e-7 here:
+# its digits beyond 130.257683 follow the event times' last bits.
+grep -q "branch 1: 49 points, beta_v from 0 to 130\.257683[0-9]*; SS_NEVER" "$tmp/f.err" && ok || ko "beta_v: branch end reported"
 # Labels 1, 2, ... with start and end; branches lists points and ends.
 awk -F'\t' '$1 ~ /^[0-9]+$/ {print $1, $4}' "$tmp/f.out" | tail -2 >"$tmp/f.lab"
 printf '1 start\n2 grazing\n' | cmp -s - "$tmp/f.lab" && ok || ko "labels 1 start, 2 grazing"
 printf 'branches\nbranches 1\n' >>"$tmp/f.in"
 sh_run f
-grep -q "^1${tab}beta_v${tab}49${tab}1${tab}0${tab}130\.257683105[0-9]*${tab}grazing${tab}SS_NEVER${tab}continue$" "$tmp/f.out" && ok || ko "branches row"
+grep -q "^1${tab}beta_v${tab}49${tab}1${tab}0${tab}130\.257683[0-9]*${tab}grazing${tab}SS_NEVER${tab}continue$" "$tmp/f.out" && ok || ko "branches row"
 # (the columns the two have in common: param ... label)
 "$S" continue $G --param beta_v --from 0 --to 300 2>/dev/null | cut -f1-7 >"$tmp/f.cli"
 sed -n '/^#beta_v/,$p' "$tmp/f.out" | cut -f1-7 | cmp -s - "$tmp/f.cli" && ok || ko "branches 1 equals stickslip continue's table"
@@ -155,7 +157,7 @@ branches
 EOF
 sh_run g
 [ "$rc" = 0 ] && ok || { ko "from: status $rc"; cat "$tmp/g.err"; }
-grep -q "^2${tab}beta_v${tab}[0-9]*${tab}0${tab}130\.257683105[0-9]*${tab}1[0-9][0-9][.0-9]*${tab}end${tab}SS_OK${tab}from 2$" "$tmp/g.out" && ok || ko "from 2 beta_v 100: a branch back to 100"
+grep -q "^2${tab}beta_v${tab}[0-9]*${tab}0${tab}130\.257683[0-9]*${tab}1[0-9][0-9][.0-9]*${tab}end${tab}SS_OK${tab}from 2$" "$tmp/g.out" && ok || ko "from 2 beta_v 100: a branch back to 100"
 grep -q "^3${tab}kappa_p${tab}.*${tab}from 1$" "$tmp/g.out" && ok || ko "from 1 kappa_p: a branch in kappa_p"
 grep -q "^9\.93762547[0-9]*${tab}1\.99921[0-9]*${tab}" "$tmp/g.out" && ok || ko "orbit 2: the grazing cycle"
 printf 'from 1\n' >"$tmp/g2.in"
