@@ -35,6 +35,11 @@ struct ss_piecewise {
     double theta_a;          /* stick: frozen theta, eq. (14)/(24) */
     double P0, P1, w0[2];    /* stick: particular p = P0 + P1 s, eq. (26) */
     double U0, U1;           /* stick: particular part of u, linear in s */
+    /* stick: l w(s) = ec(s) a0 + es(s) b0 for l = (k, beta_v), l B, l B^2,
+     * since exp(B s) = ec I + es (B + gamma I) (stick_phase.c) */
+    double sa[3], sb[3];
+    double m2_stick;         /* stick: bound on |u''| for the whole phase */
+    double amp2;             /* stick, under-damped: |u''| <= amp2 e^{-gamma s} */
 
     /* event found by find_event, waiting for apply */
     int pending;
@@ -303,6 +308,29 @@ static void stick_start(ss_piecewise *pw)
     pw->U0 = p->k * (pw->P0 - q0) + p->beta_v * (pw->P1 + W0);
     pw->U1 = p->k * (pw->P1 + W0);
     pw->theta_a = W0 * pw->t0 + q0;
+
+    /* u - U0 - U1 s = l w, u' - U1 = l B w, u'' = l B^2 w (eq. (4) with
+     * theta frozen), each as ec a + es b with a = l w0, b = l (B + gamma) w0 */
+    const stick_basis *b = &pw->stick;
+    double l[2] = {p->k, p->beta_v};
+    for (int d = 0; d < 3; d++) {
+        double g = b->gamma, w1 = pw->w0[0], w2 = pw->w0[1];
+        pw->sa[d] = l[0] * w1 + l[1] * w2;
+        pw->sb[d] = l[0] * (g * w1 + w2) + l[1] * (-b->omega2 * w1 - g * w2);
+        /* l <- l B, B = [[0, 1], [-omega2, -2 gamma]] */
+        double l0 = -b->omega2 * l[1], l1 = l[0] - 2 * g * l[1];
+        l[0] = l0;
+        l[1] = l1;
+    }
+    /* The energy (kappa_i + k) w1^2 + J_T w2^2 does not increase: its value
+     * at the start bounds u'' for the whole stick. */
+    pw->m2_stick = b->n_u2 * sqrt((p->kappa_i + p->k) * pw->w0[0] * pw->w0[0]
+                                  + p->J_T * pw->w0[1] * pw->w0[1]);
+    /* Under-damped, u'' = e^{-gamma s} (a cos(wd s) + b sin(wd s) / wd):
+     * its envelope, which decays. */
+    pw->amp2 = b->d2 < 0 && b->delta > 0
+                   ? hypot(pw->sa[2], pw->sb[2] / b->delta)
+                   : INFINITY;
 }
 
 /* u(s) and its derivative in stick; bounds for u''. */
@@ -310,23 +338,21 @@ static void stick_torque(const ss_piecewise *pw, double s, double *u,
                          double *du, double *m2, double *scale)
 {
     const ss_params *p = &pw->p;
-    double E[4], w1, w2;
-    ss__stick_propagator(&pw->stick, s, E);
-    w1 = E[0] * pw->w0[0] + E[1] * pw->w0[1];
-    w2 = E[2] * pw->w0[0] + E[3] * pw->w0[1];
-    *u = pw->U0 + pw->U1 * s + p->k * w1 + p->beta_v * w2;
-    *du = pw->U1 + p->k * w2
-          + p->beta_v * (-pw->stick.omega2 * w1 - 2 * pw->stick.gamma * w2);
-    *m2 = pw->stick.n_u2
-          * sqrt((p->kappa_i + p->k) * w1 * w1 + p->J_T * w2 * w2);
-    double d2 = pw->stick.gamma * pw->stick.gamma - pw->stick.omega2;
-    if (d2 > 0) {
+    const stick_basis *b = &pw->stick;
+    double ec, es, e;
+    ss__stick_cs(b, s, &ec, &es, &e);
+    double w1 = ec * pw->w0[0] + es * (b->gamma * pw->w0[0] + pw->w0[1]);
+    double w2 = ec * pw->w0[1]
+                + es * (-b->omega2 * pw->w0[0] - b->gamma * pw->w0[1]);
+    *u = pw->U0 + pw->U1 * s + ec * pw->sa[0] + es * pw->sb[0];
+    *du = pw->U1 + ec * pw->sa[1] + es * pw->sb[1];
+    *m2 = fmin(pw->m2_stick, pw->amp2 * e);
+    if (b->d2 > 0) {
         /* over-damped: w = a+ (1, r+) e^{r+ s} + a- (1, r-) e^{r- s} with
          * real r+- <= 0, and u'' <= sum |a (k + beta_v r)| r^2 e^{r s}
          * for all later times; once the fast mode has decayed this is far
          * smaller than the energy bound (stiff damping) */
-        double d = sqrt(d2), rp = -pw->stick.gamma + d,
-               rm = -pw->stick.gamma - d;
+        double d = b->delta, rp = -b->gamma + d, rm = -b->gamma - d;
         double ap = (w2 - rm * w1) / (rp - rm), am = (rp * w1 - w2) / (rp - rm);
         double mb = fabs(ap * (p->k + p->beta_v * rp)) * rp * rp
                     + fabs(am * (p->k + p->beta_v * rm)) * rm * rm;

@@ -39,6 +39,7 @@ typedef struct slip_basis {
  * increase (kappa_i + k) w1^2 + J_T w2^2. */
 typedef struct stick_basis {
     double omega2, gamma;     /* (kappa_i + k)/J_T, (kappa_p + beta_v)/(2 J_T) */
+    double d2, delta;         /* gamma^2 - omega2, sqrt |d2| */
     double n_u2;              /* dual energy norm of w -> u'' */
 } stick_basis;
 
@@ -67,6 +68,10 @@ void ss__stick_basis_init(const ss_params *p, stick_basis *b);
 /* 2x2 stick propagator E = exp(B s), uniform across under-, critically and
  * over-damped cases (stick_phase.c). */
 void ss__stick_propagator(const stick_basis *b, double s, double E[4]);
+/* Its two scalar functions: exp(B s) = ec I + es (B + gamma I), with
+ * ec = e^{-gamma s} C(s), es = e^{-gamma s} S(s); *decay = e^{-gamma s}. */
+void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
+                  double *decay);
 
 /* exp(A s) z0 for the slip phase without the modal basis (eig.c). */
 int ss__slip_expm_apply(const slip_basis *b, double s, const double z0[4],

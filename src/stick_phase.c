@@ -27,12 +27,15 @@ void ss__stick_basis_init(const ss_params *p, stick_basis *b)
     lbb[1] = lb[0] * B[1] + lb[1] * B[3];
     b->n_u2 = sqrt(lbb[0] * lbb[0] / (p->kappa_i + p->k)
                    + lbb[1] * lbb[1] / p->J_T);
+    b->d2 = b->gamma * b->gamma - b->omega2;
+    b->delta = sqrt(fabs(b->d2));
 }
 
-void ss__stick_propagator(const stick_basis *b, double s, double E[4])
+void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
+                  double *decay)
 {
-    double g = b->gamma, d2 = g * g - b->omega2, x = d2 * s * s;
-    double C, S;
+    double g = b->gamma, d2 = b->d2, x = d2 * s * s;
+    double C, S, e = 1;
     if (fabs(x) < 1e-2) {
         /* C = sum x^n/(2n)!, S = s sum x^n/(2n+1)!; 7 terms reach 1e-17. */
         double tc = 1, ts = 1, c = 1, sn = 1;
@@ -42,25 +45,36 @@ void ss__stick_propagator(const stick_basis *b, double s, double E[4])
             c += tc;
             sn += ts;
         }
-        double e = exp(-g * s);
+        e = exp(-g * s);
         C = e * c;
         S = e * s * sn;
     } else if (d2 > 0) {
-        double d = sqrt(d2);
+        double d = b->delta;
         if (d * s < 20) {
-            double e = exp(-g * s);
+            e = exp(-g * s);
             C = e * cosh(d * s);
             S = e * sinh(d * s) / d;
         } else { /* split to avoid overflow of cosh on long sticks */
             double ep = exp((d - g) * s), em = exp(-(g + d) * s);
+            e = exp(-g * s);
             C = 0.5 * (ep + em);
             S = 0.5 * (ep - em) / d;
         }
     } else {
-        double wd = sqrt(-d2), e = exp(-g * s);
+        double wd = b->delta;
+        e = exp(-g * s);
         C = e * cos(wd * s);
         S = e * sin(wd * s) / wd;
     }
+    *ec = C;
+    *es = S;
+    *decay = e;
+}
+
+void ss__stick_propagator(const stick_basis *b, double s, double E[4])
+{
+    double C, S, e, g = b->gamma;
+    ss__stick_cs(b, s, &C, &S, &e);
     /* C I + S (B + gamma I), B + gamma I = [[gamma, 1], [-omega2, -gamma]] */
     E[0] = C + S * g;
     E[1] = S;
