@@ -247,6 +247,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
             r2[j] += b->A[12 + l] * b->A[4 * l + j];
     b->n_g = slip_dual_norm(p, e4);
     b->n_g2 = slip_dual_norm(p, r2);
+    memcpy(b->r2, r2, sizeof r2);
 
     if (m) {
         for (int r = 0; r < 4; r++) {

@@ -1,19 +1,20 @@
 /* event_locate.c: first root of an event function, never missed.
  *
- * The caller supplies g(s), g'(s) and m2 >= sup_{s' >= s} |g''(s')| (the
- * phases get it from an energy norm that the homogeneous flow does not
- * increase).  With G = sigma g >= 0 just after the start, Taylor's theorem
+ * The caller supplies g(s), g'(s), g''(s) and m2 >= sup_{s' >= s} |g''(s')|
+ * (the phases get it from an energy norm that the homogeneous flow does not
+ * increase, or mode by mode).  With G = sigma g >= 0 just after the start, Taylor's theorem
  * gives for h >= 0
  *     L(h) = G0 + G1 h - m2 h^2 / 2  <=  G(s + h)  <=  G0 + G1 h + m2 h^2 / 2 = U(h).
  * The first root h_L of L is a step that cannot pass a root.  When U has a
  * root h_U (G1 < 0, G1^2 > 2 m2 G0), G(s + h_U) <= 0 and G' <= G1 + m2 h
  * < 0 on [0, h_U]: [s + h_L, s + h_U] holds exactly one, simple, root.
- * G is monotone there, so Newton's method with the analytic G' (which the
- * caller returns anyway) converges from the tangent root h_t = G0 / -G1,
- * which lies in [h_L, h_U] (L(h_t) < 0 < U(h_t) and h_t < -G1 / (2 m2));
- * every iterate that would leave the bracket, shrunk by the sign of each
- * value, is replaced by bisection, so the polish cannot fail to converge
- * and never leaves the proven bracket.  Near a tangency the safe steps close
+ * G is monotone there.  The polish steps to the root of the local quadratic
+ * G + G' d + G'' d^2 / 2 (Halley's method in the form of Chebyshev's
+ * quadratic, cubically convergent; Newton where that has no real root),
+ * from the root of the same model at s clamped to [h_L, h_U]; every iterate
+ * that would leave the bracket, shrunk by the sign of each value, is
+ * replaced by bisection, so the polish cannot fail to converge and never
+ * leaves the proven bracket.  Near a tangency the safe steps close
  * in on the minimum geometrically; once G0 is within rounding of zero with
  * a slope that cannot be told from zero, the root is a grazing (double)
  * root.  No sampling step is ever guessed.
@@ -35,15 +36,6 @@ typedef struct brent_ctx {
     ss_piecewise_stats *stats;
 } brent_ctx;
 
-static double brent_g(double s, void *vp)
-{
-    brent_ctx *b = vp;
-    double g, dg, m2, sc;
-    b->f(b->ctx, s, &g, &dg, &m2, &sc);
-    b->stats->g_evals++;
-    return g;
-}
-
 /* First root of L(h) = G0 + G1 h - m2 h^2/2, G0 >= 0, without cancellation. */
 static double lower_root(double G0, double G1, double m2)
 {
@@ -53,30 +45,43 @@ static double lower_root(double G0, double G1, double m2)
     return G1 >= 0 ? (G1 + r) / m2 : 2 * G0 / (r - G1);
 }
 
+/* The step d to the root nearest 0 of G + G1 d + G2 d^2 / 2 for G1 < 0,
+ * without cancellation; the Newton step where the quadratic has no real
+ * root near.  *c is the curvature the step assumed (G2 or 0). */
+static double model_step(double G, double G1, double G2, double *c)
+{
+    double disc = G1 * G1 - 2 * G * G2;
+    if (disc >= 0) {
+        *c = G2;
+        return 2 * G / (-G1 + sqrt(disc));
+    }
+    *c = 0;
+    return G / -G1;
+}
+
 static double brent_dg(double s, void *vp)
 {
     brent_ctx *b = vp;
-    double g, dg, m2, sc;
-    b->f(b->ctx, s, &g, &dg, &m2, &sc);
+    event_value v;
+    b->f(b->ctx, s, &v);
     b->stats->g_evals++;
-    return dg;
+    return v.dg;
 }
 
-static int polish(event_eval_fn f, const void *ctx, int derivative,
-                  double lo, double hi, double t0, double rtol, double *root,
-                  ss_piecewise_stats *stats, ss_error *err)
+/* Brent's method (GSL) on the simple root of g' in [lo, hi]. */
+static int polish_dg(event_eval_fn f, const void *ctx, double lo, double hi,
+                     double t0, double rtol, double *root,
+                     ss_piecewise_stats *stats)
 {
     brent_ctx bc = {f, ctx, stats};
-    gsl_function F = {derivative ? brent_dg : brent_g, &bc};
+    gsl_function F = {brent_dg, &bc};
     gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!solver)
-        return ss_error_set(err, SS_ENOMEM, "cannot allocate root solver");
+        return SS_ENOMEM;
     int st = gsl_root_fsolver_set(solver, &F, lo, hi);
     if (st != GSL_SUCCESS) {
         gsl_root_fsolver_free(solver);
-        return ss_error_set(err, SS_EGSL, "root bracket [%.17g, %.17g] "
-                            "rejected by GSL: %s", t0 + lo, t0 + hi,
-                            gsl_strerror(st));
+        return SS_EGSL;
     }
     int it = 0;
     st = GSL_CONTINUE;
@@ -91,14 +96,7 @@ static int polish(event_eval_fn f, const void *ctx, int derivative,
     }
     *root = gsl_root_fsolver_root(solver);
     gsl_root_fsolver_free(solver);
-    if (st == GSL_CONTINUE)
-        return ss_error_set(err, SS_EMAXITER, "root polishing did not "
-                            "converge in %d iterations near t = %.17g",
-                            MAX_BRENT_ITERS, t0 + *root);
-    if (st != GSL_SUCCESS)
-        return ss_error_set(err, SS_EGSL, "root polishing failed near "
-                            "t = %.17g: %s", t0 + *root, gsl_strerror(st));
-    return SS_OK;
+    return st == GSL_SUCCESS ? SS_OK : SS_EMAXITER;
 }
 
 /* A grazing root found at s is only known to within sqrt(tau / m2); the
@@ -110,64 +108,64 @@ static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
     if (!(m2 > 0))
         return s;
     double d = 4 * sqrt(2 * tau / m2) + 4 * DBL_EPSILON * s;
-    double lo = fmax(0, s - d), hi = s + d, g, dlo, dhi, m, sc, r = s;
-    f(ctx, lo, &g, &dlo, &m, &sc);
-    f(ctx, hi, &g, &dhi, &m, &sc);
+    double lo = fmax(0, s - d), hi = s + d, r = s;
+    event_value vlo, vhi;
+    f(ctx, lo, &vlo);
+    f(ctx, hi, &vhi);
     stats->g_evals += 2;
-    if (!(sigma * dlo < 0 && sigma * dhi > 0))
+    if (!(sigma * vlo.dg < 0 && sigma * vhi.dg > 0))
         return s;
-    if (polish(f, ctx, 1, lo, hi, t0, rtol, &r, stats, NULL) != SS_OK)
+    if (polish_dg(f, ctx, lo, hi, t0, rtol, &r, stats) != SS_OK)
         return s;
     return r;
 }
 
-/* Newton's method in the proven bracket [a, b] (G(a) >= 0 >= G(b)), from x.
+/* The polish in the proven bracket [a, b] (G(a) >= 0 >= G(b)), from x.
  * m2 bounds |G''| and mu > 0 bounds |G'| from below on the whole bracket
- * (from its start s: |G'(s + h)| >= -G1 - m2 h >= sqrt(disc) up to h_U).
- * For the root r, e = x - r obeys |e| <= |G(x)| / mu', mu' >= mu the bound
- * on the current, smaller bracket, and the Newton point xn = x + dx,
- * dx = -G(x) / G'(x), obeys |xn - r| <= m2 e^2 / |G'(x)| (G(x) = G'(xi) e,
- * |G'(xi) - G'(x)| <= m2 |e|).  Once that bound is below the tolerance, xn
- * is the root and is not evaluated.  Returns 1 with the root in *root and
- * the values of the last evaluation in *at, 0 if rounding defeated the
- * bound (G > 0 up to b), or a negative status. */
-static int polish_newton(event_eval_fn f, const void *ctx, int sigma,
-                         double a, double b, double x, double m2, double mu,
-                         double t0, double rtol, double *root, double at[4],
-                         ss_piecewise_stats *stats, ss_error *err)
+ * (from its start s: |G'(s + h)| >= -G1 - m2 h >= sqrt(disc) up to h_U;
+ * mu' >= mu on the current, smaller bracket).  The step d from x to the
+ * root of the model G + G' d + c d^2 / 2 (c = G''(x), or 0) leaves
+ * |G(x + d)| = |G''(xi) - c| d^2 / 2 <= (m2 + |c|) d^2 / 2, so the root r
+ * obeys |x + d - r| <= (m2 + |c|) d^2 / (2 mu').  Once that bound is
+ * below the tolerance, x + d is the root and is not evaluated.  Returns 1
+ * with the root in *root and the last evaluation in *at, 0 if rounding
+ * defeated the bound (G > 0 up to b), or a negative status. */
+static int polish_root(event_eval_fn f, const void *ctx, int sigma,
+                       double a, double b, double x, double m2, double mu,
+                       double t0, double rtol, double *root, event_value *at,
+                       ss_piecewise_stats *stats, ss_error *err)
 {
     int below = 0; /* some value G <= 0 was seen: b is confirmed */
     for (int it = 0; it < MAX_POLISH_ITERS; it++) {
-        double g, dg, m2x, sc;
-        f(ctx, x, &g, &dg, &m2x, &sc);
+        f(ctx, x, at);
         stats->g_evals++;
         stats->root_iters++;
-        if (!isfinite(g) || !isfinite(dg))
+        if (!isfinite(at->g) || !isfinite(at->dg) || !isfinite(at->d2g))
             return ss_error_set(err, SS_ENUMERIC, "event function not finite "
                                 "at t = %.17g", t0 + x);
-        at[0] = g;
-        at[1] = dg;
-        at[2] = m2x;
-        at[3] = sc;
-        double G = sigma * g, G1 = sigma * dg;
-        double tau = ROUNDING * DBL_EPSILON * sc;
-        double tol = fmax(rtol * (fabs(t0) + fabs(x)), 2 * DBL_EPSILON * x);
+        double G = sigma * at->g, G1 = sigma * at->dg, G2 = sigma * at->d2g;
+        double tau = ROUNDING * DBL_EPSILON * at->scale;
+        double tol = rtol * (fabs(t0) + fabs(x)), tol2 = 2 * DBL_EPSILON * x;
+        if (tol2 > tol)
+            tol = tol2;
         if (G > 0)
             a = x;
         else {
             b = x;
             below = 1;
         }
-        double dx = G1 < 0 ? -G / G1 : NAN, xn = x + dx;
-        int newton = xn >= a && xn <= b; /* false for NaN */
+        double c = 0, d = G1 < 0 ? model_step(G, G1, G2, &c) : NAN;
+        double xn = x + d;
+        int inside = xn >= a && xn <= b; /* false for NaN */
         if (fabs(G) <= tau) {
             /* x is a root within rounding; the step from it only refines */
-            *root = newton ? xn : x;
+            *root = inside ? xn : x;
             return 1;
         }
-        double mux = fmax(mu, -G1 - m2 * fmax(x - a, b - x));
-        double e = fabs(G) / mux;
-        if (newton && m2 * e * e <= -G1 * tol) {
+        double mux = -G1 - m2 * (x - a > b - x ? x - a : b - x);
+        if (!(mux > mu))
+            mux = mu;
+        if (inside && (m2 + fabs(c)) * d * d <= 2 * mux * tol) {
             *root = xn;
             return 1;
         }
@@ -177,7 +175,7 @@ static int polish_newton(event_eval_fn f, const void *ctx, int sigma,
             *root = b;
             return 1;
         }
-        x = newton ? xn : 0.5 * (a + b);
+        x = inside ? xn : 0.5 * (a + b);
     }
     return ss_error_set(err, SS_EMAXITER, "root polishing did not converge "
                         "in %d iterations near t = %.17g", MAX_POLISH_ITERS,
@@ -193,17 +191,17 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
     res->found = res->grazing = 0;
     res->s = s_max;
     for (int it = 0; it < MAX_SAFE_STEPS; it++) {
-        double g, dg, m2, scale;
-        f(ctx, s, &g, &dg, &m2, &scale);
+        event_value v;
+        f(ctx, s, &v);
         stats->g_evals++;
-        if (!isfinite(g) || !isfinite(dg) || !isfinite(m2))
+        if (!isfinite(v.g) || !isfinite(v.dg) || !isfinite(v.m2))
             return ss_error_set(err, SS_ENUMERIC, "event function not finite "
                                 "at t = %.17g", t0 + s);
-        double G0 = sigma * g, G1 = sigma * dg;
-        double tau = ROUNDING * DBL_EPSILON * scale;
-        double slope_tol = sqrt(2 * m2 * tau);
+        double G0 = sigma * v.g, G1 = sigma * v.dg, m2 = v.m2;
+        double tau = ROUNDING * DBL_EPSILON * v.scale;
         if (G0 <= tau && (s > 0 || G1 <= 0)) {
             /* At a root within rounding (or already past it at the start). */
+            double slope_tol = sqrt(2 * m2 * tau);
             if (G0 < -tau && s > 0)
                 return ss_error_set(err, SS_ESTATE, "event function changed "
                                     "sign unseen before t = %.17g", t0 + s);
@@ -227,12 +225,13 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
             double hU = 2 * G0 / (-G1 + sqrt(disc));
             if (!(hU >= hL))
                 hU = hL;
-            /* the tangent root, in [hL, hU] but for rounding */
-            double ht = fmin(fmax(G0 / -G1, hL), hU), r = s + ht;
-            double at[4] = {0, 0, 0, 0};
-            int st = polish_newton(f, ctx, sigma, s + hL, s + hU, s + ht, m2,
-                                   sqrt(disc), t0, rtol, &r, at, stats,
-                                   err);
+            /* the model's root from s, clamped to [hL, hU] */
+            double c, ht = model_step(G0, G1, sigma * v.d2g, &c), r;
+            ht = ht < hL ? hL : ht > hU ? hU : ht;
+            r = s + ht;
+            event_value at = v;
+            int st = polish_root(f, ctx, sigma, s + hL, s + hU, s + ht, m2,
+                                 sqrt(disc), t0, rtol, &r, &at, stats, err);
             if (st < 0)
                 return st;
             if (st == 1) {
@@ -241,13 +240,13 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
                 res->found = 1;
                 res->s = r;
                 /* at a point within rounding (or |dx| <= tol) of r */
-                res->grazing = fabs(at[1]) < sqrt(2 * at[2] * ROUNDING
-                                                  * DBL_EPSILON * at[3]);
+                res->grazing = fabs(at.dg) < sqrt(2 * at.m2 * ROUNDING
+                                                  * DBL_EPSILON * at.scale);
                 return SS_OK;
             }
             /* Rounding defeated the bound: keep stepping safely. */
         }
-        if (hL <= 4 * DBL_EPSILON * fmax(s, DBL_MIN)) {
+        if (hL <= 4 * DBL_EPSILON * (s > DBL_MIN ? s : DBL_MIN)) {
             /* Steps no longer move s: the root is within rounding here. */
             res->found = 1;
             res->grazing = 1;

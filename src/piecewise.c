@@ -27,8 +27,8 @@ struct ss_piecewise {
      * row i = 3 also as vc lambda (g') and as |vc|, |vc| |lambda|^2 (the
      * scale of g and the bound on g'' at s = 0, decaying as e^{sigma s}) */
     double complex vc[4][4];
-    double complex wl[4];
-    double wabs[4], wl2[4], dg0;
+    double complex wl[4], wll[4]; /* vc lambda, vc lambda^2 (g', g'') */
+    double wabs[4], wl2[4], dg0, d2g0;
     double m2_energy;        /* slip: n_g2 |z0|_Q, see slip_event */
     double z0[4];            /* slip: y0 - dstar */
     double dstar[4];         /* slip: particular solution, eq. (21) */
@@ -218,8 +218,7 @@ static int slip_z(const ss_piecewise *pw, double s, double z[4])
 }
 
 /* g = theta_dot = Omega_0 + q' (the end of slip, sec. 3.1.1). */
-static void slip_event(const void *ctx, double s, double *g, double *dg,
-                       double *m2, double *scale)
+static void slip_event(const void *ctx, double s, event_value *v)
 {
     const ss_piecewise *pw = ctx;
     const slip_basis *b = &pw->slip;
@@ -228,35 +227,38 @@ static void slip_event(const void *ctx, double s, double *g, double *dg,
         /* Only the exponentials are costly; every row is a cheap sum. */
         double em1r[4], em1i[4], ed[4], sc = fabs(pw->p.Omega_0), mb = 0;
         mode_expm1(b, s, em1r, em1i, ed);
-        z[3] = pw->z0[3] + mode_sum(pw->vc[3], b->nm, em1r, em1i);
         for (int j = 0; j < b->nm; j++) {
             sc += pw->wabs[j] * ed[j];
             /* |v lambda^2 e^{lambda h}| <= |v| |lambda|^2 for h >= 0, since
              * Re lambda <= 0: a bound that decays mode by mode */
             mb += pw->wl2[j] * ed[j];
         }
-        *g = pw->p.Omega_0 + z[3];
-        *dg = pw->dg0 + mode_sum(pw->wl, b->nm, em1r, em1i);
-        *scale = sc;
+        v->g = pw->p.Omega_0 + pw->z0[3]
+               + mode_sum(pw->vc[3], b->nm, em1r, em1i);
+        v->dg = pw->dg0 + mode_sum(pw->wl, b->nm, em1r, em1i);
+        v->d2g = pw->d2g0 + mode_sum(pw->wll, b->nm, em1r, em1i);
+        v->scale = sc;
         /* Both bounds hold for all later times; the energy bound is immune
          * to the modal basis' conditioning, the modal one forgets decayed
          * fast modes (stiff settings).  Take the smaller. */
-        *m2 = fmin(pw->m2_energy, mb);
+        v->m2 = mb < pw->m2_energy ? mb : pw->m2_energy;
         return;
     }
     if (slip_z(pw, s, z) != SS_OK) {
-        *g = *dg = *m2 = *scale = NAN;
+        v->g = v->dg = v->d2g = v->m2 = v->scale = NAN;
         return;
     }
-    *g = pw->p.Omega_0 + z[3];
-    double sc = fabs(pw->p.Omega_0), acc = 0;
+    v->g = pw->p.Omega_0 + z[3];
+    double sc = fabs(pw->p.Omega_0), acc = 0, acc2 = 0;
     for (int j = 0; j < 4; j++) {
         acc += b->A[12 + j] * z[j];
+        acc2 += b->r2[j] * z[j];
         sc += fabs(z[j]);
     }
-    *dg = acc;
-    *scale = 4 * sc; /* expm's error grows with the terms it combines */
-    *m2 = b->n_g2 * slip_energy_norm(&pw->p, z);
+    v->dg = acc;
+    v->d2g = acc2;
+    v->scale = 4 * sc; /* expm's error grows with the terms it combines */
+    v->m2 = b->n_g2 * slip_energy_norm(&pw->p, z);
 }
 
 static void slip_start(ss_piecewise *pw, int sigma)
@@ -273,21 +275,30 @@ static void slip_start(ss_piecewise *pw, int sigma)
     pw->m2_energy = b->n_g2 * slip_energy_norm(&pw->p, pw->z0);
     if (!b->modal)
         return;
-    for (int r = 0; r < 4; r++) {
-        double complex acc = 0;
-        for (int j = 0; j < 4; j++)
-            acc += b->Vinv[4 * r + j] * pw->z0[j];
-        pw->c[r] = acc;
-    }
-    /* The per-mode terms of eq. (18) for this phase, once. */
-    pw->dg0 = 0;
+    /* The per-mode terms of eq. (18) for this phase, once: c = V^{-1} z0
+     * of the kept modes (the other member of a pair is its conjugate). */
+    pw->dg0 = pw->d2g0 = 0;
     for (int j = 0; j < b->nm; j++) {
         int r = b->mode[j];
-        for (int i = 0; i < 4; i++)
-            pw->vc[i][j] = b->wt[j] * b->V[4 * i + r] * pw->c[r];
-        pw->wl[j] = pw->vc[3][j] * b->lam[r];
+        double cr = 0, ci = 0;
+        for (int l = 0; l < 4; l++) {
+            cr += creal(b->Vinv[4 * r + l]) * pw->z0[l];
+            ci += cimag(b->Vinv[4 * r + l]) * pw->z0[l];
+        }
+        pw->c[r] = cr + I * ci;
+        for (int i = 0; i < 4; i++) {
+            double vr = b->wt[j] * creal(b->V[4 * i + r]),
+                   vi = b->wt[j] * cimag(b->V[4 * i + r]);
+            pw->vc[i][j] = (vr * cr - vi * ci) + I * (vr * ci + vi * cr);
+        }
+        double wr = creal(pw->vc[3][j]), wi = cimag(pw->vc[3][j]);
+        double lr = creal(b->lam[r]), li = cimag(b->lam[r]);
+        pw->wl[j] = (wr * lr - wi * li) + I * (wr * li + wi * lr);
+        pw->wll[j] = pw->wl[j] * b->lam[r];
         pw->dg0 += creal(pw->wl[j]);
-        pw->wabs[j] = cabs(pw->vc[3][j]);
+        pw->d2g0 += creal(pw->wll[j]);
+        /* (terms of a bounded state: their squares cannot overflow) */
+        pw->wabs[j] = sqrt(wr * wr + wi * wi);
         pw->wl2[j] = pw->wabs[j] * b->lam2[j];
     }
 }
@@ -333,9 +344,9 @@ static void stick_start(ss_piecewise *pw)
                    : INFINITY;
 }
 
-/* u(s) and its derivative in stick; bounds for u''. */
-static void stick_torque(const ss_piecewise *pw, double s, double *u,
-                         double *du, double *m2, double *scale)
+/* u(s) and its first two derivatives in stick, bounds for u'' (in v: the
+ * caller turns u into its event function). */
+static void stick_torque(const ss_piecewise *pw, double s, event_value *v)
 {
     const ss_params *p = &pw->p;
     const stick_basis *b = &pw->stick;
@@ -344,9 +355,11 @@ static void stick_torque(const ss_piecewise *pw, double s, double *u,
     double w1 = ec * pw->w0[0] + es * (b->gamma * pw->w0[0] + pw->w0[1]);
     double w2 = ec * pw->w0[1]
                 + es * (-b->omega2 * pw->w0[0] - b->gamma * pw->w0[1]);
-    *u = pw->U0 + pw->U1 * s + ec * pw->sa[0] + es * pw->sb[0];
-    *du = pw->U1 + ec * pw->sa[1] + es * pw->sb[1];
-    *m2 = fmin(pw->m2_stick, pw->amp2 * e);
+    v->g = pw->U0 + pw->U1 * s + ec * pw->sa[0] + es * pw->sb[0];
+    v->dg = pw->U1 + ec * pw->sa[1] + es * pw->sb[1];
+    v->d2g = ec * pw->sa[2] + es * pw->sb[2];
+    double me = pw->amp2 * e;
+    v->m2 = me < pw->m2_stick ? me : pw->m2_stick;
     if (b->d2 > 0) {
         /* over-damped: w = a+ (1, r+) e^{r+ s} + a- (1, r-) e^{r- s} with
          * real r+- <= 0, and u'' <= sum |a (k + beta_v r)| r^2 e^{r s}
@@ -356,31 +369,28 @@ static void stick_torque(const ss_piecewise *pw, double s, double *u,
         double ap = (w2 - rm * w1) / (rp - rm), am = (rp * w1 - w2) / (rp - rm);
         double mb = fabs(ap * (p->k + p->beta_v * rp)) * rp * rp
                     + fabs(am * (p->k + p->beta_v * rm)) * rm * rm;
-        *m2 = fmin(*m2, mb);
+        if (mb < v->m2)
+            v->m2 = mb;
     }
-    *scale = fabs(pw->U0) + fabs(pw->U1 * s) + fabs(p->k * w1)
-             + fabs(p->beta_v * w2) + p->W * p->S_f;
+    v->scale = fabs(pw->U0) + fabs(pw->U1 * s) + fabs(p->k * w1)
+               + fabs(p->beta_v * w2) + p->W * p->S_f;
 }
 
 /* Release at |u| = W S_f, either sign (eq. (16), ERRATA item 4). */
-static void stick_event_pos(const void *ctx, double s, double *g, double *dg,
-                            double *m2, double *scale)
+static void stick_event_pos(const void *ctx, double s, event_value *v)
 {
     const ss_piecewise *pw = ctx;
-    double u, du;
-    stick_torque(pw, s, &u, &du, m2, scale);
-    *g = pw->p.W * pw->p.S_f - u;
-    *dg = -du;
+    stick_torque(pw, s, v);
+    v->g = pw->p.W * pw->p.S_f - v->g;
+    v->dg = -v->dg;
+    v->d2g = -v->d2g;
 }
 
-static void stick_event_neg(const void *ctx, double s, double *g, double *dg,
-                            double *m2, double *scale)
+static void stick_event_neg(const void *ctx, double s, event_value *v)
 {
     const ss_piecewise *pw = ctx;
-    double u, du;
-    stick_torque(pw, s, &u, &du, m2, scale);
-    *g = pw->p.W * pw->p.S_f + u;
-    *dg = du;
+    stick_torque(pw, s, v);
+    v->g = pw->p.W * pw->p.S_f + v->g;
 }
 
 /* ---- phases ----------------------------------------------------------- */

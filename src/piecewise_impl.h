@@ -32,6 +32,7 @@ typedef struct slip_basis {
     double d1, d2;            /* dstar for sigma = +1: (d1, 0, d2, 0) */
     double n_g;               /* dual energy norm of z -> q' */
     double n_g2;              /* dual energy norm of z -> q''' */
+    double r2[4];             /* the row of z -> q''' (e4 A^2) */
 } slip_basis;
 
 /* Stick phase, eqs. (23)-(26): theta frozen; w = (p - P0 - P1 s, p' - P1)
@@ -43,10 +44,13 @@ typedef struct stick_basis {
     double n_u2;              /* dual energy norm of w -> u'' */
 } stick_basis;
 
-/* Locator interface: g and g' at s, m2 >= sup |g''| on [s, inf), and scale,
- * the magnitude of the terms summed in g (for the rounding tolerance). */
-typedef void (*event_eval_fn)(const void *ctx, double s, double *g,
-                              double *dg, double *m2, double *scale);
+/* Locator interface: g, g' and g'' at s, m2 >= sup |g''| on [s, inf), and
+ * scale, the magnitude of the terms summed in g (for the rounding
+ * tolerance). */
+typedef struct event_value {
+    double g, dg, d2g, m2, scale;
+} event_value;
+typedef void (*event_eval_fn)(const void *ctx, double s, event_value *v);
 
 typedef struct locate_result {
     double s;       /* root (relative time); with SS_HORIZON the last
