@@ -22,11 +22,24 @@ struct ss_piecewise {
     ss_phase_kind kind;
     double t0, y0[4];
     double complex c[4];     /* slip, modal: coefficients V^{-1} z0 */
+    /* slip, modal, per kept mode j (eq. (18)): z_i(s) = z0_i
+     * + sum_j Re(vc[i][j] (e^{lambda_j s} - 1)), vc = wt V c; the event
+     * row i = 3 also as vc lambda (g') and as |vc|, |vc| |lambda|^2 (the
+     * scale of g and the bound on g'' at s = 0, decaying as e^{sigma s}) */
+    double complex vc[4][4];
+    double complex wl[4], wll[4]; /* vc lambda, vc lambda^2 (g', g'') */
+    double wabs[4], wl2[4], dg0, d2g0;
+    double m2_energy;        /* slip: n_g2 |z0|_Q, see slip_event */
     double z0[4];            /* slip: y0 - dstar */
     double dstar[4];         /* slip: particular solution, eq. (21) */
     double theta_a;          /* stick: frozen theta, eq. (14)/(24) */
     double P0, P1, w0[2];    /* stick: particular p = P0 + P1 s, eq. (26) */
     double U0, U1;           /* stick: particular part of u, linear in s */
+    /* stick: l w(s) = ec(s) a0 + es(s) b0 for l = (k, beta_v), l B, l B^2,
+     * since exp(B s) = ec I + es (B + gamma I) (stick_phase.c) */
+    double sa[3], sb[3];
+    double m2_stick;         /* stick: bound on |u''| for the whole phase */
+    double amp2;             /* stick, under-damped: |u''| <= amp2 e^{-gamma s} */
 
     /* event found by find_event, waiting for apply */
     int pending;
@@ -136,34 +149,57 @@ static double slip_energy_norm(const ss_params *p, const double z[4])
                 + p->J_T * z[1] * z[1] + p->J_B * z[3] * z[3]);
 }
 
-/* e^{l s} - 1 without cancellation for small |l s|. */
-static double complex cexpm1(double complex ls)
+/* e^{lambda s} - 1 of the kept modes, and e^{sigma s}: expm1 of the decay
+ * and one sin/cos pair of the half angle, h = om s / 2,
+ *     e^{lambda s} - 1 = expm1(sig s) cos(2h) - 2 sin^2 h + i e^{sig s} sin(2h),
+ * so that nothing cancels for small |lambda s| (huge W, where z0 nearly
+ * cancels the particular solution; tests/test_stiff.c). */
+static void mode_expm1(const slip_basis *b, double s, double em1r[4],
+                       double em1i[4], double ed[4])
 {
-    double a = creal(ls), b = cimag(ls), sh = sin(0.5 * b);
-    return expm1(a) * cos(b) - 2 * sh * sh + I * exp(a) * sin(b);
+    if (s == 0) { /* the phase start, where every search begins */
+        for (int j = 0; j < b->nm; j++) {
+            em1r[j] = em1i[j] = 0;
+            ed[j] = 1;
+        }
+        return;
+    }
+    for (int j = 0; j < b->nm; j++) {
+        double e1 = expm1(b->sig[j] * s);
+        ed[j] = 1 + e1;
+        if (b->om[j] == 0) {
+            em1r[j] = e1;
+            em1i[j] = 0;
+            continue;
+        }
+        double h = 0.5 * b->om[j] * s, sh = sin(h), ch = cos(h);
+        double cm1 = -2 * sh * sh; /* cos(2h) - 1 */
+        em1r[j] = e1 * (1 + cm1) + cm1;
+        em1i[j] = ed[j] * 2 * sh * ch;
+    }
+}
+
+/* Re(v (e^{lambda s} - 1)) summed over the kept modes. */
+static double mode_sum(const double complex *v, int nm, const double em1r[4],
+                       const double em1i[4])
+{
+    double acc = 0;
+    for (int j = 0; j < nm; j++)
+        acc += creal(v[j]) * em1r[j] - cimag(v[j]) * em1i[j];
+    return acc;
 }
 
 /* The change dz(s) = z(s) - z0 = y(s) - y0 of the slip state since the
  * phase start, evaluated as sum V c (e^{lambda s} - 1) so that the state
  * y0 + dz keeps its digits when the particular solution d is huge (huge W)
- * and z nearly cancels it; the modal form also returns the mode terms
- * c e^{lambda s}. */
-static int slip_dz(const ss_piecewise *pw, double s, double dz[4],
-                   double complex term[4])
+ * and z nearly cancels it. */
+static int slip_dz(const ss_piecewise *pw, double s, double dz[4])
 {
     if (pw->slip.modal) {
-        double complex em1[4];
-        for (int r = 0; r < 4; r++) {
-            double complex e = cexpm1(pw->slip.lam[r] * s);
-            em1[r] = pw->c[r] * e;
-            term[r] = pw->c[r] + em1[r];
-        }
-        for (int i = 0; i < 4; i++) {
-            double complex acc = 0;
-            for (int r = 0; r < 4; r++)
-                acc += pw->slip.V[4 * i + r] * em1[r];
-            dz[i] = creal(acc);
-        }
+        double em1r[4], em1i[4], ed[4];
+        mode_expm1(&pw->slip, s, em1r, em1i, ed);
+        for (int i = 0; i < 4; i++)
+            dz[i] = mode_sum(pw->vc[i], pw->slip.nm, em1r, em1i);
         return SS_OK;
     }
     int st = ss__slip_expm_apply(&pw->slip, s, pw->z0, dz);
@@ -173,55 +209,56 @@ static int slip_dz(const ss_piecewise *pw, double s, double dz[4],
 }
 
 /* z(s) = y(s) - dstar = z0 + dz(s). */
-static int slip_z(const ss_piecewise *pw, double s, double z[4],
-                  double complex term[4])
+static int slip_z(const ss_piecewise *pw, double s, double z[4])
 {
-    int st = slip_dz(pw, s, z, term);
+    int st = slip_dz(pw, s, z);
     for (int i = 0; i < 4; i++)
         z[i] += pw->z0[i];
     return st;
 }
 
 /* g = theta_dot = Omega_0 + q' (the end of slip, sec. 3.1.1). */
-static void slip_event(const void *ctx, double s, double *g, double *dg,
-                       double *m2, double *scale)
+static void slip_event(const void *ctx, double s, event_value *v)
 {
     const ss_piecewise *pw = ctx;
+    const slip_basis *b = &pw->slip;
     double z[4];
-    double complex term[4];
-    if (slip_z(pw, s, z, term) != SS_OK) {
-        *g = *dg = *m2 = *scale = NAN;
-        return;
-    }
-    *g = pw->p.Omega_0 + z[3];
-    double sc = fabs(pw->p.Omega_0), modal_m2 = INFINITY;
-    if (pw->slip.modal) {
-        double complex acc = 0;
-        modal_m2 = 0;
-        for (int r = 0; r < 4; r++) {
-            double complex v = pw->slip.V[12 + r] * term[r];
-            double l = cabs(pw->slip.lam[r]);
-            acc += pw->slip.lam[r] * v;
-            sc += cabs(v);
+    if (b->modal) {
+        /* Only the exponentials are costly; every row is a cheap sum. */
+        double em1r[4], em1i[4], ed[4], sc = fabs(pw->p.Omega_0), mb = 0;
+        mode_expm1(b, s, em1r, em1i, ed);
+        for (int j = 0; j < b->nm; j++) {
+            sc += pw->wabs[j] * ed[j];
             /* |v lambda^2 e^{lambda h}| <= |v| |lambda|^2 for h >= 0, since
              * Re lambda <= 0: a bound that decays mode by mode */
-            modal_m2 += cabs(v) * l * l;
+            mb += pw->wl2[j] * ed[j];
         }
-        *dg = creal(acc);
-    } else {
-        double acc = 0;
-        for (int j = 0; j < 4; j++) {
-            acc += pw->slip.A[12 + j] * z[j];
-            sc += fabs(z[j]);
-        }
-        *dg = acc;
-        sc *= 4; /* expm's error grows with the terms it combines */
+        v->g = pw->p.Omega_0 + pw->z0[3]
+               + mode_sum(pw->vc[3], b->nm, em1r, em1i);
+        v->dg = pw->dg0 + mode_sum(pw->wl, b->nm, em1r, em1i);
+        v->d2g = pw->d2g0 + mode_sum(pw->wll, b->nm, em1r, em1i);
+        v->scale = sc;
+        /* Both bounds hold for all later times; the energy bound is immune
+         * to the modal basis' conditioning, the modal one forgets decayed
+         * fast modes (stiff settings).  Take the smaller. */
+        v->m2 = mb < pw->m2_energy ? mb : pw->m2_energy;
+        return;
     }
-    *scale = sc;
-    /* Both bounds hold for all later times; the energy bound is immune to
-     * the modal basis' conditioning, the modal one forgets decayed fast
-     * modes (stiff settings).  Take the smaller. */
-    *m2 = fmin(pw->slip.n_g2 * slip_energy_norm(&pw->p, z), modal_m2);
+    if (slip_z(pw, s, z) != SS_OK) {
+        v->g = v->dg = v->d2g = v->m2 = v->scale = NAN;
+        return;
+    }
+    v->g = pw->p.Omega_0 + z[3];
+    double sc = fabs(pw->p.Omega_0), acc = 0, acc2 = 0;
+    for (int j = 0; j < 4; j++) {
+        acc += b->A[12 + j] * z[j];
+        acc2 += b->r2[j] * z[j];
+        sc += fabs(z[j]);
+    }
+    v->dg = acc;
+    v->d2g = acc2;
+    v->scale = 4 * sc; /* expm's error grows with the terms it combines */
+    v->m2 = b->n_g2 * slip_energy_norm(&pw->p, z);
 }
 
 static void slip_start(ss_piecewise *pw, int sigma)
@@ -233,13 +270,37 @@ static void slip_start(ss_piecewise *pw, int sigma)
     pw->dstar[3] = 0;
     for (int i = 0; i < 4; i++)
         pw->z0[i] = pw->y0[i] - pw->dstar[i];
-    if (b->modal)
-        for (int r = 0; r < 4; r++) {
-            double complex acc = 0;
-            for (int j = 0; j < 4; j++)
-                acc += b->Vinv[4 * r + j] * pw->z0[j];
-            pw->c[r] = acc;
+    /* E(z) does not increase in slip: the bound n_g2 |z|_Q on g'' taken at
+     * the phase start holds for all of it */
+    pw->m2_energy = b->n_g2 * slip_energy_norm(&pw->p, pw->z0);
+    if (!b->modal)
+        return;
+    /* The per-mode terms of eq. (18) for this phase, once: c = V^{-1} z0
+     * of the kept modes (the other member of a pair is its conjugate). */
+    pw->dg0 = pw->d2g0 = 0;
+    for (int j = 0; j < b->nm; j++) {
+        int r = b->mode[j];
+        double cr = 0, ci = 0;
+        for (int l = 0; l < 4; l++) {
+            cr += creal(b->Vinv[4 * r + l]) * pw->z0[l];
+            ci += cimag(b->Vinv[4 * r + l]) * pw->z0[l];
         }
+        pw->c[r] = cr + I * ci;
+        for (int i = 0; i < 4; i++) {
+            double vr = b->wt[j] * creal(b->V[4 * i + r]),
+                   vi = b->wt[j] * cimag(b->V[4 * i + r]);
+            pw->vc[i][j] = (vr * cr - vi * ci) + I * (vr * ci + vi * cr);
+        }
+        double wr = creal(pw->vc[3][j]), wi = cimag(pw->vc[3][j]);
+        double lr = creal(b->lam[r]), li = cimag(b->lam[r]);
+        pw->wl[j] = (wr * lr - wi * li) + I * (wr * li + wi * lr);
+        pw->wll[j] = pw->wl[j] * b->lam[r];
+        pw->dg0 += creal(pw->wl[j]);
+        pw->d2g0 += creal(pw->wll[j]);
+        /* (terms of a bounded state: their squares cannot overflow) */
+        pw->wabs[j] = sqrt(wr * wr + wi * wi);
+        pw->wl2[j] = pw->wabs[j] * b->lam2[j];
+    }
 }
 
 /* ---- stick phase, eqs. (23)-(26) ------------------------------------ */
@@ -258,58 +319,78 @@ static void stick_start(ss_piecewise *pw)
     pw->U0 = p->k * (pw->P0 - q0) + p->beta_v * (pw->P1 + W0);
     pw->U1 = p->k * (pw->P1 + W0);
     pw->theta_a = W0 * pw->t0 + q0;
+
+    /* u - U0 - U1 s = l w, u' - U1 = l B w, u'' = l B^2 w (eq. (4) with
+     * theta frozen), each as ec a + es b with a = l w0, b = l (B + gamma) w0 */
+    const stick_basis *b = &pw->stick;
+    double l[2] = {p->k, p->beta_v};
+    for (int d = 0; d < 3; d++) {
+        double g = b->gamma, w1 = pw->w0[0], w2 = pw->w0[1];
+        pw->sa[d] = l[0] * w1 + l[1] * w2;
+        pw->sb[d] = l[0] * (g * w1 + w2) + l[1] * (-b->omega2 * w1 - g * w2);
+        /* l <- l B, B = [[0, 1], [-omega2, -2 gamma]] */
+        double l0 = -b->omega2 * l[1], l1 = l[0] - 2 * g * l[1];
+        l[0] = l0;
+        l[1] = l1;
+    }
+    /* The energy (kappa_i + k) w1^2 + J_T w2^2 does not increase: its value
+     * at the start bounds u'' for the whole stick. */
+    pw->m2_stick = b->n_u2 * sqrt((p->kappa_i + p->k) * pw->w0[0] * pw->w0[0]
+                                  + p->J_T * pw->w0[1] * pw->w0[1]);
+    /* Under-damped, u'' = e^{-gamma s} (a cos(wd s) + b sin(wd s) / wd):
+     * its envelope, which decays. */
+    pw->amp2 = b->d2 < 0 && b->delta > 0
+                   ? hypot(pw->sa[2], pw->sb[2] / b->delta)
+                   : INFINITY;
 }
 
-/* u(s) and its derivative in stick; bounds for u''. */
-static void stick_torque(const ss_piecewise *pw, double s, double *u,
-                         double *du, double *m2, double *scale)
+/* u(s) and its first two derivatives in stick, bounds for u'' (in v: the
+ * caller turns u into its event function). */
+static void stick_torque(const ss_piecewise *pw, double s, event_value *v)
 {
     const ss_params *p = &pw->p;
-    double E[4], w1, w2;
-    ss__stick_propagator(&pw->stick, s, E);
-    w1 = E[0] * pw->w0[0] + E[1] * pw->w0[1];
-    w2 = E[2] * pw->w0[0] + E[3] * pw->w0[1];
-    *u = pw->U0 + pw->U1 * s + p->k * w1 + p->beta_v * w2;
-    *du = pw->U1 + p->k * w2
-          + p->beta_v * (-pw->stick.omega2 * w1 - 2 * pw->stick.gamma * w2);
-    *m2 = pw->stick.n_u2
-          * sqrt((p->kappa_i + p->k) * w1 * w1 + p->J_T * w2 * w2);
-    double d2 = pw->stick.gamma * pw->stick.gamma - pw->stick.omega2;
-    if (d2 > 0) {
+    const stick_basis *b = &pw->stick;
+    double ec, es, e;
+    ss__stick_cs(b, s, &ec, &es, &e);
+    double w1 = ec * pw->w0[0] + es * (b->gamma * pw->w0[0] + pw->w0[1]);
+    double w2 = ec * pw->w0[1]
+                + es * (-b->omega2 * pw->w0[0] - b->gamma * pw->w0[1]);
+    v->g = pw->U0 + pw->U1 * s + ec * pw->sa[0] + es * pw->sb[0];
+    v->dg = pw->U1 + ec * pw->sa[1] + es * pw->sb[1];
+    v->d2g = ec * pw->sa[2] + es * pw->sb[2];
+    double me = pw->amp2 * e;
+    v->m2 = me < pw->m2_stick ? me : pw->m2_stick;
+    if (b->d2 > 0) {
         /* over-damped: w = a+ (1, r+) e^{r+ s} + a- (1, r-) e^{r- s} with
          * real r+- <= 0, and u'' <= sum |a (k + beta_v r)| r^2 e^{r s}
          * for all later times; once the fast mode has decayed this is far
          * smaller than the energy bound (stiff damping) */
-        double d = sqrt(d2), rp = -pw->stick.gamma + d,
-               rm = -pw->stick.gamma - d;
+        double d = b->delta, rp = -b->gamma + d, rm = -b->gamma - d;
         double ap = (w2 - rm * w1) / (rp - rm), am = (rp * w1 - w2) / (rp - rm);
         double mb = fabs(ap * (p->k + p->beta_v * rp)) * rp * rp
                     + fabs(am * (p->k + p->beta_v * rm)) * rm * rm;
-        *m2 = fmin(*m2, mb);
+        if (mb < v->m2)
+            v->m2 = mb;
     }
-    *scale = fabs(pw->U0) + fabs(pw->U1 * s) + fabs(p->k * w1)
-             + fabs(p->beta_v * w2) + p->W * p->S_f;
+    v->scale = fabs(pw->U0) + fabs(pw->U1 * s) + fabs(p->k * w1)
+               + fabs(p->beta_v * w2) + p->W * p->S_f;
 }
 
 /* Release at |u| = W S_f, either sign (eq. (16), ERRATA item 4). */
-static void stick_event_pos(const void *ctx, double s, double *g, double *dg,
-                            double *m2, double *scale)
+static void stick_event_pos(const void *ctx, double s, event_value *v)
 {
     const ss_piecewise *pw = ctx;
-    double u, du;
-    stick_torque(pw, s, &u, &du, m2, scale);
-    *g = pw->p.W * pw->p.S_f - u;
-    *dg = -du;
+    stick_torque(pw, s, v);
+    v->g = pw->p.W * pw->p.S_f - v->g;
+    v->dg = -v->dg;
+    v->d2g = -v->d2g;
 }
 
-static void stick_event_neg(const void *ctx, double s, double *g, double *dg,
-                            double *m2, double *scale)
+static void stick_event_neg(const void *ctx, double s, event_value *v)
 {
     const ss_piecewise *pw = ctx;
-    double u, du;
-    stick_torque(pw, s, &u, &du, m2, scale);
-    *g = pw->p.W * pw->p.S_f + u;
-    *dg = du;
+    stick_torque(pw, s, v);
+    v->g = pw->p.W * pw->p.S_f + v->g;
 }
 
 /* ---- phases ----------------------------------------------------------- */
@@ -336,8 +417,7 @@ int ss__phase_deviation(const ss_piecewise *pw, double s, double y[4])
         return SS_OK;
     }
     double dz[4];
-    double complex term[4];
-    int st = slip_dz(pw, s, dz, term);
+    int st = slip_dz(pw, s, dz);
     for (int i = 0; i < 4; i++)
         y[i] = pw->y0[i] + dz[i];
     return st;
@@ -467,8 +547,9 @@ static int slip_never_ends(const ss_piecewise *pw, double s)
     if (pw->kind != SS_SLIP_POS)
         return 0;
     double z[4];
-    double complex term[4];
-    if (slip_z(pw, s, z, term) != SS_OK)
+    if (s == 0)
+        memcpy(z, pw->z0, sizeof z);
+    else if (slip_z(pw, s, z) != SS_OK)
         return 0;
     return pw->slip.n_g * slip_energy_norm(&pw->p, z) < pw->p.Omega_0;
 }

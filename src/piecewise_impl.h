@@ -21,9 +21,18 @@ typedef struct slip_basis {
     double complex lam[4];
     double complex V[16];     /* V[4 i + r]: component i of mode r */
     double complex Vinv[16];
+    /* Modal: the modes kept in sums over modes.  z0 is real, so the terms
+     * of a conjugate pair are conjugate: the pair is summed once, as twice
+     * the real part of its member with Im lambda > 0 (mode[j], wt[j] = 2);
+     * a real root has wt[j] = 1. */
+    int nm, mode[4];
+    double wt[4];
+    double sig[4], om[4];     /* kept lambda = sig + i om */
+    double lam2[4];           /* |lambda|^2 */
     double d1, d2;            /* dstar for sigma = +1: (d1, 0, d2, 0) */
     double n_g;               /* dual energy norm of z -> q' */
     double n_g2;              /* dual energy norm of z -> q''' */
+    double r2[4];             /* the row of z -> q''' (e4 A^2) */
 } slip_basis;
 
 /* Stick phase, eqs. (23)-(26): theta frozen; w = (p - P0 - P1 s, p' - P1)
@@ -31,13 +40,17 @@ typedef struct slip_basis {
  * increase (kappa_i + k) w1^2 + J_T w2^2. */
 typedef struct stick_basis {
     double omega2, gamma;     /* (kappa_i + k)/J_T, (kappa_p + beta_v)/(2 J_T) */
+    double d2, delta;         /* gamma^2 - omega2, sqrt |d2| */
     double n_u2;              /* dual energy norm of w -> u'' */
 } stick_basis;
 
-/* Locator interface: g and g' at s, m2 >= sup |g''| on [s, inf), and scale,
- * the magnitude of the terms summed in g (for the rounding tolerance). */
-typedef void (*event_eval_fn)(const void *ctx, double s, double *g,
-                              double *dg, double *m2, double *scale);
+/* Locator interface: g, g' and g'' at s, m2 >= sup |g''| on [s, inf), and
+ * scale, the magnitude of the terms summed in g (for the rounding
+ * tolerance). */
+typedef struct event_value {
+    double g, dg, d2g, m2, scale;
+} event_value;
+typedef void (*event_eval_fn)(const void *ctx, double s, event_value *v);
 
 typedef struct locate_result {
     double s;       /* root (relative time); with SS_HORIZON the last
@@ -59,6 +72,10 @@ void ss__stick_basis_init(const ss_params *p, stick_basis *b);
 /* 2x2 stick propagator E = exp(B s), uniform across under-, critically and
  * over-damped cases (stick_phase.c). */
 void ss__stick_propagator(const stick_basis *b, double s, double E[4]);
+/* Its two scalar functions: exp(B s) = ec I + es (B + gamma I), with
+ * ec = e^{-gamma s} C(s), es = e^{-gamma s} S(s); *decay = e^{-gamma s}. */
+void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
+                  double *decay);
 
 /* exp(A s) z0 for the slip phase without the modal basis (eig.c). */
 int ss__slip_expm_apply(const slip_basis *b, double s, const double z0[4],
