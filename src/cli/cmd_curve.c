@@ -230,10 +230,19 @@ int cmd_curve(int argc, char **argv)
         ss_curve_result_free(&r);
         return cli_fail(&c, &err);
     }
-    for (int d = 0; d < 2; d++)
-        if (r.stop_reason[d] != SS_OK)
-            fprintf(stderr, "stickslip curve: the %s direction stopped: "
-                    "%s\n", d ? "+1" : "-1", ss_status_name(r.stop_reason[d]));
+    int rc = 0;
+    if (st == SS_EINTERRUPT) {
+        fprintf(stderr, "stickslip curve: interrupted; %zu points kept\n",
+                r.npoints);
+        rc = 130;
+    } else
+        for (int d = 0; d < 2; d++)
+            if (r.stop_reason[d] != SS_OK)
+                fprintf(stderr, "stickslip curve: the %s direction ended "
+                        "inside the box: %s\n", d ? "+1" : "-1",
+                        r.stop_reason[d] == SS_HORIZON
+                            ? "--max-points reached"
+                            : ss_status_name(r.stop_reason[d]));
     cli_out out;
     if (cli_out_open(&out, &c)) {
         ss_curve_result_free(&r);
@@ -244,5 +253,5 @@ int cmd_curve(int argc, char **argv)
     else
         write_tsv(out.f, &x, &y, &r);
     ss_curve_result_free(&r);
-    return cli_out_close(&out, 1) ? EXIT_FAIL : (st == SS_OK ? 0 : EXIT_FAIL);
+    return cli_out_close(&out, 1) ? EXIT_FAIL : rc;
 }
