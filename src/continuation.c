@@ -8,6 +8,7 @@
 #include <string.h>
 #include <lapacke.h>
 #include "stickslip/continuation.h"
+#include "cycle_impl.h"
 
 #define NMAX SS_CONT_NMAX
 #define CORRECTOR_MAX 8
@@ -75,16 +76,15 @@ static int jacobian(const cont *c, const double *Z, const double *DP,
     return SS_OK;
 }
 
-/* Solve the bordered system [[J], [b^T]] y = rhs ((n+1) x (n+1)). */
-static int bordered_solve(int n, const double *J, const double *b,
-                          double *rhs)
+int ss__bordered_solve(int m, const double *J, const double *b,
+                       double *rhs)
 {
-    double A[(NMAX + 1) * (NMAX + 1)];
-    lapack_int ipiv[NMAX + 1];
-    int m = n + 1;
-    for (int i = 0; i < n; i++)
-        memcpy(A + m * i, J + m * i, (size_t)m * sizeof *A);
-    memcpy(A + m * n, b, (size_t)m * sizeof *A);
+    double A[SS__BORDER_MAX * SS__BORDER_MAX];
+    lapack_int ipiv[SS__BORDER_MAX];
+    if (m < 1 || m > SS__BORDER_MAX)
+        return SS_EINVAL;
+    memcpy(A, J, (size_t)((m - 1) * m) * sizeof *A);
+    memcpy(A + m * (m - 1), b, (size_t)m * sizeof *A);
     return LAPACKE_dgesv(LAPACK_ROW_MAJOR, m, 1, A, m, ipiv, rhs, 1) == 0
                ? SS_OK : SS_EDOMAIN;
 }
@@ -97,12 +97,11 @@ static double dot(int m, const double *a, const double *b)
     return s;
 }
 
-static int tangent(int n, const double *J, const double *Tprev, double *T)
+int ss__null_tangent(int m, const double *J, const double *Tprev, double *T)
 {
-    int m = n + 1;
-    double y[NMAX + 1] = {0};
-    y[n] = 1;
-    if (bordered_solve(n, J, Tprev, y) != SS_OK)
+    double y[SS__BORDER_MAX] = {0};
+    y[m - 1] = 1;
+    if (ss__bordered_solve(m, J, Tprev, y) != SS_OK)
         return SS_EDOMAIN;
     double nrm = sqrt(dot(m, y, y));
     double sgn = dot(m, y, Tprev) < 0 ? -1 : 1;
@@ -132,7 +131,7 @@ static int correct(const cont *c, const double *Zp, const double *Tref,
             arc += Tref[i] * (Z[i] - Zp[i]);
         r[n] = -arc;
         double fn = sqrt(dot(n, F, F));
-        if (bordered_solve(n, J, Tref, r) != SS_OK)
+        if (ss__bordered_solve(n + 1, J, Tref, r) != SS_OK)
             return SS_EDOMAIN;
         for (int i = 0; i < m; i++) {
             Z[i] += r[i];
@@ -147,7 +146,7 @@ static int correct(const cont *c, const double *Zp, const double *Tref,
             if (st == SS_OK)
                 st = jacobian(c, Z, out->DP, J);
             if (st == SS_OK)
-                st = tangent(n, J, Tref, out->T);
+                st = ss__null_tangent(n + 1, J, Tref, out->T);
             if (st != SS_OK)
                 return st;
             memcpy(out->Z, Z, sizeof Z);

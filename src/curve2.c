@@ -7,6 +7,7 @@
 #include <lapacke.h>
 #include "stickslip/curve2.h"
 #include "stickslip/smooth_cycles.h"
+#include "cycle_impl.h"
 #include "piecewise_impl.h"
 
 #define NZ 6                /* unknowns: x (3), s, mu1, mu2 */
@@ -216,19 +217,6 @@ static int jacobian(const problem *pr, const double *Z, const double *H0,
     return SS_OK;
 }
 
-/* Solve [J; b^T] y = rhs, (n + 2) square. */
-static int bordered_solve(int n, const double *J, const double *b,
-                          double *rhs)
-{
-    int m = n + 2;
-    double A[NZ * NZ];
-    lapack_int ipiv[NZ];
-    memcpy(A, J, (size_t)((n + 1) * m) * sizeof *A);
-    memcpy(A + m * (n + 1), b, (size_t)m * sizeof *A);
-    return LAPACKE_dgesv(LAPACK_ROW_MAJOR, m, 1, A, m, ipiv, rhs, 1) == 0
-               ? SS_OK : SS_EDOMAIN;
-}
-
 static double dot(int m, const double *a, const double *b)
 {
     double s = 0;
@@ -243,19 +231,6 @@ static double maxabs(int m, const double *a)
     for (int i = 0; i < m; i++)
         s = fmax(s, fabs(a[i]));
     return s;
-}
-
-static int tangent(int n, const double *J, const double *Tprev, double *T)
-{
-    int m = n + 2;
-    double y[NZ] = {0};
-    y[n + 1] = 1;
-    if (bordered_solve(n, J, Tprev, y) != SS_OK)
-        return SS_EDOMAIN;
-    double nrm = sqrt(dot(m, y, y)), sgn = dot(m, y, Tprev) < 0 ? -1 : 1;
-    for (int i = 0; i < m; i++)
-        T[i] = sgn * y[i] / nrm;
-    return SS_OK;
 }
 
 typedef struct cpoint {
@@ -283,7 +258,7 @@ static int correct(const problem *pr, const double *Zp, const double *Tref,
         for (int i = 0; i <= n; i++)
             r[i] = -H[i];
         r[n + 1] = -dot(m, Tref, Z) + dot(m, Tref, Zp);
-        if (bordered_solve(n, J, Tref, r) != SS_OK)
+        if (ss__bordered_solve(n + 2, J, Tref, r) != SS_OK)
             return ss_error_set(pr->err, SS_EDOMAIN, "singular extended "
                                 "system");
         double lam = 1, Zn[NZ], Hn[NZ], DPn[9], pn = NAN;
@@ -306,7 +281,7 @@ static int correct(const problem *pr, const double *Zp, const double *Tref,
              && maxabs(n + 1, H) <= 1e2 * htol)
             || maxabs(n + 1, H) <= htol * 1e-2) {
             if ((st = jacobian(pr, Z, H, pr->kind == SS_CURVE_FOLD ? DP : NULL, J)) != SS_OK
-                || (st = tangent(n, J, Tref, out->T)) != SS_OK)
+                || (st = ss__null_tangent(n + 2, J, Tref, out->T)) != SS_OK)
                 return st;
             memcpy(out->Z, Z, sizeof Z);
             memcpy(out->H, H, sizeof H);
@@ -534,41 +509,15 @@ int ss_curve_start(const ss_params *p, int smooth, ss_rule rule,
         return ss_error_set(err, SS_NEVER, "no Hopf point for %s in "
                             "[%g, %g]", name1, from, to);
     }
-    ss_cycle_map map;
-    ss_pw_cycle_ctx pc;
-    ss_smooth_cycle_ctx sc;
-    double xs[3];
-    if (smooth) {
-        ss_smooth_orbit o;
-        double y0[4] = {x0[0], x0[1] - q.Omega_0, x0[2], x0[3] - q.Omega_0};
-        if ((st = ss_smooth_cycle_map_init(&map, &sc, &q, name1, NULL, err))
-                != SS_OK
-            || (st = ss_smooth_flow_to_section(&q, &sc.opts, y0, 0, xs, NULL,
-                                               err)) != SS_OK
-            || (st = ss_smooth_orbit_newton(&q, &sc.opts, xs, &o, err))
-                   != SS_OK)
-            return st;
-        memcpy(xs, o.x, sizeof xs);
-    } else {
-        if ((st = ss_pw_cycle_map_init(&map, &pc, &q, rule, name1, err))
-            != SS_OK)
-            return st;
-        ss_piecewise *pw = ss_piecewise_alloc(&q, rule, err);
-        if (!pw)
-            return err ? err->status : SS_ENOMEM;
-        ss_orbit o;
-        st = ss_orbit_newton(pw, x0, 1, 1e3, &o, err);
-        ss_piecewise_free(pw);
-        if (st != SS_OK)
-            return st;
-        memcpy(xs, o.x, sizeof xs);
-        pc.max_period = 10 * o.period;
-    }
+    ss__cycle_start cs;
+    if ((st = ss__cycle_start_init(&cs, &q, smooth, rule, name1, x0, err))
+        != SS_OK)
+        return st;
     catch_ctx c = {ss_curve_kind_name(kind), NAN, {0, 0, 0}, 0, nth};
     ss_cont_opts o = {.from = from, .to = to, .max_points = 600,
                       .on_point = catch_special, .cb_ctx = &c};
     ss_cont_result r;
-    st = ss_continue_cycles(&map, xs, from, &o, &r, err);
+    st = ss_continue_cycles(&cs.map, cs.x, from, &o, &r, err);
     ss_cont_result_free(&r);
     if (c.found) {
         *mu1 = c.mu;

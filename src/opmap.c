@@ -3,6 +3,7 @@
 #include <math.h>
 #include <string.h>
 #include "stickslip/opmap.h"
+#include "cycle_impl.h"
 #include "stickslip/smooth_cycles.h"
 
 const char *ss_opmap_class_name(ss_opmap_class c)
@@ -318,6 +319,42 @@ int ss_opmap_classify_smooth(const ss_params *p, const ss_opmap_opts *o,
 
 /* ---- the edge of existence ---------------------------------------------- */
 
+int ss__cycle_start_init(ss__cycle_start *cs, const ss_params *q, int smooth,
+                         ss_rule rule, const char *name, const double x0[4],
+                         ss_error *err)
+{
+    int st;
+    if (smooth) {
+        st = ss_smooth_cycle_map_init(&cs->map, &cs->sm, q, name, NULL, err);
+        if (st != SS_OK)
+            return st;
+        /* onto the section theta_dot = Omega_0, then Newton */
+        double y0[4] = {x0[0], x0[1] - q->Omega_0, x0[2], x0[3] - q->Omega_0};
+        ss_smooth_orbit o;
+        st = ss_smooth_flow_to_section(q, &cs->sm.opts, y0, 0, cs->x, NULL,
+                                       err);
+        if (st == SS_OK)
+            st = ss_smooth_orbit_newton(q, &cs->sm.opts, cs->x, &o, err);
+        if (st == SS_OK)
+            memcpy(cs->x, o.x, sizeof cs->x);
+        return st;
+    }
+    st = ss_pw_cycle_map_init(&cs->map, &cs->pw, q, rule, name, err);
+    if (st != SS_OK)
+        return st;
+    ss_piecewise *pw = ss_piecewise_alloc(q, rule, err);
+    if (!pw)
+        return err ? err->status : SS_ENOMEM;
+    ss_orbit o;
+    st = ss_orbit_newton(pw, x0, 1, 1e3, &o, err);
+    ss_piecewise_free(pw);
+    if (st != SS_OK)
+        return st;
+    memcpy(cs->x, o.x, sizeof cs->x);
+    cs->pw.max_period = 10 * o.period;
+    return SS_OK;
+}
+
 typedef struct edge_watch {
     double edge;
     const char *label;
@@ -354,47 +391,15 @@ int ss_opmap_edge(const ss_params *p, int smooth, ss_rule rule,
     int st = ss_params_set(&q, name, from, err);
     if (st != SS_OK)
         return st;
-    ss_cycle_map map;
-    ss_pw_cycle_ctx pctx;
-    ss_smooth_cycle_ctx sctx;
-    double xs[3];
-    if (smooth) {
-        st = ss_smooth_cycle_map_init(&map, &sctx, &q, name, NULL, err);
-        if (st != SS_OK)
-            return st;
-        /* onto the section theta_dot = Omega_0, then Newton */
-        double y0[4];
-        ss_smooth_orbit o;
-        y0[0] = x0[0];
-        y0[1] = x0[1] - q.Omega_0;
-        y0[2] = x0[2];
-        y0[3] = x0[3] - q.Omega_0;
-        st = ss_smooth_flow_to_section(&q, &sctx.opts, y0, 0, xs, NULL, err);
-        if (st == SS_OK)
-            st = ss_smooth_orbit_newton(&q, &sctx.opts, xs, &o, err);
-        if (st != SS_OK)
-            return st;
-        memcpy(xs, o.x, sizeof xs);
-    } else {
-        st = ss_pw_cycle_map_init(&map, &pctx, &q, rule, name, err);
-        if (st != SS_OK)
-            return st;
-        ss_piecewise *pw = ss_piecewise_alloc(&q, rule, err);
-        if (!pw)
-            return err ? err->status : SS_ENOMEM;
-        ss_orbit o;
-        st = ss_orbit_newton(pw, x0, 1, 1e3, &o, err);
-        ss_piecewise_free(pw);
-        if (st != SS_OK)
-            return st;
-        memcpy(xs, o.x, sizeof xs);
-        pctx.max_period = 10 * o.period;
-    }
+    ss__cycle_start cs;
+    if ((st = ss__cycle_start_init(&cs, &q, smooth, rule, name, x0, err))
+        != SS_OK)
+        return st;
     edge_watch w = {NAN, NULL, smooth};
     ss_cont_opts opts = {.from = from, .to = to, .max_points = 600,
                          .on_point = watch_special, .cb_ctx = &w};
     ss_cont_result res;
-    st = ss_continue_cycles(&map, xs, from, &opts, &res, err);
+    st = ss_continue_cycles(&cs.map, cs.x, from, &opts, &res, err);
     ss_cont_result_free(&res);
     if (w.label) {
         *edge = w.edge;

@@ -49,6 +49,22 @@ static double crossing(const ss_curve_result *r, double y)
     return NAN;
 }
 
+/* The curve of `kind` in (name1, name2) through the first such point on
+ * the row of p (name1 from `from` toward `to`, the cycle through start);
+ * *mu the start's name1. */
+static void trace(const ss_params *p, int smooth, ss_curve_kind kind,
+                  const char *name1, const char *name2, double from,
+                  double to, const double start[4], ss_curve_opts o,
+                  ss_curve_result *r, double *mu)
+{
+    double x[3];
+    ss_error e;
+    assert_int_equal(ss_curve_start(p, smooth, SS_RULE_PAPER, kind, name1,
+                                     from, to, start, 0, mu, x, &e), SS_OK);
+    assert_int_equal(ss_curve_continue(p, smooth, SS_RULE_PAPER, kind, name1,
+                                       name2, *mu, x, &o, r, &e), SS_OK);
+}
+
 /* The piecewise model is invariant under (Omega_0, W, x) -> c (...): the
  * grazing curve is a ray, and it meets the one-parameter branch's end
  * (boundary bisection on the arclength) at another W. */
@@ -57,17 +73,12 @@ static void test_grazing_ray(void **state)
     (void)state;
     ss_params p = envelope(2e4);
     p.Omega_0 = 2;
-    double start[4], mu, x[3];
+    double start[4], mu;
     cycle_start(&p, 0, start);
     ss_error e;
-    assert_int_equal(ss_curve_start(&p, 0, SS_RULE_PAPER, SS_CURVE_GRAZING,
-                                     "Omega_0", 2, 20, start, 0, &mu, x, &e),
-                     SS_OK);
-    ss_curve_opts o = {{1, 30, 1e4, 6e4}, 300, 0, 0, NULL};
     ss_curve_result r;
-    assert_int_equal(ss_curve_continue(&p, 0, SS_RULE_PAPER, SS_CURVE_GRAZING,
-                                       "Omega_0", "W", mu, x, &o, &r, &e),
-                     SS_OK);
+    trace(&p, 0, SS_CURVE_GRAZING, "Omega_0", "W", 2, 20, start,
+          (ss_curve_opts){{1, 30, 1e4, 6e4}, 300, 0, 0, NULL}, &r, &mu);
     assert_true(r.npoints > 20);
     double ratio = mu / 2e4, lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i < r.npoints; i++) {
@@ -104,17 +115,11 @@ static void test_grazing_against_grid(void **state)
     ss_params_default(&p);
     p.kappa_i = 293.75;
     p.kappa_p = 10;
-    double start[4], mu, x[3];
+    double start[4], mu;
     cycle_start(&p, 0, start);
-    ss_error e;
-    assert_int_equal(ss_curve_start(&p, 0, SS_RULE_PAPER, SS_CURVE_GRAZING,
-                                     "kappa_p", 10, 300, start, 0, &mu, x,
-                                     &e), SS_OK);
-    ss_curve_opts o = {{1, 300, 150, 400}, 300, 0, 0, NULL};
     ss_curve_result r;
-    assert_int_equal(ss_curve_continue(&p, 0, SS_RULE_PAPER, SS_CURVE_GRAZING,
-                                       "kappa_p", "kappa_i", mu, x, &o, &r,
-                                       &e), SS_OK);
+    trace(&p, 0, SS_CURVE_GRAZING, "kappa_p", "kappa_i", 10, 300, start,
+          (ss_curve_opts){{1, 300, 150, 400}, 300, 0, 0, NULL}, &r, &mu);
     double kp = crossing(&r, ki);
     ss_curve_result_free(&r);
     assert_true(isfinite(kp));
@@ -147,17 +152,11 @@ static void test_fold_pw(void **state)
     (void)state;
     ss_params p = envelope(8e4);
     p.Omega_0 = 2;
-    double start[4], mu, x[3];
+    double start[4], mu;
     cycle_start(&p, 0, start);
-    ss_error e;
-    assert_int_equal(ss_curve_start(&p, 0, SS_RULE_PAPER, SS_CURVE_FOLD,
-                                     "Omega_0", 2, 20, start, 0, &mu, x, &e),
-                     SS_OK);
-    ss_curve_opts o = {{1, 10, 6e4, 1.2e5}, 200, 0, 0, NULL};
     ss_curve_result r;
-    assert_int_equal(ss_curve_continue(&p, 0, SS_RULE_PAPER, SS_CURVE_FOLD,
-                                       "Omega_0", "W", mu, x, &o, &r, &e),
-                     SS_OK);
+    trace(&p, 0, SS_CURVE_FOLD, "Omega_0", "W", 2, 20, start,
+          (ss_curve_opts){{1, 10, 6e4, 1.2e5}, 200, 0, 0, NULL}, &r, &mu);
     assert_true(r.npoints > 10);
     /* the same ray to rounding; the one-parameter locator's bisection to
      * 1e-8 relative gives it to that */
@@ -222,16 +221,10 @@ static void test_hopf_smooth(void **state)
 {
     (void)state;
     ss_params p = envelope(2e4);
-    double mu, x[3];
-    ss_error e;
-    assert_int_equal(ss_curve_start(&p, 1, SS_RULE_PAPER, SS_CURVE_HOPF,
-                                     "Omega_0", 2, 40, rest, 0, &mu, x, &e),
-                     SS_OK);
-    ss_curve_opts o = {{1, 40, 5e3, 5e4}, 200, 0, 0, NULL};
+    double mu;
     ss_curve_result r;
-    assert_int_equal(ss_curve_continue(&p, 1, SS_RULE_PAPER, SS_CURVE_HOPF,
-                                       "Omega_0", "W", mu, x, &o, &r, &e),
-                     SS_OK);
+    trace(&p, 1, SS_CURVE_HOPF, "Omega_0", "W", 2, 40, rest,
+          (ss_curve_opts){{1, 40, 5e3, 5e4}, 200, 0, 0, NULL}, &r, &mu);
     assert_true(r.npoints > 5);
     for (size_t i = 0; i < r.npoints; i += r.npoints / 5 + 1) {
         ss_params a = envelope(r.points[i].mu2), b = a;
@@ -250,18 +243,13 @@ static void test_fold_smooth(void **state)
     (void)state;
     ss_params p = envelope(2e4);
     p.Omega_0 = 20;
-    double start[4], mu, x[3];
+    double start[4], mu;
     cycle_start(&p, 1, start);
     ss_error e;
-    assert_int_equal(ss_curve_start(&p, 1, SS_RULE_PAPER, SS_CURVE_FOLD,
-                                     "Omega_0", 20, 40, start, 0, &mu, x, &e),
-                     SS_OK);
-    assert_true(mu > 25 && mu < 35);
-    ss_curve_opts o = {{15, 45, 1.7e4, 2.3e4}, 60, 0, 0, NULL};
     ss_curve_result r;
-    assert_int_equal(ss_curve_continue(&p, 1, SS_RULE_PAPER, SS_CURVE_FOLD,
-                                       "Omega_0", "W", mu, x, &o, &r, &e),
-                     SS_OK);
+    trace(&p, 1, SS_CURVE_FOLD, "Omega_0", "W", 20, 40, start,
+          (ss_curve_opts){{15, 45, 1.7e4, 2.3e4}, 60, 0, 0, NULL}, &r, &mu);
+    assert_true(mu > 25 && mu < 35);
     size_t k = 0;
     for (size_t i = 1; i < r.npoints; i++)
         if (fabs(r.points[i].mu2 - 2.1e4) < fabs(r.points[k].mu2 - 2.1e4))
@@ -305,15 +293,10 @@ static void test_hopf_against_grid(void **state)
     (void)state;
     const double h = 0.5;
     ss_params p = envelope(2e4);
-    double mu, x[3];
-    assert_int_equal(ss_curve_start(&p, 1, SS_RULE_PAPER, SS_CURVE_HOPF,
-                                     "Omega_0", 2, 40, rest, 0, &mu, x, NULL),
-                     SS_OK);
-    ss_curve_opts o = {{1, 40, 1.5e4, 2.5e4}, 50, 0, 0, NULL};
+    double mu;
     ss_curve_result r;
-    assert_int_equal(ss_curve_continue(&p, 1, SS_RULE_PAPER, SS_CURVE_HOPF,
-                                       "Omega_0", "W", mu, x, &o, &r, NULL),
-                     SS_OK);
+    trace(&p, 1, SS_CURVE_HOPF, "Omega_0", "W", 2, 40, rest,
+          (ss_curve_opts){{1, 40, 1.5e4, 2.5e4}, 50, 0, 0, NULL}, &r, &mu);
     double hopf = crossing(&r, 2e4);
     ss_curve_result_free(&r);
     double below = h * floor(hopf / h), grow[2];
@@ -349,16 +332,11 @@ static void test_fold_smooth_against_grid(void **state)
     const double h = 1, W = 2.1e4;
     ss_params p = envelope(2e4);
     p.Omega_0 = 20;
-    double start[4], mu, x[3];
+    double start[4], mu;
     cycle_start(&p, 1, start);
-    assert_int_equal(ss_curve_start(&p, 1, SS_RULE_PAPER, SS_CURVE_FOLD,
-                                     "Omega_0", 20, 40, start, 0, &mu, x,
-                                     NULL), SS_OK);
-    ss_curve_opts o = {{15, 45, 1.9e4, 2.15e4}, 60, 0, 0, NULL};
     ss_curve_result r;
-    assert_int_equal(ss_curve_continue(&p, 1, SS_RULE_PAPER, SS_CURVE_FOLD,
-                                       "Omega_0", "W", mu, x, &o, &r, NULL),
-                     SS_OK);
+    trace(&p, 1, SS_CURVE_FOLD, "Omega_0", "W", 20, 40, start,
+          (ss_curve_opts){{15, 45, 1.9e4, 2.15e4}, 60, 0, 0, NULL}, &r, &mu);
     double fold = crossing(&r, W);
     ss_curve_result_free(&r);
     assert_true(isfinite(fold));

@@ -1,0 +1,33 @@
+/* cycle_impl.h: private pieces shared by the continuation codes
+ * (continuation.c, curve2.c, opmap.c). */
+#ifndef SS_CYCLE_IMPL_H
+#define SS_CYCLE_IMPL_H
+
+#include "stickslip/stickslip.h"
+
+#define SS__BORDER_MAX 6    /* largest bordered system: curve2's n + 2 */
+
+/* Solve the bordered system [J; b^T] y = rhs, J (m - 1) x m row-major,
+ * m <= SS__BORDER_MAX (LAPACK dgesv); SS_EDOMAIN when singular. */
+int ss__bordered_solve(int m, const double *J, const double *b, double *rhs);
+
+/* Unit null vector T of J ((m - 1) x m) on the side of Tprev. */
+int ss__null_tangent(int m, const double *J, const double *Tprev, double *T);
+
+/* The section map in `name` and the cycle through a start state x0 (a
+ * state on it at t = 0, as ss_opmap_point.start): the piecewise cycle by
+ * Newton on P from the stick onsets of x0's trajectory, the smooth one by
+ * Newton from x0's first crossing of the section.  cs must stay where it
+ * is while cs->map is used (map.ctx points into it). */
+typedef struct ss__cycle_start {
+    ss_cycle_map map;
+    ss_pw_cycle_ctx pw;
+    ss_smooth_cycle_ctx sm;
+    double x[3];
+} ss__cycle_start;
+
+int ss__cycle_start_init(ss__cycle_start *cs, const ss_params *q, int smooth,
+                         ss_rule rule, const char *name, const double x0[4],
+                         ss_error *err);
+
+#endif
