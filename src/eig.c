@@ -60,12 +60,16 @@ static int cmp_root(double complex a, double complex b)
     return 0;
 }
 
-/* 2-norm condition number of a real 4 x 4 matrix (row-major, overwritten)
- * from its singular values: one-sided Jacobi (Hestenes) rotates pairs of
- * columns until all are orthogonal to rounding, when the singular values
- * are the column norms, small ones to high relative accuracy. */
-static double real_condition(double M[16])
+/* Singular values of a real 4 x 4 matrix M (row-major, overwritten) by
+ * one-sided Jacobi (Hestenes): plane rotations J of pairs of columns until
+ * all columns of M J are orthogonal to rounding; their norms are then the
+ * singular values, small ones to high relative accuracy.  Returns the
+ * 2-norm condition number and, if it is finite, the inverse
+ *     M^{-1} = J diag(1 / sigma^2) (M J)^T
+ * in Minv (backward stable like an LU inverse: errors of order eps cond). */
+static double real_svd_inverse(double M[16], double Minv[16])
 {
+    double J[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
     for (int sweep = 0; sweep < 30; sweep++) {
         int rotated = 0;
         for (int p = 0; p < 3; p++)
@@ -76,7 +80,7 @@ static double real_condition(double M[16])
                     be += M[4 * i + q] * M[4 * i + q];
                     ga += M[4 * i + p] * M[4 * i + q];
                 }
-                if (!(fabs(ga) > DBL_EPSILON * sqrt(al * be)))
+                if (!(ga * ga > DBL_EPSILON * DBL_EPSILON * al * be))
                     continue;
                 rotated = 1;
                 double ze = (be - al) / (2 * ga), az = fabs(ze);
@@ -88,21 +92,33 @@ static double real_condition(double M[16])
                     double x = M[4 * i + p], y = M[4 * i + q];
                     M[4 * i + p] = c * x - sn * y;
                     M[4 * i + q] = sn * x + c * y;
+                    x = J[4 * i + p];
+                    y = J[4 * i + q];
+                    J[4 * i + p] = c * x - sn * y;
+                    J[4 * i + q] = sn * x + c * y;
                 }
             }
         if (!rotated)
             break;
     }
-    double smax = 0, smin = INFINITY;
+    double s2[4], smax = 0, smin = INFINITY;
     for (int j = 0; j < 4; j++) {
-        double nrm = 0;
+        s2[j] = 0;
         for (int i = 0; i < 4; i++)
-            nrm += M[4 * i + j] * M[4 * i + j];
-        nrm = sqrt(nrm);
-        smax = fmax(smax, nrm);
-        smin = fmin(smin, nrm);
+            s2[j] += M[4 * i + j] * M[4 * i + j];
+        smax = fmax(smax, s2[j]);
+        smin = fmin(smin, s2[j]);
     }
-    return smin > 0 ? smax / smin : INFINITY;
+    if (!(smin > 0))
+        return INFINITY;
+    for (int i = 0; i < 4; i++)
+        for (int k = 0; k < 4; k++) {
+            double acc = 0;
+            for (int j = 0; j < 4; j++)
+                acc += J[4 * i + j] * M[4 * k + j] / s2[j];
+            Minv[4 * i + k] = acc;
+        }
+    return sqrt(smax / smin);
 }
 
 int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
@@ -198,14 +214,18 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         b->lam2[j] = creal(lam[r] * conj(lam[r]));
     }
 
-    /* 2-norm condition number of V.  A pair's columns are
+    /* 2-norm condition number and inverse of V.  A pair's columns are
      * [v, conj v] = [sqrt2 Re v, sqrt2 Im v] U with U = [[1, 1], [i, -i]]
-     * / sqrt2 unitary, so V has the singular values of the real matrix R
-     * of those columns (a real root's column as it is). */
-    double R[16];
+     * / sqrt2 unitary, so V = R U has the singular values of the real matrix
+     * R of those columns (a real root's column as it is), and
+     * V^{-1} = U^H R^{-1}: the rows of v and conj v are
+     * (row_c -+ i row_{c+1}) / sqrt2 of R^{-1}. */
+    double R[16], Rinv[16];
+    int col[4];
     for (int j = 0, c = 0; j < b->nm; j++) {
         int r = b->mode[j];
         double w = b->wt[j] == 2 ? sqrt(2.0) : 1;
+        col[j] = c;
         for (int i = 0; i < 4; i++)
             R[4 * i + c] = w * creal(V[4 * i + r]);
         c++;
@@ -217,23 +237,50 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     }
     /* (a complex root without its conjugate cannot come from dgeev; if it
      * did, the sums over kept modes would be wrong: no modal form) */
-    double cond = unpaired ? INFINITY : real_condition(R);
+    double R0[16];
+    memcpy(R0, R, sizeof R);
+    double cond = unpaired ? INFINITY : real_svd_inverse(R, Rinv);
+    if (isfinite(cond)) {
+        /* one step of Newton-Schulz, X + X (I - R X), takes the residual
+         * of the inverse down to that of an LU inverse */
+        double E[16], X[16];
+        memcpy(X, Rinv, sizeof X);
+        for (int i = 0; i < 4; i++)
+            for (int k = 0; k < 4; k++) {
+                double acc = i == k;
+                for (int l = 0; l < 4; l++)
+                    acc -= R0[4 * i + l] * X[4 * l + k];
+                E[4 * i + k] = acc;
+            }
+        for (int i = 0; i < 4; i++)
+            for (int k = 0; k < 4; k++) {
+                double acc = 0;
+                for (int l = 0; l < 4; l++)
+                    acc += X[4 * i + l] * E[4 * l + k];
+                Rinv[4 * i + k] = X[4 * i + k] + acc;
+            }
+    }
 
     b->modal = cond <= SS_MODAL_CONDITION_MAX;
-    if (b->modal) {
-        /* V^{-1} by LU (zgetrf, zgetri).  The row-major V is V^T to
-         * column-major LAPACK, and (V^T)^{-1} read row-major is V^{-1}. */
-        lapack_int ipiv[4], lw = 16;
-        lapack_complex_double zwork[16];
-        memcpy(b->Vinv, V, sizeof V);
-        LAPACK_zgetrf(&n4, &n4, (lapack_complex_double *)b->Vinv, &n4, ipiv,
-                      &info);
-        if (info == 0)
-            LAPACK_zgetri(&n4, (lapack_complex_double *)b->Vinv, &n4, ipiv,
-                          zwork, &lw, &info);
-        if (info != 0)
-            b->modal = 0; /* singular in practice: use the exponential */
-    }
+    if (b->modal)
+        for (int j = 0; j < b->nm; j++) {
+            int r = b->mode[j], c = col[j];
+            if (b->wt[j] == 1) {
+                for (int l = 0; l < 4; l++)
+                    b->Vinv[4 * r + l] = Rinv[4 * c + l];
+                continue;
+            }
+            int rc = -1; /* the conjugate member */
+            for (int q = 0; q < 4; q++)
+                if (q != r && lam[q] == conj(lam[r]))
+                    rc = q;
+            double h = sqrt(0.5);
+            for (int l = 0; l < 4; l++) {
+                double re = h * Rinv[4 * c + l], im = h * Rinv[4 * (c + 1) + l];
+                b->Vinv[4 * r + l] = re - I * im;
+                b->Vinv[4 * rc + l] = re + I * im;
+            }
+        }
 
     /* Corrected particular solution, eq. (21) with ERRATA item 2. */
     double wcf = p->W * p->C_f;

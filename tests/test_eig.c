@@ -2,8 +2,11 @@
  * computations: the quartic's roots by gsl_poly_complex_solve, the residual
  * f(lambda_r) k0 = 0 of eq. (20), and the particular solution substituted
  * into (10)-(11).  Also the switch from the modal basis to the matrix
- * exponential near a repeated root. */
+ * exponential near a repeated root, and the modal basis' condition number
+ * and inverse (from the real form of V by one-sided Jacobi) against
+ * LAPACK's zgesvd and zgetri. */
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <string.h>
 #include <stdarg.h>
@@ -11,7 +14,9 @@
 #include <setjmp.h>
 #include <cmocka.h>
 #include <gsl/gsl_poly.h>
+#include <lapacke.h>
 #include "stickslip/stickslip.h"
+#include "piecewise_impl.h"
 
 static void quartic_roots(const ss_params *p, double complex z[4])
 {
@@ -188,12 +193,68 @@ static void kappa_i_zero_is_named(void **state)
     assert_non_null(strstr(e.message, "kappa_i"));
 }
 
+/* cond_2(V) and V^{-1} of ss__slip_basis_init against zgesvd and an LU
+ * inverse (zgetrf, zgetri) of the same V, from cond ~ 1 to just below
+ * the modal switch. */
+static void modal_basis_against_lapack(void **state)
+{
+    (void)state;
+    const double kstar = 697.61430520235012; /* double root at J_T = 2000 */
+    const double cases[][4] = {/* J_T, kappa_p, kappa_i, beta_v */
+                               {500, 50, 750, 0},    {500, 0, 0, 0},
+                               {2000, kstar + 1e-3, 0, 0},
+                               {2000, kstar + 1e-2, 0, 0},
+                               {2000, 778, 0, 0},    {500, 3000, 0, 300},
+                               {500, 0, 0, 1e4},     {500, 50, 750, 2000}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        ss_params p;
+        ss_params_default(&p);
+        p.J_T = cases[c][0];
+        p.kappa_p = cases[c][1];
+        if (cases[c][2] > 0)
+            p.kappa_i = cases[c][2];
+        p.beta_v = cases[c][3];
+        slip_basis b;
+        ss_slip_modes m;
+        assert_int_equal(ss__slip_basis_init(&p, &b, &m, NULL), SS_OK);
+        assert_int_equal(b.modal, 1);
+        lapack_complex_double vs[16], u1[1], vt1[1], vi[16];
+        double sv[4], superb[3];
+        memcpy(vs, b.V, sizeof vs);
+        assert_int_equal(LAPACKE_zgesvd(LAPACK_ROW_MAJOR, 'N', 'N', 4, 4, vs, 4,
+                                        sv, u1, 1, vt1, 1, superb), 0);
+        double cond = sv[0] / sv[3];
+        assert_true(fabs(m.condition - cond) <= 1e-12 * cond * cond);
+        lapack_int ipiv[4];
+        memcpy(vi, b.V, sizeof vi);
+        assert_int_equal(LAPACKE_zgetrf(LAPACK_ROW_MAJOR, 4, 4, vi, 4, ipiv), 0);
+        assert_int_equal(LAPACKE_zgetri(LAPACK_ROW_MAJOR, 4, vi, 4, ipiv), 0);
+        double res = 0, diff = 0, res_lu = 0;
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) {
+                double complex a = 0, a_lu = 0;
+                for (int r = 0; r < 4; r++) {
+                    a += b.V[4 * i + r] * b.Vinv[4 * r + j];
+                    a_lu += b.V[4 * i + r] * vi[4 * r + j];
+                }
+                res = fmax(res, cabs(a - (i == j)));
+                res_lu = fmax(res_lu, cabs(a_lu - (i == j)));
+                diff = fmax(diff, cabs(b.Vinv[4 * i + j] - vi[4 * i + j]));
+            }
+        print_message("    cond %.3g: |V V^-1 - I| %.2e (LU %.2e), "
+                      "|V^-1 - V^-1_LU| %.2e\n", cond, res, res_lu, diff);
+        assert_true(res <= 4 * DBL_EPSILON * cond);
+        assert_true(diff <= 16 * DBL_EPSILON * cond * cond);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(table2_and_others),
         cmocka_unit_test(particular_solution),
         cmocka_unit_test(modal_switch),
+        cmocka_unit_test(modal_basis_against_lapack),
         cmocka_unit_test(kappa_i_zero_is_named),
     };
     return cmocka_run_group_tests_name("eig", tests, NULL, NULL);
