@@ -339,9 +339,11 @@ static void stick_start(ss_piecewise *pw)
                                   + p->J_T * pw->w0[1] * pw->w0[1]);
     /* Under-damped, u'' = e^{-gamma s} (a cos(wd s) + b sin(wd s) / wd):
      * its envelope, which decays. */
-    pw->amp2 = b->d2 < 0 && b->delta > 0
-                   ? hypot(pw->sa[2], pw->sb[2] / b->delta)
-                   : INFINITY;
+    double a2 = pw->sa[2], b2 = b->delta > 0 ? pw->sb[2] / b->delta : 0;
+    pw->amp2 = !(b->d2 < 0 && b->delta > 0) ? INFINITY
+               : fabs(a2) < 1e150 && fabs(b2) < 1e150
+                   ? sqrt(a2 * a2 + b2 * b2) /* (hypot is slow) */
+                   : hypot(a2, b2);
 }
 
 /* u(s) and its first two derivatives in stick, bounds for u'' (in v: the
