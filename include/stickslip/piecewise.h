@@ -15,8 +15,10 @@
  * energy norm, which bounds the event function's second derivative for all
  * later times; stepping by the root of the quadratic lower bound cannot pass
  * a root, and the quadratic upper bound brackets it with a proof that it is
- * simple.  The root is then polished by Brent's method (GSL).  A root where
- * the event function only touches zero is reported as grazing.
+ * simple.  The root is then polished inside that bracket by Halley's method
+ * (the event function's first two derivatives are analytic), its last step
+ * accepted once a proven bound on its error is below the event tolerance.
+ * A root where the event function only touches zero is reported as grazing.
  *
  * Usage:
  *     ss_piecewise *pw = ss_piecewise_alloc(&params, SS_RULE_PAPER, &err);
