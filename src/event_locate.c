@@ -1,9 +1,9 @@
 /* event_locate.c: first root of an event function, never missed.
  *
  * The caller supplies g(s), g'(s), g''(s) and m2 >= sup_{s' >= s} |g''(s')|
- * (the phases get it from an energy norm that the homogeneous flow does not
- * increase, or mode by mode).  With G = sigma g >= 0 just after the start, Taylor's theorem
- * gives for h >= 0
+ * (the phases get m2 from an energy norm that the homogeneous flow does not
+ * increase, or mode by mode).  With G = sigma g >= 0 just after the start,
+ * Taylor's theorem gives for h >= 0
  *     L(h) = G0 + G1 h - m2 h^2 / 2  <=  G(s + h)  <=  G0 + G1 h + m2 h^2 / 2 = U(h).
  * The first root h_L of L is a step that cannot pass a root.  When U has a
  * root h_U (G1 < 0, G1^2 > 2 m2 G0), G(s + h_U) <= 0 and G' <= G1 + m2 h
@@ -27,7 +27,7 @@
 
 #define MAX_SAFE_STEPS 100000
 #define MAX_BRENT_ITERS 200
-#define MAX_POLISH_ITERS 200 /* Newton or, failing it, bisection */
+#define MAX_POLISH_ITERS 200 /* Halley or, failing it, bisection */
 #define ROUNDING 64.0 /* rounding tolerance on g: ROUNDING eps scale */
 
 typedef struct brent_ctx {
@@ -239,7 +239,7 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
                     return SS_HORIZON;
                 res->found = 1;
                 res->s = r;
-                /* at a point within rounding (or |dx| <= tol) of r */
+                /* (the last evaluation: within the tolerance of r) */
                 res->grazing = fabs(at.dg) < sqrt(2 * at.m2 * ROUNDING
                                                   * DBL_EPSILON * at.scale);
                 return SS_OK;
