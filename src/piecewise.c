@@ -293,8 +293,9 @@ static void slip_start(ss_piecewise *pw, int sigma)
         }
         double wr = creal(pw->vc[3][j]), wi = cimag(pw->vc[3][j]);
         double lr = creal(b->lam[r]), li = cimag(b->lam[r]);
-        pw->wl[j] = (wr * lr - wi * li) + I * (wr * li + wi * lr);
-        pw->wll[j] = pw->wl[j] * b->lam[r];
+        double ar = wr * lr - wi * li, ai = wr * li + wi * lr;
+        pw->wl[j] = ar + I * ai;
+        pw->wll[j] = (ar * lr - ai * li) + I * (ar * li + ai * lr);
         pw->dg0 += creal(pw->wl[j]);
         pw->d2g0 += creal(pw->wll[j]);
         /* (terms of a bounded state: their squares cannot overflow) */
