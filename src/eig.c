@@ -135,7 +135,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
 
     /* dgeev through the Fortran interface: LAPACKE's row-major wrapper
      * would query the workspace (a second dgeev call) and transpose both
-     * matrices, about as long as the decomposition itself on a 4 x 4.
+     * matrices, some 20% more on a 4 x 4.
      * A goes in column-major; LWORK = 4 N is the documented minimum with
      * right eigenvectors (for N = 4 the blocked code is never used). */
     double a[16], wr[4], wi[4], vr[16], vc[16], work[16];

@@ -361,7 +361,8 @@ static void stick_torque(const ss_piecewise *pw, double s, event_value *v)
     v->g = pw->U0 + pw->U1 * s + ec * pw->sa[0] + es * pw->sb[0];
     v->dg = pw->U1 + ec * pw->sa[1] + es * pw->sb[1];
     v->d2g = ec * pw->sa[2] + es * pw->sb[2];
-    double me = pw->amp2 * e;
+    /* (amp2 is infinite unless under-damped: never inf * 0) */
+    double me = isfinite(pw->amp2) ? pw->amp2 * e : INFINITY;
     v->m2 = me < pw->m2_stick ? me : pw->m2_stick;
     if (b->d2 > 0) {
         /* over-damped: w = a+ (1, r+) e^{r+ s} + a- (1, r-) e^{r- s} with
