@@ -293,8 +293,9 @@ static void slip_start(ss_piecewise *pw, int sigma)
         }
         double wr = creal(pw->vc[3][j]), wi = cimag(pw->vc[3][j]);
         double lr = creal(b->lam[r]), li = cimag(b->lam[r]);
-        pw->wl[j] = (wr * lr - wi * li) + I * (wr * li + wi * lr);
-        pw->wll[j] = pw->wl[j] * b->lam[r];
+        double ar = wr * lr - wi * li, ai = wr * li + wi * lr;
+        pw->wl[j] = ar + I * ai;
+        pw->wll[j] = (ar * lr - ai * li) + I * (ar * li + ai * lr);
         pw->dg0 += creal(pw->wl[j]);
         pw->d2g0 += creal(pw->wll[j]);
         /* (terms of a bounded state: their squares cannot overflow) */
@@ -339,9 +340,11 @@ static void stick_start(ss_piecewise *pw)
                                   + p->J_T * pw->w0[1] * pw->w0[1]);
     /* Under-damped, u'' = e^{-gamma s} (a cos(wd s) + b sin(wd s) / wd):
      * its envelope, which decays. */
-    pw->amp2 = b->d2 < 0 && b->delta > 0
-                   ? hypot(pw->sa[2], pw->sb[2] / b->delta)
-                   : INFINITY;
+    double a2 = pw->sa[2], b2 = b->delta > 0 ? pw->sb[2] / b->delta : 0;
+    pw->amp2 = !(b->d2 < 0 && b->delta > 0) ? INFINITY
+               : fabs(a2) < 1e150 && fabs(b2) < 1e150
+                   ? sqrt(a2 * a2 + b2 * b2) /* (hypot is slow) */
+                   : hypot(a2, b2);
 }
 
 /* u(s) and its first two derivatives in stick, bounds for u'' (in v: the
@@ -358,7 +361,8 @@ static void stick_torque(const ss_piecewise *pw, double s, event_value *v)
     v->g = pw->U0 + pw->U1 * s + ec * pw->sa[0] + es * pw->sb[0];
     v->dg = pw->U1 + ec * pw->sa[1] + es * pw->sb[1];
     v->d2g = ec * pw->sa[2] + es * pw->sb[2];
-    double me = pw->amp2 * e;
+    /* (amp2 is infinite unless under-damped: never inf * 0) */
+    double me = isfinite(pw->amp2) ? pw->amp2 * e : INFINITY;
     v->m2 = me < pw->m2_stick ? me : pw->m2_stick;
     if (b->d2 > 0) {
         /* over-damped: w = a+ (1, r+) e^{r+ s} + a- (1, r-) e^{r- s} with
