@@ -143,6 +143,17 @@ grep -q "^1${tab}beta_v${tab}49${tab}1${tab}0${tab}130\.257683[0-9]*${tab}grazin
 "$S" continue $G --param beta_v --from 0 --to 300 2>/dev/null | cut -f1-7 >"$tmp/f.cli"
 sed -n '/^#beta_v/,$p' "$tmp/f.out" | cut -f1-7 | cmp -s - "$tmp/f.cli" && ok || ko "branches 1 equals stickslip continue's table"
 
+# curve LABEL: the grazing end followed in (beta_v, kappa_p), as stickslip
+# curve follows it; a start label is refused.
+sed '/^branches/d' "$tmp/f.in" >"$tmp/c.in"
+printf 'curve 2 kappa_p 40 60 3\ncurve 1 kappa_p 40 60\n' >>"$tmp/c.in"
+sh_run c
+[ "$rc" = 1 ] && ok || ko "curve: status $rc"
+grep -q "^#beta_v${tab}kappa_p${tab}period${tab}residual${tab}branch${tab}x1${tab}x2${tab}x3$" "$tmp/c.out" && ok || ko "curve header"
+awk -F'\t' '$5 == 0 && $2 == 50 && $1 > 130.2576830 && $1 < 130.2576832 {f = 1} END {exit !f}' "$tmp/c.out" && ok || ko "curve: the start at kappa_p = 50 is the grazing end"
+[ "$(awk -F'\t' '$5 == -1 || $5 == 1' "$tmp/c.out" | wc -l)" = 6 ] && ok || ko "curve: 3 points each way"
+grep -q 'curve: label 1 is a start point' "$tmp/c.err" && ok || ko "curve: start label refused"
+
 # from LABEL: back from the grazing end (opposite direction), and in
 # another parameter; orbit at a label.
 cat >"$tmp/g.in" <<'EOF'

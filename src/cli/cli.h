@@ -133,6 +133,9 @@ int cli_smooth_continue(cli_common *c, const cli_continue_args *a);
 
 int cmd_eig(int argc, char **argv);
 int cmd_curve(int argc, char **argv);
+/* The table of stickslip curve: x y period residual branch x1 x2 x3. */
+void cli_write_curve(FILE *f, const char *xname, const char *yname,
+                     const ss_curve_result *r);
 int cmd_simulate(int argc, char **argv);
 int cmd_poincare(int argc, char **argv);
 int cmd_orbit(int argc, char **argv);

@@ -71,11 +71,11 @@ static void on_sigint(int sig)
     stop_flag = 1;
 }
 
-static void write_tsv(FILE *f, const range *x, const range *y,
-                      const ss_curve_result *r)
+void cli_write_curve(FILE *f, const char *xname, const char *yname,
+                     const ss_curve_result *r)
 {
-    fprintf(f, "#%s\t%s\tperiod\tresidual\tbranch\tx1\tx2\tx3\n", x->name,
-            y->name);
+    fprintf(f, "#%s\t%s\tperiod\tresidual\tbranch\tx1\tx2\tx3\n", xname,
+            yname);
     for (size_t i = 0; i < r->npoints; i++) {
         const ss_curve_point *q = &r->points[i];
         double row[8] = {q->mu1, q->mu2, q->period, q->residual, q->branch,
@@ -251,7 +251,7 @@ int cmd_curve(int argc, char **argv)
     if (c.json)
         write_json(out.f, &r);
     else
-        write_tsv(out.f, &x, &y, &r);
+        cli_write_curve(out.f, x.name, y.name, &r);
     ss_curve_result_free(&r);
     return cli_out_close(&out, 1) ? EXIT_FAIL : rc;
 }

@@ -615,6 +615,63 @@ static int run_branch(sh_session *s, const ss_cycle_map *map,
     return 0;
 }
 
+/* curve LABEL NAME A B [N]: the fold or grazing of a labelled point of a
+ * piecewise branch, followed in two parameters (the branch's and NAME) as
+ * stickslip curve follows it; NAME in [A, B], the branch's parameter in
+ * its branch's range. */
+static int do_curve(sh_session *s, int argc, char **argv)
+{
+    if (argc < 5 || argc > 6)
+        return sh_error(s, "usage: curve LABEL NAME A B [N]");
+    long lab, n = s->max_points;
+    double a, b;
+    if (sh_parse_int(argv[1], 1, 1000000000, &lab))
+        return sh_error(s, "'%s': expected a label", argv[1]);
+    const sh_label *L = sh_find_label(s, lab);
+    if (!L)
+        return sh_error(s, "no label %ld (see special)", lab);
+    ss_curve_kind kind;
+    if (ss_curve_kind_parse(L->type, &kind) != SS_OK
+        || kind == SS_CURVE_HOPF)
+        return sh_error(s, "label %ld is a %s point: curve follows a fold "
+                           "or a grazing", lab, L->type);
+    const sh_branch *br = &s->branches[L->branch];
+    const ss_cont_point *pt = &br->res.points[L->point];
+    const char *name = argv[2];
+    if (ss_param_index(name) < 0)
+        return sh_error(s, "'%s': unknown parameter", name);
+    if (strcmp(name, br->param) == 0)
+        return sh_error(s, "'%s' is the branch's own parameter: name "
+                           "another", name);
+    if (cli_parse_double(argv[3], &a) || cli_parse_double(argv[4], &b)
+        || !(a < b))
+        return sh_error(s, "A and B: expected finite numbers, A < B");
+    if (argc == 6 && sh_parse_int(argv[5], 1, 1000000, &n))
+        return sh_error(s, "'%s': expected N (points per direction, 1 to "
+                           "1e6)", argv[5]);
+    ss_params p = br->base;
+    ss_error err;
+    if (ss_params_set(&p, br->param, pt->param, &err) != SS_OK)
+        return sh_fail(s, &err);
+    ss_curve_opts o = {{fmin(br->from, br->to), fmax(br->from, br->to), a, b},
+                       (int)n, 0, 0, &sh_interrupted};
+    ss_curve_result r;
+    int st = ss_curve_continue(&p, 0, br->rule, kind, br->param, name,
+                               pt->param, pt->x, &o, &r, &err);
+    if (st != SS_OK && st != SS_EINTERRUPT) {
+        ss_curve_result_free(&r);
+        return sh_fail(s, &err);
+    }
+    cli_write_curve(stdout, br->param, name, &r);
+    fflush(stdout);
+    if (st == SS_EINTERRUPT) {
+        sh_interrupted = 0;
+        sh_note(s, "interrupted: %zu points kept", r.npoints);
+    }
+    ss_curve_result_free(&r);
+    return 0;
+}
+
 static int do_continue(sh_session *s, int argc, char **argv)
 {
     if (argc < 4 || argc > 8)
@@ -923,6 +980,14 @@ const sh_command sh_commands[] = {
      " branch:\n  in the same parameter back toward its branch's start"
      " value (from a\n  grazing or fold end: the opposite direction), or"
      " toward B; or in\n  another parameter NAME toward B.\n", do_from},
+    {"curve", "LABEL NAME A B [N]", "a labelled fold or grazing in two "
+     "parameters",
+     "  As stickslip curve: the fold or grazing at LABEL (a piecewise"
+     " branch's),\n  followed in the branch's parameter and NAME, NAME in"
+     " [A, B], the\n  branch's parameter in its branch's range, at most N"
+     " points each way\n  (default max_points).  Table: the two parameters,"
+     " period, residual,\n  branch (-1, 0, +1), x1 x2 x3.  Ctrl-C stops it,"
+     " keeping its points.\n", do_curve},
     {"branches", "[N]", "the branches computed, or branch N's points",
      "  Without N: branch, parameter, points, special, start, end, end"
      " type,\n  stop status, origin.  With N: its points in the columns of"
