@@ -318,9 +318,10 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                 h *= 0.5;
                 continue;
             }
+            /* (not cut short by opts->stop: a SIGINT now is acted on once
+             * the end is found, so the branch ends where an uninterrupted
+             * run ends it, never at a half-bisected point) */
             for (int it = 0; it < 200; it++) {
-                if (opts->stop && *opts->stop)
-                    break;
                 if (fabs(muhi - mulo) * c.sigma
                     <= 1e-9 * fmax(1.0, fabs(c.sigma * mulo)))
                     break;

@@ -33,18 +33,28 @@ tmpname() { ls -d "$1".tmp.* 2>/dev/null | head -1; }
 leftovers() { ls -d "$1" "$1".tmp.* 2>/dev/null; }
 
 # wait_for FILE-OR-PREFIX LINES PID: until the file (or, for -o, its
-# temporary) has LINES lines; 1 if the process ended first.
+# temporary) has LINES lines; 1 if the process ended first.  The process
+# runs in bursts of about a millisecond and is counted while stopped
+# (SIGSTOP), so that a fast run cannot outpace the polling: it is left
+# stopped with LINES lines or more, and interrupt sends its signal and lets
+# it go on (a stopped process acts on the signal when continued).
 wait_for() {
     _w=$1 _n=$2 _p=$3 _i=0
-    while [ $_i -lt 20000 ]; do
+    while [ $_i -lt 100000 ]; do
+        kill -STOP "$_p" 2>/dev/null || return 1
         if [ -f "$_w" ]; then _f=$_w; else _f=$(tmpname "$_w"); fi
         [ -n "$_f" ] && [ "$(rows "$_f")" -ge "$_n" ] && return 0
-        kill -0 "$_p" 2>/dev/null || return 1
-        sleep 0.002
+        # an ended but unreaped process (state Z) still takes signals
+        [ "$(cut -d' ' -f3 "/proc/$_p/stat" 2>/dev/null)" = Z ] && return 1
+        kill -CONT "$_p" 2>/dev/null
+        sleep 0.001
         _i=$((_i + 1))
     done
+    kill -CONT "$_p" 2>/dev/null
     return 1
 }
+# interrupt SIG PID: the signal, then SIGCONT (the process may be stopped)
+interrupt() { kill -s "$1" "$2" 2>/dev/null; kill -CONT "$2" 2>/dev/null; }
 
 # ---- 1. -o is atomic -----------------------------------------------------
 # sig NAME STATUS DELAY CMD...: start CMD -o $T/out.tsv, check that its
@@ -159,7 +169,7 @@ branch() {
     "$S" $A -o "$f" 2>/dev/null &
     pid=$!
     if wait_for "$f" $k1 $pid; then
-        kill -INT $pid; wait $pid 2>/dev/null; st=$?
+        interrupt INT $pid; wait $pid 2>/dev/null; st=$?
         if [ "$st" = 0 ] && cmp -s "$ref" "$f"; then
             # a race, not a fault: the whole branch was done before the
             # signal landed (a loaded machine); the other branches and
@@ -205,7 +215,7 @@ branch() {
         "$S" $A >"$f" 2>/dev/null &
         pid=$!
         if wait_for "$f" $k1 $pid; then
-            kill -s $sig $pid; wait $pid 2>/dev/null
+            interrupt $sig $pid; wait $pid 2>/dev/null
             cp "$f" "$f.kept"
             "$S" $A --resume "$f" 2>/dev/null; st=$?
             [ "$st" = 0 ] && ok || ko "$name: resume after SIG$sig: status $st"
@@ -221,11 +231,11 @@ branch() {
     "$S" $A >"$f" 2>/dev/null &
     pid=$!
     if wait_for "$f" $k1 $pid; then
-        kill -TERM $pid; wait $pid 2>/dev/null
+        interrupt TERM $pid; wait $pid 2>/dev/null
         "$S" $A --resume "$f" 2>/dev/null &
         pid=$!
         if wait_for "$f" $k2 $pid; then
-            kill -TERM $pid; wait $pid 2>/dev/null
+            interrupt TERM $pid; wait $pid 2>/dev/null
             "$S" $A --resume "$f" 2>/dev/null; st=$?
             [ "$st" = 0 ] && ok || ko "$name: second resume: status $st"
             same_branch "$ref" "$f" "$name: killed twice, resumed twice"
@@ -242,7 +252,7 @@ branch() {
     "$S" $A -o "$f" 2>/dev/null &
     pid=$!
     if wait_for "$f" $k1 $pid; then
-        kill -TERM $pid; wait $pid 2>/dev/null; st=$?
+        interrupt TERM $pid; wait $pid 2>/dev/null; st=$?
         if [ "$st" = 0 ] && cmp -s "$f" "$ref" && [ -z "$(tmpname "$f")" ]; then
             # the same race as with SIGINT above: the branch was done
             echo "SKIP: $name SIGTERM -o: the run finished before the signal"

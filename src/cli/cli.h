@@ -82,6 +82,32 @@ int cli_fail(const cli_common *c, const ss_error *err);
 /* Report an unknown option or a missing argument from getopt. */
 int cli_bad_option(const cli_common *c, char **argv);
 
+/* A command's own options: 0 handled, 1 not one of them, EXIT_USAGE after
+ * a message.  Called before the shared ones, so it may also refuse one. */
+typedef int (*cli_option_fn)(cli_common *c, int opt, const char *arg,
+                             void *ctx);
+enum {
+    CLI_SMOOTH = 1,      /* the smooth model's options and help */
+    CLI_NO_STATS = 2,    /* ... but not --stats */
+    CLI_OPERANDS = 4     /* operands allowed: from argv[optind] on */
+};
+/* The option loop every command shares: --help (its text, the shared
+ * options' and, with CLI_SMOOTH, the smooth model's), the command's own
+ * options (own, may be NULL), the shared ones, the smooth model's.  -1:
+ * parsed, go on (optind at the first operand); 0: --help was printed;
+ * EXIT_USAGE: refused, with a message.  cli_common_finish stays the
+ * caller's (after its own cross-checks). */
+int cli_parse(cli_common *c, int argc, char **argv,
+              const struct option *longopts, const char *help, int flags,
+              cli_option_fn own, void *ctx);
+
+/* Whole numbers and durations of options, with the message that names the
+ * option: 0, or EXIT_USAGE after the message. */
+int cli_parse_count(const cli_common *c, const char *opt, const char *arg,
+                    double lo, double hi, double *v);
+int cli_parse_seconds(const cli_common *c, const char *opt, const char *arg,
+                      int zero_ok, double *v);
+
 /* Parse a whole string as a finite number; 0 on success. */
 int cli_parse_double(const char *text, double *v);
 /* Parse a comma-separated list of exactly n numbers. */

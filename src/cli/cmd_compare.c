@@ -133,6 +133,29 @@ static void json_result(yajl_gen g, const ss_compare_result *r,
     yajl_gen_map_close(g);
 }
 
+typedef struct compare_args {
+    double t_end, h;
+    int sticks;
+} compare_args;
+
+static int compare_option(cli_common *c, int opt, const char *arg, void *ctx)
+{
+    compare_args *a = ctx;
+    switch (opt) {
+    case OPT_MODEL:
+        return cli_usage_error(c, "--model '%s': compare runs both models",
+                               arg);
+    case OPT_TEND:
+        return cli_parse_seconds(c, "--t-end", arg, 0, &a->t_end);
+    case OPT_DTOUT:
+        return cli_parse_seconds(c, "--dt-out", arg, 0, &a->h);
+    case OPT_STICKS:
+        a->sticks = 1;
+        return 0;
+    }
+    return 1;
+}
+
 int cmd_compare(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -144,48 +167,13 @@ int cmd_compare(int argc, char **argv)
         {0, 0, 0, 0}};
     cli_common c;
     cli_common_init(&c, "compare");
-    double t_end = 30, h = 0.01;
-    int sticks = 0, opt;
-    optind = 1;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
-                              NULL)) != -1) {
-        if (opt == OPT_HELP) {
-            printf("%s%s%s", help, cli_common_help, cli_smooth_help);
-            return 0;
-        }
-        if (opt == OPT_MODEL)
-            return cli_usage_error(&c, "--model '%s': compare runs both "
-                                      "models", optarg);
-        int r = cli_common_option(&c, opt, optarg);
-        if (r == 1)
-            r = cli_smooth_option(&c, opt, optarg);
-        if (r == EXIT_USAGE)
-            return r;
-        if (r == 0)
-            continue;
-        switch (opt) {
-        case OPT_TEND:
-            if (cli_parse_double(optarg, &t_end) || !(t_end > 0))
-                return cli_usage_error(&c, "--t-end '%s': expected a "
-                                          "positive number of seconds",
-                                       optarg);
-            break;
-        case OPT_DTOUT:
-            if (cli_parse_double(optarg, &h) || !(h > 0))
-                return cli_usage_error(&c, "--dt-out '%s': expected a "
-                                          "positive number of seconds",
-                                       optarg);
-            break;
-        case OPT_STICKS:
-            sticks = 1;
-            break;
-        default:
-            return cli_bad_option(&c, argv);
-        }
-    }
-    if (optind < argc)
-        return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    compare_args ca = {30, 0.01, 0};
+    int pr = cli_parse(&c, argc, argv, longopts, help, CLI_SMOOTH,
+                       compare_option, &ca);
+    if (pr >= 0)
+        return pr;
+    double t_end = ca.t_end, h = ca.h;
+    int sticks = ca.sticks;
     if (cli_common_finish(&c))
         return EXIT_USAGE;
     /* both runs' samples are held in memory: 5 doubles each */

@@ -489,6 +489,64 @@ static int resume_open(const cli_common *c, cli_out *out)
     return 0;
 }
 
+typedef struct continue_opts {
+    cli_continue_args *a;
+    int have_from, have_to;
+} continue_opts;
+
+static int continue_option(cli_common *c, int opt, const char *arg,
+                           void *ctx)
+{
+    continue_opts *o = ctx;
+    cli_continue_args *a = o->a;
+    double v;
+    switch (opt) {
+    case OPT_PARAM:
+        if (ss_param_index(arg) < 0)
+            return cli_usage_error(c, "--param '%s': unknown parameter", arg);
+        a->param = arg;
+        return 0;
+    case OPT_FROM:
+    case OPT_TO:
+        if (cli_parse_double(arg, &v))
+            return cli_usage_error(c, "--%s '%s': expected a finite number",
+                                   opt == OPT_FROM ? "from" : "to", arg);
+        if (opt == OPT_FROM)
+            a->from = v, o->have_from = 1;
+        else
+            a->to = v, o->have_to = 1;
+        return 0;
+    case OPT_BRANCH:
+        if (strcmp(arg, "cycle") && strcmp(arg, "equilibrium"))
+            return cli_usage_error(c, "--branch '%s': expected cycle or "
+                                      "equilibrium", arg);
+        a->equilibrium = strcmp(arg, "equilibrium") == 0;
+        return 0;
+    case OPT_START:
+        if (strcmp(arg, "attractor") && strcmp(arg, "hopf"))
+            return cli_usage_error(c, "--start '%s': expected attractor or "
+                                      "hopf", arg);
+        a->hopf = strcmp(arg, "hopf") == 0;
+        return 0;
+    case OPT_MAXPTS:
+        if (cli_parse_count(c, "--max-points", arg, 1, 1e6, &v))
+            return EXIT_USAGE;
+        a->max_points = (int)v;
+        return 0;
+    case OPT_SKIP:
+        if (cli_parse_count(c, "--skip", arg, 0, 1e6, &v))
+            return EXIT_USAGE;
+        a->skip = (int)v;
+        return 0;
+    case OPT_RESUME:
+        if (!*arg)
+            return cli_usage_error(c, "--resume: empty file name");
+        resume.path = arg;
+        return 0;
+    }
+    return 1;
+}
+
 int cmd_continue(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -505,79 +563,13 @@ int cmd_continue(int argc, char **argv)
     cli_common c;
     cli_common_init(&c, "continue");
     cli_continue_args a = {.param = NULL, .max_points = 200, .skip = 20};
-    int have_from = 0, have_to = 0, opt;
-    double v;
     memset(&resume, 0, sizeof resume);
-    optind = 1;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
-                              NULL)) != -1) {
-        if (opt == OPT_HELP) {
-            printf("%s%s", help, cli_common_help);
-            return 0;
-        }
-        int r = cli_common_option(&c, opt, optarg);
-        if (r == EXIT_USAGE)
-            return r;
-        if (r == 0)
-            continue;
-        switch (opt) {
-        case OPT_PARAM:
-            if (ss_param_index(optarg) < 0)
-                return cli_usage_error(&c, "--param '%s': unknown parameter",
-                                       optarg);
-            a.param = optarg;
-            break;
-        case OPT_FROM:
-        case OPT_TO:
-            if (cli_parse_double(optarg, &v))
-                return cli_usage_error(&c, "--%s '%s': expected a finite "
-                                          "number", opt == OPT_FROM ? "from"
-                                                                    : "to",
-                                       optarg);
-            if (opt == OPT_FROM)
-                a.from = v, have_from = 1;
-            else
-                a.to = v, have_to = 1;
-            break;
-        case OPT_BRANCH:
-            if (strcmp(optarg, "cycle") && strcmp(optarg, "equilibrium"))
-                return cli_usage_error(&c, "--branch '%s': expected cycle or "
-                                          "equilibrium", optarg);
-            a.equilibrium = strcmp(optarg, "equilibrium") == 0;
-            break;
-        case OPT_START:
-            if (strcmp(optarg, "attractor") && strcmp(optarg, "hopf"))
-                return cli_usage_error(&c, "--start '%s': expected attractor "
-                                          "or hopf", optarg);
-            a.hopf = strcmp(optarg, "hopf") == 0;
-            break;
-        case OPT_MAXPTS:
-            if (cli_parse_double(optarg, &v) || v < 1 || v > 1e6
-                || v != floor(v))
-                return cli_usage_error(&c, "--max-points '%s': expected a "
-                                          "whole number from 1 to 1e6",
-                                       optarg);
-            a.max_points = (int)v;
-            break;
-        case OPT_SKIP:
-            if (cli_parse_double(optarg, &v) || v < 0 || v > 1e6
-                || v != floor(v))
-                return cli_usage_error(&c, "--skip '%s': expected a whole "
-                                          "number", optarg);
-            a.skip = (int)v;
-            break;
-        case OPT_RESUME:
-            if (!*optarg)
-                return cli_usage_error(&c, "--resume: empty file name");
-            resume.path = optarg;
-            break;
-        default:
-            return cli_bad_option(&c, argv);
-        }
-    }
-    if (optind < argc)
-        return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    continue_opts co = {&a, 0, 0};
+    int r = cli_parse(&c, argc, argv, longopts, help, 0, continue_option,
+                      &co);
+    if (r >= 0)
+        return r;
+    int have_from = co.have_from, have_to = co.have_to;
     if (!a.param || !have_from || !have_to)
         return cli_usage_error(&c, "--param, --from and --to are required");
     if (a.from == a.to)

@@ -122,6 +122,34 @@ static void write_json(FILE *f, const ss_curve_result *r)
     fputc('\n', f);
 }
 
+typedef struct curve_args {
+    range x, y;
+    int have_x, have_y;
+    double nth, maxpts;
+} curve_args;
+
+static int curve_option(cli_common *c, int opt, const char *arg, void *ctx)
+{
+    curve_args *a = ctx;
+    switch (opt) {
+    case OPT_X:
+        if (parse_range(c, "--x", arg, &a->x))
+            return EXIT_USAGE;
+        a->have_x = 1;
+        return 0;
+    case OPT_Y:
+        if (parse_range(c, "--y", arg, &a->y))
+            return EXIT_USAGE;
+        a->have_y = 1;
+        return 0;
+    case OPT_NTH:
+        return cli_parse_count(c, "--nth", arg, 0, 1e5, &a->nth);
+    case OPT_MAXPTS:
+        return cli_parse_count(c, "--max-points", arg, 1, 1e6, &a->maxpts);
+    }
+    return 1;
+}
+
 int cmd_curve(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -132,44 +160,14 @@ int cmd_curve(int argc, char **argv)
         CLI_COMMON_LONGOPTS, {0, 0, 0, 0}};
     cli_common c;
     cli_common_init(&c, "curve");
-    range x = {"", 0, 0}, y = {"", 0, 0};
-    int have_x = 0, have_y = 0, nth = 0, maxpts = 200, opt;
-    double v;
-    optind = 1;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
-                              NULL)) != -1) {
-        switch (opt) {
-        case OPT_HELP:
-            printf("%s%s", help, cli_common_help);
-            return 0;
-        case OPT_X:
-            if (parse_range(&c, "--x", optarg, &x))
-                return EXIT_USAGE;
-            have_x = 1;
-            continue;
-        case OPT_Y:
-            if (parse_range(&c, "--y", optarg, &y))
-                return EXIT_USAGE;
-            have_y = 1;
-            continue;
-        case OPT_NTH:
-        case OPT_MAXPTS:
-            if (cli_parse_double(optarg, &v) || v != (int)v
-                || v < (opt == OPT_NTH ? 0 : 1) || v > 100000)
-                return cli_usage_error(&c, "%s '%s': expected an integer "
-                                       "%s", opt == OPT_NTH ? "--nth"
-                                       : "--max-points", optarg,
-                                       opt == OPT_NTH ? ">= 0" : ">= 1");
-            *(opt == OPT_NTH ? &nth : &maxpts) = (int)v;
-            continue;
-        }
-        int r = cli_common_option(&c, opt, optarg);
-        if (r == EXIT_USAGE)
-            return r;
-        if (r != 0)
-            return cli_bad_option(&c, argv);
-    }
+    curve_args ca = {{"", 0, 0}, {"", 0, 0}, 0, 0, 0, 200};
+    int pr = cli_parse(&c, argc, argv, longopts, help, CLI_OPERANDS,
+                       curve_option, &ca);
+    if (pr >= 0)
+        return pr;
+    range x = ca.x, y = ca.y;
+    int have_x = ca.have_x, have_y = ca.have_y, nth = (int)ca.nth,
+        maxpts = (int)ca.maxpts;
     if (optind >= argc)
         return cli_usage_error(&c, "missing the curve's kind (fold, "
                                "grazing, hopf)");

@@ -77,23 +77,9 @@ int cmd_eig(int argc, char **argv)
     static const struct option longopts[] = {CLI_COMMON_LONGOPTS, {0, 0, 0, 0}};
     cli_common c;
     cli_common_init(&c, "eig");
-    int opt;
-    optind = 1;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
-                              NULL)) != -1) {
-        if (opt == OPT_HELP) {
-            printf("%s%s", help, cli_common_help);
-            return 0;
-        }
-        int r = cli_common_option(&c, opt, optarg);
-        if (r == EXIT_USAGE)
-            return r;
-        if (r != 0)
-            return cli_bad_option(&c, argv);
-    }
-    if (optind < argc)
-        return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    int r = cli_parse(&c, argc, argv, longopts, help, 0, NULL, NULL);
+    if (r >= 0)
+        return r;
     if (cli_common_finish(&c))
         return EXIT_USAGE;
 

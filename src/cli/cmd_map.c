@@ -286,6 +286,41 @@ static void write_description(FILE *f, const map_job *jb, int shard,
 
 /* ---- map ---------------------------------------------------------------- */
 
+typedef struct map_opts {
+    map_job *jb;
+    int have_x, have_y, shard, nshards;
+} map_opts;
+
+static int map_option(cli_common *c, int opt, const char *arg, void *ctx)
+{
+    map_opts *o = ctx;
+    char tail;
+    switch (opt) {
+    case OPT_X:
+        if (parse_axis(c, "--x", arg, &o->jb->x))
+            return EXIT_USAGE;
+        o->have_x = 1;
+        return 0;
+    case OPT_Y:
+        if (parse_axis(c, "--y", arg, &o->jb->y))
+            return EXIT_USAGE;
+        o->have_y = 1;
+        return 0;
+    case OPT_BISTABLE:
+        o->jb->bistable = 1;
+        return 0;
+    case OPT_TEND:
+        return cli_parse_seconds(c, "--t-end", arg, 0, &o->jb->o.t_end);
+    case OPT_SHARD:
+        if (sscanf(arg, "%d/%d%c", &o->shard, &o->nshards, &tail) != 2
+            || o->nshards < 1 || o->shard < 0 || o->shard >= o->nshards)
+            return cli_usage_error(c, "--shard '%s': expected I/N with 0 <= "
+                                      "I < N", arg);
+        return 0;
+    }
+    return 1;
+}
+
 int cmd_map(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -303,48 +338,13 @@ int cmd_map(int argc, char **argv)
     memset(&jb, 0, sizeof jb);
     jb.c = &c;
     ss_opmap_opts_default(&jb.o);
-    int have_x = 0, have_y = 0, shard = 0, nshards = 0;
-    int opt;
-    optind = 1;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
-                              NULL)) != -1) {
-        if (opt == OPT_HELP) {
-            printf("%s%s%s", help, cli_common_help, cli_smooth_help);
-            return 0;
-        }
-        int r = cli_common_option(&c, opt, optarg);
-        if (r == 1 && opt != OPT_STATS)
-            r = cli_smooth_option(&c, opt, optarg);
-        if (r == EXIT_USAGE)
-            return r;
-        if (r == 0)
-            continue;
-        if (opt == OPT_X) {
-            if (parse_axis(&c, "--x", optarg, &jb.x))
-                return EXIT_USAGE;
-            have_x = 1;
-        } else if (opt == OPT_Y) {
-            if (parse_axis(&c, "--y", optarg, &jb.y))
-                return EXIT_USAGE;
-            have_y = 1;
-        } else if (opt == OPT_BISTABLE)
-            jb.bistable = 1;
-        else if (opt == OPT_TEND) {
-            if (cli_parse_double(optarg, &jb.o.t_end) || !(jb.o.t_end > 0))
-                return cli_usage_error(&c, "--t-end '%s': expected a "
-                                          "positive number", optarg);
-        } else if (opt == OPT_SHARD) {
-            char tail;
-            if (sscanf(optarg, "%d/%d%c", &shard, &nshards, &tail) != 2
-                || nshards < 1 || shard < 0 || shard >= nshards)
-                return cli_usage_error(&c, "--shard '%s': expected I/N with "
-                                          "0 <= I < N", optarg);
-        } else
-            return cli_bad_option(&c, argv);
-    }
-    if (optind < argc)
-        return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    map_opts mo = {&jb, 0, 0, 0, 0};
+    int r = cli_parse(&c, argc, argv, longopts, help,
+                      CLI_SMOOTH | CLI_NO_STATS, map_option, &mo);
+    if (r >= 0)
+        return r;
+    int have_x = mo.have_x, have_y = mo.have_y, shard = mo.shard,
+        nshards = mo.nshards;
     if (!have_x || !have_y)
         return cli_usage_error(&c, "--x and --y are required");
     if (jb.x.index == jb.y.index)

@@ -100,6 +100,29 @@ int cli_write_orbit(FILE *f, int json, const ss_orbit *o)
     return 0;
 }
 
+typedef struct orbit_args {
+    double skip, mult, guess[3];
+    int have_guess;
+} orbit_args;
+
+static int orbit_option(cli_common *c, int opt, const char *arg, void *ctx)
+{
+    orbit_args *a = ctx;
+    switch (opt) {
+    case OPT_SKIP:
+        return cli_parse_count(c, "--skip", arg, 0, 1e6, &a->skip);
+    case OPT_MULTIPLE:
+        return cli_parse_count(c, "--multiple", arg, 1, 64, &a->mult);
+    case OPT_GUESS:
+        if (cli_parse_list(arg, a->guess, 3))
+            return cli_usage_error(c, "--guess '%s': expected three finite "
+                                      "numbers P,AD,Q", arg);
+        a->have_guess = 1;
+        return 0;
+    }
+    return 1;
+}
+
 int cmd_orbit(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -111,48 +134,14 @@ int cmd_orbit(int argc, char **argv)
         {0, 0, 0, 0}};
     cli_common c;
     cli_common_init(&c, "orbit");
-    double skip = 20, mult = 1, guess[3];
-    int have_guess = 0, opt;
-    optind = 1;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
-                              NULL)) != -1) {
-        if (opt == OPT_HELP) {
-            printf("%s%s%s", help, cli_common_help, cli_smooth_help);
-            return 0;
-        }
-        int r = cli_common_option(&c, opt, optarg);
-        if (r == 1 && opt != OPT_STATS)
-            r = cli_smooth_option(&c, opt, optarg);
-        if (r == EXIT_USAGE)
-            return r;
-        if (r == 0)
-            continue;
-        switch (opt) {
-        case OPT_SKIP:
-            if (cli_parse_double(optarg, &skip) || skip < 0 || skip > 1e6
-                || skip != floor(skip))
-                return cli_usage_error(&c, "--skip '%s': expected a whole "
-                                          "number from 0 to 1e6", optarg);
-            break;
-        case OPT_MULTIPLE:
-            if (cli_parse_double(optarg, &mult) || mult < 1 || mult > 64
-                || mult != floor(mult))
-                return cli_usage_error(&c, "--multiple '%s': expected a "
-                                          "whole number from 1 to 64", optarg);
-            break;
-        case OPT_GUESS:
-            if (cli_parse_list(optarg, guess, 3))
-                return cli_usage_error(&c, "--guess '%s': expected three "
-                                          "finite numbers P,AD,Q", optarg);
-            have_guess = 1;
-            break;
-        default:
-            return cli_bad_option(&c, argv);
-        }
-    }
-    if (optind < argc)
-        return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    orbit_args oa = {20, 1, {0, 0, 0}, 0};
+    int r = cli_parse(&c, argc, argv, longopts, help,
+                      CLI_SMOOTH | CLI_NO_STATS, orbit_option, &oa);
+    if (r >= 0)
+        return r;
+    double skip = oa.skip, mult = oa.mult, guess[3];
+    int have_guess = oa.have_guess;
+    memcpy(guess, oa.guess, sizeof guess);
     if (cli_common_finish(&c))
         return EXIT_USAGE;
     if (c.smooth_opts_given && c.model != MODEL_SMOOTH)

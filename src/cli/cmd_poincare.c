@@ -38,6 +38,14 @@ void cli_poincare_row(FILE *f, yajl_gen g, const double row[6])
             cli_tsv_num(f, row[i], i == 5);
 }
 
+static int poincare_option(cli_common *c, int opt, const char *arg,
+                           void *ctx)
+{
+    if (opt != OPT_RETURNS)
+        return 1;
+    return cli_parse_count(c, "--returns", arg, 1, 1e7, ctx);
+}
+
 int cmd_poincare(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -48,32 +56,10 @@ int cmd_poincare(int argc, char **argv)
     cli_common c;
     cli_common_init(&c, "poincare");
     double nret = 50;
-    int opt;
-    optind = 1;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
-                              NULL)) != -1) {
-        if (opt == OPT_HELP) {
-            printf("%s%s%s", help, cli_common_help, cli_smooth_help);
-            return 0;
-        }
-        int r = cli_common_option(&c, opt, optarg);
-        if (r == 1 && opt != OPT_STATS)
-            r = cli_smooth_option(&c, opt, optarg);
-        if (r == EXIT_USAGE)
-            return r;
-        if (r == 0)
-            continue;
-        if (opt == OPT_RETURNS) {
-            if (cli_parse_double(optarg, &nret) || nret < 1 || nret > 1e7
-                || nret != floor(nret))
-                return cli_usage_error(&c, "--returns '%s': expected a whole "
-                                          "number from 1 to 1e7", optarg);
-        } else
-            return cli_bad_option(&c, argv);
-    }
-    if (optind < argc)
-        return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    int r = cli_parse(&c, argc, argv, longopts, help,
+                      CLI_SMOOTH | CLI_NO_STATS, poincare_option, &nret);
+    if (r >= 0)
+        return r;
     if (cli_common_finish(&c))
         return EXIT_USAGE;
     if (c.smooth_opts_given && c.model != MODEL_SMOOTH)

@@ -131,6 +131,26 @@ static void json_events(sampler *s)
     yajl_gen_array_close(s->g);
 }
 
+typedef struct sim_args {
+    double t_end, h;
+    int events_only;
+} sim_args;
+
+static int sim_option(cli_common *c, int opt, const char *arg, void *ctx)
+{
+    sim_args *a = ctx;
+    switch (opt) {
+    case OPT_TEND:
+        return cli_parse_seconds(c, "--t-end", arg, 1, &a->t_end);
+    case OPT_DTOUT:
+        return cli_parse_seconds(c, "--dt-out", arg, 0, &a->h);
+    case OPT_EVENTS:
+        a->events_only = 1;
+        return 0;
+    }
+    return 1;
+}
+
 int cmd_simulate(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -142,45 +162,13 @@ int cmd_simulate(int argc, char **argv)
         {0, 0, 0, 0}};
     cli_common c;
     cli_common_init(&c, "simulate");
-    double t_end = 30, h = 0.01;
-    int events_only = 0, opt;
-    optind = 1;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
-                              NULL)) != -1) {
-        if (opt == OPT_HELP) {
-            printf("%s%s%s", help, cli_common_help, cli_smooth_help);
-            return 0;
-        }
-        int r = cli_common_option(&c, opt, optarg);
-        if (r == 1)
-            r = cli_smooth_option(&c, opt, optarg);
-        if (r == EXIT_USAGE)
-            return r;
-        if (r == 0)
-            continue;
-        switch (opt) {
-        case OPT_TEND:
-            if (cli_parse_double(optarg, &t_end) || !(t_end >= 0))
-                return cli_usage_error(&c, "--t-end '%s': expected a "
-                                          "non-negative number of seconds",
-                                       optarg);
-            break;
-        case OPT_DTOUT:
-            if (cli_parse_double(optarg, &h) || !(h > 0))
-                return cli_usage_error(&c, "--dt-out '%s': expected a "
-                                          "positive number of seconds",
-                                       optarg);
-            break;
-        case OPT_EVENTS:
-            events_only = 1;
-            break;
-        default:
-            return cli_bad_option(&c, argv);
-        }
-    }
-    if (optind < argc)
-        return cli_usage_error(&c, "unexpected argument '%s'", argv[optind]);
+    sim_args sa = {30, 0.01, 0};
+    int r = cli_parse(&c, argc, argv, longopts, help, CLI_SMOOTH, sim_option,
+                      &sa);
+    if (r >= 0)
+        return r;
+    double t_end = sa.t_end, h = sa.h;
+    int events_only = sa.events_only;
     if (cli_common_finish(&c))
         return EXIT_USAGE;
     if (!events_only && t_end / h > 1e8)
