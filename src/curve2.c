@@ -60,27 +60,42 @@ typedef struct problem {
  * release is an event; the tangency is imposed, not located, so the system
  * stays smooth where the event time of the grazing stick onset would not
  * be (its sensitivity grows like 1 / theta_ddot). */
+/* From the stick onset x, the stick phase (eqs. (23)-(26)) up to its
+ * release into slip+, applied: *pwp is then in that slip, released at
+ * *t_release.  The caller frees *pwp (also on failure). */
+static int release_into_slip(const problem *pr, const ss_params *p,
+                             const double x[3], ss_piecewise **pwp,
+                             double *t_release)
+{
+    ss_piecewise *pw = *pwp = ss_piecewise_alloc(p, pr->rule, pr->err);
+    if (!pw)
+        return pr->err ? pr->err->status : SS_ENOMEM;
+    double W0 = p->Omega_0, y[4] = {x[0], x[1] - W0, x[2], -W0};
+    ss_event ev;
+    ss__begin_phase(pw, SS_STICK, 0.0, y);
+    int st = ss_piecewise_find_event(pw, pr->max_period, &ev, pr->err);
+    if (st > 0)
+        return ss_error_set(pr->err, SS_EDOMAIN, "the stick never ends");
+    if (st < 0)
+        return st;
+    if (ev.to != SS_SLIP_POS)
+        return ss_error_set(pr->err, SS_EDOMAIN, "the stick does not "
+                            "release into slip+");
+    *t_release = ev.t;
+    return ss_piecewise_apply(pw, &ev, pr->err);
+}
+
 static int grazing_eval(const problem *pr, const ss_params *p,
                         const double *Z, double *H, double *period)
 {
     if (!(Z[3] > 0))
         return ss_error_set(pr->err, SS_EDOMAIN, "slip duration %g", Z[3]);
-    ss_piecewise *pw = ss_piecewise_alloc(p, pr->rule, pr->err);
-    if (!pw)
-        return pr->err ? pr->err->status : SS_ENOMEM;
-    double W0 = p->Omega_0, y[4] = {Z[0], Z[1] - W0, Z[2], -W0}, f[4];
-    ss_event ev;
-    ss__begin_phase(pw, SS_STICK, 0.0, y);
-    int st = ss_piecewise_find_event(pw, pr->max_period, &ev, pr->err);
-    if (st == SS_OK && ev.to != SS_SLIP_POS)
-        st = ss_error_set(pr->err, SS_EDOMAIN, "the stick does not release "
-                          "into slip+");
-    else if (st > 0)
-        st = ss_error_set(pr->err, SS_EDOMAIN, "the stick never ends");
+    ss_piecewise *pw;
+    double tr, W0 = p->Omega_0, y[4], f[4];
+    int st = release_into_slip(pr, p, Z, &pw, &tr);
     if (st == SS_OK)
-        st = ss_piecewise_apply(pw, &ev, pr->err);
-    if (st == SS_OK) {
         st = ss__phase_deviation(pw, Z[3], y);
+    if (st == SS_OK) {
         ss__field(pw, SS_SLIP_POS, y, f);
         H[0] = y[0] - Z[0];
         H[1] = y[1] + W0 - Z[1];
@@ -88,7 +103,7 @@ static int grazing_eval(const problem *pr, const ss_params *p,
         H[3] = W0 + y[3];
         H[4] = f[3];
         if (period)
-            *period = ev.t + Z[3];
+            *period = tr + Z[3];
     }
     ss_piecewise_free(pw);
     return st;
@@ -99,16 +114,10 @@ static int grazing_eval(const problem *pr, const ss_params *p,
 static int grazing_guess(const problem *pr, const ss_params *p,
                          const double x[3], double *s)
 {
-    ss_piecewise *pw = ss_piecewise_alloc(p, pr->rule, pr->err);
-    if (!pw)
-        return pr->err ? pr->err->status : SS_ENOMEM;
-    double W0 = p->Omega_0, y[4] = {x[0], x[1] - W0, x[2], -W0};
+    ss_piecewise *pw;
     ss_event ev;
-    ss__begin_phase(pw, SS_STICK, 0.0, y);
-    int st = ss_piecewise_find_event(pw, pr->max_period, &ev, pr->err);
-    double tr = ev.t;
-    if (st == SS_OK)
-        st = ss_piecewise_apply(pw, &ev, pr->err);
+    double tr;
+    int st = release_into_slip(pr, p, x, &pw, &tr);
     if (st == SS_OK)
         st = ss_piecewise_find_event(pw, tr + pr->max_period, &ev, pr->err);
     if (st == SS_OK)
@@ -424,23 +433,14 @@ int ss_curve_continue(const ss_params *p, int smooth, ss_rule rule,
     int iters;
     if ((st = correct(&pr, Z0, T0, &a, &iters)) != SS_OK)
         return st;
-    ss_curve_result back = {0};
-    res->stop_reason[0] = follow(&pr, &a, -1, opts, &back);
+    /* the -1 branch first, then turned round to end at the start */
+    res->stop_reason[0] = follow(&pr, &a, -1, opts, res);
     res->stop_reason[1] = SS_OK;
-    for (size_t i = back.npoints; i-- > 0;) {
-        if (res->npoints == res->cap) {
-            size_t cap = res->cap ? 2 * res->cap : 64;
-            ss_curve_point *np = realloc(res->points, cap * sizeof *np);
-            if (!np) {
-                ss_curve_result_free(&back);
-                return ss_error_set(err, SS_ENOMEM, "out of memory");
-            }
-            res->points = np;
-            res->cap = cap;
-        }
-        res->points[res->npoints++] = back.points[i];
+    for (size_t i = 0, j = res->npoints; i + 1 < j; i++, j--) {
+        ss_curve_point t = res->points[i];
+        res->points[i] = res->points[j - 1];
+        res->points[j - 1] = t;
     }
-    ss_curve_result_free(&back);
     if ((st = push(res, &pr, &a, 0)) != SS_OK)
         return st;
     res->stop_reason[1] = follow(&pr, &a, +1, opts, res);
@@ -482,38 +482,28 @@ int ss_curve_start(const ss_params *p, int smooth, ss_rule rule,
     int st = ss_params_set(&q, name1, from, err);
     if (st != SS_OK)
         return st;
-    int idx = ss_param_index(name1), seen = 0;
+    catch_ctx c = {ss_curve_kind_name(kind), NAN, {0, 0, 0}, 0, nth};
     if (kind == SS_CURVE_HOPF) {
         if (!smooth)
             return ss_error_set(err, SS_EINVAL, "Hopf points are the "
                                 "smooth model's");
-        enum { NSUB = 40 };
-        double prev = NAN, re;
-        for (int i = 0; i <= NSUB; i++) {
-            double mu = from + (to - from) * i / NSUB;
-            if ((st = ss_smooth_leading_eigenvalue(&q, idx, mu, &re, NULL,
-                                                   err)) != SS_OK)
-                return st;
-            if (i > 0 && (prev < 0) != (re < 0)) {
-                ss_smooth_hopf h;
-                double a = from + (to - from) * (i - 1) / NSUB;
-                if ((st = ss_smooth_hopf_locate(&q, idx, a, mu, 0, &h, err))
-                    == SS_OK && seen++ == nth) {
-                    *mu1 = h.param;
-                    x[0] = x[1] = x[2] = 0;
-                    return SS_OK;
-                }
-            }
-            prev = re;
+        /* the equilibrium branch's own sweep, 40 sub-intervals */
+        st = ss_smooth_equilibrium_sweep(&q, name1, from, to, 41,
+                                         catch_special, &c, NULL, 0, NULL,
+                                         err);
+        if (c.found) {
+            *mu1 = c.mu;
+            x[0] = x[1] = x[2] = 0;
+            return SS_OK;
         }
-        return ss_error_set(err, SS_NEVER, "no Hopf point for %s in "
-                            "[%g, %g]", name1, from, to);
+        return st < 0 ? st : ss_error_set(err, SS_NEVER, "no Hopf point "
+                                          "for %s in [%g, %g]", name1, from,
+                                          to);
     }
     ss__cycle_start cs;
     if ((st = ss__cycle_start_init(&cs, &q, smooth, rule, name1, x0, err))
         != SS_OK)
         return st;
-    catch_ctx c = {ss_curve_kind_name(kind), NAN, {0, 0, 0}, 0, nth};
     ss_cont_opts o = {.from = from, .to = to, .max_points = 600,
                       .on_point = catch_special, .cb_ctx = &c};
     ss_cont_result r;
