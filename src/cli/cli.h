@@ -108,6 +108,11 @@ int cli_parse_count(const cli_common *c, const char *opt, const char *arg,
 int cli_parse_seconds(const cli_common *c, const char *opt, const char *arg,
                       int zero_ok, double *v);
 
+/* Split text at ':' into exactly n fields, in buf (size bytes, which the
+ * fields point into); 0, or -1 when text is too long or has another
+ * number of fields. */
+int cli_split(const char *text, char *buf, size_t size, char **field, int n);
+
 /* Parse a whole string as a finite number; 0 on success. */
 int cli_parse_double(const char *text, double *v);
 /* Parse a comma-separated list of exactly n numbers. */

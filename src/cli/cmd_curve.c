@@ -39,28 +39,17 @@ typedef struct range {
 static int parse_range(cli_common *c, const char *opt, const char *text,
                        range *r)
 {
-    const char *colon = strchr(text, ':');
-    if (!colon || colon == text || (size_t)(colon - text) >= sizeof r->name)
+    char buf[128], *f[3];
+    if (cli_split(text, buf, sizeof buf, f, 3) || !*f[0]
+        || strlen(f[0]) >= sizeof r->name)
         return cli_usage_error(c, "%s '%s': expected NAME:A:B", opt, text);
-    memcpy(r->name, text, (size_t)(colon - text));
-    r->name[colon - text] = '\0';
-    if (ss_param_index(r->name) < 0)
-        return cli_usage_error(c, "%s: unknown parameter '%s'", opt, r->name);
-    double v[2] = {0, 0};
-    char num[64];
-    const char *second = strchr(colon + 1, ':');
-    size_t len = second ? (size_t)(second - colon - 1) : 0;
-    int bad = !second || len >= sizeof num;
-    if (!bad) {
-        memcpy(num, colon + 1, len);
-        num[len] = '\0';
-        bad = cli_parse_double(num, &v[0]) || cli_parse_double(second + 1, &v[1]);
-    }
-    if (bad || !(v[0] < v[1]))
+    if (ss_param_index(f[0]) < 0)
+        return cli_usage_error(c, "%s: unknown parameter '%s'", opt, f[0]);
+    if (cli_parse_double(f[1], &r->a) || cli_parse_double(f[2], &r->b)
+        || !(r->a < r->b))
         return cli_usage_error(c, "%s '%s': expected NAME:A:B with A < B",
                                opt, text);
-    r->a = v[0];
-    r->b = v[1];
+    strcpy(r->name, f[0]);
     return 0;
 }
 

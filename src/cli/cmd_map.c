@@ -78,20 +78,9 @@ static int parse_axis(cli_common *c, const char *opt, const char *text,
     int slot = strcmp(opt, "--x") == 0 ? 0 : 1;
     if (strlen(text) >= sizeof buf[0])
         return cli_usage_error(c, "%s '%s': too long", opt, text);
-    strcpy(buf[slot], text);
-    char *f[4], *s = buf[slot];
-    for (int i = 0; i < 4; i++) {
-        f[i] = s;
-        s = strchr(s, ':');
-        if (i < 3) {
-            if (!s)
-                return cli_usage_error(c, "%s '%s': expected NAME:A:B:N", opt,
-                                       text);
-            *s++ = '\0';
-        } else if (s)
-            return cli_usage_error(c, "%s '%s': expected NAME:A:B:N", opt,
-                                   text);
-    }
+    char *f[4];
+    if (cli_split(text, buf[slot], sizeof buf[slot], f, 4))
+        return cli_usage_error(c, "%s '%s': expected NAME:A:B:N", opt, text);
     ax->name = f[0];
     ax->index = ss_param_index(f[0]);
     if (ax->index < 0)

@@ -4,6 +4,7 @@
  * (cmd_smooth_simulate.c), which the fuzz targets do not link. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 #include "cli.h"
 
 int cli_parse(cli_common *c, int argc, char **argv,
@@ -69,5 +70,22 @@ int cli_parse_seconds(const cli_common *c, const char *opt, const char *arg,
                                opt, arg, zero_ok ? "non-negative"
                                                  : "positive");
     *v = x;
+    return 0;
+}
+
+int cli_split(const char *text, char *buf, size_t size, char **field, int n)
+{
+    if (!text || strlen(text) >= size)
+        return -1;
+    strcpy(buf, text);
+    char *s = buf;
+    for (int i = 0; i < n; i++) {
+        field[i] = s;
+        s = strchr(s, ':');
+        if ((i < n - 1) != (s != NULL))
+            return -1;
+        if (s)
+            *s++ = '\0';
+    }
     return 0;
 }
