@@ -317,6 +317,13 @@ int ss_opmap_classify_smooth(const ss_params *p, const ss_opmap_opts *o,
     return SS_OK;
 }
 
+int ss_opmap_classify(const ss_params *p, int smooth, const ss_opmap_opts *o,
+                      const double x0[4], ss_opmap_point *pt, ss_error *err)
+{
+    return smooth ? ss_opmap_classify_smooth(p, o, x0, pt, err)
+                  : ss_opmap_classify_piecewise(p, o, x0, pt, err);
+}
+
 /* ---- the edge of existence ---------------------------------------------- */
 
 int ss__cycle_start_init(ss__cycle_start *cs, const ss_params *q, int smooth,

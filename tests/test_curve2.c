@@ -29,9 +29,8 @@ static ss_params envelope(double W)
 static void cycle_start(const ss_params *p, int smooth, double start[4])
 {
     ss_opmap_point pt;
-    int st = smooth ? ss_opmap_classify_smooth(p, NULL, rest, &pt, NULL)
-                    : ss_opmap_classify_piecewise(p, NULL, rest, &pt, NULL);
-    assert_int_equal(st, SS_OK);
+    assert_int_equal(ss_opmap_classify(p, smooth, NULL, rest, &pt, NULL),
+                     SS_OK);
     assert_int_equal(pt.cls, SS_OPMAP_SLIPSTICK);
     memcpy(start, pt.start, 4 * sizeof *start);
 }

@@ -96,6 +96,9 @@ int ss_opmap_classify_piecewise(const ss_params *p, const ss_opmap_opts *o,
 int ss_opmap_classify_smooth(const ss_params *p, const ss_opmap_opts *o,
                              const double x0[4], ss_opmap_point *pt,
                              ss_error *err);
+/* Either: the smooth model when smooth is non-zero, else the piecewise. */
+int ss_opmap_classify(const ss_params *p, int smooth, const ss_opmap_opts *o,
+                      const double x0[4], ss_opmap_point *pt, ss_error *err);
 
 /* The edge of slip-stick existence in parameter `name` (both models): the
  * cycle through the start state x0 (a start on a cycle, the `start` field

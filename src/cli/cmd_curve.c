@@ -191,9 +191,7 @@ int cmd_curve(int argc, char **argv)
         oo.rule = c.rule;
         int st = ss_params_set(&q, x.name, x.a, &err);
         if (st == SS_OK)
-            st = smooth ? ss_opmap_classify_smooth(&q, &oo, c.ic, &pt, &err)
-                        : ss_opmap_classify_piecewise(&q, &oo, c.ic, &pt,
-                                                      &err);
+            st = ss_opmap_classify(&q, smooth, &oo, c.ic, &pt, &err);
         if (st != SS_OK)
             return cli_fail(&c, &err);
         if (pt.cls != SS_OPMAP_SLIPSTICK && pt.cls != SS_OPMAP_BACKSPIN) {

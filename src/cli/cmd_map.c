@@ -138,9 +138,8 @@ static int point_params(const map_job *jb, int i, int j, ss_params *p,
 static int classify(const map_job *jb, const ss_params *p, const double x0[4],
                     ss_opmap_point *pt, ss_error *err)
 {
-    if (jb->c->model == MODEL_SMOOTH)
-        return ss_opmap_classify_smooth(p, &jb->o, x0, pt, err);
-    return ss_opmap_classify_piecewise(p, &jb->o, x0, pt, err);
+    return ss_opmap_classify(p, jb->c->model == MODEL_SMOOTH, &jb->o, x0, pt,
+                             err);
 }
 
 static int is_cycle(const ss_opmap_point *pt)
