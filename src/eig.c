@@ -5,8 +5,9 @@
  *   J_T p'' = -kappa_p p' - kappa_i p - u,   J_B q'' = u - W C_f sgn,
  *   u = k (p - q) + beta_v (p' - q'),
  * whose characteristic polynomial is det f(lambda) of eq. (19) divided by
- * J_T J_B.  dgeev gives the roots and the modes; their condition decides
- * whether the slip phase uses the modal form (18) or the matrix exponential.
+ * J_T J_B.  dgeev gives the roots, eq. (20) the modes and, since f(lambda)
+ * is symmetric, V^{-1}; their condition decides whether the slip phase uses
+ * the modal form (18) or the matrix exponential.
  */
 #include <float.h>
 #include <math.h>
@@ -60,67 +61,6 @@ static int cmp_root(double complex a, double complex b)
     return 0;
 }
 
-/* Singular values of a real 4 x 4 matrix M (row-major, overwritten) by
- * one-sided Jacobi (Hestenes): plane rotations J of pairs of columns until
- * all columns of M J are orthogonal to rounding; their norms are then the
- * singular values, small ones to high relative accuracy.  Returns the
- * 2-norm condition number and, if it is finite, the inverse
- *     M^{-1} = J diag(1 / sigma^2) (M J)^T
- * in Minv (backward stable like an LU inverse: errors of order eps cond). */
-static double real_svd_inverse(double M[16], double Minv[16])
-{
-    double J[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
-    for (int sweep = 0; sweep < 30; sweep++) {
-        int rotated = 0;
-        for (int p = 0; p < 3; p++)
-            for (int q = p + 1; q < 4; q++) {
-                double al = 0, be = 0, ga = 0;
-                for (int i = 0; i < 4; i++) {
-                    al += M[4 * i + p] * M[4 * i + p];
-                    be += M[4 * i + q] * M[4 * i + q];
-                    ga += M[4 * i + p] * M[4 * i + q];
-                }
-                if (!(ga * ga > DBL_EPSILON * DBL_EPSILON * al * be))
-                    continue;
-                rotated = 1;
-                double ze = (be - al) / (2 * ga), az = fabs(ze);
-                /* the smaller root of t^2 + 2 ze t - 1 = 0 */
-                double t = (ze >= 0 ? 1 : -1)
-                           / (az < 1e150 ? az + sqrt(1 + az * az) : 2 * az);
-                double c = 1 / sqrt(1 + t * t), sn = c * t;
-                for (int i = 0; i < 4; i++) {
-                    double x = M[4 * i + p], y = M[4 * i + q];
-                    M[4 * i + p] = c * x - sn * y;
-                    M[4 * i + q] = sn * x + c * y;
-                    x = J[4 * i + p];
-                    y = J[4 * i + q];
-                    J[4 * i + p] = c * x - sn * y;
-                    J[4 * i + q] = sn * x + c * y;
-                }
-            }
-        if (!rotated)
-            break;
-    }
-    double s2[4], smax = 0, smin = INFINITY;
-    for (int j = 0; j < 4; j++) {
-        s2[j] = 0;
-        for (int i = 0; i < 4; i++)
-            s2[j] += M[4 * i + j] * M[4 * i + j];
-        smax = fmax(smax, s2[j]);
-        smin = fmin(smin, s2[j]);
-    }
-    if (!(smin > 0))
-        return INFINITY;
-    for (int i = 0; i < 4; i++)
-        for (int k = 0; k < 4; k++) {
-            double acc = 0;
-            for (int j = 0; j < 4; j++)
-                acc += J[4 * i + j] * M[4 * k + j] / s2[j];
-            Minv[4 * i + k] = acc;
-        }
-    return sqrt(smax / smin);
-}
-
 int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
                         ss_error *err)
 {
@@ -133,12 +73,12 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     memset(m, 0, sizeof *m);
     ss_slip_matrix(p, b->A);
 
-    /* dgeev through the Fortran interface: LAPACKE's row-major wrapper
-     * would query the workspace (a second dgeev call) and transpose both
-     * matrices, some 20% more on a 4 x 4.
-     * A goes in column-major; LWORK = 4 N is the documented minimum with
-     * right eigenvectors (for N = 4 the blocked code is never used). */
-    double a[16], wr[4], wi[4], vr[16], vc[16], work[16];
+    /* Eigenvalues by dgeev through the Fortran interface (LAPACKE's
+     * row-major wrapper would query the workspace in a second call and
+     * transpose).  Only the eigenvalues: with them the modes are eq. (20)
+     * in closed form, below, at a third of dgeev's cost with eigenvectors.
+     * LWORK = 3 N is the documented minimum without eigenvectors. */
+    double a[16], wr[4], wi[4], work[16];
     lapack_int n4 = 4, one = 1, lwork = 16, info = 0;
     for (int i = 0; i < 16; i++) {
         if (!isfinite(b->A[i]))
@@ -146,63 +86,32 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
                                 "is not finite");
         a[4 * (i % 4) + i / 4] = b->A[i];
     }
-    LAPACK_dgeev("N", "V", &n4, a, &n4, wr, wi, NULL, &one, vc, &n4, work,
-                 &lwork, &info);
+    LAPACK_dgeev("N", "N", &n4, a, &n4, wr, wi, NULL, &one, NULL, &one,
+                 work, &lwork, &info);
     if (info != 0)
         return ss_error_set(err, SS_ELAPACK, "dgeev failed (info = %d)",
                             (int)info);
-    for (int i = 0; i < 16; i++)
-        vr[i] = vc[4 * (i % 4) + i / 4]; /* back to row-major */
-
-    /* Unpack LAPACK's real storage of conjugate pairs into complex modes. */
-    double complex lam[4], V[16];
-    for (int j = 0; j < 4; j++) {
+    double complex lam[4];
+    for (int j = 0; j < 4; j++)
         lam[j] = wr[j] + I * wi[j];
-        if (wi[j] > 0 && j < 3) {
-            for (int i = 0; i < 4; i++) {
-                V[4 * i + j] = vr[4 * i + j] + I * vr[4 * i + j + 1];
-                V[4 * i + j + 1] = vr[4 * i + j] - I * vr[4 * i + j + 1];
-            }
-            lam[j + 1] = wr[j + 1] + I * wi[j + 1];
-            j++;
-        } else {
-            for (int i = 0; i < 4; i++)
-                V[4 * i + j] = vr[4 * i + j];
-        }
-    }
-    /* Sort modes by (re, im); insertion sort on 4 columns. */
+    /* Sort by (re, im); insertion sort on 4 roots. */
     for (int j = 1; j < 4; j++)
         for (int r = j; r > 0 && cmp_root(lam[r], lam[r - 1]) < 0; r--) {
             double complex t = lam[r];
             lam[r] = lam[r - 1];
             lam[r - 1] = t;
-            for (int i = 0; i < 4; i++) {
-                t = V[4 * i + r];
-                V[4 * i + r] = V[4 * i + r - 1];
-                V[4 * i + r - 1] = t;
-            }
         }
-    /* Unit columns (dgeev already gives them; renormalise after unpacking). */
-    for (int r = 0; r < 4; r++) {
-        double nrm = 0;
-        for (int i = 0; i < 4; i++)
-            nrm += creal(V[4 * i + r] * conj(V[4 * i + r]));
-        nrm = sqrt(nrm);
-        for (int i = 0; i < 4; i++)
-            V[4 * i + r] /= nrm;
-    }
-
     memcpy(b->lam, lam, sizeof lam);
-    memcpy(b->V, V, sizeof V);
+
     /* Kept modes: dgeev returns a conjugate pair with exactly equal real
-     * parts and opposite imaginary parts, and the unpacking above makes
-     * their columns exact conjugates. */
+     * parts and opposite imaginary parts. */
     b->nm = 0;
-    int unpaired = 0;
+    int unpaired = 0, conj_of[4] = {-1, -1, -1, -1};
     for (int r = 0; r < 4; r++) {
-        int pair = 0;
         for (int q = 0; q < 4; q++)
-            pair |= q != r && lam[q] == conj(lam[r]) && cimag(lam[r]) != 0;
+            if (q != r && lam[q] == conj(lam[r]) && cimag(lam[r]) != 0)
+                conj_of[r] = q;
+        int pair = conj_of[r] >= 0;
         unpaired |= !pair && cimag(lam[r]) != 0;
         if (pair && cimag(lam[r]) < 0)
             continue; /* summed with its conjugate */
@@ -214,73 +123,109 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         b->lam2[j] = creal(lam[r] * conj(lam[r]));
     }
 
-    /* 2-norm condition number and inverse of V.  A pair's columns are
-     * [v, conj v] = [sqrt2 Re v, sqrt2 Im v] U with U = [[1, 1], [i, -i]]
-     * / sqrt2 unitary, so V = R U has the singular values of the real matrix
-     * R of those columns (a real root's column as it is), and
-     * V^{-1} = U^H R^{-1}: the rows of v and conj v are
-     * (row_c -+ i row_{c+1}) / sqrt2 of R^{-1}. */
-    double R[16], Rinv[16];
-    int col[4];
-    for (int j = 0, c = 0; j < b->nm; j++) {
-        int r = b->mode[j];
-        double w = b->wt[j] == 2 ? sqrt(2.0) : 1;
-        col[j] = c;
+    /* Modes and V^{-1} in closed form.  f(lambda) = M lambda^2 + C lambda
+     * + K of eq. (19) is symmetric (M = diag(J_T, J_B), C = [[kappa_p +
+     * beta_v, -beta_v], [-beta_v, beta_v]], K = [[kappa_i + k, -k], [-k,
+     * k]]), so a null vector x of f(lambda_r), eq. (20), is both the right
+     * mode v = (x1, lambda x1, x2, lambda x2) of A and, through
+     * w = (x^T (C + lambda M), x^T M) in the same component order, the left
+     * one: w^T A = lambda w^T.  For distinct roots the rows of V^{-1} are
+     * w_r^T / (w_r^T v_r), w^T v = x^T f'(lambda) x = x^T (C + 2 lambda M) x,
+     * which vanishes at a double root (V singular). */
+    double JT = p->J_T, JB = p->J_B, k = p->k, bv = p->beta_v;
+    double c11 = p->kappa_p + bv, k11 = p->kappa_i + k;
+    double complex V[16], Vinv[16];
+    int singular = unpaired;
+    for (int r = 0; r < 4; r++) {
+        double complex l = lam[r];
+        int rc = conj_of[r];
+        if (rc >= 0 && cimag(l) < 0)
+            continue; /* the conjugate of its pair's other member */
+        double complex f11 = (JT * l + c11) * l + k11;
+        double complex f12 = -(bv * l + k);
+        double complex f22 = (JB * l + bv) * l + k;
+        /* the null vector from the row of larger norm (eq. 20); f12 and
+         * f22 cannot both vanish for k > 0 */
+        double complex x1, x2;
+        if (cabs(f11) + cabs(f12) >= cabs(f12) + cabs(f22)) {
+            x1 = -f12;
+            x2 = f11;
+        } else {
+            x1 = f22;
+            x2 = -f12;
+        }
+        double complex v[4] = {x1, l * x1, x2, l * x2};
+        double nv = 0;
         for (int i = 0; i < 4; i++)
-            R[4 * i + c] = w * creal(V[4 * i + r]);
-        c++;
-        if (b->wt[j] == 2) {
-            for (int i = 0; i < 4; i++)
-                R[4 * i + c] = w * cimag(V[4 * i + r]);
-            c++;
+            nv += creal(v[i]) * creal(v[i]) + cimag(v[i]) * cimag(v[i]);
+        nv = sqrt(nv);
+        double complex w[4] = {(c11 + l * JT) * x1 - bv * x2, JT * x1,
+                               -bv * x1 + (bv + l * JB) * x2, JB * x2};
+        double complex n = (c11 + 2 * l * JT) * x1 * x1 - 2 * bv * x1 * x2
+                           + (bv + 2 * l * JB) * x2 * x2;
+        if (!(nv > 0) || !isfinite(nv))
+            return ss_error_set(err, SS_ELAPACK, "no finite eigenvector for "
+                                "the root %.17g%+.17gi", creal(l), cimag(l));
+        singular |= !(cabs(n) > 0);
+        for (int i = 0; i < 4; i++) {
+            V[4 * i + r] = v[i] / nv;
+            Vinv[4 * r + i] = w[i] * (nv / n);
+            if (rc >= 0) {
+                V[4 * i + rc] = conj(V[4 * i + r]);
+                Vinv[4 * rc + i] = conj(Vinv[4 * r + i]);
+            }
         }
     }
-    /* (a complex root without its conjugate cannot come from dgeev; if it
-     * did, the sums over kept modes would be wrong: no modal form) */
-    double R0[16];
-    memcpy(R0, R, sizeof R);
-    double cond = unpaired ? INFINITY : real_svd_inverse(R, Rinv);
-    if (isfinite(cond)) {
-        /* one step of Newton-Schulz, X + X (I - R X), takes the residual
-         * of the inverse down to that of an LU inverse */
-        double E[16], X[16];
-        memcpy(X, Rinv, sizeof X);
+    memcpy(b->V, V, sizeof V);
+    /* Near a double root the roots' rounding leaves w_r^T v_s of order
+     * eps cond^2 for r != s; one Newton-Schulz step X + X (I - V X)
+     * takes the residual of the inverse down to that of an LU inverse. */
+    if (!singular) {
+        /* (in real arithmetic: C's complex product checks for NaN) */
+        double xr[16], xi[16], vr[16], vi[16], er[16], ei[16];
+        for (int i = 0; i < 16; i++) {
+            xr[i] = creal(Vinv[i]);
+            xi[i] = cimag(Vinv[i]);
+            vr[i] = creal(V[i]);
+            vi[i] = cimag(V[i]);
+        }
         for (int i = 0; i < 4; i++)
-            for (int k = 0; k < 4; k++) {
-                double acc = i == k;
-                for (int l = 0; l < 4; l++)
-                    acc -= R0[4 * i + l] * X[4 * l + k];
-                E[4 * i + k] = acc;
+            for (int j = 0; j < 4; j++) {
+                double ar = i == j, ai = 0;
+                for (int l = 0; l < 4; l++) {
+                    int u = 4 * i + l, w = 4 * l + j;
+                    ar -= vr[u] * xr[w] - vi[u] * xi[w];
+                    ai -= vr[u] * xi[w] + vi[u] * xr[w];
+                }
+                er[4 * i + j] = ar;
+                ei[4 * i + j] = ai;
             }
         for (int i = 0; i < 4; i++)
-            for (int k = 0; k < 4; k++) {
-                double acc = 0;
-                for (int l = 0; l < 4; l++)
-                    acc += X[4 * i + l] * E[4 * l + k];
-                Rinv[4 * i + k] = X[4 * i + k] + acc;
+            for (int j = 0; j < 4; j++) {
+                double ar = xr[4 * i + j], ai = xi[4 * i + j];
+                for (int l = 0; l < 4; l++) {
+                    int u = 4 * i + l, w = 4 * l + j;
+                    ar += xr[u] * er[w] - xi[u] * ei[w];
+                    ai += xr[u] * ei[w] + xi[u] * er[w];
+                }
+                Vinv[4 * i + j] = ar + I * ai;
             }
     }
-
+    /* The Frobenius condition number |V|_F |V^{-1}|_F of the unit modes
+     * (|V|_F = 2): an upper bound on cond_2(V), at most 4 times it. */
+    double cond = INFINITY;
+    if (!singular) {
+        double vinv_f2 = 0;
+        for (int i = 0; i < 16; i++)
+            vinv_f2 += creal(Vinv[i]) * creal(Vinv[i])
+                       + cimag(Vinv[i]) * cimag(Vinv[i]);
+        cond = 2 * sqrt(vinv_f2);
+        if (!isfinite(cond))
+            cond = INFINITY;
+    }
     b->modal = cond <= SS_MODAL_CONDITION_MAX;
     if (b->modal)
-        for (int j = 0; j < b->nm; j++) {
-            int r = b->mode[j], c = col[j];
-            if (b->wt[j] == 1) {
-                for (int l = 0; l < 4; l++)
-                    b->Vinv[4 * r + l] = Rinv[4 * c + l];
-                continue;
-            }
-            int rc = -1; /* the conjugate member */
-            for (int q = 0; q < 4; q++)
-                if (q != r && lam[q] == conj(lam[r]))
-                    rc = q;
-            double h = sqrt(0.5);
-            for (int l = 0; l < 4; l++) {
-                double re = h * Rinv[4 * c + l], im = h * Rinv[4 * (c + 1) + l];
-                b->Vinv[4 * r + l] = re - I * im;
-                b->Vinv[4 * rc + l] = re + I * im;
-            }
-        }
+        memcpy(b->Vinv, Vinv, sizeof Vinv);
 
     /* Corrected particular solution, eq. (21) with ERRATA item 2. */
     double wcf = p->W * p->C_f;

@@ -36,6 +36,11 @@ void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
 {
     double g = b->gamma, d2 = b->d2, x = d2 * s * s;
     double C, S, e = 1;
+    if (s == 0) { /* the phase start, where both stick searches begin */
+        *ec = *decay = 1;
+        *es = 0;
+        return;
+    }
     if (fabs(x) < 1e-2) {
         /* C = sum x^n/(2n)!, S = s sum x^n/(2n+1)!; 7 terms reach 1e-17. */
         double tc = 1, ts = 1, c = 1, sn = 1;

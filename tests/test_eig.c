@@ -1,9 +1,10 @@
 /* test_eig.c: slip-phase eigen-structure (19)-(22) against independent
  * computations: the quartic's roots by gsl_poly_complex_solve, the residual
- * f(lambda_r) k0 = 0 of eq. (20), and the particular solution substituted
+ * f(lambda_r) k0 = 0 of eq. (20), the modes against dgeev's eigenvectors,
+ * and the particular solution substituted
  * into (10)-(11).  Also the switch from the modal basis to the matrix
  * exponential near a repeated root, and the modal basis' condition number
- * and inverse (from the real form of V by one-sided Jacobi) against
+ * (Frobenius) and inverse (from the left modes of eq. (20)) against
  * LAPACK's zgesvd and zgetri. */
 #include <complex.h>
 #include <float.h>
@@ -167,10 +168,10 @@ static void modal_switch(void **state)
     assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
     assert_true(m.condition > SS_MODAL_CONDITION_MAX);
     assert_int_equal(m.modal, 0);
-    p.kappa_p = kstar + 1e-4; /* cond ~ 1.8e4: just past the switch */
+    p.kappa_p = kstar + 1e-4; /* cond_F ~ 2.2e4: just past the switch */
     assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
     assert_int_equal(m.modal, 0);
-    p.kappa_p = kstar + 1e-3; /* cond ~ 5.6e3: just before it */
+    p.kappa_p = kstar + 1e-3; /* cond_F ~ 7.1e3: just before it */
     assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
     assert_true(m.condition < SS_MODAL_CONDITION_MAX);
     assert_int_equal(m.modal, 1);
@@ -179,6 +180,54 @@ static void modal_switch(void **state)
     check_roots(&p, 1e-12);
     p.kappa_p = kstar;
     check_roots(&p, 1e-6);
+}
+
+/* The modes of eq. (20) against dgeev's own right eigenvectors of A: each
+ * unit mode is parallel to LAPACK's for the same root, |v^H u| = 1. */
+static void modes_against_dgeev_vectors(void **state)
+{
+    (void)state;
+    const double cases[][4] = {/* J_T, kappa_p, kappa_i, beta_v */
+                               {500, 50, 750, 0}, {500, 750, 50, 0},
+                               {300, 50, 750, 250}, {50, 2000, 5, 1e4},
+                               {1e4, 1, 1e4, 0}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        ss_params p;
+        ss_params_default(&p);
+        p.J_T = cases[c][0];
+        p.kappa_p = cases[c][1];
+        p.kappa_i = cases[c][2];
+        p.beta_v = cases[c][3];
+        slip_basis b;
+        ss_slip_modes m;
+        assert_int_equal(ss__slip_basis_init(&p, &b, &m, NULL), SS_OK);
+        double A[16], wr[4], wi[4], vr[16];
+        ss_slip_matrix(&p, A);
+        assert_int_equal(LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', 4, A, 4, wr,
+                                       wi, NULL, 1, vr, 4), 0);
+        for (int j = 0; j < 4; j++) {
+            /* LAPACK's vector for root j (a pair stored as Re, Im columns) */
+            double complex u[4], l = wr[j] + I * wi[j];
+            int jr = wi[j] < 0 ? j - 1 : j, sg = wi[j] < 0 ? -1 : 1;
+            for (int i = 0; i < 4; i++)
+                u[i] = vr[4 * i + jr]
+                       + (wi[j] != 0 ? sg * I * vr[4 * i + jr + 1] : 0);
+            int r = -1;
+            for (int q = 0; q < 4; q++)
+                if (cabs(b.lam[q] - l) <= 1e-12 * cabs(l))
+                    r = q;
+            assert_true(r >= 0);
+            double complex dot = 0;
+            double nu = 0;
+            for (int i = 0; i < 4; i++) {
+                dot += conj(b.V[4 * i + r]) * u[i];
+                nu += creal(u[i] * conj(u[i]));
+            }
+            double par = cabs(dot) / sqrt(nu);
+            if (fabs(par - 1) > 1e-12)
+                fail_msg("case %zu root %d: |v^H u| = %.17g", c, j, par);
+        }
+    }
 }
 
 static void kappa_i_zero_is_named(void **state)
@@ -193,9 +242,9 @@ static void kappa_i_zero_is_named(void **state)
     assert_non_null(strstr(e.message, "kappa_i"));
 }
 
-/* cond_2(V) and V^{-1} of ss__slip_basis_init against zgesvd and an LU
- * inverse (zgetrf, zgetri) of the same V, from cond ~ 1 to just below
- * the modal switch. */
+/* The condition and V^{-1} of ss__slip_basis_init against zgesvd's cond_2
+ * and an LU inverse (zgetrf, zgetri) of the same V, from cond ~ 1 to just
+ * below the modal switch. */
 static void modal_basis_against_lapack(void **state)
 {
     (void)state;
@@ -224,7 +273,9 @@ static void modal_basis_against_lapack(void **state)
         assert_int_equal(LAPACKE_zgesvd(LAPACK_ROW_MAJOR, 'N', 'N', 4, 4, vs, 4,
                                         sv, u1, 1, vt1, 1, superb), 0);
         double cond = sv[0] / sv[3];
-        assert_true(fabs(m.condition - cond) <= 1e-12 * cond * cond);
+        /* the Frobenius condition bounds cond_2 within a factor 4 */
+        assert_true(m.condition >= cond * (1 - 1e-12));
+        assert_true(m.condition <= 4 * cond * (1 + 1e-12));
         lapack_int ipiv[4];
         memcpy(vi, b.V, sizeof vi);
         assert_int_equal(LAPACKE_zgetrf(LAPACK_ROW_MAJOR, 4, 4, vi, 4, ipiv), 0);
@@ -241,8 +292,18 @@ static void modal_basis_against_lapack(void **state)
                 res_lu = fmax(res_lu, cabs(a_lu - (i == j)));
                 diff = fmax(diff, cabs(b.Vinv[4 * i + j] - vi[4 * i + j]));
             }
-        print_message("    cond %.3g: |V V^-1 - I| %.2e (LU %.2e), "
-                      "|V^-1 - V^-1_LU| %.2e\n", cond, res, res_lu, diff);
+        /* and is |V|_F |V^{-1}|_F of the LU inverse */
+        double fv = 0, fvi = 0;
+        for (int i = 0; i < 16; i++) {
+            fv += creal(b.V[i] * conj(b.V[i]));
+            fvi += creal(vi[i] * conj(vi[i]));
+        }
+        double cond_f = sqrt(fv * fvi);
+        print_message("    cond_2 %.3g, cond_F %.3g (LU %.3g): |V V^-1 - I| "
+                      "%.2e (LU %.2e), |V^-1 - V^-1_LU| %.2e\n", cond,
+                      m.condition, cond_f, res, res_lu, diff);
+        assert_true(fabs(m.condition - cond_f)
+                    <= 16 * DBL_EPSILON * cond * cond * cond_f);
         assert_true(res <= 4 * DBL_EPSILON * cond);
         assert_true(diff <= 16 * DBL_EPSILON * cond * cond);
     }
@@ -255,6 +316,7 @@ int main(void)
         cmocka_unit_test(particular_solution),
         cmocka_unit_test(modal_switch),
         cmocka_unit_test(modal_basis_against_lapack),
+        cmocka_unit_test(modes_against_dgeev_vectors),
         cmocka_unit_test(kappa_i_zero_is_named),
     };
     return cmocka_run_group_tests_name("eig", tests, NULL, NULL);

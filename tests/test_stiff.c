@@ -762,8 +762,8 @@ static void long_horizon(void **state)
 /* Near-repeated slip eigenvalues: with kappa_p = 61.4944 the two slow real
  * roots of det f = 0 (eq. 19) merge into a complex pair at kappa_i =
  * KI_DOUBLE (located by bisection on the number of complex roots).  At a
- * relative distance 1e-4 the modal basis has condition ~3e3 (modal form),
- * at 1e-8 ~3e5 (matrix exponential); both sides of the merger. */
+ * relative distance 1e-4 the modal basis has condition ~4.4e3 (modal
+ * form), at 1e-8 ~4.4e5 (matrix exponential); both sides of the merger. */
 #define KI_DOUBLE 1.0000611604237122
 
 static void near_repeated_eigenvalues(void **state)

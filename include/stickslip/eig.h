@@ -12,9 +12,10 @@
  * ss_slip_modes reports d for sgn(theta_dot) = +1; SLP- uses -d.
  *
  * The modal basis is ill-conditioned near repeated roots.  `condition` is
- * the 2-norm condition number of the matrix of unit eigenvectors of A; above
- * SS_MODAL_CONDITION_MAX the slip phase switches to the matrix exponential
- * (scaling and squaring), and `modal` is 0.
+ * the Frobenius-norm condition number |V|_F |V^{-1}|_F of the matrix V of
+ * unit eigenvectors of A (an upper bound on its 2-norm condition number, at
+ * most 4 times it); above SS_MODAL_CONDITION_MAX the slip phase switches to
+ * the matrix exponential (scaling and squaring), and `modal` is 0.
  */
 #ifndef STICKSLIP_EIG_H
 #define STICKSLIP_EIG_H
@@ -32,12 +33,13 @@ typedef struct ss_slip_modes {
     double k0_re[4][2], k0_im[4][2];     /* k0(lambda_r), unit 2-norm, eq. (20) */
     double d[2];                         /* eq. (21) corrected, SLP+ */
     double e[2];                         /* eq. (22) */
-    double condition;                    /* cond_2 of the eigenvector matrix */
+    double condition;                    /* cond_F of the eigenvector matrix */
     int modal;                           /* 1: modal form used; 0: expm */
 } ss_slip_modes;
 
-/* Eigen-structure by LAPACK dgeev on the 4x4 first-order matrix.  Roots are
- * sorted by real part, then imaginary part.  Fails with SS_EDOMAIN when
+/* Eigenvalues by LAPACK dgeev on the 4x4 first-order matrix, modes by
+ * eq. (20) and V^{-1} by the left modes of the symmetric f(lambda) (eig.c).
+ * Roots are sorted by real part, then imaginary part.  Fails with SS_EDOMAIN when
  * kappa_i = 0 (no constant particular solution). */
 int ss_slip_modes_compute(const ss_params *p, ss_slip_modes *m, ss_error *err);
 
