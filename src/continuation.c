@@ -1,5 +1,6 @@
 /* continuation.c: pseudo-arclength continuation of cycles with special
  * point detection (see stickslip/continuation.h). */
+#include <gsl/gsl_cblas.h>
 #include <complex.h>
 #include <float.h>
 #include <math.h>
@@ -89,12 +90,10 @@ int ss__bordered_solve(int m, const double *J, const double *b,
                ? SS_OK : SS_EDOMAIN;
 }
 
+/* (BLAS: GSL's CBLAS) */
 static double dot(int m, const double *a, const double *b)
 {
-    double s = 0;
-    for (int i = 0; i < m; i++)
-        s += a[i] * b[i];
-    return s;
+    return cblas_ddot(m, a, 1, b, 1);
 }
 
 int ss__null_tangent(int m, const double *J, const double *Tprev, double *T)

@@ -3,6 +3,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <gsl/gsl_cblas.h>
 #include <gsl/gsl_errno.h>
 #include <lapacke.h>
 #include "stickslip/curve2.h"
@@ -226,12 +227,10 @@ static int jacobian(const problem *pr, const double *Z, const double *H0,
     return SS_OK;
 }
 
+/* (BLAS: GSL's CBLAS) */
 static double dot(int m, const double *a, const double *b)
 {
-    double s = 0;
-    for (int i = 0; i < m; i++)
-        s += a[i] * b[i];
-    return s;
+    return cblas_ddot(m, a, 1, b, 1);
 }
 
 static double maxabs(int m, const double *a)
