@@ -1,12 +1,12 @@
 /* continuation.c: pseudo-arclength continuation of cycles with special
  * point detection (see stickslip/continuation.h). */
-#include <gsl/gsl_cblas.h>
 #include <complex.h>
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <gsl/gsl_cblas.h>
 #include <lapacke.h>
 #include "stickslip/continuation.h"
 #include "cycle_impl.h"
