@@ -1,7 +1,8 @@
 /* test_events.c: event location on hostile cases: exact grazing (double
  * roots) in slip and in stick, built by integrating a tangency state
  * backwards with GSL's matrix exponential; near-grazing on both sides of
- * zero; event cascades; a long horizon against the rk8pd reference. */
+ * zero; event cascades; a long horizon against the rk8pd reference; a
+ * narrow dip that a sampler stepping past the proven radius would skip. */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -11,6 +12,7 @@
 #include <cmocka.h>
 #include <gsl/gsl_linalg.h>
 #include "stickslip/stickslip.h"
+#include "piecewise_impl.h"
 #include "support/ref_discontinuous.h"
 
 /* z(s) = expm(M s) z0 for an n x n row-major M (n <= 5). */
@@ -187,6 +189,45 @@ static void cascade_is_named(void **state)
     ss_piecewise_free(pw);
 }
 
+/* g'' = -1 up to T1, then +1 (|g''| <= m2 = 1 everywhere): from g(0) = 1e-3,
+ * g'(0) = 1 the safe step is hL = 1 + sqrt(1.002); g dips just below zero on
+ * about [2.25, 2.63] and is positive again, rising for good, well before
+ * 1.4 hL.  Only a starting slope > 0 allows a dip this short: with g' = 0
+ * a dip cannot start and end within sqrt 2 hL. */
+#define DIP_T1 1.72
+static void dip_event(const void *ctx, double s, event_value *v)
+{
+    (void)ctx;
+    double g1 = 1e-3 + DIP_T1 - DIP_T1 * DIP_T1 / 2, d1 = 1 - DIP_T1;
+    if (s < DIP_T1) {
+        v->g = 1e-3 + s - s * s / 2;
+        v->dg = 1 - s;
+        v->d2g = -1;
+    } else {
+        double h = s - DIP_T1;
+        v->g = g1 + d1 * h + h * h / 2;
+        v->dg = d1 + h;
+        v->d2g = 1;
+    }
+    v->m2 = 1;
+    v->scale = 1;
+}
+
+static void narrow_dip(void **state)
+{
+    (void)state;
+    double g1 = 1e-3 + DIP_T1 - DIP_T1 * DIP_T1 / 2, d1 = 1 - DIP_T1;
+    double root = DIP_T1 + (-d1 - sqrt(d1 * d1 - 2 * g1)); /* first root */
+    locate_result r;
+    ss_piecewise_stats st = {0};
+    ss_error e = {0, ""};
+    assert_int_equal(ss__locate_first_root(dip_event, NULL, 1, 100, 0, 1e-12,
+                                           &r, &st, &e), SS_OK);
+    assert_true(r.found);
+    if (fabs(r.s - root) > 1e-10)
+        fail_msg("root %.17g, expected %.17g", r.s, root);
+}
+
 /* A long horizon: 2000 s of slip-stick (about 280 cycles) against the
  * reference; the closed form neither drifts nor overflows. */
 static void long_horizon(void **state)
@@ -229,6 +270,7 @@ int main(void)
         cmocka_unit_test(stick_grazing),
         cmocka_unit_test(cascade_is_named),
         cmocka_unit_test(long_horizon),
+        cmocka_unit_test(narrow_dip),
     };
     return cmocka_run_group_tests_name("events", tests, NULL, NULL);
 }
