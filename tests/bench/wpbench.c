@@ -50,7 +50,10 @@
  * (no samples); the errors on the grid from one more run with samples,
  * whose trajectory is the same (every method samples by re-integration or
  * interpolation, never by stopping at the grid).  --quick changes only
- * the repetitions: errors and work counters are the same.
+ * the repetitions: errors and work counters are the same.  The headline
+ * ratios and the closed form's set-up are timed once more with the two
+ * runs and the set-up in turn, round after round (time_interleaved), so
+ * that a drift of the machine's speed cannot enter their ratio.
  *
  * Output in DIR (default .): wp-SCENARIO.tsv (one row per method and
  * tolerance), best-SCENARIO.tsv (per accuracy and method, the fastest run
@@ -384,6 +387,7 @@ typedef struct timing {
 } timing;
 
 static double g_budget = TIME_BUDGET;
+static int g_runs_min = RUNS_MIN;
 
 static timing time_method(const scenario *sc, const method *m, double tol,
                           int runs_min, traj *tr)
@@ -407,6 +411,54 @@ static timing time_method(const scenario *sc, const method *m, double tol,
     tm.t_median = tm.runs % 2 ? dt[tm.runs / 2]
                               : 0.5 * (dt[tm.runs / 2 - 1] + dt[tm.runs / 2]);
     return tm;
+}
+
+/* The headline's two runs and the closed form's set-up, timed in turn
+ * round after round: the speed of a shared machine drifts by tens of per
+ * cent over seconds (seen here), and timing one side after the other
+ * would let the drift into their ratio.  At least 2 runs_min rounds, more
+ * until 2 g_budget has been spent (at most RUNS_MAX). */
+typedef struct interleaved {
+    timing closed, peer, setup;
+} interleaved;
+
+static timing order_stats(double *dt, int n)
+{
+    timing tm = {n, NAN, NAN};
+    if (n == 0)
+        return tm;
+    qsort(dt, (size_t)n, sizeof dt[0], cmp_double);
+    tm.t_min = dt[0];
+    tm.t_median = n % 2 ? dt[n / 2] : 0.5 * (dt[n / 2 - 1] + dt[n / 2]);
+    return tm;
+}
+
+static double time_setup_once(const scenario *sc);
+
+static interleaved time_interleaved(const scenario *sc, double tol_closed,
+                                    const method *peer, double tol_peer,
+                                    traj *tr)
+{
+    static double dc[RUNS_MAX], dp[RUNS_MAX], ds[RUNS_MAX];
+    int n = 0;
+    double total = 0;
+    run_once(sc, &METHODS[0], tol_closed, 0, tr); /* warm-up, both */
+    run_once(sc, peer, tol_peer, 0, tr);
+    while (n < RUNS_MAX && (n < 2 * g_runs_min || total < 2 * g_budget)) {
+        double t0 = now();
+        run_once(sc, &METHODS[0], tol_closed, 0, tr);
+        double t1 = now();
+        run_once(sc, peer, tol_peer, 0, tr);
+        double t2 = now();
+        ds[n] = time_setup_once(sc);
+        dc[n] = t1 - t0;
+        dp[n] = t2 - t1;
+        total += t2 - t0;
+        n++;
+    }
+    interleaved r = {order_stats(dc, n), order_stats(dp, n),
+                     order_stats(ds, n)};
+    return r;
 }
 
 /* ---- errors ------------------------------------------------------------- */
@@ -466,7 +518,6 @@ typedef struct best {
 } best;
 
 static int g_quick = 0;
-static int g_runs_min = RUNS_MIN;
 static const char *g_out = ".";
 
 static FILE *open_out(const char *name)
@@ -559,6 +610,14 @@ static double time_state_eval(const scenario *sc)
 /* Set-up of the closed form (ss_piecewise_alloc: eigen-structure by
  * LAPACK dgeev, modal basis, bounds; and ss_piecewise_free): minimum over
  * repetitions after a warm-up. */
+static double time_setup_once(const scenario *sc)
+{
+    double a = now();
+    ss_piecewise *pw = ss_piecewise_alloc(&sc->p, SS_RULE_PAPER, NULL);
+    ss_piecewise_free(pw);
+    return now() - a;
+}
+
 static double time_setup(const scenario *sc)
 {
     double best_t = INFINITY;
@@ -782,16 +841,46 @@ static void run_scenario(const scenario *sc, FILE *fsum)
     S.headline = S.ratio[ih];
     S.headline_disc = S.ratio_disc[ih];
     S.headline_smooth = S.ratio_smooth[ih];
-
-    /* Cost per event of the closed form against K evaluations of it. */
     S.t_closed = bc[ih].t_min;
     S.t_closed_median = bc[ih].t_median;
+    S.t_setup = NAN;
+
+    /* The headline pairs re-timed in turn (time_interleaved): the closed
+     * form against the fastest method, and against the fastest of the
+     * discontinuous model if that is another one. */
+    const method *peers[2] = {S.fastest, S.fastest_disc};
+    for (int k = 0; k < 2 && bc[ih].found; k++) {
+        if (!peers[k] || (k == 1 && peers[1] == peers[0]))
+            continue;
+        best bp = best_at(rows, nrows, peers[k], HEADLINE_ACC);
+        interleaved iv = time_interleaved(sc, bc[ih].tol, peers[k], bp.tol,
+                                          tr);
+        double ratio = iv.peer.t_min / iv.closed.t_min;
+        printf("   in turn, %d rounds: closed form %.4f ms (set-up %.2f us), "
+               "%s %.4f ms: ratio %.1f (one after the other: %.1f)\n",
+               iv.closed.runs, iv.closed.t_min * 1e3, iv.setup.t_min * 1e6,
+               peers[k]->name, iv.peer.t_min * 1e3, ratio,
+               bp.t_min / bc[ih].t_min);
+        if (k == 0) {
+            S.headline = ratio;
+            S.t_closed = iv.closed.t_min;
+            S.t_closed_median = iv.closed.t_median;
+            S.t_setup = iv.setup.t_min;
+        }
+        if (peers[k] == S.fastest_disc)
+            S.headline_disc = ratio;
+        if (peers[k] == S.fastest_smooth)
+            S.headline_smooth = ratio;
+    }
+
+    /* Cost per event of the closed form against K evaluations of it. */
     run_once(sc, &METHODS[0], bc[ih].found ? bc[ih].tol : 1e-16, 0, tr);
     S.nev_closed = tr->nev;
     S.k_locator = tr->nev ? (double)tr->w.gevals / (double)tr->nev : NAN;
     S.t_state = time_state_eval(sc);
     S.per_event = tr->nev ? S.t_closed / (double)tr->nev : NAN;
-    S.t_setup = time_setup(sc);
+    if (isnan(S.t_setup))
+        S.t_setup = time_setup(sc);
     S.per_event_run = tr->nev ? (S.t_closed - S.t_setup) / (double)tr->nev
                               : NAN;
     S.per_event_floor = S.k_locator * S.t_state;
