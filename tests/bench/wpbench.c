@@ -53,7 +53,9 @@
  * the repetitions: errors and work counters are the same.  The headline
  * ratios and the closed form's set-up are timed once more with the two
  * runs and the set-up in turn, round after round (time_interleaved), so
- * that a drift of the machine's speed cannot enter their ratio.
+ * that a drift of the machine's speed cannot enter their ratio, each at
+ * the loosest tolerance that still reaches the headline accuracy (four
+ * bisections below the decade sweep's, refine_tol).
  *
  * Output in DIR (default .): wp-SCENARIO.tsv (one row per method and
  * tolerance), best-SCENARIO.tsv (per accuracy and method, the fastest run
@@ -683,6 +685,20 @@ static best best_at(const row *rows, size_t nrows, const method *m,
     return b;
 }
 
+/* The loosest swept tolerance of m that reaches accuracy acc. */
+static double loosest_at(const row *rows, size_t nrows, const method *m,
+                         double acc)
+{
+    double tol = NAN;
+    for (size_t i = 0; i < nrows; i++) {
+        const row *r = &rows[i];
+        if (r->m == m && r->status == SS_OK && r->e.ev_ok && r->e.ev <= acc
+            && !(r->tol <= tol))
+            tol = r->tol;
+    }
+    return tol;
+}
+
 typedef struct scen_summary {
     double headline, headline_disc, headline_smooth;
     const method *fastest, *fastest_disc, *fastest_smooth;
@@ -692,9 +708,32 @@ typedef struct scen_summary {
     double floor_sm_ev, floor_sm_final, floor_sm_grid;
     double t_state, k_locator, per_event, per_event_floor, per_event_fixed;
     double t_setup, per_event_run;
+    double tol_closed, tol_peer; /* the headline pair's tolerances */
     double ratio[NACC], ratio_disc[NACC], ratio_smooth[NACC];
     size_t nev_smooth;
 } scen_summary;
+
+/* The loosest tolerance at which method m still reaches the headline
+ * accuracy, between tol_pass (reaches it) and 10 tol_pass (the decade
+ * sweep's next, which may not): four geometric bisections, so that the
+ * headline does not hand either side the margin of a whole decade. */
+static double refine_tol(const scenario *sc, const method *m, double tol_pass,
+                         const traj *ref, traj *tr)
+{
+    double lo = tol_pass, hi = 10 * tol_pass;
+    for (int it = 0; it < 4; it++) {
+        double mid = sqrt(lo * hi);
+        if (m->kind == K_CLOSED && mid > 1e-2)
+            break;
+        run_once(sc, m, mid, 0, tr);
+        errors e = compare(tr, ref);
+        if (tr->status == SS_OK && e.ev_ok && e.ev <= HEADLINE_ACC)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return lo;
+}
 
 static void run_scenario(const scenario *sc, FILE *fsum)
 {
@@ -844,6 +883,7 @@ static void run_scenario(const scenario *sc, FILE *fsum)
     S.t_closed = bc[ih].t_min;
     S.t_closed_median = bc[ih].t_median;
     S.t_setup = NAN;
+    S.tol_closed = S.tol_peer = NAN;
 
     /* The headline pairs re-timed in turn (time_interleaved): the closed
      * form against the fastest method, and against the fastest of the
@@ -853,15 +893,25 @@ static void run_scenario(const scenario *sc, FILE *fsum)
         if (!peers[k] || (k == 1 && peers[1] == peers[0]))
             continue;
         best bp = best_at(rows, nrows, peers[k], HEADLINE_ACC);
-        interleaved iv = time_interleaved(sc, bc[ih].tol, peers[k], bp.tol,
-                                          tr);
+        const traj *ref = peers[k]->model == DISC ? ref_d : ref_s;
+        double tc = refine_tol(sc, &METHODS[0],
+                               loosest_at(rows, nrows, &METHODS[0],
+                                          HEADLINE_ACC), ref_d, tr);
+        double tp = refine_tol(sc, peers[k],
+                               loosest_at(rows, nrows, peers[k],
+                                          HEADLINE_ACC), ref, tr);
+        interleaved iv = time_interleaved(sc, tc, peers[k], tp, tr);
         double ratio = iv.peer.t_min / iv.closed.t_min;
-        printf("   in turn, %d rounds: closed form %.4f ms (set-up %.2f us), "
-               "%s %.4f ms: ratio %.1f (one after the other: %.1f)\n",
-               iv.closed.runs, iv.closed.t_min * 1e3, iv.setup.t_min * 1e6,
-               peers[k]->name, iv.peer.t_min * 1e3, ratio,
-               bp.t_min / bc[ih].t_min);
+        printf("   in turn, %d rounds at the loosest tolerances reaching "
+               "%.0e (closed form %.3g, %s %.3g): closed form %.4f ms "
+               "(set-up %.2f us), %s %.4f ms: ratio %.1f (decade sweep, one "
+               "after the other: %.1f)\n", iv.closed.runs, HEADLINE_ACC, tc,
+               peers[k]->name, tp, iv.closed.t_min * 1e3,
+               iv.setup.t_min * 1e6, peers[k]->name, iv.peer.t_min * 1e3,
+               ratio, bp.t_min / bc[ih].t_min);
         if (k == 0) {
+            S.tol_closed = tc;
+            S.tol_peer = tp;
             S.headline = ratio;
             S.t_closed = iv.closed.t_min;
             S.t_closed_median = iv.closed.t_median;
@@ -922,6 +972,8 @@ static void run_scenario(const scenario *sc, FILE *fsum)
     KV("t_closed", S.t_closed);
     KV("t_closed_median", S.t_closed_median);
     KV("closed_tol", bc[ih].tol);
+    KV("headline_tol_closed", S.tol_closed);
+    KV("headline_tol_peer", S.tol_peer);
     for (size_t a = 0; a < NACC; a++) {
         char key[64];
         snprintf(key, sizeof key, "ratio_%.0e", ACCURACY[a]);
