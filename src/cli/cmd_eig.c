@@ -6,8 +6,9 @@ static const char help[] =
     "usage: stickslip eig [-s NAME=VALUE]... [--params FILE] [--json]\n\n"
     "Roots lambda_r of det f(lambda) = 0 (eq. 19), the vectors k0(lambda_r)\n"
     "(eq. 20, unit norm, larger component real), d (eq. 21 with its sign\n"
-    "corrected, for slip+; slip- uses -d), e (eq. 22) and the 2-norm\n"
-    "condition number of the modal basis.  Table: one row per root, with\n"
+    "corrected, for slip+; slip- uses -d), e (eq. 22) and the condition\n"
+    "number |V|_F |V^-1|_F of the unit modes (above 1e4 the slip phase uses\n"
+    "the matrix exponential).  Table: one row per root, with\n"
     "d, e and the condition repeated.\n\nOptions:\n";
 
 static void write_tsv(FILE *f, const ss_slip_modes *m)
