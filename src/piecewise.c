@@ -558,6 +558,38 @@ static int slip_never_ends(const ss_piecewise *pw, double s)
     return pw->slip.n_g * slip_energy_norm(&pw->p, z) < pw->p.Omega_0;
 }
 
+/* A time after which slip+ provably never ends, from the modes: theta_dot
+ * = Omega_0 + z_4 with |z_4(s)| <= sum_j |vc_4j| e^{sigma_j s} (eq. (18)),
+ * which decays mode by mode and is below Omega_0 from s_never on (all
+ * sigma_j < 0; the slowest rate bounds them all).  The margin covers the
+ * rounding of the modal coefficients (eps cond(V), cond <= 1e4 here) a
+ * thousand times over.  INFINITY when no such time is proven. */
+static double slip_never_after(const ss_piecewise *pw)
+{
+    const slip_basis *b = &pw->slip;
+    if (pw->kind != SS_SLIP_POS || !b->modal)
+        return INFINITY;
+    double sum = 0, sig = -INFINITY, zn = 0;
+    for (int j = 0; j < b->nm; j++) {
+        sum += pw->wabs[j];
+        sig = fmax(sig, b->sig[j]);
+    }
+    for (int i = 0; i < 4; i++)
+        zn = fmax(zn, fabs(pw->z0[i]));
+    double target = pw->p.Omega_0
+                    - 1e3 * DBL_EPSILON * fmax(1, pw->modes.condition)
+                          * (sum + zn);
+    if (!(sig < 0) || !(target > 0) || !isfinite(sum))
+        return INFINITY;
+    double s = sum <= target ? 0 : log(sum / target) / -sig;
+    /* the bound itself at s, mode by mode (exp rounds: a 1e-12 step on) */
+    s *= 1 + 1e-12;
+    double bound = 0;
+    for (int j = 0; j < b->nm; j++)
+        bound += pw->wabs[j] * exp(b->sig[j] * s);
+    return isfinite(s) && bound < target ? s : INFINITY;
+}
+
 int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
                             ss_error *err)
 {
@@ -570,11 +602,15 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
     if (pw->kind != SS_STICK) {
         if (slip_never_ends(pw, 0))
             return SS_NEVER;
-        st = ss__locate_first_root(slip_event, pw, pw->kind, s_max, pw->t0,
+        /* the search need not go past the time the modes prove enough */
+        double s_never = slip_never_after(pw);
+        st = ss__locate_first_root(slip_event, pw, pw->kind,
+                                   s_never < s_max ? s_never : s_max, pw->t0,
                                    pw->rtol, &r, &pw->stats, err);
         /* no root up to s_max: a proof at the last point the search
          * reached (finite even for an infinite horizon) that none follows */
-        if (st == SS_HORIZON && slip_never_ends(pw, r.s))
+        if (st == SS_HORIZON
+            && (s_never < s_max || slip_never_ends(pw, r.s)))
             return SS_NEVER;
     } else {
         locate_result rn;

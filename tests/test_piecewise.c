@@ -3,6 +3,7 @@
  * GSL's rk8pd at 1e-12 with event bisection (tests/support/ref_*).  Same
  * event sequence, event times within 1e-8 relative, states within 1e-8
  * (relative to max(1, |x|)). */
+#include <complex.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -203,6 +204,72 @@ static void real_and_complex_modes(void **state)
     against_reference(&p, SS_RULE_PAPER, x2, 40, 0);
 }
 
+/* Near the edge between slip-stick and convergence (kappa_i = 50: edge
+ * between kappa_p = 89 and 89.5, from rest), the last slip's theta_dot
+ * swings close to 0 before it settles: the proofs that slip+ never ends
+ * (energy, and mode by mode, piecewise.c) must not fire while a swing can
+ * still reach 0.  Long horizon, against the rk8pd reference. */
+static void never_ends_near_the_edge(void **state)
+{
+    (void)state;
+    static const double kp[] = {89, 89.25, 89.4, 89.5, 89.75, 90, 95};
+    for (size_t i = 0; i < sizeof kp / sizeof kp[0]; i++) {
+        ss_params p;
+        ss_params_default(&p);
+        p.kappa_p = kp[i];
+        p.kappa_i = 50;
+        against_reference(&p, SS_RULE_PAPER, rest, 300, 1);
+    }
+}
+
+/* Two weakly damped slip modes of incommensurate frequency (kappa_p =
+ * 0.5, kappa_i = 50: sigma ~ -2.5e-4 /s, omega 1.18 and 0.23 rad/s) set
+ * off with equal theta_dot amplitudes eps, the slow one 0.8 rad out of
+ * phase: their beat brings theta_dot to 0 only where the two swings line
+ * up well enough, which for eps just above Omega_0 / 2 happens first after
+ * 33 to 87 s (eps = 0.512 Omega_0: at 86.7 s, some 10 s before the modes'
+ * envelopes fall below Omega_0 for good).  The modal proof that slip+
+ * never ends bounds the modes by those envelopes and must wait for every
+ * such alignment; one that fired a third as early would miss these. */
+static void never_ends_after_a_beat(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_p = 0.5;
+    p.kappa_i = 50;
+    ss_slip_modes m;
+    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+    assert_true(m.modal);
+    static const double frac[] = {0.5, 0.506, 0.51, 0.512, 0.514, 0.52};
+    for (size_t i = 0; i < sizeof frac / sizeof frac[0]; i++) {
+        double eps = frac[i] * p.Omega_0, x0[4];
+        /* rotating-frame state d* + sum over the two pairs (members with
+         * lambda_im > 0, sorted slow last) of Re(c mode), |c lambda
+         * k0_theta| = eps */
+        double y[4] = {m.d[0], 0, m.d[1], 0};
+        for (int r = 0; r < 4; r++) {
+            if (!(m.lambda_im[r] > 0))
+                continue;
+            double complex l = m.lambda_re[r] + I * m.lambda_im[r];
+            double complex ka = m.k0_re[r][0] + I * m.k0_im[r][0];
+            double complex kt = m.k0_re[r][1] + I * m.k0_im[r][1];
+            double complex c = eps / cabs(l * kt)
+                               * (cimag(l) < 0.5 ? cexp(0.8 * I) : 1);
+            y[0] += creal(c * ka);
+            y[1] += creal(c * l * ka);
+            y[2] += creal(c * kt);
+            y[3] += creal(c * l * kt);
+        }
+        x0[0] = y[0];
+        x0[1] = p.Omega_0 + y[1];
+        x0[2] = y[2];
+        x0[3] = p.Omega_0 + y[3];
+        assert_true(x0[3] > 0);
+        against_reference(&p, SS_RULE_PAPER, x0, 400, 0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -212,6 +279,8 @@ int main(void)
         cmocka_unit_test(nonzero_initial_state),
         cmocka_unit_test(near_repeated_roots),
         cmocka_unit_test(real_and_complex_modes),
+        cmocka_unit_test(never_ends_near_the_edge),
+        cmocka_unit_test(never_ends_after_a_beat),
     };
     return cmocka_run_group_tests_name("piecewise vs rk8pd", tests, NULL, NULL);
 }
