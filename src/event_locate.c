@@ -187,7 +187,16 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
                           locate_result *res, ss_piecewise_stats *stats,
                           ss_error *err)
 {
-    double s = 0;
+    return ss__locate_first_root_from(f, ctx, sigma, 0, s_max, t0, rtol, res,
+                                      stats, err);
+}
+
+int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
+                               double s_start, double s_max, double t0,
+                               double rtol, locate_result *res,
+                               ss_piecewise_stats *stats, ss_error *err)
+{
+    double s = s_start;
     res->found = res->grazing = 0;
     res->s = s_max;
     for (int it = 0; it < MAX_SAFE_STEPS; it++) {

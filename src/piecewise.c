@@ -40,6 +40,7 @@ struct ss_piecewise {
     double sa[3], sb[3];
     double m2_stick;         /* stick: bound on |u''| for the whole phase */
     double amp2;             /* stick, under-damped: |u''| <= amp2 e^{-gamma s} */
+    double amp0;             /* stick: |u - U0 - U1 s| <= amp0 for all s >= 0 */
 
     /* event found by find_event, waiting for apply */
     int pending;
@@ -345,6 +346,18 @@ static void stick_start(ss_piecewise *pw)
                : fabs(a2) < 1e150 && fabs(b2) < 1e150
                    ? sqrt(a2 * a2 + b2 * b2) /* (hypot is slow) */
                    : hypot(a2, b2);
+    /* u itself: u - U0 - U1 s = l w(s), bounded by the energy of w0 and,
+     * under-damped, by the amplitude of e^{-gamma s} (a cos + b sin / wd) */
+    double ew = sqrt((p->kappa_i + p->k) * pw->w0[0] * pw->w0[0]
+                     + p->J_T * pw->w0[1] * pw->w0[1]);
+    pw->amp0 = b->n_u0 * ew;
+    if (b->d2 < 0 && b->delta > 0) {
+        double a0 = pw->sa[0], b0 = pw->sb[0] / b->delta;
+        double env = fabs(a0) < 1e150 && fabs(b0) < 1e150
+                         ? sqrt(a0 * a0 + b0 * b0) : hypot(a0, b0);
+        if (env < pw->amp0)
+            pw->amp0 = env;
+    }
 }
 
 /* u(s) and its first two derivatives in stick, bounds for u'' (in v: the
@@ -613,19 +626,45 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
             && (s_never < s_max || slip_never_ends(pw, r.s)))
             return SS_NEVER;
     } else {
-        locate_result rn;
-        st = ss__locate_first_root(stick_event_pos, pw, 1, s_max, pw->t0,
-                                   pw->rtol, &r, &pw->stats, err);
+        /* u = U0 + U1 s + l w(s) with |l w| <= amp0 (stick_start) and
+         * U1 = k Omega_0 kappa_i / (kappa_i + k) >= 0: u cannot reach
+         * +W S_f before s_pos, where U0 + U1 s + amp0 does, nor ever reach
+         * -W S_f while U0 - amp0 stays above it.  The searches need not
+         * step through what that proves (a margin covers rounding). */
+        double ws = pw->p.W * pw->p.S_f;
+        double a = pw->amp0
+                   + 1e3 * DBL_EPSILON * (ws + fabs(pw->U0) + pw->amp0);
+        double room = ws - pw->U0 - a, s_pos = 0;
+        int pos_never = 0;
+        if (room > 0 && isfinite(a)) {
+            if (pw->U1 > 0)
+                s_pos = room / pw->U1;
+            else
+                pos_never = 1;
+        }
+        int neg_never = pw->U1 >= 0 && ws + pw->U0 - a > 0 && isfinite(a);
+        r.s = s_max;
+        r.found = r.grazing = 0;
+        if (pos_never || s_pos >= s_max)
+            st = SS_HORIZON;
+        else
+            st = ss__locate_first_root_from(stick_event_pos, pw, 1, s_pos,
+                                            s_max, pw->t0, pw->rtol, &r,
+                                            &pw->stats, err);
         if (st < 0)
             return st;
-        double s2 = st == SS_OK ? r.s : s_max;
-        int st2 = ss__locate_first_root(stick_event_neg, pw, 1, s2, pw->t0,
-                                        pw->rtol, &rn, &pw->stats, err);
-        if (st2 < 0)
-            return st2;
-        if (st2 == SS_OK && (st != SS_OK || rn.s < r.s)) {
-            r = rn;
-            st = SS_OK;
+        if (!neg_never) {
+            locate_result rn;
+            double s2 = st == SS_OK ? r.s : s_max;
+            int st2 = ss__locate_first_root(stick_event_neg, pw, 1, s2,
+                                            pw->t0, pw->rtol, &rn,
+                                            &pw->stats, err);
+            if (st2 < 0)
+                return st2;
+            if (st2 == SS_OK && (st != SS_OK || rn.s < r.s)) {
+                r = rn;
+                st = SS_OK;
+            }
         }
     }
     if (st != SS_OK)

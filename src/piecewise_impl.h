@@ -41,7 +41,7 @@ typedef struct slip_basis {
 typedef struct stick_basis {
     double omega2, gamma;     /* (kappa_i + k)/J_T, (kappa_p + beta_v)/(2 J_T) */
     double d2, delta;         /* gamma^2 - omega2, sqrt |d2| */
-    double n_u2;              /* dual energy norm of w -> u'' */
+    double n_u0, n_u2;        /* dual energy norms of w -> u, w -> u'' */
 } stick_basis;
 
 /* Locator interface: g, g' and g'' at s, m2 >= sup |g''| on [s, inf), and
@@ -63,6 +63,12 @@ int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
                           double s_max, double t0, double rtol,
                           locate_result *res, ss_piecewise_stats *stats,
                           ss_error *err);
+/* The same from s_start > 0, for a caller that has proven [0, s_start)
+ * free of roots, G > 0 there. */
+int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
+                               double s_start, double s_max, double t0,
+                               double rtol, locate_result *res,
+                               ss_piecewise_stats *stats, ss_error *err);
 
 /* Eigen-structure and bases (eig.c, stick_phase.c). */
 int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
