@@ -594,13 +594,10 @@ static double slip_never_after(const ss_piecewise *pw)
                           * (sum + zn);
     if (!(sig < 0) || !(target > 0) || !isfinite(sum))
         return INFINITY;
-    double s = sum <= target ? 0 : log(sum / target) / -sig;
-    /* the bound itself at s, mode by mode (exp rounds: a 1e-12 step on) */
-    s *= 1 + 1e-12;
-    double bound = 0;
-    for (int j = 0; j < b->nm; j++)
-        bound += pw->wabs[j] * exp(b->sig[j] * s);
-    return isfinite(s) && bound < target ? s : INFINITY;
+    /* sum e^{sig s} = target there; log's rounding is covered by a 1e-12
+     * step on (each mode decays at least as fast as sig) */
+    double s = sum <= target ? 0 : log(sum / target) / -sig * (1 + 1e-12);
+    return isfinite(s) ? s : INFINITY;
 }
 
 int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
