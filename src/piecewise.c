@@ -29,7 +29,7 @@ struct ss_piecewise {
     double complex vc[4][4];
     double complex wl[4], wll[4]; /* vc lambda, vc lambda^2 (g', g'') */
     double wabs[4], wl2[4], dg0, d2g0;
-    double m2_energy;        /* slip: n_g2 |z0|_Q, see slip_event */
+    double ez0, m2_energy;   /* slip: |z0|_Q, n_g2 |z0|_Q (slip_event) */
     double z0[4];            /* slip: y0 - dstar */
     double dstar[4];         /* slip: particular solution, eq. (21) */
     double theta_a;          /* stick: frozen theta, eq. (14)/(24) */
@@ -273,7 +273,8 @@ static void slip_start(ss_piecewise *pw, int sigma)
         pw->z0[i] = pw->y0[i] - pw->dstar[i];
     /* E(z) does not increase in slip: the bound n_g2 |z|_Q on g'' taken at
      * the phase start holds for all of it */
-    pw->m2_energy = b->n_g2 * slip_energy_norm(&pw->p, pw->z0);
+    pw->ez0 = slip_energy_norm(&pw->p, pw->z0);
+    pw->m2_energy = b->n_g2 * pw->ez0;
     if (!b->modal)
         return;
     /* The per-mode terms of eq. (18) for this phase, once: c = V^{-1} z0
@@ -337,8 +338,9 @@ static void stick_start(ss_piecewise *pw)
     }
     /* The energy (kappa_i + k) w1^2 + J_T w2^2 does not increase: its value
      * at the start bounds u'' for the whole stick. */
-    pw->m2_stick = b->n_u2 * sqrt((p->kappa_i + p->k) * pw->w0[0] * pw->w0[0]
-                                  + p->J_T * pw->w0[1] * pw->w0[1]);
+    double ew = sqrt((p->kappa_i + p->k) * pw->w0[0] * pw->w0[0]
+                     + p->J_T * pw->w0[1] * pw->w0[1]);
+    pw->m2_stick = b->n_u2 * ew;
     /* Under-damped, u'' = e^{-gamma s} (a cos(wd s) + b sin(wd s) / wd):
      * its envelope, which decays. */
     double a2 = pw->sa[2], b2 = b->delta > 0 ? pw->sb[2] / b->delta : 0;
@@ -348,8 +350,6 @@ static void stick_start(ss_piecewise *pw)
                    : hypot(a2, b2);
     /* u itself: u - U0 - U1 s = l w(s), bounded by the energy of w0 and,
      * under-damped, by the amplitude of e^{-gamma s} (a cos + b sin / wd) */
-    double ew = sqrt((p->kappa_i + p->k) * pw->w0[0] * pw->w0[0]
-                     + p->J_T * pw->w0[1] * pw->w0[1]);
     pw->amp0 = b->n_u0 * ew;
     if (b->d2 < 0 && b->delta > 0) {
         double a0 = pw->sa[0], b0 = pw->sb[0] / b->delta;
@@ -565,8 +565,8 @@ static int slip_never_ends(const ss_piecewise *pw, double s)
         return 0;
     double z[4];
     if (s == 0)
-        memcpy(z, pw->z0, sizeof z);
-    else if (slip_z(pw, s, z) != SS_OK)
+        return pw->slip.n_g * pw->ez0 < pw->p.Omega_0;
+    if (slip_z(pw, s, z) != SS_OK)
         return 0;
     return pw->slip.n_g * slip_energy_norm(&pw->p, z) < pw->p.Omega_0;
 }
