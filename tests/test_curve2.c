@@ -12,6 +12,7 @@
 #include <gsl/gsl_eigen.h>
 #include <gsl/gsl_errno.h>
 #include <stickslip/stickslip.h>
+#include "support/cycle_walk.h"
 
 static const double rest[4] = {0, 0, 0, 0};
 
@@ -127,17 +128,7 @@ static void test_grazing_against_grid(void **state)
     q.kappa_i = ki;
     q.kappa_p = 10;
     cycle_start(&q, 0, start);
-    double last = 0;
-    for (double k = 10; k <= 300; k += h) {
-        q.kappa_p = k;
-        ss_opmap_point pt;
-        assert_int_equal(ss_opmap_classify_piecewise(&q, NULL, start, &pt,
-                                                     NULL), SS_OK);
-        if (pt.cls != SS_OPMAP_SLIPSTICK && pt.cls != SS_OPMAP_BACKSPIN)
-            break;
-        last = k;
-        memcpy(start, pt.start, sizeof start);
-    }
+    double last = cycle_walk(&q, 0, "kappa_p", 10, 300, h, start);
     assert_true(last > 10);
     assert_true(kp >= last && kp < last + h);
 }
@@ -342,17 +333,7 @@ static void test_fold_smooth_against_grid(void **state)
     ss_params q = envelope(W);
     q.Omega_0 = 20;
     cycle_start(&q, 1, start);
-    double last = 0;
-    for (double w0 = 20; w0 <= 45; w0 += h) {
-        q.Omega_0 = w0;
-        ss_opmap_point pt;
-        assert_int_equal(ss_opmap_classify_smooth(&q, NULL, start, &pt,
-                                                  NULL), SS_OK);
-        if (pt.cls != SS_OPMAP_SLIPSTICK && pt.cls != SS_OPMAP_BACKSPIN)
-            break;
-        last = w0;
-        memcpy(start, pt.start, sizeof start);
-    }
+    double last = cycle_walk(&q, 1, "Omega_0", 20, 45, h, start);
     assert_true(last >= 20);
     assert_true(fold >= last && fold < last + h);
 }

@@ -11,6 +11,7 @@
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
 #include "stickslip/opmap.h"
+#include "support/cycle_walk.h"
 
 static ss_params slip_stick(double beta_v)
 {
@@ -141,18 +142,9 @@ static void test_edge_against_grid(void **state)
     assert_int_equal(ss_opmap_edge(&p, 0, SS_RULE_PAPER, "beta_v", 0, 300,
                                    pt.start, &edge, &label, NULL), SS_OK);
     assert_string_equal(label, "grazing");
-    double last = 0, start[4];
+    double start[4];
     memcpy(start, pt.start, sizeof start);
-    for (double b = h; b <= 300; b += h) {
-        ss_params q = slip_stick(b);
-        ss_opmap_point r;
-        assert_int_equal(ss_opmap_classify_piecewise(&q, NULL, start, &r,
-                                                     NULL), SS_OK);
-        if (r.cls != SS_OPMAP_SLIPSTICK && r.cls != SS_OPMAP_BACKSPIN)
-            break;
-        last = b;
-        memcpy(start, r.start, sizeof start);
-    }
+    double last = cycle_walk(&p, 0, "beta_v", h, 300, h, start);
     assert_true(last > 0);
     assert_true(edge >= last && edge < last + h);
 }
