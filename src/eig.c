@@ -12,6 +12,7 @@
 #include <float.h>
 #include <math.h>
 #include <string.h>
+#include <gsl/gsl_cblas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <lapacke.h>
@@ -76,7 +77,8 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     /* Eigenvalues by dgeev through the Fortran interface (LAPACKE's
      * row-major wrapper would query the workspace in a second call and
      * transpose).  Only the eigenvalues: with them the modes are eq. (20)
-     * in closed form, below, at a third of dgeev's cost with eigenvectors.
+     * in closed form, below, and V^{-1} needs no factorisation; dgeev's
+     * eigenvectors would cost 60 % more than the eigenvalues alone.
      * LWORK = 3 N is the documented minimum without eigenvectors. */
     double a[16], wr[4], wi[4], work[16];
     lapack_int n4 = 4, one = 1, lwork = 16, info = 0;
@@ -181,35 +183,15 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
      * eps cond^2 for r != s; one Newton-Schulz step X + X (I - V X)
      * takes the residual of the inverse down to that of an LU inverse. */
     if (!singular) {
-        /* (in real arithmetic: C's complex product checks for NaN) */
-        double xr[16], xi[16], vr[16], vi[16], er[16], ei[16];
-        for (int i = 0; i < 16; i++) {
-            xr[i] = creal(Vinv[i]);
-            xi[i] = cimag(Vinv[i]);
-            vr[i] = creal(V[i]);
-            vi[i] = cimag(V[i]);
-        }
-        for (int i = 0; i < 4; i++)
-            for (int j = 0; j < 4; j++) {
-                double ar = i == j, ai = 0;
-                for (int l = 0; l < 4; l++) {
-                    int u = 4 * i + l, w = 4 * l + j;
-                    ar -= vr[u] * xr[w] - vi[u] * xi[w];
-                    ai -= vr[u] * xi[w] + vi[u] * xr[w];
-                }
-                er[4 * i + j] = ar;
-                ei[4 * i + j] = ai;
-            }
-        for (int i = 0; i < 4; i++)
-            for (int j = 0; j < 4; j++) {
-                double ar = xr[4 * i + j], ai = xi[4 * i + j];
-                for (int l = 0; l < 4; l++) {
-                    int u = 4 * i + l, w = 4 * l + j;
-                    ar += xr[u] * er[w] - xi[u] * ei[w];
-                    ai += xr[u] * ei[w] + xi[u] * er[w];
-                }
-                Vinv[4 * i + j] = ar + I * ai;
-            }
+        static const double complex one = 1, minus_one = -1;
+        double complex E[16], X[16];
+        memcpy(X, Vinv, sizeof X);
+        for (int i = 0; i < 16; i++)
+            E[i] = i % 5 == 0; /* the identity */
+        cblas_zgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, 4, 4, 4,
+                    &minus_one, V, 4, X, 4, &one, E, 4);
+        cblas_zgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, 4, 4, 4, &one,
+                    X, 4, E, 4, &one, Vinv, 4);
     }
     /* The Frobenius condition number |V|_F |V^{-1}|_F of the unit modes
      * (|V|_F = 2): an upper bound on cond_2(V), at most 4 times it. */
