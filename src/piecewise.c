@@ -308,6 +308,16 @@ static void slip_start(ss_piecewise *pw, int sigma)
 
 /* ---- stick phase, eqs. (23)-(26) ------------------------------------ */
 
+/* Under-damped, the d-th derivative of l w is e^{-gamma s} (a cos(wd s) +
+ * b sin(wd s) / wd) with a = sa[d], b = sb[d]: its amplitude. */
+static double stick_amplitude(const stick_basis *b, int d,
+                              const ss_piecewise *pw)
+{
+    double x = pw->sa[d], y = pw->sb[d] / b->delta;
+    return fabs(x) < 1e150 && fabs(y) < 1e150 ? sqrt(x * x + y * y)
+                                              : hypot(x, y); /* (slow) */
+}
+
 static void stick_start(ss_piecewise *pw)
 {
     const ss_params *p = &pw->p;
@@ -343,21 +353,13 @@ static void stick_start(ss_piecewise *pw)
     pw->m2_stick = b->n_u2 * ew;
     /* Under-damped, u'' = e^{-gamma s} (a cos(wd s) + b sin(wd s) / wd):
      * its envelope, which decays. */
-    double a2 = pw->sa[2], b2 = b->delta > 0 ? pw->sb[2] / b->delta : 0;
-    pw->amp2 = !(b->d2 < 0 && b->delta > 0) ? INFINITY
-               : fabs(a2) < 1e150 && fabs(b2) < 1e150
-                   ? sqrt(a2 * a2 + b2 * b2) /* (hypot is slow) */
-                   : hypot(a2, b2);
+    int under = b->d2 < 0 && b->delta > 0;
+    pw->amp2 = under ? stick_amplitude(b, 2, pw) : INFINITY;
     /* u itself: u - U0 - U1 s = l w(s), bounded by the energy of w0 and,
      * under-damped, by the amplitude of e^{-gamma s} (a cos + b sin / wd) */
     pw->amp0 = b->n_u0 * ew;
-    if (b->d2 < 0 && b->delta > 0) {
-        double a0 = pw->sa[0], b0 = pw->sb[0] / b->delta;
-        double env = fabs(a0) < 1e150 && fabs(b0) < 1e150
-                         ? sqrt(a0 * a0 + b0 * b0) : hypot(a0, b0);
-        if (env < pw->amp0)
-            pw->amp0 = env;
-    }
+    if (under)
+        pw->amp0 = fmin(pw->amp0, stick_amplitude(b, 0, pw));
 }
 
 /* u(s) and its first two derivatives in stick, bounds for u'' (in v: the
@@ -600,6 +602,22 @@ static double slip_never_after(const ss_piecewise *pw)
     return isfinite(s) ? s : INFINITY;
 }
 
+/* What the stick torque's bound proves: u = U0 + U1 s + l w(s) with
+ * |l w| <= amp0 (stick_start) and U1 = k Omega_0 kappa_i / (kappa_i + k)
+ * >= 0, so u cannot reach +W S_f before the returned time, where U0 + U1 s
+ * + amp0 does (INFINITY: never), nor ever reach -W S_f (*neg_never) while
+ * U0 - amp0 stays above it.  A margin covers rounding. */
+static double stick_release_bounds(const ss_piecewise *pw, int *neg_never)
+{
+    double ws = pw->p.W * pw->p.S_f;
+    double a = pw->amp0 + 1e3 * DBL_EPSILON * (ws + fabs(pw->U0) + pw->amp0);
+    double room = ws - pw->U0 - a;
+    *neg_never = pw->U1 >= 0 && ws + pw->U0 - a > 0 && isfinite(a);
+    if (!(room > 0) || !isfinite(a))
+        return 0;
+    return pw->U1 > 0 ? room / pw->U1 : INFINITY;
+}
+
 int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
                             ss_error *err)
 {
@@ -623,26 +641,11 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
             && (s_never < s_max || slip_never_ends(pw, r.s)))
             return SS_NEVER;
     } else {
-        /* u = U0 + U1 s + l w(s) with |l w| <= amp0 (stick_start) and
-         * U1 = k Omega_0 kappa_i / (kappa_i + k) >= 0: u cannot reach
-         * +W S_f before s_pos, where U0 + U1 s + amp0 does, nor ever reach
-         * -W S_f while U0 - amp0 stays above it.  The searches need not
-         * step through what that proves (a margin covers rounding). */
-        double ws = pw->p.W * pw->p.S_f;
-        double a = pw->amp0
-                   + 1e3 * DBL_EPSILON * (ws + fabs(pw->U0) + pw->amp0);
-        double room = ws - pw->U0 - a, s_pos = 0;
-        int pos_never = 0;
-        if (room > 0 && isfinite(a)) {
-            if (pw->U1 > 0)
-                s_pos = room / pw->U1;
-            else
-                pos_never = 1;
-        }
-        int neg_never = pw->U1 >= 0 && ws + pw->U0 - a > 0 && isfinite(a);
+        int neg_never;
+        double s_pos = stick_release_bounds(pw, &neg_never);
         r.s = s_max;
         r.found = r.grazing = 0;
-        if (pos_never || s_pos >= s_max)
+        if (s_pos >= s_max)
             st = SS_HORIZON;
         else
             st = ss__locate_first_root_from(stick_event_pos, pw, 1, s_pos,

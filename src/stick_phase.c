@@ -37,7 +37,7 @@ void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
 {
     double g = b->gamma, d2 = b->d2, x = d2 * s * s;
     double C, S, e = 1;
-    if (s == 0) { /* the phase start, where both stick searches begin */
+    if (s == 0) { /* the phase start, where the stick searches may begin */
         *ec = *decay = 1;
         *es = 0;
         return;
