@@ -388,6 +388,17 @@ typedef struct timing {
     double t_min, t_median;
 } timing;
 
+static timing order_stats(double *dt, int n)
+{
+    timing tm = {n, NAN, NAN};
+    if (n == 0)
+        return tm;
+    qsort(dt, (size_t)n, sizeof dt[0], cmp_double);
+    tm.t_min = dt[0];
+    tm.t_median = n % 2 ? dt[n / 2] : 0.5 * (dt[n / 2 - 1] + dt[n / 2]);
+    return tm;
+}
+
 static double g_budget = TIME_BUDGET;
 static int g_runs_min = RUNS_MIN;
 
@@ -408,11 +419,7 @@ static timing time_method(const scenario *sc, const method *m, double tol,
         dt[tm.runs++] = t1 - t0;
         total += t1 - t0;
     }
-    qsort(dt, (size_t)tm.runs, sizeof dt[0], cmp_double);
-    tm.t_min = dt[0];
-    tm.t_median = tm.runs % 2 ? dt[tm.runs / 2]
-                              : 0.5 * (dt[tm.runs / 2 - 1] + dt[tm.runs / 2]);
-    return tm;
+    return order_stats(dt, tm.runs);
 }
 
 /* The headline's two runs and the closed form's set-up, timed in turn
@@ -424,18 +431,13 @@ typedef struct interleaved {
     timing closed, peer, setup;
 } interleaved;
 
-static timing order_stats(double *dt, int n)
+static double time_setup_once(const scenario *sc)
 {
-    timing tm = {n, NAN, NAN};
-    if (n == 0)
-        return tm;
-    qsort(dt, (size_t)n, sizeof dt[0], cmp_double);
-    tm.t_min = dt[0];
-    tm.t_median = n % 2 ? dt[n / 2] : 0.5 * (dt[n / 2 - 1] + dt[n / 2]);
-    return tm;
+    double a = now();
+    ss_piecewise *pw = ss_piecewise_alloc(&sc->p, SS_RULE_PAPER, NULL);
+    ss_piecewise_free(pw);
+    return now() - a;
 }
-
-static double time_setup_once(const scenario *sc);
 
 static interleaved time_interleaved(const scenario *sc, double tol_closed,
                                     const method *peer, double tol_peer,
@@ -612,24 +614,13 @@ static double time_state_eval(const scenario *sc)
 /* Set-up of the closed form (ss_piecewise_alloc: eigen-structure by
  * LAPACK dgeev, modal basis, bounds; and ss_piecewise_free): minimum over
  * repetitions after a warm-up. */
-static double time_setup_once(const scenario *sc)
-{
-    double a = now();
-    ss_piecewise *pw = ss_piecewise_alloc(&sc->p, SS_RULE_PAPER, NULL);
-    ss_piecewise_free(pw);
-    return now() - a;
-}
-
 static double time_setup(const scenario *sc)
 {
     double best_t = INFINITY;
     for (int rep = 0; rep < 101; rep++) {
-        double a = now();
-        ss_piecewise *pw = ss_piecewise_alloc(&sc->p, SS_RULE_PAPER, NULL);
-        ss_piecewise_free(pw);
-        double b = now();
+        double t = time_setup_once(sc);
         if (rep > 0)
-            best_t = fmin(best_t, b - a);
+            best_t = fmin(best_t, t);
     }
     return best_t;
 }
