@@ -26,7 +26,9 @@ DEBS_REPORT := gnuplot-nox noweb texlive-latex-base texlive-latex-recommended \
 
 ALL_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic \
               $(WERROR) $(SAN) $(CFLAGS) -fopenmp -fPIC -Iinclude -Isrc -MMD -MP
-LDLIBS     := -lyajl -lgsl -lgslcblas -llapacke -llapack -lblas -lm
+# glibc's vector math (src/mode_exp.c) exists on x86-64 only.
+MVEC       := $(if $(filter x86_64,$(shell uname -m)),-lmvec)
+LDLIBS     := -lyajl -lgsl -lgslcblas -llapacke -llapack -lblas $(MVEC) -lm
 ALL_LDFLAGS := $(SAN) $(LDFLAGS) -fopenmp
 
 LIB_SRC  := $(sort $(wildcard src/*.c))
@@ -117,7 +119,7 @@ install: all
 	install -m 644 include/stickslip/*.h $(DESTDIR)$(PREFIX)/include/stickslip/
 	install -m 755 $(CLI) $(DESTDIR)$(PREFIX)/bin/
 	install -m 644 doc/stickslip.1 $(DESTDIR)$(PREFIX)/share/man/man1/
-	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' \
+	sed -e 's|@PREFIX@|$(PREFIX)|g' -e 's|@VERSION@|$(VERSION)|g' -e 's|@MVEC@|$(MVEC)|g' \
 	    doc/stickslip.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/stickslip.pc
 
 clean:

@@ -124,6 +124,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         b->om[j] = pair ? cimag(lam[r]) : 0;
         b->lam2[j] = creal(lam[r] * conj(lam[r]));
     }
+    b->vec = ss__mode_exp_kind(b->nm);
 
     /* Modes and V^{-1} in closed form.  f(lambda) = M lambda^2 + C lambda
      * + K of eq. (19) is symmetric (M = diag(J_T, J_B), C = [[kappa_p +

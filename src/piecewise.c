@@ -150,36 +150,6 @@ static double slip_energy_norm(const ss_params *p, const double z[4])
                 + p->J_T * z[1] * z[1] + p->J_B * z[3] * z[3]);
 }
 
-/* e^{lambda s} - 1 of the kept modes, and e^{sigma s}: expm1 of the decay
- * and one sin/cos pair of the half angle, h = om s / 2,
- *     e^{lambda s} - 1 = expm1(sig s) cos(2h) - 2 sin^2 h + i e^{sig s} sin(2h),
- * so that nothing cancels for small |lambda s| (huge W, where z0 nearly
- * cancels the particular solution; tests/test_stiff.c). */
-static void mode_expm1(const slip_basis *b, double s, double em1r[4],
-                       double em1i[4], double ed[4])
-{
-    if (s == 0) { /* the phase start, where every search begins */
-        for (int j = 0; j < b->nm; j++) {
-            em1r[j] = em1i[j] = 0;
-            ed[j] = 1;
-        }
-        return;
-    }
-    for (int j = 0; j < b->nm; j++) {
-        double e1 = expm1(b->sig[j] * s);
-        ed[j] = 1 + e1;
-        if (b->om[j] == 0) {
-            em1r[j] = e1;
-            em1i[j] = 0;
-            continue;
-        }
-        double h = 0.5 * b->om[j] * s, sh = sin(h), ch = cos(h);
-        double cm1 = -2 * sh * sh; /* cos(2h) - 1 */
-        em1r[j] = e1 * (1 + cm1) + cm1;
-        em1i[j] = ed[j] * 2 * sh * ch;
-    }
-}
-
 /* Re(v (e^{lambda s} - 1)) summed over the kept modes. */
 static double mode_sum(const double complex *v, int nm, const double em1r[4],
                        const double em1i[4])
@@ -198,7 +168,7 @@ static int slip_dz(const ss_piecewise *pw, double s, double dz[4])
 {
     if (pw->slip.modal) {
         double em1r[4], em1i[4], ed[4];
-        mode_expm1(&pw->slip, s, em1r, em1i, ed);
+        ss__mode_expm1(&pw->slip, s, em1r, em1i, ed);
         for (int i = 0; i < 4; i++)
             dz[i] = mode_sum(pw->vc[i], pw->slip.nm, em1r, em1i);
         return SS_OK;
@@ -227,7 +197,7 @@ static void slip_event(const void *ctx, double s, event_value *v)
     if (b->modal) {
         /* Only the exponentials are costly; every row is a cheap sum. */
         double em1r[4], em1i[4], ed[4], sc = fabs(pw->p.Omega_0), mb = 0;
-        mode_expm1(b, s, em1r, em1i, ed);
+        ss__mode_expm1(b, s, em1r, em1i, ed);
         for (int j = 0; j < b->nm; j++) {
             sc += pw->wabs[j] * ed[j];
             /* |v lambda^2 e^{lambda h}| <= |v| |lambda|^2 for h >= 0, since

@@ -33,7 +33,16 @@ typedef struct slip_basis {
     double n_g;               /* dual energy norm of z -> q' */
     double n_g2;              /* dual energy norm of z -> q''' */
     double r2[4];             /* the row of z -> q''' (e4 A^2) */
+    int vec;                  /* how ss__mode_expm1 forms e^{lambda s} */
 } slip_basis;
+
+/* e^{lambda s} - 1 (em1r + i em1i) and e^{sig s} (ed) of the kept modes
+ * (mode_exp.c): scalar libm, or glibc's vector math two or four at a time
+ * where the machine has it; ss__mode_exp_kind picks, once per basis. */
+enum { SS_MODE_EXP_SCALAR, SS_MODE_EXP_SSE2, SS_MODE_EXP_AVX2 };
+int ss__mode_exp_kind(int nm);
+void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
+                    double em1i[4], double ed[4]);
 
 /* Stick phase, eqs. (23)-(26): theta frozen; w = (p - P0 - P1 s, p' - P1)
  * obeys w' = B w with B = [[0, 1], [-omega2, -2 gamma]], and does not

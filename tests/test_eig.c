@@ -309,6 +309,66 @@ static void modal_basis_against_lapack(void **state)
     }
 }
 
+/* e^{lambda s} - 1 of the kept modes (mode_exp.c), on every path the
+ * machine has (scalar libm; glibc's vector math two or four at a time),
+ * against the same formula in long double: within 8 eps of the terms it
+ * combines, from s = 1e-9 (huge W: e^{lambda s} - 1 ~ lambda s) to 1e4 s
+ * (|om s / 2| ~ 1e4, where the shifted cosine's rounding shows).  The
+ * reference takes the arguments sig s and om s / 2 as rounded in double:
+ * it checks the functions, not the rounding of their arguments. */
+static void mode_exponentials_every_path(void **state)
+{
+    (void)state;
+    const double cases[][3] = {/* kappa_p, kappa_i, beta_v */
+                               {50, 750, 0}, {0, 0, 0}, {500, 0, 1e4}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        ss_params p;
+        ss_params_default(&p);
+        p.kappa_p = cases[c][0];
+        if (cases[c][1] > 0)
+            p.kappa_i = cases[c][1];
+        p.beta_v = cases[c][2];
+        slip_basis b;
+        ss_slip_modes m;
+        assert_int_equal(ss__slip_basis_init(&p, &b, &m, NULL), SS_OK);
+        double worst = 0;
+        /* every path up to the one the basis picked */
+        for (int q = SS_MODE_EXP_SCALAR; q <= ss__mode_exp_kind(b.nm); q++) {
+            b.vec = q;
+            for (double s = 1e-9; s < 2e4; s *= 1.37) {
+                double er[4], ei[4], ed[4];
+                ss__mode_expm1(&b, s, er, ei, ed);
+                for (int j = 0; j < b.nm; j++) {
+                    /* (the arguments as the code rounds them) */
+                    double x = b.sig[j] * s, hd = 0.5 * b.om[j] * s;
+                    long double e1 = expm1l(x), h = hd, sh = sinl(h);
+                    long double cm1 = -2 * sh * sh;
+                    long double rr = e1 * (1 + cm1) + cm1;
+                    long double ri = (1 + e1) * 2 * sh * cosl(h);
+                    long double sc = fabsl(e1) + fabsl(cm1);
+                    /* the cosine's argument h + pi/2 is rounded once */
+                    long double sci = (1 + fabsl(e1)) * (fabsl(sh) + fabsl(h)
+                                                  * (b.vec == SS_MODE_EXP_AVX2));
+                    double dr = (double)(fabsl(er[j] - rr) / sc);
+                    double di = sci > 0 ? (double)(fabsl(ei[j] - ri) / sci) : 0;
+                    worst = fmax(worst, fmax(dr, di));
+                    if (dr > 8 * DBL_EPSILON || di > 8 * DBL_EPSILON)
+                        print_message("    path %d case %zu s %g mode %d: "
+                                      "%.3g %.3g eps\n", b.vec, c, s, j,
+                                      dr / DBL_EPSILON, di / DBL_EPSILON);
+                    assert_true(dr <= 8 * DBL_EPSILON);
+                    assert_true(di <= 8 * DBL_EPSILON);
+                    assert_true(fabs(ed[j] - (double)(1 + e1))
+                                <= 8 * DBL_EPSILON * (1 + fabs(ed[j] - 1)));
+                }
+            }
+        }
+        print_message("    case %zu: %d modes, paths 0..%d, worst error "
+                      "%.2g eps\n", c, b.nm, ss__mode_exp_kind(b.nm),
+                      worst / DBL_EPSILON);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -318,6 +378,7 @@ int main(void)
         cmocka_unit_test(modal_basis_against_lapack),
         cmocka_unit_test(modes_against_dgeev_vectors),
         cmocka_unit_test(kappa_i_zero_is_named),
+        cmocka_unit_test(mode_exponentials_every_path),
     };
     return cmocka_run_group_tests_name("eig", tests, NULL, NULL);
 }

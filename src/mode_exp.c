@@ -1,0 +1,121 @@
+/* mode_exp.c: e^{lambda s} - 1 of the kept slip modes, eq. (18).
+ *
+ * Every slip evaluation (event function, state, the locator's steps) needs
+ * e^{lambda_j s} for its one or two kept modes, and those exponentials are
+ * its costliest step.  They are formed as
+ *     e^{lambda s} - 1 = expm1(sig s) cos(2h) - 2 sin^2 h + i e^{sig s} sin(2h),
+ * h = om s / 2, so that nothing cancels for small |lambda s| (huge W,
+ * where z0 nearly cancels the particular solution; tests/test_stiff.c).
+ *
+ * The two modes' expm1, sin and cos are independent, so where glibc's
+ * vector math library (libmvec, x86-64) offers them they are taken two
+ * and four at a time: one call of expm1 on (sig_0 s, sig_1 s) and one of
+ * sin on (h_0, h_1, h_0 + pi/2, h_1 + pi/2) instead of two expm1 and two
+ * sincos.  libmvec's functions are within 4 ulp; the shift by pi/2 adds an
+ * absolute error of ulp(h), no more than h itself carries.  The cosine
+ * only enters the imaginary part, times sin h, so a real mode (om = 0,
+ * sin h = 0) stays exact.  The scalar path is the reference
+ * (tests/test_piecewise.c compares the two).
+ */
+#include <math.h>
+#include "piecewise_impl.h"
+
+#if defined(__x86_64__) && defined(__GLIBC__) && defined(__GLIBC_PREREQ)
+#if __GLIBC_PREREQ(2, 35) /* _ZGVbN2v_expm1 */
+#define SS_HAVE_MVEC 1
+#endif
+#endif
+
+#ifdef SS_HAVE_MVEC
+#include <immintrin.h>
+
+/* glibc's vector ABI names (libmvec): b = SSE2, d = AVX2. */
+__m128d _ZGVbN2v_expm1(__m128d x);
+__m128d _ZGVbN2v_sin(__m128d x);
+__m128d _ZGVbN2v_cos(__m128d x);
+__m256d _ZGVdN4v_sin(__m256d x);
+
+/* sin and cos of both lanes of h with one AVX2 call. */
+__attribute__((target("avx2"))) static void sincos_avx2(__m128d h,
+                                                        __m128d *sn,
+                                                        __m128d *cs)
+{
+    const __m128d half_pi = _mm_set1_pd(1.5707963267948966);
+    __m256d r = _ZGVdN4v_sin(_mm256_set_m128d(_mm_add_pd(h, half_pi), h));
+    *sn = _mm256_castpd256_pd128(r);
+    *cs = _mm256_extractf128_pd(r, 1);
+}
+
+static void mode_expm1_vec(const slip_basis *b, double s, double em1r[4],
+                           double em1i[4], double ed[4])
+{
+    const __m128d one = _mm_set1_pd(1), S = _mm_set1_pd(s);
+    __m128d sig = _mm_loadu_pd(b->sig), om = _mm_loadu_pd(b->om);
+    if (b->nm == 1) { /* (the unused lane: a zero rate) */
+        sig = _mm_set_pd(0, b->sig[0]);
+        om = _mm_set_pd(0, b->om[0]);
+    }
+    __m128d e1 = _ZGVbN2v_expm1(_mm_mul_pd(sig, S));
+    __m128d h = _mm_mul_pd(_mm_mul_pd(om, S), _mm_set1_pd(0.5)), sh, ch;
+    if (b->vec == SS_MODE_EXP_AVX2)
+        sincos_avx2(h, &sh, &ch);
+    else {
+        sh = _ZGVbN2v_sin(h);
+        ch = _ZGVbN2v_cos(h);
+    }
+    __m128d e = _mm_add_pd(one, e1);
+    __m128d cm1 = _mm_mul_pd(_mm_set1_pd(-2), _mm_mul_pd(sh, sh));
+    double r[2], i[2], d[2];
+    _mm_storeu_pd(d, e);
+    _mm_storeu_pd(r, _mm_add_pd(_mm_mul_pd(e1, _mm_add_pd(one, cm1)), cm1));
+    _mm_storeu_pd(i, _mm_mul_pd(e, _mm_mul_pd(_mm_set1_pd(2),
+                                              _mm_mul_pd(sh, ch))));
+    for (int j = 0; j < b->nm; j++) {
+        em1r[j] = r[j];
+        em1i[j] = b->om[j] == 0 ? 0 : i[j];
+        ed[j] = d[j];
+    }
+}
+#endif
+
+int ss__mode_exp_kind(int nm)
+{
+#ifdef SS_HAVE_MVEC
+    if (nm <= 2)
+        return __builtin_cpu_supports("avx2") ? SS_MODE_EXP_AVX2
+                                              : SS_MODE_EXP_SSE2;
+#endif
+    (void)nm;
+    return SS_MODE_EXP_SCALAR;
+}
+
+void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
+                    double em1i[4], double ed[4])
+{
+    if (s == 0) { /* the phase start, where every search begins */
+        for (int j = 0; j < b->nm; j++) {
+            em1r[j] = em1i[j] = 0;
+            ed[j] = 1;
+        }
+        return;
+    }
+#ifdef SS_HAVE_MVEC
+    if (b->vec != SS_MODE_EXP_SCALAR) {
+        mode_expm1_vec(b, s, em1r, em1i, ed);
+        return;
+    }
+#endif
+    for (int j = 0; j < b->nm; j++) {
+        double e1 = expm1(b->sig[j] * s);
+        ed[j] = 1 + e1;
+        if (b->om[j] == 0) {
+            em1r[j] = e1;
+            em1i[j] = 0;
+            continue;
+        }
+        double h = 0.5 * b->om[j] * s, sh = sin(h), ch = cos(h);
+        double cm1 = -2 * sh * sh; /* cos(2h) - 1 */
+        em1r[j] = e1 * (1 + cm1) + cm1;
+        em1i[j] = ed[j] * 2 * sh * ch;
+    }
+}
