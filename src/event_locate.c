@@ -8,10 +8,15 @@
  * The first root h_L of L is a step that cannot pass a root.  When U has a
  * root h_U (G1 < 0, G1^2 > 2 m2 G0), G(s + h_U) <= 0 and G' <= G1 + m2 h
  * < 0 on [0, h_U]: [s + h_L, s + h_U] holds exactly one, simple, root.
- * G is monotone there.  The polish steps to the root of the local quadratic
- * G + G' d + G'' d^2 / 2 (Halley's method in the form of Chebyshev's
- * quadratic, cubically convergent; Newton where that has no real root),
- * from the root of the same model at s clamped to [h_L, h_U]; every iterate
+ * G is monotone there.  The polish steps to the root of the local Taylor
+ * polynomial: the quadratic G + G' d + G'' d^2 / 2 (Chebyshev's form of
+ * Halley's method, cubically convergent; Newton where it has no real
+ * root), corrected by one Newton step on the cubic where the caller knows
+ * G''' (the phases do, mode by mode), from the root of the same model at s
+ * clamped to [h_L, h_U].  A step is the last once Taylor's remainder, to
+ * fourth order where m4 >= |G''''| is known, proves it within the
+ * tolerance (polish_root): in a slip-stick run the first step from the
+ * bracket is then the last, at any tolerance down to 1e-12.  Every iterate
  * that would leave the bracket, shrunk by the sign of each value, is
  * replaced by bisection, so the polish cannot fail to converge and never
  * leaves the proven bracket.  Near a tangency the safe steps close
@@ -29,6 +34,8 @@
 #define MAX_BRENT_ITERS 200
 #define MAX_POLISH_ITERS 200 /* Halley or, failing it, bisection */
 #define ROUNDING 64.0 /* rounding tolerance on g: ROUNDING eps scale */
+#define THIRD (1.0 / 3) /* (products, not divisions, in the hot loop) */
+#define SIXTH (1.0 / 6)
 
 typedef struct brent_ctx {
     event_eval_fn f;
@@ -48,15 +55,63 @@ static double lower_root(double G0, double G1, double m2)
 /* The step d to the root nearest 0 of G + G1 d + G2 d^2 / 2 for G1 < 0,
  * without cancellation; the Newton step where the quadratic has no real
  * root near.  *c is the curvature the step assumed (G2 or 0). */
-static double model_step(double G, double G1, double G2, double *c)
+static double model_step(double G, double G1, double G2, double *c,
+                         double *slope)
 {
     double disc = G1 * G1 - 2 * G * G2;
     if (disc >= 0) {
+        double r = sqrt(disc);
         *c = G2;
-        return 2 * G / (-G1 + sqrt(disc));
+        *slope = -r; /* the quadratic's slope at its root */
+        return 2 * G / (r - G1);
     }
     *c = 0;
+    *slope = G1;
     return G / -G1;
+}
+
+/* The local model P(d) = G + G1 d + c2 d^2 / 2 + c3 d^3 / 6 of G at a
+ * point, its step d and residual res = P(d). */
+typedef struct local_model {
+    double c2, c3, res;
+} local_model;
+
+/* The step to the root nearest 0 of the Taylor polynomial of G to third
+ * order where G3 = G''' is known: one Newton step on the cubic P from the
+ * quadratic's root d2, where P(d2) = G3 d2^3 / 6 (kept only while P' < 0
+ * there), else the quadratic's root.  Any d is safe for the caller: its
+ * bound charges the residual P(d). */
+static double model_step3(double G, double G1, double G2, double G3,
+                          local_model *m)
+{
+    double q1, d = model_step(G, G1, G2, &m->c2, &q1);
+    m->c3 = 0;
+    /* P' = Q' + G3 d^2 / 2 at the quadratic's root, where Q' = q1 */
+    double P1 = q1 + G3 * 0.5 * d * d;
+    if (m->c2 == G2 && G3 != 0 && isfinite(G3) && P1 < 0) {
+        d -= G3 * SIXTH * d * d * d / P1;
+        m->c3 = G3;
+    }
+    m->res = G + d * (G1 + d * (m->c2 * 0.5 + d * m->c3 * SIXTH));
+    return d;
+}
+
+/* |G(x + d)| from the model at x by Taylor's theorem, the best of second,
+ * third and fourth order (m_k >= sup |G^(k)| from x on; infinite when
+ * unknown, G3 = NaN likewise). */
+static double model_off(const local_model *m, double d, double G2,
+                        double G3, double m2, double m3, double m4)
+{
+    double a = fabs(d), a2 = a * a * 0.5, a3 = a * a2 * THIRD;
+    double off = (m2 + fabs(m->c2)) * a2 + fabs(m->c3) * a3;
+    double o3 = fabs(G2 - m->c2) * a2 + (m3 + fabs(m->c3)) * a3;
+    double o4 = fabs(G2 - m->c2) * a2 + fabs(G3 - m->c3) * a3
+                + m4 * a3 * a / 4;
+    if (o3 < off) /* (comparisons with NaN or infinity keep off) */
+        off = o3;
+    if (o4 < off)
+        off = o4;
+    return fabs(m->res) + off;
 }
 
 static double brent_dg(double s, void *vp)
@@ -121,20 +176,25 @@ static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
 }
 
 /* The polish in the proven bracket [a, b] (G(a) >= 0 >= G(b)), from x.
- * m2 bounds |G''| and mu > 0 bounds |G'| from below on the whole bracket
- * (from its start s: |G'(s + h)| >= -G1 - m2 h >= sqrt(disc) up to h_U;
- * mu' >= mu on the current, smaller bracket).  The step d from x to the
- * root of the model G + G' d + c d^2 / 2 (c = G''(x), or 0) leaves
- * |G(x + d)| = |G''(xi) - c| d^2 / 2 <= (m2 + |c|) d^2 / 2, so the root r
- * obeys |x + d - r| <= (m2 + |c|) d^2 / (2 mu').  Once that bound is
- * below the tolerance, x + d is the root and is not evaluated.  Returns 1
- * with the root in *root and the last evaluation in *at, 0 if rounding
- * defeated the bound (G > 0 up to b), or a negative status. */
+ * m2, m3 and m4 bound |G''|, |G'''| and |G''''| (from the bracket's start
+ * s on), and mu > 0 bounds |G'| from below, on the whole bracket
+ * (|G'(s + h)| >= -G1 - m2 h >= sqrt(disc) up to h_U; mu' >= mu on the
+ * current, smaller bracket).  The step d from x to the root of the local
+ * model P (model_step3: Taylor to third order where G''' is known) leaves
+ * |G(x + d)| <= |P(d)| + the Taylor remainder (model_off), so the root r
+ * obeys |x + d - r| <= |G(x + d)| / mu'.  Once that bound is below the
+ * tolerance, x + d is the root and is not evaluated; the fourth-order
+ * remainder, m4 d^4 / 24, lets the first step that lands near the root be
+ * the last.  Returns 1 with the root in *root and the last evaluation in
+ * *at, 0 if rounding defeated the bound (G > 0 up to b), or a negative
+ * status. */
 static int polish_root(event_eval_fn f, const void *ctx, int sigma,
-                       double a, double b, double x, double m2, double mu,
-                       double t0, double rtol, double *root, event_value *at,
-                       ss_piecewise_stats *stats, ss_error *err)
+                       double a, double b, double x, const double mk[3],
+                       double mu, double t0, double rtol, double *root,
+                       event_value *at, ss_piecewise_stats *stats,
+                       ss_error *err)
 {
+    double m2 = mk[0];
     int below = 0; /* some value G <= 0 was seen: b is confirmed */
     for (int it = 0; it < MAX_POLISH_ITERS; it++) {
         f(ctx, x, at);
@@ -144,6 +204,7 @@ static int polish_root(event_eval_fn f, const void *ctx, int sigma,
             return ss_error_set(err, SS_ENUMERIC, "event function not finite "
                                 "at t = %.17g", t0 + x);
         double G = sigma * at->g, G1 = sigma * at->dg, G2 = sigma * at->d2g;
+        double G3 = sigma * at->d3g;
         double tau = ROUNDING * DBL_EPSILON * at->scale;
         double tol = rtol * (fabs(t0) + fabs(x)), tol2 = 2 * DBL_EPSILON * x;
         if (tol2 > tol)
@@ -154,7 +215,8 @@ static int polish_root(event_eval_fn f, const void *ctx, int sigma,
             b = x;
             below = 1;
         }
-        double c = 0, d = G1 < 0 ? model_step(G, G1, G2, &c) : NAN;
+        local_model lm;
+        double d = G1 < 0 ? model_step3(G, G1, G2, G3, &lm) : NAN;
         double xn = x + d;
         int inside = xn >= a && xn <= b; /* false for NaN */
         if (fabs(G) <= tau) {
@@ -165,7 +227,8 @@ static int polish_root(event_eval_fn f, const void *ctx, int sigma,
         double mux = -G1 - m2 * (x - a > b - x ? x - a : b - x);
         if (!(mux > mu))
             mux = mu;
-        if (inside && (m2 + fabs(c)) * d * d <= 2 * mux * tol) {
+        if (inside && model_off(&lm, d, G2, G3, m2, mk[1], mk[2])
+                          <= mux * tol) {
             *root = xn;
             return 1;
         }
@@ -235,11 +298,14 @@ int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
             if (!(hU >= hL))
                 hU = hL;
             /* the model's root from s, clamped to [hL, hU] */
-            double c, ht = model_step(G0, G1, sigma * v.d2g, &c), r;
+            local_model lm;
+            double ht = model_step3(G0, G1, sigma * v.d2g, sigma * v.d3g,
+                                    &lm), r;
             ht = ht < hL ? hL : ht > hU ? hU : ht;
             r = s + ht;
             event_value at = v;
-            int st = polish_root(f, ctx, sigma, s + hL, s + hU, s + ht, m2,
+            const double mk[3] = {m2, v.m3, v.m4};
+            int st = polish_root(f, ctx, sigma, s + hL, s + hU, s + ht, mk,
                                  sqrt(disc), t0, rtol, &r, &at, stats, err);
             if (st < 0)
                 return st;

@@ -24,22 +24,24 @@ struct ss_piecewise {
     double complex c[4];     /* slip, modal: coefficients V^{-1} z0 */
     /* slip, modal, per kept mode j (eq. (18)): z_i(s) = z0_i
      * + sum_j Re(vc[i][j] (e^{lambda_j s} - 1)), vc = wt V c; the event
-     * row i = 3 also as vc lambda (g') and as |vc|, |vc| |lambda|^2 (the
-     * scale of g and the bound on g'' at s = 0, decaying as e^{sigma s}) */
+     * row i = 3 also as vc lambda^n (g^(n), n = 1..3) and as
+     * |vc| |lambda|^n (the scale of g, n = 0, and the bounds on g^(n),
+     * n = 2..4, at s = 0, decaying as e^{sigma s}) */
     double complex vc[4][4];
-    double complex wl[4], wll[4]; /* vc lambda, vc lambda^2 (g', g'') */
-    double wabs[4], wl2[4], dg0, d2g0;
+    double complex wl[3][4]; /* vc lambda, vc lambda^2, vc lambda^3 */
+    double wabs[4], wln[3][4], dgn0[3];
     double ez0, m2_energy;   /* slip: |z0|_Q, n_g2 |z0|_Q (slip_event) */
     double z0[4];            /* slip: y0 - dstar */
     double dstar[4];         /* slip: particular solution, eq. (21) */
     double theta_a;          /* stick: frozen theta, eq. (14)/(24) */
     double P0, P1, w0[2];    /* stick: particular p = P0 + P1 s, eq. (26) */
     double U0, U1;           /* stick: particular part of u, linear in s */
-    /* stick: l w(s) = ec(s) a0 + es(s) b0 for l = (k, beta_v), l B, l B^2,
-     * since exp(B s) = ec I + es (B + gamma I) (stick_phase.c) */
-    double sa[3], sb[3];
+    /* stick: l w(s) = ec(s) a0 + es(s) b0 for l = (k, beta_v), l B, ...,
+     * l B^4, since exp(B s) = ec I + es (B + gamma I) (stick_phase.c) */
+    double sa[5], sb[5];
     double m2_stick;         /* stick: bound on |u''| for the whole phase */
-    double amp2;             /* stick, under-damped: |u''| <= amp2 e^{-gamma s} */
+    double amp[3];           /* stick, under-damped: |u^(n)| <= amp[n-2]
+                              * e^{-gamma s}, n = 2..4 (else INFINITY) */
     double amp0;             /* stick: |u - U0 - U1 s| <= amp0 for all s >= 0 */
 
     /* event found by find_event, waiting for apply */
@@ -196,27 +198,34 @@ static void slip_event(const void *ctx, double s, event_value *v)
     double z[4];
     if (b->modal) {
         /* Only the exponentials are costly; every row is a cheap sum. */
-        double em1r[4], em1i[4], ed[4], sc = fabs(pw->p.Omega_0), mb = 0;
+        double em1r[4], em1i[4], ed[4], sc = fabs(pw->p.Omega_0);
+        double mb[3] = {0, 0, 0};
         ss__mode_expm1(b, s, em1r, em1i, ed);
         for (int j = 0; j < b->nm; j++) {
             sc += pw->wabs[j] * ed[j];
-            /* |v lambda^2 e^{lambda h}| <= |v| |lambda|^2 for h >= 0, since
-             * Re lambda <= 0: a bound that decays mode by mode */
-            mb += pw->wl2[j] * ed[j];
+            /* |v lambda^n e^{lambda h}| <= |v| |lambda|^n for h >= 0, since
+             * Re lambda <= 0: bounds on g'', g''', g'''' that decay mode
+             * by mode */
+            for (int n = 0; n < 3; n++)
+                mb[n] += pw->wln[n][j] * ed[j];
         }
         v->g = pw->p.Omega_0 + pw->z0[3]
                + mode_sum(pw->vc[3], b->nm, em1r, em1i);
-        v->dg = pw->dg0 + mode_sum(pw->wl, b->nm, em1r, em1i);
-        v->d2g = pw->d2g0 + mode_sum(pw->wll, b->nm, em1r, em1i);
+        v->dg = pw->dgn0[0] + mode_sum(pw->wl[0], b->nm, em1r, em1i);
+        v->d2g = pw->dgn0[1] + mode_sum(pw->wl[1], b->nm, em1r, em1i);
+        v->d3g = pw->dgn0[2] + mode_sum(pw->wl[2], b->nm, em1r, em1i);
         v->scale = sc;
         /* Both bounds hold for all later times; the energy bound is immune
          * to the modal basis' conditioning, the modal one forgets decayed
          * fast modes (stiff settings).  Take the smaller. */
-        v->m2 = mb < pw->m2_energy ? mb : pw->m2_energy;
+        v->m2 = mb[0] < pw->m2_energy ? mb[0] : pw->m2_energy;
+        v->m3 = mb[1];
+        v->m4 = mb[2];
         return;
     }
     if (slip_z(pw, s, z) != SS_OK) {
-        v->g = v->dg = v->d2g = v->m2 = v->scale = NAN;
+        v->g = v->dg = v->d2g = v->d3g = v->m2 = v->m3 = v->m4 = v->scale
+            = NAN;
         return;
     }
     v->g = pw->p.Omega_0 + z[3];
@@ -230,6 +239,9 @@ static void slip_event(const void *ctx, double s, event_value *v)
     v->d2g = acc2;
     v->scale = 4 * sc; /* expm's error grows with the terms it combines */
     v->m2 = b->n_g2 * slip_energy_norm(&pw->p, z);
+    /* (neither g''' nor bounds beyond g'' are kept off the modal basis) */
+    v->d3g = NAN;
+    v->m3 = v->m4 = INFINITY;
 }
 
 static void slip_start(ss_piecewise *pw, int sigma)
@@ -249,7 +261,7 @@ static void slip_start(ss_piecewise *pw, int sigma)
         return;
     /* The per-mode terms of eq. (18) for this phase, once: c = V^{-1} z0
      * of the kept modes (the other member of a pair is its conjugate). */
-    pw->dg0 = pw->d2g0 = 0;
+    pw->dgn0[0] = pw->dgn0[1] = pw->dgn0[2] = 0;
     for (int j = 0; j < b->nm; j++) {
         int r = b->mode[j];
         double cr = 0, ci = 0;
@@ -263,16 +275,20 @@ static void slip_start(ss_piecewise *pw, int sigma)
                    vi = b->wt[j] * cimag(b->V[4 * i + r]);
             pw->vc[i][j] = (vr * cr - vi * ci) + I * (vr * ci + vi * cr);
         }
-        double wr = creal(pw->vc[3][j]), wi = cimag(pw->vc[3][j]);
+        double ar = creal(pw->vc[3][j]), ai = cimag(pw->vc[3][j]);
         double lr = creal(b->lam[r]), li = cimag(b->lam[r]);
-        double ar = wr * lr - wi * li, ai = wr * li + wi * lr;
-        pw->wl[j] = ar + I * ai;
-        pw->wll[j] = (ar * lr - ai * li) + I * (ar * li + ai * lr);
-        pw->dg0 += creal(pw->wl[j]);
-        pw->d2g0 += creal(pw->wll[j]);
         /* (terms of a bounded state: their squares cannot overflow) */
-        pw->wabs[j] = sqrt(wr * wr + wi * wi);
-        pw->wl2[j] = pw->wabs[j] * b->lam2[j];
+        pw->wabs[j] = sqrt(ar * ar + ai * ai);
+        for (int n = 0; n < 3; n++) { /* vc lambda^{n+1} */
+            double tr = ar * lr - ai * li, ti = ar * li + ai * lr;
+            ar = tr;
+            ai = ti;
+            pw->wl[n][j] = ar + I * ai;
+            pw->dgn0[n] += ar;
+        }
+        pw->wln[0][j] = pw->wabs[j] * b->lam2[j];
+        pw->wln[1][j] = pw->wln[0][j] * b->lamabs[j];
+        pw->wln[2][j] = pw->wln[1][j] * b->lamabs[j];
     }
 }
 
@@ -283,7 +299,7 @@ static void slip_start(ss_piecewise *pw, int sigma)
 static double stick_amplitude(const stick_basis *b, int d,
                               const ss_piecewise *pw)
 {
-    double x = pw->sa[d], y = pw->sb[d] / b->delta;
+    double x = pw->sa[d], y = pw->sb[d] * b->inv_delta;
     return fabs(x) < 1e150 && fabs(y) < 1e150 ? sqrt(x * x + y * y)
                                               : hypot(x, y); /* (slow) */
 }
@@ -291,23 +307,23 @@ static double stick_amplitude(const stick_basis *b, int d,
 static void stick_start(ss_piecewise *pw)
 {
     const ss_params *p = &pw->p;
-    double kk = p->kappa_i + p->k, W0 = p->Omega_0, q0 = pw->y0[2];
+    double W0 = p->Omega_0, q0 = pw->y0[2];
+    const stick_basis *b = &pw->stick;
     /* Particular solution of (15) in deviations: p = P0 + P1 s; the same as
      * h(t) of eq. (26) with alpha = Omega_0 t + p. */
-    pw->P1 = -p->k * W0 / kk;
+    pw->P1 = -p->k * W0 * b->inv_kk;
     pw->P0 = (p->k * q0 - p->beta_v * W0 - (p->kappa_p + p->beta_v) * pw->P1)
-             / kk;
+             * b->inv_kk;
     pw->w0[0] = pw->y0[0] - pw->P0;
     pw->w0[1] = pw->y0[1] - pw->P1;
     pw->U0 = p->k * (pw->P0 - q0) + p->beta_v * (pw->P1 + W0);
     pw->U1 = p->k * (pw->P1 + W0);
     pw->theta_a = W0 * pw->t0 + q0;
 
-    /* u - U0 - U1 s = l w, u' - U1 = l B w, u'' = l B^2 w (eq. (4) with
+    /* u - U0 - U1 s = l w, u' - U1 = l B w, u^(n) = l B^n w (eq. (4) with
      * theta frozen), each as ec a + es b with a = l w0, b = l (B + gamma) w0 */
-    const stick_basis *b = &pw->stick;
     double l[2] = {p->k, p->beta_v};
-    for (int d = 0; d < 3; d++) {
+    for (int d = 0; d < 5; d++) {
         double g = b->gamma, w1 = pw->w0[0], w2 = pw->w0[1];
         pw->sa[d] = l[0] * w1 + l[1] * w2;
         pw->sb[d] = l[0] * (g * w1 + w2) + l[1] * (-b->omega2 * w1 - g * w2);
@@ -321,10 +337,16 @@ static void stick_start(ss_piecewise *pw)
     double ew = sqrt((p->kappa_i + p->k) * pw->w0[0] * pw->w0[0]
                      + p->J_T * pw->w0[1] * pw->w0[1]);
     pw->m2_stick = b->n_u2 * ew;
-    /* Under-damped, u'' = e^{-gamma s} (a cos(wd s) + b sin(wd s) / wd):
+    /* Under-damped, u^(n) = e^{-gamma s} (a cos(wd s) + b sin(wd s) / wd):
      * its envelope, which decays. */
     int under = b->d2 < 0 && b->delta > 0;
-    pw->amp2 = under ? stick_amplitude(b, 2, pw) : INFINITY;
+    pw->amp[0] = under ? stick_amplitude(b, 2, pw) : INFINITY;
+    /* u''' and u'''' only certify the last polish step (event_locate.c),
+     * where a factor sqrt 2 is nothing: |a| + |b| / wd, without a root */
+    for (int n = 1; n < 3; n++)
+        pw->amp[n] = under ? fabs(pw->sa[n + 2])
+                             + fabs(pw->sb[n + 2]) * b->inv_delta
+                           : INFINITY;
     /* u itself: u - U0 - U1 s = l w(s), bounded by the energy of w0 and,
      * under-damped, by the amplitude of e^{-gamma s} (a cos + b sin / wd) */
     pw->amp0 = b->n_u0 * ew;
@@ -332,8 +354,8 @@ static void stick_start(ss_piecewise *pw)
         pw->amp0 = fmin(pw->amp0, stick_amplitude(b, 0, pw));
 }
 
-/* u(s) and its first two derivatives in stick, bounds for u'' (in v: the
- * caller turns u into its event function). */
+/* u(s) and its first three derivatives in stick, bounds for u'', u''',
+ * u'''' (in v: the caller turns u into its event function). */
 static void stick_torque(const ss_piecewise *pw, double s, event_value *v)
 {
     const ss_params *p = &pw->p;
@@ -346,9 +368,12 @@ static void stick_torque(const ss_piecewise *pw, double s, event_value *v)
     v->g = pw->U0 + pw->U1 * s + ec * pw->sa[0] + es * pw->sb[0];
     v->dg = pw->U1 + ec * pw->sa[1] + es * pw->sb[1];
     v->d2g = ec * pw->sa[2] + es * pw->sb[2];
-    /* (amp2 is infinite unless under-damped: never inf * 0) */
-    double me = isfinite(pw->amp2) ? pw->amp2 * e : INFINITY;
+    v->d3g = ec * pw->sa[3] + es * pw->sb[3];
+    /* (amp is infinite unless under-damped: never inf * 0) */
+    double me = isfinite(pw->amp[0]) ? pw->amp[0] * e : INFINITY;
     v->m2 = me < pw->m2_stick ? me : pw->m2_stick;
+    v->m3 = isfinite(pw->amp[1]) ? pw->amp[1] * e : INFINITY;
+    v->m4 = isfinite(pw->amp[2]) ? pw->amp[2] * e : INFINITY;
     if (b->d2 > 0) {
         /* over-damped: w = a+ (1, r+) e^{r+ s} + a- (1, r-) e^{r- s} with
          * real r+- <= 0, and u'' <= sum |a (k + beta_v r)| r^2 e^{r s}
@@ -356,10 +381,13 @@ static void stick_torque(const ss_piecewise *pw, double s, event_value *v)
          * smaller than the energy bound (stiff damping) */
         double d = b->delta, rp = -b->gamma + d, rm = -b->gamma - d;
         double ap = (w2 - rm * w1) / (rp - rm), am = (rp * w1 - w2) / (rp - rm);
-        double mb = fabs(ap * (p->k + p->beta_v * rp)) * rp * rp
-                    + fabs(am * (p->k + p->beta_v * rm)) * rm * rm;
-        if (mb < v->m2)
-            v->m2 = mb;
+        double cp = fabs(ap * (p->k + p->beta_v * rp)) * rp * rp,
+               cm = fabs(am * (p->k + p->beta_v * rm)) * rm * rm;
+        if (cp + cm < v->m2)
+            v->m2 = cp + cm;
+        /* the same for u''' and u'''' */
+        v->m3 = cp * fabs(rp) + cm * fabs(rm);
+        v->m4 = cp * rp * rp + cm * rm * rm;
     }
     v->scale = fabs(pw->U0) + fabs(pw->U1 * s) + fabs(p->k * w1)
                + fabs(p->beta_v * w2) + p->W * p->S_f;
@@ -373,6 +401,7 @@ static void stick_event_pos(const void *ctx, double s, event_value *v)
     v->g = pw->p.W * pw->p.S_f - v->g;
     v->dg = -v->dg;
     v->d2g = -v->d2g;
+    v->d3g = -v->d3g;
 }
 
 static void stick_event_neg(const void *ctx, double s, event_value *v)

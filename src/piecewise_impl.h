@@ -28,7 +28,7 @@ typedef struct slip_basis {
     int nm, mode[4];
     double wt[4];
     double sig[4], om[4];     /* kept lambda = sig + i om */
-    double lam2[4];           /* |lambda|^2 */
+    double lam2[4], lamabs[4]; /* |lambda|^2, |lambda| */
     double d1, d2;            /* dstar for sigma = +1: (d1, 0, d2, 0) */
     double n_g;               /* dual energy norm of z -> q' */
     double n_g2;              /* dual energy norm of z -> q''' */
@@ -51,13 +51,15 @@ typedef struct stick_basis {
     double omega2, gamma;     /* (kappa_i + k)/J_T, (kappa_p + beta_v)/(2 J_T) */
     double d2, delta;         /* gamma^2 - omega2, sqrt |d2| */
     double n_u0, n_u2;        /* dual energy norms of w -> u, w -> u'' */
+    double inv_kk, inv_delta; /* 1 / (kappa_i + k), 1 / delta (or INFINITY) */
 } stick_basis;
 
-/* Locator interface: g, g' and g'' at s, m2 >= sup |g''| on [s, inf), and
- * scale, the magnitude of the terms summed in g (for the rounding
- * tolerance). */
+/* Locator interface: g and its first three derivatives at s (d3g = NaN:
+ * not known), m2, m3, m4 >= sup |g''|, |g'''|, |g''''| on [s, inf)
+ * (INFINITY: none known), and scale, the magnitude of the terms summed in
+ * g (for the rounding tolerance). */
 typedef struct event_value {
-    double g, dg, d2g, m2, scale;
+    double g, dg, d2g, d3g, m2, m3, m4, scale;
 } event_value;
 typedef void (*event_eval_fn)(const void *ctx, double s, event_value *v);
 

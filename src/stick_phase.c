@@ -30,6 +30,8 @@ void ss__stick_basis_init(const ss_params *p, stick_basis *b)
     b->n_u0 = sqrt(l[0] * l[0] / (p->kappa_i + p->k) + l[1] * l[1] / p->J_T);
     b->d2 = b->gamma * b->gamma - b->omega2;
     b->delta = sqrt(fabs(b->d2));
+    b->inv_kk = 1 / (p->kappa_i + p->k);
+    b->inv_delta = 1 / b->delta;
 }
 
 void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,

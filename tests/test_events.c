@@ -210,6 +210,8 @@ static void dip_event(const void *ctx, double s, event_value *v)
         v->d2g = 1;
     }
     v->m2 = 1;
+    v->d3g = NAN; /* (g'' jumps at DIP_T1) */
+    v->m3 = v->m4 = INFINITY;
     v->scale = 1;
 }
 
@@ -226,6 +228,59 @@ static void narrow_dip(void **state)
     assert_true(r.found);
     if (fabs(r.s - root) > 1e-10)
         fail_msg("root %.17g, expected %.17g", r.s, root);
+}
+
+/* g = cos(om s) - c with its exact derivatives and the sharp bounds
+ * m_n = om^n: the first root acos(c) / om must come out within the
+ * tolerance asked for, at every tolerance, on the fourth-order certificate
+ * (d3g known) and on the second-order one (d3g = NaN).  (A certificate
+ * that charged m4 a hundredth of its due fails here.) */
+typedef struct cos_ctx {
+    double om, c;
+    int third; /* 1: d3g known */
+} cos_ctx;
+
+static void cos_event(const void *vc, double s, event_value *v)
+{
+    const cos_ctx *q = vc;
+    double w = q->om, cs = cos(w * s), sn = sin(w * s);
+    v->g = cs - q->c;
+    v->dg = -w * sn;
+    v->d2g = -w * w * cs;
+    v->d3g = q->third ? w * w * w * sn : NAN;
+    v->m2 = w * w;
+    v->m3 = q->third ? w * w * w : INFINITY;
+    v->m4 = q->third ? w * w * w * w : INFINITY;
+    v->scale = 1 + fabs(q->c);
+}
+
+static void certified_at_every_tolerance(void **state)
+{
+    (void)state;
+    const double oms[] = {0.3, 1.55, 40}, cs[] = {-0.9, 0.2, 0.97};
+    for (int third = 0; third < 2; third++)
+        for (size_t i = 0; i < 3; i++)
+            for (size_t j = 0; j < 3; j++) {
+                cos_ctx q = {oms[i], cs[j], third};
+                double root = acos(q.c) / q.om, worst = 0;
+                for (double rtol = 1e-2; rtol > 1e-15; rtol *= 0.1) {
+                    locate_result r;
+                    ss_piecewise_stats st = {0};
+                    ss_error e = {0, ""};
+                    assert_int_equal(ss__locate_first_root(cos_event, &q, 1,
+                                                           1e3, 0, rtol, &r,
+                                                           &st, &e), SS_OK);
+                    assert_true(r.found);
+                    double err = fabs(r.s - root) / root;
+                    worst = fmax(worst, err / fmax(rtol, 4 * DBL_EPSILON));
+                    if (err > fmax(rtol, 4 * DBL_EPSILON))
+                        fail_msg("om %g c %g rtol %g: root %.17g, exact "
+                                 "%.17g", q.om, q.c, rtol, r.s, root);
+                }
+                print_message("    om %5g c %5g order %d: worst error "
+                              "%.2g of the tolerance\n", q.om, q.c,
+                              third ? 4 : 2, worst);
+            }
 }
 
 /* A long horizon: 2000 s of slip-stick (about 280 cycles) against the
@@ -271,6 +326,7 @@ int main(void)
         cmocka_unit_test(cascade_is_named),
         cmocka_unit_test(long_horizon),
         cmocka_unit_test(narrow_dip),
+        cmocka_unit_test(certified_at_every_tolerance),
     };
     return cmocka_run_group_tests_name("events", tests, NULL, NULL);
 }
