@@ -148,10 +148,12 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         double complex f11 = (JT * l + c11) * l + k11;
         double complex f12 = -(bv * l + k);
         double complex f22 = (JB * l + bv) * l + k;
-        /* the null vector from the row of larger norm (eq. 20); f12 and
-         * f22 cannot both vanish for k > 0 */
+        /* the null vector from the row of larger norm (eq. 20; the 1-norm
+         * of the real and imaginary parts, f12 common to both rows); f12
+         * and f22 cannot both vanish for k > 0 */
         double complex x1, x2;
-        if (cabs(f11) + cabs(f12) >= cabs(f12) + cabs(f22)) {
+        if (fabs(creal(f11)) + fabs(cimag(f11))
+            >= fabs(creal(f22)) + fabs(cimag(f22))) {
             x1 = -f12;
             x2 = f11;
         } else {
@@ -170,10 +172,13 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         if (!(nv > 0) || !isfinite(nv))
             return ss_error_set(err, SS_ELAPACK, "no finite eigenvector for "
                                 "the root %.17g%+.17gi", creal(l), cimag(l));
-        singular |= !(cabs(n) > 0);
+        singular |= !(n != 0);
+        /* nv / n without a library complex division */
+        double n2 = creal(n) * creal(n) + cimag(n) * cimag(n);
+        double complex sc = nv / n2 * conj(n);
         for (int i = 0; i < 4; i++) {
             V[4 * i + r] = v[i] / nv;
-            Vinv[4 * r + i] = w[i] * (nv / n);
+            Vinv[4 * r + i] = w[i] * sc;
             if (rc >= 0) {
                 V[4 * i + rc] = conj(V[4 * i + r]);
                 Vinv[4 * rc + i] = conj(Vinv[4 * r + i]);
