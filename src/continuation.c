@@ -7,6 +7,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <gsl/gsl_cblas.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
 #include <lapacke.h>
 #include "stickslip/continuation.h"
 #include "cycle_impl.h"
@@ -204,31 +206,79 @@ static int push(ss_cont_result *res, const ss_cont_point *p, ss_error *err)
     return SS_OK;
 }
 
-/* Bisect on the arclength from a (tangent a->T) to b, where test k changes
- * sign, until mu is known to 1e-8 relative; returns the point found. */
+/* The point a + s T (tangent a->T), corrected, and test k there. */
+typedef struct locate_ctx {
+    const cont *c;
+    int k, st;
+    const point *a;
+    point p; /* the last corrected point */
+} locate_ctx;
+
+static double test_at(double s, void *vp)
+{
+    locate_ctx *l = vp;
+    int m = l->c->n + 1, iters;
+    double Zp[NMAX + 1];
+    for (int i = 0; i < m; i++)
+        Zp[i] = l->a->Z[i] + s * l->a->T[i];
+    if ((l->st = correct(l->c, Zp, l->a->T, &l->p, &iters)) != SS_OK)
+        return NAN; /* (GSL's solver stops on it: GSL_EBADFUNC) */
+    return test_function(l->c->n, l->k, &l->p, l->a);
+}
+
+/* The special point where test k changes sign between a (arclength 0) and
+ * b (h), to 1e-10 h in arclength.  The test functions of a fold (the
+ * tangent's parameter component), a period doubling and a torus are
+ * smooth with a simple root there, so GSL's Brent solver finds it in a
+ * few corrections; a bound on the parameter would not do, since at a fold
+ * the parameter is stationary and agrees on both sides of a wide bracket.
+ * The sequence change (a +-1 step) is bisected. */
 static int locate(const cont *c, int k, const point *a, const point *b,
                   double h, point *out)
 {
-    int n = c->n, m = n + 1;
-    double lo = 0, hi = h, flo = test_function(n, k, a, a);
-    double mulo = a->info.param, muhi = b->info.param;
+    locate_ctx l = {c, k, SS_OK, a, *b};
+    double lo = 0, hi = h, flo = test_function(c->n, k, a, a);
     *out = *b;
-    for (int it = 0; it < LOCATE_MAX; it++) {
-        if (fabs(muhi - mulo) <= 1e-8 * fmax(1.0, fabs(muhi)) && it > 0)
-            break;
-        double mid = 0.5 * (lo + hi), Zp[NMAX + 1];
-        for (int i = 0; i < m; i++)
-            Zp[i] = a->Z[i] + mid * a->T[i];
-        point p;
-        int iters, st = correct(c, Zp, a->T, &p, &iters);
-        if (st != SS_OK)
-            return st;
-        double fm = test_function(n, k, &p, a);
-        if ((fm > 0) == (flo > 0))
-            lo = mid, mulo = p.info.param, flo = fm;
-        else
-            hi = mid, muhi = p.info.param, *out = p;
+    if (k == TF_SEQ) {
+        for (int it = 0; it < LOCATE_MAX && hi - lo > 1e-10 * h; it++) {
+            double mid = 0.5 * (lo + hi), fm = test_at(mid, &l);
+            if (l.st != SS_OK)
+                return l.st;
+            if ((fm > 0) == (flo > 0))
+                lo = mid;
+            else {
+                hi = mid;
+                *out = l.p;
+            }
+        }
+        return SS_OK;
     }
+    gsl_function F = {test_at, &l};
+    gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    if (!s)
+        return ss_error_set(c->err, SS_ENOMEM, "out of memory");
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    int st = gsl_root_fsolver_set(s, &F, lo, hi);
+    for (int it = 0; st == GSL_SUCCESS && it < LOCATE_MAX; it++) {
+        if ((st = gsl_root_fsolver_iterate(s)) != GSL_SUCCESS)
+            break;
+        lo = gsl_root_fsolver_x_lower(s);
+        hi = gsl_root_fsolver_x_upper(s);
+        if (gsl_root_test_interval(lo, hi, 1e-10 * h, 0) == GSL_SUCCESS)
+            break;
+    }
+    double r = gsl_root_fsolver_root(s);
+    gsl_root_fsolver_free(s);
+    gsl_set_error_handler(old);
+    if (l.st != SS_OK)
+        return l.st;
+    if (st != GSL_SUCCESS)
+        return ss_error_set(c->err, SS_EGSL, "%s test: %s",
+                            tf_names[k], gsl_strerror(st));
+    test_at(r, &l); /* the point at the root itself */
+    if (l.st != SS_OK)
+        return l.st;
+    *out = l.p;
     return SS_OK;
 }
 

@@ -1,9 +1,12 @@
 #!/bin/sh
 # tests/auto.sh STICKSLIP: the smooth model's Hopf point (equilibrium branch
 # in beta_v) and the fold of the cycle branch, stickslip against AUTO-07p
-# on the same rotating-frame ODE (tests/auto/ss.f90), to 1e-4 relative in
-# the parameter and the period.  Skipped (exit 0, with a note) when
-# auto-07p or gfortran is not installed.
+# on the same rotating-frame ODE (tests/auto/ss.f90), relative: the Hopf
+# point to 1e-7 (AUTO locates it to EPSS = 1e-8 in arclength, c.ss_eq), the
+# fold's beta_v to 2e-9 (stationary there, so arclength errors enter
+# squared; AUTO's Newton tolerance EPSL = 1e-9, c.ss_po) and its period to
+# 1e-7 (linear in arclength, EPSS = 1e-6).  Measured: 4e-9, 2e-11, 8e-10.
+# Skipped (exit 0, with a note) when auto-07p or gfortran is not installed.
 set -u
 bin=${1:-build/stickslip}
 case $bin in /*) ;; *) bin=$PWD/$bin ;; esac
@@ -31,6 +34,6 @@ echo "auto.sh: fold beta_v: AUTO $afold stickslip $sfold; period AUTO $aper stic
 awk -v a="$ahopf" -v b="$shopf" -v c="$afold" -v d="$sfold" -v e="$aper" -v f="$sper" '
     function rel(x, y) { return (x - y) / y < 0 ? (y - x) / y : (x - y) / y }
     BEGIN { if (a == "" || b == "" || c == "" || d == "" || e == "" || f == "") exit 1
-            exit !(rel(b, a) <= 1e-4 && rel(d, c) <= 1e-4 && rel(f, e) <= 1e-4) }' || {
-    echo "auto.sh: FAIL: stickslip and AUTO disagree beyond 1e-4"; exit 1; }
+            exit !(rel(b, a) <= 1e-7 && rel(d, c) <= 2e-9 && rel(f, e) <= 1e-7) }' || {
+    echo "auto.sh: FAIL: stickslip and AUTO disagree beyond 1e-7 (Hopf), 2e-9 (fold), 1e-7 (period)"; exit 1; }
 echo "auto.sh: OK"

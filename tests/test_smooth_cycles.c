@@ -206,8 +206,15 @@ static void cycle_fold_against_auto(void **state)
     ss_cont_result_free(&res);
     assert_true(st >= 0);
     assert_int_equal(f.n, 1);
-    assert_true(fabs(f.param - AUTO_FOLD_BETA_V) <= 1e-4 * AUTO_FOLD_BETA_V);
-    assert_true(fabs(f.period - AUTO_FOLD_PERIOD) <= 1e-4 * AUTO_FOLD_PERIOD);
+    print_message("    fold at beta_v = %.12g (AUTO %.12g: %.2g relative), "
+                  "period %.12g (AUTO %.12g: %.2g)\n", f.param,
+                  AUTO_FOLD_BETA_V, f.param / AUTO_FOLD_BETA_V - 1, f.period,
+                  AUTO_FOLD_PERIOD, f.period / AUTO_FOLD_PERIOD - 1);
+    /* (the bounds of tests/auto.sh: AUTO's EPSL = 1e-9 for beta_v, which
+     * is stationary at the fold, and EPSS = 1e-6 in arclength for the
+     * period; ours is a Brent root in arclength to 1e-10 of the step) */
+    assert_true(fabs(f.param - AUTO_FOLD_BETA_V) <= 2e-9 * AUTO_FOLD_BETA_V);
+    assert_true(fabs(f.period - AUTO_FOLD_PERIOD) <= 1e-7 * AUTO_FOLD_PERIOD);
 }
 
 static void failures(void **state)
