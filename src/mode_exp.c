@@ -33,7 +33,7 @@
 __m128d _ZGVbN2v_expm1(__m128d x);
 __m128d _ZGVbN2v_sin(__m128d x);
 __m128d _ZGVbN2v_cos(__m128d x);
-__m256d _ZGVdN4v_sin(__m256d x);
+__attribute__((target("avx2"))) __m256d _ZGVdN4v_sin(__m256d x);
 
 /* sin and cos of both lanes of h with one AVX2 call. */
 __attribute__((target("avx2"))) static void sincos_avx2(__m128d h,
