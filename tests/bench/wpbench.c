@@ -55,7 +55,10 @@
  * runs and the set-up in turn, round after round (time_interleaved), so
  * that a drift of the machine's speed cannot enter their ratio, each at
  * the loosest tolerance that still reaches the headline accuracy (four
- * bisections below the decade sweep's, refine_tol).
+ * bisections below the decade sweep's, refine_tol).  The same rounds give
+ * the ratio with the set-up paid once for many runs at the same
+ * parameters (the closed form on a solver allocated once, reset for each
+ * run; the peer keeps its allocation): beside the headline, not as it.
  *
  * Output in DIR (default .): wp-SCENARIO.tsv (one row per method and
  * tolerance), best-SCENARIO.tsv (per accuracy and method, the fastest run
@@ -193,25 +196,33 @@ static int pw_phase(const ss_piecewise *pw, const ss_event *ev,
     return 0;
 }
 
-static void run_closed(const scenario *sc, double tol, traj *tr)
+/* The closed form's run on an allocated solver (pw NULL: allocation
+ * failed, err says why): reset to the scenario's start, run. */
+static void run_closed_on(ss_piecewise *pw, ss_error *err,
+                          const scenario *sc, double tol, traj *tr)
 {
-    ss_error err = {0, ""};
     pw_ctx c = {tr, 0};
-    ss_piecewise *pw = ss_piecewise_alloc(&sc->p, SS_RULE_PAPER, &err);
-    int st = pw ? ss_piecewise_set_event_tol(pw, tol) : err.status;
+    int st = pw ? ss_piecewise_set_event_tol(pw, tol) : err->status;
     if (st == SS_OK)
-        st = ss_piecewise_reset(pw, 0.0, sc->x0, &err);
+        st = ss_piecewise_reset(pw, 0.0, sc->x0, err);
     if (st == SS_OK)
-        st = ss_piecewise_run(pw, T_END, pw_phase, &c, &err);
+        st = ss_piecewise_run(pw, T_END, pw_phase, &c, err);
     if (pw) {
         ss_piecewise_stats s;
         ss_piecewise_get_stats(pw, &s);
         tr->w = (work){s.safe_steps, 0, 0, s.g_evals, s.root_iters};
     }
-    ss_piecewise_free(pw);
     tr->status = st;
-    snprintf(tr->msg, sizeof tr->msg, "%s", err.message);
+    snprintf(tr->msg, sizeof tr->msg, "%s", err->message);
     tr->ngrid = c.gi;
+}
+
+static void run_closed(const scenario *sc, double tol, traj *tr)
+{
+    ss_error err = {0, ""};
+    ss_piecewise *pw = ss_piecewise_alloc(&sc->p, SS_RULE_PAPER, &err);
+    run_closed_on(pw, &err, sc, tol, tr);
+    ss_piecewise_free(pw);
 }
 
 /* discontinuous model, numerically */
@@ -429,6 +440,7 @@ static timing time_method(const scenario *sc, const method *m, double tol,
  * until 2 g_budget has been spent (at most RUNS_MAX). */
 typedef struct interleaved {
     timing closed, peer, setup;
+    timing run; /* the closed form on a solver allocated once */
 } interleaved;
 
 static double time_setup_once(const scenario *sc)
@@ -443,11 +455,13 @@ static interleaved time_interleaved(const scenario *sc, double tol_closed,
                                     const method *peer, double tol_peer,
                                     traj *tr)
 {
-    static double dc[RUNS_MAX], dp[RUNS_MAX], ds[RUNS_MAX];
+    static double dc[RUNS_MAX], dp[RUNS_MAX], ds[RUNS_MAX], dr[RUNS_MAX];
     int n = 0;
     double total = 0;
     run_once(sc, &METHODS[0], tol_closed, 0, tr); /* warm-up, both */
     run_once(sc, peer, tol_peer, 0, tr);
+    ss_error err = {0, ""};
+    ss_piecewise *pw = ss_piecewise_alloc(&sc->p, SS_RULE_PAPER, &err);
     while (n < RUNS_MAX && (n < 2 * g_runs_min || total < 2 * g_budget)) {
         double t0 = now();
         run_once(sc, &METHODS[0], tol_closed, 0, tr);
@@ -455,13 +469,17 @@ static interleaved time_interleaved(const scenario *sc, double tol_closed,
         run_once(sc, peer, tol_peer, 0, tr);
         double t2 = now();
         ds[n] = time_setup_once(sc);
+        double t3 = now();
+        run_closed_on(pw, &err, sc, tol_closed, tr);
+        dr[n] = now() - t3;
         dc[n] = t1 - t0;
         dp[n] = t2 - t1;
         total += t2 - t0;
         n++;
     }
+    ss_piecewise_free(pw);
     interleaved r = {order_stats(dc, n), order_stats(dp, n),
-                     order_stats(ds, n)};
+                     order_stats(ds, n), order_stats(dr, n)};
     return r;
 }
 
@@ -691,7 +709,7 @@ static double loosest_at(const row *rows, size_t nrows, const method *m,
 }
 
 typedef struct scen_summary {
-    double headline, headline_disc, headline_smooth;
+    double headline, headline_disc, headline_smooth, headline_amortized;
     const method *fastest, *fastest_disc, *fastest_smooth;
     double t_closed, t_closed_median;
     size_t nev_closed;
@@ -869,6 +887,7 @@ static void run_scenario(const scenario *sc, FILE *fsum)
     close_out(f);
     size_t ih = NACC - 1;
     S.headline = S.ratio[ih];
+    S.headline_amortized = NAN;
     S.headline_disc = S.ratio_disc[ih];
     S.headline_smooth = S.ratio_smooth[ih];
     S.t_closed = bc[ih].t_min;
@@ -901,6 +920,13 @@ static void run_scenario(const scenario *sc, FILE *fsum)
                iv.setup.t_min * 1e6, peers[k]->name, iv.peer.t_min * 1e3,
                ratio, bp.t_min / bc[ih].t_min);
         if (k == 0) {
+            /* many runs at the same parameters (a map over initial states,
+             * a return map's iterates) pay the set-up once; the peer's
+             * time keeps its own allocation (two GSL drivers) */
+            S.headline_amortized = iv.peer.t_min / iv.run.t_min;
+            printf("   the set-up paid once for many runs: closed form "
+                   "%.4f ms a run, ratio %.1f\n", iv.run.t_min * 1e3,
+                   S.headline_amortized);
             S.tol_closed = tc;
             S.tol_peer = tp;
             S.headline = ratio;
@@ -958,6 +984,7 @@ static void run_scenario(const scenario *sc, FILE *fsum)
     KV("floor_smooth_final", S.floor_sm_final);
     KV("floor_smooth_grid", S.floor_sm_grid);
     KV("headline_ratio", S.headline);
+    KV("headline_ratio_amortized", S.headline_amortized);
     KV("headline_ratio_disc", S.headline_disc);
     KV("headline_ratio_smooth", S.headline_smooth);
     KV("t_closed", S.t_closed);
