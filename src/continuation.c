@@ -226,44 +226,59 @@ static double test_at(double s, void *vp)
     return test_function(l->c->n, l->k, &l->p, l->a);
 }
 
+/* Bisection in arclength on [lo, hi] (test flo at lo, the other sign at
+ * hi), to 1e-10 h; *out takes the corrected point at the end of the
+ * bracket where the sign has changed. */
+static int bisect(locate_ctx *l, double flo, double lo, double hi, double h,
+                  point *out)
+{
+    for (int it = 0; it < LOCATE_MAX && hi - lo > 1e-10 * h; it++) {
+        double mid = 0.5 * (lo + hi), fm = test_at(mid, l);
+        if (l->st != SS_OK)
+            return l->st;
+        if ((fm > 0) == (flo > 0))
+            lo = mid;
+        else {
+            hi = mid;
+            *out = l->p;
+        }
+    }
+    return SS_OK;
+}
+
 /* The special point where test k changes sign between a (arclength 0) and
  * b (h), to 1e-10 h in arclength.  The test functions of a fold (the
  * tangent's parameter component), a period doubling and a torus are
  * smooth with a simple root there, so GSL's Brent solver finds it in a
  * few corrections; a bound on the parameter would not do, since at a fold
  * the parameter is stationary and agrees on both sides of a wide bracket.
- * The sequence change (a +-1 step) is bisected. */
+ * The sequence change (a +-1 step) is bisected, and so is any bracket
+ * whose ends, corrected once more, no longer straddle the root (a root
+ * within rounding of an end). */
 static int locate(const cont *c, int k, const point *a, const point *b,
                   double h, point *out)
 {
     locate_ctx l = {c, k, SS_OK, a, *b};
-    double lo = 0, hi = h, flo = test_function(c->n, k, a, a);
+    double flo = test_function(c->n, k, a, a);
     *out = *b;
-    if (k == TF_SEQ) {
-        for (int it = 0; it < LOCATE_MAX && hi - lo > 1e-10 * h; it++) {
-            double mid = 0.5 * (lo + hi), fm = test_at(mid, &l);
-            if (l.st != SS_OK)
-                return l.st;
-            if ((fm > 0) == (flo > 0))
-                lo = mid;
-            else {
-                hi = mid;
-                *out = l.p;
-            }
-        }
-        return SS_OK;
-    }
+    if (k == TF_SEQ)
+        return bisect(&l, flo, 0, h, h, out);
     gsl_function F = {test_at, &l};
     gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!s)
         return ss_error_set(c->err, SS_ENOMEM, "out of memory");
     gsl_error_handler_t *old = gsl_set_error_handler_off();
-    int st = gsl_root_fsolver_set(s, &F, lo, hi);
+    int st = gsl_root_fsolver_set(s, &F, 0, h);
+    if (st != GSL_SUCCESS) {
+        gsl_root_fsolver_free(s);
+        gsl_set_error_handler(old);
+        return l.st != SS_OK ? l.st : bisect(&l, flo, 0, h, h, out);
+    }
     for (int it = 0; st == GSL_SUCCESS && it < LOCATE_MAX; it++) {
         if ((st = gsl_root_fsolver_iterate(s)) != GSL_SUCCESS)
             break;
-        lo = gsl_root_fsolver_x_lower(s);
-        hi = gsl_root_fsolver_x_upper(s);
+        double lo = gsl_root_fsolver_x_lower(s);
+        double hi = gsl_root_fsolver_x_upper(s);
         if (gsl_root_test_interval(lo, hi, 1e-10 * h, 0) == GSL_SUCCESS)
             break;
     }

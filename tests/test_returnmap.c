@@ -224,12 +224,56 @@ static void end_of_branch_against_sweep(void **state)
     ss_cont_result_free(&res);
 }
 
+/* The folds of the branch in Omega_0 (kappa_p = 50, kappa_i = 750: a dozen
+ * of them between 1 and 20 rad/s) are roots of the tangent's parameter
+ * component; there, independently, the return map's Jacobian has a
+ * multiplier 1.  Brent's root in arclength puts it within 1e-7 of 1. */
+static void folds_have_multiplier_one(void **state)
+{
+    (void)state;
+    ss_params p = slip_stick(0);
+    p.Omega_0 = 1;
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    double x0[4] = {0, 0, 0, 0};
+    ss_orbit o;
+    assert_int_equal(ss_orbit_from_attractor(pw, x0, 5, 1, 1e3, &o, NULL),
+                     SS_OK);
+    ss_piecewise_free(pw);
+    ss_cycle_map map;
+    ss_pw_cycle_ctx ctx;
+    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, &p, SS_RULE_PAPER,
+                                          "Omega_0", NULL), SS_OK);
+    ctx.max_period = 10 * o.period;
+    ss_cont_opts opts = {.from = 1, .to = 20, .max_points = 200};
+    ss_cont_result res;
+    ss_error e;
+    assert_true(ss_continue_cycles(&map, o.x, 1, &opts, &res, &e) >= 0);
+    int folds = 0;
+    double worst = 0;
+    for (size_t i = 0; i < res.npoints; i++) {
+        const ss_cont_point *q = &res.points[i];
+        if (!q->label || strcmp(q->label, "fold") != 0)
+            continue;
+        double d = INFINITY;
+        for (int j = 0; j < q->nmult; j++)
+            d = fmin(d, hypot(q->mult_re[j] - 1, q->mult_im[j]));
+        worst = fmax(worst, d);
+        folds++;
+    }
+    ss_cont_result_free(&res);
+    print_message("    %d folds, the nearest multiplier at most %.2g from 1\n",
+                  folds, worst);
+    assert_true(folds >= 10);
+    assert_true(worst <= 1e-7);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(jacobian_against_differences),
         cmocka_unit_test(cycle_against_simulation),
         cmocka_unit_test(end_of_branch_against_sweep),
+        cmocka_unit_test(folds_have_multiplier_one),
     };
     return cmocka_run_group_tests_name("return map", tests, NULL, NULL);
 }
