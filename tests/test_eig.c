@@ -319,8 +319,9 @@ static void modal_basis_against_lapack(void **state)
 static void mode_exponentials_every_path(void **state)
 {
     (void)state;
-    const double cases[][3] = {/* kappa_p, kappa_i, beta_v */
-                               {50, 750, 0}, {0, 0, 0}, {500, 0, 1e4}};
+    const double cases[][4] = {/* kappa_p, kappa_i, beta_v, k (0: default) */
+                               {50, 750, 0, 0}, {0, 0, 0, 0}, {500, 0, 1e4, 0},
+                               {50, 750, 0, 1e6}}; /* (stiff: |om s| ~ 1e6) */
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
         ss_params p;
         ss_params_default(&p);
@@ -328,6 +329,8 @@ static void mode_exponentials_every_path(void **state)
         if (cases[c][1] > 0)
             p.kappa_i = cases[c][1];
         p.beta_v = cases[c][2];
+        if (cases[c][3] > 0)
+            p.k = cases[c][3];
         slip_basis b;
         ss_slip_modes m;
         assert_int_equal(ss__slip_basis_init(&p, &b, &m, NULL), SS_OK);
