@@ -236,10 +236,19 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
             m->lambda_im[r] = cimag(lam[r]);
             /* k0 = (alpha, theta) components, unit norm, larger one real > 0 */
             double complex k1 = V[r], k2 = V[8 + r];
-            double complex ph = cabs(k1) >= cabs(k2) ? k1 : k2;
-            ph = ph / cabs(ph);
-            k1 /= ph;
-            k2 /= ph;
+            /* (components of a unit vector: their squares cannot
+             * overflow; dividing by the unit phase z / |z| of the larger
+             * is multiplying by conj(z) / |z|) */
+            double a1 = creal(k1 * conj(k1)), a2 = creal(k2 * conj(k2));
+            if (a1 >= a2) {
+                double n = sqrt(a1);
+                k2 = k2 * conj(k1) / n;
+                k1 = n; /* (exactly real) */
+            } else {
+                double n = sqrt(a2);
+                k1 = k1 * conj(k2) / n;
+                k2 = n;
+            }
             double nk = sqrt(creal(k1 * conj(k1)) + creal(k2 * conj(k2)));
             m->k0_re[r][0] = creal(k1) / nk;
             m->k0_im[r][0] = cimag(k1) / nk;

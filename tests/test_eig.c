@@ -87,6 +87,10 @@ static void check_vectors(const ss_params *p, double tol)
                                 m.k0_re[r][1] + I * m.k0_im[r][1]};
         assert_true(fabs(cabs(k0[0]) * cabs(k0[0]) + cabs(k0[1]) * cabs(k0[1])
                          - 1) < 1e-14);
+        /* the phase convention of ss_slip_modes: the larger component is
+         * real and positive, exactly */
+        int big = cabs(k0[1]) > cabs(k0[0]);
+        assert_true(m.k0_im[r][big] == 0 && m.k0_re[r][big] > 0);
         for (int i = 0; i < 2; i++) {
             double complex res = f_entry(p, i, 0, l) * k0[0]
                                  + f_entry(p, i, 1, l) * k0[1];
