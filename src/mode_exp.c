@@ -81,9 +81,11 @@ static void mode_expm1_vec(const slip_basis *b, double s, double em1r[4],
 int ss__mode_exp_kind(int nm)
 {
 #ifdef SS_HAVE_MVEC
-    if (nm <= 2)
+    if (nm <= 2) {
+        __builtin_cpu_init(); /* (idempotent; needed before main runs) */
         return __builtin_cpu_supports("avx2") ? SS_MODE_EXP_AVX2
                                               : SS_MODE_EXP_SSE2;
+    }
 #endif
     (void)nm;
     return SS_MODE_EXP_SCALAR;
