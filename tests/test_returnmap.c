@@ -172,25 +172,34 @@ static int persists(double beta_v, const double x[3])
     return ok;
 }
 
-static void end_of_branch_against_sweep(void **state)
+/* The cycle branch in `param` from the attractor *o reached from rest at
+ * p, continued from `from` to `to`; returns the continuation's status. */
+static int branch_from_rest(const ss_params *p, const char *param,
+                            double from, double to, int max_points,
+                            ss_orbit *o, ss_cont_result *res)
 {
-    (void)state;
-    ss_params p = slip_stick(0);
-    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    ss_piecewise *pw = ss_piecewise_alloc(p, SS_RULE_PAPER, NULL);
     double x0[4] = {0, 0, 0, 0};
-    ss_orbit o;
-    assert_int_equal(ss_orbit_from_attractor(pw, x0, 5, 1, 1e3, &o, NULL),
+    assert_int_equal(ss_orbit_from_attractor(pw, x0, 5, 1, 1e3, o, NULL),
                      SS_OK);
     ss_piecewise_free(pw);
     ss_cycle_map map;
     ss_pw_cycle_ctx ctx;
-    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, &p, SS_RULE_PAPER,
-                                          "beta_v", NULL), SS_OK);
-    ctx.max_period = 10 * o.period;
-    ss_cont_opts opts = {.from = 0, .to = 300, .max_points = 500};
-    ss_cont_result res;
+    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, p, SS_RULE_PAPER,
+                                          param, NULL), SS_OK);
+    ctx.max_period = 10 * o->period;
+    ss_cont_opts opts = {.from = from, .to = to, .max_points = max_points};
     ss_error e;
-    ss_continue_cycles(&map, o.x, 0, &opts, &res, &e);
+    return ss_continue_cycles(&map, o->x, from, &opts, res, &e);
+}
+
+static void end_of_branch_against_sweep(void **state)
+{
+    (void)state;
+    ss_params p = slip_stick(0);
+    ss_orbit o;
+    ss_cont_result res;
+    branch_from_rest(&p, "beta_v", 0, 300, 500, &o, &res);
     assert_int_equal(res.stop_reason, SS_NEVER);
     const ss_cont_point *end = &res.points[res.npoints - 1];
     assert_string_equal(end->label, "grazing");
@@ -233,21 +242,9 @@ static void folds_have_multiplier_one(void **state)
     (void)state;
     ss_params p = slip_stick(0);
     p.Omega_0 = 1;
-    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
-    double x0[4] = {0, 0, 0, 0};
     ss_orbit o;
-    assert_int_equal(ss_orbit_from_attractor(pw, x0, 5, 1, 1e3, &o, NULL),
-                     SS_OK);
-    ss_piecewise_free(pw);
-    ss_cycle_map map;
-    ss_pw_cycle_ctx ctx;
-    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, &p, SS_RULE_PAPER,
-                                          "Omega_0", NULL), SS_OK);
-    ctx.max_period = 10 * o.period;
-    ss_cont_opts opts = {.from = 1, .to = 20, .max_points = 200};
     ss_cont_result res;
-    ss_error e;
-    assert_true(ss_continue_cycles(&map, o.x, 1, &opts, &res, &e) >= 0);
+    assert_true(branch_from_rest(&p, "Omega_0", 1, 20, 200, &o, &res) >= 0);
     int folds = 0;
     double worst = 0;
     for (size_t i = 0; i < res.npoints; i++) {
