@@ -172,7 +172,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         if (!(nv > 0) || !isfinite(nv))
             return ss_error_set(err, SS_ELAPACK, "no finite eigenvector for "
                                 "the root %.17g%+.17gi", creal(l), cimag(l));
-        singular |= !(n != 0);
+        singular |= n == 0;
         /* nv / n without a library complex division */
         double n2 = creal(n) * creal(n) + cimag(n) * cimag(n);
         double complex sc = nv / n2 * conj(n);
@@ -189,6 +189,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     /* Near a double root the roots' rounding leaves w_r^T v_s of order
      * eps cond^2 for r != s; one Newton-Schulz step X + X (I - V X)
      * takes the residual of the inverse down to that of an LU inverse. */
+    double cond = INFINITY;
     if (!singular) {
         static const double complex one = 1, minus_one = -1;
         double complex E[16], X[16];
@@ -199,11 +200,9 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
                     &minus_one, V, 4, X, 4, &one, E, 4);
         cblas_zgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, 4, 4, 4, &one,
                     X, 4, E, 4, &one, Vinv, 4);
-    }
-    /* The Frobenius condition number |V|_F |V^{-1}|_F of the unit modes
-     * (|V|_F = 2): an upper bound on cond_2(V), at most 4 times it. */
-    double cond = INFINITY;
-    if (!singular) {
+        /* The Frobenius condition number |V|_F |V^{-1}|_F of the unit
+         * modes (|V|_F = 2): an upper bound on cond_2(V), at most 4 times
+         * it. */
         double vinv_f2 = 0;
         for (int i = 0; i < 16; i++)
             vinv_f2 += creal(Vinv[i]) * creal(Vinv[i])

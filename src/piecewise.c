@@ -21,10 +21,10 @@ struct ss_piecewise {
     /* current phase, started at t0 from deviation state y0 */
     ss_phase_kind kind;
     double t0, y0[4];
-    double complex c[4];     /* slip, modal: coefficients V^{-1} z0 */
     /* slip, modal, per kept mode j (eq. (18)): z_i(s) = z0_i
-     * + sum_j Re(vc[i][j] (e^{lambda_j s} - 1)), vc = wt V c; the event
-     * row i = 3 also as vc lambda^n (g^(n), n = 1..3) and as
+     * + sum_j Re(vc[i][j] (e^{lambda_j s} - 1)), vc = wt V c with
+     * c = V^{-1} z0 (slip_start); the event row i = 3 also as vc lambda^n
+     * (g^(n), n = 1..3) and as
      * |vc| |lambda|^n (the scale of g, n = 0, and the bounds on g^(n),
      * n = 2..4, at s = 0, decaying as e^{sigma s}) */
     double complex vc[4][4];
@@ -260,7 +260,8 @@ static void slip_start(ss_piecewise *pw, int sigma)
     if (!b->modal)
         return;
     /* The per-mode terms of eq. (18) for this phase, once: c = V^{-1} z0
-     * of the kept modes (the other member of a pair is its conjugate). */
+     * of the kept modes (cr + i ci; the other member of a pair is its
+     * conjugate), folded into vc = wt V c at once. */
     pw->dgn0[0] = pw->dgn0[1] = pw->dgn0[2] = 0;
     for (int j = 0; j < b->nm; j++) {
         int r = b->mode[j];
@@ -269,7 +270,6 @@ static void slip_start(ss_piecewise *pw, int sigma)
             cr += creal(b->Vinv[4 * r + l]) * pw->z0[l];
             ci += cimag(b->Vinv[4 * r + l]) * pw->z0[l];
         }
-        pw->c[r] = cr + I * ci;
         for (int i = 0; i < 4; i++) {
             double vr = b->wt[j] * creal(b->V[4 * i + r]),
                    vi = b->wt[j] * cimag(b->V[4 * i + r]);
