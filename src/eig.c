@@ -5,14 +5,14 @@
  *   J_T p'' = -kappa_p p' - kappa_i p - u,   J_B q'' = u - W C_f sgn,
  *   u = k (p - q) + beta_v (p' - q'),
  * whose characteristic polynomial is det f(lambda) of eq. (19) divided by
- * J_T J_B.  dgeev gives the roots, eq. (20) the modes and, since f(lambda)
- * is symmetric, V^{-1}; their condition decides whether the slip phase uses
- * the modal form (18) or the matrix exponential.
+ * J_T J_B.  LAPACK gives the roots (dgeev's routines), eq. (20) the modes
+ * and, since f(lambda) is symmetric, V^{-1}; their condition decides
+ * whether the slip phase uses the modal form (18) or the matrix
+ * exponential.
  */
 #include <float.h>
 #include <math.h>
 #include <string.h>
-#include <gsl/gsl_cblas.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_linalg.h>
 #include <lapacke.h>
@@ -53,6 +53,52 @@ static double slip_dual_norm(const ss_params *p, const double l[4])
     return sqrt(pos + l[1] * l[1] / p->J_T + l[3] * l[3] / p->J_B);
 }
 
+/* LAPACK's auxiliary routines, which lapack.h does not declare. */
+void LAPACK_GLOBAL(dgehd2, DGEHD2)(const lapack_int *n, const lapack_int *ilo,
+                                   const lapack_int *ihi, double *a,
+                                   const lapack_int *lda, double *tau,
+                                   double *work, lapack_int *info);
+void LAPACK_GLOBAL(dlahqr, DLAHQR)(const lapack_logical *wantt,
+                                   const lapack_logical *wantz,
+                                   const lapack_int *n, const lapack_int *ilo,
+                                   const lapack_int *ihi, double *h,
+                                   const lapack_int *ldh, double *wr,
+                                   double *wi, const lapack_int *iloz,
+                                   const lapack_int *ihiz, double *z,
+                                   const lapack_int *ldz, lapack_int *info);
+
+/* dgeev's eigenvalue path on the column-major 4x4 a (overwritten), as
+ * dgeev takes it when max |a_ij| = amax needs no rescaling.  Nonzero when
+ * the caller must use dgeev itself: out of that range, or dlahqr did not
+ * converge (where dhseqr would try dlaqr0). */
+static int slip_eigenvalues(double a[16], double amax, double wr[4],
+                            double wi[4])
+{
+    /* dgeev's range: SMLNUM = sqrt(safmin) / eps, BIGNUM = 1 / SMLNUM */
+    double smlnum = sqrt(DBL_MIN) / DBL_EPSILON;
+    if (!(amax > smlnum && amax < 1 / smlnum))
+        return 1;
+    lapack_int n4 = 4, ilo, ihi, info = 0, one = 1;
+    lapack_logical no = 0;
+    double scale[4], tau[4], work[4], z[1];
+    LAPACK_dgebal("B", &n4, a, &n4, &ilo, &ihi, scale, &info);
+    if (info != 0)
+        return 1;
+    LAPACK_GLOBAL(dgehd2, DGEHD2)(&n4, &ilo, &ihi, a, &n4, tau, work, &info);
+    if (info != 0)
+        return 1;
+    /* roots isolated by the balancing's permutation: diagonal entries
+     * (dhseqr) */
+    for (int i = 0; i < 4; i++)
+        if (i + 1 < ilo || i + 1 > ihi) {
+            wr[i] = a[5 * i];
+            wi[i] = 0;
+        }
+    LAPACK_GLOBAL(dlahqr, DLAHQR)(&no, &no, &n4, &ilo, &ihi, a, &n4, wr, wi,
+                                  &one, &one, z, &one, &info);
+    return info != 0;
+}
+
 static int cmp_root(double complex a, double complex b)
 {
     if (creal(a) != creal(b))
@@ -74,25 +120,35 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     memset(m, 0, sizeof *m);
     ss_slip_matrix(p, b->A);
 
-    /* Eigenvalues by dgeev through the Fortran interface (LAPACKE's
-     * row-major wrapper would query the workspace in a second call and
-     * transpose).  Only the eigenvalues: with them the modes are eq. (20)
-     * in closed form, below, and V^{-1} needs no factorisation; dgeev's
-     * eigenvectors would cost 60 % more than the eigenvalues alone.
-     * LWORK = 3 N is the documented minimum without eigenvectors. */
-    double a[16], wr[4], wi[4], work[16];
-    lapack_int n4 = 4, one = 1, lwork = 16, info = 0;
+    /* Eigenvalues by the three LAPACK routines dgeev calls for them when
+     * no eigenvectors are wanted: dgebal (balance), dgehd2 (the unblocked
+     * Hessenberg reduction, which dgehrd uses for n < 128) and dlahqr (the
+     * double-shift QR, which dhseqr uses for n < 75).  Called directly
+     * they skip dgeev's ilaenv queries and workspace logic, a sixth of its
+     * time on this 4x4 (make bench); dgeev remains the fallback, and also
+     * covers the matrix norms outside the range dgeev would rescale.
+     * Only the eigenvalues: with them the modes are eq. (20) in closed
+     * form, below, and V^{-1} needs no factorisation. */
+    double a[16], wr[4], wi[4];
+    double amax = 0;
     for (int i = 0; i < 16; i++) {
         if (!isfinite(b->A[i]))
             return ss_error_set(err, SS_ELAPACK, "dgeev: the slip matrix "
                                 "is not finite");
         a[4 * (i % 4) + i / 4] = b->A[i];
+        amax = fmax(amax, fabs(b->A[i]));
     }
-    LAPACK_dgeev("N", "N", &n4, a, &n4, wr, wi, NULL, &one, NULL, &one,
-                 work, &lwork, &info);
-    if (info != 0)
-        return ss_error_set(err, SS_ELAPACK, "dgeev failed (info = %d)",
-                            (int)info);
+    if (slip_eigenvalues(a, amax, wr, wi) != 0) {
+        double work[16];
+        lapack_int n4 = 4, one = 1, lwork = 16, info = 0;
+        for (int i = 0; i < 16; i++)
+            a[4 * (i % 4) + i / 4] = b->A[i];
+        LAPACK_dgeev("N", "N", &n4, a, &n4, wr, wi, NULL, &one, NULL, &one,
+                     work, &lwork, &info);
+        if (info != 0)
+            return ss_error_set(err, SS_ELAPACK, "dgeev failed (info = %d)",
+                                (int)info);
+    }
     double complex lam[4];
     for (int j = 0; j < 4; j++)
         lam[j] = wr[j] + I * wi[j];
@@ -188,18 +244,38 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     memcpy(b->V, V, sizeof V);
     /* Near a double root the roots' rounding leaves w_r^T v_s of order
      * eps cond^2 for r != s; one Newton-Schulz step X + X (I - V X)
-     * takes the residual of the inverse down to that of an LU inverse. */
+     * takes the residual of the inverse down to that of an LU inverse.
+     * Columns of V and rows of X come in conjugate pairs (or are real), so
+     * V X = sum over the kept modes of wt Re(v_r x_r^T) is real, and so is
+     * R = I - V X: the step costs a real 4x4 product per kept row instead
+     * of two complex 4x4 products. */
     double cond = INFINITY;
     if (!singular) {
-        static const double complex one = 1, minus_one = -1;
-        double complex E[16], X[16];
-        memcpy(X, Vinv, sizeof X);
-        for (int i = 0; i < 16; i++)
-            E[i] = i % 5 == 0; /* the identity */
-        cblas_zgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, 4, 4, 4,
-                    &minus_one, V, 4, X, 4, &one, E, 4);
-        cblas_zgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, 4, 4, 4, &one,
-                    X, 4, E, 4, &one, Vinv, 4);
+        double R[16];
+        for (int i = 0; i < 4; i++)
+            for (int l = 0; l < 4; l++) {
+                double acc = i == l;
+                for (int j = 0; j < b->nm; j++) {
+                    int r = b->mode[j];
+                    double complex vx = V[4 * i + r] * Vinv[4 * r + l];
+                    acc -= b->wt[j] * creal(vx);
+                }
+                R[4 * i + l] = acc;
+            }
+        for (int j = 0; j < b->nm; j++) {
+            int r = b->mode[j], rc = conj_of[r];
+            double complex x[4];
+            for (int l = 0; l < 4; l++) {
+                x[l] = Vinv[4 * r + l];
+                for (int i = 0; i < 4; i++)
+                    x[l] += Vinv[4 * r + i] * R[4 * i + l];
+            }
+            for (int l = 0; l < 4; l++) {
+                Vinv[4 * r + l] = x[l];
+                if (rc >= 0)
+                    Vinv[4 * rc + l] = conj(x[l]);
+            }
+        }
         /* The Frobenius condition number |V|_F |V^{-1}|_F of the unit
          * modes (|V|_F = 2): an upper bound on cond_2(V), at most 4 times
          * it. */

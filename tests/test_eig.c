@@ -234,6 +234,54 @@ static void modes_against_dgeev_vectors(void **state)
     }
 }
 
+/* The eigenvalues bit for bit as dgeev's own (the routines it calls are
+ * called directly, eig.c): balanced, permuted and extreme matrices, and
+ * one whose norm is past dgeev's rescaling threshold (the fallback to
+ * dgeev, whose modes then overflow). */
+static void eigenvalues_as_dgeev(void **state)
+{
+    (void)state;
+    const double kstar = 697.61430520235012; /* double root at J_T = 2000 */
+    const double cases[][6] = {/* J_T, J_B, k, kappa_p, kappa_i, beta_v */
+                               {500, 394.2, 861, 50, 750, 0},
+                               {500, 394.2, 861, 750, 50, 0},
+                               {2000, 394.2, 861, kstar, 1e-9, 0},
+                               {500, 1e-6, 1e6, 50, 750, 1e4},
+                               {1e4, 394.2, 1e6, 1, 1e4, 0},
+                               {500, 394.2, 861, 50, 750, 1e4},
+                               {1e-3, 1e3, 1e-3, 1e3, 1e-3, 0},
+                               {1, 1, 1e150, 1, 1, 0}};
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        ss_params p;
+        ss_params_default(&p);
+        p.J_T = cases[c][0];
+        p.J_B = cases[c][1];
+        p.k = cases[c][2];
+        p.kappa_p = cases[c][3];
+        p.kappa_i = cases[c][4];
+        p.beta_v = cases[c][5];
+        slip_basis b;
+        ss_slip_modes m;
+        ss_error e;
+        int st = ss__slip_basis_init(&p, &b, &m, &e);
+        /* (the last case's modes overflow, named, after its roots) */
+        if (st != SS_OK && !(c == 7 && st == SS_ELAPACK))
+            fail_msg("case %zu: %s", c, e.message);
+        double A[16], wr[4], wi[4];
+        ss_slip_matrix(&p, A);
+        assert_int_equal(LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 4, A, 4, wr,
+                                       wi, NULL, 1, NULL, 1), 0);
+        for (int j = 0; j < 4; j++) {
+            int hit = 0;
+            for (int r = 0; r < 4; r++)
+                hit |= creal(b.lam[r]) == wr[j] && cimag(b.lam[r]) == wi[j];
+            if (!hit)
+                fail_msg("case %zu: dgeev's root %.17g%+.17gi is not one of "
+                         "the basis' roots", c, wr[j], wi[j]);
+        }
+    }
+}
+
 static void kappa_i_zero_is_named(void **state)
 {
     (void)state;
@@ -384,6 +432,7 @@ int main(void)
         cmocka_unit_test(modal_switch),
         cmocka_unit_test(modal_basis_against_lapack),
         cmocka_unit_test(modes_against_dgeev_vectors),
+        cmocka_unit_test(eigenvalues_as_dgeev),
         cmocka_unit_test(kappa_i_zero_is_named),
         cmocka_unit_test(mode_exponentials_every_path),
     };

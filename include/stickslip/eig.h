@@ -37,7 +37,8 @@ typedef struct ss_slip_modes {
     int modal;                           /* 1: modal form used; 0: expm */
 } ss_slip_modes;
 
-/* Eigenvalues by LAPACK dgeev on the 4x4 first-order matrix, modes by
+/* Eigenvalues by LAPACK (dgeev's dgebal, dgehd2, dlahqr; dgeev itself as
+ * the fallback) on the 4x4 first-order matrix, modes by
  * eq. (20) and V^{-1} by the left modes of the symmetric f(lambda) (eig.c).
  * Roots are sorted by real part, then imaginary part.  Fails with SS_EDOMAIN when
  * kappa_i = 0 (no constant particular solution). */
