@@ -43,6 +43,9 @@ enum { SS_MODE_EXP_SCALAR, SS_MODE_EXP_SSE2, SS_MODE_EXP_AVX2 };
 int ss__mode_exp_kind(int nm);
 void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
                     double em1i[4], double ed[4]);
+/* sin x and cos x the same way (vec as ss__mode_exp_kind returns), for the
+ * stick phase's one oscillation. */
+void ss__sincos(int vec, double x, double *sn, double *cs);
 
 /* Stick phase, eqs. (23)-(26): theta frozen; w = (p - P0 - P1 s, p' - P1)
  * obeys w' = B w with B = [[0, 1], [-omega2, -2 gamma]], and does not
@@ -52,6 +55,7 @@ typedef struct stick_basis {
     double d2, delta;         /* gamma^2 - omega2, sqrt |d2| */
     double n_u0, n_u2;        /* dual energy norms of w -> u, w -> u'' */
     double inv_kk, inv_delta; /* 1 / (kappa_i + k), 1 / delta (or INFINITY) */
+    int vec;                  /* how ss__sincos forms cos, sin (wd s) */
 } stick_basis;
 
 /* Locator interface: g and its first three derivatives at s (d3g = NaN:
@@ -80,6 +84,17 @@ int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
                                double s_start, double s_max, double t0,
                                double rtol, locate_result *res,
                                ss_piecewise_stats *stats, ss_error *err);
+
+/* The locator's higher-order steps (event_locate.c), for the tests: at a
+ * point with G = G0 >= 0, G', G'', G''' = G1..G3 and m3, m4 >= sup |G'''|,
+ * |G''''| from it on, a step h >= h2 with G > 0 on (0, h]; and H > 0 with
+ * G(H) <= 0 and G' <= -*mu < 0 on [0, H], or 0 (ht, the model's root, and
+ * off, a bound on |G(ht)|, only choose where H is tried). */
+double ss__longer_step(double G0, double G1, double G2, double G3,
+                       double m3, double m4, double h2);
+double ss__bracket_end(double G0, double G1, double G2, double G3,
+                       double m3, double m4, double ht, double off,
+                       double *mu);
 
 /* Eigen-structure and bases (eig.c, stick_phase.c). */
 int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,

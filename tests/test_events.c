@@ -3,6 +3,7 @@
  * backwards with GSL's matrix exponential; near-grazing on both sides of
  * zero; event cascades; a long horizon against the rk8pd reference; a
  * narrow dip that a sampler stepping past the proven radius would skip. */
+#include <complex.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -283,6 +284,253 @@ static void certified_at_every_tolerance(void **state)
             }
 }
 
+/* g = cos(om s + phi) + a, a just below 1: a dip below zero of width
+ * about 2 sqrt(2 (1 - a)) / om before g rises again, which a step or a
+ * bracket past what its bound proves would skip.  With the sharp bounds
+ * m_n = om^n, on the third- and fourth-order steps and brackets (d3g
+ * known) and on the second-order ones, the first root (acos(-a) - phi)
+ * / om must come out, to the tolerance.  (Steps of 3 h2 instead of at
+ * most 2 h2, unproven, fail here.) */
+typedef struct dip_ctx {
+    double om, phi, a;
+    int third;
+} dip_ctx;
+
+static void cos_dip_event(const void *vc, double s, event_value *v)
+{
+    const dip_ctx *q = vc;
+    double w = q->om, x = w * s + q->phi, cs = cos(x), sn = sin(x);
+    v->g = cs + q->a;
+    v->dg = -w * sn;
+    v->d2g = -w * w * cs;
+    v->d3g = q->third ? w * w * w * sn : NAN;
+    v->m2 = w * w;
+    v->m3 = q->third ? w * w * w : INFINITY;
+    v->m4 = q->third ? w * w * w * w : INFINITY;
+    v->scale = 2;
+}
+
+static void narrow_dips_at_every_order(void **state)
+{
+    (void)state;
+    const double oms[] = {0.5, 1.55, 30}, phis[] = {0, 0.3, -0.4, 1.2};
+    const double gaps[] = {1e-3, 1e-6, 1e-9, 1e-12};
+    for (int third = 0; third < 2; third++)
+        for (size_t i = 0; i < 3; i++)
+            for (size_t j = 0; j < 4; j++)
+                for (size_t k = 0; k < 4; k++) {
+                    dip_ctx q = {oms[i], phis[j], 1 - gaps[k], third};
+                    double root = (acos(-q.a) - q.phi) / q.om;
+                    locate_result r;
+                    ss_piecewise_stats st = {0};
+                    ss_error e = {0, ""};
+                    assert_int_equal(ss__locate_first_root(cos_dip_event, &q,
+                                                           1, 1e3, 0, 1e-12,
+                                                           &r, &st, &e),
+                                     SS_OK);
+                    assert_true(r.found);
+                    /* a root near the double root is known to
+                     * sqrt(tau / m2) only, the tangency's scale */
+                    double tol = fmax(1e-12 * root, 1e-7 / q.om);
+                    if (fabs(r.s - root) > tol)
+                        fail_msg("om %g phi %g gap %g order %d: root "
+                                 "%.17g, first root %.17g", q.om, q.phi,
+                                 gaps[k], third ? 4 : 2, r.s, root);
+                }
+}
+
+/* A slip phase's shape: g = c + sum_j A_j e^{sig_j s} cos(om_j s + phi_j)
+ * over two modes, with its exact derivatives and the decaying bounds
+ * m_n = sum_j A_j |lambda_j|^n e^{sig_j s} (the ones slip_event gives).
+ * Random cases against an independent reference: sampling at a hundredth
+ * of the fastest period, then bisection on the first sign change.  Cases
+ * whose sampled values come within m2 h^2 / 8 of zero while falling (a
+ * dip between samples the reference itself could miss) are skipped. */
+typedef struct two_modes {
+    double c, A[2], sig[2], om[2], phi[2];
+} two_modes;
+
+static void two_modes_event(const void *vc, double s, event_value *v)
+{
+    const two_modes *q = vc;
+    double d[4] = {q->c, 0, 0, 0}, m[5] = {0, 0, 0, 0, 0};
+    for (int j = 0; j < 2; j++) {
+        /* Re(A e^{i phi} lambda^n e^{lambda s}) */
+        double complex l = q->sig[j] + I * q->om[j];
+        double complex t = q->A[j] * cexp(I * q->phi[j] + l * s);
+        double an = q->A[j] * exp(q->sig[j] * s), la = cabs(l);
+        for (int n = 0; n < 5; n++, t *= l, an *= la) {
+            if (n < 4)
+                d[n] += creal(t);
+            m[n] += an;
+        }
+    }
+    v->g = d[0];
+    v->dg = d[1];
+    v->d2g = d[2];
+    v->d3g = d[3];
+    v->m2 = m[2];
+    v->m3 = m[3];
+    v->m4 = m[4];
+    v->scale = fabs(q->c) + m[0];
+}
+
+static void two_modes_event_second(const void *vc, double s, event_value *v)
+{
+    two_modes_event(vc, s, v);
+    v->d3g = NAN;
+    v->m3 = v->m4 = INFINITY;
+}
+
+static double lcg(unsigned long *x)
+{
+    *x = *x * 6364136223846793005UL + 1442695040888963407UL;
+    return (double)(*x >> 11) / 9007199254740992.0;
+}
+
+/* Amplitudes 0.1-10, decay rates 0-0.3, frequencies 0.2-3.2, any phases,
+ * and the constant that puts g(0) above zero by 5-105 % of the
+ * amplitudes. */
+static two_modes random_two_modes(unsigned long *seed)
+{
+    two_modes q;
+    for (int j = 0; j < 2; j++) {
+        q.A[j] = 0.1 + 10 * lcg(seed);
+        q.sig[j] = -0.3 * lcg(seed) * lcg(seed);
+        q.om[j] = 0.2 + 3 * lcg(seed);
+        q.phi[j] = 6.283185307179586 * lcg(seed);
+    }
+    event_value v;
+    q.c = 0;
+    two_modes_event(&q, 0, &v);
+    q.c = -v.g + (q.A[0] + q.A[1]) * (0.05 + lcg(seed));
+    return q;
+}
+
+/* The reference: the first sign change on a grid of a hundredth of the
+ * fastest period, bisected to rounding; 0 if none up to s = 60 or if a
+ * falling sample comes within m2 h^2 / 8 of zero (between samples g can
+ * dip that far below them: a root the grid could miss). */
+static int first_root_by_sampling(const two_modes *q, double *root)
+{
+    double h = 0.01 * 6.283185307179586 / fmax(q->om[0], q->om[1]);
+    double lo = -1, hi = -1, gmin = INFINITY;
+    event_value v0;
+    two_modes_event(q, 0, &v0);
+    double gprev = v0.g;
+    for (int i = 1; i * h < 60; i++) {
+        event_value v;
+        two_modes_event(q, i * h, &v);
+        if (v.g <= 0) {
+            lo = (i - 1) * h;
+            hi = i * h;
+            break;
+        }
+        if (v.g < gprev)
+            gmin = fmin(gmin, v.g);
+        gprev = v.g;
+    }
+    if (lo < 0 || gmin < 0.125 * v0.m2 * h * h)
+        return 0;
+    for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; i++) {
+        double mid = 0.5 * (lo + hi);
+        event_value v;
+        two_modes_event(q, mid, &v);
+        *(v.g > 0 ? &lo : &hi) = mid;
+    }
+    *root = hi;
+    return 1;
+}
+
+static void two_modes_against_sampling(void **state)
+{
+    (void)state;
+    unsigned long seed = 12345;
+    int checked = 0;
+    for (int n = 0; n < 3000; n++) {
+        two_modes q = random_two_modes(&seed);
+        double hi;
+        if (!first_root_by_sampling(&q, &hi))
+            continue; /* no root within 60, or an ambiguous dip */
+        for (int third = 0; third < 2; third++) {
+            two_modes qq = q;
+            locate_result r;
+            ss_piecewise_stats st = {0};
+            ss_error e = {0, ""};
+            event_eval_fn f = two_modes_event;
+            if (!third)
+                f = two_modes_event_second;
+            assert_int_equal(ss__locate_first_root(f, &qq, 1, 100, 0, 1e-13,
+                                                   &r, &st, &e), SS_OK);
+            assert_true(r.found);
+            if (fabs(r.s - hi) > 1e-9 * (1 + hi))
+                fail_msg("case %d order %d: root %.17g, first root %.17g",
+                         n, third ? 4 : 2, r.s, hi);
+        }
+        checked++;
+    }
+    print_message("    %d of 3000 random cases had a clear first root\n",
+                  checked);
+    assert_true(checked > 1000);
+}
+
+/* The higher-order steps' claims themselves, at random points s before
+ * the first root r of random two-mode cases: the longer step h keeps
+ * G > 0 on (s, s + h] (h < r - s against the reference root); a bracket
+ * end H has G(s + H) <= 0 and G' <= -mu on [s, s + H] (sampled) whatever
+ * ht and off, which only choose where H is tried: here ht within 20 % of
+ * the root and off up to |G(s + ht)|, so that some tries fall short of the
+ * root.  (Any of the bounds charged a hundredth of m3 and m4 fails.) */
+static void higher_order_claims_hold(void **state)
+{
+    (void)state;
+    unsigned long seed = 777;
+    int steps = 0, longer = 0, brackets = 0;
+    for (int n = 0; n < 3000; n++) {
+        two_modes q = random_two_modes(&seed);
+        event_value v;
+        double r;
+        if (!first_root_by_sampling(&q, &r))
+            continue;
+        double s = r * lcg(&seed);
+        two_modes_event(&q, s, &v);
+        double G0 = v.g, G1 = v.dg, m2 = v.m2;
+        double rt = sqrt(G1 * G1 + 2 * m2 * G0);
+        double h2 = G1 >= 0 ? (G1 + rt) / m2 : 2 * G0 / (rt - G1);
+        double h = ss__longer_step(G0, G1, v.d2g, v.d3g, v.m3, v.m4, h2);
+        steps++;
+        longer += h > h2;
+        if (!(h < r - s))
+            fail_msg("case %d: step %.17g from %.17g passes the root "
+                     "%.17g", n, h, s, r);
+        if (!(G1 < 0))
+            continue;
+        double ht = (r - s) * (0.8 + 0.4 * lcg(&seed)), mu = 0;
+        event_value vt;
+        two_modes_event(&q, s + ht, &vt);
+        double H = ss__bracket_end(G0, G1, v.d2g, v.d3g, v.m3, v.m4, ht,
+                                   fabs(vt.g) * lcg(&seed), &mu);
+        if (!(H > 0))
+            continue;
+        brackets++;
+        event_value vh;
+        two_modes_event(&q, s + H, &vh);
+        if (!(vh.g <= 0))
+            fail_msg("case %d: bracket end %.17g from %.17g has g = %g > 0",
+                     n, H, s, vh.g);
+        for (int i = 0; i <= 200; i++) {
+            event_value vi;
+            two_modes_event(&q, s + H * i / 200, &vi);
+            if (!(vi.dg <= -mu * (1 - 1e-12)))
+                fail_msg("case %d: g' = %g above -mu = %g in the bracket",
+                         n, vi.dg, -mu);
+        }
+    }
+    print_message("    %d steps, %d longer than second order; %d brackets\n",
+                  steps, longer, brackets);
+    assert_true(longer > steps / 4 && brackets > 100);
+}
+
 /* A long horizon: 2000 s of slip-stick (about 280 cycles) against the
  * reference; the closed form neither drifts nor overflows. */
 static void long_horizon(void **state)
@@ -327,6 +575,9 @@ int main(void)
         cmocka_unit_test(long_horizon),
         cmocka_unit_test(narrow_dip),
         cmocka_unit_test(certified_at_every_tolerance),
+        cmocka_unit_test(narrow_dips_at_every_order),
+        cmocka_unit_test(two_modes_against_sampling),
+        cmocka_unit_test(higher_order_claims_hold),
     };
     return cmocka_run_group_tests_name("events", tests, NULL, NULL);
 }
