@@ -15,7 +15,10 @@
  * absolute error of ulp(h), no more than h itself carries.  The cosine
  * only enters the imaginary part, times sin h, so a real mode (om = 0,
  * sin h = 0) stays exact.  The scalar path is the reference
- * (tests/test_piecewise.c compares the two).
+ * (tests/test_eig.c compares the paths).  ss__sincos gives the stick
+ * phase's cos and sin (omega_d s) the same way, by libmvec's cos and sin
+ * (lane 0; no shifted argument), for glibc's scalar sincos costs twice
+ * as much (tests/test_stick.c).
  */
 #include <math.h>
 #include "piecewise_impl.h"
@@ -76,7 +79,28 @@ static void mode_expm1_vec(const slip_basis *b, double s, double em1r[4],
         ed[j] = d[j];
     }
 }
+
+/* sin and cos of x by libmvec's two-lane functions (lane 0). */
+static void sincos_vec(double x, double *sn, double *cs)
+{
+    __m128d v = _mm_set1_pd(x);
+    *sn = _mm_cvtsd_f64(_ZGVbN2v_sin(v));
+    *cs = _mm_cvtsd_f64(_ZGVbN2v_cos(v));
+}
 #endif
+
+void ss__sincos(int vec, double x, double *sn, double *cs)
+{
+#ifdef SS_HAVE_MVEC
+    if (vec != SS_MODE_EXP_SCALAR) {
+        sincos_vec(x, sn, cs);
+        return;
+    }
+#endif
+    (void)vec;
+    *sn = sin(x);
+    *cs = cos(x);
+}
 
 int ss__mode_exp_kind(int nm)
 {

@@ -32,6 +32,7 @@ void ss__stick_basis_init(const ss_params *p, stick_basis *b)
     b->delta = sqrt(fabs(b->d2));
     b->inv_kk = 1 / (p->kappa_i + p->k);
     b->inv_delta = 1 / b->delta;
+    b->vec = ss__mode_exp_kind(1);
 }
 
 void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
@@ -69,10 +70,11 @@ void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
             S = 0.5 * (ep - em) / d;
         }
     } else {
-        double wd = b->delta;
+        double sn, cs;
         e = exp(-g * s);
-        C = e * cos(wd * s);
-        S = e * sin(wd * s) / wd;
+        ss__sincos(b->vec, b->delta * s, &sn, &cs);
+        C = e * cs;
+        S = e * sn * b->inv_delta;
     }
     *ec = C;
     *es = S;

@@ -1,6 +1,8 @@
 /* test_stick.c: the stick-phase propagator exp(B s) (eqs. (23)-(25)) in its
  * under-, critically and over-damped forms, against GSL's matrix
- * exponential; and a stick phase's closed form against eq. (26). */
+ * exponential; its cos and sin on every path against long double; and a
+ * stick phase's closed form against eq. (26). */
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -48,6 +50,31 @@ static void under_damped(void **state)
     ss__stick_basis_init(&p, &b);
     assert_true(b.gamma * b.gamma < b.omega2);
     compare(&p, times, 8, 1e-13);
+}
+
+/* The under-damped stick's cos and sin (wd s) on every path the machine
+ * has (ss__sincos: scalar libm, libmvec), against long double, from tiny
+ * arguments to the long sticks of Omega_0 = 0.01 (x up to 1e4): within
+ * 4 eps absolute, the size of the rounding of x itself near x ~ 1. */
+static void stick_trig_every_path(void **state)
+{
+    (void)state;
+    int paths[2] = {SS_MODE_EXP_SCALAR, ss__mode_exp_kind(1)};
+    for (int k = 0; k < 2; k++) {
+        double worst = 0;
+        for (double x = 1e-9; x < 1e4; x *= 1.0137) {
+            double sn, cs;
+            ss__sincos(paths[k], x, &sn, &cs);
+            double es = fabs((double)(sinl(x) - sn));
+            double ec = fabs((double)(cosl(x) - cs));
+            worst = fmax(worst, fmax(es, ec));
+            if (es > 4 * DBL_EPSILON || ec > 4 * DBL_EPSILON)
+                fail_msg("path %d x = %.17g: sin %.3g eps, cos %.3g eps off",
+                         paths[k], x, es / DBL_EPSILON, ec / DBL_EPSILON);
+        }
+        print_message("    path %d: worst %.2g eps\n", paths[k],
+                      worst / DBL_EPSILON);
+    }
 }
 
 static void over_damped(void **state)
@@ -122,6 +149,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(under_damped),
+        cmocka_unit_test(stick_trig_every_path),
         cmocka_unit_test(over_damped),
         cmocka_unit_test(critically_damped),
         cmocka_unit_test(long_phase_is_finite),
