@@ -577,8 +577,11 @@ static int slip_never_ends(const ss_piecewise *pw, double s)
  * which decays mode by mode and is below Omega_0 from s_never on (all
  * sigma_j < 0; the slowest rate bounds them all).  The margin covers the
  * rounding of the modal coefficients (eps cond(V), cond <= 1e4 here) a
- * thousand times over.  INFINITY when no such time is proven. */
-static double slip_never_after(const ss_piecewise *pw)
+ * thousand times over.  INFINITY when no such time is proven.  With
+ * exact = 0 a lower bound of that time, by log x >= 1 - 1/x: the search
+ * goes that far first, and a slip phase that ends does so before it
+ * (find_event), without the logarithm. */
+static double slip_never_after(const ss_piecewise *pw, int exact)
 {
     const slip_basis *b = &pw->slip;
     if (pw->kind != SS_SLIP_POS || !b->modal)
@@ -595,9 +598,13 @@ static double slip_never_after(const ss_piecewise *pw)
                           * (sum + zn);
     if (!(sig < 0) || !(target > 0) || !isfinite(sum))
         return INFINITY;
+    if (sum <= target)
+        return 0;
+    if (!exact)
+        return (1 - target / sum) / -sig;
     /* sum e^{sig s} = target there; log's rounding is covered by a 1e-12
      * step on (each mode decays at least as fast as sig) */
-    double s = sum <= target ? 0 : log(sum / target) / -sig * (1 + 1e-12);
+    double s = log(sum / target) / -sig * (1 + 1e-12);
     return isfinite(s) ? s : INFINITY;
 }
 
@@ -629,11 +636,21 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
     if (pw->kind != SS_STICK) {
         if (slip_never_ends(pw, 0))
             return SS_NEVER;
-        /* the search need not go past the time the modes prove enough */
-        double s_never = slip_never_after(pw);
+        /* the search need not go past the time the modes prove enough;
+         * it goes to a lower bound of that time first */
+        double s_lo = slip_never_after(pw, 0), s_never = s_lo;
         st = ss__locate_first_root(slip_event, pw, pw->kind,
-                                   s_never < s_max ? s_never : s_max, pw->t0,
+                                   s_lo < s_max ? s_lo : s_max, pw->t0,
                                    pw->rtol, &r, &pw->stats, err);
+        if (st == SS_HORIZON && s_lo < s_max) {
+            /* root-free up to s_lo: on to the time itself */
+            s_never = slip_never_after(pw, 1);
+            double cap = s_never < s_max ? s_never : s_max;
+            if (cap > s_lo)
+                st = ss__locate_first_root_from(slip_event, pw, pw->kind,
+                                                s_lo, cap, pw->t0, pw->rtol,
+                                                &r, &pw->stats, err);
+        }
         /* no root up to s_max: a proof at the last point the search
          * reached (finite even for an infinite horizon) that none follows */
         if (st == SS_HORIZON
