@@ -8,11 +8,6 @@
  * The first root h_L of L is a step that cannot pass a root.  When U has a
  * root h_U (G1 < 0, G1^2 > 2 m2 G0), G(s + h_U) <= 0 and G' <= G1 + m2 h
  * < 0 on [0, h_U]: [s + h_L, s + h_U] holds exactly one, simple, root.
- * Where the caller also knows G''' and bounds m3 >= |G'''|, m4 >= |G''''|
- * (slip mode by mode, an under-damped stick), the third- and fourth-order
- * forms of both bounds step further (a step is proven by the Bernstein
- * coefficients of the lower bound, ss__longer_step) and bracket earlier
- * (ss__bracket_end): a slip-stick slip phase takes 4 evaluations, not 5.
  * G is monotone there.  The polish steps to the root of the local Taylor
  * polynomial: the quadratic G + G' d + G'' d^2 / 2 (Chebyshev's form of
  * Halley's method, cubically convergent; Newton where it has no real
@@ -55,46 +50,6 @@ static double lower_root(double G0, double G1, double m2)
         return G1 < 0 ? G0 / -G1 : INFINITY;
     double r = sqrt(G1 * G1 + 2 * m2 * G0);
     return G1 >= 0 ? (G1 + r) / m2 : 2 * G0 / (r - G1);
-}
-
-/* Whether c0 + c1 h + ... + cn h^n (n = 3, or 4 with c4 != 0) is positive
- * on (0, H]: it is a convex combination of its Bernstein coefficients on
- * [0, H], b_i = sum_{k <= i} C(i, k) / C(n, k) c_k H^k, so b_i > 0 for
- * i >= 1 (b_0 = c0 >= 0) proves it. */
-static int positive_on(const double c[5], int n, double H)
-{
-    double t1 = c[1] * H, t2 = c[2] * H * H, t3 = c[3] * H * H * H;
-    double c0 = c[0];
-    if (n == 3)
-        return c0 + t1 * THIRD > 0 && c0 + (2 * t1 + t2) * THIRD > 0
-               && c0 + t1 + t2 + t3 > 0;
-    double t4 = c[4] * H * H * H * H;
-    return c0 + 0.25 * t1 > 0 && c0 + 0.5 * t1 + SIXTH * t2 > 0
-           && c0 + 0.75 * t1 + 0.5 * t2 + 0.25 * t3 > 0
-           && c0 + t1 + t2 + t3 + t4 > 0;
-}
-
-/* A longer step than the second-order one, h2: the third- and
- * fourth-order lower bounds of G, L3 = G0 + G1 h + G2 h^2 / 2 - m3 h^3 / 6
- * and L4 = ... + G3 h^3 / 6 - m4 h^4 / 24, reach up to twice as far in a
- * slip phase.  Each candidate is a fixed multiple of h2, taken once
- * positive_on proves L3 or L4 positive up to it: no iteration, no
- * division. */
-double ss__longer_step(double G0, double G1, double G2, double G3,
-                       double m3, double m4, double h2)
-{
-    static const double mult[3] = {2.0, 1.5, 1.2};
-    if (!isfinite(m3) || !isfinite(G2))
-        return h2;
-    double c3[5] = {G0, G1, G2 * 0.5, -m3 * SIXTH, 0};
-    double c4[5] = {G0, G1, G2 * 0.5, G3 * SIXTH, -m4 * (SIXTH * 0.25)};
-    int four = isfinite(m4) && isfinite(G3);
-    for (int i = 0; i < 3; i++) {
-        double H = mult[i] * h2;
-        if (positive_on(c3, 3, H) || (four && positive_on(c4, 4, H)))
-            return H;
-    }
-    return h2;
 }
 
 /* The step d to the root nearest 0 of G + G1 d + G2 d^2 / 2 for G1 < 0,
@@ -157,38 +112,6 @@ static double model_off(const local_model *m, double d, double G2,
     if (o4 < off)
         off = o4;
     return fabs(m->res) + off;
-}
-
-/* A bracket [hL, H] from the third- and fourth-order bounds where the
- * second-order one has none: from the model's root ht, off >= |G(s + ht)|
- * (model_off), H a little past the root's reach ht + off / |G'|, proven
- * by G(s + H) <= min(U3, U4)(H) <= 0 and, on [0, H], G' <= the sup of the
- * same bounds on G' < 0, whose least magnitude is *mu (ht and off only
- * choose H; the proof does not rest on them).  0 if not proven (G3, m3,
- * m4 unknown: not finite). */
-double ss__bracket_end(double G0, double G1, double G2, double G3,
-                       double m3, double m4, double ht, double off,
-                       double *mu)
-{
-    if (!isfinite(m3) || !isfinite(G3) || !(ht > 0))
-        return 0;
-    double slope = -(G1 + ht * (G2 + ht * 0.5 * G3));
-    if (!(slope > 0))
-        return 0;
-    double H = ht + 2 * off / slope, H2 = H * H * 0.5, H3 = H2 * H * THIRD;
-    double g2p = G2 > 0 ? G2 : 0, g3p = G3 > 0 ? G3 : 0;
-    double base = G0 + G1 * H + G2 * H2;
-    double u = base + m3 * H3, u4 = base + G3 * H3 + m4 * H3 * H * 0.25;
-    double d = G1 + g2p * H + m3 * H2;
-    double d4 = G1 + g2p * H + g3p * H2 + m4 * H3;
-    if (u4 < u) /* (false for an infinite m4) */
-        u = u4;
-    if (d4 < d)
-        d = d4;
-    if (!(u <= 0) || !(d < 0))
-        return 0;
-    *mu = -d;
-    return H;
 }
 
 static double brent_dg(double s, void *vp)
@@ -364,34 +287,26 @@ int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
         }
         if (G0 < 0)
             G0 = 0; /* rounding at the start of a phase */
-        double G2 = sigma * v.d2g, G3 = sigma * v.d3g;
         double hL = lower_root(G0, G1, m2);
         if (s + hL > s_max || !isfinite(hL)) {
             res->s = s; /* the last point reached: root-free up to s_max */
             return SS_HORIZON;
         }
-        double disc = G1 * G1 - 2 * m2 * G0, hU = 0, mu = 0, ht = 0;
-        local_model lm;
-        if (G1 < 0) {
-            ht = model_step3(G0, G1, G2, G3, &lm);
-            if (disc > 0) {
-                hU = 2 * G0 / (-G1 + sqrt(disc));
-                mu = sqrt(disc);
-            } else /* the second-order bound has no root: higher orders */
-                hU = ss__bracket_end(G0, G1, G2, G3, v.m3, v.m4, ht,
-                                 model_off(&lm, ht, G2, G3, m2, v.m3, v.m4),
-                                 &mu);
-        }
-        if (hU > 0) {
+        double disc = G1 * G1 - 2 * m2 * G0;
+        if (G1 < 0 && disc > 0) {
+            double hU = 2 * G0 / (-G1 + sqrt(disc));
             if (!(hU >= hL))
                 hU = hL;
             /* the model's root from s, clamped to [hL, hU] */
+            local_model lm;
+            double ht = model_step3(G0, G1, sigma * v.d2g, sigma * v.d3g,
+                                    &lm), r;
             ht = ht < hL ? hL : ht > hU ? hU : ht;
-            double r = s + ht;
+            r = s + ht;
             event_value at = v;
             const double mk[3] = {m2, v.m3, v.m4};
             int st = polish_root(f, ctx, sigma, s + hL, s + hU, s + ht, mk,
-                                 mu, t0, rtol, &r, &at, stats, err);
+                                 sqrt(disc), t0, rtol, &r, &at, stats, err);
             if (st < 0)
                 return st;
             if (st == 1) {
@@ -406,7 +321,6 @@ int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
             }
             /* Rounding defeated the bound: keep stepping safely. */
         }
-        hL = ss__longer_step(G0, G1, G2, G3, v.m3, v.m4, hL);
         if (hL <= 4 * DBL_EPSILON * (s > DBL_MIN ? s : DBL_MIN)) {
             /* Steps no longer move s: the root is within rounding here. */
             res->found = 1;

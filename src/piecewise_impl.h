@@ -85,17 +85,6 @@ int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
                                double rtol, locate_result *res,
                                ss_piecewise_stats *stats, ss_error *err);
 
-/* The locator's higher-order steps (event_locate.c), for the tests: at a
- * point with G = G0 >= 0, G', G'', G''' = G1..G3 and m3, m4 >= sup |G'''|,
- * |G''''| from it on, a step h >= h2 with G > 0 on (0, h]; and H > 0 with
- * G(H) <= 0 and G' <= -*mu < 0 on [0, H], or 0 (ht, the model's root, and
- * off, a bound on |G(ht)|, only choose where H is tried). */
-double ss__longer_step(double G0, double G1, double G2, double G3,
-                       double m3, double m4, double h2);
-double ss__bracket_end(double G0, double G1, double G2, double G3,
-                       double m3, double m4, double ht, double off,
-                       double *mu);
-
 /* Eigen-structure and bases (eig.c, stick_phase.c). */
 int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
                         ss_error *err);

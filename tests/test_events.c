@@ -2,7 +2,9 @@
  * roots) in slip and in stick, built by integrating a tangency state
  * backwards with GSL's matrix exponential; near-grazing on both sides of
  * zero; event cascades; a long horizon against the rk8pd reference; a
- * narrow dip that a sampler stepping past the proven radius would skip. */
+ * narrow dip that a sampler stepping past the proven radius would skip;
+ * the certificate at every tolerance, narrow dips of cosines at both
+ * orders, and random two-mode phases against sampling and bisection. */
 #include <complex.h>
 #include <math.h>
 #include <stdarg.h>
@@ -287,10 +289,10 @@ static void certified_at_every_tolerance(void **state)
 /* g = cos(om s + phi) + a, a just below 1: a dip below zero of width
  * about 2 sqrt(2 (1 - a)) / om before g rises again, which a step or a
  * bracket past what its bound proves would skip.  With the sharp bounds
- * m_n = om^n, on the third- and fourth-order steps and brackets (d3g
- * known) and on the second-order ones, the first root (acos(-a) - phi)
- * / om must come out, to the tolerance.  (Steps of 3 h2 instead of at
- * most 2 h2, unproven, fail here.) */
+ * m_n = om^n, on the fourth-order certificate (d3g known) and on the
+ * second-order one, the first root (acos(-a) - phi) / om must come out,
+ * to the tolerance.  (Safe steps half as long again as the lower bound's
+ * root fail here and in two_modes_against_sampling.) */
 typedef struct dip_ctx {
     double om, phi, a;
     int third;
@@ -474,63 +476,6 @@ static void two_modes_against_sampling(void **state)
     assert_true(checked > 1000);
 }
 
-/* The higher-order steps' claims themselves, at random points s before
- * the first root r of random two-mode cases: the longer step h keeps
- * G > 0 on (s, s + h] (h < r - s against the reference root); a bracket
- * end H has G(s + H) <= 0 and G' <= -mu on [s, s + H] (sampled) whatever
- * ht and off, which only choose where H is tried: here ht within 20 % of
- * the root and off up to |G(s + ht)|, so that some tries fall short of the
- * root.  (Any of the bounds charged a hundredth of m3 and m4 fails.) */
-static void higher_order_claims_hold(void **state)
-{
-    (void)state;
-    unsigned long seed = 777;
-    int steps = 0, longer = 0, brackets = 0;
-    for (int n = 0; n < 3000; n++) {
-        two_modes q = random_two_modes(&seed);
-        event_value v;
-        double r;
-        if (!first_root_by_sampling(&q, &r))
-            continue;
-        double s = r * lcg(&seed);
-        two_modes_event(&q, s, &v);
-        double G0 = v.g, G1 = v.dg, m2 = v.m2;
-        double rt = sqrt(G1 * G1 + 2 * m2 * G0);
-        double h2 = G1 >= 0 ? (G1 + rt) / m2 : 2 * G0 / (rt - G1);
-        double h = ss__longer_step(G0, G1, v.d2g, v.d3g, v.m3, v.m4, h2);
-        steps++;
-        longer += h > h2;
-        if (!(h < r - s))
-            fail_msg("case %d: step %.17g from %.17g passes the root "
-                     "%.17g", n, h, s, r);
-        if (!(G1 < 0))
-            continue;
-        double ht = (r - s) * (0.8 + 0.4 * lcg(&seed)), mu = 0;
-        event_value vt;
-        two_modes_event(&q, s + ht, &vt);
-        double H = ss__bracket_end(G0, G1, v.d2g, v.d3g, v.m3, v.m4, ht,
-                                   fabs(vt.g) * lcg(&seed), &mu);
-        if (!(H > 0))
-            continue;
-        brackets++;
-        event_value vh;
-        two_modes_event(&q, s + H, &vh);
-        if (!(vh.g <= 0))
-            fail_msg("case %d: bracket end %.17g from %.17g has g = %g > 0",
-                     n, H, s, vh.g);
-        for (int i = 0; i <= 200; i++) {
-            event_value vi;
-            two_modes_event(&q, s + H * i / 200, &vi);
-            if (!(vi.dg <= -mu * (1 - 1e-12)))
-                fail_msg("case %d: g' = %g above -mu = %g in the bracket",
-                         n, vi.dg, -mu);
-        }
-    }
-    print_message("    %d steps, %d longer than second order; %d brackets\n",
-                  steps, longer, brackets);
-    assert_true(longer > steps / 4 && brackets > 100);
-}
-
 /* A long horizon: 2000 s of slip-stick (about 280 cycles) against the
  * reference; the closed form neither drifts nor overflows. */
 static void long_horizon(void **state)
@@ -577,7 +522,6 @@ int main(void)
         cmocka_unit_test(certified_at_every_tolerance),
         cmocka_unit_test(narrow_dips_at_every_order),
         cmocka_unit_test(two_modes_against_sampling),
-        cmocka_unit_test(higher_order_claims_hold),
     };
     return cmocka_run_group_tests_name("events", tests, NULL, NULL);
 }
