@@ -10,8 +10,8 @@
  * work.  dF/dmu is a central difference of P (the state Jacobian DP is the
  * model's own, analytic for the piecewise model).
  *
- * Special points, localised by bisection on the arclength to 1e-8 relative
- * in mu:
+ * Special points, localised in arclength to 1e-10 of the step (GSL's Brent
+ * solver on the smooth test functions, bisection for a sequence change):
  *   fold             the tangent's mu component changes sign
  *   period-doubling  det(DP + I) changes sign (a multiplier crosses -1)
  *   torus            a complex pair crosses the unit circle (Neimark-Sacker)
