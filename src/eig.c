@@ -151,7 +151,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     }
     double complex lam[4];
     for (int j = 0; j < 4; j++)
-        lam[j] = wr[j] + I * wi[j];
+        lam[j] = CMPLX(wr[j], wi[j]);
     /* Sort by (re, im); insertion sort on 4 roots. */
     for (int j = 1; j < 4; j++)
         for (int r = j; r > 0 && cmp_root(lam[r], lam[r - 1]) < 0; r--) {

@@ -273,7 +273,7 @@ static void slip_start(ss_piecewise *pw, int sigma)
         for (int i = 0; i < 4; i++) {
             double vr = b->wt[j] * creal(b->V[4 * i + r]),
                    vi = b->wt[j] * cimag(b->V[4 * i + r]);
-            pw->vc[i][j] = (vr * cr - vi * ci) + I * (vr * ci + vi * cr);
+            pw->vc[i][j] = CMPLX(vr * cr - vi * ci, vr * ci + vi * cr);
         }
         double ar = creal(pw->vc[3][j]), ai = cimag(pw->vc[3][j]);
         double lr = creal(b->lam[r]), li = cimag(b->lam[r]);
@@ -283,7 +283,7 @@ static void slip_start(ss_piecewise *pw, int sigma)
             double tr = ar * lr - ai * li, ti = ar * li + ai * lr;
             ar = tr;
             ai = ti;
-            pw->wl[n][j] = ar + I * ai;
+            pw->wl[n][j] = CMPLX(ar, ai);
             pw->dgn0[n] += ar;
         }
         pw->wln[0][j] = pw->wabs[j] * b->lam2[j];
