@@ -240,13 +240,14 @@ static void narrow_dip(void **state)
  * that charged m4 a hundredth of its due fails here.) */
 typedef struct cos_ctx {
     double om, c;
-    int third; /* 1: d3g known */
+    int third;  /* 1: d3g known */
+    double phi; /* g = cos(om s + phi) - c (narrow_dips_at_every_order) */
 } cos_ctx;
 
 static void cos_event(const void *vc, double s, event_value *v)
 {
     const cos_ctx *q = vc;
-    double w = q->om, cs = cos(w * s), sn = sin(w * s);
+    double w = q->om, x = w * s + q->phi, cs = cos(x), sn = sin(x);
     v->g = cs - q->c;
     v->dg = -w * sn;
     v->d2g = -w * w * cs;
@@ -264,7 +265,7 @@ static void certified_at_every_tolerance(void **state)
     for (int third = 0; third < 2; third++)
         for (size_t i = 0; i < 3; i++)
             for (size_t j = 0; j < 3; j++) {
-                cos_ctx q = {oms[i], cs[j], third};
+                cos_ctx q = {oms[i], cs[j], third, 0};
                 double root = acos(q.c) / q.om, worst = 0;
                 for (double rtol = 1e-2; rtol > 1e-15; rtol *= 0.1) {
                     locate_result r;
@@ -286,32 +287,13 @@ static void certified_at_every_tolerance(void **state)
             }
 }
 
-/* g = cos(om s + phi) + a, a just below 1: a dip below zero of width
- * about 2 sqrt(2 (1 - a)) / om before g rises again, which a step or a
- * bracket past what its bound proves would skip.  With the sharp bounds
- * m_n = om^n, on the fourth-order certificate (d3g known) and on the
- * second-order one, the first root (acos(-a) - phi) / om must come out,
- * to the tolerance.  (Safe steps half as long again as the lower bound's
+/* g = cos(om s + phi) - c, c = gap - 1 just above -1 (cos_event): a dip
+ * below zero of width about 2 sqrt(2 gap) / om before g rises again,
+ * which a step or a bracket past what its bound proves would skip.  With
+ * the sharp bounds m_n = om^n, on the fourth-order certificate (d3g
+ * known) and on the second-order one, the first root (acos(c) - phi) / om
+ * must come out, to the tolerance.  (Safe steps half as long again as the lower bound's
  * root fail here and in two_modes_against_sampling.) */
-typedef struct dip_ctx {
-    double om, phi, a;
-    int third;
-} dip_ctx;
-
-static void cos_dip_event(const void *vc, double s, event_value *v)
-{
-    const dip_ctx *q = vc;
-    double w = q->om, x = w * s + q->phi, cs = cos(x), sn = sin(x);
-    v->g = cs + q->a;
-    v->dg = -w * sn;
-    v->d2g = -w * w * cs;
-    v->d3g = q->third ? w * w * w * sn : NAN;
-    v->m2 = w * w;
-    v->m3 = q->third ? w * w * w : INFINITY;
-    v->m4 = q->third ? w * w * w * w : INFINITY;
-    v->scale = 2;
-}
-
 static void narrow_dips_at_every_order(void **state)
 {
     (void)state;
@@ -321,12 +303,12 @@ static void narrow_dips_at_every_order(void **state)
         for (size_t i = 0; i < 3; i++)
             for (size_t j = 0; j < 4; j++)
                 for (size_t k = 0; k < 4; k++) {
-                    dip_ctx q = {oms[i], phis[j], 1 - gaps[k], third};
-                    double root = (acos(-q.a) - q.phi) / q.om;
+                    cos_ctx q = {oms[i], gaps[k] - 1, third, phis[j]};
+                    double root = (acos(q.c) - q.phi) / q.om;
                     locate_result r;
                     ss_piecewise_stats st = {0};
                     ss_error e = {0, ""};
-                    assert_int_equal(ss__locate_first_root(cos_dip_event, &q,
+                    assert_int_equal(ss__locate_first_root(cos_event, &q,
                                                            1, 1e3, 0, 1e-12,
                                                            &r, &st, &e),
                                      SS_OK);
