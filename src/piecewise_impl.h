@@ -11,6 +11,21 @@
 #include <complex.h>
 #include "stickslip/stickslip.h"
 
+/* C11's CMPLX, which glibc defines for GCC only; elsewhere (clang) through
+ * the layout C11 gives a complex, two doubles real first (6.2.5), so that
+ * neither multiplies by I. */
+#ifndef CMPLX
+static inline double complex ss__cmplx(double re, double im)
+{
+    union {
+        double complex z;
+        double p[2];
+    } u = {.p = {re, im}};
+    return u.z;
+}
+#define CMPLX(re, im) ss__cmplx((re), (im))
+#endif
+
 /* Slip phase, eq. (18): y' = A y + b_sigma; z = y - dstar_sigma obeys z' = A z
  * and does not increase E(z) = z^T Q z / 2 (energy: dE/dt = -kappa_p p'^2 -
  * beta_v (p' - q')^2).  That bounds every linear functional of z for all
