@@ -129,20 +129,20 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
      * covers the matrix norms outside the range dgeev would rescale.
      * Only the eigenvalues: with them the modes are eq. (20) in closed
      * form, below, and V^{-1} needs no factorisation. */
-    double a[16], wr[4], wi[4];
+    double a0[16], a[16], wr[4], wi[4]; /* A column-major; LAPACK's copy */
     double amax = 0;
     for (int i = 0; i < 16; i++) {
         if (!isfinite(b->A[i]))
             return ss_error_set(err, SS_ELAPACK, "dgeev: the slip matrix "
                                 "is not finite");
-        a[4 * (i % 4) + i / 4] = b->A[i];
+        a0[4 * (i % 4) + i / 4] = b->A[i];
         amax = fmax(amax, fabs(b->A[i]));
     }
+    memcpy(a, a0, sizeof a);
     if (slip_eigenvalues(a, amax, wr, wi) != 0) {
         double work[16];
         lapack_int n4 = 4, one = 1, lwork = 16, info = 0;
-        for (int i = 0; i < 16; i++)
-            a[4 * (i % 4) + i / 4] = b->A[i];
+        memcpy(a, a0, sizeof a); /* (the first attempt overwrote it) */
         LAPACK_dgeev("N", "N", &n4, a, &n4, wr, wi, NULL, &one, NULL, &one,
                      work, &lwork, &info);
         if (info != 0)
@@ -255,10 +255,11 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         for (int i = 0; i < 4; i++)
             for (int l = 0; l < 4; l++) {
                 double acc = i == l;
-                for (int j = 0; j < b->nm; j++) {
-                    int r = b->mode[j];
-                    double complex vx = V[4 * i + r] * Vinv[4 * r + l];
-                    acc -= b->wt[j] * creal(vx);
+                for (int j = 0; j < b->nm; j++) { /* wt Re(v_ir x_rl) */
+                    double complex v = V[4 * i + b->mode[j]],
+                                   x = Vinv[4 * b->mode[j] + l];
+                    acc -= b->wt[j] * (creal(v) * creal(x)
+                                       - cimag(v) * cimag(x));
                 }
                 R[4 * i + l] = acc;
             }

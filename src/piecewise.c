@@ -296,10 +296,9 @@ static void slip_start(ss_piecewise *pw, int sigma)
 
 /* Under-damped, the d-th derivative of l w is e^{-gamma s} (a cos(wd s) +
  * b sin(wd s) / wd) with a = sa[d], b = sb[d]: its amplitude. */
-static double stick_amplitude(const stick_basis *b, int d,
-                              const ss_piecewise *pw)
+static double stick_amplitude(const ss_piecewise *pw, int d)
 {
-    double x = pw->sa[d], y = pw->sb[d] * b->inv_delta;
+    double x = pw->sa[d], y = pw->sb[d] * pw->stick.inv_delta;
     return fabs(x) < 1e150 && fabs(y) < 1e150 ? sqrt(x * x + y * y)
                                               : hypot(x, y); /* (slow) */
 }
@@ -340,7 +339,7 @@ static void stick_start(ss_piecewise *pw)
     /* Under-damped, u^(n) = e^{-gamma s} (a cos(wd s) + b sin(wd s) / wd):
      * its envelope, which decays. */
     int under = b->d2 < 0 && b->delta > 0;
-    pw->amp[0] = under ? stick_amplitude(b, 2, pw) : INFINITY;
+    pw->amp[0] = under ? stick_amplitude(pw, 2) : INFINITY;
     /* u''' and u'''' only certify the last polish step (event_locate.c),
      * where a factor sqrt 2 is nothing: |a| + |b| / wd, without a root */
     for (int n = 1; n < 3; n++)
@@ -351,7 +350,7 @@ static void stick_start(ss_piecewise *pw)
      * under-damped, by the amplitude of e^{-gamma s} (a cos + b sin / wd) */
     pw->amp0 = b->n_u0 * ew;
     if (under)
-        pw->amp0 = fmin(pw->amp0, stick_amplitude(b, 0, pw));
+        pw->amp0 = fmin(pw->amp0, stick_amplitude(pw, 0));
 }
 
 /* u(s) and its first three derivatives in stick, bounds for u'', u''',
