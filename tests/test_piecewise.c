@@ -270,6 +270,29 @@ static void never_ends_after_a_beat(void **state)
     }
 }
 
+/* A slip-stick run whose seventh slip+ phase ends in a dip of theta_dot
+ * 7e-6 rad/s deep and 5 ms long, with |u| = 339.2 N m just below W C_f =
+ * 342.0 N m: it sticks, and the run has 15 events in 60 s, not 13 (a
+ * random parameter set; tests/test_ref_discontinuous.c checks the
+ * reference on the same dip against the exact solution). */
+static void shallow_dip_mid_run(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 1453.6409537691939;
+    p.J_B = 510.19277629815576;
+    p.k = 591.73282075133716;
+    p.W = 28655.898944285927;
+    p.Omega_0 = 1.8851589093284888;
+    p.kappa_p = 4502.1845963088535;
+    p.kappa_i = 12.700635983776225;
+    p.beta_v = 122.99409323129763;
+    p.C_f = 0.011935815868327045;
+    p.S_f = 0.094706975013647096;
+    against_reference(&p, SS_RULE_PAPER, rest, 60, 15);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -281,6 +304,7 @@ int main(void)
         cmocka_unit_test(real_and_complex_modes),
         cmocka_unit_test(never_ends_near_the_edge),
         cmocka_unit_test(never_ends_after_a_beat),
+        cmocka_unit_test(shallow_dip_mid_run),
     };
     return cmocka_run_group_tests_name("piecewise vs rk8pd", tests, NULL, NULL);
 }

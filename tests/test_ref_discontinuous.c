@@ -613,6 +613,69 @@ static void test_invariants_slip_stick(void **state)
     }
 }
 
+/* ---- (g) a slip that almost comes to rest, inside one step ----------- */
+
+/* From a random parameter set (a stress comparison with the closed form
+ * found it): late in a slip+ phase theta_dot dips below 0 by 7e-6 rad/s
+ * for about 5 ms, less than one reference step of 0.01 s, with theta_dot
+ * positive at both ends of that step.  The reference must find the first
+ * crossing (the Hermite check of each step) where the signs at the steps'
+ * ends do not show it; the exact solution by the matrix exponential and a
+ * 1 ms scan is the check. */
+static void test_hidden_dip_exact(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 1453.6409537691939;
+    p.J_B = 510.19277629815576;
+    p.k = 591.73282075133716;
+    p.W = 28655.898944285927;
+    p.Omega_0 = 1.8851589093284888;
+    p.kappa_p = 4502.1845963088535;
+    p.kappa_i = 12.700635983776225;
+    p.beta_v = 122.99409323129763;
+    p.C_f = 0.011935815868327045;
+    p.S_f = 0.094706975013647096;
+    /* a release state at t = 46.2035775483731 s, moved to 6.2... s (the
+     * model is invariant under t -> t - T, alpha, theta -> alpha, theta -
+     * Omega_0 T; Brent's bracket of 1e-15 needs t < 32), then 2 s into its
+     * slip+ phase */
+    const double T = 40, tr = 46.2035775483731 - T,
+                 xr[4] = {78.79969674835014 - p.Omega_0 * T,
+                          1.3641710448585398,
+                          74.49686203081254 - p.Omega_0 * T, 0};
+    const double t0 = tr + 2;
+    double x0[4];
+    exact_slip(&p, 1, tr, xr, t0, x0);
+    assert_true(x0[3] > 0.1);
+
+    double ta = exact_event_time(&p, 1, t0, x0, t0 + 10);
+    /* Precondition: a dip, shorter than a reference step, that ends */
+    double h = ref_max_step(&p), x[4], lo = INFINITY;
+    for (double t = ta; t < ta + h; t += 1e-4) {
+        exact_slip(&p, 1, t0, x0, t, x);
+        lo = fmin(lo, x[3]);
+    }
+    exact_slip(&p, 1, t0, x0, ta + h, x);
+    assert_true(x[3] > 0);
+    assert_true(lo < 0 && lo > -1e-4);
+    exact_slip(&p, 1, t0, x0, ta, x);
+    x[3] = 0;
+    assert_true(fabs(torque(&p, x)) <= p.W * p.C_f); /* it sticks */
+
+    ref_event ev[4];
+    size_t nev = 0;
+    assert_int_equal(ref_simulate(&p, 0, t0, x0, ta + 1, TOL, ev, 4, &nev,
+                                  NULL), 0);
+    assert_true(nev >= 1);
+    assert_int_equal(ev[0].from, 1);
+    assert_int_equal(ev[0].to, 0);
+    REPORT("hidden dip: depth %.2e, crossing t=%.15f err %.2e, step %.2e\n",
+           -lo, ta, fabs(ev[0].t - ta), h);
+    assert_true(fabs(ev[0].t - ta) < 1e-10 * ta);
+}
+
 /* ---- sampling agrees with ending a run at the sample time ---------------- */
 
 static void test_samples_consistent(void **state)
@@ -691,6 +754,7 @@ int main(void)
         cmocka_unit_test(test_rule_reversal_vs_stick),
         cmocka_unit_test(test_start_in_slip_from_rest),
         cmocka_unit_test(test_invariants_slip_stick),
+        cmocka_unit_test(test_hidden_dip_exact),
         cmocka_unit_test(test_samples_consistent),
         cmocka_unit_test(test_bad_arguments),
     };

@@ -19,6 +19,7 @@
 #define REF_BRACKET 1e-13            /* relative to 1 + |t| */
 #define REF_MAX_STEPS 200000000UL    /* total accepted steps */
 #define REF_MAX_CASCADE 64           /* events at one instant */
+#define REF_DIP_SAMPLES 16           /* re-integrations of a dipping step */
 #define REF_PI 3.14159265358979323846
 
 /* ---- right-hand sides ------------------------------------------------- */
@@ -245,6 +246,104 @@ static double event_g(const ref_integ *ig, int m, const double *y)
     return p->W * p->S_f - fabs(u);
 }
 
+/* d/dt of event_g along mode m at (t, y). */
+static double event_dg(ref_integ *ig, int m, double t, const double *y)
+{
+    const ss_params *p = &ig->ctx.p;
+    double f[4];
+    if (m != 0) {
+        rhs_slip(t, y, f, &ig->ctx);
+        return m * f[3];
+    }
+    rhs_stick(t, y, f, &ig->ctx);
+    double u = p->k * (y[0] - ig->ctx.theta0) + p->beta_v * y[1];
+    return -sgn(u) * (p->k * f[0] + p->beta_v * f[1]);
+}
+
+/* Where the cubic Hermite interpolant of g on a step (g > 0 at both ends
+ * ga, gb, slopes times the step ha, hb) has an interior minimum that dips
+ * below half the smaller end value: its position in (0, 1), else -1.  Such
+ * a dip may hide a double crossing that the signs at the ends do not show
+ * (a slip that almost comes to rest, a torque that almost reaches W S_f). */
+static double hermite_dip(double ga, double ha, double gb, double hb)
+{
+    /* H(s) = ga h00 + ha h10 + gb h01 + hb h11; H'(s) = a2 s^2 + a1 s + a0 */
+    double a2 = 6 * ga + 3 * ha - 6 * gb + 3 * hb;
+    double a1 = -6 * ga - 4 * ha + 6 * gb - 2 * hb;
+    double a0 = ha, s[2];
+    int ns = 0;
+    if (a2 == 0) {
+        if (a1 != 0)
+            s[ns++] = -a0 / a1;
+    } else {
+        double disc = a1 * a1 - 4 * a2 * a0;
+        if (disc >= 0) {
+            double r = sqrt(disc);
+            s[ns++] = (-a1 - r) / (2 * a2);
+            s[ns++] = (-a1 + r) / (2 * a2);
+        }
+    }
+    double best = -1, hmin = 0.5 * (ga < gb ? ga : gb);
+    for (int i = 0; i < ns; i++) {
+        double x = s[i], x2 = x * x, x3 = x2 * x;
+        if (!(x > 0 && x < 1))
+            continue;
+        double H = (2 * x3 - 3 * x2 + 1) * ga + (x3 - 2 * x2 + x) * ha
+                   + (-2 * x3 + 3 * x2) * gb + (x3 - x2) * hb;
+        if (H < hmin) {
+            hmin = H;
+            best = x;
+        }
+    }
+    return best;
+}
+
+/* A step (tp, yp) -> (t, y) of mode m with g > 0 at both ends whose
+ * interpolant dips (hermite_dip): re-integrate to the interpolant's
+ * minimum and to REF_DIP_SAMPLES even points of the step, in order, and
+ * return 1 with the first subinterval (*ta, ya] -> (*tb, yb) that ends at
+ * g <= 0, or 0 when none does. */
+static int find_dip(ref_integ *ig, int m, double tp, const double *yp,
+                    double gp, double t, const double *y, double g,
+                    double *ta, double *ya, double *ga, double *tb,
+                    double *yb, double *gb, int *st)
+{
+    *st = 0;
+    double h = t - tp;
+    double x = hermite_dip(gp, h * event_dg(ig, m, tp, yp), g,
+                           h * event_dg(ig, m, t, y));
+    if (x < 0)
+        return 0;
+    int w = m == 0;
+    size_t n = ig->sys[w].dimension;
+    double tl = tp, gl = gp, yl[4], ym[4];
+    memcpy(yl, yp, n * sizeof *yl);
+    int inserted = 0;
+    for (int i = 1; i <= REF_DIP_SAMPLES; i++) {
+        double xi = (double)i / (REF_DIP_SAMPLES + 1);
+        if (!inserted && x <= xi) {
+            xi = x; /* the minimum first, then this point again */
+            inserted = 1;
+            i--;
+        }
+        double ts = tp + xi * h;
+        if (!(ts > tl && ts < t))
+            continue;
+        if ((*st = integrate_to(ig, w, tl, yl, ts, ym)) != 0)
+            return 0;
+        double gm = event_g(ig, m, ym);
+        if (gm <= 0) {
+            *ta = tl, *ga = gl, *tb = ts, *gb = gm;
+            memcpy(ya, yl, n * sizeof *ya);
+            memcpy(yb, ym, n * sizeof *yb);
+            return 1;
+        }
+        tl = ts, gl = gm;
+        memcpy(yl, ym, n * sizeof *yl);
+    }
+    return 0;
+}
+
 /* The step (tp, yp) -> (t, y) of mode m ends with g <= 0: find the event.
  * gp = g at tp (> 0, or 0 at the phase start, where the root is excluded).
  * On return (*te, ye) is the event. */
@@ -356,6 +455,19 @@ static int run(const ss_params *p, int rule, double t0, const double x0[4],
             if ((st = one_step(&ig, w, &t, target, &h, y)) != 0)
                 goto done;
             double g = event_g(&ig, m, y);
+            double ta, ya[4], ga, tb, yb[4], gb;
+            if (g > 0 && gp > 0
+                && find_dip(&ig, m, tp, yp, gp, t, y, g, &ta, ya, &ga, &tb,
+                            yb, &gb, &st)) {
+                /* a double crossing inside the step: its first root */
+                st = locate(&ig, m, ta, ya, ga, tb, yb, gb, &tev, yev);
+                if (st)
+                    goto done;
+                evented = 1;
+                break;
+            }
+            if (st)
+                goto done;
             if (g <= 0) {
                 st = locate(&ig, m, tp, yp, gp > 0 ? gp : 0, t, y, g, &tev,
                             yev);

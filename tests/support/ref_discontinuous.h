@@ -29,7 +29,12 @@
  * known to lie before the event, down to a bracket of 1e-13 (1 + |t|), then
  * one secant (regula falsi) step inside the final bracket.  The maximum step
  * is min(0.01 s, a tenth of the fastest natural time scale 2 pi / |lambda|
- * over the slip and stick systems), so an event cannot hide inside a step.
+ * over the slip and stick systems).  A step whose ends both have the event
+ * function positive is still searched when the cubic Hermite interpolant
+ * of the event function (values and slopes at the ends) dips inside it:
+ * re-integration to the interpolant's minimum and to 16 even points of the
+ * step finds a double crossing hidden there (a slip that almost comes to
+ * rest: theta_dot dips below 0 for milliseconds).
  * The error control is tol (1 + |y_i|) per component (absolute and relative
  * tol), which follows alpha as it grows like Omega_0 t.
  *
