@@ -25,8 +25,8 @@ struct ss_piecewise {
      * + sum_j Re(vc[i][j] (e^{lambda_j s} - 1)), vc = wt V c with
      * c = V^{-1} z0 (slip_start); the event row i = 3 also as vc lambda^n
      * (g^(n), n = 1..3) and as
-     * |vc| |lambda|^n (the scale of g, n = 0, and the bounds on g^(n),
-     * n = 2..4, at s = 0, decaying as e^{sigma s}) */
+     * |vc| |lambda|^n (n = 0: times |e^{lambda s} - 1| the scale of g;
+     * n = 2..4: the bounds on g^(n) at s = 0, decaying as e^{sigma s}) */
     double complex vc[4][4];
     double complex wl[3][4]; /* vc lambda, vc lambda^2, vc lambda^3 */
     double wabs[4], wln[3][4], dgn0[3];
@@ -197,20 +197,27 @@ static void slip_event(const void *ctx, double s, event_value *v)
     const slip_basis *b = &pw->slip;
     double z[4];
     if (b->modal) {
-        /* Only the exponentials are costly; every row is a cheap sum. */
-        double em1r[4], em1i[4], ed[4], sc = fabs(pw->p.Omega_0);
+        /* Only the exponentials are costly; every row is a cheap sum.
+         * g = theta_dot(0) + sum Re(vc (e^{lambda s} - 1)): its rounding
+         * is that of theta_dot(0) and of the terms of the change, which
+         * vanish with s.  (A scale of the terms of z itself, |Omega_0| +
+         * |vc|, would hide a theta_dot that rises from 0 slower than
+         * eps Omega_0 per step: a slip that starts with J_B theta'' =
+         * u - W C_f tiny, which then ended at once, within that
+         * rounding; tests/test_events.c.) */
+        double em1r[4], em1i[4], ed[4];
+        double g0 = pw->p.Omega_0 + pw->z0[3], sc = fabs(g0);
         double mb[3] = {0, 0, 0};
         ss__mode_expm1(b, s, em1r, em1i, ed);
         for (int j = 0; j < b->nm; j++) {
-            sc += pw->wabs[j] * ed[j];
+            sc += pw->wabs[j] * (fabs(em1r[j]) + fabs(em1i[j]));
             /* |v lambda^n e^{lambda h}| <= |v| |lambda|^n for h >= 0, since
              * Re lambda <= 0: bounds on g'', g''', g'''' that decay mode
              * by mode */
             for (int n = 0; n < 3; n++)
                 mb[n] += pw->wln[n][j] * ed[j];
         }
-        v->g = pw->p.Omega_0 + pw->z0[3]
-               + mode_sum(pw->vc[3], b->nm, em1r, em1i);
+        v->g = g0 + mode_sum(pw->vc[3], b->nm, em1r, em1i);
         v->dg = pw->dgn0[0] + mode_sum(pw->wl[0], b->nm, em1r, em1i);
         v->d2g = pw->dgn0[1] + mode_sum(pw->wl[1], b->nm, em1r, em1i);
         v->d3g = pw->dgn0[2] + mode_sum(pw->wl[2], b->nm, em1r, em1i);

@@ -4,7 +4,8 @@
  * zero; event cascades; a long horizon against the rk8pd reference; a
  * narrow dip that a sampler stepping past the proven radius would skip;
  * the certificate at every tolerance, narrow dips of cosines at both
- * orders, and random two-mode phases against sampling and bisection. */
+ * orders, random two-mode phases against sampling and bisection, and a
+ * slip whose theta_dot rises from 0 below the rounding of Omega_0. */
 #include <complex.h>
 #include <math.h>
 #include <stdarg.h>
@@ -493,6 +494,56 @@ static void long_horizon(void **state)
     ss_piecewise_free(pw);
 }
 
+/* A bit with J_T = 3.3 kg m^2 against J_B = 7.5e4 kg m^2 and kappa_p =
+ * 7.5e4 N m s (a random parameter set, static rule): released after
+ * 1.4e-10 s, the slip+ starts with theta'' = (u - W C_f) / J_B ~ 1e-5
+ * rad/s^2, so theta_dot stays below eps Omega_0 = 1.4e-14 rad/s for the
+ * locator's first steps (of 3e-10 s, set by the fast mode at -2.4e4 /s).
+ * Judged against the rounding of Omega_0 rather than of the change since
+ * the phase start, that rise was a root within rounding, a grazing end of
+ * slip, and six such events followed at once; the reference, in absolute
+ * coordinates, has the release alone. */
+static void slow_rise_from_rest(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 3.2898014122249437;
+    p.J_B = 75469.444954364415;
+    p.k = 60.790595309493746;
+    p.W = 23.232673820675611;
+    p.Omega_0 = 64.987845432644406;
+    p.kappa_p = 74505.427103266062;
+    p.kappa_i = 211.49688265723231;
+    p.beta_v = 3636.4785892778409;
+    p.C_f = 0.00057058661911713678;
+    p.S_f = 0.031409388415134722;
+    double x0[4] = {0, 0, 0, 0}, xr[4], x[4];
+    static ref_event re[16];
+    size_t nref;
+    assert_int_equal(ref_simulate(&p, 1, 0, x0, 50, 1e-12, re, 16, &nref,
+                                  xr), 0);
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_STATIC, NULL);
+    assert_non_null(pw);
+    ss_piecewise_reset(pw, 0, x0, NULL);
+    ss_event ev;
+    assert_int_equal(ss_piecewise_find_event(pw, 50, &ev, NULL), SS_OK);
+    assert_int_equal(ev.to, SS_SLIP_POS);
+    assert_true(fabs(ev.t - re[0].t) < 1e-6 * re[0].t);
+    assert_int_equal(ss_piecewise_run(pw, 50, NULL, NULL, NULL), SS_OK);
+    ss_piecewise_stats st;
+    ss_piecewise_get_stats(pw, &st);
+    assert_int_equal(nref, 1);
+    assert_int_equal(st.events, nref);
+    assert_int_equal(ss_piecewise_state(pw, 50, x), SS_OK);
+    for (int j = 0; j < 4; j++) {
+        double err = fabs(x[j] - xr[j]) / fmax(1, fabs(xr[j]));
+        if (err > 1e-8)
+            fail_msg("x[%d] = %.17g, reference %.17g", j, x[j], xr[j]);
+    }
+    ss_piecewise_free(pw);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -500,6 +551,7 @@ int main(void)
         cmocka_unit_test(stick_grazing),
         cmocka_unit_test(cascade_is_named),
         cmocka_unit_test(long_horizon),
+        cmocka_unit_test(slow_rise_from_rest),
         cmocka_unit_test(narrow_dip),
         cmocka_unit_test(certified_at_every_tolerance),
         cmocka_unit_test(narrow_dips_at_every_order),
