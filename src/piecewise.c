@@ -268,15 +268,33 @@ static void slip_start(ss_piecewise *pw, int sigma)
         return;
     /* The per-mode terms of eq. (18) for this phase, once: c = V^{-1} z0
      * of the kept modes (cr + i ci; the other member of a pair is its
-     * conjugate), folded into vc = wt V c at once. */
+     * conjugate), folded into vc = wt V c at once.  c is formed as
+     * Lambda^{-1} V^{-1} (A z0), A z0 = y0' the vector field at the phase
+     * start (10)-(11): V^{-1} z0 would spread eps cond(V) |z0| into every
+     * mode, and z0 is huge where alpha and theta lag far behind Omega_0 t
+     * (a weak top-drive controller: |p|, |q| ~ Omega_0 t) or where W C_f /
+     * kappa_i is (huge W), while y0' is not, and u enters it through p - q
+     * (tests/test_piecewise.c, weak_controller_lag). */
+    const ss_params *p = &pw->p;
+    double u0 = p->k * (pw->y0[0] - pw->y0[2])
+                + p->beta_v * (pw->y0[1] - pw->y0[3]);
+    double w[4] = {pw->y0[1],
+                   -(p->kappa_p * pw->y0[1] + p->kappa_i * pw->y0[0] + u0)
+                       / p->J_T,
+                   pw->y0[3], (u0 - sigma * p->W * p->C_f) / p->J_B};
     pw->dgn0[0] = pw->dgn0[1] = pw->dgn0[2] = 0;
     for (int j = 0; j < b->nm; j++) {
         int r = b->mode[j];
-        double cr = 0, ci = 0;
+        double wr = 0, wi = 0;
         for (int l = 0; l < 4; l++) {
-            cr += creal(b->Vinv[4 * r + l]) * pw->z0[l];
-            ci += cimag(b->Vinv[4 * r + l]) * pw->z0[l];
+            wr += creal(b->Vinv[4 * r + l]) * w[l];
+            wi += cimag(b->Vinv[4 * r + l]) * w[l];
         }
+        /* c = (wr + i wi) / lambda (lambda != 0: det A = kappa_i k /
+         * (J_T J_B) > 0) */
+        double lr0 = creal(b->lam[r]) / b->lam2[j],
+               li0 = -cimag(b->lam[r]) / b->lam2[j];
+        double cr = wr * lr0 - wi * li0, ci = wr * li0 + wi * lr0;
         for (int i = 0; i < 4; i++) {
             double vr = b->wt[j] * creal(b->V[4 * i + r]),
                    vi = b->wt[j] * cimag(b->V[4 * i + r]);
@@ -316,14 +334,21 @@ static void stick_start(ss_piecewise *pw)
     double W0 = p->Omega_0, q0 = pw->y0[2];
     const stick_basis *b = &pw->stick;
     /* Particular solution of (15) in deviations: p = P0 + P1 s; the same as
-     * h(t) of eq. (26) with alpha = Omega_0 t + p. */
-    pw->P1 = -p->k * W0 * b->inv_kk;
-    pw->P0 = (p->k * q0 - p->beta_v * W0 - (p->kappa_p + p->beta_v) * pw->P1)
-             * b->inv_kk;
-    pw->w0[0] = pw->y0[0] - pw->P0;
-    pw->w0[1] = pw->y0[1] - pw->P1;
-    pw->U0 = p->k * (pw->P0 - q0) + p->beta_v * (pw->P1 + W0);
-    pw->U1 = p->k * (pw->P1 + W0);
+     * h(t) of eq. (26) with alpha = Omega_0 t + p.  Written through the
+     * drift speed pv = P1 + Omega_0 = Omega_0 kappa_i / (kappa_i + k) and
+     * p0 - q0, without the cancellations of P1 + Omega_0 and of y0 - P0,
+     * P0 - q0: p0, q0 and P0 grow like Omega_0 t where the top drive lags
+     * far behind the ramp, and their rounding, times k, moved the release
+     * (tests/test_piecewise.c, weak_controller_lag). */
+    double pv = W0 * p->kappa_i * b->inv_kk, pq = pw->y0[0] - q0;
+    pw->P1 = pv - W0;
+    pw->w0[0] = (p->kappa_i * pw->y0[0] + p->k * pq - p->kappa_p * W0
+                 + (p->kappa_p + p->beta_v) * pv)
+                * b->inv_kk;
+    pw->P0 = pw->y0[0] - pw->w0[0];
+    pw->w0[1] = (pw->y0[1] + W0) - pv;
+    pw->U0 = p->k * (pq - pw->w0[0]) + p->beta_v * pv;
+    pw->U1 = p->k * pv;
     pw->theta_a = W0 * pw->t0 + q0;
 
     /* u - U0 - U1 s = l w, u' - U1 = l B w, u^(n) = l B^n w (eq. (4) with

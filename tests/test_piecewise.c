@@ -4,6 +4,7 @@
  * event sequence, event times within 1e-8 relative, states within 1e-8
  * (relative to max(1, |x|)). */
 #include <complex.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -15,7 +16,7 @@
 #include "stickslip/stickslip.h"
 #include "support/ref_discontinuous.h"
 
-#define MAXEV 512
+#define MAXEV 1024
 
 typedef struct run {
     ss_event ev[MAXEV];
@@ -38,7 +39,18 @@ static int collect(const ss_piecewise *pw, const ss_event *ev, double t_stop,
     for (int i = 0; i < 3; i++)
         r->max_jump = fmax(r->max_jump,
                            fabs(x[i] - ev->x[i]) / fmax(1, fabs(x[i])));
-    r->max_jump = fmax(r->max_jump, fabs(x[3]) / (1 + fabs(x[1])));
+    /* theta_dot of the ending phase at the located root: zero up to the
+     * rounding of the time itself, 2 ulp(t) |theta''| at a slip end
+     * (|theta''| ~ 850 rad/s^2 with a stiff string, weak_controller_lag) */
+    double th2 = 0;
+    if (ev->from != SS_STICK) {
+        const ss_params *p = ss_piecewise_params(pw);
+        double sg = ev->from == SS_SLIP_POS ? 1 : -1;
+        th2 = fabs(ev->u - sg * p->W * p->C_f) / p->J_B;
+    }
+    double slack = 2 * DBL_EPSILON * fabs(t_stop) * th2;
+    r->max_jump = fmax(r->max_jump,
+                       fmax(0, fabs(x[3]) - slack) / (1 + fabs(x[1])));
     if (r->n < MAXEV)
         r->ev[r->n++] = *ev;
     return 0;
@@ -293,6 +305,47 @@ static void shallow_dip_mid_run(void **state)
     against_reference(&p, SS_RULE_PAPER, rest, 60, 15);
 }
 
+/* A heavy top drive (J_T = 4.9e4 kg m^2) under a weak controller
+ * (kappa_p = 5.2 N m s, kappa_i = 3.7 N m) barely turns: alpha and theta
+ * stay below 60 rad while Omega_0 t reaches 2500 rad, so the deviations p,
+ * q of the rotating frame grow like Omega_0 t (a random parameter set,
+ * static rule; 625 events in 50 s, a stiff string k = 6.2e4 N m/rad
+ * against J_B = 3.8 kg m^2).  Slip coefficients from V^{-1} z0 and a stick
+ * particular solution from P0 - q0 carried their rounding, eps |q|, times
+ * cond(V) and k: the first release, after 18.35 s of stick, came 7e-12 s
+ * late, theta at the end of each 0.025 s slip was off by 1.7e-11 rad, and
+ * the state at 50 s by 2e-7 (relative). */
+static void weak_controller_lag(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 48904.467331686843;
+    p.J_B = 3.7856956763863789;
+    p.k = 61842.847046024253;
+    p.W = 9802.2548122075204;
+    p.Omega_0 = 49.288348938706335;
+    p.kappa_p = 5.182401834598739;
+    p.kappa_i = 3.6577762029067356;
+    p.beta_v = 14.742704348398586;
+    p.C_f = 0.003551145353714702;
+    p.S_f = 0.35330544181538148;
+    /* the first release against the reference at its tightest setting
+     * (its own error there: 3e-13 s, against 40-digit arithmetic) */
+    ref_event re[2];
+    size_t nref;
+    assert_int_equal(ref_simulate(&p, 1, 0, rest, 19, 1e-13, re, 2, &nref,
+                                  NULL), 0);
+    assert_true(nref >= 1);
+    static run r;
+    closed_form(&p, SS_RULE_STATIC, rest, 19, &r);
+    assert_true(r.n >= 1);
+    print_message("    first release at %.17g s, reference %.17g s\n",
+                  r.ev[0].t, re[0].t);
+    assert_true(fabs(r.ev[0].t - re[0].t) <= 1e-13 * re[0].t);
+    against_reference(&p, SS_RULE_STATIC, rest, 50, 600);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -305,6 +358,7 @@ int main(void)
         cmocka_unit_test(never_ends_near_the_edge),
         cmocka_unit_test(never_ends_after_a_beat),
         cmocka_unit_test(shallow_dip_mid_run),
+        cmocka_unit_test(weak_controller_lag),
     };
     return cmocka_run_group_tests_name("piecewise vs rk8pd", tests, NULL, NULL);
 }
