@@ -410,7 +410,7 @@ static void stick_torque(const ss_piecewise *pw, double s, event_value *v)
          * real r+- <= 0, and u'' <= sum |a (k + beta_v r)| r^2 e^{r s}
          * for all later times; once the fast mode has decayed this is far
          * smaller than the energy bound (stiff damping) */
-        double d = b->delta, rp = -b->gamma + d, rm = -b->gamma - d;
+        double d = b->delta, rp = b->r_slow, rm = -b->gamma - d;
         double ap = (w2 - rm * w1) / (rp - rm), am = (rp * w1 - w2) / (rp - rm);
         double cp = fabs(ap * (p->k + p->beta_v * rp)) * rp * rp,
                cm = fabs(am * (p->k + p->beta_v * rm)) * rm * rm;

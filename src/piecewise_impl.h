@@ -68,6 +68,8 @@ void ss__sincos(int vec, double x, double *sn, double *cs);
 typedef struct stick_basis {
     double omega2, gamma;     /* (kappa_i + k)/J_T, (kappa_p + beta_v)/(2 J_T) */
     double d2, delta;         /* gamma^2 - omega2, sqrt |d2| */
+    double r_slow;            /* over-damped: the slow rate -gamma + delta,
+                               * as -omega2 / (gamma + delta) */
     double n_u0, n_u2;        /* dual energy norms of w -> u, w -> u'' */
     double inv_kk, inv_delta; /* 1 / (kappa_i + k), 1 / delta (or INFINITY) */
     int vec;                  /* how ss__sincos forms cos, sin (wd s) */

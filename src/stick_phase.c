@@ -30,6 +30,11 @@ void ss__stick_basis_init(const ss_params *p, stick_basis *b)
     b->n_u0 = sqrt(l[0] * l[0] / (p->kappa_i + p->k) + l[1] * l[1] / p->J_T);
     b->d2 = b->gamma * b->gamma - b->omega2;
     b->delta = sqrt(fabs(b->d2));
+    /* -gamma + delta cancels where the damping is strong (omega2 <<
+     * gamma^2: a stiff controller, kappa_p ~ 4e4 N m s against J_T ~ 7
+     * kg m^2), and that slow rate carries a long stick; Vieta's form
+     * (r_slow r_fast = omega2) does not cancel (tests/test_stick.c) */
+    b->r_slow = -b->omega2 / (b->gamma + b->delta);
     b->inv_kk = 1 / (p->kappa_i + p->k);
     b->inv_delta = 1 / b->delta;
     b->vec = ss__mode_exp_kind(1);
@@ -64,7 +69,7 @@ void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
             C = e * cosh(d * s);
             S = e * sinh(d * s) / d;
         } else { /* split to avoid overflow of cosh on long sticks */
-            double ep = exp((d - g) * s), em = exp(-(g + d) * s);
+            double ep = exp(b->r_slow * s), em = exp(-(g + d) * s);
             e = exp(-g * s);
             C = 0.5 * (ep + em);
             S = 0.5 * (ep - em) / d;

@@ -130,6 +130,51 @@ static void critically_damped(void **state)
     compare(&p, times, 4, 1e-13);
 }
 
+/* Strong damping (kappa_p = 4.1e4 N m s against J_T = 7.4 kg m^2, kappa_i
+ * + k = 3.8 N m: gamma = 2804 /s, omega2 = 0.51 /s^2): the slow rate
+ * -gamma + delta = -9.1e-5 /s carries a stick of minutes, and computed as
+ * that difference it lost 7 digits (the state after a 50 s stick was off
+ * by 8e-9 rad).  Reference: the rates by Newton's method on r^2 + 2 gamma r
+ * + omega2 in long double, exp(B s) = (e^{r1 s} (B - r2) - e^{r2 s} (B -
+ * r1)) / (r1 - r2) likewise (GSL's expm is no reference at |B s| ~ 1e5). */
+static void strongly_over_damped(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 7.3797641296477625;
+    p.k = 1.9018455412092512;
+    p.kappa_p = 41377.894142315556;
+    p.kappa_i = 1.861865748934876;
+    p.beta_v = 9.5310606498865873;
+    stick_basis b;
+    ss__stick_basis_init(&p, &b);
+    long double g = ((long double)p.kappa_p + p.beta_v) / (2.0L * p.J_T),
+                w2 = ((long double)p.kappa_i + p.k) / p.J_T, r[2] = {0, -2 * g};
+    for (int i = 0; i < 2; i++) /* from 0 the slow root, from -2 g the fast */
+        for (int it = 0; it < 60; it++)
+            r[i] -= (r[i] * r[i] + 2 * g * r[i] + w2) / (2 * r[i] + 2 * g);
+    assert_true(b.d2 > 0 && fabsl(r[0] + w2 / (2 * g)) < 1e-3L * w2 / g);
+    static const double ts[] = {1e-3, 0.1, 3, 50, 500};
+    for (int i = 0; i < 5; i++) {
+        long double s = ts[i], e1 = expl(r[0] * s), e2 = expl(r[1] * s),
+                    d = r[0] - r[1];
+        long double X[4] = {(-r[1] * e1 + r[0] * e2) / d, (e1 - e2) / d,
+                            -w2 * (e1 - e2) / d, (r[0] * e1 - r[1] * e2) / d};
+        double E[4];
+        ss__stick_propagator(&b, ts[i], E);
+        double sc = (double)(fabsl(X[0]) + fabsl(X[1]) * sqrtl(w2)
+                             + fabsl(X[3]));
+        for (int j = 0; j < 4; j++) {
+            double w = j == 1 ? sqrt(b.omega2) : j == 2 ? 1 / sqrt(b.omega2)
+                                                        : 1;
+            if (!(fabs(E[j] - (double)X[j]) * w <= 1e-13 * sc))
+                fail_msg("s = %g entry %d: %.17g vs %.17Lg", ts[i], j, E[j],
+                         X[j]);
+        }
+    }
+}
+
 static void long_phase_is_finite(void **state)
 {
     (void)state;
@@ -152,6 +197,7 @@ int main(void)
         cmocka_unit_test(stick_trig_every_path),
         cmocka_unit_test(over_damped),
         cmocka_unit_test(critically_damped),
+        cmocka_unit_test(strongly_over_damped),
         cmocka_unit_test(long_phase_is_finite),
     };
     return cmocka_run_group_tests_name("stick", tests, NULL, NULL);
