@@ -108,18 +108,11 @@ static int cmp_root(double complex a, double complex b)
     return 0;
 }
 
-int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
-                        ss_error *err)
+int ss__slip_roots_lapack(const ss_params *p, double wr[4], double wi[4],
+                          ss_error *err)
 {
-    if (!(p->kappa_i > 0))
-        return ss_error_set(err, SS_EDOMAIN,
-                            "kappa_i = 0: the slip phase has no constant "
-                            "particular solution (eq. (21) divides by "
-                            "kappa_i); the closed form needs kappa_i > 0");
-    memset(b, 0, sizeof *b);
-    memset(m, 0, sizeof *m);
-    ss_slip_matrix(p, b->A);
-
+    double A[16];
+    ss_slip_matrix(p, A);
     /* Eigenvalues by the three LAPACK routines dgeev calls for them when
      * no eigenvectors are wanted: dgebal (balance), dgehd2 (the unblocked
      * Hessenberg reduction, which dgehrd uses for n < 128) and dlahqr (the
@@ -128,15 +121,15 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
      * time on this 4x4 (make bench); dgeev remains the fallback, and also
      * covers the matrix norms outside the range dgeev would rescale.
      * Only the eigenvalues: with them the modes are eq. (20) in closed
-     * form, below, and V^{-1} needs no factorisation. */
-    double a0[16], a[16], wr[4], wi[4]; /* A column-major; LAPACK's copy */
+     * form (ss__slip_basis_init), and V^{-1} needs no factorisation. */
+    double a0[16], a[16]; /* A column-major; LAPACK's copy */
     double amax = 0;
     for (int i = 0; i < 16; i++) {
-        if (!isfinite(b->A[i]))
+        if (!isfinite(A[i]))
             return ss_error_set(err, SS_ELAPACK, "dgeev: the slip matrix "
                                 "is not finite");
-        a0[4 * (i % 4) + i / 4] = b->A[i];
-        amax = fmax(amax, fabs(b->A[i]));
+        a0[4 * (i % 4) + i / 4] = A[i];
+        amax = fmax(amax, fabs(A[i]));
     }
     memcpy(a, a0, sizeof a);
     if (slip_eigenvalues(a, amax, wr, wi) != 0) {
@@ -149,6 +142,100 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
             return ss_error_set(err, SS_ELAPACK, "dgeev failed (info = %d)",
                                 (int)info);
     }
+    return SS_OK;
+}
+
+/* p(lambda) = det f(lambda) / (J_T J_B) of eq. (19) and p' by Horner's
+ * rule on the coefficients of ss_slip_quartic, and the sum of the moduli
+ * of its terms (the scale of p's rounding). */
+static double complex quartic_eval(const double a[5], double complex l,
+                                   double complex *dp, double *scale)
+{
+    double complex v = a[4], d = 0;
+    double al = sqrt(creal(l) * creal(l) + cimag(l) * cimag(l)), sc = a[4];
+    for (int i = 3; i >= 0; i--) {
+        d = d * l + v;
+        v = v * l + a[i];
+        sc = sc * al + fabs(a[i]);
+    }
+    *dp = d;
+    *scale = sc;
+    return v;
+}
+
+/* LAPACK's roots are backward stable for A: their absolute error is
+ * eps |A| (balanced), so a slow mode of a stiff matrix (|lambda| << |A|:
+ * the integral control's mode against a stiff string) has a large
+ * relative error, which a long slip phase turns into a phase error of
+ * d(lambda) s times its amplitude (4e-9 rad after 50 s, test_eig).  On
+ * the quartic of eq. (19), whose coefficients are sums of positive
+ * products of the parameters, each root is conditioned by its own
+ * magnitude: Newton's steps there, kept while they reduce |p| and move
+ * the root by much less than its distance to the others (a root of a
+ * cluster stays LAPACK's), and without crossing the real axis (pairs stay
+ * pairs), polish every root to a few eps relative. */
+static void polish_roots(const ss_params *p, double wr[4], double wi[4])
+{
+    double a[5];
+    ss_slip_quartic(p, a);
+    for (int j = 0; j < 4; j++) {
+        if (wi[j] < 0)
+            continue; /* the conjugate of a polished root, below */
+        double complex l = CMPLX(wr[j], wi[j]), dp;
+        double sep = INFINITY, sc;
+        for (int r = 0; r < 4; r++)
+            if (r != j) {
+                double dr = wr[r] - wr[j], di = wi[r] - wi[j];
+                sep = fmin(sep, sqrt(dr * dr + di * di));
+            }
+        double complex v = quartic_eval(a, l, &dp, &sc);
+        double l0r = creal(l), l0i = cimag(l);
+        for (int it = 0; it < 3; it++) {
+            double av = cabs(v), adp = cabs(dp);
+            if (!(adp > 0) || av <= 4 * DBL_EPSILON * sc)
+                break; /* at its rounding */
+            double complex ln = l - v / dp, dpn;
+            if (wi[j] == 0)
+                ln = creal(ln); /* a real root stays real */
+            double scn, dr = creal(ln) - l0r, di = cimag(ln) - l0i;
+            double complex vn = quartic_eval(a, ln, &dpn, &scn);
+            if (!(cabs(vn) < av) || !(sqrt(dr * dr + di * di) < 1e-3 * sep)
+                || (wi[j] > 0 && !(cimag(ln) > 0)))
+                break;
+            l = ln;
+            v = vn;
+            dp = dpn;
+            sc = scn;
+        }
+        wr[j] = creal(l);
+        wi[j] = cimag(l);
+        if (l0i > 0) /* its conjugate */
+            for (int r = 0; r < 4; r++)
+                if (wi[r] == -l0i && wr[r] == l0r) {
+                    wr[r] = creal(l);
+                    wi[r] = -cimag(l);
+                    break;
+                }
+    }
+}
+
+int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
+                        ss_error *err)
+{
+    if (!(p->kappa_i > 0))
+        return ss_error_set(err, SS_EDOMAIN,
+                            "kappa_i = 0: the slip phase has no constant "
+                            "particular solution (eq. (21) divides by "
+                            "kappa_i); the closed form needs kappa_i > 0");
+    memset(b, 0, sizeof *b);
+    memset(m, 0, sizeof *m);
+    ss_slip_matrix(p, b->A);
+
+    double wr[4], wi[4];
+    int st = ss__slip_roots_lapack(p, wr, wi, err);
+    if (st != SS_OK)
+        return st;
+    polish_roots(p, wr, wi);
     double complex lam[4];
     for (int j = 0; j < 4; j++)
         lam[j] = CMPLX(wr[j], wi[j]);

@@ -260,12 +260,9 @@ static void eigenvalues_as_dgeev(void **state)
         p.kappa_p = cases[c][3];
         p.kappa_i = cases[c][4];
         p.beta_v = cases[c][5];
-        slip_basis b;
-        ss_slip_modes m;
+        double lr[4], li[4];
         ss_error e;
-        int st = ss__slip_basis_init(&p, &b, &m, &e);
-        /* (the last case's modes overflow, named, after its roots) */
-        if (st != SS_OK && !(c == 7 && st == SS_ELAPACK))
+        if (ss__slip_roots_lapack(&p, lr, li, &e) != SS_OK)
             fail_msg("case %zu: %s", c, e.message);
         double A[16], wr[4], wi[4];
         ss_slip_matrix(&p, A);
@@ -274,12 +271,101 @@ static void eigenvalues_as_dgeev(void **state)
         for (int j = 0; j < 4; j++) {
             int hit = 0;
             for (int r = 0; r < 4; r++)
-                hit |= creal(b.lam[r]) == wr[j] && cimag(b.lam[r]) == wi[j];
+                hit |= lr[r] == wr[j] && li[r] == wi[j];
             if (!hit)
                 fail_msg("case %zu: dgeev's root %.17g%+.17gi is not one of "
-                         "the basis' roots", c, wr[j], wi[j]);
+                         "LAPACK's roots here", c, wr[j], wi[j]);
         }
     }
+}
+
+/* A root of eq. (19)'s quartic to long double precision: Newton's method
+ * from z on the coefficients formed in long double. */
+static long double complex quartic_root_ld(const ss_params *p,
+                                           long double complex z)
+{
+    long double JT = p->J_T, JB = p->J_B, k = p->k, bv = p->beta_v,
+                kp = p->kappa_p, ki = p->kappa_i;
+    long double a[5] = {ki * k, kp * k + ki * bv,
+                        JT * k + kp * bv + (ki + k) * JB,
+                        JT * bv + (kp + bv) * JB, JT * JB};
+    for (int it = 0; it < 40; it++) {
+        long double complex v = a[4], d = 0;
+        for (int i = 3; i >= 0; i--) {
+            d = d * z + v;
+            v = v * z + a[i];
+        }
+        if (d == 0)
+            break;
+        z -= v / d;
+    }
+    return z;
+}
+
+/* The basis' roots, LAPACK's polished on the quartic, against the
+ * quartic's roots in long double: within a few eps of each root's own
+ * magnitude where the roots are apart, and never farther than LAPACK's.
+ * The last case (a stiff string, J_B = 12.7 kg m^2, against a weak
+ * integral gain, kappa_i = 0.52 N m) has LAPACK's slow pair off by 1e-11
+ * relative, which a 50 s slip turned into 4e-9 rad (tests/test_piecewise.c
+ * checks that run against the reference). */
+static void roots_polished_on_the_quartic(void **state)
+{
+    (void)state;
+    const double kstar = 697.61430520235012; /* double root at J_T = 2000 */
+    const double cases[][6] = {/* J_T, J_B, k, kappa_p, kappa_i, beta_v */
+                               {500, 394.2, 861, 50, 750, 0},
+                               {500, 394.2, 861, 750, 50, 0},
+                               {2000, 394.2, 861, kstar, 1e-9, 0},
+                               {500, 1e-6, 1e6, 50, 750, 1e4},
+                               {1e4, 394.2, 1e6, 1, 1e4, 0},
+                               {500, 394.2, 861, 50, 750, 1e4},
+                               {1e-3, 1e3, 1e-3, 1e3, 1e-3, 0},
+                               {1169.7602967406583, 12.670166575679062,
+                                42768.721080772128, 4.4912910519672042,
+                                0.52454557082349673, 2944.5785265547406}};
+    int n = sizeof cases / sizeof cases[0];
+    double worst_lapack = 0;
+    for (int c = 0; c < n; c++) {
+        ss_params p;
+        ss_params_default(&p);
+        p.J_T = cases[c][0];
+        p.J_B = cases[c][1];
+        p.k = cases[c][2];
+        p.kappa_p = cases[c][3];
+        p.kappa_i = cases[c][4];
+        p.beta_v = cases[c][5];
+        slip_basis b;
+        ss_slip_modes m;
+        ss_error e;
+        double lr[4], li[4];
+        assert_int_equal(ss__slip_basis_init(&p, &b, &m, &e), SS_OK);
+        assert_int_equal(ss__slip_roots_lapack(&p, lr, li, &e), SS_OK);
+        for (int r = 0; r < 4; r++) {
+            /* LAPACK's root nearest this one */
+            int q = 0;
+            for (int j = 1; j < 4; j++)
+                if (cabs(CMPLX(lr[j], li[j]) - b.lam[r])
+                    < cabs(CMPLX(lr[q], li[q]) - b.lam[r]))
+                    q = j;
+            long double complex z = quartic_root_ld(&p, b.lam[r]);
+            double az = (double)cabsl(z);
+            double err = (double)cabsl(b.lam[r] - z) / az,
+                   err0 = (double)cabsl(CMPLX(lr[q], li[q]) - z) / az;
+            if (!(err <= err0 + 2 * DBL_EPSILON))
+                fail_msg("case %d root %d: polished %.3g, LAPACK %.3g", c, r,
+                         err, err0);
+            if (c != 2 && !(err <= 8 * DBL_EPSILON))
+                fail_msg("case %d root %d: %.17g%+.17gi, relative error "
+                         "%.3g", c, r, creal(b.lam[r]), cimag(b.lam[r]),
+                         err);
+            if (c == n - 1)
+                worst_lapack = fmax(worst_lapack, err0);
+        }
+    }
+    print_message("    LAPACK's worst root in the stiff case: %.2g relative\n",
+                  worst_lapack);
+    assert_true(worst_lapack > 1e3 * DBL_EPSILON); /* (the case's point) */
 }
 
 static void kappa_i_zero_is_named(void **state)
@@ -433,6 +519,7 @@ int main(void)
         cmocka_unit_test(modal_basis_against_lapack),
         cmocka_unit_test(modes_against_dgeev_vectors),
         cmocka_unit_test(eigenvalues_as_dgeev),
+        cmocka_unit_test(roots_polished_on_the_quartic),
         cmocka_unit_test(kappa_i_zero_is_named),
         cmocka_unit_test(mode_exponentials_every_path),
     };

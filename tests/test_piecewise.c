@@ -346,6 +346,44 @@ static void weak_controller_lag(void **state)
     against_reference(&p, SS_RULE_STATIC, rest, 50, 600);
 }
 
+/* A stiff string (k = 4.3e4 N m/rad, J_B = 12.7 kg m^2) under a weak
+ * integral gain (kappa_i = 0.52 N m): after the release at 0.027 s the
+ * slip never ends, and over 50 s its slow mode (|lambda| = 0.021 /s
+ * against |A| ~ 3e3 /s) turns a root error of eps |A| / |lambda| into a
+ * phase error: with LAPACK's roots alpha(50) was off by 4.2e-9 rad, with
+ * the roots polished on the quartic by 3e-15 (against 50-digit
+ * arithmetic; the reference is within 6e-12 rad of it). */
+static void slow_mode_long_slip(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 1169.7602967406583;
+    p.J_B = 12.670166575679062;
+    p.k = 42768.721080772128;
+    p.W = 10.493169482782037;
+    p.Omega_0 = 1.7611366593129589;
+    p.kappa_p = 4.4912910519672042;
+    p.kappa_i = 0.52454557082349673;
+    p.beta_v = 2944.5785265547406;
+    p.C_f = 0.010833983653116884;
+    p.S_f = 0.058030105116749296;
+    static run r;
+    closed_form(&p, SS_RULE_STATIC, rest, 50, &r);
+    double xr[4];
+    ref_event re[4];
+    size_t nref;
+    assert_int_equal(ref_simulate(&p, 1, 0, rest, 50, 1e-13, re, 4, &nref,
+                                  xr), 0);
+    assert_int_equal(r.n, 1);
+    assert_int_equal(nref, 1);
+    double e = 0;
+    for (int j = 0; j < 4; j++)
+        e = fmax(e, fabs(r.x_end[j] - xr[j]) / fmax(1, fabs(xr[j])));
+    print_message("    state at 50 s against the reference: %.2e\n", e);
+    assert_true(e <= 1e-11);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -359,6 +397,7 @@ int main(void)
         cmocka_unit_test(never_ends_after_a_beat),
         cmocka_unit_test(shallow_dip_mid_run),
         cmocka_unit_test(weak_controller_lag),
+        cmocka_unit_test(slow_mode_long_slip),
     };
     return cmocka_run_group_tests_name("piecewise vs rk8pd", tests, NULL, NULL);
 }
