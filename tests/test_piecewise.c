@@ -384,6 +384,82 @@ static void slow_mode_long_slip(void **state)
     assert_true(e <= 1e-11);
 }
 
+/* Random parameter sets around Table 2 (each value over two decades, C_f
+ * from 0.1 to 0.95 of S_f, both rules, 40 % of the starts off rest),
+ * 40 s each, against the reference: the same sequence of events, their
+ * times and the final state within 1e-8.  A stress run of 10^4 such sets
+ * found the hidden dip of test_ref_discontinuous.c and, over wider
+ * ranges, the cases of slow_rise_from_rest (test_events.c),
+ * weak_controller_lag, slow_mode_long_slip and strongly_over_damped
+ * (test_stick.c). */
+static unsigned long long lcg_state;
+static double lcg_uniform(void)
+{
+    lcg_state = lcg_state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return ((lcg_state >> 11) + 0.5) / 9007199254740992.0;
+}
+static double log_uniform(double a, double b)
+{
+    return exp(log(a) + (log(b) - log(a)) * lcg_uniform());
+}
+
+static void random_parameters_against_reference(void **state)
+{
+    (void)state;
+    enum { CASES = 500 };
+    static run r;
+    static ref_event re[MAXEV];
+    lcg_state = 20261214;
+    size_t total = 0;
+    double worst_t = 0, worst_x = 0;
+    for (int c = 0; c < CASES; c++) {
+        ss_params p;
+        ss_params_default(&p);
+        p.J_T = log_uniform(50, 5000);
+        p.J_B = log_uniform(40, 4000);
+        p.k = log_uniform(30, 3000);
+        p.W = log_uniform(1e3, 2e5);
+        p.Omega_0 = log_uniform(1, 40);
+        p.kappa_p = log_uniform(5, 5000);
+        p.kappa_i = log_uniform(5, 5000);
+        p.beta_v = lcg_uniform() < 0.3 ? 0 : log_uniform(1, 300);
+        p.S_f = log_uniform(0.05, 0.3);
+        p.C_f = p.S_f * log_uniform(0.1, 0.95);
+        ss_rule rule = lcg_uniform() < 0.5 ? SS_RULE_STATIC : SS_RULE_PAPER;
+        double x0[4] = {0, 0, 0, 0};
+        if (lcg_uniform() < 0.4) {
+            x0[0] = 2 * lcg_uniform() - 1;
+            x0[1] = (2 * lcg_uniform() - 1) * p.Omega_0;
+            x0[2] = 2 * lcg_uniform() - 1;
+            x0[3] = lcg_uniform() < 0.5 ? 0
+                                        : (2 * lcg_uniform() - 1) * p.Omega_0;
+        }
+        closed_form(&p, rule, x0, 40, &r);
+        size_t nref = 0;
+        double xr[4];
+        assert_int_equal(ref_simulate(&p, rule == SS_RULE_STATIC, 0, x0, 40,
+                                      1e-12, re, MAXEV, &nref, xr), 0);
+        if (nref != r.n)
+            fail_msg("case %d: %zu events, reference %zu", c, r.n, nref);
+        for (size_t i = 0; i < r.n; i++) {
+            if ((int)r.ev[i].from != re[i].from || (int)r.ev[i].to != re[i].to)
+                fail_msg("case %d event %zu: %s -> %s, reference %d -> %d", c,
+                         i, ss_phase_name(r.ev[i].from),
+                         ss_phase_name(r.ev[i].to), re[i].from, re[i].to);
+            worst_t = fmax(worst_t, fabs(r.ev[i].t - re[i].t) / re[i].t);
+        }
+        for (int j = 0; j < 4; j++)
+            worst_x = fmax(worst_x, fabs(r.x_end[j] - xr[j])
+                                        / fmax(1, fabs(xr[j])));
+        total += r.n;
+    }
+    print_message("    %d cases, %zu events; max rel event-time error %.2e, "
+                  "final state %.2e\n", CASES, total, worst_t, worst_x);
+    assert_true(total > CASES); /* (most cases slip-stick) */
+    assert_true(worst_t <= 1e-8);
+    assert_true(worst_x <= 1e-8);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -398,6 +474,7 @@ int main(void)
         cmocka_unit_test(shallow_dip_mid_run),
         cmocka_unit_test(weak_controller_lag),
         cmocka_unit_test(slow_mode_long_slip),
+        cmocka_unit_test(random_parameters_against_reference),
     };
     return cmocka_run_group_tests_name("piecewise vs rk8pd", tests, NULL, NULL);
 }
