@@ -271,6 +271,16 @@ int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
                                 "at t = %.17g", t0 + s);
         double G0 = sigma * v.g, G1 = sigma * v.dg, m2 = v.m2;
         double tau = ROUNDING * DBL_EPSILON * v.scale;
+        if (s == 0 && G0 < -tau) {
+            /* The phase starts past its event, whatever the slope: a
+             * state given from outside (a stick at |u| > W S_f, which
+             * cannot hold: a point off the return map's section that
+             * Newton or a difference quotient tried).  The event is at
+             * once, as the reference has it. */
+            res->found = 1;
+            res->s = 0;
+            return SS_OK;
+        }
         if (G0 <= tau && (s > 0 || G1 <= 0)) {
             /* At a root within rounding (or already past it at the start). */
             double slope_tol = sqrt(2 * m2 * tau);

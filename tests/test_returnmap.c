@@ -264,6 +264,54 @@ static void folds_have_multiplier_one(void **state)
     assert_true(worst <= 1e-7);
 }
 
+/* A section point where the torque already exceeds W S_f (Newton's
+ * iterates and difference quotients reach such points near a cycle whose
+ * stick is short): the stick cannot hold, so the bit slips at once, as in
+ * the reference started from that state.  (The locator took the stick's
+ * event function, negative at the start, for rounding and failed a step
+ * later with "changed sign unseen".) */
+static void release_at_once_off_the_section(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_p = 50;
+    p.kappa_i = 750;
+    ss_error e;
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, &e);
+    assert_non_null(pw);
+    double ws = p.W * p.S_f;
+    for (int sg = -1; sg <= 1; sg += 2) {
+        /* u = k (alpha - theta) + beta_v alpha_dot = 1.2 sg W S_f, with
+         * alpha_dot well above theta_dot (u' > 0 for sg = +1, the torque
+         * falling back through W S_f when sg = -1) */
+        double x[3] = {1.2 * sg * ws / p.k, 2.0, 0};
+        ss_return r;
+        int st = ss_return_map(pw, x, 200, &r, NULL, &e);
+        if (st != SS_OK)
+            fail_msg("sg %d: %s: %s", sg, ss_status_name(st), e.message);
+        assert_true(r.tau == 0);
+        assert_int_equal(r.seq[0], SS_STICK);
+        assert_int_equal(r.seq[1], sg > 0 ? SS_SLIP_POS : SS_SLIP_NEG);
+        double x0[4] = {x[0], x[1], x[2], 0}, xr[3];
+        ref_event re[32];
+        size_t n;
+        assert_int_equal(ref_simulate(&p, 0, 0, x0, r.period + 1, 1e-12, re,
+                                      32, &n, NULL), 0);
+        size_t k = 0;
+        while (k < n && !(re[k].to == 0 && re[k].from != 0))
+            k++;
+        assert_true(k < n);
+        ss_section_from_state(&p, re[k].t, re[k].x, xr);
+        print_message("    sg %+d: return after %.15g s (reference %.15g s)\n",
+                      sg, r.period, re[k].t);
+        assert_true(fabs(r.period - re[k].t) <= 1e-9 * re[k].t);
+        for (int i = 0; i < 3; i++)
+            assert_true(fabs(r.x[i] - xr[i]) <= 1e-8 * (1 + fabs(xr[i])));
+    }
+    ss_piecewise_free(pw);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -271,6 +319,7 @@ int main(void)
         cmocka_unit_test(cycle_against_simulation),
         cmocka_unit_test(end_of_branch_against_sweep),
         cmocka_unit_test(folds_have_multiplier_one),
+        cmocka_unit_test(release_at_once_off_the_section),
     };
     return cmocka_run_group_tests_name("return map", tests, NULL, NULL);
 }
