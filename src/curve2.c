@@ -73,7 +73,7 @@ static int release_into_slip(const problem *pr, const ss_params *p,
         return pr->err ? pr->err->status : SS_ENOMEM;
     double W0 = p->Omega_0, y[4] = {x[0], x[1] - W0, x[2], -W0};
     ss_event ev;
-    ss__begin_phase(pw, SS_STICK, 0.0, y);
+    ss__start_trajectory(pw, SS_STICK, 0.0, y);
     int st = ss_piecewise_find_event(pw, pr->max_period, &ev, pr->err);
     if (st > 0)
         return ss_error_set(pr->err, SS_EDOMAIN, "the stick never ends");

@@ -486,6 +486,13 @@ void ss__begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
         slip_start(pw, kind == SS_SLIP_POS ? 1 : -1);
 }
 
+void ss__start_trajectory(ss_piecewise *pw, ss_phase_kind kind, double t,
+                          const double y[4])
+{
+    pw->short_run = 0;
+    ss__begin_phase(pw, kind, t, y);
+}
+
 /* Vector field of phase `kind` in deviations (for saltation matrices):
  * slip: J_B q'' = u - W C_f sgn; stick: q'' = 0 (theta frozen). */
 void ss__field(const ss_piecewise *pw, ss_phase_kind kind, const double y[4],
@@ -553,8 +560,7 @@ int ss_piecewise_reset(ss_piecewise *pw, double t0, const double x0[4],
         double ws = pw->p.W * pw->p.S_f;
         kind = fabs(u) > ws ? (u > 0 ? SS_SLIP_POS : SS_SLIP_NEG) : SS_STICK;
     }
-    pw->short_run = 0;
-    ss__begin_phase(pw, kind, t0, y);
+    ss__start_trajectory(pw, kind, t0, y);
     if (kind == SS_STICK)
         pw->theta_a = x0[2]; /* exactly the given theta */
     return SS_OK;

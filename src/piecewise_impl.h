@@ -130,6 +130,11 @@ int ss__expm(const double M[16], double s, double E[16]);
 int ss__phase_deviation(const ss_piecewise *pw, double s, double y[4]);
 void ss__begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
                      const double y[4]);
+/* The same as the start of a new trajectory: the count of short phases
+ * that names an event cascade starts again (a return map's evaluations
+ * must not add up the zero-length sticks of points off its section). */
+void ss__start_trajectory(ss_piecewise *pw, ss_phase_kind kind, double t,
+                          const double y[4]);
 void ss__field(const ss_piecewise *pw, ss_phase_kind kind, const double y[4],
                double f[4]);
 int ss__phase_stm(const ss_piecewise *pw, double s, double Phi[16]);

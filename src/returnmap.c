@@ -95,7 +95,7 @@ int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
     r->min_slip_theta_dot = INFINITY;
     for (int i = 0; i < 16; i++)
         M[i] = (i % 5 == 0);
-    ss__begin_phase(pw, SS_STICK, 0.0, y);
+    ss__start_trajectory(pw, SS_STICK, 0.0, y);
     for (;;) {
         ss_event ev;
         ss_phase_kind kind = ss_piecewise_phase(pw);

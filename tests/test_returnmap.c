@@ -269,7 +269,8 @@ static void folds_have_multiplier_one(void **state)
  * stick is short): the stick cannot hold, so the bit slips at once, as in
  * the reference started from that state.  (The locator took the stick's
  * event function, negative at the start, for rounding and failed a step
- * later with "changed sign unseen".) */
+ * later with "changed sign unseen".)  Repeated on one solver, as Newton's
+ * loop does. */
 static void release_at_once_off_the_section(void **state)
 {
     (void)state;
@@ -308,6 +309,20 @@ static void release_at_once_off_the_section(void **state)
         assert_true(fabs(r.period - re[k].t) <= 1e-9 * re[k].t);
         for (int i = 0; i < 3; i++)
             assert_true(fabs(r.x[i] - xr[i]) <= 1e-8 * (1 + fabs(xr[i])));
+    }
+    /* Each evaluation is a trajectory of its own: their zero-length sticks
+     * do not add up to an event cascade (they did, after 17 calls on one
+     * solver, in Newton's loop), here where nothing between the release
+     * and the return would have reset the count. */
+    double x[3] = {1.05 * ws / p.k, -10, 0};
+    for (int it = 0; it < 100; it++) {
+        ss_return r;
+        int st = ss_return_map(pw, x, 200, &r, NULL, &e);
+        if (st != SS_OK)
+            fail_msg("evaluation %d: %s: %s", it, ss_status_name(st),
+                     e.message);
+        assert_int_equal(r.nphases, 2);
+        assert_true(r.tau == 0);
     }
     ss_piecewise_free(pw);
 }
