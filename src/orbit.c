@@ -2,6 +2,7 @@
  * analytic Jacobian), Floquet multipliers by LAPACK. */
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 #include <lapacke.h>
 #include "piecewise_impl.h"
@@ -172,5 +173,38 @@ int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
         if ((st = ss_piecewise_apply(pw, &ev, err)) != SS_OK)
             return st;
     }
-    return ss_orbit_newton(pw, xs, m, max_period, o, err);
+    if ((st = ss_orbit_newton(pw, xs, m, max_period, o, err)) != SS_EMAXITER)
+        return st;
+    /* Say what the attractor does instead: the smallest q <= 8 after which
+     * its returns repeat (a cycle of q returns, which --multiple q finds),
+     * or none (chaotic, or a long transient). */
+    char why[sizeof err->message];
+    snprintf(why, sizeof why, "%s", err ? err->message : "");
+    enum { RETURNS = 24, QMAX = 8 };
+    double xr[RETURNS + 1][3];
+    memcpy(xr[0], xs, sizeof xs);
+    int n = 0;
+    for (; n < RETURNS; n++) {
+        ss_return r;
+        if (ss_return_map(pw, xr[n], max_period, &r, NULL, NULL) != SS_OK)
+            break;
+        memcpy(xr[n + 1], r.x, sizeof r.x);
+    }
+    for (int q = 1; q <= QMAX && q <= n; q++) {
+        double d = 0;
+        for (int i = 0; i < 3; i++)
+            d = fmax(d, fabs(xr[n][i] - xr[n - q][i]) / (1 + fabs(xr[n][i])));
+        if (d < 1e-6) {
+            if (q % m == 0 && q > m)
+                return ss_error_set(err, SS_EMAXITER, "%s; the attractor "
+                                    "repeats after %d stick onsets: a cycle "
+                                    "of %d returns (--multiple %d)", why, q,
+                                    q, q);
+            if (q % m == 0)
+                break; /* a cycle Newton should have found: no hint */
+        }
+    }
+    return ss_error_set(err, SS_EMAXITER, "%s; the attractor repeats within "
+                        "no %d stick onsets after the transient (chaotic, or "
+                        "a longer transient: --skip)", why, QMAX);
 }

@@ -327,6 +327,52 @@ static void release_at_once_off_the_section(void **state)
     ss_piecewise_free(pw);
 }
 
+/* A period-2 attractor (a random parameter set, static rule): Newton for a
+ * cycle of one return cannot converge, and the failure says what the
+ * attractor does; with two returns the cycle is found, and the reference
+ * from rest ends up alternating between its two stick onsets. */
+static void period_two_is_named(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 1041.905708124528;
+    p.J_B = 128.59697837083931;
+    p.k = 131.93427650732798;
+    p.W = 173681.0781265476;
+    p.Omega_0 = 9.7959353901493067;
+    p.kappa_p = 361.02991692961206;
+    p.kappa_i = 49.916036174802421;
+    p.beta_v = 19.190635287076827;
+    p.C_f = 0.0088727112955554969;
+    p.S_f = 0.079023687063171172;
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_STATIC, NULL);
+    double x0[4] = {0, 0, 0, 0};
+    ss_orbit o;
+    ss_error e;
+    assert_int_equal(ss_orbit_from_attractor(pw, x0, 20, 1, 1e3, &o, &e),
+                     SS_EMAXITER);
+    print_message("    %s\n", e.message);
+    assert_non_null(strstr(e.message, "--multiple 2"));
+    assert_int_equal(ss_orbit_from_attractor(pw, x0, 20, 2, 1e3, &o, &e),
+                     SS_OK);
+    assert_true(o.stable);
+    /* the reference: stick onsets two apart are o.period apart at the end */
+    static ref_event re[400];
+    size_t n, k = 0;
+    double t[400];
+    assert_int_equal(ref_simulate(&p, 1, 0, x0, 40 * o.period, 1e-12, re,
+                                  400, &n, NULL), 0);
+    for (size_t i = 0; i < n; i++)
+        if (re[i].to == 0 && re[i].from != 0)
+            t[k++] = re[i].t;
+    assert_true(k > 10);
+    assert_true(fabs((t[k - 1] - t[k - 3]) - o.period) < 1e-8 * o.period);
+    assert_true(fabs((t[k - 1] - t[k - 2]) - (t[k - 2] - t[k - 3]))
+                > 1e-3 * o.period); /* two different returns */
+    ss_piecewise_free(pw);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -335,6 +381,7 @@ int main(void)
         cmocka_unit_test(end_of_branch_against_sweep),
         cmocka_unit_test(folds_have_multiplier_one),
         cmocka_unit_test(release_at_once_off_the_section),
+        cmocka_unit_test(period_two_is_named),
     };
     return cmocka_run_group_tests_name("return map", tests, NULL, NULL);
 }
