@@ -145,7 +145,7 @@ int ss__slip_roots_lapack(const ss_params *p, double wr[4], double wi[4],
     return SS_OK;
 }
 
-/* p(lambda) = det f(lambda) / (J_T J_B) of eq. (19) and p' by Horner's
+/* p(lambda) = det f(lambda) of eq. (19) and p' by Horner's
  * rule on the coefficients of ss_slip_quartic, and the sum of the moduli
  * of its terms (the scale of p's rounding). */
 static double complex quartic_eval(const double a[5], double complex l,
