@@ -312,6 +312,22 @@ static int emit(const ss_cont_opts *o, ss_cont_result *res,
     return st;
 }
 
+/* An interior grazing ahead (the piecewise model's monitors; the smooth
+ * model leaves them at 0 or infinity): theta_dot within 1e-4 of its scale
+ * of 0 at a dip inside a slip phase, or |u| within 1e-4 W S_f of W S_f at a
+ * maximum inside a stick.  Read where the corrector stalls. */
+static int grazing_slip(const ss_cont_point *q)
+{
+    return q->min_slip_theta_dot > 0
+           && q->min_slip_theta_dot < 1e-4 * fmax(1.0, q->max_theta_dot);
+}
+
+static int interior_grazing(const ss_cont_point *q)
+{
+    return grazing_slip(q)
+           || (q->min_stick_margin > 0 && q->min_stick_margin < 1e-4);
+}
+
 int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                        const ss_cont_opts *opts, ss_cont_result *res,
                        ss_error *err)
@@ -407,6 +423,27 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
         }
         if (st != SS_OK) {
             h *= 0.5;
+            if (h < hmin && interior_grazing(&a.info)) {
+                /* theta_dot dips almost to 0 inside a slip phase, or |u|
+                 * comes almost to W S_f inside a stick: just beyond, the
+                 * phase ends there, the cycle jumps (its sequence of
+                 * phases may stay the same), and no corrector crosses
+                 * the jump */
+                a.info.label = "grazing";
+                if ((st = emit(opts, res, &a.info, err)) != SS_OK)
+                    return res->stop_reason = st;
+                res->nspecial++;
+                int slip = grazing_slip(&a.info);
+                return res->stop_reason = ss_error_set(err, SS_NEVER,
+                       "the branch ends at %.17g: %s %.3g inside a %s "
+                       "phase, and beyond, where it %s, that phase ends "
+                       "there and the cycle jumps", a.info.param,
+                       slip ? "theta_dot dips to" : "1 - |u| / (W S_f) falls to",
+                       slip ? a.info.min_slip_theta_dot
+                            : a.info.min_stick_margin,
+                       slip ? "slip" : "stick",
+                       slip ? "touches 0" : "reaches W S_f (a release)");
+            }
             if (h < hmin) {
                 char why[sizeof err->message];
                 snprintf(why, sizeof why, "%s", st == SS_EMAXITER
@@ -443,6 +480,17 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                 for (int i = 0; i < sp[ns].info.nmult; i++)
                     complex_pair |= sp[ns].info.mult_im[i] != 0;
                 if (!complex_pair)
+                    continue;
+            }
+            if (k == TF_FOLD) {
+                /* a fold of a smooth map has a multiplier 1; where none is
+                 * near, the tangent's mu component crossed 0 on a steep
+                 * stretch (the cycle's state racing ahead of mu as a
+                 * grazing nears), while mu itself went on */
+                double d1 = INFINITY;
+                for (int i = 0; i < sp[ns].info.nmult; i++)
+                    d1 = fmin(d1, cabs(mult(&sp[ns].info, i) - 1));
+                if (!(d1 < 1e-3))
                     continue;
             }
             sp[ns].info.label = tf_names[k];
@@ -505,6 +553,7 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
         info->stick_duration = o.stick_duration;
         info->max_theta_dot = o.max_theta_dot;
         info->min_slip_theta_dot = o.last.min_slip_theta_dot;
+        info->min_stick_margin = o.last.min_stick_margin;
         info->nmult = 3;
         if (DP && (st = ss_orbit_multipliers(DP, &o, err)) == SS_OK) {
             info->max_abs_multiplier = 0;

@@ -4,6 +4,8 @@
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_min.h>
 #include "piecewise_impl.h"
 #include "stickslip/returnmap.h"
 
@@ -55,8 +57,75 @@ static int saltation(const double fm[4], const double fp[4], const double g[4],
     return SS_OK;
 }
 
+/* The functions of the current phase whose interior minima the map
+ * monitors: |theta_dot| in slip, the stick's margin 1 - |u| / (W S_f). */
+typedef struct phase_fn_ctx {
+    const ss_piecewise *pw;
+    double W0, ws, k, bv;
+} phase_fn_ctx;
+
+static double abs_theta_dot(double s, void *vp)
+{
+    const phase_fn_ctx *c = vp;
+    double y[4];
+    ss__phase_deviation(c->pw, s, y);
+    return fabs(c->W0 + y[3]);
+}
+
+static double stick_margin(double s, void *vp)
+{
+    const phase_fn_ctx *c = vp;
+    double y[4];
+    ss__phase_deviation(c->pw, s, y);
+    return 1 - fabs(c->k * (y[0] - y[2]) + c->bv * (y[1] - y[3])) / c->ws;
+}
+
+/* The minimum of f in [s - h, s + h] around a sample s below its
+ * neighbours, by GSL's Brent minimiser: a dip that comes close to grazing
+ * is far narrower than the samples' spacing, and the sample alone
+ * overstated its depth by orders of magnitude (the continuation reads it
+ * to name an interior grazing). */
+static double dip_minimum(double (*f)(double, void *), phase_fn_ctx *c,
+                          double s, double h, double fs)
+{
+    gsl_function F = {f, c};
+    gsl_min_fminimizer *m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+    if (!m)
+        return fs;
+    double best = fs;
+    if (gsl_min_fminimizer_set_with_values(m, &F, s, fs, s - h, f(s - h, c),
+                                           s + h, f(s + h, c))
+        == GSL_SUCCESS)
+        for (int it = 0; it < 100; it++) {
+            if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS)
+                break;
+            best = fmin(best, gsl_min_fminimizer_f_minimum(m));
+            if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(m),
+                                      gsl_min_fminimizer_x_upper(m), 0,
+                                      1e-12) == GSL_SUCCESS)
+                break;
+        }
+    gsl_min_fminimizer_free(m);
+    return best;
+}
+
+/* The smallest interior local minimum of f on the phase's (0, dur), from
+ * N samples, each dip refined; *minv keeps the smallest seen. */
+static void interior_minimum(double (*f)(double, void *), phase_fn_ctx *c,
+                             double dur, double *minv)
+{
+    enum { N = 64 };
+    double v[N + 1], h = dur / N;
+    for (int i = 0; i <= N; i++)
+        v[i] = f(i * h, c);
+    for (int i = 2; i < N - 1; i++)
+        if (v[i] < v[i - 1] && v[i] < v[i + 1])
+            *minv = fmin(*minv, dip_minimum(f, c, i * h, h, v[i]));
+}
+
 /* Largest theta_dot and smallest interior |theta_dot| of a slip phase on
- * [0, dur]: sampled, then refined by a parabola through the best sample. */
+ * [0, dur]: sampled, then refined, the largest by a parabola through the
+ * best sample, the smallest at each sampled dip by a minimiser. */
 static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
                          double *maxv, double *minv)
 {
@@ -64,12 +133,11 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
     double y[4], best = -INFINITY, bs = 0, h = dur / N;
     for (int i = 0; i <= N; i++) {
         ss__phase_deviation(pw, i * h, y);
-        double v = W0 + y[3];
-        if (v > best)
-            best = v, bs = i * h;
-        if (i > 0 && i < N)
-            *minv = fmin(*minv, fabs(v));
+        if (W0 + y[3] > best)
+            best = W0 + y[3], bs = i * h;
     }
+    phase_fn_ctx c = {pw, W0, 0, 0, 0};
+    interior_minimum(abs_theta_dot, &c, dur, minv);
     if (bs > 0 && bs < dur) { /* parabola through bs - h, bs, bs + h */
         double ym[4], yp[4];
         ss__phase_deviation(pw, bs - h, ym);
@@ -93,6 +161,7 @@ int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
     memset(r, 0, sizeof *r);
     r->max_theta_dot = 0;
     r->min_slip_theta_dot = INFINITY;
+    r->min_stick_margin = INFINITY;
     for (int i = 0; i < 16; i++)
         M[i] = (i % 5 == 0);
     ss__start_trajectory(pw, SS_STICK, 0.0, y);
@@ -109,9 +178,11 @@ int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
         r->seq[r->nphases++] = kind;
         r->grazing |= ev.grazing;
         double dur = ev.t - t0;
-        if (kind == SS_STICK)
+        if (kind == SS_STICK) {
             r->tau = dur;
-        else
+            phase_fn_ctx c = {pw, W0, p->W * p->S_f, p->k, p->beta_v};
+            interior_minimum(stick_margin, &c, dur, &r->min_stick_margin);
+        } else
             slip_extrema(pw, dur, W0, &r->max_theta_dot,
                          &r->min_slip_theta_dot);
         if (DP) {

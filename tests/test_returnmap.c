@@ -373,6 +373,133 @@ static void period_two_is_named(void **state)
     ss_piecewise_free(pw);
 }
 
+/* The reference's first return from the section state x: the time of the
+ * next stick onset (*period) and the first stick's duration (*tau). */
+static void ref_first_return(const ss_params *p, int rule, const double x[3],
+                             double T, double *period, double *tau)
+{
+    ref_event re[64];
+    size_t n;
+    double x0[4] = {x[0], x[1], x[2], 0};
+    assert_int_equal(ref_simulate(p, rule, 0, x0, T, 1e-12, re, 64, &n, NULL),
+                     0);
+    assert_true(n >= 2 && re[0].from == 0);
+    *tau = re[0].t;
+    for (size_t i = 1; i < n; i++)
+        if (re[i].to == 0) {
+            *period = re[i].t;
+            return;
+        }
+    fail_msg("no return in the reference's run");
+}
+
+/* Just above the grazing (mu + d), the cycle at mu + d (Newton from the
+ * branch's end) is the reference's too; just below (mu - d), the
+ * reference from that cycle's state returns at a different time: the
+ * phase ends at its dip, the jump. */
+static void check_jump(const ss_params *p, ss_rule rule, const char *param,
+                       const ss_cont_point *end, double d)
+{
+    ss_params q = *p;
+    assert_int_equal(ss_params_set(&q, param, end->param + d, NULL), SS_OK);
+    ss_piecewise *pw = ss_piecewise_alloc(&q, rule, NULL);
+    ss_orbit o;
+    assert_int_equal(ss_orbit_newton(pw, end->x, 1, 1e3, &o, NULL), SS_OK);
+    ss_piecewise_free(pw);
+    double Ta, taua, Tb, taub;
+    int r = rule == SS_RULE_STATIC;
+    ref_first_return(&q, r, o.x, 2 * o.period, &Ta, &taua);
+    assert_int_equal(ss_params_set(&q, param, end->param - d, NULL), SS_OK);
+    ref_first_return(&q, r, o.x, 2 * o.period, &Tb, &taub);
+    print_message("    reference from the cycle at %s + %g: return %.9f s "
+                  "(cycle %.9f s); at %s - %g: %.9f s\n", param, d, Ta,
+                  o.period, param, d, Tb);
+    assert_true(fabs(Ta - o.period) < 1e-7 * o.period);
+    assert_true(fabs(taua - o.stick_duration) < 1e-7 * o.period);
+    assert_true(fabs(Tb - Ta) > 0.1);
+}
+
+/* Continue from the attractor reached from rest (after 20 onsets) with the
+ * given rule; the end of the branch and the continuation's status. */
+static int branch_end(const ss_params *p, ss_rule rule, const char *param,
+                      double from, double to, ss_cont_result *res,
+                      ss_error *e)
+{
+    ss_piecewise *pw = ss_piecewise_alloc(p, rule, NULL);
+    double x0[4] = {0, 0, 0, 0};
+    ss_orbit o;
+    assert_int_equal(ss_orbit_from_attractor(pw, x0, 20, 1, 1e3, &o, e),
+                     SS_OK);
+    ss_piecewise_free(pw);
+    ss_cycle_map map;
+    ss_pw_cycle_ctx ctx;
+    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, p, rule, param, NULL),
+                     SS_OK);
+    ctx.max_period = 10 * o.period;
+    ss_cont_opts opts = {.from = from, .to = to, .max_points = 300};
+    return ss_continue_cycles(&map, o.x, from, &opts, res, e);
+}
+
+/* Interior grazings, from a random stress of the continuation: a slip
+ * phase whose theta_dot dips to 0 inside it (kappa_i), a stick whose |u|
+ * comes up to W S_f inside it (W).  Beyond each the phase ends at the dip
+ * and the cycle jumps while its sequence of phases stays; the corrector
+ * stalled there with "the corrector does not converge" (and a fold with
+ * no unit multiplier before the stick's).  Now the branch ends there,
+ * named, with the monitor that says which, and the reference shows the
+ * jump (check_jump). */
+static void interior_grazing_ends_the_branch(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 163.46086061400976;
+    p.J_B = 753.9721240139711;
+    p.k = 370.92121731268207;
+    p.W = 8008.2741270717006;
+    p.Omega_0 = 3.6463729459423542;
+    p.kappa_p = 63.427158681256216;
+    p.kappa_i = 57.83317957746614;
+    p.beta_v = 13.391393246034438;
+    p.C_f = 0.038222697112136127;
+    p.S_f = 0.28934113990261778;
+    ss_cont_result res;
+    ss_error e;
+    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i,
+                                p.kappa_i / 3, &res, &e), SS_NEVER);
+    const ss_cont_point *end = &res.points[res.npoints - 1];
+    print_message("    %s\n", e.message);
+    assert_string_equal(end->label, "grazing");
+    assert_non_null(strstr(e.message, "slip phase"));
+    assert_true(end->min_slip_theta_dot < 1e-5);
+    check_jump(&p, SS_RULE_PAPER, "kappa_i", end, 2e-4);
+    ss_cont_result_free(&res);
+
+    ss_params_default(&p);
+    p.J_T = 886.18890542184795;
+    p.J_B = 253.79156510920876;
+    p.k = 962.08999416551808;
+    p.W = 115373.75764275556;
+    p.Omega_0 = 1.8171697385108156;
+    p.kappa_p = 24.340079057803798;
+    p.kappa_i = 44.712792267556281;
+    p.beta_v = 1.2823723012809445;
+    p.C_f = 0.042520126022352674;
+    p.S_f = 0.0824187581192488;
+    assert_int_equal(branch_end(&p, SS_RULE_STATIC, "W", p.W, p.W / 3, &res,
+                                &e), SS_NEVER);
+    print_message("    %s\n", e.message);
+    end = &res.points[res.npoints - 1];
+    assert_string_equal(end->label, "grazing");
+    assert_non_null(strstr(e.message, "stick phase"));
+    assert_true(end->min_stick_margin < 1e-6);
+    for (size_t i = 0; i + 1 < res.npoints; i++)
+        assert_true(!res.points[i].label
+                    || strcmp(res.points[i].label, "fold") != 0);
+    check_jump(&p, SS_RULE_STATIC, "W", end, 0.5);
+    ss_cont_result_free(&res);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -382,6 +509,7 @@ int main(void)
         cmocka_unit_test(folds_have_multiplier_one),
         cmocka_unit_test(release_at_once_off_the_section),
         cmocka_unit_test(period_two_is_named),
+        cmocka_unit_test(interior_grazing_ends_the_branch),
     };
     return cmocka_run_group_tests_name("return map", tests, NULL, NULL);
 }

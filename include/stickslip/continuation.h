@@ -40,7 +40,8 @@ typedef struct ss_cont_point {
     double max_abs_multiplier;        /* over the non-trivial ones */
     int stable;
     char sequence[160];
-    double min_slip_theta_dot;
+    double min_slip_theta_dot;        /* interior grazing monitors (the */
+    double min_stick_margin;          /* piecewise model's ss_return) */
     const char *label;                /* NULL, or the special point's type */
 } ss_cont_point;
 

@@ -33,6 +33,9 @@ typedef struct ss_return {
     double max_theta_dot;       /* largest theta_dot on the way */
     double min_slip_theta_dot;  /* smallest |theta_dot| inside slip phases,
                                  * away from their ends (grazing monitor) */
+    double min_stick_margin;    /* smallest 1 - |u| / (W S_f) at an
+                                 * interior maximum of |u| in the stick
+                                 * (grazing monitor; INFINITY: none) */
     int grazing;                /* an event on the way grazed */
 } ss_return;
 
