@@ -16,7 +16,12 @@
  *   period-doubling  det(DP + I) changes sign (a multiplier crosses -1)
  *   torus            a complex pair crosses the unit circle (Neimark-Sacker)
  *   sequence-change  the phase sequence of the cycle changes
- *   grazing          ... because theta_dot grazes 0 inside a slip phase
+ *   grazing          ... because theta_dot grazes 0 inside a slip phase;
+ *                    and the end of a branch at an existence boundary (a
+ *                    slip phase's end turns tangent to theta_dot = 0) or
+ *                    at an interior grazing (theta_dot dips to 0 inside a
+ *                    slip phase, |u| rises to W S_f inside a stick: the
+ *                    cycle jumps there, SS_NEVER with the monitor's value)
  */
 #ifndef STICKSLIP_CONTINUATION_H
 #define STICKSLIP_CONTINUATION_H
