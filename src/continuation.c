@@ -328,6 +328,70 @@ static int interior_grazing(const ss_cont_point *q)
            || (q->min_stick_margin > 0 && q->min_stick_margin < 1e-4);
 }
 
+/* The corrector's iterates can cycle across a kink of P, where a phase
+ * appears or vanishes (a sequence change: a reversal of zero length at
+ * |u| = W C_f), so that no step, however short, converges, though the
+ * branch goes on through it.  Step over it at fixed mu, ahead of a by
+ * 1e-7 to 1e-4 relative, from a's state: the first cycle found is b if its
+ * sequence differs from a's and it lies close to a (a continuous branch
+ * with a kink, not a jump to another cycle). */
+static int cross_kink(const cont *c, const point *a, point *b, int *iters,
+                      ss_cont_point *kink)
+{
+    int n = c->n, m = n + 1;
+    double tn = fabs(a->T[n]) / sqrt(dot(m, a->T, a->T));
+    if (!(tn > 0.1))
+        return 0; /* (near a fold the fixed-mu step misses the branch) */
+    double Tm[NMAX + 1] = {0}, ax = sqrt(dot(n, a->Z, a->Z));
+    Tm[n] = 1;
+    for (double d = 1e-7; d <= 1.5e-4; d *= 10) {
+        double Z[NMAX + 1];
+        memcpy(Z, a->Z, sizeof Z);
+        Z[n] += copysign(d * fmax(1.0, fabs(a->Z[n])), a->T[n]);
+        if (correct(c, Z, Tm, b, iters) != SS_OK
+            || strcmp(b->info.sequence, a->info.sequence) == 0)
+            continue;
+        double dx = 0;
+        for (int i = 0; i < n; i++)
+            dx += (b->Z[i] - a->Z[i]) * (b->Z[i] - a->Z[i]);
+        if (!(sqrt(dx) <= 1e-3 * (1 + ax))
+            || !(fabs(b->info.period - a->info.period)
+                 <= 1e-3 * a->info.period))
+            return 0; /* another cycle: a jump, not a kink */
+        /* on, in mu, the way a went (the tangents of the two sides of a
+         * kink differ; away from a fold the direction in mu is kept) */
+        if ((b->T[n] > 0) != (a->T[n] > 0))
+            for (int i = 0; i < m; i++)
+                b->T[i] = -b->T[i];
+        /* the sequence change itself, by bisection in mu with fixed-mu
+         * Newton from the nearer side's cycle, to 1e-10 relative: *kink
+         * is the first cycle of b's sequence */
+        point lo = *a, hi = *b;
+        for (int it = 0; it < 60; it++) {
+            if (fabs(hi.Z[n] - lo.Z[n]) <= 1e-10 * fmax(1.0, fabs(a->Z[n])))
+                break;
+            point t;
+            double Zq[NMAX + 1];
+            memcpy(Zq, lo.Z, sizeof Zq);
+            Zq[n] = 0.5 * (lo.Z[n] + hi.Z[n]);
+            int it2;
+            if (correct(c, Zq, Tm, &t, &it2) != SS_OK) {
+                memcpy(Zq, hi.Z, sizeof Zq);
+                Zq[n] = 0.5 * (lo.Z[n] + hi.Z[n]);
+                if (correct(c, Zq, Tm, &t, &it2) != SS_OK)
+                    break;
+            }
+            if (strcmp(t.info.sequence, a->info.sequence) == 0)
+                lo = t;
+            else
+                hi = t;
+        }
+        *kink = hi.info;
+        return 1;
+    }
+    return 0;
+}
+
 int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                        const ss_cont_opts *opts, ss_cont_result *res,
                        ss_error *err)
@@ -420,6 +484,23 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                    "the branch ends at %.17g: beyond it no cycle of this "
                    "kind exists (a slip phase's end grazes theta_dot = 0)",
                    q.info.param);
+        }
+        ss_cont_point kink;
+        if (st != SS_OK && h * 0.5 < hmin && !interior_grazing(&a.info)
+            && cross_kink(&c, &a, &b, &iters, &kink)) {
+            /* over the kink at fixed mu: label it, go on from b with a
+             * short step */
+            kink.label = "sequence-change";
+            if ((st = emit(opts, res, &kink, err)) != SS_OK)
+                return res->stop_reason = st;
+            res->nspecial++;
+            b.info.label = NULL;
+            if ((st = emit(opts, res, &b.info, err)) != SS_OK)
+                return res->stop_reason = st;
+            regular++;
+            a = b;
+            h = 1e3 * hmin;
+            continue;
         }
         if (st != SS_OK) {
             h *= 0.5;

@@ -500,6 +500,101 @@ static void interior_grazing_ends_the_branch(void **state)
     ss_cont_result_free(&res);
 }
 
+/* The phase sequence of the reference's first return from the section
+ * state x, as text ("stick slip+ slip-"). */
+static void ref_sequence(const ss_params *p, int rule, const double x[3],
+                         double T, char *buf, size_t n)
+{
+    ref_event re[64];
+    size_t ne;
+    double x0[4] = {x[0], x[1], x[2], 0};
+    assert_int_equal(ref_simulate(p, rule, 0, x0, T, 1e-12, re, 64, &ne, NULL),
+                     0);
+    static const char *const name[3] = {"slip-", "stick", "slip+"};
+    size_t len = (size_t)snprintf(buf, n, "stick");
+    for (size_t i = 0; i < ne && re[i].to != 0; i++)
+        len += (size_t)snprintf(buf + len, n - len, " %s",
+                                name[re[i].to + 1]);
+}
+
+/* A reversal of zero length appears at |u| = W C_f as beta_v falls (a
+ * random parameter set): the map has a kink there, on which the
+ * corrector's iterates cycled, and the branch stopped with "the corrector
+ * does not converge" (it crossed the same point going up).  It now steps
+ * over it at fixed beta_v, labels the change where bisection puts it, the
+ * same to 1e-10 from either side, and goes on; the reference's sequences
+ * on either side of it agree. */
+static void kink_is_crossed(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 199.09074394920717;
+    p.J_B = 1952.8403047979937;
+    p.k = 68.96758571899079;
+    p.W = 44652.800939725967;
+    p.Omega_0 = 2.4355216346580359;
+    p.kappa_p = 1320.751618550036;
+    p.kappa_i = 561.74984014172333;
+    p.beta_v = 256.61102102163613;
+    p.C_f = 0.022107381542520281;
+    p.S_f = 0.12064813565059318;
+    ss_cont_result down, up;
+    ss_error e;
+    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "beta_v", 256.6, 85.5,
+                                &down, &e), SS_OK);
+    const ss_cont_point *kd = NULL;
+    for (size_t i = 0; i < down.npoints; i++)
+        if (down.points[i].label
+            && strcmp(down.points[i].label, "sequence-change") == 0)
+            kd = &down.points[i];
+    assert_non_null(kd);
+    assert_true(down.points[down.npoints - 1].param < 100);
+    /* going up from below it */
+    ss_params q = p;
+    q.beta_v = 129.6;
+    ss_piecewise *pw = ss_piecewise_alloc(&q, SS_RULE_PAPER, NULL);
+    ss_orbit o;
+    assert_int_equal(ss_orbit_newton(pw, kd->x, 1, 1e3, &o, NULL), SS_OK);
+    ss_piecewise_free(pw);
+    ss_cycle_map map;
+    ss_pw_cycle_ctx ctx;
+    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, &q, SS_RULE_PAPER,
+                                          "beta_v", NULL), SS_OK);
+    ctx.max_period = 10 * o.period;
+    ss_cont_opts opts = {.from = 129.6, .to = 129.62, .max_points = 100};
+    ss_continue_cycles(&map, o.x, 129.6, &opts, &up, &e);
+    const ss_cont_point *ku = NULL;
+    for (size_t i = 0; i < up.npoints; i++)
+        if (up.points[i].label
+            && strcmp(up.points[i].label, "sequence-change") == 0)
+            ku = &up.points[i];
+    assert_non_null(ku);
+    print_message("    sequence change at beta_v = %.12f (down), %.12f (up)"
+                  "\n", kd->param, ku->param);
+    assert_true(fabs(kd->param - ku->param) < 1e-9 * kd->param);
+    /* the reference on either side, from the cycle there */
+    char below[128], above[128];
+    for (int side = -1; side <= 1; side += 2) {
+        q.beta_v = kd->param + side * 1e-6;
+        pw = ss_piecewise_alloc(&q, SS_RULE_PAPER, NULL);
+        assert_int_equal(ss_orbit_newton(pw, kd->x, 1, 1e3, &o, NULL), SS_OK);
+        ss_piecewise_free(pw);
+        char buf[128];
+        ref_sequence(&q, 0, o.x, 1.5 * o.period, buf, sizeof buf);
+        char own[128];
+        snprintf(own, sizeof own, "%s", o.nphases == 2 ? "stick slip+"
+                                                        : "stick slip+ slip-");
+        assert_string_equal(buf, own);
+        snprintf(side < 0 ? below : above, 128, "%s", buf);
+    }
+    print_message("    reference: \"%s\" below, \"%s\" above\n", below,
+                  above);
+    assert_string_not_equal(below, above);
+    ss_cont_result_free(&down);
+    ss_cont_result_free(&up);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -510,6 +605,7 @@ int main(void)
         cmocka_unit_test(release_at_once_off_the_section),
         cmocka_unit_test(period_two_is_named),
         cmocka_unit_test(interior_grazing_ends_the_branch),
+        cmocka_unit_test(kink_is_crossed),
     };
     return cmocka_run_group_tests_name("return map", tests, NULL, NULL);
 }
