@@ -30,7 +30,11 @@
 #include <gsl/gsl_roots.h>
 #include "piecewise_impl.h"
 
-#define MAX_SAFE_STEPS 100000
+/* safe steps per search: a slip of two nearly undamped modes (sigma ~
+ * -1e-9 /s) is stepped through oscillation by oscillation until its end or
+ * the horizon, 1.3e5 steps for 3.7e5 s (a random stress case); 1e7 of
+ * them take about a second before the named failure */
+#define MAX_SAFE_STEPS 10000000
 #define MAX_BRENT_ITERS 200
 #define MAX_POLISH_ITERS 200 /* Halley or, failing it, bisection */
 #define ROUNDING 64.0 /* rounding tolerance on g: ROUNDING eps scale */

@@ -187,7 +187,7 @@ int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
     for (; n < RETURNS; n++) {
         ss_return r;
         if (ss_return_map(pw, xr[n], max_period, &r, NULL, NULL) != SS_OK)
-            break;
+            return SS_EMAXITER; /* (the map's own failure says why) */
         memcpy(xr[n + 1], r.x, sizeof r.x);
     }
     for (int q = 1; q <= QMAX && q <= n; q++) {

@@ -544,6 +544,80 @@ static void slow_rise_from_rest(void **state)
     ss_piecewise_free(pw);
 }
 
+typedef struct last_event {
+    ss_event ev;
+    size_t n;
+} last_event;
+
+static int keep_last(const ss_piecewise *pw, const ss_event *ev, double t,
+                     void *ctx)
+{
+    (void)pw;
+    (void)t;
+    last_event *l = ctx;
+    if (ev) {
+        l->ev = *ev;
+        l->n++;
+    }
+    return 0;
+}
+
+/* Two nearly undamped slip modes (sigma = -3e-6 and -6e-10 /s; a random
+ * parameter set, static rule): after t = 29258 s the slip+ never ends
+ * within 4e5 s, and no proof says so before sigma has acted, so the search
+ * steps through the oscillations to the horizon, 1.3e5 safe steps; with a
+ * budget of 1e5 the run stopped at t = 332767 s with "event search
+ * exhausted".  The state at 4e5 s against GSL's matrix exponential of the
+ * slip from the last event. */
+static void long_nearly_undamped_slip(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 19482.755973156083;
+    p.J_B = 3.6748394494859609;
+    p.k = 7.9514816181648209;
+    p.W = 27.907285389738366;
+    p.Omega_0 = 32.107915721146178;
+    p.kappa_p = 0.12223417435074541;
+    p.kappa_i = 663.14252156904024;
+    p.beta_v = 0;
+    p.C_f = 0.068268007704171171;
+    p.S_f = 0.16393576960764544;
+    const double T = 4e5;
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_STATIC, NULL);
+    assert_non_null(pw);
+    double x0[4] = {0, 0, 0, 0}, x[4];
+    ss_piecewise_reset(pw, 0, x0, NULL);
+    last_event l = {.n = 0};
+    ss_error e;
+    int st = ss_piecewise_run(pw, T, keep_last, &l, &e);
+    if (st != SS_OK)
+        fail_msg("%s: %s", ss_status_name(st), e.message);
+    assert_int_equal(ss_piecewise_state(pw, T, x), SS_OK);
+    ss_piecewise_stats stats;
+    ss_piecewise_get_stats(pw, &stats);
+    print_message("    %zu events, the last at %.6f s (%s); %lu safe steps\n",
+                  l.n, l.ev.t, ss_phase_name(l.ev.to), stats.safe_steps);
+    assert_int_equal(l.ev.to, SS_SLIP_POS);
+    assert_true(l.ev.t < 3e4 && stats.safe_steps > 100000);
+    /* the slip from the last event, in deviations, by expm */
+    double M[25], W0 = p.Omega_0, te = l.ev.t, y0[5], y[5];
+    slip_plus_matrix(&p, M);
+    y0[0] = l.ev.x[0] - W0 * te;
+    y0[1] = l.ev.x[1] - W0;
+    y0[2] = l.ev.x[2] - W0 * te;
+    y0[3] = l.ev.x[3] - W0;
+    y0[4] = 1;
+    expm_apply(5, M, T - te, y0, y);
+    double xr[4] = {y[0] + W0 * T, y[1] + W0, y[2] + W0 * T, y[3] + W0}, d = 0;
+    for (int j = 0; j < 4; j++)
+        d = fmax(d, fabs(x[j] - xr[j]) / fmax(1, fabs(xr[j])));
+    print_message("    state at %.0f s against expm: %.2e\n", T, d);
+    assert_true(d < 1e-6);
+    ss_piecewise_free(pw);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -552,6 +626,7 @@ int main(void)
         cmocka_unit_test(cascade_is_named),
         cmocka_unit_test(long_horizon),
         cmocka_unit_test(slow_rise_from_rest),
+        cmocka_unit_test(long_nearly_undamped_slip),
         cmocka_unit_test(narrow_dip),
         cmocka_unit_test(certified_at_every_tolerance),
         cmocka_unit_test(narrow_dips_at_every_order),
