@@ -312,19 +312,25 @@ static int emit(const ss_cont_opts *o, ss_cont_result *res,
     return st;
 }
 
-/* An interior grazing ahead (the piecewise model's monitors; the smooth
- * model leaves them at 0 or infinity): theta_dot within 1e-4 of its scale
- * of 0 at a dip inside a slip phase, or |u| within 1e-4 W S_f of W S_f at a
- * maximum inside a stick.  Read where the corrector stalls. */
+/* A grazing ahead (the piecewise model's monitors; the smooth model
+ * leaves them at 0): theta_dot within 1e-4 of its scale of 0 at a dip
+ * inside a slip phase, |u| within 1e-4 W S_f of W S_f at a maximum inside
+ * a stick, or a slip's end with |u| within 1e-4 of the rule's limit
+ * (theta'' = 0 there).  Read where the corrector stalls. */
 static int grazing_slip(const ss_cont_point *q)
 {
     return q->min_slip_theta_dot > 0
            && q->min_slip_theta_dot < 1e-4 * fmax(1.0, q->max_theta_dot);
 }
 
+static int grazing_end(const ss_cont_point *q)
+{
+    return q->min_end_margin > 0 && q->min_end_margin < 1e-4;
+}
+
 static int interior_grazing(const ss_cont_point *q)
 {
-    return grazing_slip(q)
+    return grazing_slip(q) || grazing_end(q)
            || (q->min_stick_margin > 0 && q->min_stick_margin < 1e-4);
 }
 
@@ -486,7 +492,7 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                    q.info.param);
         }
         ss_cont_point kink;
-        if (st != SS_OK && h * 0.5 < hmin && !interior_grazing(&a.info)
+        if (st != SS_OK && h * 0.5 < hmin
             && cross_kink(&c, &a, &b, &iters, &kink)) {
             /* over the kink at fixed mu: label it, go on from b with a
              * short step */
@@ -514,6 +520,13 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                 if ((st = emit(opts, res, &a.info, err)) != SS_OK)
                     return res->stop_reason = st;
                 res->nspecial++;
+                if (!grazing_slip(&a.info) && grazing_end(&a.info))
+                    return res->stop_reason = ss_error_set(err, SS_NEVER,
+                           "the branch ends at %.17g: a slip phase ends with "
+                           "|u| within %.3g of the rule's limit, theta'' = 0 "
+                           "there: its end grazes theta_dot = 0, and beyond "
+                           "the slip goes on or reverses and the cycle jumps",
+                           a.info.param, a.info.min_end_margin);
                 int slip = grazing_slip(&a.info);
                 return res->stop_reason = ss_error_set(err, SS_NEVER,
                        "the branch ends at %.17g: %s %.3g inside a %s "
@@ -635,6 +648,7 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
         info->max_theta_dot = o.max_theta_dot;
         info->min_slip_theta_dot = o.last.min_slip_theta_dot;
         info->min_stick_margin = o.last.min_stick_margin;
+        info->min_end_margin = o.last.min_end_margin;
         info->nmult = 3;
         if (DP && (st = ss_orbit_multipliers(DP, &o, err)) == SS_OK) {
             info->max_abs_multiplier = 0;

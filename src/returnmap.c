@@ -162,6 +162,7 @@ int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
     r->max_theta_dot = 0;
     r->min_slip_theta_dot = INFINITY;
     r->min_stick_margin = INFINITY;
+    r->min_end_margin = INFINITY;
     for (int i = 0; i < 16; i++)
         M[i] = (i % 5 == 0);
     ss__start_trajectory(pw, SS_STICK, 0.0, y);
@@ -182,9 +183,19 @@ int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
             r->tau = dur;
             phase_fn_ctx c = {pw, W0, p->W * p->S_f, p->k, p->beta_v};
             interior_minimum(stick_margin, &c, dur, &r->min_stick_margin);
-        } else
+        } else {
             slip_extrema(pw, dur, W0, &r->max_theta_dot,
                          &r->min_slip_theta_dot);
+            /* the slip's end against the rule's limit (W C_f, or W S_f
+             * for the static rule): there theta'' = 0 at the end, which
+             * grazes theta_dot = 0 */
+            double lim = p->W * (ss_piecewise_rule(pw) == SS_RULE_STATIC
+                                     ? p->S_f
+                                     : p->C_f);
+            if (lim > 0)
+                r->min_end_margin = fmin(r->min_end_margin,
+                                         fabs(fabs(ev.u) - lim) / lim);
+        }
         if (DP) {
             double Phi[16], fm[4], fp[4], g[4], S[16], ye[4];
             if ((st = ss__phase_stm(pw, dur, Phi)) != SS_OK)

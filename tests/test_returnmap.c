@@ -595,6 +595,54 @@ static void kink_is_crossed(void **state)
     ss_cont_result_free(&up);
 }
 
+/* A slip whose end comes to |u| = W C_f (paper rule) as kappa_i grows (a
+ * random parameter set): there theta'' = 0 at the end, which grazes
+ * theta_dot = 0, and beyond the slip reverses instead of sticking.  The
+ * corrector stalled; the branch now ends there, named, and the
+ * reference's slip from the last cycle ends with the same torque at the
+ * limit. */
+static void slip_end_at_the_rule_limit(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 36.614273992275351;
+    p.J_B = 21.12257415005811;
+    p.k = 536.4061797188732;
+    p.W = 635.76552789285165;
+    p.Omega_0 = 0.25121231258541116;
+    p.kappa_p = 6.2973115993534581;
+    p.kappa_i = 4.2274212831807301;
+    p.beta_v = 422.81162521429991;
+    p.C_f = 0.097603480795570921;
+    p.S_f = 0.97853737276011321;
+    ss_cont_result res;
+    ss_error e;
+    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i,
+                                3 * p.kappa_i, &res, &e), SS_NEVER);
+    print_message("    %s\n", e.message);
+    const ss_cont_point *end = &res.points[res.npoints - 1];
+    assert_string_equal(end->label, "grazing");
+    assert_non_null(strstr(e.message, "rule's limit"));
+    assert_true(end->min_end_margin < 1e-5);
+    ss_params q = p;
+    q.kappa_i = end->param;
+    ref_event re[64];
+    size_t n;
+    double x0[4] = {end->x[0], end->x[1], end->x[2], 0};
+    assert_int_equal(ref_simulate(&q, 0, 0, x0, 2 * end->period, 1e-12, re,
+                                  64, &n, NULL), 0);
+    size_t k = 1;
+    while (k < n && re[k].from == 0)
+        k++;
+    assert_true(k < n);
+    double lim = p.W * p.C_f, m = fabs(fabs(re[k].u) - lim) / lim;
+    print_message("    reference: the slip ends at t = %.9f s with |u| / "
+                  "(W C_f) - 1 = %.2e\n", re[k].t, m);
+    assert_true(m < 1e-5);
+    ss_cont_result_free(&res);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -606,6 +654,7 @@ int main(void)
         cmocka_unit_test(period_two_is_named),
         cmocka_unit_test(interior_grazing_ends_the_branch),
         cmocka_unit_test(kink_is_crossed),
+        cmocka_unit_test(slip_end_at_the_rule_limit),
     };
     return cmocka_run_group_tests_name("return map", tests, NULL, NULL);
 }

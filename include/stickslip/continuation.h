@@ -18,7 +18,8 @@
  *   sequence-change  the phase sequence of the cycle changes
  *   grazing          ... because theta_dot grazes 0 inside a slip phase;
  *                    and the end of a branch at an existence boundary (a
- *                    slip phase's end turns tangent to theta_dot = 0) or
+ *                    slip phase's end turns tangent to theta_dot = 0: |u|
+ *                    at the rule's limit there, theta'' = 0) or
  *                    at an interior grazing (theta_dot dips to 0 inside a
  *                    slip phase, |u| rises to W S_f inside a stick: the
  *                    cycle jumps there, SS_NEVER with the monitor's value)
@@ -45,8 +46,9 @@ typedef struct ss_cont_point {
     double max_abs_multiplier;        /* over the non-trivial ones */
     int stable;
     char sequence[160];
-    double min_slip_theta_dot;        /* interior grazing monitors (the */
-    double min_stick_margin;          /* piecewise model's ss_return) */
+    double min_slip_theta_dot;        /* grazing monitors (the piecewise */
+    double min_stick_margin;          /* model's ss_return; 0 in the */
+    double min_end_margin;            /* smooth model's) */
     const char *label;                /* NULL, or the special point's type */
 } ss_cont_point;
 

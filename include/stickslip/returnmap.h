@@ -36,6 +36,9 @@ typedef struct ss_return {
     double min_stick_margin;    /* smallest 1 - |u| / (W S_f) at an
                                  * interior maximum of |u| in the stick
                                  * (grazing monitor; INFINITY: none) */
+    double min_end_margin;      /* smallest | |u| / lim - 1 | at a slip's
+                                 * end, lim the rule's W C_f or W S_f:
+                                 * theta'' = 0 there (grazing monitor) */
     int grazing;                /* an event on the way grazed */
 } ss_return;
 
