@@ -334,6 +334,13 @@ static int interior_grazing(const ss_cont_point *q)
            || (q->min_stick_margin > 0 && q->min_stick_margin < 1e-4);
 }
 
+/* The map's refined monitors into q, where they are read. */
+static void refine_monitors(const cont *c, ss_cont_point *q)
+{
+    if (c->map->monitor)
+        c->map->monitor(c->map->ctx, q->param, q->x, q, NULL);
+}
+
 /* The corrector's iterates can cycle across a kink of P, where a phase
  * appears or vanishes (a sequence change: a reversal of zero length at
  * |u| = W C_f), so that no step, however short, converges, though the
@@ -510,6 +517,8 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
         }
         if (st != SS_OK) {
             h *= 0.5;
+            if (h < hmin)
+                refine_monitors(&c, &a.info);
             if (h < hmin && interior_grazing(&a.info)) {
                 /* theta_dot dips almost to 0 inside a slip phase, or |u|
                  * comes almost to W S_f inside a stick: just beyond, the
@@ -588,9 +597,14 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                     continue;
             }
             sp[ns].info.label = tf_names[k];
-            if (k == TF_SEQ && (sp[ns].info.min_slip_theta_dot < 1e-6
-                                || a.info.min_slip_theta_dot < 1e-6))
-                sp[ns].info.label = "grazing";
+            if (k == TF_SEQ) {
+                ss_cont_point ai = a.info;
+                refine_monitors(&c, &sp[ns].info);
+                refine_monitors(&c, &ai);
+                if (sp[ns].info.min_slip_theta_dot < 1e-6
+                    || ai.min_slip_theta_dot < 1e-6)
+                    sp[ns].info.label = "grazing";
+            }
             double d[NMAX + 1];
             for (int i = 0; i < m; i++)
                 d[i] = sp[ns].Z[i] - a.Z[i];
@@ -675,6 +689,37 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
     return st;
 }
 
+/* The refined monitors of the cycle's last leg (pw_eval's, refined). */
+static int pw_monitor(void *vctx, double mu, const double *x,
+                      ss_cont_point *info, ss_error *err)
+{
+    ss_pw_cycle_ctx *c = vctx;
+    ss_params p = c->base;
+    int st = ss_params_set(&p, ss_param_name(c->index), mu, err);
+    if (st != SS_OK)
+        return st;
+    ss_piecewise *pw = ss_piecewise_alloc(&p, c->rule, err);
+    if (!pw)
+        return err ? err->status : SS_EINVAL;
+    double xc[3];
+    memcpy(xc, x, sizeof xc);
+    ss_return r;
+    for (int leg = 0; leg < c->m && st == SS_OK; leg++) {
+        st = leg + 1 < c->m ? ss_return_map(pw, xc, c->max_period, &r, NULL,
+                                            err)
+                            : ss_return_map_monitored(pw, xc, c->max_period,
+                                                      &r, err);
+        memcpy(xc, r.x, sizeof xc);
+    }
+    if (st == SS_OK) {
+        info->min_slip_theta_dot = r.min_slip_theta_dot;
+        info->min_stick_margin = r.min_stick_margin;
+        info->min_end_margin = r.min_end_margin;
+    }
+    ss_piecewise_free(pw);
+    return st;
+}
+
 int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
                          const ss_params *p, ss_rule rule, const char *name,
                          ss_error *err)
@@ -691,5 +736,6 @@ int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
     map->n = 3;
     map->eval = pw_eval;
     map->ctx = ctx;
+    map->monitor = pw_monitor;
     return SS_OK;
 }

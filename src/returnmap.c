@@ -109,35 +109,37 @@ static double dip_minimum(double (*f)(double, void *), phase_fn_ctx *c,
     return best;
 }
 
-/* The smallest interior local minimum of f on the phase's (0, dur), from
- * N samples, each dip refined; *minv keeps the smallest seen. */
-static void interior_minimum(double (*f)(double, void *), phase_fn_ctx *c,
-                             double dur, double *minv)
+/* The dips of f among the N + 1 samples v of a phase (0, dur), h apart,
+ * away from its ends: the smallest into *minv, refined by the minimiser
+ * when `refine`, else as sampled (an upper bound of it). */
+static void dip_minima(double (*f)(double, void *), phase_fn_ctx *c,
+                       const double *v, int N, double h, int refine,
+                       double *minv)
 {
-    enum { N = 64 };
-    double v[N + 1], h = dur / N;
-    for (int i = 0; i <= N; i++)
-        v[i] = f(i * h, c);
     for (int i = 2; i < N - 1; i++)
         if (v[i] < v[i - 1] && v[i] < v[i + 1])
-            *minv = fmin(*minv, dip_minimum(f, c, i * h, h, v[i]));
+            *minv = fmin(*minv,
+                         refine ? dip_minimum(f, c, i * h, h, v[i]) : v[i]);
 }
 
-/* Largest theta_dot and smallest interior |theta_dot| of a slip phase on
- * [0, dur]: sampled, then refined, the largest by a parabola through the
- * best sample, the smallest at each sampled dip by a minimiser. */
+enum { SAMPLES = 64 }; /* per phase, for its extrema */
+
+/* Largest theta_dot and smallest |theta_dot| at a dip inside a slip phase
+ * on [0, dur], from one set of samples: the largest refined by a parabola
+ * through the best sample, the dips by the minimiser when `refine`. */
 static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
-                         double *maxv, double *minv)
+                         int refine, double *maxv, double *minv)
 {
-    enum { N = 64 };
-    double y[4], best = -INFINITY, bs = 0, h = dur / N;
+    enum { N = SAMPLES };
+    double y[4], best = -INFINITY, bs = 0, h = dur / N, v[N + 1];
     for (int i = 0; i <= N; i++) {
         ss__phase_deviation(pw, i * h, y);
+        v[i] = fabs(W0 + y[3]);
         if (W0 + y[3] > best)
             best = W0 + y[3], bs = i * h;
     }
-    phase_fn_ctx c = {pw, W0, 0, 0, 0};
-    interior_minimum(abs_theta_dot, &c, dur, minv);
+    phase_fn_ctx ctx = {pw, W0, 0, 0, 0};
+    dip_minima(abs_theta_dot, &ctx, v, N, h, refine, minv);
     if (bs > 0 && bs < dur) { /* parabola through bs - h, bs, bs + h */
         double ym[4], yp[4];
         ss__phase_deviation(pw, bs - h, ym);
@@ -152,8 +154,20 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
     *maxv = fmax(*maxv, best);
 }
 
-int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
-                  ss_return *r, double DP[9], ss_error *err)
+/* Smallest margin 1 - |u| / (W S_f) at a maximum of |u| inside a stick. */
+static void stick_extrema(const ss_piecewise *pw, const ss_params *p,
+                          double dur, double *minv)
+{
+    enum { N = SAMPLES };
+    phase_fn_ctx ctx = {pw, p->Omega_0, p->W * p->S_f, p->k, p->beta_v};
+    double v[N + 1], h = dur / N;
+    for (int i = 0; i <= N; i++)
+        v[i] = stick_margin(i * h, &ctx);
+    dip_minima(stick_margin, &ctx, v, N, h, 1, minv);
+}
+
+static int return_map(ss_piecewise *pw, const double x[3], double max_period,
+                      int refine, ss_return *r, double DP[9], ss_error *err)
 {
     const ss_params *p = ss_piecewise_params(pw);
     double W0 = p->Omega_0, y[4] = {x[0], x[1] - W0, x[2], -W0};
@@ -181,10 +195,10 @@ int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
         double dur = ev.t - t0;
         if (kind == SS_STICK) {
             r->tau = dur;
-            phase_fn_ctx c = {pw, W0, p->W * p->S_f, p->k, p->beta_v};
-            interior_minimum(stick_margin, &c, dur, &r->min_stick_margin);
+            if (refine)
+                stick_extrema(pw, p, dur, &r->min_stick_margin);
         } else {
-            slip_extrema(pw, dur, W0, &r->max_theta_dot,
+            slip_extrema(pw, dur, W0, refine, &r->max_theta_dot,
                          &r->min_slip_theta_dot);
             /* the slip's end against the rule's limit (W C_f, or W S_f
              * for the static rule): there theta'' = 0 at the end, which
@@ -241,4 +255,16 @@ int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
             for (int j = 0; j < 3; j++)
                 DP[3 * i + j] = M[4 * i + j];
     return SS_OK;
+}
+
+int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
+                  ss_return *r, double DP[9], ss_error *err)
+{
+    return return_map(pw, x, max_period, 0, r, DP, err);
+}
+
+int ss_return_map_monitored(ss_piecewise *pw, const double x[3],
+                            double max_period, ss_return *r, ss_error *err)
+{
+    return return_map(pw, x, max_period, 1, r, NULL, err);
 }

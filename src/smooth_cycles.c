@@ -667,5 +667,6 @@ int ss_smooth_cycle_map_init(ss_cycle_map *map, ss_smooth_cycle_ctx *ctx,
     map->n = 3;
     map->eval = sc_eval;
     map->ctx = ctx;
+    map->monitor = NULL;
     return SS_OK;
 }

@@ -47,8 +47,9 @@ typedef struct ss_cont_point {
     int stable;
     char sequence[160];
     double min_slip_theta_dot;        /* grazing monitors (the piecewise */
-    double min_stick_margin;          /* model's ss_return; 0 in the */
-    double min_end_margin;            /* smooth model's) */
+    double min_stick_margin;          /* model's ss_return, refined only */
+    double min_end_margin;            /* by the map's monitor; 0 in the
+                                       * smooth model's) */
     const char *label;                /* NULL, or the special point's type */
 } ss_cont_point;
 
@@ -58,10 +59,18 @@ typedef int (*ss_cycle_map_fn)(void *ctx, double mu, const double *x,
                                double *Px, double *DP, ss_cont_point *info,
                                ss_error *err);
 
+/* The grazing monitors of the cycle through x at mu, refined, into info's
+ * min_slip_theta_dot, min_stick_margin and min_end_margin.  They cost as
+ * much again as the map, so the continuation asks for them only where it
+ * reads them: where its corrector stalls, and at a sequence change. */
+typedef int (*ss_cycle_monitor_fn)(void *ctx, double mu, const double *x,
+                                   ss_cont_point *info, ss_error *err);
+
 typedef struct ss_cycle_map {
     int n;
     ss_cycle_map_fn eval;
     void *ctx;
+    ss_cycle_monitor_fn monitor;   /* NULL: the map's own values stand */
 } ss_cycle_map;
 
 typedef struct ss_cont_opts {

@@ -31,11 +31,15 @@ typedef struct ss_return {
     int nphases;                /* phases run, stick first */
     ss_phase_kind seq[SS_SEQ_MAX];
     double max_theta_dot;       /* largest theta_dot on the way */
-    double min_slip_theta_dot;  /* smallest |theta_dot| inside slip phases,
-                                 * away from their ends (grazing monitor) */
+    double min_slip_theta_dot;  /* smallest |theta_dot| at a dip inside
+                                 * slip phases, away from their ends
+                                 * (grazing monitor: sampled; refined by
+                                 * ss_return_map_monitored) */
     double min_stick_margin;    /* smallest 1 - |u| / (W S_f) at an
                                  * interior maximum of |u| in the stick
-                                 * (grazing monitor; INFINITY: none) */
+                                 * (grazing monitor, by
+                                 * ss_return_map_monitored only; INFINITY:
+                                 * none, or not asked for) */
     double min_end_margin;      /* smallest | |u| / lim - 1 | at a slip's
                                  * end, lim the rule's W C_f or W S_f:
                                  * theta'' = 0 there (grazing monitor) */
@@ -52,6 +56,12 @@ void ss_section_from_state(const ss_params *p, double t, const double x[4],
  * rotation or takes longer).  Resets pw's trajectory. */
 int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
                   ss_return *r, double DP[9], ss_error *err);
+
+/* The same return with its grazing monitors refined: each sampled dip of
+ * |theta_dot| in slip by a minimiser, and the stick's margin 1 - |u| /
+ * (W S_f) sampled and refined likewise.  Costs about twice the map. */
+int ss_return_map_monitored(ss_piecewise *pw, const double x[3],
+                            double max_period, ss_return *r, ss_error *err);
 
 /* A phase sequence as text, e.g. "stick slip+" (buf of n bytes). */
 const char *ss_sequence_text(const ss_return *r, char *buf, size_t n);
