@@ -234,6 +234,33 @@ static void modes_against_dgeev_vectors(void **state)
     }
 }
 
+/* Slip matrices for the root tests: Table 2 and the slip-stick gains,
+ * a double root (at J_T = 2000), a tiny bit against a stiff string,
+ * extreme ratios and scales.  Columns J_T, J_B, k, kappa_p, kappa_i,
+ * beta_v. */
+enum { NROOT_CASES = 7 };
+static const double ROOT_CASES[NROOT_CASES][6] = {
+    {500, 394.2, 861, 50, 750, 0},
+    {500, 394.2, 861, 750, 50, 0},
+    {2000, 394.2, 861, 697.61430520235012, 1e-9, 0},
+    {500, 1e-6, 1e6, 50, 750, 1e4},
+    {1e4, 394.2, 1e6, 1, 1e4, 0},
+    {500, 394.2, 861, 50, 750, 1e4},
+    {1e-3, 1e3, 1e-3, 1e3, 1e-3, 0}};
+
+static ss_params root_case(const double c[6])
+{
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = c[0];
+    p.J_B = c[1];
+    p.k = c[2];
+    p.kappa_p = c[3];
+    p.kappa_i = c[4];
+    p.beta_v = c[5];
+    return p;
+}
+
 /* The eigenvalues bit for bit as dgeev's own (the routines it calls are
  * called directly, eig.c): balanced, permuted and extreme matrices, and
  * one whose norm is past dgeev's rescaling threshold (the fallback to
@@ -241,25 +268,10 @@ static void modes_against_dgeev_vectors(void **state)
 static void eigenvalues_as_dgeev(void **state)
 {
     (void)state;
-    const double kstar = 697.61430520235012; /* double root at J_T = 2000 */
-    const double cases[][6] = {/* J_T, J_B, k, kappa_p, kappa_i, beta_v */
-                               {500, 394.2, 861, 50, 750, 0},
-                               {500, 394.2, 861, 750, 50, 0},
-                               {2000, 394.2, 861, kstar, 1e-9, 0},
-                               {500, 1e-6, 1e6, 50, 750, 1e4},
-                               {1e4, 394.2, 1e6, 1, 1e4, 0},
-                               {500, 394.2, 861, 50, 750, 1e4},
-                               {1e-3, 1e3, 1e-3, 1e3, 1e-3, 0},
-                               {1, 1, 1e150, 1, 1, 0}};
-    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
-        ss_params p;
-        ss_params_default(&p);
-        p.J_T = cases[c][0];
-        p.J_B = cases[c][1];
-        p.k = cases[c][2];
-        p.kappa_p = cases[c][3];
-        p.kappa_i = cases[c][4];
-        p.beta_v = cases[c][5];
+    /* and one past dgeev's rescaling threshold */
+    static const double huge_k[6] = {1, 1, 1e150, 1, 1, 0};
+    for (size_t c = 0; c <= NROOT_CASES; c++) {
+        ss_params p = root_case(c < NROOT_CASES ? ROOT_CASES[c] : huge_k);
         double lr[4], li[4];
         ss_error e;
         if (ss__slip_roots_lapack(&p, lr, li, &e) != SS_OK)
@@ -312,29 +324,13 @@ static long double complex quartic_root_ld(const ss_params *p,
 static void roots_polished_on_the_quartic(void **state)
 {
     (void)state;
-    const double kstar = 697.61430520235012; /* double root at J_T = 2000 */
-    const double cases[][6] = {/* J_T, J_B, k, kappa_p, kappa_i, beta_v */
-                               {500, 394.2, 861, 50, 750, 0},
-                               {500, 394.2, 861, 750, 50, 0},
-                               {2000, 394.2, 861, kstar, 1e-9, 0},
-                               {500, 1e-6, 1e6, 50, 750, 1e4},
-                               {1e4, 394.2, 1e6, 1, 1e4, 0},
-                               {500, 394.2, 861, 50, 750, 1e4},
-                               {1e-3, 1e3, 1e-3, 1e3, 1e-3, 0},
-                               {1169.7602967406583, 12.670166575679062,
-                                42768.721080772128, 4.4912910519672042,
-                                0.52454557082349673, 2944.5785265547406}};
-    int n = sizeof cases / sizeof cases[0];
+    static const double stiff_slow[6] = {
+        1169.7602967406583, 12.670166575679062, 42768.721080772128,
+        4.4912910519672042, 0.52454557082349673, 2944.5785265547406};
+    int n = NROOT_CASES + 1;
     double worst_lapack = 0;
     for (int c = 0; c < n; c++) {
-        ss_params p;
-        ss_params_default(&p);
-        p.J_T = cases[c][0];
-        p.J_B = cases[c][1];
-        p.k = cases[c][2];
-        p.kappa_p = cases[c][3];
-        p.kappa_i = cases[c][4];
-        p.beta_v = cases[c][5];
+        ss_params p = root_case(c < NROOT_CASES ? ROOT_CASES[c] : stiff_slow);
         slip_basis b;
         ss_slip_modes m;
         ss_error e;
