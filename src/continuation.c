@@ -44,37 +44,94 @@ static int eval(const cont *c, const double *Z, double *F, double *DP,
     return SS_OK;
 }
 
-/* J = [DP - I | dF/dZ_n], n x (n + 1), by a central difference in mu. */
-static int jacobian(const cont *c, const double *Z, const double *DP,
-                    double *J)
+/* F at Z + h and Z - h in mu into Fp, Fm, the one-sided difference
+ * quotients into dp, dm and their squared norms into *np, *nm (-1 for a
+ * side outside the parameter's domain). */
+static int quotients(const cont *c, const double *Z, const double *F,
+                     double h, double *Fp, double *Fm, double *dp,
+                     double *dm, double *np, double *nm)
 {
     int n = c->n;
-    double Zp[NMAX + 1], Zm[NMAX + 1], Fp[NMAX], Fm[NMAX];
+    double Zs[NMAX + 1];
+    *np = *nm = -1;
+    for (int side = 1; side >= -1; side -= 2) {
+        double *Fs = side > 0 ? Fp : Fm, *d = side > 0 ? dp : dm, acc = 0;
+        memcpy(Zs, Z, sizeof Zs);
+        Zs[n] += side * h;
+        if (eval(c, Zs, Fs, NULL, NULL) != SS_OK)
+            continue;
+        for (int i = 0; i < n; i++) {
+            d[i] = side * (Fs[i] - F[i]) / h;
+            acc += d[i] * d[i];
+        }
+        *(side > 0 ? np : nm) = acc;
+    }
+    return *np >= 0 || *nm >= 0 ? SS_OK : SS_EDOMAIN;
+}
+
+/* The one-sided quotients differ by more than a tenth of the larger. */
+static int disagree(const double *dp, const double *dm, int n)
+{
+    double dd = 0, np = 0, nm = 0;
+    for (int i = 0; i < n; i++) {
+        dd += (dp[i] - dm[i]) * (dp[i] - dm[i]);
+        np += dp[i] * dp[i];
+        nm += dm[i] * dm[i];
+    }
+    return dd > 1e-2 * fmax(np, nm);
+}
+
+/* J = [DP - I | dF/dZ_n], n x (n + 1), dF/dmu by a central difference
+ * about Z (where F = F(Z)), one-sided at the edge of the parameter's
+ * domain (beta_v = 0, say).  The piecewise map jumps across a grazing (a
+ * phase that ends at a tangency ends elsewhere just beyond it), and a
+ * branch nearing one comes within the difference's step of the jump in mu
+ * before it reaches it; the quotient across the jump is then the jump
+ * over the step, unlike the other side's, and a hundredfold shorter step
+ * changes it by more than a factor 10, up (the jump still within it) or
+ * down (no longer).  There the step shrinks a hundredfold, twice, until
+ * the sides agree to a tenth (else the smaller quotient stands, the side
+ * without the jump).  Where the larger quotient stays within a factor 10
+ * the sides differ in slope, not by a jump (a kink, where a phase of zero
+ * length appears; curvature): the central difference stands.  Across such a jump 5e-5 away
+ * the central difference of 1e-6 relative had stalled a branch at a
+ * slip-end margin of 2e-3, unnamed (test_returnmap). */
+static int jacobian(const cont *c, const double *Z, const double *F,
+                    const double *DP, double *J)
+{
+    int n = c->n;
+    double Fp[NMAX], Fm[NMAX], dp[NMAX], dm[NMAX], np, nm, dF[NMAX];
     double h = 1e-6 * fmax(1.0, fabs(Z[n]));
-    memcpy(Zp, Z, sizeof Zp);
-    memcpy(Zm, Z, sizeof Zm);
-    Zp[n] += h;
-    Zm[n] -= h;
-    /* central difference; one-sided at the edge of the parameter's domain
-     * (beta_v = 0, say) */
-    double den = 2 * h;
-    int st = eval(c, Zp, Fp, NULL, NULL);
-    if (st != SS_OK) {
-        memcpy(Zp, Z, sizeof Zp);
-        den = h;
-        st = eval(c, Zp, Fp, NULL, NULL);
-    }
-    if (st == SS_OK && eval(c, Zm, Fm, NULL, NULL) != SS_OK) {
-        memcpy(Zm, Z, sizeof Zm);
-        den = den == h ? 0 : h;
-        st = den > 0 ? eval(c, Zm, Fm, NULL, NULL) : SS_EDOMAIN;
-    }
+    int st = quotients(c, Z, F, h, Fp, Fm, dp, dm, &np, &nm);
     if (st != SS_OK)
         return st;
+    for (int i = 0; i < n; i++) /* central, or one-sided at the edge */
+        dF[i] = np < 0 ? dm[i] : nm < 0 ? dp[i] : (Fp[i] - Fm[i]) / (2 * h);
+    if (np >= 0 && nm >= 0 && disagree(dp, dm, n)) {
+        int big = np > nm; /* (1: the side mu + h) */
+        for (int level = 1; level <= 2; level++) {
+            double hs = h * (level == 1 ? 1e-2 : 1e-4), pp, mm;
+            double Gp[NMAX], Gm[NMAX], ep[NMAX], em[NMAX];
+            if (quotients(c, Z, F, hs, Gp, Gm, ep, em, &pp, &mm) != SS_OK
+                || pp < 0 || mm < 0)
+                break;
+            double n0 = big ? np : nm, n1 = big ? pp : mm;
+            if (level == 1 && n1 < 1e2 * n0 && n0 < 1e2 * n1)
+                break; /* a slope: the central difference stands */
+            if (!disagree(ep, em, n)) {
+                for (int i = 0; i < n; i++)
+                    dF[i] = (Gp[i] - Gm[i]) / (2 * hs);
+                break;
+            }
+            if (level == 2)
+                for (int i = 0; i < n; i++)
+                    dF[i] = pp <= mm ? ep[i] : em[i];
+        }
+    }
     for (int i = 0; i < n; i++) {
         for (int j = 0; j < n; j++)
             J[(n + 1) * i + j] = DP[n * i + j] - (i == j);
-        J[(n + 1) * i + n] = (Fp[i] - Fm[i]) / den;
+        J[(n + 1) * i + n] = dF[i];
     }
     return SS_OK;
 }
@@ -122,7 +179,7 @@ static int correct(const cont *c, const double *Zp, const double *Tref,
         int st = eval(c, Z, F, out->DP, &out->info);
         if (st != SS_OK)
             return st;
-        if ((st = jacobian(c, Z, out->DP, J)) != SS_OK)
+        if ((st = jacobian(c, Z, F, out->DP, J)) != SS_OK)
             return st;
         double r[NMAX + 1], dZ = 0, scale = 1 + sqrt(dot(m, Z, Z));
         for (int i = 0; i < n; i++)
@@ -145,7 +202,7 @@ static int correct(const cont *c, const double *Zp, const double *Tref,
             || fn <= 1e-12 * scale) {
             st = eval(c, Z, F, out->DP, &out->info);
             if (st == SS_OK)
-                st = jacobian(c, Z, out->DP, J);
+                st = jacobian(c, Z, F, out->DP, J);
             if (st == SS_OK)
                 st = ss__null_tangent(n + 1, J, Tref, out->T);
             if (st != SS_OK)
@@ -312,26 +369,36 @@ static int emit(const ss_cont_opts *o, ss_cont_result *res,
     return st;
 }
 
+/* Steps below CREEP times the smallest: the branch creeps (end_at_grazing). */
+#define CREEP 10
+
 /* A grazing ahead (the piecewise model's monitors; the smooth model
- * leaves them at 0): theta_dot within 1e-4 of its scale of 0 at a dip
- * inside a slip phase, |u| within 1e-4 W S_f of W S_f at a maximum inside
- * a stick, or a slip's end with |u| within 1e-4 of the rule's limit
- * (theta'' = 0 there).  Read where the corrector stalls. */
+ * leaves them at 0), within 1e-4 of its scale: theta_dot dips to 0 inside
+ * a slip phase, |u| rises to W S_f at a maximum inside a stick, a slip's
+ * end turns tangent to theta_dot = 0 (theta'' = 0 there), or a release
+ * does (the maximum of |u| comes down to W S_f at it).  Beyond each the
+ * phase ends elsewhere and the cycle jumps, its sequence of phases
+ * perhaps the same (grazing_jump).  Also a slip's end at the rule's
+ * limit, where the rule switches between stick and reversal (a kink,
+ * which the corrector may fail to cross: grazing_limit).  Read where the
+ * corrector stalls or creeps. */
+static int below(double v, double tol) { return v > 0 && v < tol; }
+
 static int grazing_slip(const ss_cont_point *q)
 {
-    return q->min_slip_theta_dot > 0
-           && q->min_slip_theta_dot < 1e-4 * fmax(1.0, q->max_theta_dot);
+    return below(q->min_slip_theta_dot, 1e-4 * fmax(1.0, q->max_theta_dot));
 }
 
-static int grazing_end(const ss_cont_point *q)
+static int grazing_jump(const ss_cont_point *q)
 {
-    return q->min_end_margin > 0 && q->min_end_margin < 1e-4;
+    return grazing_slip(q) || below(q->min_end_slope, 1e-4)
+           || below(q->min_release_margin, 1e-4)
+           || below(q->min_stick_margin, 1e-4);
 }
 
-static int interior_grazing(const ss_cont_point *q)
+static int grazing_limit(const ss_cont_point *q)
 {
-    return grazing_slip(q) || grazing_end(q)
-           || (q->min_stick_margin > 0 && q->min_stick_margin < 1e-4);
+    return below(q->min_end_margin, 1e-4);
 }
 
 /* The map's refined monitors into q, where they are read. */
@@ -339,6 +406,50 @@ static void refine_monitors(const cont *c, ss_cont_point *q)
 {
     if (c->map->monitor)
         c->map->monitor(c->map->ctx, q->param, q->x, q, NULL);
+}
+
+/* The branch ends at q, at a grazing (grazing_jump, grazing_limit), and
+ * no corrector crosses it.  q is emitted, labelled, and the message names
+ * the monitor and its value. */
+static int end_at_grazing(const ss_cont_opts *opts, ss_cont_result *res,
+                          ss_cont_point *q, ss_error *err)
+{
+    int st;
+    q->label = "grazing";
+    if ((st = emit(opts, res, q, err)) != SS_OK)
+        return res->stop_reason = st;
+    res->nspecial++;
+    const char *at = "the branch ends at";
+    if (grazing_slip(q))
+        st = ss_error_set(err, SS_NEVER, "%s %.17g: theta_dot dips to %.3g "
+                          "inside a slip phase, and beyond, where it touches "
+                          "0, that phase ends there and the cycle jumps", at,
+                          q->param, q->min_slip_theta_dot);
+    else if (below(q->min_end_slope, 1e-4))
+        st = ss_error_set(err, SS_NEVER, "%s %.17g: a slip phase ends with "
+                          "J_B |theta''| = %.3g W S_f, its end tangent to "
+                          "theta_dot = 0, and beyond, where theta_dot stays "
+                          "off 0, the slip goes on and the cycle jumps", at,
+                          q->param, q->min_end_slope);
+    else if (below(q->min_release_margin, 1e-4))
+        st = ss_error_set(err, SS_NEVER, "%s %.17g: a stick's release is "
+                          "tangent, the maximum of |u| %.3g W S_f above W "
+                          "S_f there, and beyond, where it stays below, the "
+                          "stick goes on to a later release and the cycle "
+                          "jumps", at, q->param, q->min_release_margin);
+    else if (below(q->min_stick_margin, 1e-4))
+        st = ss_error_set(err, SS_NEVER, "%s %.17g: 1 - |u| / (W S_f) falls "
+                          "to %.3g inside a stick phase, and beyond, where it "
+                          "reaches W S_f (a release), that phase ends there "
+                          "and the cycle jumps", at, q->param,
+                          q->min_stick_margin);
+    else
+        st = ss_error_set(err, SS_NEVER, "%s %.17g: a slip phase ends with "
+                          "|u| within %.3g of the rule's limit, where the "
+                          "rule switches between stick and reversal, and the "
+                          "cycle's sequence of phases changes there", at,
+                          q->param, q->min_end_margin);
+    return res->stop_reason = st;
 }
 
 /* The corrector's iterates can cycle across a kink of P, where a phase
@@ -519,34 +630,8 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
             h *= 0.5;
             if (h < hmin)
                 refine_monitors(&c, &a.info);
-            if (h < hmin && interior_grazing(&a.info)) {
-                /* theta_dot dips almost to 0 inside a slip phase, or |u|
-                 * comes almost to W S_f inside a stick: just beyond, the
-                 * phase ends there, the cycle jumps (its sequence of
-                 * phases may stay the same), and no corrector crosses
-                 * the jump */
-                a.info.label = "grazing";
-                if ((st = emit(opts, res, &a.info, err)) != SS_OK)
-                    return res->stop_reason = st;
-                res->nspecial++;
-                if (!grazing_slip(&a.info) && grazing_end(&a.info))
-                    return res->stop_reason = ss_error_set(err, SS_NEVER,
-                           "the branch ends at %.17g: a slip phase ends with "
-                           "|u| within %.3g of the rule's limit, theta'' = 0 "
-                           "there: its end grazes theta_dot = 0, and beyond "
-                           "the slip goes on or reverses and the cycle jumps",
-                           a.info.param, a.info.min_end_margin);
-                int slip = grazing_slip(&a.info);
-                return res->stop_reason = ss_error_set(err, SS_NEVER,
-                       "the branch ends at %.17g: %s %.3g inside a %s "
-                       "phase, and beyond, where it %s, that phase ends "
-                       "there and the cycle jumps", a.info.param,
-                       slip ? "theta_dot dips to" : "1 - |u| / (W S_f) falls to",
-                       slip ? a.info.min_slip_theta_dot
-                            : a.info.min_stick_margin,
-                       slip ? "slip" : "stick",
-                       slip ? "touches 0" : "reaches W S_f (a release)");
-            }
+            if (h < hmin && (grazing_jump(&a.info) || grazing_limit(&a.info)))
+                return end_at_grazing(opts, res, &a.info, err);
             if (h < hmin) {
                 char why[sizeof err->message];
                 snprintf(why, sizeof why, "%s", st == SS_EMAXITER
@@ -622,6 +707,18 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                 return res->stop_reason = st;
             res->nspecial++;
         }
+        if (h < CREEP * hmin) {
+            /* Steps within CREEP of the smallest, accepted: a branch that
+             * nears a grazing at a steep, square-root-like end (the
+             * cycle's state racing ahead of mu) creeps on, its corrector
+             * failing at every longer step, and never stalls (a slip end
+             * with J_B |theta''| = 2e-6 W S_f, 1e-11 in mu a step); where
+             * the refined monitors say so, it ends there */
+            ss_cont_point q = b.info;
+            refine_monitors(&c, &q);
+            if (grazing_jump(&q))
+                return end_at_grazing(opts, res, &q, err);
+        }
         b.info.label = NULL;
         if ((st = emit(opts, res, &b.info, err)) != SS_OK)
             return res->stop_reason = st;
@@ -663,6 +760,8 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
         info->min_slip_theta_dot = o.last.min_slip_theta_dot;
         info->min_stick_margin = o.last.min_stick_margin;
         info->min_end_margin = o.last.min_end_margin;
+        info->min_release_margin = o.last.min_release_margin;
+        info->min_end_slope = o.last.min_end_slope;
         info->nmult = 3;
         if (DP && (st = ss_orbit_multipliers(DP, &o, err)) == SS_OK) {
             info->max_abs_multiplier = 0;
@@ -715,6 +814,8 @@ static int pw_monitor(void *vctx, double mu, const double *x,
         info->min_slip_theta_dot = r.min_slip_theta_dot;
         info->min_stick_margin = r.min_stick_margin;
         info->min_end_margin = r.min_end_margin;
+        info->min_release_margin = r.min_release_margin;
+        info->min_end_slope = r.min_end_slope;
     }
     ss_piecewise_free(pw);
     return st;

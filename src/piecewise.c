@@ -493,6 +493,16 @@ void ss__start_trajectory(ss_piecewise *pw, ss_phase_kind kind, double t,
     ss__begin_phase(pw, kind, t, y);
 }
 
+double ss__phase_frequency(const ss_piecewise *pw)
+{
+    if (pw->kind == SS_STICK)
+        return pw->stick.d2 < 0 ? pw->stick.delta : 0;
+    double om = 0;
+    for (int r = 0; r < 4; r++)
+        om = fmax(om, fabs(cimag(pw->slip.lam[r])));
+    return om;
+}
+
 /* Vector field of phase `kind` in deviations (for saltation matrices):
  * slip: J_B q'' = u - W C_f sgn; stick: q'' = 0 (theta frozen). */
 void ss__field(const ss_piecewise *pw, ss_phase_kind kind, const double y[4],

@@ -138,6 +138,11 @@ void ss__start_trajectory(ss_piecewise *pw, ss_phase_kind kind, double t,
 void ss__field(const ss_piecewise *pw, ss_phase_kind kind, const double y[4],
                double f[4]);
 int ss__phase_stm(const ss_piecewise *pw, double s, double Phi[16]);
+/* The highest angular frequency (rad/s) of the current phase's motion:
+ * the largest |Im lambda| of eq. (19) in slip, the stick's omega_d =
+ * sqrt(omega2 - gamma^2) when under-damped, else 0 (how finely a monitor
+ * must sample the phase). */
+double ss__phase_frequency(const ss_piecewise *pw);
 ss_phase_kind ss__rule_after_slip(const ss_piecewise *pw, double u,
                                   int grazing);
 

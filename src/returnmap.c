@@ -22,7 +22,7 @@ const char *ss_sequence_text(const ss_return *r, char *buf, size_t n)
     size_t len = 0;
     if (n)
         buf[0] = '\0';
-    for (int i = 0; i < r->nphases && len + 8 < n; i++)
+    for (int i = 0; i < r->nphases && len + 7 <= n; i++) /* " slip+" */
         len += (size_t)snprintf(buf + len, n - len, "%s%s", i ? " " : "",
                                 ss_phase_name(r->seq[i]));
     return buf;
@@ -122,7 +122,20 @@ static void dip_minima(double (*f)(double, void *), phase_fn_ctx *c,
                          refine ? dip_minimum(f, c, i * h, h, v[i]) : v[i]);
 }
 
-enum { SAMPLES = 64 }; /* per phase, for its extrema */
+/* Samples per phase for its extrema: SAMPLES on the map's own path; the
+ * monitored map takes 16 a period of the phase's fastest oscillation, up
+ * to SAMPLES_MAX: a stick of 50 s with ten oscillations of u, sampled 64
+ * times, lost a maximum of u 0.6 s before the release, 3e-7 below W S_f
+ * (a grazing that a continuation stalled at, unnamed; test_returnmap). */
+enum { SAMPLES = 64, SAMPLES_MAX = 2048 };
+
+static int phase_samples(const ss_piecewise *pw, double dur, int refine)
+{
+    double n = 16 * dur * ss__phase_frequency(pw) / (2 * M_PI);
+    if (!refine || !(n > SAMPLES))
+        return SAMPLES;
+    return n < SAMPLES_MAX ? (int)ceil(n) : SAMPLES_MAX;
+}
 
 /* Largest theta_dot and smallest |theta_dot| at a dip inside a slip phase
  * on [0, dur], from one set of samples: the largest refined by a parabola
@@ -130,8 +143,9 @@ enum { SAMPLES = 64 }; /* per phase, for its extrema */
 static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
                          int refine, double *maxv, double *minv)
 {
-    enum { N = SAMPLES };
-    double y[4], best = -INFINITY, bs = 0, h = dur / N, v[N + 1];
+    int N = phase_samples(pw, dur, refine);
+    double y[4], best = -INFINITY, bs = 0, h = dur / N, v[SAMPLES_MAX + 1];
+    v[0] = 0; /* (filled below; for the compiler, which cannot see N > 0) */
     for (int i = 0; i <= N; i++) {
         ss__phase_deviation(pw, i * h, y);
         v[i] = fabs(W0 + y[3]);
@@ -158,12 +172,34 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
 static void stick_extrema(const ss_piecewise *pw, const ss_params *p,
                           double dur, double *minv)
 {
-    enum { N = SAMPLES };
+    int N = phase_samples(pw, dur, 1);
     phase_fn_ctx ctx = {pw, p->Omega_0, p->W * p->S_f, p->k, p->beta_v};
-    double v[N + 1], h = dur / N;
+    double v[SAMPLES_MAX + 1], h = dur / N;
     for (int i = 0; i <= N; i++)
         v[i] = stick_margin(i * h, &ctx);
     dip_minima(stick_margin, &ctx, v, N, h, 1, minv);
+}
+
+/* The release's margin against a tangency: with theta frozen (15), u' =
+ * k alpha' + beta_v alpha'' and u'' = k alpha'' + beta_v alpha''' at the
+ * release; where |u| is concave there, its maximum lies above W S_f by
+ * about u'^2 / (2 |u''|) (u'' constant over the short way to it), which
+ * falls to 0 as the maximum comes down to W S_f and the release becomes
+ * tangent: just beyond, |u| stays below W S_f there and the stick goes on
+ * to a later release, the cycle jumps (a continuation stalled there, with
+ * multipliers of 3e4, unnamed; test_returnmap).  INFINITY where |u| is
+ * convex at the release. */
+static double release_margin(const ss_params *p, const ss_event *ev)
+{
+    double W0 = p->Omega_0, t = ev->t, sgn = ev->u > 0 ? 1 : -1;
+    double pd = ev->x[1] - W0, pp = ev->x[0] - W0 * t;
+    double a2 = (-p->kappa_p * pd - p->kappa_i * pp - ev->u) / p->J_T;
+    double u1 = p->k * ev->x[1] + p->beta_v * a2;
+    double a3 = (-p->kappa_p * a2 - p->kappa_i * pd - u1) / p->J_T;
+    double u2 = sgn * (p->k * a2 + p->beta_v * a3);
+    if (!(u2 < 0))
+        return INFINITY;
+    return u1 * u1 / (2 * -u2 * p->W * p->S_f);
 }
 
 static int return_map(ss_piecewise *pw, const double x[3], double max_period,
@@ -177,6 +213,8 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
     r->min_slip_theta_dot = INFINITY;
     r->min_stick_margin = INFINITY;
     r->min_end_margin = INFINITY;
+    r->min_release_margin = INFINITY;
+    r->min_end_slope = INFINITY;
     for (int i = 0; i < 16; i++)
         M[i] = (i % 5 == 0);
     ss__start_trajectory(pw, SS_STICK, 0.0, y);
@@ -197,6 +235,8 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
             r->tau = dur;
             if (refine)
                 stick_extrema(pw, p, dur, &r->min_stick_margin);
+            r->min_release_margin = fmin(r->min_release_margin,
+                                         release_margin(p, &ev));
         } else {
             slip_extrema(pw, dur, W0, refine, &r->max_theta_dot,
                          &r->min_slip_theta_dot);
@@ -209,6 +249,13 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
             if (lim > 0)
                 r->min_end_margin = fmin(r->min_end_margin,
                                          fabs(fabs(ev.u) - lim) / lim);
+            /* theta'' at the end: J_B theta'' = u - sgn W C_f, 0 where
+             * the end is tangent (beyond, theta_dot stays of one sign and
+             * the slip goes on: the cycle jumps) */
+            double sg = kind == SS_SLIP_POS ? 1 : -1;
+            r->min_end_slope = fmin(r->min_end_slope,
+                                    fabs(p->W * p->C_f - sg * ev.u)
+                                        / (p->W * p->S_f));
         }
         if (DP) {
             double Phi[16], fm[4], fp[4], g[4], S[16], ye[4];

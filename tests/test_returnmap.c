@@ -419,6 +419,37 @@ static void check_jump(const ss_params *p, ss_rule rule, const char *param,
     assert_true(fabs(Tb - Ta) > 0.1);
 }
 
+/* At the branch's end the map jumps: from the end's state, the
+ * reference's first return at mu (1 - d) and at mu (1 + d), one side of
+ * the grazing and the other (which is which depends on how the state
+ * moves along the branch), is the closed form's on each side and differs
+ * by more than 0.1 s between them.  (At the end itself, within 1e-9 of
+ * the tangency, the reference may fall on either side.) */
+static void check_jump_at(const ss_params *p, ss_rule rule, const char *param,
+                          const ss_cont_point *end, double d)
+{
+    ss_params q = *p;
+    int r = rule == SS_RULE_STATIC;
+    double T[2];
+    for (int k = 0; k < 2; k++) {
+        double mu = end->param * (1 + (2 * k - 1) * d), tau;
+        assert_int_equal(ss_params_set(&q, param, mu, NULL), SS_OK);
+        ref_first_return(&q, r, end->x, 2 * end->period, &T[k], &tau);
+        ss_piecewise *pw = ss_piecewise_alloc(&q, rule, NULL);
+        ss_return ret;
+        assert_int_equal(ss_return_map(pw, end->x, 2 * end->period, &ret,
+                                       NULL, NULL), SS_OK);
+        ss_piecewise_free(pw);
+        assert_true(fabs(ret.period - T[k]) < 1e-7 * end->period);
+        assert_true(fabs(ret.tau - tau) < 1e-7 * end->period);
+    }
+    print_message("    reference from the end's state: return %.9f s at "
+                  "%s (1 - %g), %.9f s at (1 + %g), as the closed form's; "
+                  "the cycle's %.9f s\n", T[0], param, d, T[1], d,
+                  end->period);
+    assert_true(fabs(T[1] - T[0]) > 0.1);
+}
+
 /* Continue from the attractor reached from rest (after 20 onsets) with the
  * given rule; the end of the branch and the continuation's status. */
 static int branch_end(const ss_params *p, ss_rule rule, const char *param,
@@ -643,6 +674,159 @@ static void slip_end_at_the_rule_limit(void **state)
     ss_cont_result_free(&res);
 }
 
+/* Three grazings at a phase's end, from the random stress of the
+ * continuation, where the corrector had stalled unnamed:
+ *  - a stick of ten oscillations of u whose last maximum before the
+ *    release, 0.6 s before it, comes up to W S_f (the 64 samples of the
+ *    phase had missed it; now 16 a period of its oscillation);
+ *  - a slip whose end comes to |u| = W C_f on a steep, square-root-like
+ *    stretch, where the difference in mu crossed the jump 5e-5 away, and
+ *    then, with shorter differences, the branch crept on by 1e-11 in mu a
+ *    step, never stalling;
+ *  - a release that turns tangent (the maximum of u comes down to W S_f
+ *    at the release, multipliers of 3e4), which no monitor watched.
+ * Each branch now ends there, named, and the reference shows the jump. */
+static void grazings_at_a_phase_end(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_cont_result res;
+    ss_error e;
+    const ss_cont_point *end;
+
+    ss_params_default(&p);
+    p.J_T = 207.90288695461186;
+    p.J_B = 97.780429418962882;
+    p.k = 299.89110373476279;
+    p.W = 24230.702531681261;
+    p.Omega_0 = 2.2690371974822083;
+    p.kappa_p = 16.86357515267694;
+    p.kappa_i = 49.231542540796532;
+    p.beta_v = 0;
+    p.C_f = 0.016675781078572736;
+    p.S_f = 0.14431083460596816;
+    assert_int_equal(branch_end(&p, SS_RULE_STATIC, "kappa_i", p.kappa_i,
+                                3 * p.kappa_i, &res, &e), SS_NEVER);
+    print_message("    %s\n", e.message);
+    end = &res.points[res.npoints - 1];
+    assert_string_equal(end->label, "grazing");
+    assert_non_null(strstr(e.message, "stick phase"));
+    assert_true(end->min_stick_margin < 1e-6);
+    check_jump_at(&p, SS_RULE_STATIC, "kappa_i", end, 1e-7);
+    ss_cont_result_free(&res);
+
+    ss_params_default(&p);
+    p.J_T = 677.37008763744643;
+    p.J_B = 172.35462452136696;
+    p.k = 1025.125366611544;
+    p.W = 43027.140866852322;
+    p.Omega_0 = 9.8067063547848843;
+    p.kappa_p = 8.9686628109062774;
+    p.kappa_i = 939.79582892276437;
+    p.beta_v = 93.277590547517363;
+    p.C_f = 0.028285459182025088;
+    p.S_f = 0.2478207165815918;
+    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "J_B", p.J_B, p.J_B / 3,
+                                &res, &e), SS_NEVER);
+    print_message("    %s\n", e.message);
+    end = &res.points[res.npoints - 1];
+    assert_string_equal(end->label, "grazing");
+    assert_non_null(strstr(e.message, "tangent to theta_dot = 0"));
+    assert_true(end->min_end_slope < 1e-5);
+    assert_true(res.npoints < 120); /* (no creeping to max_points) */
+    check_jump_at(&p, SS_RULE_PAPER, "J_B", end, 1e-7);
+    ss_cont_result_free(&res);
+
+    ss_params_default(&p);
+    p.J_T = 12254.732444617948;
+    p.J_B = 300.43205156953616;
+    p.k = 296.69996391012472;
+    p.W = 1333.6521092729006;
+    p.Omega_0 = 0.066899952201955798;
+    p.kappa_p = 0.15429020263211152;
+    p.kappa_i = 512.58306227271203;
+    p.beta_v = 0;
+    p.C_f = 0.083369879199912678;
+    p.S_f = 0.30053328120950734;
+    assert_int_equal(branch_end(&p, SS_RULE_STATIC, "Omega_0", p.Omega_0,
+                                p.Omega_0 / 3, &res, &e), SS_NEVER);
+    print_message("    %s\n", e.message);
+    end = &res.points[res.npoints - 1];
+    assert_string_equal(end->label, "grazing");
+    assert_non_null(strstr(e.message, "release is tangent"));
+    assert_true(end->min_release_margin < 1e-6);
+    check_jump_at(&p, SS_RULE_STATIC, "Omega_0", end, 1e-7);
+    ss_cont_result_free(&res);
+}
+
+/* The release margin's u' and u'' (from eq. (15) at the release) against
+ * backward differences of u over the stick's last 0.04 s, the margin
+ * u'^2 / (2 |u''| W S_f) from both: a stick whose u is concave at its
+ * release (the parameters of the tangent release above, Omega_0 5 per
+ * cent higher and beta_v = 20, from that branch's end state). */
+static void release_margin_against_differences(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 12254.732444617948;
+    p.J_B = 300.43205156953616;
+    p.k = 296.69996391012472;
+    p.W = 1333.6521092729006;
+    p.Omega_0 = 1.05 * 0.04540292709035177;
+    p.kappa_p = 0.15429020263211152;
+    p.kappa_i = 512.58306227271203;
+    p.beta_v = 20; /* (0 there; here its terms too) */
+    p.C_f = 0.083369879199912678;
+    p.S_f = 0.30053328120950734;
+    const double x[3] = {-0.31453603843617312, 2.0550163164234797e-05,
+                         0.28684979433774732};
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_STATIC, NULL);
+    ss_return r;
+    assert_int_equal(ss_return_map(pw, x, 1e3, &r, NULL, NULL), SS_OK);
+    /* the stick again, sampled before its release at r.tau */
+    double x0[4] = {x[0], x[1], x[2], 0}, u[4], h = 0.01;
+    assert_int_equal(ss_piecewise_reset(pw, 0, x0, NULL), SS_OK);
+    for (int i = 0; i < 4; i++) {
+        double y[4];
+        assert_int_equal(ss_piecewise_state(pw, r.tau - i * h, y), SS_OK);
+        u[i] = ss_transmitted_torque(&p, y);
+    }
+    double u1 = (3 * u[0] - 4 * u[1] + u[2]) / (2 * h);
+    double u2 = (2 * u[0] - 5 * u[1] + 4 * u[2] - u[3]) / (h * h);
+    assert_true(u2 < 0);
+    double m = u1 * u1 / (2 * -u2 * p.W * p.S_f);
+    print_message("    release margin %.9e, from differences %.9e\n",
+                  r.min_release_margin, m);
+    assert_true(fabs(r.min_release_margin - m) < 1e-4 * m);
+    ss_piecewise_free(pw);
+}
+
+/* A return of SS_SEQ_MAX phases, as text in SS_SEQ_TEXT_MAX, and in the
+ * continuation's point: every phase (the text held 26 of them and left
+ * out the last that fitted, so that the continuation's sequence test
+ * could not see a change at the end of a long cycle). */
+static void sequence_text_holds_every_phase(void **state)
+{
+    (void)state;
+    ss_return r;
+    memset(&r, 0, sizeof r);
+    static const ss_phase_kind kinds[3] = {SS_STICK, SS_SLIP_POS,
+                                           SS_SLIP_NEG};
+    r.nphases = SS_SEQ_MAX;
+    for (int i = 0; i < SS_SEQ_MAX; i++)
+        r.seq[i] = kinds[i % 3];
+    ss_cont_point q;
+    ss_sequence_text(&r, q.sequence, sizeof q.sequence);
+    int words = 1;
+    for (const char *c = q.sequence; *c; c++)
+        words += *c == ' ';
+    assert_int_equal(words, SS_SEQ_MAX);
+    assert_int_equal(strlen(q.sequence), 6 * SS_SEQ_MAX - 1);
+    assert_string_equal(q.sequence + strlen(q.sequence) - 5,
+                        ss_phase_name(kinds[(SS_SEQ_MAX - 1) % 3]));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -655,6 +839,9 @@ int main(void)
         cmocka_unit_test(interior_grazing_ends_the_branch),
         cmocka_unit_test(kink_is_crossed),
         cmocka_unit_test(slip_end_at_the_rule_limit),
+        cmocka_unit_test(grazings_at_a_phase_end),
+        cmocka_unit_test(release_margin_against_differences),
+        cmocka_unit_test(sequence_text_holds_every_phase),
     };
     return cmocka_run_group_tests_name("return map", tests, NULL, NULL);
 }

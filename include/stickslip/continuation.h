@@ -21,8 +21,9 @@
  *                    slip phase's end turns tangent to theta_dot = 0: |u|
  *                    at the rule's limit there, theta'' = 0) or
  *                    at an interior grazing (theta_dot dips to 0 inside a
- *                    slip phase, |u| rises to W S_f inside a stick: the
- *                    cycle jumps there, SS_NEVER with the monitor's value)
+ *                    slip phase, |u| rises to W S_f inside a stick, a
+ *                    stick's release turns tangent: the cycle jumps there,
+ *                    SS_NEVER with the monitor's value)
  */
 #ifndef STICKSLIP_CONTINUATION_H
 #define STICKSLIP_CONTINUATION_H
@@ -45,11 +46,12 @@ typedef struct ss_cont_point {
     int trivial[SS_CONT_NMAX];
     double max_abs_multiplier;        /* over the non-trivial ones */
     int stable;
-    char sequence[160];
-    double min_slip_theta_dot;        /* grazing monitors (the piecewise */
-    double min_stick_margin;          /* model's ss_return, refined only */
-    double min_end_margin;            /* by the map's monitor; 0 in the
-                                       * smooth model's) */
+    char sequence[SS_SEQ_TEXT_MAX];
+    /* grazing monitors: the piecewise model's ss_return (the slip's dips
+     * and the stick's margin refined only by the map's monitor); 0 in the
+     * smooth model's */
+    double min_slip_theta_dot, min_stick_margin, min_end_margin;
+    double min_release_margin, min_end_slope;
     const char *label;                /* NULL, or the special point's type */
 } ss_cont_point;
 
@@ -60,9 +62,11 @@ typedef int (*ss_cycle_map_fn)(void *ctx, double mu, const double *x,
                                ss_error *err);
 
 /* The grazing monitors of the cycle through x at mu, refined, into info's
- * min_slip_theta_dot, min_stick_margin and min_end_margin.  They cost as
- * much again as the map, so the continuation asks for them only where it
- * reads them: where its corrector stalls, and at a sequence change. */
+ * min_slip_theta_dot, min_stick_margin, min_end_margin and
+ * min_release_margin.  They cost as much again as the map, so the
+ * continuation asks for them only where it reads them: where its
+ * corrector stalls or creeps (steps near the smallest), and at a
+ * sequence change. */
 typedef int (*ss_cycle_monitor_fn)(void *ctx, double mu, const double *x,
                                    ss_cont_point *info, ss_error *err);
 

@@ -77,7 +77,7 @@ typedef struct ss_opmap_point {
                                 (its stick onset) as a start at t = 0,
                                 (alpha - Omega_0 t, alpha_dot,
                                 theta - Omega_0 t, theta_dot) */
-    char sequence[160];      /* the cycle's phases, "stick slip+" */
+    char sequence[SS_SEQ_TEXT_MAX];      /* the cycle's phases, "stick slip+" */
     int status;              /* SS_OK, or the failure that made it other */
 } ss_opmap_point;
 

@@ -23,6 +23,9 @@ extern "C" {
 #endif
 
 #define SS_SEQ_MAX 32
+/* Room for a sequence of SS_SEQ_MAX phases as text: a name of 5 and a
+ * space each, and the NUL. */
+#define SS_SEQ_TEXT_MAX (6 * SS_SEQ_MAX + 1)
 
 typedef struct ss_return {
     double x[3];                /* section state at the return */
@@ -42,7 +45,18 @@ typedef struct ss_return {
                                  * none, or not asked for) */
     double min_end_margin;      /* smallest | |u| / lim - 1 | at a slip's
                                  * end, lim the rule's W C_f or W S_f:
-                                 * theta'' = 0 there (grazing monitor) */
+                                 * the rule's switch between stick and
+                                 * reversal (monitor) */
+    double min_end_slope;       /* smallest |W C_f - sgn u| / (W S_f) at a
+                                 * slip's end, J_B |theta''| / (W S_f):
+                                 * 0 where the end is tangent to
+                                 * theta_dot = 0 and grazes (monitor) */
+    double min_release_margin;  /* smallest u'^2 / (2 |u''| W S_f) at a
+                                 * release where |u| is concave: the
+                                 * excess of |u|'s maximum over W S_f, 0
+                                 * where the release is tangent and
+                                 * grazes (grazing monitor; INFINITY:
+                                 * none) */
     int grazing;                /* an event on the way grazed */
 } ss_return;
 
@@ -63,7 +77,8 @@ int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
 int ss_return_map_monitored(ss_piecewise *pw, const double x[3],
                             double max_period, ss_return *r, ss_error *err);
 
-/* A phase sequence as text, e.g. "stick slip+" (buf of n bytes). */
+/* A phase sequence as text, e.g. "stick slip+" (buf of n bytes; whole
+ * in SS_SEQ_TEXT_MAX). */
 const char *ss_sequence_text(const ss_return *r, char *buf, size_t n);
 
 #ifdef __cplusplus

@@ -78,7 +78,7 @@ typedef struct ss_smooth_return {
     double eps_stick;            /* threshold used */
     int nphases;
     ss_phase_kind seq[SS_SEQ_MAX];
-    char sequence[160];          /* the phases as text, "slip+ stick slip+" */
+    char sequence[SS_SEQ_TEXT_MAX];          /* the phases as text, "slip+ stick slip+" */
     unsigned long steps, rhs_evals;
 } ss_smooth_return;
 
