@@ -401,6 +401,21 @@ static int grazing_limit(const ss_cont_point *q)
     return below(q->min_end_margin, 1e-4);
 }
 
+/* A step from a to b over a tangency that the exact monitors saw coming:
+ * a release or a slip's end within 1e-2 of tangent at a, ten times
+ * farther at b.  The cycle beyond is another one, near in the state (the
+ * stick goes on to the next maximum of u: its duration 0.46 s longer, the
+ * multipliers 1.6 against 8), which a step of the corrector reaches
+ * without a long correction.  (A step that only moves away from a
+ * tangency is shortened until it changes the margin less.) */
+static int crossed_grazing(const ss_cont_point *a, const ss_cont_point *b)
+{
+    return (below(a->min_release_margin, 1e-2)
+            && !(b->min_release_margin < 10 * a->min_release_margin))
+           || (below(a->min_end_slope, 1e-2)
+               && !(b->min_end_slope < 10 * a->min_end_slope));
+}
+
 /* The map's refined monitors into q, where they are read. */
 static void refine_monitors(const cont *c, ss_cont_point *q)
 {
@@ -647,6 +662,31 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
              * another part of the branch; retry with a shorter step */
             h *= 0.5;
             continue;
+        }
+        double dc = 0;
+        for (int i = 0; i < m; i++)
+            dc += (b.Z[i] - Zp[i]) * (b.Z[i] - Zp[i]);
+        int crossed = crossed_grazing(&a.info, &b.info);
+        if (sqrt(dc) > h || crossed) {
+            /* a correction longer than the step (on the branch it is of
+             * order h^2 times the curvature, so the step was too long or
+             * the corrector went to another cycle, one 0.6 away in the
+             * state next to a grazing), or a step over a tangency: shorter
+             * steps, down to the smallest, where the tangency ends the
+             * branch */
+            if (h * 0.5 >= hmin) {
+                h *= 0.5;
+                continue;
+            }
+            if (crossed && grazing_jump(&a.info))
+                return end_at_grazing(opts, res, &a.info, err);
+            if (crossed)
+                return res->stop_reason = ss_error_set(err, SS_EMAXITER,
+                       "the branch cannot be continued past %.17g (step "
+                       "below %g): every step goes over a tangency (release "
+                       "margin %.3g, slip-end slope %.3g)", a.info.param,
+                       hmin, a.info.min_release_margin,
+                       a.info.min_end_slope);
         }
         if (b.info.param < lo || b.info.param > hi) {
             res->stop_reason = SS_OK;

@@ -218,6 +218,7 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
     for (int i = 0; i < 16; i++)
         M[i] = (i % 5 == 0);
     ss__start_trajectory(pw, SS_STICK, 0.0, y);
+    double start_slope = INFINITY; /* of the current slip */
     for (;;) {
         ss_event ev;
         ss_phase_kind kind = ss_piecewise_phase(pw);
@@ -231,18 +232,28 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
         r->seq[r->nphases++] = kind;
         r->grazing |= ev.grazing;
         double dur = ev.t - t0;
+        /* A phase of almost no length ends almost as it began: at a kink,
+         * where a reversal or a stick of zero length appears and the cycle
+         * goes on without a jump, a reversal ends as flat as it starts, and
+         * a stick (under 1e-3 of the return so far) releases where it
+         * began.  The tangency monitors below leave them out: a slip's end
+         * counts only where it is ten times steeper at its start (a
+         * reversal of 0.0067 s near a kink, J_B |theta''| = 1.5e-3 W S_f at
+         * both ends, had read as a tangent end). */
+        int vanishing = dur < 1e-3 * ev.t;
         if (kind == SS_STICK) {
             r->tau = dur;
             if (refine)
                 stick_extrema(pw, p, dur, &r->min_stick_margin);
-            r->min_release_margin = fmin(r->min_release_margin,
-                                         release_margin(p, &ev));
+            if (!vanishing)
+                r->min_release_margin = fmin(r->min_release_margin,
+                                             release_margin(p, &ev));
         } else {
             slip_extrema(pw, dur, W0, refine, &r->max_theta_dot,
                          &r->min_slip_theta_dot);
             /* the slip's end against the rule's limit (W C_f, or W S_f
-             * for the static rule): there theta'' = 0 at the end, which
-             * grazes theta_dot = 0 */
+             * for the static rule), where the rule switches between
+             * stick and reversal: a reversal of zero length appears */
             double lim = p->W * (ss_piecewise_rule(pw) == SS_RULE_STATIC
                                      ? p->S_f
                                      : p->C_f);
@@ -253,9 +264,9 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
              * the end is tangent (beyond, theta_dot stays of one sign and
              * the slip goes on: the cycle jumps) */
             double sg = kind == SS_SLIP_POS ? 1 : -1;
-            r->min_end_slope = fmin(r->min_end_slope,
-                                    fabs(p->W * p->C_f - sg * ev.u)
-                                        / (p->W * p->S_f));
+            double slope = fabs(p->W * p->C_f - sg * ev.u) / (p->W * p->S_f);
+            if (start_slope > 10 * slope)
+                r->min_end_slope = fmin(r->min_end_slope, slope);
         }
         if (DP) {
             double Phi[16], fm[4], fp[4], g[4], S[16], ye[4];
@@ -294,6 +305,10 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
             r->period = ev.t;
             break;
         }
+        if (ev.to != SS_STICK) /* J_B |theta''| / (W S_f) at its start */
+            start_slope = fabs(ev.u - (ev.to == SS_SLIP_POS ? 1 : -1) * p->W
+                                          * p->C_f)
+                          / (p->W * p->S_f);
         if ((st = ss_piecewise_apply(pw, &ev, err)) != SS_OK)
             return st;
     }

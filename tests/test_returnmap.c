@@ -674,18 +674,21 @@ static void slip_end_at_the_rule_limit(void **state)
     ss_cont_result_free(&res);
 }
 
-/* Three grazings at a phase's end, from the random stress of the
- * continuation, where the corrector had stalled unnamed:
- *  - a stick of ten oscillations of u whose last maximum before the
- *    release, 0.6 s before it, comes up to W S_f (the 64 samples of the
- *    phase had missed it; now 16 a period of its oscillation);
+/* Three branches from the random stress of the continuation, whose
+ * corrector had stalled unnamed near a grazing at a phase's end:
+ *  - a stick whose maximum of u comes up to W S_f 2.6 s before the
+ *    release (the branch had gone over it to another cycle of the same
+ *    phases, 3.7 s shorter, on to a fold, and stalled at another grazing
+ *    0.6 s before a release, which the 64 samples of the stick missed:
+ *    stick_maximum_near_the_release);
  *  - a slip whose end comes to |u| = W C_f on a steep, square-root-like
  *    stretch, where the difference in mu crossed the jump 5e-5 away, and
  *    then, with shorter differences, the branch crept on by 1e-11 in mu a
  *    step, never stalling;
  *  - a release that turns tangent (the maximum of u comes down to W S_f
  *    at the release, multipliers of 3e4), which no monitor watched.
- * Each branch now ends there, named, and the reference shows the jump. */
+ * Each branch now ends at its first grazing, named, and the reference
+ * shows the jump there. */
 static void grazings_at_a_phase_end(void **state)
 {
     (void)state;
@@ -757,6 +760,107 @@ static void grazings_at_a_phase_end(void **state)
     assert_true(end->min_release_margin < 1e-6);
     check_jump_at(&p, SS_RULE_STATIC, "Omega_0", end, 1e-7);
     ss_cont_result_free(&res);
+}
+
+/* Two branches on which the corrector had gone over a grazing to another
+ * cycle without a failing step: one came ever closer to tangent releases
+ * (multipliers up to 6, then 2 again, the stick 0.47 s longer at each,
+ * eight times over), the other went on past a slip whose theta_dot dips
+ * to 0 (to a cycle 0.15 away in the state).  A correction longer than the
+ * step, or a step over a tangency that the exact monitors saw coming,
+ * now shortens the step, and the branch ends there, named; no period
+ * jumps on the way, and the reference shows the jump at the end. */
+static void no_silent_jump_over_a_grazing(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_cont_result res;
+    ss_error e;
+    const ss_cont_point *end;
+
+    ss_params_default(&p);
+    p.J_T = 95.502228166612568;
+    p.J_B = 2.4791718436804877;
+    p.k = 2643.0673217606791;
+    p.W = 8918.4199921531672;
+    p.Omega_0 = 0.061146439695951377;
+    p.kappa_p = 10.259830986055654;
+    p.kappa_i = 56073.138117184229;
+    p.beta_v = 0.22491964267720885;
+    p.C_f = 0.015173930895033065;
+    p.S_f = 0.10373715271467858;
+    for (int k = 0; k < 2; k++) {
+        if (k == 1) {
+            ss_params_default(&p);
+            p.J_T = 20620.026460361863;
+            p.J_B = 9872.2952146193747;
+            p.k = 7796.4214859019085;
+            p.W = 228652.64756409684;
+            p.Omega_0 = 0.35568774145439203;
+            p.kappa_p = 96.646478760212418;
+            p.kappa_i = 1020.618002339187;
+            p.beta_v = 0.99792059744996164;
+            p.C_f = 0.0070082171355031206;
+            p.S_f = 0.013411061603416241;
+        }
+        ss_rule rule = k == 0 ? SS_RULE_STATIC : SS_RULE_PAPER;
+        assert_int_equal(branch_end(&p, rule, "k", p.k,
+                                    k == 0 ? p.k / 3 : 3 * p.k, &res, &e),
+                         SS_NEVER);
+        print_message("    %s\n", e.message);
+        end = &res.points[res.npoints - 1];
+        assert_string_equal(end->label, "grazing");
+        assert_non_null(strstr(e.message, k == 0 ? "release is tangent"
+                                                 : "dips to"));
+        for (size_t i = 1; i < res.npoints; i++)
+            assert_true(fabs(res.points[i].period - res.points[i - 1].period)
+                        < 1e-2 * res.points[i].period);
+        check_jump_at(&p, rule, "k", end, k == 0 ? 1e-7 : 1e-6);
+        ss_cont_result_free(&res);
+    }
+}
+
+/* The monitored map's stick margin at a maximum of u 0.6 s before the
+ * release, 3e-7 below W S_f, in a stick of 50 s and ten oscillations of u
+ * (a random set's cycle, where a continuation stalled unnamed): the 64
+ * samples of the phase had missed it (0.15, the maximum before), 16 a
+ * period find it; the reference's u, sampled every 0.5 ms over the last
+ * second of the stick, has the same maximum. */
+static void stick_maximum_near_the_release(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 207.90288695461186;
+    p.J_B = 97.780429418962882;
+    p.k = 299.89110373476279;
+    p.W = 24230.702531681261;
+    p.Omega_0 = 2.2690371974822083;
+    p.kappa_p = 16.86357515267694;
+    p.kappa_i = 59.237797978412353;
+    p.beta_v = 0;
+    p.C_f = 0.016675781078572736;
+    p.S_f = 0.14431083460596816;
+    const double x[3] = {36.571012157486884, 3.3287136803421364,
+                         44.040578740473755};
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_STATIC, NULL);
+    ss_return r;
+    assert_int_equal(ss_return_map_monitored(pw, x, 1e3, &r, NULL), SS_OK);
+    ss_piecewise_free(pw);
+    enum { NS = 2001 };
+    static double ts[NS], xs[NS][4];
+    for (int i = 0; i < NS; i++)
+        ts[i] = r.tau - 1.0 + 0.9 * i / (NS - 1);
+    double x0[4] = {x[0], x[1], x[2], 0}, umax = -INFINITY;
+    assert_int_equal(ref_simulate_samples(&p, 1, 0, x0, ts, NS, xs, 1e-12),
+                     0);
+    for (int i = 0; i < NS; i++)
+        umax = fmax(umax, ss_transmitted_torque(&p, xs[i]));
+    double m = 1 - umax / (p.W * p.S_f);
+    print_message("    stick of %.3f s: margin %.6e, the reference's %.6e\n",
+                  r.tau, r.min_stick_margin, m);
+    assert_true(r.min_stick_margin < 1e-6);
+    assert_true(fabs(r.min_stick_margin - m) < 1e-9);
 }
 
 /* The release margin's u' and u'' (from eq. (15) at the release) against
@@ -840,6 +944,8 @@ int main(void)
         cmocka_unit_test(kink_is_crossed),
         cmocka_unit_test(slip_end_at_the_rule_limit),
         cmocka_unit_test(grazings_at_a_phase_end),
+        cmocka_unit_test(no_silent_jump_over_a_grazing),
+        cmocka_unit_test(stick_maximum_near_the_release),
         cmocka_unit_test(release_margin_against_differences),
         cmocka_unit_test(sequence_text_holds_every_phase),
     };

@@ -48,11 +48,13 @@ typedef struct ss_return {
                                  * the rule's switch between stick and
                                  * reversal (monitor) */
     double min_end_slope;       /* smallest |W C_f - sgn u| / (W S_f) at a
-                                 * slip's end, J_B |theta''| / (W S_f):
-                                 * 0 where the end is tangent to
+                                 * slip's end, J_B |theta''| / (W S_f),
+                                 * among slips ten times steeper at their
+                                 * start: 0 where the end is tangent to
                                  * theta_dot = 0 and grazes (monitor) */
     double min_release_margin;  /* smallest u'^2 / (2 |u''| W S_f) at a
-                                 * release where |u| is concave: the
+                                 * release where |u| is concave (of a
+                                 * stick not vanishingly short): the
                                  * excess of |u|'s maximum over W S_f, 0
                                  * where the release is tangent and
                                  * grazes (grazing monitor; INFINITY:
