@@ -627,11 +627,10 @@ static void kink_is_crossed(void **state)
 }
 
 /* A slip whose end comes to |u| = W C_f (paper rule) as kappa_i grows (a
- * random parameter set): there theta'' = 0 at the end, which grazes
- * theta_dot = 0, and beyond the slip reverses instead of sticking.  The
- * corrector stalled; the branch now ends there, named, and the
- * reference's slip from the last cycle ends with the same torque at the
- * limit. */
+ * random parameter set), with u of the sign that reverses the slip beyond:
+ * the rule switches from stick to reversal there.  The corrector stalled;
+ * the branch now ends there, named, and the reference's slip from the
+ * last cycle ends with the same torque at the limit. */
 static void slip_end_at_the_rule_limit(void **state)
 {
     (void)state;
@@ -674,6 +673,40 @@ static void slip_end_at_the_rule_limit(void **state)
     ss_cont_result_free(&res);
 }
 
+/* Two random parameter sets (static rule) used below: a stick whose
+ * maxima of u come up to W S_f before its release as kappa_i changes
+ * (from 49.23), and a release that turns tangent as Omega_0 falls (from
+ * 0.0669). */
+static void shoulder_set(ss_params *p)
+{
+    ss_params_default(p);
+    p->J_T = 207.90288695461186;
+    p->J_B = 97.780429418962882;
+    p->k = 299.89110373476279;
+    p->W = 24230.702531681261;
+    p->Omega_0 = 2.2690371974822083;
+    p->kappa_p = 16.86357515267694;
+    p->kappa_i = 49.231542540796532;
+    p->beta_v = 0;
+    p->C_f = 0.016675781078572736;
+    p->S_f = 0.14431083460596816;
+}
+
+static void tangent_release_set(ss_params *p)
+{
+    ss_params_default(p);
+    p->J_T = 12254.732444617948;
+    p->J_B = 300.43205156953616;
+    p->k = 296.69996391012472;
+    p->W = 1333.6521092729006;
+    p->Omega_0 = 0.066899952201955798;
+    p->kappa_p = 0.15429020263211152;
+    p->kappa_i = 512.58306227271203;
+    p->beta_v = 0;
+    p->C_f = 0.083369879199912678;
+    p->S_f = 0.30053328120950734;
+}
+
 /* Three branches from the random stress of the continuation, whose
  * corrector had stalled unnamed near a grazing at a phase's end:
  *  - a stick whose maximum of u comes up to W S_f 2.6 s before the
@@ -697,17 +730,7 @@ static void grazings_at_a_phase_end(void **state)
     ss_error e;
     const ss_cont_point *end;
 
-    ss_params_default(&p);
-    p.J_T = 207.90288695461186;
-    p.J_B = 97.780429418962882;
-    p.k = 299.89110373476279;
-    p.W = 24230.702531681261;
-    p.Omega_0 = 2.2690371974822083;
-    p.kappa_p = 16.86357515267694;
-    p.kappa_i = 49.231542540796532;
-    p.beta_v = 0;
-    p.C_f = 0.016675781078572736;
-    p.S_f = 0.14431083460596816;
+    shoulder_set(&p);
     assert_int_equal(branch_end(&p, SS_RULE_STATIC, "kappa_i", p.kappa_i,
                                 3 * p.kappa_i, &res, &e), SS_NEVER);
     print_message("    %s\n", e.message);
@@ -740,17 +763,7 @@ static void grazings_at_a_phase_end(void **state)
     check_jump_at(&p, SS_RULE_PAPER, "J_B", end, 1e-7);
     ss_cont_result_free(&res);
 
-    ss_params_default(&p);
-    p.J_T = 12254.732444617948;
-    p.J_B = 300.43205156953616;
-    p.k = 296.69996391012472;
-    p.W = 1333.6521092729006;
-    p.Omega_0 = 0.066899952201955798;
-    p.kappa_p = 0.15429020263211152;
-    p.kappa_i = 512.58306227271203;
-    p.beta_v = 0;
-    p.C_f = 0.083369879199912678;
-    p.S_f = 0.30053328120950734;
+    tangent_release_set(&p);
     assert_int_equal(branch_end(&p, SS_RULE_STATIC, "Omega_0", p.Omega_0,
                                 p.Omega_0 / 3, &res, &e), SS_NEVER);
     print_message("    %s\n", e.message);
@@ -830,17 +843,8 @@ static void stick_maximum_near_the_release(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 207.90288695461186;
-    p.J_B = 97.780429418962882;
-    p.k = 299.89110373476279;
-    p.W = 24230.702531681261;
-    p.Omega_0 = 2.2690371974822083;
-    p.kappa_p = 16.86357515267694;
+    shoulder_set(&p);
     p.kappa_i = 59.237797978412353;
-    p.beta_v = 0;
-    p.C_f = 0.016675781078572736;
-    p.S_f = 0.14431083460596816;
     const double x[3] = {36.571012157486884, 3.3287136803421364,
                          44.040578740473755};
     ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_STATIC, NULL);
@@ -872,17 +876,9 @@ static void release_margin_against_differences(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 12254.732444617948;
-    p.J_B = 300.43205156953616;
-    p.k = 296.69996391012472;
-    p.W = 1333.6521092729006;
+    tangent_release_set(&p);
     p.Omega_0 = 1.05 * 0.04540292709035177;
-    p.kappa_p = 0.15429020263211152;
-    p.kappa_i = 512.58306227271203;
     p.beta_v = 20; /* (0 there; here its terms too) */
-    p.C_f = 0.083369879199912678;
-    p.S_f = 0.30053328120950734;
     const double x[3] = {-0.31453603843617312, 2.0550163164234797e-05,
                          0.28684979433774732};
     ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_STATIC, NULL);
