@@ -121,6 +121,25 @@ static int print_point(const ss_cont_point *p, void *ctx)
     return 0;
 }
 
+/* The note where --max-points ends the branch (diagnostics, stderr): where
+ * its last point is within 1e-4 of a tangency that the exact monitors
+ * watch, a grazing is near (a branch that creeps toward a tangent release
+ * with its multipliers in the hundreds, 1e-7 in mu a step). */
+static void note_max_points(const ss_cont_point *q, size_t count)
+{
+    fprintf(stderr, "stickslip continue: --max-points reached after %zu "
+                    "points, the last at %.17g\n", count, q->param);
+    if (q->min_release_margin > 0 && q->min_release_margin < 1e-4)
+        fprintf(stderr, "stickslip continue: note: there a stick's release "
+                        "is within %.3g W S_f of tangent (largest multiplier "
+                        "%.3g): a grazing is near\n", q->min_release_margin,
+                q->max_abs_multiplier);
+    else if (q->min_end_slope > 0 && q->min_end_slope < 1e-4)
+        fprintf(stderr, "stickslip continue: note: there a slip's end is "
+                        "within %.3g W S_f of tangent to theta_dot = 0: a "
+                        "grazing is near\n", q->min_end_slope);
+}
+
 static void json_point(yajl_gen g, const ss_cont_point *p, int special)
 {
     yajl_gen_map_open(g);
@@ -711,6 +730,10 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
     int stop = res.stop_reason;
     if (c->json)
         cli_write_branch(out.f, &res, stop, err.message);
+    ss_cont_point last;
+    int have_last = res.npoints > 0;
+    if (have_last)
+        last = res.points[res.npoints - 1];
     ss_cont_result_free(&res);
     int rc = 0;
     if (stop == SS_EINTERRUPT) {
@@ -719,6 +742,8 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
         rc = 130;
     } else if (stop == SS_NEVER || stop == SS_EMAXITER)
         fprintf(stderr, "stickslip continue: %s\n", err.message);
+    else if (stop == SS_HORIZON && have_last)
+        note_max_points(&last, pr.count);
     else if (st < 0)
         rc = cli_fail(c, &err);
 
