@@ -93,9 +93,9 @@ static int disagree(const double *dp, const double *dm, int n)
  * the sides agree to a tenth (else the smaller quotient stands, the side
  * without the jump).  Where the larger quotient stays within a factor 10
  * the sides differ in slope, not by a jump (a kink, where a phase of zero
- * length appears; curvature): the central difference stands.  Across such a jump 5e-5 away
- * the central difference of 1e-6 relative had stalled a branch at a
- * slip-end margin of 2e-3, unnamed (test_returnmap). */
+ * length appears; curvature): the central difference stands.  Across
+ * such a jump 5e-5 away the central difference of 1e-6 relative had
+ * stalled a branch at a slip-end margin of 2e-3, unnamed (test_returnmap). */
 static int jacobian(const cont *c, const double *Z, const double *F,
                     const double *DP, double *J)
 {
@@ -643,11 +643,10 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
         }
         if (st != SS_OK) {
             h *= 0.5;
-            if (h < hmin)
-                refine_monitors(&c, &a.info);
-            if (h < hmin && (grazing_jump(&a.info) || grazing_limit(&a.info)))
-                return end_at_grazing(opts, res, &a.info, err);
             if (h < hmin) {
+                refine_monitors(&c, &a.info);
+                if (grazing_jump(&a.info) || grazing_limit(&a.info))
+                    return end_at_grazing(opts, res, &a.info, err);
                 char why[sizeof err->message];
                 snprintf(why, sizeof why, "%s", st == SS_EMAXITER
                          ? "the corrector does not converge" : err->message);
@@ -775,6 +774,16 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
 
 /* ---- the piecewise model's section map --------------------------------- */
 
+/* A return's grazing monitors into a continuation point. */
+static void monitors_of(const ss_return *r, ss_cont_point *info)
+{
+    info->min_slip_theta_dot = r->min_slip_theta_dot;
+    info->min_stick_margin = r->min_stick_margin;
+    info->min_end_margin = r->min_end_margin;
+    info->min_release_margin = r->min_release_margin;
+    info->min_end_slope = r->min_end_slope;
+}
+
 static int pw_eval(void *vctx, double mu, const double *x, double *Px,
                    double *DP, ss_cont_point *info, ss_error *err)
 {
@@ -797,11 +806,7 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
         info->period = o.period;
         info->stick_duration = o.stick_duration;
         info->max_theta_dot = o.max_theta_dot;
-        info->min_slip_theta_dot = o.last.min_slip_theta_dot;
-        info->min_stick_margin = o.last.min_stick_margin;
-        info->min_end_margin = o.last.min_end_margin;
-        info->min_release_margin = o.last.min_release_margin;
-        info->min_end_slope = o.last.min_end_slope;
+        monitors_of(&o.last, info);
         info->nmult = 3;
         if (DP && (st = ss_orbit_multipliers(DP, &o, err)) == SS_OK) {
             info->max_abs_multiplier = 0;
@@ -850,13 +855,8 @@ static int pw_monitor(void *vctx, double mu, const double *x,
                                                       &r, err);
         memcpy(xc, r.x, sizeof xc);
     }
-    if (st == SS_OK) {
-        info->min_slip_theta_dot = r.min_slip_theta_dot;
-        info->min_stick_margin = r.min_stick_margin;
-        info->min_end_margin = r.min_end_margin;
-        info->min_release_margin = r.min_release_margin;
-        info->min_end_slope = r.min_end_slope;
-    }
+    if (st == SS_OK)
+        monitors_of(&r, info);
     ss_piecewise_free(pw);
     return st;
 }

@@ -202,6 +202,14 @@ static double release_margin(const ss_params *p, const ss_event *ev)
     return u1 * u1 / (2 * -u2 * p->W * p->S_f);
 }
 
+/* J_B |theta''| / (W S_f) = |u - sgn W C_f| / (W S_f) in a slip of the
+ * given kind at torque u (theta_dot = 0: at its start or end). */
+static double slip_slope(const ss_params *p, ss_phase_kind kind, double u)
+{
+    return fabs(u - (kind == SS_SLIP_POS ? 1 : -1) * p->W * p->C_f)
+           / (p->W * p->S_f);
+}
+
 static int return_map(ss_piecewise *pw, const double x[3], double max_period,
                       int refine, ss_return *r, double DP[9], ss_error *err)
 {
@@ -240,12 +248,11 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
          * counts only where it is ten times steeper at its start (a
          * reversal of 0.0067 s near a kink, J_B |theta''| = 1.5e-3 W S_f at
          * both ends, had read as a tangent end). */
-        int vanishing = dur < 1e-3 * ev.t;
         if (kind == SS_STICK) {
             r->tau = dur;
             if (refine)
                 stick_extrema(pw, p, dur, &r->min_stick_margin);
-            if (!vanishing)
+            if (!(dur < 1e-3 * ev.t)) /* (not vanishing) */
                 r->min_release_margin = fmin(r->min_release_margin,
                                              release_margin(p, &ev));
         } else {
@@ -263,8 +270,7 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
             /* theta'' at the end: J_B theta'' = u - sgn W C_f, 0 where
              * the end is tangent (beyond, theta_dot stays of one sign and
              * the slip goes on: the cycle jumps) */
-            double sg = kind == SS_SLIP_POS ? 1 : -1;
-            double slope = fabs(p->W * p->C_f - sg * ev.u) / (p->W * p->S_f);
+            double slope = slip_slope(p, kind, ev.u);
             if (start_slope > 10 * slope)
                 r->min_end_slope = fmin(r->min_end_slope, slope);
         }
@@ -305,10 +311,8 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
             r->period = ev.t;
             break;
         }
-        if (ev.to != SS_STICK) /* J_B |theta''| / (W S_f) at its start */
-            start_slope = fabs(ev.u - (ev.to == SS_SLIP_POS ? 1 : -1) * p->W
-                                          * p->C_f)
-                          / (p->W * p->S_f);
+        if (ev.to != SS_STICK)
+            start_slope = slip_slope(p, ev.to, ev.u);
         if ((st = ss_piecewise_apply(pw, &ev, err)) != SS_OK)
             return st;
     }

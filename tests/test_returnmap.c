@@ -471,6 +471,22 @@ static int branch_end(const ss_params *p, ss_rule rule, const char *param,
     return ss_continue_cycles(&map, o.x, from, &opts, res, e);
 }
 
+/* The branch ends at a grazing (SS_NEVER), labelled so, with the phrase
+ * in its message: its last point. */
+static const ss_cont_point *grazing_end(const ss_params *p, ss_rule rule,
+                                        const char *param, double from,
+                                        double to, const char *phrase,
+                                        ss_cont_result *res)
+{
+    ss_error e;
+    assert_int_equal(branch_end(p, rule, param, from, to, res, &e), SS_NEVER);
+    print_message("    %s\n", e.message);
+    const ss_cont_point *end = &res->points[res->npoints - 1];
+    assert_string_equal(end->label, "grazing");
+    assert_non_null(strstr(e.message, phrase));
+    return end;
+}
+
 /* Interior grazings, from a random stress of the continuation: a slip
  * phase whose theta_dot dips to 0 inside it (kappa_i), a stick whose |u|
  * comes up to W S_f inside it (W).  Beyond each the phase ends at the dip
@@ -495,13 +511,9 @@ static void interior_grazing_ends_the_branch(void **state)
     p.C_f = 0.038222697112136127;
     p.S_f = 0.28934113990261778;
     ss_cont_result res;
-    ss_error e;
-    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i,
-                                p.kappa_i / 3, &res, &e), SS_NEVER);
-    const ss_cont_point *end = &res.points[res.npoints - 1];
-    print_message("    %s\n", e.message);
-    assert_string_equal(end->label, "grazing");
-    assert_non_null(strstr(e.message, "slip phase"));
+    const ss_cont_point *end;
+    end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, p.kappa_i / 3,
+                      "slip phase", &res);
     assert_true(end->min_slip_theta_dot < 1e-5);
     check_jump(&p, SS_RULE_PAPER, "kappa_i", end, 2e-4);
     ss_cont_result_free(&res);
@@ -517,12 +529,8 @@ static void interior_grazing_ends_the_branch(void **state)
     p.beta_v = 1.2823723012809445;
     p.C_f = 0.042520126022352674;
     p.S_f = 0.0824187581192488;
-    assert_int_equal(branch_end(&p, SS_RULE_STATIC, "W", p.W, p.W / 3, &res,
-                                &e), SS_NEVER);
-    print_message("    %s\n", e.message);
-    end = &res.points[res.npoints - 1];
-    assert_string_equal(end->label, "grazing");
-    assert_non_null(strstr(e.message, "stick phase"));
+    end = grazing_end(&p, SS_RULE_STATIC, "W", p.W, p.W / 3,
+                      "stick phase", &res);
     assert_true(end->min_stick_margin < 1e-6);
     for (size_t i = 0; i + 1 < res.npoints; i++)
         assert_true(!res.points[i].label
@@ -647,13 +655,9 @@ static void slip_end_at_the_rule_limit(void **state)
     p.C_f = 0.097603480795570921;
     p.S_f = 0.97853737276011321;
     ss_cont_result res;
-    ss_error e;
-    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i,
-                                3 * p.kappa_i, &res, &e), SS_NEVER);
-    print_message("    %s\n", e.message);
-    const ss_cont_point *end = &res.points[res.npoints - 1];
-    assert_string_equal(end->label, "grazing");
-    assert_non_null(strstr(e.message, "rule's limit"));
+    const ss_cont_point *end;
+    end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, 3 * p.kappa_i,
+                      "rule's limit", &res);
     assert_true(end->min_end_margin < 1e-5);
     ss_params q = p;
     q.kappa_i = end->param;
@@ -727,16 +731,11 @@ static void grazings_at_a_phase_end(void **state)
     (void)state;
     ss_params p;
     ss_cont_result res;
-    ss_error e;
     const ss_cont_point *end;
 
     shoulder_set(&p);
-    assert_int_equal(branch_end(&p, SS_RULE_STATIC, "kappa_i", p.kappa_i,
-                                3 * p.kappa_i, &res, &e), SS_NEVER);
-    print_message("    %s\n", e.message);
-    end = &res.points[res.npoints - 1];
-    assert_string_equal(end->label, "grazing");
-    assert_non_null(strstr(e.message, "stick phase"));
+    end = grazing_end(&p, SS_RULE_STATIC, "kappa_i", p.kappa_i, 3 * p.kappa_i,
+                      "stick phase", &res);
     assert_true(end->min_stick_margin < 1e-6);
     check_jump_at(&p, SS_RULE_STATIC, "kappa_i", end, 1e-7);
     ss_cont_result_free(&res);
@@ -752,24 +751,16 @@ static void grazings_at_a_phase_end(void **state)
     p.beta_v = 93.277590547517363;
     p.C_f = 0.028285459182025088;
     p.S_f = 0.2478207165815918;
-    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "J_B", p.J_B, p.J_B / 3,
-                                &res, &e), SS_NEVER);
-    print_message("    %s\n", e.message);
-    end = &res.points[res.npoints - 1];
-    assert_string_equal(end->label, "grazing");
-    assert_non_null(strstr(e.message, "tangent to theta_dot = 0"));
+    end = grazing_end(&p, SS_RULE_PAPER, "J_B", p.J_B, p.J_B / 3,
+                      "tangent to theta_dot = 0", &res);
     assert_true(end->min_end_slope < 1e-5);
     assert_true(res.npoints < 120); /* (no creeping to max_points) */
     check_jump_at(&p, SS_RULE_PAPER, "J_B", end, 1e-7);
     ss_cont_result_free(&res);
 
     tangent_release_set(&p);
-    assert_int_equal(branch_end(&p, SS_RULE_STATIC, "Omega_0", p.Omega_0,
-                                p.Omega_0 / 3, &res, &e), SS_NEVER);
-    print_message("    %s\n", e.message);
-    end = &res.points[res.npoints - 1];
-    assert_string_equal(end->label, "grazing");
-    assert_non_null(strstr(e.message, "release is tangent"));
+    end = grazing_end(&p, SS_RULE_STATIC, "Omega_0", p.Omega_0, p.Omega_0 / 3,
+                      "release is tangent", &res);
     assert_true(end->min_release_margin < 1e-6);
     check_jump_at(&p, SS_RULE_STATIC, "Omega_0", end, 1e-7);
     ss_cont_result_free(&res);
@@ -788,7 +779,6 @@ static void no_silent_jump_over_a_grazing(void **state)
     (void)state;
     ss_params p;
     ss_cont_result res;
-    ss_error e;
     const ss_cont_point *end;
 
     ss_params_default(&p);
@@ -817,14 +807,8 @@ static void no_silent_jump_over_a_grazing(void **state)
             p.S_f = 0.013411061603416241;
         }
         ss_rule rule = k == 0 ? SS_RULE_STATIC : SS_RULE_PAPER;
-        assert_int_equal(branch_end(&p, rule, "k", p.k,
-                                    k == 0 ? p.k / 3 : 3 * p.k, &res, &e),
-                         SS_NEVER);
-        print_message("    %s\n", e.message);
-        end = &res.points[res.npoints - 1];
-        assert_string_equal(end->label, "grazing");
-        assert_non_null(strstr(e.message, k == 0 ? "release is tangent"
-                                                 : "dips to"));
+        end = grazing_end(&p, rule, "k", p.k, k == 0 ? p.k / 3 : 3 * p.k,
+                          k == 0 ? "release is tangent" : "dips to", &res);
         for (size_t i = 1; i < res.npoints; i++)
             assert_true(fabs(res.points[i].period - res.points[i - 1].period)
                         < 1e-2 * res.points[i].period);
