@@ -448,16 +448,25 @@ int ss__expm(const double M[16], double s, double E[16])
     return st == GSL_SUCCESS ? SS_OK : SS_EGSL;
 }
 
-int ss__slip_expm_apply(const slip_basis *b, double s, const double z0[4],
-                        double z[4])
+/* (e^{A s} - I) z0 = int_0^s e^{A r} f0 dr, f0 = A z0, as the last column
+ * of exp([[A s, f0 s], [0, 0]]) (Van Loan's block form): it never forms
+ * e^{A s} z0 - z0, which cancels where z0 = y0 - dstar is huge and the
+ * change small (huge W: eps |dstar| in the state; tests/test_stiff.c). */
+int ss__slip_expm_change(const slip_basis *b, double s, const double f0[4],
+                         double dz[4])
 {
-    double ea[16];
-    if (ss__expm(b->A, s, ea) != SS_OK)
-        return SS_EGSL;
+    double m[25] = {0}, e[25];
     for (int i = 0; i < 4; i++) {
-        z[i] = 0;
         for (int j = 0; j < 4; j++)
-            z[i] += ea[4 * i + j] * z0[j];
+            m[5 * i + j] = b->A[4 * i + j] * s;
+        m[5 * i + 4] = f0[i] * s;
     }
+    gsl_matrix_view M = gsl_matrix_view_array(m, 5, 5);
+    gsl_matrix_view E = gsl_matrix_view_array(e, 5, 5);
+    if (gsl_linalg_exponential_ss(&M.matrix, &E.matrix, GSL_PREC_DOUBLE)
+        != GSL_SUCCESS)
+        return SS_EGSL;
+    for (int i = 0; i < 4; i++)
+        dz[i] = e[5 * i + 4];
     return SS_OK;
 }

@@ -32,6 +32,8 @@ struct ss_piecewise {
     double wabs[4], wln[3][4], dgn0[3];
     double ez0, m2_energy;   /* slip: |z0|_Q, n_g2 |z0|_Q (slip_event) */
     double z0[4];            /* slip: y0 - dstar */
+    double f0[4];            /* slip: y0' = A z0, the field at the start */
+    double af0;              /* slip: (A f0)_4, theta''' at the start */
     double dstar[4];         /* slip: particular solution, eq. (21) */
     double theta_a;          /* stick: frozen theta, eq. (14)/(24) */
     double P0, P1, w0[2];    /* stick: particular p = P0 + P1 s, eq. (26) */
@@ -163,7 +165,8 @@ static double mode_sum(const double complex *v, int nm, const double em1r[4],
 }
 
 /* The change dz(s) = z(s) - z0 = y(s) - y0 of the slip state since the
- * phase start, evaluated as sum V c (e^{lambda s} - 1) so that the state
+ * phase start, evaluated as sum V c (e^{lambda s} - 1), or off the modal
+ * basis as int_0^s e^{A r} f0 dr (ss__slip_expm_change), so that the state
  * y0 + dz keeps its digits when the particular solution d is huge (huge W)
  * and z nearly cancels it. */
 static int slip_dz(const ss_piecewise *pw, double s, double dz[4])
@@ -175,10 +178,7 @@ static int slip_dz(const ss_piecewise *pw, double s, double dz[4])
             dz[i] = mode_sum(pw->vc[i], pw->slip.nm, em1r, em1i);
         return SS_OK;
     }
-    int st = ss__slip_expm_apply(&pw->slip, s, pw->z0, dz);
-    for (int i = 0; i < 4; i++)
-        dz[i] -= pw->z0[i];
-    return st;
+    return ss__slip_expm_change(&pw->slip, s, pw->f0, dz);
 }
 
 /* z(s) = y(s) - dstar = z0 + dz(s). */
@@ -230,21 +230,32 @@ static void slip_event(const void *ctx, double s, event_value *v)
         v->m4 = mb[2];
         return;
     }
-    if (slip_z(pw, s, z) != SS_OK) {
+    /* Off the modal basis, from the change dz and the field f0 = A z0 at
+     * the start, never from z itself, whose terms are huge where dstar is
+     * (huge W): g = theta_dot(0) + dz_4, g' = (A z)_4 = f0_4 + (A dz)_4,
+     * g'' = (A^2 z)_4 = (A f0)_4 + (A^2 dz)_4. */
+    double dz[4];
+    if (slip_dz(pw, s, dz) != SS_OK) {
         v->g = v->dg = v->d2g = v->d3g = v->m2 = v->m3 = v->m4 = v->scale
             = NAN;
         return;
     }
-    v->g = pw->p.Omega_0 + z[3];
-    double sc = fabs(pw->p.Omega_0), acc = 0, acc2 = 0;
+    double acc = pw->f0[3], acc2 = pw->af0, sdz = 0, sf = 0, sz = 0;
     for (int j = 0; j < 4; j++) {
-        acc += b->A[12 + j] * z[j];
-        acc2 += b->r2[j] * z[j];
-        sc += fabs(z[j]);
+        acc += b->A[12 + j] * dz[j];
+        acc2 += b->r2[j] * dz[j];
+        z[j] = pw->z0[j] + dz[j];
+        sdz += fabs(dz[j]);
+        sf += fabs(pw->f0[j]);
+        sz += fabs(pw->z0[j]) + fabs(z[j]);
     }
+    v->g = pw->p.Omega_0 + pw->y0[3] + dz[3];
     v->dg = acc;
     v->d2g = acc2;
-    v->scale = 4 * sc; /* expm's error grows with the terms it combines */
+    /* expm's error grows with the terms it combines: the change along the
+     * way, bounded by s |f0| and by |z0| + |z| */
+    v->scale = 4 * (fabs(pw->p.Omega_0) + fabs(pw->y0[3]) + sdz
+                    + (s * sf < sz ? s * sf : sz));
     v->m2 = b->n_g2 * slip_energy_norm(&pw->p, z);
     /* (neither g''' nor bounds beyond g'' are kept off the modal basis) */
     v->d3g = NAN;
@@ -264,24 +275,31 @@ static void slip_start(ss_piecewise *pw, int sigma)
      * the phase start holds for all of it */
     pw->ez0 = slip_energy_norm(&pw->p, pw->z0);
     pw->m2_energy = b->n_g2 * pw->ez0;
-    if (!b->modal)
-        return;
-    /* The per-mode terms of eq. (18) for this phase, once: c = V^{-1} z0
-     * of the kept modes (cr + i ci; the other member of a pair is its
-     * conjugate), folded into vc = wt V c at once.  c is formed as
-     * Lambda^{-1} V^{-1} (A z0), A z0 = y0' the vector field at the phase
-     * start (10)-(11): V^{-1} z0 would spread eps cond(V) |z0| into every
-     * mode, and z0 is huge where alpha and theta lag far behind Omega_0 t
-     * (a weak top-drive controller: |p|, |q| ~ Omega_0 t) or where W C_f /
-     * kappa_i is (huge W), while y0' is not, and u enters it through p - q
-     * (tests/test_piecewise.c, weak_controller_lag). */
+    /* Both forms of eq. (18) start from A z0 = y0', the vector field at
+     * the phase start (10)-(11), not from z0: z0 is huge where alpha and
+     * theta lag far behind Omega_0 t (a weak top-drive controller: |p|,
+     * |q| ~ Omega_0 t) or where W C_f / kappa_i is (huge W), while y0' is
+     * not, and u enters it through p - q (tests/test_piecewise.c,
+     * weak_controller_lag; tests/test_stiff.c, huge_weight). */
     const ss_params *p = &pw->p;
     double u0 = p->k * (pw->y0[0] - pw->y0[2])
                 + p->beta_v * (pw->y0[1] - pw->y0[3]);
-    double w[4] = {pw->y0[1],
-                   -(p->kappa_p * pw->y0[1] + p->kappa_i * pw->y0[0] + u0)
-                       / p->J_T,
-                   pw->y0[3], (u0 - sigma * p->W * p->C_f) / p->J_B};
+    double *w = pw->f0;
+    w[0] = pw->y0[1];
+    w[1] = -(p->kappa_p * pw->y0[1] + p->kappa_i * pw->y0[0] + u0) / p->J_T;
+    w[2] = pw->y0[3];
+    w[3] = (u0 - sigma * p->W * p->C_f) / p->J_B;
+    if (!b->modal) {
+        pw->af0 = 0;
+        for (int j = 0; j < 4; j++)
+            pw->af0 += b->A[12 + j] * w[j];
+        return;
+    }
+    /* The per-mode terms of eq. (18) for this phase, once: c = V^{-1} z0
+     * of the kept modes (cr + i ci; the other member of a pair is its
+     * conjugate), folded into vc = wt V c at once.  c is formed as
+     * Lambda^{-1} V^{-1} (A z0): V^{-1} z0 would spread eps cond(V) |z0|
+     * into every mode. */
     pw->dgn0[0] = pw->dgn0[1] = pw->dgn0[2] = 0;
     for (int j = 0; j < b->nm; j++) {
         int r = b->mode[j];

@@ -119,9 +119,10 @@ void ss__stick_propagator(const stick_basis *b, double s, double E[4]);
 void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
                   double *decay);
 
-/* exp(A s) z0 for the slip phase without the modal basis (eig.c). */
-int ss__slip_expm_apply(const slip_basis *b, double s, const double z0[4],
-                        double z[4]);
+/* The change (exp(A s) - I) z0 of the slip state without the modal basis,
+ * from f0 = A z0, the vector field at the phase start (eig.c). */
+int ss__slip_expm_change(const slip_basis *b, double s, const double f0[4],
+                         double dz[4]);
 
 /* exp(M s) for a row-major 4x4 M (GSL, scaling and squaring). */
 int ss__expm(const double M[16], double s, double E[16]);

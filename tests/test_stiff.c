@@ -792,30 +792,42 @@ static void near_repeated_eigenvalues(void **state)
                1e-8, NULL);
 }
 
+/* Huge W: the slip phase's particular solution d of (21') is huge (at W =
+ * 1e12, (5.5e7, 1.8e8) rad) while the slip stops within 1.5e-7 s, after
+ * angles of 1e-6 rad.  y = d + z(t) of (18) would cancel d against z and
+ * keep only eps |d| (2e-8 rad); both forms of the slip phase evaluate the
+ * change y - y0 from the vector field at the start instead, the modal one
+ * mode by mode, the matrix exponential (near a double root, where the
+ * modal basis is ill-conditioned) by Van Loan's block form, and the state
+ * keeps its digits: within 1e-10 of the reference, where the cancellation
+ * left 9e-7 (W = 1e12) and 7e-9 (W = 1e9) on the matrix exponential. */
 static void huge_weight(void **state)
 {
     (void)state;
     ss_params p = slipstick();
     p.W = 1e9;                  /* W S_f = 1e8 N m: stuck for 100 s */
     check_disc("W = 1e9, from rest", &p, SS_RULE_PAPER, REST, 100.0, 1e-8,
-               1e-8, NULL);
+               1e-10, NULL);
     const double x0[4] = {0, 13.09, 0, 13.09};   /* stops within 1.5e-7 s */
-    check_disc("W = 1e9, from slip", &p, SS_RULE_PAPER, x0, 100.0, 1e-8, 1e-8,
-               NULL);
-    /* W = 1e12: the slip phase's particular solution d of (21') is
-     * (5.5e7, 1.8e8) rad, and the closed form y = d + z(t) of (18) cancels
-     * it against z to produce angles of 1e-6 rad: it is only accurate to
-     * about eps |d| (2e-8 rad, 1 % of the angle turned before the stop).
-     * The bound is that precision, 4 eps |d|_1 + 1e-8, not 1e-8: a
-     * limitation of the library's slip-phase formula, reported, not a
-     * failure of the test. */
+    check_disc("W = 1e9, from slip", &p, SS_RULE_PAPER, x0, 100.0, 1e-8,
+               1e-10, NULL);
     p.W = 1e12;
-    ss_slip_modes m;
-    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
-    const double cancel = 4 * 2.220446049250313e-16
-                          * (fabs(m.d[0]) + fabs(m.d[1]));
     check_disc("W = 1e12, from slip", &p, SS_RULE_PAPER, x0, 100.0, 1e-8,
-               1e-8 + cancel, NULL);
+               1e-10, NULL);
+    ss_params q;
+    ss_params_default(&q);
+    q.kappa_p = 61.4944;        /* near_repeated_eigenvalues' double root */
+    q.kappa_i = KI_DOUBLE * (1 + 1e-8);
+    for (int e = 9; e <= 12; e += 3) {
+        q.W = pow(10, e);
+        ss_slip_modes m;
+        assert_int_equal(ss_slip_modes_compute(&q, &m, NULL), SS_OK);
+        assert_false(m.modal);  /* the matrix exponential's path */
+        char name[80];
+        snprintf(name, sizeof name, "W = 1e%d, from slip, double root "
+                 "(expm)", e);
+        check_disc(name, &q, SS_RULE_PAPER, x0, 100.0, 1e-8, 1e-10, NULL);
+    }
 }
 
 int main(void)
