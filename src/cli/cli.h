@@ -51,6 +51,9 @@ enum {
 #define CLI_COMMON_SHORTOPTS "s:o:"
 
 void cli_common_init(cli_common *c, const char *cmd);
+/* Seconds on the monotonic clock (progress notes: wall-clock seconds
+ * would tick over after a few milliseconds). */
+double cli_seconds(void);
 /* Handle one shared option; returns 0 if handled, 1 if not a shared option,
  * EXIT_USAGE after printing a message on error. */
 int cli_common_option(cli_common *c, int opt, const char *arg);

@@ -28,7 +28,6 @@
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include <unistd.h>
 #include "cli.h"
 
@@ -74,7 +73,8 @@ static void on_sigint(int sig)
 typedef struct printer {
     FILE *f;
     int json;
-    time_t start, last;
+    double start, last;     /* monotonic seconds: the run's start, the
+                             * last progress line */
     size_t count;
     int n;                  /* section dimension: columns x1..xn */
     int skip;               /* regular points not to print, with the
@@ -112,8 +112,9 @@ static int print_point(const ss_cont_point *p, void *ctx)
             cli_tsv_num(pr->f, p->x[i], i == pr->n - 1);
         fflush(pr->f);
     }
-    time_t now = time(NULL);
-    if (now - pr->start >= 1 && now != pr->last) {
+    /* a progress line a second at most, once the run has taken one */
+    double now = cli_seconds();
+    if (now - pr->start >= 1 && now - pr->last >= 1) {
         fprintf(stderr, "stickslip continue: %zu points, at %.9g\n",
                 pr->count, p->param);
         pr->last = now;
@@ -647,7 +648,8 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
                          .max_points = a->max_points, .stop = &interrupted,
                          .on_point = print_point};
     double mu0 = a->from, again[1 + SS_CONT_NMAX];
-    printer pr = {NULL, c->json, time(NULL), 0, 0, map->n, 0, NULL};
+    double t0 = cli_seconds();
+    printer pr = {NULL, c->json, t0, t0, 0, map->n, 0, NULL};
     cli_out out;
     if (resume.path) {
         if (c->json)

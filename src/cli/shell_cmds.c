@@ -9,7 +9,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <time.h>
 #include "shell.h"
 
 const char *const sh_setting_names[] = {"max_points", "skip", "returns",
@@ -463,7 +462,7 @@ static int do_orbit(sh_session *s, int argc, char **argv)
 
 typedef struct progress {
     const sh_session *s;
-    time_t start, last;
+    double start, last; /* monotonic seconds (cli_seconds) */
     size_t count;
 } progress;
 
@@ -473,8 +472,9 @@ static int on_point(const ss_cont_point *pt, void *ctx)
     pr->count++;
     if (!pr->s->interactive)
         return 0;
-    time_t now = time(NULL);
-    if (now - pr->start >= 1 && now != pr->last) {
+    /* a note a second at most, once the run has taken one */
+    double now = cli_seconds();
+    if (now - pr->start >= 1 && now - pr->last >= 1) {
         sh_note(pr->s, "%zu points, at %.9g (Ctrl-C stops, keeping them)",
                 pr->count, pt->param);
         pr->last = now;
@@ -559,7 +559,8 @@ static int run_branch(sh_session *s, const ss_cycle_map *map,
         s->branches = b;
         s->capb = cap;
     }
-    progress pr = {s, time(NULL), 0, 0};
+    double t0 = cli_seconds();
+    progress pr = {s, t0, t0, 0};
     ss_cont_opts opts = {.from = from, .to = to, .max_points = max_points,
                          .stop = &sh_interrupted, .on_point = on_point,
                          .cb_ctx = &pr};
