@@ -42,6 +42,7 @@ struct ss_piecewise {
      * l B^4, since exp(B s) = ec I + es (B + gamma I) (stick_phase.c) */
     double sa[5], sb[5];
     double m2_stick;         /* stick: bound on |u''| for the whole phase */
+    double m3_stick;         /* stick: the same for |u'''| */
     double amp[3];           /* stick, under-damped: |u^(n)| <= amp[n-2]
                               * e^{-gamma s}, n = 2..4 (else INFINITY) */
     double amp0;             /* stick: |u - U0 - U1 s| <= amp0 for all s >= 0 */
@@ -386,6 +387,7 @@ static void stick_start(ss_piecewise *pw)
     double ew = sqrt((p->kappa_i + p->k) * pw->w0[0] * pw->w0[0]
                      + p->J_T * pw->w0[1] * pw->w0[1]);
     pw->m2_stick = b->n_u2 * ew;
+    pw->m3_stick = b->n_u3 * ew;
     /* Under-damped, u^(n) = e^{-gamma s} (a cos(wd s) + b sin(wd s) / wd):
      * its envelope, which decays. */
     int under = b->d2 < 0 && b->delta > 0;
@@ -458,6 +460,85 @@ static void stick_event_neg(const void *ctx, double s, event_value *v)
     const ss_piecewise *pw = ctx;
     stick_torque(pw, s, v);
     v->g = pw->p.W * pw->p.S_f + v->g;
+}
+
+/* ---- the stick's extrema (a grazing monitor) -------------------------- */
+
+/* sigma u' from s0 on: g = u'(s0 + s), g' = u'', g'' = u''', g''' = u''''
+ * (stick_torque's u''' bound, or the energy's, bounds g''), so that the
+ * locator finds u's extrema one after the other, never missing one. */
+typedef struct slope_ctx {
+    const ss_piecewise *pw;
+    double s0;
+} slope_ctx;
+
+static void stick_slope(const void *ctx, double s, event_value *v)
+{
+    const slope_ctx *c = ctx;
+    const ss_piecewise *pw = c->pw;
+    double x = c->s0 + s, ec, es, e;
+    event_value t;
+    stick_torque(pw, x, &t);
+    ss__stick_cs(&pw->stick, x, &ec, &es, &e);
+    v->g = t.dg;
+    v->dg = t.d2g;
+    v->d2g = t.d3g;
+    v->d3g = ec * pw->sa[4] + es * pw->sb[4];
+    v->m2 = t.m3 < pw->m3_stick ? t.m3 : pw->m3_stick;
+    v->m3 = t.m4;
+    v->m4 = INFINITY;
+    v->scale = fabs(pw->U1) + fabs(ec * pw->sa[1]) + fabs(es * pw->sb[1]);
+}
+
+/* Extrema of u at most, a guard against a stick that oscillates without
+ * end (the monitor then reports what it has seen). */
+#define STICK_EXTREMA_MAX 1000000
+
+double ss__stick_min_margin(const ss_piecewise *pw, double dur)
+{
+    double ws = pw->p.W * pw->p.S_f, best = INFINITY;
+    slope_ctx c = {pw, 0};
+    ss_piecewise_stats stats = {0};
+    event_value v;
+    stick_slope(&c, 0, &v);
+    /* the sign of u' just after the start */
+    int sigma = v.g > 0 || (v.g == 0 && v.dg >= 0) ? 1 : -1;
+    for (int n = 0; n < STICK_EXTREMA_MAX && c.s0 < dur; n++) {
+        stick_slope(&c, 0, &v);
+        if (sigma * v.g < 0 && sigma * v.dg > 0) {
+            /* just short of the root left behind (located to rounding):
+             * a Newton step past it */
+            c.s0 += 2 * fabs(v.g / v.dg) + 4 * DBL_EPSILON * c.s0;
+            continue;
+        }
+        locate_result r;
+        if (ss__locate_first_root(stick_slope, &c, sigma, dur - c.s0,
+                                  pw->t0 + c.s0, 1e-15, &r, &stats, NULL)
+                != SS_OK
+            || !r.found)
+            break; /* no extremum before dur (or a failure: none known) */
+        double x = c.s0 + r.s;
+        event_value t;
+        stick_torque(pw, x, &t);
+        /* sigma = +1: u' falls through 0, a maximum of u (a shoulder if
+         * grazing, where u goes on rising); -1: a minimum */
+        if (sigma * t.g > 0)
+            best = fmin(best, 1 - fabs(t.g) / ws);
+        if (r.grazing) {
+            /* u' keeps its sign: on past the tangency's width, where
+             * |u'| is within rounding of 0 */
+            c.s0 = x;
+            stick_slope(&c, 0, &v);
+            double d = v.m2 > 0
+                           ? sqrt(2 * 64 * DBL_EPSILON * v.scale / v.m2)
+                           : 0;
+            c.s0 = x + fmax(d, 1e-12 * (pw->t0 + x + 1));
+        } else {
+            sigma = -sigma;
+            c.s0 = x > c.s0 ? x : nextafter(c.s0, INFINITY);
+        }
+    }
+    return best;
 }
 
 /* ---- phases ----------------------------------------------------------- */

@@ -70,7 +70,7 @@ typedef struct stick_basis {
     double d2, delta;         /* gamma^2 - omega2, sqrt |d2| */
     double r_slow;            /* over-damped: the slow rate -gamma + delta,
                                * as -omega2 / (gamma + delta) */
-    double n_u0, n_u2;        /* dual energy norms of w -> u, w -> u'' */
+    double n_u0, n_u2, n_u3;  /* dual energy norms of w -> u, u'', u''' */
     double inv_kk, inv_delta; /* 1 / (kappa_i + k), 1 / delta (or INFINITY) */
     int vec;                  /* how ss__sincos forms cos, sin (wd s) */
 } stick_basis;
@@ -146,5 +146,10 @@ int ss__phase_stm(const ss_piecewise *pw, double s, double Phi[16]);
 double ss__phase_frequency(const ss_piecewise *pw);
 ss_phase_kind ss__rule_after_slip(const ss_piecewise *pw, double u,
                                   int grazing);
+/* The current stick's smallest margin 1 - |u| / (W S_f) on [0, dur) at an
+ * extremum of u beyond which |u| falls (a maximum of u > 0, a minimum of
+ * u < 0) or at a shoulder of |u| (u' = 0 tangentially); INFINITY where
+ * there is none.  Every root of u' is located, none sampled. */
+double ss__stick_min_margin(const ss_piecewise *pw, double dur);
 
 #endif

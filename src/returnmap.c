@@ -57,11 +57,11 @@ static int saltation(const double fm[4], const double fp[4], const double g[4],
     return SS_OK;
 }
 
-/* The functions of the current phase whose interior minima the map
- * monitors: |theta_dot| in slip, the stick's margin 1 - |u| / (W S_f). */
+/* The function of the current phase whose interior minima the map samples:
+ * |theta_dot| in slip. */
 typedef struct phase_fn_ctx {
     const ss_piecewise *pw;
-    double W0, ws, k, bv;
+    double W0;
 } phase_fn_ctx;
 
 static double abs_theta_dot(double s, void *vp)
@@ -70,14 +70,6 @@ static double abs_theta_dot(double s, void *vp)
     double y[4];
     ss__phase_deviation(c->pw, s, y);
     return fabs(c->W0 + y[3]);
-}
-
-static double stick_margin(double s, void *vp)
-{
-    const phase_fn_ctx *c = vp;
-    double y[4];
-    ss__phase_deviation(c->pw, s, y);
-    return 1 - fabs(c->k * (y[0] - y[2]) + c->bv * (y[1] - y[3])) / c->ws;
 }
 
 /* The minimum of f in [s - h, s + h] around a sample s below its
@@ -152,7 +144,7 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
         if (W0 + y[3] > best)
             best = W0 + y[3], bs = i * h;
     }
-    phase_fn_ctx ctx = {pw, W0, 0, 0, 0};
+    phase_fn_ctx ctx = {pw, W0};
     dip_minima(abs_theta_dot, &ctx, v, N, h, refine, minv);
     if (bs > 0 && bs < dur) { /* parabola through bs - h, bs, bs + h */
         double ym[4], yp[4];
@@ -168,16 +160,14 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
     *maxv = fmax(*maxv, best);
 }
 
-/* Smallest margin 1 - |u| / (W S_f) at a maximum of |u| inside a stick. */
-static void stick_extrema(const ss_piecewise *pw, const ss_params *p,
-                          double dur, double *minv)
+/* Smallest margin 1 - |u| / (W S_f) at a maximum of |u| inside a stick:
+ * every extremum of u located (ss__stick_min_margin), for samples missed
+ * a maximum within their last interval before the release, 0.17 s before
+ * it and a tangency that a random branch's continuation stalled at,
+ * unnamed (test_returnmap). */
+static void stick_extrema(const ss_piecewise *pw, double dur, double *minv)
 {
-    int N = phase_samples(pw, dur, 1);
-    phase_fn_ctx ctx = {pw, p->Omega_0, p->W * p->S_f, p->k, p->beta_v};
-    double v[SAMPLES_MAX + 1], h = dur / N;
-    for (int i = 0; i <= N; i++)
-        v[i] = stick_margin(i * h, &ctx);
-    dip_minima(stick_margin, &ctx, v, N, h, 1, minv);
+    *minv = fmin(*minv, ss__stick_min_margin(pw, dur));
 }
 
 /* The release's margin against a tangency: with theta frozen (15), u' =
@@ -251,7 +241,7 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
         if (kind == SS_STICK) {
             r->tau = dur;
             if (refine)
-                stick_extrema(pw, p, dur, &r->min_stick_margin);
+                stick_extrema(pw, dur, &r->min_stick_margin);
             if (!(dur < 1e-3 * ev.t)) /* (not vanishing) */
                 r->min_release_margin = fmin(r->min_release_margin,
                                              release_margin(p, &ev));

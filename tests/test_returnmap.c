@@ -423,8 +423,10 @@ static void check_jump(const ss_params *p, ss_rule rule, const char *param,
  * reference's first return at mu (1 - d) and at mu (1 + d), one side of
  * the grazing and the other (which is which depends on how the state
  * moves along the branch), is the closed form's on each side and differs
- * by more than 0.1 s between them.  (At the end itself, within 1e-9 of
- * the tangency, the reference may fall on either side.) */
+ * by more than 1e-4 of the period between them, a thousand times what the
+ * return's slope along these branches moves it over 2d (multipliers up to
+ * 1e3).  (At the end itself, within 1e-9 of the tangency, the reference
+ * may fall on either side.) */
 static void check_jump_at(const ss_params *p, ss_rule rule, const char *param,
                           const ss_cont_point *end, double d)
 {
@@ -447,7 +449,7 @@ static void check_jump_at(const ss_params *p, ss_rule rule, const char *param,
                   "%s (1 - %g), %.9f s at (1 + %g), as the closed form's; "
                   "the cycle's %.9f s\n", T[0], param, d, T[1], d,
                   end->period);
-    assert_true(fabs(T[1] - T[0]) > 0.1);
+    assert_true(fabs(T[1] - T[0]) > 1e-4 * end->period);
 }
 
 /* Continue from the attractor reached from rest (after 20 onsets) with the
@@ -851,6 +853,70 @@ static void stick_maximum_near_the_release(void **state)
     assert_true(fabs(r.min_stick_margin - m) < 1e-9);
 }
 
+/* A random set's branch in k (3 folds, then multipliers up to 62) whose
+ * corrector stalled, unnamed, at k = 824.12027: a maximum of u comes up to
+ * W S_f 0.17 s before the release of a 61.5 s stick, within the last
+ * interval of the 274 samples the monitor took, and just beyond, the
+ * stick releases there (0.17 s shorter).  The monitor now locates every
+ * extremum of u (the roots of u'); the reference's u, sampled every
+ * 0.1 ms around the maximum, has the same margin, and the branch ends
+ * there, named, with the jump in the reference. */
+static void stick_set_49(ss_params *p)
+{
+    ss_params_default(p);
+    p->J_T = 267.90289034488063;
+    p->J_B = 3306.1322684539646;
+    p->k = 690.3251339533598;
+    p->W = 2556.443649331386;
+    p->Omega_0 = 1.4134022487695339;
+    p->kappa_p = 10.340860073355717;
+    p->kappa_i = 8.4232880370504635;
+    p->beta_v = 1.5770953111155828;
+    p->C_f = 0.075806635231689623;
+    p->S_f = 0.2330610308196458;
+}
+
+static void stick_maximum_in_the_last_sample_interval(void **state)
+{
+    (void)state;
+    ss_params p;
+    stick_set_49(&p);
+    p.k = 824.12026713984494;
+    const double x[3] = {16.934340637283459, 0.0060378870857130396,
+                         17.057926517533318};
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    ss_return r;
+    assert_int_equal(ss_return_map_monitored(pw, x, 1e3, &r, NULL), SS_OK);
+    ss_piecewise_free(pw);
+    enum { NS = 3001 };
+    static double ts[NS], xs[NS][4];
+    for (int i = 0; i < NS; i++)
+        ts[i] = r.tau - 0.32 + 0.3 * i / (NS - 1);
+    double x0[4] = {x[0], x[1], x[2], 0}, umax = -INFINITY, tmax = 0;
+    assert_int_equal(ref_simulate_samples(&p, 0, 0, x0, ts, NS, xs, 1e-12),
+                     0);
+    for (int i = 0; i < NS; i++) {
+        double u = ss_transmitted_torque(&p, xs[i]);
+        if (u > umax)
+            umax = u, tmax = ts[i];
+    }
+    double m = 1 - umax / (p.W * p.S_f);
+    print_message("    stick of %.3f s: margin %.6e, the reference's %.6e "
+                  "at %.4f s\n", r.tau, r.min_stick_margin, m, tmax);
+    assert_true(tmax > ts[0] && tmax < ts[NS - 1]); /* an interior maximum */
+    assert_true(r.tau - tmax > 0.1);
+    assert_true(r.min_stick_margin < 1e-9);
+    assert_true(fabs(r.min_stick_margin - m) < 1e-10);
+
+    ss_cont_result res;
+    stick_set_49(&p);
+    const ss_cont_point *end = grazing_end(&p, SS_RULE_PAPER, "k", p.k,
+                                           3 * p.k, "stick phase", &res);
+    assert_true(end->min_stick_margin < 1e-8);
+    check_jump_at(&p, SS_RULE_PAPER, "k", end, 1e-7);
+    ss_cont_result_free(&res);
+}
+
 /* The release margin's u' and u'' (from eq. (15) at the release) against
  * backward differences of u over the stick's last 0.04 s, the margin
  * u'^2 / (2 |u''| W S_f) from both: a stick whose u is concave at its
@@ -926,6 +992,7 @@ int main(void)
         cmocka_unit_test(grazings_at_a_phase_end),
         cmocka_unit_test(no_silent_jump_over_a_grazing),
         cmocka_unit_test(stick_maximum_near_the_release),
+        cmocka_unit_test(stick_maximum_in_the_last_sample_interval),
         cmocka_unit_test(release_margin_against_differences),
         cmocka_unit_test(sequence_text_holds_every_phase),
     };

@@ -75,7 +75,8 @@ int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
 
 /* The same return with its grazing monitors refined: each sampled dip of
  * |theta_dot| in slip by a minimiser, and the stick's margin 1 - |u| /
- * (W S_f) sampled and refined likewise.  Costs about twice the map. */
+ * (W S_f) at every extremum of u, located as the roots of u' by the event
+ * locator (none missed).  Costs about twice the map. */
 int ss_return_map_monitored(ss_piecewise *pw, const double x[3],
                             double max_period, ss_return *r, ss_error *err);
 
