@@ -462,6 +462,94 @@ static void stick_event_neg(const void *ctx, double s, event_value *v)
     v->g = pw->p.W * pw->p.S_f + v->g;
 }
 
+/* ---- the slip's extrema of theta_dot (monitors) ----------------------- */
+
+/* sigma theta'' from s0 on, from slip_event: g = theta''(s0 + s), g' =
+ * theta''', g'' = theta'''' and the modal bounds of theta'''' and
+ * theta^(5), so that the locator finds
+ * theta_dot's extrema one after the other.  The terms of theta'' are those
+ * of theta_dot times |lambda| at most: its rounding scale. */
+typedef struct curv_ctx {
+    const ss_piecewise *pw;
+    double s0, lmax;
+} curv_ctx;
+
+static void slip_curvature(const void *ctx, double s, event_value *v)
+{
+    const curv_ctx *c = ctx;
+    event_value t;
+    slip_event(c->pw, c->s0 + s, &t);
+    v->g = t.dg;
+    v->dg = t.d2g;
+    v->d2g = t.d3g;
+    v->d3g = NAN;
+    v->m2 = t.m3; /* (slip_event's bounds on g''' and g'''' of g = theta_dot) */
+    v->m3 = t.m4;
+    v->m4 = INFINITY;
+    v->scale = t.scale * c->lmax + fabs(c->pw->dgn0[0]);
+}
+
+#define SLIP_EXTREMA_MAX 1000000
+
+int ss__slip_extrema(const ss_piecewise *pw, double dur, double *maxv,
+                     double *dip)
+{
+    const slip_basis *b = &pw->slip;
+    if (!b->modal || pw->kind == SS_STICK)
+        return 0;
+    double lmax = 0;
+    for (int j = 0; j < b->nm; j++)
+        lmax = fmax(lmax, b->lamabs[j]);
+    curv_ctx c = {pw, 0, lmax};
+    ss_piecewise_stats stats = {0};
+    event_value v;
+    slip_curvature(&c, 0, &v);
+    int k = pw->kind == SS_SLIP_POS ? 1 : -1; /* |theta_dot| = k theta_dot */
+    int sigma = v.g > 0 || (v.g == 0 && v.dg >= 0) ? 1 : -1;
+    double pending = NAN; /* a dip of |theta_dot|, until |theta_dot| rises */
+    for (int n = 0; n < SLIP_EXTREMA_MAX && c.s0 < dur; n++) {
+        slip_curvature(&c, 0, &v);
+        if (sigma * v.g < 0 && sigma * v.dg > 0) {
+            /* just short of the root left behind: a Newton step past it */
+            c.s0 += 2 * fabs(v.g / v.dg) + 4 * DBL_EPSILON * c.s0;
+            continue;
+        }
+        locate_result r;
+        if (ss__locate_first_root(slip_curvature, &c, sigma, dur - c.s0,
+                                  pw->t0 + c.s0, 1e-15, &r, &stats, NULL)
+                != SS_OK
+            || !r.found)
+            break;
+        double x = c.s0 + r.s;
+        event_value t;
+        slip_event(pw, x, &t);
+        if (r.grazing) {
+            /* a shoulder: theta_dot goes on as it went; on past the
+             * tangency's width */
+            c.s0 = x;
+            slip_curvature(&c, 0, &v);
+            double d = v.m2 > 0 ? sqrt(2 * 64 * DBL_EPSILON * v.scale / v.m2)
+                                : 0;
+            c.s0 = x + fmax(d, 1e-12 * (pw->t0 + x + 1));
+            continue;
+        }
+        /* sigma = +1: theta'' falls through 0, a maximum of theta_dot */
+        if (sigma > 0)
+            *maxv = fmax(*maxv, t.g);
+        if (sigma == -k)
+            pending = k * t.g;
+        else if (pending == pending) {
+            /* |theta_dot| rose again after the dip: the dip lies inside
+             * the slip (not its end, tangent to theta_dot = 0) */
+            *dip = fmin(*dip, fabs(pending));
+            pending = NAN;
+        }
+        sigma = -sigma;
+        c.s0 = x > c.s0 ? x : nextafter(c.s0, INFINITY);
+    }
+    return 1;
+}
+
 /* ---- the stick's extrema (a grazing monitor) -------------------------- */
 
 /* sigma u' from s0 on: g = u'(s0 + s), g' = u'', g'' = u''', g''' = u''''

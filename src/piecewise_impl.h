@@ -151,5 +151,12 @@ ss_phase_kind ss__rule_after_slip(const ss_piecewise *pw, double u,
  * u < 0) or at a shoulder of |u| (u' = 0 tangentially); INFINITY where
  * there is none.  Every root of u' is located, none sampled. */
 double ss__stick_min_margin(const ss_piecewise *pw, double dur);
+/* The current slip's largest theta_dot at an interior maximum into *maxv
+ * and smallest |theta_dot| at an interior dip (a minimum of |theta_dot|
+ * after which it rises again) into *dip, on [0, dur): every root of
+ * theta'' located, none sampled.  0 (nothing done) off the modal basis,
+ * where no bound on theta'''' is kept. */
+int ss__slip_extrema(const ss_piecewise *pw, double dur, double *maxv,
+                     double *dip);
 
 #endif

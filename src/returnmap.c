@@ -114,11 +114,11 @@ static void dip_minima(double (*f)(double, void *), phase_fn_ctx *c,
                          refine ? dip_minimum(f, c, i * h, h, v[i]) : v[i]);
 }
 
-/* Samples per phase for its extrema: SAMPLES on the map's own path; the
- * monitored map takes 16 a period of the phase's fastest oscillation, up
- * to SAMPLES_MAX: a stick of 50 s with ten oscillations of u, sampled 64
- * times, lost a maximum of u 0.6 s before the release, 3e-7 below W S_f
- * (a grazing that a continuation stalled at, unnamed; test_returnmap). */
+/* Samples of a slip off the modal basis for its extrema: SAMPLES on the
+ * map's own path; the monitored map takes 16 a period of the phase's
+ * fastest oscillation, up to SAMPLES_MAX (64 had lost a maximum of u 0.6 s
+ * before a release, 3e-7 below W S_f, in a stick of ten oscillations,
+ * before the stick's extrema were located). */
 enum { SAMPLES = 64, SAMPLES_MAX = 2048 };
 
 static int phase_samples(const ss_piecewise *pw, double dur, int refine)
@@ -130,11 +130,16 @@ static int phase_samples(const ss_piecewise *pw, double dur, int refine)
 }
 
 /* Largest theta_dot and smallest |theta_dot| at a dip inside a slip phase
- * on [0, dur], from one set of samples: the largest refined by a parabola
- * through the best sample, the dips by the minimiser when `refine`. */
+ * on [0, dur]: located, every root of theta'' (ss__slip_extrema; 64
+ * samples and a parabola through the best had put a dip 4.5e-10 deep at
+ * 3e-6, test_returnmap), or off the modal basis from one set of samples,
+ * the largest refined by a parabola through the best sample, the dips by
+ * the minimiser when `refine`. */
 static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
                          int refine, double *maxv, double *minv)
 {
+    if (ss__slip_extrema(pw, dur, maxv, minv))
+        return;
     int N = phase_samples(pw, dur, refine);
     double y[4], best = -INFINITY, bs = 0, h = dur / N, v[SAMPLES_MAX + 1];
     v[0] = 0; /* (filled below; for the compiler, which cannot see N > 0) */

@@ -489,6 +489,22 @@ static const ss_cont_point *grazing_end(const ss_params *p, ss_rule rule,
     return end;
 }
 
+/* A slip whose theta_dot dips towards 0 inside it as kappa_i falls. */
+static void dip_set(ss_params *p)
+{
+    ss_params_default(p);
+    p->J_T = 163.46086061400976;
+    p->J_B = 753.9721240139711;
+    p->k = 370.92121731268207;
+    p->W = 8008.2741270717006;
+    p->Omega_0 = 3.6463729459423542;
+    p->kappa_p = 63.427158681256216;
+    p->kappa_i = 57.83317957746614;
+    p->beta_v = 13.391393246034438;
+    p->C_f = 0.038222697112136127;
+    p->S_f = 0.28934113990261778;
+}
+
 /* Interior grazings, from a random stress of the continuation: a slip
  * phase whose theta_dot dips to 0 inside it (kappa_i), a stick whose |u|
  * comes up to W S_f inside it (W).  Beyond each the phase ends at the dip
@@ -501,17 +517,7 @@ static void interior_grazing_ends_the_branch(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 163.46086061400976;
-    p.J_B = 753.9721240139711;
-    p.k = 370.92121731268207;
-    p.W = 8008.2741270717006;
-    p.Omega_0 = 3.6463729459423542;
-    p.kappa_p = 63.427158681256216;
-    p.kappa_i = 57.83317957746614;
-    p.beta_v = 13.391393246034438;
-    p.C_f = 0.038222697112136127;
-    p.S_f = 0.28934113990261778;
+    dip_set(&p);
     ss_cont_result res;
     const ss_cont_point *end;
     end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, p.kappa_i / 3,
@@ -917,6 +923,65 @@ static void stick_maximum_in_the_last_sample_interval(void **state)
     ss_cont_result_free(&res);
 }
 
+/* theta_dot's extrema in slip, every root of theta'' located (no longer
+ * 64 samples and a parabola), against the reference's theta_dot: at the
+ * end of interior_grazing_ends_the_branch's first branch, where it dips to
+ * 4.5e-10 inside a slip, the dip and the largest theta_dot of the return,
+ * from samples every 1 ms refined every 1 us around each extremum. */
+static double ref_extremum(const ss_params *p, const double x0[4],
+                           double tc, int maxi)
+{
+    enum { NF = 4001 };
+    static double ts[NF], xs[NF][4];
+    for (int i = 0; i < NF; i++)
+        ts[i] = tc - 2e-3 + 1e-6 * i;
+    assert_int_equal(ref_simulate_samples(p, 0, 0, x0, ts, NF, xs, 1e-12),
+                     0);
+    double best = maxi ? -INFINITY : INFINITY;
+    for (int i = 0; i < NF; i++)
+        best = maxi ? fmax(best, xs[i][3]) : fmin(best, fabs(xs[i][3]));
+    return best;
+}
+
+static void slip_extrema_against_the_reference(void **state)
+{
+    (void)state;
+    ss_params p;
+    dip_set(&p);
+    p.kappa_i = 37.25956864424105;
+    const double x[3] = {11.569495776329926, 0.18531220581396685,
+                         12.36722785251766};
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    ss_return r;
+    assert_int_equal(ss_return_map(pw, x, 1e3, &r, NULL, NULL), SS_OK);
+    ss_piecewise_free(pw);
+    enum { NS = 40001 };
+    static double ts[NS], xs[NS][4];
+    double h = r.period / (NS - 1);
+    for (int i = 0; i < NS; i++)
+        ts[i] = i * h;
+    double x0[4] = {x[0], x[1], x[2], 0};
+    assert_int_equal(ref_simulate_samples(&p, 0, 0, x0, ts, NS, xs, 1e-12),
+                     0);
+    double tmax = 0, vmax = -INFINITY, tdip = 0, vdip = INFINITY;
+    for (int i = 1; i < NS - 1; i++) {
+        double a = fabs(xs[i - 1][3]), b = fabs(xs[i][3]),
+               c = fabs(xs[i + 1][3]);
+        if (xs[i][3] > vmax)
+            vmax = xs[i][3], tmax = ts[i];
+        if (a > 0 && c > 0 && b < a && b < c && b < vdip)
+            vdip = b, tdip = ts[i];
+    }
+    double rmax = ref_extremum(&p, x0, tmax, 1),
+           rdip = ref_extremum(&p, x0, tdip, 0);
+    print_message("    dip %.6e (the reference's %.6e at %.4f s), largest "
+                  "theta_dot %.12f (%.12f)\n", r.min_slip_theta_dot, rdip,
+                  tdip, r.max_theta_dot, rmax);
+    assert_true(r.min_slip_theta_dot < 1e-9);
+    assert_true(fabs(r.min_slip_theta_dot - rdip) < 1e-11);
+    assert_true(fabs(r.max_theta_dot - rmax) < 1e-11 * rmax);
+}
+
 /* The release margin's u' and u'' (from eq. (15) at the release) against
  * backward differences of u over the stick's last 0.04 s, the margin
  * u'^2 / (2 |u''| W S_f) from both: a stick whose u is concave at its
@@ -993,6 +1058,7 @@ int main(void)
         cmocka_unit_test(no_silent_jump_over_a_grazing),
         cmocka_unit_test(stick_maximum_near_the_release),
         cmocka_unit_test(stick_maximum_in_the_last_sample_interval),
+        cmocka_unit_test(slip_extrema_against_the_reference),
         cmocka_unit_test(release_margin_against_differences),
         cmocka_unit_test(sequence_text_holds_every_phase),
     };

@@ -35,9 +35,9 @@ typedef struct ss_return {
     ss_phase_kind seq[SS_SEQ_MAX];
     double max_theta_dot;       /* largest theta_dot on the way */
     double min_slip_theta_dot;  /* smallest |theta_dot| at a dip inside
-                                 * slip phases, away from their ends
-                                 * (grazing monitor: sampled; refined by
-                                 * ss_return_map_monitored) */
+                                 * slip phases, after which it rises
+                                 * again (grazing monitor; INFINITY:
+                                 * none) */
     double min_stick_margin;    /* smallest 1 - |u| / (W S_f) at an
                                  * interior maximum of |u| in the stick
                                  * (grazing monitor, by
@@ -73,10 +73,12 @@ void ss_section_from_state(const ss_params *p, double t, const double x[4],
 int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
                   ss_return *r, double DP[9], ss_error *err);
 
-/* The same return with its grazing monitors refined: each sampled dip of
- * |theta_dot| in slip by a minimiser, and the stick's margin 1 - |u| /
- * (W S_f) at every extremum of u, located as the roots of u' by the event
- * locator (none missed).  Costs about twice the map. */
+/* The same return with the stick's margin 1 - |u| / (W S_f) as well, at
+ * every extremum of u, located as the roots of u' by the event locator.
+ * (Both maps locate theta_dot's extrema in slip, the largest and the dips,
+ * as the roots of theta''; only off the modal basis, near a double root of
+ * eq. (19), are they sampled, 64 times a slip, and the monitored map
+ * refines those samples, 16 a period, by a minimiser.) */
 int ss_return_map_monitored(ss_piecewise *pw, const double x[3],
                             double max_period, ss_return *r, ss_error *err);
 
