@@ -483,7 +483,8 @@ static void slip_curvature(const void *ctx, double s, event_value *v)
     v->dg = t.d2g;
     v->d2g = t.d3g;
     v->d3g = NAN;
-    v->m2 = t.m3; /* (slip_event's bounds on g''' and g'''' of g = theta_dot) */
+    /* (slip_event's bounds on g''' and g'''' of g = theta_dot) */
+    v->m2 = t.m3;
     v->m3 = t.m4;
     v->m4 = INFINITY;
     v->scale = t.scale * c->lmax + fabs(c->pw->dgn0[0]);

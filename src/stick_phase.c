@@ -28,7 +28,8 @@ void ss__stick_basis_init(const ss_params *p, stick_basis *b)
     lbb[1] = lb[0] * B[1] + lb[1] * B[3];
     b->n_u2 = sqrt(lbb[0] * lbb[0] / (p->kappa_i + p->k)
                    + lbb[1] * lbb[1] / p->J_T);
-    double l3[2] = {lbb[0] * B[0] + lbb[1] * B[2], lbb[0] * B[1] + lbb[1] * B[3]};
+    double l3[2] = {lbb[0] * B[0] + lbb[1] * B[2],
+                    lbb[0] * B[1] + lbb[1] * B[3]};
     b->n_u3 = sqrt(l3[0] * l3[0] / (p->kappa_i + p->k)
                    + l3[1] * l3[1] / p->J_T);
     b->n_u0 = sqrt(l[0] * l[0] / (p->kappa_i + p->k) + l[1] * l[1] / p->J_T);
