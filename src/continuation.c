@@ -46,20 +46,27 @@ static int eval(const cont *c, const double *Z, double *F, double *DP,
 
 /* F at Z + h and Z - h in mu into Fp, Fm, the one-sided difference
  * quotients into dp, dm and their squared norms into *np, *nm (-1 for a
- * side outside the parameter's domain). */
+ * side outside the parameter's domain); with `same`, whether both sides'
+ * cycles have the phases seq of the cycle at Z. */
 static int quotients(const cont *c, const double *Z, const double *F,
                      double h, double *Fp, double *Fm, double *dp,
-                     double *dm, double *np, double *nm)
+                     double *dm, double *np, double *nm, int *same,
+                     const char *seq)
 {
     int n = c->n;
     double Zs[NMAX + 1];
+    ss_cont_point info;
     *np = *nm = -1;
+    if (same)
+        *same = 1;
     for (int side = 1; side >= -1; side -= 2) {
         double *Fs = side > 0 ? Fp : Fm, *d = side > 0 ? dp : dm, acc = 0;
         memcpy(Zs, Z, sizeof Zs);
         Zs[n] += side * h;
-        if (eval(c, Zs, Fs, NULL, NULL) != SS_OK)
+        if (eval(c, Zs, Fs, NULL, same ? &info : NULL) != SS_OK)
             continue;
+        if (same && strcmp(info.sequence, seq) != 0)
+            *same = 0;
         for (int i = 0; i < n; i++) {
             d[i] = side * (Fs[i] - F[i]) / h;
             acc += d[i] * d[i];
@@ -97,27 +104,67 @@ static int disagree(const double *dp, const double *dm, int n)
  * such a jump 5e-5 away the central difference of 1e-6 relative had
  * stalled a branch at a slip-end margin of 2e-3, unnamed (test_returnmap). */
 static int jacobian(const cont *c, const double *Z, const double *F,
-                    const double *DP, double *J)
+                    const double *DP, const char *seq, double *J)
 {
     int n = c->n;
     double Fp[NMAX], Fm[NMAX], dp[NMAX], dm[NMAX], np, nm, dF[NMAX];
-    double h = 1e-6 * fmax(1.0, fabs(Z[n]));
-    int st = quotients(c, Z, F, h, Fp, Fm, dp, dm, &np, &nm);
+    /* 1e-6 of mu itself, 1e-6 min(sigma, 1) in mu near mu = 0 (Z_n = mu
+     * / sigma, sigma a tenth of the interval).  1e-6 of sigma, where mu is
+     * small against the interval (k from 2000 to 1e6: sigma 1e5), was 4e-5
+     * of mu, and its 13 % error in dF/dmu where the map curves in mu made
+     * the corrector converge linearly, 4 to 5 iterations at any step, so
+     * that the step never grew back and the branch crept (test_returnmap);
+     * J_T from 500 to 1e12 had differences of 2e5 in J_T. */
+    double h = 1e-6 * fmax(fabs(Z[n]), fmin(1.0, 1.0 / c->sigma));
+    int same, st = quotients(c, Z, F, h, Fp, Fm, dp, dm, &np, &nm, &same,
+                             seq);
     if (st != SS_OK)
         return st;
     for (int i = 0; i < n; i++) /* central, or one-sided at the edge */
         dF[i] = np < 0 ? dm[i] : nm < 0 ? dp[i] : (Fp[i] - Fm[i]) / (2 * h);
+    if ((np < 0) != (nm < 0)) {
+        /* One side has no cycle: the map ends within h, and near such an
+         * end (a slip's end tangent to theta_dot = 0, beyond which the
+         * slip never ends) it curves like a square root.  The one-sided
+         * quotient erred by 20 % 1e-6 of mu from it, and the corrector
+         * converged linearly and crept; a hundredfold shorter step, central
+         * where both sides have a cycle, is within 0.2 %. */
+        double hs = 1e-2 * h, pp, mm;
+        double Gp[NMAX], Gm[NMAX], ep[NMAX], em[NMAX];
+        if (quotients(c, Z, F, hs, Gp, Gm, ep, em, &pp, &mm, NULL, NULL)
+            == SS_OK) {
+            int both = pp >= 0 && mm >= 0 && !disagree(ep, em, n);
+            const double *one = np >= 0 ? (pp >= 0 ? ep : NULL)
+                                        : (mm >= 0 ? em : NULL);
+            for (int i = 0; i < n && (both || one); i++)
+                dF[i] = both ? (Gp[i] - Gm[i]) / (2 * hs) : one[i];
+        }
+    }
     if (np >= 0 && nm >= 0 && disagree(dp, dm, n)) {
         int big = np > nm; /* (1: the side mu + h) */
         for (int level = 1; level <= 2; level++) {
             double hs = h * (level == 1 ? 1e-2 : 1e-4), pp, mm;
             double Gp[NMAX], Gm[NMAX], ep[NMAX], em[NMAX];
-            if (quotients(c, Z, F, hs, Gp, Gm, ep, em, &pp, &mm) != SS_OK
+            if (quotients(c, Z, F, hs, Gp, Gm, ep, em, &pp, &mm, NULL, NULL)
+                    != SS_OK
                 || pp < 0 || mm < 0)
                 break;
             double n0 = big ? np : nm, n1 = big ? pp : mm;
+            if (level == 1 && same && c->map->exact
+                && !disagree(ep, em, n)) {
+                /* the same phases on both sides and the shorter step's
+                 * sides agree: the map curves within the longer step (a
+                 * tangent slip end 1e-5 of mu away, where its quotient
+                 * erred by 6 % and the corrector converged linearly and
+                 * crept).  Only for an exact map: the smooth model's
+                 * integration error over a step of 1e-8 of mu moved a
+                 * fold that a curve then could not start from. */
+                for (int i = 0; i < n; i++)
+                    dF[i] = (Gp[i] - Gm[i]) / (2 * hs);
+                break;
+            }
             if (level == 1 && n1 < 1e2 * n0 && n0 < 1e2 * n1)
-                break; /* a slope: the central difference stands */
+                break; /* a kink: the central difference stands */
             if (!disagree(ep, em, n)) {
                 for (int i = 0; i < n; i++)
                     dF[i] = (Gp[i] - Gm[i]) / (2 * hs);
@@ -179,7 +226,8 @@ static int correct(const cont *c, const double *Zp, const double *Tref,
         int st = eval(c, Z, F, out->DP, &out->info);
         if (st != SS_OK)
             return st;
-        if ((st = jacobian(c, Z, F, out->DP, J)) != SS_OK)
+        if ((st = jacobian(c, Z, F, out->DP, out->info.sequence, J))
+            != SS_OK)
             return st;
         double r[NMAX + 1], dZ = 0, scale = 1 + sqrt(dot(m, Z, Z));
         for (int i = 0; i < n; i++)
@@ -202,7 +250,7 @@ static int correct(const cont *c, const double *Zp, const double *Tref,
             || fn <= 1e-12 * scale) {
             st = eval(c, Z, F, out->DP, &out->info);
             if (st == SS_OK)
-                st = jacobian(c, Z, F, out->DP, J);
+                st = jacobian(c, Z, F, out->DP, out->info.sequence, J);
             if (st == SS_OK)
                 st = ss__null_tangent(n + 1, J, Tref, out->T);
             if (st != SS_OK)
@@ -615,6 +663,17 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                 else
                     muhi = Zq[n];
             }
+            /* The cycle may exist at muhi after all, out of the reach of
+             * Newton from a (the step from k = 2457 to 2575 predicted a
+             * state whose slip never ends, and so did Newton from there,
+             * while every bisection point converged): from the last point,
+             * 1e-9 away, Newton decides.  Then the step was too long. */
+            memcpy(Zq, q.Z, sizeof Zq);
+            Zq[n] = muhi;
+            if (correct(&c, Zq, Tm, &t, &iters) == SS_OK) {
+                h *= 0.5;
+                continue;
+            }
             q.info.label = "grazing";
             if ((st = emit(opts, res, &q.info, err)) != SS_OK)
                 return res->stop_reason = st;
@@ -799,6 +858,12 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
         return err ? err->status : SS_EINVAL;
     ss_orbit o;
     st = ss_return_map_m(pw, x, c->m, c->max_period, &o, Px, DP, err);
+    /* The bound follows the branch: ten periods of every cycle met.  A
+     * branch whose period grows (W from 1e5 to 2.6e6, the stick twenty
+     * times longer) had reached the first bound and ended there, as if at
+     * an existence boundary ("no stick onset follows"). */
+    if (st == SS_OK && 10 * o.period > c->max_period)
+        c->max_period = 10 * o.period;
     if (st == SS_OK && info) {
         memset(info, 0, sizeof *info);
         memcpy(info->x, x, 3 * sizeof *x);
@@ -878,5 +943,6 @@ int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
     map->eval = pw_eval;
     map->ctx = ctx;
     map->monitor = pw_monitor;
+    map->exact = 1;
     return SS_OK;
 }

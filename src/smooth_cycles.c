@@ -668,5 +668,6 @@ int ss_smooth_cycle_map_init(ss_cycle_map *map, ss_smooth_cycle_ctx *ctx,
     map->eval = sc_eval;
     map->ctx = ctx;
     map->monitor = NULL;
+    map->exact = 0;
     return SS_OK;
 }

@@ -93,13 +93,14 @@ grep -q 'branch ends at 130.25' "$tmp/br.err" && ok || ko "end reported"
 $S continue $G --param beta_v --from 0 --to 300 --json 2>/dev/null | grep -q '"special":\[{"type":"grazing","param":130.25' && ok || ko "continue json"
 $S continue $G --param Omega_0 --from 1 --to 20 --max-points 5 >/dev/null 2>"$tmp/mp.err"
 grep -q 'max-points reached after 5 points' "$tmp/mp.err" && ! grep -q 'grazing is near' "$tmp/mp.err" && ok || ko "max-points reported"
-# a branch that creeps toward a tangent release (a random set's): the note
+# --max-points stops a branch just short of a tangent release (a random
+# set's, which ends there named at 114 points): the note
 $S continue -s J_T=993.96535075805832 -s J_B=73.155478558286902 \
     -s k=1940.0939496810292 -s W=145075.67568512494 \
     -s Omega_0=4.9396503084489121 -s kappa_p=11.447751883916803 \
     -s kappa_i=108.23636022442544 -s beta_v=0 -s C_f=0.016039319657872721 \
     -s S_f=0.064297571326632039 --rule static --param W --from 145075.67568512494 \
-    --to 435227.0270553748 --max-points 150 >/dev/null 2>"$tmp/mp.err"
+    --to 435227.0270553748 --max-points 100 >/dev/null 2>"$tmp/mp.err"
 grep -q "stick's release is within .* of tangent .*grazing is near" "$tmp/mp.err" && ok || ko "near grazing noted"
 expect_status 2 $S continue $G --param nosuch --from 0 --to 1
 expect_status 2 $S continue $G --param beta_v --from 0

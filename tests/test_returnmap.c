@@ -436,10 +436,10 @@ static void check_jump_at(const ss_params *p, ss_rule rule, const char *param,
     for (int k = 0; k < 2; k++) {
         double mu = end->param * (1 + (2 * k - 1) * d), tau;
         assert_int_equal(ss_params_set(&q, param, mu, NULL), SS_OK);
-        ref_first_return(&q, r, end->x, 2 * end->period, &T[k], &tau);
+        ref_first_return(&q, r, end->x, 4 * end->period, &T[k], &tau);
         ss_piecewise *pw = ss_piecewise_alloc(&q, rule, NULL);
         ss_return ret;
-        assert_int_equal(ss_return_map(pw, end->x, 2 * end->period, &ret,
+        assert_int_equal(ss_return_map(pw, end->x, 4 * end->period, &ret,
                                        NULL, NULL), SS_OK);
         ss_piecewise_free(pw);
         assert_true(fabs(ret.period - T[k]) < 1e-7 * end->period);
@@ -982,6 +982,183 @@ static void slip_extrema_against_the_reference(void **state)
     assert_true(fabs(r.max_theta_dot - rmax) < 1e-11 * rmax);
 }
 
+/* The paper's slip-stick setting (kappa_p = 50, kappa_i = 750) continued
+ * in k from 2000 towards 1e6: the parameter is small against the interval
+ * (a tenth of it, 1e5, scales mu), and dF/dmu by a difference of 1e-6 of
+ * that scale, 4e-5 of k, erred by 13 % where the map curves in k; the
+ * corrector converged linearly, 4 to 5 iterations at every step, the step
+ * never grew, and the branch crept (20000 points to k = 2686.32, 1e-7 a
+ * step).  With differences of 1e-6 of k it reaches the tangent slip end
+ * at k = 2686.506 in a few dozen points, and the reference shows the
+ * jump there. */
+static void no_creep_where_mu_is_small_against_the_interval(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_p = 50;
+    p.kappa_i = 750;
+    p.k = 2000;
+    ss_cont_result res;
+    ss_error e;
+    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "k", 2000, 1e6, &res, &e),
+                     SS_NEVER);
+    const ss_cont_point *end = &res.points[res.npoints - 1];
+    print_message("    %zu points: %s\n", res.npoints, e.message);
+    assert_true(res.npoints < 100);
+    assert_true(end->param > 2686.5 && end->param < 2686.51);
+    assert_string_equal(end->label, "grazing");
+    check_jump_at(&p, SS_RULE_PAPER, "k", end, 1e-7);
+    ss_cont_result_free(&res);
+}
+
+/* A branch whose period grows: W from 1e5 (period 10.6 s) on, the stick
+ * lengthening with W.  The map's bound on a return, ten periods of the
+ * starting cycle, had ended the branch at W = 2.567e6 (period 105.5 s),
+ * "no stick onset follows", as if at an existence boundary, though the
+ * cycle goes on; the bound now follows the branch.  The reference's first
+ * return from the last point's state is its period. */
+static void bound_on_the_return_follows_the_branch(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 500;
+    p.kappa_p = 50;
+    p.kappa_i = 750;
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    double x0[4] = {0, 0, 0, 0};
+    ss_orbit o;
+    ss_error e;
+    assert_int_equal(ss_orbit_from_attractor(pw, x0, 20, 1, 1e3, &o, &e),
+                     SS_OK);
+    ss_piecewise_free(pw);
+    ss_cycle_map map;
+    ss_pw_cycle_ctx ctx;
+    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, &p, SS_RULE_PAPER, "W",
+                                          NULL), SS_OK);
+    ctx.max_period = 10 * o.period;
+    ss_cont_opts opts = {.from = p.W, .to = 1e12, .max_points = 2000};
+    ss_cont_result res;
+    assert_int_equal(ss_continue_cycles(&map, o.x, p.W, &opts, &res, &e),
+                     SS_OK);
+    assert_int_equal(res.stop_reason, SS_HORIZON); /* (max_points) */
+    const ss_cont_point *end = &res.points[res.npoints - 1];
+    ss_params q = p;
+    q.W = end->param;
+    double T, tau;
+    ref_first_return(&q, 0, end->x, 2 * end->period, &T, &tau);
+    print_message("    W %.6g: period %.9f s (the start's %.6f s), the "
+                  "reference's %.9f s\n", end->param, end->period, o.period,
+                  T);
+    assert_true(end->period > 20 * o.period);
+    assert_true(fabs(T - end->period) < 1e-7 * end->period);
+    ss_cont_result_free(&res);
+}
+
+/* Near a slip's end that turns tangent to theta_dot = 0 the map curves in
+ * mu like a square root.  Two random branches: on one (kappa_i) the
+ * difference quotients in mu, 1e-6 of mu, disagreed by 35 % there and
+ * their mean erred by 6 %; on the other (W) the side beyond had no cycle
+ * at all, and the one-sided quotient erred by 20 %.  Either way the
+ * corrector converged linearly and the branch crept toward the tangency
+ * to --max-points.  A hundredfold shorter step, central where the phases
+ * are the same on both sides (else the old rule: a kink keeps the longer
+ * one), takes each to its end, named: the first jumps there in the
+ * reference, beyond the second the slip reverses instead of sticking. */
+static void no_creep_at_a_tangent_slip_end(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_cont_result res;
+    const ss_cont_point *end;
+    ss_params_default(&p);
+    p.J_T = 1174.5438177847041;
+    p.J_B = 98.660819685802238;
+    p.k = 236.19774440978742;
+    p.W = 51979.275308073535;
+    p.Omega_0 = 3.5450398370667862;
+    p.kappa_p = 43.059622246939469;
+    p.kappa_i = 2411.07331132538;
+    p.beta_v = 0;
+    p.C_f = 0.011415568913130376;
+    p.S_f = 0.10070216691042658;
+    end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, p.kappa_i / 3,
+                      "tangent to theta_dot = 0", &res);
+    assert_true(res.npoints < 60);
+    assert_true(end->min_end_slope < 1e-4);
+    check_jump_at(&p, SS_RULE_PAPER, "kappa_i", end, 1e-7);
+    ss_cont_result_free(&res);
+
+    ss_params_default(&p);
+    p.J_T = 93.046583674553844;
+    p.J_B = 505.1982963533049;
+    p.k = 565.42461843750732;
+    p.W = 190111.35442011163;
+    p.Omega_0 = 10.076727273413715;
+    p.kappa_p = 5.7279619475344354;
+    p.kappa_i = 112.15750316564318;
+    p.beta_v = 18.097214114343249;
+    p.C_f = 0.010554541852130936;
+    p.S_f = 0.060567213656504866;
+    ss_error e;
+    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "W", p.W, p.W / 3, &res,
+                                &e), SS_NEVER);
+    print_message("    %zu points: %s\n", res.npoints, e.message);
+    assert_true(res.npoints < 60);
+    end = &res.points[res.npoints - 1];
+    assert_non_null(strstr(e.message, "no cycle of this kind"));
+    /* beyond (W falls) no stick onset follows in the reference within two
+     * periods: the slip reverses instead, and again */
+    ss_params q = p;
+    q.W = end->param * (1 - 1e-7);
+    ref_event re[8];
+    size_t n;
+    double x0[4] = {end->x[0], end->x[1], end->x[2], 0};
+    assert_int_equal(ref_simulate(&q, 0, 0, x0, 2 * end->period, 1e-12, re,
+                                  8, &n, NULL), 0);
+    assert_true(n >= 1 && n <= 8 && re[0].from == 0);
+    for (size_t i = 1; i < n; i++) {
+        print_message("    reference at W (1 - 1e-7): t = %.9f s, %d -> %d\n",
+                      re[i].t, re[i].from, re[i].to);
+        assert_true(re[i].to != 0);
+    }
+    ss_cont_result_free(&res);
+}
+
+/* A random branch (Omega_0 falling) had ended at Omega_0 = 3.3401, "beyond
+ * it no cycle of this kind exists", where the map goes on smoothly: the
+ * predicted step's state had no stick onset, nor had Newton's from the
+ * last point at the predicted mu, and every bisection point converged, so
+ * the bisection closed on the prediction.  Newton from the bisection's
+ * last point now decides; the branch goes on to a grazing at 3.1873,
+ * where the reference shows the jump. */
+static void no_false_end_of_the_cycle(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_T = 1519.8917301348672;
+    p.J_B = 93.076845307980207;
+    p.k = 1114.9276452377565;
+    p.W = 72835.452572967872;
+    p.Omega_0 = 7.8003543680633571;
+    p.kappa_p = 97.226926052462915;
+    p.kappa_i = 789.6326469559931;
+    p.beta_v = 0;
+    p.C_f = 0.068870648791754932;
+    p.S_f = 0.17401166488035888;
+    ss_cont_result res;
+    ss_error e;
+    assert_int_equal(branch_end(&p, SS_RULE_STATIC, "Omega_0", p.Omega_0,
+                                p.Omega_0 / 3, &res, &e), SS_NEVER);
+    print_message("    %zu points: %s\n", res.npoints, e.message);
+    const ss_cont_point *end = &res.points[res.npoints - 1];
+    assert_true(end->param < 3.3);
+    check_jump_at(&p, SS_RULE_STATIC, "Omega_0", end, 1e-7);
+    ss_cont_result_free(&res);
+}
+
 /* The release margin's u' and u'' (from eq. (15) at the release) against
  * backward differences of u over the stick's last 0.04 s, the margin
  * u'^2 / (2 |u''| W S_f) from both: a stick whose u is concave at its
@@ -1059,6 +1236,10 @@ int main(void)
         cmocka_unit_test(stick_maximum_near_the_release),
         cmocka_unit_test(stick_maximum_in_the_last_sample_interval),
         cmocka_unit_test(slip_extrema_against_the_reference),
+        cmocka_unit_test(no_creep_where_mu_is_small_against_the_interval),
+        cmocka_unit_test(bound_on_the_return_follows_the_branch),
+        cmocka_unit_test(no_creep_at_a_tangent_slip_end),
+        cmocka_unit_test(no_false_end_of_the_cycle),
         cmocka_unit_test(release_margin_against_differences),
         cmocka_unit_test(sequence_text_holds_every_phase),
     };

@@ -75,6 +75,10 @@ typedef struct ss_cycle_map {
     ss_cycle_map_fn eval;
     void *ctx;
     ss_cycle_monitor_fn monitor;   /* NULL: the map's own values stand */
+    int exact;                /* 1: the map's values are exact to rounding
+                               * (the closed form), so that difference
+                               * quotients in mu may be short; 0: they
+                               * carry an integrator's error */
 } ss_cycle_map;
 
 typedef struct ss_cont_opts {
@@ -108,7 +112,10 @@ typedef struct ss_pw_cycle_ctx {
     ss_rule rule;
     int index;                /* parameter index (ss_param_index) */
     int m;                    /* returns per cycle */
-    double max_period;
+    double max_period;        /* bound on a return's duration (no stick
+                               * onset within it: no cycle); raised to ten
+                               * times the period of every cycle the map
+                               * meets */
 } ss_pw_cycle_ctx;
 
 int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,

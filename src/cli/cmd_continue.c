@@ -440,7 +440,8 @@ static int resume_step(const ss_cycle_map *map, const cli_continue_args *a,
     probe pb;
     memset(&pb, 0, sizeof pb);
     pb.map = map;
-    ss_cycle_map wrapped = {n, probe_eval, &pb, NULL}; /* (one step) */
+    ss_cycle_map wrapped = {n, probe_eval, &pb, NULL, map->exact};
+    /* (one step) */
     const double h0 = 1e-3;
     ss_cont_opts o = {.from = a->from, .to = a->to, .max_points = 2,
                       .h0 = h0, .stop = &pb.stop, .on_point = probe_point,

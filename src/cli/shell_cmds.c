@@ -583,7 +583,9 @@ static int run_branch(sh_session *s, const ss_cycle_map *map,
     b->rule = rule;
     b->from = from;
     b->to = to;
-    b->max_period = max_period;
+    /* (the bound as the branch raised it: its points' returns fit) */
+    const ss_pw_cycle_ctx *pc = map->ctx;
+    b->max_period = fmax(max_period, pc->max_period);
     b->max_points = max_points;
     snprintf(b->origin, sizeof b->origin, "%s", origin);
     b->res = res;
