@@ -583,6 +583,10 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                        const ss_cont_opts *opts, ss_cont_result *res,
                        ss_error *err)
 {
+    /* (the maps' messages are read back: a caller's NULL gets our own) */
+    ss_error own = {0, ""};
+    if (!err)
+        err = &own;
     int n = map->n, m = n + 1;
     memset(res, 0, sizeof *res);
     if (n < 1 || n > NMAX)
@@ -674,10 +678,21 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                 h *= 0.5;
                 continue;
             }
-            q.info.label = "grazing";
+            /* why, as the map says it beyond: the piecewise map's "no stick
+             * onset follows" is a slip's end grazing theta_dot = 0; the
+             * smooth map's own words name a cycle shrunk onto the steady
+             * rotation (a Hopf point) or no return at all */
+            char why[sizeof err->message];
+            snprintf(why, sizeof why, "%s", err->message);
+            int shrunk = !c.map->exact && strstr(why, SS__SHRUNK) != NULL;
+            q.info.label = shrunk ? "hopf" : "grazing";
             if ((st = emit(opts, res, &q.info, err)) != SS_OK)
                 return res->stop_reason = st;
             res->nspecial++;
+            if (!c.map->exact)
+                return res->stop_reason = ss_error_set(err, SS_NEVER,
+                       "the branch ends at %.17g: beyond it no cycle of "
+                       "this kind exists (%s)", q.info.param, why);
             return res->stop_reason = ss_error_set(err, SS_NEVER,
                    "the branch ends at %.17g: beyond it no cycle of this "
                    "kind exists (a slip phase's end grazes theta_dot = 0)",

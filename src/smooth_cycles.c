@@ -9,6 +9,7 @@
 #include <gsl/gsl_odeiv2.h>
 #include <gsl/gsl_roots.h>
 #include "stickslip/smooth_cycles.h"
+#include "cycle_impl.h"
 
 #define HMAX 0.5          /* s: at most one extremum of theta_dot a step */
 #define ROOT_MAX 100
@@ -605,6 +606,8 @@ int ss_smooth_orbit_from_attractor(const ss_params *p,
 
 /* ---- the map for ss_continue_cycles ------------------------------------ */
 
+#define SMALL_CYCLE 1e-7 /* amplitude of theta_dot, relative, at least */
+
 static int sc_eval(void *vctx, double mu, const double *x, double *Px,
                    double *DP, ss_cont_point *info, ss_error *err)
 {
@@ -622,6 +625,16 @@ static int sc_eval(void *vctx, double mu, const double *x, double *Px,
     st = ss_smooth_return_map(&p, &o, x, Px, DP, &r, err);
     if (st != SS_OK)
         return st;
+    /* A cycle whose theta_dot rises less than 1e-7 of the level above it
+     * is the steady rotation itself, to the integrator's accuracy: a
+     * branch that runs into a Hopf point (the unstable cycle of a
+     * subcritical one) had crept on such cycles, theta_dot 1e-10 above
+     * Omega_0, to --max-points.  It ends there. */
+    if (!(r.max_theta_dot - o.level > SMALL_CYCLE * fabs(o.level)))
+        return ss_error_set(err, SS_NEVER, SS__SHRUNK " at %s = %.17g "
+                            "(theta_dot at most %.3g above its level): a "
+                            "Hopf point", ss_param_name(c->index), mu,
+                            r.max_theta_dot - o.level);
     if (info) {
         memset(info, 0, sizeof *info);
         memcpy(info->x, x, 3 * sizeof *x);

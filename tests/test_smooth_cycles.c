@@ -217,6 +217,46 @@ static void cycle_fold_against_auto(void **state)
     assert_true(fabs(f.period - AUTO_FOLD_PERIOD) <= 1e-7 * AUTO_FOLD_PERIOD);
 }
 
+/* The smooth model's branch in Omega_0 at W = 23 kN (the report's smooth
+ * map, row 8): from the stable slip-stick cycle at Omega_0 = 2 over the
+ * fold near 32.8 (where it meets the unstable cycle) back to the
+ * subcritical Hopf point the unstable cycle is born at.  There it had
+ * passed onto "cycles" of theta_dot 1e-10 above Omega_0, the steady
+ * rotation itself, and crept on them to max_points; it now ends at the
+ * Hopf point, labelled hopf, where the equilibrium's eigenvalues put it
+ * (ss_smooth_hopf_locate), with the critical pair's period. */
+static void branch_ends_at_its_hopf_point(void **state)
+{
+    (void)state;
+    ss_params p;
+    params(&p, 0);
+    p.W = 23000;
+    p.Omega_0 = 2;
+    ss_smooth_orbit o;
+    attractor(&p, &o);
+    ss_cycle_map map;
+    ss_smooth_cycle_ctx ctx;
+    ss_error err;
+    assert_int_equal(ss_smooth_cycle_map_init(&map, &ctx, &p, "Omega_0",
+                                              NULL, &err), SS_OK);
+    ss_cont_opts co = {.from = 2, .to = 40, .max_points = 600};
+    ss_cont_result res;
+    int st = ss_continue_cycles(&map, o.x, 2, &co, &res, &err);
+    print_message("    %zu points: %s\n", res.npoints, err.message);
+    assert_int_equal(st, SS_NEVER);
+    const ss_cont_point *end = &res.points[res.npoints - 1];
+    assert_string_equal(end->label, "hopf");
+    ss_smooth_hopf h;
+    assert_int_equal(ss_smooth_hopf_locate(&p, ss_param_index("Omega_0"), 10,
+                                           12, 0, &h, &err), SS_OK);
+    print_message("    end at Omega_0 = %.12g, period %.10g s; the "
+                  "equilibrium's Hopf point %.12g, 2 pi / omega %.10g s\n",
+                  end->param, end->period, h.param, h.period);
+    assert_true(fabs(end->param - h.param) < 1e-8 * h.param);
+    assert_true(fabs(end->period - h.period) < 1e-6 * h.period);
+    ss_cont_result_free(&res);
+}
+
 static void failures(void **state)
 {
     (void)state;
@@ -250,6 +290,7 @@ int main(void)
         cmocka_unit_test(stable_multipliers),
         cmocka_unit_test(hopf_point),
         cmocka_unit_test(cycle_fold_against_auto),
+        cmocka_unit_test(branch_ends_at_its_hopf_point),
         cmocka_unit_test(failures),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
