@@ -689,14 +689,10 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
             if ((st = emit(opts, res, &q.info, err)) != SS_OK)
                 return res->stop_reason = st;
             res->nspecial++;
-            if (!c.map->exact)
-                return res->stop_reason = ss_error_set(err, SS_NEVER,
-                       "the branch ends at %.17g: beyond it no cycle of "
-                       "this kind exists (%s)", q.info.param, why);
             return res->stop_reason = ss_error_set(err, SS_NEVER,
                    "the branch ends at %.17g: beyond it no cycle of this "
-                   "kind exists (a slip phase's end grazes theta_dot = 0)",
-                   q.info.param);
+                   "kind exists (%s)", q.info.param, c.map->exact
+                   ? "a slip phase's end grazes theta_dot = 0" : why);
         }
         ss_cont_point kink;
         if (st != SS_OK && h * 0.5 < hmin

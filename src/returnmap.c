@@ -165,16 +165,6 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
     *maxv = fmax(*maxv, best);
 }
 
-/* Smallest margin 1 - |u| / (W S_f) at a maximum of |u| inside a stick:
- * every extremum of u located (ss__stick_min_margin), for samples missed
- * a maximum within their last interval before the release, 0.17 s before
- * it and a tangency that a random branch's continuation stalled at,
- * unnamed (test_returnmap). */
-static void stick_extrema(const ss_piecewise *pw, double dur, double *minv)
-{
-    *minv = fmin(*minv, ss__stick_min_margin(pw, dur));
-}
-
 /* The release's margin against a tangency: with theta frozen (15), u' =
  * k alpha' + beta_v alpha'' and u'' = k alpha'' + beta_v alpha''' at the
  * release; where |u| is concave there, its maximum lies above W S_f by
@@ -245,8 +235,14 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
          * both ends, had read as a tangent end). */
         if (kind == SS_STICK) {
             r->tau = dur;
+            /* the smallest margin 1 - |u| / (W S_f) at a maximum of |u|
+             * inside the stick, every extremum of u located (samples had
+             * missed one within their last interval before the release,
+             * 0.17 s before it: a tangency a random branch's continuation
+             * stalled at, unnamed; test_returnmap) */
             if (refine)
-                stick_extrema(pw, dur, &r->min_stick_margin);
+                r->min_stick_margin = fmin(r->min_stick_margin,
+                                           ss__stick_min_margin(pw, dur));
             if (!(dur < 1e-3 * ev.t)) /* (not vanishing) */
                 r->min_release_margin = fmin(r->min_release_margin,
                                              release_margin(p, &ev));

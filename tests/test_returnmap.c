@@ -1000,14 +1000,10 @@ static void no_creep_where_mu_is_small_against_the_interval(void **state)
     p.kappa_i = 750;
     p.k = 2000;
     ss_cont_result res;
-    ss_error e;
-    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "k", 2000, 1e6, &res, &e),
-                     SS_NEVER);
-    const ss_cont_point *end = &res.points[res.npoints - 1];
-    print_message("    %zu points: %s\n", res.npoints, e.message);
+    const ss_cont_point *end = grazing_end(&p, SS_RULE_PAPER, "k", 2000, 1e6,
+                                           "no cycle of this kind", &res);
     assert_true(res.npoints < 100);
     assert_true(end->param > 2686.5 && end->param < 2686.51);
-    assert_string_equal(end->label, "grazing");
     check_jump_at(&p, SS_RULE_PAPER, "k", end, 1e-7);
     ss_cont_result_free(&res);
 }
@@ -1101,13 +1097,9 @@ static void no_creep_at_a_tangent_slip_end(void **state)
     p.beta_v = 18.097214114343249;
     p.C_f = 0.010554541852130936;
     p.S_f = 0.060567213656504866;
-    ss_error e;
-    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "W", p.W, p.W / 3, &res,
-                                &e), SS_NEVER);
-    print_message("    %zu points: %s\n", res.npoints, e.message);
+    end = grazing_end(&p, SS_RULE_PAPER, "W", p.W, p.W / 3,
+                      "no cycle of this kind", &res);
     assert_true(res.npoints < 60);
-    end = &res.points[res.npoints - 1];
-    assert_non_null(strstr(e.message, "no cycle of this kind"));
     /* beyond (W falls) no stick onset follows in the reference within two
      * periods: the slip reverses instead, and again */
     ss_params q = p;
@@ -1149,11 +1141,9 @@ static void no_false_end_of_the_cycle(void **state)
     p.C_f = 0.068870648791754932;
     p.S_f = 0.17401166488035888;
     ss_cont_result res;
-    ss_error e;
-    assert_int_equal(branch_end(&p, SS_RULE_STATIC, "Omega_0", p.Omega_0,
-                                p.Omega_0 / 3, &res, &e), SS_NEVER);
-    print_message("    %zu points: %s\n", res.npoints, e.message);
-    const ss_cont_point *end = &res.points[res.npoints - 1];
+    const ss_cont_point *end = grazing_end(&p, SS_RULE_STATIC, "Omega_0",
+                                           p.Omega_0, p.Omega_0 / 3,
+                                           "no cycle of this kind", &res);
     assert_true(end->param < 3.3);
     check_jump_at(&p, SS_RULE_STATIC, "Omega_0", end, 1e-7);
     ss_cont_result_free(&res);
