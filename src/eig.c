@@ -5,7 +5,7 @@
  *   J_T p'' = -kappa_p p' - kappa_i p - u,   J_B q'' = u - W C_f sgn,
  *   u = k (p - q) + beta_v (p' - q'),
  * whose characteristic polynomial is det f(lambda) of eq. (19) divided by
- * J_T J_B.  LAPACK gives the roots (dgeev's routines), eq. (20) the modes
+ * J_T J_B.  LAPACK gives the roots (dgebal, dlahqr), eq. (20) the modes
  * and, since f(lambda) is symmetric, V^{-1}; their condition decides
  * whether the slip phase uses the modal form (18) or the matrix
  * exponential.
@@ -53,11 +53,7 @@ static double slip_dual_norm(const ss_params *p, const double l[4])
     return sqrt(pos + l[1] * l[1] / p->J_T + l[3] * l[3] / p->J_B);
 }
 
-/* LAPACK's auxiliary routines, which lapack.h does not declare. */
-void LAPACK_GLOBAL(dgehd2, DGEHD2)(const lapack_int *n, const lapack_int *ilo,
-                                   const lapack_int *ihi, double *a,
-                                   const lapack_int *lda, double *tau,
-                                   double *work, lapack_int *info);
+/* LAPACK's auxiliary routine, which lapack.h does not declare. */
 void LAPACK_GLOBAL(dlahqr, DLAHQR)(const lapack_logical *wantt,
                                    const lapack_logical *wantz,
                                    const lapack_int *n, const lapack_int *ilo,
@@ -66,6 +62,47 @@ void LAPACK_GLOBAL(dlahqr, DLAHQR)(const lapack_logical *wantt,
                                    double *wi, const lapack_int *iloz,
                                    const lapack_int *ihiz, double *z,
                                    const lapack_int *ldz, lapack_int *info);
+
+/* Householder reduction of rows and columns lo..hi (0-based) of the
+ * column-major 4x4 a to upper Hessenberg form, the similarity LAPACK's
+ * dgehd2 applies, without Q (dlahqr, without the Schur form, reads only
+ * that block).  On a 4x4, dgehd2's calls to dlarfg, dlarf, dgemv, dger,
+ * dnrm2 and dscal cost more than the arithmetic. */
+static void hessenberg4(double a[16], int lo, int hi)
+{
+    for (int c = lo; c + 2 <= hi; c++) {
+        double x0 = a[c + 1 + 4 * c], xn2 = 0, v[4];
+        for (int i = c + 2; i <= hi; i++)
+            xn2 += a[i + 4 * c] * a[i + 4 * c];
+        if (xn2 == 0)
+            continue; /* (already zero below the subdiagonal) */
+        /* H = I - tau v v^T, v = (1, x / (x0 - beta)), H x = beta e1 */
+        double beta = -copysign(sqrt(x0 * x0 + xn2), x0);
+        double tau = (beta - x0) / beta, r = 1 / (x0 - beta);
+        v[c + 1] = 1;
+        for (int i = c + 2; i <= hi; i++)
+            v[i] = a[i + 4 * c] * r;
+        a[c + 1 + 4 * c] = beta;
+        for (int i = c + 2; i <= hi; i++)
+            a[i + 4 * c] = 0;
+        for (int j = c + 1; j <= hi; j++) { /* H A, columns c+1..hi */
+            double w = 0;
+            for (int i = c + 1; i <= hi; i++)
+                w += v[i] * a[i + 4 * j];
+            w *= tau;
+            for (int i = c + 1; i <= hi; i++)
+                a[i + 4 * j] -= w * v[i];
+        }
+        for (int i = lo; i <= hi; i++) { /* (H A) H, rows lo..hi */
+            double w = 0;
+            for (int j = c + 1; j <= hi; j++)
+                w += a[i + 4 * j] * v[j];
+            w *= tau;
+            for (int j = c + 1; j <= hi; j++)
+                a[i + 4 * j] -= w * v[j];
+        }
+    }
+}
 
 /* dgeev's eigenvalue path on the column-major 4x4 a (overwritten), as
  * dgeev takes it when max |a_ij| = amax needs no rescaling.  Nonzero when
@@ -80,13 +117,11 @@ static int slip_eigenvalues(double a[16], double amax, double wr[4],
         return 1;
     lapack_int n4 = 4, ilo, ihi, info = 0, one = 1;
     lapack_logical no = 0;
-    double scale[4], tau[4], work[4], z[1];
+    double scale[4], z[1];
     LAPACK_dgebal("B", &n4, a, &n4, &ilo, &ihi, scale, &info);
     if (info != 0)
         return 1;
-    LAPACK_GLOBAL(dgehd2, DGEHD2)(&n4, &ilo, &ihi, a, &n4, tau, work, &info);
-    if (info != 0)
-        return 1;
+    hessenberg4(a, ilo - 1, ihi - 1);
     /* roots isolated by the balancing's permutation: diagonal entries
      * (dhseqr) */
     for (int i = 0; i < 4; i++)
@@ -113,13 +148,16 @@ int ss__slip_roots_lapack(const ss_params *p, double wr[4], double wi[4],
 {
     double A[16];
     ss_slip_matrix(p, A);
-    /* Eigenvalues by the three LAPACK routines dgeev calls for them when
-     * no eigenvectors are wanted: dgebal (balance), dgehd2 (the unblocked
-     * Hessenberg reduction, which dgehrd uses for n < 128) and dlahqr (the
-     * double-shift QR, which dhseqr uses for n < 75).  Called directly
-     * they skip dgeev's ilaenv queries and workspace logic, a sixth of its
-     * time on this 4x4 (make bench); dgeev remains the fallback, and also
-     * covers the matrix norms outside the range dgeev would rescale.
+    /* Eigenvalues by the path dgeev takes for them when no eigenvectors
+     * are wanted: dgebal (balance), the Householder reduction to
+     * Hessenberg form (dgehd2's, which dgehrd uses for n < 128; here
+     * hessenberg4) and dlahqr (the double-shift QR, which dhseqr uses for
+     * n < 75).  Called directly they skip dgeev's ilaenv queries and
+     * workspace logic, a sixth of its time on this 4x4, and hessenberg4
+     * dgehd2's BLAS calls, an eighth of the set-up (make bench); the
+     * roots are dgeev's up to rounding (tests/test_eig.c).  dgeev remains
+     * the fallback, and also covers the matrix norms outside the range
+     * dgeev would rescale.
      * Only the eigenvalues: with them the modes are eq. (20) in closed
      * form (ss__slip_basis_init), and V^{-1} needs no factorisation. */
     double a0[16], a[16]; /* A column-major; LAPACK's copy */

@@ -105,8 +105,8 @@ int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
 /* Eigen-structure and bases (eig.c, stick_phase.c). */
 int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
                         ss_error *err);
-/* The roots of eq. (19) as LAPACK gives them (dgeev's, bit for bit; the
- * basis polishes them on the quartic), unsorted. */
+/* The roots of eq. (19) as LAPACK gives them (dgeev's path: as accurate
+ * as dgeev's own; the basis polishes them on the quartic), unsorted. */
 int ss__slip_roots_lapack(const ss_params *p, double wr[4], double wi[4],
                           ss_error *err);
 void ss__stick_basis_init(const ss_params *p, stick_basis *b);

@@ -261,36 +261,6 @@ static ss_params root_case(const double c[6])
     return p;
 }
 
-/* The eigenvalues bit for bit as dgeev's own (the routines it calls are
- * called directly, eig.c): balanced, permuted and extreme matrices, and
- * one whose norm is past dgeev's rescaling threshold (the fallback to
- * dgeev, whose modes then overflow). */
-static void eigenvalues_as_dgeev(void **state)
-{
-    (void)state;
-    /* and one past dgeev's rescaling threshold */
-    static const double huge_k[6] = {1, 1, 1e150, 1, 1, 0};
-    for (size_t c = 0; c <= NROOT_CASES; c++) {
-        ss_params p = root_case(c < NROOT_CASES ? ROOT_CASES[c] : huge_k);
-        double lr[4], li[4];
-        ss_error e;
-        if (ss__slip_roots_lapack(&p, lr, li, &e) != SS_OK)
-            fail_msg("case %zu: %s", c, e.message);
-        double A[16], wr[4], wi[4];
-        ss_slip_matrix(&p, A);
-        assert_int_equal(LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 4, A, 4, wr,
-                                       wi, NULL, 1, NULL, 1), 0);
-        for (int j = 0; j < 4; j++) {
-            int hit = 0;
-            for (int r = 0; r < 4; r++)
-                hit |= lr[r] == wr[j] && li[r] == wi[j];
-            if (!hit)
-                fail_msg("case %zu: dgeev's root %.17g%+.17gi is not one of "
-                         "LAPACK's roots here", c, wr[j], wi[j]);
-        }
-    }
-}
-
 /* A root of eq. (19)'s quartic to long double precision: Newton's method
  * from z on the coefficients formed in long double. */
 static long double complex quartic_root_ld(const ss_params *p,
@@ -312,6 +282,60 @@ static long double complex quartic_root_ld(const ss_params *p,
         z -= v / d;
     }
     return z;
+}
+
+/* The eigenvalues against dgeev's own: the LAPACK stage (dgebal, the
+ * Householder reduction of eig.c, dlahqr) reduces A by the same
+ * similarities as dgeev, in another order of rounding, so its roots need
+ * not be dgeev's bit for bit; they must be as accurate.  Against the
+ * quartic's roots in long double, each is within 4 times dgeev's error
+ * plus 4 eps |A| (both are backward stable: eps |A| is the scale of
+ * either's error), on balanced, permuted and extreme matrices; past
+ * dgeev's rescaling threshold the stage is dgeev itself, bit for bit
+ * (its modes then overflow). */
+static void eigenvalues_as_accurate_as_dgeev(void **state)
+{
+    (void)state;
+    static const double huge_k[6] = {1, 1, 1e150, 1, 1, 0};
+    double worst = 0;
+    for (size_t c = 0; c <= NROOT_CASES; c++) {
+        ss_params p = root_case(c < NROOT_CASES ? ROOT_CASES[c] : huge_k);
+        double lr[4], li[4];
+        ss_error e;
+        if (ss__slip_roots_lapack(&p, lr, li, &e) != SS_OK)
+            fail_msg("case %zu: %s", c, e.message);
+        double A[16], wr[4], wi[4], anorm = 0;
+        ss_slip_matrix(&p, A);
+        for (int i = 0; i < 16; i++)
+            anorm += A[i] * A[i];
+        anorm = sqrt(anorm);
+        assert_int_equal(LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 4, A, 4, wr,
+                                       wi, NULL, 1, NULL, 1), 0);
+        for (int j = 0; j < 4; j++) {
+            double complex w = CMPLX(wr[j], wi[j]);
+            int q = 0; /* our root nearest dgeev's */
+            for (int r = 1; r < 4; r++)
+                if (cabs(CMPLX(lr[r], li[r]) - w)
+                    < cabs(CMPLX(lr[q], li[q]) - w))
+                    q = r;
+            double complex l = CMPLX(lr[q], li[q]);
+            if (c == NROOT_CASES) {
+                if (l != w)
+                    fail_msg("dgeev's fallback: root %.17g%+.17gi, dgeev "
+                             "%.17g%+.17gi", lr[q], li[q], wr[j], wi[j]);
+                continue;
+            }
+            long double complex z = quartic_root_ld(&p, w);
+            double ew = (double)cabsl(w - z), el = (double)cabsl(l - z);
+            double bound = 4 * ew + 4 * DBL_EPSILON * anorm;
+            if (!(el <= bound))
+                fail_msg("case %zu: root %.17g%+.17gi off by %.3g, dgeev's "
+                         "%.17g%+.17gi by %.3g (|A| = %.3g)", c, lr[q], li[q],
+                         el, wr[j], wi[j], ew, anorm);
+            worst = fmax(worst, el / bound);
+        }
+    }
+    print_message("    worst error over its bound: %.2g\n", worst);
 }
 
 /* The basis' roots, LAPACK's polished on the quartic, against the
@@ -514,7 +538,7 @@ int main(void)
         cmocka_unit_test(modal_switch),
         cmocka_unit_test(modal_basis_against_lapack),
         cmocka_unit_test(modes_against_dgeev_vectors),
-        cmocka_unit_test(eigenvalues_as_dgeev),
+        cmocka_unit_test(eigenvalues_as_accurate_as_dgeev),
         cmocka_unit_test(roots_polished_on_the_quartic),
         cmocka_unit_test(kappa_i_zero_is_named),
         cmocka_unit_test(mode_exponentials_every_path),
