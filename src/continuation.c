@@ -674,6 +674,7 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
              * 1e-9 away, Newton decides.  Then the step was too long. */
             memcpy(Zq, q.Z, sizeof Zq);
             Zq[n] = muhi;
+            t.info.label = NULL; /* (the map may name its SS_NEVER) */
             if (correct(&c, Zq, Tm, &t, &iters) == SS_OK) {
                 h *= 0.5;
                 continue;
@@ -681,10 +682,10 @@ int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
             /* why, as the map says it beyond: the piecewise map's "no stick
              * onset follows" is a slip's end grazing theta_dot = 0; the
              * smooth map's own words name a cycle shrunk onto the steady
-             * rotation (a Hopf point) or no return at all */
+             * rotation (labelled hopf) or no return at all */
             char why[sizeof err->message];
             snprintf(why, sizeof why, "%s", err->message);
-            int shrunk = !c.map->exact && strstr(why, SS__SHRUNK) != NULL;
+            int shrunk = t.info.label && strcmp(t.info.label, "hopf") == 0;
             q.info.label = shrunk ? "hopf" : "grazing";
             if ((st = emit(opts, res, &q.info, err)) != SS_OK)
                 return res->stop_reason = st;

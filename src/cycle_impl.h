@@ -26,10 +26,6 @@ typedef struct ss__cycle_start {
     double x[3];
 } ss__cycle_start;
 
-/* How the smooth model's map refuses a cycle that has shrunk onto the
- * steady rotation (smooth_cycles.c), which the continuation labels hopf. */
-#define SS__SHRUNK "the cycle has shrunk onto the steady rotation"
-
 int ss__cycle_start_init(ss__cycle_start *cs, const ss_params *q, int smooth,
                          ss_rule rule, const char *name, const double x0[4],
                          ss_error *err);

@@ -630,11 +630,15 @@ static int sc_eval(void *vctx, double mu, const double *x, double *Px,
      * branch that runs into a Hopf point (the unstable cycle of a
      * subcritical one) had crept on such cycles, theta_dot 1e-10 above
      * Omega_0, to --max-points.  It ends there. */
-    if (!(r.max_theta_dot - o.level > SMALL_CYCLE * fabs(o.level)))
-        return ss_error_set(err, SS_NEVER, SS__SHRUNK " at %s = %.17g "
-                            "(theta_dot at most %.3g above its level): a "
-                            "Hopf point", ss_param_name(c->index), mu,
+    if (!(r.max_theta_dot - o.level > SMALL_CYCLE * fabs(o.level))) {
+        if (info)
+            info->label = "hopf"; /* (ss_cycle_map_fn) */
+        return ss_error_set(err, SS_NEVER, "the cycle has shrunk onto the "
+                            "steady rotation at %s = %.17g (theta_dot at "
+                            "most %.3g above its level): a Hopf point",
+                            ss_param_name(c->index), mu,
                             r.max_theta_dot - o.level);
+    }
     if (info) {
         memset(info, 0, sizeof *info);
         memcpy(info->x, x, 3 * sizeof *x);

@@ -56,7 +56,11 @@ typedef struct ss_cont_point {
 } ss_cont_point;
 
 /* The section map: P(x; mu) into Px, DP (n x n row-major, NULL when not
- * wanted), and the cycle's description into info (may be NULL). */
+ * wanted), and the cycle's description into info (may be NULL).  Where
+ * it returns SS_NEVER (no cycle of this kind at mu) it may name why in
+ * info->label, which then labels the branch's end there: "hopf", the
+ * cycle has shrunk onto the equilibrium (the smooth model's map); NULL,
+ * a grazing (the piecewise model's). */
 typedef int (*ss_cycle_map_fn)(void *ctx, double mu, const double *x,
                                double *Px, double *DP, ss_cont_point *info,
                                ss_error *err);
