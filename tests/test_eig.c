@@ -338,6 +338,68 @@ static void eigenvalues_as_accurate_as_dgeev(void **state)
     print_message("    worst error over its bound: %.2g\n", worst);
 }
 
+/* The same on random slip matrices, against LAPACK's own error estimate
+ * for each root, eps |A_bal| / rcond (dgeevx: the balanced norm and the
+ * reciprocal condition number; the LAPACK Users' Guide's EERRBD): 2000
+ * parameter sets log-uniform over J_T 1e-3..1e6, J_B 1e-6..1e6, k
+ * 1e-3..1e8, kappa_p 1e-3..1e6, kappa_i 1e-6..1e6, beta_v 0 or
+ * 1e-3..1e6.  dgeevx's own roots reach 12 times the estimate over 200 000
+ * such sets, ours 11 (and dgeev's of A^T, 10): each of ours within 16
+ * times it, and their worst within twice dgeevx's worst on the sample. */
+static void eigenvalues_within_lapack_error_bound(void **state)
+{
+    (void)state;
+    unsigned long long seed = 12345;
+    double worst = 0, worst_lapack = 0;
+    for (int c = 0; c < 2000; c++) {
+        double u[7];
+        for (int i = 0; i < 7; i++) { /* (Knuth's MMIX LCG) */
+            seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+            u[i] = ((double)(seed >> 11) + 0.5) / 9007199254740992.0;
+        }
+        static const double lo[6] = {1e-3, 1e-6, 1e-3, 1e-3, 1e-6, 1e-3},
+                            hi[6] = {1e6, 1e6, 1e8, 1e6, 1e6, 1e6};
+        double v[6];
+        for (int i = 0; i < 6; i++)
+            v[i] = exp(log(lo[i]) + (log(hi[i]) - log(lo[i])) * u[i]);
+        if (u[6] < 0.3)
+            v[5] = 0; /* beta_v */
+        ss_params p = root_case(v);
+        double lr[4], li[4];
+        ss_error e;
+        if (ss__slip_roots_lapack(&p, lr, li, &e) != SS_OK)
+            fail_msg("case %d: %s", c, e.message);
+        double A[16], wr[4], wi[4], vl[16], vr[16], scale[4], abnrm;
+        double rconde[4], rcondv[4];
+        lapack_int ilo, ihi;
+        ss_slip_matrix(&p, A);
+        assert_int_equal(LAPACKE_dgeevx(LAPACK_ROW_MAJOR, 'B', 'V', 'V', 'E',
+                                        4, A, 4, wr, wi, vl, 4, vr, 4, &ilo,
+                                        &ihi, scale, &abnrm, rconde, rcondv),
+                         0);
+        for (int j = 0; j < 4; j++) {
+            double complex w = CMPLX(wr[j], wi[j]);
+            int q = 0;
+            for (int r = 1; r < 4; r++)
+                if (cabs(CMPLX(lr[r], li[r]) - w)
+                    < cabs(CMPLX(lr[q], li[q]) - w))
+                    q = r;
+            long double complex z = quartic_root_ld(&p, w);
+            double bound = DBL_EPSILON * abnrm / rconde[j];
+            double el = (double)cabsl(CMPLX(lr[q], li[q]) - z) / bound;
+            double ew = (double)cabsl(w - z) / bound;
+            if (!(el <= 16))
+                fail_msg("case %d: root %.17g%+.17gi off by %.3g times "
+                         "LAPACK's estimate", c, lr[q], li[q], el);
+            worst = fmax(worst, el);
+            worst_lapack = fmax(worst_lapack, ew);
+        }
+    }
+    print_message("    worst over LAPACK's estimate: %.2g (dgeevx's own "
+                  "%.2g)\n", worst, worst_lapack);
+    assert_true(worst <= 2 * worst_lapack);
+}
+
 /* The basis' roots, LAPACK's polished on the quartic, against the
  * quartic's roots in long double: within a few eps of each root's own
  * magnitude where the roots are apart, and never farther than LAPACK's.
@@ -539,6 +601,7 @@ int main(void)
         cmocka_unit_test(modal_basis_against_lapack),
         cmocka_unit_test(modes_against_dgeev_vectors),
         cmocka_unit_test(eigenvalues_as_accurate_as_dgeev),
+        cmocka_unit_test(eigenvalues_within_lapack_error_bound),
         cmocka_unit_test(roots_polished_on_the_quartic),
         cmocka_unit_test(kappa_i_zero_is_named),
         cmocka_unit_test(mode_exponentials_every_path),
