@@ -290,7 +290,9 @@ static long double complex quartic_root_ld(const ss_params *p,
  * not be dgeev's bit for bit; they must be as accurate.  Against the
  * quartic's roots in long double, each is within 4 times dgeev's error
  * plus 4 eps |A| (both are backward stable: eps |A| is the scale of
- * either's error), on balanced, permuted and extreme matrices; past
+ * either's error where a root is well conditioned, as in these cases; the
+ * next test weighs the condition), on balanced, permuted and extreme
+ * matrices; past
  * dgeev's rescaling threshold the stage is dgeev itself, bit for bit
  * (its modes then overflow). */
 static void eigenvalues_as_accurate_as_dgeev(void **state)
