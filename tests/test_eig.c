@@ -18,6 +18,7 @@
 #include <lapacke.h>
 #include "stickslip/stickslip.h"
 #include "piecewise_impl.h"
+#include "support/rng.h"
 
 static void quartic_roots(const ss_params *p, double complex z[4])
 {
@@ -355,10 +356,8 @@ static void eigenvalues_within_lapack_error_bound(void **state)
     double worst = 0, worst_lapack = 0;
     for (int c = 0; c < 2000; c++) {
         double u[7];
-        for (int i = 0; i < 7; i++) { /* (Knuth's MMIX LCG) */
-            seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
-            u[i] = ((double)(seed >> 11) + 0.5) / 9007199254740992.0;
-        }
+        for (int i = 0; i < 7; i++)
+            u[i] = rng_uniform(&seed);
         static const double lo[6] = {1e-3, 1e-6, 1e-3, 1e-3, 1e-6, 1e-3},
                             hi[6] = {1e6, 1e6, 1e8, 1e6, 1e6, 1e6};
         double v[6];

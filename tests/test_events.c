@@ -18,6 +18,7 @@
 #include "stickslip/stickslip.h"
 #include "piecewise_impl.h"
 #include "support/ref_discontinuous.h"
+#include "support/rng.h"
 
 /* z(s) = expm(M s) z0 for an n x n row-major M (n <= 5). */
 static void expm_apply(int n, const double *M, double s, const double *z0,
@@ -367,28 +368,22 @@ static void two_modes_event_second(const void *vc, double s, event_value *v)
     v->m3 = v->m4 = INFINITY;
 }
 
-static double lcg(unsigned long *x)
-{
-    *x = *x * 6364136223846793005UL + 1442695040888963407UL;
-    return (double)(*x >> 11) / 9007199254740992.0;
-}
-
 /* Amplitudes 0.1-10, decay rates 0-0.3, frequencies 0.2-3.2, any phases,
  * and the constant that puts g(0) above zero by 5-105 % of the
  * amplitudes. */
-static two_modes random_two_modes(unsigned long *seed)
+static two_modes random_two_modes(unsigned long long *seed)
 {
     two_modes q;
     for (int j = 0; j < 2; j++) {
-        q.A[j] = 0.1 + 10 * lcg(seed);
-        q.sig[j] = -0.3 * lcg(seed) * lcg(seed);
-        q.om[j] = 0.2 + 3 * lcg(seed);
-        q.phi[j] = 6.283185307179586 * lcg(seed);
+        q.A[j] = 0.1 + 10 * rng_uniform(seed);
+        q.sig[j] = -0.3 * rng_uniform(seed) * rng_uniform(seed);
+        q.om[j] = 0.2 + 3 * rng_uniform(seed);
+        q.phi[j] = 6.283185307179586 * rng_uniform(seed);
     }
     event_value v;
     q.c = 0;
     two_modes_event(&q, 0, &v);
-    q.c = -v.g + (q.A[0] + q.A[1]) * (0.05 + lcg(seed));
+    q.c = -v.g + (q.A[0] + q.A[1]) * (0.05 + rng_uniform(seed));
     return q;
 }
 
@@ -430,7 +425,7 @@ static int first_root_by_sampling(const two_modes *q, double *root)
 static void two_modes_against_sampling(void **state)
 {
     (void)state;
-    unsigned long seed = 12345;
+    unsigned long long seed = 12345;
     int checked = 0;
     for (int n = 0; n < 3000; n++) {
         two_modes q = random_two_modes(&seed);

@@ -15,6 +15,7 @@
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
 #include "support/ref_discontinuous.h"
+#include "support/rng.h"
 
 #define MAXEV 1024
 
@@ -392,16 +393,6 @@ static void slow_mode_long_slip(void **state)
  * ranges, the cases of slow_rise_from_rest (test_events.c),
  * weak_controller_lag, slow_mode_long_slip and strongly_over_damped
  * (test_stick.c). */
-static unsigned long long lcg_state;
-static double lcg_uniform(void)
-{
-    lcg_state = lcg_state * 6364136223846793005ULL + 1442695040888963407ULL;
-    return ((lcg_state >> 11) + 0.5) / 9007199254740992.0;
-}
-static double log_uniform(double a, double b)
-{
-    return exp(log(a) + (log(b) - log(a)) * lcg_uniform());
-}
 
 static void random_parameters_against_reference(void **state)
 {
@@ -409,30 +400,33 @@ static void random_parameters_against_reference(void **state)
     enum { CASES = 500 };
     static run r;
     static ref_event re[MAXEV];
-    lcg_state = 20261214;
+    unsigned long long rng = 20261214;
     size_t total = 0;
     double worst_t = 0, worst_x = 0;
     for (int c = 0; c < CASES; c++) {
         ss_params p;
         ss_params_default(&p);
-        p.J_T = log_uniform(50, 5000);
-        p.J_B = log_uniform(40, 4000);
-        p.k = log_uniform(30, 3000);
-        p.W = log_uniform(1e3, 2e5);
-        p.Omega_0 = log_uniform(1, 40);
-        p.kappa_p = log_uniform(5, 5000);
-        p.kappa_i = log_uniform(5, 5000);
-        p.beta_v = lcg_uniform() < 0.3 ? 0 : log_uniform(1, 300);
-        p.S_f = log_uniform(0.05, 0.3);
-        p.C_f = p.S_f * log_uniform(0.1, 0.95);
-        ss_rule rule = lcg_uniform() < 0.5 ? SS_RULE_STATIC : SS_RULE_PAPER;
+        p.J_T = rng_log_uniform(&rng, 50, 5000);
+        p.J_B = rng_log_uniform(&rng, 40, 4000);
+        p.k = rng_log_uniform(&rng, 30, 3000);
+        p.W = rng_log_uniform(&rng, 1e3, 2e5);
+        p.Omega_0 = rng_log_uniform(&rng, 1, 40);
+        p.kappa_p = rng_log_uniform(&rng, 5, 5000);
+        p.kappa_i = rng_log_uniform(&rng, 5, 5000);
+        p.beta_v = rng_uniform(&rng) < 0.3 ? 0
+                                           : rng_log_uniform(&rng, 1, 300);
+        p.S_f = rng_log_uniform(&rng, 0.05, 0.3);
+        p.C_f = p.S_f * rng_log_uniform(&rng, 0.1, 0.95);
+        ss_rule rule = rng_uniform(&rng) < 0.5 ? SS_RULE_STATIC
+                                               : SS_RULE_PAPER;
         double x0[4] = {0, 0, 0, 0};
-        if (lcg_uniform() < 0.4) {
-            x0[0] = 2 * lcg_uniform() - 1;
-            x0[1] = (2 * lcg_uniform() - 1) * p.Omega_0;
-            x0[2] = 2 * lcg_uniform() - 1;
-            x0[3] = lcg_uniform() < 0.5 ? 0
-                                        : (2 * lcg_uniform() - 1) * p.Omega_0;
+        if (rng_uniform(&rng) < 0.4) {
+            x0[0] = 2 * rng_uniform(&rng) - 1;
+            x0[1] = (2 * rng_uniform(&rng) - 1) * p.Omega_0;
+            x0[2] = 2 * rng_uniform(&rng) - 1;
+            x0[3] = rng_uniform(&rng) < 0.5
+                        ? 0
+                        : (2 * rng_uniform(&rng) - 1) * p.Omega_0;
         }
         closed_form(&p, rule, x0, 40, &r);
         size_t nref = 0;
