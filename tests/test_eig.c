@@ -285,6 +285,17 @@ static long double complex quartic_root_ld(const ss_params *p,
     return z;
 }
 
+/* The root (wr + i wi)[q] nearest z. */
+static double complex nearest_root(const double wr[4], const double wi[4],
+                                   double complex z)
+{
+    int q = 0;
+    for (int r = 1; r < 4; r++)
+        if (cabs(CMPLX(wr[r], wi[r]) - z) < cabs(CMPLX(wr[q], wi[q]) - z))
+            q = r;
+    return CMPLX(wr[q], wi[q]);
+}
+
 /* The eigenvalues against dgeev's own: the LAPACK stage (dgebal, the
  * Householder reduction of eig.c, dlahqr) reduces A by the same
  * similarities as dgeev, in another order of rounding, so its roots need
@@ -316,16 +327,11 @@ static void eigenvalues_as_accurate_as_dgeev(void **state)
                                        wi, NULL, 1, NULL, 1), 0);
         for (int j = 0; j < 4; j++) {
             double complex w = CMPLX(wr[j], wi[j]);
-            int q = 0; /* our root nearest dgeev's */
-            for (int r = 1; r < 4; r++)
-                if (cabs(CMPLX(lr[r], li[r]) - w)
-                    < cabs(CMPLX(lr[q], li[q]) - w))
-                    q = r;
-            double complex l = CMPLX(lr[q], li[q]);
+            double complex l = nearest_root(lr, li, w); /* ours */
             if (c == NROOT_CASES) {
                 if (l != w)
                     fail_msg("dgeev's fallback: root %.17g%+.17gi, dgeev "
-                             "%.17g%+.17gi", lr[q], li[q], wr[j], wi[j]);
+                             "%.17g%+.17gi", creal(l), cimag(l), wr[j], wi[j]);
                 continue;
             }
             long double complex z = quartic_root_ld(&p, w);
@@ -333,8 +339,8 @@ static void eigenvalues_as_accurate_as_dgeev(void **state)
             double bound = 4 * ew + 4 * DBL_EPSILON * anorm;
             if (!(el <= bound))
                 fail_msg("case %zu: root %.17g%+.17gi off by %.3g, dgeev's "
-                         "%.17g%+.17gi by %.3g (|A| = %.3g)", c, lr[q], li[q],
-                         el, wr[j], wi[j], ew, anorm);
+                         "%.17g%+.17gi by %.3g (|A| = %.3g)", c, creal(l),
+                         cimag(l), el, wr[j], wi[j], ew, anorm);
             worst = fmax(worst, el / bound);
         }
     }
@@ -380,18 +386,14 @@ static void eigenvalues_within_lapack_error_bound(void **state)
                          0);
         for (int j = 0; j < 4; j++) {
             double complex w = CMPLX(wr[j], wi[j]);
-            int q = 0;
-            for (int r = 1; r < 4; r++)
-                if (cabs(CMPLX(lr[r], li[r]) - w)
-                    < cabs(CMPLX(lr[q], li[q]) - w))
-                    q = r;
+            double complex l = nearest_root(lr, li, w); /* ours */
             long double complex z = quartic_root_ld(&p, w);
             double bound = DBL_EPSILON * abnrm / rconde[j];
-            double el = (double)cabsl(CMPLX(lr[q], li[q]) - z) / bound;
+            double el = (double)cabsl(l - z) / bound;
             double ew = (double)cabsl(w - z) / bound;
             if (!(el <= 16))
                 fail_msg("case %d: root %.17g%+.17gi off by %.3g times "
-                         "LAPACK's estimate", c, lr[q], li[q], el);
+                         "LAPACK's estimate", c, creal(l), cimag(l), el);
             worst = fmax(worst, el);
             worst_lapack = fmax(worst_lapack, ew);
         }
@@ -426,15 +428,11 @@ static void roots_polished_on_the_quartic(void **state)
         assert_int_equal(ss__slip_roots_lapack(&p, lr, li, &e), SS_OK);
         for (int r = 0; r < 4; r++) {
             /* LAPACK's root nearest this one */
-            int q = 0;
-            for (int j = 1; j < 4; j++)
-                if (cabs(CMPLX(lr[j], li[j]) - b.lam[r])
-                    < cabs(CMPLX(lr[q], li[q]) - b.lam[r]))
-                    q = j;
+            double complex l0 = nearest_root(lr, li, b.lam[r]);
             long double complex z = quartic_root_ld(&p, b.lam[r]);
             double az = (double)cabsl(z);
             double err = (double)cabsl(b.lam[r] - z) / az,
-                   err0 = (double)cabsl(CMPLX(lr[q], li[q]) - z) / az;
+                   err0 = (double)cabsl(l0 - z) / az;
             if (!(err <= err0 + 2 * DBL_EPSILON))
                 fail_msg("case %d root %d: polished %.3g, LAPACK %.3g", c, r,
                          err, err0);
