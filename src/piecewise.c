@@ -406,13 +406,13 @@ static void stick_start(ss_piecewise *pw)
 }
 
 /* u(s) and its first three derivatives in stick, bounds for u'', u''',
- * u'''' (in v: the caller turns u into its event function). */
-static void stick_torque(const ss_piecewise *pw, double s, event_value *v)
+ * u'''' (in v: the caller turns u into its event function), from exp(B s)
+ * = ec I + es (B + gamma I) and e^{-gamma s} = e (ss__stick_cs). */
+static void stick_torque_cs(const ss_piecewise *pw, double s, double ec,
+                            double es, double e, event_value *v)
 {
     const ss_params *p = &pw->p;
     const stick_basis *b = &pw->stick;
-    double ec, es, e;
-    ss__stick_cs(b, s, &ec, &es, &e);
     double w1 = ec * pw->w0[0] + es * (b->gamma * pw->w0[0] + pw->w0[1]);
     double w2 = ec * pw->w0[1]
                 + es * (-b->omega2 * pw->w0[0] - b->gamma * pw->w0[1]);
@@ -442,6 +442,13 @@ static void stick_torque(const ss_piecewise *pw, double s, event_value *v)
     }
     v->scale = fabs(pw->U0) + fabs(pw->U1 * s) + fabs(p->k * w1)
                + fabs(p->beta_v * w2) + p->W * p->S_f;
+}
+
+static void stick_torque(const ss_piecewise *pw, double s, event_value *v)
+{
+    double ec, es, e;
+    ss__stick_cs(&pw->stick, s, &ec, &es, &e);
+    stick_torque_cs(pw, s, ec, es, e, v);
 }
 
 /* Release at |u| = W S_f, either sign (eq. (16), ERRATA item 4). */
@@ -590,8 +597,8 @@ static void stick_slope(const void *ctx, double s, event_value *v)
     const ss_piecewise *pw = c->pw;
     double x = c->s0 + s, ec, es, e;
     event_value t;
-    stick_torque(pw, x, &t);
     ss__stick_cs(&pw->stick, x, &ec, &es, &e);
+    stick_torque_cs(pw, x, ec, es, e, &t);
     v->g = t.dg;
     v->dg = t.d2g;
     v->d2g = t.d3g;

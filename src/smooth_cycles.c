@@ -9,7 +9,6 @@
 #include <gsl/gsl_odeiv2.h>
 #include <gsl/gsl_roots.h>
 #include "stickslip/smooth_cycles.h"
-#include "cycle_impl.h"
 
 #define HMAX 0.5          /* s: at most one extremum of theta_dot a step */
 #define ROOT_MAX 100

@@ -18,21 +18,20 @@ void ss__stick_basis_init(const ss_params *p, stick_basis *b)
 {
     b->omega2 = (p->kappa_i + p->k) / p->J_T;
     b->gamma = (p->kappa_p + p->beta_v) / (2.0 * p->J_T);
-    /* u'' = (k, beta_v) B^2 w, u''' = (k, beta_v) B^3 w; dual norms in the
-     * metric diag(kappa_i + k, J_T). */
+    /* u^(n) = (k, beta_v) B^n w: the dual norms of l B^n in the metric
+     * diag(kappa_i + k, J_T), for n = 0, 2, 3 */
     double B[4] = {0, 1, -b->omega2, -2 * b->gamma};
-    double l[2] = {p->k, p->beta_v}, lb[2], lbb[2];
-    lb[0] = l[0] * B[0] + l[1] * B[2];
-    lb[1] = l[0] * B[1] + l[1] * B[3];
-    lbb[0] = lb[0] * B[0] + lb[1] * B[2];
-    lbb[1] = lb[0] * B[1] + lb[1] * B[3];
-    b->n_u2 = sqrt(lbb[0] * lbb[0] / (p->kappa_i + p->k)
-                   + lbb[1] * lbb[1] / p->J_T);
-    double l3[2] = {lbb[0] * B[0] + lbb[1] * B[2],
-                    lbb[0] * B[1] + lbb[1] * B[3]};
-    b->n_u3 = sqrt(l3[0] * l3[0] / (p->kappa_i + p->k)
-                   + l3[1] * l3[1] / p->J_T);
-    b->n_u0 = sqrt(l[0] * l[0] / (p->kappa_i + p->k) + l[1] * l[1] / p->J_T);
+    double l[2] = {p->k, p->beta_v}, norm[4];
+    for (int n = 0; n < 4; n++) {
+        norm[n] = sqrt(l[0] * l[0] / (p->kappa_i + p->k)
+                       + l[1] * l[1] / p->J_T);
+        double l0 = l[0] * B[0] + l[1] * B[2], l1 = l[0] * B[1] + l[1] * B[3];
+        l[0] = l0;
+        l[1] = l1;
+    }
+    b->n_u0 = norm[0];
+    b->n_u2 = norm[2];
+    b->n_u3 = norm[3];
     b->d2 = b->gamma * b->gamma - b->omega2;
     b->delta = sqrt(fabs(b->d2));
     /* -gamma + delta cancels where the damping is strong (omega2 <<
