@@ -416,6 +416,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     b->modal = cond <= SS_MODAL_CONDITION_MAX;
     if (b->modal)
         memcpy(b->Vinv, Vinv, sizeof Vinv);
+    ss__slip_scan_init(b);
 
     /* Corrected particular solution, eq. (21) with ERRATA item 2. */
     double wcf = p->W * p->C_f;

@@ -52,6 +52,7 @@ struct ss_piecewise {
     double pend_t, pend_y[4];
 
     int short_run;
+    int no_scan; /* 1: slips without the root-free scan (tests) */
     ss_piecewise_stats stats;
 };
 
@@ -261,6 +262,31 @@ static void slip_event(const void *ctx, double s, event_value *v)
     /* (neither g''' nor bounds beyond g'' are kept off the modal basis) */
     v->d3g = NAN;
     v->m3 = v->m4 = INFINITY;
+}
+
+/* How far the slip is proven root-free from its start by the scan
+ * (slip_scan.c), which costs no evaluation. */
+static double slip_scan(ss_piecewise *pw, double s_cap)
+{
+    const slip_basis *b = &pw->slip;
+    if (!(b->scan_h > 0) || pw->no_scan)
+        return 0;
+    slip_scan_in in = {pw->kind, pw->p.Omega_0 + pw->z0[3], pw->dgn0[0],
+                       pw->m2_energy, 0, 0, {0, 0}, {0, 0}};
+    double mb = 0;
+    for (int j = 0; j < b->nm; j++) {
+        in.v[j] = pw->vc[3][j];
+        in.vl[j] = pw->wl[0][j];
+        in.va += pw->wabs[j];
+        in.vla += pw->wabs[j] * b->lamabs[j];
+        mb += pw->wln[0][j];
+    }
+    if (mb < in.m2)
+        in.m2 = mb; /* slip_event's bound at s = 0, for all later times */
+    unsigned long n;
+    double s = ss__slip_scan(b, &in, s_cap, &n);
+    pw->stats.scan_points += n;
+    return s;
 }
 
 static void slip_start(ss_piecewise *pw, int sigma)
@@ -674,6 +700,8 @@ void ss__begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
         slip_start(pw, kind == SS_SLIP_POS ? 1 : -1);
 }
 
+void ss__piecewise_set_scan(ss_piecewise *pw, int on) { pw->no_scan = !on; }
+
 void ss__start_trajectory(ss_piecewise *pw, ss_phase_kind kind, double t,
                           const double y[4])
 {
@@ -874,9 +902,10 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
         /* the search need not go past the time the modes prove enough;
          * it goes to a lower bound of that time first */
         double s_lo = slip_never_after(pw, 0), s_never = s_lo;
-        st = ss__locate_first_root(slip_event, pw, pw->kind,
-                                   s_lo < s_max ? s_lo : s_max, pw->t0,
-                                   pw->rtol, &r, &pw->stats, err);
+        double cap0 = s_lo < s_max ? s_lo : s_max;
+        st = ss__locate_first_root_from(slip_event, pw, pw->kind,
+                                        slip_scan(pw, cap0), cap0, pw->t0,
+                                        pw->rtol, &r, &pw->stats, err);
         if (st == SS_HORIZON && s_lo < s_max) {
             /* root-free up to s_lo: on to the time itself */
             s_never = slip_never_after(pw, 1);

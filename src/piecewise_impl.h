@@ -49,6 +49,9 @@ typedef struct slip_basis {
     double n_g2;              /* dual energy norm of z -> q''' */
     double r2[4];             /* the row of z -> q''' (e4 A^2) */
     int vec;                  /* how ss__mode_expm1 forms e^{lambda s} */
+    /* the root-free scan (slip_scan.c): its grid step (0: no scan) and
+     * e^{lambda h} of the kept modes (a second of weight 0 for one) */
+    double scan_h, scan_xr[2], scan_xi[2];
 } slip_basis;
 
 /* e^{lambda s} - 1 (em1r + i em1i) and e^{sig s} (ed) of the kept modes
@@ -61,6 +64,23 @@ void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
 /* sin x and cos x the same way (vec as ss__mode_exp_kind returns), for the
  * stick phase's one oscillation. */
 void ss__sincos(int vec, double x, double *sn, double *cs);
+
+/* A slip's event function for the scan (slip_scan.c): G = sigma g, g =
+ * g0 + sum_j Re(v_j (e^{lambda_j s} - 1)), g' = sum_j Re(vl_j e^{lambda_j
+ * s}) (vl = v lambda, dg0 = g'(0)), va = sum |v_j|, vla = sum |vl_j|,
+ * m2 >= sup |g''| from the phase start on. */
+typedef struct slip_scan_in {
+    int sigma;
+    double g0, dg0, m2, va, vla;
+    double complex v[2], vl[2];
+} slip_scan_in;
+/* Once per basis: the grid step h and e^{lambda h}; no scan (h = 0) off
+ * the modal basis, with more than two kept modes or a growing one. */
+void ss__slip_scan_init(slip_basis *b);
+/* The largest grid point s <= s_cap - h up to which G > 0 is proven from
+ * the phase start (0: none), and the points visited. */
+double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
+                     double s_cap, unsigned long *points);
 
 /* Stick phase, eqs. (23)-(26): theta frozen; w = (p - P0 - P1 s, p' - P1)
  * obeys w' = B w with B = [[0, 1], [-omega2, -2 gamma]], and does not
@@ -136,6 +156,9 @@ void ss__begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
  * must not add up the zero-length sticks of points off its section). */
 void ss__start_trajectory(ss_piecewise *pw, ss_phase_kind kind, double t,
                           const double y[4]);
+/* Slips with (1, the default) or without (0) the root-free scan, which
+ * must not change the solution (tests/test_slip_scan.c). */
+void ss__piecewise_set_scan(ss_piecewise *pw, int on);
 void ss__field(const ss_piecewise *pw, ss_phase_kind kind, const double y[4],
                double f[4]);
 int ss__phase_stm(const ss_piecewise *pw, double s, double Phi[16]);

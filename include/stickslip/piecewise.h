@@ -70,6 +70,8 @@ typedef struct ss_piecewise_stats {
     unsigned long g_evals;       /* event-function evaluations */
     unsigned long safe_steps;    /* root-free steps of the locator */
     unsigned long root_iters;    /* root-polishing (Newton) iterations */
+    unsigned long scan_points;   /* points of the slips' root-free scans,
+                                  * each a few products, not an evaluation */
 } ss_piecewise_stats;
 
 typedef struct ss_piecewise ss_piecewise;

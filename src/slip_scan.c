@@ -1,0 +1,130 @@
+/* slip_scan.c: a root-free scan of a slip phase from its start, without
+ * transcendental calls.
+ *
+ * The locator (event_locate.c) proves a slip free of its event one safe
+ * step at a time, and every step costs an evaluation of eq. (18): the
+ * exponentials of the modes, then a square root and a division before the
+ * next one.  Across a slip-stick slip that is three to four evaluations
+ * before the end is bracketed.  Yet the slip's event function is a fixed
+ * combination of the same exponentials in every slip,
+ *     G(s) = sigma (c + sum_j Re(v_j E_j(s))),  E_j(s) = e^{lambda_j s},
+ * and on the grid s_i = i h the exponentials obey E_j(s_{i+1}) = E_j(s_i)
+ * x_j, x_j = e^{lambda_j h}, once per parameter set (ss__slip_scan_init).
+ * A point of the grid costs a complex product per mode and two modal sums,
+ * a few nanoseconds.
+ *
+ * At each point the concave Taylor bound
+ *     G(s_i + x) >= A + B x - m2 x^2 / 2,  0 <= x <= h,
+ * with A, B lower bounds of G(s_i), G'(s_i) (the computed values less the
+ * rounding of the sums and the recurrence's error) and m2 >= sup |G''|
+ * from the phase start on, proves G > 0 on [s_i, s_i + h] when it is
+ * positive at both ends: A >= 0 and A + B h - m2 h^2 / 2 > tau.  The scan
+ * stops at the first point where that fails (near the slip's end, or a
+ * dip) and hands the locator a start proven root-free before it; the
+ * locator brackets and polishes from there as before.
+ *
+ * The recurrence's error: x_j carries that of ss__mode_expm1 (libmvec,
+ * within 4 ulp on components of modulus <= 2; 16 eps each is generous),
+ * and each complex product adds at most 3 eps |E||x| (two products and a
+ * sum per component).  With |E|, |x| <= 1 (Re lambda <= 0, required), a
+ * step adds at most SCAN_STEP_ERR = 32 eps to |E_j(s_i) - computed| on
+ * top of what it propagates (times |x_j| <= 1): after i steps, i 32 eps.
+ * G's error is then at most i 32 eps sum_j |v_j|, G''s i 32 eps sum_j
+ * |v_j lambda_j|; tests/test_events.c checks the computed E against
+ * direct exponentials.
+ */
+#include <float.h>
+#include <math.h>
+#include "piecewise_impl.h"
+
+/* The grid step, in units of 1 / max |lambda_j|: long enough that a
+ * slip-stick slip takes about fifteen points, short enough that the
+ * bound A + B h - m2 h^2 / 2 stays positive until the end is near, where
+ * the locator's first step then brackets it (make bench: 0.5 and 0.7 take
+ * the same evaluations, 1.0 five more in nineteen events). */
+#define SCAN_H 0.7
+/* Points at most: beyond them the locator's safe steps go on. */
+#define SCAN_MAX 256
+/* A scan pays off only where the locator's steps would be short against
+ * the grid: none when the first safe step is longer than this many grid
+ * steps (a fast mode of little weight, which makes h small). */
+#define SCAN_WORTH 32.0
+#define SCAN_STEP_ERR (32 * DBL_EPSILON)
+#define ROUNDING 64.0 /* the locator's rounding tolerance, eps scale */
+
+void ss__slip_scan_init(slip_basis *b)
+{
+    b->scan_h = 0;
+    if (!b->modal || b->nm > 2)
+        return;
+    double lmax = 0, em1r[4], em1i[4], ed[4];
+    for (int j = 0; j < b->nm; j++) {
+        if (!(b->sig[j] <= 0))
+            return; /* |E| would grow: no bound on the recurrence */
+        lmax = fmax(lmax, b->lamabs[j]);
+    }
+    if (!(lmax > 0) || !isfinite(lmax))
+        return;
+    double h = SCAN_H / lmax;
+    ss__mode_expm1(b, h, em1r, em1i, ed);
+    for (int j = 0; j < 2; j++) {
+        b->scan_xr[j] = j < b->nm ? 1 + em1r[j] : 1;
+        b->scan_xi[j] = j < b->nm ? em1i[j] : 0;
+    }
+    b->scan_h = h;
+}
+
+double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
+                     double s_cap, unsigned long *points)
+{
+    double h = b->scan_h;
+    *points = 0;
+    if (!(h > 0))
+        return 0;
+    /* two modes, the second of weight zero where there is one */
+    double vr[2] = {0, 0}, vi[2] = {0, 0}, wr[2] = {0, 0}, wi[2] = {0, 0};
+    double sa = in->va, sl = in->vla, c = in->g0;
+    for (int j = 0; j < b->nm; j++) {
+        vr[j] = creal(in->v[j]);
+        vi[j] = cimag(in->v[j]);
+        wr[j] = creal(in->vl[j]);
+        wi[j] = cimag(in->vl[j]);
+        c -= vr[j]; /* g = g0 + sum Re(v (E - 1)) */
+    }
+    double sg = in->sigma, m2 = in->m2;
+    double G = sg * in->g0, G1 = sg * in->dg0;
+    /* rounding of the sums: their terms are at most |c| + sum |v| */
+    double tg = ROUNDING * DBL_EPSILON * (fabs(in->g0) + 3 * sa);
+    double tg1 = ROUNDING * DBL_EPSILON * (fabs(in->dg0) + 3 * sl);
+    if (!(G >= -tg) || !(m2 >= 0) || !isfinite(m2 + sa + sl))
+        return 0; /* past the event at once: the locator says so */
+    if (G < 0)
+        G = 0; /* rounding at the phase start, as the locator takes it */
+    double q = h * (0.5 * m2 * h) + tg; /* what the bound must exceed */
+    /* at s = 0, E = 1 exactly: G(x) >= G + G1 x - m2 x^2 / 2 */
+    if (!(G + h * G1 > q) || (m2 > 0 && 2 * G1 / m2 > SCAN_WORTH * h))
+        return 0;
+    double cg = SCAN_STEP_ERR * sa, cg1 = SCAN_STEP_ERR * sl;
+    double xr0 = b->scan_xr[0], xi0 = b->scan_xi[0];
+    double xr1 = b->scan_xr[1], xi1 = b->scan_xi[1];
+    double e0r = 1, e0i = 0, e1r = 1, e1i = 0;
+    double n = fmin(SCAN_MAX, s_cap / h - 1);
+    int i = 0;
+    while (i < n) {
+        double t0r = e0r * xr0 - e0i * xi0, t0i = e0r * xi0 + e0i * xr0;
+        double t1r = e1r * xr1 - e1i * xi1, t1i = e1r * xi1 + e1i * xr1;
+        e0r = t0r;
+        e0i = t0i;
+        e1r = t1r;
+        e1i = t1i;
+        i++;
+        double g = c + (vr[0] * e0r - vi[0] * e0i)
+                   + (vr[1] * e1r - vi[1] * e1i);
+        double d = (wr[0] * e0r - wi[0] * e0i) + (wr[1] * e1r - wi[1] * e1i);
+        double A = sg * g - (tg + i * cg), B = sg * d - (tg1 + i * cg1);
+        if (!(A >= 0 && A + h * B > q))
+            break; /* [0, s_i] is proven; [s_i, s_i + h] is not */
+    }
+    *points = (unsigned long)i;
+    return i * h;
+}

@@ -1,0 +1,323 @@
+/* test_slip_scan.c: the slip's root-free scan (src/slip_scan.c) against
+ * an independent method: the first root of the same function located in
+ * long double by dense sampling and bisection on cexpl.  The scan must
+ * never hand the locator a start past a root, on random two-mode slips
+ * with dips placed at every depth from 1e-3 of the function's scale down
+ * to a tangency and just below it; and it must go somewhere: on slips that
+ * rise and fall once, most of the way to their end.  Last, the scan must
+ * not change the solution: a slip-stick run and random runs give the same
+ * events with the scan as without it. */
+#include <complex.h>
+#include <float.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <setjmp.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
+#include "stickslip/stickslip.h"
+#include "piecewise_impl.h"
+#include "support/rng.h"
+
+/* A synthetic slip: G(s) = sigma (g0 + sum_j Re(v_j (e^{lambda_j s} - 1))). */
+typedef struct slip_case {
+    slip_basis b;
+    slip_scan_in in;
+} slip_case;
+
+static long double complex cexp_l(double complex l, long double s)
+{
+    long double complex z = (long double)creal(l) * s
+                            + I * ((long double)cimag(l) * s);
+    return cexpl(z);
+}
+
+static long double g_exact(const slip_case *c, long double s)
+{
+    long double g = c->in.g0;
+    for (int j = 0; j < c->b.nm; j++) {
+        double complex l = CMPLX(c->b.sig[j], c->b.om[j]);
+        long double complex e = cexp_l(l, s) - 1;
+        long double complex v = (long double)creal(c->in.v[j])
+                                + I * (long double)cimag(c->in.v[j]);
+        g += creall(v * e);
+    }
+    return c->in.sigma * g;
+}
+
+static long double dg_exact(const slip_case *c, long double s)
+{
+    long double d = 0;
+    for (int j = 0; j < c->b.nm; j++) {
+        double complex l = CMPLX(c->b.sig[j], c->b.om[j]);
+        long double complex e = cexp_l(l, s);
+        long double complex vl = (long double)creal(c->in.vl[j])
+                                 + I * (long double)cimag(c->in.vl[j]);
+        d += creall(vl * e);
+    }
+    return c->in.sigma * d;
+}
+
+/* The first root of G in (0, T], or T + 1 where none: G sampled at 2^-6
+ * of 1 / max |lambda|, the first bracket bisected.  A root pair between
+ * two positive samples (a dip barely below zero) is not seen; the test
+ * places its dips itself and checks against their minimum as well. */
+static long double first_root(const slip_case *c, long double T)
+{
+    double lmax = 0;
+    for (int j = 0; j < c->b.nm; j++)
+        lmax = fmax(lmax, c->b.lamabs[j]);
+    long double h = 1.0L / 64 / lmax;
+    for (long double s = h; s <= T; s += h)
+        if (g_exact(c, s) <= 0) {
+            long double a = s - h, b = s;
+            for (int k = 0; k < 80; k++) {
+                long double m = 0.5L * (a + b);
+                if (g_exact(c, m) > 0)
+                    a = m;
+                else
+                    b = m;
+            }
+            return b;
+        }
+    return T + 1;
+}
+
+/* The minimum of G near s (G' < 0 before it, > 0 after), by bisection
+ * on G' over [s - h, s + h]. */
+static long double refine_minimum(const slip_case *c, long double s,
+                                  long double h)
+{
+    long double a = s - h, b = s + h;
+    if (!(dg_exact(c, a) < 0 && dg_exact(c, b) > 0))
+        return s;
+    for (int k = 0; k < 80; k++) {
+        long double m = 0.5L * (a + b);
+        if (dg_exact(c, m) < 0)
+            a = m;
+        else
+            b = m;
+    }
+    return 0.5L * (a + b);
+}
+
+static void make_case(slip_case *c, int nm, const double sig[2],
+                      const double om[2], const double complex v[2],
+                      double g0, int sigma)
+{
+    memset(c, 0, sizeof *c);
+    slip_basis *b = &c->b;
+    b->modal = 1;
+    b->nm = nm;
+    for (int j = 0; j < nm; j++) {
+        b->sig[j] = sig[j];
+        b->om[j] = om[j];
+        b->lam2[j] = sig[j] * sig[j] + om[j] * om[j];
+        b->lamabs[j] = sqrt(b->lam2[j]);
+    }
+    b->vec = ss__mode_exp_kind(nm);
+    ss__slip_scan_init(b);
+    slip_scan_in *in = &c->in;
+    in->sigma = sigma;
+    in->g0 = g0;
+    for (int j = 0; j < nm; j++) {
+        double complex l = CMPLX(sig[j], om[j]);
+        in->v[j] = v[j];
+        in->vl[j] = v[j] * l;
+        in->dg0 += creal(v[j] * l);
+        in->va += cabs(v[j]);
+        in->vla += cabs(v[j] * l);
+        in->m2 += cabs(v[j]) * b->lam2[j]; /* sup |g''|, all s >= 0 */
+    }
+}
+
+/* Random slips that start at G = 0 rising, with their constant shifted so
+ * that G's lowest interior minimum sits at depth `depth` (times the scale
+ * sum |v|) above zero, or below it; the scan's point must precede the
+ * first root. */
+static void scan_stops_before_every_root(void **state)
+{
+    (void)state;
+    unsigned long long rng = 20261214;
+    /* shallow dips, tangencies, and (the last) crossings of some slope,
+     * which the scan must stop short of by no more than the last step */
+    const double depths[] = {1e-3, 1e-6, 1e-9, 1e-12, 1e-14, 0, -1e-14,
+                             -1e-12, -1e-9, -1e-6, -1e-3, -0.03, -0.3};
+    int n = 0, far = 0, scanned = 0;
+    double worst = 0;
+    for (int it = 0; it < 250; it++) {
+        int nm = 1 + (it % 2);
+        double sig[2], om[2];
+        double complex v[2];
+        for (int j = 0; j < nm; j++) {
+            sig[j] = it % 7 == 0 ? 0 : -rng_log_uniform(&rng, 1e-4, 1.0);
+            om[j] = rng_log_uniform(&rng, 0.1, 10.0);
+            double a = rng_log_uniform(&rng, 0.1, 10.0);
+            double ph = 6.283185307179586 * rng_uniform(&rng);
+            v[j] = CMPLX(a * cos(ph), a * sin(ph));
+        }
+        int sigma = rng_uniform(&rng) < 0.5 ? 1 : -1;
+        /* g0 = 0: the slip's start on theta_dot = 0 */
+        slip_case c;
+        make_case(&c, nm, sig, om, v, 0, sigma);
+        if (!(c.b.scan_h > 0))
+            continue;
+        /* G must rise at the start; else flip the modes' sign */
+        if (sigma * c.in.dg0 <= 0) {
+            for (int j = 0; j < nm; j++)
+                v[j] = -v[j];
+            make_case(&c, nm, sig, om, v, 0, sigma);
+        }
+        double T = 260 * c.b.scan_h; /* (SCAN_MAX points at most) */
+        /* the lowest sampled minimum of G past its first rise */
+        double lmax = fmax(c.b.lamabs[0], nm > 1 ? c.b.lamabs[1] : 0);
+        long double h = 1.0L / 64 / lmax, gmin = INFINITY, smin = 0;
+        int rising = 1;
+        long double prev = 0;
+        for (long double s = h; s <= T; s += h) {
+            long double g = g_exact(&c, s);
+            if (g < prev)
+                rising = 0;
+            if (!rising && g < gmin) {
+                gmin = g;
+                smin = s;
+            }
+            prev = g;
+        }
+        if (!(gmin < INFINITY))
+            continue;
+        smin = refine_minimum(&c, smin, h);
+        gmin = g_exact(&c, smin);
+        for (size_t k = 0; k < sizeof depths / sizeof *depths; k++) {
+            slip_case d = c;
+            /* shift the constant: G -> G + sigma shift, so that G(smin)
+             * is at the depth wanted; G(0) > 0 then for a positive shift,
+             * as a slip that starts off its event */
+            double shift = (double)(depths[k] * c.in.va - gmin);
+            d.in.g0 = c.in.g0 + sigma * shift;
+            if (sigma * d.in.g0 < 0)
+                continue; /* starts past its event: not a scan's case */
+            unsigned long pts;
+            double s = ss__slip_scan(&d.b, &d.in, T, &pts);
+            /* no root up to the scan's point: none sampled, and for a
+             * dip at or below zero, the dip's minimum beyond it */
+            long double r = first_root(&d, s);
+            if (depths[k] <= 0 && smin < r)
+                r = smin; /* G(smin) <= 0: a root at or before it */
+            n++;
+            scanned += pts > 0;
+            if (r <= s + 1)
+                worst = fmax(worst, (double)(s / r));
+            if (!(s < r))
+                fail_msg("case %d depth %g: scan reached %.17g past the "
+                         "first root %.17Lg (minimum at %.17Lg)", it,
+                         depths[k], s, r, smin);
+            if (depths[k] == 1e-3 && s > 0.5 * (double)smin)
+                far++;
+        }
+    }
+    printf("  %d scans, %d went past their start, %d of the shallow dips' "
+           "scans past half-way to the dip; largest s / root %.6f\n", n,
+           scanned, far, worst);
+    assert_true(n > 1500);
+    assert_true(scanned > n / 2);
+    assert_true(far > 50);
+}
+
+/* A slip that rises from theta_dot = 0 and falls back once, the shape of
+ * every slip of the slip-stick cycle: the scan must cover most of it, or
+ * it saves nothing. */
+static void scan_covers_a_single_slip(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_p = 50;
+    p.kappa_i = 750;
+    ss_error err = {0, ""};
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
+    assert_non_null(pw);
+    double x0[4] = {0, 0, 0, 0};
+    assert_int_equal(ss_piecewise_reset(pw, 0, x0, &err), SS_OK);
+    assert_int_equal(ss_piecewise_run(pw, 100, NULL, NULL, &err), SS_OK);
+    ss_piecewise_stats st;
+    ss_piecewise_get_stats(pw, &st);
+    printf("  slip-stick, 100 s: %lu events, %lu evaluations, %lu safe "
+           "steps, %lu scan points\n", st.events, st.g_evals,
+           st.safe_steps, st.scan_points);
+    /* ten slips of about 7 s at h = 0.7 / 1.55 s: some 150 points, and
+     * the locator's safe steps nearly gone (29 without the scan) */
+    assert_true(st.scan_points > 100);
+    assert_true(st.safe_steps < st.events / 4);
+    ss_piecewise_free(pw);
+}
+
+/* The same events with and without the scan: the scan only moves the
+ * locator's start. */
+static void same_events_without_the_scan(void **state)
+{
+    (void)state;
+    unsigned long long rng = 7707;
+    int runs = 0, events = 0;
+    double worst = 0;
+    for (int it = 0; it < 200; it++) {
+        ss_params p;
+        ss_params_default(&p);
+        if (it == 0) {
+            p.kappa_p = 50;
+            p.kappa_i = 750;
+        } else {
+            p.kappa_p = rng_log_uniform(&rng, 1, 1e3);
+            p.kappa_i = rng_log_uniform(&rng, 10, 1e4);
+            p.beta_v = rng_uniform(&rng) < 0.3
+                           ? 0 : rng_log_uniform(&rng, 1e-2, 1e3);
+            p.Omega_0 = rng_log_uniform(&rng, 0.5, 20);
+            p.W = rng_log_uniform(&rng, 1e4, 1e6);
+        }
+        ss_error err = {0, ""};
+        ss_piecewise *a = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
+        ss_piecewise *b = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
+        assert_non_null(a);
+        assert_non_null(b);
+        ss__piecewise_set_scan(b, 0);
+        double x0[4] = {0, 0, 0, 0};
+        ss_piecewise_reset(a, 0, x0, &err);
+        ss_piecewise_reset(b, 0, x0, &err);
+        for (int k = 0; k < 40; k++) {
+            ss_event ea, eb;
+            int sa = ss_piecewise_find_event(a, 200, &ea, &err);
+            int sb = ss_piecewise_find_event(b, 200, &eb, &err);
+            assert_int_equal(sa, sb);
+            if (sa != SS_OK)
+                break;
+            assert_int_equal(ea.from, eb.from);
+            assert_int_equal(ea.to, eb.to);
+            double d = fabs(ea.t - eb.t) / ea.t;
+            worst = fmax(worst, d);
+            if (d > 1e-12)
+                fail_msg("run %d event %d: t = %.17g with the scan, %.17g "
+                         "without", it, k, ea.t, eb.t);
+            events++;
+            /* both go on from the same event */
+            assert_int_equal(ss_piecewise_apply(a, &ea, &err), SS_OK);
+            assert_int_equal(ss_piecewise_apply(b, &ea, &err), SS_OK);
+        }
+        runs++;
+        ss_piecewise_free(a);
+        ss_piecewise_free(b);
+    }
+    printf("  %d runs, %d events: largest relative difference of the event "
+           "times %.3g\n", runs, events, worst);
+    assert_true(events > 1000);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(scan_stops_before_every_root),
+        cmocka_unit_test(scan_covers_a_single_slip),
+        cmocka_unit_test(same_events_without_the_scan),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
