@@ -90,9 +90,13 @@ static double model_step3(double G, double G1, double G2, double G3,
 {
     double q1, d = model_step(G, G1, G2, &m->c2, &q1);
     m->c3 = 0;
-    /* P' = Q' + G3 d^2 / 2 at the quadratic's root, where Q' = q1 */
+    /* P' = Q' + G3 d^2 / 2 at the quadratic's root, where Q' = q1.  The
+     * correction moves d by G3 d^3 / (6 |P'|): none where that is below
+     * d's own rounding (the polish's last step, beside the root), which
+     * spares the division on the chain from one evaluation to the next */
     double P1 = q1 + G3 * 0.5 * d * d;
-    if (m->c2 == G2 && G3 != 0 && isfinite(G3) && P1 < 0) {
+    if (m->c2 == G2 && G3 != 0 && isfinite(G3) && P1 < 0
+        && fabs(G3) * d * d > 1e-16 * -q1) {
         d -= G3 * SIXTH * d * d * d / P1;
         m->c3 = G3;
     }
@@ -263,13 +267,27 @@ int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
                                double rtol, locate_result *res,
                                ss_piecewise_stats *stats, ss_error *err)
 {
+    return ss__locate_first_root_at(f, ctx, sigma, s_start, NULL, s_max, t0,
+                                    rtol, res, stats, err);
+}
+
+int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
+                             double s_start, const event_value *v0,
+                             double s_max, double t0, double rtol,
+                             locate_result *res, ss_piecewise_stats *stats,
+                             ss_error *err)
+{
     double s = s_start;
     res->found = res->grazing = 0;
     res->s = s_max;
     for (int it = 0; it < MAX_SAFE_STEPS; it++) {
         event_value v;
-        f(ctx, s, &v);
-        stats->g_evals++;
+        if (it == 0 && v0)
+            v = *v0; /* the caller's, at s_start */
+        else {
+            f(ctx, s, &v);
+            stats->g_evals++;
+        }
         if (!isfinite(v.g) || !isfinite(v.dg) || !isfinite(v.m2))
             return ss_error_set(err, SS_ENUMERIC, "event function not finite "
                                 "at t = %.17g", t0 + s);
@@ -329,8 +347,8 @@ int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
                 res->found = 1;
                 res->s = r;
                 /* (the last evaluation: within the tolerance of r) */
-                res->grazing = fabs(at.dg) < sqrt(2 * at.m2 * ROUNDING
-                                                  * DBL_EPSILON * at.scale);
+                res->grazing = at.dg * at.dg < 2 * at.m2 * ROUNDING
+                                                   * DBL_EPSILON * at.scale;
                 return SS_OK;
             }
             /* Rounding defeated the bound: keep stepping safely. */

@@ -265,26 +265,29 @@ static void slip_event(const void *ctx, double s, event_value *v)
 }
 
 /* How far the slip is proven root-free from its start by the scan
- * (slip_scan.c), which costs no evaluation. */
-static double slip_scan(ss_piecewise *pw, double s_cap)
+ * (slip_scan.c), which costs no evaluation, and the event function there
+ * (at->g = NaN: not known). */
+static double slip_scan(ss_piecewise *pw, double s_cap, event_value *at)
 {
     const slip_basis *b = &pw->slip;
+    at->g = NAN;
     if (!(b->scan_h > 0) || pw->no_scan)
         return 0;
-    slip_scan_in in = {pw->kind, pw->p.Omega_0 + pw->z0[3], pw->dgn0[0],
-                       pw->m2_energy, 0, 0, {0, 0}, {0, 0}};
-    double mb = 0;
+    slip_scan_in in = {.sigma = pw->kind,
+                       .g0 = pw->p.Omega_0 + pw->z0[3],
+                       .dg0 = pw->dgn0[0],
+                       .m2e = pw->m2_energy};
     for (int j = 0; j < b->nm; j++) {
         in.v[j] = pw->vc[3][j];
-        in.vl[j] = pw->wl[0][j];
+        for (int k = 0; k < 3; k++) {
+            in.vl[k][j] = pw->wl[k][j];
+            in.bn[k][j] = pw->wln[k][j];
+        }
         in.va += pw->wabs[j];
         in.vla += pw->wabs[j] * b->lamabs[j];
-        mb += pw->wln[0][j];
     }
-    if (mb < in.m2)
-        in.m2 = mb; /* slip_event's bound at s = 0, for all later times */
     unsigned long n;
-    double s = ss__slip_scan(b, &in, s_cap, &n);
+    double s = ss__slip_scan(b, &in, s_cap, &n, at);
     pw->stats.scan_points += n;
     return s;
 }
@@ -903,9 +906,11 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
          * it goes to a lower bound of that time first */
         double s_lo = slip_never_after(pw, 0), s_never = s_lo;
         double cap0 = s_lo < s_max ? s_lo : s_max;
-        st = ss__locate_first_root_from(slip_event, pw, pw->kind,
-                                        slip_scan(pw, cap0), cap0, pw->t0,
-                                        pw->rtol, &r, &pw->stats, err);
+        event_value at;
+        double s0 = slip_scan(pw, cap0, &at);
+        st = ss__locate_first_root_at(slip_event, pw, pw->kind, s0,
+                                      isnan(at.g) ? NULL : &at, cap0, pw->t0,
+                                      pw->rtol, &r, &pw->stats, err);
         if (st == SS_HORIZON && s_lo < s_max) {
             /* root-free up to s_lo: on to the time itself */
             s_never = slip_never_after(pw, 1);

@@ -51,7 +51,7 @@ typedef struct slip_basis {
     int vec;                  /* how ss__mode_expm1 forms e^{lambda s} */
     /* the root-free scan (slip_scan.c): its grid step (0: no scan) and
      * e^{lambda h} of the kept modes (a second of weight 0 for one) */
-    double scan_h, scan_xr[2], scan_xi[2];
+    double scan_h, scan_xr[2], scan_xi[2], scan_ed[2]; /* e^{sig h} */
 } slip_basis;
 
 /* e^{lambda s} - 1 (em1r + i em1i) and e^{sig s} (ed) of the kept modes
@@ -64,23 +64,6 @@ void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
 /* sin x and cos x the same way (vec as ss__mode_exp_kind returns), for the
  * stick phase's one oscillation. */
 void ss__sincos(int vec, double x, double *sn, double *cs);
-
-/* A slip's event function for the scan (slip_scan.c): G = sigma g, g =
- * g0 + sum_j Re(v_j (e^{lambda_j s} - 1)), g' = sum_j Re(vl_j e^{lambda_j
- * s}) (vl = v lambda, dg0 = g'(0)), va = sum |v_j|, vla = sum |vl_j|,
- * m2 >= sup |g''| from the phase start on. */
-typedef struct slip_scan_in {
-    int sigma;
-    double g0, dg0, m2, va, vla;
-    double complex v[2], vl[2];
-} slip_scan_in;
-/* Once per basis: the grid step h and e^{lambda h}; no scan (h = 0) off
- * the modal basis, with more than two kept modes or a growing one. */
-void ss__slip_scan_init(slip_basis *b);
-/* The largest grid point s <= s_cap - h up to which G > 0 is proven from
- * the phase start (0: none), and the points visited. */
-double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
-                     double s_cap, unsigned long *points);
 
 /* Stick phase, eqs. (23)-(26): theta frozen; w = (p - P0 - P1 s, p' - P1)
  * obeys w' = B w with B = [[0, 1], [-omega2, -2 gamma]], and does not
@@ -121,6 +104,37 @@ int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
                                double s_start, double s_max, double t0,
                                double rtol, locate_result *res,
                                ss_piecewise_stats *stats, ss_error *err);
+/* The same with the value at s_start given (v0; NULL: evaluated): lower
+ * bounds of G and G' there, the rest as f would give them. */
+int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
+                             double s_start, const event_value *v0,
+                             double s_max, double t0, double rtol,
+                             locate_result *res, ss_piecewise_stats *stats,
+                             ss_error *err);
+
+/* A slip's event function for the scan (slip_scan.c): G = sigma g, g =
+ * g0 + sum_j Re(v_j (e^{lambda_j s} - 1)), g^(n) = sum_j Re(vl[n-1]_j
+ * e^{lambda_j s}) (vl[n-1] = v lambda^n, n = 1..3; dg0 = g'(0)), va = sum
+ * |v_j|, vla = sum |vl[0]_j|, bn[n-2]_j = |v_j| |lambda_j|^n (n = 2..4:
+ * g^(n) from s on is at most sum_j bn_j e^{sig_j s}), m2e >= sup |g''|
+ * from the phase start on (the energy's bound). */
+typedef struct slip_scan_in {
+    int sigma;
+    double g0, dg0, m2e, va, vla;
+    double complex v[2], vl[3][2];
+    double bn[3][2];
+} slip_scan_in;
+/* Once per basis: the grid step h and e^{lambda h}; no scan (h = 0) off
+ * the modal basis, with more than two kept modes or a growing one. */
+void ss__slip_scan_init(slip_basis *b);
+/* The largest grid point s <= s_cap - h up to which G > 0 is proven from
+ * the phase start (0: none), and the points visited.  Where s > 0, *at is
+ * the event function there as slip_event gives it, from the scan's
+ * exponentials, with g and g' moved by their error bound towards zero
+ * (lower bounds of G and G'), or at->g = NaN where the scan cannot vouch
+ * for it (the locator then evaluates). */
+double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
+                     double s_cap, unsigned long *points, event_value *at);
 
 /* Eigen-structure and bases (eig.c, stick_phase.c). */
 int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,

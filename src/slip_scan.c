@@ -70,31 +70,41 @@ void ss__slip_scan_init(slip_basis *b)
     for (int j = 0; j < 2; j++) {
         b->scan_xr[j] = j < b->nm ? 1 + em1r[j] : 1;
         b->scan_xi[j] = j < b->nm ? em1i[j] : 0;
+        b->scan_ed[j] = j < b->nm ? ed[j] : 1;
     }
     b->scan_h = h;
 }
 
+/* Re(v E) of one mode. */
+static inline double re_mul(double complex v, double er, double ei)
+{
+    return creal(v) * er - cimag(v) * ei;
+}
+
 double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
-                     double s_cap, unsigned long *points)
+                     double s_cap, unsigned long *points, event_value *at)
 {
     double h = b->scan_h;
     *points = 0;
+    at->g = NAN;
     if (!(h > 0))
         return 0;
     /* two modes, the second of weight zero where there is one */
     double vr[2] = {0, 0}, vi[2] = {0, 0}, wr[2] = {0, 0}, wi[2] = {0, 0};
-    double sa = in->va, sl = in->vla, c = in->g0;
+    double sa = in->va, sl = in->vla, c = in->g0, mb = 0;
     for (int j = 0; j < b->nm; j++) {
         vr[j] = creal(in->v[j]);
         vi[j] = cimag(in->v[j]);
-        wr[j] = creal(in->vl[j]);
-        wi[j] = cimag(in->vl[j]);
+        wr[j] = creal(in->vl[0][j]);
+        wi[j] = cimag(in->vl[0][j]);
         c -= vr[j]; /* g = g0 + sum Re(v (E - 1)) */
+        mb += in->bn[0][j];
     }
-    double sg = in->sigma, m2 = in->m2;
+    double sg = in->sigma, m2 = mb < in->m2e ? mb : in->m2e;
     double G = sg * in->g0, G1 = sg * in->dg0;
     /* rounding of the sums: their terms are at most |c| + sum |v| */
-    double tg = ROUNDING * DBL_EPSILON * (fabs(in->g0) + 3 * sa);
+    double sc = fabs(in->g0) + 3 * sa;
+    double tg = ROUNDING * DBL_EPSILON * sc;
     double tg1 = ROUNDING * DBL_EPSILON * (fabs(in->dg0) + 3 * sl);
     if (!(G >= -tg) || !(m2 >= 0) || !isfinite(m2 + sa + sl))
         return 0; /* past the event at once: the locator says so */
@@ -109,6 +119,7 @@ double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
     double xr1 = b->scan_xr[1], xi1 = b->scan_xi[1];
     double e0r = 1, e0i = 0, e1r = 1, e1i = 0;
     double n = fmin(SCAN_MAX, s_cap / h - 1);
+    double A = 0, B = 0; /* at the last point */
     int i = 0;
     while (i < n) {
         double t0r = e0r * xr0 - e0i * xi0, t0i = e0r * xi0 + e0i * xr0;
@@ -121,10 +132,37 @@ double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
         double g = c + (vr[0] * e0r - vi[0] * e0i)
                    + (vr[1] * e1r - vi[1] * e1i);
         double d = (wr[0] * e0r - wi[0] * e0i) + (wr[1] * e1r - wi[1] * e1i);
-        double A = sg * g - (tg + i * cg), B = sg * d - (tg1 + i * cg1);
+        A = sg * g - (tg + i * cg);
+        B = sg * d - (tg1 + i * cg1);
         if (!(A >= 0 && A + h * B > q))
             break; /* [0, s_i] is proven; [s_i, s_i + h] is not */
     }
     *points = (unsigned long)i;
-    return i * h;
+    double s = i * h;
+    /* The locator takes a root within its rounding (64 eps of the scale)
+     * at its first point: a start that close to zero is left to its own
+     * evaluation. */
+    if (i == 0 || !(A > tg))
+        return s;
+    /* The event function at s_i, which the locator would otherwise
+     * evaluate: G and G' as their lower bounds A and B (a safe step from
+     * them is safe), g'' and g''' for its model step (any step is safe
+     * there: the polish charges its residual), and the modal bounds from
+     * s_i on, with e^{sig s_i} = |E| (plus the recurrence's error). */
+    double ed0 = sqrt(e0r * e0r + e0i * e0i) + i * SCAN_STEP_ERR;
+    double ed1 = sqrt(e1r * e1r + e1i * e1i) + i * SCAN_STEP_ERR;
+    double m[3];
+    for (int k = 0; k < 3; k++)
+        m[k] = in->bn[k][0] * ed0 + (b->nm > 1 ? in->bn[k][1] * ed1 : 0);
+    at->g = sg * A;
+    at->dg = sg * B;
+    at->d2g = re_mul(in->vl[1][0], e0r, e0i)
+              + (b->nm > 1 ? re_mul(in->vl[1][1], e1r, e1i) : 0);
+    at->d3g = re_mul(in->vl[2][0], e0r, e0i)
+              + (b->nm > 1 ? re_mul(in->vl[2][1], e1r, e1i) : 0);
+    at->m2 = m[0] < in->m2e ? m[0] : in->m2e;
+    at->m3 = m[1];
+    at->m4 = m[2];
+    at->scale = sc;
+    return s;
 }

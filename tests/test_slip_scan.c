@@ -52,8 +52,8 @@ static long double dg_exact(const slip_case *c, long double s)
     for (int j = 0; j < c->b.nm; j++) {
         double complex l = CMPLX(c->b.sig[j], c->b.om[j]);
         long double complex e = cexp_l(l, s);
-        long double complex vl = (long double)creal(c->in.vl[j])
-                                 + I * (long double)cimag(c->in.vl[j]);
+        long double complex vl = (long double)creal(c->in.vl[0][j])
+                                 + I * (long double)cimag(c->in.vl[0][j]);
         d += creall(vl * e);
     }
     return c->in.sigma * d;
@@ -124,11 +124,16 @@ static void make_case(slip_case *c, int nm, const double sig[2],
     for (int j = 0; j < nm; j++) {
         double complex l = CMPLX(sig[j], om[j]);
         in->v[j] = v[j];
-        in->vl[j] = v[j] * l;
+        in->vl[0][j] = v[j] * l;
         in->dg0 += creal(v[j] * l);
         in->va += cabs(v[j]);
         in->vla += cabs(v[j] * l);
-        in->m2 += cabs(v[j]) * b->lam2[j]; /* sup |g''|, all s >= 0 */
+        in->bn[0][j] = cabs(v[j]) * b->lam2[j]; /* |g''| <= sum, s >= 0 */
+        in->bn[1][j] = in->bn[0][j] * b->lamabs[j];
+        in->bn[2][j] = in->bn[1][j] * b->lamabs[j];
+        in->vl[1][j] = v[j] * l * l;
+        in->vl[2][j] = v[j] * l * l * l;
+        in->m2e = INFINITY;
     }
 }
 
@@ -199,7 +204,8 @@ static void scan_stops_before_every_root(void **state)
             if (sigma * d.in.g0 < 0)
                 continue; /* starts past its event: not a scan's case */
             unsigned long pts;
-            double s = ss__slip_scan(&d.b, &d.in, T, &pts);
+            event_value at;
+            double s = ss__slip_scan(&d.b, &d.in, T, &pts, &at);
             /* no root up to the scan's point: none sampled, and for a
              * dip at or below zero, the dip's minimum beyond it */
             long double r = first_root(&d, s);
