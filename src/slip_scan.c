@@ -75,6 +75,9 @@ void ss__slip_scan_init(slip_basis *b)
     b->scan_h = h;
 }
 
+/* GCC's and clang's vector types: SSE2 on x86-64, NEON on arm64. */
+typedef double v2d __attribute__((vector_size(16)));
+
 /* Re(v E) of one mode. */
 static inline double re_mul(double complex v, double er, double ei)
 {
@@ -115,28 +118,55 @@ double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
     if (!(G + h * G1 > q) || (m2 > 0 && 2 * G1 / m2 > SCAN_WORTH * h))
         return 0;
     double cg = SCAN_STEP_ERR * sa, cg1 = SCAN_STEP_ERR * sl;
-    double xr0 = b->scan_xr[0], xi0 = b->scan_xi[0];
-    double xr1 = b->scan_xr[1], xi1 = b->scan_xi[1];
-    double e0r = 1, e0i = 0, e1r = 1, e1i = 0;
+    /* Both modes at once (lanes j = 0, 1), both tests at once (lane 0:
+     * A = sigma g - err; lane 1: A + h B - q = sigma (g + h g') - err' - q,
+     * one sum with u = v + h vl), and two points a step, E_{i+1} = E_i x
+     * and E_{i+2} = E_i x^2 from the same E_i, so that the chain of
+     * dependent products is half as long (x^2 rounded once more: within
+     * the 32 eps a step that the bound allows it). */
+    v2d XR = {b->scan_xr[0], b->scan_xr[1]};
+    v2d XI = {b->scan_xi[0], b->scan_xi[1]};
+    v2d YR = XR * XR - XI * XI, YI = 2 * XR * XI;
+    v2d VR = {sg * vr[0], sg * vr[1]}, VI = {sg * vi[0], sg * vi[1]};
+    v2d UR = VR + h * (v2d){sg * wr[0], sg * wr[1]};
+    v2d UI = VI + h * (v2d){sg * wi[0], sg * wi[1]};
+    v2d ER = {1, 1}, EI = {0, 0};
+    v2d C = {sg * c - tg, sg * c - tg - h * tg1 - q};
+    v2d DE = {cg, cg + h * cg1}, ERR = {0, 0};
     double n = fmin(SCAN_MAX, s_cap / h - 1);
-    double A = 0, B = 0; /* at the last point */
     int i = 0;
-    while (i < n) {
-        double t0r = e0r * xr0 - e0i * xi0, t0i = e0r * xi0 + e0i * xr0;
-        double t1r = e1r * xr1 - e1i * xi1, t1i = e1r * xi1 + e1i * xr1;
-        e0r = t0r;
-        e0i = t0i;
-        e1r = t1r;
-        e1i = t1i;
-        i++;
-        double g = c + (vr[0] * e0r - vi[0] * e0i)
-                   + (vr[1] * e1r - vi[1] * e1i);
-        double d = (wr[0] * e0r - wi[0] * e0i) + (wr[1] * e1r - wi[1] * e1i);
-        A = sg * g - (tg + i * cg);
-        B = sg * d - (tg1 + i * cg1);
-        if (!(A >= 0 && A + h * B > q))
-            break; /* [0, s_i] is proven; [s_i, s_i + h] is not */
+    while (i + 2 <= n) {
+        v2d AR = ER * XR - EI * XI, AI = ER * XI + EI * XR;
+        v2d BR = ER * YR - EI * YI, BI = ER * YI + EI * YR;
+        v2d GV = VR * AR - VI * AI, PV = UR * AR - UI * AI;
+        v2d W = (v2d){GV[0], PV[0]} + (v2d){GV[1], PV[1]} + C - (ERR + DE);
+        if (!(W[0] > 0 && W[1] > 0)) {
+            ER = AR;
+            EI = AI;
+            i += 1;
+            goto stop;
+        }
+        GV = VR * BR - VI * BI;
+        PV = UR * BR - UI * BI;
+        ERR += 2 * DE;
+        ER = BR;
+        EI = BI;
+        i += 2;
+        W = (v2d){GV[0], PV[0]} + (v2d){GV[1], PV[1]} + C - ERR;
+        if (!(W[0] > 0 && W[1] > 0))
+            goto stop; /* [0, s_i] is proven; [s_i, s_i + h] is not */
     }
+    if (i + 1 <= n) { /* one point left */
+        v2d AR = ER * XR - EI * XI, AI = ER * XI + EI * XR;
+        ER = AR;
+        EI = AI;
+        i += 1;
+    }
+stop:;
+    double e0r = ER[0], e0i = EI[0], e1r = ER[1], e1i = EI[1];
+    double g = c + (vr[0] * e0r - vi[0] * e0i) + (vr[1] * e1r - vi[1] * e1i);
+    double d = (wr[0] * e0r - wi[0] * e0i) + (wr[1] * e1r - wi[1] * e1i);
+    double A = sg * g - (tg + i * cg), B = sg * d - (tg1 + i * cg1);
     *points = (unsigned long)i;
     double s = i * h;
     /* The locator takes a root within its rounding (64 eps of the scale)
