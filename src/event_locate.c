@@ -199,13 +199,14 @@ static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
 static int polish_root(event_eval_fn f, const void *ctx, int sigma,
                        double a, double b, double x, const double mk[3],
                        double mu, double t0, double rtol, double *root,
-                       event_value *at, ss_piecewise_stats *stats,
-                       ss_error *err)
+                       event_value *at, double *at_s,
+                       ss_piecewise_stats *stats, ss_error *err)
 {
     double m2 = mk[0];
     int below = 0; /* some value G <= 0 was seen: b is confirmed */
     for (int it = 0; it < MAX_POLISH_ITERS; it++) {
         f(ctx, x, at);
+        *at_s = x;
         stats->g_evals++;
         stats->root_iters++;
         if (!isfinite(at->g) || !isfinite(at->dg) || !isfinite(at->d2g))
@@ -280,6 +281,7 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
     double s = s_start;
     res->found = res->grazing = 0;
     res->s = s_max;
+    res->s_at = NAN;
     for (int it = 0; it < MAX_SAFE_STEPS; it++) {
         event_value v;
         if (it == 0 && v0)
@@ -337,8 +339,10 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
             r = s + ht;
             event_value at = v;
             const double mk[3] = {m2, v.m3, v.m4};
+            double at_s = s;
             int st = polish_root(f, ctx, sigma, s + hL, s + hU, s + ht, mk,
-                                 sqrt(disc), t0, rtol, &r, &at, stats, err);
+                                 sqrt(disc), t0, rtol, &r, &at, &at_s, stats,
+                                 err);
             if (st < 0)
                 return st;
             if (st == 1) {
@@ -346,6 +350,8 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
                     return SS_HORIZON;
                 res->found = 1;
                 res->s = r;
+                res->s_at = at_s;
+                res->at = at;
                 /* (the last evaluation: within the tolerance of r) */
                 res->grazing = at.dg * at.dg < 2 * at.m2 * ROUNDING
                                                    * DBL_EPSILON * at.scale;

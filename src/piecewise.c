@@ -230,6 +230,10 @@ static void slip_event(const void *ctx, double s, event_value *v)
         v->m2 = mb[0] < pw->m2_energy ? mb[0] : pw->m2_energy;
         v->m3 = mb[1];
         v->m4 = mb[2];
+        v->aux[0] = em1r[0];
+        v->aux[1] = em1r[1];
+        v->aux[2] = em1i[0];
+        v->aux[3] = em1i[1];
         return;
     }
     /* Off the modal basis, from the change dz and the field f0 = A z0 at
@@ -825,6 +829,50 @@ int ss_piecewise_state(const ss_piecewise *pw, double t, double x[4])
     return SS_OK;
 }
 
+/* The slip's deviation state at a root r found by the polish, from its
+ * last evaluation at x = r.s_at (within the tolerance of r): e^{lambda r}
+ * - 1 = em1(x) + e^{lambda x} expm1(lambda d), d = r - x, with expm1 of
+ * the small lambda d by its Taylor series (at most 8 terms for |lambda d|
+ * <= 2^-6, truncated below 2^-60), instead of the libmvec exponentials of
+ * an evaluation at r: that evaluation is on the chain from one event to
+ * the next.  0 where the series does not apply (nothing done). */
+static int slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
+                               double y[4])
+{
+    const slip_basis *b = &pw->slip;
+    double d = r->s - r->s_at, lmax = 0;
+    if (!b->modal || b->nm > 2 || !(d == d))
+        return 0;
+    for (int j = 0; j < b->nm; j++)
+        lmax = fmax(lmax, b->lamabs[j]);
+    double a = lmax * fabs(d);
+    if (!(a <= 0x1p-6))
+        return 0;
+    int K = a < 1e-4 ? 3 : a < 1e-3 ? 4 : a < 1e-2 ? 6 : 8;
+    static const double inv[9] = {0, 1, 1.0 / 2, 1.0 / 3, 1.0 / 4,
+                                  1.0 / 5, 1.0 / 6, 1.0 / 7, 1.0 / 8};
+    double em1r[4], em1i[4];
+    for (int j = 0; j < b->nm; j++) {
+        double zr = b->sig[j] * d, zi = b->om[j] * d;
+        /* expm1(z) = z (1 + z/2 (1 + z/3 (... (1 + z/K)))) */
+        double pr = 1, pi = 0;
+        for (int k = K; k >= 2; k--) {
+            double tr = (zr * pr - zi * pi) * inv[k];
+            double ti = (zr * pi + zi * pr) * inv[k];
+            pr = 1 + tr;
+            pi = ti;
+        }
+        double xr = zr * pr - zi * pi, xi = zr * pi + zi * pr;
+        double er = r->at.aux[j], ei = r->at.aux[2 + j];
+        /* em1(r) = em1(x) + (1 + em1(x)) expm1(lambda d) */
+        em1r[j] = er + ((1 + er) * xr - ei * xi);
+        em1i[j] = ei + ((1 + er) * xi + ei * xr);
+    }
+    for (int i = 0; i < 4; i++)
+        y[i] = pw->y0[i] + mode_sum(pw->vc[i], b->nm, em1r, em1i);
+    return 1;
+}
+
 /* Proof that slip+ never ends: |q'(s')| <= n_g |z(s)|_Q < Omega_0. */
 static int slip_never_ends(const ss_piecewise *pw, double s)
 {
@@ -956,7 +1004,9 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
         return st;
 
     double y[4];
-    if ((st = ss__phase_deviation(pw, r.s, y)) != SS_OK)
+    if (pw->kind != SS_STICK && slip_deviation_near(pw, &r, y))
+        ; /* from the polish's last exponentials */
+    else if ((st = ss__phase_deviation(pw, r.s, y)) != SS_OK)
         return ss_error_set(err, st, "cannot evaluate the phase at "
                             "t = %.17g", pw->t0 + r.s);
     y[3] = -pw->p.Omega_0; /* theta_dot = 0 exactly on the switching surface */

@@ -84,6 +84,8 @@ typedef struct stick_basis {
  * g (for the rounding tolerance). */
 typedef struct event_value {
     double g, dg, d2g, d3g, m2, m3, m4, scale;
+    double aux[4]; /* the evaluation's own use (slip, modal: e^{lambda s}
+                    * - 1 of up to two modes, re re im im) */
 } event_value;
 typedef void (*event_eval_fn)(const void *ctx, double s, event_value *v);
 
@@ -92,6 +94,9 @@ typedef struct locate_result {
                      * point reached, root-free from the start to s_max */
     int found;      /* 1: root at s; 0: none up to s_max */
     int grazing;    /* 1: double root within rounding */
+    double s_at;    /* found by the polish: the last evaluation's point,
+                     * within the tolerance of s (else NaN) */
+    event_value at; /* that evaluation */
 } locate_result;
 
 int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,

@@ -318,12 +318,70 @@ static void same_events_without_the_scan(void **state)
     assert_true(events > 1000);
 }
 
+/* The event's state, from the polish's last evaluation by a short series
+ * (piecewise.c, slip_deviation_near), against the state evaluated at the
+ * event time itself (ss_piecewise_state: libmvec's exponentials at t),
+ * over random runs. */
+static void event_state_as_a_direct_evaluation(void **state)
+{
+    (void)state;
+    unsigned long long rng = 4242;
+    int events = 0;
+    double worst = 0;
+    for (int it = 0; it < 200; it++) {
+        ss_params p;
+        ss_params_default(&p);
+        if (it == 0) {
+            p.kappa_p = 50;
+            p.kappa_i = 750;
+        } else {
+            p.kappa_p = rng_log_uniform(&rng, 1, 1e3);
+            p.kappa_i = rng_log_uniform(&rng, 10, 1e4);
+            p.beta_v = rng_uniform(&rng) < 0.3
+                           ? 0 : rng_log_uniform(&rng, 1e-2, 1e3);
+            p.Omega_0 = rng_log_uniform(&rng, 0.5, 20);
+        }
+        ss_error err = {0, ""};
+        ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
+        assert_non_null(pw);
+        /* a loose tolerance: the polish's last step, and so the series'
+         * argument, is then at its longest */
+        ss_piecewise_set_event_tol(pw, it % 2 ? 1e-2 : 1e-12);
+        double x0[4] = {0, 0, 0, 0};
+        ss_piecewise_reset(pw, 0, x0, &err);
+        for (int k = 0; k < 40; k++) {
+            ss_event ev;
+            if (ss_piecewise_find_event(pw, 200, &ev, &err) != SS_OK)
+                break;
+            double x[4];
+            assert_int_equal(ss_piecewise_state(pw, ev.t, x), SS_OK);
+            /* the deviations' scale: the state's change in the phase */
+            double sc = fabs(p.Omega_0) * (1 + ev.t);
+            for (int i = 0; i < 3; i++) { /* (x[3] is set to 0 exactly) */
+                double e = fabs(ev.x[i] - x[i]) / (sc + fabs(x[i]));
+                worst = fmax(worst, e);
+                if (e > 16 * DBL_EPSILON)
+                    fail_msg("run %d event %d at t = %.17g: component %d "
+                             "%.17g, evaluated %.17g", it, k, ev.t, i,
+                             ev.x[i], x[i]);
+            }
+            events++;
+            assert_int_equal(ss_piecewise_apply(pw, &ev, &err), SS_OK);
+        }
+        ss_piecewise_free(pw);
+    }
+    printf("  %d events: largest difference %.3g of the scale\n", events,
+           worst);
+    assert_true(events > 1000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(scan_stops_before_every_root),
         cmocka_unit_test(scan_covers_a_single_slip),
         cmocka_unit_test(same_events_without_the_scan),
+        cmocka_unit_test(event_state_as_a_direct_evaluation),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
