@@ -453,6 +453,8 @@ static void stick_torque_cs(const ss_piecewise *pw, double s, double ec,
     v->dg = pw->U1 + ec * pw->sa[1] + es * pw->sb[1];
     v->d2g = ec * pw->sa[2] + es * pw->sb[2];
     v->d3g = ec * pw->sa[3] + es * pw->sb[3];
+    v->aux[0] = w1; /* the state, for stick_deviation_near */
+    v->aux[1] = w2;
     /* (amp is infinite unless under-damped: never inf * 0) */
     double me = isfinite(pw->amp[0]) ? pw->amp[0] * e : INFINITY;
     v->m2 = me < pw->m2_stick ? me : pw->m2_stick;
@@ -829,6 +831,16 @@ int ss_piecewise_state(const ss_piecewise *pw, double t, double x[4])
     return SS_OK;
 }
 
+/* Terms of the exponential series of an argument of norm a <= 2^-6 that
+ * leave its truncation below 2^-60 (the next term's bound a^(K+1)/(K+1)!),
+ * and the reciprocals 1/k the series takes. */
+static int series_terms(double a)
+{
+    return a < 1e-4 ? 3 : a < 1e-3 ? 4 : a < 1e-2 ? 6 : 8;
+}
+static const double series_inv[9] = {0, 1, 1.0 / 2, 1.0 / 3, 1.0 / 4,
+                                     1.0 / 5, 1.0 / 6, 1.0 / 7, 1.0 / 8};
+
 /* The slip's deviation state at a root r found by the polish, from its
  * last evaluation at x = r.s_at (within the tolerance of r): e^{lambda r}
  * - 1 = em1(x) + e^{lambda x} expm1(lambda d), d = r - x, with expm1 of
@@ -848,17 +860,15 @@ static int slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
     double a = lmax * fabs(d);
     if (!(a <= 0x1p-6))
         return 0;
-    int K = a < 1e-4 ? 3 : a < 1e-3 ? 4 : a < 1e-2 ? 6 : 8;
-    static const double inv[9] = {0, 1, 1.0 / 2, 1.0 / 3, 1.0 / 4,
-                                  1.0 / 5, 1.0 / 6, 1.0 / 7, 1.0 / 8};
+    int K = series_terms(a);
     double em1r[4], em1i[4];
     for (int j = 0; j < b->nm; j++) {
         double zr = b->sig[j] * d, zi = b->om[j] * d;
         /* expm1(z) = z (1 + z/2 (1 + z/3 (... (1 + z/K)))) */
         double pr = 1, pi = 0;
         for (int k = K; k >= 2; k--) {
-            double tr = (zr * pr - zi * pi) * inv[k];
-            double ti = (zr * pi + zi * pr) * inv[k];
+            double tr = (zr * pr - zi * pi) * series_inv[k];
+            double ti = (zr * pi + zi * pr) * series_inv[k];
             pr = 1 + tr;
             pi = ti;
         }
@@ -870,6 +880,35 @@ static int slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
     }
     for (int i = 0; i < 4; i++)
         y[i] = pw->y0[i] + mode_sum(pw->vc[i], b->nm, em1r, em1i);
+    return 1;
+}
+
+/* The same in stick: w(r) = exp(B d) w(x) from the state w(x) that the
+ * polish's last evaluation formed (stick_torque_cs), by the series of
+ * exp(B d) for |B|_inf |d| <= 2^-6. */
+static int stick_deviation_near(const ss_piecewise *pw,
+                                const locate_result *r, double y[4])
+{
+    const stick_basis *b = &pw->stick;
+    double d = r->s - r->s_at;
+    double nb = fmax(1, b->omega2 + 2 * b->gamma), a = nb * fabs(d);
+    if (!(a <= 0x1p-6))
+        return 0;
+    int K = series_terms(a);
+    double t1 = r->at.aux[0], t2 = r->at.aux[1], w1 = t1, w2 = t2;
+    for (int k = 1; k <= K; k++) { /* t <- B t d / k */
+        double f = d * series_inv[k];
+        double n1 = t2 * f, n2 = (-b->omega2 * t1 - 2 * b->gamma * t2) * f;
+        t1 = n1;
+        t2 = n2;
+        w1 += t1;
+        w2 += t2;
+    }
+    double s = r->s;
+    y[0] = pw->P0 + pw->P1 * s + w1;
+    y[1] = pw->P1 + w2;
+    y[2] = pw->y0[2] - pw->p.Omega_0 * s;
+    y[3] = -pw->p.Omega_0;
     return 1;
 }
 
@@ -1004,8 +1043,9 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
         return st;
 
     double y[4];
-    if (pw->kind != SS_STICK && slip_deviation_near(pw, &r, y))
-        ; /* from the polish's last exponentials */
+    if (pw->kind != SS_STICK ? slip_deviation_near(pw, &r, y)
+                             : stick_deviation_near(pw, &r, y))
+        ; /* from the polish's last evaluation */
     else if ((st = ss__phase_deviation(pw, r.s, y)) != SS_OK)
         return ss_error_set(err, st, "cannot evaluate the phase at "
                             "t = %.17g", pw->t0 + r.s);

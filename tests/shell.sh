@@ -170,7 +170,14 @@ sh_run g
 [ "$rc" = 0 ] && ok || { ko "from: status $rc"; cat "$tmp/g.err"; }
 grep -q "^2${tab}beta_v${tab}[0-9]*${tab}0${tab}130\.257683[0-9]*${tab}1[0-9][0-9][.0-9]*${tab}end${tab}SS_OK${tab}from 2$" "$tmp/g.out" && ok || ko "from 2 beta_v 100: a branch back to 100"
 grep -q "^3${tab}kappa_p${tab}.*${tab}from 1$" "$tmp/g.out" && ok || ko "from 1 kappa_p: a branch in kappa_p"
-grep -q "^9\.93762547[0-9]*${tab}1\.99921[0-9]*${tab}" "$tmp/g.out" && ok || ko "orbit 2: the grazing cycle"
+# orbit 2 is the cycle of label 2, the grazing end: its period and stick
+# duration are the label's row's, digit for digit (the stick duration at a
+# grazing is ill-conditioned in the parameter, so not pinned beyond 4
+# digits: 1e-10 in beta_v moves it by 1e-7)
+lab2=$(awk -F'\t' '$1 == 2 && $4 == "grazing" { print $7 "\t" $8 }' "$tmp/g.out")
+grep -q "^9\.93762547[0-9]*${tab}1\.9992[0-9]*${tab}" "$tmp/g.out" \
+    && [ -n "$lab2" ] && grep -q "^$lab2${tab}" "$tmp/g.out" \
+    && ok || ko "orbit 2: the grazing cycle"
 printf 'from 1\n' >"$tmp/g2.in"
 sh_run g2
 [ "$rc" = 1 ] && grep -q "from: no label '1'" "$tmp/g2.err" && ok || ko "from: no such label"
