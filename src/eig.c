@@ -183,6 +183,12 @@ int ss__slip_roots_lapack(const ss_params *p, double wr[4], double wi[4],
     return SS_OK;
 }
 
+/* |z|^2 */
+static double abs2(double complex z)
+{
+    return creal(z) * creal(z) + cimag(z) * cimag(z);
+}
+
 /* p(lambda) = det f(lambda) of eq. (19) and p' by Horner's
  * rule on the coefficients of ss_slip_quartic, and the sum of the moduli
  * of its terms (the scale of p's rounding). */
@@ -229,15 +235,18 @@ static void polish_roots(const ss_params *p, double wr[4], double wi[4])
         double complex v = quartic_eval(a, l, &dp, &sc);
         double l0r = creal(l), l0i = cimag(l);
         for (int it = 0; it < 3; it++) {
-            double av = cabs(v), adp = cabs(dp);
-            if (!(adp > 0) || av <= 4 * DBL_EPSILON * sc)
+            /* moduli compared as squares (no hypot: this is the set-up's
+             * only use of it); a square that overflows stops the polish,
+             * which keeps LAPACK's root */
+            double av = abs2(v), adp = abs2(dp), tol = 4 * DBL_EPSILON * sc;
+            if (!(adp > 0) || av <= tol * tol)
                 break; /* at its rounding */
             double complex ln = l - v / dp, dpn;
             if (wi[j] == 0)
                 ln = creal(ln); /* a real root stays real */
             double scn, dr = creal(ln) - l0r, di = cimag(ln) - l0i;
             double complex vn = quartic_eval(a, ln, &dpn, &scn);
-            if (!(cabs(vn) < av) || !(sqrt(dr * dr + di * di) < 1e-3 * sep)
+            if (!(abs2(vn) < av) || !(sqrt(dr * dr + di * di) < 1e-3 * sep)
                 || (wi[j] > 0 && !(cimag(ln) > 0)))
                 break;
             l = ln;
@@ -307,6 +316,12 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         b->lamabs[j] = sqrt(b->lam2[j]);
     }
     b->vec = ss__mode_exp_kind(b->nm);
+    for (int j = 0; j < b->nm; j++) { /* 1 / lambda (lambda != 0) */
+        b->ilam_re[j] = creal(lam[b->mode[j]]) / b->lam2[j];
+        b->ilam_im[j] = -cimag(lam[b->mode[j]]) / b->lam2[j];
+    }
+    b->inv_JT = 1 / p->J_T;
+    b->inv_JB = 1 / p->J_B;
 
     /* Modes and V^{-1} in closed form.  f(lambda) = M lambda^2 + C lambda
      * + K of eq. (19) is symmetric (M = diag(J_T, J_B), C = [[kappa_p +

@@ -320,9 +320,9 @@ static void slip_start(ss_piecewise *pw, int sigma)
                 + p->beta_v * (pw->y0[1] - pw->y0[3]);
     double *w = pw->f0;
     w[0] = pw->y0[1];
-    w[1] = -(p->kappa_p * pw->y0[1] + p->kappa_i * pw->y0[0] + u0) / p->J_T;
+    w[1] = -(p->kappa_p * pw->y0[1] + p->kappa_i * pw->y0[0] + u0) * b->inv_JT;
     w[2] = pw->y0[3];
-    w[3] = (u0 - sigma * p->W * p->C_f) / p->J_B;
+    w[3] = (u0 - sigma * p->W * p->C_f) * b->inv_JB;
     if (!b->modal) {
         pw->af0 = 0;
         for (int j = 0; j < 4; j++)
@@ -344,8 +344,7 @@ static void slip_start(ss_piecewise *pw, int sigma)
         }
         /* c = (wr + i wi) / lambda (lambda != 0: det A = kappa_i k /
          * (J_T J_B) > 0) */
-        double lr0 = creal(b->lam[r]) / b->lam2[j],
-               li0 = -cimag(b->lam[r]) / b->lam2[j];
+        double lr0 = b->ilam_re[j], li0 = b->ilam_im[j];
         double cr = wr * lr0 - wi * li0, ci = wr * li0 + wi * lr0;
         for (int i = 0; i < 4; i++) {
             double vr = b->wt[j] * creal(b->V[4 * i + r]),

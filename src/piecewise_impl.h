@@ -44,6 +44,8 @@ typedef struct slip_basis {
     double wt[4];
     double sig[4], om[4];     /* kept lambda = sig + i om */
     double lam2[4], lamabs[4]; /* |lambda|^2, |lambda| */
+    double ilam_re[4], ilam_im[4]; /* 1 / lambda */
+    double inv_JT, inv_JB;    /* (multiplications on each slip's start) */
     double d1, d2;            /* dstar for sigma = +1: (d1, 0, d2, 0) */
     double n_g;               /* dual energy norm of z -> q' */
     double n_g2;              /* dual energy norm of z -> q''' */
