@@ -147,6 +147,7 @@ typedef struct bev {
 
 typedef struct work {
     unsigned long steps, rhs, jac, gevals, root_iters;
+    unsigned long scan; /* closed form: points of the slips' scans */
 } work;
 
 typedef struct traj {
@@ -210,7 +211,8 @@ static void run_closed_on(ss_piecewise *pw, ss_error *err,
     if (pw) {
         ss_piecewise_stats s;
         ss_piecewise_get_stats(pw, &s);
-        tr->w = (work){s.safe_steps, 0, 0, s.g_evals, s.root_iters};
+        tr->w = (work){s.safe_steps, 0, 0, s.g_evals, s.root_iters,
+                       s.scan_points};
     }
     tr->status = st;
     snprintf(tr->msg, sizeof tr->msg, "%s", err->message);
@@ -252,7 +254,8 @@ static void run_disc(const scenario *sc, const char *stepper, double tol,
         record(tr, evs[i].t, evs[i].from, evs[i].to);
     tr->nev = n;
     tr->w = (work){s.steps, s.rhs_evals + s.aux_rhs_evals,
-                   s.jac_evals + s.aux_jac_evals, s.event_evals, s.root_iters};
+                   s.jac_evals + s.aux_jac_evals, s.event_evals, s.root_iters,
+                   0};
     tr->status = st;
     tr->ngrid = tr->with_grid && st == SS_OK ? NGRID : 0;
     snprintf(tr->msg, sizeof tr->msg, "%s", err.message);
@@ -277,7 +280,7 @@ static void run_refdisc(const scenario *sc, double tol, traj *tr)
         tr->ngrid = NGRID;
     }
     tr->status = st;
-    tr->w = (work){0, 0, 0, 0, 0};
+    tr->w = (work){0, 0, 0, 0, 0, 0};
     snprintf(tr->msg, sizeof tr->msg, "%s", st ? ss_status_name(st) : "");
 }
 
@@ -323,7 +326,7 @@ static void run_smooth(const scenario *sc, const char *stepper, double tol,
     const ss_smooth_stats *s = &res.stats;
     tr->w = (work){s->steps, s->rhs_evals + s->aux_rhs_evals,
                    s->jac_evals + s->aux_jac_evals, s->event_evals,
-                   s->root_iters};
+                   s->root_iters, 0};
     tr->status = st;
     snprintf(tr->msg, sizeof tr->msg, "%s", err.message);
 }
@@ -355,7 +358,7 @@ static void run_cvode(const scenario *sc, double tol, traj *tr)
                evs[i].direction);
     tr->nev = n;
     tr->w = (work){(unsigned long)s.steps, (unsigned long)s.rhs_evals,
-                   (unsigned long)s.jac_evals, (unsigned long)s.g_evals, 0};
+                   (unsigned long)s.jac_evals, (unsigned long)s.g_evals, 0, 0};
     tr->status = st;
     tr->ngrid = tr->with_grid && st == SS_OK ? NGRID : 0;
     snprintf(tr->msg, sizeof tr->msg, "%s", err.message);
@@ -716,6 +719,7 @@ typedef struct scen_summary {
     double floor_disc_ev, floor_disc_final, floor_disc_grid;
     double floor_sm_ev, floor_sm_final, floor_sm_grid;
     double t_state, k_locator, per_event, per_event_floor, per_event_fixed;
+    double scan_locator; /* scan points per event (slip_scan.c) */
     double t_setup, per_event_run;
     double tol_closed, tol_peer; /* the headline pair's tolerances */
     double ratio[NACC], ratio_disc[NACC], ratio_smooth[NACC];
@@ -944,6 +948,7 @@ static void run_scenario(const scenario *sc, FILE *fsum)
     run_once(sc, &METHODS[0], bc[ih].found ? bc[ih].tol : 1e-16, 0, tr);
     S.nev_closed = tr->nev;
     S.k_locator = tr->nev ? (double)tr->w.gevals / (double)tr->nev : NAN;
+    S.scan_locator = tr->nev ? (double)tr->w.scan / (double)tr->nev : NAN;
     S.t_state = time_state_eval(sc);
     S.per_event = tr->nev ? S.t_closed / (double)tr->nev : NAN;
     if (isnan(S.t_setup))
@@ -964,11 +969,12 @@ static void run_scenario(const scenario *sc, FILE *fsum)
            S.headline_smooth);
     printf("   closed form per event: %.3f us (%zu events), %.3f us without "
            "the set-up (ss_piecewise_alloc %.2f us); one ss_piecewise_state: "
-           "%.1f ns; K = %.1f event-function evaluations per event -> K "
+           "%.1f ns; K = %.1f event-function evaluations per event (and "
+           "%.1f scan points) -> K "
            "evaluations %.3f us (ratio %.2f without set-up), %d evaluations "
            "%.3f us (ratio %.1f)\n",
            S.per_event * 1e6, S.nev_closed, S.per_event_run * 1e6,
-           S.t_setup * 1e6, S.t_state * 1e9, S.k_locator,
+           S.t_setup * 1e6, S.t_state * 1e9, S.k_locator, S.scan_locator,
            S.per_event_floor * 1e6, S.per_event_run / S.per_event_floor,
            K_FIXED, S.per_event_fixed * 1e6,
            S.per_event_run / S.per_event_fixed);
@@ -1006,6 +1012,7 @@ static void run_scenario(const scenario *sc, FILE *fsum)
     KV("t_setup", S.t_setup);
     KV("t_state", S.t_state);
     KV("k_locator", S.k_locator);
+    KV("scan_locator", S.scan_locator);
     KV("per_event_floor", S.per_event_floor);
     KV("per_event_fixed", S.per_event_fixed);
     KV("k_fixed", K_FIXED);
