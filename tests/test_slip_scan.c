@@ -6,7 +6,9 @@
  * to a tangency and just below it; and it must go somewhere: on slips that
  * rise and fall once, most of the way to their end.  Last, the scan must
  * not change the solution: a slip-stick run and random runs give the same
- * events with the scan as without it. */
+ * events with the scan as without it.  And the event's state, which the
+ * slip and the stick take from the polish's last evaluation by a short
+ * series, must be the state evaluated at the event time. */
 #include <complex.h>
 #include <float.h>
 #include <math.h>
@@ -259,6 +261,25 @@ static void scan_covers_a_single_slip(void **state)
     ss_piecewise_free(pw);
 }
 
+/* Run it = 0 is the slip-stick case (kappa_p = 50, kappa_i = 750); the
+ * others draw the controller, the damping, Omega_0 and (vary_w) W. */
+static void random_run_params(ss_params *p, unsigned long long *rng, int it,
+                              int vary_w)
+{
+    ss_params_default(p);
+    if (it == 0) {
+        p->kappa_p = 50;
+        p->kappa_i = 750;
+        return;
+    }
+    p->kappa_p = rng_log_uniform(rng, 1, 1e3);
+    p->kappa_i = rng_log_uniform(rng, 10, 1e4);
+    p->beta_v = rng_uniform(rng) < 0.3 ? 0 : rng_log_uniform(rng, 1e-2, 1e3);
+    p->Omega_0 = rng_log_uniform(rng, 0.5, 20);
+    if (vary_w)
+        p->W = rng_log_uniform(rng, 1e4, 1e6);
+}
+
 /* The same events with and without the scan: the scan only moves the
  * locator's start. */
 static void same_events_without_the_scan(void **state)
@@ -269,18 +290,7 @@ static void same_events_without_the_scan(void **state)
     double worst = 0;
     for (int it = 0; it < 200; it++) {
         ss_params p;
-        ss_params_default(&p);
-        if (it == 0) {
-            p.kappa_p = 50;
-            p.kappa_i = 750;
-        } else {
-            p.kappa_p = rng_log_uniform(&rng, 1, 1e3);
-            p.kappa_i = rng_log_uniform(&rng, 10, 1e4);
-            p.beta_v = rng_uniform(&rng) < 0.3
-                           ? 0 : rng_log_uniform(&rng, 1e-2, 1e3);
-            p.Omega_0 = rng_log_uniform(&rng, 0.5, 20);
-            p.W = rng_log_uniform(&rng, 1e4, 1e6);
-        }
+        random_run_params(&p, &rng, it, 1);
         ss_error err = {0, ""};
         ss_piecewise *a = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
         ss_piecewise *b = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
@@ -330,17 +340,7 @@ static void event_state_as_a_direct_evaluation(void **state)
     double worst = 0;
     for (int it = 0; it < 200; it++) {
         ss_params p;
-        ss_params_default(&p);
-        if (it == 0) {
-            p.kappa_p = 50;
-            p.kappa_i = 750;
-        } else {
-            p.kappa_p = rng_log_uniform(&rng, 1, 1e3);
-            p.kappa_i = rng_log_uniform(&rng, 10, 1e4);
-            p.beta_v = rng_uniform(&rng) < 0.3
-                           ? 0 : rng_log_uniform(&rng, 1e-2, 1e3);
-            p.Omega_0 = rng_log_uniform(&rng, 0.5, 20);
-        }
+        random_run_params(&p, &rng, it, 0);
         ss_error err = {0, ""};
         ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
         assert_non_null(pw);
