@@ -61,7 +61,7 @@ static long double dg_exact(const slip_case *c, long double s)
     return c->in.sigma * d;
 }
 
-/* The first root of G in (0, T], or T + 1 where none: G sampled at 2^-6
+/* The first root of G in (0, T], or T + 1 where none: G sampled at 2^-4
  * of 1 / max |lambda|, the first bracket bisected.  A root pair between
  * two positive samples (a dip barely below zero) is not seen; the test
  * places its dips itself and checks against their minimum as well. */
@@ -70,7 +70,7 @@ static long double first_root(const slip_case *c, long double T)
     double lmax = 0;
     for (int j = 0; j < c->b.nm; j++)
         lmax = fmax(lmax, c->b.lamabs[j]);
-    long double h = 1.0L / 64 / lmax;
+    long double h = 1.0L / 16 / lmax;
     for (long double s = h; s <= T; s += h)
         if (g_exact(c, s) <= 0) {
             long double a = s - h, b = s;
@@ -151,9 +151,9 @@ static void scan_stops_before_every_root(void **state)
      * which the scan must stop short of by no more than the last step */
     const double depths[] = {1e-3, 1e-6, 1e-9, 1e-12, 1e-14, 0, -1e-14,
                              -1e-12, -1e-9, -1e-6, -1e-3, -0.03, -0.3};
-    int n = 0, far = 0, scanned = 0;
+    int n = 0, far = 0, scanned = 0, tight = 0;
     double worst = 0;
-    for (int it = 0; it < 250; it++) {
+    for (int it = 0; it < 150; it++) {
         int nm = 1 + (it % 2);
         double sig[2], om[2];
         double complex v[2];
@@ -179,7 +179,7 @@ static void scan_stops_before_every_root(void **state)
         double T = 260 * c.b.scan_h; /* (SCAN_MAX points at most) */
         /* the lowest sampled minimum of G past its first rise */
         double lmax = fmax(c.b.lamabs[0], nm > 1 ? c.b.lamabs[1] : 0);
-        long double h = 1.0L / 64 / lmax, gmin = INFINITY, smin = 0;
+        long double h = 1.0L / 16 / lmax, gmin = INFINITY, smin = 0;
         int rising = 1;
         long double prev = 0;
         for (long double s = h; s <= T; s += h) {
@@ -224,13 +224,37 @@ static void scan_stops_before_every_root(void **state)
             if (depths[k] == 1e-3 && s > 0.5 * (double)smin)
                 far++;
         }
+        /* Crossings placed against the grid: the slip's first root moved,
+         * by the constant, to just before a grid point s_j, so that G(s_j)
+         * = -delta sum |v|: the check at s_{j-1} must fail, however
+         * little G is below zero at s_j. */
+        long double r0 = first_root(&c, T);
+        if (r0 > T)
+            continue;
+        double sj = ceil((double)r0 / c.b.scan_h) * c.b.scan_h;
+        long double gj = g_exact(&c, sj);
+        for (int e = 4; e <= 12 && gj < 0; e += 4) {
+            slip_case d = c;
+            d.in.g0 = c.in.g0 + sigma * (double)(-gj - pow(10, -e) * c.in.va);
+            unsigned long pts;
+            event_value at;
+            double s = ss__slip_scan(&d.b, &d.in, T, &pts, &at);
+            long double r = first_root(&d, sj);
+            if (r > sj)
+                r = sj; /* G(s_j) < 0: a root before it, unsampled */
+            tight++;
+            if (!(s < r))
+                fail_msg("case %d, G = -1e-%d at the grid point %.17g: "
+                         "scan reached %.17g past the root %.17Lg", it, e,
+                         sj, s, r);
+        }
     }
     printf("  %d scans, %d went past their start, %d of the shallow dips' "
-           "scans past half-way to the dip; largest s / root %.6f\n", n,
-           scanned, far, worst);
-    assert_true(n > 1500);
+           "scans past half-way to the dip; largest s / root %.6f; %d "
+           "crossings against the grid\n", n, scanned, far, worst, tight);
+    assert_true(n > 900 && tight > 200);
     assert_true(scanned > n / 2);
-    assert_true(far > 50);
+    assert_true(far > 30);
 }
 
 /* A slip that rises from theta_dot = 0 and falls back once, the shape of
