@@ -320,7 +320,8 @@ static void slip_start(ss_piecewise *pw, int sigma)
                 + p->beta_v * (pw->y0[1] - pw->y0[3]);
     double *w = pw->f0;
     w[0] = pw->y0[1];
-    w[1] = -(p->kappa_p * pw->y0[1] + p->kappa_i * pw->y0[0] + u0) * b->inv_JT;
+    w[1] = -(p->kappa_p * pw->y0[1] + p->kappa_i * pw->y0[0] + u0)
+           * b->inv_JT;
     w[2] = pw->y0[3];
     w[3] = (u0 - sigma * p->W * p->C_f) * b->inv_JB;
     if (!b->modal) {
@@ -831,8 +832,9 @@ int ss_piecewise_state(const ss_piecewise *pw, double t, double x[4])
 }
 
 /* Terms of the exponential series of an argument of norm a <= 2^-6 that
- * leave its truncation below 2^-60 (the next term's bound a^(K+1)/(K+1)!),
- * and the reciprocals 1/k the series takes. */
+ * leave its truncation, the next term's bound a^(K+1)/(K+1)!, below 1e-17
+ * (eps / 20) of the unit the series adds to, and the reciprocals 1/k the
+ * series takes. */
 static int series_terms(double a)
 {
     return a < 1e-4 ? 3 : a < 1e-3 ? 4 : a < 1e-2 ? 6 : 8;
@@ -844,7 +846,7 @@ static const double series_inv[9] = {0, 1, 1.0 / 2, 1.0 / 3, 1.0 / 4,
  * last evaluation at x = r.s_at (within the tolerance of r): e^{lambda r}
  * - 1 = em1(x) + e^{lambda x} expm1(lambda d), d = r - x, with expm1 of
  * the small lambda d by its Taylor series (at most 8 terms for |lambda d|
- * <= 2^-6, truncated below 2^-60), instead of the libmvec exponentials of
+ * <= 2^-6, truncated below 1e-17), instead of the libmvec exponentials of
  * an evaluation at r: that evaluation is on the chain from one event to
  * the next.  0 where the series does not apply (nothing done). */
 static int slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
@@ -1042,10 +1044,10 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
         return st;
 
     double y[4];
-    if (pw->kind != SS_STICK ? slip_deviation_near(pw, &r, y)
-                             : stick_deviation_near(pw, &r, y))
-        ; /* from the polish's last evaluation */
-    else if ((st = ss__phase_deviation(pw, r.s, y)) != SS_OK)
+    /* from the polish's last evaluation where it can, else evaluated */
+    int near = pw->kind != SS_STICK ? slip_deviation_near(pw, &r, y)
+                                    : stick_deviation_near(pw, &r, y);
+    if (!near && (st = ss__phase_deviation(pw, r.s, y)) != SS_OK)
         return ss_error_set(err, st, "cannot evaluate the phase at "
                             "t = %.17g", pw->t0 + r.s);
     y[3] = -pw->p.Omega_0; /* theta_dot = 0 exactly on the switching surface */

@@ -53,7 +53,7 @@ typedef struct slip_basis {
     int vec;                  /* how ss__mode_expm1 forms e^{lambda s} */
     /* the root-free scan (slip_scan.c): its grid step (0: no scan) and
      * e^{lambda h} of the kept modes (a second of weight 0 for one) */
-    double scan_h, scan_xr[2], scan_xi[2], scan_ed[2]; /* e^{sig h} */
+    double scan_h, scan_xr[2], scan_xi[2];
 } slip_basis;
 
 /* e^{lambda s} - 1 (em1r + i em1i) and e^{sig s} (ed) of the kept modes

@@ -20,8 +20,9 @@
  * from the phase start on, proves G > 0 on [s_i, s_i + h] when it is
  * positive at both ends: A >= 0 and A + B h - m2 h^2 / 2 > tau.  The scan
  * stops at the first point where that fails (near the slip's end, or a
- * dip) and hands the locator a start proven root-free before it; the
- * locator brackets and polishes from there as before.
+ * dip) and hands the locator a start proven root-free before it, with the
+ * event function's value there from the same sums; the locator brackets
+ * and polishes from there as before.
  *
  * The recurrence's error: x_j carries that of ss__mode_expm1 (libmvec,
  * within 4 ulp on components of modulus <= 2; 16 eps each is generous),
@@ -30,18 +31,20 @@
  * step adds at most SCAN_STEP_ERR = 32 eps to |E_j(s_i) - computed| on
  * top of what it propagates (times |x_j| <= 1): after i steps, i 32 eps.
  * G's error is then at most i 32 eps sum_j |v_j|, G''s i 32 eps sum_j
- * |v_j lambda_j|; tests/test_events.c checks the computed E against
- * direct exponentials.
+ * |v_j lambda_j|.  tests/test_slip_scan.c checks that no scan passes a
+ * root located in long double, on dips, tangencies and crossings placed
+ * against the grid.
  */
 #include <float.h>
 #include <math.h>
 #include "piecewise_impl.h"
 
 /* The grid step, in units of 1 / max |lambda_j|: long enough that a
- * slip-stick slip takes about fifteen points, short enough that the
+ * slip-stick slip takes about thirteen points, short enough that the
  * bound A + B h - m2 h^2 / 2 stays positive until the end is near, where
- * the locator's first step then brackets it (make bench: 0.5 and 0.7 take
- * the same evaluations, 1.0 five more in nineteen events). */
+ * the locator's first step then brackets it (the slip-stick run: 0.5 to
+ * 0.8 take the same 30 evaluations in nineteen events, 0.9 two more, 1.0
+ * five more). */
 #define SCAN_H 0.7
 /* Points at most: beyond them the locator's safe steps go on. */
 #define SCAN_MAX 256
@@ -70,7 +73,6 @@ void ss__slip_scan_init(slip_basis *b)
     for (int j = 0; j < 2; j++) {
         b->scan_xr[j] = j < b->nm ? 1 + em1r[j] : 1;
         b->scan_xi[j] = j < b->nm ? em1i[j] : 0;
-        b->scan_ed[j] = j < b->nm ? ed[j] : 1;
     }
     b->scan_h = h;
 }
