@@ -314,6 +314,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         b->om[j] = pair ? cimag(lam[r]) : 0;
         b->lam2[j] = creal(lam[r] * conj(lam[r]));
         b->lamabs[j] = sqrt(b->lam2[j]);
+        b->lam_max = fmax(b->lam_max, b->lamabs[j]);
     }
     b->vec = ss__mode_exp_kind(b->nm);
     for (int j = 0; j < b->nm; j++) { /* 1 / lambda (lambda != 0) */

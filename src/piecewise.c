@@ -171,13 +171,19 @@ static double mode_sum(const double complex *v, int nm, const double em1r[4],
  * basis as int_0^s e^{A r} f0 dr (ss__slip_expm_change), so that the state
  * y0 + dz keeps its digits when the particular solution d is huge (huge W)
  * and z nearly cancels it. */
+static void modal_change(const ss_piecewise *pw, const double em1r[4],
+                         const double em1i[4], double dz[4])
+{
+    for (int i = 0; i < 4; i++)
+        dz[i] = mode_sum(pw->vc[i], pw->slip.nm, em1r, em1i);
+}
+
 static int slip_dz(const ss_piecewise *pw, double s, double dz[4])
 {
     if (pw->slip.modal) {
         double em1r[4], em1i[4], ed[4];
         ss__mode_expm1(&pw->slip, s, em1r, em1i, ed);
-        for (int i = 0; i < 4; i++)
-            dz[i] = mode_sum(pw->vc[i], pw->slip.nm, em1r, em1i);
+        modal_change(pw, em1r, em1i, dz);
         return SS_OK;
     }
     return ss__slip_expm_change(&pw->slip, s, pw->f0, dz);
@@ -510,7 +516,7 @@ static void stick_event_neg(const void *ctx, double s, event_value *v)
  * are the function's extrema (stick: u', slip: theta''). */
 typedef struct shift_ctx {
     const ss_piecewise *pw;
-    double s0, lmax; /* lmax: the slip's largest |lambda| */
+    double s0;
 } shift_ctx;
 
 /* Extrema at most, a guard against a phase that oscillates without end
@@ -581,7 +587,7 @@ static void slip_curvature(const void *ctx, double s, event_value *v)
     v->m2 = t.m3;
     v->m3 = t.m4;
     v->m4 = INFINITY;
-    v->scale = t.scale * c->lmax + fabs(c->pw->dgn0[0]);
+    v->scale = t.scale * c->pw->slip.lam_max + fabs(c->pw->dgn0[0]);
 }
 
 typedef struct slip_acc {
@@ -616,9 +622,7 @@ int ss__slip_extrema(const ss_piecewise *pw, double dur, double *maxv,
     const slip_basis *b = &pw->slip;
     if (!b->modal || pw->kind == SS_STICK)
         return 0;
-    shift_ctx c = {pw, 0, 0};
-    for (int j = 0; j < b->nm; j++)
-        c.lmax = fmax(c.lmax, b->lamabs[j]);
+    shift_ctx c = {pw, 0};
     slip_acc a = {pw->kind == SS_SLIP_POS ? 1 : -1, maxv, dip, NAN};
     each_extremum(slip_curvature, &c, dur, slip_extremum, &a);
     return 1;
@@ -660,7 +664,7 @@ static void stick_extremum(const ss_piecewise *pw, double x, int sigma,
 double ss__stick_min_margin(const ss_piecewise *pw, double dur)
 {
     double best = INFINITY;
-    shift_ctx c = {pw, 0, 0};
+    shift_ctx c = {pw, 0};
     each_extremum(stick_slope, &c, dur, stick_extremum, &best);
     return best;
 }
@@ -853,12 +857,10 @@ static int slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
                                double y[4])
 {
     const slip_basis *b = &pw->slip;
-    double d = r->s - r->s_at, lmax = 0;
+    double d = r->s - r->s_at;
     if (!b->modal || b->nm > 2 || !(d == d))
         return 0;
-    for (int j = 0; j < b->nm; j++)
-        lmax = fmax(lmax, b->lamabs[j]);
-    double a = lmax * fabs(d);
+    double a = b->lam_max * fabs(d);
     if (!(a <= 0x1p-6))
         return 0;
     int K = series_terms(a);
@@ -879,8 +881,10 @@ static int slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
         em1r[j] = er + ((1 + er) * xr - ei * xi);
         em1i[j] = ei + ((1 + er) * xi + ei * xr);
     }
+    double dz[4];
+    modal_change(pw, em1r, em1i, dz);
     for (int i = 0; i < 4; i++)
-        y[i] = pw->y0[i] + mode_sum(pw->vc[i], b->nm, em1r, em1i);
+        y[i] = pw->y0[i] + dz[i];
     return 1;
 }
 

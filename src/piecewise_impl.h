@@ -44,6 +44,7 @@ typedef struct slip_basis {
     double wt[4];
     double sig[4], om[4];     /* kept lambda = sig + i om */
     double lam2[4], lamabs[4]; /* |lambda|^2, |lambda| */
+    double lam_max;           /* the largest |lambda| of the kept modes */
     double ilam_re[4], ilam_im[4]; /* 1 / lambda */
     double inv_JT, inv_JB;    /* (multiplications on each slip's start) */
     double d1, d2;            /* dstar for sigma = +1: (d1, 0, d2, 0) */
@@ -87,7 +88,8 @@ typedef struct stick_basis {
 typedef struct event_value {
     double g, dg, d2g, d3g, m2, m3, m4, scale;
     double aux[4]; /* the evaluation's own use (slip, modal: e^{lambda s}
-                    * - 1 of up to two modes, re re im im) */
+                    * - 1 of up to two modes, re re im im; stick: the
+                    * state w, two of them) */
 } event_value;
 typedef void (*event_eval_fn)(const void *ctx, double s, event_value *v);
 

@@ -60,12 +60,10 @@ void ss__slip_scan_init(slip_basis *b)
     b->scan_h = 0;
     if (!b->modal || b->nm > 2)
         return;
-    double lmax = 0, em1r[4], em1i[4], ed[4];
-    for (int j = 0; j < b->nm; j++) {
+    double lmax = b->lam_max, em1r[4], em1i[4], ed[4];
+    for (int j = 0; j < b->nm; j++)
         if (!(b->sig[j] <= 0))
             return; /* |E| would grow: no bound on the recurrence */
-        lmax = fmax(lmax, b->lamabs[j]);
-    }
     if (!(lmax > 0) || !isfinite(lmax))
         return;
     double h = SCAN_H / lmax;

@@ -67,10 +67,7 @@ static long double dg_exact(const slip_case *c, long double s)
  * places its dips itself and checks against their minimum as well. */
 static long double first_root(const slip_case *c, long double T)
 {
-    double lmax = 0;
-    for (int j = 0; j < c->b.nm; j++)
-        lmax = fmax(lmax, c->b.lamabs[j]);
-    long double h = 1.0L / 16 / lmax;
+    long double h = 1.0L / 16 / c->b.lam_max;
     for (long double s = h; s <= T; s += h)
         if (g_exact(c, s) <= 0) {
             long double a = s - h, b = s;
@@ -117,6 +114,7 @@ static void make_case(slip_case *c, int nm, const double sig[2],
         b->om[j] = om[j];
         b->lam2[j] = sig[j] * sig[j] + om[j] * om[j];
         b->lamabs[j] = sqrt(b->lam2[j]);
+        b->lam_max = fmax(b->lam_max, b->lamabs[j]);
     }
     b->vec = ss__mode_exp_kind(nm);
     ss__slip_scan_init(b);
@@ -178,8 +176,7 @@ static void scan_stops_before_every_root(void **state)
         }
         double T = 260 * c.b.scan_h; /* (SCAN_MAX points at most) */
         /* the lowest sampled minimum of G past its first rise */
-        double lmax = fmax(c.b.lamabs[0], nm > 1 ? c.b.lamabs[1] : 0);
-        long double h = 1.0L / 16 / lmax, gmin = INFINITY, smin = 0;
+        long double h = 1.0L / 16 / c.b.lam_max, gmin = INFINITY, smin = 0;
         int rising = 1;
         long double prev = 0;
         for (long double s = h; s <= T; s += h) {
