@@ -283,10 +283,14 @@ static double slip_scan(ss_piecewise *pw, double s_cap, event_value *at)
     at->g = NAN;
     if (!(b->scan_h > 0) || pw->no_scan)
         return 0;
-    slip_scan_in in = {.sigma = pw->kind,
-                       .g0 = pw->p.Omega_0 + pw->z0[3],
-                       .dg0 = pw->dgn0[0],
-                       .m2e = pw->m2_energy};
+    /* (only the kept modes' entries are set and read: an initialiser
+     * would clear the whole struct, a rep stos on every slip) */
+    slip_scan_in in;
+    in.sigma = pw->kind;
+    in.g0 = pw->p.Omega_0 + pw->z0[3];
+    in.dg0 = pw->dgn0[0];
+    in.m2e = pw->m2_energy;
+    in.va = in.vla = 0;
     for (int j = 0; j < b->nm; j++) {
         in.v[j] = pw->vc[3][j];
         for (int k = 0; k < 3; k++) {
@@ -305,12 +309,17 @@ static double slip_scan(ss_piecewise *pw, double s_cap, event_value *at)
 static void slip_start(ss_piecewise *pw, int sigma)
 {
     const slip_basis *b = &pw->slip;
-    pw->dstar[0] = sigma * b->d1;
+    /* (z0 from the values, not read back from dstar: the compiler's
+     * paired loads of two scalar stores stall their forwarding) */
+    double d1 = sigma * b->d1, d2 = sigma * b->d2;
+    pw->dstar[0] = d1;
     pw->dstar[1] = 0;
-    pw->dstar[2] = sigma * b->d2;
+    pw->dstar[2] = d2;
     pw->dstar[3] = 0;
-    for (int i = 0; i < 4; i++)
-        pw->z0[i] = pw->y0[i] - pw->dstar[i];
+    pw->z0[0] = pw->y0[0] - d1;
+    pw->z0[1] = pw->y0[1];
+    pw->z0[2] = pw->y0[2] - d2;
+    pw->z0[3] = pw->y0[3];
     /* E(z) does not increase in slip: the bound n_g2 |z|_Q on g'' taken at
      * the phase start holds for all of it */
     pw->ez0 = slip_energy_norm(&pw->p, pw->z0);
@@ -881,10 +890,10 @@ static int slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
         em1r[j] = er + ((1 + er) * xr - ei * xi);
         em1i[j] = ei + ((1 + er) * xi + ei * xr);
     }
-    double dz[4];
-    modal_change(pw, em1r, em1i, dz);
+    /* (y0 + the change row by row, not through an array of the change:
+     * its scalar stores, read back in pairs, stall their forwarding) */
     for (int i = 0; i < 4; i++)
-        y[i] = pw->y0[i] + dz[i];
+        y[i] = pw->y0[i] + mode_sum(pw->vc[i], b->nm, em1r, em1i);
     return 1;
 }
 
