@@ -283,18 +283,21 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
     res->s = s_max;
     res->s_at = NAN;
     for (int it = 0; it < MAX_SAFE_STEPS; it++) {
-        event_value v;
+        /* (read in place, never copied: a copy's paired loads of the
+         * evaluation's scalar stores stall their forwarding) */
+        event_value ve;
+        const event_value *pv = &ve;
         if (it == 0 && v0)
-            v = *v0; /* the caller's, at s_start */
+            pv = v0; /* the caller's, at s_start */
         else {
-            f(ctx, s, &v);
+            f(ctx, s, &ve);
             stats->g_evals++;
         }
-        if (!isfinite(v.g) || !isfinite(v.dg) || !isfinite(v.m2))
+        if (!isfinite(pv->g) || !isfinite(pv->dg) || !isfinite(pv->m2))
             return ss_error_set(err, SS_ENUMERIC, "event function not finite "
                                 "at t = %.17g", t0 + s);
-        double G0 = sigma * v.g, G1 = sigma * v.dg, m2 = v.m2;
-        double tau = ROUNDING * DBL_EPSILON * v.scale;
+        double G0 = sigma * pv->g, G1 = sigma * pv->dg, m2 = pv->m2;
+        double tau = ROUNDING * DBL_EPSILON * pv->scale;
         if (s == 0 && G0 < -tau) {
             /* The phase starts past its event, whatever the slope: a
              * state given from outside (a stick at |u| > W S_f, which
@@ -333,15 +336,16 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
                 hU = hL;
             /* the model's root from s, clamped to [hL, hU] */
             local_model lm;
-            double ht = model_step3(G0, G1, sigma * v.d2g, sigma * v.d3g,
+            double ht = model_step3(G0, G1, sigma * pv->d2g, sigma * pv->d3g,
                                     &lm), r;
             ht = ht < hL ? hL : ht > hU ? hU : ht;
             r = s + ht;
-            event_value at = v;
-            const double mk[3] = {m2, v.m3, v.m4};
+            const double mk[3] = {m2, pv->m3, pv->m4};
             double at_s = s;
+            /* (the polish evaluates into res->at: no copy of it after) */
+            event_value *at = &res->at;
             int st = polish_root(f, ctx, sigma, s + hL, s + hU, s + ht, mk,
-                                 sqrt(disc), t0, rtol, &r, &at, &at_s, stats,
+                                 sqrt(disc), t0, rtol, &r, at, &at_s, stats,
                                  err);
             if (st < 0)
                 return st;
@@ -351,10 +355,9 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
                 res->found = 1;
                 res->s = r;
                 res->s_at = at_s;
-                res->at = at;
                 /* (the last evaluation: within the tolerance of r) */
-                res->grazing = at.dg * at.dg < 2 * at.m2 * ROUNDING
-                                                   * DBL_EPSILON * at.scale;
+                res->grazing = at->dg * at->dg < 2 * at->m2 * ROUNDING
+                                                     * DBL_EPSILON * at->scale;
                 return SS_OK;
             }
             /* Rounding defeated the bound: keep stepping safely. */
