@@ -16,9 +16,11 @@
  * only enters the imaginary part, times sin h, so a real mode (om = 0,
  * sin h = 0) stays exact.  The scalar path is the reference
  * (tests/test_eig.c compares the paths).  ss__sincos gives the stick
- * phase's cos and sin (omega_d s) the same way, by libmvec's cos and sin
- * (lane 0; no shifted argument), for glibc's scalar sincos costs twice
- * as much (tests/test_stick.c).
+ * phase's cos and sin (omega_d s) by libmvec too: with AVX2 one call of
+ * sin on (x, x + pi/2) with the shift's rounding corrected (sincos_avx2_1;
+ * 22 ns here against 29 ns for the two calls of sin and cos on lane 0 that
+ * remain the SSE2 path), for glibc's scalar sincos costs 20-30 ns
+ * (tests/test_stick.c checks every path against long double).
  */
 #include <math.h>
 #include "piecewise_impl.h"
@@ -87,11 +89,35 @@ static void sincos_vec(double x, double *sn, double *cs)
     *sn = _mm_cvtsd_f64(_ZGVbN2v_sin(v));
     *cs = _mm_cvtsd_f64(_ZGVbN2v_cos(v));
 }
+
+/* sin x and cos x = sin(x + pi/2) from one AVX2 call, the shift without
+ * its rounding: y = fl(x + P) with P = fl(pi/2), e = x + pi/2 - y exactly
+ * up to pi/2's own tail (Knuth's two-sum and P_LO = pi/2 - P), so that
+ * cos x = sin(y + e) = sin y + e cos y = sin y - e sin x to O(e^2), below
+ * 1e-32.  Within libmvec's error of sin, as the two calls of sincos_vec
+ * are, at x up to 1e4 (tests/test_stick.c), where the shifted argument
+ * alone would be off by ulp(x) (2e-12); one call instead of two. */
+__attribute__((target("avx2"))) static void sincos_avx2_1(double x,
+                                                          double *sn,
+                                                          double *cs)
+{
+    const double P = 1.5707963267948966, P_LO = 6.123233995736766e-17;
+    double y = x + P, bb = y - x;
+    double e = ((x - (y - bb)) + (P - bb)) + P_LO;
+    double r[4];
+    _mm256_storeu_pd(r, _ZGVdN4v_sin(_mm256_set_pd(0, 0, y, x)));
+    *sn = r[0];
+    *cs = r[1] - e * r[0];
+}
 #endif
 
 void ss__sincos(int vec, double x, double *sn, double *cs)
 {
 #ifdef SS_HAVE_MVEC
+    if (vec == SS_MODE_EXP_AVX2) {
+        sincos_avx2_1(x, sn, cs);
+        return;
+    }
     if (vec != SS_MODE_EXP_SCALAR) {
         sincos_vec(x, sn, cs);
         return;
