@@ -167,7 +167,7 @@ int ss__slip_roots_lapack(const ss_params *p, double wr[4], double wi[4],
             return ss_error_set(err, SS_ELAPACK, "dgeev: the slip matrix "
                                 "is not finite");
         a0[4 * (i % 4) + i / 4] = A[i];
-        amax = fmax(amax, fabs(A[i]));
+        amax = ss__fmax(amax, fabs(A[i]));
     }
     memcpy(a, a0, sizeof a);
     if (slip_eigenvalues(a, amax, wr, wi) != 0) {
@@ -230,7 +230,7 @@ static void polish_roots(const ss_params *p, double wr[4], double wi[4])
         for (int r = 0; r < 4; r++)
             if (r != j) {
                 double dr = wr[r] - wr[j], di = wi[r] - wi[j];
-                sep = fmin(sep, sqrt(dr * dr + di * di));
+                sep = ss__fmin(sep, sqrt(dr * dr + di * di));
             }
         double complex v = quartic_eval(a, l, &dp, &sc);
         double l0r = creal(l), l0i = cimag(l);
@@ -314,7 +314,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         b->om[j] = pair ? cimag(lam[r]) : 0;
         b->lam2[j] = creal(lam[r] * conj(lam[r]));
         b->lamabs[j] = sqrt(b->lam2[j]);
-        b->lam_max = fmax(b->lam_max, b->lamabs[j]);
+        b->lam_max = ss__fmax(b->lam_max, b->lamabs[j]);
     }
     b->vec = ss__mode_exp_kind(b->nm);
     for (int j = 0; j < b->nm; j++) { /* 1 / lambda (lambda != 0) */

@@ -450,7 +450,7 @@ static void stick_start(ss_piecewise *pw)
      * under-damped, by the amplitude of e^{-gamma s} (a cos + b sin / wd) */
     pw->amp0 = b->n_u0 * ew;
     if (under)
-        pw->amp0 = fmin(pw->amp0, stick_amplitude(pw, 0));
+        pw->amp0 = ss__fmin(pw->amp0, stick_amplitude(pw, 0));
 }
 
 /* u(s) and its first three derivatives in stick, bounds for u'', u''',
@@ -905,7 +905,7 @@ static int stick_deviation_near(const ss_piecewise *pw,
 {
     const stick_basis *b = &pw->stick;
     double d = r->s - r->s_at;
-    double nb = fmax(1, b->omega2 + 2 * b->gamma), a = nb * fabs(d);
+    double nb = ss__fmax(1, b->omega2 + 2 * b->gamma), a = nb * fabs(d);
     if (!(a <= 0x1p-6))
         return 0;
     int K = series_terms(a);
@@ -956,12 +956,12 @@ static double slip_never_after(const ss_piecewise *pw, int exact)
     double sum = 0, sig = -INFINITY, zn = 0;
     for (int j = 0; j < b->nm; j++) {
         sum += pw->wabs[j];
-        sig = fmax(sig, b->sig[j]);
+        sig = ss__fmax(sig, b->sig[j]);
     }
     for (int i = 0; i < 4; i++)
-        zn = fmax(zn, fabs(pw->z0[i]));
+        zn = ss__fmax(zn, fabs(pw->z0[i]));
     double target = pw->p.Omega_0
-                    - 1e3 * DBL_EPSILON * fmax(1, pw->modes.condition)
+                    - 1e3 * DBL_EPSILON * ss__fmax(1, pw->modes.condition)
                           * (sum + zn);
     if (!(sig < 0) || !(target > 0) || !isfinite(sum))
         return INFINITY;

@@ -26,6 +26,20 @@ static inline double complex ss__cmplx(double re, double im)
 #define CMPLX(re, im) ss__cmplx((re), (im))
 #endif
 
+/* fmax and fmin as C defines them (a NaN argument yields the other one),
+ * inline: libm's are calls, and a call clobbers every xmm register, so
+ * the hot paths (a slip's start, the set-up's loops) spilled around them.
+ * Only the sign of an equal zero may differ from libm's, which no caller
+ * reads. */
+static inline double ss__fmax(double a, double b)
+{
+    return a > b || b != b ? a : b;
+}
+static inline double ss__fmin(double a, double b)
+{
+    return a < b || b != b ? a : b;
+}
+
 /* Slip phase, eq. (18): y' = A y + b_sigma; z = y - dstar_sigma obeys z' = A z
  * and does not increase E(z) = z^T Q z / 2 (energy: dE/dt = -kappa_p p'^2 -
  * beta_v (p' - q')^2).  That bounds every linear functional of z for all

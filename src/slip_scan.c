@@ -133,7 +133,7 @@ double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
     v2d ER = {1, 1}, EI = {0, 0};
     v2d C = {sg * c - tg, sg * c - tg - h * tg1 - q};
     v2d DE = {cg, cg + h * cg1}, ERR = {0, 0};
-    double n = fmin(SCAN_MAX, s_cap / h - 1);
+    double n = ss__fmin(SCAN_MAX, s_cap / h - 1);
     int i = 0;
     while (i + 2 <= n) {
         v2d AR = ER * XR - EI * XI, AI = ER * XI + EI * XR;
