@@ -24,8 +24,12 @@ BENCH_LDLIBS := -lsundials_cvode -lsundials_nvecserial \
 DEBS_REPORT := gnuplot-nox noweb texlive-latex-base texlive-latex-recommended \
                texlive-fonts-recommended latexmk
 
+# -fno-math-errno: nothing reads errno after a math function, and with it
+# every sqrt is one instruction, without a branch to libm's for a negative
+# argument (the event chain takes a dozen per event: 0.988 of its time).
 ALL_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic \
-              $(WERROR) $(SAN) $(CFLAGS) -fopenmp -fPIC -Iinclude -Isrc -MMD -MP
+              $(WERROR) $(SAN) $(CFLAGS) -fno-math-errno -fopenmp -fPIC \
+              -Iinclude -Isrc -MMD -MP
 # glibc's vector math (src/mode_exp.c) exists on x86-64 only.
 MVEC       := $(if $(filter x86_64,$(shell uname -m)),-lmvec)
 LDLIBS     := -lyajl -lgsl -lgslcblas -llapacke -llapack -lblas $(MVEC) -lm
@@ -55,13 +59,19 @@ $(B)/.deps-build:
 $(B)/.deps-report:
 	@mkdir -p $(B) && sh .ci/deps $(DEBS_REPORT) && touch $@
 
-$(B)/obj/%.o: src/%.c | $(B)/.deps-build
+# The compiler and its flags, in a stamp rewritten only when they change
+# (make CFLAGS=...): a changed flag rebuilds every object, nothing else does.
+FLAGS_STAMP := $(B)/.cflags
+$(shell mkdir -p $(B) && echo '$(CC) $(ALL_CFLAGS)' | cmp -s - $(FLAGS_STAMP) \
+    || echo '$(CC) $(ALL_CFLAGS)' > $(FLAGS_STAMP))
+
+$(B)/obj/%.o: src/%.c $(FLAGS_STAMP) | $(B)/.deps-build
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -c $< -o $@
-$(B)/obj/cli/%.o: src/cli/%.c | $(B)/.deps-build
+$(B)/obj/cli/%.o: src/cli/%.c $(FLAGS_STAMP) | $(B)/.deps-build
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -c $< -o $@
-$(B)/obj/tests/%.o: tests/%.c | $(B)/.deps-build
+$(B)/obj/tests/%.o: tests/%.c $(FLAGS_STAMP) | $(B)/.deps-build
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests -c $< -o $@
 
