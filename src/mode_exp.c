@@ -93,10 +93,11 @@ static void sincos_vec(double x, double *sn, double *cs)
 /* sin x and cos x = sin(x + pi/2) from one AVX2 call, the shift without
  * its rounding: y = fl(x + P) with P = fl(pi/2), e = x + pi/2 - y exactly
  * up to pi/2's own tail (Knuth's two-sum and P_LO = pi/2 - P), so that
- * cos x = sin(y + e) = sin y + e cos y = sin y - e sin x to O(e^2), below
- * 1e-32.  Within libmvec's error of sin, as the two calls of sincos_vec
- * are, at x up to 1e4 (tests/test_stick.c), where the shifted argument
- * alone would be off by ulp(x) (2e-12); one call instead of two. */
+ * cos x = sin(y + e) = sin y + e cos y = sin y - e sin x to O(e^2); e is
+ * at most half an ulp of y, so e^2 < 1e-24 even at x = 1e4.  Within
+ * libmvec's error of sin, as the two calls of sincos_vec are, up to
+ * x = 1e4 (tests/test_stick.c), where the shifted argument alone would be
+ * off by ulp(x), 2e-12; one call instead of two. */
 __attribute__((target("avx2"))) static void sincos_avx2_1(double x,
                                                           double *sn,
                                                           double *cs)
