@@ -33,7 +33,10 @@
  * G's error is then at most i 32 eps sum_j |v_j|, G''s i 32 eps sum_j
  * |v_j lambda_j|.  tests/test_slip_scan.c checks that no scan passes a
  * root located in long double, on dips, tangencies and crossings placed
- * against the grid.
+ * against the grid, and that the value handed on is below G and G' in
+ * long double after 256 steps of undamped modes: there the recurrence's
+ * error reaches 5 % of this budget (2 eps a step); without the budget the
+ * check fails.
  */
 #include <float.h>
 #include <math.h>

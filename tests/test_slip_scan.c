@@ -254,6 +254,67 @@ static void scan_stops_before_every_root(void **state)
     assert_true(far > 30);
 }
 
+/* The value the scan hands the locator at its last point s_i: A and B,
+ * G(s_i) and G'(s_i) less the rounding of the modal sums (64 eps of their
+ * terms) and the recurrence's error (i 32 eps sum |v|, argued in
+ * slip_scan.c), are lower bounds, on which the locator's first safe step
+ * rests.  Checked against G and G' in long double on the longest
+ * recurrences the scan runs: undamped and barely damped modes (the
+ * exponentials of modulus 1 over all 256 points), of frequencies over
+ * three decades, kept far from their event (G >= sum |v| / 2 throughout).
+ * The computed value's distance from the exact one, its recurrence's
+ * error, is printed against the recurrence's budget. */
+static void scan_value_bounds_the_event_function(void **state)
+{
+    (void)state;
+    unsigned long long rng = 20261215;
+    int n = 0, full = 0;
+    double worst = 0, worst1 = 0;
+    for (int it = 0; it < 400; it++) {
+        int nm = 1 + (it % 2);
+        double sig[2], om[2];
+        double complex v[2];
+        for (int j = 0; j < nm; j++) {
+            om[j] = rng_log_uniform(&rng, 0.1, 100.0);
+            sig[j] = it % 3 == 0 ? 0
+                                 : -om[j] * rng_log_uniform(&rng, 1e-7, 1e-3);
+            double a = rng_log_uniform(&rng, 0.1, 10.0);
+            double ph = 6.283185307179586 * rng_uniform(&rng);
+            v[j] = CMPLX(a * cos(ph), a * sin(ph));
+        }
+        int sigma = rng_uniform(&rng) < 0.5 ? 1 : -1;
+        slip_case c;
+        make_case(&c, nm, sig, om, v, 0, sigma);
+        if (!(c.b.scan_h > 0))
+            continue;
+        c.in.g0 = sigma * 2.5 * c.in.va; /* G >= 0.5 sum |v| */
+        unsigned long pts;
+        event_value at;
+        double s = ss__slip_scan(&c.b, &c.in, 300 * c.b.scan_h, &pts, &at);
+        if (isnan(at.g))
+            continue; /* no scan: its first step would not pay */
+        n++;
+        full += pts == 256;
+        long double G = g_exact(&c, s), G1 = dg_exact(&c, s);
+        double A = sigma * at.g, B = sigma * at.dg;
+        if (!(A <= G) || !(B <= G1))
+            fail_msg("case %d, %lu points: the handed G %.17g, G' %.17g "
+                     "exceed the exact %.17Lg, %.17Lg", it, pts, A, B, G,
+                     G1);
+        /* the computed sums before the budgets came off */
+        double eps = DBL_EPSILON;
+        double rec = pts * 32 * eps * c.in.va, rec1 = pts * 32 * eps
+                                                      * c.in.vla;
+        double g = A + 64 * eps * (fabs(c.in.g0) + 3 * c.in.va) + rec;
+        double d = B + 64 * eps * (fabs(c.in.dg0) + 3 * c.in.vla) + rec1;
+        worst = fmax(worst, fabs((double)(g - G)) / rec);
+        worst1 = fmax(worst1, fabs((double)(d - G1)) / rec1);
+    }
+    printf("  %d scans (%d of 256 points): the recurrence's error at most "
+           "%.3g of its budget in G, %.3g in G'\n", n, full, worst, worst1);
+    assert_true(n > 300 && full > n / 2);
+}
+
 /* A slip that rises from theta_dot = 0 and falls back once, the shape of
  * every slip of the slip-stick cycle: the scan must cover most of it, or
  * it saves nothing. */
@@ -400,6 +461,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(scan_stops_before_every_root),
+        cmocka_unit_test(scan_value_bounds_the_event_function),
         cmocka_unit_test(scan_covers_a_single_slip),
         cmocka_unit_test(same_events_without_the_scan),
         cmocka_unit_test(event_state_as_a_direct_evaluation),
