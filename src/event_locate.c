@@ -37,7 +37,6 @@
 #define MAX_SAFE_STEPS 10000000
 #define MAX_BRENT_ITERS 200
 #define MAX_POLISH_ITERS 200 /* Halley or, failing it, bisection */
-#define ROUNDING 64.0 /* rounding tolerance on g: ROUNDING eps scale */
 #define THIRD (1.0 / 3) /* (products, not divisions, in the hot loop) */
 #define SIXTH (1.0 / 6)
 
@@ -214,7 +213,7 @@ static int polish_root(event_eval_fn f, const void *ctx, int sigma,
                                 "at t = %.17g", t0 + x);
         double G = sigma * at->g, G1 = sigma * at->dg, G2 = sigma * at->d2g;
         double G3 = sigma * at->d3g;
-        double tau = ROUNDING * DBL_EPSILON * at->scale;
+        double tau = SS_ROUNDING * DBL_EPSILON * at->scale;
         double tol = rtol * (fabs(t0) + fabs(x)), tol2 = 2 * DBL_EPSILON * x;
         if (tol2 > tol)
             tol = tol2;
@@ -297,7 +296,7 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
             return ss_error_set(err, SS_ENUMERIC, "event function not finite "
                                 "at t = %.17g", t0 + s);
         double G0 = sigma * pv->g, G1 = sigma * pv->dg, m2 = pv->m2;
-        double tau = ROUNDING * DBL_EPSILON * pv->scale;
+        double tau = SS_ROUNDING * DBL_EPSILON * pv->scale;
         if (s == 0 && G0 < -tau) {
             /* The phase starts past its event, whatever the slope: a
              * state given from outside (a stick at |u| > W S_f, which
@@ -356,7 +355,7 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
                 res->s = r;
                 res->s_at = at_s;
                 /* (the last evaluation: within the tolerance of r) */
-                res->grazing = at->dg * at->dg < 2 * at->m2 * ROUNDING
+                res->grazing = at->dg * at->dg < 2 * at->m2 * SS_ROUNDING
                                                      * DBL_EPSILON * at->scale;
                 return SS_OK;
             }

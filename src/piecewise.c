@@ -569,7 +569,8 @@ static void each_extremum(event_eval_fn f, shift_ctx *c, double dur,
              * where it is within rounding of 0 */
             c->s0 = x;
             f(c, 0, &v);
-            double d = v.m2 > 0 ? sqrt(2 * 64 * DBL_EPSILON * v.scale / v.m2)
+            double d = v.m2 > 0 ? sqrt(2 * SS_ROUNDING * DBL_EPSILON * v.scale
+                                         / v.m2)
                                 : 0;
             c->s0 = x + fmax(d, 1e-12 * (pw->t0 + x + 1));
         } else {

@@ -9,6 +9,7 @@
 #define SS_PIECEWISE_IMPL_H
 
 #include <complex.h>
+#include <float.h>
 #include "stickslip/stickslip.h"
 
 /* C11's CMPLX, which glibc defines for GCC only; elsewhere (clang) through
@@ -25,6 +26,13 @@ static inline double complex ss__cmplx(double re, double im)
 }
 #define CMPLX(re, im) ss__cmplx((re), (im))
 #endif
+
+/* The locator's rounding tolerance on an event function, SS_ROUNDING eps
+ * times the scale of its terms (event_locate.c; the scan and the extrema's
+ * walk, which hand it values, use the same), and the error a step of the
+ * scan's recurrence adds to each exponential E_j (slip_scan.c argues it). */
+#define SS_ROUNDING 64.0
+#define SS_SCAN_STEP_ERR (32 * DBL_EPSILON)
 
 /* fmax and fmin as C defines them (a NaN argument yields the other one),
  * inline: libm's are calls, and a call clobbers every xmm register, so

@@ -28,7 +28,7 @@
  * within 4 ulp on components of modulus <= 2; 16 eps each is generous),
  * and each complex product adds at most 3 eps |E||x| (two products and a
  * sum per component).  With |E|, |x| <= 1 (Re lambda <= 0, required), a
- * step adds at most SCAN_STEP_ERR = 32 eps to |E_j(s_i) - computed| on
+ * step adds at most SS_SCAN_STEP_ERR = 32 eps to |E_j(s_i) - computed| on
  * top of what it propagates (times |x_j| <= 1): after i steps, i 32 eps.
  * G's error is then at most i 32 eps sum_j |v_j|, G''s i 32 eps sum_j
  * |v_j lambda_j|.  tests/test_slip_scan.c checks that no scan passes a
@@ -55,8 +55,6 @@
  * the grid: none when the first safe step is longer than this many grid
  * steps (a fast mode of little weight, which makes h small). */
 #define SCAN_WORTH 32.0
-#define SCAN_STEP_ERR (32 * DBL_EPSILON)
-#define ROUNDING 64.0 /* the locator's rounding tolerance, eps scale */
 
 void ss__slip_scan_init(slip_basis *b)
 {
@@ -110,8 +108,8 @@ double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
     double G = sg * in->g0, G1 = sg * in->dg0;
     /* rounding of the sums: their terms are at most |c| + sum |v| */
     double sc = fabs(in->g0) + 3 * sa;
-    double tg = ROUNDING * DBL_EPSILON * sc;
-    double tg1 = ROUNDING * DBL_EPSILON * (fabs(in->dg0) + 3 * sl);
+    double tg = SS_ROUNDING * DBL_EPSILON * sc;
+    double tg1 = SS_ROUNDING * DBL_EPSILON * (fabs(in->dg0) + 3 * sl);
     if (!(G >= -tg) || !(m2 >= 0) || !isfinite(m2 + sa + sl))
         return 0; /* past the event at once: the locator says so */
     if (G < 0)
@@ -120,7 +118,7 @@ double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
     /* at s = 0, E = 1 exactly: G(x) >= G + G1 x - m2 x^2 / 2 */
     if (!(G + h * G1 > q) || (m2 > 0 && 2 * G1 / m2 > SCAN_WORTH * h))
         return 0;
-    double cg = SCAN_STEP_ERR * sa, cg1 = SCAN_STEP_ERR * sl;
+    double cg = SS_SCAN_STEP_ERR * sa, cg1 = SS_SCAN_STEP_ERR * sl;
     /* Both modes at once (lanes j = 0, 1), both tests at once (lane 0:
      * A = sigma g - err; lane 1: A + h B - q = sigma (g + h g') - err' - q,
      * one sum with u = v + h vl), and two points a step, E_{i+1} = E_i x
@@ -182,8 +180,8 @@ stop:;
      * them is safe), g'' and g''' for its model step (any step is safe
      * there: the polish charges its residual), and the modal bounds from
      * s_i on, with e^{sig s_i} = |E| (plus the recurrence's error). */
-    double ed0 = sqrt(e0r * e0r + e0i * e0i) + i * SCAN_STEP_ERR;
-    double ed1 = sqrt(e1r * e1r + e1i * e1i) + i * SCAN_STEP_ERR;
+    double ed0 = sqrt(e0r * e0r + e0i * e0i) + i * SS_SCAN_STEP_ERR;
+    double ed1 = sqrt(e1r * e1r + e1i * e1i) + i * SS_SCAN_STEP_ERR;
     double m[3];
     for (int k = 0; k < 3; k++)
         m[k] = in->bn[k][0] * ed0 + (b->nm > 1 ? in->bn[k][1] * ed1 : 0);

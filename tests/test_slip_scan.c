@@ -137,6 +137,20 @@ static void make_case(slip_case *c, int nm, const double sig[2],
     }
 }
 
+/* A mode's weight: modulus log-uniform on [0.1, 10], phase uniform; and
+ * the slip's direction. */
+static double complex random_weight(unsigned long long *rng)
+{
+    double a = rng_log_uniform(rng, 0.1, 10.0);
+    double ph = 6.283185307179586 * rng_uniform(rng);
+    return CMPLX(a * cos(ph), a * sin(ph));
+}
+
+static int random_sign(unsigned long long *rng)
+{
+    return rng_uniform(rng) < 0.5 ? 1 : -1;
+}
+
 /* Random slips that start at G = 0 rising, with their constant shifted so
  * that G's lowest interior minimum sits at depth `depth` (times the scale
  * sum |v|) above zero, or below it; the scan's point must precede the
@@ -158,11 +172,9 @@ static void scan_stops_before_every_root(void **state)
         for (int j = 0; j < nm; j++) {
             sig[j] = it % 7 == 0 ? 0 : -rng_log_uniform(&rng, 1e-4, 1.0);
             om[j] = rng_log_uniform(&rng, 0.1, 10.0);
-            double a = rng_log_uniform(&rng, 0.1, 10.0);
-            double ph = 6.283185307179586 * rng_uniform(&rng);
-            v[j] = CMPLX(a * cos(ph), a * sin(ph));
+            v[j] = random_weight(&rng);
         }
-        int sigma = rng_uniform(&rng) < 0.5 ? 1 : -1;
+        int sigma = random_sign(&rng);
         /* g0 = 0: the slip's start on theta_dot = 0 */
         slip_case c;
         make_case(&c, nm, sig, om, v, 0, sigma);
@@ -278,11 +290,9 @@ static void scan_value_bounds_the_event_function(void **state)
             om[j] = rng_log_uniform(&rng, 0.1, 100.0);
             sig[j] = it % 3 == 0 ? 0
                                  : -om[j] * rng_log_uniform(&rng, 1e-7, 1e-3);
-            double a = rng_log_uniform(&rng, 0.1, 10.0);
-            double ph = 6.283185307179586 * rng_uniform(&rng);
-            v[j] = CMPLX(a * cos(ph), a * sin(ph));
+            v[j] = random_weight(&rng);
         }
-        int sigma = rng_uniform(&rng) < 0.5 ? 1 : -1;
+        int sigma = random_sign(&rng);
         slip_case c;
         make_case(&c, nm, sig, om, v, 0, sigma);
         if (!(c.b.scan_h > 0))
@@ -302,11 +312,11 @@ static void scan_value_bounds_the_event_function(void **state)
                      "exceed the exact %.17Lg, %.17Lg", it, pts, A, B, G,
                      G1);
         /* the computed sums before the budgets came off */
-        double eps = DBL_EPSILON;
-        double rec = pts * 32 * eps * c.in.va, rec1 = pts * 32 * eps
-                                                      * c.in.vla;
-        double g = A + 64 * eps * (fabs(c.in.g0) + 3 * c.in.va) + rec;
-        double d = B + 64 * eps * (fabs(c.in.dg0) + 3 * c.in.vla) + rec1;
+        double tr = SS_ROUNDING * DBL_EPSILON;
+        double rec = pts * SS_SCAN_STEP_ERR * c.in.va;
+        double rec1 = pts * SS_SCAN_STEP_ERR * c.in.vla;
+        double g = A + tr * (fabs(c.in.g0) + 3 * c.in.va) + rec;
+        double d = B + tr * (fabs(c.in.dg0) + 3 * c.in.vla) + rec1;
         worst = fmax(worst, fabs((double)(g - G)) / rec);
         worst1 = fmax(worst1, fabs((double)(d - G1)) / rec1);
     }
