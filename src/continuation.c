@@ -17,12 +17,7 @@
 #define CORRECTOR_MAX 8
 #define LOCATE_MAX 80
 
-typedef struct point {
-    double Z[NMAX + 1];        /* x (n), scaled mu */
-    double T[NMAX + 1];        /* unit tangent */
-    double DP[NMAX * NMAX];
-    ss_cont_point info;
-} point;
+typedef ss_cont_node point;
 
 typedef struct cont {
     const ss_cycle_map *map;
@@ -579,382 +574,464 @@ static int cross_kink(const cont *c, const point *a, point *b, int *iters,
     return 0;
 }
 
-int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
-                       const ss_cont_opts *opts, ss_cont_result *res,
+/* ---- the driver, in pieces over ss_cont_state -------------------------- */
+
+/* What an attempted step came to: try again with the step as it now is,
+ * a regular point accepted, or the branch's end (its status in *rc). */
+enum { STEP_RETRY, STEP_ACCEPT, STEP_END };
+
+static cont cont_of(const ss_cont_state *s, ss_error *err)
+{
+    cont c = {s->map, s->n, s->scale, err};
+    return c;
+}
+
+double ss_cont_scale(double from, double to, double mu0)
+{
+    double lo = fmin(from, to), hi = fmax(from, to);
+    return fmax((hi - lo) / 10, 1e-6 * fmax(1, fabs(mu0)));
+}
+
+/* The state's settings from opts, and the first point corrected at fixed
+ * mu0 with its tangent toward `to`; nothing emitted. */
+static int start_state(const ss_cycle_map *map, const double *x0, double mu0,
+                       const ss_cont_opts *opts, ss_cont_state *s,
                        ss_error *err)
 {
-    /* (the maps' messages are read back: a caller's NULL gets our own) */
-    ss_error own = {0, ""};
-    if (!err)
-        err = &own;
     int n = map->n, m = n + 1;
-    memset(res, 0, sizeof *res);
+    memset(s, 0, sizeof *s);
     if (n < 1 || n > NMAX)
         return ss_error_set(err, SS_EINVAL, "section dimension %d", n);
-    double lo = fmin(opts->from, opts->to), hi = fmax(opts->from, opts->to);
-    cont c = {map, n, fmax((hi - lo) / 10, 1e-6 * fmax(1, fabs(mu0))), err};
-    int maxpts = opts->max_points > 0 ? opts->max_points : 200;
-    double h = opts->h0 > 0 ? opts->h0 : 0.05;
-    double hmin = opts->hmin > 0 ? opts->hmin : 1e-7;
-    double hmax = opts->hmax > 0 ? opts->hmax : 0.5;
-
-    /* first point: correct at fixed mu, then the tangent toward `to` */
-    point a;
+    s->map = map;
+    s->n = n;
+    s->lo = fmin(opts->from, opts->to);
+    s->hi = fmax(opts->from, opts->to);
+    s->scale = ss_cont_scale(opts->from, opts->to, mu0);
+    s->max_points = opts->max_points > 0 ? opts->max_points : 200;
+    s->h = opts->h0 > 0 ? opts->h0 : 0.05;
+    s->hmin = opts->hmin > 0 ? opts->hmin : 1e-7;
+    s->hmax = opts->hmax > 0 ? opts->hmax : 0.5;
+    cont c = cont_of(s, err);
     double T0[NMAX + 1] = {0};
     T0[n] = opts->to >= opts->from ? 1 : -1;
     double Z0[NMAX + 1];
     memcpy(Z0, x0, (size_t)n * sizeof *Z0);
     Z0[n] = mu0 / c.sigma;
-    int iters, st = correct(&c, Z0, T0, &a, &iters);
+    int st = correct(&c, Z0, T0, &s->at, &s->iters);
     if (st != SS_OK) {
         char why[sizeof err->message];
         snprintf(why, sizeof why, "%s", err->message);
-        return res->stop_reason = ss_error_set(err, st, "the starting cycle "
-                                 "does not converge at %.17g: %s", mu0, why);
+        return ss_error_set(err, st, "the starting cycle does not converge "
+                            "at %.17g: %s", mu0, why);
     }
-    if (dot(m, a.T, T0) < 0)
+    if (dot(m, s->at.T, T0) < 0)
         for (int i = 0; i < m; i++)
-            a.T[i] = -a.T[i];
-    a.info.label = NULL;
-    if ((st = emit(opts, res, &a.info, err)) != SS_OK)
-        return res->stop_reason = st;
+            s->at.T[i] = -s->at.T[i];
+    s->at.info.label = NULL;
+    s->regular = 1;
+    return SS_OK;
+}
 
-    int regular = 1;
-    while (regular < maxpts) {
-        if (opts->stop && *opts->stop)
-            return res->stop_reason = ss_error_set(err, SS_EINTERRUPT,
-                                                   "interrupted after %zu "
-                                                   "points", res->npoints);
-        point b;
-        double Zp[NMAX + 1];
+int ss_cont_begin(const ss_cycle_map *map, const double *x0, double mu0,
+                  const ss_cont_opts *opts, ss_cont_state *s,
+                  ss_cont_result *res, ss_error *err)
+{
+    ss_error own = {0, ""};
+    if (!err)
+        err = &own;
+    memset(res, 0, sizeof *res);
+    int st = start_state(map, x0, mu0, opts, s, err);
+    if (st == SS_OK)
+        st = emit(opts, res, &s->at.info, err);
+    return st == SS_OK ? SS_OK : (res->stop_reason = st);
+}
+
+int ss_cont_resume(const ss_cycle_map *map, const double *xa, double mua,
+                   const double *xb, double mub, int regular,
+                   const ss_cont_opts *opts, ss_cont_state *s,
+                   ss_cont_result *res, ss_error *err)
+{
+    ss_error own = {0, ""};
+    if (!err)
+        err = &own;
+    memset(res, 0, sizeof *res);
+    int st = start_state(map, xa, mua, opts, s, err);
+    if (st != SS_OK)
+        return res->stop_reason = st;
+    int n = s->n, m = n + 1;
+    double d[NMAX + 1];
+    for (int i = 0; i < n; i++)
+        d[i] = xb[i] - s->at.Z[i];
+    d[n] = mub / s->scale - s->at.Z[n];
+    double h = dot(m, s->at.T, d);
+    if (!isfinite(h) || h == 0)
+        return res->stop_reason = ss_error_set(err, SS_ENUMERIC, "no step "
+                                  "from %.17g to %.17g", mua, mub);
+    if (h < 0) { /* travelling toward `from` (past a fold) */
         for (int i = 0; i < m; i++)
-            Zp[i] = a.Z[i] + h * a.T[i];
-        st = correct(&c, Zp, a.T, &b, &iters);
-        if (st == SS_EINVAL
-            && (c.sigma * Zp[n] < lo || c.sigma * Zp[n] > hi)) {
-            /* the parameter's own domain ends where the interval does
-             * (beta_v < 0, say): the branch has left [from, to] */
-            res->stop_reason = SS_OK;
+            s->at.T[i] = -s->at.T[i];
+        h = -h;
+    }
+    s->h = h;
+    s->regular = regular > 1 ? regular - 1 : 1;
+    return SS_OK;
+}
+
+/* The predictor: Z_a + h T_a. */
+static void predict(const point *a, int m, double h, double *Zp)
+{
+    for (int i = 0; i < m; i++)
+        Zp[i] = a->Z[i] + h * a->T[i];
+}
+
+/* The map ceases to exist at the prediction Zp (SS_NEVER or SS_EDOMAIN
+ * from the corrector).  If a cycle still exists at the predicted mu
+ * (fixed-mu Newton from a), the prediction was poor: shorten the step.
+ * Otherwise the branch ends at an existence boundary (a slip phase's end
+ * grazes theta_dot = 0): bisect on mu with fixed-mu Newton to 1e-9
+ * relative, and end there, labelled. */
+static int existence_end(const cont *c, ss_cont_state *s, const double *Zp,
+                         const ss_cont_opts *opts, ss_cont_result *res,
+                         int *rc)
+{
+    int n = c->n, iters, st;
+    ss_error *err = c->err;
+    const point *a = &s->at;
+    double muhi = Zp[n], mulo = a->Z[n], Tm[NMAX + 1] = {0};
+    Tm[n] = 1;
+    point q = *a, t;
+    double Zq[NMAX + 1];
+    memcpy(Zq, a->Z, sizeof Zq);
+    Zq[n] = muhi;
+    if (correct(c, Zq, Tm, &t, &iters) == SS_OK) {
+        s->h *= 0.5;
+        return STEP_RETRY;
+    }
+    /* (not cut short by opts->stop: a SIGINT now is acted on once the end
+     * is found, so the branch ends where an uninterrupted run ends it,
+     * never at a half-bisected point) */
+    for (int it = 0; it < 200; it++) {
+        if (fabs(muhi - mulo) * c->sigma
+            <= 1e-9 * fmax(1.0, fabs(c->sigma * mulo)))
+            break;
+        memcpy(Zq, q.Z, sizeof Zq);
+        Zq[n] = 0.5 * (mulo + muhi);
+        if (correct(c, Zq, Tm, &t, &iters) == SS_OK)
+            q = t, mulo = Zq[n];
+        else
+            muhi = Zq[n];
+    }
+    /* The cycle may exist at muhi after all, out of the reach of Newton
+     * from a (the step from k = 2457 to 2575 predicted a state whose slip
+     * never ends, and so did Newton from there, while every bisection
+     * point converged): from the last point, 1e-9 away, Newton decides.
+     * Then the step was too long. */
+    memcpy(Zq, q.Z, sizeof Zq);
+    Zq[n] = muhi;
+    t.info.label = NULL; /* (the map may name its SS_NEVER) */
+    if (correct(c, Zq, Tm, &t, &iters) == SS_OK) {
+        s->h *= 0.5;
+        return STEP_RETRY;
+    }
+    /* why, as the map says it beyond: the piecewise map's "no stick onset
+     * follows" is a slip's end grazing theta_dot = 0; the smooth map's own
+     * words name a cycle shrunk onto the steady rotation (labelled hopf)
+     * or no return at all */
+    char why[sizeof err->message];
+    snprintf(why, sizeof why, "%s", err->message);
+    int shrunk = t.info.label && strcmp(t.info.label, "hopf") == 0;
+    q.info.label = shrunk ? "hopf" : "grazing";
+    if ((st = emit(opts, res, &q.info, err)) != SS_OK) {
+        *rc = res->stop_reason = st;
+        return STEP_END;
+    }
+    res->nspecial++;
+    *rc = res->stop_reason = ss_error_set(err, SS_NEVER,
+          "the branch ends at %.17g: beyond it no cycle of this kind exists "
+          "(%s)", q.info.param, c->map->exact
+          ? "a slip phase's end grazes theta_dot = 0" : why);
+    return STEP_END;
+}
+
+/* The corrector failed at the shortest step: over a kink at fixed mu
+ * (cross_kink), labelled, on from b with a short step; STEP_RETRY when
+ * there is no kink to cross. */
+static int kink_crossing(const cont *c, ss_cont_state *s, point *b,
+                         const ss_cont_opts *opts, ss_cont_result *res,
+                         int *rc)
+{
+    ss_cont_point kink;
+    int iters, st;
+    if (!cross_kink(c, &s->at, b, &iters, &kink))
+        return STEP_RETRY;
+    kink.label = "sequence-change";
+    if ((st = emit(opts, res, &kink, c->err)) != SS_OK) {
+        *rc = res->stop_reason = st;
+        return STEP_END;
+    }
+    res->nspecial++;
+    b->info.label = NULL;
+    if ((st = emit(opts, res, &b->info, c->err)) != SS_OK) {
+        *rc = res->stop_reason = st;
+        return STEP_END;
+    }
+    s->regular++;
+    s->at = *b;
+    s->h = 1e3 * s->hmin;
+    return STEP_ACCEPT;
+}
+
+/* The corrector failed: a shorter step, and below the smallest the end,
+ * at a grazing where the monitors name one. */
+static int stall(const cont *c, ss_cont_state *s, int st,
+                 const ss_cont_opts *opts, ss_cont_result *res, int *rc)
+{
+    ss_error *err = c->err;
+    s->h *= 0.5;
+    if (s->h >= s->hmin)
+        return STEP_RETRY;
+    refine_monitors(c, &s->at.info);
+    if (grazing_jump(&s->at.info) || grazing_limit(&s->at.info)) {
+        *rc = end_at_grazing(opts, res, &s->at.info, err);
+        return STEP_END;
+    }
+    char why[sizeof err->message];
+    snprintf(why, sizeof why, "%s", st == SS_EMAXITER
+             ? "the corrector does not converge" : err->message);
+    *rc = res->stop_reason = ss_error_set(err, SS_EMAXITER,
+          "the branch cannot be continued past %.17g (step below %g): %s",
+          s->at.info.param, s->hmin, why);
+    return STEP_END;
+}
+
+/* A corrected b that may not stand: the tangent turned sharply (the
+ * corrector may have jumped to another part of the branch), the
+ * correction was longer than the step (on the branch it is of order h^2
+ * times the curvature, so the step was too long or the corrector went to
+ * another cycle, one 0.6 away in the state next to a grazing), or the
+ * step went over a tangency: shorter steps, down to the smallest, where
+ * the tangency ends the branch.  STEP_ACCEPT: b stands. */
+static int check_step(const cont *c, ss_cont_state *s, const point *b,
+                      const double *Zp, const ss_cont_opts *opts,
+                      ss_cont_result *res, int *rc)
+{
+    int m = c->n + 1;
+    const point *a = &s->at;
+    if (dot(m, a->T, b->T) < 0.9 && s->h > 1e-4) {
+        s->h *= 0.5;
+        return STEP_RETRY;
+    }
+    double dc = 0;
+    for (int i = 0; i < m; i++)
+        dc += (b->Z[i] - Zp[i]) * (b->Z[i] - Zp[i]);
+    int crossed = crossed_grazing(&a->info, &b->info);
+    if (sqrt(dc) > s->h || crossed) {
+        if (s->h * 0.5 >= s->hmin) {
+            s->h *= 0.5;
+            return STEP_RETRY;
+        }
+        if (crossed && grazing_jump(&s->at.info)) {
+            *rc = end_at_grazing(opts, res, &s->at.info, c->err);
+            return STEP_END;
+        }
+        if (crossed) {
+            *rc = res->stop_reason = ss_error_set(c->err, SS_EMAXITER,
+                  "the branch cannot be continued past %.17g (step below "
+                  "%g): every step goes over a tangency (release margin "
+                  "%.3g, slip-end slope %.3g)", a->info.param, s->hmin,
+                  a->info.min_release_margin, a->info.min_end_slope);
+            return STEP_END;
+        }
+    }
+    return STEP_ACCEPT;
+}
+
+/* The special points between a and b (arclength h apart), located and
+ * emitted in arclength order. */
+static int special_points(const cont *c, const point *a, const point *b,
+                          double h, const ss_cont_opts *opts,
+                          ss_cont_result *res)
+{
+    int n = c->n, m = n + 1, st;
+    point sp[TF_N];
+    double spos[TF_N];
+    int ns = 0;
+    for (int k = 0; k < TF_N; k++) {
+        double fa = test_function(n, k, a, a);
+        double fb = test_function(n, k, b, a);
+        if ((fa > 0) == (fb > 0) || fa == 0)
+            continue;
+        if ((st = locate(c, k, a, b, h, &sp[ns])) != SS_OK)
+            continue; /* could not localise: skip the label */
+        if (k == TF_TORUS) { /* a real pair with product 1 is no torus */
+            int complex_pair = 0;
+            for (int i = 0; i < sp[ns].info.nmult; i++)
+                complex_pair |= sp[ns].info.mult_im[i] != 0;
+            if (!complex_pair)
+                continue;
+        }
+        if (k == TF_FOLD) {
+            /* a fold of a smooth map has a multiplier 1; where none is
+             * near, the tangent's mu component crossed 0 on a steep
+             * stretch (the cycle's state racing ahead of mu as a grazing
+             * nears), while mu itself went on */
+            double d1 = INFINITY;
+            for (int i = 0; i < sp[ns].info.nmult; i++)
+                d1 = fmin(d1, cabs(mult(&sp[ns].info, i) - 1));
+            if (!(d1 < 1e-3))
+                continue;
+        }
+        sp[ns].info.label = tf_names[k];
+        if (k == TF_SEQ) {
+            ss_cont_point ai = a->info;
+            refine_monitors(c, &sp[ns].info);
+            refine_monitors(c, &ai);
+            if (sp[ns].info.min_slip_theta_dot < 1e-6
+                || ai.min_slip_theta_dot < 1e-6)
+                sp[ns].info.label = "grazing";
+        }
+        double d[NMAX + 1];
+        for (int i = 0; i < m; i++)
+            d[i] = sp[ns].Z[i] - a->Z[i];
+        spos[ns++] = dot(m, d, a->T);
+    }
+    for (int i = 1; i < ns; i++) /* insertion sort by position */
+        for (int j = i; j > 0 && spos[j] < spos[j - 1]; j--) {
+            point t = sp[j];
+            double tp = spos[j];
+            sp[j] = sp[j - 1], spos[j] = spos[j - 1];
+            sp[j - 1] = t, spos[j - 1] = tp;
+        }
+    for (int i = 0; i < ns; i++) {
+        if ((st = emit(opts, res, &sp[i].info, c->err)) != SS_OK)
+            return st;
+        res->nspecial++;
+    }
+    return SS_OK;
+}
+
+/* Steps within CREEP of the smallest, accepted: a branch that nears a
+ * grazing at a steep, square-root-like end (the cycle's state racing
+ * ahead of mu) creeps on, its corrector failing at every longer step, and
+ * never stalls (a slip end with J_B |theta''| = 2e-6 W S_f, 1e-11 in mu a
+ * step); where the refined monitors say so, it ends there. */
+static int grazing_end(const cont *c, const ss_cont_state *s,
+                       const point *b, const ss_cont_opts *opts,
+                       ss_cont_result *res, int *rc)
+{
+    if (!(s->h < CREEP * s->hmin))
+        return STEP_ACCEPT;
+    ss_cont_point q = b->info;
+    refine_monitors(c, &q);
+    if (!grazing_jump(&q))
+        return STEP_ACCEPT;
+    *rc = end_at_grazing(opts, res, &q, c->err);
+    return STEP_END;
+}
+
+/* The next step from the corrector's work at the last one. */
+static void adapt_step(ss_cont_state *s, int iters)
+{
+    if (iters <= 3)
+        s->h = fmin(1.5 * s->h, s->hmax);
+    else if (iters >= 6)
+        s->h *= 0.7;
+}
+
+/* One attempt at a step from s->at. */
+static int attempt(const cont *c, ss_cont_state *s, const ss_cont_opts *opts,
+                   ss_cont_result *res, int *rc)
+{
+    int n = c->n, m = n + 1, iters, r;
+    ss_error *err = c->err;
+    if (opts->stop && *opts->stop) {
+        *rc = res->stop_reason = ss_error_set(err, SS_EINTERRUPT,
+              "interrupted after %zu points", res->npoints);
+        return STEP_END;
+    }
+    point b;
+    double Zp[NMAX + 1];
+    predict(&s->at, m, s->h, Zp);
+    int st = correct(c, Zp, s->at.T, &b, &iters);
+    if (st == SS_EINVAL
+        && (c->sigma * Zp[n] < s->lo || c->sigma * Zp[n] > s->hi)) {
+        /* the parameter's own domain ends where the interval does
+         * (beta_v < 0, say): the branch has left [from, to] */
+        *rc = res->stop_reason = SS_OK;
+        return STEP_END;
+    }
+    if (st == SS_NEVER || st == SS_EDOMAIN)
+        return existence_end(c, s, Zp, opts, res, rc);
+    if (st != SS_OK && s->h * 0.5 < s->hmin
+        && (r = kink_crossing(c, s, &b, opts, res, rc)) != STEP_RETRY)
+        return r;
+    if (st != SS_OK)
+        return stall(c, s, st, opts, res, rc);
+    if ((r = check_step(c, s, &b, Zp, opts, res, rc)) != STEP_ACCEPT)
+        return r;
+    if (b.info.param < s->lo || b.info.param > s->hi) {
+        *rc = res->stop_reason = SS_OK;
+        return STEP_END;
+    }
+    if ((st = special_points(c, &s->at, &b, s->h, opts, res)) != SS_OK) {
+        *rc = res->stop_reason = st;
+        return STEP_END;
+    }
+    if ((r = grazing_end(c, s, &b, opts, res, rc)) != STEP_ACCEPT)
+        return r;
+    b.info.label = NULL;
+    if ((st = emit(opts, res, &b.info, err)) != SS_OK) {
+        *rc = res->stop_reason = st;
+        return STEP_END;
+    }
+    s->regular++;
+    s->at = b;
+    adapt_step(s, iters);
+    return STEP_ACCEPT;
+}
+
+int ss_cont_step(ss_cont_state *s, const ss_cont_opts *opts,
+                 ss_cont_result *res, int *done, ss_error *err)
+{
+    /* (the maps' messages are read back: a caller's NULL gets our own) */
+    ss_error own = {0, ""};
+    if (!err)
+        err = &own;
+    cont c = cont_of(s, err);
+    *done = 1;
+    while (s->regular < s->max_points) {
+        int rc = SS_OK, r = attempt(&c, s, opts, res, &rc);
+        if (r == STEP_END)
+            return rc;
+        if (r == STEP_ACCEPT) {
+            *done = 0;
             return SS_OK;
         }
-        if (st == SS_NEVER || st == SS_EDOMAIN) {
-            /* The map ceases to exist ahead.  If a cycle still exists at
-             * the predicted mu (fixed-mu Newton from a), the prediction was
-             * poor: shorten the step.  Otherwise the branch ends at an
-             * existence boundary (a slip phase's end grazes theta_dot = 0):
-             * bisect on mu with fixed-mu Newton to 1e-9 relative. */
-            double muhi = Zp[n], mulo = a.Z[n], Tm[NMAX + 1] = {0};
-            Tm[n] = 1;
-            point q = a, t;
-            double Zq[NMAX + 1];
-            memcpy(Zq, a.Z, sizeof Zq);
-            Zq[n] = muhi;
-            if (correct(&c, Zq, Tm, &t, &iters) == SS_OK) {
-                h *= 0.5;
-                continue;
-            }
-            /* (not cut short by opts->stop: a SIGINT now is acted on once
-             * the end is found, so the branch ends where an uninterrupted
-             * run ends it, never at a half-bisected point) */
-            for (int it = 0; it < 200; it++) {
-                if (fabs(muhi - mulo) * c.sigma
-                    <= 1e-9 * fmax(1.0, fabs(c.sigma * mulo)))
-                    break;
-                memcpy(Zq, q.Z, sizeof Zq);
-                Zq[n] = 0.5 * (mulo + muhi);
-                if (correct(&c, Zq, Tm, &t, &iters) == SS_OK)
-                    q = t, mulo = Zq[n];
-                else
-                    muhi = Zq[n];
-            }
-            /* The cycle may exist at muhi after all, out of the reach of
-             * Newton from a (the step from k = 2457 to 2575 predicted a
-             * state whose slip never ends, and so did Newton from there,
-             * while every bisection point converged): from the last point,
-             * 1e-9 away, Newton decides.  Then the step was too long. */
-            memcpy(Zq, q.Z, sizeof Zq);
-            Zq[n] = muhi;
-            t.info.label = NULL; /* (the map may name its SS_NEVER) */
-            if (correct(&c, Zq, Tm, &t, &iters) == SS_OK) {
-                h *= 0.5;
-                continue;
-            }
-            /* why, as the map says it beyond: the piecewise map's "no stick
-             * onset follows" is a slip's end grazing theta_dot = 0; the
-             * smooth map's own words name a cycle shrunk onto the steady
-             * rotation (labelled hopf) or no return at all */
-            char why[sizeof err->message];
-            snprintf(why, sizeof why, "%s", err->message);
-            int shrunk = t.info.label && strcmp(t.info.label, "hopf") == 0;
-            q.info.label = shrunk ? "hopf" : "grazing";
-            if ((st = emit(opts, res, &q.info, err)) != SS_OK)
-                return res->stop_reason = st;
-            res->nspecial++;
-            return res->stop_reason = ss_error_set(err, SS_NEVER,
-                   "the branch ends at %.17g: beyond it no cycle of this "
-                   "kind exists (%s)", q.info.param, c.map->exact
-                   ? "a slip phase's end grazes theta_dot = 0" : why);
-        }
-        ss_cont_point kink;
-        if (st != SS_OK && h * 0.5 < hmin
-            && cross_kink(&c, &a, &b, &iters, &kink)) {
-            /* over the kink at fixed mu: label it, go on from b with a
-             * short step */
-            kink.label = "sequence-change";
-            if ((st = emit(opts, res, &kink, err)) != SS_OK)
-                return res->stop_reason = st;
-            res->nspecial++;
-            b.info.label = NULL;
-            if ((st = emit(opts, res, &b.info, err)) != SS_OK)
-                return res->stop_reason = st;
-            regular++;
-            a = b;
-            h = 1e3 * hmin;
-            continue;
-        }
-        if (st != SS_OK) {
-            h *= 0.5;
-            if (h < hmin) {
-                refine_monitors(&c, &a.info);
-                if (grazing_jump(&a.info) || grazing_limit(&a.info))
-                    return end_at_grazing(opts, res, &a.info, err);
-                char why[sizeof err->message];
-                snprintf(why, sizeof why, "%s", st == SS_EMAXITER
-                         ? "the corrector does not converge" : err->message);
-                return res->stop_reason = ss_error_set(err, SS_EMAXITER,
-                       "the branch cannot be continued past %.17g (step "
-                       "below %g): %s", a.info.param, hmin, why);
-            }
-            continue;
-        }
-        if (dot(m, a.T, b.T) < 0.9 && h > 1e-4) {
-            /* the tangent turned sharply: the corrector may have jumped to
-             * another part of the branch; retry with a shorter step */
-            h *= 0.5;
-            continue;
-        }
-        double dc = 0;
-        for (int i = 0; i < m; i++)
-            dc += (b.Z[i] - Zp[i]) * (b.Z[i] - Zp[i]);
-        int crossed = crossed_grazing(&a.info, &b.info);
-        if (sqrt(dc) > h || crossed) {
-            /* a correction longer than the step (on the branch it is of
-             * order h^2 times the curvature, so the step was too long or
-             * the corrector went to another cycle, one 0.6 away in the
-             * state next to a grazing), or a step over a tangency: shorter
-             * steps, down to the smallest, where the tangency ends the
-             * branch */
-            if (h * 0.5 >= hmin) {
-                h *= 0.5;
-                continue;
-            }
-            if (crossed && grazing_jump(&a.info))
-                return end_at_grazing(opts, res, &a.info, err);
-            if (crossed)
-                return res->stop_reason = ss_error_set(err, SS_EMAXITER,
-                       "the branch cannot be continued past %.17g (step "
-                       "below %g): every step goes over a tangency (release "
-                       "margin %.3g, slip-end slope %.3g)", a.info.param,
-                       hmin, a.info.min_release_margin,
-                       a.info.min_end_slope);
-        }
-        if (b.info.param < lo || b.info.param > hi) {
-            res->stop_reason = SS_OK;
-            return SS_OK;
-        }
-        /* special points between a and b, in arclength order */
-        point sp[TF_N];
-        double spos[TF_N];
-        int ns = 0;
-        for (int k = 0; k < TF_N; k++) {
-            double fa = test_function(n, k, &a, &a);
-            double fb = test_function(n, k, &b, &a);
-            if ((fa > 0) == (fb > 0) || fa == 0)
-                continue;
-            if ((st = locate(&c, k, &a, &b, h, &sp[ns])) != SS_OK)
-                continue; /* could not localise: skip the label */
-            if (k == TF_TORUS) { /* a real pair with product 1 is no torus */
-                int complex_pair = 0;
-                for (int i = 0; i < sp[ns].info.nmult; i++)
-                    complex_pair |= sp[ns].info.mult_im[i] != 0;
-                if (!complex_pair)
-                    continue;
-            }
-            if (k == TF_FOLD) {
-                /* a fold of a smooth map has a multiplier 1; where none is
-                 * near, the tangent's mu component crossed 0 on a steep
-                 * stretch (the cycle's state racing ahead of mu as a
-                 * grazing nears), while mu itself went on */
-                double d1 = INFINITY;
-                for (int i = 0; i < sp[ns].info.nmult; i++)
-                    d1 = fmin(d1, cabs(mult(&sp[ns].info, i) - 1));
-                if (!(d1 < 1e-3))
-                    continue;
-            }
-            sp[ns].info.label = tf_names[k];
-            if (k == TF_SEQ) {
-                ss_cont_point ai = a.info;
-                refine_monitors(&c, &sp[ns].info);
-                refine_monitors(&c, &ai);
-                if (sp[ns].info.min_slip_theta_dot < 1e-6
-                    || ai.min_slip_theta_dot < 1e-6)
-                    sp[ns].info.label = "grazing";
-            }
-            double d[NMAX + 1];
-            for (int i = 0; i < m; i++)
-                d[i] = sp[ns].Z[i] - a.Z[i];
-            spos[ns++] = dot(m, d, a.T);
-        }
-        for (int i = 1; i < ns; i++) /* insertion sort by position */
-            for (int j = i; j > 0 && spos[j] < spos[j - 1]; j--) {
-                point t = sp[j];
-                double tp = spos[j];
-                sp[j] = sp[j - 1], spos[j] = spos[j - 1];
-                sp[j - 1] = t, spos[j - 1] = tp;
-            }
-        for (int i = 0; i < ns; i++) {
-            if ((st = emit(opts, res, &sp[i].info, err)) != SS_OK)
-                return res->stop_reason = st;
-            res->nspecial++;
-        }
-        if (h < CREEP * hmin) {
-            /* Steps within CREEP of the smallest, accepted: a branch that
-             * nears a grazing at a steep, square-root-like end (the
-             * cycle's state racing ahead of mu) creeps on, its corrector
-             * failing at every longer step, and never stalls (a slip end
-             * with J_B |theta''| = 2e-6 W S_f, 1e-11 in mu a step); where
-             * the refined monitors say so, it ends there */
-            ss_cont_point q = b.info;
-            refine_monitors(&c, &q);
-            if (grazing_jump(&q))
-                return end_at_grazing(opts, res, &q, err);
-        }
-        b.info.label = NULL;
-        if ((st = emit(opts, res, &b.info, err)) != SS_OK)
-            return res->stop_reason = st;
-        regular++;
-        a = b;
-        if (iters <= 3)
-            h = fmin(1.5 * h, hmax);
-        else if (iters >= 6)
-            h *= 0.7;
     }
     res->stop_reason = SS_HORIZON;
     return SS_OK;
 }
 
-/* ---- the piecewise model's section map --------------------------------- */
-
-/* A return's grazing monitors into a continuation point. */
-static void monitors_of(const ss_return *r, ss_cont_point *info)
+int ss_cont_run(ss_cont_state *s, const ss_cont_opts *opts,
+                ss_cont_result *res, ss_error *err)
 {
-    info->min_slip_theta_dot = r->min_slip_theta_dot;
-    info->min_stick_margin = r->min_stick_margin;
-    info->min_end_margin = r->min_end_margin;
-    info->min_release_margin = r->min_release_margin;
-    info->min_end_slope = r->min_end_slope;
+    for (;;) {
+        int done, st = ss_cont_step(s, opts, res, &done, err);
+        if (done)
+            return st;
+    }
 }
 
-static int pw_eval(void *vctx, double mu, const double *x, double *Px,
-                   double *DP, ss_cont_point *info, ss_error *err)
+int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
+                       const ss_cont_opts *opts, ss_cont_result *res,
+                       ss_error *err)
 {
-    ss_pw_cycle_ctx *c = vctx;
-    ss_params p = c->base;
-    int st = ss_params_set(&p, ss_param_name(c->index), mu, err);
-    if (st == SS_OK)
-        st = ss_params_check(&p, err);
+    ss_error own = {0, ""};
+    if (!err)
+        err = &own;
+    ss_cont_state s;
+    int st = ss_cont_begin(map, x0, mu0, opts, &s, res, err);
     if (st != SS_OK)
         return st;
-    ss_piecewise *pw = ss_piecewise_alloc(&p, c->rule, err);
-    if (!pw)
-        return err ? err->status : SS_EINVAL;
-    ss_orbit o;
-    st = ss_return_map_m(pw, x, c->m, c->max_period, &o, Px, DP, err);
-    /* The bound follows the branch: ten periods of every cycle met.  A
-     * branch whose period grows (W from 1e5 to 2.6e6, the stick twenty
-     * times longer) had reached the first bound and ended there, as if at
-     * an existence boundary ("no stick onset follows"). */
-    if (st == SS_OK && 10 * o.period > c->max_period)
-        c->max_period = 10 * o.period;
-    if (st == SS_OK && info) {
-        memset(info, 0, sizeof *info);
-        memcpy(info->x, x, 3 * sizeof *x);
-        info->param = mu;
-        info->period = o.period;
-        info->stick_duration = o.stick_duration;
-        info->max_theta_dot = o.max_theta_dot;
-        monitors_of(&o.last, info);
-        info->nmult = 3;
-        if (DP && (st = ss_orbit_multipliers(DP, &o, err)) == SS_OK) {
-            info->max_abs_multiplier = 0;
-            for (int i = 0; i < 3; i++) {
-                info->mult_re[i] = o.mult_re[i];
-                info->mult_im[i] = o.mult_im[i];
-                info->trivial[i] = o.trivial[i];
-                if (!o.trivial[i])
-                    info->max_abs_multiplier =
-                        fmax(info->max_abs_multiplier,
-                             hypot(o.mult_re[i], o.mult_im[i]));
-            }
-            info->stable = o.stable;
-        }
-        ss_return seqr = o.last;
-        seqr.nphases = o.nphases;
-        memcpy(seqr.seq, o.seq, sizeof seqr.seq);
-        ss_sequence_text(&seqr, info->sequence, sizeof info->sequence);
-    }
-    ss_piecewise_free(pw);
-    if (st == SS_NEVER || st == SS_HORIZON)
-        st = ss_error_set(err, SS_NEVER, "no stick onset follows at "
-                          "%s = %.17g", ss_param_name(c->index), mu);
-    return st;
-}
-
-/* The refined monitors of the cycle's last leg (pw_eval's, refined). */
-static int pw_monitor(void *vctx, double mu, const double *x,
-                      ss_cont_point *info, ss_error *err)
-{
-    ss_pw_cycle_ctx *c = vctx;
-    ss_params p = c->base;
-    int st = ss_params_set(&p, ss_param_name(c->index), mu, err);
-    if (st != SS_OK)
-        return st;
-    ss_piecewise *pw = ss_piecewise_alloc(&p, c->rule, err);
-    if (!pw)
-        return err ? err->status : SS_EINVAL;
-    double xc[3];
-    memcpy(xc, x, sizeof xc);
-    ss_return r;
-    for (int leg = 0; leg < c->m && st == SS_OK; leg++) {
-        st = leg + 1 < c->m ? ss_return_map(pw, xc, c->max_period, &r, NULL,
-                                            err)
-                            : ss_return_map_monitored(pw, xc, c->max_period,
-                                                      &r, err);
-        memcpy(xc, r.x, sizeof xc);
-    }
-    if (st == SS_OK)
-        monitors_of(&r, info);
-    ss_piecewise_free(pw);
-    return st;
-}
-
-int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
-                         const ss_params *p, ss_rule rule, const char *name,
-                         ss_error *err)
-{
-    int idx = ss_param_index(name);
-    if (idx < 0)
-        return ss_error_set(err, SS_EINVAL, "unknown parameter '%s'",
-                            name ? name : "(null)");
-    ctx->base = *p;
-    ctx->rule = rule;
-    ctx->index = idx;
-    ctx->m = 1;
-    ctx->max_period = 1e4;
-    map->n = 3;
-    map->eval = pw_eval;
-    map->ctx = ctx;
-    map->monitor = pw_monitor;
-    map->exact = 1;
-    return SS_OK;
+    return ss_cont_run(&s, opts, res, err);
 }

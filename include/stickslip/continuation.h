@@ -104,11 +104,66 @@ typedef struct ss_cont_result {
                                * points; SS_EINTERRUPT; or a failure */
 } ss_cont_result;
 
-/* Continue from a cycle x0 at mu0 (a fixed point of P(.; mu0)). */
+/* Continue from a cycle x0 at mu0 (a fixed point of P(.; mu0)):
+ * ss_cont_begin, then ss_cont_run. */
 int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                        const ss_cont_opts *opts, ss_cont_result *res,
                        ss_error *err);
 void ss_cont_result_free(ss_cont_result *res);
+
+/* ---- the continuation in pieces ----------------------------------------
+ * The branch as the continuation holds it between steps, so that a caller
+ * can step it, look at it, and resume it.  Unknowns Z = (x, mu / scale),
+ * scale = ss_cont_scale(from, to, mu0); arclength steps are in Z. */
+
+typedef struct ss_cont_node {
+    double Z[SS_CONT_NMAX + 1];          /* x (n), then mu / scale */
+    double T[SS_CONT_NMAX + 1];          /* unit tangent, the way the
+                                          * branch goes */
+    double DP[SS_CONT_NMAX * SS_CONT_NMAX];  /* the map's Jacobian */
+    ss_cont_point info;                  /* the cycle there */
+} ss_cont_node;
+
+typedef struct ss_cont_state {
+    const ss_cycle_map *map;
+    int n;                    /* section dimension */
+    double scale;             /* mu = scale Z[n] */
+    double lo, hi;            /* [from, to] ordered */
+    double h, hmin, hmax;     /* the next step and its bounds */
+    int regular, max_points;  /* regular points so far, and at most */
+    int iters;                /* the corrector's iterations at `at` */
+    ss_cont_node at;          /* the last regular point */
+} ss_cont_state;
+
+/* The scale of mu: a tenth of the interval, at least 1e-6 of mu0. */
+double ss_cont_scale(double from, double to, double mu0);
+
+/* The first point, corrected at fixed mu0, its tangent toward `to`;
+ * emitted (opts->on_point, res).  res is initialised. */
+int ss_cont_begin(const ss_cycle_map *map, const double *x0, double mu0,
+                  const ss_cont_opts *opts, ss_cont_state *s,
+                  ss_cont_result *res, ss_error *err);
+
+/* One step: the special points on it and the next regular point, emitted.
+ * *done = 1 when the branch has ended instead (res->stop_reason; the
+ * return value as ss_continue_cycles's). */
+int ss_cont_step(ss_cont_state *s, const ss_cont_opts *opts,
+                 ss_cont_result *res, int *done, ss_error *err);
+
+/* Steps until the branch ends. */
+int ss_cont_run(ss_cont_state *s, const ss_cont_opts *opts,
+                ss_cont_result *res, ss_error *err);
+
+/* Resume a branch whose last two regular points were a = (xa, mua) and b
+ * = (xb, mub), b the `regular`-th: the state at a (corrected again, not
+ * emitted) with the very step that led from a to b, h = T_a . (Z_b - Z_a),
+ * and its direction of travel (past a fold, toward `from`), so that the
+ * next step recomputes b and the steps go on as an uninterrupted run's.
+ * res is initialised. */
+int ss_cont_resume(const ss_cycle_map *map, const double *xa, double mua,
+                   const double *xb, double mub, int regular,
+                   const ss_cont_opts *opts, ss_cont_state *s,
+                   ss_cont_result *res, ss_error *err);
 
 /* Piecewise model's section map (returnmap.h) with parameter `name`. */
 typedef struct ss_pw_cycle_ctx {

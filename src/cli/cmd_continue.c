@@ -12,17 +12,12 @@
  * x1..xn, the cycle's section state, are what make this possible.
  *
  * The branch is not resumed from its last regular point b but from the one
- * before, a, with the very step that led from a to b: the library then
- * recomputes b (not printed again), and adapts its step from there exactly
- * as the uninterrupted run did, so that the steps fall where they fell
- * (special points, and the end of a branch at an existence boundary,
- * depend on them).  That step is h = T_a . (Z_b - Z_a) in the library's
- * scaled unknowns Z = (x, mu / sigma): a step corrects on the hyperplane
- * through the prediction Z_a + h T_a orthogonal to T_a.  T_a, the unit
- * tangent at a, is read off a probe: a continuation started at a whose
- * first map evaluation after the start point is the prediction (the probe
- * stops there).  The sign of h gives the direction of travel at a, so a
- * resume past a fold goes on away from it. */
+ * before, a, with the very step that led from a to b (ss_cont_resume):
+ * the library then recomputes b (not printed again), and adapts its step
+ * from there exactly as the uninterrupted run did, so that the steps fall
+ * where they fell (special points, and the end of a branch at an existence
+ * boundary, depend on them), and a resume past a fold goes on away from
+ * it. */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -389,85 +384,6 @@ static int resume_verify(const cli_common *c, const ss_cycle_map *map)
     return 0;
 }
 
-/* The probe (see the file's comment): the map, wrapped, records the first
- * evaluation after the start point has been emitted, and stops there. */
-typedef struct probe {
-    const ss_cycle_map *map;
-    volatile sig_atomic_t stop;
-    int started, captured;
-    double mu0, x0[SS_CONT_NMAX];     /* the start point, re-corrected */
-    double mu, x[SS_CONT_NMAX];       /* the prediction */
-} probe;
-
-static int probe_eval(void *ctx, double mu, const double *x, double *Px,
-                      double *DP, ss_cont_point *info, ss_error *err)
-{
-    probe *pb = ctx;
-    if (pb->started && !pb->captured) {
-        pb->captured = 1;
-        pb->mu = mu;
-        memcpy(pb->x, x, (size_t)pb->map->n * sizeof *x);
-        pb->stop = 1;
-        return ss_error_set(err, SS_EINTERRUPT, "probe");
-    }
-    return pb->map->eval(pb->map->ctx, mu, x, Px, DP, info, err);
-}
-
-static int probe_point(const ss_cont_point *p, void *ctx)
-{
-    probe *pb = ctx;
-    if (!pb->started) {
-        pb->started = 1;
-        pb->mu0 = p->param;
-        memcpy(pb->x0, p->x, (size_t)pb->map->n * sizeof *p->x);
-    }
-    return 0;
-}
-
-/* The library's scale of mu (continuation.c: mu = sigma Z[n]). */
-static double mu_scale(double from, double to, double mu0)
-{
-    return fmax(fabs(to - from) / 10, 1e-6 * fmax(1, fabs(mu0)));
-}
-
-/* The step from a = (mu_a, x_a) that reached b, signed: negative when the
- * branch at a runs toward decreasing mu although `to` lies above (and the
- * other way round).  0 on success. */
-static int resume_step(const ss_cycle_map *map, const cli_continue_args *a,
-                       double *h, ss_error *err)
-{
-    int n = map->n;
-    probe pb;
-    memset(&pb, 0, sizeof pb);
-    pb.map = map;
-    ss_cycle_map wrapped = {n, probe_eval, &pb, NULL, map->exact};
-    /* (one step) */
-    const double h0 = 1e-3;
-    ss_cont_opts o = {.from = a->from, .to = a->to, .max_points = 2,
-                      .h0 = h0, .stop = &pb.stop, .on_point = probe_point,
-                      .cb_ctx = &pb};
-    ss_cont_result res;
-    int st = ss_continue_cycles(&wrapped, resume.x2, resume.mu2, &o, &res,
-                                err);
-    ss_cont_result_free(&res);
-    if (!pb.captured)
-        return st < 0 ? st : ss_error_set(err, SS_EMAXITER, "no step");
-    double sigma = mu_scale(a->from, a->to, resume.mu2);
-    double T[SS_CONT_NMAX + 1], norm = 0, dot = 0;
-    for (int i = 0; i < n; i++)
-        T[i] = (pb.x[i] - pb.x0[i]) / h0;
-    T[n] = (pb.mu - pb.mu0) / sigma / h0;
-    for (int i = 0; i <= n; i++)
-        norm += T[i] * T[i];
-    norm = sqrt(norm);
-    for (int i = 0; i < n; i++)
-        dot += T[i] * (resume.x[i] - pb.x0[i]);
-    dot += T[n] * (resume.mu - pb.mu0) / sigma;
-    *h = dot / norm;
-    return isfinite(*h) && *h != 0 ? SS_OK
-                                   : ss_error_set(err, SS_ENUMERIC, "step");
-}
-
 /* Where a resumed run writes: FILE itself, cut after its last regular row
  * and appended to; or, with -o, the atomic output, which gets those rows
  * first. */
@@ -650,6 +566,10 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
                          .on_point = print_point};
     double mu0 = a->from, again[1 + SS_CONT_NMAX];
     double t0 = cli_seconds();
+    ss_cont_state state;
+    ss_cont_result res;
+    ss_error err = {0, ""};
+    int resumed = 0;
     printer pr = {NULL, c->json, t0, t0, 0, map->n, 0, NULL};
     cli_out out;
     if (resume.path) {
@@ -672,33 +592,26 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
         }
         if (resume.have_prev_regular) {
             /* from a, the regular point before the last, b, with the step
-             * that reached b; a, the special points between, and b are in
-             * the file already */
-            double h = 0;
-            ss_error e = {0, ""};
-            int st = resume_step(map, a, &h, &e);
+             * that reached b (ss_cont_resume); a, the special points
+             * between, and b are in the file already, and b is computed
+             * again: not printed */
+            int st = ss_cont_resume(map, resume.x2, resume.mu2, resume.x,
+                                    resume.mu, resume.regular, &opts,
+                                    &state, &res, &err);
             if (st != SS_OK) {
                 fprintf(stderr, "stickslip continue: --resume %s: cannot "
                                 "restart the branch at %s = %.17g: %s: %s\n",
                         resume.path, a->param, resume.mu2,
-                        ss_status_name(st), e.message);
+                        ss_status_name(st), err.message);
+                ss_cont_result_free(&res);
                 return EXIT_FAIL;
             }
-            if (h < 0) { /* travelling toward `from` (past a fold) */
-                opts.from = a->to;
-                opts.to = a->from;
-                h = -h;
-            }
-            opts.h0 = h;
-            opts.max_points = a->max_points - resume.regular + 2;
-            mu0 = resume.mu2;
-            x0 = resume.x2;
-            pr.skip = 2;
+            resumed = 1;
+            pr.skip = 1;
             again[0] = resume.mu;
             memcpy(again + 1, resume.x, (size_t)map->n * sizeof *again);
             pr.again = again;
         } else { /* only the start point: start there, as the first run */
-            opts.max_points = a->max_points;
             mu0 = resume.mu;
             x0 = resume.x;
             pr.skip = 1;
@@ -727,9 +640,8 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int);
 
-    ss_cont_result res;
-    ss_error err = {0, ""};
-    int st = ss_continue_cycles(map, x0, mu0, &opts, &res, &err);
+    int st = resumed ? ss_cont_run(&state, &opts, &res, &err)
+                     : ss_continue_cycles(map, x0, mu0, &opts, &res, &err);
     int stop = res.stop_reason;
     if (c->json)
         cli_write_branch(out.f, &res, stop, err.message);
