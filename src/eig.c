@@ -183,6 +183,48 @@ int ss__slip_roots_lapack(const ss_params *p, double wr[4], double wi[4],
     return SS_OK;
 }
 
+/* An upper bound, within 1e-3 of it, of the Perron root of the
+ * nonnegative M = |V| |V^{-1}|: max_i (M x)_i / x_i for any x > 0
+ * (Collatz-Wielandt), at the power iteration's x.  Bauer's optimal
+ * condition of V over diagonal scalings of its rows and columns; 1 for a
+ * unitary V up to phases, 4 at most for the basis of distinct modes whose
+ * rows and columns can be scaled to one. */
+static double scaled_condition(const double complex V[16],
+                               const double complex Vinv[16])
+{
+    double M[16], av[16], ai[16], x[4] = {1, 1, 1, 1}, bound = INFINITY;
+    for (int i = 0; i < 16; i++) {
+        av[i] = cabs(V[i]);
+        ai[i] = cabs(Vinv[i]);
+    }
+    for (int i = 0; i < 4; i++)
+        for (int l = 0; l < 4; l++) {
+            double acc = 0;
+            for (int r = 0; r < 4; r++)
+                acc += av[4 * i + r] * ai[4 * r + l];
+            M[4 * i + l] = acc;
+        }
+    for (int it = 0; it < 200; it++) {
+        double y[4], hi = 0, lo = INFINITY, ymax = 0;
+        for (int i = 0; i < 4; i++) {
+            y[i] = 0;
+            for (int l = 0; l < 4; l++)
+                y[i] += M[4 * i + l] * x[l];
+            hi = ss__fmax(hi, y[i] / x[i]);
+            lo = ss__fmin(lo, y[i] / x[i]);
+            ymax = ss__fmax(ymax, y[i]);
+        }
+        bound = ss__fmin(bound, hi);
+        if (!(ymax > 0) || !isfinite(ymax))
+            return isfinite(bound) ? bound : INFINITY;
+        if (hi <= lo * (1 + 1e-3)) /* lo <= rho <= hi */
+            break;
+        for (int i = 0; i < 4; i++) /* (positive: no x_i vanishes) */
+            x[i] = ss__fmax(y[i] / ymax, 1e-300);
+    }
+    return bound;
+}
+
 /* |z|^2 */
 static double abs2(double complex z)
 {
@@ -429,7 +471,18 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         if (!isfinite(cond))
             cond = INFINITY;
     }
-    b->modal = cond <= SS_MODAL_CONDITION_MAX;
+    /* The modal form's rounding is componentwise: c = Lambda^{-1} V^{-1}
+     * f0 and V c carry eps |V| |Lambda^{-1}| |V^{-1}| |f0|, which a scaling
+     * of the state's components (units: a fast string mode's angles are
+     * 1 / |lambda| of its speeds) leaves as it is, while it moves cond_F
+     * at will (6.3e4 for k = 1e7, J_B = 0.01, whose modes are far apart).
+     * The form is chosen on the scale-free measure, the Perron root of
+     * |V| |V^{-1}| (at most cond_F: rho(M) <= |M|_2 <= |V|_F |V^{-1}|_F),
+     * so that only a basis near a repeated root goes to expm. */
+    b->cond_scaled = singular                          ? INFINITY
+                     : cond <= SS_MODAL_CONDITION_MAX ? cond /* (enough) */
+                                                      : scaled_condition(V, Vinv);
+    b->modal = b->cond_scaled <= SS_MODAL_CONDITION_MAX;
     if (b->modal)
         memcpy(b->Vinv, Vinv, sizeof Vinv);
     ss__slip_scan_init(b);

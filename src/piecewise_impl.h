@@ -55,6 +55,8 @@ static inline double ss__fmin(double a, double b)
 typedef struct slip_basis {
     double A[16];             /* row-major first-order matrix */
     int modal;                /* 1: z(s) = V e^{Lambda s} V^{-1} z0 */
+    double cond_scaled;       /* rho(|V| |V^{-1}|), which decides modal
+                               * (cond_F, its bound, where that is <= 1e4) */
     double complex lam[4];
     double complex V[16];     /* V[4 i + r]: component i of mode r */
     double complex Vinv[16];

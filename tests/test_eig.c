@@ -173,10 +173,16 @@ static void modal_switch(void **state)
     assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
     assert_true(m.condition > SS_MODAL_CONDITION_MAX);
     assert_int_equal(m.modal, 0);
-    p.kappa_p = kstar + 1e-4; /* cond_F ~ 2.2e4: just past the switch */
+    /* the switch is on the scale-free condition rho(|V| |V^{-1}|), about
+     * cond_F / 5 here (eig.c) */
+    p.kappa_p = kstar + 1e-5; /* cond_F ~ 7.1e4, rho ~ 1.4e4: past it */
     assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
     assert_int_equal(m.modal, 0);
-    p.kappa_p = kstar + 1e-3; /* cond_F ~ 7.1e3: just before it */
+    p.kappa_p = kstar + 1e-4; /* cond_F ~ 2.2e4, rho ~ 4.4e3: before it */
+    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+    assert_true(m.condition > SS_MODAL_CONDITION_MAX);
+    assert_int_equal(m.modal, 1);
+    p.kappa_p = kstar + 1e-3; /* cond_F ~ 7.1e3 */
     assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
     assert_true(m.condition < SS_MODAL_CONDITION_MAX);
     assert_int_equal(m.modal, 1);

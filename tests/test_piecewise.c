@@ -178,7 +178,7 @@ static void near_repeated_roots(void **state)
     ss_params_default(&p);
     p.J_T = 2000;
     const double kstar = 697.61430520235012; /* double root, test_eig.c */
-    const double dk[3] = {0, 1e-4, 1e-3};
+    const double dk[3] = {0, 1e-5, 1e-4}; /* expm, expm, modal (eig.c) */
     for (int i = 0; i < 3; i++) {
         p.kappa_p = kstar + dk[i];
         ss_slip_modes m;
