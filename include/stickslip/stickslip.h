@@ -27,6 +27,7 @@
 #include "smooth_cycles.h"
 #include "opmap.h"
 #include "curve2.h"
+#include "branch_switch.h"
 
 #ifdef __cplusplus
 extern "C" {
