@@ -149,5 +149,41 @@ expect_status 2 $S curve fold --x Omega_0:4:2 --y W:1:3
 expect_status 2 $S curve fold --x Nope:1:2 --y W:1:3
 expect_status 2 $S curve fold --y W:1:3
 
+# continue --switch period-doubling (issue 24.3): the branch to its first
+# period doubling (J_B = 82.652, period 7.643), then the doubled cycle:
+# twice the period, two returns, the JSON's "switch" at its first point.
+$S continue -s kappa_p=50 -s kappa_i=750 --param J_B --from 446 --to 1 --switch period-doubling >"$tmp/sw" 2>"$tmp/sw.err"
+awk -F'\t' '!/^#/ { if (pd) { if ($2 < 1.99 * p || $2 > 2.01 * p) bad = 1; n++ }
+    if ($7 == "period-doubling" && !pd) { pd = 1; p = $2; if ($1 < 82.651 || $1 > 82.653 || p < 7.642 || p > 7.644) bad = 1 } }
+    END { exit bad || n < 5 }' "$tmp/sw" && ok || ko "continue --switch: the doubled cycle's period after the period doubling"
+grep -q 'doubled cycle (two returns' "$tmp/sw.err" && ok || ko "continue --switch: stderr names the switch"
+$S continue -s kappa_p=50 -s kappa_i=750 --param J_B --from 446 --to 1 --switch period-doubling --json 2>/dev/null >"$tmp/sw.json"
+python3 - "$tmp/sw.json" <<'PY' && ok || ko "continue --switch --json: the switch marked"
+import json, sys
+d = json.load(open(sys.argv[1]))
+s = d["switch"]; i = s["first_point"]
+assert s["type"] == "period-doubling" and s["returns"] == 2
+assert d["points"][i - 1]["label"] == "period-doubling"
+assert abs(d["points"][i]["period"] - 2 * d["points"][i - 1]["period"]) < 1e-3
+assert d["points"][i]["sequence"] == "stick slip+ stick slip+"
+assert abs(s["multiplier"] + 1) < 1e-6
+PY
+expect_status 2 $S continue --param J_B --from 446 --to 1 --switch hopf
+expect_message 'period-doubling' $S continue --param J_B --from 446 --to 1 --switch hopf
+expect_status 2 $S continue --param J_B --from 446 --to 1 --switch period-doubling --resume "$tmp/sw"
+$S continue -s kappa_p=50 -s kappa_i=750 --param beta_v --from 0 --to 10 --max-points 3 --switch period-doubling >/dev/null 2>"$tmp/sw.err"
+grep -q 'no period doubling' "$tmp/sw.err" && ok || ko "continue --switch: says when there is none"
+
+# step settings (AUTO's DS, DSMIN, DSMAX): a larger first and largest step
+# reach further in as many points; bad ones refused by name.
+$S continue -s kappa_p=50 -s kappa_i=750 --param J_B --from 446 --to 1 --max-points 4 --step 0.01 --step-max 0.01 >"$tmp/st1" 2>/dev/null
+$S continue -s kappa_p=50 -s kappa_i=750 --param J_B --from 446 --to 1 --max-points 4 --step 0.2 --step-max 0.2 >"$tmp/st2" 2>/dev/null
+a=$(tail -1 "$tmp/st1" | cut -f1) b=$(tail -1 "$tmp/st2" | cut -f1)
+awk -v a="$a" -v b="$b" 'BEGIN { exit !(a < 446 && b < a - 10) }' && ok || ko "continue --step: 0.2 goes further than 0.01 ($a, $b)"
+expect_status 2 $S continue --param J_B --from 446 --to 1 --step 0
+expect_message -- '--step-min' $S continue --param J_B --from 446 --to 1 --step-min 1 --step-max 0.1
+expect_message -- '--step ' $S continue --param J_B --from 446 --to 1 --step 2
+expect_status 2 $S continue --param J_B --from 446 --to 1 --step-max x
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

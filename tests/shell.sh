@@ -182,6 +182,57 @@ printf 'from 1\n' >"$tmp/g2.in"
 sh_run g2
 [ "$rc" = 1 ] && grep -q "from: no label '1'" "$tmp/g2.err" && ok || ko "from: no such label"
 
+# from LABEL at a period doubling (issue 24.3): the doubled cycle (two
+# returns, twice the period), on the side where it exists; a target on
+# the other side is refused with the side named; orbit at one of its
+# labels is a cycle of P o P (its period the label's).
+cat >"$tmp/pd.in" <<'EOF'
+set kappa_p 50
+set kappa_i 750
+continue J_B 446 1
+from 2
+orbit 5
+branches
+EOF
+sh_run pd
+[ "$rc" = 0 ] && ok || { ko "from PD: status $rc"; cat "$tmp/pd.err"; }
+awk -F'\t' '$1 == 2 && $4 == "period-doubling" && $6 > 82.651 && $6 < 82.653 { p = $7 }
+    $1 == 4 && $4 == "start" && p { if ($7 > 1.999 * p && $7 < 2.001 * p && $12 == "stick slip+ stick slip+") good = 1 }
+    END { exit !good }' "$tmp/pd.out" && ok || ko "from PD: the doubled cycle starts at twice the period"
+grep -q "from 2 (doubled)\$" "$tmp/pd.out" && ok || ko "from PD: branches names the doubled branch"
+lab5=$(awk -F'\t' '$1 == 5 { print $7 }' "$tmp/pd.out")
+[ -n "$lab5" ] && grep -q "^$lab5${tab}.*${tab}stick slip+ stick slip+${tab}" "$tmp/pd.out" && ok || ko "orbit 5: the doubled cycle's period"
+grep -q 'period doubling (multiplier -1); the doubled cycle (2 returns' "$tmp/pd.err" && ok || ko "from PD: the switch noted"
+printf 'set kappa_p 50\nset kappa_i 750\ncontinue J_B 446 1\nfrom 2 J_B 40\n' >"$tmp/pd2.in"
+sh_run pd2
+[ "$rc" = 1 ] && grep -q 'exists on the side above J_B = 82.65' "$tmp/pd2.err" && ok || ko "from PD toward the wrong side: refused, the side named"
+printf 'set kappa_p 50\nset kappa_i 750\ncontinue J_B 446 1\nfrom 2\ncurve 5 W 1e5 2e5\n' >"$tmp/pd3.in"
+sh_run pd3
+[ "$rc" = 1 ] && grep -q 'cycles of 2 returns' "$tmp/pd3.err" && ok || ko "curve on a doubled branch: refused"
+
+# Step settings ds, dsmin, dsmax (AUTO's DS, DSMIN, DSMAX): shown, used
+# (a larger step reaches further in as many points), checked together.
+cat >"$tmp/ds.in" <<'EOF'
+set kappa_p 50
+set kappa_i 750
+show ds dsmin dsmax
+continue J_B 446 1 4
+set ds 0.2
+set dsmax 0.2
+continue J_B 446 1 4
+branches
+EOF
+sh_run ds
+[ "$rc" = 0 ] && ok || { ko "ds: status $rc"; cat "$tmp/ds.err"; }
+grep -q "^ds${tab}0.050000000000000003$" "$tmp/ds.out" && grep -q "^dsmin${tab}9.9999999999999995e-08$" "$tmp/ds.out" && grep -q "^dsmax${tab}0.5$" "$tmp/ds.out" && ok || ko "show ds dsmin dsmax: the library's defaults"
+awk -F'\t' '$1 == 1 && $2 == "J_B" { a = $6 } $1 == 2 && $2 == "J_B" { b = $6 } END { exit !(a > b + 10) }' "$tmp/ds.out" && ok || ko "set ds: a larger step goes further"
+printf 'set kappa_p 50\nset kappa_i 750\nset dsmax 0.01\ncontinue J_B 446 1 4\n' >"$tmp/ds2.in"
+sh_run ds2
+[ "$rc" = 1 ] && grep -q 'ds = 0.05 is not within \[dsmin, dsmax\]' "$tmp/ds2.err" && ok || ko "ds outside [dsmin, dsmax]: refused"
+printf 'set ds -1\n' >"$tmp/ds3.in"
+sh_run ds3
+[ "$rc" = 1 ] && grep -q "ds '-1'" "$tmp/ds3.err" && ok || ko "set ds -1: refused"
+
 # save writes a script that replays the session exactly (stdout
 # identical), through a pipe and through load; failed commands are left
 # out, load's commands are logged one by one.

@@ -146,6 +146,9 @@ typedef struct cli_continue_args {
     double from, to;
     int equilibrium, hopf;
     int max_points, skip;
+    double h0, hmin, hmax;    /* --step, --step-min, --step-max (AUTO's DS,
+                               * DSMIN, DSMAX); 0: the library's */
+    int switch_pd;            /* --switch period-doubling */
 } cli_continue_args;
 
 int cli_write_orbit(FILE *f, int json, const ss_orbit *o);
@@ -157,6 +160,12 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
                          const ss_cycle_map *map, const double *x0);
 void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
                       const char *stop_message);
+/* The same with the switch of --switch period-doubling: points from
+ * `at` on are the doubled cycle's (sw NULL: no switch). */
+void cli_write_branch_switched(FILE *f, const ss_cont_result *res,
+                               int stop_status, const char *stop_message,
+                               const ss_pd_switch *sw, double pd_param,
+                               size_t at);
 
 /* Smooth-model variants (cmd_smooth*.c). */
 int cli_smooth_simulate(cli_common *c, double t_end, double h,

@@ -33,7 +33,8 @@
 
 enum {
     OPT_PARAM = OPT_FIRST_COMMAND_OPTION, OPT_FROM, OPT_TO, OPT_BRANCH,
-    OPT_START, OPT_MAXPTS, OPT_SKIP, OPT_RESUME
+    OPT_START, OPT_MAXPTS, OPT_SKIP, OPT_RESUME, OPT_STEP, OPT_STEP_MIN,
+    OPT_STEP_MAX, OPT_SWITCH
 };
 
 static const char help[] =
@@ -41,7 +42,8 @@ static const char help[] =
     "         [--model piecewise|smooth] [--rule paper|static] --param NAME\n"
     "         --from A --to B [--branch cycle|equilibrium]\n"
     "         [--start attractor|hopf] [--max-points N] [--json]\n"
-    "         [--resume FILE]\n\n"
+    "         [--step DS] [--step-min DSMIN] [--step-max DSMAX]\n"
+    "         [--switch period-doubling] [--resume FILE]\n\n"
     "Pseudo-arclength continuation in NAME.  The branch starts on the\n"
     "attracting cycle at NAME = A (reached from the initial state after\n"
     "--skip stick onsets; smooth model: or at the Hopf point), heads for B,\n"
@@ -59,6 +61,16 @@ static const char help[] =
     "      --start attractor|hopf       (hopf: smooth model only)\n"
     "      --max-points N     regular points at most (default 200)\n"
     "      --skip N           transient stick onsets before the first cycle\n"
+    "      --step DS, --step-min DSMIN, --step-max DSMAX\n"
+    "                         the first, smallest and largest arclength step\n"
+    "                         (AUTO's DS, DSMIN, DSMAX; defaults 0.05, 1e-7,\n"
+    "                         0.5), in the scaled unknowns (x1..xn, NAME / s),\n"
+    "                         s = |B - A| / 10\n"
+    "      --switch period-doubling\n"
+    "                         at the branch's first period doubling, go on\n"
+    "                         along the doubled cycle (two returns per\n"
+    "                         period, a fixed point of P o P) toward the side\n"
+    "                         of [A, B] where it exists; JSON: \"switch\"\n"
     "      --resume FILE      go on with the branch in FILE, the table of an\n"
     "                         interrupted run of the same command, appending\n"
     "                         to FILE (or writing all to -o OUT)\n";
@@ -81,6 +93,7 @@ typedef struct printer {
                              * special ones before them (a resume's) */
     const double *again;    /* the last of them as the file has it
                              * (param, x1..xn), to compare */
+    int pd_seen;            /* --switch: the first period doubling came */
 } printer;
 
 static int print_point(const ss_cont_point *p, void *ctx)
@@ -120,6 +133,82 @@ static int print_point(const ss_cont_point *p, void *ctx)
         pr->last = now;
     }
     return 0;
+}
+
+/* --switch period-doubling: print, and stop at the first period doubling
+ * (the branch goes on along the doubled cycle: switch_branch). */
+static int print_until_pd(const ss_cont_point *p, void *ctx)
+{
+    printer *pr = ctx;
+    print_point(p, ctx);
+    if (p->label && strcmp(p->label, "period-doubling") == 0)
+        return pr->pd_seen = 1;
+    return 0;
+}
+
+/* From the period doubling that ends res (res's last point), the doubled
+ * cycle (src/branch_switch.c), followed toward the end of [A, B] on the
+ * side where it exists, its points appended to res and printed.  SS_OK,
+ * or why not (the first part stays in res). */
+static int switch_branch(const cli_continue_args *a, const ss_cycle_map *map,
+                         ss_cont_result *res, ss_cont_opts *opts,
+                         ss_pd_switch *sw, ss_error *err)
+{
+    const ss_cont_point pd = res->points[res->npoints - 1];
+    ss_cycle_map twice;
+    ss_doubled_ctx dctx;
+    int st = ss_cycle_map_doubled(&twice, &dctx, map, err);
+    if (st == SS_OK)
+        st = ss_switch_period_doubling(map, &twice, pd.param, pd.x, 0, sw,
+                                       err);
+    if (st != SS_OK) {
+        char why[sizeof err->message];
+        snprintf(why, sizeof why, "%s", err->message);
+        return ss_error_set(err, st, "--switch period-doubling at %s = "
+                            "%.17g: %s", a->param, pd.param, why);
+    }
+    double lo = fmin(a->from, a->to), hi = fmax(a->from, a->to);
+    double end = sw->side > 0 ? hi : lo;
+    fprintf(stderr, "stickslip continue: period doubling at %s = %.17g "
+                    "(multiplier %.17g): the doubled cycle (two returns, "
+                    "period %.17g) starts at %s = %.17g and is followed "
+                    "toward %.17g%s\n", a->param, pd.param, sw->multiplier,
+            2 * pd.period, a->param, sw->mu, end,
+            (end - pd.param) * (a->to - a->from) < 0
+                ? " (it exists on the side the branch came from)" : "");
+    size_t regular = 0;
+    for (size_t i = 0; i < res->npoints; i++)
+        regular += res->points[i].label == NULL;
+    ss_cont_opts o2 = *opts;
+    o2.from = sw->mu;
+    o2.to = end;
+    o2.on_point = print_point;
+    o2.max_points = a->max_points > (int)regular ? a->max_points
+                                                   - (int)regular : 1;
+    ss_cont_result r2;
+    ss_error e2 = {0, ""};
+    int st2 = ss_continue_cycles(&twice, sw->x, sw->mu, &o2, &r2, &e2);
+    (void)st2;
+    int stop = r2.stop_reason;
+    /* the doubled part after the first */
+    for (size_t i = 0; i < r2.npoints; i++) {
+        if (res->npoints == res->cap) {
+            size_t cap = res->cap ? 2 * res->cap : 64;
+            ss_cont_point *q = realloc(res->points, cap * sizeof *q);
+            if (!q) {
+                ss_cont_result_free(&r2);
+                return ss_error_set(err, SS_ENOMEM, "out of memory");
+            }
+            res->points = q;
+            res->cap = cap;
+        }
+        res->points[res->npoints++] = r2.points[i];
+    }
+    res->nspecial += r2.nspecial;
+    res->stop_reason = stop;
+    ss_cont_result_free(&r2);
+    *err = e2;
+    return stop;
 }
 
 /* The note where --max-points ends the branch (diagnostics, stderr): where
@@ -187,6 +276,14 @@ static void json_point(yajl_gen g, const ss_cont_point *p, int special)
 void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
                       const char *stop_message)
 {
+    cli_write_branch_switched(f, res, stop_status, stop_message, NULL, 0, 0);
+}
+
+void cli_write_branch_switched(FILE *f, const ss_cont_result *res,
+                               int stop_status, const char *stop_message,
+                               const ss_pd_switch *sw, double pd_param,
+                               size_t at)
+{
     yajl_gen g = cli_json_open(f);
     yajl_gen_map_open(g);
     cli_json_key(g, "points");
@@ -200,6 +297,26 @@ void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
         if (res->points[i].label)
             json_point(g, &res->points[i], 1);
     yajl_gen_array_close(g);
+    if (sw) {
+        /* points[at] on: the doubled cycle, from sw's point */
+        cli_json_key(g, "switch");
+        yajl_gen_map_open(g);
+        cli_json_key(g, "type");
+        cli_json_str(g, "period-doubling");
+        cli_json_key(g, "param");
+        cli_json_num(g, pd_param);
+        cli_json_key(g, "multiplier");
+        cli_json_num(g, sw->multiplier);
+        cli_json_key(g, "eps");
+        cli_json_num(g, sw->eps);
+        cli_json_key(g, "start_param");
+        cli_json_num(g, sw->mu);
+        cli_json_key(g, "first_point");
+        yajl_gen_integer(g, (long long)at);
+        cli_json_key(g, "returns");
+        yajl_gen_integer(g, 2);
+        yajl_gen_map_close(g);
+    }
     cli_json_key(g, "stop");
     yajl_gen_map_open(g);
     cli_json_key(g, "status");
@@ -210,6 +327,21 @@ void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
     yajl_gen_map_close(g);
     cli_json_close(g);
     fputc('\n', f);
+}
+
+/* The step settings against each other, the library's defaults standing
+ * for those not given (continuation.c: 0.05, 1e-7, 0.5). */
+static int cli_check_steps(const cli_common *c, const cli_continue_args *a)
+{
+    double h0 = a->h0 > 0 ? a->h0 : 0.05, lo = a->hmin > 0 ? a->hmin : 1e-7,
+           hi = a->hmax > 0 ? a->hmax : 0.5;
+    if (!(lo <= hi))
+        return cli_usage_error(c, "--step-min %g exceeds --step-max %g", lo,
+                               hi);
+    if (!(h0 >= lo && h0 <= hi))
+        return cli_usage_error(c, "--step %g outside [--step-min, "
+                                  "--step-max] = [%g, %g]", h0, lo, hi);
+    return 0;
 }
 
 /* ---- --resume ---------------------------------------------------------- */
@@ -559,6 +691,26 @@ static int continue_option(cli_common *c, int opt, const char *arg,
             return EXIT_USAGE;
         a->skip = (int)v;
         return 0;
+    case OPT_STEP:
+    case OPT_STEP_MIN:
+    case OPT_STEP_MAX: {
+        static const char *const names[] = {"--step", "--step-min",
+                                            "--step-max"};
+        const char *nm = names[opt - OPT_STEP];
+        if (cli_parse_double(arg, &v) || !(v > 0) || !(v <= 1e6))
+            return cli_usage_error(c, "%s '%s': expected a positive number "
+                                      "(a step in the scaled unknowns) up "
+                                      "to 1e6", nm, arg);
+        *(opt == OPT_STEP ? &a->h0 : opt == OPT_STEP_MIN ? &a->hmin
+                                                         : &a->hmax) = v;
+        return 0;
+    }
+    case OPT_SWITCH:
+        if (strcmp(arg, "period-doubling") != 0)
+            return cli_usage_error(c, "--switch '%s': expected "
+                                      "period-doubling", arg);
+        a->switch_pd = 1;
+        return 0;
     case OPT_RESUME:
         if (!*arg)
             return cli_usage_error(c, "--resume: empty file name");
@@ -580,6 +732,10 @@ int cmd_continue(int argc, char **argv)
         {"max-points", required_argument, NULL, OPT_MAXPTS},
         {"skip", required_argument, NULL, OPT_SKIP},
         {"resume", required_argument, NULL, OPT_RESUME},
+        {"step", required_argument, NULL, OPT_STEP},
+        {"step-min", required_argument, NULL, OPT_STEP_MIN},
+        {"step-max", required_argument, NULL, OPT_STEP_MAX},
+        {"switch", required_argument, NULL, OPT_SWITCH},
         {0, 0, 0, 0}};
     cli_common c;
     cli_common_init(&c, "continue");
@@ -595,6 +751,15 @@ int cmd_continue(int argc, char **argv)
         return cli_usage_error(&c, "--param, --from and --to are required");
     if (a.from == a.to)
         return cli_usage_error(&c, "--from and --to must differ");
+    if (cli_check_steps(&c, &a))
+        return EXIT_USAGE;
+    if (resume.path && a.switch_pd)
+        return cli_usage_error(&c, "--resume %s with --switch: a switched "
+                                  "branch is not resumed (run it again)",
+                               resume.path);
+    if (a.switch_pd && (a.equilibrium || a.hopf))
+        return cli_usage_error(&c, "--switch period-doubling follows a "
+                                  "branch of cycles from the attractor");
     if (resume.path && c.json)
         return cli_usage_error(&c, "--resume %s with --json: only a table "
                                   "can be resumed (JSON is written at the "
@@ -646,11 +811,14 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
                          const ss_cycle_map *map, const double *x0)
 {
     ss_cont_opts opts = {.from = a->from, .to = a->to,
-                         .max_points = a->max_points, .stop = &interrupted,
-                         .on_point = print_point};
+                         .max_points = a->max_points, .h0 = a->h0,
+                         .hmin = a->hmin, .hmax = a->hmax,
+                         .stop = &interrupted,
+                         .on_point = a->switch_pd ? print_until_pd
+                                                  : print_point};
     double mu0 = a->from, again[1 + SS_CONT_NMAX];
     double t0 = cli_seconds();
-    printer pr = {NULL, c->json, t0, t0, 0, map->n, 0, NULL};
+    printer pr = {NULL, c->json, t0, t0, 0, map->n, 0, NULL, 0};
     cli_out out;
     if (resume.path) {
         if (c->json)
@@ -729,11 +897,30 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
 
     ss_cont_result res;
     ss_error err = {0, ""};
+    pr.pd_seen = 0;
     int st = ss_continue_cycles(map, x0, mu0, &opts, &res, &err);
     int stop = res.stop_reason;
+    ss_pd_switch sw;
+    double pd_param = 0;
+    size_t at = 0;
+    int switched = 0;
+    if (a->switch_pd && stop == SS_EINTERRUPT && pr.pd_seen) {
+        pd_param = res.points[res.npoints - 1].param;
+        at = res.npoints;
+        st = switch_branch(a, map, &res, &opts, &sw, &err);
+        stop = st < 0 && st != SS_EINTERRUPT ? st : res.stop_reason;
+        switched = st >= 0 || st == SS_EINTERRUPT;
+        if (!switched) /* why, as a failure of the run */
+            res.stop_reason = stop = st;
+    } else if (a->switch_pd && stop != SS_EINTERRUPT)
+        fprintf(stderr, "stickslip continue: --switch period-doubling: no "
+                        "period doubling on the branch; nothing to switch "
+                        "to\n");
     if (c->json)
-        cli_write_branch(out.f, &res, stop, err.message);
+        cli_write_branch_switched(out.f, &res, stop, err.message,
+                                  switched ? &sw : NULL, pd_param, at);
     ss_cont_point last;
+    memset(&last, 0, sizeof last);
     int have_last = res.npoints > 0;
     if (have_last)
         last = res.points[res.npoints - 1];

@@ -32,6 +32,9 @@ typedef struct sh_branch {
     double max_period;
     int max_points;
     char origin[48];            /* "continue" or "from LAB" */
+    int returns;                /* returns per cycle: 1, or 2, 4 on a
+                                 * branch switched at a period doubling
+                                 * (a fixed point of P o P, ...) */
     ss_cont_result res;
     int stop_status;            /* res.stop_reason */
     char stop_message[256];
@@ -51,6 +54,8 @@ typedef struct sh_session {
     cli_model model;
     double ic[4];
     int max_points, skip, returns;
+    double h0, hmin, hmax;      /* continuation steps (ds, dsmin, dsmax;
+                                 * 0: the library's) */
     double t_end, dt_out;
     /* results */
     sh_branch *branches;

@@ -12,7 +12,8 @@
 #include "shell.h"
 
 const char *const sh_setting_names[] = {"max_points", "skip", "returns",
-                                        "t_end", "dt_out", NULL};
+                                        "t_end", "dt_out", "ds", "dsmin",
+                                        "dsmax", NULL};
 const char *const sh_model_words[] = {"piecewise", "smooth", NULL};
 const char *const sh_rule_words[] = {"paper", "static", NULL};
 const char *const sh_plot_words[] = {"branch", "orbit", "trajectory",
@@ -32,6 +33,9 @@ void sh_session_init(sh_session *s)
     s->returns = 50;      /* as stickslip poincare */
     s->t_end = 30;        /* as stickslip simulate */
     s->dt_out = 0.01;
+    s->h0 = 0.05;         /* the continuation's steps, as the library's */
+    s->hmin = 1e-7;       /* defaults (continuation.c) */
+    s->hmax = 0.5;
 }
 
 void sh_session_free(sh_session *s)
@@ -123,11 +127,19 @@ static int set_setting(sh_session *s, const char *name, const char *text)
             return sh_error(s, "t_end '%s': expected a non-negative number "
                                "of seconds", text);
         s->t_end = v;
-    } else {
+    } else if (strcmp(name, "dt_out") == 0) {
         if (cli_parse_double(text, &v) || !(v > 0))
             return sh_error(s, "dt_out '%s': expected a positive number of "
                                "seconds", text);
         s->dt_out = v;
+    } else {
+        if (cli_parse_double(text, &v) || !(v > 0) || !(v <= 1e6))
+            return sh_error(s, "%s '%s': expected a positive number up to "
+                               "1e6 (an arclength step in the scaled "
+                               "unknowns)", name, text);
+        *(strcmp(name, "ds") == 0      ? &s->h0
+          : strcmp(name, "dsmin") == 0 ? &s->hmin
+                                       : &s->hmax) = v;
     }
     return 0;
 }
@@ -152,7 +164,8 @@ static int do_set(sh_session *s, int argc, char **argv)
     if (ss_param_index(name) < 0)
         return sh_error(s, "unknown name '%s' (parameters: J_T J_B k W "
                            "Omega_0 kappa_p kappa_i beta_v C_f S_f beta A B; "
-                           "settings: max_points skip returns t_end dt_out)",
+                           "settings: max_points skip returns t_end dt_out "
+                           "ds dsmin dsmax)",
                         name);
     ss_error err;
     if (ss_params_set_text(&s->p, name, value, &err) != SS_OK)
@@ -176,6 +189,12 @@ static int show_one(const sh_session *s, const char *name)
         printf("%s\t%.17g\n", name, s->t_end);
     else if (strcmp(name, "dt_out") == 0)
         printf("%s\t%.17g\n", name, s->dt_out);
+    else if (strcmp(name, "ds") == 0)
+        printf("%s\t%.17g\n", name, s->h0);
+    else if (strcmp(name, "dsmin") == 0)
+        printf("%s\t%.17g\n", name, s->hmin);
+    else if (strcmp(name, "dsmax") == 0)
+        printf("%s\t%.17g\n", name, s->hmax);
     else if (strcmp(name, "model") == 0)
         printf("model\t%s\n", s->model == MODEL_SMOOTH ? "smooth"
                                                        : "piecewise");
@@ -420,7 +439,8 @@ int sh_orbit(sh_session *s, const char *label, ss_params *p, ss_rule *rule,
                * which need not converge at a grazing point */
         double Px[3], DP[9];
         memset(o, 0, sizeof *o);
-        st = ss_return_map_m(pw, pt->x, 1, max_period, o, Px, DP, &err);
+        st = ss_return_map_m(pw, pt->x, br->returns, max_period, o, Px, DP,
+                             &err);
         if (st == SS_NEVER || st == SS_HORIZON)
             st = ss_error_set(&err, SS_NEVER, "no stick onset follows the "
                               "labelled point's section state");
@@ -546,6 +566,7 @@ static const char *stop_text(const sh_branch *b, char *buf, size_t n)
  * stopped by Ctrl-C after max_points regular points (save logs it so), which
  * ends the same way. */
 static int run_branch(sh_session *s, const ss_cycle_map *map,
+                      const ss_pw_cycle_ctx *pc, int returns,
                       const double *x0, const char *param, const ss_params *base,
                       ss_rule rule, double max_period, double from, double to,
                       int max_points, const char *origin, int as_interrupted,
@@ -559,9 +580,14 @@ static int run_branch(sh_session *s, const ss_cycle_map *map,
         s->branches = b;
         s->capb = cap;
     }
+    if (!(s->hmin <= s->h0 && s->h0 <= s->hmax))
+        return sh_error(s, "steps: ds = %g is not within [dsmin, dsmax] = "
+                           "[%g, %g] (set ds, dsmin, dsmax)", s->h0, s->hmin,
+                        s->hmax);
     double t0 = cli_seconds();
     progress pr = {s, t0, t0, 0};
     ss_cont_opts opts = {.from = from, .to = to, .max_points = max_points,
+                         .h0 = s->h0, .hmin = s->hmin, .hmax = s->hmax,
                          .stop = &sh_interrupted, .on_point = on_point,
                          .cb_ctx = &pr};
     ss_cont_result res;
@@ -584,7 +610,7 @@ static int run_branch(sh_session *s, const ss_cycle_map *map,
     b->from = from;
     b->to = to;
     /* (the bound as the branch raised it: its points' returns fit) */
-    const ss_pw_cycle_ctx *pc = map->ctx;
+    b->returns = returns;
     b->max_period = fmax(max_period, pc->max_period);
     b->max_points = max_points;
     snprintf(b->origin, sizeof b->origin, "%s", origin);
@@ -641,6 +667,10 @@ static int do_curve(sh_session *s, int argc, char **argv)
     const sh_branch *br = &s->branches[L->branch];
     const ss_cont_point *pt = &br->res.points[L->point];
     const char *name = argv[2];
+    if (br->returns != 1)
+        return sh_error(s, "label %ld is on a branch of cycles of %d returns "
+                           "(%s): curve follows cycles of one", lab,
+                        br->returns, br->origin);
     if (ss_param_index(name) < 0)
         return sh_error(s, "'%s': unknown parameter", name);
     if (strcmp(name, br->param) == 0)
@@ -742,7 +772,8 @@ static int do_continue(sh_session *s, int argc, char **argv)
         return sh_fail(s, &err);
     ctx.max_period = 10 * o.period;
     int regular;
-    if (run_branch(s, &map, o.x, name, &p, s->rule, ctx.max_period, a, b,
+    if (run_branch(s, &map, &ctx, 1, o.x, name, &p, s->rule, ctx.max_period,
+                   a, b,
                    (int)n, "continue", as_interrupted, &regular))
         return 1;
     if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
@@ -754,6 +785,16 @@ static int do_continue(sh_session *s, int argc, char **argv)
                    "as: %s)", regular, s->record);
     }
     return 0;
+}
+
+/* The type of the label named by text ("" if none). */
+static const char *lab_type(const sh_session *s, const char *text)
+{
+    long lab;
+    const sh_label *l = NULL;
+    if (sh_parse_int(text, 1, 1000000000, &lab) == 0)
+        l = sh_find_label(s, lab);
+    return l ? l->type : "";
 }
 
 static int do_from(sh_session *s, int argc, char **argv)
@@ -798,21 +839,64 @@ static int do_from(sh_session *s, int argc, char **argv)
                         argv[1]);
     if (check_params(s, &p))
         return 1;
-    ss_cycle_map map;
+    ss_cycle_map map[3];
     ss_pw_cycle_ctx ctx;
+    ss_doubled_ctx dctx[2];
     ss_error err;
-    if (ss_pw_cycle_map_init(&map, &ctx, &p, br->rule, name, &err) != SS_OK)
+    if (ss_pw_cycle_map_init(&map[0], &ctx, &p, br->rule, name, &err) != SS_OK)
         return sh_fail(s, &err);
     ctx.max_period = 10 * pt->period;
-    char origin[48];
-    snprintf(origin, sizeof origin, "from %s", argv[1]);
+    /* a branch of doubled cycles is followed on P o P (returns 2), and so
+     * on; at a period doubling the branch switches to the doubled cycle */
+    int pd = strcmp(lab_type(s, argv[1]), "period-doubling") == 0
+             && strcmp(name, br->param) == 0;
+    int returns = br->returns, level = 0;
+    for (int r = 1; r < returns && level < 2; r *= 2, level++)
+        ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
+                             NULL);
+    if (pd && returns >= 4)
+        return sh_error(s, "label %s: a period doubling of a cycle of %d "
+                           "returns is not followed (at most 4 returns)",
+                        argv[1], returns);
     double x0[SS_CONT_NMAX];
     memcpy(x0, pt->x, sizeof x0);
+    char origin[48];
+    snprintf(origin, sizeof origin, "from %s", argv[1]);
+    if (pd) {
+        ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
+                             NULL);
+        ss_pd_switch sw;
+        if (ss_switch_period_doubling(&map[level], &map[level + 1], mu0,
+                                      pt->x, 0, &sw, &err) != SS_OK)
+            return sh_fail(s, &err);
+        double lo = fmin(br->from, br->to), hi = fmax(br->from, br->to);
+        if (have_target && (target - mu0) * sw.side <= 0)
+            return sh_error(s, "label %s: the doubled cycle (%d returns) "
+                               "exists on the side %s %s = %.17g; give a "
+                               "target there (from %s %s %.17g), or none",
+                            argv[1], 2 * returns, sw.side > 0 ? "above"
+                                                              : "below",
+                            name, mu0, argv[1], name,
+                            sw.side > 0 ? hi : lo);
+        if (!have_target)
+            target = sw.side > 0 ? fmax(hi, mu0 + 1e-9 * fabs(mu0))
+                                 : fmin(lo, mu0 - 1e-9 * fabs(mu0));
+        sh_note(s, "label %s: period doubling (multiplier %.10g); the "
+                   "doubled cycle (%d returns, period %.10g) starts at %s = "
+                   "%.17g, toward %.17g", argv[1], sw.multiplier,
+                2 * returns, 2 * pt->period, name, sw.mu, target);
+        memcpy(x0, sw.x, sizeof x0);
+        mu0 = sw.mu;
+        level++;
+        returns *= 2;
+        snprintf(origin, sizeof origin, "from %s (doubled)", argv[1]);
+    }
     ss_params base = p;
     ss_rule rule = br->rule;
     int regular;
-    if (run_branch(s, &map, x0, name, &base, rule, ctx.max_period, mu0,
-                   target, (int)n, origin, as_interrupted, &regular))
+    if (run_branch(s, &map[level], &ctx, returns, x0, name, &base, rule,
+                   ctx.max_period, mu0, target, (int)n, origin, as_interrupted,
+                   &regular))
         return 1;
     if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
         && !as_interrupted) {
@@ -941,7 +1025,10 @@ const sh_command sh_commands[] = {
     {"set", "NAME VALUE", "set a parameter or a setting",
      "  Parameters: J_T J_B k W Omega_0 kappa_p kappa_i beta_v C_f S_f beta A"
      " B\n  (SI units, Table 2 defaults).  Settings: max_points (200), skip"
-     " (20),\n  returns (50), t_end (30), dt_out (0.01).  Relations between"
+     " (20),\n  returns (50), t_end (30), dt_out (0.01); the continuation's"
+     " first,\n  smallest and largest arclength step ds (0.05), dsmin (1e-7),"
+     " dsmax\n  (0.5), as AUTO's DS, DSMIN, DSMAX, in the scaled unknowns"
+     " (x1..x3,\n  NAME / s, s = |B - A| / 10).  Relations between"
      " values\n  (S_f > C_f) are checked when a computation starts.  NAME=VALUE"
      " works too.\n", do_set},
     {"show", "[NAME]...", "the parameters, model, rule, ic and settings",
