@@ -49,11 +49,23 @@ ANALYSIS_DRIVERS :=
 ANALYSIS_FIGURES :=
 ANALYSIS_PRODUCTS :=
 
-# Root chunks of analysis/$(1).nw that name files (read by sed, so that the
-# rules exist before noweb is installed by $(B)/.deps-report).
+# The appendices hold what is not about the model, one per kind (KIND):
+# io (reading and writing data files), gp (gnuplot scripts, frames and line
+# styles), tex (the numbers quoted in the text).  An analysis NAME may put
+# its chunks of kind KIND in analysis/KIND-NAME.nw; NAME's files are tangled
+# from analysis/NAME.nw and these parts together, so a chunk used in NAME.nw
+# may be defined in a part (and its chunk names must not clash with
+# another analysis's: the report weaves all files as one document).
+# analysis/appendix-KIND.nw opens the appendix of kind KIND.
+APPENDIX_KINDS := gp io tex
+ss_parts = $(wildcard $(APPENDIX_KINDS:%=analysis/%-$(1).nw))
+
+# Root chunks of analysis/$(1).nw and its parts that name files (read by
+# sed, so that the rules exist before noweb is installed by
+# $(B)/.deps-report).
 ss_roots = $(sort $(shell sed -n \
     's/^<<\([^[:space:]<>]*\.[A-Za-z0-9]*\)>>=[[:space:]]*$$/\1/p' \
-    analysis/$(1).nw 2>/dev/null))
+    analysis/$(1).nw $(call ss_parts,$(1)) 2>/dev/null))
 
 # A page exactly the size of the figure, for $(B)/figures/figNN.pdf.  The
 # preamble is the report's (doc/report.tex) as far as labels need it.
@@ -70,6 +82,7 @@ ss_figpage = '\documentclass[11pt]{article}' \
 define ss_analysis
 ANALYSES += $(1)
 $(1)_DIR   := $$(SS_AN)/$(1)
+$(1)_NW    := analysis/$(1).nw $$(call ss_parts,$(1))
 $(1)_ROOTS := $$(call ss_roots,$(1))
 $(1)_FILES := $$(addprefix $$($(1)_DIR)/,$$(filter-out %.h,$$($(1)_ROOTS)))
 $(1)_HDRS  := $$(addprefix $$(SS_AN_INC)/,$$(filter %.h,$$($(1)_ROOTS)))
@@ -86,14 +99,14 @@ ANALYSIS_HEADERS  += $$($(1)_HDRS)
 ANALYSIS_FIGURES  += $$($(1)_FIGPDF)
 ANALYSIS_PRODUCTS += $$($(1)_RUN) $$($(1)_FIGTEX)
 
-$$($(1)_FILES): $$($(1)_DIR)/%: analysis/$(1).nw | $$(B)/.deps-report
+$$($(1)_FILES): $$($(1)_DIR)/%: $$($(1)_NW) | $$(B)/.deps-report
 	@mkdir -p $$(@D)
-	notangle $$(if $$(filter %.c,$$*),-L) -R$$* $$< >$$@.tangled
+	notangle $$(if $$(filter %.c,$$*),-L) -R$$* $$($(1)_NW) >$$@.tangled
 	@cpif $$@ <$$@.tangled && rm -f $$@.tangled && touch $$@
 
-$$($(1)_HDRS): $$(SS_AN_INC)/%: analysis/$(1).nw | $$(B)/.deps-report
+$$($(1)_HDRS): $$(SS_AN_INC)/%: $$($(1)_NW) | $$(B)/.deps-report
 	@mkdir -p $$(@D)
-	notangle -L -R$$* $$< >$$@.tangled
+	notangle -L -R$$* $$($(1)_NW) >$$@.tangled
 	@cpif $$@ <$$@.tangled && rm -f $$@.tangled && touch $$@
 
 ifneq ($$(filter $(1).c,$$($(1)_ROOTS)),)
@@ -127,7 +140,10 @@ $$($(1)_FIGPDF): $$(SS_FIGS)/fig%.pdf: $$($(1)_DIR)/fig%.tex $$($(1)_DIR)/fig%.p
 	cp $$($(1)_DIR)/page-fig$$*.pdf $$@
 endef
 
-# Registered analyses, in chapter order: one line each.
+# Registered analyses, in chapter order: one line each.  The findings come
+# first; support (the drivers' shared header) is woven among the appendices
+# (doc/doc.mk).
+$(eval $(call ss_analysis,findings,))
 $(eval $(call ss_analysis,model,))
 $(eval $(call ss_analysis,errata,))
 $(eval $(call ss_analysis,jt,JT))
@@ -141,6 +157,11 @@ $(eval $(call ss_analysis,opmap,OM OS))
 $(eval $(call ss_analysis,support,))
 
 figures: $(ANALYSIS_FIGURES)
+
+# The benchmark's data are made by the stiff suite's program; its object is
+# named as a target by its .d file after the first build, so make must not
+# delete it as an intermediate, or a second `make report' would rebuild it.
+.SECONDARY: $(B)/obj/tests/test_stiff.o
 
 # Shared headers exist before any driver is compiled; after the first
 # compilation the drivers' .d files say which headers each one includes.

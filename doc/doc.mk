@@ -2,16 +2,30 @@
 # Makefile after analysis/analysis.mk, whose ANALYSES (chapter order),
 # ANALYSIS_PRODUCTS (figures, values fragments) it uses.
 #
-# Each analysis/NAME.nw is woven (noweave -n -delay -index) to
-# $(B)/doc/NAME.tex; $(B)/doc/chapters.tex \inputs them in registration
-# order; doc/report.tex (title, abstract, the chapters, chunk and identifier
-# indexes) is compiled by latexmk inside $(B)/doc, so nothing is written to
-# the source tree.  TeX finds the figures and values fragments through
+# The analyses are woven together, as one noweb document, into
+# $(B)/doc/chapters.tex (noweave -n -index), so that a chunk defined in one
+# file and used in another is cross-referenced: first the chapters in
+# registration order (findings first), then analysis/appendices.nw (it says
+# \appendix), then each kind of appendix (analysis/appendix-KIND.nw and the
+# analyses' parts analysis/KIND-NAME.nw, in chapter order), and last
+# analysis/support.nw, the drivers' shared header.  Weaving is cheap and
+# writes the file only when its text changes (cpif), so changing one
+# analysis re-runs only that analysis's driver and figures, and LaTeX.
+# doc/report.tex (title, contents, values, the chapters, chunk and
+# identifier indexes) is compiled by latexmk inside $(B)/doc, so nothing is
+# written to the source tree.  TeX finds the figures and the values
+# fragments (NAME-values.tex, all \input by $(B)/doc/values.tex before the
+# first chapter, since the findings quote every chapter's numbers) through
 # TEXINPUTS, one directory per analysis.
 
 SS_DOC := $(B)/doc
 REPORT := $(B)/report.pdf
-REPORT_WOVEN := $(ANALYSES:%=$(SS_DOC)/%.tex)
+REPORT_MAIN := $(filter-out support,$(ANALYSES))
+REPORT_NW := $(REPORT_MAIN:%=analysis/%.nw) analysis/appendices.nw \
+    $(foreach k,$(APPENDIX_KINDS),analysis/appendix-$(k).nw \
+        $(foreach a,$(ANALYSES),$(wildcard analysis/$(k)-$(a).nw))) \
+    analysis/support.nw
+REPORT_VALUES := $(foreach a,$(ANALYSES),$(if $($(a)_RUN),$(a)))
 ss_empty :=
 ss_space := $(ss_empty) $(ss_empty)
 REPORT_TEXINPUTS := .:$(abspath doc):$(subst $(ss_space),:,$(strip \
@@ -25,16 +39,17 @@ REPORT_NOINDEX := add_cus_dep("aux", "nwi", 0, "noindex"); \
 
 report: $(REPORT)
 
-$(REPORT_WOVEN): $(SS_DOC)/%.tex: analysis/%.nw | $(B)/.deps-report
+$(SS_DOC)/chapters.tex: $(REPORT_NW) | $(B)/.deps-report
 	@mkdir -p $(@D)
-	noweave -n -delay -index $< >$@
+	noweave -n -index $(REPORT_NW) >$@.woven
+	@cpif $@ <$@.woven && rm -f $@.woven && touch $@
 
-# The list of chapters changes only with the registrations.
-$(SS_DOC)/chapters.tex: analysis/analysis.mk
+# The list of values fragments changes only with the registrations.
+$(SS_DOC)/values.tex: analysis/analysis.mk
 	@mkdir -p $(@D)
-	printf '\\input{%s}\n' $(ANALYSES) >$@
+	printf '\\input{%s-values}\n' $(REPORT_VALUES) >$@
 
-$(REPORT): doc/report.tex $(SS_DOC)/chapters.tex $(REPORT_WOVEN) \
+$(REPORT): doc/report.tex $(SS_DOC)/chapters.tex $(SS_DOC)/values.tex \
     $(ANALYSIS_PRODUCTS) | $(B)/.deps-report
 	cd $(SS_DOC) && \
 	    TEXINPUTS=$(REPORT_TEXINPUTS) \
