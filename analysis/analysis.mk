@@ -50,14 +50,14 @@ ANALYSIS_FIGURES :=
 ANALYSIS_PRODUCTS :=
 
 # The appendices hold what is not about the model, one per kind (KIND):
-# io (reading and writing data files), gp (gnuplot scripts, frames and line
+# run (main programs and run harnesses), io (reading and writing data files), gp (gnuplot scripts, frames and line
 # styles), tex (the numbers quoted in the text).  An analysis NAME may put
 # its chunks of kind KIND in analysis/KIND-NAME.nw; NAME's files are tangled
 # from analysis/NAME.nw and these parts together, so a chunk used in NAME.nw
 # may be defined in a part (and its chunk names must not clash with
 # another analysis's: the report weaves all files as one document).
 # analysis/appendix-KIND.nw opens the appendix of kind KIND.
-APPENDIX_KINDS := gp io tex
+APPENDIX_KINDS := run gp io tex
 ss_parts = $(wildcard $(APPENDIX_KINDS:%=analysis/%-$(1).nw))
 
 # Root chunks of analysis/$(1).nw and its parts that name files (read by
