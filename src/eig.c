@@ -44,12 +44,19 @@ void ss_slip_quartic(const ss_params *p, double a[5])
 
 /* Squared dual energy norm l^T Q^{-1} l, Q the slip energy metric:
  * position block [[ki + k, -k], [-k, k]] (inverse [[k, k], [k, ki + k]] /
- * (ki k)), velocity block diag(J_T, J_B). */
+ * (ki k)), velocity block diag(J_T, J_B).  For ki = 0, Q is singular on
+ * z = (1, 0, 1, 0), the drift of the whole string, which no functional
+ * that vanishes there sees: its position part is then (l0 + l2)^2 / ki +
+ * l2^2 / k with the first term 0 (theta_dot and theta''' vanish there,
+ * exactly: A (1, 0, 1, 0) = 0 term by term), else the norm is infinite. */
 static double slip_dual_norm(const ss_params *p, const double l[4])
 {
     double k = p->k, ki = p->kappa_i;
-    double pos = (k * l[0] * l[0] + 2 * k * l[0] * l[2] + (ki + k) * l[2] * l[2])
-                 / (ki * k);
+    double pos = ki > 0 ? (k * l[0] * l[0] + 2 * k * l[0] * l[2]
+                           + (ki + k) * l[2] * l[2])
+                              / (ki * k)
+                        : l[0] + l[2] == 0 ? l[2] * l[2] / k
+                                           : INFINITY;
     return sqrt(pos + l[1] * l[1] / p->J_T + l[3] * l[3] / p->J_B);
 }
 
@@ -311,11 +318,15 @@ static void polish_roots(const ss_params *p, double wr[4], double wi[4])
 int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
                         ss_error *err)
 {
-    if (!(p->kappa_i > 0))
+    /* kappa_i = 0 (a proportional drive) makes lambda = 0 a root, of the
+     * whole string's drift (1, 0, 1, 0); with kappa_p = 0 too it is
+     * double (the top drive is not driven at all), and V singular */
+    int ki0 = p->kappa_i == 0;
+    if (ki0 && !(p->kappa_p > 0))
         return ss_error_set(err, SS_EDOMAIN,
-                            "kappa_i = 0: the slip phase has no constant "
-                            "particular solution (eq. (21) divides by "
-                            "kappa_i); the closed form needs kappa_i > 0");
+                            "kappa_i = kappa_p = 0: no drive (lambda = 0 is "
+                            "a double root of eq. (19)); the closed form "
+                            "needs kappa_p > 0 or kappa_i > 0");
     memset(b, 0, sizeof *b);
     memset(m, 0, sizeof *m);
     ss_slip_matrix(p, b->A);
@@ -325,6 +336,21 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     if (st != SS_OK)
         return st;
     polish_roots(p, wr, wi);
+    if (ki0) {
+        /* the quartic's constant term kappa_i k is 0: the root of least
+         * modulus is exactly 0 (LAPACK leaves it at eps |A|), the others
+         * are the cubic's, which the polish reached on the quartic */
+        int z = 0;
+        for (int j = 1; j < 4; j++)
+            if (wr[j] * wr[j] + wi[j] * wi[j]
+                < wr[z] * wr[z] + wi[z] * wi[z])
+                z = j;
+        if (wi[z] != 0)
+            return ss_error_set(err, SS_ELAPACK, "kappa_i = 0: the root "
+                                "nearest 0 is complex (%.3g%+.3gi)", wr[z],
+                                wi[z]);
+        wr[z] = 0;
+    }
     double complex lam[4];
     for (int j = 0; j < 4; j++)
         lam[j] = CMPLX(wr[j], wi[j]);
@@ -340,7 +366,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     /* Kept modes: dgeev returns a conjugate pair with exactly equal real
      * parts and opposite imaginary parts. */
     b->nm = 0;
-    int unpaired = 0, conj_of[4] = {-1, -1, -1, -1};
+    int unpaired = 0, conj_of[4] = {-1, -1, -1, -1}, zero_mode = -1;
     for (int r = 0; r < 4; r++) {
         for (int q = 0; q < 4; q++)
             if (q != r && lam[q] == conj(lam[r]) && cimag(lam[r]) != 0)
@@ -349,6 +375,12 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         unpaired |= !pair && cimag(lam[r]) != 0;
         if (pair && cimag(lam[r]) < 0)
             continue; /* summed with its conjugate */
+        if (lam[r] == 0) {
+            /* kappa_i = 0: z0's part along the drift mode stays, e^{0 s}
+             * - 1 = 0; no sum over the modes keeps it */
+            zero_mode = r;
+            continue;
+        }
         int j = b->nm++;
         b->mode[j] = r;
         b->wt[j] = pair ? 2 : 1;
@@ -434,20 +466,31 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
      * of two complex 4x4 products. */
     double cond = INFINITY;
     if (!singular) {
+        /* (the kept modes and the zero root's, real, of weight 1) */
+        int nall = b->nm, all[4];
+        double wall[4];
+        for (int j = 0; j < b->nm; j++) {
+            all[j] = b->mode[j];
+            wall[j] = b->wt[j];
+        }
+        if (zero_mode >= 0) {
+            all[nall] = zero_mode;
+            wall[nall++] = 1;
+        }
         double R[16];
         for (int i = 0; i < 4; i++)
             for (int l = 0; l < 4; l++) {
                 double acc = i == l;
-                for (int j = 0; j < b->nm; j++) { /* wt Re(v_ir x_rl) */
-                    double complex v = V[4 * i + b->mode[j]],
-                                   x = Vinv[4 * b->mode[j] + l];
-                    acc -= b->wt[j] * (creal(v) * creal(x)
-                                       - cimag(v) * cimag(x));
+                for (int j = 0; j < nall; j++) { /* wt Re(v_ir x_rl) */
+                    double complex v = V[4 * i + all[j]],
+                                   x = Vinv[4 * all[j] + l];
+                    acc -= wall[j] * (creal(v) * creal(x)
+                                      - cimag(v) * cimag(x));
                 }
                 R[4 * i + l] = acc;
             }
-        for (int j = 0; j < b->nm; j++) {
-            int r = b->mode[j], rc = conj_of[r];
+        for (int j = 0; j < nall; j++) {
+            int r = all[j], rc = conj_of[r];
             double complex x[4];
             for (int l = 0; l < 4; l++) {
                 x[l] = Vinv[4 * r + l];
@@ -487,10 +530,21 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         memcpy(b->Vinv, Vinv, sizeof Vinv);
     ss__slip_scan_init(b);
 
-    /* Corrected particular solution, eq. (21) with ERRATA item 2. */
+    /* Corrected particular solution, eq. (21) with ERRATA item 2.  For
+     * kappa_i = 0 none is constant: the string drifts at the speed c of
+     * J_T p'' = 0 = -kappa_p c - W C_f with u = W C_f (p - q = W C_f / k),
+     * y = (c s, c, c s - W C_f / k, c) for slip+ (ss_piecewise adds the
+     * ramp c s). */
     double wcf = p->W * p->C_f;
-    b->d1 = -wcf / p->kappa_i;
-    b->d2 = -wcf * (1.0 / p->kappa_i + 1.0 / p->k);
+    if (ki0) {
+        b->drift = -wcf / p->kappa_p;
+        b->d1 = 0;
+        b->d2 = -wcf / p->k;
+    } else {
+        b->drift = 0;
+        b->d1 = -wcf / p->kappa_i;
+        b->d2 = -wcf * (1.0 / p->kappa_i + 1.0 / p->k);
+    }
 
     /* Event functional bounds: g = Omega_0 + q' is e4 . z, g'' = (A^2 z)_4. */
     double e4[4] = {0, 0, 0, 1}, r2[4] = {0, 0, 0, 0};
@@ -528,7 +582,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         }
         m->d[0] = b->d1;
         m->d[1] = b->d2;
-        m->e[0] = m->e[1] = p->Omega_0;
+        m->e[0] = m->e[1] = p->Omega_0 + b->drift;
         m->condition = cond;
         m->modal = b->modal;
     }

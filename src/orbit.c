@@ -75,6 +75,48 @@ int ss_orbit_multipliers(const double DP[9], ss_orbit *o, ss_error *err)
     return SS_OK;
 }
 
+/* For kappa_i = 0 the map commutes with the drift of the whole string,
+ * x -> x + a (1, 0, 1), so DP (1, 0, 1) = (1, 0, 1): the cycles are a
+ * line of them and DP - I is singular.  The step is the bordered system's,
+ * [[DP - I, e], [e^T, 0]] (d, mu) = (-r, 0), e = (1, 0, 1): d has no
+ * component along the line (an LU step had one of 1 / eps, and x went off
+ * to 1e14 rad, where its residual read as converged). */
+static int newton_step_drift(const double DP[9], const double r[3],
+                             double d[3])
+{
+    double a[16] = {0}, b[4] = {-r[0], -r[1], -r[2], 0};
+    lapack_int ipiv[4];
+    for (int i = 0; i < 3; i++)
+        for (int j = 0; j < 3; j++)
+            a[4 * i + j] = DP[3 * i + j] - (i == j);
+    a[3] = a[11] = a[12] = a[14] = 1;
+    if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, 4, 1, a, 4, ipiv, b, 1) != 0)
+        return SS_EDOMAIN;
+    memcpy(d, b, 3 * sizeof *d);
+    return SS_OK;
+}
+
+/* The drift's multiplier (kappa_i = 0): the one nearest 1, flagged
+ * trivial (2) and left out of the stability. */
+static void drift_multiplier(ss_orbit *o)
+{
+    int dr = -1;
+    double best = INFINITY;
+    for (int i = 0; i < 3; i++)
+        if (!o->trivial[i]
+            && hypot(o->mult_re[i] - 1, o->mult_im[i]) < best) {
+            best = hypot(o->mult_re[i] - 1, o->mult_im[i]);
+            dr = i;
+        }
+    if (dr < 0)
+        return;
+    o->trivial[dr] = 2;
+    o->stable = 1;
+    for (int i = 0; i < 3; i++)
+        if (!o->trivial[i] && hypot(o->mult_re[i], o->mult_im[i]) >= 1)
+            o->stable = 0;
+}
+
 /* Solve (DP - I) d = -r by LU (LAPACK). */
 static int newton_step(const double DP[9], const double r[3], double d[3])
 {
@@ -94,6 +136,19 @@ static double norm3(const double v[3])
     return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 }
 
+/* The residual P(x) - x, less its part along the drift (1, 0, 1) where
+ * kappa_i = 0: with no integral action the string's mean speed is not
+ * Omega_0 (the top drive lags by the mean torque / kappa_p), so the cycle
+ * returns shifted along the line, P(x) = x + a (1, 0, 1), a relative
+ * fixed point. */
+static double residual_norm(const double r[3], int drift)
+{
+    if (!drift)
+        return norm3(r);
+    double a = 0.5 * (r[0] + r[2]), q[3] = {r[0] - a, r[1], r[2] - a};
+    return norm3(q);
+}
+
 int ss_orbit_newton(ss_piecewise *pw, const double guess[3], int m,
                     double max_period, ss_orbit *o, ss_error *err)
 {
@@ -102,6 +157,7 @@ int ss_orbit_newton(ss_piecewise *pw, const double guess[3], int m,
         return ss_error_set(err, SS_EINVAL, "returns per cycle m = %d", m);
     memset(o, 0, sizeof *o);
     memcpy(x, guess, sizeof x);
+    int drift = ss_piecewise_params(pw)->kappa_i == 0;
     for (int it = 0; it < NEWTON_MAX; it++) {
         int st = ss_return_map_m(pw, x, m, max_period, o, Px, DP, err);
         if (st != SS_OK)
@@ -115,12 +171,16 @@ int ss_orbit_newton(ss_piecewise *pw, const double guess[3], int m,
             r[i] = Px[i] - x[i];
         double scale = 1 + norm3(x);
         o->iterations = it;
-        o->residual = norm3(r);
+        o->residual = residual_norm(r, drift);
         if (o->residual <= 1e-12 * scale) {
             memcpy(o->x, x, sizeof x);
-            return ss_orbit_multipliers(DP, o, err);
+            st = ss_orbit_multipliers(DP, o, err);
+            if (st == SS_OK && drift)
+                drift_multiplier(o);
+            return st;
         }
-        if (newton_step(DP, r, d) != SS_OK)
+        if ((drift ? newton_step_drift(DP, r, d) : newton_step(DP, r, d))
+            != SS_OK)
             return ss_error_set(err, SS_EDOMAIN, "singular Newton matrix "
                                 "(a multiplier equals 1: fold?) at "
                                 "(%.17g, %.17g, %.17g)", x[0], x[1], x[2]);
@@ -137,7 +197,7 @@ int ss_orbit_newton(ss_piecewise *pw, const double guess[3], int m,
                 continue;
             for (int i = 0; i < 3; i++)
                 rt[i] = Pt[i] - xt[i];
-            if (norm3(rt) < rn || k == 29) {
+            if (residual_norm(rt, drift) < rn || k == 29) {
                 memcpy(x, xt, sizeof x);
                 break;
             }
@@ -155,7 +215,7 @@ int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
     if (st != SS_OK)
         return st;
     const ss_params *p = ss_piecewise_params(pw);
-    double xs[3], horizon = max_period;
+    double xs[3], horizon = max_period, onset = NAN, gap = NAN;
     for (;;) {
         ss_event ev;
         st = ss_piecewise_find_event(pw, horizon, &ev, err);
@@ -165,14 +225,25 @@ int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
                                 "the motion from the initial state reaches "
                                 "no slip-stick cycle (%d stick onsets seen)",
                                 seen);
-        if (ev.to == SS_STICK && ev.from != SS_STICK && ++seen > skip) {
-            ss_section_from_state(p, ev.t, ev.x, xs);
-            break;
+        if (ev.to == SS_STICK && ev.from != SS_STICK) {
+            gap = ev.t - onset; /* (NaN before the second onset) */
+            onset = ev.t;
+            if (++seen > skip) {
+                ss_section_from_state(p, ev.t, ev.x, xs);
+                break;
+            }
         }
         horizon = ev.t + max_period;
         if ((st = ss_piecewise_apply(pw, &ev, err)) != SS_OK)
             return st;
     }
+    /* Newton's returns need not search much longer than the attractor's
+     * own between its last two stick onsets: a trial point whose slip
+     * never ends (and cannot be proven to: on the matrix exponential, at
+     * a step per oscillation of a stiff string's mode) would otherwise be
+     * followed for max_period each (1e4 s, minutes) */
+    if (gap > 0 && 100 * m * gap < max_period)
+        max_period = 100 * m * gap;
     if ((st = ss_orbit_newton(pw, xs, m, max_period, o, err)) != SS_EMAXITER)
         return st;
     /* Say what the attractor does instead: the smallest q <= 8 after which

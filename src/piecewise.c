@@ -198,6 +198,17 @@ static int slip_z(const ss_piecewise *pw, double s, double z[4])
     return st;
 }
 
+/* y(s) = y0 + dz(s) + c s (1, 0, 1, 0): the particular solution's drift
+ * where kappa_i = 0 (c = 0 otherwise: nothing added). */
+static void slip_add_drift(const ss_piecewise *pw, double s, double y[4])
+{
+    double c = pw->dstar[3];
+    if (c != 0) {
+        y[0] += c * s;
+        y[2] += c * s;
+    }
+}
+
 /* g = theta_dot = Omega_0 + q' (the end of slip, sec. 3.1.1). */
 static void slip_event(const void *ctx, double s, event_value *v)
 {
@@ -214,7 +225,7 @@ static void slip_event(const void *ctx, double s, event_value *v)
          * u - W C_f tiny, which then ended at once, within that
          * rounding; tests/test_events.c.) */
         double em1r[4], em1i[4], ed[4];
-        double g0 = pw->p.Omega_0 + pw->z0[3], sc = fabs(g0);
+        double g0 = pw->p.Omega_0 + pw->y0[3], sc = fabs(g0);
         double mb[3] = {0, 0, 0};
         ss__mode_expm1(b, s, em1r, em1i, ed);
         for (int j = 0; j < b->nm; j++) {
@@ -287,7 +298,7 @@ static double slip_scan(ss_piecewise *pw, double s_cap, event_value *at)
      * would clear the whole struct, a rep stos on every slip) */
     slip_scan_in in;
     in.sigma = pw->kind;
-    in.g0 = pw->p.Omega_0 + pw->z0[3];
+    in.g0 = pw->p.Omega_0 + pw->y0[3];
     in.dg0 = pw->dgn0[0];
     in.m2e = pw->m2_energy;
     in.va = in.vla = 0;
@@ -311,15 +322,15 @@ static void slip_start(ss_piecewise *pw, int sigma)
     const slip_basis *b = &pw->slip;
     /* (z0 from the values, not read back from dstar: the compiler's
      * paired loads of two scalar stores stall their forwarding) */
-    double d1 = sigma * b->d1, d2 = sigma * b->d2;
+    double d1 = sigma * b->d1, d2 = sigma * b->d2, c = sigma * b->drift;
     pw->dstar[0] = d1;
-    pw->dstar[1] = 0;
+    pw->dstar[1] = c;
     pw->dstar[2] = d2;
-    pw->dstar[3] = 0;
+    pw->dstar[3] = c;
     pw->z0[0] = pw->y0[0] - d1;
-    pw->z0[1] = pw->y0[1];
+    pw->z0[1] = pw->y0[1] - c;
     pw->z0[2] = pw->y0[2] - d2;
-    pw->z0[3] = pw->y0[3];
+    pw->z0[3] = pw->y0[3] - c;
     /* E(z) does not increase in slip: the bound n_g2 |z|_Q on g'' taken at
      * the phase start holds for all of it */
     pw->ez0 = slip_energy_norm(&pw->p, pw->z0);
@@ -339,6 +350,11 @@ static void slip_start(ss_piecewise *pw, int sigma)
            * b->inv_JT;
     w[2] = pw->y0[3];
     w[3] = (u0 - sigma * p->W * p->C_f) * b->inv_JB;
+    if (c != 0) {
+        /* kappa_i = 0: z' = y' - c (1, 0, 1, 0), the drift taken out */
+        w[0] -= c;
+        w[2] -= c;
+    }
     if (!b->modal) {
         pw->af0 = 0;
         for (int j = 0; j < 4; j++)
@@ -358,8 +374,8 @@ static void slip_start(ss_piecewise *pw, int sigma)
             wr += creal(b->Vinv[4 * r + l]) * w[l];
             wi += cimag(b->Vinv[4 * r + l]) * w[l];
         }
-        /* c = (wr + i wi) / lambda (lambda != 0: det A = kappa_i k /
-         * (J_T J_B) > 0) */
+        /* c = (wr + i wi) / lambda (a kept lambda != 0: the zero root of
+         * kappa_i = 0 is not kept) */
         double lr0 = b->ilam_re[j], li0 = b->ilam_im[j];
         double cr = wr * lr0 - wi * li0, ci = wr * li0 + wi * lr0;
         for (int i = 0; i < 4; i++) {
@@ -706,6 +722,7 @@ int ss__phase_deviation(const ss_piecewise *pw, double s, double y[4])
     int st = slip_dz(pw, s, dz);
     for (int i = 0; i < 4; i++)
         y[i] = pw->y0[i] + dz[i];
+    slip_add_drift(pw, s, y);
     return st;
 }
 
@@ -895,6 +912,7 @@ static int slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
      * its scalar stores, read back in pairs, stall their forwarding) */
     for (int i = 0; i < 4; i++)
         y[i] = pw->y0[i] + mode_sum(pw->vc[i], b->nm, em1r, em1i);
+    slip_add_drift(pw, r->s, y);
     return 1;
 }
 
@@ -927,17 +945,19 @@ static int stick_deviation_near(const ss_piecewise *pw,
     return 1;
 }
 
-/* Proof that slip+ never ends: |q'(s')| <= n_g |z(s)|_Q < Omega_0. */
+/* Proof that slip+ never ends: theta_dot = Omega_0 + c + z_4 (c = 0 but
+ * for kappa_i = 0, the drift) with |z_4(s')| <= n_g |z(s)|_Q < Omega_0 + c
+ * for s' >= s. */
 static int slip_never_ends(const ss_piecewise *pw, double s)
 {
     if (pw->kind != SS_SLIP_POS)
         return 0;
-    double z[4];
+    double z[4], g_inf = pw->p.Omega_0 + pw->dstar[3];
     if (s == 0)
-        return pw->slip.n_g * pw->ez0 < pw->p.Omega_0;
+        return pw->slip.n_g * pw->ez0 < g_inf;
     if (slip_z(pw, s, z) != SS_OK)
         return 0;
-    return pw->slip.n_g * slip_energy_norm(&pw->p, z) < pw->p.Omega_0;
+    return pw->slip.n_g * slip_energy_norm(&pw->p, z) < g_inf;
 }
 
 /* A time after which slip+ provably never ends, from the modes: theta_dot
@@ -961,7 +981,7 @@ static double slip_never_after(const ss_piecewise *pw, int exact)
     }
     for (int i = 0; i < 4; i++)
         zn = ss__fmax(zn, fabs(pw->z0[i]));
-    double target = pw->p.Omega_0
+    double target = pw->p.Omega_0 + pw->dstar[3]
                     - 1e3 * DBL_EPSILON * ss__fmax(1, pw->modes.condition)
                           * (sum + zn);
     if (!(sig < 0) || !(target > 0) || !isfinite(sum))

@@ -71,7 +71,10 @@ typedef struct slip_basis {
     double lam_max;           /* the largest |lambda| of the kept modes */
     double ilam_re[4], ilam_im[4]; /* 1 / lambda */
     double inv_JT, inv_JB;    /* (multiplications on each slip's start) */
-    double d1, d2;            /* dstar for sigma = +1: (d1, 0, d2, 0) */
+    double d1, d2;            /* dstar for sigma = +1: (d1, c, d2, c) */
+    double drift;             /* c: 0, or for kappa_i = 0 the speed of the
+                               * particular solution y = dstar + c s (1, 0,
+                               * 1, 0), -W C_f / kappa_p */
     double n_g;               /* dual energy norm of z -> q' */
     double n_g2;              /* dual energy norm of z -> q''' */
     double r2[4];             /* the row of z -> q''' (e4 A^2) */

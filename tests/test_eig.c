@@ -455,16 +455,45 @@ static void roots_polished_on_the_quartic(void **state)
     assert_true(worst_lapack > 1e3 * DBL_EPSILON); /* (the case's point) */
 }
 
-static void kappa_i_zero_is_named(void **state)
+/* kappa_i = 0: lambda = 0 is a root, exactly, with the drift mode (1, 0,
+ * 1, 0); the others are the cubic's (det f / lambda) to 16 eps of its
+ * terms; the particular
+ * solution drifts at -W C_f / kappa_p.  With kappa_p = 0 too, the double
+ * zero root is named. */
+static void kappa_i_zero(void **state)
 {
     (void)state;
     ss_params p;
     ss_error e;
     ss_params_default(&p);
     p.kappa_i = 0;
+    p.kappa_p = 1000;
     ss_slip_modes m;
+    assert_int_equal(ss_slip_modes_compute(&p, &m, &e), SS_OK);
+    int zeros = 0;
+    double a[5];
+    ss_slip_quartic(&p, a);
+    for (int r = 0; r < 4; r++) {
+        double complex l = CMPLX(m.lambda_re[r], m.lambda_im[r]);
+        if (l == 0) {
+            zeros++;
+            /* the drift mode: equal components */
+            assert_true(fabs(m.k0_re[r][0] - m.k0_re[r][1]) < 1e-15);
+            continue;
+        }
+        /* a root of the cubic a4 l^3 + a3 l^2 + a2 l + a1 */
+        double complex c = ((a[4] * l + a[3]) * l + a[2]) * l + a[1];
+        double sc = ((a[4] * cabs(l) + a[3]) * cabs(l) + a[2]) * cabs(l)
+                    + a[1];
+        assert_true(cabs(c) <= 16 * DBL_EPSILON * sc);
+    }
+    assert_int_equal(zeros, 1);
+    assert_true(m.modal);
+    assert_true(fabs(m.e[0] - (p.Omega_0 - p.W * p.C_f / p.kappa_p))
+                <= 4 * DBL_EPSILON * p.Omega_0);
+    p.kappa_p = 0;
     assert_int_equal(ss_slip_modes_compute(&p, &m, &e), SS_EDOMAIN);
-    assert_non_null(strstr(e.message, "kappa_i"));
+    assert_non_null(strstr(e.message, "kappa_p"));
 }
 
 /* The condition and V^{-1} of ss__slip_basis_init against zgesvd's cond_2
@@ -608,7 +637,7 @@ int main(void)
         cmocka_unit_test(eigenvalues_as_accurate_as_dgeev),
         cmocka_unit_test(eigenvalues_within_lapack_error_bound),
         cmocka_unit_test(roots_polished_on_the_quartic),
-        cmocka_unit_test(kappa_i_zero_is_named),
+        cmocka_unit_test(kappa_i_zero),
         cmocka_unit_test(mode_exponentials_every_path),
     };
     return cmocka_run_group_tests_name("eig", tests, NULL, NULL);

@@ -17,7 +17,9 @@
  *
  * The tests assert; they do not time.  With SS_STIFF_TABLE=FILE set, the
  * program also writes one row per check to FILE (tab-separated, '#' header):
- * the report's work-precision chapter shows it.  Set STIFF_VERBOSE=1 to
+ * the report's work-precision chapter shows it, with each row's run time
+ * (the last column; NaN where a row is not one timed run), which only
+ * shows.  Set STIFF_VERBOSE=1 to
  * print the rows. */
 #include <math.h>
 #include <stdarg.h>
@@ -26,6 +28,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
 #include "stickslip/smooth.h"
@@ -42,6 +45,7 @@ typedef struct row {
     char name[64], method[48], status[40];
     long nev, nref;
     double ev_err, state_err, ev_bound, state_bound;
+    double secs; /* the method's run time (NaN: not timed) */
     int pass;
     char note[120];
 } row;
@@ -57,6 +61,7 @@ static row *table_row(const char *name, const char *method)
     snprintf(r->method, sizeof r->method, "%s", method);
     r->nev = r->nref = -1;
     r->ev_err = r->state_err = r->ev_bound = r->state_bound = NAN;
+    r->secs = NAN;
     return r;
 }
 
@@ -76,11 +81,11 @@ static int verbose(void)
 
 static void print_row(FILE *f, const row *r)
 {
-    fprintf(f, "%s\t%s\t%s\t%ld\t%ld\t%.3g\t%.3g\t%.3g\t%.3g\t%s\t%s\n",
+    fprintf(f, "%s\t%s\t%s\t%ld\t%ld\t%.3g\t%.3g\t%.3g\t%.3g\t%s\t%s\t%.3g\n",
             r->name, r->method, r->status, r->nev, r->nref, r->ev_err,
             r->state_err, r->ev_bound, r->state_bound,
             r->pass == 2 ? "named failure" : r->pass ? "pass" : "FAIL",
-            r->note);
+            r->note, r->secs);
 }
 
 /* Record a verdict, then assert it (so a failure still leaves its row). */
@@ -107,7 +112,7 @@ static void table_write(void)
         return;
     }
     fprintf(f, "# case\tmethod\tstatus\tevents\tref_events\tev_err\t"
-               "state_err\tev_bound\tstate_bound\tverdict\tnote\n");
+               "state_err\tev_bound\tstate_bound\tverdict\tnote\ttime_s\n");
     for (int i = 0; i < g_nrows; i++)
         print_row(f, &g_rows[i]);
     if (fclose(f) != 0)
@@ -115,6 +120,14 @@ static void table_write(void)
 }
 
 /* ---- helpers ---------------------------------------------------------- */
+
+/* Wall-clock seconds (the table's run time: shown, never asserted). */
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 static ss_params slipstick(void)
 {
@@ -240,9 +253,12 @@ static void check_disc_named(const char *name, const ss_params *p,
                              pwrun *pwout)
 {
     pwrun *a = pwout ? pwout : pwrun_new();
+    double t0 = now();
     pw_simulate(p, rule, x0, t_end, a);
+    double secs = now() - t0;
     refrun *b = ref_run(p, rule == SS_RULE_PAPER ? 0 : 1, x0, t_end);
     row *r = table_row(name, "closed form vs rk8pd ref");
+    r->secs = secs;
     r->ev_bound = ev_bound;
     r->state_bound = state_bound;
     r->nev = (long)a->n;
@@ -830,6 +846,167 @@ static void huge_weight(void **state)
     }
 }
 
+
+/* ---- issue 23.4: a stiff string's slip, and orbit's horizon ----------- */
+
+/* k = 1e7, J_B = 0.01: the string's mode at 31623 rad/s, far from the
+ * controller's pair, but cond_F of the unit modes is 6.3e4 (their angles
+ * are 1 / |lambda| of their speeds), which had put the slip on the matrix
+ * exponential: 14 ms per simulated second of a slip that never ends.  The
+ * scale-free condition keeps it modal (eig.c).  Against the reference
+ * where rk8pd can follow it (2e-5 s steps), the never-ending slip to 1000
+ * s by its work (evaluations and scan points, bounded), and orbit of the
+ * issue's case: a named answer, within a bounded work. */
+static void stiff_string_slip(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.k = 1e7;
+    p.J_B = 0.01;
+    ss_slip_modes m;
+    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+    assert_true(m.condition > SS_MODAL_CONDITION_MAX);
+    assert_true(m.modal);
+    check_disc("k = 1e7, J_B = 0.01, from rest (modal, cond_F 6e4)", &p,
+               SS_RULE_PAPER, REST, 0.5, 1e-11, 1e-9, NULL);
+    const double xs[4] = {-82, 13.2209, -82.00041, 13.09};
+    /* (rk8pd's own theta_dot at 0.2 s moves by 1.2e-9 of 1 + |x| between
+     * tolerances 1e-11 and 1e-13: the state is compared at 1e-8) */
+    check_disc("k = 1e7, J_B = 0.01, a slip that never ends", &p,
+               SS_RULE_PAPER, xs, 0.2, 1e-11, 1e-8, NULL);
+    {
+        pwrun *a = pwrun_new();
+        double t0 = now();
+        pw_simulate(&p, SS_RULE_PAPER, xs, 1000.0, a);
+        row *r = table_row("k = 1e7, J_B = 0.01, never-ending slip to 1000 s",
+                           "closed form, work");
+        r->secs = now() - t0;
+        snprintf(r->status, sizeof r->status, "%s",
+                 ss_status_name(a->status));
+        r->nev = (long)a->n;
+        unsigned long work = a->stats.g_evals + a->stats.scan_points;
+        row_note(r, "%lu g evals, %lu scan points, %lu safe steps (bound "
+                 "1e4 in all)", a->stats.g_evals, a->stats.scan_points,
+                 a->stats.safe_steps);
+        row_finish(r, a->status == SS_OK && a->n == 0 && a->finite
+                          && work + a->stats.safe_steps <= 10000);
+        pwrun_free(a);
+    }
+    {
+        ss_params q = slipstick();
+        q.k = 1e7;
+        q.W = 1e8;
+        q.J_B = 0.01;
+        ss_error err = {0, ""};
+        ss_piecewise *pw = ss_piecewise_alloc(&q, SS_RULE_PAPER, &err);
+        assert_non_null(pw);
+        ss_orbit o;
+        double t0 = now();
+        int st = ss_orbit_from_attractor(pw, REST, 20, 1, 1e4, &o, &err);
+        row *r = table_row("orbit, k = 1e7, W = 1e8, J_B = 0.01",
+                           "orbit from the attractor");
+        r->secs = now() - t0;
+        ss_piecewise_stats ps;
+        ss_piecewise_get_stats(pw, &ps);
+        ss_piecewise_free(pw);
+        snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+        row_note(r, "%lu g evals, %lu safe steps (bound 1e7); %.60s",
+                 ps.g_evals, ps.safe_steps, err.message);
+        /* a named answer (this attractor repeats within no 8 returns),
+         * and no crawl: the slips are modal and their ends proven */
+        row_finish(r, (st == SS_OK || st == SS_EMAXITER)
+                          && ps.g_evals + ps.safe_steps <= 10000000UL);
+    }
+}
+
+/* ---- issue 23.5: kappa_i = 0, a proportional drive ------------------ */
+
+/* The slip matrix has the root 0 (the whole string's drift) and the
+ * particular solution drifts at c = -W C_f / kappa_p (eig.c); the closed
+ * form against the reference, against kappa_i -> 0 (events move linearly
+ * in kappa_i: between 1e-4 and 1e-2 kappa_i (1 + t) from kappa_i = 0's,
+ * 5.2e-4 kappa_i measured), and orbit's relative cycle (the drift's
+ * multiplier 1, the period as the simulation's time between stick
+ * onsets). */
+static void proportional_drive(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_i = 0;
+    p.kappa_p = 3000;
+    check_disc("kappa_i = 0, kappa_p = 3000, from rest", &p, SS_RULE_PAPER,
+               REST, 100.0, 1e-11, 1e-9, NULL);
+    check_disc("kappa_i = 0, kappa_p = 3000, static rule", &p,
+               SS_RULE_STATIC, REST, 100.0, 1e-11, 1e-9, NULL);
+    const double x0[4] = {0.5, 20, 0, 20};
+    check_disc("kappa_i = 0, kappa_p = 3000, from slip", &p, SS_RULE_PAPER,
+               x0, 100.0, 1e-11, 1e-9, NULL);
+    pwrun *a = pwrun_new(), *b = pwrun_new();
+    pw_simulate(&p, SS_RULE_PAPER, REST, 100.0, a);
+    assert_int_equal(a->status, SS_OK);
+    assert_true(a->n > 20);
+    static const double kis[] = {1e-3, 1e-6, 1e-9};
+    for (int i = 0; i < 3; i++) {
+        ss_params q = p;
+        q.kappa_i = kis[i];
+        pw_simulate(&q, SS_RULE_PAPER, REST, 100.0, b);
+        double e = 0;
+        int same = b->status == SS_OK && b->n == a->n;
+        for (size_t j = 0; same && j < a->n; j++) {
+            same = a->ev[j].from == b->ev[j].from && a->ev[j].to == b->ev[j].to;
+            e = fmax(e, fabs(a->ev[j].t - b->ev[j].t) / (1 + a->ev[j].t));
+        }
+        char name[64];
+        snprintf(name, sizeof name, "kappa_i = %g against kappa_i = 0",
+                 kis[i]);
+        row *r = table_row(name, "closed form, limit");
+        snprintf(r->status, sizeof r->status, "%s",
+                 ss_status_name(b->status));
+        r->nev = (long)b->n;
+        r->nref = (long)a->n;
+        r->ev_err = same ? e : NAN;
+        r->ev_bound = 1e-2 * kis[i] + 1e-13;
+        row_note(r, "events move linearly in kappa_i");
+        row_finish(r, same && e <= r->ev_bound && e > 1e-4 * kis[i]);
+    }
+    /* the relative cycle: P(x) = x + a (1, 0, 1) */
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    assert_non_null(pw);
+    ss_orbit o;
+    ss_error err = {0, ""};
+    double t0 = now();
+    int st = ss_orbit_from_attractor(pw, REST, 20, 1, 1e4, &o, &err);
+    row *r = table_row("kappa_i = 0: the relative cycle", "orbit vs "
+                       "simulation");
+    r->secs = now() - t0;
+    ss_piecewise_free(pw);
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+    /* the simulation's last stick onsets, after 12 periods' transient */
+    double t1 = NAN, t2 = NAN;
+    for (size_t j = 0; j < a->n; j++)
+        if (a->ev[j].to == SS_STICK) {
+            t1 = t2;
+            t2 = a->ev[j].t;
+        }
+    int drift = 0, stick = 0;
+    for (int i = 0; st == SS_OK && i < 3; i++) {
+        drift += o.trivial[i] == 2
+                 && fabs(o.mult_re[i] - 1) < 1e-9 && o.mult_im[i] == 0;
+        stick += o.trivial[i] == 1;
+    }
+    r->ev_err = st == SS_OK ? fabs(o.period - (t2 - t1)) : NAN;
+    r->ev_bound = 1e-6;
+    row_note(r, "period %.12g vs %.12g; residual %.2g; drift multiplier "
+             "%d", st == SS_OK ? o.period : NAN, t2 - t1, o.residual, drift);
+    row_finish(r, st == SS_OK && drift == 1 && stick == 1 && o.stable
+                      && r->ev_err <= r->ev_bound
+                      && o.residual <= 1e-10 * (1 + fabs(o.x[0])));
+    pwrun_free(a);
+    pwrun_free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -845,6 +1022,8 @@ int main(void)
         cmocka_unit_test(long_horizon),
         cmocka_unit_test(near_repeated_eigenvalues),
         cmocka_unit_test(huge_weight),
+        cmocka_unit_test(stiff_string_slip),
+        cmocka_unit_test(proportional_drive),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
     table_write();

@@ -43,8 +43,10 @@ typedef struct ss_slip_modes {
 /* Eigenvalues by LAPACK (dgeev's dgebal, dgehd2, dlahqr; dgeev itself as
  * the fallback) on the 4x4 first-order matrix, modes by
  * eq. (20) and V^{-1} by the left modes of the symmetric f(lambda) (eig.c).
- * Roots are sorted by real part, then imaginary part.  Fails with SS_EDOMAIN when
- * kappa_i = 0 (no constant particular solution). */
+ * Roots are sorted by real part, then imaginary part.  For kappa_i = 0 (a
+ * proportional drive) one root is exactly 0, the whole string's drift, and
+ * the particular solution is d + e t with e = Omega_0 - W C_f / kappa_p
+ * and d = (0, -W C_f / k); fails with SS_EDOMAIN when kappa_p = 0 too. */
 int ss_slip_modes_compute(const ss_params *p, ss_slip_modes *m, ss_error *err);
 
 /* The first-order slip matrix A (row-major 4x4) of y' = A y + b. */

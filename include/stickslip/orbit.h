@@ -5,8 +5,11 @@
  * Multipliers are the eigenvalues of D(P^m) at the fixed point.  One of them
  * is exactly 0 for every cycle with a stick phase (releases lie on
  * |u| = W S_f): it is flagged trivial.  The flow's own trivial multiplier 1
- * (the direction of motion) does not appear in a section map.  A cycle is
- * stable when every non-trivial multiplier lies inside the unit circle.
+ * (the direction of motion) does not appear in a section map.  For
+ * kappa_i = 0 one more is exactly 1, of the drift of the whole string
+ * (nothing pulls alpha back to Omega_0 t: the cycles form a line), flagged
+ * trivial too (2).  A cycle is stable when every non-trivial multiplier
+ * lies inside the unit circle.
  */
 #ifndef STICKSLIP_ORBIT_H
 #define STICKSLIP_ORBIT_H
@@ -27,7 +30,8 @@ typedef struct ss_orbit {
     ss_phase_kind seq[SS_SEQ_MAX];
     double max_theta_dot;
     double mult_re[3], mult_im[3];
-    int trivial[3];           /* 1: the trivial (stick) multiplier */
+    int trivial[3];           /* 1: the trivial (stick) multiplier, 2: the
+                               * drift's (kappa_i = 0) */
     int stable;
     int iterations;
     double residual;          /* |P^m(x) - x| at the end */

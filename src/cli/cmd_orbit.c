@@ -57,7 +57,7 @@ int cli_write_orbit(FILE *f, int json, const ss_orbit *o)
             cli_json_num(g, hypot(o->mult_re[i], o->mult_im[i]));
             cli_json_key(g, "trivial");
             if (o->trivial[i])
-                cli_json_str(g, "stick");
+                cli_json_str(g, o->trivial[i] == 2 ? "drift" : "stick");
             else
                 yajl_gen_bool(g, 0);
             yajl_gen_map_close(g);
