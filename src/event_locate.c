@@ -307,9 +307,19 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
             res->s = 0;
             return SS_OK;
         }
-        if (G0 <= tau && (s > 0 || G1 <= 0)) {
+        /* Within rounding of 0 the root is still G0 / -G1 ahead, beyond
+         * the tolerance where the slope is small (a near-tangent crossing:
+         * a release 1e-7 early, u 1.6e-10 N m short of W S_f): taken here
+         * only if it is a tangency (the slope within rounding of 0, no
+         * crossing to find) or that close; else the polish below places
+         * it, from the bracket that G1^2 >= slope_tol^2 >= 2 m2 G0 gives. */
+        double slope_tol;
+        if (G0 <= tau && (s > 0 || G1 <= 0)
+            && (G0 <= 0 || G1 > -(slope_tol = sqrt(2 * m2 * tau))
+                || G0 <= -G1 * fmax(rtol * (fabs(t0) + s),
+                                    2 * DBL_EPSILON * s))) {
             /* At a root within rounding (or already past it at the start). */
-            double slope_tol = sqrt(2 * m2 * tau);
+            slope_tol = sqrt(2 * m2 * tau);
             if (G0 < -tau && s > 0)
                 return ss_error_set(err, SS_ESTATE, "event function changed "
                                     "sign unseen before t = %.17g", t0 + s);

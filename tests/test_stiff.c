@@ -21,6 +21,7 @@
  * (the last column; NaN where a row is not one timed run), which only
  * shows.  Set STIFF_VERBOSE=1 to
  * print the rows. */
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -1007,6 +1008,152 @@ static void proportional_drive(void **state)
     pwrun_free(b);
 }
 
+
+/* ---- issue 23.6: near-tangent releases ------------------------------- */
+
+/* The stick's alpha in long double, independently of the closed form: its
+ * Taylor series (40 terms, steps of 1 / (8 (omega + 2 gamma))), from
+ * J_T alpha'' = -kappa_p (alpha' - Omega_0) - kappa_i (alpha - Omega_0 t)
+ * - k (alpha - theta) - beta_v alpha' with theta frozen at 0.  Truncation
+ * (1/8)^40 / 40! and rounding (1e-19 per step, a few hundred steps) leave
+ * u within 1e-15 N m: a thousandth of the double's ulp of W S_f. */
+typedef struct ld_stick {
+    long double JT, kp, ki, k, bv, W0, h;
+} ld_stick;
+
+static long double ld_stick_u(const ld_stick *c, long double a, long double v,
+                              long double s, long double *du)
+{
+    long double t = 0, ca = -(c->ki + c->k) / c->JT,
+                cv = -(c->kp + c->bv) / c->JT;
+    while (t < s) {
+        long double h = s - t < c->h ? s - t : c->h, co[40];
+        co[0] = a;
+        co[1] = v;
+        for (int n = 0; n + 2 < 40; n++) {
+            long double f = n == 0 ? (c->kp * c->W0 + c->ki * c->W0 * t)
+                                         / c->JT
+                            : n == 1 ? c->ki * c->W0 / c->JT
+                                     : 0;
+            co[n + 2] = (f + ca * co[n] + cv * (n + 1) * co[n + 1])
+                        / ((n + 1.0L) * (n + 2.0L));
+        }
+        a = v = 0;
+        for (int n = 39; n >= 0; n--)
+            a = a * h + co[n];
+        for (int n = 39; n >= 1; n--)
+            v = v * h + n * co[n];
+        t = s - t <= c->h ? s : t + h;
+    }
+    long double acc = (-c->kp * (v - c->W0) - c->ki * (a - c->W0 * s)
+                       - c->k * a - c->bv * v)
+                      / c->JT;
+    if (du)
+        *du = c->k * v + c->bv * acc;
+    return c->k * a + c->bv * v;
+}
+
+/* A stick from theta' = 0 with alpha' = V0 > Omega_0: u rises to a peak,
+ * then falls.  W S_f is set just below the peak, by eps of it (8e-3 N m
+ * down to 8e-10 N m), so that the release's crossing grows tangent; at eps
+ * = 0 it is tangent within rounding (either answer is right there, and
+ * the grazing flag only near it), at eps < 0 there is no release there.  Each release against the long double root of u = W
+ * S_f: the closed form had placed them up to 6e-8 (relative) early where
+ * u was 1.3e-10 N m short (64 eps of the event scale: its rounding
+ * tolerance, taken as a root with the slope still resolved).  Now |u(t) -
+ * W S_f| at the placed time, in long double, is within 2 eps W S_f (the
+ * double's rounding of u there; the time is then within that over |u'|,
+ * which no double evaluation of u can better). */
+static void near_tangent_release(void **state)
+{
+    (void)state;
+    static const double v0s[2] = {20, 30};
+    for (int k = 0; k < 2; k++) {
+        ss_params p = slipstick();
+        ld_stick c = {p.J_T, p.kappa_p, p.kappa_i, p.k, p.beta_v,
+                      p.Omega_0, 0};
+        long double om = sqrtl((c.ki + c.k) / c.JT);
+        c.h = 1 / (8 * (om + (c.kp + c.bv) / c.JT));
+        long double du, lo, hi, spk;
+        /* the first maximum of u: u' changes sign, bisected */
+        double s = 0.001;
+        for (; s < 20; s += 0.001) {
+            ld_stick_u(&c, 0, v0s[k], s, &du);
+            if (du < 0)
+                break;
+        }
+        assert_true(s < 20);
+        lo = s - 0.001;
+        hi = s;
+        for (int i = 0; i < 100; i++) {
+            long double m = (lo + hi) / 2;
+            ld_stick_u(&c, 0, v0s[k], m, &du);
+            *(du > 0 ? &lo : &hi) = m;
+        }
+        spk = (lo + hi) / 2;
+        long double upk = ld_stick_u(&c, 0, v0s[k], spk, NULL);
+        const double x0[4] = {0, v0s[k], 0, 0};
+        double worst = 0, worst_t = 0, t0 = now();
+        int n = 0, ng = 0, bad = 0;
+        for (int e = -1; e <= 60; e++) {
+            /* eps = 1e-6 .. 1e-13 log-spaced, then 0 and -1e-12 */
+            double ep = e < 60 ? pow(10, -6 - 7.0 * (e < 0 ? 0 : e) / 59)
+                               : 0;
+            if (e == -1)
+                ep = -1e-12;
+            ss_params q = p;
+            q.S_f = (double)(upk * (1 - ep) / q.W);
+            long double ws = (long double)(q.W * q.S_f);
+            ss_piecewise *pw = ss_piecewise_alloc(&q, SS_RULE_PAPER, NULL);
+            assert_non_null(pw);
+            assert_int_equal(ss_piecewise_reset(pw, 0, x0, NULL), SS_OK);
+            ss_event ev;
+            ss_error err = {0, ""};
+            int st = ss_piecewise_find_event(pw, 60, &ev, &err);
+            ss_piecewise_free(pw);
+            assert_int_equal(st, SS_OK);
+            n++;
+            long double tau = 64 * DBL_EPSILON * ws; /* the locator's */
+            if (ws - upk > tau) {
+                /* short of the peak: the release is a later one */
+                bad += !(ev.t > spk + 0.1);
+                continue;
+            }
+            if (fabsl(ws - upk) <= tau || ev.grazing) {
+                /* tangent within rounding: either is right; the flag
+                 * only near it (the locator's slope test, sqrt(2 m2
+                 * tau) with m2 >= |u''|, flags overshoots below m2 /
+                 * |u''| tau) */
+                ng += ev.grazing;
+                bad += ev.grazing && !(upk - ws <= 1e-9 * ws);
+                continue;
+            }
+            long double off = fabsl(ld_stick_u(&c, 0, v0s[k], ev.t, NULL)
+                                    - ws);
+            long double a = 0, b = spk; /* the reference root */
+            for (int i = 0; i < 100; i++) {
+                long double m = (a + b) / 2;
+                *(ld_stick_u(&c, 0, v0s[k], m, NULL) < ws ? &a : &b) = m;
+            }
+            double dt = (double)fabsl(ev.t - (a + b) / 2) / (1 + ev.t);
+            worst_t = fmax(worst_t, dt);
+            worst = fmax(worst, (double)(off / (DBL_EPSILON * ws)));
+            bad += !(off <= 2 * DBL_EPSILON * ws);
+        }
+        char name[64];
+        snprintf(name, sizeof name, "near-tangent releases, alpha' = %g",
+                 v0s[k]);
+        row *r = table_row(name, "closed form vs long double");
+        r->secs = now() - t0;
+        snprintf(r->status, sizeof r->status, "SS_OK");
+        r->nev = n;
+        r->ev_err = worst_t;
+        row_note(r, "|u(t) - W S_f| <= %.2g eps W S_f (bound 2); %d "
+                 "grazing", worst, ng);
+        row_finish(r, bad == 0);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1024,6 +1171,7 @@ int main(void)
         cmocka_unit_test(huge_weight),
         cmocka_unit_test(stiff_string_slip),
         cmocka_unit_test(proportional_drive),
+        cmocka_unit_test(near_tangent_release),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
     table_write();
