@@ -190,10 +190,15 @@ int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
             return SS_EMAXITER; /* (the map's own failure says why) */
         memcpy(xr[n + 1], r.x, sizeof r.x);
     }
+    double dq[QMAX + 1];
+    int best = 1;
     for (int q = 1; q <= QMAX && q <= n; q++) {
         double d = 0;
         for (int i = 0; i < 3; i++)
             d = fmax(d, fabs(xr[n][i] - xr[n - q][i]) / (1 + fabs(xr[n][i])));
+        dq[q] = d;
+        if (d < dq[best])
+            best = q;
         if (d < 1e-6) {
             if (q % m == 0 && q > m)
                 return ss_error_set(err, SS_EMAXITER, "%s; the attractor "
@@ -204,6 +209,14 @@ int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
                 break; /* a cycle Newton should have found: no hint */
         }
     }
+    /* not repeating to 1e-6, but far closer after q onsets than after
+     * one: a cycle of q returns still being approached */
+    if (best > m && best % m == 0 && dq[best] < 1e-2 * dq[1])
+        return ss_error_set(err, SS_EMAXITER, "%s; the attractor comes back "
+                            "near itself after %d stick onsets (%.2g "
+                            "relative, %.2g after one): a cycle of %d "
+                            "returns still approached (--multiple %d)", why,
+                            best, dq[best], dq[1], best, best);
     return ss_error_set(err, SS_EMAXITER, "%s; the attractor repeats within "
                         "no %d stick onsets after the transient (chaotic, or "
                         "a longer transient: --skip)", why, QMAX);

@@ -130,6 +130,10 @@ static int parse_number(const char *text, double *v)
         text++;
     if (*text == '\0')
         return -1;
+    /* decimal only: strtod's hexadecimal (0x10 = 16) is refused */
+    const char *digits = text + (*text == '+' || *text == '-');
+    if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X'))
+        return -3;
     errno = 0;
     *v = strtod(text, &end);
     if (end == text)
@@ -154,6 +158,10 @@ int ss_params_set_text(ss_params *p, const char *name, const char *text,
     if (r == -2)
         return ss_error_set(err, SS_EINVAL,
                             "parameter %s = '%s' is out of range", name, text);
+    if (r == -3)
+        return ss_error_set(err, SS_EINVAL, "parameter %s = '%s' is "
+                            "hexadecimal: write the value in decimal", name,
+                            text);
     if (r < 0)
         return ss_error_set(err, SS_EINVAL,
                             "parameter %s = '%s' is not a number", name,
@@ -227,6 +235,7 @@ int ss_params_read_file(ss_params *p, const char *path, ss_error *err)
     long total = 0;
     int lineno = 0, st = SS_OK;
     ss_params trial = *p; /* all or nothing */
+    int seen[SS_NPARAMS] = {0}; /* the line that set each name */
     ssize_t got;
     while (st == SS_OK && (got = getline(&line, &cap, f)) >= 0) {
         lineno++;
@@ -250,6 +259,8 @@ int ss_params_read_file(ss_params *p, const char *path, ss_error *err)
         if (hash)
             *hash = '\0';
         char *s = line;
+        if (lineno == 1 && strncmp(s, "\xEF\xBB\xBF", 3) == 0)
+            s += 3; /* a UTF-8 byte-order mark (editors write one) */
         while (isspace((unsigned char)*s))
             s++;
         if (*s == '\0')
@@ -259,8 +270,16 @@ int ss_params_read_file(ss_params *p, const char *path, ss_error *err)
         if (split_assignment(s, &name, &value) < 0)
             st = ss_error_set(err, SS_EINVAL,
                               "%s:%d: expected NAME = VALUE", path, lineno);
+        else if (ss_param_index(name) >= 0
+                 && seen[ss_param_index(name)])
+            /* a name twice is a mistake more often than an override */
+            st = ss_error_set(err, SS_EINVAL, "%s:%d: %s is set again (first "
+                              "at line %d)", path, lineno, name,
+                              seen[ss_param_index(name)]);
         else if ((st = ss_params_set_text(&trial, name, value, &e1)) != SS_OK)
             ss_error_set(err, st, "%s:%d: %s", path, lineno, e1.message);
+        else
+            seen[ss_param_index(name)] = lineno;
     }
     if (st == SS_OK && ferror(f))
         st = ss_error_set(err, SS_EIO, "cannot read parameter file '%s'",
@@ -279,6 +298,27 @@ int ss_params_check(const ss_params *p, ss_error *err)
         if (st != SS_OK)
             return st;
     }
+    /* The closed form's rates: the slip system's eigenvalues (eq. 19) are
+     * of the order of these, and its eigenvectors (eq. 20) carry their
+     * cubes times an inertia, squared in a norm: beyond 1e30 1/s they
+     * overflow (J_B = 1e-100 gave |lambda| = 1.8e51 and no finite
+     * eigenvector).  No drill string comes near. */
+    const struct { const char *what; double v; } rate[] = {
+        {"sqrt(k / J_B)", sqrt(p->k / p->J_B)},
+        {"sqrt(k / J_T)", sqrt(p->k / p->J_T)},
+        {"beta_v / J_B", p->beta_v / p->J_B},
+        {"beta_v / J_T", p->beta_v / p->J_T},
+        {"kappa_p / J_T", p->kappa_p / p->J_T},
+        {"sqrt(kappa_i / J_T)", sqrt(p->kappa_i / p->J_T)}};
+    for (size_t i = 0; i < sizeof rate / sizeof rate[0]; i++)
+        if (!(rate[i].v <= 1e30))
+            return ss_error_set(err, SS_EINVAL, "the rate %s = %g 1/s "
+                                "exceeds 1e30 1/s: the closed form's "
+                                "eigenvectors cannot be represented (k = %g, "
+                                "J_T = %g, J_B = %g, beta_v = %g, kappa_p = "
+                                "%g, kappa_i = %g)", rate[i].what, rate[i].v,
+                                p->k, p->J_T, p->J_B, p->beta_v, p->kappa_p,
+                                p->kappa_i);
     if (!(p->S_f > p->C_f))
         return ss_error_set(err, SS_EINVAL,
                             "static friction S_f = %g must exceed kinetic "

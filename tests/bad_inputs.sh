@@ -205,6 +205,19 @@ row "--resume $T/branch.tsv: its branch starts at beta_v = 0, not at --from 1" c
 row "--resume $T/branch.tsv: its first point is not a cycle of these parameters" continue $G -s k=400 --param beta_v --from 0 --to 300 --resume "$T/branch.tsv"
 row "--resume $T/dir: cannot read"           continue $G --param beta_v --from 0 --to 300 --resume "$T/dir"
 
+# Input details (issue 24.11): hexadecimal refused, a parameter file's
+# name given twice refused with both lines, the closed form's rates beyond
+# what it represents refused by name (J_B = 1e-300 was SS_ELAPACK); a
+# curve whose start row lies outside its box (issue 24.10) refused.
+printf 'k = 900\nJ_B = 400\nk = 800\n' >"$T/dup.par"
+row "W = '0x10' is hexadecimal"              eig -s W=0x10
+row "W = '-0X1p3' is hexadecimal"            eig -s W=-0X1p3
+row "--from '0x10'"                          continue --param J_B --from 0x10 --to 1
+row "dup.par:3: k is set again \(first at line 1\)" eig --params "$T/dup.par"
+row "the rate sqrt\(k / J_B\) = 1.77482e\+151 1/s exceeds 1e30" eig -s J_B=1e-300
+row "the rate beta_v / J_B = .* exceeds 1e30" simulate -s beta_v=1e300
+row "the start's row W = 100000 .* lies outside --y W:5000:50000" curve fold --x Omega_0:2:40 --y W:5e3:5e4 --model smooth
+
 echo "bad_inputs: $pass passed, $fail failed${skip:+ ($skip skipped: run as root)}" |
     sed 's/ (0 skipped: run as root)//'
 [ "$fail" = 0 ]

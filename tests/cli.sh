@@ -185,5 +185,18 @@ expect_message -- '--step-min' $S continue --param J_B --from 446 --to 1 --step-
 expect_message -- '--step ' $S continue --param J_B --from 446 --to 1 --step 2
 expect_status 2 $S continue --param J_B --from 446 --to 1 --step-max x
 
+# A UTF-8 byte-order mark at the head of a --params file is accepted
+# (issue 24.11); -s and --params apply in the order given, the last wins.
+printf '\357\273\277k = 900\n' >"$tmp/bom.par"
+$S eig --params "$tmp/bom.par" >"$tmp/bom1" 2>"$tmp/bom.err" && $S eig -s k=900 >"$tmp/bom2" && cmp -s "$tmp/bom1" "$tmp/bom2" && ok || ko "--params with a byte-order mark: $(cat "$tmp/bom.err")"
+printf 'k = 900\n' >"$tmp/k900.par"
+$S eig -s k=800 --params "$tmp/k900.par" >"$tmp/ord1" && $S eig --params "$tmp/k900.par" -s k=800 >"$tmp/ord2" && $S eig -s k=800 >"$tmp/ord3" \
+    && cmp -s "$tmp/ord1" "$tmp/bom2" && cmp -s "$tmp/ord2" "$tmp/ord3" && ok || ko "-s and --params: the last given wins"
+
+# map: rows of class other carry the reason in the sequence column.
+$S map --x Omega_0:0.5:20:3 --y W:2e4:2e5:2 -s kappa_p=50 -s kappa_i=750 --t-end 5 >"$tmp/mo" 2>/dev/null
+awk -F'\t' '!/^#/ { n++; if ($3 != "other" || $NF !~ /^SS_HORIZON: neither a cycle nor the steady rotation reached within the horizon/) bad = 1 } END { exit bad || n != 6 }' "$tmp/mo" && ok || ko "map: other rows name their reason"
+$S map --help | grep -q '%%' && ko "map --help: a stray %%" || ok
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

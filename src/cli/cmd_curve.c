@@ -179,6 +179,15 @@ int cmd_curve(int argc, char **argv)
         return cli_usage_error(&c, "grazing is the piecewise model's");
     if (cli_common_finish(&c))
         return EXIT_USAGE;
+    /* the start's row is -s's (or the default) value of y: outside the
+     * box the curve would start, and stay, outside it */
+    double y0;
+    ss_params_get(&c.p, y.name, &y0, NULL);
+    if (!(y0 >= y.a && y0 <= y.b))
+        return cli_usage_error(&c, "the start's row %s = %.17g (-s, --params "
+                               "or the default) lies outside --y %s:%g:%g: "
+                               "give -s %s=VALUE inside", y.name, y0, y.name,
+                               y.a, y.b, y.name);
 
     ss_error err = {0, ""};
     double mu, xs[3], start[4];

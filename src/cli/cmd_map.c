@@ -43,7 +43,8 @@ static const char help[] =
     "phases of the run's last third.  One row per point:\n"
     "  X Y class period stick_duration max_theta_dot bistable_class\n"
     "  bistable_period bistable_stick_duration bistable_max_theta_dot sequence\n"
-    "(X and Y named after the parameters; NaN where a number does not apply).\n"
+    "(X and Y named after the parameters; NaN where a number does not apply;\n"
+    "for class other, sequence is the reason: a status name and its sentence).\n"
     "--bistable: also the attractor reached from the other kind of start,\n"
     "from near the steady rotation when the first is a cycle, else from the\n"
     "cycle of the first neighbouring grid point (x-1, x+1, y-1, y+1) that has\n"
@@ -54,7 +55,7 @@ static const char help[] =
     "      --y NAME:A:B:N     second parameter\n"
     "      --bistable         also the second start (coexisting attractors)\n"
     "      --t-end T          horizon of the approach, s (default 300)\n"
-    "      --shard I/N        only the points k with k %% N == I, as a part\n"
+    "      --shard I/N        only the points k with k % N == I, as a part\n"
     "                         for `stickslip merge`\n";
 
 static const char merge_help[] =
@@ -240,7 +241,14 @@ static void write_row(FILE *f, const map_job *jb, int k, const map_row *r,
         cli_tsv_num(f, r->second.max_theta_dot, 0);
     } else
         fprintf(f, "-\tnan\tnan\tnan\t");
-    fprintf(f, "%s\n", r->first.sequence);
+    if (r->first.cls == SS_OPMAP_OTHER) /* the reason, as promised */
+        fprintf(f, "%s: %s\n", ss_status_name(r->first.status),
+                r->first.status == SS_HORIZON || r->first.status == SS_OK
+                    ? "neither a cycle nor the steady rotation reached "
+                      "within the horizon (--t-end)"
+                    : ss_status_message(r->first.status));
+    else
+        fprintf(f, "%s\n", r->first.sequence);
 }
 
 /* Everything a row depends on, as "## " lines. */

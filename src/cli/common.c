@@ -104,6 +104,10 @@ int cli_parse_double(const char *text, double *v)
     char *end;
     if (!text || !*text)
         return -1;
+    /* decimal only, as parameter values (params.c): no 0x10 */
+    const char *digits = text + (*text == '+' || *text == '-');
+    if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X'))
+        return -1;
     errno = 0;
     *v = strtod(text, &end);
     if (end == text || *end != '\0' || !isfinite(*v) ||
