@@ -100,6 +100,7 @@ check: $(TEST_BIN) $(CLI)
 	echo "== tests/install.sh"; SAN="$(SAN)" sh tests/install.sh $(B) || fail=1; \
 	echo "== tests/auto.sh"; sh tests/auto.sh $(CLI) || fail=1; \
 	echo "== tests/map.sh"; sh tests/map.sh $(CLI) || fail=1; \
+	echo "== tests/readme.sh"; sh tests/readme.sh $(CLI) README.md || fail=1; \
 	exit $$fail
 
 bench: all

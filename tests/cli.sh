@@ -158,7 +158,9 @@ awk -F'\t' '!/^#/ { if (pd) { if ($2 < 1.99 * p || $2 > 2.01 * p) bad = 1; n++ }
     END { exit bad || n < 5 }' "$tmp/sw" && ok || ko "continue --switch: the doubled cycle's period after the period doubling"
 grep -q 'doubled cycle (two returns' "$tmp/sw.err" && ok || ko "continue --switch: stderr names the switch"
 $S continue -s kappa_p=50 -s kappa_i=750 --param J_B --from 446 --to 1 --switch period-doubling --json 2>/dev/null >"$tmp/sw.json"
-python3 - "$tmp/sw.json" <<'PY' && ok || ko "continue --switch --json: the switch marked"
+if ! command -v python3 >/dev/null 2>&1; then
+    grep -q '"switch":{"type":"period-doubling"' "$tmp/sw.json" && ok || ko "continue --switch --json: the switch marked"
+else python3 - "$tmp/sw.json" <<'PY' && ok || ko "continue --switch --json: the switch marked"
 import json, sys
 d = json.load(open(sys.argv[1]))
 s = d["switch"]; i = s["first_point"]
@@ -168,6 +170,7 @@ assert abs(d["points"][i]["period"] - 2 * d["points"][i - 1]["period"]) < 1e-3
 assert d["points"][i]["sequence"] == "stick slip+ stick slip+"
 assert abs(s["multiplier"] + 1) < 1e-6
 PY
+fi
 expect_status 2 $S continue --param J_B --from 446 --to 1 --switch hopf
 expect_message 'period-doubling' $S continue --param J_B --from 446 --to 1 --switch hopf
 expect_status 2 $S continue --param J_B --from 446 --to 1 --switch period-doubling --resume "$tmp/sw"
