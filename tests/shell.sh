@@ -178,6 +178,9 @@ lab2=$(awk -F'\t' '$1 == 2 && $4 == "grazing" { print $7 "\t" $8 }' "$tmp/g.out"
 grep -q "^9\.93762547[0-9]*${tab}1\.9992[0-9]*${tab}" "$tmp/g.out" \
     && [ -n "$lab2" ] && grep -q "^$lab2${tab}" "$tmp/g.out" \
     && ok || ko "orbit 2: the grazing cycle"
+printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nfrom 2\n' >"$tmp/g3.in"
+sh_run g3
+[ "$rc" = 1 ] && grep -q 'label 2 is where branch 1 ends, at a grazing (beta_v = 130.2576' "$tmp/g3.err" && grep -q 'curve 2 NAME A B' "$tmp/g3.err" && ! grep -q '^3' "$tmp/g3.out" && ok || ko "from at a grazing end: explained, no one-point branch"
 printf 'from 1\n' >"$tmp/g2.in"
 sh_run g2
 [ "$rc" = 1 ] && grep -q "from: no label '1'" "$tmp/g2.err" && ok || ko "from: no such label"
@@ -409,6 +412,41 @@ eof
 EOF
     pty "$tmp/q.steps" q "$S" shell
     [ "$rc" = 0 ] && ok || { ko "pty: history recall: status $rc"; cat "$tmp/q.tty"; }
+
+    # TAB completes labels after from, orbit and curve (issue 24.5); from
+    # at a grazing end explains instead of a one-point branch
+    cat >"$tmp/lab.steps" <<'EOS'
+expect stickslip> 
+send set J_T 500\n
+expect stickslip> 
+send set kappa_p 50\n
+expect stickslip> 
+send set kappa_i 750\n
+expect stickslip> 
+send continue beta_v 0 300\n
+expect branch 1: 49 points
+expect stickslip> 
+send orbit \t\t
+expect 1 +2
+send 2\n
+expect stick slip\+
+expect stickslip> 
+send from \t\t
+expect 1 +2
+send 2\n
+expect where branch 1 ends, at a grazing
+expect stickslip> 
+send curve 2 kappa_\t\t
+expect kappa_i +kappa_p
+send \x03
+expect kappa_\^C
+expect stickslip> 
+send \x04
+eof
+EOS
+    pty "$tmp/lab.steps" lab "$S" shell
+    [ "$rc" = 0 ] && ok || { ko "pty: labels completed: status $rc"; cat "$tmp/lab.tty"; }
+    grep -q 'curve 2 kappa_$' "$tmp/lab.tty" && ok || ko "pty: curve LABEL NAME completed"
 
     # an unwritable history file is no failure; HOME's default location
     cat >"$tmp/r.steps" <<'EOF'

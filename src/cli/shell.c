@@ -378,7 +378,7 @@ static int run_tty(sh_session *s)
     sigaction(SIGWINCH, &sa, NULL);
     if (!isatty(1))
         rl_outstream = stderr; /* keep stdout for tables */
-    sh_complete_init();
+    sh_complete_init(s);
     using_history();
     stifle_history(1000);
     if (hist)

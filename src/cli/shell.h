@@ -134,6 +134,6 @@ void sh_common(const sh_session *s, cli_common *c, const char *cmd);
 /* Plotting (shell_plot.c). */
 int sh_cmd_plot(sh_session *s, int argc, char **argv);
 /* Install the readline completion (shell_complete.c). */
-void sh_complete_init(void);
+void sh_complete_init(const sh_session *s);
 
 #endif

@@ -833,6 +833,21 @@ static int do_from(sh_session *s, int argc, char **argv)
                                "value (from %s %s B)", name, argv[1],
                             argv[1], name);
     }
+    if (!have_target && strcmp(name, br->param) == 0
+        && strcmp(lab_type(s, argv[1]), "grazing") == 0) {
+        /* the branch ends there: beyond it no cycle of this kind, behind
+         * it branch br itself */
+        const ss_cont_point *first = &br->res.points[0];
+        return sh_error(s, "label %s is where branch %d ends, at a grazing "
+                           "(%s = %.17g): beyond it no cycle of this kind "
+                           "exists, and back toward %.17g lies branch %d "
+                           "itself.  Follow the grazing in two parameters "
+                           "instead (curve %s NAME A B, as stickslip curve "
+                           "grazing), or go back to a value (from %s %s B), "
+                           "or in another parameter (from %s NAME B)",
+                        argv[1], br->id, name, mu0, first->param, br->id,
+                        argv[1], argv[1], name, argv[1]);
+    }
     if (target == mu0)
         return sh_error(s, "label %s is at %s = %.17g already: give another "
                            "target (from %s [NAME] B)", argv[1], name, mu0,

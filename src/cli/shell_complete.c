@@ -1,7 +1,7 @@
 /* shell_complete.c: TAB completion for `stickslip shell` (GNU readline):
  * command names first; then, by command, parameter and setting names,
- * model, rule and plot words, `to`, and file names for save, load, params
- * and plot ... to. */
+ * model, rule and plot words, `to`, labels after from, orbit, curve and
+ * plot orbit, and file names for save, load, params and plot ... to. */
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -20,6 +20,26 @@ static const char *const branch_words[] = {
 
 static const char *param_words[SS_NPARAMS + 1];
 static const char *command_words[64];
+
+/* The session's labels as words ("1", "2", ...), rebuilt at each TAB:
+ * after from, orbit and curve. */
+static const sh_session *session;
+#define LABEL_WORDS_MAX 4096
+static char label_text[LABEL_WORDS_MAX][12];
+static const char *label_words[LABEL_WORDS_MAX + 1];
+
+static const char *const *labels_now(void)
+{
+    size_t n = 0;
+    for (size_t i = 0; session && i < session->nlabels
+                       && n < LABEL_WORDS_MAX; i++, n++) {
+        snprintf(label_text[n], sizeof label_text[n], "%d",
+                 session->labels[i].lab);
+        label_words[n] = label_text[n];
+    }
+    label_words[n] = NULL;
+    return label_words;
+}
 
 static char *generator(const char *text, int state)
 {
@@ -87,6 +107,13 @@ static char **complete(const char *text, int start, int end)
             lists[nlists++] = param_words;
         else if (strcmp(c, "from") == 0 && n == 2)
             lists[nlists++] = param_words;
+        else if ((strcmp(c, "from") == 0 || strcmp(c, "orbit") == 0
+                  || strcmp(c, "curve") == 0) && n == 1)
+            lists[nlists++] = labels_now();
+        else if (strcmp(c, "curve") == 0 && n == 2)
+            lists[nlists++] = param_words;
+        else if (strcmp(c, "plot") == 0 && n == 2 && strcmp(w[1], "orbit") == 0)
+            lists[nlists++] = labels_now(), lists[nlists++] = to_word;
         else if (strcmp(c, "help") == 0 && n == 1)
             lists[nlists++] = command_words;
         else if (strcmp(c, "plot") == 0) {
@@ -111,8 +138,9 @@ static char **complete(const char *text, int start, int end)
     return rl_completion_matches(text, generator);
 }
 
-void sh_complete_init(void)
+void sh_complete_init(const sh_session *s)
 {
+    session = s;
     for (int i = 0; i < SS_NPARAMS; i++)
         param_words[i] = ss_param_name(i);
     param_words[SS_NPARAMS] = NULL;
