@@ -429,7 +429,12 @@ expect stickslip>
 send orbit \t\t
 expect 1 +2
 send 2\n
-expect stick slip\+
+expect period\t9\.937625472\r?\n
+expect sequence\tstick slip\+
+expect mult3_trivial\t1
+expect stickslip> 
+send show dsmin\n
+expect dsmin\t1e-07\r?\n
 expect stickslip> 
 send from \t\t
 expect 1 +2
@@ -447,6 +452,17 @@ EOS
     pty "$tmp/lab.steps" lab "$S" shell
     [ "$rc" = 0 ] && ok || { ko "pty: labels completed: status $rc"; cat "$tmp/lab.tty"; }
     grep -q 'curve 2 kappa_$' "$tmp/lab.tty" && ok || ko "pty: curve LABEL NAME completed"
+
+    # on a terminal, numbers at 10 digits and orbit's 17 fields one a line,
+    # within 80 columns (a pipe keeps %.17g: the tests above)
+    printf 'eof\n' >"$tmp/o.steps"
+    pty "$tmp/o.steps" o "$S" orbit -s kappa_p=50 -s kappa_i=750
+    [ "$rc" = 0 ] && grep -q "^period${tab}10\.55119073$" "$tmp/o.tty" \
+        && grep -q "^mult2_re${tab}-0\.6134380638$" "$tmp/o.tty" \
+        && [ "$(wc -l <"$tmp/o.tty")" = 18 ] \
+        && awk '{ gsub(/\t/, "        "); if (length($0) > 80) exit 1 }' "$tmp/o.tty" \
+        && ok || { ko "pty: orbit on a terminal"; cat "$tmp/o.tty"; }
+    "$S" orbit -s kappa_p=50 -s kappa_i=750 | grep -q "^10\.551190730542791${tab}" && ok || ko "orbit to a pipe: one row, %.17g"
 
     # an unwritable history file is no failure; HOME's default location
     cat >"$tmp/r.steps" <<'EOF'
@@ -495,7 +511,11 @@ EOF
     grep -q '^continue W 100000 1e12 [0-9][0-9]* interrupted$' "$tmp/s.save" && ok || ko "pty: interrupted continuation logged with its point count"
     "$S" shell <"$tmp/s.save" >"$tmp/s.replay" 2>/dev/null
     sed 's/\^C//g' "$tmp/s.tty" | grep -E '^(#|[0-9])' >"$tmp/s.tty.tab"
-    grep -E '^(#|[0-9])' "$tmp/s.replay" >"$tmp/s.replay.tab"
+    # (the terminal's numbers at 10 digits, the pipe's at 17)
+    grep -E '^(#|[0-9])' "$tmp/s.replay" | awk -F'\t' -v OFS='\t' '{
+        for (i = 1; i <= NF; i++)
+            if ($i ~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) $i = sprintf("%.10g", $i)
+        print }' >"$tmp/s.replay.tab"
     [ -s "$tmp/s.tty.tab" ] && cmp -s "$tmp/s.tty.tab" "$tmp/s.replay.tab" && ok || { ko "pty: replay of the interrupted branch differs"; diff "$tmp/s.tty.tab" "$tmp/s.replay.tab" | head; }
 fi
 

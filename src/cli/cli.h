@@ -129,7 +129,10 @@ typedef struct cli_out {
 int cli_out_open(cli_out *o, const cli_common *c);
 int cli_out_close(cli_out *o, int ok);    /* rename if ok, else remove */
 
-/* Number as %.17g; JSON generator writing to a FILE. */
+/* Number as %.17g (on a terminal %.10g: cli_on_screen), then a tab or,
+ * last, a newline; JSON generator writing to a FILE. */
+int cli_on_screen(FILE *f);
+void cli_num(FILE *f, double v);
 void cli_tsv_num(FILE *f, double v, int last);
 yajl_gen cli_json_open(FILE *f);
 void cli_json_num(yajl_gen g, double v);

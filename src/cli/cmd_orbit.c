@@ -81,6 +81,28 @@ int cli_write_orbit(FILE *f, int json, const ss_orbit *o)
         fputc('\n', f);
         return 0;
     }
+    if (cli_on_screen(f)) { /* 17 columns wrap: one field a line */
+        static const char *const name[] = {"period", "stick_duration",
+                                            "max_theta_dot", "alpha_dev",
+                                            "alpha_dot", "theta_dev"};
+        double v[6] = {o->period, o->stick_duration, o->max_theta_dot,
+                       o->x[0], o->x[1], o->x[2]};
+        fprintf(f, "#field\tvalue\n");
+        for (int i = 0; i < 6; i++) {
+            fprintf(f, "%s\t", name[i]);
+            cli_tsv_num(f, v[i], 1);
+            if (i == 2)
+                fprintf(f, "stable\t%d\nsequence\t%s\n", o->stable, seq);
+        }
+        for (int i = 0; i < 3; i++) {
+            fprintf(f, "mult%d_re\t", i + 1);
+            cli_tsv_num(f, o->mult_re[i], 1);
+            fprintf(f, "mult%d_im\t", i + 1);
+            cli_tsv_num(f, o->mult_im[i], 1);
+            fprintf(f, "mult%d_trivial\t%d\n", i + 1, o->trivial[i]);
+        }
+        return 0;
+    }
     fprintf(f, "#period\tstick_duration\tmax_theta_dot\tstable\tsequence\t"
                "alpha_dev\talpha_dot\ttheta_dev");
     for (int i = 1; i <= 3; i++)

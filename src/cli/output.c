@@ -1,6 +1,7 @@
 /* output.c: tables, JSON and atomic files for the CLI.
  *
- * Numbers leave as %.17g.  A file given with -o is written to a temporary
+ * Numbers leave as %.17g (on a terminal as %.10g: cli_on_screen).  A file
+ * given with -o is written to a temporary
  * name in the same directory (FILE.tmp.XXXXXX) and renamed into place only
  * when the command succeeds, after its data are flushed, checked and synced;
  * SIGINT, SIGTERM and SIGHUP remove the temporary file and then end the
@@ -155,9 +156,30 @@ int cli_out_close(cli_out *o, int ok)
     return r;
 }
 
+/* On a terminal numbers are for reading: 10 significant digits, so that
+ * a row fits the screen; files, pipes and -o keep %.17g, every bit.  The
+ * answer is kept for the last descriptor asked about (one isatty per
+ * table, not per number). */
+int cli_on_screen(FILE *f)
+{
+    static int fd = -1, tty;
+    int k = fileno(f);
+    if (k != fd) {
+        fd = k;
+        tty = k >= 0 && isatty(k);
+    }
+    return tty;
+}
+
+void cli_num(FILE *f, double v)
+{
+    fprintf(f, cli_on_screen(f) ? "%.10g" : "%.17g", v);
+}
+
 void cli_tsv_num(FILE *f, double v, int last)
 {
-    fprintf(f, "%.17g%c", v, last ? '\n' : '\t');
+    cli_num(f, v);
+    fputc(last ? '\n' : '\t', f);
 }
 
 static void write_to_file(void *ctx, const char *s, size_t len)

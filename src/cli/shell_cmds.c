@@ -178,7 +178,7 @@ static int show_one(const sh_session *s, const char *name)
     if (ss_param_index(name) >= 0) {
         double v;
         ss_params_get(&s->p, name, &v, NULL);
-        printf("%s\t%.17g\n", name, v);
+        printf("%s\t", name), cli_tsv_num(stdout, v, 1);
     } else if (strcmp(name, "max_points") == 0)
         printf("%s\t%d\n", name, s->max_points);
     else if (strcmp(name, "skip") == 0)
@@ -186,23 +186,28 @@ static int show_one(const sh_session *s, const char *name)
     else if (strcmp(name, "returns") == 0)
         printf("%s\t%d\n", name, s->returns);
     else if (strcmp(name, "t_end") == 0)
-        printf("%s\t%.17g\n", name, s->t_end);
+        printf("%s\t", name), cli_tsv_num(stdout, s->t_end, 1);
     else if (strcmp(name, "dt_out") == 0)
-        printf("%s\t%.17g\n", name, s->dt_out);
+        printf("%s\t", name), cli_tsv_num(stdout, s->dt_out, 1);
     else if (strcmp(name, "ds") == 0)
-        printf("%s\t%.17g\n", name, s->h0);
+        printf("%s\t", name), cli_tsv_num(stdout, s->h0, 1);
     else if (strcmp(name, "dsmin") == 0)
-        printf("%s\t%.17g\n", name, s->hmin);
+        printf("%s\t", name), cli_tsv_num(stdout, s->hmin, 1);
     else if (strcmp(name, "dsmax") == 0)
-        printf("%s\t%.17g\n", name, s->hmax);
+        printf("%s\t", name), cli_tsv_num(stdout, s->hmax, 1);
     else if (strcmp(name, "model") == 0)
         printf("model\t%s\n", s->model == MODEL_SMOOTH ? "smooth"
                                                        : "piecewise");
     else if (strcmp(name, "rule") == 0)
         printf("rule\t%s\n", ss_rule_name(s->rule));
     else if (strcmp(name, "ic") == 0)
-        printf("ic\t%.17g,%.17g,%.17g,%.17g\n", s->ic[0], s->ic[1], s->ic[2],
-               s->ic[3]);
+    {
+        printf("ic\t");
+        for (int i = 0; i < 4; i++) {
+            cli_num(stdout, s->ic[i]);
+            putchar(i < 3 ? ',' : '\n');
+        }
+    }
     else
         return -1;
     return 0;
