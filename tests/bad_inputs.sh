@@ -175,7 +175,8 @@ row "S_f = 0.02 must exceed"                 orbit --params "$T/impossible.par"
 
 # ---- outputs: nothing written, no temporary left, before any computation -
 row "-o $T/nodir/out.tsv: cannot create a file there" simulate -o "$T/nodir/out.tsv"
-row "-o $T/plain.txt/out.tsv: cannot create a file there: Not a directory" eig -o "$T/plain.txt/out.tsv"
+row "-o $T/plain.txt/out.tsv: cannot create a file there: '$T/plain.txt' is not a directory" eig -o "$T/plain.txt/out.tsv"
+row "-o $T/nodir/out.tsv: cannot create a file there: the directory '$T/nodir' does not exist" eig -o "$T/nodir/out.tsv"
 row "-o $T/dir: is a directory"              orbit -o "$T/dir"
 row "-o /proc/stickslip-out.tsv: cannot create a file there" orbit -o /proc/stickslip-out.tsv
 row "-o /sys/stickslip-out.tsv: cannot create a file there" continue $G --param beta_v --from 0 --to 300 -o /sys/stickslip-out.tsv

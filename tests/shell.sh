@@ -317,6 +317,42 @@ EOF
         [ "$(head -c 4 "$tmp/$f.pdf" 2>/dev/null)" = "%PDF" ] && ok || ko "plot: $f.pdf is no PDF"
     done
     ls "$tmp" | grep -q '\.tmp\.' && ko "plot: temporary file left" || ok
+    # the format from the extension; another refused by name; the files'
+    # mode 0666 less the umask (plots and save); a missing directory named
+    cat >"$tmp/j4.in" <<EOF2
+set J_T 500
+set kappa_p 50
+set kappa_i 750
+continue beta_v 0 300
+plot branch to $tmp/x.png
+plot returnmap 10 to $tmp/r.SVG
+save $tmp/j4.save
+EOF2
+    (umask 022 && sh_run j4)
+    [ "$(od -An -c -N4 "$tmp/x.png" | tr -d ' ')" = '211PNG' ] && ok || ko "plot to x.png: no PNG"
+    head -c 5 "$tmp/r.SVG" | grep -q '<?xml' && grep -q '<svg' "$tmp/r.SVG" && ok || ko "plot to r.SVG: no SVG"
+    grep -q '>τ</tspan><tspan[^>]*>n+1</tspan>' "$tmp/r.SVG" && ! grep -q 'tau_\|_{' "$tmp/r.SVG" && ok || ko "plot returnmap: tau_{n+1} printed literally"
+    [ "$(stat -c %a "$tmp/x.png")" = 644 ] && [ "$(stat -c %a "$tmp/j4.save")" = 644 ] && ok || ko "plot and save: mode $(stat -c %a "$tmp/x.png") $(stat -c %a "$tmp/j4.save") under umask 022"
+    printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nplot branch to %s/u.pdf\nsave %s/u.save\n' "$tmp" "$tmp" >"$tmp/j5.in"
+    (umask 027 && sh_run j5)
+    [ "$(stat -c %a "$tmp/u.pdf")" = 640 ] && [ "$(stat -c %a "$tmp/u.save")" = 640 ] && ok || ko "plot and save: mode under umask 027"
+    printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nplot branch to %s/x.jpg\n' "$tmp" >"$tmp/j6.in"
+    sh_run j6
+    [ "$rc" = 1 ] && grep -q "'$tmp/x.jpg': the format comes from the extension: .pdf, .png or .svg" "$tmp/j6.err" && [ ! -e "$tmp/x.jpg" ] && ok || ko "plot to x.jpg: refused by name"
+    printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nplot branch to %s/nodir/x.pdf\n' "$tmp" >"$tmp/j7.in"
+    sh_run j7
+    [ "$rc" = 1 ] && grep -q "the directory '$tmp/nodir' does not exist" "$tmp/j7.err" && ok || ko "plot to a missing directory: named"
+    # the legend names each branch once, on a part drawn; labels are
+    # placed one each (set label), stacked where they would overprint
+    printf 'set kappa_p 50\nset kappa_i 750\ncontinue J_B 446 1\nfrom 2\nplot branch to %s/pd.svg\n' "$tmp" >"$tmp/j8.in"
+    sh_run j8
+    [ "$rc" = 0 ] && [ "$(grep -c '<title>branch [0-9]' "$tmp/pd.svg")" = 2 ] && grep -q 'branch 2 (doubled)' "$tmp/pd.svg" && ok || ko "plot branch: one key entry per branch"
+    # labels 4 and 5 (the doubled branch's start and its grazing end, 0.07
+    # apart in J_B) do not overprint: a line apart at least
+    awk '/transform="translate\(/ { t = $0 } />[45]<\/tspan><\/text>/ {
+            match(t, /translate\([0-9.]+,[0-9.]+\)/); split(substr(t, RSTART + 10, RLENGTH - 11), xy, ",")
+            y[++n] = xy[2] }
+        END { d = y[1] - y[2]; if (d < 0) d = -d; exit !(n == 2 && d >= 12) }' "$tmp/pd.svg" && ok || ko "plot branch: labels 4 and 5 overprint"
     printf 'plot trajectory\n' >"$tmp/j2.in"
     sh_run j2
     [ "$rc" = 1 ] && grep -q 'no DISPLAY' "$tmp/j2.err" && ok || ko "plot without DISPLAY or file"

@@ -128,6 +128,13 @@ typedef struct cli_out {
 } cli_out;
 int cli_out_open(cli_out *o, const cli_common *c);
 int cli_out_close(cli_out *o, int ok);    /* rename if ok, else remove */
+/* mkstemp(tmpl), the file's mode then 0666 less the umask (as fopen's),
+ * not mkstemp's 0600; -1 with errno. */
+int cli_mkstemp(char *tmpl);
+/* Why a file cannot be created at path (errno e), in buf: a missing
+ * directory named as such. */
+const char *cli_create_failure(const char *path, int e, char *buf,
+                               size_t n);
 
 /* Number as %.17g (on a terminal %.10g: cli_on_screen), then a tab or,
  * last, a newline; JSON generator writing to a FILE. */

@@ -221,9 +221,11 @@ static int check_output(const cli_common *c)
     }
     sigprocmask(SIG_SETMASK, &old, NULL);
     free(probe);
+    char why[512];
     if (fd < 0)
         return cli_usage_error(c, "-o %s: cannot create a file there: %s",
-                               path, strerror(e));
+                               path, cli_create_failure(path, e, why,
+                                                        sizeof why));
     return 0;
 }
 

@@ -84,11 +84,9 @@ int cli_out_open(cli_out *o, const cli_common *c)
 
     sigset_t old;
     block_cleanup_signals(&old);
-    int fd = mkstemp(o->tmp_path), e = errno;
+    int fd = cli_mkstemp(o->tmp_path), e = errno;
     if (fd >= 0) {
-        mode_t mask = umask(0);
-        umask(mask);
-        if (fchmod(fd, 0666 & ~mask) != 0 || !(o->f = fdopen(fd, "w"))) {
+        if (!(o->f = fdopen(fd, "w"))) {
             e = errno;
             close(fd);
             unlink(o->tmp_path);
@@ -97,8 +95,11 @@ int cli_out_open(cli_out *o, const cli_common *c)
     }
     if (fd < 0) {
         sigprocmask(SIG_SETMASK, &old, NULL);
+        char why[512];
         int r = cli_usage_error(c, "-o %s: cannot create a file there: %s",
-                                c->output, strerror(e));
+                                c->output,
+                                cli_create_failure(c->output, e, why,
+                                                   sizeof why));
         free(o->final_path);
         free(o->tmp_path);
         memset(o, 0, sizeof *o);
@@ -154,6 +155,48 @@ int cli_out_close(cli_out *o, int ok)
     free(o->tmp_path);
     memset(o, 0, sizeof *o);
     return r;
+}
+
+int cli_mkstemp(char *tmpl)
+{
+    int fd = mkstemp(tmpl);
+    if (fd < 0)
+        return -1;
+    mode_t mask = umask(0);
+    umask(mask);
+    if (fchmod(fd, 0666 & ~mask) != 0) {
+        int e = errno;
+        close(fd);
+        unlink(tmpl);
+        errno = e;
+        return -1;
+    }
+    return fd;
+}
+
+const char *cli_create_failure(const char *path, int e, char *buf,
+                               size_t n)
+{
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    size_t len = slash ? (size_t)(slash - path) : 0;
+    if (slash && len == 0)
+        len = 1; /* "/x": the root */
+    if (len >= sizeof dir)
+        len = sizeof dir - 1;
+    memcpy(dir, slash ? path : ".", slash ? len : 1);
+    dir[slash ? len : 1] = '\0';
+    struct stat sb;
+    if (e == ENOENT && stat(dir, &sb) != 0)
+        snprintf(buf, n, "the directory '%s' does not exist", dir);
+    else if (e == ENOTDIR)
+        snprintf(buf, n, "'%s' is not a directory", dir);
+    else if (e == EACCES || e == EPERM)
+        snprintf(buf, n, "the directory '%s' is not writable (%s)", dir,
+                 strerror(e));
+    else
+        snprintf(buf, n, "%s", strerror(e));
+    return buf;
 }
 
 /* On a terminal numbers are for reading: 10 significant digits, so that

@@ -263,15 +263,16 @@ int sh_save(sh_session *s, const char *path)
     if (!tmp)
         return sh_error(s, "out of memory");
     snprintf(tmp, n + 16, "%s.tmp.XXXXXX", path);
-    int fd = mkstemp(tmp);
+    int fd = cli_mkstemp(tmp);
     FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!f) {
         int e = errno;
+        char why[512];
         if (fd >= 0)
             close(fd), unlink(tmp);
         free(tmp);
         return sh_error(s, "SS_EIO: cannot write '%s': %s", path,
-                        strerror(e));
+                        cli_create_failure(path, e, why, sizeof why));
     }
     fprintf(f, "# stickslip shell session (stickslip %s); replay with\n"
                "#   stickslip shell < FILE   or   load FILE\n",

@@ -1108,16 +1108,17 @@ const sh_command sh_commands[] = {
      " fold,\n  period-doubling, torus, sequence-change, grazing), parameter,"
      " value,\n  period, stick duration, max theta_dot, max |multiplier|,"
      " stable,\n  phase sequence.\n", do_special},
-    {"plot", "WHAT [ARGS] [to FILE.pdf]", "plot with gnuplot",
+    {"plot", "WHAT [ARGS] [to FILE]", "plot with gnuplot",
      "  branch [N] [period|stick_duration|max_theta_dot|max_abs_multiplier]\n"
      "      the branches in the last branch's parameter (or branch N), with"
      "\n      their labels; unstable parts dashed\n"
      "  orbit [LABEL]      the cycle's phase portrait (theta - Omega_0 t,"
      "\n                     theta_dot)\n"
      "  trajectory [T]     alpha_dot and theta_dot from the initial state\n"
-     "  returnmap [N]      stick durations tau_{n+1} against tau_n\n"
-     "  A window when DISPLAY is set; otherwise `to FILE.pdf` is needed"
-     " (pdfcairo).\n", sh_cmd_plot},
+     "  returnmap [N]      stick durations tau_(n+1) against tau_n\n"
+     "  A window when DISPLAY is set; otherwise `to FILE` is needed, its"
+     " format\n  from its extension: .pdf (pdfcairo), .png (pngcairo),"
+     " .svg (svg); the\n  file's mode is 0666 less the umask.\n", sh_cmd_plot},
     {"save", "FILE", "write the session's commands as a script",
      "  Every command that succeeded (load's commands one by one; an"
      " interrupted\n  continuation with its point count), so that"
