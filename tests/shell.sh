@@ -178,6 +178,9 @@ lab2=$(awk -F'\t' '$1 == 2 && $4 == "grazing" { print $7 "\t" $8 }' "$tmp/g.out"
 grep -q "^9\.93762547[0-9]*${tab}1\.9992[0-9]*${tab}" "$tmp/g.out" \
     && [ -n "$lab2" ] && grep -q "^$lab2${tab}" "$tmp/g.out" \
     && ok || ko "orbit 2: the grazing cycle"
+printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nfrom 2\n' >"$tmp/g3.in"
+sh_run g3
+[ "$rc" = 1 ] && grep -q 'label 2 is where branch 1 ends, at a grazing (beta_v = 130.2576' "$tmp/g3.err" && grep -q 'curve 2 NAME A B' "$tmp/g3.err" && ! grep -q '^3' "$tmp/g3.out" && ok || ko "from at a grazing end: explained, no one-point branch"
 printf 'from 1\n' >"$tmp/g2.in"
 sh_run g2
 [ "$rc" = 1 ] && grep -q "from: no label '1'" "$tmp/g2.err" && ok || ko "from: no such label"
@@ -314,6 +317,42 @@ EOF
         [ "$(head -c 4 "$tmp/$f.pdf" 2>/dev/null)" = "%PDF" ] && ok || ko "plot: $f.pdf is no PDF"
     done
     ls "$tmp" | grep -q '\.tmp\.' && ko "plot: temporary file left" || ok
+    # the format from the extension; another refused by name; the files'
+    # mode 0666 less the umask (plots and save); a missing directory named
+    cat >"$tmp/j4.in" <<EOF2
+set J_T 500
+set kappa_p 50
+set kappa_i 750
+continue beta_v 0 300
+plot branch to $tmp/x.png
+plot returnmap 10 to $tmp/r.SVG
+save $tmp/j4.save
+EOF2
+    (umask 022 && sh_run j4)
+    [ "$(od -An -c -N4 "$tmp/x.png" | tr -d ' ')" = '211PNG' ] && ok || ko "plot to x.png: no PNG"
+    head -c 5 "$tmp/r.SVG" | grep -q '<?xml' && grep -q '<svg' "$tmp/r.SVG" && ok || ko "plot to r.SVG: no SVG"
+    grep -q '>τ</tspan><tspan[^>]*>n+1</tspan>' "$tmp/r.SVG" && ! grep -q 'tau_\|_{' "$tmp/r.SVG" && ok || ko "plot returnmap: tau_{n+1} printed literally"
+    [ "$(stat -c %a "$tmp/x.png")" = 644 ] && [ "$(stat -c %a "$tmp/j4.save")" = 644 ] && ok || ko "plot and save: mode $(stat -c %a "$tmp/x.png") $(stat -c %a "$tmp/j4.save") under umask 022"
+    printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nplot branch to %s/u.pdf\nsave %s/u.save\n' "$tmp" "$tmp" >"$tmp/j5.in"
+    (umask 027 && sh_run j5)
+    [ "$(stat -c %a "$tmp/u.pdf")" = 640 ] && [ "$(stat -c %a "$tmp/u.save")" = 640 ] && ok || ko "plot and save: mode under umask 027"
+    printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nplot branch to %s/x.jpg\n' "$tmp" >"$tmp/j6.in"
+    sh_run j6
+    [ "$rc" = 1 ] && grep -q "'$tmp/x.jpg': the format comes from the extension: .pdf, .png or .svg" "$tmp/j6.err" && [ ! -e "$tmp/x.jpg" ] && ok || ko "plot to x.jpg: refused by name"
+    printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nplot branch to %s/nodir/x.pdf\n' "$tmp" >"$tmp/j7.in"
+    sh_run j7
+    [ "$rc" = 1 ] && grep -q "the directory '$tmp/nodir' does not exist" "$tmp/j7.err" && ok || ko "plot to a missing directory: named"
+    # the legend names each branch once, on a part drawn; labels are
+    # placed one each (set label), stacked where they would overprint
+    printf 'set kappa_p 50\nset kappa_i 750\ncontinue J_B 446 1\nfrom 2\nplot branch to %s/pd.svg\n' "$tmp" >"$tmp/j8.in"
+    sh_run j8
+    [ "$rc" = 0 ] && [ "$(grep -c '<title>branch [0-9]' "$tmp/pd.svg")" = 2 ] && grep -q 'branch 2 (doubled)' "$tmp/pd.svg" && ok || ko "plot branch: one key entry per branch"
+    # labels 4 and 5 (the doubled branch's start and its grazing end, 0.07
+    # apart in J_B) do not overprint: a line apart at least
+    awk '/transform="translate\(/ { t = $0 } />[45]<\/tspan><\/text>/ {
+            match(t, /translate\([0-9.]+,[0-9.]+\)/); split(substr(t, RSTART + 10, RLENGTH - 11), xy, ",")
+            y[++n] = xy[2] }
+        END { d = y[1] - y[2]; if (d < 0) d = -d; exit !(n == 2 && d >= 12) }' "$tmp/pd.svg" && ok || ko "plot branch: labels 4 and 5 overprint"
     printf 'plot trajectory\n' >"$tmp/j2.in"
     sh_run j2
     [ "$rc" = 1 ] && grep -q 'no DISPLAY' "$tmp/j2.err" && ok || ko "plot without DISPLAY or file"
@@ -410,6 +449,57 @@ EOF
     pty "$tmp/q.steps" q "$S" shell
     [ "$rc" = 0 ] && ok || { ko "pty: history recall: status $rc"; cat "$tmp/q.tty"; }
 
+    # TAB completes labels after from, orbit and curve (issue 24.5); from
+    # at a grazing end explains instead of a one-point branch
+    cat >"$tmp/lab.steps" <<'EOS'
+expect stickslip> 
+send set J_T 500\n
+expect stickslip> 
+send set kappa_p 50\n
+expect stickslip> 
+send set kappa_i 750\n
+expect stickslip> 
+send continue beta_v 0 300\n
+expect branch 1: 49 points
+expect stickslip> 
+send orbit \t\t
+expect 1 +2
+send 2\n
+expect period\t9\.937625472\r?\n
+expect sequence\tstick slip\+
+expect mult3_trivial\t1
+expect stickslip> 
+send show dsmin\n
+expect dsmin\t1e-07\r?\n
+expect stickslip> 
+send from \t\t
+expect 1 +2
+send 2\n
+expect where branch 1 ends, at a grazing
+expect stickslip> 
+send curve 2 kappa_\t\t
+expect kappa_i +kappa_p
+send \x03
+expect kappa_\^C
+expect stickslip> 
+send \x04
+eof
+EOS
+    pty "$tmp/lab.steps" lab "$S" shell
+    [ "$rc" = 0 ] && ok || { ko "pty: labels completed: status $rc"; cat "$tmp/lab.tty"; }
+    grep -q 'curve 2 kappa_$' "$tmp/lab.tty" && ok || ko "pty: curve LABEL NAME completed"
+
+    # on a terminal, numbers at 10 digits and orbit's 17 fields one a line,
+    # within 80 columns (a pipe keeps %.17g: the tests above)
+    printf 'eof\n' >"$tmp/o.steps"
+    pty "$tmp/o.steps" o "$S" orbit -s kappa_p=50 -s kappa_i=750
+    [ "$rc" = 0 ] && grep -q "^period${tab}10\.55119073$" "$tmp/o.tty" \
+        && grep -q "^mult2_re${tab}-0\.6134380638$" "$tmp/o.tty" \
+        && [ "$(wc -l <"$tmp/o.tty")" = 18 ] \
+        && awk '{ gsub(/\t/, "        "); if (length($0) > 80) exit 1 }' "$tmp/o.tty" \
+        && ok || { ko "pty: orbit on a terminal"; cat "$tmp/o.tty"; }
+    "$S" orbit -s kappa_p=50 -s kappa_i=750 | grep -q "^10\.551190730542791${tab}" && ok || ko "orbit to a pipe: one row, %.17g"
+
     # an unwritable history file is no failure; HOME's default location
     cat >"$tmp/r.steps" <<'EOF'
 expect stickslip> 
@@ -457,7 +547,11 @@ EOF
     grep -q '^continue W 100000 1e12 [0-9][0-9]* interrupted$' "$tmp/s.save" && ok || ko "pty: interrupted continuation logged with its point count"
     "$S" shell <"$tmp/s.save" >"$tmp/s.replay" 2>/dev/null
     sed 's/\^C//g' "$tmp/s.tty" | grep -E '^(#|[0-9])' >"$tmp/s.tty.tab"
-    grep -E '^(#|[0-9])' "$tmp/s.replay" >"$tmp/s.replay.tab"
+    # (the terminal's numbers at 10 digits, the pipe's at 17)
+    grep -E '^(#|[0-9])' "$tmp/s.replay" | awk -F'\t' -v OFS='\t' '{
+        for (i = 1; i <= NF; i++)
+            if ($i ~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) $i = sprintf("%.10g", $i)
+        print }' >"$tmp/s.replay.tab"
     [ -s "$tmp/s.tty.tab" ] && cmp -s "$tmp/s.tty.tab" "$tmp/s.replay.tab" && ok || { ko "pty: replay of the interrupted branch differs"; diff "$tmp/s.tty.tab" "$tmp/s.replay.tab" | head; }
 fi
 

@@ -104,6 +104,10 @@ int cli_parse_double(const char *text, double *v)
     char *end;
     if (!text || !*text)
         return -1;
+    /* decimal only, as parameter values (params.c): no 0x10 */
+    const char *digits = text + (*text == '+' || *text == '-');
+    if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X'))
+        return -1;
     errno = 0;
     *v = strtod(text, &end);
     if (end == text || *end != '\0' || !isfinite(*v) ||
@@ -217,9 +221,11 @@ static int check_output(const cli_common *c)
     }
     sigprocmask(SIG_SETMASK, &old, NULL);
     free(probe);
+    char why[512];
     if (fd < 0)
         return cli_usage_error(c, "-o %s: cannot create a file there: %s",
-                               path, strerror(e));
+                               path, cli_create_failure(path, e, why,
+                                                        sizeof why));
     return 0;
 }
 

@@ -178,7 +178,7 @@ static int show_one(const sh_session *s, const char *name)
     if (ss_param_index(name) >= 0) {
         double v;
         ss_params_get(&s->p, name, &v, NULL);
-        printf("%s\t%.17g\n", name, v);
+        printf("%s\t", name), cli_tsv_num(stdout, v, 1);
     } else if (strcmp(name, "max_points") == 0)
         printf("%s\t%d\n", name, s->max_points);
     else if (strcmp(name, "skip") == 0)
@@ -186,23 +186,28 @@ static int show_one(const sh_session *s, const char *name)
     else if (strcmp(name, "returns") == 0)
         printf("%s\t%d\n", name, s->returns);
     else if (strcmp(name, "t_end") == 0)
-        printf("%s\t%.17g\n", name, s->t_end);
+        printf("%s\t", name), cli_tsv_num(stdout, s->t_end, 1);
     else if (strcmp(name, "dt_out") == 0)
-        printf("%s\t%.17g\n", name, s->dt_out);
+        printf("%s\t", name), cli_tsv_num(stdout, s->dt_out, 1);
     else if (strcmp(name, "ds") == 0)
-        printf("%s\t%.17g\n", name, s->h0);
+        printf("%s\t", name), cli_tsv_num(stdout, s->h0, 1);
     else if (strcmp(name, "dsmin") == 0)
-        printf("%s\t%.17g\n", name, s->hmin);
+        printf("%s\t", name), cli_tsv_num(stdout, s->hmin, 1);
     else if (strcmp(name, "dsmax") == 0)
-        printf("%s\t%.17g\n", name, s->hmax);
+        printf("%s\t", name), cli_tsv_num(stdout, s->hmax, 1);
     else if (strcmp(name, "model") == 0)
         printf("model\t%s\n", s->model == MODEL_SMOOTH ? "smooth"
                                                        : "piecewise");
     else if (strcmp(name, "rule") == 0)
         printf("rule\t%s\n", ss_rule_name(s->rule));
     else if (strcmp(name, "ic") == 0)
-        printf("ic\t%.17g,%.17g,%.17g,%.17g\n", s->ic[0], s->ic[1], s->ic[2],
-               s->ic[3]);
+    {
+        printf("ic\t");
+        for (int i = 0; i < 4; i++) {
+            cli_num(stdout, s->ic[i]);
+            putchar(i < 3 ? ',' : '\n');
+        }
+    }
     else
         return -1;
     return 0;
@@ -833,6 +838,21 @@ static int do_from(sh_session *s, int argc, char **argv)
                                "value (from %s %s B)", name, argv[1],
                             argv[1], name);
     }
+    if (!have_target && strcmp(name, br->param) == 0
+        && strcmp(lab_type(s, argv[1]), "grazing") == 0) {
+        /* the branch ends there: beyond it no cycle of this kind, behind
+         * it branch br itself */
+        const ss_cont_point *first = &br->res.points[0];
+        return sh_error(s, "label %s is where branch %d ends, at a grazing "
+                           "(%s = %.17g): beyond it no cycle of this kind "
+                           "exists, and back toward %.17g lies branch %d "
+                           "itself.  Follow the grazing in two parameters "
+                           "instead (curve %s NAME A B, as stickslip curve "
+                           "grazing), or go back to a value (from %s %s B), "
+                           "or in another parameter (from %s NAME B)",
+                        argv[1], br->id, name, mu0, first->param, br->id,
+                        argv[1], argv[1], name, argv[1]);
+    }
     if (target == mu0)
         return sh_error(s, "label %s is at %s = %.17g already: give another "
                            "target (from %s [NAME] B)", argv[1], name, mu0,
@@ -1088,16 +1108,17 @@ const sh_command sh_commands[] = {
      " fold,\n  period-doubling, torus, sequence-change, grazing), parameter,"
      " value,\n  period, stick duration, max theta_dot, max |multiplier|,"
      " stable,\n  phase sequence.\n", do_special},
-    {"plot", "WHAT [ARGS] [to FILE.pdf]", "plot with gnuplot",
+    {"plot", "WHAT [ARGS] [to FILE]", "plot with gnuplot",
      "  branch [N] [period|stick_duration|max_theta_dot|max_abs_multiplier]\n"
      "      the branches in the last branch's parameter (or branch N), with"
      "\n      their labels; unstable parts dashed\n"
      "  orbit [LABEL]      the cycle's phase portrait (theta - Omega_0 t,"
      "\n                     theta_dot)\n"
      "  trajectory [T]     alpha_dot and theta_dot from the initial state\n"
-     "  returnmap [N]      stick durations tau_{n+1} against tau_n\n"
-     "  A window when DISPLAY is set; otherwise `to FILE.pdf` is needed"
-     " (pdfcairo).\n", sh_cmd_plot},
+     "  returnmap [N]      stick durations tau_(n+1) against tau_n\n"
+     "  A window when DISPLAY is set; otherwise `to FILE` is needed, its"
+     " format\n  from its extension: .pdf (pdfcairo), .png (pngcairo),"
+     " .svg (svg); the\n  file's mode is 0666 less the umask.\n", sh_cmd_plot},
     {"save", "FILE", "write the session's commands as a script",
      "  Every command that succeeded (load's commands one by one; an"
      " interrupted\n  continuation with its point count), so that"
