@@ -31,7 +31,8 @@
 #   $(B)/figures/figNN.pdf                     the figure as a PDF of its own
 #   $(B)/doc/NAME.tex                          the woven chapter (doc/doc.mk)
 #
-# Every product of NAME.nw depends on NAME.nw alone (and on the library, the
+# Every product of NAME.nw depends on NAME.nw and its appendix parts
+# analysis/KIND-NAME.nw alone (and on the library, the
 # headers it includes, the CLI where it uses it, and the extra prerequisites
 # it was registered with), so touching one .nw rebuilds only its own files;
 # touching analysis/support.nw rebuilds every driver, which all include
