@@ -24,14 +24,20 @@ typedef struct cont {
     int n;
     double sigma;              /* mu = sigma Z[n] */
     ss_error *err;
+    /* landing on an end of the interval: the map is evaluated at mu =
+     * land exactly where Z[n] = zland (sigma zland need not round to
+     * land), and the corrector keeps Z[n] there */
+    int landing;
+    double land, zland;
 } cont;
 
 static int eval(const cont *c, const double *Z, double *F, double *DP,
                 ss_cont_point *info)
 {
     double Px[NMAX];
-    int st = c->map->eval(c->map->ctx, c->sigma * Z[c->n], Z, Px, DP, info,
-                          c->err);
+    double mu = c->landing && Z[c->n] == c->zland ? c->land
+                                                   : c->sigma * Z[c->n];
+    int st = c->map->eval(c->map->ctx, mu, Z, Px, DP, info, c->err);
     if (st != SS_OK)
         return st;
     for (int i = 0; i < c->n; i++)
@@ -238,6 +244,8 @@ static int correct(const cont *c, const double *Zp, const double *Tref,
             Z[i] += r[i];
             dZ += r[i] * r[i];
         }
+        if (c->landing)
+            Z[n] = c->zland;
         /* converged: a small step with a small residual, or (near a Hopf
          * point or a fold, where J is nearly singular and the step is
          * noise) a residual at rounding level */
@@ -251,7 +259,7 @@ static int correct(const cont *c, const double *Zp, const double *Tref,
             if (st != SS_OK)
                 return st;
             memcpy(out->Z, Z, sizeof Z);
-            out->info.param = c->sigma * Z[n];
+            out->info.param = c->landing ? c->land : c->sigma * Z[n];
             *iters = it + 1;
             return SS_OK;
         }
@@ -582,7 +590,7 @@ enum { STEP_RETRY, STEP_ACCEPT, STEP_END };
 
 static cont cont_of(const ss_cont_state *s, ss_error *err)
 {
-    cont c = {s->map, s->n, s->scale, err};
+    cont c = {s->map, s->n, s->scale, err, 0, 0, 0};
     return c;
 }
 
@@ -607,7 +615,8 @@ static int start_state(const ss_cycle_map *map, const double *x0, double mu0,
     s->lo = fmin(opts->from, opts->to);
     s->hi = fmax(opts->from, opts->to);
     s->scale = ss_cont_scale(opts->from, opts->to, mu0);
-    s->max_points = opts->max_points > 0 ? opts->max_points : 200;
+    s->max_points = opts->max_points > 0 ? opts->max_points
+                                           : SS_CONT_MAX_POINTS;
     s->h = opts->h0 > 0 ? opts->h0 : 0.05;
     s->hmin = opts->hmin > 0 ? opts->hmin : 1e-7;
     s->hmax = opts->hmax > 0 ? opts->hmax : 0.5;
@@ -938,6 +947,105 @@ static void adapt_step(ss_cont_state *s, int iters)
         s->h *= 0.7;
 }
 
+/* The last step: the branch reaches `bound`, an end of [lo, hi] or the
+ * parameter's domain limit 0, within this step (the prediction or the
+ * corrected point lies beyond).  It lands there exactly: the point at mu
+ * = bound by Newton at fixed mu from the tangent's prediction there, the
+ * special points between a and it located, both emitted, and the branch
+ * ends, SS_OK, saying where.  Where no cycle is found there close to the
+ * tangent's prediction (the branch turns before it, or the step was too
+ * long), a shorter step; where the bound lies outside the parameter's
+ * domain (kappa_p < 0), the domain's limit 0 if it lies on the way. */
+static int land_at_end(const cont *c, ss_cont_state *s, double bound,
+                       const ss_cont_opts *opts, ss_cont_result *res,
+                       int *rc)
+{
+    int n = c->n, m = n + 1, iters, st;
+    point *a = &s->at, q;
+    double zb = bound / c->sigma, hl = (zb - a->Z[n]) / a->T[n];
+    if (!(hl > 0) || !(hl <= s->h)) {
+        /* (the tangent heads away from the bound: the corrector went
+         * round a turn; shorter steps follow it) */
+        s->h *= 0.5;
+        return s->h >= s->hmin ? STEP_RETRY : STEP_ACCEPT;
+    }
+    double Zq[NMAX + 1], Tm[NMAX + 1] = {0};
+    Tm[n] = 1;
+    predict(a, m, hl, Zq);
+    Zq[n] = zb;
+    cont cl = *c;
+    cl.landing = 1;
+    cl.land = bound;
+    cl.zland = zb;
+    st = correct(&cl, Zq, Tm, &q, &iters);
+    if (st == SS_EINVAL && bound != 0 && (a->info.param > 0) != (bound > 0))
+        return land_at_end(c, s, 0, opts, res, rc);
+    double dc = 0;
+    for (int i = 0; st == SS_OK && i < m; i++)
+        dc += (q.Z[i] - Zq[i]) * (q.Z[i] - Zq[i]);
+    if (st != SS_OK || sqrt(dc) > hl) {
+        s->h = 0.5 * hl;
+        if (s->h >= s->hmin)
+            return STEP_RETRY;
+        if (st == SS_EINVAL) {
+            *rc = res->stop_reason = ss_error_set(c->err, SS_EDOMAIN,
+                  "the branch stops at %.17g: the parameter's domain ends "
+                  "before %.17g (%s)", a->info.param, bound,
+                  c->err->message);
+            return STEP_END;
+        }
+        return STEP_ACCEPT; /* (no landing: the ordinary step decides) */
+    }
+    if (dot(m, q.T, a->T) < 0)
+        for (int i = 0; i < m; i++)
+            q.T[i] = -q.T[i];
+    double d[NMAX + 1];
+    for (int i = 0; i < m; i++)
+        d[i] = q.Z[i] - a->Z[i];
+    if ((st = special_points(c, a, &q, dot(m, d, a->T), opts, res))
+            != SS_OK
+        || (q.info.label = NULL,
+            (st = emit(opts, res, &q.info, c->err)) != SS_OK)) {
+        *rc = res->stop_reason = st;
+        return STEP_END;
+    }
+    s->regular++;
+    s->at = q;
+    s->iters = iters;
+    *rc = res->stop_reason = ss_error_set(c->err, SS_OK, "the branch "
+          "reaches %.17g, the end of %s", bound, bound == s->lo
+          || bound == s->hi ? "the interval" : "the parameter's domain");
+    return STEP_END;
+}
+
+/* Steps that collapse: COLLAPSE_N accepted steps in a row none longer
+ * than COLLAPSE_H (a tenth of the creep of any branch that ends well in
+ * the tests, 4e-4 over 20 steps; the smooth model's shooting creeps
+ * at 2e-6 where its multipliers reach 200).  The branch ends at once,
+ * at a grazing where the refined monitors name one, else saying where
+ * and how the corrector fares. */
+#define COLLAPSE_N 20
+#define COLLAPSE_H 1e-4
+
+static int collapse(const cont *c, ss_cont_state *s, double h,
+                    const ss_cont_opts *opts, ss_cont_result *res, int *rc)
+{
+    s->creep = h <= COLLAPSE_H ? s->creep + 1 : 0;
+    if (s->creep < COLLAPSE_N)
+        return STEP_ACCEPT;
+    ss_cont_point q = s->at.info;
+    refine_monitors(c, &q);
+    if (grazing_jump(&q) || grazing_limit(&q)) {
+        *rc = end_at_grazing(opts, res, &q, c->err);
+        return STEP_END;
+    }
+    *rc = res->stop_reason = ss_error_set(c->err, SS_STALLED,
+          "the branch stalls at %.17g: %d steps in a row no longer than %g "
+          "(the corrector fails at every longer one), largest |multiplier| "
+          "%.3g", q.param, COLLAPSE_N, COLLAPSE_H, q.max_abs_multiplier);
+    return STEP_END;
+}
+
 /* One attempt at a step from s->at. */
 static int attempt(const cont *c, ss_cont_state *s, const ss_cont_opts *opts,
                    ss_cont_result *res, int *rc)
@@ -953,13 +1061,15 @@ static int attempt(const cont *c, ss_cont_state *s, const ss_cont_opts *opts,
     double Zp[NMAX + 1];
     predict(&s->at, m, s->h, Zp);
     int st = correct(c, Zp, s->at.T, &b, &iters);
-    if (st == SS_EINVAL
-        && (c->sigma * Zp[n] < s->lo || c->sigma * Zp[n] > s->hi)) {
-        /* the parameter's own domain ends where the interval does
-         * (beta_v < 0, say): the branch has left [from, to] */
-        *rc = res->stop_reason = SS_OK;
-        return STEP_END;
-    }
+    double mup = c->sigma * Zp[n];
+    if (st != SS_OK && (mup < s->lo || mup > s->hi)
+        && (r = land_at_end(c, s, mup < s->lo ? s->lo : s->hi, opts, res,
+                            rc)) != STEP_ACCEPT)
+        return r;
+    if (st == SS_EINVAL && s->at.info.param != 0
+        && (mup > 0) != (s->at.info.param > 0)
+        && (r = land_at_end(c, s, 0, opts, res, rc)) != STEP_ACCEPT)
+        return r; /* (the domain of kappa_p, beta_v, ... ends at 0) */
     if (st == SS_NEVER || st == SS_EDOMAIN)
         return existence_end(c, s, Zp, opts, res, rc);
     if (st != SS_OK && s->h * 0.5 < s->hmin
@@ -970,7 +1080,14 @@ static int attempt(const cont *c, ss_cont_state *s, const ss_cont_opts *opts,
     if ((r = check_step(c, s, &b, Zp, opts, res, rc)) != STEP_ACCEPT)
         return r;
     if (b.info.param < s->lo || b.info.param > s->hi) {
-        *rc = res->stop_reason = SS_OK;
+        r = land_at_end(c, s, b.info.param < s->lo ? s->lo : s->hi, opts,
+                        res, rc);
+        if (r != STEP_ACCEPT)
+            return r;
+        /* (no landing below the smallest step: the branch has left) */
+        *rc = res->stop_reason = ss_error_set(err, SS_OK, "the branch "
+              "leaves [%.17g, %.17g] after %.17g", s->lo, s->hi,
+              s->at.info.param);
         return STEP_END;
     }
     if ((st = special_points(c, &s->at, &b, s->h, opts, res)) != SS_OK) {
@@ -986,8 +1103,10 @@ static int attempt(const cont *c, ss_cont_state *s, const ss_cont_opts *opts,
     }
     s->regular++;
     s->at = b;
+    s->iters = iters;
+    double h = s->h;
     adapt_step(s, iters);
-    return STEP_ACCEPT;
+    return collapse(c, s, h, opts, res, rc);
 }
 
 int ss_cont_step(ss_cont_state *s, const ss_cont_opts *opts,

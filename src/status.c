@@ -10,6 +10,7 @@ static const struct {
     {SS_OK, "SS_OK", "success"},
     {SS_HORIZON, "SS_HORIZON", "no event before the horizon"},
     {SS_NEVER, "SS_NEVER", "the phase never ends"},
+    {SS_STALLED, "SS_STALLED", "the method can go no further"},
     {SS_EINVAL, "SS_EINVAL", "invalid argument"},
     {SS_ENOMEM, "SS_ENOMEM", "out of memory"},
     {SS_EDOMAIN, "SS_EDOMAIN", "parameters outside the method's domain"},

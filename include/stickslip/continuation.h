@@ -37,6 +37,11 @@ extern "C" {
 
 #define SS_CONT_NMAX 4
 
+/* The default guard on a branch's regular points: branches end on their
+ * own (the interval's end, an existence boundary, a stall); this bounds
+ * only a run that would not. */
+#define SS_CONT_MAX_POINTS 2000
+
 typedef struct ss_cont_point {
     double param;
     double x[SS_CONT_NMAX];
@@ -87,7 +92,8 @@ typedef struct ss_cycle_map {
 
 typedef struct ss_cont_opts {
     double from, to;          /* the branch heads from `from` toward `to` */
-    int max_points;           /* regular points, default 200 */
+    int max_points;           /* regular points at most, a guard (0:
+                               * SS_CONT_MAX_POINTS) */
     double h0, hmin, hmax;    /* arclength steps in scaled units (0: default) */
     volatile sig_atomic_t *stop;  /* set asynchronously to stop cleanly */
     /* called for every point (special ones with label set) as computed;
@@ -132,6 +138,7 @@ typedef struct ss_cont_state {
     double h, hmin, hmax;     /* the next step and its bounds */
     int regular, max_points;  /* regular points so far, and at most */
     int iters;                /* the corrector's iterations at `at` */
+    int creep;                /* steps in a row that were very short */
     ss_cont_node at;          /* the last regular point */
 } ss_cont_state;
 

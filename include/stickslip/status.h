@@ -21,6 +21,9 @@ enum ss_status {
     SS_OK = 0,          /* success */
     SS_HORIZON = 1,     /* no event before the requested horizon */
     SS_NEVER = 2,       /* the phase provably never ends */
+    SS_STALLED = 3,     /* the method can go no further there (a
+                         * continuation whose steps collapse); the
+                         * message says where and why */
 
     SS_EINVAL = -1,     /* invalid argument or parameter value */
     SS_ENOMEM = -2,     /* out of memory */

@@ -40,9 +40,12 @@ static const char help[] =
     "Pseudo-arclength continuation in NAME.  The branch starts on the\n"
     "attracting cycle at NAME = A (reached from the initial state after\n"
     "--skip stick onsets; smooth model: or at the Hopf point), heads for B,\n"
-    "follows folds, and stops on leaving [A, B], after N points (default\n"
-    "200), where the branch ends, or on SIGINT (the points computed are\n"
-    "kept).  Rows: param period stick_duration max_theta_dot\n"
+    "follows folds, and ends with its last step on B (or on the parameter's\n"
+    "domain limit 0), where the branch ends (an existence boundary, a\n"
+    "grazing, a Hopf point), where its steps collapse (named: where and the\n"
+    "largest multiplier), after N points (a guard, default 2000), or on\n"
+    "SIGINT (the points computed are kept).  Rows: param period\n"
+    "stick_duration max_theta_dot\n"
     "max_abs_multiplier stable label x1 x2 x3; special points are rows with\n"
     "a label (fold, period-doubling, torus, sequence-change, grazing, hopf),\n"
     "'-' otherwise; x1..x3 is the cycle's section state (alpha - Omega_0 t,\n"
@@ -52,7 +55,7 @@ static const char help[] =
     "      --from A, --to B   the parameter interval and direction\n"
     "      --branch cycle|equilibrium   (equilibrium: smooth model only)\n"
     "      --start attractor|hopf       (hopf: smooth model only)\n"
-    "      --max-points N     regular points at most (default 200)\n"
+    "      --max-points N     regular points at most, a guard (default 2000)\n"
     "      --skip N           transient stick onsets before the first cycle\n"
     "      --resume FILE      go on with the branch in FILE, the table of an\n"
     "                         interrupted run of the same command, appending\n"
@@ -499,7 +502,7 @@ int cmd_continue(int argc, char **argv)
         {0, 0, 0, 0}};
     cli_common c;
     cli_common_init(&c, "continue");
-    cli_continue_args a = {.param = NULL, .max_points = 200, .skip = 20};
+    cli_continue_args a = {.param = NULL, .max_points = SS_CONT_MAX_POINTS, .skip = 20};
     memset(&resume, 0, sizeof resume);
     continue_opts co = {&a, 0, 0};
     int r = cli_parse(&c, argc, argv, longopts, help, 0, continue_option,
@@ -655,7 +658,8 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
         fprintf(stderr, "stickslip continue: interrupted; %zu points kept\n",
                 pr.count);
         rc = 130;
-    } else if (stop == SS_NEVER || stop == SS_EMAXITER)
+    } else if (stop == SS_NEVER || stop == SS_EMAXITER
+               || stop == SS_STALLED)
         fprintf(stderr, "stickslip continue: %s\n", err.message);
     else if (stop == SS_HORIZON && have_last)
         note_max_points(&last, pr.count);

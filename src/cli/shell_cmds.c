@@ -27,7 +27,7 @@ void sh_session_init(sh_session *s)
     ss_params_default(&s->p);
     s->rule = SS_RULE_PAPER;
     s->model = MODEL_PIECEWISE;
-    s->max_points = 200;  /* as stickslip continue */
+    s->max_points = SS_CONT_MAX_POINTS;  /* as stickslip continue */
     s->skip = 20;         /* as stickslip orbit and continue */
     s->returns = 50;      /* as stickslip poincare */
     s->t_end = 30;        /* as stickslip simulate */
@@ -940,7 +940,7 @@ static int do_help(sh_session *s, int argc, char **argv)
 const sh_command sh_commands[] = {
     {"set", "NAME VALUE", "set a parameter or a setting",
      "  Parameters: J_T J_B k W Omega_0 kappa_p kappa_i beta_v C_f S_f beta A"
-     " B\n  (SI units, Table 2 defaults).  Settings: max_points (200), skip"
+     " B\n  (SI units, Table 2 defaults).  Settings: max_points (2000), skip"
      " (20),\n  returns (50), t_end (30), dt_out (0.01).  Relations between"
      " values\n  (S_f > C_f) are checked when a computation starts.  NAME=VALUE"
      " works too.\n", do_set},
