@@ -113,6 +113,19 @@ typedef struct run {
     counted cmain, caux;
     gsl_odeiv2_system smain, saux;
     gsl_odeiv2_driver *dmain, *dpol;
+    /* stepper "auto": the implicit driver and its polisher (allocated at
+     * the first switch), the mode, the stiffness test's state */
+    gsl_odeiv2_driver *dimp, *dpol_exp, *dpol_imp;
+    int implicit;
+    int n_stiff, n_nonstiff;
+    double pv[4]; /* power iteration's vector */
+    unsigned long imp_steps; /* implicit steps since the switch */
+    double imp_cost0;        /* the cost count at the switch */
+    int n_back;              /* steps in a row that favour explicit */
+    double imp_rate;         /* least implicit cost per unit time seen in
+                                the last stint (0: none yet) */
+    int imp_rate_new;        /* no rate measured yet in this stint */
+    double rho;              /* |lambda| at the last step end */
     gsl_root_fsolver *root;
     double eps;
     double levels[3];
@@ -128,6 +141,10 @@ typedef struct run {
     /* root search */
     double level;
     int search_status;
+    /* phases and the reversals' hysteresis (filter_events) */
+    ss_phase_kind phase;
+    double hyst;
+    int rev_armed;
 } run;
 
 static double theta_dot(const run *r, const double y[4])
@@ -192,11 +209,59 @@ static int gsl_failure(run *r, int gst, const counted *c, const char *what,
                         what, t, h, gsl_strerror(gst));
 }
 
+/* Infinity norm of the rotating-frame Jacobian at y: a bound on the
+ * spectral radius, so on the stiffness of a step of length h (h |J|). */
+static double jacobian_norm(const run *r, const double y[4])
+{
+    double J[16], m = 0;
+    ss_smooth_rotating_jacobian(r->p, y, J);
+    for (int i = 0; i < 4; i++) {
+        double s = 0;
+        for (int j = 0; j < 4; j++)
+            s += fabs(J[4 * i + j]);
+        m = fmax(m, s);
+    }
+    return m;
+}
+
+/* Re-integration over an interval so short that h |J| <= SHORT_HJ: one
+ * classical Runge-Kutta step, whose local error is about (h |J|)^5 / 120
+ * of h |f| (below 1e-17 of it), is exact to rounding there.  Brent's
+ * iterates near a root ask for intervals down to one ulp of t: there the
+ * implicit polishers cannot step at all (GSL's modified Newton iteration
+ * (modnewton1) judges convergence by the ratio of successive corrections,
+ * and at such h both are rounding noise, so it reports divergence; the
+ * evolve layer halves h until t + h == t and fails with "step size
+ * underflow").  That, not the main integration, was why msbdf, rk4imp and
+ * rk2imp stopped on J_B = 0.01 (issue 23).  NOT_SHORT: not short. */
+#define SHORT_HJ 1e-3
+#define NOT_SHORT 1
+static int short_step(run *r, double tt, double t, double y[4])
+{
+    double h = t - tt;
+    if (!(h * jacobian_norm(r, y) <= SHORT_HJ))
+        return NOT_SHORT;
+    double k[4][4], yt[4];
+    static const double c[4] = {0.0, 0.5, 0.5, 1.0};
+    for (int s = 0; s < 4; s++) {
+        for (int i = 0; i < 4; i++)
+            yt[i] = s == 0 ? y[i] : y[i] + c[s] * h * k[s - 1][i];
+        if (counted_f(tt + c[s] * h, yt, k[s], &r->caux) != GSL_SUCCESS)
+            return gsl_failure(r, GSL_EBADFUNC, &r->caux, "re-integration",
+                               tt, h);
+    }
+    for (int i = 0; i < 4; i++)
+        y[i] += h / 6 * (k[0][i] + 2 * k[1][i] + 2 * k[2][i] + k[3][i]);
+    if (!finite4(y))
+        return gsl_failure(r, GSL_EBADFUNC, &r->caux, "re-integration", tt, h);
+    return SS_OK;
+}
+
 /* State at time t in [ta, tb] of the current step: from the latest anchor
  * at or before t, re-integrated by the polisher. */
 static int polish_to(run *r, double t, double y[4])
 {
-    int best = -1;
+    int best = -1, st;
     for (int i = 0; i < r->nanchor; i++)
         if (r->an[i].t <= t && (best < 0 || r->an[i].t > r->an[best].t))
             best = i;
@@ -207,6 +272,11 @@ static int polish_to(run *r, double t, double y[4])
     memcpy(y, r->an[best].y, 4 * sizeof y[0]);
     if (tt == t)
         return SS_OK;
+    if ((st = short_step(r, tt, t, y)) != NOT_SHORT) {
+        if (st == SS_OK)
+            anchor_add(r, t, y);
+        return st;
+    }
     gsl_odeiv2_driver *d = r->dpol;
     int gst = gsl_odeiv2_driver_reset_hstart(d, t - tt);
     if (gst != GSL_SUCCESS)
@@ -417,6 +487,60 @@ static int cmp_event(const void *a, const void *b)
     return ta < tb ? -1 : ta > tb;
 }
 
+/* The step's crossings, in time order, against the run's phase and the
+ * reversals' hysteresis; returns how many are kept.
+ *
+ * Phases chain: each event's `from` is the phase the last one left (the
+ * classification of a bracket's end can name a phase two levels away when
+ * one step crosses -eps and 0 in a row).  Reversals inside the quasi-stick
+ * band (eps > 0, reported on request) change no phase, and where theta_dot
+ * creeps within the integration's error of 0 (W = 1e9 or J_B = 1e-6 from
+ * rest: about 1e-9 rad/s against a resolution of rtol |Omega_0| = 1.3e-7)
+ * the computed theta_dot crosses 0 at every step, 24,564 times in 0.14 s
+ * (issue 23).  So a reversal is kept only when theta_dot has been at least
+ * r->hyst = HYST_TOLS (atol + rtol |Omega_0|) away from 0 since the last kept: seen at a piece's end (step
+ * ends, the extremum) or at a threshold event (|theta_dot| = eps). */
+#define MAX_OBS (3 + 3) /* piece ends and one Hermite point a level */
+typedef struct obs {
+    int n;
+    double t[MAX_OBS], v[MAX_OBS];
+} obs;
+
+static void obs_add(obs *o, double t, double v)
+{
+    int i = o->n++;
+    for (; i > 0 && o->t[i - 1] > t; i--) { /* insertion, in time order */
+        o->t[i] = o->t[i - 1];
+        o->v[i] = o->v[i - 1];
+    }
+    o->t[i] = t;
+    o->v[i] = v;
+}
+
+static int filter_events(run *r, ss_smooth_event *evs, int n, const obs *ob)
+{
+    int kept = 0, k = 0;
+    for (int i = 0; i < n; i++) {
+        ss_smooth_event *ev = &evs[i];
+        for (; k < ob->n && ob->t[k] < ev->t; k++)
+            if (fabs(ob->v[k]) >= r->hyst)
+                r->rev_armed = 1;
+        if (ev->kind == SS_SMOOTH_REVERSAL) {
+            if (!r->rev_armed)
+                continue;
+            r->rev_armed = 0;
+        } else if (fabs(ev->level) >= r->hyst)
+            r->rev_armed = 1;
+        ev->from = r->phase;
+        r->phase = ev->to;
+        evs[kept++] = *ev;
+    }
+    for (; k < ob->n; k++)
+        if (fabs(ob->v[k]) >= r->hyst)
+            r->rev_armed = 1;
+    return kept;
+}
+
 /* All crossings in the current step, sorted by time.
  *
  * When theta'' changes sign over the step, theta_dot has an extremum
@@ -449,6 +573,9 @@ static int find_events(run *r, ss_smooth_event *evs, int *nev)
             vp[1] = theta_dot(r, ym);
         }
     }
+    obs ob = {0, {0}, {0}};
+    for (int k = 0; k <= np; k++)
+        obs_add(&ob, tp[k], vp[k]);
     for (int i = 0; i < r->nlevels; i++) {
         double l = r->levels[i];
         int found = 0;
@@ -470,6 +597,7 @@ static int find_events(run *r, ss_smooth_event *evs, int *nev)
         r->stats->event_evals++;
         if ((st = polish_to(r, te, ye)) != SS_OK)
             return st;
+        obs_add(&ob, te, theta_dot(r, ye));
         if (side(theta_dot(r, ye), l) == sa)
             continue; /* the interpolant was wrong: no crossing */
         if ((st = locate(r, l, r->ta, te, &evs[n])) != SS_OK)
@@ -480,7 +608,7 @@ static int find_events(run *r, ss_smooth_event *evs, int *nev)
         n++;
     }
     qsort(evs, (size_t)n, sizeof evs[0], cmp_event);
-    *nev = n;
+    *nev = filter_events(r, evs, n, &ob);
     return SS_OK;
 }
 
@@ -673,6 +801,153 @@ static int initial_step(run *r, const double y[4], int order, double *h)
     return SS_OK;
 }
 
+/* ---- Stiffness test (stepper "auto") ------------------------------------ */
+
+/* rk8pd's stability interval on the negative real axis is about 5.2
+ * (measured: on y' = -1e4 (y - 1) at 1e-8 its steps settle at h lambda =
+ * 5.2).  Hairer's test (Hairer & Wanner, Solving ODEs II, sec. IV.2, as in
+ * DOP853): a step with h |lambda| above STIFF_HL is limited by stability,
+ * not by accuracy (an accurate order-8 step resolves |lambda| h < 1 at
+ * most); STIFF_STEPS such steps with fewer than NONSTIFF_RESET others
+ * between them make the problem stiff.  |lambda| is the spectral radius of
+ * the analytic Jacobian by power iteration: one 4x4 product a step, the
+ * vector kept between steps (the Jacobian changes slowly; on a complex
+ * dominant pair the ratio stays within a factor of |lambda|).
+ *
+ * Stiff is not enough: the problem of Table 2 is stiff in quasi-stick
+ * (|lambda| = W F'(0) / J_B = 174 /s) and there bsimp does pay (its steps
+ * of about 2 s cost 250-300 evaluations a second against rk8pd's 540),
+ * but not in slip.  So the way back compares costs, as LSODA does, once
+ * the implicit stepper has had MIN_IMP_STEPS steps to reach its
+ * accuracy-limited step h_i: rk8pd would take min(h_i, h_e) with h_e =
+ * 0.8 * 5.2 / |lambda| (its accuracy limit taken as h_i, a lower order
+ * method's), at 13 evaluations; bsimp takes h_i at C_i, its mean
+ * evaluations a step since the switch (right-hand sides + 2 a Jacobian,
+ * which brings a decomposition).  Back when 13 / min(h_i, h_e) is below
+ * C_i / h_i / COST_MARGIN on BACK_STEPS steps in a row.  The least
+ * C_i / h_i of that stint's stiff steps (h_i > h_e) is kept: the next switch to implicit needs the
+ * stability-limited explicit cost, 13 |lambda| / (0.8 * 5.2) a second, to
+ * exceed it COST_MARGIN_FWD times (for kappa_p = 50, kappa_i = 750 the
+ * first stint in quasi-stick costs 370 a second against rk8pd's 540, so
+ * the run stays explicit after it; for J_B = 0.01 the ratio is 1e4). */
+#define STIFF_HL 4.0
+#define STIFF_STEPS 15
+#define NONSTIFF_RESET 6
+#define RK8PD_STABLE_HL 5.2
+#define RK8PD_STAGES 13.0
+#define COST_MARGIN 1.5
+/* Reversals: hysteresis in units of the resolution of theta_dot. */
+#define HYST_TOLS 2.0
+#define MIN_IMP_STEPS 5
+#define COST_MARGIN_FWD 2.0
+#define BACK_STEPS 3
+/* In implicit mode the polisher is still rk8pd on a step of h |lambda| up
+ * to this: some 25 of its stable steps, against bsimp's hundreds of
+ * evaluations a step (Table 2's quasi-stick, h |lambda| ~ 300). */
+#define POLISH_EXPLICIT_HL 100.0
+
+static double power_step(run *r, const double y[4])
+{
+    double J[16], w[4], n = 0, m = 0;
+    ss_smooth_rotating_jacobian(r->p, y, J);
+    for (int i = 0; i < 4; i++) {
+        w[i] = J[4 * i] * r->pv[0] + J[4 * i + 1] * r->pv[1] +
+               J[4 * i + 2] * r->pv[2] + J[4 * i + 3] * r->pv[3];
+        n += w[i] * w[i];
+        m += r->pv[i] * r->pv[i];
+    }
+    n = sqrt(n);
+    double rho = n / sqrt(m);
+    if (!(n > 0) || !isfinite(n)) { /* restart from a generic vector */
+        r->pv[0] = 0.5, r->pv[1] = -0.5, r->pv[2] = 0.5, r->pv[3] = 0.5;
+        return isfinite(rho) ? rho : 0.0;
+    }
+    for (int i = 0; i < 4; i++)
+        r->pv[i] = w[i] / n;
+    return rho;
+}
+
+static double cost_count(const run *r)
+{
+    return (double)r->stats->rhs_evals + 2.0 * (double)r->stats->jac_evals;
+}
+
+/* After an accepted step of length hs ending at y, with h_next the step
+ * the stepper proposes next: update the test and return 1 when the run
+ * should change mode. */
+static int stiffness_test(run *r, double hs, double h_next, const double y[4])
+{
+    double rho = r->rho = power_step(r, y);
+    if (!r->implicit) {
+        if (hs * rho > STIFF_HL) {
+            r->n_nonstiff = 0;
+            if (++r->n_stiff >= STIFF_STEPS &&
+                RK8PD_STAGES * rho / (0.8 * RK8PD_STABLE_HL) >
+                    COST_MARGIN_FWD * r->imp_rate)
+                return 1;
+        } else if (++r->n_nonstiff >= NONSTIFF_RESET)
+            r->n_stiff = 0;
+        return 0;
+    }
+    if (++r->imp_steps < MIN_IMP_STEPS)
+        return 0;
+    double c_i = (cost_count(r) - r->imp_cost0) / (double)r->imp_steps;
+    double h_e = rho > 0 ? 0.8 * RK8PD_STABLE_HL / rho : INFINITY;
+    double h_i = fmax(h_next, hs);
+    if (h_i > h_e && (r->imp_rate_new || c_i / h_i < r->imp_rate)) {
+        r->imp_rate = c_i / h_i; /* stiff here: the rate that counts */
+        r->imp_rate_new = 0;
+    }
+    if (RK8PD_STAGES / fmin(h_i, h_e) * COST_MARGIN < c_i / h_i) {
+        if (++r->n_back >= BACK_STEPS)
+            return 1;
+    } else
+        r->n_back = 0;
+    return 0;
+}
+
+/* Change mode: the other driver, reset (msbdf-like steppers keep a
+ * history), the step size carried over (clipped to the explicit
+ * stability interval when going back), the counters cleared. */
+static int switch_mode(run *r, double *h, const double y[4])
+{
+    const ss_smooth_options *o = r->o;
+    if (!r->implicit && !r->dimp) {
+        const ss_smooth_stepper *si =
+            ss_smooth_stepper_find(SS_SMOOTH_AUTO_IMPLICIT);
+        const ss_smooth_stepper *sp =
+            ss_smooth_stepper_find(o->polisher ? o->polisher
+                                   : SS_SMOOTH_DEFAULT_POLISHER_IMPLICIT);
+        r->dimp = gsl_odeiv2_driver_alloc_y_new(&r->smain, *si->type, *h,
+                                                o->atol, o->rtol);
+        r->dpol_imp = gsl_odeiv2_driver_alloc_y_new(
+            &r->saux, *sp->type, *h, o->atol * 0.01,
+            fmax(o->rtol * 0.01, 1e-14));
+        if (!r->dimp || !r->dpol_imp)
+            return ss_error_set(r->err, SS_ENOMEM,
+                                "smooth run: cannot allocate the implicit "
+                                "driver");
+    }
+    r->implicit = !r->implicit;
+    if (r->implicit) {
+        r->stats->to_implicit++;
+        gsl_odeiv2_driver_reset(r->dimp);
+        r->dpol = r->dpol_imp;
+    } else {
+        r->stats->to_explicit++;
+        gsl_odeiv2_driver_reset(r->dmain);
+        double rho = power_step(r, y);
+        if (rho > 0 && *h * rho > 0.8 * RK8PD_STABLE_HL)
+            *h = 0.8 * RK8PD_STABLE_HL / rho;
+        r->dpol = r->dpol_exp;
+    }
+    r->n_stiff = r->n_nonstiff = r->n_back = 0;
+    r->imp_steps = 0;
+    r->imp_cost0 = cost_count(r);
+    r->imp_rate_new = 1;
+    return SS_OK;
+}
+
 /* ---- The run --------------------------------------------------------------- */
 
 int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
@@ -713,11 +988,15 @@ int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
     if (r.eps == SS_SMOOTH_EPS_STICK_AUTO &&
         ss_smooth_friction_peak(p, &r.eps, NULL, NULL) != SS_OK)
         r.eps = SS_SMOOTH_EPS_STICK_FALLBACK;
-    if (r.eps > 0) {
+    if (r.eps > 0 && opt->report_reversals) {
         r.levels[0] = r.eps;
         r.levels[1] = 0.0;
         r.levels[2] = -r.eps;
         r.nlevels = 3;
+    } else if (r.eps > 0) {
+        r.levels[0] = r.eps;
+        r.levels[1] = -r.eps;
+        r.nlevels = 2;
     } else {
         r.levels[0] = 0.0;
         r.nlevels = 1;
@@ -727,6 +1006,11 @@ int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
     double t = t0, y[4], h = 0;
     ss_smooth_to_rotating(p, t0, x0, y);
     ss_phase_kind phase = classify_y(&r, y);
+    r.phase = phase;
+    /* theta_dot = q' + Omega_0 is resolved to about atol + rtol |q'| a
+     * step; HYST_TOLS times that separates a reversal from noise. */
+    r.hyst = HYST_TOLS * (opt->atol + opt->rtol * fabs(p->Omega_0));
+    r.rev_armed = fabs(theta_dot(&r, y)) >= r.hyst;
     res.t = t0;
     memcpy(res.x, x0, sizeof res.x);
     res.phase = phase;
@@ -783,10 +1067,23 @@ int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
         goto done;
 
     gsl_odeiv2_driver *d = r.dmain;
+    int autom = (sm->flags & SS_SMOOTH_AUTO) != 0;
+    unsigned long rejected_before = 0; /* by drivers since reset */
+    r.dpol_exp = r.dpol;
+    r.pv[0] = r.pv[1] = r.pv[2] = r.pv[3] = 0.5;
     while (t < t_end) {
         if (opt->stop && *opt->stop) {
             st = ss_error_set(err, SS_EINTERRUPT,
                               "smooth run interrupted at t = %.17g", t);
+            goto done;
+        }
+        if (opt->on_progress && res.stats.steps > 0 &&
+            res.stats.steps % (opt->progress_steps ? opt->progress_steps
+                                                   : 256) == 0 &&
+            (st = opt->on_progress(t, t_end, &res.stats, opt->ctx)) != 0) {
+            stop.t = t;
+            ss_smooth_from_rotating(p, t, y, stop.x);
+            stopped = 1;
             goto done;
         }
         if (opt->max_steps && res.stats.steps >= opt->max_steps) {
@@ -802,7 +1099,7 @@ int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
         memcpy(r.fa, r.fb, sizeof r.fb);
         int gst = gsl_odeiv2_evolve_apply(d->e, d->c, d->s, &r.smain, &t,
                                           t_end, &h, y);
-        res.stats.rejected = d->e->failed_steps;
+        res.stats.rejected = rejected_before + d->e->failed_steps;
         res.h = h;
         if (gst == GSL_SUCCESS && !finite4(y)) {
             r.cmain.nonfinite = 1;
@@ -815,6 +1112,7 @@ int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
             goto done;
         }
         res.stats.steps++;
+        res.stats.implicit_steps += (unsigned long)r.implicit;
         if (opt->hmin > 0 && t - r.ta < opt->hmin && t < t_end) {
             st = ss_error_set(err, SS_ESTEP,
                               "smooth run: step %g from t = %.17g is below "
@@ -829,8 +1127,11 @@ int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
         if (opt->dt_out == 0)
             r.k_next = 0; /* the step end is due */
         if (!opt->on_event && !opt->on_sample)
-            continue;
+            goto step_done;
         anchors_reset(&r);
+        if (autom && r.implicit) /* rk8pd where it is stable enough */
+            r.dpol = (t - r.ta) * r.rho <= POLISH_EXPLICIT_HL ? r.dpol_exp
+                                                               : r.dpol_imp;
         ss_smooth_event evs[MAX_STEP_EVENTS];
         int nev = 0;
         if (opt->on_event) {
@@ -847,6 +1148,14 @@ int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
                 memcpy(y, r.ya, sizeof y);
             }
             goto done;
+        }
+    step_done:
+        if (autom && t < t_end && stiffness_test(&r, t - r.ta, h, y)) {
+            if ((st = switch_mode(&r, &h, y)) != SS_OK)
+                goto done;
+            /* the next driver starts its count from zero */
+            rejected_before = res.stats.rejected;
+            d = r.implicit ? r.dimp : r.dmain;
         }
     }
     st = SS_OK;
@@ -867,8 +1176,14 @@ done:
         *result = res;
     if (r.root)
         gsl_root_fsolver_free(r.root);
-    if (r.dpol)
+    if (r.dpol_exp)
+        gsl_odeiv2_driver_free(r.dpol_exp);
+    else if (r.dpol)
         gsl_odeiv2_driver_free(r.dpol);
+    if (r.dpol_imp)
+        gsl_odeiv2_driver_free(r.dpol_imp);
+    if (r.dimp)
+        gsl_odeiv2_driver_free(r.dimp);
     if (r.dmain)
         gsl_odeiv2_driver_free(r.dmain);
     gsl_set_error_handler(old_handler);

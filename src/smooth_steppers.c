@@ -38,13 +38,21 @@
  * mildly stiff in quasi-stick (W F'(0) / J_B = 174 /s), not enough for the
  * implicit methods to pay for their Jacobians.
  *
+ * "auto" (the default) is rk8pd until the steps are limited by stability,
+ * then bsimp while it costs less (smooth_run.c, "Stiffness test").  On
+ * J_B = 0.01 (|lambda| = 7.8e6 /s in quasi-stick) over 0-10 s with events
+ * it takes 14392 RHS + 79 Jacobians against rk8pd's 84 s of CPU; bsimp
+ * alone 24108 + 181, msbdf 6947 + 61.
+ *
  * The polisher (re-integration for events and samples) is rk8pd after an
  * explicit stepper: for kappa_p = 50, kappa_i = 750, J_T = 2000, at 1e-8
  * with events (x0 rotating at Omega_0) it
  * costs about 640 RHS evaluations against rkck 480, rkf45 510, rk4imp 1660,
  * bsimp 6600, and its local error is the smallest.  After an implicit
- * stepper, whose steps may exceed rk8pd's stability limit, it is rk4imp
- * (A-stable, single-step).
+ * stepper, whose steps may exceed rk8pd's stability limit, it is bsimp
+ * (was rk4imp: Gauss, whose stability function tends to -1, not 0, at
+ * infinity; on J_B = 0.01 with bsimp as the main stepper it took 261181
+ * RHS evaluations for the events against bsimp's 21666).
  */
 #include <stddef.h>
 #include <string.h>
@@ -55,6 +63,8 @@
 #define MS SS_SMOOTH_MULTISTEP
 
 static const ss_smooth_stepper stepper_table[] = {
+    {"auto", &gsl_odeiv2_step_rk8pd, SS_SMOOTH_AUTO, 8,
+     "rk8pd while accuracy limits its steps, bsimp while stability does"},
     {"rk2", &gsl_odeiv2_step_rk2, 0, 2,
      "explicit embedded Runge-Kutta (2, 3)"},
     {"rk4", &gsl_odeiv2_step_rk4, 0, 4,

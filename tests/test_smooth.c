@@ -718,6 +718,7 @@ static int check_events(const ss_params *p, const double x0[4],
     o.stepper = stepper;
     o.rtol = o.atol = tol;
     o.max_steps = 100000;
+    o.report_reversals = 1; /* the reference bisects all three levels */
     if (!isnan(eps_opt))
         o.eps_stick = eps_opt;
     static step_log sl;

@@ -48,9 +48,19 @@
  * 10.12 s although the bit creeps below v* until 13.68 s.
  *
  * Events (reported only when an event callback is given):
- *   SS_SMOOTH_REVERSAL   theta_dot = 0 crossings,
  *   SS_SMOOTH_THRESHOLD  theta_dot = +eps_stick or -eps_stick crossings,
- *                        which are the phase changes.
+ *                        which are the phase changes;
+ *   SS_SMOOTH_REVERSAL   theta_dot = 0 crossings: phase changes when
+ *                        eps_stick = 0; with eps_stick > 0 they lie inside
+ *                        the quasi-stick band (stick -> stick) and are
+ *                        reported only on request (report_reversals), each
+ *                        only once theta_dot has been 2 (atol + rtol
+ *                        |Omega_0|) away from 0 since the last (hysteresis:
+ *                        a creep within the integration's resolution of 0
+ *                        would otherwise cross it at every step).
+ * Each event's `from` is the previous event's `to` (the first: the phase of
+ * x0), so no event goes from a phase to itself unless it is a reversal
+ * inside the band.
  * A crossing is detected as a change of side between the ends of a piece of
  * an accepted step.  When theta'' changes sign over the step, theta_dot has
  * an extremum inside it; that extremum is located (Brent on theta'') and
@@ -160,6 +170,7 @@ int ss_smooth_steady_state(const ss_params *p, ss_smooth_steady *s,
 #define SS_SMOOTH_IMPLICIT 1u       /* implicit or linearly implicit */
 #define SS_SMOOTH_NEEDS_JACOBIAN 2u /* calls the Jacobian */
 #define SS_SMOOTH_MULTISTEP 4u      /* keeps a history between steps */
+#define SS_SMOOTH_AUTO 8u           /* "auto": switches by stiffness */
 
 typedef struct ss_smooth_stepper {
     const char *name;                        /* "rk8pd", as in GSL */
@@ -172,13 +183,23 @@ typedef struct ss_smooth_stepper {
     const char *method;                      /* one line: the method */
 } ss_smooth_stepper;
 
-/* Chosen by measurement (work at equal accuracy over 0-30 s, Table 2 and
- * kappa_p = 50, kappa_i = 750); the numbers are in src/smooth_steppers.c. */
-#define SS_SMOOTH_DEFAULT_STEPPER "rk8pd"
+/* The default, "auto": SS_SMOOTH_AUTO_EXPLICIT (chosen by measurement:
+ * work at equal accuracy over 0-30 s, Table 2 and kappa_p = 50,
+ * kappa_i = 750; the numbers are in src/smooth_steppers.c) while its steps
+ * are limited by accuracy, SS_SMOOTH_AUTO_IMPLICIT while they would be
+ * limited by stability (stiffness test: h |lambda| at rk8pd's stability
+ * boundary on 15 steps, |lambda| by power iteration on the analytic
+ * Jacobian, one product a step; back when the implicit steps fall inside
+ * the explicit method's stability region).  "auto" is found by
+ * ss_smooth_stepper_find but is not among ss_smooth_stepper_names (GSL's
+ * eleven); its table entry's type is the explicit one. */
+#define SS_SMOOTH_DEFAULT_STEPPER "auto"
+#define SS_SMOOTH_AUTO_EXPLICIT "rk8pd"
+#define SS_SMOOTH_AUTO_IMPLICIT "bsimp"
 /* Re-integration for events and samples when the main stepper is explicit,
- * and when it is implicit (A-stable, single-step); see smooth_steppers.c. */
+ * and when it is implicit; see smooth_steppers.c. */
 #define SS_SMOOTH_DEFAULT_POLISHER "rk8pd"
-#define SS_SMOOTH_DEFAULT_POLISHER_IMPLICIT "rk4imp"
+#define SS_SMOOTH_DEFAULT_POLISHER_IMPLICIT "bsimp"
 
 /* Table entry for a name, NULL when unknown. */
 const ss_smooth_stepper *ss_smooth_stepper_find(const char *name);
@@ -210,6 +231,12 @@ typedef struct ss_smooth_event {
 typedef int (*ss_smooth_sample_fn)(double t, const double x[4],
                                    ss_phase_kind phase, void *ctx);
 typedef int (*ss_smooth_event_fn)(const ss_smooth_event *ev, void *ctx);
+/* Progress: the time reached and the statistics so far; a non-zero return
+ * stops the run as a callback's does.  It may print; the library never. */
+struct ss_smooth_stats;
+typedef int (*ss_smooth_progress_fn)(double t, double t_end,
+                                     const struct ss_smooth_stats *s,
+                                     void *ctx);
 
 typedef struct ss_smooth_options {
     const char *stepper;         /* NULL: SS_SMOOTH_DEFAULT_STEPPER */
@@ -233,6 +260,12 @@ typedef struct ss_smooth_options {
     ss_smooth_event_fn on_event;    /* NULL: no event location */
     void *ctx;                      /* passed to both callbacks */
     volatile sig_atomic_t *stop;    /* non-NULL: SS_EINTERRUPT once *stop */
+    int report_reversals;        /* eps_stick > 0: also report theta_dot =
+                                    0 crossings (stick -> stick, with
+                                    hysteresis); 0: phase changes only */
+    ss_smooth_progress_fn on_progress; /* NULL: none; else called about
+                                    every progress_steps steps */
+    unsigned long progress_steps;   /* 0: 1000 */
 } ss_smooth_options;
 
 /* rtol = atol = 1e-8, every other field 0 / NULL, eps_stick AUTO,
@@ -255,6 +288,10 @@ typedef struct ss_smooth_stats {
     unsigned long aux_rhs_evals; /* right-hand sides for re-integration,
                                     accelerations and the first step */
     unsigned long aux_jac_evals; /* Jacobians for re-integration */
+    /* stepper "auto" only (0 otherwise): */
+    unsigned long implicit_steps; /* accepted steps of the implicit one */
+    unsigned long to_implicit;    /* switches explicit -> implicit */
+    unsigned long to_explicit;    /* switches implicit -> explicit */
 } ss_smooth_stats;
 
 typedef struct ss_smooth_result {

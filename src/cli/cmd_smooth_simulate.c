@@ -8,9 +8,11 @@
 
 const char cli_smooth_help[] =
     "Smooth model (--model smooth):\n"
-    "      --stepper NAME     GSL odeiv2 stepper: rk2 rk4 rkf45 rkck rk8pd\n"
-    "                         rk1imp rk2imp rk4imp bsimp msadams msbdf\n"
-    "                         (default " SS_SMOOTH_DEFAULT_STEPPER ")\n"
+    "      --stepper NAME     auto, or a GSL odeiv2 stepper: rk2 rk4 rkf45\n"
+    "                         rkck rk8pd rk1imp rk2imp rk4imp bsimp msadams\n"
+    "                         msbdf (default auto: " SS_SMOOTH_AUTO_EXPLICIT
+    ", and\n"
+    "                         " SS_SMOOTH_AUTO_IMPLICIT " while the problem is stiff)\n"
     "      --rtol R, --atol A tolerances on the rotating-frame deviations\n"
     "                         (default 1e-8 each)\n"
     "      --eps-stick E      quasi-stick threshold on |theta_dot|, rad/s\n"
@@ -25,7 +27,7 @@ int cli_smooth_option(cli_common *c, int opt, const char *arg)
     case OPT_STEPPER:
         if (!ss_smooth_stepper_find(arg)) {
             const char *const *n = ss_smooth_stepper_names();
-            char list[256] = "";
+            char list[256] = "auto ";
             for (; *n; n++)
                 strncat(list, *n, sizeof list - strlen(list) - 2),
                     strncat(list, " ", sizeof list - strlen(list) - 1);
@@ -167,7 +169,15 @@ static void json_events(yajl_gen g, const ev_list *l)
     yajl_gen_array_close(g);
 }
 
-static void print_stats(FILE *f, const ss_smooth_result *r)
+static int is_auto(const char *stepper)
+{
+    const ss_smooth_stepper *s = ss_smooth_stepper_find(
+        stepper ? stepper : SS_SMOOTH_DEFAULT_STEPPER);
+    return s && (s->flags & SS_SMOOTH_AUTO);
+}
+
+static void print_stats(FILE *f, const ss_smooth_result *r,
+                        const char *stepper)
 {
     const ss_smooth_stats *s = &r->stats;
     fprintf(f, "stickslip simulate: steps %lu, rejected %lu, rhs %lu, "
@@ -175,20 +185,27 @@ static void print_stats(FILE *f, const ss_smooth_result *r)
                "events %lu (polishing: rhs %lu, jacobian %lu)\n",
             s->steps, s->rejected, s->rhs_evals, s->jac_evals, s->event_evals,
             s->root_iters, s->events, s->aux_rhs_evals, s->aux_jac_evals);
+    if (is_auto(stepper))
+        fprintf(f, "stickslip simulate: stepper auto: %lu of %lu steps by "
+                   "%s (stiff), %lu switches to it, %lu back to %s\n",
+                s->implicit_steps, s->steps, SS_SMOOTH_AUTO_IMPLICIT,
+                s->to_implicit, s->to_explicit, SS_SMOOTH_AUTO_EXPLICIT);
 }
 
 static void json_stats(yajl_gen g, const ss_smooth_result *r)
 {
     const ss_smooth_stats *s = &r->stats;
-    const char *keys[9] = {"steps", "rejected", "rhs_evals", "jac_evals",
-                           "event_evals", "root_iters", "events",
-                           "aux_rhs_evals", "aux_jac_evals"};
-    unsigned long v[9] = {s->steps, s->rejected, s->rhs_evals, s->jac_evals,
-                          s->event_evals, s->root_iters, s->events,
-                          s->aux_rhs_evals, s->aux_jac_evals};
+    const char *keys[12] = {"steps", "rejected", "rhs_evals", "jac_evals",
+                            "event_evals", "root_iters", "events",
+                            "aux_rhs_evals", "aux_jac_evals",
+                            "implicit_steps", "to_implicit", "to_explicit"};
+    unsigned long v[12] = {s->steps, s->rejected, s->rhs_evals, s->jac_evals,
+                           s->event_evals, s->root_iters, s->events,
+                           s->aux_rhs_evals, s->aux_jac_evals,
+                           s->implicit_steps, s->to_implicit, s->to_explicit};
     cli_json_key(g, "stats");
     yajl_gen_map_open(g);
-    for (int i = 0; i < 9; i++) {
+    for (int i = 0; i < 12; i++) {
         cli_json_key(g, keys[i]);
         yajl_gen_integer(g, (long long)v[i]);
     }
@@ -243,6 +260,13 @@ int cli_smooth_simulate(cli_common *c, double t_end, double h,
         json_stats(s.g, &r);
         cli_json_key(s.g, "stepper");
         cli_json_str(s.g, o.stepper ? o.stepper : SS_SMOOTH_DEFAULT_STEPPER);
+        if (is_auto(o.stepper)) {
+            cli_json_key(s.g, "steppers");
+            yajl_gen_array_open(s.g);
+            cli_json_str(s.g, SS_SMOOTH_AUTO_EXPLICIT);
+            cli_json_str(s.g, SS_SMOOTH_AUTO_IMPLICIT);
+            yajl_gen_array_close(s.g);
+        }
         cli_json_key(s.g, "eps_stick");
         cli_json_num(s.g, r.eps_stick);
         yajl_gen_map_close(s.g);
@@ -250,7 +274,7 @@ int cli_smooth_simulate(cli_common *c, double t_end, double h,
         fputc('\n', out.f);
     }
     if (c->stats)
-        print_stats(stderr, &r);
+        print_stats(stderr, &r, o.stepper);
     free(l.ev);
     int rc = 0;
     if (st != SS_OK) {
