@@ -1,0 +1,613 @@
+/* bvp_colloc.c: orthogonal collocation of periodic orbits (stickslip/bvp.h):
+ * the basis, the linearised system solved by condensation of parameters
+ * and block elimination, and Newton at fixed parameter. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lapacke.h>
+#include <gsl/gsl_integration.h>
+#include "stickslip/bvp.h"
+
+void ss_bvp_opts_default(ss_bvp_opts *o)
+{
+    o->ntst = SS_BVP_DEFAULT_NTST;
+    o->ncol = SS_BVP_DEFAULT_NCOL;
+    o->tol = SS_BVP_DEFAULT_TOL;
+    o->newton_max = 12;
+    o->adapt_every = 3;
+}
+
+/* ---- basis ------------------------------------------------------------- */
+
+void ss__bvp_lagrange(int m, double s, double *l, double *dl)
+{
+    for (int k = 0; k <= m; k++) {
+        double sk = (double)k / m, p = 1, dp = 0;
+        for (int q = 0; q <= m; q++) {
+            if (q == k)
+                continue;
+            double sq = (double)q / m, f = (s - sq) / (sk - sq);
+            dp = dp * f + p / (sk - sq);
+            p *= f;
+        }
+        l[k] = p;
+        if (dl)
+            dl[k] = dp;
+    }
+}
+
+void ss__bvp_basis_init(int m, ss__bvp_basis *b)
+{
+    memset(b, 0, sizeof *b);
+    b->m = m;
+    gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(
+        (size_t)m);
+    for (int i = 0; i < m; i++) {
+        double x, w;
+        gsl_integration_glfixed_point(0, 1, (size_t)i, &x, &w, t);
+        b->z[i] = x;
+        b->w[i] = w;
+    }
+    gsl_integration_glfixed_table_free(t);
+    /* GSL orders the points symmetrically, not ascending */
+    for (int i = 1; i < m; i++)
+        for (int j = i; j > 0 && b->z[j] < b->z[j - 1]; j--) {
+            double tz = b->z[j], tw = b->w[j];
+            b->z[j] = b->z[j - 1], b->w[j] = b->w[j - 1];
+            b->z[j - 1] = tz, b->w[j - 1] = tw;
+        }
+    for (int i = 0; i < m; i++)
+        ss__bvp_lagrange(m, b->z[i], b->L[i], b->D[i]);
+}
+
+/* ---- orbits ------------------------------------------------------------ */
+
+int ss_bvp_orbit_alloc(ss_bvp_orbit *o, int n, int ntst, int ncol)
+{
+    memset(o, 0, sizeof *o);
+    if (n < 1 || n > SS_BVP_NMAX || ntst < 2 || ncol < 1
+        || ncol > SS_BVP_NCOL_MAX)
+        return SS_EINVAL;
+    o->n = n, o->ntst = ntst, o->ncol = ncol;
+    o->mesh = malloc((size_t)(ntst + 1) * sizeof *o->mesh);
+    o->u = calloc((size_t)(ntst * ncol + 1) * (size_t)n, sizeof *o->u);
+    if (!o->mesh || !o->u) {
+        ss_bvp_orbit_free(o);
+        return SS_ENOMEM;
+    }
+    for (int j = 0; j <= ntst; j++)
+        o->mesh[j] = (double)j / ntst;
+    return SS_OK;
+}
+
+void ss_bvp_orbit_free(ss_bvp_orbit *o)
+{
+    free(o->mesh);
+    free(o->u);
+    o->mesh = o->u = NULL;
+}
+
+int ss_bvp_orbit_copy(ss_bvp_orbit *d, const ss_bvp_orbit *s)
+{
+    if (d->n != s->n || d->ntst != s->ntst || d->ncol != s->ncol
+        || !d->u) {
+        ss_bvp_orbit_free(d);
+        int st = ss_bvp_orbit_alloc(d, s->n, s->ntst, s->ncol);
+        if (st != SS_OK)
+            return st;
+    }
+    memcpy(d->mesh, s->mesh, (size_t)(s->ntst + 1) * sizeof *d->mesh);
+    memcpy(d->u, s->u, (size_t)(s->ntst * s->ncol + 1) * (size_t)s->n
+                           * sizeof *d->u);
+    d->T = s->T;
+    d->mu = s->mu;
+    return SS_OK;
+}
+
+int ss_bvp_orbit_sample(ss_bvp_orbit *o,
+                        int (*sample)(double t, double *y, void *ctx),
+                        void *ctx)
+{
+    int N = o->ntst, m = o->ncol, n = o->n;
+    for (int j = 0; j < N; j++) {
+        double h = o->mesh[j + 1] - o->mesh[j];
+        for (int k = 0; k < m; k++) {
+            int st = sample(o->mesh[j] + h * k / m, o->u + (j * m + k) * n,
+                            ctx);
+            if (st)
+                return st;
+        }
+    }
+    memcpy(o->u + N * m * n, o->u, (size_t)n * sizeof *o->u);
+    return SS_OK;
+}
+
+/* interval of t (wrapped into [0, 1)) and the local coordinate s */
+static int locate_interval(const ss_bvp_orbit *o, double t, double *s)
+{
+    t -= floor(t);
+    int lo = 0, hi = o->ntst;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (o->mesh[mid] <= t)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    *s = (t - o->mesh[lo]) / (o->mesh[lo + 1] - o->mesh[lo]);
+    return lo;
+}
+
+static void eval_d(const ss_bvp_orbit *o, double t, double *y, int d)
+{
+    double s, l[SS_BVP_NCOL_MAX + 1], dl[SS_BVP_NCOL_MAX + 1];
+    int j = locate_interval(o, t, &s), m = o->ncol, n = o->n;
+    double h = o->mesh[j + 1] - o->mesh[j];
+    ss__bvp_lagrange(m, s, l, dl);
+    for (int c = 0; c < n; c++) {
+        double v = 0;
+        for (int k = 0; k <= m; k++)
+            v += (d ? dl[k] / h : l[k]) * o->u[(j * m + k) * n + c];
+        y[c] = v;
+    }
+}
+
+void ss_bvp_eval(const ss_bvp_orbit *o, double t, double *y)
+{
+    eval_d(o, t, y, 0);
+}
+
+void ss_bvp_eval_dt(const ss_bvp_orbit *o, double t, double *dy)
+{
+    eval_d(o, t, dy, 1);
+}
+
+void ss__bvp_at_gauss(const ss_bvp_orbit *o, const ss__bvp_basis *b, int d,
+                      double *out)
+{
+    int N = o->ntst, m = o->ncol, n = o->n;
+    for (int j = 0; j < N; j++) {
+        double h = o->mesh[j + 1] - o->mesh[j];
+        for (int i = 0; i < m; i++)
+            for (int c = 0; c < n; c++) {
+                double v = 0;
+                for (int k = 0; k <= m; k++)
+                    v += (d ? b->D[i][k] / h : b->L[i][k])
+                         * o->u[(j * m + k) * n + c];
+                out[(j * m + i) * n + c] = v;
+            }
+    }
+}
+
+double ss__bvp_quad_row(const ss_bvp_orbit *o, const ss__bvp_basis *b,
+                        const double *r, double weight, double *row)
+{
+    int N = o->ntst, m = o->ncol, n = o->n, Nm = N * m;
+    double total = 0;
+    for (int j = 0; j < N; j++) {
+        double h = o->mesh[j + 1] - o->mesh[j];
+        for (int i = 0; i < m; i++) {
+            const double *ri = r + (j * m + i) * n;
+            double hw = h * b->w[i];
+            for (int k = 0; k <= m; k++) {
+                int g = (j * m + k) % Nm;
+                const double *u = o->u + (j * m + k) * n;
+                double lk = hw * b->L[i][k];
+                for (int c = 0; c < n; c++) {
+                    total += lk * u[c] * ri[c];
+                    if (row)
+                        row[g * n + c] += weight * lk * ri[c];
+                }
+            }
+        }
+    }
+    return total;
+}
+
+/* ---- the linear system --------------------------------------------------- */
+
+/* column-major helpers */
+#define CM(a, ld, i, j) ((a)[(size_t)(j) * (ld) + (i)])
+
+int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
+                  const double *brow, const double *brhs, int with_residual,
+                  double *delta, double *Pout, double *Qout, double *rnorm,
+                  ss_error *err)
+{
+    const int N = o->ntst, m = o->ncol, n = o->n, Nm = N * m;
+    const int nb = np, mn = m * n, nI = (m - 1) * n;
+    const int nrest = 2 * n + np + 1, ncol_loc = nI + nrest;
+    const int nv = Nm * n + np;
+    ss__bvp_basis b;
+    ss__bvp_basis_init(m, &b);
+    int st = SS_OK;
+    /* storage: per interval the QR'd local block and tau; per mesh point
+     * of the second stage its top rows */
+    size_t loc_sz = (size_t)mn * ncol_loc;
+    double *loc = malloc((size_t)N * loc_sz * sizeof *loc);
+    double *tau = malloc((size_t)N * (nI + 1) * sizeof *tau);
+    const int ntop = 3 * n + np + 1;
+    double *top = malloc((size_t)N * n * ntop * sizeof *top);
+    /* border rows reduced onto the mesh points: G[b][j][c], j = 0..N */
+    double *G = calloc((size_t)nb * (N + 1) * n, sizeof *G);
+    double Gp[2 * 2] = {0}, rb[2] = {0};
+    if (!loc || !tau || !top || !G) {
+        st = ss_error_set(err, SS_ENOMEM, "collocation: out of memory");
+        goto done;
+    }
+    for (int q = 0; q < nb; q++) {
+        for (int p = 0; p < np; p++)
+            Gp[q * np + p] = brow[(size_t)q * nv + Nm * n + p];
+        rb[q] = brhs[q];
+        for (int j = 0; j < N; j++)
+            for (int c = 0; c < n; c++)
+                G[((size_t)q * (N + 1) + j) * n + c]
+                    = brow[(size_t)q * nv + (j * m) * n + c];
+    }
+    double res_max = 0;
+    /* ---- stage 1: condensation of parameters ---- */
+    for (int j = 0; j < N; j++) {
+        double *a = loc + (size_t)j * loc_sz;
+        memset(a, 0, loc_sz * sizeof *a);
+        double h = o->mesh[j + 1] - o->mesh[j];
+        const double *uj = o->u + (size_t)j * m * n;
+        for (int i = 0; i < m; i++) {
+            double y[SS_BVP_NMAX], f[SS_BVP_NMAX], J[SS_BVP_NMAX * SS_BVP_NMAX],
+                fmu[SS_BVP_NMAX];
+            for (int c = 0; c < n; c++) {
+                double v = 0;
+                for (int k = 0; k <= m; k++)
+                    v += b.L[i][k] * uj[k * n + c];
+                y[c] = v;
+            }
+            int s1 = sys->rhs(sys->ctx, o->mu, y, f);
+            int s2 = s1 ? s1 : sys->jac(sys->ctx, o->mu, y, J,
+                                        np > 1 ? fmu : NULL);
+            if (s1 || s2) {
+                st = ss_error_set(err, SS_ENUMERIC, "collocation: the vector "
+                                  "field failed at t = %.6g of the orbit",
+                                  o->mesh[j] + h * b.z[i]);
+                goto done;
+            }
+            for (int c = 0; c < n; c++) {
+                int row = i * n + c;
+                for (int k = 0; k <= m; k++) {
+                    int col0 = k == 0 ? nI : k == m ? nI + n : (k - 1) * n;
+                    for (int d = 0; d < n; d++)
+                        CM(a, mn, row, col0 + d)
+                            = (c == d ? b.D[i][k] : 0)
+                              - h * o->T * J[c * n + d] * b.L[i][k];
+                }
+                CM(a, mn, row, nI + 2 * n) = -h * f[c];
+                if (np > 1)
+                    CM(a, mn, row, nI + 2 * n + 1) = -h * o->T * fmu[c];
+                if (with_residual) {
+                    double r = 0;
+                    for (int k = 0; k <= m; k++)
+                        r += b.D[i][k] * uj[k * n + c];
+                    r -= h * o->T * f[c];
+                    res_max = fmax(res_max, fabs(r));
+                    CM(a, mn, row, nI + 2 * n + np) = -r;
+                }
+            }
+        }
+        if (nI > 0) {
+            double *t = tau + (size_t)j * (nI + 1);
+            if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, mn, nI, a, mn, t) != 0
+                || LAPACKE_dormqr(LAPACK_COL_MAJOR, 'L', 'T', mn, nrest, nI,
+                                  a, mn, t, a + (size_t)nI * mn, mn) != 0) {
+                st = ss_error_set(err, SS_ELAPACK, "collocation: QR of "
+                                  "interval %d failed", j);
+                goto done;
+            }
+            /* border rows: eliminate the interior nodes */
+            for (int q = 0; q < nb; q++) {
+                double kv[SS_BVP_NMAX * SS_BVP_NCOL_MAX];
+                for (int k = 1; k < m; k++)
+                    for (int c = 0; c < n; c++)
+                        kv[(k - 1) * n + c]
+                            = brow[(size_t)q * nv + (j * m + k) * n + c];
+                /* k = g R^-1: solve R^T k^T = g^T */
+                if (LAPACKE_dtrtrs(LAPACK_COL_MAJOR, 'U', 'T', 'N', nI, 1, a,
+                                   mn, kv, nI) != 0) {
+                    st = ss_error_set(err, SS_ELAPACK, "collocation: "
+                                      "singular block at interval %d", j);
+                    goto done;
+                }
+                for (int col = 0; col < nrest; col++) {
+                    double s = 0;
+                    for (int r = 0; r < nI; r++)
+                        s += kv[r] * CM(a, mn, r, nI + col);
+                    if (col < n)
+                        G[((size_t)q * (N + 1) + j) * n + col] -= s;
+                    else if (col < 2 * n)
+                        G[((size_t)q * (N + 1) + j + 1) * n + col - n] -= s;
+                    else if (col < 2 * n + np)
+                        Gp[q * np + col - 2 * n] -= s;
+                    else
+                        rb[q] -= s;
+                }
+            }
+        }
+    }
+    /* ---- stage 2: the mesh points, one after the other ---- */
+    /* current: [Qc | Pc | Cc | rc] rows of the condensed equations */
+    double Pc[SS_BVP_NMAX * SS_BVP_NMAX], Qc[SS_BVP_NMAX * SS_BVP_NMAX];
+    double Cc[SS_BVP_NMAX * 2], rc[SS_BVP_NMAX];
+    {
+        const double *a = loc;
+        for (int r = 0; r < n; r++) {
+            for (int c = 0; c < n; c++) {
+                Pc[r * n + c] = CM(a, mn, nI + r, nI + c);
+                Qc[r * n + c] = CM(a, mn, nI + r, nI + n + c);
+            }
+            for (int p = 0; p < np; p++)
+                Cc[r * np + p] = CM(a, mn, nI + r, nI + 2 * n + p);
+            rc[r] = CM(a, mn, nI + r, nI + 2 * n + np);
+        }
+    }
+    {
+        const int rows = 2 * n, cols = n + ntop - n; /* v_k | rest */
+        double S[4 * SS_BVP_NMAX * (3 * SS_BVP_NMAX + 3) + 64];
+        double ts[SS_BVP_NMAX];
+        (void)cols;
+        for (int k = 1; k < N; k++) {
+            const double *a = loc + (size_t)k * loc_sz;
+            /* S column-major, rows 2n, columns: v_k (n), v_0 (n),
+             * v_{k+1} (n), p (np), rhs */
+            memset(S, 0, sizeof S);
+            for (int r = 0; r < n; r++) {
+                for (int c = 0; c < n; c++) {
+                    CM(S, rows, r, c) = Qc[r * n + c];
+                    CM(S, rows, r, n + c) = Pc[r * n + c];
+                    CM(S, rows, n + r, c) = CM(a, mn, nI + r, nI + c);
+                    CM(S, rows, n + r, 2 * n + c)
+                        = CM(a, mn, nI + r, nI + n + c);
+                }
+                for (int p = 0; p < np; p++) {
+                    CM(S, rows, r, 3 * n + p) = Cc[r * np + p];
+                    CM(S, rows, n + r, 3 * n + p)
+                        = CM(a, mn, nI + r, nI + 2 * n + p);
+                }
+                CM(S, rows, r, 3 * n + np) = rc[r];
+                CM(S, rows, n + r, 3 * n + np)
+                    = CM(a, mn, nI + r, nI + 2 * n + np);
+            }
+            if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, rows, n, S, rows, ts) != 0
+                || LAPACKE_dormqr(LAPACK_COL_MAJOR, 'L', 'T', rows,
+                                  2 * n + np + 1, n, S, rows, ts,
+                                  S + (size_t)n * rows, rows) != 0) {
+                st = ss_error_set(err, SS_ELAPACK, "collocation: QR at "
+                                  "mesh point %d failed", k);
+                goto done;
+            }
+            double *tk = top + (size_t)k * n * ntop;
+            /* top rows: R (upper), then X, Y, Z, w (row-major n x ntop) */
+            for (int r = 0; r < n; r++)
+                for (int c = 0; c < ntop; c++)
+                    tk[r * ntop + c] = (c < n && c < r) ? 0
+                                                        : CM(S, rows, r, c);
+            for (int r = 0; r < n; r++) {
+                for (int c = 0; c < n; c++) {
+                    Pc[r * n + c] = CM(S, rows, n + r, n + c);
+                    Qc[r * n + c] = CM(S, rows, n + r, 2 * n + c);
+                }
+                for (int p = 0; p < np; p++)
+                    Cc[r * np + p] = CM(S, rows, n + r, 3 * n + p);
+                rc[r] = CM(S, rows, n + r, 3 * n + np);
+            }
+            /* border rows: eliminate v_k */
+            for (int q = 0; q < nb; q++) {
+                double *gk = G + ((size_t)q * (N + 1) + k) * n;
+                double kv[SS_BVP_NMAX];
+                memcpy(kv, gk, (size_t)n * sizeof *kv);
+                if (LAPACKE_dtrtrs(LAPACK_COL_MAJOR, 'U', 'T', 'N', n, 1, S,
+                                   rows, kv, n) != 0) {
+                    st = ss_error_set(err, SS_ELAPACK, "collocation: "
+                                      "singular block at mesh point %d", k);
+                    goto done;
+                }
+                double *g0 = G + ((size_t)q * (N + 1)) * n;
+                double *g1 = G + ((size_t)q * (N + 1) + k + 1) * n;
+                for (int c = 0; c < n; c++) {
+                    double sx = 0, sy = 0;
+                    for (int r = 0; r < n; r++) {
+                        sx += kv[r] * CM(S, rows, r, n + c);
+                        sy += kv[r] * CM(S, rows, r, 2 * n + c);
+                    }
+                    g0[c] -= sx;
+                    g1[c] -= sy;
+                }
+                for (int p = 0; p < np; p++) {
+                    double s = 0;
+                    for (int r = 0; r < n; r++)
+                        s += kv[r] * CM(S, rows, r, 3 * n + p);
+                    Gp[q * np + p] -= s;
+                }
+                double s = 0;
+                for (int r = 0; r < n; r++)
+                    s += kv[r] * CM(S, rows, r, 3 * n + np);
+                rb[q] -= s;
+                memset(gk, 0, (size_t)n * sizeof *gk);
+            }
+        }
+    }
+    if (Pout)
+        memcpy(Pout, Pc, (size_t)n * n * sizeof *Pout);
+    if (Qout)
+        memcpy(Qout, Qc, (size_t)n * n * sizeof *Qout);
+    /* ---- the final system in v_0 and p ---- */
+    {
+        int nf = n + np;
+        double F[(SS_BVP_NMAX + 2) * (SS_BVP_NMAX + 2)], x[SS_BVP_NMAX + 2];
+        lapack_int ipiv[SS_BVP_NMAX + 2];
+        for (int r = 0; r < n; r++) {
+            for (int c = 0; c < n; c++)
+                F[r * nf + c] = Pc[r * n + c] + Qc[r * n + c];
+            for (int p = 0; p < np; p++)
+                F[r * nf + n + p] = Cc[r * np + p];
+            x[r] = rc[r];
+        }
+        for (int q = 0; q < nb; q++) {
+            for (int c = 0; c < n; c++)
+                F[(n + q) * nf + c] = G[((size_t)q * (N + 1)) * n + c]
+                                      + G[((size_t)q * (N + 1) + N) * n + c];
+            for (int p = 0; p < np; p++)
+                F[(n + q) * nf + n + p] = Gp[q * np + p];
+            x[n + q] = rb[q];
+        }
+        if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, nf, 1, F, nf, ipiv, x, 1) != 0) {
+            st = ss_error_set(err, SS_EDOMAIN, "collocation: the condensed "
+                              "system is singular");
+            goto done;
+        }
+        for (int c = 0; c < n; c++)
+            delta[c] = x[c];
+        for (int p = 0; p < np; p++)
+            delta[Nm * n + p] = x[n + p];
+    }
+    /* ---- back substitution ---- */
+    {
+        const double *pv = delta + Nm * n;
+        for (int k = N - 1; k >= 1; k--) {
+            const double *tk = top + (size_t)k * n * ntop;
+            const double *v0 = delta, *v1 = delta + ((k + 1) % N) * m * n;
+            double x[SS_BVP_NMAX];
+            for (int r = 0; r < n; r++) {
+                double s = tk[r * ntop + 3 * n + np];
+                for (int c = 0; c < n; c++)
+                    s -= tk[r * ntop + n + c] * v0[c]
+                         + tk[r * ntop + 2 * n + c] * v1[c];
+                for (int p = 0; p < np; p++)
+                    s -= tk[r * ntop + 3 * n + p] * pv[p];
+                x[r] = s;
+            }
+            for (int r = n - 1; r >= 0; r--) {
+                double s = x[r];
+                for (int c = r + 1; c < n; c++)
+                    s -= tk[r * ntop + c] * x[c];
+                x[r] = s / tk[r * ntop + r];
+            }
+            memcpy(delta + (size_t)k * m * n, x, (size_t)n * sizeof *x);
+        }
+        for (int j = 0; j < N && nI > 0; j++) {
+            const double *a = loc + (size_t)j * loc_sz;
+            const double *vl = delta + (size_t)j * m * n;
+            const double *vr = delta + (size_t)((j + 1) % N) * m * n;
+            double x[SS_BVP_NMAX * SS_BVP_NCOL_MAX];
+            for (int r = 0; r < nI; r++) {
+                double s = CM(a, mn, r, nI + 2 * n + np);
+                for (int c = 0; c < n; c++)
+                    s -= CM(a, mn, r, nI + c) * vl[c]
+                         + CM(a, mn, r, nI + n + c) * vr[c];
+                for (int p = 0; p < np; p++)
+                    s -= CM(a, mn, r, nI + 2 * n + p) * pv[p];
+                x[r] = s;
+            }
+            for (int r = nI - 1; r >= 0; r--) {
+                double s = x[r];
+                for (int c = r + 1; c < nI; c++)
+                    s -= CM(a, mn, r, c) * x[c];
+                x[r] = s / CM(a, mn, r, r);
+            }
+            memcpy(delta + ((size_t)j * m + 1) * n, x,
+                   (size_t)nI * sizeof *x);
+        }
+    }
+    for (int i = 0; i < nv; i++)
+        if (!isfinite(delta[i])) {
+            st = ss_error_set(err, SS_ENUMERIC, "collocation: non-finite "
+                              "Newton step");
+            break;
+        }
+    if (rnorm)
+        *rnorm = res_max;
+done:
+    free(loc);
+    free(tau);
+    free(top);
+    free(G);
+    return st;
+}
+
+/* ---- Newton at fixed mu -------------------------------------------------- */
+
+static double max_abs(const double *v, size_t k)
+{
+    double s = 0;
+    for (size_t i = 0; i < k; i++)
+        s = fmax(s, fabs(v[i]));
+    return s;
+}
+
+int ss_bvp_newton(const ss_bvp_system *sys, const ss_bvp_opts *opts,
+                  ss_bvp_orbit *o, int *iterations, ss_error *err)
+{
+    ss_bvp_opts op;
+    if (opts)
+        op = *opts;
+    else
+        ss_bvp_opts_default(&op);
+    if (!(op.tol > 0))
+        op.tol = SS_BVP_DEFAULT_TOL;
+    if (op.newton_max <= 0)
+        op.newton_max = 12;
+    const int N = o->ntst, m = o->ncol, n = o->n, Nm = N * m;
+    const size_t nv = (size_t)Nm * n + 1;
+    ss__bvp_basis b;
+    ss__bvp_basis_init(m, &b);
+    double *rd = malloc((size_t)Nm * n * sizeof *rd);
+    double *row = malloc(nv * sizeof *row);
+    double *delta = malloc(nv * sizeof *delta);
+    int st = SS_OK;
+    if (!rd || !row || !delta) {
+        st = ss_error_set(err, SS_ENOMEM, "collocation: out of memory");
+        goto out;
+    }
+    /* the phase reference: the orbit as given */
+    ss__bvp_at_gauss(o, &b, 1, rd);
+    double cref = ss__bvp_quad_row(o, &b, rd, 0, NULL);
+    double rdn = max_abs(rd, (size_t)Nm * n);
+    if (!(rdn > 0)) {
+        st = ss_error_set(err, SS_EDOMAIN, "collocation: the initial orbit "
+                          "is constant (an equilibrium, no phase)");
+        goto out;
+    }
+    for (int it = 1; it <= op.newton_max; it++) {
+        memset(row, 0, nv * sizeof *row);
+        double phase = ss__bvp_quad_row(o, &b, rd, 1, row) - cref;
+        double rhs = -phase;
+        st = ss__bvp_solve(sys, o, 1, row, &rhs, 1, delta, NULL, NULL, NULL,
+                           err);
+        if (st != SS_OK)
+            goto out;
+        /* damp steps that would more than halve or double the period */
+        double lam = 1;
+        if (fabs(delta[nv - 1]) > 0.5 * fabs(o->T))
+            lam = 0.5 * fabs(o->T) / fabs(delta[nv - 1]);
+        for (int g = 0; g < Nm; g++)
+            for (int c = 0; c < n; c++)
+                o->u[(size_t)g * n + c] += lam * delta[(size_t)g * n + c];
+        memcpy(o->u + (size_t)Nm * n, o->u, (size_t)n * sizeof *o->u);
+        o->T += lam * delta[nv - 1];
+        double du = max_abs(delta, nv - 1);
+        double us = max_abs(o->u, (size_t)Nm * n);
+        if (iterations)
+            *iterations = it;
+        if (!(o->T > 0)) {
+            st = ss_error_set(err, SS_EMAXITER, "collocation: Newton drove "
+                              "the period to %g", o->T);
+            goto out;
+        }
+        if (lam == 1 && du <= op.tol * (1 + us)
+            && fabs(delta[nv - 1]) <= op.tol * (1 + o->T))
+            goto out;
+    }
+    st = ss_error_set(err, SS_EMAXITER, "collocation: Newton did not "
+                      "converge in %d iterations", op.newton_max);
+out:
+    free(rd);
+    free(row);
+    free(delta);
+    return st;
+}

@@ -1,0 +1,691 @@
+/* bvp_cont.c: pseudo-arclength continuation of collocation orbits in one
+ * parameter (stickslip/bvp.h).
+ *
+ * Unknowns U = (u, T, mu); the norm weighs u by 1 / max|u| (recomputed at
+ * every accepted point, so that a branch over decades of mu keeps its
+ * steps relative), T by 1 / T_0 and mu by 1 / sigma, sigma a tenth of the
+ * interval.  A step predicts U + h U', corrects by Newton on the
+ * collocation equations, the phase condition against the prediction and
+ * the hyperplane through it orthogonal to U'.  It is refused (h halved)
+ * when Newton fails, when the correction is longer than the step, or when
+ * the tangent turns by more than about 25 degrees: so a narrow fold pair is
+ * walked through, not jumped over.  After 3 Newton iterations or fewer (the
+ * last one confirms) the step grows by 1.5, after 6 or more it shrinks by
+ * 0.6. */
+#include <float.h>
+#include <stdio.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_roots.h>
+#include "stickslip/bvp.h"
+
+#define COS_MAX_TURN 0.9       /* cos of the largest turn of the tangent */
+#define AMP_HOPF 1e-7          /* relative amplitude: the equilibrium */
+
+typedef struct cont {
+    const ss_bvp_system *sys;
+    const ss_bvp_hooks *hk;
+    ss_bvp_opts bo;
+    ss__bvp_basis b;
+    int n, N, m, Nm;
+    size_t nu;                  /* Nm n */
+    double wu, wT, wmu;
+    double *g1, *g2, *row;      /* Gauss-point values, border rows */
+    double *delta;
+    ss_cont_result *res;
+    const ss_cont_opts *opts;
+    int regular;
+} cont;
+
+static size_t nvals(const ss_bvp_orbit *o)
+{
+    return (size_t)o->ntst * o->ncol * o->n;
+}
+
+/* <A, B> in the weighted norm (A, B on the same mesh) */
+static double dotw(cont *c, const ss_bvp_orbit *A, const ss_bvp_orbit *B)
+{
+    ss__bvp_at_gauss(B, &c->b, 0, c->g1);
+    double s = ss__bvp_quad_row(A, &c->b, c->g1, 0, NULL);
+    return c->wu * s + c->wT * A->T * B->T + c->wmu * A->mu * B->mu;
+}
+
+static void axpy(ss_bvp_orbit *y, double a, const ss_bvp_orbit *x)
+{
+    size_t k = nvals(y) + (size_t)y->n;
+    for (size_t i = 0; i < k; i++)
+        y->u[i] += a * x->u[i];
+    y->T += a * x->T;
+    y->mu += a * x->mu;
+}
+
+static void normalize(cont *c, ss_bvp_orbit *t)
+{
+    double s = sqrt(dotw(c, t, t));
+    size_t k = nvals(t) + (size_t)t->n;
+    for (size_t i = 0; i < k; i++)
+        t->u[i] /= s;
+    t->T /= s;
+    t->mu /= s;
+}
+
+static void set_weights(cont *c, const ss_bvp_orbit *U)
+{
+    double su = 0;
+    for (size_t i = 0; i < nvals(U); i++)
+        su = fmax(su, fabs(U->u[i]));
+    c->wu = 1 / (su > 1e-12 ? su * su : 1e-24);
+}
+
+static int realloc_work(cont *c, int N)
+{
+    c->N = N;
+    c->Nm = N * c->m;
+    c->nu = (size_t)c->Nm * c->n;
+    free(c->g1), free(c->g2), free(c->row), free(c->delta);
+    c->g1 = malloc(c->nu * sizeof *c->g1);
+    c->g2 = malloc(c->nu * sizeof *c->g2);
+    c->row = malloc(2 * (c->nu + 2) * sizeof *c->row);
+    c->delta = malloc((c->nu + 2) * sizeof *c->delta);
+    return c->g1 && c->g2 && c->row && c->delta ? SS_OK : SS_ENOMEM;
+}
+
+/* Newton from U (the prediction, also the phase reference) on the
+ * hyperplane <t, U - Up> = 0.  *its: iterations used. */
+static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
+                   int *its, ss_error *err)
+{
+    const size_t nv = c->nu + 2;
+    double *r0 = c->row, *r1 = c->row + nv;
+    ss__bvp_at_gauss(U, &c->b, 1, c->g2);           /* phase reference */
+    double cph = ss__bvp_quad_row(U, &c->b, c->g2, 0, NULL);
+    ss__bvp_at_gauss(t, &c->b, 0, c->g1);           /* tangent values */
+    double carc = ss__bvp_quad_row(U, &c->b, c->g1, 0, NULL);
+    double Tp = U->T, mup = U->mu;
+    double us = 0;
+    for (size_t i = 0; i < c->nu; i++)
+        us = fmax(us, fabs(U->u[i]));
+    for (int it = 1; it <= c->bo.newton_max; it++) {
+        memset(c->row, 0, 2 * nv * sizeof *c->row);
+        double ph = ss__bvp_quad_row(U, &c->b, c->g2, 1, r0) - cph;
+        double ar = c->wu * (ss__bvp_quad_row(U, &c->b, c->g1, c->wu, r1)
+                             - carc)
+                    + c->wT * t->T * (U->T - Tp)
+                    + c->wmu * t->mu * (U->mu - mup);
+        r1[c->nu] = c->wT * t->T;
+        r1[c->nu + 1] = c->wmu * t->mu;
+        double rhs[2] = {-ph, -ar};
+        int st = ss__bvp_solve(c->sys, U, 2, c->row, rhs, 1, c->delta, NULL,
+                               NULL, NULL, err);
+        if (st != SS_OK)
+            return st;
+        for (size_t i = 0; i < c->nu; i++)
+            U->u[i] += c->delta[i];
+        memcpy(U->u + c->nu, U->u, (size_t)c->n * sizeof *U->u);
+        U->T += c->delta[c->nu];
+        U->mu += c->delta[c->nu + 1];
+        double du = 0;
+        for (size_t i = 0; i < c->nu; i++)
+            du = fmax(du, fabs(c->delta[i]));
+        *its = it;
+        if (getenv("SS_BVP_DEBUG2"))
+            fprintf(stderr, "  newton %d: du %.3g dT %.3g dmu %.3g\n", it,
+                    du, c->delta[c->nu], c->delta[c->nu + 1]);
+        if (!(U->T > 0) || !isfinite(U->mu))
+            return ss_error_set(err, SS_EMAXITER, "corrector: the period "
+                                "went to %g", U->T);
+        if (du <= c->bo.tol * (1 + us)
+            && fabs(c->delta[c->nu]) <= c->bo.tol * (1 + U->T)
+            && fabs(c->delta[c->nu + 1]) <= c->bo.tol * (1 + fabs(U->mu)))
+            return SS_OK;
+    }
+    return ss_error_set(err, SS_EMAXITER, "corrector: no convergence in %d "
+                        "Newton iterations", c->bo.newton_max);
+}
+
+/* The unit tangent at U, oriented along t_old (row: <t_old, .> = 1). */
+static int tangent(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *told,
+                   ss_bvp_orbit *t, ss_error *err)
+{
+    const size_t nv = c->nu + 2;
+    double *r0 = c->row, *r1 = c->row + nv;
+    memset(c->row, 0, 2 * nv * sizeof *c->row);
+    ss__bvp_at_gauss(U, &c->b, 1, c->g2);
+    ss__bvp_quad_row(U, &c->b, c->g2, 1, r0);
+    ss__bvp_at_gauss(told, &c->b, 0, c->g1);
+    ss__bvp_quad_row(U, &c->b, c->g1, c->wu, r1);
+    r1[c->nu] = c->wT * told->T;
+    r1[c->nu + 1] = c->wmu * told->mu;
+    double rhs[2] = {0, 1};
+    int st = ss__bvp_solve(c->sys, U, 2, c->row, rhs, 0, c->delta, NULL,
+                           NULL, NULL, err);
+    if (st != SS_OK)
+        return st;
+    memcpy(t->mesh, U->mesh, (size_t)(U->ntst + 1) * sizeof *t->mesh);
+    memcpy(t->u, c->delta, c->nu * sizeof *t->u);
+    memcpy(t->u + c->nu, t->u, (size_t)c->n * sizeof *t->u);
+    t->T = c->delta[c->nu];
+    t->mu = c->delta[c->nu + 1];
+    normalize(c, t);
+    return SS_OK;
+}
+
+/* Amplitude of U: the largest range of a component over the period, and
+ * the signed correlation of U's oscillation with A's (unweighted). */
+static double amplitude(const ss_bvp_orbit *U)
+{
+    double a = 0;
+    for (int k = 0; k < U->n; k++) {
+        double lo = HUGE_VAL, hi = -HUGE_VAL, s = 0;
+        for (int g = 0; g < U->ntst * U->ncol; g++) {
+            double v = U->u[(size_t)g * U->n + k];
+            lo = fmin(lo, v), hi = fmax(hi, v), s = fmax(s, fabs(v));
+        }
+        a = fmax(a, (hi - lo) / (1 + s));
+    }
+    return a;
+}
+
+static double correlation(cont *c, const ss_bvp_orbit *U,
+                          const ss_bvp_orbit *A)
+{
+    double mu_[SS_BVP_NMAX] = {0}, ma[SS_BVP_NMAX] = {0};
+    int G = U->ntst * U->ncol, n = U->n;
+    ss__bvp_at_gauss(U, &c->b, 0, c->g1);
+    ss__bvp_at_gauss(A, &c->b, 0, c->g2);
+    for (int j = 0; j < U->ntst; j++)
+        for (int i = 0; i < U->ncol; i++) {
+            double w = (U->mesh[j + 1] - U->mesh[j]) * c->b.w[i];
+            for (int k = 0; k < n; k++) {
+                mu_[k] += w * c->g1[(size_t)(j * U->ncol + i) * n + k];
+                ma[k] += w * c->g2[(size_t)(j * U->ncol + i) * n + k];
+            }
+        }
+    double s = 0, na = 0;
+    for (int j = 0; j < U->ntst; j++)
+        for (int i = 0; i < U->ncol; i++) {
+            double w = (U->mesh[j + 1] - U->mesh[j]) * c->b.w[i];
+            for (int k = 0; k < n; k++) {
+                size_t q = (size_t)(j * U->ncol + i) * n + k;
+                double du = c->g1[q] - mu_[k], da = c->g2[q] - ma[k];
+                /* each component relative to its range in A */
+                s += w * du * da;
+                na += w * da * da;
+            }
+        }
+    (void)G;
+    return na > 0 ? s / na : 0;
+}
+
+/* ---- points ---------------------------------------------------------- */
+
+typedef struct pinfo {
+    double re[SS_BVP_NMAX], im[SS_BVP_NMAX];
+    int trivial;
+    double pd, torus;     /* test functions */
+    int npairs;
+} pinfo;
+
+static int point_info(cont *c, const ss_bvp_orbit *U, pinfo *pi,
+                      ss_error *err)
+{
+    int st = ss_bvp_multipliers(c->sys, U, pi->re, pi->im, &pi->trivial,
+                                err);
+    if (st != SS_OK)
+        return st;
+    double complex_re = 1, complex_im = 0, tor = 1;
+    pi->npairs = 0;
+    for (int i = 0; i < U->n; i++) {
+        if (i == pi->trivial)
+            continue;
+        double a = pi->re[i] + 1, b = pi->im[i];
+        double r = complex_re * a - complex_im * b;
+        complex_im = complex_re * b + complex_im * a;
+        complex_re = r;
+        if (pi->im[i] > 0) {
+            tor *= pi->re[i] * pi->re[i] + pi->im[i] * pi->im[i] - 1;
+            pi->npairs++;
+        }
+    }
+    pi->pd = complex_re;
+    pi->torus = tor;
+    return SS_OK;
+}
+
+static int emit(cont *c, const ss_bvp_orbit *U, const pinfo *pi,
+                const char *label, ss_error *err)
+{
+    ss_cont_point pt;
+    memset(&pt, 0, sizeof pt);
+    if (c->hk && c->hk->describe) {
+        int st = c->hk->describe(c->hk->ctx, U, &pt, err);
+        if (st != SS_OK)
+            return st;
+    }
+    pt.param = U->mu;
+    pt.period = U->T;
+    pt.label = label;
+    pt.nmult = 0;
+    pt.max_abs_multiplier = 0;
+    pt.stable = 1;
+    for (int i = 0; pi && i < U->n; i++) {
+        if (i == pi->trivial || pt.nmult >= SS_CONT_NMAX)
+            continue;
+        pt.mult_re[pt.nmult] = pi->re[i];
+        pt.mult_im[pt.nmult] = pi->im[i];
+        pt.trivial[pt.nmult] = 0;
+        double a = hypot(pi->re[i], pi->im[i]);
+        pt.max_abs_multiplier = fmax(pt.max_abs_multiplier, a);
+        if (!(a < 1))
+            pt.stable = 0;
+        pt.nmult++;
+    }
+    ss_cont_result *r = c->res;
+    if (r->npoints == r->cap) {
+        size_t cap = r->cap ? 2 * r->cap : 256;
+        ss_cont_point *q = realloc(r->points, cap * sizeof *q);
+        if (!q)
+            return ss_error_set(err, SS_ENOMEM, "out of memory");
+        r->points = q;
+        r->cap = cap;
+    }
+    r->points[r->npoints++] = pt;
+    if (label)
+        r->nspecial++;
+    else
+        c->regular++;
+    if (c->opts->on_point && c->opts->on_point(&pt, c->opts->cb_ctx))
+        return ss_error_set(err, SS_EINTERRUPT, "stopped by the caller");
+    return SS_OK;
+}
+
+/* ---- special points: Brent in arclength ------------------------------ */
+
+typedef struct locate_ctx {
+    cont *c;
+    const ss_bvp_orbit *U, *t;
+    ss_bvp_orbit W, tw;
+    int what;            /* 0 fold, 1 period doubling, 2 torus */
+    int failed;
+    ss_error *err;
+    pinfo pi;
+} locate_ctx;
+
+static double locate_eval(double s, void *vl)
+{
+    locate_ctx *l = vl;
+    ss_bvp_orbit_copy(&l->W, l->U);
+    axpy(&l->W, s, l->t);
+    int its;
+    if (correct(l->c, &l->W, l->t, &its, l->err) != SS_OK) {
+        l->failed = 1;
+        return NAN;
+    }
+    if (l->what == 0) {
+        if (tangent(l->c, &l->W, l->t, &l->tw, l->err) != SS_OK) {
+            l->failed = 1;
+            return NAN;
+        }
+        return l->tw.mu;
+    }
+    if (point_info(l->c, &l->W, &l->pi, l->err) != SS_OK) {
+        l->failed = 1;
+        return NAN;
+    }
+    return l->what == 1 ? l->pi.pd : l->pi.torus;
+}
+
+/* The special point `what` between U (s = 0) and s = h; emitted. */
+static int locate_emit(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *t,
+                       double h, int what, ss_error *err)
+{
+    static const char *const names[] = {"fold", "period-doubling", "torus"};
+    locate_ctx l = {c, U, t, {0}, {0}, what, 0, err, {{0}, {0}, 0, 0, 0, 0}};
+    int st = ss_bvp_orbit_copy(&l.W, U);
+    if (st == SS_OK)
+        st = ss_bvp_orbit_copy(&l.tw, t);
+    if (st != SS_OK) {
+        ss_bvp_orbit_free(&l.W);
+        ss_bvp_orbit_free(&l.tw);
+        return ss_error_set(err, SS_ENOMEM, "out of memory");
+    }
+    gsl_function fn = {locate_eval, &l};
+    double f0 = locate_eval(0, &l), f1 = locate_eval(h, &l);
+    double s = h;
+    if (!l.failed && f0 != 0 && f1 != 0 && (f0 > 0) != (f1 > 0)) {
+        gsl_root_fsolver *rs = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+        if (rs && gsl_root_fsolver_set(rs, &fn, 0, h) == GSL_SUCCESS) {
+            for (int it = 0; it < 60 && !l.failed; it++) {
+                if (gsl_root_fsolver_iterate(rs) != GSL_SUCCESS)
+                    break;
+                double lo = gsl_root_fsolver_x_lower(rs);
+                double hi = gsl_root_fsolver_x_upper(rs);
+                if (hi - lo <= 1e-12 * h + 1e-15)
+                    break;
+            }
+            s = gsl_root_fsolver_root(rs);
+        }
+        if (rs)
+            gsl_root_fsolver_free(rs);
+    } else if (!l.failed)
+        s = f0 == 0 ? 0 : h;
+    st = SS_OK;
+    if (!l.failed)
+        locate_eval(s, &l);
+    if (l.failed)
+        st = SS_OK; /* not located: reported at the step's end */
+    pinfo pi;
+    int st2 = point_info(c, l.failed ? U : &l.W, &pi, err);
+    if (st2 == SS_OK)
+        st = emit(c, l.failed ? U : &l.W, &pi, names[what], err);
+    else
+        st = st2;
+    ss_bvp_orbit_free(&l.W);
+    ss_bvp_orbit_free(&l.tw);
+    return st;
+}
+
+/* ---- the branch ------------------------------------------------------ */
+
+static int hopf_end(cont *c, const ss_bvp_orbit *A, const ss_bvp_orbit *B,
+                    double aA, double aB, ss_error *err)
+{
+    /* mu = mu_H + k a^2 near the Hopf point (B is A's mirror past it, aB
+     * its signed amplitude) */
+    double muH = fabs(aA * aA - aB * aB) > 0
+                     ? A->mu - (A->mu - B->mu) / (aA * aA - aB * aB) * aA * aA
+                     : 0.5 * (A->mu + B->mu);
+    ss_cont_point pt;
+    memset(&pt, 0, sizeof pt);
+    int have = 0;
+    if (c->hk && c->hk->hopf) {
+        double m2;
+        ss_error e2 = {0, ""};
+        if (c->hk->hopf(c->hk->ctx, muH, &m2, &pt, &e2) == SS_OK)
+            muH = m2, have = 1;
+    }
+    if (!have) {
+        pt.param = muH;
+        pt.period = A->T;
+    }
+    pt.label = "hopf";
+    ss_cont_result *r = c->res;
+    if (r->npoints == r->cap) {
+        size_t cap = r->cap ? 2 * r->cap : 256;
+        ss_cont_point *q = realloc(r->points, cap * sizeof *q);
+        if (!q)
+            return ss_error_set(err, SS_ENOMEM, "out of memory");
+        r->points = q, r->cap = cap;
+    }
+    r->points[r->npoints++] = pt;
+    r->nspecial++;
+    if (c->opts->on_point && c->opts->on_point(&pt, c->opts->cb_ctx))
+        return ss_error_set(err, SS_EINTERRUPT, "stopped by the caller");
+    return ss_error_set(err, SS_NEVER, "the cycle shrinks onto the "
+                        "equilibrium: the branch ends at a Hopf point at "
+                        "%.10g (period %.10g)", pt.param, pt.period);
+}
+
+int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
+                    const ss_bvp_hooks *hooks, const ss_bvp_orbit *o0,
+                    const ss_bvp_orbit *tan0, const ss_cont_opts *opts,
+                    ss_cont_result *res, ss_error *err)
+{
+    memset(res, 0, sizeof *res);
+    res->stop_reason = SS_OK;
+    cont c;
+    memset(&c, 0, sizeof c);
+    c.sys = sys, c.hk = hooks, c.res = res, c.opts = opts;
+    if (bopts)
+        c.bo = *bopts;
+    else
+        ss_bvp_opts_default(&c.bo);
+    if (!(c.bo.tol > 0))
+        c.bo.tol = SS_BVP_DEFAULT_TOL;
+    if (c.bo.newton_max <= 0)
+        c.bo.newton_max = 12;
+    if (c.bo.adapt_every == 0)
+        c.bo.adapt_every = 3;
+    c.n = o0->n, c.m = o0->ncol;
+    ss__bvp_basis_init(c.m, &c.b);
+    ss_bvp_orbit U = {0}, t = {0}, V = {0}, tv = {0};
+    int st = realloc_work(&c, o0->ntst);
+    if (st == SS_OK)
+        st = ss_bvp_orbit_copy(&U, o0);
+    if (st == SS_OK)
+        st = ss_bvp_orbit_copy(&t, o0);
+    if (st == SS_OK)
+        st = ss_bvp_orbit_copy(&V, o0);
+    if (st == SS_OK)
+        st = ss_bvp_orbit_copy(&tv, o0);
+    if (st != SS_OK) {
+        st = ss_error_set(err, SS_ENOMEM, "continuation: out of memory");
+        goto out;
+    }
+    gsl_error_handler_t *old_handler = gsl_set_error_handler_off();
+    double lo = fmin(opts->from, opts->to), hi = fmax(opts->from, opts->to);
+    if (hooks) {
+        lo = fmax(lo, hooks->mu_min);
+        hi = fmin(hi, hooks->mu_max);
+    }
+    double sigma = fmax(fabs(opts->to - opts->from) / 10,
+                        1e-6 * fmax(1, fabs(o0->mu)));
+    c.wmu = 1 / (sigma * sigma);
+    c.wT = 1 / (o0->T * o0->T);
+    set_weights(&c, &U);
+    int maxpts = opts->max_points > 0 ? opts->max_points : 200;
+    double h = opts->h0 > 0 ? opts->h0 : 0.05;
+    double hmin = opts->hmin > 0 ? opts->hmin : 1e-7;
+    double hmax = opts->hmax > 0 ? opts->hmax : 0.5;
+    pinfo pU;
+    int from_hopf = tan0 != NULL;
+    if (from_hopf) {
+        /* the scale of u from the mode's size, not the equilibrium's */
+        ss_bvp_orbit_copy(&t, tan0);
+        normalize(&c, &t);
+        st = point_info(&c, &U, &pU, err);
+        if (st == SS_OK) {
+            ss_cont_point pt;
+            memset(&pt, 0, sizeof pt);
+            ss_error e2;
+            if (hooks && hooks->hopf
+                && hooks->hopf(hooks->ctx, U.mu, &pt.param, &pt, &e2)
+                       == SS_OK) {
+                pt.label = "hopf";
+                if (res->npoints == res->cap) {
+                    res->cap = 256;
+                    res->points = malloc(res->cap * sizeof *res->points);
+                }
+                if (!res->points)
+                    st = ss_error_set(err, SS_ENOMEM, "out of memory");
+                else {
+                    res->points[res->npoints++] = pt;
+                    res->nspecial++;
+                    if (opts->on_point && opts->on_point(&pt, opts->cb_ctx))
+                        st = ss_error_set(err, SS_EINTERRUPT, "stopped");
+                }
+            } else
+                st = emit(&c, &U, &pU, "hopf", err);
+        }
+    } else {
+        /* the tangent with mu' of the sign of to - from */
+        ss_bvp_orbit e = {0};
+        st = ss_bvp_orbit_copy(&e, &U);
+        if (st == SS_OK) {
+            memset(e.u, 0, (nvals(&e) + (size_t)e.n) * sizeof *e.u);
+            e.T = 0;
+            e.mu = (opts->to > opts->from ? 1 : -1) / (c.wmu * sigma);
+            st = tangent(&c, &U, &e, &t, err);
+        }
+        ss_bvp_orbit_free(&e);
+        if (st == SS_OK)
+            st = point_info(&c, &U, &pU, err);
+        if (st == SS_OK)
+            st = emit(&c, &U, &pU, NULL, err);
+    }
+    if (st != SS_OK)
+        goto restore;
+    double amax = amplitude(&U);
+    int since_adapt = 0;
+    while (1) {
+        if (c.regular >= maxpts) {
+            st = SS_HORIZON;
+            ss_error_set(err, SS_HORIZON, "--max-points reached at %.17g",
+                         U.mu);
+            break;
+        }
+        if (opts->stop && *opts->stop) {
+            st = ss_error_set(err, SS_EINTERRUPT, "interrupted at %.17g",
+                              U.mu);
+            break;
+        }
+        /* the step, cut to land on the interval's end */
+        int landing = 0;
+        double hs = h, bound = 0;
+        double mup = U.mu + h * t.mu;
+        if (mup > hi || mup < lo) {
+            bound = mup > hi ? hi : lo;
+            double hl = (bound - U.mu) / t.mu;
+            if (hl >= 0 && hl <= h) {
+                hs = hl;
+                landing = 1;
+            }
+        }
+        ss_bvp_orbit_copy(&V, &U);
+        axpy(&V, hs, &t);
+        int its = 0;
+        ss_error e2 = {0, ""};
+        int cs;
+        if (landing) {
+            V.mu = bound;
+            cs = ss_bvp_newton(sys, &c.bo, &V, &its, &e2);
+        } else {
+            cs = correct(&c, &V, &t, &its, &e2);
+            if (cs == SS_OK && (V.mu > hi || V.mu < lo)) {
+                /* the corrector crossed the end: land there, from the
+                 * secant between U and the corrected point */
+                bound = V.mu > hi ? hi : lo;
+                double f = (bound - U.mu) / (V.mu - U.mu);
+                ss_bvp_orbit_copy(&tv, &V);
+                ss_bvp_orbit_copy(&V, &U);
+                axpy(&V, -f, &U);
+                axpy(&V, f, &tv);
+                V.mu = bound;
+                hs *= f;
+                landing = 1;
+                cs = ss_bvp_newton(sys, &c.bo, &V, &its, &e2);
+            }
+        }
+        const char *why = NULL;
+        if (cs != SS_OK)
+            why = e2.message;
+        double cosang = 1;
+        if (!why) {
+            cs = tangent(&c, &V, &t, &tv, &e2);
+            if (cs != SS_OK)
+                why = e2.message;
+            else {
+                cosang = dotw(&c, &tv, &t);
+                if (cosang < COS_MAX_TURN && hs > 2 * hmin)
+                    why = "the tangent turns too far in one step";
+            }
+        }
+        if (!why && !landing) {
+            /* a correction longer than the step itself */
+            ss_bvp_orbit_copy(&tv, &V);
+            axpy(&tv, -1, &U);
+            double dist = sqrt(dotw(&c, &tv, &tv));
+            if (dist > 2 * hs && hs > 2 * hmin)
+                why = "the correction is longer than the step";
+            if (!why) /* tv again: the tangent */
+                cs = tangent(&c, &V, &t, &tv, &e2);
+        }
+        if (why) {
+            h = (landing ? hs : h) * 0.5;
+            if (h < hmin) {
+                st = ss_error_set(err, SS_EMAXITER, "the steps collapsed at "
+                                  "%.17g (period %.6g, below %g): %s", U.mu,
+                                  U.T, hmin, why);
+                break;
+            }
+            continue;
+        }
+        /* a Hopf point passed: the oscillation reversed its sign */
+        double aV = amplitude(&V);
+        double corr = correlation(&c, &V, &U);
+        double aU = amplitude(&U);
+        if ((corr < 0 && aU < 0.5 * amax) || aV < AMP_HOPF) {
+            st = hopf_end(&c, &U, &V, aU, corr < 0 ? -aV : aV, err);
+            break;
+        }
+        amax = fmax(amax, aV);
+        pinfo pV;
+        if ((st = point_info(&c, &V, &pV, err)) != SS_OK)
+            break;
+        /* special points in this step, located in order of arclength
+         * (each search starts at U) */
+        int fold = (t.mu > 0) != (tv.mu > 0) && t.mu != 0;
+        int pd = (pU.pd > 0) != (pV.pd > 0);
+        int tor = pU.npairs == pV.npairs && pU.npairs > 0
+                  && (pU.torus > 0) != (pV.torus > 0);
+        if (landing && fold)
+            fold = 0; /* the end is reached first */
+        if (fold && (st = locate_emit(&c, &U, &t, hs, 0, err)) != SS_OK)
+            break;
+        if (pd && (st = locate_emit(&c, &U, &t, hs, 1, err)) != SS_OK)
+            break;
+        if (tor && (st = locate_emit(&c, &U, &t, hs, 2, err)) != SS_OK)
+            break;
+        if ((st = emit(&c, &V, &pV, NULL, err)) != SS_OK)
+            break;
+        ss_bvp_orbit_copy(&U, &V);
+        ss_bvp_orbit_copy(&t, &tv);
+        pU = pV;
+        if (landing) {
+            st = SS_OK;
+            ss_error_set(err, SS_OK, "reached %.17g", U.mu);
+            break;
+        }
+        set_weights(&c, &U);
+        normalize(&c, &t);
+        if (c.bo.adapt_every > 0 && ++since_adapt >= c.bo.adapt_every) {
+            since_adapt = 0;
+            if (ss_bvp_adapt(&U, 0, &t) == SS_OK) {
+                /* re-converge on the new mesh at this mu: the point is
+                 * the same to the discretisation error */
+                ss_bvp_orbit W = {0};
+                int ws = ss_bvp_orbit_copy(&W, &U);
+                if (ws == SS_OK)
+                    ws = ss_bvp_newton(sys, &c.bo, &W, NULL, &e2);
+                if (ws == SS_OK) {
+                    ss_bvp_orbit_copy(&U, &W);
+                    normalize(&c, &t);
+                }
+                ss_bvp_orbit_free(&W);
+                ss_bvp_orbit_copy(&V, &U);
+                ss_bvp_orbit_copy(&tv, &t);
+            }
+        }
+        if (getenv("SS_BVP_DEBUG"))
+            fprintf(stderr, "bvp: mu %.10g T %.6g h %.3g its %d cos %.6f "
+                    "mudot %.3g\n", U.mu, U.T, h, its, cosang, t.mu);
+        if (its <= 3)
+            h = fmin(1.5 * h, hmax);
+        else if (its >= 6)
+            h = fmax(0.6 * h, hmin);
+        if (cosang < 0.97)
+            h = fmax(0.7 * h, hmin);
+    }
+restore:
+    gsl_set_error_handler(old_handler);
+out:
+    res->stop_reason = st;
+    ss_bvp_orbit_free(&U);
+    ss_bvp_orbit_free(&t);
+    ss_bvp_orbit_free(&V);
+    ss_bvp_orbit_free(&tv);
+    free(c.g1), free(c.g2), free(c.row), free(c.delta);
+    return st;
+}

@@ -1,0 +1,84 @@
+/* bvp_floquet.c: Floquet multipliers of a collocation orbit
+ * (stickslip/bvp.h).  The linearised collocation equations, condensed onto
+ * the mesh points and reduced by one QR after the other (ss__bvp_solve),
+ * end as P v(0) + Q v(1) = 0 for the homogeneous variational problem, so
+ * that the monodromy is M = -Q^-1 P.  Its eigenvalues are those of the
+ * pencil (-P, Q), computed by the QZ algorithm (LAPACK dggev) without
+ * forming Q^-1 P or any product of the interval transfer matrices: each
+ * block elimination is orthogonal, so no step amplifies rounding by the
+ * growth along the orbit, and a multiplier of modulus 1e6 keeps its
+ * relative digits (as AUTO-07p's FLOWKM does with its pencil). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <lapacke.h>
+#include "stickslip/bvp.h"
+
+int ss__bvp_pencil(int n, const double *P, const double *Q, double *re,
+                   double *im, int *trivial, ss_error *err)
+{
+    double A[SS_BVP_NMAX * SS_BVP_NMAX], B[SS_BVP_NMAX * SS_BVP_NMAX];
+    double ar[SS_BVP_NMAX], ai[SS_BVP_NMAX], be[SS_BVP_NMAX];
+    for (int i = 0; i < n * n; i++)
+        A[i] = -P[i], B[i] = Q[i];
+    lapack_int info = LAPACKE_dggev(LAPACK_ROW_MAJOR, 'N', 'N', n, A, n, B,
+                                    n, ar, ai, be, NULL, 1, NULL, 1);
+    if (info != 0)
+        return ss_error_set(err, SS_ELAPACK, "dggev failed on the "
+                                             "monodromy pencil (info %d)",
+                            (int)info);
+    double mr[SS_BVP_NMAX], mi[SS_BVP_NMAX], ab[SS_BVP_NMAX];
+    for (int i = 0; i < n; i++) {
+        if (be[i] != 0) {
+            mr[i] = ar[i] / be[i];
+            mi[i] = ai[i] / be[i];
+        } else {
+            mr[i] = HUGE_VAL;
+            mi[i] = 0;
+        }
+        ab[i] = hypot(mr[i], mi[i]);
+    }
+    int ord[SS_BVP_NMAX];
+    for (int i = 0; i < n; i++)
+        ord[i] = i;
+    for (int i = 1; i < n; i++)
+        for (int j = i; j > 0 && ab[ord[j]] > ab[ord[j - 1]]; j--) {
+            int t = ord[j];
+            ord[j] = ord[j - 1], ord[j - 1] = t;
+        }
+    int best = 0;
+    double bd = HUGE_VAL;
+    for (int i = 0; i < n; i++) {
+        re[i] = mr[ord[i]];
+        im[i] = mi[ord[i]];
+        double d = hypot(re[i] - 1, im[i]);
+        if (d < bd)
+            bd = d, best = i;
+    }
+    if (trivial)
+        *trivial = best;
+    return SS_OK;
+}
+
+int ss_bvp_multipliers(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                       double *re, double *im, int *trivial, ss_error *err)
+{
+    const int n = o->n;
+    const size_t nv = (size_t)o->ntst * o->ncol * n + 1;
+    double *row = calloc(nv, sizeof *row), *delta = malloc(nv * sizeof *delta);
+    double P[SS_BVP_NMAX * SS_BVP_NMAX], Q[SS_BVP_NMAX * SS_BVP_NMAX];
+    int st;
+    if (!row || !delta)
+        st = ss_error_set(err, SS_ENOMEM, "multipliers: out of memory");
+    else {
+        /* the border row does not enter P and Q; any regular one will do */
+        row[nv - 1] = 1;
+        double rhs = 0;
+        st = ss__bvp_solve(sys, o, 1, row, &rhs, 0, delta, P, Q, NULL, err);
+        if (st == SS_OK)
+            st = ss__bvp_pencil(n, P, Q, re, im, trivial, err);
+    }
+    free(row);
+    free(delta);
+    return st;
+}

@@ -1,0 +1,478 @@
+/* smooth_bvp.c: the smooth model's cycles by collocation (see
+ * stickslip/smooth_bvp.h). */
+#include <float.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+#include "stickslip/smooth_bvp.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+_Static_assert(sizeof(ss_params) == SS_NPARAMS * sizeof(double),
+               "ss_params is an array of doubles");
+
+static void with_mu(const ss_smooth_bvp_ctx *c, double mu, ss_params *q)
+{
+    *q = c->base;
+    ((double *)q)[c->index] = mu;
+}
+
+static int sm_rhs(void *vc, double mu, const double *y, double *f)
+{
+    ss_params q;
+    with_mu(vc, mu, &q);
+    return ss_smooth_rotating_rhs(&q, y, f) != SS_OK;
+}
+
+static int sm_jac(void *vc, double mu, const double *y, double *J,
+                  double *fmu)
+{
+    ss_params q;
+    with_mu(vc, mu, &q);
+    ss_smooth_rotating_jacobian(&q, y, J);
+    if (fmu) {
+        /* central difference: the field is smooth in every parameter, and
+         * the error h^2 f''' / 6 is below 1e-13 relative at this h */
+        double h = 1e-6 * (fabs(mu) + 1e-3), fp[4], fm[4];
+        with_mu(vc, mu + h, &q);
+        int st = ss_smooth_rotating_rhs(&q, y, fp);
+        with_mu(vc, mu - h, &q);
+        st |= ss_smooth_rotating_rhs(&q, y, fm);
+        for (int i = 0; i < 4; i++)
+            fmu[i] = (fp[i] - fm[i]) / (2 * h);
+        return st != SS_OK;
+    }
+    return 0;
+}
+
+/* ---- description ------------------------------------------------------- */
+
+static double qdot_at(const ss_bvp_orbit *o, double t)
+{
+    double y[4];
+    ss_bvp_eval(o, t, y);
+    return y[3];
+}
+
+/* the largest q' on [a, b] by golden section (unimodal there) */
+static double golden_max(const ss_bvp_orbit *o, double a, double b)
+{
+    const double g = 0.6180339887498949;
+    double x1 = b - g * (b - a), x2 = a + g * (b - a);
+    double f1 = qdot_at(o, x1), f2 = qdot_at(o, x2);
+    for (int i = 0; i < 80 && b - a > 1e-15; i++) {
+        if (f1 < f2) {
+            a = x1, x1 = x2, f1 = f2;
+            x2 = a + g * (b - a), f2 = qdot_at(o, x2);
+        } else {
+            b = x2, x2 = x1, f2 = f1;
+            x1 = b - g * (b - a), f1 = qdot_at(o, x1);
+        }
+    }
+    return fmax(f1, f2);
+}
+
+static double bisect_level(const ss_bvp_orbit *o, double a, double b,
+                           double level, int absval)
+{
+    double fa = (absval ? fabs(qdot_at(o, a)) : qdot_at(o, a)) - level;
+    for (int i = 0; i < 60; i++) {
+        double mid = 0.5 * (a + b);
+        double v = qdot_at(o, mid);
+        double fm = (absval ? fabs(v) : v) - level;
+        if ((fm > 0) == (fa > 0))
+            a = mid, fa = fm;
+        else
+            b = mid;
+    }
+    return 0.5 * (a + b);
+}
+
+#define SUB 8   /* samples per interval for crossings */
+
+int ss_smooth_bvp_describe(void *vc, const ss_bvp_orbit *o,
+                           ss_cont_point *pt, ss_error *err)
+{
+    (void)err;
+    const ss_smooth_bvp_ctx *c = vc;
+    ss_params q;
+    with_mu(c, o->mu, &q);
+    double Om = q.Omega_0, eps = c->eps_stick;
+    int N = o->ntst, K = N * SUB;
+    /* the largest theta_dot: the best sample, refined */
+    double best = -HUGE_VAL, tb = 0;
+    for (int k = 0; k < K; k++) {
+        int j = k / SUB;
+        double t = o->mesh[j] + (o->mesh[j + 1] - o->mesh[j]) * (k % SUB)
+                                    / SUB;
+        double v = qdot_at(o, t);
+        if (v > best)
+            best = v, tb = t;
+    }
+    double dt = 2.0 / K + 2 * (o->mesh[1] - o->mesh[0]);
+    for (int j = 0; j < N; j++)
+        dt = fmax(dt, 2 * (o->mesh[j + 1] - o->mesh[j]) / SUB);
+    /* unimodal near the best sample: search within one sample spacing */
+    double hb = 0;
+    {
+        int j = 0;
+        while (j < N - 1 && o->mesh[j + 1] <= tb)
+            j++;
+        hb = (o->mesh[j + 1] - o->mesh[j]) / SUB;
+    }
+    best = fmax(best, golden_max(o, tb - hb, tb + hb));
+    pt->max_theta_dot = best + Om;
+    /* the section: q' crossing 0 upward, the first on [0, 1) */
+    double ts = 0;
+    int found = 0;
+    double prev_t = 0, prev_v = qdot_at(o, 0);
+    for (int k = 1; k <= K && !found; k++) {
+        int j = (k - 1) / SUB;
+        double t = k == K ? 1.0 : o->mesh[j] + (o->mesh[j + 1] - o->mesh[j])
+                                                   * ((k - 1) % SUB + 1) / SUB;
+        if (k % SUB == 0 && k < K)
+            t = o->mesh[k / SUB];
+        double v = qdot_at(o, t);
+        if (prev_v < 0 && v >= 0) {
+            ts = bisect_level(o, prev_t, t, 0, 0);
+            found = 1;
+        }
+        prev_t = t, prev_v = v;
+    }
+    double y[4];
+    ss_bvp_eval(o, ts, y);
+    pt->x[0] = y[0], pt->x[1] = y[1], pt->x[2] = y[2];
+    /* quasi-stick time and the phases from the section */
+    double stick = 0;
+    int nph = 0;
+    ss_phase_kind seq[SS_SEQ_MAX];
+    double t0 = ts, v0 = qdot_at(o, t0) + Om;
+    ss_phase_kind ph = v0 >= eps ? SS_SLIP_POS : v0 <= -eps ? SS_SLIP_NEG
+                                                            : SS_STICK;
+    seq[nph++] = ph;
+    for (int k = 1; k <= K; k++) {
+        double t1 = ts + (double)k / K;
+        double v1 = qdot_at(o, t1) + Om;
+        ss_phase_kind p1 = v1 >= eps ? SS_SLIP_POS : v1 <= -eps ? SS_SLIP_NEG
+                                                                : SS_STICK;
+        double a = fabs(v0) - eps, b = fabs(v1) - eps;
+        if (a < 0 && b < 0)
+            stick += t1 - t0;
+        else if ((a < 0) != (b < 0)) {
+            double tc = bisect_level(o, t0, t1, eps - Om * 0, 0);
+            /* the crossing of |q' + Om| = eps */
+            tc = t0;
+            double lo = t0, hi = t1, fl = a;
+            for (int i = 0; i < 60; i++) {
+                double mid = 0.5 * (lo + hi);
+                double fm = fabs(qdot_at(o, mid) + Om) - eps;
+                if ((fm < 0) == (fl < 0))
+                    lo = mid, fl = fm;
+                else
+                    hi = mid;
+            }
+            tc = 0.5 * (lo + hi);
+            stick += a < 0 ? tc - t0 : t1 - tc;
+        }
+        if (p1 != ph && nph < SS_SEQ_MAX)
+            seq[nph++] = p1;
+        ph = p1;
+        t0 = t1, v0 = v1;
+    }
+    pt->stick_duration = stick * o->T;
+    size_t len = 0, cap = sizeof pt->sequence;
+    pt->sequence[0] = '\0';
+    for (int i = 0; i < nph && len + 1 < cap; i++) {
+        int w = snprintf(pt->sequence + len, cap - len, "%s%s", i ? " " : "",
+                         ss_phase_name(seq[i]));
+        if (w < 0)
+            break;
+        len += (size_t)w;
+    }
+    return SS_OK;
+}
+
+/* ---- Hopf hook ----------------------------------------------------------- */
+
+static void hopf_point(const ss_smooth_bvp_ctx *c, const ss_smooth_hopf *h,
+                       ss_cont_point *pt)
+{
+    memset(pt, 0, sizeof *pt);
+    ss_params q;
+    with_mu(c, h->param, &q);
+    pt->param = h->param;
+    pt->period = h->period;
+    pt->max_theta_dot = q.Omega_0;
+    pt->x[0] = h->steady.d[0];
+    pt->x[2] = h->steady.d[1];
+    /* the steady rotation's multipliers over the period, e^{lambda T};
+     * one of the critical pair is the trivial one */
+    int dropped = 0;
+    for (int i = 0; i < 4; i++) {
+        double re = h->steady.lambda_re[i], im = h->steady.lambda_im[i];
+        if (!dropped && im > 0 && fabs(re) < 1e-6 * fabs(im)) {
+            dropped = 1;
+            continue;
+        }
+        double a = exp(re * h->period);
+        pt->mult_re[pt->nmult] = a * cos(im * h->period);
+        pt->mult_im[pt->nmult] = a * sin(im * h->period);
+        pt->max_abs_multiplier = fmax(pt->max_abs_multiplier, a);
+        pt->nmult++;
+        if (pt->nmult == 3)
+            break;
+    }
+    pt->stable = 0;
+    snprintf(pt->sequence, sizeof pt->sequence, "%s",
+             q.Omega_0 >= c->eps_stick ? "slip+" : "stick");
+}
+
+static int sm_hopf(void *vc, double mu, double *mu_h, ss_cont_point *pt,
+                   ss_error *err)
+{
+    const ss_smooth_bvp_ctx *c = vc;
+    double re0;
+    int st = ss_smooth_leading_eigenvalue(&c->base, c->index, mu, &re0,
+                                          NULL, err);
+    if (st != SS_OK)
+        return st;
+    double d = 1e-6 * fmax(fabs(mu), 1e-3);
+    for (int i = 0; i < 40; i++, d *= 2) {
+        for (int s = -1; s <= 1; s += 2) {
+            double m2 = mu + s * d, re;
+            if (m2 < 0)
+                continue;
+            if (ss_smooth_leading_eigenvalue(&c->base, c->index, m2, &re,
+                                             NULL, NULL) != SS_OK)
+                continue;
+            if ((re > 0) != (re0 > 0)) {
+                ss_smooth_hopf h;
+                st = ss_smooth_hopf_locate(&c->base, c->index, mu, m2, 1e-13,
+                                           &h, err);
+                if (st != SS_OK)
+                    return st;
+                *mu_h = h.param;
+                if (pt)
+                    hopf_point(c, &h, pt);
+                return SS_OK;
+            }
+        }
+    }
+    return ss_error_set(err, SS_NEVER, "no Hopf point near %g", mu);
+}
+
+int ss_smooth_bvp_init(ss_bvp_system *sys, ss_bvp_hooks *hk,
+                       ss_smooth_bvp_ctx *ctx, const ss_params *p,
+                       const char *name, double eps_stick, ss_error *err)
+{
+    int idx = ss_param_index(name ? name : "beta_v");
+    if (idx < 0)
+        return ss_error_set(err, SS_EINVAL, "unknown parameter '%s'", name);
+    ctx->base = *p;
+    ctx->index = idx;
+    if (!(eps_stick >= 0)
+        && ss_smooth_friction_peak(p, &eps_stick, NULL, NULL) != SS_OK)
+        eps_stick = SS_SMOOTH_EPS_STICK_FALLBACK;
+    ctx->eps_stick = eps_stick;
+    sys->n = 4;
+    sys->rhs = sm_rhs;
+    sys->jac = sm_jac;
+    sys->ctx = ctx;
+    if (hk) {
+        memset(hk, 0, sizeof *hk);
+        hk->describe = ss_smooth_bvp_describe;
+        hk->hopf = sm_hopf;
+        hk->ctx = ctx;
+        hk->mu_min = 0;  /* every parameter is non-negative */
+        hk->mu_max = HUGE_VAL;
+    }
+    return SS_OK;
+}
+
+/* ---- the first cycle ----------------------------------------------------- */
+
+typedef struct sampler {
+    gsl_odeiv2_driver *d;
+    double t, T, y[4];
+    int failed;
+} sampler;
+
+static int ode_f(double t, const double y[], double f[], void *vc)
+{
+    (void)t;
+    return ss_smooth_rotating_rhs(vc, y, f) == SS_OK ? GSL_SUCCESS
+                                                     : GSL_EBADFUNC;
+}
+
+static int sample_fn(double t, double *y, void *vs)
+{
+    sampler *s = vs;
+    double target = t * s->T;
+    if (target > s->t
+        && gsl_odeiv2_driver_apply(s->d, &s->t, target, s->y) != GSL_SUCCESS)
+        return s->failed = 1;
+    memcpy(y, s->y, sizeof s->y);
+    return 0;
+}
+
+static double qdot_range(const ss_bvp_orbit *o)
+{
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
+    for (int g = 0; g < o->ntst * o->ncol; g++) {
+        lo = fmin(lo, o->u[(size_t)g * 4 + 3]);
+        hi = fmax(hi, o->u[(size_t)g * 4 + 3]);
+    }
+    return hi - lo;
+}
+
+int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
+                                 const ss_bvp_opts *bo, double rtol,
+                                 double atol, const double x0[4],
+                                 double t_skip, ss_bvp_orbit *o,
+                                 ss_error *err)
+{
+    const ss_smooth_bvp_ctx *c = sys->ctx;
+    ss_params p = c->base;
+    ss_bvp_opts op;
+    if (bo)
+        op = *bo;
+    else
+        ss_bvp_opts_default(&op);
+    if (op.ntst <= 0)
+        op.ntst = SS_BVP_DEFAULT_NTST;
+    if (op.ncol <= 0)
+        op.ncol = SS_BVP_DEFAULT_NCOL;
+    if (!(rtol > 0))
+        rtol = 1e-10;
+    if (!(atol > 0))
+        atol = 1e-10;
+    const char *name = ss_param_name(c->index);
+    double mu = ((const double *)&p)[c->index];
+    ss_smooth_steady ss;
+    int have_steady = ss_smooth_steady_state(&p, &ss, NULL) == SS_OK;
+    ss_smooth_cycle_opts so;
+    ss_smooth_cycle_opts_default(&so);
+    so.rtol = rtol, so.atol = atol;
+    double y[4], xs[3];
+    ss_smooth_to_rotating(&p, 0, x0, y);
+    int st = ss_smooth_flow_to_section(&p, &so, y, t_skip > 0 ? t_skip : 300,
+                                       xs, NULL, err);
+    ss_smooth_return r;
+    double Px[3];
+    if (st == SS_OK)
+        st = ss_smooth_return_map(&p, &so, xs, Px, NULL, &r, err);
+    if (st == SS_NEVER)
+        return ss_error_set(err, SS_NEVER, "at %s = %.10g the motion settles "
+                            "into the steady rotation (theta_dot no longer "
+                            "crosses Omega_0): no cycle is reached", name, mu);
+    if (st != SS_OK)
+        return st;
+    /* the oscillation left after the transient: a damped spiral into a
+     * stable steady rotation still crosses the section, but its excursion
+     * keeps shrinking */
+    double yr[4] = {xs[0], xs[1], xs[2], 0};
+    if (have_steady && ss.stable) {
+        double dev = fmax(fabs(yr[0] - ss.d[0]), fabs(yr[2] - ss.d[1]));
+        double scale = fabs(ss.d[0]) + fabs(ss.d[1]) + 1;
+        if (r.max_theta_dot - p.Omega_0 < 1e-4 * (1 + p.Omega_0)
+            || dev < 1e-6 * scale)
+            return ss_error_set(err, SS_NEVER, "at %s = %.10g the motion "
+                                "settles into the steady rotation (stable: "
+                                "leading eigenvalue %.6g%+.6gi; theta_dot at "
+                                "most %.3g above Omega_0): no cycle is "
+                                "reached", name, mu, ss.lambda_re[3],
+                                ss.lambda_im[3],
+                                r.max_theta_dot - p.Omega_0);
+    }
+    /* one period sampled onto the mesh */
+    gsl_error_handler_t *old = gsl_set_error_handler_off();
+    gsl_odeiv2_system gs = {ode_f, NULL, 4, &p};
+    sampler sm;
+    memset(&sm, 0, sizeof sm);
+    sm.d = gsl_odeiv2_driver_alloc_standard_new(&gs, gsl_odeiv2_step_rk8pd,
+                                                1e-3, atol, rtol, 1, 0);
+    sm.T = r.period;
+    memcpy(sm.y, yr, sizeof yr);
+    if ((st = ss_bvp_orbit_alloc(o, 4, op.ntst, op.ncol)) != SS_OK) {
+        gsl_odeiv2_driver_free(sm.d);
+        gsl_set_error_handler(old);
+        return ss_error_set(err, st, "cannot allocate the orbit");
+    }
+    st = sm.d ? ss_bvp_orbit_sample(o, sample_fn, &sm) : 1;
+    gsl_odeiv2_driver_free(sm.d);
+    gsl_set_error_handler(old);
+    if (st) {
+        ss_bvp_orbit_free(o);
+        return ss_error_set(err, SS_ESTEP, "integrating the first cycle "
+                            "failed");
+    }
+    o->T = r.period;
+    o->mu = mu;
+    for (int pass = 0; pass < 3; pass++) {
+        if (pass > 0 && (st = ss_bvp_adapt(o, 0, NULL)) != SS_OK) {
+            ss_bvp_orbit_free(o);
+            return ss_error_set(err, st, "mesh adaptation failed");
+        }
+        st = ss_bvp_newton(sys, &op, o, NULL, err);
+        if (st != SS_OK) {
+            ss_bvp_orbit_free(o);
+            return st;
+        }
+    }
+    if (!(qdot_range(o) > 1e-6 * (1 + p.Omega_0))) {
+        ss_bvp_orbit_free(o);
+        return ss_error_set(err, SS_NEVER, "at %s = %.10g the cycle found "
+                            "is the steady rotation itself (theta_dot range "
+                            "%.3g): no cycle", name, mu, qdot_range(o));
+    }
+    return SS_OK;
+}
+
+typedef struct mode {
+    const ss_smooth_hopf *h;
+    int what;   /* 0 the equilibrium, 1 the mode */
+} mode;
+
+static int mode_fn(double t, double *y, void *vm)
+{
+    mode *m = vm;
+    double c = cos(2 * M_PI * t), s = sin(2 * M_PI * t);
+    double eq[4] = {m->h->steady.d[0], 0, m->h->steady.d[1], 0};
+    for (int i = 0; i < 4; i++)
+        y[i] = m->what ? m->h->v_re[i] * c - m->h->v_im[i] * s : eq[i];
+    return 0;
+}
+
+int ss_smooth_bvp_hopf_start(const ss_bvp_system *sys, const ss_bvp_opts *bo,
+                             const ss_smooth_hopf *h, ss_bvp_orbit *o,
+                             ss_bvp_orbit *tan, ss_error *err)
+{
+    (void)sys;
+    ss_bvp_opts op;
+    if (bo)
+        op = *bo;
+    else
+        ss_bvp_opts_default(&op);
+    if (op.ntst <= 0)
+        op.ntst = SS_BVP_DEFAULT_NTST;
+    if (op.ncol <= 0)
+        op.ncol = SS_BVP_DEFAULT_NCOL;
+    if (ss_bvp_orbit_alloc(o, 4, op.ntst, op.ncol) != SS_OK)
+        return ss_error_set(err, SS_ENOMEM, "cannot allocate the orbit");
+    if (ss_bvp_orbit_alloc(tan, 4, op.ntst, op.ncol) != SS_OK) {
+        ss_bvp_orbit_free(o);
+        return ss_error_set(err, SS_ENOMEM, "cannot allocate the orbit");
+    }
+    mode m0 = {h, 0}, m1 = {h, 1};
+    ss_bvp_orbit_sample(o, mode_fn, &m0);
+    ss_bvp_orbit_sample(tan, mode_fn, &m1);
+    o->T = h->period;
+    o->mu = h->param;
+    tan->T = 0;
+    tan->mu = 0;
+    return SS_OK;
+}
