@@ -58,6 +58,10 @@ ANALYSIS_PRODUCTS :=
 # may be defined in a part (and its chunk names must not clash with
 # another analysis's: the report weaves all files as one document).
 # analysis/appendix-KIND.nw opens the appendix of kind KIND.
+# A gnuplot root (*.gp) is remade when NAME.nw or its gp part changes, any
+# other root when NAME.nw or its run, io or tex parts change: figure scripts
+# use only the gp part's chunks, drivers and headers never use them, so
+# restyling a figure does not re-run its chapter's driver.
 APPENDIX_KINDS := run gp io tex
 ss_parts = $(wildcard $(APPENDIX_KINDS:%=analysis/%-$(1).nw))
 
@@ -84,6 +88,8 @@ define ss_analysis
 ANALYSES += $(1)
 $(1)_DIR   := $$(SS_AN)/$(1)
 $(1)_NW    := analysis/$(1).nw $$(call ss_parts,$(1))
+$(1)_NW_GP := $$(filter analysis/$(1).nw analysis/gp-$(1).nw,$$($(1)_NW))
+$(1)_NW_C  := $$(filter-out analysis/gp-$(1).nw,$$($(1)_NW))
 $(1)_ROOTS := $$(call ss_roots,$(1))
 $(1)_FILES := $$(addprefix $$($(1)_DIR)/,$$(filter-out %.h,$$($(1)_ROOTS)))
 $(1)_HDRS  := $$(addprefix $$(SS_AN_INC)/,$$(filter %.h,$$($(1)_ROOTS)))
@@ -100,12 +106,14 @@ ANALYSIS_HEADERS  += $$($(1)_HDRS)
 ANALYSIS_FIGURES  += $$($(1)_FIGPDF)
 ANALYSIS_PRODUCTS += $$($(1)_RUN) $$($(1)_FIGTEX)
 
-$$($(1)_FILES): $$($(1)_DIR)/%: $$($(1)_NW) | $$(B)/.deps-report
+$$(filter %.gp,$$($(1)_FILES)): $$($(1)_NW_GP)
+$$(filter-out %.gp,$$($(1)_FILES)): $$($(1)_NW_C)
+$$($(1)_FILES): $$($(1)_DIR)/%: | $$(B)/.deps-report
 	@mkdir -p $$(@D)
 	notangle $$(if $$(filter %.c,$$*),-L) -R$$* $$($(1)_NW) >$$@.tangled
 	@cpif $$@ <$$@.tangled && rm -f $$@.tangled && touch $$@
 
-$$($(1)_HDRS): $$(SS_AN_INC)/%: $$($(1)_NW) | $$(B)/.deps-report
+$$($(1)_HDRS): $$(SS_AN_INC)/%: $$($(1)_NW_C) | $$(B)/.deps-report
 	@mkdir -p $$(@D)
 	notangle -L -R$$* $$($(1)_NW) >$$@.tangled
 	@cpif $$@ <$$@.tangled && rm -f $$@.tangled && touch $$@
