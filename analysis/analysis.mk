@@ -149,21 +149,22 @@ $$($(1)_FIGPDF): $$(SS_FIGS)/fig%.pdf: $$($(1)_DIR)/fig%.tex $$($(1)_DIR)/fig%.p
 	cp $$($(1)_DIR)/page-fig$$*.pdf $$@
 endef
 
-# Registered analyses, in chapter order: one line each.  The findings come
-# first; support (the drivers' shared header) is woven among the appendices
-# (doc/doc.mk).
+# Registered analyses, in chapter order: one line each.  support (the
+# drivers' shared header and check-cli.sh) is registered first, so that the
+# others can name its files, and woven among the appendices (doc/doc.mk);
+# the findings are the first chapter.
+$(eval $(call ss_analysis,support,))
 $(eval $(call ss_analysis,findings,))
 $(eval $(call ss_analysis,model,))
 $(eval $(call ss_analysis,errata,))
 $(eval $(call ss_analysis,jt,JT))
 $(eval $(call ss_analysis,friction,01 06 07 08))
-$(eval $(call ss_analysis,piecewise,02 03 04 05,$(friction_DIR)/linestyles.gp))
+$(eval $(call ss_analysis,piecewise,02 03 04 05,$(friction_DIR)/linestyles.gp $(support_DIR)/check-cli.sh))
 $(eval $(call ss_analysis,cycles,RM BD))
-$(eval $(call ss_analysis,compare,09 10 11 12,$(friction_DIR)/linestyles.gp))
-$(eval $(call ss_analysis,damping,13 14 15,$(friction_DIR)/linestyles.gp))
+$(eval $(call ss_analysis,compare,09 10 11 12,$(friction_DIR)/linestyles.gp $(support_DIR)/check-cli.sh))
+$(eval $(call ss_analysis,damping,13 14 15,$(friction_DIR)/linestyles.gp $(support_DIR)/check-cli.sh))
 $(eval $(call ss_analysis,workprecision,WP1 WP2 WP3,$(B)/bench/report/bench.stamp))
 $(eval $(call ss_analysis,opmap,OM OS))
-$(eval $(call ss_analysis,support,))
 
 figures: $(ANALYSIS_FIGURES)
 
