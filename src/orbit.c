@@ -7,6 +7,7 @@
 #include <lapacke.h>
 #include "piecewise_impl.h"
 #include "stickslip/orbit.h"
+#include "stickslip/cycle_model.h"
 
 #define NEWTON_MAX 60
 
@@ -54,24 +55,14 @@ int ss_return_map_m(ss_piecewise *pw, const double x[3], int m,
 
 int ss_orbit_multipliers(const double DP[9], ss_orbit *o, ss_error *err)
 {
-    double a[9], vl[1], vr[1];
-    memcpy(a, DP, sizeof a);
-    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 3, a, 3,
-                                    o->mult_re, o->mult_im, vl, 1, vr, 1);
-    if (info != 0)
-        return ss_error_set(err, SS_ELAPACK, "dgeev on the monodromy failed "
-                            "(info = %d)", (int)info);
-    int tr = 0;
-    for (int i = 1; i < 3; i++)
-        if (hypot(o->mult_re[i], o->mult_im[i])
-            < hypot(o->mult_re[tr], o->mult_im[tr]))
-            tr = i;
-    o->stable = 1;
-    for (int i = 0; i < 3; i++) {
-        o->trivial[i] = (i == tr);
-        if (i != tr && hypot(o->mult_re[i], o->mult_im[i]) >= 1)
-            o->stable = 0;
-    }
+    ss_cycle c;
+    int st = ss_cycle_multipliers(DP, 3, 1, &c, err);
+    if (st != SS_OK)
+        return st;
+    memcpy(o->mult_re, c.mult_re, sizeof o->mult_re);
+    memcpy(o->mult_im, c.mult_im, sizeof o->mult_im);
+    memcpy(o->trivial, c.trivial, sizeof o->trivial);
+    o->stable = c.stable;
     return SS_OK;
 }
 

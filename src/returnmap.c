@@ -8,6 +8,7 @@
 #include <gsl/gsl_min.h>
 #include "piecewise_impl.h"
 #include "stickslip/returnmap.h"
+#include "stickslip/cycle_model.h"
 
 void ss_section_from_state(const ss_params *p, double t, const double x[4],
                            double xs[3])
@@ -19,13 +20,7 @@ void ss_section_from_state(const ss_params *p, double t, const double x[4],
 
 const char *ss_sequence_text(const ss_return *r, char *buf, size_t n)
 {
-    size_t len = 0;
-    if (n)
-        buf[0] = '\0';
-    for (int i = 0; i < r->nphases && len + 7 <= n; i++) /* " slip+" */
-        len += (size_t)snprintf(buf + len, n - len, "%s%s", i ? " " : "",
-                                ss_phase_name(r->seq[i]));
-    return buf;
+    return ss_phases_text(r->seq, r->nphases, buf, n);
 }
 
 static void matmul4(const double A[16], const double B[16], double C[16])

@@ -9,6 +9,7 @@
 #include <gsl/gsl_odeiv2.h>
 #include <gsl/gsl_roots.h>
 #include "stickslip/smooth_cycles.h"
+#include "stickslip/cycle_model.h"
 
 #define HMAX 0.5          /* s: at most one extremum of theta_dot a step */
 #define ROOT_MAX 100
@@ -289,22 +290,9 @@ static int piece(flow *F, track *k, double s0, double s1, double g0,
     return SS_OK;
 }
 
-static const char *phase_text(ss_phase_kind k)
-{
-    return ss_phase_name(k);
-}
-
 static void sequence_text(ss_smooth_return *r)
 {
-    size_t n = sizeof r->sequence, len = 0;
-    r->sequence[0] = '\0';
-    for (int i = 0; i < r->nphases && len + 1 < n; i++) {
-        int w = snprintf(r->sequence + len, n - len, "%s%s", i ? " " : "",
-                         phase_text(r->seq[i]));
-        if (w < 0)
-            break;
-        len += (size_t)w;
-    }
+    ss_phases_text(r->seq, r->nphases, r->sequence, sizeof r->sequence);
 }
 
 /* Integrate y (F->dim components) from t = 0.  With want_return, stop at
@@ -503,32 +491,14 @@ int ss_smooth_flow_to_section(const ss_params *p,
 int ss_smooth_orbit_multipliers(const double DP[9], ss_smooth_orbit *o,
                                 ss_error *err)
 {
-    double a[9], wr[3], wi[3];
-    memcpy(a, DP, sizeof a);
-    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 3, a, 3, wr,
-                                    wi, NULL, 1, NULL, 1);
-    if (info != 0)
-        return ss_error_set(err, SS_ELAPACK, "dgeev failed on DP (info = "
-                                             "%d)", (int)info);
-    /* by modulus, descending */
-    int ord[3] = {0, 1, 2};
-    for (int i = 1; i < 3; i++)
-        for (int j = i; j > 0 && hypot(wr[ord[j]], wi[ord[j]])
-                                     > hypot(wr[ord[j - 1]], wi[ord[j - 1]]);
-             j--) {
-            int t = ord[j];
-            ord[j] = ord[j - 1], ord[j - 1] = t;
-        }
-    o->max_abs_multiplier = 0;
-    o->stable = 1;
-    for (int i = 0; i < 3; i++) {
-        o->mult_re[i] = wr[ord[i]];
-        o->mult_im[i] = wi[ord[i]];
-        double m = hypot(wr[ord[i]], wi[ord[i]]);
-        o->max_abs_multiplier = fmax(o->max_abs_multiplier, m);
-        if (!(m < 1))
-            o->stable = 0;
-    }
+    ss_cycle c;
+    int st = ss_cycle_multipliers(DP, 3, 0, &c, err);
+    if (st != SS_OK)
+        return st;
+    memcpy(o->mult_re, c.mult_re, sizeof o->mult_re);
+    memcpy(o->mult_im, c.mult_im, sizeof o->mult_im);
+    o->max_abs_multiplier = c.max_abs_multiplier;
+    o->stable = c.stable;
     return SS_OK;
 }
 
@@ -639,27 +609,19 @@ static int sc_eval(void *vctx, double mu, const double *x, double *Px,
                             r.max_theta_dot - o.level);
     }
     if (info) {
-        memset(info, 0, sizeof *info);
-        memcpy(info->x, x, 3 * sizeof *x);
-        info->param = mu;
-        info->period = r.period;
-        info->stick_duration = r.stick_duration;
-        info->max_theta_dot = r.max_theta_dot;
+        ss_cycle cy = {0};
+        cy.n = 3;
+        memcpy(cy.x, x, 3 * sizeof *x);
+        cy.period = r.period;
+        cy.stick_duration = r.stick_duration;
+        cy.max_theta_dot = r.max_theta_dot;
+        cy.nphases = r.nphases;
+        memcpy(cy.seq, r.seq, sizeof r.seq);
+        cy.nmult = 3;
+        if (DP && (st = ss_cycle_multipliers(DP, 3, 0, &cy, err)) != SS_OK)
+            return st;
+        ss_cycle_to_point(&cy, mu, info);
         info->min_slip_theta_dot = r.min_slip_theta_dot;
-        snprintf(info->sequence, sizeof info->sequence, "%s", r.sequence);
-        info->nmult = 3;
-        if (DP) {
-            ss_smooth_orbit m;
-            if ((st = ss_smooth_orbit_multipliers(DP, &m, err)) != SS_OK)
-                return st;
-            for (int i = 0; i < 3; i++) {
-                info->mult_re[i] = m.mult_re[i];
-                info->mult_im[i] = m.mult_im[i];
-                info->trivial[i] = 0;
-            }
-            info->max_abs_multiplier = m.max_abs_multiplier;
-            info->stable = m.stable;
-        }
     }
     return SS_OK;
 }

@@ -287,6 +287,29 @@ sh_run k
 grep -q '^  continue NAME A B' "$tmp/k.out" && grep -q '^continue NAME A B \[N\]' "$tmp/k.out" && ok || ko "help text"
 grep -q "^k${tab}" "$tmp/k.out" && ko "quit did not stop" || ok
 
+# The smooth model's branches are kept as the piecewise model's are (the
+# cycle-model table behind continue, from and orbit): branches lists it,
+# special labels its fold (AUTO-07p: 258.94104951), orbit LABEL prints
+# that cycle and from LABEL goes on from it.
+cat >"$tmp/sm.in" <<'EOF'
+set kappa_p 50
+set kappa_i 750
+set beta_v 100
+model smooth
+continue beta_v 100 400 80
+branches
+special
+orbit 2
+from 2 beta_v 200 5
+branches
+EOF
+sh_run sm
+[ "$rc" = 0 ] && ok || ko "smooth branch: status $rc"
+grep -q "^1${tab}beta_v${tab}[0-9]*${tab}1${tab}100${tab}" "$tmp/sm.out" && ok || ko "smooth branch: not listed by branches"
+grep -q "^2${tab}1${tab}[0-9]*${tab}fold${tab}beta_v${tab}258\.941049" "$tmp/sm.out" && ok || ko "smooth branch: fold not labelled"
+grep -q "^9\.6519602" "$tmp/sm.out" && ok || ko "smooth branch: orbit 2 (the fold's period)"
+grep -q "^2${tab}beta_v${tab}5${tab}0${tab}258\.941049.*from 2$" "$tmp/sm.out" && ok || ko "smooth branch: from 2"
+
 # ---- through a pseudo-terminal -----------------------------------------
 
 PY=$(command -v python3)

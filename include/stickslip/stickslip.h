@@ -27,6 +27,7 @@
 #include "smooth_cycles.h"
 #include "opmap.h"
 #include "curve2.h"
+#include "cycle_model.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -13,6 +13,7 @@
 #define EXIT_FAIL 1
 #define EXIT_USAGE 2
 
+/* (in the order of the library's table of cycle models, ss_cycle_models) */
 typedef enum { MODEL_PIECEWISE, MODEL_SMOOTH } cli_model;
 
 /* Options every command shares. */
@@ -148,22 +149,41 @@ typedef struct cli_continue_args {
     int max_points, skip;
 } cli_continue_args;
 
-int cli_write_orbit(FILE *f, int json, const ss_orbit *o);
+/* The cycle model behind orbit, poincare and continue (the table's entry
+ * of c->model: cli_model's order is the table's), and its settings from
+ * the common options. */
+const ss_cycle_model *cli_cycle_model(const cli_common *c);
+void cli_cycle_opts(const cli_common *c, ss_cycle_model_opts *o);
+
+/* A cycle as orbit prints it: JSON (doc/stickslip.schema.json, "orbit")
+ * or one TSV row with its header; the section state as the absolute
+ * frame has it (m->to_state). */
+int cli_write_cycle(FILE *f, int json, const ss_params *p,
+                    const ss_cycle_model *m, const ss_cycle *c);
+/* orbit as the CLI and the shell run it: the attracting cycle (after
+ * skip transient returns) or Newton from guess (NULL: none), m returns a
+ * cycle, written to the output (-o) or stdout. */
+int cli_orbit(const cli_common *c, int skip, int m, const double *guess);
 /* One row of the poincare table (n t tau alpha_dev alpha_dot theta_dev),
  * as TSV on f or, when g is non-NULL, as a JSON object; row NULL: the
  * TSV header line naming the columns. */
 void cli_poincare_row(FILE *f, yajl_gen g, const double row[6]);
+/* Run a branch of model m (with its options mo) through map (NULL: the
+ * model's own driver from start), writing it as it comes; with --resume
+ * (cmd_continue.c) start is ignored: the branch goes on from the file. */
 int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
-                         const ss_cycle_map *map, const double *x0);
+                         const ss_cycle_model *m,
+                         const ss_cycle_model_opts *mo,
+                         const ss_cycle_map *map, const ss_cycle *start);
+/* continue as the CLI and the shell run it (the equilibrium branch, the
+ * Hopf start, the attractor), written to the output or stdout. */
+int cli_continue(cli_common *c, const cli_continue_args *a);
 void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
                       const char *stop_message);
 
-/* Smooth-model variants (cmd_smooth*.c). */
+/* The smooth model's simulate (cmd_smooth_simulate.c). */
 int cli_smooth_simulate(cli_common *c, double t_end, double h,
                         int events_only);
-int cli_smooth_poincare(cli_common *c, long returns);
-int cli_smooth_orbit(cli_common *c);
-int cli_smooth_continue(cli_common *c, const cli_continue_args *a);
 
 int cmd_eig(int argc, char **argv);
 int cmd_curve(int argc, char **argv);

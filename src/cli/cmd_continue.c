@@ -523,47 +523,144 @@ int cmd_continue(int argc, char **argv)
         return cli_usage_error(&c, "--from: %s", err.message);
     if (cli_common_finish(&c))
         return EXIT_USAGE;
-    if (c.model == MODEL_SMOOTH)
-        return cli_smooth_continue(&c, &a);
-    if (a.equilibrium || a.hopf)
-        return cli_usage_error(&c, "--branch equilibrium and --start hopf "
-                                  "need --model smooth (the piecewise "
-                                  "model's steady rotation is always "
-                                  "stable)");
+    return cli_continue(&c, &a);
+}
 
-    ss_cycle_map map;
-    ss_pw_cycle_ctx ctx;
+/* ---- --branch equilibrium ---------------------------------------------- */
+
+typedef struct eq_printer {
+    FILE *f;
+    int json;
+    ss_cont_result res;
+    ss_error err;
+} eq_printer;
+
+static int eq_point(const ss_cont_point *pt, void *ctx)
+{
+    eq_printer *e = ctx;
+    if (e->json) {
+        if (e->res.npoints == e->res.cap) {
+            size_t cap = e->res.cap ? 2 * e->res.cap : 256;
+            ss_cont_point *q = realloc(e->res.points, cap * sizeof *q);
+            if (!q)
+                return ss_error_set(&e->err, SS_ENOMEM, "out of memory");
+            e->res.points = q;
+            e->res.cap = cap;
+        }
+        e->res.points[e->res.npoints++] = *pt;
+        if (pt->label)
+            e->res.nspecial++;
+        return 0;
+    }
+    double v[5] = {pt->param, pt->period, pt->stick_duration,
+                   pt->max_theta_dot, pt->max_abs_multiplier};
+    for (int i = 0; i < 5; i++)
+        cli_tsv_num(e->f, v[i], 0);
+    fprintf(e->f, "%d\t%s\t", pt->stable, pt->label ? pt->label : "-");
+    for (int i = 0; i < 3; i++)
+        cli_tsv_num(e->f, pt->x[i], i == 2);
+    fflush(e->f);
+    return 0;
+}
+
+/* The steady rotation's branch, swept (the model's equilibrium_sweep). */
+static int equilibrium_branch(const cli_common *c, const cli_continue_args *a,
+                              const ss_cycle_model *m)
+{
+    cli_out out;
+    if (cli_out_open(&out, c))
+        return EXIT_USAGE;
+    eq_printer e = {out.f, c->json, {NULL, 0, 0, 0, 0}, {0, ""}};
+    if (!c->json)
+        fprintf(out.f, "#%s\tperiod\tstick_duration\tmax_theta_dot\t"
+                       "max_abs_multiplier\tstable\tlabel\tx1\tx2\tx3\n",
+                a->param);
+    ss_error err = {0, ""};
+    int nh = 0;
+    int st = m->equilibrium_sweep(&c->p, a->param, a->from, a->to,
+                                  a->max_points, eq_point, &e, NULL, 0, &nh,
+                                  &err);
+    if (st > 0) /* a callback's failure */
+        err = e.err, st = e.err.status ? e.err.status : SS_ENOMEM;
+    if (c->json)
+        cli_write_branch(out.f, &e.res, st, st == SS_OK ? "swept" :
+                         err.message);
+    ss_cont_result_free(&e.res);
+    int rc = st == SS_OK ? 0 : cli_fail(c, &err);
+    if (cli_out_close(&out, st == SS_OK) && rc == 0)
+        rc = EXIT_FAIL;
+    return rc;
+}
+
+/* The model's branch: the equilibrium's, or the cycles' from the file of
+ * --resume, from the cycle born at the first Hopf point, or from the
+ * attracting cycle at --from. */
+int cli_continue(cli_common *c, const cli_continue_args *a)
+{
+    const ss_cycle_model *m = cli_cycle_model(c);
+    if ((a->equilibrium || a->hopf) && !m->equilibrium_sweep)
+        return cli_usage_error(c, "--branch equilibrium and --start hopf "
+                                  "need --model smooth (the %s "
+                                  "model's steady rotation is always "
+                                  "stable)", m->name);
+    if (a->equilibrium) {
+        if (a->hopf)
+            return cli_usage_error(c, "--branch equilibrium with --start "
+                                      "hopf: the equilibrium branch is a "
+                                      "sweep from --from");
+        return equilibrium_branch(c, a, m);
+    }
+    ss_cycle_model_opts mo;
+    cli_cycle_opts(c, &mo);
+    mo.skip = a->skip;
+    ss_error err = {0, ""};
+    ss_cycle_ctx ctx;
+    ss_cycle o;
+    cli_continue_args a2 = *a;
     int st;
     if (resume.path) {
         /* the start is in the file: no attractor to reach */
-        if (resume_load(&c, &a, 3))
+        if (resume_load(c, a, m->n))
             return EXIT_USAGE;
-        if ((st = ss_pw_cycle_map_init(&map, &ctx, &c.p, c.rule, a.param,
-                                       &err)))
-            return cli_fail(&c, &err);
+        resume.loaded = 1;
+        if ((st = m->map_init(&ctx, &c->p, a->param, &mo, &err)))
+            return cli_fail(c, &err);
         if (isfinite(resume.first_period) && resume.first_period > 0)
-            ctx.max_period = 10 * resume.first_period;
-        return cli_run_continuation(&c, &a, &map, resume.x);
+            m->set_bound(&ctx, 10 * resume.first_period);
+        return cli_run_continuation(c, a, m, &mo, &ctx.map, NULL);
     }
-    ss_piecewise *pw = ss_piecewise_alloc(&c.p, c.rule, &err);
-    if (!pw)
-        return cli_fail(&c, &err);
-    ss_orbit o;
-    st = ss_orbit_from_attractor(pw, c.ic, a.skip, 1, 1e4, &o, &err);
-    ss_piecewise_free(pw);
-    if (st != SS_OK)
-        return cli_fail(&c, &err);
-    if ((st = ss_pw_cycle_map_init(&map, &ctx, &c.p, c.rule, a.param, &err)))
-        return cli_fail(&c, &err);
-    ctx.max_period = 10 * o.period;
-    return cli_run_continuation(&c, &a, &map, o.x);
+    if (a->hopf) {
+        ss_smooth_hopf h;
+        double mu;
+        if ((st = m->hopf_start(&c->p, &mo, a->param, a->from, a->to, &h,
+                                &mu, &o, &err)) != SS_OK)
+            return cli_fail(c, &err);
+        fprintf(stderr, "stickslip continue: Hopf point at %s = %.17g "
+                        "(period 2 pi / omega = %.17g); cycle branch from "
+                        "%s = %.17g\n", a->param, h.param, h.period,
+                a->param, mu);
+        a2.from = mu;
+        ss_params_set(&c->p, a->param, mu, NULL);
+    } else if ((st = m->from_attractor(&c->p, &mo, c->ic, &o, &err))
+               != SS_OK)
+        return cli_fail(c, &err);
+    if (m->cont)
+        return cli_run_continuation(c, &a2, m, &mo, NULL, &o);
+    if ((st = m->map_init(&ctx, &c->p, a->param, &mo, &err)))
+        return cli_fail(c, &err);
+    m->set_bound(&ctx, 10 * o.period);
+    return cli_run_continuation(c, &a2, m, &mo, &ctx.map, &o);
 }
 
 /* With --resume (resume.path set by cmd_continue), x0 is ignored: the
  * branch goes on from the file's last regular point. */
 int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
-                         const ss_cycle_map *map, const double *x0)
+                         const ss_cycle_model *m,
+                         const ss_cycle_model_opts *mo,
+                         const ss_cycle_map *map, const ss_cycle *start)
 {
+    const double *x0 = start ? start->x : NULL;
+    int n = map ? map->n : m->n;
     ss_cont_opts opts = {.from = a->from, .to = a->to,
                          .max_points = a->max_points, .stop = &interrupted,
                          .on_point = print_point};
@@ -573,12 +670,15 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
     ss_cont_result res;
     ss_error err = {0, ""};
     int resumed = 0;
-    printer pr = {NULL, c->json, t0, t0, 0, map->n, 0, NULL};
+    printer pr = {NULL, c->json, t0, t0, 0, n, 0, NULL};
     cli_out out;
     if (resume.path) {
         if (c->json)
             return cli_usage_error(c, "--resume with --json: only a table "
                                       "can be resumed");
+        if (!map)
+            return cli_usage_error(c, "--resume: the %s model's branches "
+                                      "are not resumed", m->name);
         if (!resume.loaded && resume_load(c, a, map->n))
             return EXIT_USAGE;
         if (resume.n != map->n)
@@ -612,7 +712,7 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
             resumed = 1;
             pr.skip = 1;
             again[0] = resume.mu;
-            memcpy(again + 1, resume.x, (size_t)map->n * sizeof *again);
+            memcpy(again + 1, resume.x, (size_t)n * sizeof *again);
             pr.again = again;
         } else { /* only the start point: start there, as the first run */
             mu0 = resume.mu;
@@ -627,7 +727,7 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
         if (!c->json) {
             fprintf(out.f, "#%s\tperiod\tstick_duration\tmax_theta_dot\t"
                            "max_abs_multiplier\tstable\tlabel", a->param);
-            for (int i = 0; i < map->n; i++)
+            for (int i = 0; i < n; i++)
                 fprintf(out.f, "\tx%d", i + 1);
             fputc('\n', out.f);
         }
@@ -644,7 +744,9 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
     sigaction(SIGINT, &sa, &old_int);
 
     int st = resumed ? ss_cont_run(&state, &opts, &res, &err)
-                     : ss_continue_cycles(map, x0, mu0, &opts, &res, &err);
+             : map   ? ss_continue_cycles(map, x0, mu0, &opts, &res, &err)
+                     : m->cont(&c->p, mo, a->param, start, mu0, &opts, &res,
+                               &err);
     int stop = res.stop_reason;
     if (c->json)
         cli_write_branch(out.f, &res, stop, err.message);

@@ -24,13 +24,13 @@ static const char help[] =
     "      --guess P,AD,Q     start Newton from this section state\n"
     "      --multiple M       returns per cycle (default 1)\n";
 
-int cli_write_orbit(FILE *f, int json, const ss_orbit *o)
+int cli_write_cycle(FILE *f, int json, const ss_params *p,
+                    const ss_cycle_model *m, const ss_cycle *o)
 {
-    char seq[256];
-    ss_return r = o->last;
-    r.nphases = o->nphases;
-    memcpy(r.seq, o->seq, sizeof r.seq);
-    ss_sequence_text(&r, seq, sizeof seq);
+    char seq[SS_SEQ_TEXT_MAX];
+    double xs[3];
+    ss_phases_text(o->seq, o->nphases, seq, sizeof seq);
+    m->to_state(p, o->x, xs);
     if (json) {
         yajl_gen g = cli_json_open(f);
         yajl_gen_map_open(g);
@@ -47,7 +47,7 @@ int cli_write_orbit(FILE *f, int json, const ss_orbit *o)
         cli_json_num(g, o->max_theta_dot);
         cli_json_key(g, "multipliers");
         yajl_gen_array_open(g);
-        for (int i = 0; i < 3; i++) {
+        for (int i = 0; i < o->nmult; i++) {
             yajl_gen_map_open(g);
             cli_json_key(g, "re");
             cli_json_num(g, o->mult_re[i]);
@@ -70,7 +70,7 @@ int cli_write_orbit(FILE *f, int json, const ss_orbit *o)
         cli_json_key(g, "section_state");
         yajl_gen_array_open(g);
         for (int i = 0; i < 3; i++)
-            cli_json_num(g, o->x[i]);
+            cli_json_num(g, xs[i]);
         yajl_gen_array_close(g);
         cli_json_key(g, "newton_iterations");
         yajl_gen_integer(g, o->iterations);
@@ -83,7 +83,7 @@ int cli_write_orbit(FILE *f, int json, const ss_orbit *o)
     }
     fprintf(f, "#period\tstick_duration\tmax_theta_dot\tstable\tsequence\t"
                "alpha_dev\talpha_dot\ttheta_dev");
-    for (int i = 1; i <= 3; i++)
+    for (int i = 1; i <= o->nmult; i++)
         fprintf(f, "\tmult%d_re\tmult%d_im\tmult%d_trivial", i, i, i);
     fputc('\n', f);
     cli_tsv_num(f, o->period, 0);
@@ -91,13 +91,45 @@ int cli_write_orbit(FILE *f, int json, const ss_orbit *o)
     cli_tsv_num(f, o->max_theta_dot, 0);
     fprintf(f, "%d\t%s\t", o->stable, seq);
     for (int i = 0; i < 3; i++)
-        cli_tsv_num(f, o->x[i], 0);
-    for (int i = 0; i < 3; i++) {
+        cli_tsv_num(f, xs[i], 0);
+    for (int i = 0; i < o->nmult; i++) {
         cli_tsv_num(f, o->mult_re[i], 0);
         cli_tsv_num(f, o->mult_im[i], 0);
-        fprintf(f, "%d%c", o->trivial[i], i == 2 ? '\n' : '\t');
+        fprintf(f, "%d%c", o->trivial[i], i == o->nmult - 1 ? '\n' : '\t');
     }
     return 0;
+}
+
+int cli_orbit(const cli_common *c, int skip, int mult, const double *guess)
+{
+    const ss_cycle_model *m = cli_cycle_model(c);
+    if (mult > m->max_returns)
+        return cli_usage_error(c, "--multiple %d: the %s model's cycles are "
+                                  "found with %d return%s a period", mult,
+                               m->name, m->max_returns,
+                               m->max_returns == 1 ? "" : "s");
+    ss_cycle_model_opts mo;
+    cli_cycle_opts(c, &mo);
+    mo.skip = skip;
+    mo.m = mult;
+    ss_error err = {0, ""};
+    ss_cycle o;
+    int st;
+    if (guess) {
+        double x[SS_CONT_NMAX];
+        m->from_state(&c->p, guess, x);
+        st = m->newton(&c->p, &mo, x, &o, &err);
+    } else
+        st = m->from_attractor(&c->p, &mo, c->ic, &o, &err);
+    if (st == SS_NEVER && m->no_cycle)
+        fprintf(stderr, "stickslip %s: %s\n", c->cmd, m->no_cycle);
+    if (st != SS_OK)
+        return cli_fail(c, &err);
+    cli_out out;
+    if (cli_out_open(&out, c))
+        return EXIT_USAGE;
+    cli_write_cycle(out.f, c->json, &c->p, m, &o);
+    return cli_out_close(&out, 1) ? EXIT_FAIL : 0;
 }
 
 typedef struct orbit_args {
@@ -147,24 +179,5 @@ int cmd_orbit(int argc, char **argv)
     if (c.smooth_opts_given && c.model != MODEL_SMOOTH)
         return cli_usage_error(&c, "--stepper, --rtol, --atol and "
                                   "--eps-stick need --model smooth");
-    if (c.model == MODEL_SMOOTH)
-        return cli_smooth_orbit(&c);
-
-    ss_error err;
-    ss_piecewise *pw = ss_piecewise_alloc(&c.p, c.rule, &err);
-    if (!pw)
-        return cli_fail(&c, &err);
-    ss_orbit o;
-    int st = have_guess
-                 ? ss_orbit_newton(pw, guess, (int)mult, 1e4, &o, &err)
-                 : ss_orbit_from_attractor(pw, c.ic, (int)skip, (int)mult,
-                                           1e4, &o, &err);
-    ss_piecewise_free(pw);
-    if (st != SS_OK)
-        return cli_fail(&c, &err);
-    cli_out out;
-    if (cli_out_open(&out, &c))
-        return EXIT_USAGE;
-    cli_write_orbit(out.f, c.json, &o);
-    return cli_out_close(&out, 1) ? EXIT_FAIL : 0;
+    return cli_orbit(&c, (int)skip, (int)mult, have_guess ? guess : NULL);
 }

@@ -1,5 +1,6 @@
 /* cmd_poincare.c: `stickslip poincare`: successive returns to the section
- * theta_dot = 0 at stick onset, with the stick durations tau_n. */
+ * of the model (theta_dot = 0 at stick onset in the piecewise model),
+ * with the stick durations tau_n: the model's returns (cycle_model.h). */
 #include <math.h>
 #include <stdlib.h>
 #include "cli.h"
@@ -38,6 +39,20 @@ void cli_poincare_row(FILE *f, yajl_gen g, const double row[6])
             cli_tsv_num(f, row[i], i == 5);
 }
 
+typedef struct poincare_ctx {
+    FILE *f;
+    yajl_gen g;
+} poincare_ctx;
+
+static int poincare_return(long n, double t, double tau, const double xs[3],
+                           void *ctx)
+{
+    poincare_ctx *pc = ctx;
+    double row[6] = {(double)n, t, tau, xs[0], xs[1], xs[2]};
+    cli_poincare_row(pc->f, pc->g, row);
+    return 0;
+}
+
 static int poincare_option(cli_common *c, int opt, const char *arg,
                            void *ctx)
 {
@@ -65,18 +80,12 @@ int cmd_poincare(int argc, char **argv)
     if (c.smooth_opts_given && c.model != MODEL_SMOOTH)
         return cli_usage_error(&c, "--stepper, --rtol, --atol and "
                                   "--eps-stick need --model smooth");
-    if (c.model == MODEL_SMOOTH)
-        return cli_smooth_poincare(&c, (long)nret);
-
-    ss_error err;
-    ss_piecewise *pw = ss_piecewise_alloc(&c.p, c.rule, &err);
-    if (!pw)
-        return cli_fail(&c, &err);
+    const ss_cycle_model *m = cli_cycle_model(&c);
+    ss_cycle_model_opts mo;
+    cli_cycle_opts(&c, &mo);
     cli_out o;
-    if (cli_out_open(&o, &c)) {
-        ss_piecewise_free(pw);
+    if (cli_out_open(&o, &c))
         return EXIT_USAGE;
-    }
     yajl_gen g = NULL;
     if (c.json) {
         g = cli_json_open(o.f);
@@ -85,45 +94,14 @@ int cmd_poincare(int argc, char **argv)
         yajl_gen_array_open(g);
     } else
         cli_poincare_row(o.f, NULL, NULL); /* the header */
-
-    /* first stick onset from the initial state */
-    int st = ss_piecewise_reset(pw, 0, c.ic, &err);
-    double xs[3] = {0, 0, 0}, t = 0;
-    const double horizon = 1e4;
-    while (st == SS_OK) {
-        ss_event ev;
-        st = ss_piecewise_find_event(pw, t + horizon, &ev, &err);
-        if (st != SS_OK)
-            break;
-        if (ev.to == SS_STICK && ev.from != SS_STICK) {
-            ss_section_from_state(&c.p, ev.t, ev.x, xs);
-            t = ev.t;
-            break;
-        }
-        t = ev.t;
-        st = ss_piecewise_apply(pw, &ev, &err);
-    }
+    poincare_ctx pc = {o.f, g};
     long n = 0;
-    int settled = st == SS_NEVER || st == SS_HORIZON;
-    while (st == SS_OK && n < (long)nret) {
-        ss_return r;
-        st = ss_return_map(pw, xs, horizon, &r, NULL, &err);
-        if (st == SS_NEVER || st == SS_HORIZON) {
-            settled = 1;
-            break;
-        }
-        if (st != SS_OK)
-            break;
-        double row[6] = {(double)n, t, r.tau, xs[0], xs[1], xs[2]};
-        cli_poincare_row(o.f, g, row);
-        t += r.period;
-        for (int i = 0; i < 3; i++)
-            xs[i] = r.x[i];
-        n++;
-    }
-    if (settled) {
-        fprintf(stderr, "stickslip poincare: after %ld returns the motion "
-                        "reaches no further stick (steady rotation)\n", n);
+    ss_error err = {0, ""};
+    int st = m->returns(&c.p, &mo, c.ic, (long)nret, poincare_return, &pc,
+                        &n, &err);
+    if (st == SS_NEVER) {
+        fprintf(stderr, "stickslip poincare: after %ld returns %s\n", n,
+                m->settled);
         st = SS_OK;
     }
     if (g) {
@@ -132,7 +110,6 @@ int cmd_poincare(int argc, char **argv)
         cli_json_close(g);
         fputc('\n', o.f);
     }
-    ss_piecewise_free(pw);
     int rc = st == SS_OK ? 0 : cli_fail(&c, &err);
     cli_out_close(&o, st == SS_OK);
     return rc;

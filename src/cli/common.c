@@ -289,3 +289,17 @@ double cli_seconds(void)
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
+
+const ss_cycle_model *cli_cycle_model(const cli_common *c)
+{
+    return ss_cycle_models[c->model];
+}
+
+void cli_cycle_opts(const cli_common *c, ss_cycle_model_opts *o)
+{
+    ss_cycle_model_opts_default(o);
+    o->rule = c->rule;
+    o->rtol = c->rtol;
+    o->atol = c->atol;
+    o->eps_stick = c->eps_stick;
+}

@@ -28,6 +28,8 @@ typedef struct sh_branch {
     char param[16];             /* the parameter continued */
     ss_params base;             /* parameters, param = its start value */
     ss_rule rule;
+    const ss_cycle_model *model;    /* the branch's model and its settings */
+    ss_cycle_model_opts mopts;
     double from, to;            /* start value and target */
     double max_period;
     int max_points;

@@ -19,7 +19,7 @@ const char *const sh_plot_words[] = {"branch", "orbit", "trajectory",
                                      "returnmap", NULL};
 
 /* The section map's search horizon, as in cmd_orbit.c and cmd_continue.c. */
-#define MAX_PERIOD 1e4
+#define MAX_PERIOD SS_MAX_PERIOD
 
 void sh_session_init(sh_session *s)
 {
@@ -406,6 +406,10 @@ int sh_orbit(sh_session *s, const char *label, ss_params *p, ss_rule *rule,
     if (label) {
         if (!(pt = label_point(s, label, &br, p)))
             return 1;
+        if (br->model != ss_cycle_piecewise)
+            return sh_error(s, "label %s is on a %s branch: this needs the "
+                               "piecewise model's return map", label,
+                            br->model->name);
         *rule = br->rule;
         max_period = br->max_period;
     }
@@ -442,19 +446,49 @@ static int do_orbit(sh_session *s, int argc, char **argv)
 {
     if (argc > 2)
         return sh_error(s, "usage: orbit [LABEL]");
-    if (argc == 1 && s->model == MODEL_SMOOTH) {
-        cli_common c;
+    cli_common c;
+    if (argc == 1) { /* the attracting cycle, as stickslip orbit finds it */
         if (check_params(s, &s->p))
             return 1;
         sh_common(s, &c, "orbit");
-        return after_cli(cli_smooth_orbit(&c)) ? 1 : 0;
+        return after_cli(cli_orbit(&c, s->skip, 1, NULL)) ? 1 : 0;
     }
+    const sh_branch *br;
     ss_params p;
-    ss_rule rule;
-    ss_orbit o;
-    if (sh_orbit(s, argc == 2 ? argv[1] : NULL, &p, &rule, &o))
+    const ss_cont_point *pt = label_point(s, argv[1], &br, &p);
+    if (!pt)
         return 1;
-    cli_write_orbit(stdout, 0, &o);
+    ss_rule rule;
+    ss_cycle o;
+    if (br->model == ss_cycle_piecewise) {
+        ss_orbit po;
+        if (sh_orbit(s, argv[1], &p, &rule, &po))
+            return 1;
+        /* (as the continuation converged it: the return from its point) */
+        memset(&o, 0, sizeof o);
+        o.n = 3;
+        memcpy(o.x, po.x, sizeof po.x);
+        o.m = po.m;
+        o.period = po.period;
+        o.stick_duration = po.stick_duration;
+        o.max_theta_dot = po.max_theta_dot;
+        o.nphases = po.nphases;
+        memcpy(o.seq, po.seq, sizeof po.seq);
+        o.nmult = 3;
+        memcpy(o.mult_re, po.mult_re, sizeof po.mult_re);
+        memcpy(o.mult_im, po.mult_im, sizeof po.mult_im);
+        memcpy(o.trivial, po.trivial, sizeof po.trivial);
+        o.stable = po.stable;
+        o.iterations = po.iterations;
+        o.residual = po.residual;
+    } else { /* Newton from the converged point (converged at once) */
+        ss_error err = {0, ""};
+        if (check_params(s, &p))
+            return 1;
+        if (br->model->newton(&p, &br->mopts, pt->x, &o, &err) != SS_OK)
+            return sh_fail(s, &err);
+    }
+    cli_write_cycle(stdout, 0, &p, br->model, &o);
     return 0;
 }
 
@@ -545,7 +579,8 @@ static const char *stop_text(const sh_branch *b, char *buf, size_t n)
  * only when no point was computed.  as_interrupted: the replay of a branch
  * stopped by Ctrl-C after max_points regular points (save logs it so), which
  * ends the same way. */
-static int run_branch(sh_session *s, const ss_cycle_map *map,
+static int run_branch(sh_session *s, const ss_cycle_ctx *cx,
+                      const ss_cycle_model_opts *mopts,
                       const double *x0, const char *param, const ss_params *base,
                       ss_rule rule, double max_period, double from, double to,
                       int max_points, const char *origin, int as_interrupted,
@@ -566,6 +601,7 @@ static int run_branch(sh_session *s, const ss_cycle_map *map,
                          .cb_ctx = &pr};
     ss_cont_result res;
     ss_error err = {0, ""};
+    const ss_cycle_map *map = &cx->map;
     ss_continue_cycles(map, x0, from, &opts, &res, &err);
     if (as_interrupted && res.stop_reason == SS_HORIZON) /* a replay */
         res.stop_reason = ss_error_set(&err, SS_EINTERRUPT, "interrupted "
@@ -583,9 +619,10 @@ static int run_branch(sh_session *s, const ss_cycle_map *map,
     b->rule = rule;
     b->from = from;
     b->to = to;
+    b->model = cx->model;
+    b->mopts = *mopts;
     /* (the bound as the branch raised it: its points' returns fit) */
-    const ss_pw_cycle_ctx *pc = map->ctx;
-    b->max_period = fmax(max_period, pc->max_period);
+    b->max_period = fmax(max_period, cx->model->bound(cx));
     b->max_points = max_points;
     snprintf(b->origin, sizeof b->origin, "%s", origin);
     b->res = res;
@@ -659,7 +696,8 @@ static int do_curve(sh_session *s, int argc, char **argv)
     ss_curve_opts o = {{fmin(br->from, br->to), fmax(br->from, br->to), a, b},
                        (int)n, 0, 0, &sh_interrupted};
     ss_curve_result r;
-    int st = ss_curve_continue(&p, 0, br->rule, kind, br->param, name,
+    int smooth = br->model != ss_cycle_piecewise;
+    int st = ss_curve_continue(&p, smooth, br->rule, kind, br->param, name,
                                pt->param, pt->x, &o, &r, &err);
     if (st != SS_OK && st != SS_EINTERRUPT) {
         ss_curve_result_free(&r);
@@ -709,41 +747,44 @@ static int do_continue(sh_session *s, int argc, char **argv)
         return sh_fail(s, &err);
     if (check_params(s, &p))
         return 1;
-    if (s->model == MODEL_SMOOTH) {
-        cli_common c;
-        sh_common(s, &c, "continue");
-        c.p = p;
+    cli_common c;
+    sh_common(s, &c, "continue");
+    c.p = p;
+    const ss_cycle_model *m = cli_cycle_model(&c);
+    if (equilibrium || (hopf && !m->hopf_start)) {
+        /* the steady rotation's branch is swept and printed, not kept */
         cli_continue_args ca = {.param = name, .from = a, .to = b,
                                 .equilibrium = equilibrium, .hopf = hopf,
                                 .max_points = (int)n, .skip = s->skip};
-        int rc = after_cli(cli_smooth_continue(&c, &ca));
-        if (rc == 130)
-            sh_note(s, "the smooth model's branches are printed, not kept: "
-                       "an interrupted one is not replayed exactly");
+        int rc = after_cli(cli_continue(&c, &ca));
         return rc && rc != 130 ? 1 : 0;
     }
-    if (equilibrium || hopf)
-        return sh_error(s, "equilibrium and hopf need model smooth (the "
-                           "piecewise model's steady rotation is always "
-                           "stable)");
-    /* as cmd_continue.c: the attracting cycle at A, then the branch */
-    ss_piecewise *pw = ss_piecewise_alloc(&p, s->rule, &err);
-    if (!pw)
+    /* as stickslip continue: the cycle at A (the attractor's, or the one
+     * born at the first Hopf point), then the branch, kept */
+    ss_cycle_model_opts mo;
+    cli_cycle_opts(&c, &mo);
+    mo.skip = s->skip;
+    ss_cycle o;
+    int st;
+    if (hopf) {
+        ss_smooth_hopf h;
+        double mu;
+        if ((st = m->hopf_start(&p, &mo, name, a, b, &h, &mu, &o, &err))
+            != SS_OK)
+            return sh_fail(s, &err);
+        sh_note(s, "Hopf point at %s = %.17g; cycle branch from %.17g",
+                name, h.param, mu);
+        a = mu;
+        ss_params_set(&p, name, mu, NULL);
+    } else if ((st = m->from_attractor(&p, &mo, s->ic, &o, &err)) != SS_OK)
         return sh_fail(s, &err);
-    ss_orbit o;
-    int st = ss_orbit_from_attractor(pw, s->ic, s->skip, 1, MAX_PERIOD, &o,
-                                     &err);
-    ss_piecewise_free(pw);
-    if (st != SS_OK)
+    ss_cycle_ctx ctx;
+    if (m->map_init(&ctx, &p, name, &mo, &err) != SS_OK)
         return sh_fail(s, &err);
-    ss_cycle_map map;
-    ss_pw_cycle_ctx ctx;
-    if (ss_pw_cycle_map_init(&map, &ctx, &p, s->rule, name, &err) != SS_OK)
-        return sh_fail(s, &err);
-    ctx.max_period = 10 * o.period;
+    m->set_bound(&ctx, 10 * o.period);
     int regular;
-    if (run_branch(s, &map, o.x, name, &p, s->rule, ctx.max_period, a, b,
-                   (int)n, "continue", as_interrupted, &regular))
+    if (run_branch(s, &ctx, &mo, o.x, name, &p, s->rule, m->bound(&ctx), a,
+                   b, (int)n, "continue", as_interrupted, &regular))
         return 1;
     if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
         && !as_interrupted) {
@@ -798,12 +839,13 @@ static int do_from(sh_session *s, int argc, char **argv)
                         argv[1]);
     if (check_params(s, &p))
         return 1;
-    ss_cycle_map map;
-    ss_pw_cycle_ctx ctx;
+    const ss_cycle_model *m = br->model;
+    ss_cycle_model_opts mo = br->mopts;
+    ss_cycle_ctx ctx;
     ss_error err;
-    if (ss_pw_cycle_map_init(&map, &ctx, &p, br->rule, name, &err) != SS_OK)
+    if (m->map_init(&ctx, &p, name, &mo, &err) != SS_OK)
         return sh_fail(s, &err);
-    ctx.max_period = 10 * pt->period;
+    m->set_bound(&ctx, 10 * pt->period);
     char origin[48];
     snprintf(origin, sizeof origin, "from %s", argv[1]);
     double x0[SS_CONT_NMAX];
@@ -811,7 +853,7 @@ static int do_from(sh_session *s, int argc, char **argv)
     ss_params base = p;
     ss_rule rule = br->rule;
     int regular;
-    if (run_branch(s, &map, x0, name, &base, rule, ctx.max_period, mu0,
+    if (run_branch(s, &ctx, &mo, x0, name, &base, rule, m->bound(&ctx), mu0,
                    target, (int)n, origin, as_interrupted, &regular))
         return 1;
     if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
@@ -947,8 +989,9 @@ const sh_command sh_commands[] = {
     {"show", "[NAME]...", "the parameters, model, rule, ic and settings",
      "  A table name/value; with names, only those.\n", do_show},
     {"model", "piecewise|smooth", "the friction model of later commands",
-     "  smooth: simulate, orbit and continue call the smooth model's CLI"
-     " code\n  (its branches are printed, not kept).\n", do_model},
+     "  smooth: simulate, orbit and continue use the smooth model; its"
+     " branches\n  are kept as the piecewise model's (the equilibrium"
+     " branch is printed).\n", do_model},
     {"rule", "paper|static", "the stick rule at theta_dot = 0",
      "  paper: stick iff |u| <= W C_f (eq. 13); static: |u| <= W S_f.\n",
      do_rule},

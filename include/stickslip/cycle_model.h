@@ -1,0 +1,182 @@
+/* stickslip/cycle_model.h: the models of limit cycles as a table of types,
+ * as GSL's stepper types: each entry says how its cycles are found (from
+ * the attractor, by Newton from a guess), iterated (the section's
+ * returns), continued (its section map for ss_continue_cycles, or its own
+ * driver), bounded (the longest return looked for) and how a stalled
+ * branch is explained.  The CLI's orbit, poincare and continue and the
+ * shell choose an entry by name and call through it; a model is added as
+ * an entry, not as branches on a flag.
+ *
+ *   ss_cycle_piecewise  the exact return map at stick onset (returnmap.h,
+ *                       orbit.h): section (alpha - Omega_0 t, alpha_dot,
+ *                       theta - Omega_0 t) at theta_dot = 0
+ *   ss_cycle_smooth     the smooth model's section map by the variational
+ *                       equations (smooth_cycles.h): section (p, p', q) at
+ *                       theta_dot = Omega_0 crossed upward
+ */
+#ifndef STICKSLIP_CYCLE_MODEL_H
+#define STICKSLIP_CYCLE_MODEL_H
+
+#include "smooth_cycles.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The longest return a cycle search looks for by default (s). */
+#define SS_MAX_PERIOD 1e4
+
+/* One limit cycle, whichever model found it. */
+typedef struct ss_cycle {
+    int n;                          /* section dimension */
+    double x[SS_CONT_NMAX];         /* the fixed point, the model's section
+                                     * coordinates */
+    int m;                          /* returns per cycle */
+    double period;                  /* total time of the m returns */
+    double stick_duration;          /* stick (quasi-stick) time per cycle */
+    double max_theta_dot;
+    int nphases;                    /* phases per cycle, all m legs */
+    ss_phase_kind seq[SS_SEQ_MAX];
+    int nmult;                      /* Floquet multipliers (of the section
+                                     * map: the flow's 1 is not among them) */
+    double mult_re[SS_CONT_NMAX], mult_im[SS_CONT_NMAX];
+    int trivial[SS_CONT_NMAX];      /* 1: exactly 0 by the model (a stick
+                                     * phase collapses a direction) */
+    double max_abs_multiplier;      /* over the non-trivial ones */
+    int stable;                     /* every non-trivial |multiplier| < 1 */
+    int iterations;                 /* Newton's */
+    double residual;                /* |P(x) - x| at the end */
+} ss_cycle;
+
+/* Why a branch stalled, as the model explains it. */
+typedef enum ss_stall {
+    SS_STALL_NONE = 0,      /* nothing the model watches */
+    SS_STALL_SLIP_DIP,      /* theta_dot dips to 0 inside a slip phase */
+    SS_STALL_SLIP_END,      /* a slip's end turns tangent to theta_dot = 0 */
+    SS_STALL_RELEASE,       /* a stick's release turns tangent */
+    SS_STALL_STICK_MARGIN,  /* |u| rises to W S_f inside a stick */
+    SS_STALL_RULE_LIMIT,    /* a slip ends at the rule's |u| limit */
+    SS_STALL_SHOOTING       /* multipliers too large for single shooting:
+                             * the section map is too nonlinear for Newton */
+} ss_stall;
+
+/* The settings a model reads (each takes those that apply to it). */
+typedef struct ss_cycle_model_opts {
+    ss_rule rule;           /* piecewise: the stick rule */
+    int skip;               /* piecewise: transient stick onsets (20) */
+    int m;                  /* piecewise: returns per cycle (1) */
+    double t_skip;          /* smooth: transient seconds (300) */
+    double rtol, atol;      /* smooth: integration tolerances (0: 1e-11) */
+    double eps_stick;       /* smooth: quasi-stick threshold (0: auto) */
+    double max_period;      /* the longest return (0: the model's) */
+} ss_cycle_model_opts;
+
+/* Defaults: rule paper, skip 20, m 1, t_skip 300, the rest 0. */
+void ss_cycle_model_opts_default(ss_cycle_model_opts *o);
+
+/* A section map of some model in some parameter, where it lives: what
+ * ss_continue_cycles is handed (map), the model's context behind it, and
+ * the model itself.  Must stay where it is while map is used. */
+typedef struct ss_cycle_ctx {
+    const struct ss_cycle_model *model;
+    ss_cycle_map map;
+    union {
+        ss_pw_cycle_ctx pw;
+        ss_smooth_cycle_ctx sm;
+    } u;
+} ss_cycle_ctx;
+
+/* One return of the section, as poincare prints it: the return's index,
+ * its time, the stick duration that begins there and the section state
+ * in the absolute frame's terms (alpha - Omega_0 t, alpha_dot,
+ * theta - Omega_0 t). */
+typedef int (*ss_section_fn)(long n, double t, double tau,
+                             const double xs[3], void *ctx);
+
+typedef struct ss_cycle_model {
+    const char *name;       /* "piecewise", "smooth" */
+    int n;                  /* section dimension */
+    int max_returns;        /* returns per cycle it can compose (m) */
+    double max_period;      /* default bound on a return (s) */
+    /* the attracting cycle reached from the absolute state x0 at t = 0 */
+    int (*from_attractor)(const ss_params *p, const ss_cycle_model_opts *o,
+                          const double x0[4], ss_cycle *c, ss_error *err);
+    /* Newton from a guess (the model's section coordinates) */
+    int (*newton)(const ss_params *p, const ss_cycle_model_opts *o,
+                  const double *guess, ss_cycle *c, ss_error *err);
+    /* the returns to the section from x0: up to nret calls of fn; SS_NEVER
+     * when the motion settles (no further return) */
+    int (*returns)(const ss_params *p, const ss_cycle_model_opts *o,
+                   const double x0[4], long nret, ss_section_fn fn,
+                   void *ctx, long *count, ss_error *err);
+    /* the section map in `name` (ctx->map, ctx->u) */
+    int (*map_init)(ss_cycle_ctx *ctx, const ss_params *p, const char *name,
+                    const ss_cycle_model_opts *o, ss_error *err);
+    /* the bound on a return behind ctx's map, read and raised */
+    double (*bound)(const ss_cycle_ctx *ctx);
+    void (*set_bound)(ss_cycle_ctx *ctx, double max_period);
+    /* the section state as the absolute frame has it (alpha - Omega_0 t,
+     * alpha_dot, theta - Omega_0 t), and back */
+    void (*to_state)(const ss_params *p, const double *x, double out[3]);
+    void (*from_state)(const ss_params *p, const double in[3], double *x);
+    /* why a branch stalled at q (its monitors, refined) */
+    ss_stall (*explain)(const ss_cont_point *q);
+    /* a model whose continuation is its own driver (collocation): NULL,
+     * ss_continue_cycles over map_init's map */
+    int (*cont)(const ss_params *p, const ss_cycle_model_opts *o,
+                const char *name, const ss_cycle *start, double mu0,
+                const ss_cont_opts *co, ss_cont_result *res, ss_error *err);
+    /* the steady rotation's branch and its Hopf points (smooth_hopf.c);
+     * NULL: the model's steady rotation is always stable (piecewise) */
+    int (*equilibrium_sweep)(const ss_params *p, const char *name,
+                             double from, double to, int npoints,
+                             ss_smooth_equilibrium_fn on_point, void *ctx,
+                             ss_smooth_hopf *hopf, int nhopf_max, int *nhopf,
+                             ss_error *err);
+    /* the cycle born at the first Hopf point in [from, to]: its parameter
+     * value *mu and the cycle there */
+    int (*hopf_start)(const ss_params *p, const ss_cycle_model_opts *o,
+                      const char *name, double from, double to,
+                      ss_smooth_hopf *h, double *mu, ss_cycle *c,
+                      ss_error *err);
+    const char *settled;    /* what poincare says when the motion settles */
+    const char *no_cycle;   /* what orbit adds when from_attractor finds
+                             * the motion settled (SS_NEVER), or NULL */
+} ss_cycle_model;
+
+extern const ss_cycle_model ss_cycle_piecewise_type, ss_cycle_smooth_type;
+#define ss_cycle_piecewise (&ss_cycle_piecewise_type)
+#define ss_cycle_smooth (&ss_cycle_smooth_type)
+
+/* Every model, NULL-terminated; by name (NULL when unknown). */
+extern const ss_cycle_model *const ss_cycle_models[];
+const ss_cycle_model *ss_cycle_model_find(const char *name);
+
+/* The branch of cycles of model m in `name` from the cycle `start` at
+ * mu0: the model's own driver, or ss_continue_cycles over its section
+ * map with the bound raised to ten periods of the start. */
+int ss_cycle_continue(const ss_cycle_model *m, const ss_params *p,
+                      const ss_cycle_model_opts *o, const char *name,
+                      const ss_cycle *start, double mu0,
+                      const ss_cont_opts *co, ss_cont_result *res,
+                      ss_error *err);
+
+/* The multipliers of an n x n section Jacobian DP (row-major) into c:
+ * with `trivial`, the smallest in modulus is marked trivial (the
+ * piecewise model's exact 0) and LAPACK's order kept; without, ordered by
+ * modulus, descending.  Sets max_abs_multiplier and stable. */
+int ss_cycle_multipliers(const double *DP, int n, int trivial, ss_cycle *c,
+                         ss_error *err);
+
+/* A phase sequence as text, "stick slip+" (buf of size bytes; whole in
+ * SS_SEQ_TEXT_MAX). */
+const char *ss_phases_text(const ss_phase_kind *seq, int nphases, char *buf,
+                           size_t size);
+
+/* The cycle's description into a continuation point (param mu). */
+void ss_cycle_to_point(const ss_cycle *c, double mu, ss_cont_point *pt);
+
+#ifdef __cplusplus
+}
+#endif
+#endif
