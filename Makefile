@@ -17,7 +17,7 @@ VERSION := 0.1.0
 SOVER   := 0
 
 DEBS_BUILD  := pkg-config libgsl-dev liblapacke-dev libcmocka-dev libyajl-dev \
-               libreadline-dev auto-07p gfortran parallel
+               libreadline-dev auto-07p gfortran parallel python3-jsonschema
 DEBS_BENCH  := libsundials-dev
 BENCH_LDLIBS := -lsundials_cvode -lsundials_nvecserial \
                 -lsundials_sunlinsoldense -lsundials_sunmatrixdense
@@ -100,6 +100,7 @@ check: $(TEST_BIN) $(CLI)
 	echo "== tests/install.sh"; SAN="$(SAN)" sh tests/install.sh $(B) || fail=1; \
 	echo "== tests/auto.sh"; sh tests/auto.sh $(CLI) || fail=1; \
 	echo "== tests/map.sh"; sh tests/map.sh $(CLI) || fail=1; \
+	echo "== tests/json_schema.sh"; sh tests/json_schema.sh $(CLI) || fail=1; \
 	exit $$fail
 
 bench: all

@@ -137,6 +137,12 @@ void cli_json_num(yajl_gen g, double v);
 void cli_json_str(yajl_gen g, const char *s);
 void cli_json_key(yajl_gen g, const char *key);
 void cli_json_close(yajl_gen g);
+/* The shapes every command writes alike (doc/stickslip.schema.json): a
+ * phase sequence given as text ("stick slip+") as an array of its words,
+ * and a multiplier {re, im, abs, trivial} (trivial: exactly 0 by the
+ * model, a boolean). */
+void cli_json_sequence(yajl_gen g, const char *text);
+void cli_json_multiplier(yajl_gen g, double re, double im, int trivial);
 
 /* Help text of the shared options. */
 extern const char cli_common_help[];

@@ -165,19 +165,11 @@ static void json_point(yajl_gen g, const ss_cont_point *p, int special)
             yajl_gen_null(g);
     }
     cli_json_key(g, "sequence");
-    cli_json_str(g, p->sequence);
+    cli_json_sequence(g, p->sequence);
     cli_json_key(g, "multipliers");
     yajl_gen_array_open(g);
-    for (int i = 0; i < p->nmult; i++) {
-        yajl_gen_map_open(g);
-        cli_json_key(g, "re");
-        cli_json_num(g, p->mult_re[i]);
-        cli_json_key(g, "im");
-        cli_json_num(g, p->mult_im[i]);
-        cli_json_key(g, "trivial");
-        yajl_gen_bool(g, p->trivial[i]);
-        yajl_gen_map_close(g);
-    }
+    for (int i = 0; i < p->nmult; i++)
+        cli_json_multiplier(g, p->mult_re[i], p->mult_im[i], p->trivial[i]);
     yajl_gen_array_close(g);
     yajl_gen_map_close(g);
 }

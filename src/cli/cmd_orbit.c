@@ -39,29 +39,14 @@ int cli_write_cycle(FILE *f, int json, const ss_params *p,
         cli_json_key(g, "stick_duration");
         cli_json_num(g, o->stick_duration);
         cli_json_key(g, "sequence");
-        yajl_gen_array_open(g);
-        for (int i = 0; i < o->nphases; i++)
-            cli_json_str(g, ss_phase_name(o->seq[i]));
-        yajl_gen_array_close(g);
+        cli_json_sequence(g, seq);
         cli_json_key(g, "max_theta_dot");
         cli_json_num(g, o->max_theta_dot);
         cli_json_key(g, "multipliers");
         yajl_gen_array_open(g);
-        for (int i = 0; i < o->nmult; i++) {
-            yajl_gen_map_open(g);
-            cli_json_key(g, "re");
-            cli_json_num(g, o->mult_re[i]);
-            cli_json_key(g, "im");
-            cli_json_num(g, o->mult_im[i]);
-            cli_json_key(g, "abs");
-            cli_json_num(g, hypot(o->mult_re[i], o->mult_im[i]));
-            cli_json_key(g, "trivial");
-            if (o->trivial[i])
-                cli_json_str(g, "stick");
-            else
-                yajl_gen_bool(g, 0);
-            yajl_gen_map_close(g);
-        }
+        for (int i = 0; i < o->nmult; i++)
+            cli_json_multiplier(g, o->mult_re[i], o->mult_im[i],
+                                o->trivial[i]);
         yajl_gen_array_close(g);
         cli_json_key(g, "stable");
         yajl_gen_bool(g, o->stable);

@@ -251,3 +251,30 @@ void cli_json_close(yajl_gen g)
     yajl_gen_get_buf(g, &buf, &len); /* flushed by the print callback */
     yajl_gen_free(g);
 }
+
+void cli_json_sequence(yajl_gen g, const char *text)
+{
+    yajl_gen_array_open(g);
+    while (*text) {
+        size_t k = strcspn(text, " ");
+        if (k)
+            yajl_gen_string(g, (const unsigned char *)text, k);
+        text += k;
+        text += strspn(text, " ");
+    }
+    yajl_gen_array_close(g);
+}
+
+void cli_json_multiplier(yajl_gen g, double re, double im, int trivial)
+{
+    yajl_gen_map_open(g);
+    cli_json_key(g, "re");
+    cli_json_num(g, re);
+    cli_json_key(g, "im");
+    cli_json_num(g, im);
+    cli_json_key(g, "abs");
+    cli_json_num(g, hypot(re, im));
+    cli_json_key(g, "trivial");
+    yajl_gen_bool(g, trivial);
+    yajl_gen_map_close(g);
+}
