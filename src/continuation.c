@@ -423,48 +423,32 @@ static int emit(const ss_cont_opts *o, ss_cont_result *res,
 /* Steps below CREEP times the smallest: the branch creeps (end_at_grazing). */
 #define CREEP 10
 
-/* A grazing ahead (the piecewise model's monitors; the smooth model
- * leaves them at 0), within 1e-4 of its scale: theta_dot dips to 0 inside
- * a slip phase, |u| rises to W S_f at a maximum inside a stick, a slip's
- * end turns tangent to theta_dot = 0 (theta'' = 0 there), or a release
- * does (the maximum of |u| comes down to W S_f at it).  Beyond each the
- * phase ends elsewhere and the cycle jumps, its sequence of phases
- * perhaps the same (grazing_jump).  Also a slip's end at the rule's
- * limit, where the rule switches between stick and reversal (a kink,
- * which the corrector may fail to cross: grazing_limit).  Read where the
- * corrector stalls or creeps. */
-static int below(double v, double tol) { return v > 0 && v < tol; }
-
-static int grazing_slip(const ss_cont_point *q)
+/* A grazing ahead, as the map's watch reads its monitors (the piecewise
+ * model's: theta_dot dips to 0 inside a slip phase, |u| rises to W S_f
+ * inside a stick, a slip's end or a release turns tangent; beyond each
+ * the phase ends elsewhere and the cycle jumps, its sequence of phases
+ * perhaps the same: grazing_jump; or a slip's end at the rule's limit,
+ * where the rule switches between stick and reversal, a kink which the
+ * corrector may fail to cross).  Read where the corrector stalls or
+ * creeps. */
+static ss_stall stall_at(const cont *c, const ss_cont_point *q)
 {
-    return below(q->min_slip_theta_dot, 1e-4 * fmax(1.0, q->max_theta_dot));
+    const ss_cont_watch *w = c->map->watch;
+    return w && w->stall ? w->stall(q) : SS_STALL_NONE;
 }
 
-static int grazing_jump(const ss_cont_point *q)
+static int grazing_jump(const cont *c, const ss_cont_point *q)
 {
-    return grazing_slip(q) || below(q->min_end_slope, 1e-4)
-           || below(q->min_release_margin, 1e-4)
-           || below(q->min_stick_margin, 1e-4);
+    ss_stall k = stall_at(c, q);
+    return k != SS_STALL_NONE && k != SS_STALL_RULE_LIMIT;
 }
 
-static int grazing_limit(const ss_cont_point *q)
+/* A step from a to b over a tangency that the monitors saw coming. */
+static int crossed_grazing(const cont *c, const ss_cont_point *a,
+                           const ss_cont_point *b)
 {
-    return below(q->min_end_margin, 1e-4);
-}
-
-/* A step from a to b over a tangency that the exact monitors saw coming:
- * a release or a slip's end within 1e-2 of tangent at a, ten times
- * farther at b.  The cycle beyond is another one, near in the state (the
- * stick goes on to the next maximum of u: its duration 0.46 s longer, the
- * multipliers 1.6 against 8), which a step of the corrector reaches
- * without a long correction.  (A step that only moves away from a
- * tangency is shortened until it changes the margin less.) */
-static int crossed_grazing(const ss_cont_point *a, const ss_cont_point *b)
-{
-    return (below(a->min_release_margin, 1e-2)
-            && !(b->min_release_margin < 10 * a->min_release_margin))
-           || (below(a->min_end_slope, 1e-2)
-               && !(b->min_end_slope < 10 * a->min_end_slope));
+    const ss_cont_watch *w = c->map->watch;
+    return w && w->crossed && w->crossed(a, b);
 }
 
 /* The map's refined monitors into q, where they are read. */
@@ -474,48 +458,24 @@ static void refine_monitors(const cont *c, ss_cont_point *q)
         c->map->monitor(c->map->ctx, q->param, q->x, q, NULL);
 }
 
-/* The branch ends at q, at a grazing (grazing_jump, grazing_limit), and
- * no corrector crosses it.  q is emitted, labelled, and the message names
- * the monitor and its value. */
-static int end_at_grazing(const ss_cont_opts *opts, ss_cont_result *res,
-                          ss_cont_point *q, ss_error *err)
+/* The branch ends at q, at a grazing (stall_at), and no corrector
+ * crosses it.  q is emitted, labelled, and the message names the monitor
+ * and its value (the watch's words). */
+static int end_at_grazing(const cont *c, const ss_cont_opts *opts,
+                          ss_cont_result *res, ss_cont_point *q,
+                          ss_error *err)
 {
     int st;
     q->label = "grazing";
     if ((st = emit(opts, res, q, err)) != SS_OK)
         return res->stop_reason = st;
     res->nspecial++;
-    const char *at = "the branch ends at";
-    if (grazing_slip(q))
-        st = ss_error_set(err, SS_NEVER, "%s %.17g: theta_dot dips to %.3g "
-                          "inside a slip phase, and beyond, where it touches "
-                          "0, that phase ends there and the cycle jumps", at,
-                          q->param, q->min_slip_theta_dot);
-    else if (below(q->min_end_slope, 1e-4))
-        st = ss_error_set(err, SS_NEVER, "%s %.17g: a slip phase ends with "
-                          "J_B |theta''| = %.3g W S_f, its end tangent to "
-                          "theta_dot = 0, and beyond, where theta_dot stays "
-                          "off 0, the slip goes on and the cycle jumps", at,
-                          q->param, q->min_end_slope);
-    else if (below(q->min_release_margin, 1e-4))
-        st = ss_error_set(err, SS_NEVER, "%s %.17g: a stick's release is "
-                          "tangent, the maximum of |u| %.3g W S_f above W "
-                          "S_f there, and beyond, where it stays below, the "
-                          "stick goes on to a later release and the cycle "
-                          "jumps", at, q->param, q->min_release_margin);
-    else if (below(q->min_stick_margin, 1e-4))
-        st = ss_error_set(err, SS_NEVER, "%s %.17g: 1 - |u| / (W S_f) falls "
-                          "to %.3g inside a stick phase, and beyond, where it "
-                          "reaches W S_f (a release), that phase ends there "
-                          "and the cycle jumps", at, q->param,
-                          q->min_stick_margin);
-    else
-        st = ss_error_set(err, SS_NEVER, "%s %.17g: a slip phase ends with "
-                          "|u| within %.3g of the rule's limit, where the "
-                          "rule switches between stick and reversal, and the "
-                          "cycle's sequence of phases changes there", at,
-                          q->param, q->min_end_margin);
-    return res->stop_reason = st;
+    char why[sizeof err->message] = "a grazing";
+    const ss_cont_watch *w = c->map->watch;
+    if (w && w->describe)
+        w->describe(q, stall_at(c, q), why, sizeof why);
+    return res->stop_reason = ss_error_set(err, SS_NEVER, "the branch ends "
+                                           "at %.17g: %s", q->param, why);
 }
 
 /* The corrector's iterates can cycle across a kink of P, where a phase
@@ -800,8 +760,8 @@ static int stall(const cont *c, ss_cont_state *s, int st,
     if (s->h >= s->hmin)
         return STEP_RETRY;
     refine_monitors(c, &s->at.info);
-    if (grazing_jump(&s->at.info) || grazing_limit(&s->at.info)) {
-        *rc = end_at_grazing(opts, res, &s->at.info, err);
+    if (stall_at(c, &s->at.info) != SS_STALL_NONE) {
+        *rc = end_at_grazing(c, opts, res, &s->at.info, err);
         return STEP_END;
     }
     char why[sizeof err->message];
@@ -833,14 +793,14 @@ static int check_step(const cont *c, ss_cont_state *s, const point *b,
     double dc = 0;
     for (int i = 0; i < m; i++)
         dc += (b->Z[i] - Zp[i]) * (b->Z[i] - Zp[i]);
-    int crossed = crossed_grazing(&a->info, &b->info);
+    int crossed = crossed_grazing(c, &a->info, &b->info);
     if (sqrt(dc) > s->h || crossed) {
         if (s->h * 0.5 >= s->hmin) {
             s->h *= 0.5;
             return STEP_RETRY;
         }
-        if (crossed && grazing_jump(&s->at.info)) {
-            *rc = end_at_grazing(opts, res, &s->at.info, c->err);
+        if (crossed && grazing_jump(c, &s->at.info)) {
+            *rc = end_at_grazing(c, opts, res, &s->at.info, c->err);
             return STEP_END;
         }
         if (crossed) {
@@ -848,7 +808,8 @@ static int check_step(const cont *c, ss_cont_state *s, const point *b,
                   "the branch cannot be continued past %.17g (step below "
                   "%g): every step goes over a tangency (release margin "
                   "%.3g, slip-end slope %.3g)", a->info.param, s->hmin,
-                  a->info.min_release_margin, a->info.min_end_slope);
+                  a->info.monitor[SS_STALL_RELEASE],
+                  a->info.monitor[SS_STALL_SLIP_END]);
             return STEP_END;
         }
     }
@@ -891,12 +852,11 @@ static int special_points(const cont *c, const point *a, const point *b,
                 continue;
         }
         sp[ns].info.label = tf_names[k];
-        if (k == TF_SEQ) {
+        if (k == TF_SEQ && c->map->watch && c->map->watch->seq_grazing) {
             ss_cont_point ai = a->info;
             refine_monitors(c, &sp[ns].info);
             refine_monitors(c, &ai);
-            if (sp[ns].info.min_slip_theta_dot < 1e-6
-                || ai.min_slip_theta_dot < 1e-6)
+            if (c->map->watch->seq_grazing(&ai, &sp[ns].info))
                 sp[ns].info.label = "grazing";
         }
         double d[NMAX + 1];
@@ -932,9 +892,9 @@ static int grazing_end(const cont *c, const ss_cont_state *s,
         return STEP_ACCEPT;
     ss_cont_point q = b->info;
     refine_monitors(c, &q);
-    if (!grazing_jump(&q))
+    if (!grazing_jump(c, &q))
         return STEP_ACCEPT;
-    *rc = end_at_grazing(opts, res, &q, c->err);
+    *rc = end_at_grazing(c, opts, res, &q, c->err);
     return STEP_END;
 }
 
@@ -1035,8 +995,8 @@ static int collapse(const cont *c, ss_cont_state *s, double h,
         return STEP_ACCEPT;
     ss_cont_point q = s->at.info;
     refine_monitors(c, &q);
-    if (grazing_jump(&q) || grazing_limit(&q)) {
-        *rc = end_at_grazing(opts, res, &q, c->err);
+    if (stall_at(c, &q) != SS_STALL_NONE) {
+        *rc = end_at_grazing(c, opts, res, &q, c->err);
         return STEP_END;
     }
     *rc = res->stop_reason = ss_error_set(c->err, SS_STALLED,

@@ -3,6 +3,7 @@
  * P^m (orbit.c), its returns, and its section map for the continuation in
  * one parameter, with the grazing monitors that explain a stall. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 #include "stickslip/stickslip.h"
 
@@ -127,12 +128,100 @@ static int pw_returns(const ss_params *p, const ss_cycle_model_opts *o,
 /* A return's grazing monitors into a continuation point. */
 static void monitors_of(const ss_return *r, ss_cont_point *info)
 {
-    info->min_slip_theta_dot = r->min_slip_theta_dot;
-    info->min_stick_margin = r->min_stick_margin;
-    info->min_end_margin = r->min_end_margin;
-    info->min_release_margin = r->min_release_margin;
-    info->min_end_slope = r->min_end_slope;
+    info->monitor[SS_STALL_SLIP_DIP] = r->min_slip_theta_dot;
+    info->monitor[SS_STALL_STICK_MARGIN] = r->min_stick_margin;
+    info->monitor[SS_STALL_RULE_LIMIT] = r->min_end_margin;
+    info->monitor[SS_STALL_RELEASE] = r->min_release_margin;
+    info->monitor[SS_STALL_SLIP_END] = r->min_end_slope;
 }
+
+/* ---- reading the monitors (ss_grazing_watch) ---------------------------- */
+
+/* Within tol of 0, from above (0 and INFINITY: none). */
+static int below(double v, double tol) { return v > 0 && v < tol; }
+
+/* The first grazing within 1e-4 of its scale: theta_dot dips to 0 inside
+ * a slip phase (of theta_dot's scale), a slip's end turns tangent to
+ * theta_dot = 0 (J_B |theta''| / (W S_f)), a release does (the maximum of
+ * |u| comes down to W S_f at it), |u| rises to W S_f inside a stick, or a
+ * slip ends at the rule's limit. */
+static ss_stall watch_stall(const ss_cont_point *q)
+{
+    const double *v = q->monitor;
+    if (below(v[SS_STALL_SLIP_DIP], 1e-4 * fmax(1.0, q->max_theta_dot)))
+        return SS_STALL_SLIP_DIP;
+    if (below(v[SS_STALL_SLIP_END], 1e-4))
+        return SS_STALL_SLIP_END;
+    if (below(v[SS_STALL_RELEASE], 1e-4))
+        return SS_STALL_RELEASE;
+    if (below(v[SS_STALL_STICK_MARGIN], 1e-4))
+        return SS_STALL_STICK_MARGIN;
+    if (below(v[SS_STALL_RULE_LIMIT], 1e-4))
+        return SS_STALL_RULE_LIMIT;
+    return SS_STALL_NONE;
+}
+
+/* A step from a to b over a tangency that the exact monitors saw coming:
+ * a release or a slip's end within 1e-2 of tangent at a, ten times
+ * farther at b.  The cycle beyond is another one, near in the state (the
+ * stick goes on to the next maximum of u: its duration 0.46 s longer, the
+ * multipliers 1.6 against 8), which a step of the corrector reaches
+ * without a long correction.  (A step that only moves away from a
+ * tangency is shortened until it changes the margin less.) */
+static int watch_crossed(const ss_cont_point *a, const ss_cont_point *b)
+{
+    const double *u = a->monitor, *v = b->monitor;
+    return (below(u[SS_STALL_RELEASE], 1e-2)
+            && !(v[SS_STALL_RELEASE] < 10 * u[SS_STALL_RELEASE]))
+           || (below(u[SS_STALL_SLIP_END], 1e-2)
+               && !(v[SS_STALL_SLIP_END] < 10 * u[SS_STALL_SLIP_END]));
+}
+
+/* A sequence change where theta_dot dips below 1e-6 on either side is a
+ * grazing inside a slip phase. */
+static int watch_seq_grazing(const ss_cont_point *a, const ss_cont_point *sp)
+{
+    return sp->monitor[SS_STALL_SLIP_DIP] < 1e-6
+           || a->monitor[SS_STALL_SLIP_DIP] < 1e-6;
+}
+
+static void watch_describe(const ss_cont_point *q, ss_stall k, char *buf,
+                           size_t n)
+{
+    const double *v = q->monitor;
+    switch (k) {
+    case SS_STALL_SLIP_DIP:
+        snprintf(buf, n, "theta_dot dips to %.3g inside a slip phase, and "
+                 "beyond, where it touches 0, that phase ends there and the "
+                 "cycle jumps", v[k]);
+        break;
+    case SS_STALL_SLIP_END:
+        snprintf(buf, n, "a slip phase ends with J_B |theta''| = %.3g W "
+                 "S_f, its end tangent to theta_dot = 0, and beyond, where "
+                 "theta_dot stays off 0, the slip goes on and the cycle "
+                 "jumps", v[k]);
+        break;
+    case SS_STALL_RELEASE:
+        snprintf(buf, n, "a stick's release is tangent, the maximum of |u| "
+                 "%.3g W S_f above W S_f there, and beyond, where it stays "
+                 "below, the stick goes on to a later release and the cycle "
+                 "jumps", v[k]);
+        break;
+    case SS_STALL_STICK_MARGIN:
+        snprintf(buf, n, "1 - |u| / (W S_f) falls to %.3g inside a stick "
+                 "phase, and beyond, where it reaches W S_f (a release), "
+                 "that phase ends there and the cycle jumps", v[k]);
+        break;
+    default:
+        snprintf(buf, n, "a slip phase ends with |u| within %.3g of the "
+                 "rule's limit, where the rule switches between stick and "
+                 "reversal, and the cycle's sequence of phases changes "
+                 "there", v[SS_STALL_RULE_LIMIT]);
+    }
+}
+
+const ss_cont_watch ss_grazing_watch = {watch_stall, watch_crossed,
+                                        watch_seq_grazing, watch_describe};
 
 static int pw_eval(void *vctx, double mu, const double *x, double *Px,
                    double *DP, ss_cont_point *info, ss_error *err)
@@ -215,6 +304,7 @@ int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
     map->eval = pw_eval;
     map->ctx = ctx;
     map->monitor = pw_monitor;
+    map->watch = &ss_grazing_watch;
     map->exact = 1;
     return SS_OK;
 }
@@ -254,25 +344,6 @@ static void pw_from_state(const ss_params *p, const double in[3], double *x)
     memcpy(x, in, 3 * sizeof *x);
 }
 
-/* Within 1e-4 of its scale, the grazing the monitors see (the order of
- * the continuation's end_at_grazing). */
-static int below(double v, double tol) { return v > 0 && v < tol; }
-
-static ss_stall pw_explain(const ss_cont_point *q)
-{
-    if (below(q->min_slip_theta_dot, 1e-4 * fmax(1.0, q->max_theta_dot)))
-        return SS_STALL_SLIP_DIP;
-    if (below(q->min_end_slope, 1e-4))
-        return SS_STALL_SLIP_END;
-    if (below(q->min_release_margin, 1e-4))
-        return SS_STALL_RELEASE;
-    if (below(q->min_stick_margin, 1e-4))
-        return SS_STALL_STICK_MARGIN;
-    if (below(q->min_end_margin, 1e-4))
-        return SS_STALL_RULE_LIMIT;
-    return SS_STALL_NONE;
-}
-
 const ss_cycle_model ss_cycle_piecewise_type = {
     .name = "piecewise",
     .n = 3,
@@ -286,7 +357,7 @@ const ss_cycle_model ss_cycle_piecewise_type = {
     .set_bound = pw_set_bound,
     .to_state = pw_to_state,
     .from_state = pw_from_state,
-    .explain = pw_explain,
+    .explain = watch_stall,
     .cont = NULL,
     .equilibrium_sweep = NULL,
     .hopf_start = NULL,

@@ -621,7 +621,7 @@ static int sc_eval(void *vctx, double mu, const double *x, double *Px,
         if (DP && (st = ss_cycle_multipliers(DP, 3, 0, &cy, err)) != SS_OK)
             return st;
         ss_cycle_to_point(&cy, mu, info);
-        info->min_slip_theta_dot = r.min_slip_theta_dot;
+        info->monitor[SS_STALL_SLIP_DIP] = r.min_slip_theta_dot;
     }
     return SS_OK;
 }
@@ -646,6 +646,7 @@ int ss_smooth_cycle_map_init(ss_cycle_map *map, ss_smooth_cycle_ctx *ctx,
     map->eval = sc_eval;
     map->ctx = ctx;
     map->monitor = NULL;
+    map->watch = &ss_grazing_watch; /* (its slip dip only) */
     map->exact = 0;
     return SS_OK;
 }

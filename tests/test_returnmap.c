@@ -522,7 +522,7 @@ static void interior_grazing_ends_the_branch(void **state)
     const ss_cont_point *end;
     end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, p.kappa_i / 3,
                       "slip phase", &res);
-    assert_true(end->min_slip_theta_dot < 1e-5);
+    assert_true(end->monitor[SS_STALL_SLIP_DIP] < 1e-5);
     check_jump(&p, SS_RULE_PAPER, "kappa_i", end, 2e-4);
     ss_cont_result_free(&res);
 
@@ -539,7 +539,7 @@ static void interior_grazing_ends_the_branch(void **state)
     p.S_f = 0.0824187581192488;
     end = grazing_end(&p, SS_RULE_STATIC, "W", p.W, p.W / 3,
                       "stick phase", &res);
-    assert_true(end->min_stick_margin < 1e-6);
+    assert_true(end->monitor[SS_STALL_STICK_MARGIN] < 1e-6);
     for (size_t i = 0; i + 1 < res.npoints; i++)
         assert_true(!res.points[i].label
                     || strcmp(res.points[i].label, "fold") != 0);
@@ -666,7 +666,7 @@ static void slip_end_at_the_rule_limit(void **state)
     const ss_cont_point *end;
     end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, 3 * p.kappa_i,
                       "rule's limit", &res);
-    assert_true(end->min_end_margin < 1e-5);
+    assert_true(end->monitor[SS_STALL_RULE_LIMIT] < 1e-5);
     ss_params q = p;
     q.kappa_i = end->param;
     ref_event re[64];
@@ -744,7 +744,7 @@ static void grazings_at_a_phase_end(void **state)
     shoulder_set(&p);
     end = grazing_end(&p, SS_RULE_STATIC, "kappa_i", p.kappa_i, 3 * p.kappa_i,
                       "stick phase", &res);
-    assert_true(end->min_stick_margin < 1e-6);
+    assert_true(end->monitor[SS_STALL_STICK_MARGIN] < 1e-6);
     check_jump_at(&p, SS_RULE_STATIC, "kappa_i", end, 1e-7);
     ss_cont_result_free(&res);
 
@@ -761,7 +761,7 @@ static void grazings_at_a_phase_end(void **state)
     p.S_f = 0.2478207165815918;
     end = grazing_end(&p, SS_RULE_PAPER, "J_B", p.J_B, p.J_B / 3,
                       "tangent to theta_dot = 0", &res);
-    assert_true(end->min_end_slope < 1e-5);
+    assert_true(end->monitor[SS_STALL_SLIP_END] < 1e-5);
     assert_true(res.npoints < 120); /* (no creeping to max_points) */
     check_jump_at(&p, SS_RULE_PAPER, "J_B", end, 1e-7);
     ss_cont_result_free(&res);
@@ -769,7 +769,7 @@ static void grazings_at_a_phase_end(void **state)
     tangent_release_set(&p);
     end = grazing_end(&p, SS_RULE_STATIC, "Omega_0", p.Omega_0, p.Omega_0 / 3,
                       "release is tangent", &res);
-    assert_true(end->min_release_margin < 1e-6);
+    assert_true(end->monitor[SS_STALL_RELEASE] < 1e-6);
     check_jump_at(&p, SS_RULE_STATIC, "Omega_0", end, 1e-7);
     ss_cont_result_free(&res);
 }
@@ -918,7 +918,7 @@ static void stick_maximum_in_the_last_sample_interval(void **state)
     stick_set_49(&p);
     const ss_cont_point *end = grazing_end(&p, SS_RULE_PAPER, "k", p.k,
                                            3 * p.k, "stick phase", &res);
-    assert_true(end->min_stick_margin < 1e-8);
+    assert_true(end->monitor[SS_STALL_STICK_MARGIN] < 1e-8);
     check_jump_at(&p, SS_RULE_PAPER, "k", end, 1e-7);
     ss_cont_result_free(&res);
 }
@@ -1082,7 +1082,7 @@ static void no_creep_at_a_tangent_slip_end(void **state)
     end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, p.kappa_i / 3,
                       "tangent to theta_dot = 0", &res);
     assert_true(res.npoints < 60);
-    assert_true(end->min_end_slope < 1e-4);
+    assert_true(end->monitor[SS_STALL_SLIP_END] < 1e-4);
     check_jump_at(&p, SS_RULE_PAPER, "kappa_i", end, 1e-7);
     ss_cont_result_free(&res);
 

@@ -42,6 +42,21 @@ extern "C" {
  * only a run that would not. */
 #define SS_CONT_MAX_POINTS 2000
 
+/* Why a branch stalls, as the model explains it: the grazing its
+ * monitors see (ss_cont_point.monitor is indexed by these). */
+typedef enum ss_stall {
+    SS_STALL_NONE = 0,      /* nothing the model watches */
+    SS_STALL_SLIP_DIP,      /* theta_dot dips to 0 inside a slip phase */
+    SS_STALL_SLIP_END,      /* a slip's end turns tangent to theta_dot = 0 */
+    SS_STALL_RELEASE,       /* a stick's release turns tangent */
+    SS_STALL_STICK_MARGIN,  /* |u| rises to W S_f inside a stick */
+    SS_STALL_RULE_LIMIT,    /* a slip ends at the rule's |u| limit */
+    SS_STALL_SHOOTING       /* multipliers too large for single shooting:
+                             * the section map is too nonlinear for Newton */
+} ss_stall;
+
+#define SS_CONT_NMON 6
+
 typedef struct ss_cont_point {
     double param;
     double x[SS_CONT_NMAX];
@@ -52,11 +67,10 @@ typedef struct ss_cont_point {
     double max_abs_multiplier;        /* over the non-trivial ones */
     int stable;
     char sequence[SS_SEQ_TEXT_MAX];
-    /* grazing monitors: the piecewise model's ss_return (the slip's dips
-     * and the stick's margin refined only by the map's monitor); 0 in the
-     * smooth model's */
-    double min_slip_theta_dot, min_stick_margin, min_end_margin;
-    double min_release_margin, min_end_slope;
+    /* the model's own monitors, by the stall each watches (the
+     * piecewise model's: its return's margins, ss_return; the smooth
+     * model's: the slip dip only; 0: none), read by its map's watch */
+    double monitor[SS_CONT_NMON];
     const char *label;                /* NULL, or the special point's type */
 } ss_cont_point;
 
@@ -70,20 +84,37 @@ typedef int (*ss_cycle_map_fn)(void *ctx, double mu, const double *x,
                                double *Px, double *DP, ss_cont_point *info,
                                ss_error *err);
 
-/* The grazing monitors of the cycle through x at mu, refined, into info's
- * min_slip_theta_dot, min_stick_margin, min_end_margin and
- * min_release_margin.  They cost as much again as the map, so the
+/* The grazing monitors of the cycle through x at mu, refined, into
+ * info->monitor.  They cost as much again as the map, so the
  * continuation asks for them only where it reads them: where its
  * corrector stalls or creeps (steps near the smallest), and at a
  * sequence change. */
 typedef int (*ss_cycle_monitor_fn)(void *ctx, double mu, const double *x,
                                    ss_cont_point *info, ss_error *err);
 
+/* How a map's monitors are read: the grazing within reach at q (the
+ * first of slip dip, slip end, release, stick margin, rule limit within
+ * 1e-4 of its scale; SS_STALL_NONE), a step from a to b over a tangency
+ * the monitors saw coming, a sequence change that is a grazing, and what
+ * happens beyond a stall k (a sentence, into buf). */
+typedef struct ss_cont_watch {
+    ss_stall (*stall)(const ss_cont_point *q);
+    int (*crossed)(const ss_cont_point *a, const ss_cont_point *b);
+    int (*seq_grazing)(const ss_cont_point *a, const ss_cont_point *sp);
+    void (*describe)(const ss_cont_point *q, ss_stall k, char *buf,
+                     size_t n);
+} ss_cont_watch;
+
+/* The grazing monitors' reading (cycle_piecewise.c): the piecewise
+ * map's, and the smooth map's for its slip dip. */
+extern const ss_cont_watch ss_grazing_watch;
+
 typedef struct ss_cycle_map {
     int n;
     ss_cycle_map_fn eval;
     void *ctx;
     ss_cycle_monitor_fn monitor;   /* NULL: the map's own values stand */
+    const ss_cont_watch *watch;    /* NULL: no monitors */
     int exact;                /* 1: the map's values are exact to rounding
                                * (the closed form), so that difference
                                * quotients in mu may be short; 0: they

@@ -48,18 +48,6 @@ typedef struct ss_cycle {
     double residual;                /* |P(x) - x| at the end */
 } ss_cycle;
 
-/* Why a branch stalled, as the model explains it. */
-typedef enum ss_stall {
-    SS_STALL_NONE = 0,      /* nothing the model watches */
-    SS_STALL_SLIP_DIP,      /* theta_dot dips to 0 inside a slip phase */
-    SS_STALL_SLIP_END,      /* a slip's end turns tangent to theta_dot = 0 */
-    SS_STALL_RELEASE,       /* a stick's release turns tangent */
-    SS_STALL_STICK_MARGIN,  /* |u| rises to W S_f inside a stick */
-    SS_STALL_RULE_LIMIT,    /* a slip ends at the rule's |u| limit */
-    SS_STALL_SHOOTING       /* multipliers too large for single shooting:
-                             * the section map is too nonlinear for Newton */
-} ss_stall;
-
 /* The settings a model reads (each takes those that apply to it). */
 typedef struct ss_cycle_model_opts {
     ss_rule rule;           /* piecewise: the stick rule */

@@ -128,15 +128,17 @@ static void note_max_points(const ss_cont_point *q, size_t count)
 {
     fprintf(stderr, "stickslip continue: --max-points reached after %zu "
                     "points, the last at %.17g\n", count, q->param);
-    if (q->min_release_margin > 0 && q->min_release_margin < 1e-4)
+    double release = q->monitor[SS_STALL_RELEASE];
+    double end_slope = q->monitor[SS_STALL_SLIP_END];
+    if (release > 0 && release < 1e-4)
         fprintf(stderr, "stickslip continue: note: there a stick's release "
                         "is within %.3g W S_f of tangent (largest multiplier "
-                        "%.3g): a grazing is near\n", q->min_release_margin,
+                        "%.3g): a grazing is near\n", release,
                 q->max_abs_multiplier);
-    else if (q->min_end_slope > 0 && q->min_end_slope < 1e-4)
+    else if (end_slope > 0 && end_slope < 1e-4)
         fprintf(stderr, "stickslip continue: note: there a slip's end is "
                         "within %.3g W S_f of tangent to theta_dot = 0: a "
-                        "grazing is near\n", q->min_end_slope);
+                        "grazing is near\n", end_slope);
 }
 
 static void json_point(yajl_gen g, const ss_cont_point *p, int special)
@@ -759,6 +761,12 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
         note_max_points(&last, pr.count);
     else if (st < 0)
         rc = cli_fail(c, &err);
+    if (stop == SS_STALLED && have_last && m->explain
+        && m->explain(&last) == SS_STALL_SHOOTING)
+        fprintf(stderr, "stickslip continue: note: the %s model's single "
+                        "shooting: with multipliers of %.3g the section map "
+                        "is too nonlinear there for Newton\n", m->name,
+                last.max_abs_multiplier);
 
     /* Put SIGINT back (to the output's handler, which removes a temporary)
      * with SIGINT blocked until the output is closed: a SIGINT now is
