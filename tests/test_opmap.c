@@ -11,18 +11,8 @@
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
 #include "stickslip/opmap.h"
+#include "support/cycle_sets.h"
 #include "support/cycle_walk.h"
-
-static ss_params slip_stick(double beta_v)
-{
-    ss_params p;
-    ss_params_default(&p);
-    p.J_T = 500;
-    p.kappa_p = 50;
-    p.kappa_i = 750;
-    p.beta_v = beta_v;
-    return p;
-}
 
 static const double rest[4] = {0, 0, 0, 0};
 
@@ -40,7 +30,7 @@ static void test_names(void **state)
 static void test_piecewise_cycle(void **state)
 {
     (void)state;
-    ss_params p = slip_stick(0);
+    ss_params p = fixture_slip_stick(0);
     ss_opmap_point pt;
     assert_int_equal(ss_opmap_classify_piecewise(&p, NULL, rest, &pt, NULL),
                      SS_OK);
@@ -62,8 +52,8 @@ static void test_piecewise_cycle(void **state)
 static void test_piecewise_coexistence(void **state)
 {
     (void)state;
-    ss_params p50 = slip_stick(50), p100 = slip_stick(100);
-    ss_params p200 = slip_stick(200);
+    ss_params p50 = fixture_slip_stick(50), p100 = fixture_slip_stick(100);
+    ss_params p200 = fixture_slip_stick(200);
     ss_opmap_point a, b, c;
     assert_int_equal(ss_opmap_classify_piecewise(&p50, NULL, rest, &a, NULL),
                      SS_OK);
@@ -73,7 +63,7 @@ static void test_piecewise_coexistence(void **state)
     assert_int_equal(b.cls, SS_OPMAP_STEADY);
     assert_true(b.stick_duration == 0 && b.max_theta_dot == p100.Omega_0);
     /* follow the cycle 50 -> 75 -> 100 */
-    ss_params p75 = slip_stick(75);
+    ss_params p75 = fixture_slip_stick(75);
     assert_int_equal(ss_opmap_classify_piecewise(&p75, NULL, a.start, &c,
                                                  NULL), SS_OK);
     assert_int_equal(c.cls, SS_OPMAP_SLIPSTICK);
@@ -89,7 +79,7 @@ static void test_piecewise_coexistence(void **state)
 static void test_piecewise_other(void **state)
 {
     (void)state;
-    ss_params p = slip_stick(0);
+    ss_params p = fixture_slip_stick(0);
     ss_opmap_opts o;
     ss_opmap_opts_default(&o);
     o.t_end = 3;    /* the bit is still stuck at t = 3 s */
@@ -106,7 +96,7 @@ static void test_piecewise_other(void **state)
 static void test_smooth(void **state)
 {
     (void)state;
-    ss_params p = slip_stick(0);
+    ss_params p = fixture_slip_stick(0);
     ss_opmap_point pt;
     assert_int_equal(ss_opmap_classify_smooth(&p, NULL, rest, &pt, NULL),
                      SS_OK);
@@ -120,7 +110,7 @@ static void test_smooth(void **state)
     /* the run's maximum is taken at step ends: below, and close */
     assert_true(pt.max_theta_dot <= so.max_theta_dot * (1 + 1e-9));
     assert_true(pt.max_theta_dot > 0.97 * so.max_theta_dot);
-    ss_params q = slip_stick(300);
+    ss_params q = fixture_slip_stick(300);
     assert_int_equal(ss_opmap_classify_smooth(&q, NULL, rest, &pt, NULL),
                      SS_OK);
     assert_int_equal(pt.cls, SS_OPMAP_STEADY);
@@ -133,7 +123,7 @@ static void test_edge_against_grid(void **state)
 {
     (void)state;
     const double h = 5;
-    ss_params p = slip_stick(0);
+    ss_params p = fixture_slip_stick(0);
     ss_opmap_point pt;
     assert_int_equal(ss_opmap_classify_piecewise(&p, NULL, rest, &pt, NULL),
                      SS_OK);

@@ -1,8 +1,8 @@
 /* test_returnmap.c: the return map at stick onset, its analytic Jacobian
  * against central finite differences, limit cycles against simulation, the
- * multipliers against a finite-difference monodromy, and the end of the
- * slip-stick branch in beta_v (continuation) against a brute-force sweep of
- * the simulator that follows the attractor. */
+ * multipliers against a finite-difference monodromy, and the map's grazing
+ * monitors against references (the continuation's tests, which end
+ * branches at those grazings, are test_continuation.c's). */
 #include <complex.h>
 #include <math.h>
 #include <stdarg.h>
@@ -13,18 +13,8 @@
 #include <cmocka.h>
 #include <lapacke.h>
 #include "stickslip/stickslip.h"
+#include "support/cycle_sets.h"
 #include "support/ref_discontinuous.h"
-
-static ss_params slip_stick(double beta_v)
-{
-    ss_params p;
-    ss_params_default(&p);
-    p.J_T = 500;
-    p.kappa_p = 50;
-    p.kappa_i = 750;
-    p.beta_v = beta_v;
-    return p;
-}
 
 /* Section state at the first stick onset after `skip` onsets from rest. */
 static void onset(ss_piecewise *pw, int skip, double xs[3])
@@ -81,10 +71,10 @@ static void check_jacobian(const ss_params *p, ss_rule rule, int skip)
 static void jacobian_against_differences(void **state)
 {
     (void)state;
-    ss_params p = slip_stick(0);
+    ss_params p = fixture_slip_stick(0);
     check_jacobian(&p, SS_RULE_PAPER, 0);
     check_jacobian(&p, SS_RULE_PAPER, 5);
-    p = slip_stick(50);
+    p = fixture_slip_stick(50);
     check_jacobian(&p, SS_RULE_PAPER, 2);
     /* with a reversal in the leg: C_f = 0.02, J_T = 2000 (saltation at
      * slip+ -> slip-; the return comes from slip-) */
@@ -100,7 +90,7 @@ static void jacobian_against_differences(void **state)
     ss_piecewise_free(pw);
     check_jacobian(&p, SS_RULE_PAPER, 3);
     /* two reversals per leg: C_f = 0.01, kappa_p = 50, kappa_i = 750 */
-    p = slip_stick(0);
+    p = fixture_slip_stick(0);
     p.C_f = 0.01;
     check_jacobian(&p, SS_RULE_PAPER, 2);
 }
@@ -110,7 +100,7 @@ static void jacobian_against_differences(void **state)
 static void cycle_against_simulation(void **state)
 {
     (void)state;
-    ss_params p = slip_stick(0);
+    ss_params p = fixture_slip_stick(0);
     ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
     double x0[4] = {0, 0, 0, 0};
     ss_orbit o;
@@ -152,116 +142,6 @@ static void cycle_against_simulation(void **state)
             assert_true(hypot(o.mult_re[i], o.mult_im[i]) < 1);
     }
     ss_piecewise_free(pw);
-}
-
-/* Attractor-following sweep: from the cycle at beta_v, does the simulator
- * still slip-stick after 200 returns at beta_v? */
-static int persists(double beta_v, const double x[3])
-{
-    ss_params p = slip_stick(beta_v);
-    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
-    double xs[3];
-    memcpy(xs, x, sizeof xs);
-    int ok = 1;
-    for (int i = 0; i < 200 && ok; i++) {
-        ss_return r;
-        ok = ss_return_map(pw, xs, 200, &r, NULL, NULL) == SS_OK;
-        memcpy(xs, r.x, sizeof xs);
-    }
-    ss_piecewise_free(pw);
-    return ok;
-}
-
-/* The cycle branch in `param` from the attractor *o reached from rest at
- * p, continued from `from` to `to`; returns the continuation's status. */
-static int branch_from_rest(const ss_params *p, const char *param,
-                            double from, double to, int max_points,
-                            ss_orbit *o, ss_cont_result *res)
-{
-    ss_piecewise *pw = ss_piecewise_alloc(p, SS_RULE_PAPER, NULL);
-    double x0[4] = {0, 0, 0, 0};
-    assert_int_equal(ss_orbit_from_attractor(pw, x0, 5, 1, 1e3, o, NULL),
-                     SS_OK);
-    ss_piecewise_free(pw);
-    ss_cycle_map map;
-    ss_pw_cycle_ctx ctx;
-    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, p, SS_RULE_PAPER,
-                                          param, NULL), SS_OK);
-    ctx.max_period = 10 * o->period;
-    ss_cont_opts opts = {.from = from, .to = to, .max_points = max_points};
-    ss_error e;
-    return ss_continue_cycles(&map, o->x, from, &opts, res, &e);
-}
-
-static void end_of_branch_against_sweep(void **state)
-{
-    (void)state;
-    ss_params p = slip_stick(0);
-    ss_orbit o;
-    ss_cont_result res;
-    branch_from_rest(&p, "beta_v", 0, 300, 500, &o, &res);
-    assert_int_equal(res.stop_reason, SS_NEVER);
-    const ss_cont_point *end = &res.points[res.npoints - 1];
-    assert_string_equal(end->label, "grazing");
-    double bstar = end->param;
-    /* the sweep: step beta_v up by 1 carrying the attractor's state */
-    double xs[3];
-    memcpy(xs, o.x, sizeof xs);
-    double b = 0, last_ok = 0;
-    for (b = 0; b <= 200; b += 1) {
-        if (!persists(b, xs))
-            break;
-        last_ok = b;
-        ss_params q = slip_stick(b);
-        ss_piecewise *w = ss_piecewise_alloc(&q, SS_RULE_PAPER, NULL);
-        ss_orbit ob;
-        assert_int_equal(ss_orbit_newton(w, xs, 1, 1e3, &ob, NULL), SS_OK);
-        memcpy(xs, ob.x, sizeof xs);
-        ss_piecewise_free(w);
-    }
-    print_message("    continuation ends at beta_v = %.10f; sweep: cycles "
-                  "up to %.0f, none at %.0f\n", bstar, last_ok, b);
-    assert_true(last_ok < bstar && bstar < b);
-    /* closer: just below the end the cycle persists, just above not */
-    const ss_cont_point *pre = &res.points[res.npoints - 1];
-    assert_true(persists(bstar - 1e-6, pre->x));
-    assert_false(persists(bstar + 1e-6, pre->x));
-    /* all points before the end are stable cycles with |mult| < 1 */
-    for (size_t i = 0; i < res.npoints; i++)
-        assert_true(res.points[i].stable
-                    && res.points[i].max_abs_multiplier < 1);
-    ss_cont_result_free(&res);
-}
-
-/* The folds of the branch in Omega_0 (kappa_p = 50, kappa_i = 750: a dozen
- * of them between 1 and 20 rad/s) are roots of the tangent's parameter
- * component; there, independently, the return map's Jacobian has a
- * multiplier 1.  Brent's root in arclength puts it within 1e-7 of 1. */
-static void folds_have_multiplier_one(void **state)
-{
-    (void)state;
-    ss_params p = slip_stick(0);
-    p.Omega_0 = 1;
-    ss_orbit o;
-    ss_cont_result res;
-    assert_true(branch_from_rest(&p, "Omega_0", 1, 20, 200, &o, &res) >= 0);
-    int folds = 0;
-    double worst = 0;
-    for (size_t i = 0; i < res.npoints; i++) {
-        const ss_cont_point *q = &res.points[i];
-        if (!q->label || strcmp(q->label, "fold") != 0)
-            continue;
-        double d = INFINITY;
-        for (int j = 0; j < q->nmult; j++)
-            d = fmin(d, hypot(q->mult_re[j] - 1, q->mult_im[j]));
-        worst = fmax(worst, d);
-        folds++;
-    }
-    ss_cont_result_free(&res);
-    print_message("    %d folds, the nearest multiplier at most %.2g from 1\n",
-                  folds, worst);
-    assert_true(folds >= 10);
-    assert_true(worst <= 1e-7);
 }
 
 /* A section point where the torque already exceeds W S_f (Newton's
@@ -373,458 +253,6 @@ static void period_two_is_named(void **state)
     ss_piecewise_free(pw);
 }
 
-/* The reference's first return from the section state x: the time of the
- * next stick onset (*period) and the first stick's duration (*tau). */
-static void ref_first_return(const ss_params *p, int rule, const double x[3],
-                             double T, double *period, double *tau)
-{
-    ref_event re[64];
-    size_t n;
-    double x0[4] = {x[0], x[1], x[2], 0};
-    assert_int_equal(ref_simulate(p, rule, 0, x0, T, 1e-12, re, 64, &n, NULL),
-                     0);
-    assert_true(n >= 2 && re[0].from == 0);
-    *tau = re[0].t;
-    for (size_t i = 1; i < n; i++)
-        if (re[i].to == 0) {
-            *period = re[i].t;
-            return;
-        }
-    fail_msg("no return in the reference's run");
-}
-
-/* Just above the grazing (mu + d), the cycle at mu + d (Newton from the
- * branch's end) is the reference's too; just below (mu - d), the
- * reference from that cycle's state returns at a different time: the
- * phase ends at its dip, the jump. */
-static void check_jump(const ss_params *p, ss_rule rule, const char *param,
-                       const ss_cont_point *end, double d)
-{
-    ss_params q = *p;
-    assert_int_equal(ss_params_set(&q, param, end->param + d, NULL), SS_OK);
-    ss_piecewise *pw = ss_piecewise_alloc(&q, rule, NULL);
-    ss_orbit o;
-    assert_int_equal(ss_orbit_newton(pw, end->x, 1, 1e3, &o, NULL), SS_OK);
-    ss_piecewise_free(pw);
-    double Ta, taua, Tb, taub;
-    int r = rule == SS_RULE_STATIC;
-    ref_first_return(&q, r, o.x, 2 * o.period, &Ta, &taua);
-    assert_int_equal(ss_params_set(&q, param, end->param - d, NULL), SS_OK);
-    ref_first_return(&q, r, o.x, 2 * o.period, &Tb, &taub);
-    print_message("    reference from the cycle at %s + %g: return %.9f s "
-                  "(cycle %.9f s); at %s - %g: %.9f s\n", param, d, Ta,
-                  o.period, param, d, Tb);
-    assert_true(fabs(Ta - o.period) < 1e-7 * o.period);
-    assert_true(fabs(taua - o.stick_duration) < 1e-7 * o.period);
-    assert_true(fabs(Tb - Ta) > 0.1);
-}
-
-/* At the branch's end the map jumps: from the end's state, the
- * reference's first return at mu (1 - d) and at mu (1 + d), one side of
- * the grazing and the other (which is which depends on how the state
- * moves along the branch), is the closed form's on each side and differs
- * by more than 1e-4 of the period between them, a thousand times what the
- * return's slope along these branches moves it over 2d (multipliers up to
- * 1e3).  (At the end itself, within 1e-9 of the tangency, the reference
- * may fall on either side.) */
-static void check_jump_at(const ss_params *p, ss_rule rule, const char *param,
-                          const ss_cont_point *end, double d)
-{
-    ss_params q = *p;
-    int r = rule == SS_RULE_STATIC;
-    double T[2];
-    for (int k = 0; k < 2; k++) {
-        double mu = end->param * (1 + (2 * k - 1) * d), tau;
-        assert_int_equal(ss_params_set(&q, param, mu, NULL), SS_OK);
-        ref_first_return(&q, r, end->x, 4 * end->period, &T[k], &tau);
-        ss_piecewise *pw = ss_piecewise_alloc(&q, rule, NULL);
-        ss_return ret;
-        assert_int_equal(ss_return_map(pw, end->x, 4 * end->period, &ret,
-                                       NULL, NULL), SS_OK);
-        ss_piecewise_free(pw);
-        assert_true(fabs(ret.period - T[k]) < 1e-7 * end->period);
-        assert_true(fabs(ret.tau - tau) < 1e-7 * end->period);
-    }
-    print_message("    reference from the end's state: return %.9f s at "
-                  "%s (1 - %g), %.9f s at (1 + %g), as the closed form's; "
-                  "the cycle's %.9f s\n", T[0], param, d, T[1], d,
-                  end->period);
-    assert_true(fabs(T[1] - T[0]) > 1e-4 * end->period);
-}
-
-/* Continue from the attractor reached from rest (after 20 onsets) with the
- * given rule; the end of the branch and the continuation's status. */
-static int branch_end(const ss_params *p, ss_rule rule, const char *param,
-                      double from, double to, ss_cont_result *res,
-                      ss_error *e)
-{
-    ss_piecewise *pw = ss_piecewise_alloc(p, rule, NULL);
-    double x0[4] = {0, 0, 0, 0};
-    ss_orbit o;
-    assert_int_equal(ss_orbit_from_attractor(pw, x0, 20, 1, 1e3, &o, e),
-                     SS_OK);
-    ss_piecewise_free(pw);
-    ss_cycle_map map;
-    ss_pw_cycle_ctx ctx;
-    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, p, rule, param, NULL),
-                     SS_OK);
-    ctx.max_period = 10 * o.period;
-    ss_cont_opts opts = {.from = from, .to = to, .max_points = 300};
-    return ss_continue_cycles(&map, o.x, from, &opts, res, e);
-}
-
-/* The branch ends at a grazing (SS_NEVER), labelled so, with the phrase
- * in its message: its last point. */
-static const ss_cont_point *grazing_end(const ss_params *p, ss_rule rule,
-                                        const char *param, double from,
-                                        double to, const char *phrase,
-                                        ss_cont_result *res)
-{
-    ss_error e;
-    assert_int_equal(branch_end(p, rule, param, from, to, res, &e), SS_NEVER);
-    print_message("    %s\n", e.message);
-    const ss_cont_point *end = &res->points[res->npoints - 1];
-    assert_string_equal(end->label, "grazing");
-    assert_non_null(strstr(e.message, phrase));
-    return end;
-}
-
-/* A slip whose theta_dot dips towards 0 inside it as kappa_i falls. */
-static void dip_set(ss_params *p)
-{
-    ss_params_default(p);
-    p->J_T = 163.46086061400976;
-    p->J_B = 753.9721240139711;
-    p->k = 370.92121731268207;
-    p->W = 8008.2741270717006;
-    p->Omega_0 = 3.6463729459423542;
-    p->kappa_p = 63.427158681256216;
-    p->kappa_i = 57.83317957746614;
-    p->beta_v = 13.391393246034438;
-    p->C_f = 0.038222697112136127;
-    p->S_f = 0.28934113990261778;
-}
-
-/* Interior grazings, from a random stress of the continuation: a slip
- * phase whose theta_dot dips to 0 inside it (kappa_i), a stick whose |u|
- * comes up to W S_f inside it (W).  Beyond each the phase ends at the dip
- * and the cycle jumps while its sequence of phases stays; the corrector
- * stalled there with "the corrector does not converge" (and a fold with
- * no unit multiplier before the stick's).  Now the branch ends there,
- * named, with the monitor that says which, and the reference shows the
- * jump (check_jump). */
-static void interior_grazing_ends_the_branch(void **state)
-{
-    (void)state;
-    ss_params p;
-    dip_set(&p);
-    ss_cont_result res;
-    const ss_cont_point *end;
-    end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, p.kappa_i / 3,
-                      "slip phase", &res);
-    assert_true(end->monitor[SS_STALL_SLIP_DIP] < 1e-5);
-    check_jump(&p, SS_RULE_PAPER, "kappa_i", end, 2e-4);
-    ss_cont_result_free(&res);
-
-    ss_params_default(&p);
-    p.J_T = 886.18890542184795;
-    p.J_B = 253.79156510920876;
-    p.k = 962.08999416551808;
-    p.W = 115373.75764275556;
-    p.Omega_0 = 1.8171697385108156;
-    p.kappa_p = 24.340079057803798;
-    p.kappa_i = 44.712792267556281;
-    p.beta_v = 1.2823723012809445;
-    p.C_f = 0.042520126022352674;
-    p.S_f = 0.0824187581192488;
-    end = grazing_end(&p, SS_RULE_STATIC, "W", p.W, p.W / 3,
-                      "stick phase", &res);
-    assert_true(end->monitor[SS_STALL_STICK_MARGIN] < 1e-6);
-    for (size_t i = 0; i + 1 < res.npoints; i++)
-        assert_true(!res.points[i].label
-                    || strcmp(res.points[i].label, "fold") != 0);
-    check_jump(&p, SS_RULE_STATIC, "W", end, 0.5);
-    ss_cont_result_free(&res);
-}
-
-/* The phase sequence of the reference's first return from the section
- * state x, as text ("stick slip+ slip-"). */
-static void ref_sequence(const ss_params *p, int rule, const double x[3],
-                         double T, char *buf, size_t n)
-{
-    ref_event re[64];
-    size_t ne;
-    double x0[4] = {x[0], x[1], x[2], 0};
-    assert_int_equal(ref_simulate(p, rule, 0, x0, T, 1e-12, re, 64, &ne, NULL),
-                     0);
-    static const char *const name[3] = {"slip-", "stick", "slip+"};
-    size_t len = (size_t)snprintf(buf, n, "stick");
-    for (size_t i = 0; i < ne && re[i].to != 0; i++)
-        len += (size_t)snprintf(buf + len, n - len, " %s",
-                                name[re[i].to + 1]);
-}
-
-/* A reversal of zero length appears at |u| = W C_f as beta_v falls (a
- * random parameter set): the map has a kink there, on which the
- * corrector's iterates cycled, and the branch stopped with "the corrector
- * does not converge" (it crossed the same point going up).  It now steps
- * over it at fixed beta_v, labels the change where bisection puts it, the
- * same to 1e-10 from either side, and goes on; the reference's sequences
- * on either side of it agree. */
-static void kink_is_crossed(void **state)
-{
-    (void)state;
-    ss_params p;
-    ss_params_default(&p);
-    p.J_T = 199.09074394920717;
-    p.J_B = 1952.8403047979937;
-    p.k = 68.96758571899079;
-    p.W = 44652.800939725967;
-    p.Omega_0 = 2.4355216346580359;
-    p.kappa_p = 1320.751618550036;
-    p.kappa_i = 561.74984014172333;
-    p.beta_v = 256.61102102163613;
-    p.C_f = 0.022107381542520281;
-    p.S_f = 0.12064813565059318;
-    ss_cont_result down, up;
-    ss_error e;
-    assert_int_equal(branch_end(&p, SS_RULE_PAPER, "beta_v", 256.6, 85.5,
-                                &down, &e), SS_OK);
-    const ss_cont_point *kd = NULL;
-    for (size_t i = 0; i < down.npoints; i++)
-        if (down.points[i].label
-            && strcmp(down.points[i].label, "sequence-change") == 0)
-            kd = &down.points[i];
-    assert_non_null(kd);
-    assert_true(down.points[down.npoints - 1].param < 100);
-    /* going up from below it */
-    ss_params q = p;
-    q.beta_v = 129.6;
-    ss_piecewise *pw = ss_piecewise_alloc(&q, SS_RULE_PAPER, NULL);
-    ss_orbit o;
-    assert_int_equal(ss_orbit_newton(pw, kd->x, 1, 1e3, &o, NULL), SS_OK);
-    ss_piecewise_free(pw);
-    ss_cycle_map map;
-    ss_pw_cycle_ctx ctx;
-    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, &q, SS_RULE_PAPER,
-                                          "beta_v", NULL), SS_OK);
-    ctx.max_period = 10 * o.period;
-    ss_cont_opts opts = {.from = 129.6, .to = 129.62, .max_points = 100};
-    ss_continue_cycles(&map, o.x, 129.6, &opts, &up, &e);
-    const ss_cont_point *ku = NULL;
-    for (size_t i = 0; i < up.npoints; i++)
-        if (up.points[i].label
-            && strcmp(up.points[i].label, "sequence-change") == 0)
-            ku = &up.points[i];
-    assert_non_null(ku);
-    print_message("    sequence change at beta_v = %.12f (down), %.12f (up)"
-                  "\n", kd->param, ku->param);
-    assert_true(fabs(kd->param - ku->param) < 1e-9 * kd->param);
-    /* the reference on either side, from the cycle there */
-    char below[128], above[128];
-    for (int side = -1; side <= 1; side += 2) {
-        q.beta_v = kd->param + side * 1e-6;
-        pw = ss_piecewise_alloc(&q, SS_RULE_PAPER, NULL);
-        assert_int_equal(ss_orbit_newton(pw, kd->x, 1, 1e3, &o, NULL), SS_OK);
-        ss_piecewise_free(pw);
-        char buf[128];
-        ref_sequence(&q, 0, o.x, 1.5 * o.period, buf, sizeof buf);
-        char own[128];
-        snprintf(own, sizeof own, "%s", o.nphases == 2 ? "stick slip+"
-                                                        : "stick slip+ slip-");
-        assert_string_equal(buf, own);
-        snprintf(side < 0 ? below : above, 128, "%s", buf);
-    }
-    print_message("    reference: \"%s\" below, \"%s\" above\n", below,
-                  above);
-    assert_string_not_equal(below, above);
-    ss_cont_result_free(&down);
-    ss_cont_result_free(&up);
-}
-
-/* A slip whose end comes to |u| = W C_f (paper rule) as kappa_i grows (a
- * random parameter set), with u of the sign that reverses the slip beyond:
- * the rule switches from stick to reversal there.  The corrector stalled;
- * the branch now ends there, named, and the reference's slip from the
- * last cycle ends with the same torque at the limit. */
-static void slip_end_at_the_rule_limit(void **state)
-{
-    (void)state;
-    ss_params p;
-    ss_params_default(&p);
-    p.J_T = 36.614273992275351;
-    p.J_B = 21.12257415005811;
-    p.k = 536.4061797188732;
-    p.W = 635.76552789285165;
-    p.Omega_0 = 0.25121231258541116;
-    p.kappa_p = 6.2973115993534581;
-    p.kappa_i = 4.2274212831807301;
-    p.beta_v = 422.81162521429991;
-    p.C_f = 0.097603480795570921;
-    p.S_f = 0.97853737276011321;
-    ss_cont_result res;
-    const ss_cont_point *end;
-    end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, 3 * p.kappa_i,
-                      "rule's limit", &res);
-    assert_true(end->monitor[SS_STALL_RULE_LIMIT] < 1e-5);
-    ss_params q = p;
-    q.kappa_i = end->param;
-    ref_event re[64];
-    size_t n;
-    double x0[4] = {end->x[0], end->x[1], end->x[2], 0};
-    assert_int_equal(ref_simulate(&q, 0, 0, x0, 2 * end->period, 1e-12, re,
-                                  64, &n, NULL), 0);
-    size_t k = 1;
-    while (k < n && re[k].from == 0)
-        k++;
-    assert_true(k < n);
-    double lim = p.W * p.C_f, m = fabs(fabs(re[k].u) - lim) / lim;
-    print_message("    reference: the slip ends at t = %.9f s with |u| / "
-                  "(W C_f) - 1 = %.2e\n", re[k].t, m);
-    assert_true(m < 1e-5);
-    ss_cont_result_free(&res);
-}
-
-/* Two random parameter sets (static rule) used below: a stick whose
- * maxima of u come up to W S_f before its release as kappa_i changes
- * (from 49.23), and a release that turns tangent as Omega_0 falls (from
- * 0.0669). */
-static void shoulder_set(ss_params *p)
-{
-    ss_params_default(p);
-    p->J_T = 207.90288695461186;
-    p->J_B = 97.780429418962882;
-    p->k = 299.89110373476279;
-    p->W = 24230.702531681261;
-    p->Omega_0 = 2.2690371974822083;
-    p->kappa_p = 16.86357515267694;
-    p->kappa_i = 49.231542540796532;
-    p->beta_v = 0;
-    p->C_f = 0.016675781078572736;
-    p->S_f = 0.14431083460596816;
-}
-
-static void tangent_release_set(ss_params *p)
-{
-    ss_params_default(p);
-    p->J_T = 12254.732444617948;
-    p->J_B = 300.43205156953616;
-    p->k = 296.69996391012472;
-    p->W = 1333.6521092729006;
-    p->Omega_0 = 0.066899952201955798;
-    p->kappa_p = 0.15429020263211152;
-    p->kappa_i = 512.58306227271203;
-    p->beta_v = 0;
-    p->C_f = 0.083369879199912678;
-    p->S_f = 0.30053328120950734;
-}
-
-/* Three branches from the random stress of the continuation, whose
- * corrector had stalled unnamed near a grazing at a phase's end:
- *  - a stick whose maximum of u comes up to W S_f 2.6 s before the
- *    release (the branch had gone over it to another cycle of the same
- *    phases, 3.7 s shorter, on to a fold, and stalled at another grazing
- *    0.6 s before a release, which the 64 samples of the stick missed:
- *    stick_maximum_near_the_release);
- *  - a slip whose end comes to |u| = W C_f on a steep, square-root-like
- *    stretch, where the difference in mu crossed the jump 5e-5 away, and
- *    then, with shorter differences, the branch crept on by 1e-11 in mu a
- *    step, never stalling;
- *  - a release that turns tangent (the maximum of u comes down to W S_f
- *    at the release, multipliers of 3e4), which no monitor watched.
- * Each branch now ends at its first grazing, named, and the reference
- * shows the jump there. */
-static void grazings_at_a_phase_end(void **state)
-{
-    (void)state;
-    ss_params p;
-    ss_cont_result res;
-    const ss_cont_point *end;
-
-    shoulder_set(&p);
-    end = grazing_end(&p, SS_RULE_STATIC, "kappa_i", p.kappa_i, 3 * p.kappa_i,
-                      "stick phase", &res);
-    assert_true(end->monitor[SS_STALL_STICK_MARGIN] < 1e-6);
-    check_jump_at(&p, SS_RULE_STATIC, "kappa_i", end, 1e-7);
-    ss_cont_result_free(&res);
-
-    ss_params_default(&p);
-    p.J_T = 677.37008763744643;
-    p.J_B = 172.35462452136696;
-    p.k = 1025.125366611544;
-    p.W = 43027.140866852322;
-    p.Omega_0 = 9.8067063547848843;
-    p.kappa_p = 8.9686628109062774;
-    p.kappa_i = 939.79582892276437;
-    p.beta_v = 93.277590547517363;
-    p.C_f = 0.028285459182025088;
-    p.S_f = 0.2478207165815918;
-    end = grazing_end(&p, SS_RULE_PAPER, "J_B", p.J_B, p.J_B / 3,
-                      "tangent to theta_dot = 0", &res);
-    assert_true(end->monitor[SS_STALL_SLIP_END] < 1e-5);
-    assert_true(res.npoints < 120); /* (no creeping to max_points) */
-    check_jump_at(&p, SS_RULE_PAPER, "J_B", end, 1e-7);
-    ss_cont_result_free(&res);
-
-    tangent_release_set(&p);
-    end = grazing_end(&p, SS_RULE_STATIC, "Omega_0", p.Omega_0, p.Omega_0 / 3,
-                      "release is tangent", &res);
-    assert_true(end->monitor[SS_STALL_RELEASE] < 1e-6);
-    check_jump_at(&p, SS_RULE_STATIC, "Omega_0", end, 1e-7);
-    ss_cont_result_free(&res);
-}
-
-/* Two branches on which the corrector had gone over a grazing to another
- * cycle without a failing step: one came ever closer to tangent releases
- * (multipliers up to 6, then 2 again, the stick 0.47 s longer at each,
- * eight times over), the other went on past a slip whose theta_dot dips
- * to 0 (to a cycle 0.15 away in the state).  A correction longer than the
- * step, or a step over a tangency that the exact monitors saw coming,
- * now shortens the step, and the branch ends there, named; no period
- * jumps on the way, and the reference shows the jump at the end. */
-static void no_silent_jump_over_a_grazing(void **state)
-{
-    (void)state;
-    ss_params p;
-    ss_cont_result res;
-    const ss_cont_point *end;
-
-    ss_params_default(&p);
-    p.J_T = 95.502228166612568;
-    p.J_B = 2.4791718436804877;
-    p.k = 2643.0673217606791;
-    p.W = 8918.4199921531672;
-    p.Omega_0 = 0.061146439695951377;
-    p.kappa_p = 10.259830986055654;
-    p.kappa_i = 56073.138117184229;
-    p.beta_v = 0.22491964267720885;
-    p.C_f = 0.015173930895033065;
-    p.S_f = 0.10373715271467858;
-    for (int k = 0; k < 2; k++) {
-        if (k == 1) {
-            ss_params_default(&p);
-            p.J_T = 20620.026460361863;
-            p.J_B = 9872.2952146193747;
-            p.k = 7796.4214859019085;
-            p.W = 228652.64756409684;
-            p.Omega_0 = 0.35568774145439203;
-            p.kappa_p = 96.646478760212418;
-            p.kappa_i = 1020.618002339187;
-            p.beta_v = 0.99792059744996164;
-            p.C_f = 0.0070082171355031206;
-            p.S_f = 0.013411061603416241;
-        }
-        ss_rule rule = k == 0 ? SS_RULE_STATIC : SS_RULE_PAPER;
-        end = grazing_end(&p, rule, "k", p.k, k == 0 ? p.k / 3 : 3 * p.k,
-                          k == 0 ? "release is tangent" : "dips to", &res);
-        for (size_t i = 1; i < res.npoints; i++)
-            assert_true(fabs(res.points[i].period - res.points[i - 1].period)
-                        < 1e-2 * res.points[i].period);
-        check_jump_at(&p, rule, "k", end, k == 0 ? 1e-7 : 1e-6);
-        ss_cont_result_free(&res);
-    }
-}
-
 /* The monitored map's stick margin at a maximum of u 0.6 s before the
  * release, 3e-7 below W S_f, in a stick of 50 s and ten oscillations of u
  * (a random set's cycle, where a continuation stalled unnamed): the 64
@@ -835,7 +263,7 @@ static void stick_maximum_near_the_release(void **state)
 {
     (void)state;
     ss_params p;
-    shoulder_set(&p);
+    fixture_shoulder_set(&p);
     p.kappa_i = 59.237797978412353;
     const double x[3] = {36.571012157486884, 3.3287136803421364,
                          44.040578740473755};
@@ -857,70 +285,6 @@ static void stick_maximum_near_the_release(void **state)
                   r.tau, r.min_stick_margin, m);
     assert_true(r.min_stick_margin < 1e-6);
     assert_true(fabs(r.min_stick_margin - m) < 1e-9);
-}
-
-/* A random set's branch in k (3 folds, then multipliers up to 62) whose
- * corrector stalled, unnamed, at k = 824.12027: a maximum of u comes up to
- * W S_f 0.17 s before the release of a 61.5 s stick, within the last
- * interval of the 274 samples the monitor took, and just beyond, the
- * stick releases there (0.17 s shorter).  The monitor now locates every
- * extremum of u (the roots of u'); the reference's u, sampled every
- * 0.1 ms around the maximum, has the same margin, and the branch ends
- * there, named, with the jump in the reference. */
-static void stick_set_49(ss_params *p)
-{
-    ss_params_default(p);
-    p->J_T = 267.90289034488063;
-    p->J_B = 3306.1322684539646;
-    p->k = 690.3251339533598;
-    p->W = 2556.443649331386;
-    p->Omega_0 = 1.4134022487695339;
-    p->kappa_p = 10.340860073355717;
-    p->kappa_i = 8.4232880370504635;
-    p->beta_v = 1.5770953111155828;
-    p->C_f = 0.075806635231689623;
-    p->S_f = 0.2330610308196458;
-}
-
-static void stick_maximum_in_the_last_sample_interval(void **state)
-{
-    (void)state;
-    ss_params p;
-    stick_set_49(&p);
-    p.k = 824.12026713984494;
-    const double x[3] = {16.934340637283459, 0.0060378870857130396,
-                         17.057926517533318};
-    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
-    ss_return r;
-    assert_int_equal(ss_return_map_monitored(pw, x, 1e3, &r, NULL), SS_OK);
-    ss_piecewise_free(pw);
-    enum { NS = 3001 };
-    static double ts[NS], xs[NS][4];
-    for (int i = 0; i < NS; i++)
-        ts[i] = r.tau - 0.32 + 0.3 * i / (NS - 1);
-    double x0[4] = {x[0], x[1], x[2], 0}, umax = -INFINITY, tmax = 0;
-    assert_int_equal(ref_simulate_samples(&p, 0, 0, x0, ts, NS, xs, 1e-12),
-                     0);
-    for (int i = 0; i < NS; i++) {
-        double u = ss_transmitted_torque(&p, xs[i]);
-        if (u > umax)
-            umax = u, tmax = ts[i];
-    }
-    double m = 1 - umax / (p.W * p.S_f);
-    print_message("    stick of %.3f s: margin %.6e, the reference's %.6e "
-                  "at %.4f s\n", r.tau, r.min_stick_margin, m, tmax);
-    assert_true(tmax > ts[0] && tmax < ts[NS - 1]); /* an interior maximum */
-    assert_true(r.tau - tmax > 0.1);
-    assert_true(r.min_stick_margin < 1e-9);
-    assert_true(fabs(r.min_stick_margin - m) < 1e-10);
-
-    ss_cont_result res;
-    stick_set_49(&p);
-    const ss_cont_point *end = grazing_end(&p, SS_RULE_PAPER, "k", p.k,
-                                           3 * p.k, "stick phase", &res);
-    assert_true(end->monitor[SS_STALL_STICK_MARGIN] < 1e-8);
-    check_jump_at(&p, SS_RULE_PAPER, "k", end, 1e-7);
-    ss_cont_result_free(&res);
 }
 
 /* theta_dot's extrema in slip, every root of theta'' located (no longer
@@ -947,7 +311,7 @@ static void slip_extrema_against_the_reference(void **state)
 {
     (void)state;
     ss_params p;
-    dip_set(&p);
+    fixture_dip_set(&p);
     p.kappa_i = 37.25956864424105;
     const double x[3] = {11.569495776329926, 0.18531220581396685,
                          12.36722785251766};
@@ -982,173 +346,6 @@ static void slip_extrema_against_the_reference(void **state)
     assert_true(fabs(r.max_theta_dot - rmax) < 1e-11 * rmax);
 }
 
-/* The paper's slip-stick setting (kappa_p = 50, kappa_i = 750) continued
- * in k from 2000 towards 1e6: the parameter is small against the interval
- * (a tenth of it, 1e5, scales mu), and dF/dmu by a difference of 1e-6 of
- * that scale, 4e-5 of k, erred by 13 % where the map curves in k; the
- * corrector converged linearly, 4 to 5 iterations at every step, the step
- * never grew, and the branch crept (20000 points to k = 2686.32, 1e-7 a
- * step).  With differences of 1e-6 of k it reaches the tangent slip end
- * at k = 2686.506 in a few dozen points, and the reference shows the
- * jump there. */
-static void no_creep_where_mu_is_small_against_the_interval(void **state)
-{
-    (void)state;
-    ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
-    p.k = 2000;
-    ss_cont_result res;
-    const ss_cont_point *end = grazing_end(&p, SS_RULE_PAPER, "k", 2000, 1e6,
-                                           "no cycle of this kind", &res);
-    assert_true(res.npoints < 100);
-    assert_true(end->param > 2686.5 && end->param < 2686.51);
-    check_jump_at(&p, SS_RULE_PAPER, "k", end, 1e-7);
-    ss_cont_result_free(&res);
-}
-
-/* A branch whose period grows: W from 1e5 (period 10.6 s) on, the stick
- * lengthening with W.  The map's bound on a return, ten periods of the
- * starting cycle, had ended the branch at W = 2.567e6 (period 105.5 s),
- * "no stick onset follows", as if at an existence boundary, though the
- * cycle goes on; the bound now follows the branch.  The reference's first
- * return from the last point's state is its period. */
-static void bound_on_the_return_follows_the_branch(void **state)
-{
-    (void)state;
-    ss_params p;
-    ss_params_default(&p);
-    p.J_T = 500;
-    p.kappa_p = 50;
-    p.kappa_i = 750;
-    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
-    double x0[4] = {0, 0, 0, 0};
-    ss_orbit o;
-    ss_error e;
-    assert_int_equal(ss_orbit_from_attractor(pw, x0, 20, 1, 1e3, &o, &e),
-                     SS_OK);
-    ss_piecewise_free(pw);
-    ss_cycle_map map;
-    ss_pw_cycle_ctx ctx;
-    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, &p, SS_RULE_PAPER, "W",
-                                          NULL), SS_OK);
-    ctx.max_period = 10 * o.period;
-    ss_cont_opts opts = {.from = p.W, .to = 1e12, .max_points = 2000};
-    ss_cont_result res;
-    assert_int_equal(ss_continue_cycles(&map, o.x, p.W, &opts, &res, &e),
-                     SS_OK);
-    assert_int_equal(res.stop_reason, SS_HORIZON); /* (max_points) */
-    const ss_cont_point *end = &res.points[res.npoints - 1];
-    ss_params q = p;
-    q.W = end->param;
-    double T, tau;
-    ref_first_return(&q, 0, end->x, 2 * end->period, &T, &tau);
-    print_message("    W %.6g: period %.9f s (the start's %.6f s), the "
-                  "reference's %.9f s\n", end->param, end->period, o.period,
-                  T);
-    assert_true(end->period > 20 * o.period);
-    assert_true(fabs(T - end->period) < 1e-7 * end->period);
-    ss_cont_result_free(&res);
-}
-
-/* Near a slip's end that turns tangent to theta_dot = 0 the map curves in
- * mu like a square root.  Two random branches: on one (kappa_i) the
- * difference quotients in mu, 1e-6 of mu, disagreed by 35 % there and
- * their mean erred by 6 %; on the other (W) the side beyond had no cycle
- * at all, and the one-sided quotient erred by 20 %.  Either way the
- * corrector converged linearly and the branch crept toward the tangency
- * to --max-points.  A hundredfold shorter step, central where the phases
- * are the same on both sides (else the old rule: a kink keeps the longer
- * one), takes each to its end, named: the first jumps there in the
- * reference, beyond the second the slip reverses instead of sticking. */
-static void no_creep_at_a_tangent_slip_end(void **state)
-{
-    (void)state;
-    ss_params p;
-    ss_cont_result res;
-    const ss_cont_point *end;
-    ss_params_default(&p);
-    p.J_T = 1174.5438177847041;
-    p.J_B = 98.660819685802238;
-    p.k = 236.19774440978742;
-    p.W = 51979.275308073535;
-    p.Omega_0 = 3.5450398370667862;
-    p.kappa_p = 43.059622246939469;
-    p.kappa_i = 2411.07331132538;
-    p.beta_v = 0;
-    p.C_f = 0.011415568913130376;
-    p.S_f = 0.10070216691042658;
-    end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, p.kappa_i / 3,
-                      "tangent to theta_dot = 0", &res);
-    assert_true(res.npoints < 60);
-    assert_true(end->monitor[SS_STALL_SLIP_END] < 1e-4);
-    check_jump_at(&p, SS_RULE_PAPER, "kappa_i", end, 1e-7);
-    ss_cont_result_free(&res);
-
-    ss_params_default(&p);
-    p.J_T = 93.046583674553844;
-    p.J_B = 505.1982963533049;
-    p.k = 565.42461843750732;
-    p.W = 190111.35442011163;
-    p.Omega_0 = 10.076727273413715;
-    p.kappa_p = 5.7279619475344354;
-    p.kappa_i = 112.15750316564318;
-    p.beta_v = 18.097214114343249;
-    p.C_f = 0.010554541852130936;
-    p.S_f = 0.060567213656504866;
-    end = grazing_end(&p, SS_RULE_PAPER, "W", p.W, p.W / 3,
-                      "no cycle of this kind", &res);
-    assert_true(res.npoints < 60);
-    /* beyond (W falls) no stick onset follows in the reference within two
-     * periods: the slip reverses instead, and again */
-    ss_params q = p;
-    q.W = end->param * (1 - 1e-7);
-    ref_event re[8];
-    size_t n;
-    double x0[4] = {end->x[0], end->x[1], end->x[2], 0};
-    assert_int_equal(ref_simulate(&q, 0, 0, x0, 2 * end->period, 1e-12, re,
-                                  8, &n, NULL), 0);
-    assert_true(n >= 1 && n <= 8 && re[0].from == 0);
-    for (size_t i = 1; i < n; i++) {
-        print_message("    reference at W (1 - 1e-7): t = %.9f s, %d -> %d\n",
-                      re[i].t, re[i].from, re[i].to);
-        assert_true(re[i].to != 0);
-    }
-    ss_cont_result_free(&res);
-}
-
-/* A random branch (Omega_0 falling) had ended at Omega_0 = 3.3401, "beyond
- * it no cycle of this kind exists", where the map goes on smoothly: the
- * predicted step's state had no stick onset, nor had Newton's from the
- * last point at the predicted mu, and every bisection point converged, so
- * the bisection closed on the prediction.  Newton from the bisection's
- * last point now decides; the branch goes on to a grazing at 3.1873,
- * where the reference shows the jump. */
-static void no_false_end_of_the_cycle(void **state)
-{
-    (void)state;
-    ss_params p;
-    ss_params_default(&p);
-    p.J_T = 1519.8917301348672;
-    p.J_B = 93.076845307980207;
-    p.k = 1114.9276452377565;
-    p.W = 72835.452572967872;
-    p.Omega_0 = 7.8003543680633571;
-    p.kappa_p = 97.226926052462915;
-    p.kappa_i = 789.6326469559931;
-    p.beta_v = 0;
-    p.C_f = 0.068870648791754932;
-    p.S_f = 0.17401166488035888;
-    ss_cont_result res;
-    const ss_cont_point *end = grazing_end(&p, SS_RULE_STATIC, "Omega_0",
-                                           p.Omega_0, p.Omega_0 / 3,
-                                           "no cycle of this kind", &res);
-    assert_true(end->param < 3.3);
-    check_jump_at(&p, SS_RULE_STATIC, "Omega_0", end, 1e-7);
-    ss_cont_result_free(&res);
-}
-
 /* The release margin's u' and u'' (from eq. (15) at the release) against
  * backward differences of u over the stick's last 0.04 s, the margin
  * u'^2 / (2 |u''| W S_f) from both: a stick whose u is concave at its
@@ -1158,7 +355,7 @@ static void release_margin_against_differences(void **state)
 {
     (void)state;
     ss_params p;
-    tangent_release_set(&p);
+    fixture_tangent_release_set(&p);
     p.Omega_0 = 1.05 * 0.04540292709035177;
     p.beta_v = 20; /* (0 there; here its terms too) */
     const double x[3] = {-0.31453603843617312, 2.0550163164234797e-05,
@@ -1214,22 +411,10 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(jacobian_against_differences),
         cmocka_unit_test(cycle_against_simulation),
-        cmocka_unit_test(end_of_branch_against_sweep),
-        cmocka_unit_test(folds_have_multiplier_one),
         cmocka_unit_test(release_at_once_off_the_section),
         cmocka_unit_test(period_two_is_named),
-        cmocka_unit_test(interior_grazing_ends_the_branch),
-        cmocka_unit_test(kink_is_crossed),
-        cmocka_unit_test(slip_end_at_the_rule_limit),
-        cmocka_unit_test(grazings_at_a_phase_end),
-        cmocka_unit_test(no_silent_jump_over_a_grazing),
         cmocka_unit_test(stick_maximum_near_the_release),
-        cmocka_unit_test(stick_maximum_in_the_last_sample_interval),
         cmocka_unit_test(slip_extrema_against_the_reference),
-        cmocka_unit_test(no_creep_where_mu_is_small_against_the_interval),
-        cmocka_unit_test(bound_on_the_return_follows_the_branch),
-        cmocka_unit_test(no_creep_at_a_tangent_slip_end),
-        cmocka_unit_test(no_false_end_of_the_cycle),
         cmocka_unit_test(release_margin_against_differences),
         cmocka_unit_test(sequence_text_holds_every_phase),
     };
