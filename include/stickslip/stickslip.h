@@ -28,6 +28,7 @@
 #include "opmap.h"
 #include "curve2.h"
 #include "cycle_model.h"
+#include "shard.h"
 
 #ifdef __cplusplus
 extern "C" {

@@ -243,33 +243,26 @@ static void write_row(FILE *f, const map_job *jb, int k, const map_row *r,
     fprintf(f, "%s\n", r->first.sequence);
 }
 
-/* Everything a row depends on, as "## " lines. */
-static void write_description(FILE *f, const map_job *jb, int shard,
-                              int nshards)
+/* Everything a row depends on, as "## " lines (ss_shard_describe). */
+static int write_description(FILE *f, const map_job *jb, int shard,
+                             int nshards)
 {
     const cli_common *c = jb->c;
-    fprintf(f, "## stickslip map part\n");
-    fprintf(f, "## x %s %.17g %.17g %d\n", jb->x.name, jb->x.a, jb->x.b,
-            jb->x.n);
-    fprintf(f, "## y %s %.17g %.17g %d\n", jb->y.name, jb->y.a, jb->y.b,
-            jb->y.n);
-    fprintf(f, "## model %s rule %s t_end %.17g bistable %d\n",
-            c->model == MODEL_SMOOTH ? "smooth" : "piecewise",
-            ss_rule_name(c->rule), jb->o.t_end, jb->bistable);
-    fprintf(f, "## ic %.17g %.17g %.17g %.17g\n", c->ic[0], c->ic[1],
-            c->ic[2], c->ic[3]);
-    if (c->model == MODEL_SMOOTH)
-        fprintf(f, "## smooth stepper %s rtol %.17g atol %.17g eps_stick "
-                   "%.17g\n", jb->so.stepper ? jb->so.stepper
-                                             : SS_SMOOTH_DEFAULT_STEPPER,
-                jb->so.rtol, jb->so.atol, jb->so.eps_stick);
-    fprintf(f, "## params");
-    for (int i = 0; i < SS_NPARAMS; i++) {
-        double v;
-        ss_params_get(&c->p, ss_param_name(i), &v, NULL);
-        fprintf(f, " %s=%.17g", ss_param_name(i), v);
-    }
-    fprintf(f, "\n## shard %d %d\n", shard, nshards);
+    ss_shard_desc d = {jb->x.name, jb->y.name, jb->x.a, jb->x.b, jb->y.a,
+                       jb->y.b, jb->x.n, jb->y.n, cli_cycle_model(c)->name,
+                       c->rule, jb->o.t_end, jb->bistable,
+                       {c->ic[0], c->ic[1], c->ic[2], c->ic[3]}, NULL,
+                       jb->so.rtol, jb->so.atol, jb->so.eps_stick, c->p,
+                       shard, nshards};
+    if (c->model == MODEL_SMOOTH) /* (its integrator's settings) */
+        d.stepper = jb->so.stepper ? jb->so.stepper
+                                   : SS_SMOOTH_DEFAULT_STEPPER;
+    char *text = ss_shard_describe(&d);
+    if (!text)
+        return -1;
+    fputs(text, f);
+    free(text);
+    return 0;
 }
 
 /* ---- map ---------------------------------------------------------------- */
@@ -422,12 +415,11 @@ int cmd_map(int argc, char **argv)
     if (!rc && cli_out_open(&o, &c))
         rc = EXIT_USAGE;
     else if (!rc) {
-        if (nshards)
-            write_description(o.f, &jb, shard, nshards);
+        int ok = !nshards || write_description(o.f, &jb, shard, nshards) == 0;
         write_header(o.f, &jb, nshards > 0);
         for (long k = shard; k < npoints; k += n)
             write_row(o.f, &jb, (int)k, &rows[k], nshards > 0);
-        int ok = !ferror(o.f);
+        ok = ok && !ferror(o.f);
         if (cli_out_close(&o, ok) || !ok) {
             ss_error e;
             ss_error_set(&e, SS_EIO, "writing the map failed");
@@ -439,129 +431,7 @@ int cmd_map(int argc, char **argv)
     return rc;
 }
 
-/* ---- merge -------------------------------------------------------------- */
-
-typedef struct part {
-    char *desc;           /* the "## " lines but the shard's */
-    char *header;         /* the column header, without "index\t" */
-    int shard, nshards;
-    long nx, ny;
-    char **rows;          /* rows without the index column */
-    long *index;
-    long nrows;
-} part;
-
-static char *read_line(FILE *f)
-{
-    size_t cap = 0;
-    char *line = NULL;
-    ssize_t len = getline(&line, &cap, f);
-    if (len < 0) {
-        free(line);
-        return NULL;
-    }
-    return line;
-}
-
-static int append(char **s, const char *t)
-{
-    size_t a = *s ? strlen(*s) : 0, b = strlen(t);
-    char *r = realloc(*s, a + b + 1);
-    if (!r)
-        return -1;
-    memcpy(r + a, t, b + 1);
-    *s = r;
-    return 0;
-}
-
-static void part_free(part *pt)
-{
-    free(pt->desc);
-    free(pt->header);
-    for (long i = 0; i < pt->nrows; i++)
-        free(pt->rows[i]);
-    free(pt->rows);
-    free(pt->index);
-}
-
-/* Read one part; 0, or a message in msg. */
-static int part_read(const char *path, part *pt, char *msg, size_t nmsg)
-{
-    memset(pt, 0, sizeof *pt);
-    pt->shard = -1;
-    FILE *f = fopen(path, "r");
-    if (!f) {
-        snprintf(msg, nmsg, "%s: %s", path, strerror(errno));
-        return -1;
-    }
-    char *line;
-    int ok = 1, have_x = 0, have_y = 0;
-    long cap = 0;
-    while (ok && (line = read_line(f))) {
-        if (strncmp(line, "## ", 3) == 0) {
-            if (strncmp(line, "## shard ", 9) == 0) {
-                if (sscanf(line + 9, "%d %d", &pt->shard, &pt->nshards) != 2)
-                    ok = 0;
-            } else {
-                if (strncmp(line, "## x ", 5) == 0)
-                    have_x = sscanf(line + 5, "%*s %*s %*s %ld", &pt->nx) == 1;
-                if (strncmp(line, "## y ", 5) == 0)
-                    have_y = sscanf(line + 5, "%*s %*s %*s %ld", &pt->ny) == 1;
-                if (append(&pt->desc, line))
-                    ok = 0;
-            }
-        } else if (strncmp(line, "#index\t", 7) == 0) {
-            pt->header = malloc(strlen(line));
-            if (pt->header) {
-                pt->header[0] = '#';
-                strcpy(pt->header + 1, line + 7);
-            } else
-                ok = 0;
-        } else if (line[0] != '#' && pt->header) {
-            char *end;
-            errno = 0;
-            long k = strtol(line, &end, 10);
-            if (errno || end == line || *end != '\t') {
-                snprintf(msg, nmsg, "%s: row %ld has no index", path,
-                         pt->nrows + 1);
-                free(line);
-                fclose(f);
-                return -1;
-            }
-            if (pt->nrows == cap) {
-                cap = cap ? 2 * cap : 256;
-                char **r = realloc(pt->rows, (size_t)cap * sizeof *r);
-                long *x = r ? realloc(pt->index, (size_t)cap * sizeof *x)
-                            : NULL;
-                if (r)
-                    pt->rows = r;
-                if (!r || !x) {
-                    free(line);
-                    fclose(f);
-                    snprintf(msg, nmsg, "%s: out of memory", path);
-                    return -1;
-                }
-                pt->index = x;
-            }
-            pt->index[pt->nrows] = k;
-            pt->rows[pt->nrows] = strdup(end + 1);
-            if (!pt->rows[pt->nrows])
-                ok = 0;
-            pt->nrows++;
-        } else
-            ok = 0;
-        free(line);
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (!ok || bad || !pt->desc || !pt->header || pt->shard < 0 || !have_x
-        || !have_y || strncmp(pt->desc, "## stickslip map part\n", 22) != 0) {
-        snprintf(msg, nmsg, "%s: not a part written by `stickslip map "
-                            "--shard`", path);
-        return -1;
-    }
-    return 0;
-}
+/* ---- merge (ss_shard_read, ss_shard_merge) ----------------------------- */
 
 int cmd_merge(int argc, char **argv)
 {
@@ -587,60 +457,22 @@ int cmd_merge(int argc, char **argv)
     int nparts = argc - optind;
     if (nparts < 1)
         return cli_usage_error(&c, "no parts given");
-    part *parts = calloc((size_t)nparts, sizeof *parts);
+    ss_shard_part *parts = calloc((size_t)nparts, sizeof *parts);
     if (!parts)
         return cli_usage_error(&c, "out of memory");
-    char msg[512] = "";
+    ss_error e = {0, ""};
     int rc = 0, nread = 0;
     for (int i = 0; i < nparts && !rc; i++, nread++)
-        if (part_read(argv[optind + i], &parts[i], msg, sizeof msg))
+        if (ss_shard_read(argv[optind + i], &parts[i], &e) != SS_OK)
             rc = EXIT_USAGE;
     if (rc)
         nread++;        /* free the half-read one too */
     long npoints = 0;
     char **table = NULL;
-    int *seen = NULL;
-    if (!rc) {
-        part *p0 = &parts[0];
-        npoints = p0->nx * p0->ny;
-        seen = calloc((size_t)p0->nshards, sizeof *seen);
-        table = calloc((size_t)(npoints > 0 ? npoints : 1), sizeof *table);
-        if (!seen || !table) {
-            snprintf(msg, sizeof msg, "out of memory");
-            rc = EXIT_USAGE;
-        }
-        for (int i = 0; i < nparts && !rc; i++) {
-            part *pi = &parts[i];
-            const char *path = argv[optind + i];
-            if (strcmp(pi->desc, p0->desc) || strcmp(pi->header, p0->header)
-                || pi->nshards != p0->nshards)
-                snprintf(msg, sizeof msg, "%s: not a part of the same map as "
-                                          "%s", path, argv[optind]), rc = 2;
-            else if (seen[pi->shard]++)
-                snprintf(msg, sizeof msg, "%s: shard %d/%d given twice", path,
-                         pi->shard, pi->nshards), rc = 2;
-            for (long r = 0; r < pi->nrows && !rc; r++) {
-                long k = pi->index[r];
-                if (k < 0 || k >= npoints || k % pi->nshards != pi->shard)
-                    snprintf(msg, sizeof msg, "%s: point %ld does not belong "
-                                              "to shard %d/%d", path, k,
-                             pi->shard, pi->nshards), rc = 2;
-                else if (table[k])
-                    snprintf(msg, sizeof msg, "%s: point %ld given twice",
-                             path, k), rc = 2;
-                else
-                    table[k] = pi->rows[r];
-            }
-        }
-        for (int s = 0; s < p0->nshards && !rc; s++)
-            if (!seen[s])
-                snprintf(msg, sizeof msg, "shard %d/%d is missing", s,
-                         p0->nshards), rc = 2;
-        for (long k = 0; k < npoints && !rc; k++)
-            if (!table[k])
-                snprintf(msg, sizeof msg, "point %ld is missing (a truncated "
-                                          "part?)", k), rc = 2;
-    }
+    if (!rc && ss_shard_merge(parts, (const char *const *)argv + optind,
+                              nparts, &table, &npoints, &e) != SS_OK)
+        rc = EXIT_USAGE;
+    const char *msg = e.message;
     if (rc)
         cli_usage_error(&c, "%s", msg);
     else {
@@ -653,16 +485,14 @@ int cmd_merge(int argc, char **argv)
                 fputs(table[k], o.f);
             int ok = !ferror(o.f);
             if (cli_out_close(&o, ok) || !ok) {
-                ss_error e;
                 ss_error_set(&e, SS_EIO, "writing the merged map failed");
                 rc = cli_fail(&c, &e);
             }
         }
     }
     for (int i = 0; i < nread && i < nparts; i++)
-        part_free(&parts[i]);
+        ss_shard_part_free(&parts[i]);
     free(parts);
     free(table);
-    free(seen);
     return rc;
 }
