@@ -121,13 +121,8 @@ static int twice_eval(void *vctx, double mu, const double *x, double *Px,
     info->period = i1.period + i2.period;
     info->stick_duration = i1.stick_duration + i2.stick_duration;
     info->max_theta_dot = fmax(i1.max_theta_dot, i2.max_theta_dot);
-    info->min_slip_theta_dot = fmin(i1.min_slip_theta_dot,
-                                    i2.min_slip_theta_dot);
-    info->min_stick_margin = fmin(i1.min_stick_margin, i2.min_stick_margin);
-    info->min_end_margin = fmin(i1.min_end_margin, i2.min_end_margin);
-    info->min_release_margin = fmin(i1.min_release_margin,
-                                    i2.min_release_margin);
-    info->min_end_slope = fmin(i1.min_end_slope, i2.min_end_slope);
+    for (int k = 0; k < SS_CONT_NMON; k++) /* the nearer leg's margin */
+        info->monitor[k] = fmin(i1.monitor[k], i2.monitor[k]);
     join_sequences(info->sequence, sizeof info->sequence, i1.sequence,
                    i2.sequence);
     if (DP) {
@@ -155,14 +150,8 @@ static int twice_monitor(void *vctx, double mu, const double *x,
         st = b->monitor(b->ctx, mu, y, &m2, err);
     if (st != SS_OK)
         return st;
-    info->min_slip_theta_dot = fmin(info->min_slip_theta_dot,
-                                    m2.min_slip_theta_dot);
-    info->min_stick_margin = fmin(info->min_stick_margin,
-                                  m2.min_stick_margin);
-    info->min_end_margin = fmin(info->min_end_margin, m2.min_end_margin);
-    info->min_release_margin = fmin(info->min_release_margin,
-                                    m2.min_release_margin);
-    info->min_end_slope = fmin(info->min_end_slope, m2.min_end_slope);
+    for (int k = 0; k < SS_CONT_NMON; k++)
+        info->monitor[k] = fmin(info->monitor[k], m2.monitor[k]);
     return SS_OK;
 }
 
@@ -177,6 +166,7 @@ int ss_cycle_map_doubled(ss_cycle_map *twice, ss_doubled_ctx *ctx,
     twice->eval = twice_eval;
     twice->ctx = ctx;
     twice->monitor = base->monitor ? twice_monitor : NULL;
+    twice->watch = base->watch; /* the same margins, of either leg */
     twice->exact = base->exact;
     return SS_OK;
 }

@@ -1,19 +1,227 @@
-/* cycle_piecewise.c: the piecewise model's section map for the
- * continuation (stickslip/continuation.h): P^m of the exact return map
- * (orbit.c) in one parameter, with its grazing monitors. */
+/* cycle_piecewise.c: the piecewise model's entry of the cycle-model table
+ * (stickslip/cycle_model.h): its cycles by Newton on the exact return map
+ * P^m (orbit.c), its returns, and its section map for the continuation in
+ * one parameter, with the grazing monitors that explain a stall. */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
-#include "stickslip/continuation.h"
+#include "stickslip/stickslip.h"
+
+/* An orbit of the return map as the table's cycle record. */
+static void cycle_of(const ss_orbit *o, const double x[3], ss_cycle *c)
+{
+    memset(c, 0, sizeof *c);
+    c->n = 3;
+    memcpy(c->x, x, 3 * sizeof *x);
+    c->m = o->m;
+    c->period = o->period;
+    c->stick_duration = o->stick_duration;
+    c->max_theta_dot = o->max_theta_dot;
+    c->nphases = o->nphases;
+    memcpy(c->seq, o->seq, sizeof o->seq);
+    c->nmult = 3;
+    c->iterations = o->iterations;
+    c->residual = o->residual;
+}
+
+static double bound_of(const ss_cycle_model_opts *o)
+{
+    return o && o->max_period > 0 ? o->max_period : SS_MAX_PERIOD;
+}
+
+/* The orbit's multipliers into c, as ss_orbit_multipliers has them. */
+static int with_multipliers(const ss_orbit *o, ss_cycle *c)
+{
+    c->nmult = 3;
+    c->max_abs_multiplier = 0;
+    for (int i = 0; i < 3; i++) {
+        c->mult_re[i] = o->mult_re[i];
+        c->mult_im[i] = o->mult_im[i];
+        c->trivial[i] = o->trivial[i];
+        if (!o->trivial[i])
+            c->max_abs_multiplier = fmax(c->max_abs_multiplier,
+                                         hypot(o->mult_re[i],
+                                               o->mult_im[i]));
+    }
+    c->stable = o->stable;
+    return SS_OK;
+}
+
+static int pw_from_attractor(const ss_params *p, const ss_cycle_model_opts *o,
+                             const double x0[4], ss_cycle *c, ss_error *err)
+{
+    ss_piecewise *pw = ss_piecewise_alloc(p, o->rule, err);
+    if (!pw)
+        return err ? err->status : SS_EINVAL;
+    ss_orbit orb;
+    int st = ss_orbit_from_attractor(pw, x0, o->skip, o->m, bound_of(o),
+                                     &orb, err);
+    ss_piecewise_free(pw);
+    if (st == SS_OK) {
+        cycle_of(&orb, orb.x, c);
+        with_multipliers(&orb, c);
+    }
+    return st;
+}
+
+static int pw_newton(const ss_params *p, const ss_cycle_model_opts *o,
+                     const double *guess, ss_cycle *c, ss_error *err)
+{
+    ss_piecewise *pw = ss_piecewise_alloc(p, o->rule, err);
+    if (!pw)
+        return err ? err->status : SS_EINVAL;
+    ss_orbit orb;
+    int st = ss_orbit_newton(pw, guess, o->m, bound_of(o), &orb, err);
+    ss_piecewise_free(pw);
+    if (st == SS_OK) {
+        cycle_of(&orb, orb.x, c);
+        with_multipliers(&orb, c);
+    }
+    return st;
+}
+
+/* The first stick onset from x0, then the returns to the section. */
+static int pw_returns(const ss_params *p, const ss_cycle_model_opts *o,
+                      const double x0[4], long nret, ss_section_fn fn,
+                      void *ctx, long *count, ss_error *err)
+{
+    ss_piecewise *pw = ss_piecewise_alloc(p, o->rule, err);
+    *count = 0;
+    if (!pw)
+        return err ? err->status : SS_EINVAL;
+    int st = ss_piecewise_reset(pw, 0, x0, err);
+    double xs[3] = {0, 0, 0}, t = 0;
+    const double horizon = bound_of(o);
+    while (st == SS_OK) {
+        ss_event ev;
+        st = ss_piecewise_find_event(pw, t + horizon, &ev, err);
+        if (st != SS_OK)
+            break;
+        if (ev.to == SS_STICK && ev.from != SS_STICK) {
+            ss_section_from_state(p, ev.t, ev.x, xs);
+            t = ev.t;
+            break;
+        }
+        t = ev.t;
+        st = ss_piecewise_apply(pw, &ev, err);
+    }
+    long n = 0;
+    while (st == SS_OK && n < nret) {
+        ss_return r;
+        st = ss_return_map(pw, xs, horizon, &r, NULL, err);
+        if (st != SS_OK)
+            break;
+        if (fn(n, t, r.tau, xs, ctx))
+            break;
+        t += r.period;
+        for (int i = 0; i < 3; i++)
+            xs[i] = r.x[i];
+        n++;
+    }
+    ss_piecewise_free(pw);
+    *count = n;
+    return st == SS_HORIZON ? SS_NEVER : st;
+}
+
+/* ---- the section map for the continuation ------------------------------ */
 
 /* A return's grazing monitors into a continuation point. */
 static void monitors_of(const ss_return *r, ss_cont_point *info)
 {
-    info->min_slip_theta_dot = r->min_slip_theta_dot;
-    info->min_stick_margin = r->min_stick_margin;
-    info->min_end_margin = r->min_end_margin;
-    info->min_release_margin = r->min_release_margin;
-    info->min_end_slope = r->min_end_slope;
+    info->monitor[SS_STALL_SLIP_DIP] = r->min_slip_theta_dot;
+    info->monitor[SS_STALL_STICK_MARGIN] = r->min_stick_margin;
+    info->monitor[SS_STALL_RULE_LIMIT] = r->min_end_margin;
+    info->monitor[SS_STALL_RELEASE] = r->min_release_margin;
+    info->monitor[SS_STALL_SLIP_END] = r->min_end_slope;
 }
+
+/* ---- reading the monitors (ss_grazing_watch) ---------------------------- */
+
+/* Within tol of 0, from above (0 and INFINITY: none). */
+static int below(double v, double tol) { return v > 0 && v < tol; }
+
+/* The first grazing within 1e-4 of its scale: theta_dot dips to 0 inside
+ * a slip phase (of theta_dot's scale), a slip's end turns tangent to
+ * theta_dot = 0 (J_B |theta''| / (W S_f)), a release does (the maximum of
+ * |u| comes down to W S_f at it), |u| rises to W S_f inside a stick, or a
+ * slip ends at the rule's limit. */
+static ss_stall watch_stall(const ss_cont_point *q)
+{
+    const double *v = q->monitor;
+    if (below(v[SS_STALL_SLIP_DIP], 1e-4 * fmax(1.0, q->max_theta_dot)))
+        return SS_STALL_SLIP_DIP;
+    if (below(v[SS_STALL_SLIP_END], 1e-4))
+        return SS_STALL_SLIP_END;
+    if (below(v[SS_STALL_RELEASE], 1e-4))
+        return SS_STALL_RELEASE;
+    if (below(v[SS_STALL_STICK_MARGIN], 1e-4))
+        return SS_STALL_STICK_MARGIN;
+    if (below(v[SS_STALL_RULE_LIMIT], 1e-4))
+        return SS_STALL_RULE_LIMIT;
+    return SS_STALL_NONE;
+}
+
+/* A step from a to b over a tangency that the exact monitors saw coming:
+ * a release or a slip's end within 1e-2 of tangent at a, ten times
+ * farther at b.  The cycle beyond is another one, near in the state (the
+ * stick goes on to the next maximum of u: its duration 0.46 s longer, the
+ * multipliers 1.6 against 8), which a step of the corrector reaches
+ * without a long correction.  (A step that only moves away from a
+ * tangency is shortened until it changes the margin less.) */
+static int watch_crossed(const ss_cont_point *a, const ss_cont_point *b)
+{
+    const double *u = a->monitor, *v = b->monitor;
+    return (below(u[SS_STALL_RELEASE], 1e-2)
+            && !(v[SS_STALL_RELEASE] < 10 * u[SS_STALL_RELEASE]))
+           || (below(u[SS_STALL_SLIP_END], 1e-2)
+               && !(v[SS_STALL_SLIP_END] < 10 * u[SS_STALL_SLIP_END]));
+}
+
+/* A sequence change where theta_dot dips below 1e-6 on either side is a
+ * grazing inside a slip phase. */
+static int watch_seq_grazing(const ss_cont_point *a, const ss_cont_point *sp)
+{
+    return sp->monitor[SS_STALL_SLIP_DIP] < 1e-6
+           || a->monitor[SS_STALL_SLIP_DIP] < 1e-6;
+}
+
+static void watch_describe(const ss_cont_point *q, ss_stall k, char *buf,
+                           size_t n)
+{
+    const double *v = q->monitor;
+    switch (k) {
+    case SS_STALL_SLIP_DIP:
+        snprintf(buf, n, "theta_dot dips to %.3g inside a slip phase, and "
+                 "beyond, where it touches 0, that phase ends there and the "
+                 "cycle jumps", v[k]);
+        break;
+    case SS_STALL_SLIP_END:
+        snprintf(buf, n, "a slip phase ends with J_B |theta''| = %.3g W "
+                 "S_f, its end tangent to theta_dot = 0, and beyond, where "
+                 "theta_dot stays off 0, the slip goes on and the cycle "
+                 "jumps", v[k]);
+        break;
+    case SS_STALL_RELEASE:
+        snprintf(buf, n, "a stick's release is tangent, the maximum of |u| "
+                 "%.3g W S_f above W S_f there, and beyond, where it stays "
+                 "below, the stick goes on to a later release and the cycle "
+                 "jumps", v[k]);
+        break;
+    case SS_STALL_STICK_MARGIN:
+        snprintf(buf, n, "1 - |u| / (W S_f) falls to %.3g inside a stick "
+                 "phase, and beyond, where it reaches W S_f (a release), "
+                 "that phase ends there and the cycle jumps", v[k]);
+        break;
+    default:
+        snprintf(buf, n, "a slip phase ends with |u| within %.3g of the "
+                 "rule's limit, where the rule switches between stick and "
+                 "reversal, and the cycle's sequence of phases changes "
+                 "there", v[SS_STALL_RULE_LIMIT]);
+    }
+}
+
+const ss_cont_watch ss_grazing_watch = {watch_stall, watch_crossed,
+                                        watch_seq_grazing, watch_describe};
 
 static int pw_eval(void *vctx, double mu, const double *x, double *Px,
                    double *DP, ss_cont_point *info, ss_error *err)
@@ -37,31 +245,12 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
     if (st == SS_OK && 10 * o.period > c->max_period)
         c->max_period = 10 * o.period;
     if (st == SS_OK && info) {
-        memset(info, 0, sizeof *info);
-        memcpy(info->x, x, 3 * sizeof *x);
-        info->param = mu;
-        info->period = o.period;
-        info->stick_duration = o.stick_duration;
-        info->max_theta_dot = o.max_theta_dot;
+        ss_cycle cy;
+        cycle_of(&o, x, &cy);
+        if (DP && (st = ss_orbit_multipliers(DP, &o, err)) == SS_OK)
+            with_multipliers(&o, &cy);
+        ss_cycle_to_point(&cy, mu, info);
         monitors_of(&o.last, info);
-        info->nmult = 3;
-        if (DP && (st = ss_orbit_multipliers(DP, &o, err)) == SS_OK) {
-            info->max_abs_multiplier = 0;
-            for (int i = 0; i < 3; i++) {
-                info->mult_re[i] = o.mult_re[i];
-                info->mult_im[i] = o.mult_im[i];
-                info->trivial[i] = o.trivial[i];
-                if (!o.trivial[i])
-                    info->max_abs_multiplier =
-                        fmax(info->max_abs_multiplier,
-                             hypot(o.mult_re[i], o.mult_im[i]));
-            }
-            info->stable = o.stable;
-        }
-        ss_return seqr = o.last;
-        seqr.nphases = o.nphases;
-        memcpy(seqr.seq, o.seq, sizeof seqr.seq);
-        ss_sequence_text(&seqr, info->sequence, sizeof info->sequence);
     }
     ss_piecewise_free(pw);
     if (st == SS_NEVER || st == SS_HORIZON)
@@ -110,11 +299,68 @@ int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
     ctx->rule = rule;
     ctx->index = idx;
     ctx->m = 1;
-    ctx->max_period = 1e4;
+    ctx->max_period = SS_MAX_PERIOD;
     map->n = 3;
     map->eval = pw_eval;
     map->ctx = ctx;
     map->monitor = pw_monitor;
+    map->watch = &ss_grazing_watch;
     map->exact = 1;
     return SS_OK;
 }
+
+static int pw_map_init(ss_cycle_ctx *ctx, const ss_params *p,
+                       const char *name, const ss_cycle_model_opts *o,
+                       ss_error *err)
+{
+    ctx->model = ss_cycle_piecewise;
+    int st = ss_pw_cycle_map_init(&ctx->map, &ctx->u.pw, p, o->rule, name,
+                                  err);
+    if (st == SS_OK && o->max_period > 0)
+        ctx->u.pw.max_period = o->max_period;
+    ctx->map.ctx = &ctx->u.pw;
+    return st;
+}
+
+static double pw_bound(const ss_cycle_ctx *ctx)
+{
+    return ctx->u.pw.max_period;
+}
+
+static void pw_set_bound(ss_cycle_ctx *ctx, double max_period)
+{
+    ctx->u.pw.max_period = max_period;
+}
+
+static void pw_to_state(const ss_params *p, const double *x, double out[3])
+{
+    (void)p;
+    memcpy(out, x, 3 * sizeof *x);
+}
+
+static void pw_from_state(const ss_params *p, const double in[3], double *x)
+{
+    (void)p;
+    memcpy(x, in, 3 * sizeof *x);
+}
+
+const ss_cycle_model ss_cycle_piecewise_type = {
+    .name = "piecewise",
+    .n = 3,
+    .max_returns = 64,
+    .max_period = SS_MAX_PERIOD,
+    .from_attractor = pw_from_attractor,
+    .newton = pw_newton,
+    .returns = pw_returns,
+    .map_init = pw_map_init,
+    .bound = pw_bound,
+    .set_bound = pw_set_bound,
+    .to_state = pw_to_state,
+    .from_state = pw_from_state,
+    .explain = watch_stall,
+    .cont = NULL,
+    .equilibrium_sweep = NULL,
+    .hopf_start = NULL,
+    .settled = "the motion reaches no further stick (steady rotation)",
+    .no_cycle = NULL,
+};

@@ -28,6 +28,8 @@
 #include "opmap.h"
 #include "curve2.h"
 #include "branch_switch.h"
+#include "cycle_model.h"
+#include "shard.h"
 
 #ifdef __cplusplus
 extern "C" {
