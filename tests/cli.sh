@@ -167,7 +167,7 @@ s = d["switch"]; i = s["first_point"]
 assert s["type"] == "period-doubling" and s["returns"] == 2
 assert d["points"][i - 1]["label"] == "period-doubling"
 assert abs(d["points"][i]["period"] - 2 * d["points"][i - 1]["period"]) < 1e-3
-assert d["points"][i]["sequence"] == "stick slip+ stick slip+"
+assert d["points"][i]["sequence"] == ["stick", "slip+", "stick", "slip+"]
 assert abs(s["multiplier"] + 1) < 1e-6
 PY
 fi

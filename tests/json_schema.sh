@@ -36,6 +36,7 @@ check orbit "orbit" orbit $G
 check orbit "orbit --multiple 2" orbit $G --multiple 2
 check orbit "orbit smooth" orbit --model smooth $G
 check continue "continue" continue $G --param beta_v --from 50 --to 300
+check continue "continue --switch" continue $G --param J_B --from 446 --to 1 --switch period-doubling
 check continue "continue smooth" continue --model smooth $G --param beta_v --from 100 --to 300 --max-points 8
 check continue "continue equilibrium" continue --model smooth $G --branch equilibrium --param beta_v --from 0 --to 100 --max-points 5
 check compare "compare" compare --t-end 20
