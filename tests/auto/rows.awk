@@ -1,0 +1,9 @@
+# rows.awk -v br=NAME TABLE: stickslip continue's table as rows
+#   br kind piece param period max_theta_dot max_abs_multiplier label
+# kind fold|hopf|pt, piece = the folds passed; columns found by the
+# header's names, so that added columns do not matter.
+BEGIN { FS = "\t"; OFS = "\t" }
+/^#/ { sub(/^#/, ""); for (i = 1; i <= NF; i++) c[$i] = i; next }
+{ lab = $c["label"]; kind = lab == "fold" ? "fold" : lab == "hopf" ? "hopf" : "pt"
+  print br, kind, piece + 0, $1, $c["period"], $c["max_theta_dot"], $c["max_abs_multiplier"], lab
+  if (kind == "fold") piece++ }
