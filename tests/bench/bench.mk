@@ -3,7 +3,10 @@
 # STATIC, TEST_SUPPORT_OBJ, $(B)/.deps-build).
 #   make bench     build $(B)/bench/wpbench and run it in full: the table on
 #                  stdout (also $(B)/bench/table.txt), the data in
-#                  $(B)/bench/*.tsv (wpbench.c says what each file holds)
+#                  $(B)/bench/*.tsv (wpbench.c says what each file holds);
+#                  then the grid throughput of stickslip map, and the whole
+#                  beta_v branch by stickslip continue and by AUTO-07p
+#                  (tests/bench/continuation.sh; $(B)/bench/continuation.txt)
 # The report's chapter analysis/workprecision.nw reads a reduced run
 # (wpbench --quick) and the stiff-suite table of tests/test_stiff.c from
 # $(B)/bench/report/, made once per change of the programs by the stamp
@@ -44,6 +47,9 @@ bench: $(WPBENCH) $(CLI)
 	@echo "== grid throughput of stickslip map"
 	sh tests/bench/map_throughput.sh $(CLI) >$(BENCH_DIR)/map-throughput.tsv
 	@cat $(BENCH_DIR)/map-throughput.tsv
+	@echo "== the whole beta_v branch, stickslip continue against AUTO-07p"
+	@sh tests/bench/continuation.sh $(CLI) >$(BENCH_DIR)/continuation.txt; \
+	    st=$$?; cat $(BENCH_DIR)/continuation.txt; exit $$st
 
 # Data of the report's chapter: the reduced benchmark and the stiff suite.
 $(BENCH_REPORT)/bench.stamp: $(WPBENCH) $(B)/tests/test_stiff
