@@ -15,8 +15,18 @@
 # asserted: Hopf and fold parameters to 1e-8 relative, periods and max
 # theta_dot to 1e-7, the largest multiplier's modulus to 1e-6 where AUTO's
 # are reliable.  AUTO's own accuracy, measured by tests/auto/accuracy.sh
-# (NTST 400 against 800; README of tests/auto/ has the figures), is far
-# inside these tolerances.
+# (tests/auto/README.md), is inside these tolerances: NTST 400 against 800,
+# the Hopf points and every fold the same 11 printed digits (folds
+# converged by a fold-continuation step, ss.auto), periods within 2.7e-9
+# and max theta_dot within 9.3e-9 (Omega_0 = 1.6, in the fold cascade;
+# beta_v 4e-11), multipliers the same six printed digits except on
+# Omega_0 < 2.7 (up to 5.7e-5 apart), where they are not compared.
+# Against today's stickslip (shooting) on what it reaches: Hopf points
+# 1.3e-11 and 2.9e-12, all 14 folds in W 3.8e-11 (periods 1.6e-11),
+# periods 8.5e-11, max theta_dot 1.7e-9, multipliers within AUTO's
+# rounding.  Run time: AUTO about 70 s of CPU (W at NTST 800 most of it),
+# plus stickslip's branches.  No reference data is committed: AUTO runs
+# here, at the parameter values stickslip chose.
 # A branch that stickslip does not follow whole (to the interval's end, with
 # all its folds) is a failure named as such; SS_AUTO_ALLOW_PARTIAL=1 compares
 # what it computed instead (for work on the solver, never in make check).
@@ -37,20 +47,23 @@ else
     trap 'rm -rf "$dir"' EXIT
 fi
 fail=0
+rm -f "$dir/notwhole"
 partial=${SS_AUTO_ALLOW_PARTIAL:-0}
 S="$bin continue --model smooth -s kappa_p=50 -s kappa_i=750"
 
-# stickslip's branches: NAME FROM TO [options]
+# stickslip's branches: NAME FROM TO END [options]; whole means that the
+# last point is at END (the Hopf branches come back to FROM)
 branch() {
-    name=$1 from=$2 to=$3; shift 3
+    name=$1 from=$2 to=$3 end=$4; shift 4
     $S --param "$name" --from "$from" --to "$to" "$@" >"$dir/$name.tsv" 2>"$dir/$name.err"
     st=$?
     awk -v br="$name" -f "$here/auto/rows.awk" "$dir/$name.tsv" >"$dir/$name.rows"
     last=$(awk -F'\t' 'END { print $4 }' "$dir/$name.rows")
-    whole=$(awk -v a="$last" -v b="$to" 'BEGIN { d = a - b; d = d < 0 ? -d : d
+    whole=$(awk -v a="$last" -v b="$end" 'BEGIN { d = a - b; d = d < 0 ? -d : d
             b = b < 0 ? -b : b; print (a != "" && d <= 1e-9 * (b > 1 ? b : 1)) }')
     if [ $st -ne 0 ] || [ "$whole" != 1 ]; then
-        echo "auto.sh: stickslip's $name branch is not whole: it ends at ${last:-(no point)} (exit $st), not at $to: $(tail -1 "$dir/$name.err")"
+        echo "auto.sh: stickslip's $name branch is not whole: it ends at ${last:-(no point)} (exit $st), not at $end: $(tail -1 "$dir/$name.err")"
+        echo "$name" >>"$dir/notwhole"
         [ "$partial" = 1 ] || fail=1
     fi
     # about a hundred regular rows, evenly by index, and the last
@@ -59,9 +72,9 @@ branch() {
               for (i = k; i <= n; i += k) print p[i]; if (n % k) print p[n] }' \
         "$dir/$name.rows" | sort -u >"$dir/uz.$name"
 }
-branch beta_v 0 300 --start hopf
-branch Omega_0 1 100 --start hopf
-branch W 1e5 1.4e6
+branch beta_v 0 300 0 --start hopf
+branch Omega_0 1 100 1 --start hopf
+branch W 1e5 1.4e6 1.4e6
 for p in beta_v:0:100 Omega_0:13.09:100; do
     name=${p%%:*} r=${p#*:}
     $S --param "$name" --branch equilibrium --from "${r%:*}" --to "${r#*:}" \
@@ -83,5 +96,9 @@ for name in beta_v Omega_0 W; do
     awk -v br=$name -v mlo=$mlo -v partial="$partial" -f "$here/auto/compare.awk" "$dir/auto.all" \
         "$dir/uz.$name" "$dir/$name.rows" || fail=1
 done
-[ $fail = 0 ] && echo "auto.sh: OK"
+if [ $fail = 0 ] && [ "$partial" = 1 ] && grep -q . "$dir/notwhole" 2>/dev/null; then
+    echo "auto.sh: PARTIAL: stickslip agrees with AUTO where it went, but did not follow every branch whole"
+elif [ $fail = 0 ]; then
+    echo "auto.sh: OK"
+fi
 exit $fail

@@ -22,8 +22,8 @@ done
 awk -F'\t' -v n1="$n1" -v n2="$n2" '
 function abs(x) { return x < 0 ? -x : x }
 function rel(x, y) { return abs(y) > 0 ? abs(x - y) / abs(y) : abs(x - y) }
-/^#/ { next }
 FNR == 1 { f++ }
+/^#/ { next }
 { k = $1 SUBSEP $2 SUBSEP $3 SUBSEP ($2 == "uz" ? sprintf("%.8g", $4) : "") }
 f == 1 { P[k] = $4; T[k] = $5; M[k] = $6; U[k] = $7; if ($2 == "uz" && $4 > last[$1]) last[$1] = $4; next }
 !(k in T) { if ($2 != "uz") printf "%s %s %d at NTST %s only: %s\n", $1, $2, $3, n2, $4; next }
