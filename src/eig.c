@@ -528,6 +528,8 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     b->modal = b->cond_scaled <= SS_MODAL_CONDITION_MAX;
     if (b->modal)
         memcpy(b->Vinv, Vinv, sizeof Vinv);
+    else
+        ss__slip_blocks_init(b, lam);
     ss__slip_scan_init(b);
 
     /* Corrected particular solution, eq. (21) with ERRATA item 2.  For
@@ -616,6 +618,16 @@ int ss__expm(const double M[16], double s, double E[16])
  * change small (huge W: eps |dstar| in the state; tests/test_stiff.c). */
 int ss__slip_expm_change(const slip_basis *b, double s, const double f0[4],
                          double dz[4])
+{
+    if (b->blocks) {
+        ss__slip_blocks_change(b, s, f0, dz);
+        return SS_OK;
+    }
+    return ss__slip_vanloan_change(b, s, f0, dz);
+}
+
+int ss__slip_vanloan_change(const slip_basis *b, double s, const double f0[4],
+                            double dz[4])
 {
     double m[25] = {0}, e[25];
     for (int i = 0; i < 4; i++) {

@@ -79,6 +79,12 @@ typedef struct slip_basis {
     double n_g2;              /* dual energy norm of z -> q''' */
     double r2[4];             /* the row of z -> q''' (e4 A^2) */
     int vec;                  /* how ss__mode_expm1 forms e^{lambda s} */
+    /* off the modal basis, the block-diagonal form (slip_blocks.c):
+     * A = Y diag(T[0], T[1]) Y^{-1} (row-major), bkind 0: an upper
+     * triangular real pair's block, 1: a complex pair's [[a, b], [c, a]] */
+    int blocks;
+    double Y[16], Yi[16], T[2][4];
+    int bkind[2];
     /* the root-free scan (slip_scan.c): its grid step (0: no scan) and
      * e^{lambda h} of the kept modes (a second of weight 0 for one) */
     double scan_h, scan_xr[2], scan_xi[2];
@@ -193,6 +199,16 @@ void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
  * from f0 = A z0, the vector field at the phase start (eig.c). */
 int ss__slip_expm_change(const slip_basis *b, double s, const double f0[4],
                          double dz[4]);
+/* The same always by Van Loan's block form (GSL's expm of a 5x5). */
+int ss__slip_vanloan_change(const slip_basis *b, double s, const double f0[4],
+                            double dz[4]);
+
+/* The block-diagonal basis off the modal one, from the sorted roots (1:
+ * set up; 0: none, the Van Loan form is used), and the change int_0^s
+ * e^{A r} f0 dr through it (slip_blocks.c). */
+int ss__slip_blocks_init(slip_basis *b, const double complex lam[4]);
+void ss__slip_blocks_change(const slip_basis *b, double s, const double f0[4],
+                            double dz[4]);
 
 /* exp(M s) for a row-major 4x4 M (GSL, scaling and squaring). */
 int ss__expm(const double M[16], double s, double E[16]);

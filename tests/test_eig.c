@@ -626,6 +626,88 @@ static void mode_exponentials_every_path(void **state)
     }
 }
 
+
+/* Off the modal basis, the block-diagonal form (slip_blocks.c) against
+ * Van Loan's 5x5 exponential it replaces: the change int_0^s e^{A r} f0
+ * dr for f0 of every direction, at the double root of modal_switch, near
+ * it, at near_repeated_eigenvalues' double root of test_stiff, and with a
+ * stiff string beside a near-double slow pair (k = 1e7, J_B = 0.01; there
+ * up to omega s = 1 of its 31623 rad/s mode, past which both forms'
+ * phase errors, eps omega s, are what they compare); within 1e-12 to
+ * 4e-12 (1e-10) of |dz| + s |f0| (measured 6e-14 to 8.5e-13, 1.7e-11).
+ * The basis reproduces A to 1e-13 (1e-10) of |A_ij| + 1 (measured 2e-15,
+ * 1.1e-11; it is balanced first: without dgebal 3.6e-7 on the stiff
+ * case, whose k / J_B = 1e9 sits beside entries of 1). */
+static void block_form_against_van_loan(void **state)
+{
+    (void)state;
+    const double kstar = 697.61430520235012;
+    struct {
+        double JT, kp, ki, k, JB, smax, tol, rtol;
+    } cs[] = {
+        {2000, kstar, 50, 0, 0, 100, 1e-12, 1e-13},
+        {2000, kstar + 1e-6, 50, 0, 0, 100, 1e-12, 1e-13},
+        {2000, kstar + 1e-5, 50, 0, 0, 100, 1e-12, 1e-13},
+        {0, 61.4944, 1.0000611604237122 * (1 + 1e-8), 0, 0, 100, 4e-12,
+         1e-13},
+        {0, 1224.7571187790663, 750, 1e7, 0.01, 3e-5, 1e-10, 1e-10},
+    };
+    for (size_t c = 0; c < sizeof cs / sizeof cs[0]; c++) {
+        ss_params p;
+        ss_params_default(&p);
+        if (cs[c].JT > 0)
+            p.J_T = cs[c].JT;
+        p.kappa_p = cs[c].kp;
+        p.kappa_i = cs[c].ki;
+        if (cs[c].k > 0) {
+            p.k = cs[c].k;
+            p.J_B = cs[c].JB;
+        }
+        slip_basis b;
+        ss_slip_modes m;
+        assert_int_equal(ss__slip_basis_init(&p, &b, &m, NULL), SS_OK);
+        assert_false(b.modal);
+        assert_true(b.blocks);
+        double res = 0;
+        for (int i = 0; i < 4; i++)
+            for (int j = 0; j < 4; j++) {
+                double acc = 0;
+                for (int k = 0; k < 4; k++)
+                    for (int l = k / 2 * 2; l < k / 2 * 2 + 2; l++)
+                        acc += b.Y[4 * i + k] * b.T[k / 2][2 * (k % 2) + l % 2]
+                               * b.Yi[4 * l + j];
+                res = fmax(res, fabs(acc - b.A[4 * i + j])
+                                    / (1 + fabs(b.A[4 * i + j])));
+            }
+        double worst = 0;
+        for (int d = 0; d < 5; d++) {
+            double f0[4] = {d == 0, d == 1, d == 2, d == 3};
+            if (d == 4) {
+                f0[0] = 0.3;
+                f0[1] = -2;
+                f0[2] = 0.1;
+                f0[3] = 17;
+            }
+            double fn = fabs(f0[0]) + fabs(f0[1]) + fabs(f0[2]) + fabs(f0[3]);
+            for (double s = 1e-7 * cs[c].smax; s <= cs[c].smax; s *= 2.3) {
+                double a[4], v[4], diff = 0, sc = s * fn;
+                ss__slip_blocks_change(&b, s, f0, a);
+                assert_int_equal(ss__slip_vanloan_change(&b, s, f0, v), SS_OK);
+                for (int i = 0; i < 4; i++) {
+                    diff = fmax(diff, fabs(a[i] - v[i]));
+                    sc = fmax(sc, fabs(v[i]));
+                }
+                worst = fmax(worst, diff / sc);
+            }
+        }
+        print_message("    case %zu: A reproduced to %.2g, change within %.2g "
+                      "of Van Loan's (bound %.0e)\n", c, res, worst,
+                      cs[c].tol);
+        assert_true(res <= cs[c].rtol);
+        assert_true(worst <= cs[c].tol);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -638,6 +720,7 @@ int main(void)
         cmocka_unit_test(eigenvalues_within_lapack_error_bound),
         cmocka_unit_test(roots_polished_on_the_quartic),
         cmocka_unit_test(kappa_i_zero),
+        cmocka_unit_test(block_form_against_van_loan),
         cmocka_unit_test(mode_exponentials_every_path),
     };
     return cmocka_run_group_tests_name("eig", tests, NULL, NULL);

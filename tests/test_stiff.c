@@ -895,6 +895,18 @@ static void stiff_string_slip(void **state)
         pwrun_free(a);
     }
     {
+        /* the same string beside a near-double slow pair (kappa_p = 2
+         * sqrt((J_T + J_B) kappa_i)): off the modal basis (rho 2.4e5), on
+         * the block-diagonal one (slip_blocks.c), 8500 events a second */
+        ss_params q = p;
+        q.kappa_i = 750;
+        q.kappa_p = 1224.7571187790663;
+        assert_int_equal(ss_slip_modes_compute(&q, &m, NULL), SS_OK);
+        assert_false(m.modal);
+        check_disc("k = 1e7, J_B = 0.01, near-double slow pair (blocks)", &q,
+                   SS_RULE_PAPER, REST, 0.5, 1e-11, 1e-9, NULL);
+    }
+    {
         ss_params q = slipstick();
         q.k = 1e7;
         q.W = 1e8;
