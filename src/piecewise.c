@@ -953,11 +953,21 @@ static int slip_never_ends(const ss_piecewise *pw, double s)
     if (pw->kind != SS_SLIP_POS)
         return 0;
     double z[4], g_inf = pw->p.Omega_0 + pw->dstar[3];
+    const slip_basis *b = &pw->slip;
+    if (b->blocks) {
+        /* the blocks' bound, which forgets a decayed block (the energy's
+         * keeps every mode's energy); its margin covers the rounding of
+         * the blocks' coordinates, eps cond(Y) of them, a thousand
+         * times over */
+        double bd = ss__slip_blocks_bound(b, s, pw->f0);
+        if (bd + 1e3 * DBL_EPSILON * b->cond_y * (bd + fabs(g_inf)) < g_inf)
+            return 1;
+    }
     if (s == 0)
-        return pw->slip.n_g * pw->ez0 < g_inf;
+        return b->n_g * pw->ez0 < g_inf;
     if (slip_z(pw, s, z) != SS_OK)
         return 0;
-    return pw->slip.n_g * slip_energy_norm(&pw->p, z) < g_inf;
+    return b->n_g * slip_energy_norm(&pw->p, z) < g_inf;
 }
 
 /* A time after which slip+ provably never ends, from the modes: theta_dot
@@ -1030,9 +1040,30 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
         double cap0 = s_lo < s_max ? s_lo : s_max;
         event_value at;
         double s0 = slip_scan(pw, cap0, &at);
-        st = ss__locate_first_root_at(slip_event, pw, pw->kind, s0,
-                                      isnan(at.g) ? NULL : &at, cap0, pw->t0,
-                                      pw->rtol, &r, &pw->stats, err);
+        if (pw->slip.blocks && pw->kind == SS_SLIP_POS) {
+            /* Off the modal basis no time is proven ahead: the search
+             * goes in doubling spans from 1 s, the blocks' bound tried at
+             * the end of each (a slip that never ends, proven once its
+             * fast block has decayed, is not followed to the horizon) */
+            double from = 0, span = 1;
+            for (int k = 0;; k++) {
+                double cap = k < 64 && from + span < s_max ? from + span
+                                                           : s_max;
+                st = ss__locate_first_root_from(slip_event, pw, pw->kind,
+                                                from, cap, pw->t0, pw->rtol,
+                                                &r, &pw->stats, err);
+                if (st != SS_HORIZON || cap >= s_max)
+                    break;
+                if (slip_never_ends(pw, r.s))
+                    return SS_NEVER;
+                from = r.s;
+                span *= 2;
+            }
+        } else
+            st = ss__locate_first_root_at(slip_event, pw, pw->kind, s0,
+                                          isnan(at.g) ? NULL : &at, cap0,
+                                          pw->t0, pw->rtol, &r, &pw->stats,
+                                          err);
         if (st == SS_HORIZON && s_lo < s_max) {
             /* root-free up to s_lo: on to the time itself */
             s_never = slip_never_after(pw, 1);

@@ -85,6 +85,8 @@ typedef struct slip_basis {
     int blocks;
     double Y[16], Yi[16], T[2][4];
     int bkind[2];
+    double sup_exp[2];        /* sup_{r >= 0} |e^{T r}|_2 per block */
+    double cond_y;            /* (1 + |X|)^2 >= cond(Y) / cond(D Q) */
     /* the root-free scan (slip_scan.c): its grid step (0: no scan) and
      * e^{lambda h} of the kept modes (a second of weight 0 for one) */
     double scan_h, scan_xr[2], scan_xi[2];
@@ -209,6 +211,11 @@ int ss__slip_vanloan_change(const slip_basis *b, double s, const double f0[4],
 int ss__slip_blocks_init(slip_basis *b, const double complex lam[4]);
 void ss__slip_blocks_change(const slip_basis *b, double s, const double f0[4],
                             double dz[4]);
+/* An upper bound of |z_4(s')| = |theta_dot - Omega_0 - c| for all s' >= s
+ * (z = Y e^{D s} Y^{-1} z0, Y^{-1} z0 = D^{-1} Y^{-1} f0), block by
+ * block: |e4 Y_k| sup |e^{T_k r}| |z_k(s)|.  Infinite for a block that
+ * does not decay. */
+double ss__slip_blocks_bound(const slip_basis *b, double s, const double f0[4]);
 
 /* exp(M s) for a row-major 4x4 M (GSL, scaling and squaring). */
 int ss__expm(const double M[16], double s, double E[16]);

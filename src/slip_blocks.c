@@ -135,6 +135,7 @@ int ss__slip_blocks_init(slip_basis *b, const double complex lam[4])
         for (int i = 2; i < 4; i++)
             b->Yi[4 * i + j] = Q[4 * j + i] / D[j];
     }
+    b->cond_y = (1 + sqrt(xn)) * (1 + sqrt(xn));
     const double *Tk[2] = {T11, T22};
     for (int k = 0; k < 2; k++) {
         memcpy(b->T[k], Tk[k], sizeof b->T[k]);
@@ -145,14 +146,25 @@ int ss__slip_blocks_init(slip_basis *b, const double complex lam[4])
         if (b->bkind[k] && !(Tk[k][0] == Tk[k][3]
                              && Tk[k][1] * Tk[k][2] < 0))
             return 0; /* (dgees standardises it so) */
+        /* sup over r >= 0 of |e^{T r}|_2: a triangular [[l1, t], [0,
+         * l2]] has |e^{l r}| <= 1 on the diagonal and |t| r e^{l_max r}
+         * <= |t| / (e |l_max|) above it; a complex block e^{a r} (cos I +
+         * sin / om N), |N|_2 = max(|b|, |c|) */
+        double lmax = b->bkind[k] ? Tk[k][0] : ss__fmax(Tk[k][0], Tk[k][3]);
+        double om = b->bkind[k] ? sqrt(-Tk[k][1] * Tk[k][2]) : 0;
+        b->sup_exp[k] = !(lmax < 0) ? INFINITY
+                        : b->bkind[k]
+                            ? 1 + ss__fmax(fabs(Tk[k][1]), fabs(Tk[k][2])) / om
+                            : 1 + fabs(Tk[k][1]) / (2.718281828459045 * -lmax);
     }
     b->blocks = 1;
     return 1;
 }
 
-/* (e^{T s} - I) T^{-1} w for one 2x2 block. */
+/* (e^{T s} - I) T^{-1} w for one 2x2 block, and T^{-1} e^{T s} w into
+ * cs (NULL: not wanted): the block's coordinates of z(s). */
 static void block_change(int kind, const double T[4], double s,
-                         const double w[2], double out[2])
+                         const double w[2], double out[2], double cs[2])
 {
     double E[4]; /* e^{T s} - I */
     if (!kind) {
@@ -172,6 +184,10 @@ static void block_change(int kind, const double T[4], double s,
         double v1 = w[1] / l2, v0 = (w[0] - t * v1) / l1;
         out[0] = E[0] * v0 + E[1] * v1;
         out[1] = E[3] * v1;
+        if (cs) {
+            cs[0] = v0 + out[0];
+            cs[1] = v1 + out[1];
+        }
         return;
     }
     double a = T[0], bb = T[1], c = T[2], om = sqrt(-bb * c);
@@ -186,6 +202,10 @@ static void block_change(int kind, const double T[4], double s,
     double v0 = (a * w[0] - bb * w[1]) / det, v1 = (-c * w[0] + a * w[1]) / det;
     out[0] = E[0] * v0 + E[1] * v1;
     out[1] = E[2] * v0 + E[3] * v1;
+    if (cs) {
+        cs[0] = v0 + out[0];
+        cs[1] = v1 + out[1];
+    }
 }
 
 void ss__slip_blocks_change(const slip_basis *b, double s, const double f0[4],
@@ -197,11 +217,38 @@ void ss__slip_blocks_change(const slip_basis *b, double s, const double f0[4],
         for (int j = 0; j < 4; j++)
             w[i] += b->Yi[4 * i + j] * f0[j];
     }
-    block_change(b->bkind[0], b->T[0], s, w, u);
-    block_change(b->bkind[1], b->T[1], s, w + 2, u + 2);
+    block_change(b->bkind[0], b->T[0], s, w, u, NULL);
+    block_change(b->bkind[1], b->T[1], s, w + 2, u + 2, NULL);
     for (int i = 0; i < 4; i++) {
         dz[i] = 0;
         for (int j = 0; j < 4; j++)
             dz[i] += b->Y[4 * i + j] * u[j];
     }
+}
+
+double ss__slip_blocks_bound(const slip_basis *b, double s, const double f0[4])
+{
+    double w[4], u[4], c[4], bound = 0;
+    for (int i = 0; i < 4; i++) {
+        w[i] = 0;
+        for (int j = 0; j < 4; j++)
+            w[i] += b->Yi[4 * i + j] * f0[j];
+    }
+    block_change(b->bkind[0], b->T[0], s, w, u, c);
+    block_change(b->bkind[1], b->T[1], s, w + 2, u + 2, c + 2);
+    for (int k = 0; k < 2; k++) {
+        double r0 = b->Y[12 + 2 * k], r1 = b->Y[13 + 2 * k];
+        double c0 = c[2 * k], c1 = c[2 * k + 1], K = b->sup_exp[k];
+        if (b->bkind[k] && isfinite(K)) {
+            /* a complex block is S e^{a r} rot(om r) S^{-1} with S =
+             * diag(rho, 1), rho = sqrt(|b / c|): |r e^{T r} c| <= |r S|
+             * |S^{-1} c|, the mode's own amplitude */
+            double rho = sqrt(fabs(b->T[k][1] / b->T[k][2]));
+            r0 *= rho;
+            c0 /= rho;
+            K = 1;
+        }
+        bound += sqrt(r0 * r0 + r1 * r1) * K * sqrt(c0 * c0 + c1 * c1);
+    }
+    return bound;
 }

@@ -905,6 +905,24 @@ static void stiff_string_slip(void **state)
         assert_false(m.modal);
         check_disc("k = 1e7, J_B = 0.01, near-double slow pair (blocks)", &q,
                    SS_RULE_PAPER, REST, 0.5, 1e-11, 1e-9, NULL);
+        /* its slip that never ends: proven by the blocks' bound once the
+         * slow block has decayed (at 15 s of the doubling spans), not
+         * followed to 1000 s (main: 52 s, 4e6 expm evaluations) */
+        pwrun *a = pwrun_new();
+        double t0 = now();
+        pw_simulate(&q, SS_RULE_PAPER, xs, 1000.0, a);
+        row *r = table_row("k = 1e7, near-double pair, never-ending slip to "
+                           "1000 s", "closed form (blocks), work");
+        r->secs = now() - t0;
+        snprintf(r->status, sizeof r->status, "%s",
+                 ss_status_name(a->status));
+        r->nev = (long)a->n;
+        row_note(r, "%lu g evals, %lu safe steps (bound 3e6: the fast mode "
+                 "stepped through to 15 s)", a->stats.g_evals,
+                 a->stats.safe_steps);
+        row_finish(r, a->status == SS_OK && a->n == 0 && a->finite
+                          && a->stats.g_evals <= 3000000UL);
+        pwrun_free(a);
     }
     {
         ss_params q = slipstick();
