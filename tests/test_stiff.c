@@ -1184,6 +1184,114 @@ static void near_tangent_release(void **state)
     }
 }
 
+
+/* theta_dot in long double, independently of the closed form: the slip+
+ * system y' = A y + b in deviations (p, p', q, q') by its Taylor series,
+ * 40 terms, steps of 1 / 8 of a bound om of the system's rates, as
+ * ld_stick_u. */
+static long double ld_slip_theta_dot(const ss_params *p, const double x0[4],
+                                     long double s)
+{
+    long double JT = p->J_T, JB = p->J_B, k = p->k, bv = p->beta_v,
+                kp = p->kappa_p, ki = p->kappa_i, W0 = p->Omega_0,
+                wcf = (long double)p->W * p->C_f;
+    long double y[4] = {x0[0], x0[1] - W0, x0[2], x0[3] - W0};
+    long double om = sqrtl((k + ki) / JT + k / JB) + (kp + 2 * bv) / JT
+                     + bv / JB;
+    long double hmax = 1 / (8 * om), t = 0;
+    while (t < s) {
+        long double h = s - t < hmax ? s - t : hmax, c[40][4];
+        for (int i = 0; i < 4; i++)
+            c[0][i] = y[i];
+        for (int n = 0; n + 1 < 40; n++) {
+            const long double *z = c[n];
+            long double u = k * (z[0] - z[2]) + bv * (z[1] - z[3]);
+            c[n + 1][0] = z[1] / (n + 1);
+            c[n + 1][1] = -(kp * z[1] + ki * z[0] + u) / JT / (n + 1);
+            c[n + 1][2] = z[3] / (n + 1);
+            c[n + 1][3] = (u - (n == 0 ? wcf : 0)) / JB / (n + 1);
+        }
+        for (int i = 0; i < 4; i++) {
+            long double a = 0;
+            for (int n = 39; n >= 0; n--)
+                a = a * h + c[n][i];
+            y[i] = a;
+        }
+        t = s - t <= hmax ? s : t + h;
+    }
+    return W0 + y[3];
+}
+
+/* Near-tangent slip ends: slip_dip_start's dips of depth 1e-4 down to
+ * 1e-13 rad/s below theta_dot = 0 (and as far above), against the long
+ * double integration from the same state: a non-grazing end is placed
+ * where |theta_dot| (long double) is within 4 eps Omega_0, the double's
+ * rounding of theta_dot there (its terms reach 2 Omega_0; 2.6 measured;
+ * the time is then within that over |theta''|, 1e-13 relative at 1e-4 and
+ * 3e-11 at 1e-9 rad/s); a dip above 0 by more than the locator's
+ * rounding (64 eps Omega_0) is not an end; the grazing flag only within
+ * 1e-9 rad/s of tangent. */
+static void near_tangent_slip_end(void **state)
+{
+    (void)state;
+    ss_params p = slipstick();
+    double worst = 0, worst_t = 0, t0 = now();
+    int n = 0, ng = 0, bad = 0;
+    for (int e = 0; e < 40; e++)
+        for (int sg = -1; sg <= 1; sg += 2) {
+            double m = sg * pow(10, -4 - 9.0 * e / 39), x0[4];
+            slip_dip_start(&p, m, x0);
+            ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+            assert_non_null(pw);
+            assert_int_equal(ss_piecewise_reset(pw, 0, x0, NULL), SS_OK);
+            ss_event ev;
+            ss_error err = {0, ""};
+            int st = ss_piecewise_find_event(pw, 20.0, &ev, &err);
+            ss_piecewise_free(pw);
+            n++;
+            double tau = 64 * DBL_EPSILON * p.Omega_0;
+            if (st != SS_OK) {
+                bad += !(st == SS_NEVER || st == SS_HORIZON) || m < -tau;
+                continue;
+            }
+            if (ev.grazing) {
+                ng++;
+                bad += !(fabs(m) <= 1e-9);
+                continue;
+            }
+            long double g = ld_slip_theta_dot(&p, x0, ev.t);
+            if (ev.t > 1.5) { /* a later end: no crossing at the dip */
+                bad += m < -tau;
+                continue;
+            }
+            if (m > tau) { /* above 0 at the dip: no end there */
+                bad++;
+                continue;
+            }
+            worst = fmax(worst, (double)(fabsl(g) / (DBL_EPSILON * p.Omega_0)));
+            bad += !(fabsl(g) <= 4 * DBL_EPSILON * p.Omega_0);
+            /* (the time, against the long double root by bisection) */
+            long double a = 0, b = 1; /* (the dip's minimum) */
+            if (!(ld_slip_theta_dot(&p, x0, b) < 0))
+                continue;
+            for (int i = 0; i < 100; i++) {
+                long double mid = (a + b) / 2;
+                *(ld_slip_theta_dot(&p, x0, mid) > 0 ? &a : &b) = mid;
+            }
+            worst_t = fmax(worst_t, (double)fabsl(ev.t - (a + b) / 2)
+                                        / (1 + ev.t));
+        }
+    row *r = table_row("near-tangent slip ends (dips 1e-4 to 1e-13 rad/s)",
+                       "closed form vs long double");
+    r->secs = now() - t0;
+    snprintf(r->status, sizeof r->status, "SS_OK");
+    r->nev = n;
+    r->ev_err = worst_t;
+    row_note(r, "|theta_dot(t)| <= %.2g eps Omega_0 (bound 4); %d grazing",
+             worst, ng);
+    row_finish(r, bad == 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1202,6 +1310,7 @@ int main(void)
         cmocka_unit_test(stiff_string_slip),
         cmocka_unit_test(proportional_drive),
         cmocka_unit_test(near_tangent_release),
+        cmocka_unit_test(near_tangent_slip_end),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
     table_write();
