@@ -553,6 +553,37 @@ EOF
             if ($i ~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) $i = sprintf("%.10g", $i)
         print }' >"$tmp/s.replay.tab"
     [ -s "$tmp/s.tty.tab" ] && cmp -s "$tmp/s.tty.tab" "$tmp/s.replay.tab" && ok || { ko "pty: replay of the interrupted branch differs"; diff "$tmp/s.tty.tab" "$tmp/s.replay.tab" | head; }
+
+    # a curve stopped by Ctrl-C is logged with the points it kept each
+    # way, and its replay prints exactly those (issue 24.2)
+    cat >"$tmp/cv.steps" <<EOF2
+expect stickslip> 
+send set J_T 500\n
+send set kappa_p 50\n
+send set kappa_i 750\n
+send continue beta_v 0 300\n
+expect branch 1
+expect stickslip> 
+send curve 2 kappa_i 1 1e9 1000000\n
+sleep 1.5
+send \x03
+expect interrupted: [0-9]+ points kept
+expect stickslip> 
+send save $tmp/cv.save\n
+expect stickslip> 
+send quit\n
+eof
+EOF2
+    pty "$tmp/cv.steps" cv "$S" shell
+    [ "$rc" = 0 ] && ok || { ko "pty: interrupted curve: status $rc"; cat "$tmp/cv.tty"; }
+    grep -q '^curve 2 kappa_i 1 1e9 1000000 interrupted [0-9][0-9]* [0-9][0-9]*$' "$tmp/cv.save" && ok || { ko "pty: interrupted curve logged with its point counts"; cat "$tmp/cv.save"; }
+    "$S" shell <"$tmp/cv.save" >"$tmp/cv.replay" 2>/dev/null
+    sed 's/\^C//g' "$tmp/cv.tty" | grep -E '^(#|[0-9])' | awk -F'\t' 'NF == 8' >"$tmp/cv.tty.tab"
+    grep -E '^(#|[0-9])' "$tmp/cv.replay" | awk -F'\t' -v OFS='\t' 'NF == 8 {
+        for (i = 1; i <= NF; i++)
+            if ($i ~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) $i = sprintf("%.10g", $i)
+        print }' >"$tmp/cv.replay.tab"
+    [ "$(wc -l <"$tmp/cv.tty.tab")" -gt 10 ] && cmp -s "$tmp/cv.tty.tab" "$tmp/cv.replay.tab" && ok || { ko "pty: replay of the interrupted curve differs"; diff "$tmp/cv.tty.tab" "$tmp/cv.replay.tab" | head -5; }
 fi
 
 echo "shell: $pass passed, $fail failed"

@@ -655,6 +655,16 @@ static int run_branch(sh_session *s, const ss_cycle_map *map,
  * its branch's range. */
 static int do_curve(sh_session *s, int argc, char **argv)
 {
+    /* (save logs a curve stopped by Ctrl-C as `curve ... N interrupted K1
+     * K2`: the replay keeps K1 points of the -1 direction, K2 of the +1) */
+    long keep[2] = {-1, -1};
+    if (argc == 9 && strcmp(argv[6], "interrupted") == 0) {
+        if (sh_parse_int(argv[7], 0, 1000000, &keep[0])
+            || sh_parse_int(argv[8], 0, 1000000, &keep[1]))
+            return sh_error(s, "interrupted K1 K2: expected the points kept "
+                               "each way");
+        argc = 6;
+    }
     if (argc < 5 || argc > 6)
         return sh_error(s, "usage: curve LABEL NAME A B [N]");
     long lab, n = s->max_points;
@@ -693,6 +703,11 @@ static int do_curve(sh_session *s, int argc, char **argv)
         return sh_fail(s, &err);
     ss_curve_opts o = {{fmin(br->from, br->to), fmax(br->from, br->to), a, b},
                        (int)n, 0, 0, &sh_interrupted};
+    /* a replay computes as far as the interrupted run got each way (one
+     * point more, for a direction that ended there by leaving the box):
+     * the first points of a direction do not depend on max_points */
+    if (keep[0] >= 0)
+        o.max_points = (int)fmin((double)n, fmax(keep[0], keep[1]) + 1);
     ss_curve_result r;
     int st = ss_curve_continue(&p, 0, br->rule, kind, br->param, name,
                                pt->param, pt->x, &o, &r, &err);
@@ -700,11 +715,37 @@ static int do_curve(sh_session *s, int argc, char **argv)
         ss_curve_result_free(&r);
         return sh_fail(s, &err);
     }
+    if (keep[0] >= 0 && st == SS_OK) { /* the replay of an interrupted one */
+        size_t minus = 0, w = 0;
+        long plus = 0;
+        for (size_t i = 0; i < r.npoints; i++)
+            minus += r.points[i].branch < 0;
+        for (size_t i = 0; i < r.npoints; i++) {
+            const ss_curve_point *q = &r.points[i];
+            if (q->branch < 0 ? (long)(minus - i) > keep[0]
+                              : q->branch > 0 && ++plus > keep[1])
+                continue; /* the -1 points come farthest first */
+            r.points[w++] = *q;
+        }
+        r.npoints = w;
+        st = SS_EINTERRUPT;
+    }
     cli_write_curve(stdout, br->param, name, &r);
     fflush(stdout);
     if (st == SS_EINTERRUPT) {
+        long k[2] = {0, 0};
+        for (size_t i = 0; i < r.npoints; i++)
+            if (r.points[i].branch)
+                k[r.points[i].branch > 0]++;
         sh_interrupted = 0;
-        sh_note(s, "interrupted: %zu points kept", r.npoints);
+        if (keep[0] < 0)
+            snprintf(s->record, sizeof s->record, "curve %s %s %s %s %ld "
+                     "interrupted %ld %ld", argv[1], argv[2], argv[3],
+                     argv[4], n, k[0], k[1]);
+        sh_note(s, "interrupted: %zu points kept (%ld and %ld each way)%s%s",
+                r.npoints, k[0], k[1], keep[0] < 0 ? "; logged for save as: "
+                                                    : "",
+                keep[0] < 0 ? s->record : "");
     }
     ss_curve_result_free(&r);
     return 0;
