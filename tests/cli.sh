@@ -177,6 +177,26 @@ expect_status 2 $S continue --param J_B --from 446 --to 1 --switch period-doubli
 $S continue -s kappa_p=50 -s kappa_i=750 --param beta_v --from 0 --to 10 --max-points 3 --switch period-doubling >/dev/null 2>"$tmp/sw.err"
 grep -q 'no period doubling' "$tmp/sw.err" && ok || ko "continue --switch: says when there is none"
 
+# The smooth model's section map switches too: kappa_p = 50, kappa_i =
+# 750, C_f = 0.02, k from 1940: period doubling at k = 1959.27; the
+# doubled cycle's last point, simulated by the smooth integrator from its
+# section state (theta_dot = Omega_0 there), has stick onsets whose gaps
+# alternate between two values that add up to its period.
+$S continue --model smooth -s kappa_p=50 -s kappa_i=750 -s C_f=0.02 --param k --from 1940 --to 2000 --switch period-doubling --max-points 60 >"$tmp/smsw" 2>"$tmp/smsw.err"
+grep -q 'period doubling at k = 1959\.26' "$tmp/smsw.err" && ok || ko "smooth --switch: the period doubling at k = 1959.27"
+L=$(tail -1 "$tmp/smsw")
+set -- $L
+k=$1 T=$2
+ad=$(awk -v a="$9" 'BEGIN { printf "%.17g", a + 13.09 }')
+$S simulate --model smooth -s kappa_p=50 -s kappa_i=750 -s C_f=0.02 -s k="$k" --ic "$8,$ad,${10},13.09" \
+    --t-end "$(awk -v t="$T" 'BEGIN { print 3.2 * t }')" --events --rtol 1e-11 --atol 1e-11 >"$tmp/smsim" 2>/dev/null
+awk -F'\t' -v T="$T" '$2 == "slip+" && $3 == "stick" { if (n++) g[n - 1] = $1 - p; p = $1 }
+    function abs(x) { return x < 0 ? -x : x }
+    END { if (n < 6) exit 1
+          if (abs(g[2] + g[3] - T) > 1e-6 * T || abs(g[4] + g[5] - T) > 1e-6 * T) exit 1
+          if (abs(g[2] - g[4]) > 1e-6 * T || abs(g[2] - g[3]) < 1e-3 * T) exit 1 }' "$tmp/smsim" \
+    && ok || ko "smooth --switch: the doubled cycle against the smooth simulation (period $T)"
+
 # step settings (AUTO's DS, DSMIN, DSMAX): a larger first and largest step
 # reach further in as many points; bad ones refused by name.
 $S continue -s kappa_p=50 -s kappa_i=750 --param J_B --from 446 --to 1 --max-points 4 --step 0.01 --step-max 0.01 >"$tmp/st1" 2>/dev/null
