@@ -232,6 +232,9 @@ awk -F'\t' '$1 == 1 && $2 == "J_B" { a = $6 } $1 == 2 && $2 == "J_B" { b = $6 } 
 printf 'set kappa_p 50\nset kappa_i 750\nset dsmax 0.01\ncontinue J_B 446 1 4\n' >"$tmp/ds2.in"
 sh_run ds2
 [ "$rc" = 1 ] && grep -q 'ds = 0.05 is not within \[dsmin, dsmax\]' "$tmp/ds2.err" && ok || ko "ds outside [dsmin, dsmax]: refused"
+printf 'set kappa_p 50\nset kappa_i 750\nmodel smooth\ncontinue beta_v 100 400 3\nset ds 0.2\nset dsmax 0.2\ncontinue beta_v 100 400 3\n' >"$tmp/ds4.in"
+sh_run ds4
+[ "$rc" = 0 ] && awk -F'\t' '/^#/ { k++ } !/^#/ { last[k] = $1 } END { exit !(last[2] > last[1] + 3) }' "$tmp/ds4.out" && ok || ko "set ds: the smooth model's continuation takes the steps too"
 printf 'set ds -1\n' >"$tmp/ds3.in"
 sh_run ds3
 [ "$rc" = 1 ] && grep -q "ds '-1'" "$tmp/ds3.err" && ok || ko "set ds -1: refused"

@@ -791,7 +791,13 @@ static int do_continue(sh_session *s, int argc, char **argv)
         c.p = p;
         cli_continue_args ca = {.param = name, .from = a, .to = b,
                                 .equilibrium = equilibrium, .hopf = hopf,
-                                .max_points = (int)n, .skip = s->skip};
+                                .max_points = (int)n, .skip = s->skip,
+                                .h0 = s->h0, .hmin = s->hmin,
+                                .hmax = s->hmax};
+        if (!(s->hmin <= s->h0 && s->h0 <= s->hmax))
+            return sh_error(s, "steps: ds = %g is not within [dsmin, dsmax] "
+                               "= [%g, %g] (set ds, dsmin, dsmax)", s->h0,
+                            s->hmin, s->hmax);
         int rc = after_cli(cli_smooth_continue(&c, &ca));
         if (rc == 130)
             sh_note(s, "the smooth model's branches are printed, not kept: "
