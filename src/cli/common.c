@@ -8,6 +8,7 @@
  * a file can be created, checked by creating and removing a temporary
  * there, so that an unwritable output is reported before a long run, not
  * after it. */
+#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -104,8 +105,12 @@ int cli_parse_double(const char *text, double *v)
     char *end;
     if (!text || !*text)
         return -1;
-    /* decimal only, as parameter values (params.c): no 0x10 */
-    const char *digits = text + (*text == '+' || *text == '-');
+    /* decimal only, as parameter values (params.c): no 0x10, nor " 0x10"
+     * (strtod skips leading blanks) */
+    const char *t = text;
+    while (isspace((unsigned char)*t))
+        t++;
+    const char *digits = t + (*t == '+' || *t == '-');
     if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X'))
         return -1;
     errno = 0;

@@ -9,7 +9,7 @@
  * behaviour":
  *   - cli_parse_list accepts exactly what an independent reading of its
  *     contract accepts (shorter than 512 bytes; n comma-separated fields,
- *     each wholly a finite number, not an overflow; strtod's leading blanks
+ *     each wholly a finite decimal number (no 0x), not an overflow; strtod's leading blanks
  *     allowed, trailing ones not) and gives the same values bit for bit;
  *   - an accepted list, written back with %.17g, reads back to the same
  *     bits (what the CLI writes, it reads);
@@ -41,6 +41,10 @@ static int expected(const char *s, double *v, int n)
         buf[len] = '\0';
         if (len == 0)
             return -1;
+        const char *d = buf + strspn(buf, " \t\n\v\f\r");
+        d += *d == '+' || *d == '-';
+        if (d[0] == '0' && (d[1] == 'x' || d[1] == 'X'))
+            return -1; /* decimal only: hexadecimal is refused */
         char *end;
         errno = 0;
         v[i] = strtod(buf, &end);

@@ -6,8 +6,8 @@
  * statement of the contract (README, "The CLI contract"; params.h):
  *   - accepted iff shorter than 256 bytes, of the form NAME=VALUE with NAME
  *     (blanks trimmed) one of the 13 names, VALUE (blanks around it
- *     allowed) wholly a number that is finite, not an overflow, and of the
- *     parameter's sign (> 0 or >= 0);
+ *     allowed) wholly a decimal number (no 0x) that is finite, not an
+ *     overflow, and of the parameter's sign (> 0 or >= 0);
  *   - when accepted, exactly that field changes, to strtod's value bit for
  *     bit; when refused, nothing changes and the message is a non-empty
  *     string that names the parameter (when the name is known). */
@@ -61,6 +61,9 @@ static int expected(const char *s, double *value, int *known)
         v++;
     if (!*v)
         return -1;
+    const char *d = v + (*v == '+' || *v == '-');
+    if (d[0] == '0' && (d[1] == 'x' || d[1] == 'X'))
+        return -1; /* decimal only: hexadecimal is refused */
     char *end;
     errno = 0;
     double x = strtod(v, &end);

@@ -10,8 +10,10 @@
  *   - an accepted file gives values that each pass ss_params_set's checks;
  *   - `-s` and `--params` agree (README): for a text without NUL bytes and
  *     with short lines (<= 200 bytes), the file is accepted iff every
- *     non-blank line, '#' comment removed, is an assignment ss_params_assign
- *     accepts, with the same result; a refusal names the first bad line.
+ *     non-blank line, '#' comment removed (and a UTF-8 byte-order mark at
+ *     the head), is an assignment ss_params_assign accepts, and no name
+ *     comes twice, with the same result; a refusal names the first bad
+ *     line.
  * Build with -DFUZZ_STRICT to also require that a NUL byte (binary data) is
  * refused: ss_params_read_file means to, but reads lines with fgets and
  * strlen, which cannot see a NUL (see the report of the Hardening issue). */
@@ -51,7 +53,7 @@ static int by_assignments(const uint8_t *data, size_t size, ss_params *q)
     if (memchr(data, '\0', size))
         return -1;
     size_t i = 0;
-    int lineno = 0;
+    int lineno = 0, seen[SS_NPARAMS] = {0};
     while (i < size) {
         const uint8_t *nl = memchr(data + i, '\n', size - i);
         size_t len = nl ? (size_t)(nl - (data + i)) : size - i;
@@ -65,13 +67,30 @@ static int by_assignments(const uint8_t *data, size_t size, ss_params *q)
         char *hash = strchr(line, '#');
         if (hash)
             *hash = '\0';
+        char *text = line;
+        if (lineno == 1 && memcmp(text, "\xEF\xBB\xBF", 3) == 0)
+            text += 3; /* a byte-order mark is allowed */
         int blank = 1;
-        for (char *c = line; *c; c++)
+        for (char *c = text; *c; c++)
             blank &= *c == ' ' || (*c >= '\t' && *c <= '\r');
         if (blank)
             continue;
-        if (ss_params_assign(q, line, NULL) != SS_OK)
+        if (ss_params_assign(q, text, NULL) != SS_OK)
             return lineno;
+        /* a name given twice is refused (the assignment parsed, so the
+         * name before '=' is one of them, blanks around it) */
+        char name[256];
+        size_t k = strcspn(text, "=");
+        memcpy(name, text, k);
+        name[k] = '\0';
+        char *a = name + strspn(name, " \t\n\v\f\r"), *b = a + strlen(a);
+        while (b > a && (b[-1] == ' ' || (b[-1] >= '\t' && b[-1] <= '\r')))
+            *--b = '\0';
+        int idx = ss_param_index(a);
+        if (idx >= 0 && seen[idx])
+            return lineno;
+        if (idx >= 0)
+            seen[idx] = 1;
     }
     return 0;
 }

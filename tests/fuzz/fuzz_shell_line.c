@@ -56,7 +56,10 @@ void sh_session_free(sh_session *s)
     memset(s, 0, sizeof *s);
 }
 
-void sh_complete_init(void) {}
+void sh_complete_init(const sh_session *s)
+{
+    (void)s;
+}
 
 /* The grammar, read independently: returns the number of words, -1 for an
  * unbalanced quote, -2 for too many words, -3 for a line too long. */
