@@ -18,8 +18,9 @@ static const char help[] =
     "from the section state --guess (alpha - Omega_0 t, alpha_dot,\n"
     "theta - Omega_0 t).  Prints the period, the stick duration, the phase\n"
     "sequence, max theta_dot, the Floquet multipliers (eigenvalues of the\n"
-    "section map's Jacobian; the trivial one, exactly 0 because releases lie\n"
-    "on |u| = W S_f, is marked) and stability.\n\nOptions:\n"
+    "section map's Jacobian; the trivial one, 0 in exact arithmetic because\n"
+    "releases lie on |u| = W S_f and printed as computed, about 1e-15, is\n"
+    "marked) and stability.\n\nOptions:\n"
     "      --skip N           transient stick onsets before Newton (20)\n"
     "      --guess P,AD,Q     start Newton from this section state\n"
     "      --multiple M       returns per cycle (default 1)\n";
