@@ -154,6 +154,9 @@ awk -F'\t' '$5 == 0 && $2 == 50 && $1 > 130.2576830 && $1 < 130.2576832 {f = 1} 
 [ "$(awk -F'\t' '$5 == -1 || $5 == 1' "$tmp/c.out" | wc -l)" = 6 ] && ok || ko "curve: 3 points each way"
 grep -q 'curve: label 1 is a start point' "$tmp/c.err" && ok || ko "curve: start label refused"
 
+printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\ncurve 2 kappa_p 100 200\n' >"$tmp/c3.in"
+sh_run c3
+[ "$rc" = 1 ] && grep -q 'label 2 lies at kappa_p = 50, outside \[100, 200\]' "$tmp/c3.err" && ok || ko "curve: a start outside the box refused"
 # from LABEL: back from the grazing end (opposite direction), and in
 # another parameter; orbit at a label.
 cat >"$tmp/g.in" <<'EOF'

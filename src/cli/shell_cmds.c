@@ -701,6 +701,12 @@ static int do_curve(sh_session *s, int argc, char **argv)
     ss_error err;
     if (ss_params_set(&p, br->param, pt->param, &err) != SS_OK)
         return sh_fail(s, &err);
+    double y0;
+    ss_params_get(&p, name, &y0, NULL);
+    if (!(y0 >= a && y0 <= b)) /* as stickslip curve: no start outside */
+        return sh_error(s, "label %ld lies at %s = %.17g, outside [%.17g, "
+                           "%.17g]: give an interval around it", lab, name,
+                        y0, a, b);
     ss_curve_opts o = {{fmin(br->from, br->to), fmax(br->from, br->to), a, b},
                        (int)n, 0, 0, &sh_interrupted};
     /* a replay computes as far as the interrupted run got each way (one
