@@ -154,6 +154,9 @@ awk -F'\t' '$5 == 0 && $2 == 50 && $1 > 130.2576830 && $1 < 130.2576832 {f = 1} 
 [ "$(awk -F'\t' '$5 == -1 || $5 == 1' "$tmp/c.out" | wc -l)" = 6 ] && ok || ko "curve: 3 points each way"
 grep -q 'curve: label 1 is a start point' "$tmp/c.err" && ok || ko "curve: start label refused"
 
+printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\ncurve 2 kappa_p 100 200\n' >"$tmp/c3.in"
+sh_run c3
+[ "$rc" = 1 ] && grep -q 'label 2 lies at kappa_p = 50, outside \[100, 200\]' "$tmp/c3.err" && ok || ko "curve: a start outside the box refused"
 # from LABEL: back from the grazing end (opposite direction), and in
 # another parameter; orbit at a label.
 cat >"$tmp/g.in" <<'EOF'
@@ -232,6 +235,9 @@ awk -F'\t' '$1 == 1 && $2 == "J_B" { a = $6 } $1 == 2 && $2 == "J_B" { b = $6 } 
 printf 'set kappa_p 50\nset kappa_i 750\nset dsmax 0.01\ncontinue J_B 446 1 4\n' >"$tmp/ds2.in"
 sh_run ds2
 [ "$rc" = 1 ] && grep -q 'ds = 0.05 is not within \[dsmin, dsmax\]' "$tmp/ds2.err" && ok || ko "ds outside [dsmin, dsmax]: refused"
+printf 'set kappa_p 50\nset kappa_i 750\nmodel smooth\ncontinue beta_v 100 400 3\nset ds 0.2\nset dsmax 0.2\ncontinue beta_v 100 400 3\n' >"$tmp/ds4.in"
+sh_run ds4
+[ "$rc" = 0 ] && awk -F'\t' '/^#/ { k++ } !/^#/ { last[k] = $1 } END { exit !(last[2] > last[1] + 3) }' "$tmp/ds4.out" && ok || ko "set ds: the smooth model's continuation takes the steps too"
 printf 'set ds -1\n' >"$tmp/ds3.in"
 sh_run ds3
 [ "$rc" = 1 ] && grep -q "ds '-1'" "$tmp/ds3.err" && ok || ko "set ds -1: refused"
@@ -576,6 +582,37 @@ EOF
             if ($i ~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) $i = sprintf("%.10g", $i)
         print }' >"$tmp/s.replay.tab"
     [ -s "$tmp/s.tty.tab" ] && cmp -s "$tmp/s.tty.tab" "$tmp/s.replay.tab" && ok || { ko "pty: replay of the interrupted branch differs"; diff "$tmp/s.tty.tab" "$tmp/s.replay.tab" | head; }
+
+    # a curve stopped by Ctrl-C is logged with the points it kept each
+    # way, and its replay prints exactly those (issue 24.2)
+    cat >"$tmp/cv.steps" <<EOF2
+expect stickslip> 
+send set J_T 500\n
+send set kappa_p 50\n
+send set kappa_i 750\n
+send continue beta_v 0 300\n
+expect branch 1
+expect stickslip> 
+send curve 2 kappa_i 1 1e9 1000000\n
+sleep 1.5
+send \x03
+expect interrupted: [0-9]+ points kept
+expect stickslip> 
+send save $tmp/cv.save\n
+expect stickslip> 
+send quit\n
+eof
+EOF2
+    pty "$tmp/cv.steps" cv "$S" shell
+    [ "$rc" = 0 ] && ok || { ko "pty: interrupted curve: status $rc"; cat "$tmp/cv.tty"; }
+    grep -q '^curve 2 kappa_i 1 1e9 1000000 interrupted [0-9][0-9]* [0-9][0-9]*$' "$tmp/cv.save" && ok || { ko "pty: interrupted curve logged with its point counts"; cat "$tmp/cv.save"; }
+    "$S" shell <"$tmp/cv.save" >"$tmp/cv.replay" 2>/dev/null
+    sed 's/\^C//g' "$tmp/cv.tty" | grep -E '^(#|[0-9])' | awk -F'\t' 'NF == 8' >"$tmp/cv.tty.tab"
+    grep -E '^(#|[0-9])' "$tmp/cv.replay" | awk -F'\t' -v OFS='\t' 'NF == 8 {
+        for (i = 1; i <= NF; i++)
+            if ($i ~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) $i = sprintf("%.10g", $i)
+        print }' >"$tmp/cv.replay.tab"
+    [ "$(wc -l <"$tmp/cv.tty.tab")" -gt 10 ] && cmp -s "$tmp/cv.tty.tab" "$tmp/cv.replay.tab" && ok || { ko "pty: replay of the interrupted curve differs"; diff "$tmp/cv.tty.tab" "$tmp/cv.replay.tab" | head -5; }
 fi
 
 echo "shell: $pass passed, $fail failed"
