@@ -21,6 +21,10 @@ void ss_smooth_cycle_opts_default(ss_smooth_cycle_opts *o)
     o->max_period = 1000.0;
     o->newton_tol = 1e-9;
     o->newton_max = 40;
+    o->max_steps = 0;
+    o->stop = NULL;
+    o->on_progress = NULL;
+    o->progress_ctx = NULL;
 }
 
 static void resolve_opts(const ss_params *p, const ss_smooth_cycle_opts *in,
@@ -42,6 +46,8 @@ static void resolve_opts(const ss_params *p, const ss_smooth_cycle_opts *in,
         o->newton_tol = 1e-9;
     if (o->newton_max <= 0)
         o->newton_max = 40;
+    if (o->max_steps == 0)
+        o->max_steps = SS_SMOOTH_CYCLE_MAX_STEPS;
     if (o->eps_stick == SS_SMOOTH_EPS_STICK_AUTO
         && ss_smooth_friction_peak(p, &o->eps_stick, NULL, NULL) != SS_OK)
         o->eps_stick = SS_SMOOTH_EPS_STICK_FALLBACK;
@@ -62,6 +68,8 @@ typedef struct flow {
     gsl_odeiv2_evolve *ev;
     /* the current accepted step, for re-integration */
     double ta, ya[20], ytmp[20], yerr[20];
+    const ss_smooth_cycle_opts *o;  /* work bounds (resolved) */
+    unsigned long steps;
 } flow;
 
 /* y' = f(y), Phi' = Df(y) Phi (Phi row-major in y[4..19]). */
@@ -314,11 +322,26 @@ static int flow_run(flow *F, double *y, double t_max, int want_return,
                     track *k, double *t_end, ss_error *err)
 {
     double t = 0, h = 1e-3;
+    F->steps = 0;
     gsl_odeiv2_evolve_reset(F->ev);
     gsl_odeiv2_step_reset(F->step);
     if (k)
         track_value(k, y[3]);
     while (t < t_max) {
+        const ss_smooth_cycle_opts *o = F->o;
+        if (o && o->stop && *o->stop)
+            return ss_error_set(err, SS_EINTERRUPT, "smooth section map: "
+                                "interrupted at t = %.17g", t);
+        if (o && ++F->steps > o->max_steps)
+            return ss_error_set(err, SS_EMAXITER, "smooth section map: "
+                                "%lu steps by t = %.17g of %g s (rk8pd at "
+                                "its stability limit: the problem is stiff, "
+                                "step %g)", o->max_steps, t, t_max, h);
+        if (o && o->on_progress && F->steps % 4096 == 0 &&
+            o->on_progress(t, t_max, F->steps, o->progress_ctx))
+            return ss_error_set(err, SS_EINTERRUPT, "smooth section map: "
+                                "stopped by the progress callback at "
+                                "t = %.17g", t);
         memcpy(F->ya, y, F->dim * sizeof *y);
         F->ta = t;
         double t1 = fmin(t_max, t + HMAX);
@@ -424,6 +447,7 @@ int ss_smooth_return_map(const ss_params *p, const ss_smooth_cycle_opts *opt,
         gsl_set_error_handler(old);
         return st;
     }
+    F.o = &o;
     double y[20] = {x[0], x[1], x[2], o.level - p->Omega_0};
     if (DP)
         for (int i = 0; i < 4; i++)
@@ -478,6 +502,7 @@ int ss_smooth_flow_to_section(const ss_params *p,
         gsl_set_error_handler(old);
         return st;
     }
+    F.o = &o;
     double y[4];
     memcpy(y, y0, sizeof y);
     double T = 0;

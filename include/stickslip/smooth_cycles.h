@@ -64,7 +64,22 @@ typedef struct ss_smooth_cycle_opts {
     double max_period;   /* SS_NEVER beyond this return time; 0: 1000 s */
     double newton_tol;   /* |dx| <= tol (1 + |x|) ends Newton; 0: 1e-10 */
     int newton_max;      /* 0: 40 */
+    /* Work bounds (issue 23: W = 1e9 is stiff, and rk8pd, the section
+     * map's integrator, crawls at its stability limit; without a bound
+     * `orbit` gave no answer in 60 s): */
+    unsigned long max_steps;       /* steps of one flow (a return, or the
+                                      transient): SS_EMAXITER beyond;
+                                      0: SS_SMOOTH_CYCLE_MAX_STEPS */
+    volatile sig_atomic_t *stop;   /* non-NULL: SS_EINTERRUPT once set
+                                      (checked every step) */
+    /* non-NULL: called every 4096 steps with the flow's time, its end
+     * and the steps so far; a non-zero return stops with SS_EINTERRUPT */
+    int (*on_progress)(double t, double t_max, unsigned long steps,
+                       void *ctx);
+    void *progress_ctx;
 } ss_smooth_cycle_opts;
+
+#define SS_SMOOTH_CYCLE_MAX_STEPS 1000000UL
 
 void ss_smooth_cycle_opts_default(ss_smooth_cycle_opts *o);
 

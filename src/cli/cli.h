@@ -5,6 +5,7 @@
 #ifndef SS_CLI_H
 #define SS_CLI_H
 
+#include <signal.h>
 #include <stdio.h>
 #include <getopt.h>
 #include <yajl/yajl_gen.h>
@@ -164,6 +165,24 @@ int cli_smooth_simulate(cli_common *c, double t_end, double h,
 int cli_smooth_poincare(cli_common *c, long returns);
 int cli_smooth_orbit(cli_common *c);
 int cli_smooth_continue(cli_common *c, const cli_continue_args *a);
+
+/* SIGINT as a stop request (interrupt.c): between begin and end, SIGINT
+ * sets cli_interrupted (cleared by begin), to be passed to the library as
+ * its stop flag; end restores the handler begin replaced. */
+extern volatile sig_atomic_t cli_interrupted;
+typedef struct cli_sigint {
+    struct sigaction old;
+    int active;
+} cli_sigint;
+void cli_sigint_begin(cli_sigint *s);
+void cli_sigint_end(cli_sigint *s);
+#define EXIT_INTERRUPT 130 /* 128 + SIGINT */
+/* Progress lines on stderr: due once a second from the first second on. */
+typedef struct cli_progress {
+    double start, last;
+} cli_progress;
+void cli_progress_init(cli_progress *p);
+int cli_progress_due(cli_progress *p);
 
 int cmd_eig(int argc, char **argv);
 int cmd_curve(int argc, char **argv);

@@ -26,6 +26,33 @@ static void cycle_opts(const cli_common *c, ss_smooth_cycle_opts *o)
         o->eps_stick = c->eps_stick;
 }
 
+/* A progress line a second (stderr) from a long flow. */
+typedef struct cycle_progress_ctx {
+    const char *cmd;
+    cli_progress pr;
+} cycle_progress_ctx;
+
+static int cycle_progress(double t, double t_max, unsigned long steps,
+                          void *ctx)
+{
+    cycle_progress_ctx *p = ctx;
+    if (cli_progress_due(&p->pr))
+        fprintf(stderr, "stickslip %s: flow at t = %.6g of %.6g s, %lu "
+                        "steps\n", p->cmd, t, t_max, steps);
+    return 0;
+}
+
+/* SIGINT, progress and work bound for a smooth cycle computation. */
+static void cycle_watch(const cli_common *c, ss_smooth_cycle_opts *so,
+                        cycle_progress_ctx *pc)
+{
+    pc->cmd = c->cmd;
+    cli_progress_init(&pc->pr);
+    so->stop = &cli_interrupted;
+    so->on_progress = cycle_progress;
+    so->progress_ctx = pc;
+}
+
 int cli_smooth_poincare(cli_common *c, long returns)
 {
     ss_smooth_cycle_opts so;
@@ -44,6 +71,10 @@ int cli_smooth_poincare(cli_common *c, long returns)
         cli_poincare_row(o.f, NULL, NULL); /* the header */
     double y[4], xs[3], t = 0;
     ss_smooth_to_rotating(&c->p, 0, c->ic, y);
+    cycle_progress_ctx pc;
+    cycle_watch(c, &so, &pc);
+    cli_sigint sig;
+    cli_sigint_begin(&sig);
     int st = ss_smooth_flow_to_section(&c->p, &so, y, 0, xs, &t, &err);
     long n = 0;
     int settled = st == SS_NEVER;
@@ -65,6 +96,7 @@ int cli_smooth_poincare(cli_common *c, long returns)
         memcpy(xs, Px, sizeof xs);
         n++;
     }
+    cli_sigint_end(&sig);
     if (settled) {
         fprintf(stderr, "stickslip poincare: after %ld returns theta_dot "
                         "no longer crosses Omega_0 (steady rotation)\n", n);
@@ -77,6 +109,8 @@ int cli_smooth_poincare(cli_common *c, long returns)
         fputc('\n', o.f);
     }
     int rc = st == SS_OK ? 0 : cli_fail(c, &err);
+    if (st == SS_EINTERRUPT)
+        rc = EXIT_INTERRUPT;
     cli_out_close(&o, st == SS_OK);
     return rc;
 }
@@ -108,10 +142,19 @@ int cli_smooth_orbit(cli_common *c)
 {
     ss_smooth_cycle_opts so;
     cycle_opts(c, &so);
+    cycle_progress_ctx pc;
+    cycle_watch(c, &so, &pc);
     ss_error err = {0, ""};
     ss_smooth_orbit s;
+    cli_sigint sig;
+    cli_sigint_begin(&sig);
     int st = ss_smooth_orbit_from_attractor(&c->p, &so, c->ic, T_SKIP, &s,
                                             &err);
+    cli_sigint_end(&sig);
+    if (st == SS_EINTERRUPT) {
+        cli_fail(c, &err);
+        return EXIT_INTERRUPT;
+    }
     if (st == SS_NEVER) {
         fprintf(stderr, "stickslip orbit: the motion settles into steady "
                         "rotation: no limit cycle is reached\n");
@@ -232,10 +275,19 @@ int cli_smooth_continue(cli_common *c, const cli_continue_args *a)
         a2.from = mu;
         ss_params_set(&c->p, a->param, mu, NULL);
     } else {
+        cycle_progress_ctx pc;
+        cycle_watch(c, &so, &pc);
+        cli_sigint sig;
+        cli_sigint_begin(&sig);
         st = ss_smooth_orbit_from_attractor(&c->p, &so, c->ic, T_SKIP, &o,
                                             &err);
-        if (st != SS_OK)
-            return cli_fail(c, &err);
+        cli_sigint_end(&sig);
+        so.stop = NULL; /* the continuation has its own (cmd_continue.c) */
+        so.on_progress = NULL;
+        if (st != SS_OK) {
+            int rc = cli_fail(c, &err);
+            return st == SS_EINTERRUPT ? EXIT_INTERRUPT : rc;
+        }
     }
     ss_cycle_map map;
     ss_smooth_cycle_ctx ctx;

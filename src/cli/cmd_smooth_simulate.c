@@ -102,6 +102,7 @@ typedef struct ev_list {
     ss_smooth_event *ev;
     size_t n, cap;
     smooth_out *out;
+    cli_progress progress;
 } ev_list;
 
 static int on_event(const ss_smooth_event *ev, void *ctx)
@@ -136,6 +137,18 @@ static int sample_cb(double t, const double x[4], ss_phase_kind phase,
                      void *ctx)
 {
     return on_sample(t, x, phase, ((ev_list *)ctx)->out);
+}
+
+/* A progress line a second (stderr), from the first second on. */
+static int progress_cb(double t, double t_end, const ss_smooth_stats *s,
+                       void *ctx)
+{
+    ev_list *l = ctx;
+    if (cli_progress_due(&l->progress))
+        fprintf(stderr, "stickslip simulate: t = %.6g of %.6g s, %lu steps "
+                        "(%lu implicit), %lu events\n",
+                t, t_end, s->steps, s->implicit_steps, s->events);
+    return 0;
 }
 
 static void json_events(yajl_gen g, const ev_list *l)
@@ -232,7 +245,8 @@ int cli_smooth_simulate(cli_common *c, double t_end, double h,
     if (cli_out_open(&out, c))
         return EXIT_USAGE;
     smooth_out s = {out.f, NULL, events_only, &c->p, 0};
-    ev_list l = {NULL, 0, 0, &s};
+    ev_list l = {NULL, 0, 0, &s, {0, 0}};
+    cli_progress_init(&l.progress);
     ss_smooth_options o;
     cli_smooth_options_from(c, &o);
     o.dt_out = h;
@@ -250,9 +264,14 @@ int cli_smooth_simulate(cli_common *c, double t_end, double h,
         fprintf(out.f, "#t\tfrom\tto\tu\n");
     else
         fprintf(out.f, "#t\talpha\talpha_dot\ttheta\ttheta_dot\tu\tphase\n");
+    o.on_progress = progress_cb;
+    o.stop = &cli_interrupted;
     ss_smooth_result r;
     ss_error err = {0, ""};
+    cli_sigint sig;
+    cli_sigint_begin(&sig);
     int st = ss_smooth_run(&c->p, 0.0, c->ic, t_end, &o, &r, &err);
+    cli_sigint_end(&sig);
     if (s.g) {
         if (!events_only)
             yajl_gen_array_close(s.g);
@@ -280,7 +299,8 @@ int cli_smooth_simulate(cli_common *c, double t_end, double h,
     if (st != SS_OK) {
         fprintf(stderr, "stickslip simulate: %s: %s (last good state at "
                         "t = %.17g)\n", ss_status_name(st), err.message, r.t);
-        rc = st == SS_EINVAL ? EXIT_USAGE : EXIT_FAIL;
+        rc = st == SS_EINVAL ? EXIT_USAGE
+             : st == SS_EINTERRUPT ? EXIT_INTERRUPT : EXIT_FAIL;
     }
     if (cli_out_close(&out, st == SS_OK) && rc == 0)
         rc = EXIT_FAIL;

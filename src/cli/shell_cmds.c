@@ -82,10 +82,13 @@ static int check_params(sh_session *s, const ss_params *p)
 }
 
 /* The CLI's smooth entry points install their own SIGINT handling and
- * restore the default when done: take SIGINT back. */
+ * restore the default when done: take SIGINT back, and pass on a SIGINT
+ * they caught (cli_interrupted), so that a script stops as after any. */
 static int after_cli(int rc)
 {
     sh_sigint_install();
+    if (cli_interrupted)
+        sh_interrupted = 1;
     return rc;
 }
 
