@@ -156,6 +156,18 @@ static int compare_option(cli_common *c, int opt, const char *arg, void *ctx)
     return 1;
 }
 
+/* A progress line a second from the smooth run (its ctx is compare's). */
+static cli_progress compare_prog;
+static int compare_progress(double t, double t_end, const ss_smooth_stats *s,
+                            void *ctx)
+{
+    (void)ctx;
+    if (cli_progress_due(&compare_prog))
+        fprintf(stderr, "stickslip compare: smooth run at t = %.6g of %.6g "
+                        "s, %lu steps\n", t, t_end, s->steps);
+    return 0;
+}
+
 int cmd_compare(int argc, char **argv)
 {
     static const struct option longopts[] = {
@@ -195,7 +207,13 @@ int cmd_compare(int argc, char **argv)
         return EXIT_USAGE;
     ss_compare_result r;
     ss_error err = {0, ""};
+    o.smooth.stop = &cli_interrupted; /* SIGINT ends the smooth run */
+    o.smooth.on_progress = compare_progress;
+    cli_progress_init(&compare_prog);
+    cli_sigint sig;
+    cli_sigint_begin(&sig);
     int st = ss_compare(&c.p, c.ic, t_end, &o, &r, &err);
+    cli_sigint_end(&sig);
     int rc = 0;
     if (st == SS_OK) {
         if (c.json) {
@@ -221,6 +239,8 @@ int cmd_compare(int argc, char **argv)
         if (err.status != st)
             ss_error_set(&err, st, "%s", ss_status_message(st));
         rc = cli_fail(&c, &err);
+        if (st == SS_EINTERRUPT)
+            rc = EXIT_INTERRUPT;
     }
     ss_compare_result_free(&r);
     if (cli_out_close(&out, st == SS_OK) && rc == 0) {

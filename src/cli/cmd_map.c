@@ -106,6 +106,22 @@ static double axis_value(const axis *ax, int i)
     return ax->a + (ax->b - ax->a) * i / (ax->n - 1);
 }
 
+/* One more point done; from the first thread, a progress line a second. */
+static void map_progress(cli_progress *prog, long *ndone, long ntotal)
+{
+    long d;
+#ifdef _OPENMP
+#pragma omp atomic capture
+#endif
+    d = ++*ndone;
+#ifdef _OPENMP
+    if (omp_get_thread_num() != 0)
+        return;
+#endif
+    if (cli_progress_due(prog))
+        fprintf(stderr, "stickslip map: %ld of %ld points\n", d, ntotal);
+}
+
 /* ---- the computation at one point --------------------------------------- */
 
 typedef struct map_job {
@@ -361,6 +377,7 @@ int cmd_map(int argc, char **argv)
         }
     jb.o.rule = c.rule;
     cli_smooth_options_from(&c, &jb.so);
+    jb.so.stop = &cli_interrupted; /* SIGINT ends a long smooth point too */
     jb.o.smooth = &jb.so;
 
     map_row *rows = calloc((size_t)npoints, sizeof *rows);
@@ -381,6 +398,13 @@ int cmd_map(int argc, char **argv)
     /* ss_smooth_run saves and restores GSL's process-wide error handler;
      * with it off already, every thread writes back the same value. */
     gsl_error_handler_t *old = gsl_set_error_handler_off();
+    /* SIGINT: the points not yet begun are skipped, a smooth one running
+     * stops (SS_EINTERRUPT); a progress line a second from one thread. */
+    cli_sigint sig;
+    cli_sigint_begin(&sig);
+    cli_progress prog;
+    cli_progress_init(&prog);
+    long ndone = 0, ntotal = jb.bistable ? 2 * nmine : nmine;
     /* Pass 1: the first start at my points; pass 2: the second start,
      * which may use the neighbours' first results. */
     long m;
@@ -392,9 +416,15 @@ int cmd_map(int argc, char **argv)
         int i = (int)(k % jb.x.n), j = (int)(k / jb.x.n);
         ss_params p;
         map_row *r = &rows[k];
+        if (cli_interrupted) {
+            r->status = ss_error_set(&r->err, SS_EINTERRUPT, "interrupted "
+                                     "before this point");
+            continue;
+        }
         r->status = point_params(&jb, i, j, &p, &r->err);
         if (r->status == SS_OK)
             r->status = classify(&jb, &p, c.ic, &r->first, &r->err);
+        map_progress(&prog, &ndone, ntotal);
     }
     for (long k = shard; k < npoints; k += n)
         own[k] = 2;
@@ -404,12 +434,23 @@ int cmd_map(int argc, char **argv)
 #endif
         for (m = 0; m < nmine; m++) {
             long k = shard + m * n;
+            if (cli_interrupted)
+                continue;
             compute_second(&jb, k, rows, own, &rows[k]);
+            map_progress(&prog, &ndone, ntotal);
         }
     }
     gsl_set_error_handler(old);
+    cli_sigint_end(&sig);
 
     int rc = 0;
+    if (cli_interrupted) {
+        ss_error e;
+        ss_error_set(&e, SS_EINTERRUPT, "interrupted after %ld of %ld grid "
+                     "points: no table written", ndone, ntotal);
+        cli_fail(&c, &e);
+        rc = EXIT_INTERRUPT;
+    }
     for (long k = 0; k < npoints && !rc; k++)
         if (own[k] && rows[k].status < 0) {
             int i = (int)(k % jb.x.n), j = (int)(k / jb.x.n);
