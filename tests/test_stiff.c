@@ -26,9 +26,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
 #include "stickslip/smooth.h"
+#include "stickslip/smooth_cycles.h"
 #include "support/ref_discontinuous.h"
 
 #define MAXEV 8192
@@ -44,6 +46,8 @@ typedef struct row {
     double ev_err, state_err, ev_bound, state_bound;
     int pass;
     char note[120];
+    long work;          /* right-hand sides + Jacobians, -1: not counted */
+    double seconds;     /* CPU time of the run, shown, never asserted */
 } row;
 
 static row g_rows[TABLE_MAX];
@@ -57,6 +61,8 @@ static row *table_row(const char *name, const char *method)
     snprintf(r->method, sizeof r->method, "%s", method);
     r->nev = r->nref = -1;
     r->ev_err = r->state_err = r->ev_bound = r->state_bound = NAN;
+    r->work = -1;
+    r->seconds = NAN;
     return r;
 }
 
@@ -76,11 +82,12 @@ static int verbose(void)
 
 static void print_row(FILE *f, const row *r)
 {
-    fprintf(f, "%s\t%s\t%s\t%ld\t%ld\t%.3g\t%.3g\t%.3g\t%.3g\t%s\t%s\n",
+    fprintf(f, "%s\t%s\t%s\t%ld\t%ld\t%.3g\t%.3g\t%.3g\t%.3g\t%s\t%s\t"
+               "%ld\t%.3g\n",
             r->name, r->method, r->status, r->nev, r->nref, r->ev_err,
             r->state_err, r->ev_bound, r->state_bound,
             r->pass == 2 ? "named failure" : r->pass ? "pass" : "FAIL",
-            r->note);
+            r->note, r->work, r->seconds);
 }
 
 /* Record a verdict, then assert it (so a failure still leaves its row). */
@@ -107,7 +114,8 @@ static void table_write(void)
         return;
     }
     fprintf(f, "# case\tmethod\tstatus\tevents\tref_events\tev_err\t"
-               "state_err\tev_bound\tstate_bound\tverdict\tnote\n");
+               "state_err\tev_bound\tstate_bound\tverdict\tnote\twork\t"
+               "seconds\n");
     for (int i = 0; i < g_nrows; i++)
         print_row(f, &g_rows[i]);
     if (fclose(f) != 0)
@@ -471,6 +479,7 @@ static void steep_friction_A1e4_B1e4(void **state)
 /* ---- the discontinuous model on extreme parameters -------------------- */
 
 static const double REST[4] = {0, 0, 0, 0};
+static const double REST_SM[4] = {0, 0, 0, 0};
 
 static void static_much_above_kinetic(void **state)
 {
@@ -830,6 +839,287 @@ static void huge_weight(void **state)
     }
 }
 
+/* ---- the smooth model on stiff settings (issue 23) -------------------- */
+
+/* One smooth run with the phase changes logged: counts of events whose
+ * `from` equals `to`, of reversals, the last threshold events' times. */
+typedef struct smx {
+    int status;
+    char msg[256];
+    size_t n, same, reversals, thresholds;
+    double t_thr[64];          /* the first threshold events */
+    int lev_thr[64];
+    double x_end[4], t_end, seconds;
+    ss_smooth_stats stats;
+    int finite;
+} smx;
+
+static int smx_event(const ss_smooth_event *ev, void *ctx)
+{
+    smx *r = ctx;
+    r->finite &= finite4(ev->x) && isfinite(ev->t);
+    r->n++;
+    r->same += ev->from == ev->to && ev->kind != SS_SMOOTH_REVERSAL;
+    if (ev->kind == SS_SMOOTH_REVERSAL)
+        r->reversals++;
+    else {
+        if (r->thresholds < 64) {
+            r->t_thr[r->thresholds] = ev->t;
+            r->lev_thr[r->thresholds] = ev->direction;
+        }
+        r->thresholds++;
+    }
+    /* a reversal inside the band is stick -> stick by definition; any
+     * other event from a phase to itself is counted in `same` */
+    return r->n > 100000 ? SS_ECASCADE : 0;
+}
+
+static double cpu_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void smx_run(const ss_params *p, const char *stepper, double tol,
+                    int reversals, double t_end, smx *r)
+{
+    memset(r, 0, sizeof *r);
+    ss_smooth_options o;
+    ss_smooth_result res;
+    ss_error err = {0, ""};
+    ss_smooth_options_default(&o);
+    o.stepper = stepper;
+    if (tol > 0)
+        o.rtol = o.atol = tol;
+    o.report_reversals = reversals;
+    o.max_steps = 2000000;
+    o.on_event = smx_event;
+    o.ctx = r;
+    r->finite = 1;
+    double c0 = cpu_seconds();
+    r->status = ss_smooth_run(p, 0.0, REST_SM, t_end, &o, &res, &err);
+    r->seconds = cpu_seconds() - c0;
+    r->finite &= finite4(res.x);
+    memcpy(r->x_end, res.x, sizeof r->x_end);
+    r->t_end = res.t;
+    r->stats = res.stats;
+    snprintf(r->msg, sizeof r->msg, "%s", err.message);
+}
+
+static long smx_work(const smx *r)
+{
+    return (long)(r->stats.rhs_evals + r->stats.jac_evals
+                  + r->stats.aux_rhs_evals + r->stats.aux_jac_evals);
+}
+
+/* Threshold events of a against b: the same sequence, largest time
+ * difference relative to 1 + |t| (NAN if the sequences differ). */
+static double smx_event_err(const smx *a, const smx *b)
+{
+    if (a->thresholds != b->thresholds || a->thresholds > 64)
+        return NAN;
+    double e = 0;
+    for (size_t i = 0; i < a->thresholds; i++) {
+        if (a->lev_thr[i] != b->lev_thr[i])
+            return NAN;
+        e = fmax(e, fabs(a->t_thr[i] - b->t_thr[i]) / (1 + fabs(b->t_thr[i])));
+    }
+    return e;
+}
+
+/* J_B = 0.01 (|lambda| = W F'(0) / J_B = 7.8e6 /s in quasi-stick), 0-10 s
+ * from rest: rk8pd took 84 s; the default must notice the stiffness and
+ * change to its implicit stepper.  The default at 1e-8 and bsimp at 1e-8
+ * against two implicit references at 1e-12 (bsimp, msbdf: different
+ * methods, whose agreement is checked first).  The default's work (right-
+ * hand sides and Jacobians, polishing included) must be within 3 times
+ * bsimp's: a count, not a time (the time is in the table and in make
+ * bench). */
+static void stiff_smooth_default(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_B = 0.01;
+    const double T = 10, ev_bound = 1e-6, state_bound = 1e-5;
+    static smx ref, alt, def, bs;
+    smx_run(&p, "bsimp", 1e-12, 0, T, &ref);
+    smx_run(&p, "msbdf", 1e-12, 0, T, &alt);
+    row *r = table_row("J_B = 0.01, smooth, 0-10 s", "refs bsimp/msbdf 1e-12");
+    snprintf(r->status, sizeof r->status, "%s/%s", ss_status_name(ref.status),
+             ss_status_name(alt.status));
+    r->nev = (long)alt.thresholds;
+    r->nref = (long)ref.thresholds;
+    r->ev_err = smx_event_err(&alt, &ref);
+    r->state_err = state_err(alt.x_end, ref.x_end);
+    r->ev_bound = ev_bound / 10;
+    r->state_bound = state_bound / 10;
+    r->work = smx_work(&ref);
+    r->seconds = ref.seconds;
+    row_note(r, "the two references agree");
+    row_finish(r, ref.status == SS_OK && alt.status == SS_OK && ref.finite
+                      && alt.finite && ref.thresholds >= 2
+                      && r->ev_err <= ev_bound / 10
+                      && r->state_err <= state_bound / 10);
+
+    static smx ms;
+    smx_run(&p, NULL, 0, 0, T, &def);
+    smx_run(&p, "bsimp", 0, 0, T, &bs);
+    /* msbdf stopped at t = 0.704 with "step size underflow": Brent asked
+     * the implicit polisher for a step of one ulp (smooth_run.c,
+     * short_step) */
+    smx_run(&p, "msbdf", 0, 0, T, &ms);
+    const smx *runs[3] = {&def, &bs, &ms};
+    const char *names[3] = {"default (auto) 1e-8", "bsimp 1e-8",
+                            "msbdf 1e-8"};
+    for (int i = 0; i < 3; i++) {
+        const smx *s = runs[i];
+        r = table_row("J_B = 0.01, smooth, 0-10 s", names[i]);
+        snprintf(r->status, sizeof r->status, "%s",
+                 ss_status_name(s->status));
+        r->nev = (long)s->thresholds;
+        r->nref = (long)ref.thresholds;
+        r->ev_err = smx_event_err(s, &ref);
+        r->state_err = state_err(s->x_end, ref.x_end);
+        r->ev_bound = ev_bound;
+        r->state_bound = state_bound;
+        r->work = smx_work(s);
+        r->seconds = s->seconds;
+        int pass = s->status == SS_OK && s->finite && s->same == 0
+                   && r->ev_err <= ev_bound && r->state_err <= state_bound;
+        if (i == 0) {
+            row_note(r, "%lu of %lu steps implicit, %lu/%lu switches; work "
+                     "%.2f of bsimp's", s->stats.implicit_steps,
+                     s->stats.steps, s->stats.to_implicit,
+                     s->stats.to_explicit,
+                     (double)smx_work(s) / (double)smx_work(&bs));
+            pass = pass && s->stats.to_implicit >= 1
+                   && s->stats.implicit_steps > 0
+                   && smx_work(s) <= 3 * smx_work(&bs);
+        } else
+            row_note(r, "%lu steps, %lu Jacobians", s->stats.steps,
+                     s->stats.jac_evals);
+        row_finish(r, pass);
+    }
+}
+
+/* Chattering: W = 1e9 and J_B = 1e-6 from rest, where theta_dot creeps
+ * within the integration's resolution of 0 and crossed it at every step
+ * (24,564 stick -> stick events in 0.14 s; 2.78 million).  The default
+ * with events: a handful, none from a phase to itself, the same threshold
+ * events as bsimp at 1e-12; with reversals requested, their count bounded
+ * by the hysteresis. */
+static void chatter_case(const char *name, const char *param, double value)
+{
+    ss_params p;
+    ss_params_default(&p);
+    assert_int_equal(ss_params_set(&p, param, value, NULL), SS_OK);
+    const double T = 10, ev_bound = 1e-6;
+    static smx ref, def, rev;
+    smx_run(&p, "bsimp", 1e-12, 0, T, &ref);
+    smx_run(&p, NULL, 0, 0, T, &def);
+    smx_run(&p, NULL, 0, 1, T, &rev);
+    row *r = table_row(name, "default (auto) 1e-8, events");
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(def.status));
+    r->nev = (long)def.n;
+    r->nref = (long)ref.thresholds;
+    r->ev_err = smx_event_err(&def, &ref);
+    r->state_err = state_err(def.x_end, ref.x_end);
+    r->ev_bound = ev_bound;
+    r->state_bound = 1e-5;
+    r->work = smx_work(&def);
+    r->seconds = def.seconds;
+    row_note(r, "%zu same-phase events; %lu of %lu steps implicit", def.same,
+             def.stats.implicit_steps, def.stats.steps);
+    row_finish(r, def.status == SS_OK && ref.status == SS_OK && def.finite
+                      && def.same == 0 && def.reversals == 0
+                      && def.n <= 50 && r->ev_err <= ev_bound
+                      && r->state_err <= 1e-5);
+    r = table_row(name, "default, reversals requested");
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(rev.status));
+    r->nev = (long)rev.n;
+    r->nref = (long)ref.thresholds;
+    r->ev_err = smx_event_err(&rev, &ref);
+    r->work = smx_work(&rev);
+    r->seconds = rev.seconds;
+    row_note(r, "%zu reversals (hysteresis), %zu same-phase others",
+             rev.reversals, rev.same);
+    row_finish(r, rev.status == SS_OK && rev.finite && rev.same == 0
+                      && rev.reversals <= 40 && r->ev_err <= ev_bound);
+}
+
+static void chatter_huge_weight(void **state)
+{
+    (void)state;
+    chatter_case("W = 1e9, smooth, 0-10 s", "W", 1e9);
+}
+
+static void chatter_tiny_bit_inertia(void **state)
+{
+    (void)state;
+    chatter_case("J_B = 1e-6, smooth, 0-10 s", "J_B", 1e-6);
+}
+
+/* orbit --model smooth -s W=1e9 gave no answer in 60 s: the section map's
+ * rk8pd crawls at its stability limit over the 300 s transient.  It must
+ * end, within its step budget, with a result or a named reason; and the
+ * stop flag must end it as well.  Counted by the progress callback (every
+ * 4096 steps), not timed. */
+typedef struct orbit_watch {
+    unsigned long calls, last_steps;
+    int stop_after;
+    volatile sig_atomic_t *stop;
+} orbit_watch;
+
+static int orbit_progress(double t, double t_max, unsigned long steps,
+                          void *ctx)
+{
+    orbit_watch *w = ctx;
+    (void)t, (void)t_max;
+    w->calls++;
+    w->last_steps = steps;
+    if (w->stop_after && w->calls >= (unsigned long)w->stop_after)
+        *w->stop = 1;
+    return 0;
+}
+
+static void orbit_bounded(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.W = 1e9;
+    ss_smooth_cycle_opts o;
+    ss_smooth_cycle_opts_default(&o);
+    const unsigned long budget = 20000;
+    o.max_steps = budget;
+    orbit_watch w = {0, 0, 0, NULL};
+    o.on_progress = orbit_progress;
+    o.progress_ctx = &w;
+    ss_smooth_orbit orb;
+    ss_error err = {0, ""};
+    double c0 = cpu_seconds();
+    int st = ss_smooth_orbit_from_attractor(&p, &o, REST_SM, 0, &orb, &err);
+    row *r = table_row("W = 1e9, smooth orbit", "section map, budget 20000");
+    r->seconds = cpu_seconds() - c0;
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+    row_note(r, "%s", err.message);
+    /* a result, or the budget's named reason; never more than the budget */
+    int pass = (st == SS_OK || st == SS_EMAXITER)
+               && w.calls <= budget / 4096 && w.last_steps <= budget;
+    row_finish(r, st == SS_EMAXITER ? (pass ? 2 : 0) : pass);
+    assert_true(st == SS_OK || st == SS_EMAXITER);
+
+    volatile sig_atomic_t stop = 0;
+    o.max_steps = 0; /* the default budget: the stop flag ends it first */
+    w = (orbit_watch){0, 0, 2, &stop};
+    o.stop = &stop;
+    st = ss_smooth_orbit_from_attractor(&p, &o, REST_SM, 0, &orb, &err);
+    assert_int_equal(st, SS_EINTERRUPT);
+    assert_int_equal(w.calls, 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -845,6 +1135,10 @@ int main(void)
         cmocka_unit_test(long_horizon),
         cmocka_unit_test(near_repeated_eigenvalues),
         cmocka_unit_test(huge_weight),
+        cmocka_unit_test(stiff_smooth_default),
+        cmocka_unit_test(chatter_huge_weight),
+        cmocka_unit_test(chatter_tiny_bit_inertia),
+        cmocka_unit_test(orbit_bounded),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
     table_write();
