@@ -126,6 +126,8 @@ typedef struct run {
                                 the last stint (0: none yet) */
     int imp_rate_new;        /* no rate measured yet in this stint */
     double rho;              /* |lambda| at the last step end */
+    double rho_ratio_checked; /* |lambda| when the ratio was last too low */
+    unsigned long tick;       /* explicit steps, for RHO_EVERY */
     gsl_root_fsolver *root;
     double eps;
     double levels[3];
@@ -815,21 +817,26 @@ static int initial_step(run *r, const double y[4], int order, double *h)
  * dominant pair the ratio stays within a factor of |lambda|).
  *
  * Stiff is not enough: the problem of Table 2 is stiff in quasi-stick
- * (|lambda| = W F'(0) / J_B = 174 /s) and there bsimp does pay (its steps
- * of about 2 s cost 250-300 evaluations a second against rk8pd's 540),
- * but not in slip.  So the way back compares costs, as LSODA does, once
+ * (|lambda| = W F'(0) / J_B = 174 /s), but there bsimp's steps are only
+ * some 50 of rk8pd's stable ones and cost some 20 times as much (measured:
+ * a switched run took 1.2 times rk8pd's time).  So the switch also needs
+ * the stiffness ratio (stiffness_ratio: the fast decaying |lambda| over
+ * the slow modes') above STIFF_RATIO: 200 and 119 for Table 2 and the
+ * slip-stick case, 9e6 and 2e6 for J_B = 0.01 and W = 1e9.  A run that is
+ * stiff at its start (ratio and h0 |J| > STIFF_HL) begins implicit.
+ *
+ * The way back compares costs, as LSODA does, once
  * the implicit stepper has had MIN_IMP_STEPS steps to reach its
  * accuracy-limited step h_i: rk8pd would take min(h_i, h_e) with h_e =
  * 0.8 * 5.2 / |lambda| (its accuracy limit taken as h_i, a lower order
  * method's), at 13 evaluations; bsimp takes h_i at C_i, its mean
  * evaluations a step since the switch (right-hand sides + 2 a Jacobian,
  * which brings a decomposition).  Back when 13 / min(h_i, h_e) is below
- * C_i / h_i / COST_MARGIN on BACK_STEPS steps in a row.  The least
- * C_i / h_i of that stint's stiff steps (h_i > h_e) is kept: the next switch to implicit needs the
- * stability-limited explicit cost, 13 |lambda| / (0.8 * 5.2) a second, to
- * exceed it COST_MARGIN_FWD times (for kappa_p = 50, kappa_i = 750 the
- * first stint in quasi-stick costs 370 a second against rk8pd's 540, so
- * the run stays explicit after it; for J_B = 0.01 the ratio is 1e4). */
+ * C_i / h_i / COST_MARGIN on BACK_STEPS steps in a row (J_B = 0.01: in
+ * each slip, where |lambda| falls to 0.01 of its stick value).  The least
+ * C_i / h_i of that stint's stiff steps (h_i > h_e) is kept: the next
+ * switch to implicit needs the stability-limited explicit cost, 13
+ * |lambda| / (0.8 * 5.2) a second, to exceed it COST_MARGIN_FWD times. */
 #define STIFF_HL 4.0
 #define STIFF_STEPS 15
 #define NONSTIFF_RESET 6
@@ -840,6 +847,8 @@ static int initial_step(run *r, const double y[4], int order, double *h)
 #define HYST_TOLS 2.0
 #define MIN_IMP_STEPS 5
 #define COST_MARGIN_FWD 2.0
+#define STIFF_RATIO 1e4
+#define RHO_EVERY 4
 #define BACK_STEPS 3
 /* In implicit mode the polisher is still rk8pd on a step of h |lambda| up
  * to this: some 25 of its stable steps, against bsimp's hundreds of
@@ -867,6 +876,80 @@ static double power_step(run *r, const double y[4])
     return rho;
 }
 
+/* Stiffness ratio at y: the decaying real eigenvalue lambda_1 of the
+ * Jacobian nearest -rho (rho from the power iteration) over the largest
+ * modulus of the other three.  Only where the ratio is large can an
+ * implicit step be much longer than rk8pd's stable one: it must follow the
+ * slow modes.  Table 2 at rest: 174 / 0.86 = 200; kappa_p = 50,
+ * kappa_i = 750: 119; J_B = 0.01: 9e6; W = 1e9: 2e6 (and there bsimp's
+ * steps are 1e4 to 1e6 of rk8pd's).  From the characteristic polynomial
+ * (principal minors), not LAPACK: dgeev took as long as ten rk8pd steps.
+ * lambda_1 by Newton from -rho; the other three are the roots of the
+ * deflated cubic mu^3 + b2 mu^2 + b1 mu + b0, whose largest modulus lies
+ * within a factor 2 of max(|b2|, |b1|^(1/2), |b0|^(1/3)) (Fujiwara's
+ * bound and the Vieta relations).  0 when no such real root exists. */
+static double det3(const double J[16], int i, int j, int k)
+{
+#define A(a, b) J[4 * (a) + (b)]
+    return A(i, i) * (A(j, j) * A(k, k) - A(j, k) * A(k, j))
+           - A(i, j) * (A(j, i) * A(k, k) - A(j, k) * A(k, i))
+           + A(i, k) * (A(j, i) * A(k, j) - A(j, j) * A(k, i));
+}
+
+static double stiffness_ratio(const run *r, const double y[4], double rho)
+{
+    double J[16];
+    ss_smooth_rotating_jacobian(r->p, y, J);
+    double e1 = 0, e2 = 0, e3 = 0, e4 = 0;
+    for (int i = 0; i < 4; i++) {
+        e1 += A(i, i);
+        for (int j = i + 1; j < 4; j++) {
+            e2 += A(i, i) * A(j, j) - A(i, j) * A(j, i);
+            for (int k = j + 1; k < 4; k++)
+                e3 += det3(J, i, j, k);
+        }
+    }
+    /* det by expansion along the first row */
+    static const int rest[4][3] = {{1, 2, 3}, {0, 2, 3}, {0, 1, 3}, {0, 1, 2}};
+    for (int c = 0; c < 4; c++) {
+        const int *m = rest[c];
+        double minor = 0;
+        for (int q = 0; q < 3; q++) {
+            int c1 = m[(q + 1) % 3], c2 = m[(q + 2) % 3];
+            minor += A(1, m[q]) * (A(2, c1) * A(3, c2) - A(2, c2) * A(3, c1));
+        }
+        e4 += (c % 2 ? -1 : 1) * A(0, c) * minor;
+    }
+#undef A
+    /* mu^4 + a3 mu^3 + a2 mu^2 + a1 mu + a0 */
+    double a3 = -e1, a2 = e2, a1 = -e3, a0 = e4, l = -rho;
+    if (!(rho > 0))
+        return 0;
+    for (int it = 0; it < 30; it++) {
+        double pv = (((l + a3) * l + a2) * l + a1) * l + a0;
+        double dp = ((4 * l + 3 * a3) * l + 2 * a2) * l + a1;
+        if (!(dp != 0) || !isfinite(pv))
+            return 0;
+        double dl = pv / dp;
+        l -= dl;
+        if (fabs(dl) <= 1e-14 * fabs(l))
+            break;
+    }
+    if (!(l < 0) || !(fabs(l) > 0.5 * rho))
+        return 0; /* not the dominant decaying root */
+    double b2 = a3 + l, b1 = a2 + l * b2, b0 = a1 + l * b1;
+    double slow = fmax(fabs(b2), fmax(sqrt(fabs(b1)), cbrt(fabs(b0))));
+    return slow > 0 ? -l / slow : INFINITY;
+}
+
+/* |lambda| at the start: a few power steps from the generic vector. */
+static double start_rho(run *r, const double y[4])
+{
+    for (int i = 0; i < 8; i++)
+        r->rho = power_step(r, y);
+    return r->rho;
+}
+
 static double cost_count(const run *r)
 {
     return (double)r->stats->rhs_evals + 2.0 * (double)r->stats->jac_evals;
@@ -877,14 +960,24 @@ static double cost_count(const run *r)
  * should change mode. */
 static int stiffness_test(run *r, double hs, double h_next, const double y[4])
 {
-    double rho = r->rho = power_step(r, y);
+    /* explicit: |lambda| every RHO_EVERY steps (each costs a Jacobian, a
+     * twentieth of an rk8pd step; it changes slowly), h |lambda| each */
+    if (r->implicit || r->tick++ % RHO_EVERY == 0 || !(r->rho > 0))
+        r->rho = power_step(r, y);
+    double rho = r->rho;
     if (!r->implicit) {
         if (hs * rho > STIFF_HL) {
             r->n_nonstiff = 0;
             if (++r->n_stiff >= STIFF_STEPS &&
                 RK8PD_STAGES * rho / (0.8 * RK8PD_STABLE_HL) >
-                    COST_MARGIN_FWD * r->imp_rate)
-                return 1;
+                    COST_MARGIN_FWD * r->imp_rate &&
+                rho > 2 * r->rho_ratio_checked) {
+                if (stiffness_ratio(r, y, rho) > STIFF_RATIO)
+                    return 1;
+                /* not stiff enough to pay: ask again only when |lambda|
+                 * has doubled (dgeev costs as much as 10 steps) */
+                r->rho_ratio_checked = rho;
+            }
         } else if (++r->n_nonstiff >= NONSTIFF_RESET)
             r->n_stiff = 0;
         return 0;
@@ -1071,6 +1164,15 @@ int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
     unsigned long rejected_before = 0; /* by drivers since reset */
     r.dpol_exp = r.dpol;
     r.pv[0] = r.pv[1] = r.pv[2] = r.pv[3] = 0.5;
+    /* Stiff from the start (J_B = 0.01 or W = 1e9 from rest): implicit at
+     * once, not after STIFF_STEPS steps at rk8pd's stability limit and
+     * their noise; the cost test takes it back if that was wrong. */
+    if (autom && h * jacobian_norm(&r, y) > STIFF_HL &&
+        stiffness_ratio(&r, y, start_rho(&r, y)) > STIFF_RATIO) {
+        if ((st = switch_mode(&r, &h, y)) != SS_OK)
+            goto done;
+        d = r.dimp;
+    }
     while (t < t_end) {
         if (opt->stop && *opt->stop) {
             st = ss_error_set(err, SS_EINTERRUPT,

@@ -80,6 +80,7 @@
 #include "support/ref_discontinuous.h"
 #include "wp_cvode.h"
 #include "wp_disc.h"
+#include "wp_smooth_stiff.h"
 
 #define T_END 100.0
 #define GRID_DT 0.1
@@ -315,6 +316,7 @@ static void run_smooth(const scenario *sc, const char *stepper, double tol,
     o.stepper = stepper;
     o.rtol = o.atol = tol;
     o.event_rtol = event_rtol_for(tol);
+    o.report_reversals = 1; /* the three levels, as CVODE's roots */
     o.on_event = sm_event;
     if (tr->with_grid) {
         o.on_sample = sm_sample;
@@ -1241,7 +1243,8 @@ int main(int argc, char **argv)
             only = argv[++i];
         else {
             fprintf(stderr, "usage: wpbench [--quick] [--out DIR] "
-                    "[--scenario slipstick|convergent|sweep|long]\n");
+                    "[--scenario slipstick|convergent|sweep|long|"
+                    "smooth-stiff]\n");
             return 2;
         }
     }
@@ -1285,6 +1288,9 @@ int main(int argc, char **argv)
         run_sweep(fsum);
     if (!only || strcmp(only, "long") == 0)
         run_long(fsum);
+    if (!only || strcmp(only, "smooth-stiff") == 0)
+        wss_run(fsum, open_out, close_out, g_quick ? 3 : 11,
+                g_quick ? 0.5 : 3.0);
     close_out(fsum);
     fprintf(stderr, "wpbench: done in %.1f s\n", now() - t0);
     return 0;
