@@ -122,6 +122,15 @@ for st in rk2 rk4 rkf45 rkck rk8pd rk1imp rk2imp rk4imp bsimp msadams msbdf; do
     $S simulate --model smooth --stepper $st --rtol 1e-6 --atol 1e-6 --events --t-end 6 >"$tmp/st" 2>/dev/null \
         && awk 'NR==2 && $3=="slip+" {f=1} END{exit !f}' "$tmp/st" && ok || ko "stepper $st"
 done
+# stiff smooth runs (issue 23): the default notices the stiffness, says so,
+# and reports phase changes only; a stiff orbit ends with a named reason.
+$S simulate --model smooth -s J_B=0.01 --t-end 10 --events --stats >"$tmp/stf" 2>"$tmp/stfe"
+[ "$(grep -vc '^#' "$tmp/stf")" = 4 ] && ok || ko "stiff smooth: 4 events"
+awk '!/^#/ && $2 == $3 {bad = 1} END{exit bad}' "$tmp/stf" && ok || ko "stiff smooth: no same-phase event"
+grep -q 'stepper auto: [1-9][0-9]* of [0-9]* steps by bsimp' "$tmp/stfe" && ok || ko "stiff smooth: --stats names the switch"
+$S simulate --model smooth -s J_B=0.01 --t-end 1 --events --json | grep -q '"to_implicit":[1-9]' && ok || ko "stiff smooth: json switch"
+$S simulate --model smooth -s W=1e9 --events --t-end 10 >"$tmp/w9" 2>/dev/null && [ "$(grep -vc '^#' "$tmp/w9")" -le 4 ] && ok || ko "W=1e9: no chatter"
+$S orbit --model smooth -s W=1e9 >/dev/null 2>"$tmp/o9"; [ $? = 1 ] && grep -q SS_EMAXITER "$tmp/o9" && ok || ko "W=1e9 orbit: a named reason"
 expect_status 2 $S simulate --model smooth --stepper euler
 expect_message euler $S simulate --model smooth --stepper euler
 expect_status 2 $S simulate --model smooth --rtol 0

@@ -1061,6 +1061,58 @@ static void chatter_tiny_bit_inertia(void **state)
     chatter_case("J_B = 1e-6, smooth, 0-10 s", "J_B", 1e-6);
 }
 
+/* The analytic Jacobian handed to GSL's implicit steppers, against central
+ * differences, on the stiff settings and near theta_dot = 0 (where (6) is
+ * steepest: F'(0) = beta (1 + A)) and at the friction peak.  The
+ * differences are extrapolated (Richardson) from steps h and h / 2; the
+ * bound allows 1e-6 of the column's scale. */
+static void central(const ss_params *p, const double y[4], int j, double h,
+                    double d[4])
+{
+    double yp[4], ym[4], fp[4], fm[4];
+    memcpy(yp, y, sizeof yp);
+    memcpy(ym, y, sizeof ym);
+    yp[j] += h;
+    ym[j] -= h;
+    assert_int_equal(ss_smooth_rotating_rhs(p, yp, fp), SS_OK);
+    assert_int_equal(ss_smooth_rotating_rhs(p, ym, fm), SS_OK);
+    for (int i = 0; i < 4; i++)
+        d[i] = (fp[i] - fm[i]) / (2 * h);
+}
+
+static void jacobian_stiff_vs_differences(void **state)
+{
+    (void)state;
+    const char *nm[3] = {"J_B", "J_B", "W"};
+    const double val[3] = {0.01, 1e-6, 1e9};
+    const double v[5] = {0.0, 1e-9, -1e-6, 0.2485, 13.09};
+    for (int c = 0; c < 3; c++) {
+        ss_params p;
+        ss_params_default(&p);
+        assert_int_equal(ss_params_set(&p, nm[c], val[c], NULL), SS_OK);
+        for (int k = 0; k < 5; k++) {
+            double y[4] = {-0.3, 0.02, -0.31, v[k] - p.Omega_0}, J[16];
+            ss_smooth_rotating_jacobian(&p, y, J);
+            for (int j = 0; j < 4; j++) {
+                /* Richardson on h and h/2: the truncation error falls to
+                 * h^4, the rounding stays eps |f| / h */
+                double h = 1e-5 * (1 + fabs(y[j])), d1[4], d2[4], scale = 0;
+                central(&p, y, j, h, d1);
+                central(&p, y, j, h / 2, d2);
+                for (int i = 0; i < 4; i++)
+                    scale = fmax(scale, fabs(J[4 * i + j]));
+                for (int i = 0; i < 4; i++) {
+                    double fd = (4 * d2[i] - d1[i]) / 3;
+                    if (!(fabs(fd - J[4 * i + j]) <= 1e-6 * (scale + 1)))
+                        fail_msg("%s = %g, theta_dot = %g: dF/dy[%d][%d] "
+                                 "analytic %.10g, differences %.10g", nm[c],
+                                 val[c], v[k], i, j, J[4 * i + j], fd);
+                }
+            }
+        }
+    }
+}
+
 /* orbit --model smooth -s W=1e9 gave no answer in 60 s: the section map's
  * rk8pd crawls at its stability limit over the 300 s transient.  It must
  * end, within its step budget, with a result or a named reason; and the
@@ -1135,6 +1187,7 @@ int main(void)
         cmocka_unit_test(long_horizon),
         cmocka_unit_test(near_repeated_eigenvalues),
         cmocka_unit_test(huge_weight),
+        cmocka_unit_test(jacobian_stiff_vs_differences),
         cmocka_unit_test(stiff_smooth_default),
         cmocka_unit_test(chatter_huge_weight),
         cmocka_unit_test(chatter_tiny_bit_inertia),
