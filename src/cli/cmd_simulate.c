@@ -30,6 +30,9 @@ typedef struct sampler {
     ss_event *ev;           /* events kept for JSON */
     size_t nev, cap;
     int nomem;
+    double t_end, t_last;
+    unsigned long phases;
+    cli_progress progress;
 } sampler;
 
 static void sample_row(sampler *s, double t, const double x[4], double u,
@@ -61,6 +64,14 @@ static int on_phase(const ss_piecewise *pw, const ss_event *ev, double t_stop,
     sampler *s = ctx;
     const ss_params *p = ss_piecewise_params(pw);
     const char *name = ss_phase_name(ss_piecewise_phase(pw));
+    /* SIGINT between phases; a progress line a second */
+    if (cli_interrupted)
+        return SS_EINTERRUPT;
+    s->t_last = t_stop;
+    s->phases++;
+    if (cli_progress_due(&s->progress))
+        fprintf(stderr, "stickslip simulate: t = %.6g of %.6g s, %lu "
+                        "phases\n", t_stop, s->t_end, s->phases);
     if (!s->events_only) {
         for (;; s->k++) {
             double t = s->t0 + (double)s->k * s->h, x[4];
@@ -206,8 +217,16 @@ int cmd_simulate(int argc, char **argv)
     else
         fprintf(o.f, "#t\talpha\talpha_dot\ttheta\ttheta_dot\tu\tphase\n");
 
+    s.t_end = t_end;
+    cli_progress_init(&s.progress);
+    cli_sigint sig;
+    cli_sigint_begin(&sig);
     int st = ss_piecewise_run(pw, t_end, on_phase, &s, &err);
-    if (st != SS_OK && err.status != st)
+    cli_sigint_end(&sig);
+    if (st == SS_EINTERRUPT)
+        ss_error_set(&err, st, "interrupted after %lu phases, at t = %.17g",
+                     s.phases, s.t_last);
+    else if (st != SS_OK && err.status != st)
         ss_error_set(&err, st, "%s", ss_status_message(st));
     if (s.g) {
         if (!events_only)
@@ -221,7 +240,8 @@ int cmd_simulate(int argc, char **argv)
     ss_piecewise_free(pw);
     int rc = 0;
     if (st != SS_OK)
-        rc = cli_fail(&c, &err) == EXIT_USAGE ? EXIT_USAGE : EXIT_FAIL;
+        rc = cli_fail(&c, &err) == EXIT_USAGE ? EXIT_USAGE
+             : st == SS_EINTERRUPT ? EXIT_INTERRUPT : EXIT_FAIL;
     if (cli_out_close(&o, st == SS_OK) && rc == 0) {
         fprintf(stderr, "stickslip simulate: cannot write the output\n");
         rc = EXIT_FAIL;
