@@ -16,6 +16,9 @@ static void cycle_opts(const ss_cycle_model_opts *o, ss_smooth_cycle_opts *so)
         so->eps_stick = o->eps_stick;
     if (o->max_period > 0)
         so->max_period = o->max_period;
+    so->stop = o->stop;
+    so->on_progress = o->on_progress;
+    so->progress_ctx = o->progress_ctx;
 }
 
 void ss__smooth_cycle_of(const ss_smooth_orbit *s, ss_cycle *c)
@@ -97,6 +100,8 @@ static int sm_map_init(ss_cycle_ctx *ctx, const ss_params *p,
 {
     ss_smooth_cycle_opts so;
     cycle_opts(o, &so);
+    so.stop = NULL; /* the continuation's own flag stops it */
+    so.on_progress = NULL;
     ctx->model = ss_cycle_smooth;
     int st = ss_smooth_cycle_map_init(&ctx->map, &ctx->u.sm, p, name, &so,
                                       err);

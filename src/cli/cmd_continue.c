@@ -788,11 +788,15 @@ int cli_continue(cli_common *c, const cli_continue_args *a)
             m->set_bound(&ctx, 10 * resume.first_period);
         return cli_run_continuation(c, a, m, &mo, &ctx.map, NULL);
     }
+    cli_sigint sig; /* the start's flows; the continuation has its own */
+    cli_sigint_begin(&sig);
     if (a->hopf) {
         ss_smooth_hopf h;
         double mu;
-        if ((st = m->hopf_start(&c->p, &mo, a->param, a->from, a->to, &h,
-                                &mu, &o, &err)) != SS_OK)
+        st = m->hopf_start(&c->p, &mo, a->param, a->from, a->to, &h, &mu,
+                           &o, &err);
+        cli_sigint_end(&sig);
+        if (st != SS_OK)
             return cli_fail(c, &err);
         fprintf(stderr, "stickslip continue: Hopf point at %s = %.17g "
                         "(period 2 pi / omega = %.17g); cycle branch from "
@@ -800,9 +804,14 @@ int cli_continue(cli_common *c, const cli_continue_args *a)
                 a->param, mu);
         a2.from = mu;
         ss_params_set(&c->p, a->param, mu, NULL);
-    } else if ((st = m->from_attractor(&c->p, &mo, c->ic, &o, &err))
-               != SS_OK)
-        return cli_fail(c, &err);
+    } else {
+        st = m->from_attractor(&c->p, &mo, c->ic, &o, &err);
+        cli_sigint_end(&sig);
+        if (st != SS_OK)
+            return cli_fail(c, &err);
+    }
+    mo.stop = NULL; /* from here on the continuation's flag */
+    mo.on_progress = NULL;
     if (m->cont)
         return cli_run_continuation(c, &a2, m, &mo, NULL, &o);
     if ((st = m->map_init(&ctx, &c->p, a->param, &mo, &err)))

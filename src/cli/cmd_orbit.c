@@ -123,12 +123,15 @@ int cli_orbit(const cli_common *c, int skip, int mult, const double *guess)
     ss_error err = {0, ""};
     ss_cycle o;
     int st;
+    cli_sigint sig;
+    cli_sigint_begin(&sig);
     if (guess) {
         double x[SS_CONT_NMAX];
         m->from_state(&c->p, guess, x);
         st = m->newton(&c->p, &mo, x, &o, &err);
     } else
         st = m->from_attractor(&c->p, &mo, c->ic, &o, &err);
+    cli_sigint_end(&sig);
     if (st == SS_NEVER && m->no_cycle)
         fprintf(stderr, "stickslip %s: %s\n", c->cmd, m->no_cycle);
     if (st != SS_OK)

@@ -97,8 +97,11 @@ int cmd_poincare(int argc, char **argv)
     poincare_ctx pc = {o.f, g};
     long n = 0;
     ss_error err = {0, ""};
+    cli_sigint sig;
+    cli_sigint_begin(&sig);
     int st = m->returns(&c.p, &mo, c.ic, (long)nret, poincare_return, &pc,
                         &n, &err);
+    cli_sigint_end(&sig);
     if (st == SS_NEVER) {
         fprintf(stderr, "stickslip poincare: after %ld returns %s\n", n,
                 m->settled);

@@ -61,7 +61,8 @@ int cli_fail(const cli_common *c, const ss_error *err)
 {
     fprintf(stderr, "stickslip %s: %s: %s\n", c->cmd,
             ss_status_name(err->status), err->message);
-    return err->status == SS_EINVAL ? EXIT_USAGE : EXIT_FAIL;
+    return err->status == SS_EINVAL ? EXIT_USAGE
+         : err->status == SS_EINTERRUPT ? EXIT_INTERRUPT : EXIT_FAIL;
 }
 
 /* Is the short option ch in the cluster arg ("-xs")? */
@@ -306,9 +307,34 @@ const ss_cycle_model *cli_cycle_model(const cli_common *c)
     return ss_cycle_models[c->model];
 }
 
+/* A progress line a second (stderr) from a cycle search's long flow. */
+typedef struct cycle_progress_ctx {
+    const char *cmd;
+    cli_progress pr;
+} cycle_progress_ctx;
+
+static cycle_progress_ctx cycle_progress_state;
+
+static int cycle_progress(double t, double t_max, unsigned long steps,
+                          void *ctx)
+{
+    cycle_progress_ctx *p = ctx;
+    if (cli_progress_due(&p->pr))
+        fprintf(stderr, "stickslip %s: flow at t = %.6g of %.6g s, %lu "
+                        "steps\n", p->cmd, t, t_max, steps);
+    return 0;
+}
+
+/* The model's settings from the command line, with SIGINT (cli_interrupted,
+ * armed by cli_sigint_begin) and a progress line a second for its flows. */
 void cli_cycle_opts(const cli_common *c, ss_cycle_model_opts *o)
 {
     ss_cycle_model_opts_default(o);
+    cycle_progress_state.cmd = c->cmd;
+    cli_progress_init(&cycle_progress_state.pr);
+    o->stop = &cli_interrupted;
+    o->on_progress = cycle_progress;
+    o->progress_ctx = &cycle_progress_state;
     o->rule = c->rule;
     o->rtol = c->rtol;
     o->atol = c->atol;

@@ -86,10 +86,13 @@ static int check_params(sh_session *s, const ss_params *p)
 }
 
 /* The CLI's smooth entry points install their own SIGINT handling and
- * restore the default when done: take SIGINT back. */
+ * restore the default when done: take SIGINT back, and pass on a SIGINT
+ * they caught (cli_interrupted), so that a script stops as after any. */
 static int after_cli(int rc)
 {
     sh_sigint_install();
+    if (cli_interrupted)
+        sh_interrupted = 1;
     return rc;
 }
 
@@ -854,6 +857,7 @@ static int do_continue(sh_session *s, int argc, char **argv)
     ss_cycle_model_opts mo;
     cli_cycle_opts(&c, &mo);
     mo.skip = s->skip;
+    mo.stop = &sh_interrupted; /* the shell's Ctrl-C */
     ss_cycle o;
     int st;
     if (hopf) {
