@@ -107,6 +107,11 @@ static int pw_returns(const ss_params *p, const ss_cycle_model_opts *o,
     }
     long n = 0;
     while (st == SS_OK && n < nret) {
+        if (o->stop && *o->stop) { /* between returns */
+            st = ss_error_set(err, SS_EINTERRUPT, "interrupted after %ld "
+                              "returns, at t = %.17g", n, t);
+            break;
+        }
         ss_return r;
         st = ss_return_map(pw, xs, horizon, &r, NULL, err);
         if (st != SS_OK)

@@ -77,6 +77,10 @@ static int on_phase(const ss_piecewise *pw, const ss_event *ev, double t_stop,
             double t = s->t0 + (double)s->k * s->h, x[4];
             if (ev ? t >= t_stop : t > t_stop)
                 break;
+            if (cli_interrupted) { /* a long phase's samples too */
+                s->t_last = t;
+                return SS_EINTERRUPT;
+            }
             if (ss_piecewise_state(pw, t, x) != SS_OK)
                 return SS_ENUMERIC;
             sample_row(s, t, x, ss_transmitted_torque(p, x), name);
