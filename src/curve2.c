@@ -45,7 +45,8 @@ void ss_curve_result_free(ss_curve_result *res)
 
 typedef struct problem {
     ss_curve_kind kind;
-    int smooth, n, i1, i2;
+    const ss_cycle_model *model; /* (the table's entry of the public flag) */
+    int n, i1, i2;
     ss_rule rule;
     ss_params base;          /* the model's parameters but mu1, mu2 */
     double s1, s2;           /* scales: mu_i = s_i Z[n + i - 1] */
@@ -167,21 +168,18 @@ static int eval(const problem *pr, const double *Z, double *H, double *DP,
             *period = 6.283185307179586 / im; /* 2 pi / omega */
         return SS_OK;
     }
-    ss_cycle_map map;
-    ss_pw_cycle_ctx pc;
-    ss_smooth_cycle_ctx sc;
-    st = pr->smooth
-             ? ss_smooth_cycle_map_init(&map, &sc, &p, ss_param_name(pr->i1),
-                                        NULL, pr->err)
-             : ss_pw_cycle_map_init(&map, &pc, &p, pr->rule,
-                                    ss_param_name(pr->i1), pr->err);
+    ss_cycle_ctx cx;
+    ss_cycle_model_opts mo;
+    ss_cycle_model_opts_default(&mo);
+    mo.rule = pr->rule;
+    st = pr->model->map_init(&cx, &p, ss_param_name(pr->i1), &mo, pr->err);
     if (st != SS_OK)
         return st;
-    if (!pr->smooth)
-        pc.max_period = pr->max_period;
+    pr->model->set_bound(&cx, pr->max_period);
     double Px[3], D[9];
     ss_cont_point info;
-    if ((st = map.eval(map.ctx, mu1, Z, Px, D, &info, pr->err)) != SS_OK)
+    if ((st = cx.map.eval(cx.map.ctx, mu1, Z, Px, D, &info, pr->err))
+        != SS_OK)
         return st;
     for (int i = 0; i < 3; i++)
         H[i] = Px[i] - Z[i];
@@ -202,7 +200,7 @@ static int jacobian(const problem *pr, const double *Z, const double *H0,
     int n = pr->n, m = n + 2;
     for (int j = 0; j < m; j++) {
         double Zp[NZ], Zm[NZ], Hp[NZ], Hm[NZ];
-        double h = (pr->smooth ? 1e-5 : 1e-6) * fmax(1.0, fabs(Z[j]));
+        double h = (pr->model->exact ? 1e-6 : 1e-5) * fmax(1.0, fabs(Z[j]));
         memcpy(Zp, Z, sizeof Zp);
         memcpy(Zm, Z, sizeof Zm);
         Zp[j] += h;
@@ -254,7 +252,8 @@ static int correct(const problem *pr, const double *Zp, const double *Tref,
     double Z[NZ], H[NZ], DP[9], J[NZ * NZ], per = NAN;
     /* the smooth map is integrated to rtol 1e-11 and differenced with
      * steps 1e-5: its Newton steps stop shrinking near 1e-8 */
-    double htol = pr->smooth ? 1e-8 : 1e-10, ztol = pr->smooth ? 1e-8 : 1e-10;
+    double htol = pr->model->exact ? 1e-10 : 1e-8;
+    double ztol = pr->model->exact ? 1e-10 : 1e-8;
     memcpy(Z, Zp, sizeof Z);
     int st = eval(pr, Z, H, DP, &per);
     if (st != SS_OK)
@@ -387,22 +386,22 @@ int ss_curve_continue(const ss_params *p, int smooth, ss_rule rule,
     gsl_set_error_handler_off();
     problem pr = {0};
     pr.kind = kind;
-    pr.smooth = smooth;
+    pr.model = ss_cycle_models[smooth != 0];
     pr.rule = rule;
     pr.base = *p;
     pr.err = err;
-    pr.max_period = 1e4;
+    pr.max_period = pr.model->max_period; /* (1e4 s; the smooth map's 1e3) */
     pr.i1 = ss_param_index(name1);
     pr.i2 = ss_param_index(name2);
     if (pr.i1 < 0 || pr.i2 < 0 || pr.i1 == pr.i2)
         return ss_error_set(err, SS_EINVAL, "two different parameters are "
                             "needed ('%s', '%s')", name1 ? name1 : "(null)",
                             name2 ? name2 : "(null)");
-    if (kind == SS_CURVE_HOPF && !smooth)
+    if (kind == SS_CURVE_HOPF && !pr.model->equilibrium_sweep)
         return ss_error_set(err, SS_EINVAL, "Hopf points are the smooth "
                             "model's (the piecewise steady rotation is "
                             "always stable)");
-    if (kind == SS_CURVE_GRAZING && smooth)
+    if (kind == SS_CURVE_GRAZING && !pr.model->exact)
         return ss_error_set(err, SS_EINVAL, "the grazing curve is the "
                             "piecewise model's");
     if (kind < SS_CURVE_FOLD || kind > SS_CURVE_HOPF)
@@ -482,14 +481,14 @@ int ss_curve_start(const ss_params *p, int smooth, ss_rule rule,
     if (st != SS_OK)
         return st;
     catch_ctx c = {ss_curve_kind_name(kind), NAN, {0, 0, 0}, 0, nth};
+    const ss_cycle_model *m = ss_cycle_models[smooth != 0];
     if (kind == SS_CURVE_HOPF) {
-        if (!smooth)
+        if (!m->equilibrium_sweep)
             return ss_error_set(err, SS_EINVAL, "Hopf points are the "
                                 "smooth model's");
         /* the equilibrium branch's own sweep, 40 sub-intervals */
-        st = ss_smooth_equilibrium_sweep(&q, name1, from, to, 41,
-                                         catch_special, &c, NULL, 0, NULL,
-                                         err);
+        st = m->equilibrium_sweep(&q, name1, from, to, 41, catch_special, &c,
+                                  NULL, 0, NULL, err);
         if (c.found) {
             *mu1 = c.mu;
             x[0] = x[1] = x[2] = 0;
@@ -500,13 +499,13 @@ int ss_curve_start(const ss_params *p, int smooth, ss_rule rule,
                                           to);
     }
     ss__cycle_start cs;
-    if ((st = ss__cycle_start_init(&cs, &q, smooth, rule, name1, x0, err))
+    if ((st = ss__cycle_start_init(&cs, &q, m, rule, name1, x0, err))
         != SS_OK)
         return st;
     ss_cont_opts o = {.from = from, .to = to, .max_points = 600,
                       .on_point = catch_special, .cb_ctx = &c};
     ss_cont_result r;
-    st = ss_continue_cycles(&cs.map, cs.x, from, &o, &r, err);
+    st = ss_continue_cycles(&cs.ctx.map, cs.x, from, &o, &r, err);
     ss_cont_result_free(&r);
     if (c.found) {
         *mu1 = c.mu;

@@ -16,18 +16,20 @@ int ss__null_tangent(int m, const double *J, const double *Tprev, double *T);
 
 /* The section map in `name` and the cycle through a start state x0 (a
  * state on it at t = 0, as ss_opmap_point.start): the piecewise cycle by
- * Newton on P from the stick onsets of x0's trajectory, the smooth one by
- * Newton from x0's first crossing of the section.  cs must stay where it
- * is while cs->map is used (map.ctx points into it). */
+ * the model's cycle through x0 (its through hook: the piecewise one by
+ * Newton from x0 as a stick onset, the smooth one by Newton from x0's
+ * first crossing of the section); an exact map's bound (the piecewise
+ * one's) raised to ten of its periods, the smooth map's left at its
+ * default.
+ * cs must stay where it is while cs->ctx.map is used. */
 typedef struct ss__cycle_start {
-    ss_cycle_map map;
-    ss_pw_cycle_ctx pw;
-    ss_smooth_cycle_ctx sm;
+    ss_cycle_ctx ctx;         /* ctx.map: the section map */
     double x[3];
 } ss__cycle_start;
 
-int ss__cycle_start_init(ss__cycle_start *cs, const ss_params *q, int smooth,
-                         ss_rule rule, const char *name, const double x0[4],
+int ss__cycle_start_init(ss__cycle_start *cs, const ss_params *q,
+                         const ss_cycle_model *m, ss_rule rule,
+                         const char *name, const double x0[4],
                          ss_error *err);
 
 #endif

@@ -80,6 +80,14 @@ static int pw_newton(const ss_params *p, const ss_cycle_model_opts *o,
     return st;
 }
 
+/* x0 is a stick onset's state (theta_dot = 0 at t = 0): its section
+ * coordinates are its first three. */
+static int pw_through(const ss_params *p, const ss_cycle_model_opts *o,
+                      const double x0[4], ss_cycle *c, ss_error *err)
+{
+    return pw_newton(p, o, x0, c, err);
+}
+
 /* The first stick onset from x0, then the returns to the section. */
 static int pw_returns(const ss_params *p, const ss_cycle_model_opts *o,
                       const double x0[4], long nret, ss_section_fn fn,
@@ -348,8 +356,10 @@ const ss_cycle_model ss_cycle_piecewise_type = {
     .name = "piecewise",
     .n = 3,
     .max_returns = 64,
+    .exact = 1,
     .max_period = SS_MAX_PERIOD,
     .from_attractor = pw_from_attractor,
+    .through = pw_through,
     .newton = pw_newton,
     .returns = pw_returns,
     .map_init = pw_map_init,

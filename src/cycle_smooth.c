@@ -62,6 +62,18 @@ static int sm_newton(const ss_params *p, const ss_cycle_model_opts *o,
     return st;
 }
 
+/* Onto the section from x0 (its next upward crossing), then Newton. */
+static int sm_through(const ss_params *p, const ss_cycle_model_opts *o,
+                      const double x0[4], ss_cycle *c, ss_error *err)
+{
+    ss_smooth_cycle_opts so;
+    cycle_opts(o, &so);
+    double y0[4] = {x0[0], x0[1] - p->Omega_0, x0[2], x0[3] - p->Omega_0};
+    double xs[3];
+    int st = ss_smooth_flow_to_section(p, &so, y0, 0, xs, NULL, err);
+    return st == SS_OK ? sm_newton(p, o, xs, c, err) : st;
+}
+
 /* The first upward crossing of the section from x0, then the returns;
  * the section state as the piecewise table has it (alpha_dot absolute). */
 static int sm_returns(const ss_params *p, const ss_cycle_model_opts *o,
@@ -165,8 +177,10 @@ const ss_cycle_model ss_cycle_smooth_type = {
     .name = "smooth",
     .n = 3,
     .max_returns = 1,
+    .exact = 0,
     .max_period = 1000,
     .from_attractor = sm_from_attractor,
+    .through = sm_through,
     .newton = sm_newton,
     .returns = sm_returns,
     .map_init = sm_map_init,

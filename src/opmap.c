@@ -326,39 +326,24 @@ int ss_opmap_classify(const ss_params *p, int smooth, const ss_opmap_opts *o,
 
 /* ---- the edge of existence ---------------------------------------------- */
 
-int ss__cycle_start_init(ss__cycle_start *cs, const ss_params *q, int smooth,
-                         ss_rule rule, const char *name, const double x0[4],
+int ss__cycle_start_init(ss__cycle_start *cs, const ss_params *q,
+                         const ss_cycle_model *m, ss_rule rule,
+                         const char *name, const double x0[4],
                          ss_error *err)
 {
-    int st;
-    if (smooth) {
-        st = ss_smooth_cycle_map_init(&cs->map, &cs->sm, q, name, NULL, err);
-        if (st != SS_OK)
-            return st;
-        /* onto the section theta_dot = Omega_0, then Newton */
-        double y0[4] = {x0[0], x0[1] - q->Omega_0, x0[2], x0[3] - q->Omega_0};
-        ss_smooth_orbit o;
-        st = ss_smooth_flow_to_section(q, &cs->sm.opts, y0, 0, cs->x, NULL,
-                                       err);
-        if (st == SS_OK)
-            st = ss_smooth_orbit_newton(q, &cs->sm.opts, cs->x, &o, err);
-        if (st == SS_OK)
-            memcpy(cs->x, o.x, sizeof cs->x);
-        return st;
-    }
-    st = ss_pw_cycle_map_init(&cs->map, &cs->pw, q, rule, name, err);
+    ss_cycle_model_opts mo;
+    ss_cycle_model_opts_default(&mo);
+    mo.rule = rule;
+    int st = m->map_init(&cs->ctx, q, name, &mo, err);
     if (st != SS_OK)
         return st;
-    ss_piecewise *pw = ss_piecewise_alloc(q, rule, err);
-    if (!pw)
-        return err ? err->status : SS_ENOMEM;
-    ss_orbit o;
-    st = ss_orbit_newton(pw, x0, 1, 1e3, &o, err);
-    ss_piecewise_free(pw);
-    if (st != SS_OK)
+    ss_cycle c;
+    mo.max_period = 1e3; /* (the search for the start's cycle) */
+    if ((st = m->through(q, &mo, x0, &c, err)) != SS_OK)
         return st;
-    memcpy(cs->x, o.x, sizeof cs->x);
-    cs->pw.max_period = 10 * o.period;
+    memcpy(cs->x, c.x, sizeof cs->x);
+    if (m->exact) /* (the smooth map keeps its default bound) */
+        m->set_bound(&cs->ctx, 10 * c.period);
     return SS_OK;
 }
 
@@ -399,14 +384,15 @@ int ss_opmap_edge(const ss_params *p, int smooth, ss_rule rule,
     if (st != SS_OK)
         return st;
     ss__cycle_start cs;
-    if ((st = ss__cycle_start_init(&cs, &q, smooth, rule, name, x0, err))
+    if ((st = ss__cycle_start_init(&cs, &q, ss_cycle_models[smooth != 0],
+                                   rule, name, x0, err))
         != SS_OK)
         return st;
     edge_watch w = {NAN, NULL, smooth};
     ss_cont_opts opts = {.from = from, .to = to, .max_points = 600,
                          .on_point = watch_special, .cb_ctx = &w};
     ss_cont_result res;
-    st = ss_continue_cycles(&cs.map, cs.x, from, &opts, &res, err);
+    st = ss_continue_cycles(&cs.ctx.map, cs.x, from, &opts, &res, err);
     ss_cont_result_free(&res);
     if (w.label) {
         *edge = w.edge;

@@ -85,10 +85,16 @@ typedef struct ss_cycle_model {
     const char *name;       /* "piecewise", "smooth" */
     int n;                  /* section dimension */
     int max_returns;        /* returns per cycle it can compose (m) */
+    int exact;              /* its map's values are exact to rounding (a
+                             * closed form), not an integrator's */
     double max_period;      /* default bound on a return (s) */
     /* the attracting cycle reached from the absolute state x0 at t = 0 */
     int (*from_attractor)(const ss_params *p, const ss_cycle_model_opts *o,
                           const double x0[4], ss_cycle *c, ss_error *err);
+    /* the cycle through x0, an absolute state on it at t = 0 (a start
+     * found by simulation: ss_opmap_point.start) */
+    int (*through)(const ss_params *p, const ss_cycle_model_opts *o,
+                   const double x0[4], ss_cycle *c, ss_error *err);
     /* Newton from a guess (the model's section coordinates) */
     int (*newton)(const ss_params *p, const ss_cycle_model_opts *o,
                   const double *guess, ss_cycle *c, ss_error *err);

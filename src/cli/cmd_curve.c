@@ -171,11 +171,12 @@ int cmd_curve(int argc, char **argv)
         return cli_usage_error(&c, "--x and --y are required");
     if (strcmp(x.name, y.name) == 0)
         return cli_usage_error(&c, "--x and --y name the same parameter");
-    int smooth = c.model == MODEL_SMOOTH;
-    if (kind == SS_CURVE_HOPF && !smooth)
+    const ss_cycle_model *m = cli_cycle_model(&c);
+    int smooth = m != ss_cycle_piecewise; /* (ss_curve_start's flag) */
+    if (kind == SS_CURVE_HOPF && !m->equilibrium_sweep)
         return cli_usage_error(&c, "hopf needs --model smooth (the piecewise "
                                "steady rotation is always stable)");
-    if (kind == SS_CURVE_GRAZING && smooth)
+    if (kind == SS_CURVE_GRAZING && !m->exact)
         return cli_usage_error(&c, "grazing is the piecewise model's");
     if (cli_common_finish(&c))
         return EXIT_USAGE;
