@@ -122,3 +122,11 @@ int ss_cycle_continue(const ss_cycle_model *m, const ss_params *p,
     m->set_bound(&ctx, 10 * start->period);
     return ss_continue_cycles(&ctx.map, start->x, mu0, co, res, err);
 }
+
+int ss_cycle_params_at(const ss_params *base, int index, double mu,
+                       ss_params *p, ss_error *err)
+{
+    *p = *base;
+    int st = ss_params_set(p, ss_param_name(index), mu, err);
+    return st == SS_OK ? ss_params_check(p, err) : st;
+}

@@ -235,10 +235,8 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
                    double *DP, ss_cont_point *info, ss_error *err)
 {
     ss_pw_cycle_ctx *c = vctx;
-    ss_params p = c->base;
-    int st = ss_params_set(&p, ss_param_name(c->index), mu, err);
-    if (st == SS_OK)
-        st = ss_params_check(&p, err);
+    ss_params p;
+    int st = ss_cycle_params_at(&c->base, c->index, mu, &p, err);
     if (st != SS_OK)
         return st;
     ss_piecewise *pw = ss_piecewise_alloc(&p, c->rule, err);

@@ -167,6 +167,11 @@ int ss_cycle_multipliers(const double *DP, int n, int trivial, ss_cycle *c,
 const char *ss_phases_text(const ss_phase_kind *seq, int nphases, char *buf,
                            size_t size);
 
+/* base with parameter `index` set to mu, checked (SS_EINVAL naming it):
+ * the start of every section map's evaluation. */
+int ss_cycle_params_at(const ss_params *base, int index, double mu,
+                       ss_params *p, ss_error *err);
+
 /* The cycle's description into a continuation point (param mu). */
 void ss_cycle_to_point(const ss_cycle *c, double mu, ss_cont_point *pt);
 
