@@ -55,6 +55,8 @@ static inline double ss__fmin(double a, double b)
 typedef struct slip_basis {
     double A[16];             /* row-major first-order matrix */
     int modal;                /* 1: z(s) = V e^{Lambda s} V^{-1} z0 */
+    double cond_scaled;       /* rho(|V| |V^{-1}|), which decides modal
+                               * (cond_F, its bound, where that is <= 1e4) */
     double complex lam[4];
     double complex V[16];     /* V[4 i + r]: component i of mode r */
     double complex Vinv[16];
@@ -69,11 +71,22 @@ typedef struct slip_basis {
     double lam_max;           /* the largest |lambda| of the kept modes */
     double ilam_re[4], ilam_im[4]; /* 1 / lambda */
     double inv_JT, inv_JB;    /* (multiplications on each slip's start) */
-    double d1, d2;            /* dstar for sigma = +1: (d1, 0, d2, 0) */
+    double d1, d2;            /* dstar for sigma = +1: (d1, c, d2, c) */
+    double drift;             /* c: 0, or for kappa_i = 0 the speed of the
+                               * particular solution y = dstar + c s (1, 0,
+                               * 1, 0), -W C_f / kappa_p */
     double n_g;               /* dual energy norm of z -> q' */
     double n_g2;              /* dual energy norm of z -> q''' */
     double r2[4];             /* the row of z -> q''' (e4 A^2) */
     int vec;                  /* how ss__mode_expm1 forms e^{lambda s} */
+    /* off the modal basis, the block-diagonal form (slip_blocks.c):
+     * A = Y diag(T[0], T[1]) Y^{-1} (row-major), bkind 0: an upper
+     * triangular real pair's block, 1: a complex pair's [[a, b], [c, a]] */
+    int blocks;
+    double Y[16], Yi[16], T[2][4];
+    int bkind[2];
+    double sup_exp[2];        /* sup_{r >= 0} |e^{T r}|_2 per block */
+    double cond_y;            /* (1 + |X|)^2 >= cond(Y) / cond(D Q) */
     /* the root-free scan (slip_scan.c): its grid step (0: no scan) and
      * e^{lambda h} of the kept modes (a second of weight 0 for one) */
     double scan_h, scan_xr[2], scan_xi[2];
@@ -188,6 +201,21 @@ void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
  * from f0 = A z0, the vector field at the phase start (eig.c). */
 int ss__slip_expm_change(const slip_basis *b, double s, const double f0[4],
                          double dz[4]);
+/* The same always by Van Loan's block form (GSL's expm of a 5x5). */
+int ss__slip_vanloan_change(const slip_basis *b, double s, const double f0[4],
+                            double dz[4]);
+
+/* The block-diagonal basis off the modal one, from the sorted roots (1:
+ * set up; 0: none, the Van Loan form is used), and the change int_0^s
+ * e^{A r} f0 dr through it (slip_blocks.c). */
+int ss__slip_blocks_init(slip_basis *b, const double complex lam[4]);
+void ss__slip_blocks_change(const slip_basis *b, double s, const double f0[4],
+                            double dz[4]);
+/* An upper bound of |z_4(s')| = |theta_dot - Omega_0 - c| for all s' >= s
+ * (z = Y e^{D s} Y^{-1} z0, Y^{-1} z0 = D^{-1} Y^{-1} f0), block by
+ * block: |e4 Y_k| sup |e^{T_k r}| |z_k(s)|.  Infinite for a block that
+ * does not decay. */
+double ss__slip_blocks_bound(const slip_basis *b, double s, const double f0[4]);
 
 /* exp(M s) for a row-major 4x4 M (GSL, scaling and squaring). */
 int ss__expm(const double M[16], double s, double E[16]);

@@ -122,6 +122,15 @@ for st in rk2 rk4 rkf45 rkck rk8pd rk1imp rk2imp rk4imp bsimp msadams msbdf; do
     $S simulate --model smooth --stepper $st --rtol 1e-6 --atol 1e-6 --events --t-end 6 >"$tmp/st" 2>/dev/null \
         && awk 'NR==2 && $3=="slip+" {f=1} END{exit !f}' "$tmp/st" && ok || ko "stepper $st"
 done
+# stiff smooth runs (issue 23): the default notices the stiffness, says so,
+# and reports phase changes only; a stiff orbit ends with a named reason.
+$S simulate --model smooth -s J_B=0.01 --t-end 10 --events --stats >"$tmp/stf" 2>"$tmp/stfe"
+[ "$(grep -vc '^#' "$tmp/stf")" = 4 ] && ok || ko "stiff smooth: 4 events"
+awk '!/^#/ && $2 == $3 {bad = 1} END{exit bad}' "$tmp/stf" && ok || ko "stiff smooth: no same-phase event"
+grep -q 'stepper auto: [1-9][0-9]* of [0-9]* steps by bsimp' "$tmp/stfe" && ok || ko "stiff smooth: --stats names the switch"
+$S simulate --model smooth -s J_B=0.01 --t-end 1 --events --json | grep -q '"to_implicit":[1-9]' && ok || ko "stiff smooth: json switch"
+$S simulate --model smooth -s W=1e9 --events --t-end 10 >"$tmp/w9" 2>/dev/null && [ "$(grep -vc '^#' "$tmp/w9")" -le 4 ] && ok || ko "W=1e9: no chatter"
+$S orbit --model smooth -s W=1e9 >/dev/null 2>"$tmp/o9"; [ $? = 1 ] && grep -q SS_EMAXITER "$tmp/o9" && ok || ko "W=1e9 orbit: a named reason"
 expect_status 2 $S simulate --model smooth --stepper euler
 expect_message euler $S simulate --model smooth --stepper euler
 expect_status 2 $S simulate --model smooth --rtol 0
@@ -148,6 +157,78 @@ expect_status 2 $S curve fold --x Omega_0:2:40 --y Omega_0:1:3
 expect_status 2 $S curve fold --x Omega_0:4:2 --y W:1:3
 expect_status 2 $S curve fold --x Nope:1:2 --y W:1:3
 expect_status 2 $S curve fold --y W:1:3
+
+# continue --switch period-doubling (issue 24.3): the branch to its first
+# period doubling (J_B = 82.652, period 7.643), then the doubled cycle:
+# twice the period, two returns, the JSON's "switch" at its first point.
+$S continue -s kappa_p=50 -s kappa_i=750 --param J_B --from 446 --to 1 --switch period-doubling >"$tmp/sw" 2>"$tmp/sw.err"
+awk -F'\t' '!/^#/ { if (pd) { if ($2 < 1.99 * p || $2 > 2.01 * p) bad = 1; n++ }
+    if ($7 == "period-doubling" && !pd) { pd = 1; p = $2; if ($1 < 82.651 || $1 > 82.653 || p < 7.642 || p > 7.644) bad = 1 } }
+    END { exit bad || n < 5 }' "$tmp/sw" && ok || ko "continue --switch: the doubled cycle's period after the period doubling"
+grep -q 'doubled cycle (two returns' "$tmp/sw.err" && ok || ko "continue --switch: stderr names the switch"
+$S continue -s kappa_p=50 -s kappa_i=750 --param J_B --from 446 --to 1 --switch period-doubling --json 2>/dev/null >"$tmp/sw.json"
+if ! command -v python3 >/dev/null 2>&1; then
+    grep -q '"switch":{"type":"period-doubling"' "$tmp/sw.json" && ok || ko "continue --switch --json: the switch marked"
+else python3 - "$tmp/sw.json" <<'PY' && ok || ko "continue --switch --json: the switch marked"
+import json, sys
+d = json.load(open(sys.argv[1]))
+s = d["switch"]; i = s["first_point"]
+assert s["type"] == "period-doubling" and s["returns"] == 2
+assert d["points"][i - 1]["label"] == "period-doubling"
+assert abs(d["points"][i]["period"] - 2 * d["points"][i - 1]["period"]) < 1e-3
+assert d["points"][i]["sequence"] == ["stick", "slip+", "stick", "slip+"]
+assert abs(s["multiplier"] + 1) < 1e-6
+PY
+fi
+expect_status 2 $S continue --param J_B --from 446 --to 1 --switch hopf
+expect_message 'period-doubling' $S continue --param J_B --from 446 --to 1 --switch hopf
+expect_status 2 $S continue --param J_B --from 446 --to 1 --switch period-doubling --resume "$tmp/sw"
+$S continue -s kappa_p=50 -s kappa_i=750 --param beta_v --from 0 --to 10 --max-points 3 --switch period-doubling >/dev/null 2>"$tmp/sw.err"
+grep -q 'no period doubling' "$tmp/sw.err" && ok || ko "continue --switch: says when there is none"
+
+# The smooth model's section map switches too: kappa_p = 50, kappa_i =
+# 750, C_f = 0.02, k from 1940: period doubling at k = 1959.27; the
+# doubled cycle's last point, simulated by the smooth integrator from its
+# section state (theta_dot = Omega_0 there), has stick onsets whose gaps
+# alternate between two values that add up to its period.
+$S continue --model smooth -s kappa_p=50 -s kappa_i=750 -s C_f=0.02 --param k --from 1940 --to 2000 --switch period-doubling --max-points 60 >"$tmp/smsw" 2>"$tmp/smsw.err"
+grep -q 'period doubling at k = 1959\.26' "$tmp/smsw.err" && ok || ko "smooth --switch: the period doubling at k = 1959.27"
+L=$(tail -1 "$tmp/smsw")
+set -- $L
+k=$1 T=$2
+ad=$(awk -v a="$9" 'BEGIN { printf "%.17g", a + 13.09 }')
+$S simulate --model smooth -s kappa_p=50 -s kappa_i=750 -s C_f=0.02 -s k="$k" --ic "$8,$ad,${10},13.09" \
+    --t-end "$(awk -v t="$T" 'BEGIN { print 3.2 * t }')" --events --rtol 1e-11 --atol 1e-11 >"$tmp/smsim" 2>/dev/null
+awk -F'\t' -v T="$T" '$2 == "slip+" && $3 == "stick" { if (n++) g[n - 1] = $1 - p; p = $1 }
+    function abs(x) { return x < 0 ? -x : x }
+    END { if (n < 6) exit 1
+          if (abs(g[2] + g[3] - T) > 1e-6 * T || abs(g[4] + g[5] - T) > 1e-6 * T) exit 1
+          if (abs(g[2] - g[4]) > 1e-6 * T || abs(g[2] - g[3]) < 1e-3 * T) exit 1 }' "$tmp/smsim" \
+    && ok || ko "smooth --switch: the doubled cycle against the smooth simulation (period $T)"
+
+# step settings (AUTO's DS, DSMIN, DSMAX): a larger first and largest step
+# reach further in as many points; bad ones refused by name.
+$S continue -s kappa_p=50 -s kappa_i=750 --param J_B --from 446 --to 1 --max-points 4 --step 0.01 --step-max 0.01 >"$tmp/st1" 2>/dev/null
+$S continue -s kappa_p=50 -s kappa_i=750 --param J_B --from 446 --to 1 --max-points 4 --step 0.2 --step-max 0.2 >"$tmp/st2" 2>/dev/null
+a=$(tail -1 "$tmp/st1" | cut -f1) b=$(tail -1 "$tmp/st2" | cut -f1)
+awk -v a="$a" -v b="$b" 'BEGIN { exit !(a < 446 && b < a - 10) }' && ok || ko "continue --step: 0.2 goes further than 0.01 ($a, $b)"
+expect_status 2 $S continue --param J_B --from 446 --to 1 --step 0
+expect_message -- '--step-min' $S continue --param J_B --from 446 --to 1 --step-min 1 --step-max 0.1
+expect_message -- '--step ' $S continue --param J_B --from 446 --to 1 --step 2
+expect_status 2 $S continue --param J_B --from 446 --to 1 --step-max x
+
+# A UTF-8 byte-order mark at the head of a --params file is accepted
+# (issue 24.11); -s and --params apply in the order given, the last wins.
+printf '\357\273\277k = 900\n' >"$tmp/bom.par"
+$S eig --params "$tmp/bom.par" >"$tmp/bom1" 2>"$tmp/bom.err" && $S eig -s k=900 >"$tmp/bom2" && cmp -s "$tmp/bom1" "$tmp/bom2" && ok || ko "--params with a byte-order mark: $(cat "$tmp/bom.err")"
+printf 'k = 900\n' >"$tmp/k900.par"
+$S eig -s k=800 --params "$tmp/k900.par" >"$tmp/ord1" && $S eig --params "$tmp/k900.par" -s k=800 >"$tmp/ord2" && $S eig -s k=800 >"$tmp/ord3" \
+    && cmp -s "$tmp/ord1" "$tmp/bom2" && cmp -s "$tmp/ord2" "$tmp/ord3" && ok || ko "-s and --params: the last given wins"
+
+# map: rows of class other carry the reason in the sequence column.
+$S map --x Omega_0:0.5:20:3 --y W:2e4:2e5:2 -s kappa_p=50 -s kappa_i=750 --t-end 5 >"$tmp/mo" 2>/dev/null
+awk -F'\t' '!/^#/ { n++; if ($3 != "other" || $NF !~ /^SS_HORIZON: neither a cycle nor the steady rotation reached within the horizon/) bad = 1 } END { exit bad || n != 6 }' "$tmp/mo" && ok || ko "map: other rows name their reason"
+$S map --help | grep -q '%%' && ko "map --help: a stray %%" || ok
 
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

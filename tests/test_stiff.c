@@ -17,8 +17,11 @@
  *
  * The tests assert; they do not time.  With SS_STIFF_TABLE=FILE set, the
  * program also writes one row per check to FILE (tab-separated, '#' header):
- * the report's work-precision chapter shows it.  Set STIFF_VERBOSE=1 to
+ * the report's work-precision chapter shows it, with each row's run time
+ * (the last column; NaN where a row is not one timed run), which only
+ * shows.  Set STIFF_VERBOSE=1 to
  * print the rows. */
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -26,9 +29,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
 #include "stickslip/smooth.h"
+#include "stickslip/smooth_cycles.h"
 #include "support/ref_discontinuous.h"
 
 #define MAXEV 8192
@@ -44,6 +49,8 @@ typedef struct row {
     double ev_err, state_err, ev_bound, state_bound;
     int pass;
     char note[120];
+    long work;          /* right-hand sides + Jacobians, -1: not counted */
+    double seconds;     /* CPU time of the run, shown, never asserted */
 } row;
 
 static row g_rows[TABLE_MAX];
@@ -57,6 +64,8 @@ static row *table_row(const char *name, const char *method)
     snprintf(r->method, sizeof r->method, "%s", method);
     r->nev = r->nref = -1;
     r->ev_err = r->state_err = r->ev_bound = r->state_bound = NAN;
+    r->work = -1;
+    r->seconds = NAN;
     return r;
 }
 
@@ -76,11 +85,12 @@ static int verbose(void)
 
 static void print_row(FILE *f, const row *r)
 {
-    fprintf(f, "%s\t%s\t%s\t%ld\t%ld\t%.3g\t%.3g\t%.3g\t%.3g\t%s\t%s\n",
+    fprintf(f, "%s\t%s\t%s\t%ld\t%ld\t%.3g\t%.3g\t%.3g\t%.3g\t%s\t%s\t"
+               "%ld\t%.3g\n",
             r->name, r->method, r->status, r->nev, r->nref, r->ev_err,
             r->state_err, r->ev_bound, r->state_bound,
             r->pass == 2 ? "named failure" : r->pass ? "pass" : "FAIL",
-            r->note);
+            r->note, r->work, r->seconds);
 }
 
 /* Record a verdict, then assert it (so a failure still leaves its row). */
@@ -107,7 +117,8 @@ static void table_write(void)
         return;
     }
     fprintf(f, "# case\tmethod\tstatus\tevents\tref_events\tev_err\t"
-               "state_err\tev_bound\tstate_bound\tverdict\tnote\n");
+               "state_err\tev_bound\tstate_bound\tverdict\tnote\twork\t"
+               "seconds\n");
     for (int i = 0; i < g_nrows; i++)
         print_row(f, &g_rows[i]);
     if (fclose(f) != 0)
@@ -115,6 +126,14 @@ static void table_write(void)
 }
 
 /* ---- helpers ---------------------------------------------------------- */
+
+/* Wall-clock seconds (the table's run time: shown, never asserted). */
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
 
 static ss_params slipstick(void)
 {
@@ -240,9 +259,12 @@ static void check_disc_named(const char *name, const ss_params *p,
                              pwrun *pwout)
 {
     pwrun *a = pwout ? pwout : pwrun_new();
+    double t0 = now();
     pw_simulate(p, rule, x0, t_end, a);
+    double secs = now() - t0;
     refrun *b = ref_run(p, rule == SS_RULE_PAPER ? 0 : 1, x0, t_end);
     row *r = table_row(name, "closed form vs rk8pd ref");
+    r->seconds = secs;
     r->ev_bound = ev_bound;
     r->state_bound = state_bound;
     r->nev = (long)a->n;
@@ -471,6 +493,7 @@ static void steep_friction_A1e4_B1e4(void **state)
 /* ---- the discontinuous model on extreme parameters -------------------- */
 
 static const double REST[4] = {0, 0, 0, 0};
+static const double REST_SM[4] = {0, 0, 0, 0};
 
 static void static_much_above_kinetic(void **state)
 {
@@ -830,6 +853,784 @@ static void huge_weight(void **state)
     }
 }
 
+
+/* ---- issue 23.4: a stiff string's slip, and orbit's horizon ----------- */
+
+/* k = 1e7, J_B = 0.01: the string's mode at 31623 rad/s, far from the
+ * controller's pair, but cond_F of the unit modes is 6.3e4 (their angles
+ * are 1 / |lambda| of their speeds), which had put the slip on the matrix
+ * exponential: 14 ms per simulated second of a slip that never ends.  The
+ * scale-free condition keeps it modal (eig.c).  Against the reference
+ * where rk8pd can follow it (2e-5 s steps), the never-ending slip to 1000
+ * s by its work (evaluations and scan points, bounded), and orbit of the
+ * issue's case: a named answer, within a bounded work. */
+static void stiff_string_slip(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.k = 1e7;
+    p.J_B = 0.01;
+    ss_slip_modes m;
+    assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
+    assert_true(m.condition > SS_MODAL_CONDITION_MAX);
+    assert_true(m.modal);
+    check_disc("k = 1e7, J_B = 0.01, from rest (modal, cond_F 6e4)", &p,
+               SS_RULE_PAPER, REST, 0.5, 1e-11, 1e-9, NULL);
+    const double xs[4] = {-82, 13.2209, -82.00041, 13.09};
+    /* (rk8pd's own theta_dot at 0.2 s moves by 1.2e-9 of 1 + |x| between
+     * tolerances 1e-11 and 1e-13: the state is compared at 1e-8) */
+    check_disc("k = 1e7, J_B = 0.01, a slip that never ends", &p,
+               SS_RULE_PAPER, xs, 0.2, 1e-11, 1e-8, NULL);
+    {
+        pwrun *a = pwrun_new();
+        double t0 = now();
+        pw_simulate(&p, SS_RULE_PAPER, xs, 1000.0, a);
+        row *r = table_row("k = 1e7, J_B = 0.01, never-ending slip to 1000 s",
+                           "closed form, work");
+        r->seconds = now() - t0;
+        snprintf(r->status, sizeof r->status, "%s",
+                 ss_status_name(a->status));
+        r->nev = (long)a->n;
+        unsigned long work = a->stats.g_evals + a->stats.scan_points;
+        row_note(r, "%lu g evals, %lu scan points, %lu safe steps (bound "
+                 "1e4 in all)", a->stats.g_evals, a->stats.scan_points,
+                 a->stats.safe_steps);
+        row_finish(r, a->status == SS_OK && a->n == 0 && a->finite
+                          && work + a->stats.safe_steps <= 10000);
+        pwrun_free(a);
+    }
+    {
+        /* the same string beside a near-double slow pair (kappa_p = 2
+         * sqrt((J_T + J_B) kappa_i)): off the modal basis (rho 2.4e5), on
+         * the block-diagonal one (slip_blocks.c), 8500 events a second */
+        ss_params q = p;
+        q.kappa_i = 750;
+        q.kappa_p = 1224.7571187790663;
+        assert_int_equal(ss_slip_modes_compute(&q, &m, NULL), SS_OK);
+        assert_false(m.modal);
+        check_disc("k = 1e7, J_B = 0.01, near-double slow pair (blocks)", &q,
+                   SS_RULE_PAPER, REST, 0.5, 1e-11, 1e-9, NULL);
+        /* its slip that never ends: proven by the blocks' bound once the
+         * slow block has decayed (at 15 s of the doubling spans), not
+         * followed to 1000 s (main: 52 s, 4e6 expm evaluations) */
+        pwrun *a = pwrun_new();
+        double t0 = now();
+        pw_simulate(&q, SS_RULE_PAPER, xs, 1000.0, a);
+        row *r = table_row("k = 1e7, near-double pair, never-ending slip to "
+                           "1000 s", "closed form (blocks), work");
+        r->seconds = now() - t0;
+        snprintf(r->status, sizeof r->status, "%s",
+                 ss_status_name(a->status));
+        r->nev = (long)a->n;
+        row_note(r, "%lu g evals, %lu safe steps (bound 3e6: the fast mode "
+                 "stepped through to 15 s)", a->stats.g_evals,
+                 a->stats.safe_steps);
+        row_finish(r, a->status == SS_OK && a->n == 0 && a->finite
+                          && a->stats.g_evals <= 3000000UL);
+        pwrun_free(a);
+    }
+    {
+        ss_params q = slipstick();
+        q.k = 1e7;
+        q.W = 1e8;
+        q.J_B = 0.01;
+        ss_error err = {0, ""};
+        ss_piecewise *pw = ss_piecewise_alloc(&q, SS_RULE_PAPER, &err);
+        assert_non_null(pw);
+        ss_orbit o;
+        double t0 = now();
+        int st = ss_orbit_from_attractor(pw, REST, 20, 1, 1e4, &o, &err);
+        row *r = table_row("orbit, k = 1e7, W = 1e8, J_B = 0.01",
+                           "orbit from the attractor");
+        r->seconds = now() - t0;
+        ss_piecewise_stats ps;
+        ss_piecewise_get_stats(pw, &ps);
+        ss_piecewise_free(pw);
+        snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+        row_note(r, "%lu g evals, %lu safe steps (bound 1e7); %.60s",
+                 ps.g_evals, ps.safe_steps, err.message);
+        /* a named answer (this attractor repeats within no 8 returns),
+         * and no crawl: the slips are modal and their ends proven */
+        row_finish(r, (st == SS_OK || st == SS_EMAXITER)
+                          && ps.g_evals + ps.safe_steps <= 10000000UL);
+    }
+}
+
+/* ---- issue 23.5: kappa_i = 0, a proportional drive ------------------ */
+
+/* The slip matrix has the root 0 (the whole string's drift) and the
+ * particular solution drifts at c = -W C_f / kappa_p (eig.c); the closed
+ * form against the reference, against kappa_i -> 0 (events move linearly
+ * in kappa_i: between 1e-4 and 1e-2 kappa_i (1 + t) from kappa_i = 0's,
+ * 5.2e-4 kappa_i measured), and orbit's relative cycle (the drift's
+ * multiplier 1, the period as the simulation's time between stick
+ * onsets). */
+static void proportional_drive(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_i = 0;
+    p.kappa_p = 3000;
+    check_disc("kappa_i = 0, kappa_p = 3000, from rest", &p, SS_RULE_PAPER,
+               REST, 100.0, 1e-11, 1e-9, NULL);
+    check_disc("kappa_i = 0, kappa_p = 3000, static rule", &p,
+               SS_RULE_STATIC, REST, 100.0, 1e-11, 1e-9, NULL);
+    const double x0[4] = {0.5, 20, 0, 20};
+    check_disc("kappa_i = 0, kappa_p = 3000, from slip", &p, SS_RULE_PAPER,
+               x0, 100.0, 1e-11, 1e-9, NULL);
+    pwrun *a = pwrun_new(), *b = pwrun_new();
+    pw_simulate(&p, SS_RULE_PAPER, REST, 100.0, a);
+    assert_int_equal(a->status, SS_OK);
+    assert_true(a->n > 20);
+    static const double kis[] = {1e-3, 1e-6, 1e-9};
+    for (int i = 0; i < 3; i++) {
+        ss_params q = p;
+        q.kappa_i = kis[i];
+        pw_simulate(&q, SS_RULE_PAPER, REST, 100.0, b);
+        double e = 0;
+        int same = b->status == SS_OK && b->n == a->n;
+        for (size_t j = 0; same && j < a->n; j++) {
+            same = a->ev[j].from == b->ev[j].from && a->ev[j].to == b->ev[j].to;
+            e = fmax(e, fabs(a->ev[j].t - b->ev[j].t) / (1 + a->ev[j].t));
+        }
+        char name[64];
+        snprintf(name, sizeof name, "kappa_i = %g against kappa_i = 0",
+                 kis[i]);
+        row *r = table_row(name, "closed form, limit");
+        snprintf(r->status, sizeof r->status, "%s",
+                 ss_status_name(b->status));
+        r->nev = (long)b->n;
+        r->nref = (long)a->n;
+        r->ev_err = same ? e : NAN;
+        r->ev_bound = 1e-2 * kis[i] + 1e-13;
+        row_note(r, "events move linearly in kappa_i");
+        row_finish(r, same && e <= r->ev_bound && e > 1e-4 * kis[i]);
+    }
+    /* the relative cycle: P(x) = x + a (1, 0, 1) */
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+    assert_non_null(pw);
+    ss_orbit o;
+    ss_error err = {0, ""};
+    double t0 = now();
+    int st = ss_orbit_from_attractor(pw, REST, 20, 1, 1e4, &o, &err);
+    row *r = table_row("kappa_i = 0: the relative cycle", "orbit vs "
+                       "simulation");
+    r->seconds = now() - t0;
+    ss_piecewise_free(pw);
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+    /* the simulation's last stick onsets, after 12 periods' transient */
+    double t1 = NAN, t2 = NAN;
+    for (size_t j = 0; j < a->n; j++)
+        if (a->ev[j].to == SS_STICK) {
+            t1 = t2;
+            t2 = a->ev[j].t;
+        }
+    int drift = 0, stick = 0;
+    for (int i = 0; st == SS_OK && i < 3; i++) {
+        drift += o.trivial[i] == 2
+                 && fabs(o.mult_re[i] - 1) < 1e-9 && o.mult_im[i] == 0;
+        stick += o.trivial[i] == 1;
+    }
+    r->ev_err = st == SS_OK ? fabs(o.period - (t2 - t1)) : NAN;
+    r->ev_bound = 1e-6;
+    row_note(r, "period %.12g vs %.12g; residual %.2g; drift multiplier "
+             "%d", st == SS_OK ? o.period : NAN, t2 - t1, o.residual, drift);
+    row_finish(r, st == SS_OK && drift == 1 && stick == 1 && o.stable
+                      && r->ev_err <= r->ev_bound
+                      && o.residual <= 1e-10 * (1 + fabs(o.x[0])));
+    pwrun_free(a);
+    pwrun_free(b);
+}
+
+
+/* ---- issue 23.6: near-tangent releases ------------------------------- */
+
+/* The stick's alpha in long double, independently of the closed form: its
+ * Taylor series (40 terms, steps of 1 / (8 (omega + 2 gamma))), from
+ * J_T alpha'' = -kappa_p (alpha' - Omega_0) - kappa_i (alpha - Omega_0 t)
+ * - k (alpha - theta) - beta_v alpha' with theta frozen at 0.  Truncation
+ * (1/8)^40 / 40! and rounding (1e-19 per step, a few hundred steps) leave
+ * u within 1e-15 N m: a thousandth of the double's ulp of W S_f. */
+typedef struct ld_stick {
+    long double JT, kp, ki, k, bv, W0, h;
+} ld_stick;
+
+static long double ld_stick_u(const ld_stick *c, long double a, long double v,
+                              long double s, long double *du)
+{
+    long double t = 0, ca = -(c->ki + c->k) / c->JT,
+                cv = -(c->kp + c->bv) / c->JT;
+    while (t < s) {
+        long double h = s - t < c->h ? s - t : c->h, co[40];
+        co[0] = a;
+        co[1] = v;
+        for (int n = 0; n + 2 < 40; n++) {
+            long double f = n == 0 ? (c->kp * c->W0 + c->ki * c->W0 * t)
+                                         / c->JT
+                            : n == 1 ? c->ki * c->W0 / c->JT
+                                     : 0;
+            co[n + 2] = (f + ca * co[n] + cv * (n + 1) * co[n + 1])
+                        / ((n + 1.0L) * (n + 2.0L));
+        }
+        a = v = 0;
+        for (int n = 39; n >= 0; n--)
+            a = a * h + co[n];
+        for (int n = 39; n >= 1; n--)
+            v = v * h + n * co[n];
+        t = s - t <= c->h ? s : t + h;
+    }
+    long double acc = (-c->kp * (v - c->W0) - c->ki * (a - c->W0 * s)
+                       - c->k * a - c->bv * v)
+                      / c->JT;
+    if (du)
+        *du = c->k * v + c->bv * acc;
+    return c->k * a + c->bv * v;
+}
+
+/* A stick from theta' = 0 with alpha' = V0 > Omega_0: u rises to a peak,
+ * then falls.  W S_f is set just below the peak, by eps of it (8e-3 N m
+ * down to 8e-10 N m), so that the release's crossing grows tangent; at eps
+ * = 0 it is tangent within rounding (either answer is right there, and
+ * the grazing flag only near it), at eps < 0 there is no release there.  Each release against the long double root of u = W
+ * S_f: the closed form had placed them up to 6e-8 (relative) early where
+ * u was 1.3e-10 N m short (64 eps of the event scale: its rounding
+ * tolerance, taken as a root with the slope still resolved).  Now |u(t) -
+ * W S_f| at the placed time, in long double, is within 2 eps W S_f (the
+ * double's rounding of u there; the time is then within that over |u'|,
+ * which no double evaluation of u can better). */
+static void near_tangent_release(void **state)
+{
+    (void)state;
+    static const double v0s[2] = {20, 30};
+    for (int k = 0; k < 2; k++) {
+        ss_params p = slipstick();
+        ld_stick c = {p.J_T, p.kappa_p, p.kappa_i, p.k, p.beta_v,
+                      p.Omega_0, 0};
+        long double om = sqrtl((c.ki + c.k) / c.JT);
+        c.h = 1 / (8 * (om + (c.kp + c.bv) / c.JT));
+        long double du, lo, hi, spk;
+        /* the first maximum of u: u' changes sign, bisected */
+        double s = 0.001;
+        for (; s < 20; s += 0.001) {
+            ld_stick_u(&c, 0, v0s[k], s, &du);
+            if (du < 0)
+                break;
+        }
+        assert_true(s < 20);
+        lo = s - 0.001;
+        hi = s;
+        for (int i = 0; i < 100; i++) {
+            long double m = (lo + hi) / 2;
+            ld_stick_u(&c, 0, v0s[k], m, &du);
+            *(du > 0 ? &lo : &hi) = m;
+        }
+        spk = (lo + hi) / 2;
+        long double upk = ld_stick_u(&c, 0, v0s[k], spk, NULL);
+        const double x0[4] = {0, v0s[k], 0, 0};
+        double worst = 0, worst_t = 0, t0 = now();
+        int n = 0, ng = 0, bad = 0;
+        for (int e = -1; e <= 60; e++) {
+            /* eps = 1e-6 .. 1e-13 log-spaced, then 0 and -1e-12 */
+            double ep = e < 60 ? pow(10, -6 - 7.0 * (e < 0 ? 0 : e) / 59)
+                               : 0;
+            if (e == -1)
+                ep = -1e-12;
+            ss_params q = p;
+            q.S_f = (double)(upk * (1 - ep) / q.W);
+            long double ws = (long double)(q.W * q.S_f);
+            ss_piecewise *pw = ss_piecewise_alloc(&q, SS_RULE_PAPER, NULL);
+            assert_non_null(pw);
+            assert_int_equal(ss_piecewise_reset(pw, 0, x0, NULL), SS_OK);
+            ss_event ev;
+            ss_error err = {0, ""};
+            int st = ss_piecewise_find_event(pw, 60, &ev, &err);
+            ss_piecewise_free(pw);
+            assert_int_equal(st, SS_OK);
+            n++;
+            long double tau = 64 * DBL_EPSILON * ws; /* the locator's */
+            if (ws - upk > tau) {
+                /* short of the peak: the release is a later one */
+                bad += !(ev.t > spk + 0.1);
+                continue;
+            }
+            if (fabsl(ws - upk) <= tau || ev.grazing) {
+                /* tangent within rounding: either is right; the flag
+                 * only near it (the locator's slope test, sqrt(2 m2
+                 * tau) with m2 >= |u''|, flags overshoots below m2 /
+                 * |u''| tau) */
+                ng += ev.grazing;
+                bad += ev.grazing && !(upk - ws <= 1e-9 * ws);
+                continue;
+            }
+            long double off = fabsl(ld_stick_u(&c, 0, v0s[k], ev.t, NULL)
+                                    - ws);
+            long double a = 0, b = spk; /* the reference root */
+            for (int i = 0; i < 100; i++) {
+                long double m = (a + b) / 2;
+                *(ld_stick_u(&c, 0, v0s[k], m, NULL) < ws ? &a : &b) = m;
+            }
+            double dt = (double)fabsl(ev.t - (a + b) / 2) / (1 + ev.t);
+            worst_t = fmax(worst_t, dt);
+            worst = fmax(worst, (double)(off / (DBL_EPSILON * ws)));
+            bad += !(off <= 2 * DBL_EPSILON * ws);
+        }
+        char name[64];
+        snprintf(name, sizeof name, "near-tangent releases, alpha' = %g",
+                 v0s[k]);
+        row *r = table_row(name, "closed form vs long double");
+        r->seconds = now() - t0;
+        snprintf(r->status, sizeof r->status, "SS_OK");
+        r->nev = n;
+        r->ev_err = worst_t;
+        row_note(r, "|u(t) - W S_f| <= %.2g eps W S_f (bound 2); %d "
+                 "grazing", worst, ng);
+        row_finish(r, bad == 0);
+    }
+}
+
+
+/* theta_dot in long double, independently of the closed form: the slip+
+ * system y' = A y + b in deviations (p, p', q, q') by its Taylor series,
+ * 40 terms, steps of 1 / 8 of a bound om of the system's rates, as
+ * ld_stick_u. */
+static long double ld_slip_theta_dot(const ss_params *p, const double x0[4],
+                                     long double s)
+{
+    long double JT = p->J_T, JB = p->J_B, k = p->k, bv = p->beta_v,
+                kp = p->kappa_p, ki = p->kappa_i, W0 = p->Omega_0,
+                wcf = (long double)p->W * p->C_f;
+    long double y[4] = {x0[0], x0[1] - W0, x0[2], x0[3] - W0};
+    long double om = sqrtl((k + ki) / JT + k / JB) + (kp + 2 * bv) / JT
+                     + bv / JB;
+    long double hmax = 1 / (8 * om), t = 0;
+    while (t < s) {
+        long double h = s - t < hmax ? s - t : hmax, c[40][4];
+        for (int i = 0; i < 4; i++)
+            c[0][i] = y[i];
+        for (int n = 0; n + 1 < 40; n++) {
+            const long double *z = c[n];
+            long double u = k * (z[0] - z[2]) + bv * (z[1] - z[3]);
+            c[n + 1][0] = z[1] / (n + 1);
+            c[n + 1][1] = -(kp * z[1] + ki * z[0] + u) / JT / (n + 1);
+            c[n + 1][2] = z[3] / (n + 1);
+            c[n + 1][3] = (u - (n == 0 ? wcf : 0)) / JB / (n + 1);
+        }
+        for (int i = 0; i < 4; i++) {
+            long double a = 0;
+            for (int n = 39; n >= 0; n--)
+                a = a * h + c[n][i];
+            y[i] = a;
+        }
+        t = s - t <= hmax ? s : t + h;
+    }
+    return W0 + y[3];
+}
+
+/* Near-tangent slip ends: slip_dip_start's dips of depth 1e-4 down to
+ * 1e-13 rad/s below theta_dot = 0 (and as far above), against the long
+ * double integration from the same state: a non-grazing end is placed
+ * where |theta_dot| (long double) is within 4 eps Omega_0, the double's
+ * rounding of theta_dot there (its terms reach 2 Omega_0; 2.6 measured;
+ * the time is then within that over |theta''|, 1e-13 relative at 1e-4 and
+ * 3e-11 at 1e-9 rad/s); a dip above 0 by more than the locator's
+ * rounding (64 eps Omega_0) is not an end; the grazing flag only within
+ * 1e-9 rad/s of tangent. */
+static void near_tangent_slip_end(void **state)
+{
+    (void)state;
+    ss_params p = slipstick();
+    double worst = 0, worst_t = 0, t0 = now();
+    int n = 0, ng = 0, bad = 0;
+    for (int e = 0; e < 40; e++)
+        for (int sg = -1; sg <= 1; sg += 2) {
+            double m = sg * pow(10, -4 - 9.0 * e / 39), x0[4];
+            slip_dip_start(&p, m, x0);
+            ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
+            assert_non_null(pw);
+            assert_int_equal(ss_piecewise_reset(pw, 0, x0, NULL), SS_OK);
+            ss_event ev;
+            ss_error err = {0, ""};
+            int st = ss_piecewise_find_event(pw, 20.0, &ev, &err);
+            ss_piecewise_free(pw);
+            n++;
+            double tau = 64 * DBL_EPSILON * p.Omega_0;
+            if (st != SS_OK) {
+                bad += !(st == SS_NEVER || st == SS_HORIZON) || m < -tau;
+                continue;
+            }
+            if (ev.grazing) {
+                ng++;
+                bad += !(fabs(m) <= 1e-9);
+                continue;
+            }
+            long double g = ld_slip_theta_dot(&p, x0, ev.t);
+            if (ev.t > 1.5) { /* a later end: no crossing at the dip */
+                bad += m < -tau;
+                continue;
+            }
+            if (m > tau) { /* above 0 at the dip: no end there */
+                bad++;
+                continue;
+            }
+            worst = fmax(worst, (double)(fabsl(g) / (DBL_EPSILON * p.Omega_0)));
+            bad += !(fabsl(g) <= 4 * DBL_EPSILON * p.Omega_0);
+            /* (the time, against the long double root by bisection) */
+            long double a = 0, b = 1; /* (the dip's minimum) */
+            if (!(ld_slip_theta_dot(&p, x0, b) < 0))
+                continue;
+            for (int i = 0; i < 100; i++) {
+                long double mid = (a + b) / 2;
+                *(ld_slip_theta_dot(&p, x0, mid) > 0 ? &a : &b) = mid;
+            }
+            worst_t = fmax(worst_t, (double)fabsl(ev.t - (a + b) / 2)
+                                        / (1 + ev.t));
+        }
+    row *r = table_row("near-tangent slip ends (dips 1e-4 to 1e-13 rad/s)",
+                       "closed form vs long double");
+    r->seconds = now() - t0;
+    snprintf(r->status, sizeof r->status, "SS_OK");
+    r->nev = n;
+    r->ev_err = worst_t;
+    row_note(r, "|theta_dot(t)| <= %.2g eps Omega_0 (bound 4); %d grazing",
+             worst, ng);
+    row_finish(r, bad == 0);
+}
+
+/* ---- the smooth model on stiff settings (issue 23) -------------------- */
+
+/* One smooth run with the phase changes logged: counts of events whose
+ * `from` equals `to`, of reversals, the last threshold events' times. */
+typedef struct smx {
+    int status;
+    char msg[256];
+    size_t n, same, reversals, thresholds;
+    double t_thr[64];          /* the first threshold events */
+    int lev_thr[64];
+    double x_end[4], t_end, seconds;
+    ss_smooth_stats stats;
+    int finite;
+} smx;
+
+static int smx_event(const ss_smooth_event *ev, void *ctx)
+{
+    smx *r = ctx;
+    r->finite &= finite4(ev->x) && isfinite(ev->t);
+    r->n++;
+    r->same += ev->from == ev->to && ev->kind != SS_SMOOTH_REVERSAL;
+    if (ev->kind == SS_SMOOTH_REVERSAL)
+        r->reversals++;
+    else {
+        if (r->thresholds < 64) {
+            r->t_thr[r->thresholds] = ev->t;
+            r->lev_thr[r->thresholds] = ev->direction;
+        }
+        r->thresholds++;
+    }
+    /* a reversal inside the band is stick -> stick by definition; any
+     * other event from a phase to itself is counted in `same` */
+    return r->n > 100000 ? SS_ECASCADE : 0;
+}
+
+static double cpu_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void smx_run(const ss_params *p, const char *stepper, double tol,
+                    int reversals, double t_end, smx *r)
+{
+    memset(r, 0, sizeof *r);
+    ss_smooth_options o;
+    ss_smooth_result res;
+    ss_error err = {0, ""};
+    ss_smooth_options_default(&o);
+    o.stepper = stepper;
+    if (tol > 0)
+        o.rtol = o.atol = tol;
+    o.report_reversals = reversals;
+    o.max_steps = 2000000;
+    o.on_event = smx_event;
+    o.ctx = r;
+    r->finite = 1;
+    double c0 = cpu_seconds();
+    r->status = ss_smooth_run(p, 0.0, REST_SM, t_end, &o, &res, &err);
+    r->seconds = cpu_seconds() - c0;
+    r->finite &= finite4(res.x);
+    memcpy(r->x_end, res.x, sizeof r->x_end);
+    r->t_end = res.t;
+    r->stats = res.stats;
+    snprintf(r->msg, sizeof r->msg, "%s", err.message);
+}
+
+static long smx_work(const smx *r)
+{
+    return (long)(r->stats.rhs_evals + r->stats.jac_evals
+                  + r->stats.aux_rhs_evals + r->stats.aux_jac_evals);
+}
+
+/* Threshold events of a against b: the same sequence, largest time
+ * difference relative to 1 + |t| (NAN if the sequences differ). */
+static double smx_event_err(const smx *a, const smx *b)
+{
+    if (a->thresholds != b->thresholds || a->thresholds > 64)
+        return NAN;
+    double e = 0;
+    for (size_t i = 0; i < a->thresholds; i++) {
+        if (a->lev_thr[i] != b->lev_thr[i])
+            return NAN;
+        e = fmax(e, fabs(a->t_thr[i] - b->t_thr[i]) / (1 + fabs(b->t_thr[i])));
+    }
+    return e;
+}
+
+/* J_B = 0.01 (|lambda| = W F'(0) / J_B = 7.8e6 /s in quasi-stick), 0-10 s
+ * from rest: rk8pd took 84 s; the default must notice the stiffness and
+ * change to its implicit stepper.  The default at 1e-8 and bsimp at 1e-8
+ * against two implicit references at 1e-12 (bsimp, msbdf: different
+ * methods, whose agreement is checked first).  The default's work (right-
+ * hand sides and Jacobians, polishing included) must be within 3 times
+ * bsimp's: a count, not a time (the time is in the table and in make
+ * bench). */
+static void stiff_smooth_default(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_B = 0.01;
+    const double T = 10, ev_bound = 1e-6, state_bound = 1e-5;
+    static smx ref, alt, def, bs;
+    smx_run(&p, "bsimp", 1e-12, 0, T, &ref);
+    smx_run(&p, "msbdf", 1e-12, 0, T, &alt);
+    row *r = table_row("J_B = 0.01, smooth, 0-10 s", "refs bsimp/msbdf 1e-12");
+    snprintf(r->status, sizeof r->status, "%s/%s", ss_status_name(ref.status),
+             ss_status_name(alt.status));
+    r->nev = (long)alt.thresholds;
+    r->nref = (long)ref.thresholds;
+    r->ev_err = smx_event_err(&alt, &ref);
+    r->state_err = state_err(alt.x_end, ref.x_end);
+    r->ev_bound = ev_bound / 10;
+    r->state_bound = state_bound / 10;
+    r->work = smx_work(&ref);
+    r->seconds = ref.seconds;
+    row_note(r, "the two references agree");
+    row_finish(r, ref.status == SS_OK && alt.status == SS_OK && ref.finite
+                      && alt.finite && ref.thresholds >= 2
+                      && r->ev_err <= ev_bound / 10
+                      && r->state_err <= state_bound / 10);
+
+    static smx ms;
+    smx_run(&p, NULL, 0, 0, T, &def);
+    smx_run(&p, "bsimp", 0, 0, T, &bs);
+    /* msbdf stopped at t = 0.704 with "step size underflow": Brent asked
+     * the implicit polisher for a step of one ulp (smooth_run.c,
+     * short_step) */
+    smx_run(&p, "msbdf", 0, 0, T, &ms);
+    const smx *runs[3] = {&def, &bs, &ms};
+    const char *names[3] = {"default (auto) 1e-8", "bsimp 1e-8",
+                            "msbdf 1e-8"};
+    for (int i = 0; i < 3; i++) {
+        const smx *s = runs[i];
+        r = table_row("J_B = 0.01, smooth, 0-10 s", names[i]);
+        snprintf(r->status, sizeof r->status, "%s",
+                 ss_status_name(s->status));
+        r->nev = (long)s->thresholds;
+        r->nref = (long)ref.thresholds;
+        r->ev_err = smx_event_err(s, &ref);
+        r->state_err = state_err(s->x_end, ref.x_end);
+        r->ev_bound = ev_bound;
+        r->state_bound = state_bound;
+        r->work = smx_work(s);
+        r->seconds = s->seconds;
+        int pass = s->status == SS_OK && s->finite && s->same == 0
+                   && r->ev_err <= ev_bound && r->state_err <= state_bound;
+        if (i == 0) {
+            row_note(r, "%lu of %lu steps implicit, %lu/%lu switches; work "
+                     "%.2f of bsimp's", s->stats.implicit_steps,
+                     s->stats.steps, s->stats.to_implicit,
+                     s->stats.to_explicit,
+                     (double)smx_work(s) / (double)smx_work(&bs));
+            pass = pass && s->stats.to_implicit >= 1
+                   && s->stats.implicit_steps > 0
+                   && smx_work(s) <= 3 * smx_work(&bs);
+        } else
+            row_note(r, "%lu steps, %lu Jacobians", s->stats.steps,
+                     s->stats.jac_evals);
+        row_finish(r, pass);
+    }
+}
+
+/* Chattering: W = 1e9 and J_B = 1e-6 from rest, where theta_dot creeps
+ * within the integration's resolution of 0 and crossed it at every step
+ * (24,564 stick -> stick events in 0.14 s; 2.78 million).  The default
+ * with events: a handful, none from a phase to itself, the same threshold
+ * events as bsimp at 1e-12; with reversals requested, their count bounded
+ * by the hysteresis. */
+static void chatter_case(const char *name, const char *param, double value)
+{
+    ss_params p;
+    ss_params_default(&p);
+    assert_int_equal(ss_params_set(&p, param, value, NULL), SS_OK);
+    const double T = 10, ev_bound = 1e-6;
+    static smx ref, def, rev;
+    smx_run(&p, "bsimp", 1e-12, 0, T, &ref);
+    smx_run(&p, NULL, 0, 0, T, &def);
+    smx_run(&p, NULL, 0, 1, T, &rev);
+    row *r = table_row(name, "default (auto) 1e-8, events");
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(def.status));
+    r->nev = (long)def.n;
+    r->nref = (long)ref.thresholds;
+    r->ev_err = smx_event_err(&def, &ref);
+    r->state_err = state_err(def.x_end, ref.x_end);
+    r->ev_bound = ev_bound;
+    r->state_bound = 1e-5;
+    r->work = smx_work(&def);
+    r->seconds = def.seconds;
+    row_note(r, "%zu same-phase events; %lu of %lu steps implicit", def.same,
+             def.stats.implicit_steps, def.stats.steps);
+    row_finish(r, def.status == SS_OK && ref.status == SS_OK && def.finite
+                      && def.same == 0 && def.reversals == 0
+                      && def.n <= 50 && r->ev_err <= ev_bound
+                      && r->state_err <= 1e-5);
+    r = table_row(name, "default, reversals requested");
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(rev.status));
+    r->nev = (long)rev.n;
+    r->nref = (long)ref.thresholds;
+    r->ev_err = smx_event_err(&rev, &ref);
+    r->work = smx_work(&rev);
+    r->seconds = rev.seconds;
+    row_note(r, "%zu reversals (hysteresis), %zu same-phase others",
+             rev.reversals, rev.same);
+    row_finish(r, rev.status == SS_OK && rev.finite && rev.same == 0
+                      && rev.reversals <= 40 && r->ev_err <= ev_bound);
+}
+
+static void chatter_huge_weight(void **state)
+{
+    (void)state;
+    chatter_case("W = 1e9, smooth, 0-10 s", "W", 1e9);
+}
+
+static void chatter_tiny_bit_inertia(void **state)
+{
+    (void)state;
+    chatter_case("J_B = 1e-6, smooth, 0-10 s", "J_B", 1e-6);
+}
+
+/* The analytic Jacobian handed to GSL's implicit steppers, against central
+ * differences, on the stiff settings and near theta_dot = 0 (where (6) is
+ * steepest: F'(0) = beta (1 + A)) and at the friction peak.  The
+ * differences are extrapolated (Richardson) from steps h and h / 2; the
+ * bound allows 1e-6 of the column's scale. */
+static void central(const ss_params *p, const double y[4], int j, double h,
+                    double d[4])
+{
+    double yp[4], ym[4], fp[4], fm[4];
+    memcpy(yp, y, sizeof yp);
+    memcpy(ym, y, sizeof ym);
+    yp[j] += h;
+    ym[j] -= h;
+    assert_int_equal(ss_smooth_rotating_rhs(p, yp, fp), SS_OK);
+    assert_int_equal(ss_smooth_rotating_rhs(p, ym, fm), SS_OK);
+    for (int i = 0; i < 4; i++)
+        d[i] = (fp[i] - fm[i]) / (2 * h);
+}
+
+static void jacobian_stiff_vs_differences(void **state)
+{
+    (void)state;
+    const char *nm[3] = {"J_B", "J_B", "W"};
+    const double val[3] = {0.01, 1e-6, 1e9};
+    const double v[5] = {0.0, 1e-9, -1e-6, 0.2485, 13.09};
+    for (int c = 0; c < 3; c++) {
+        ss_params p;
+        ss_params_default(&p);
+        assert_int_equal(ss_params_set(&p, nm[c], val[c], NULL), SS_OK);
+        for (int k = 0; k < 5; k++) {
+            double y[4] = {-0.3, 0.02, -0.31, v[k] - p.Omega_0}, J[16];
+            ss_smooth_rotating_jacobian(&p, y, J);
+            for (int j = 0; j < 4; j++) {
+                /* Richardson on h and h/2: the truncation error falls to
+                 * h^4, the rounding stays eps |f| / h */
+                double h = 1e-5 * (1 + fabs(y[j])), d1[4], d2[4], scale = 0;
+                central(&p, y, j, h, d1);
+                central(&p, y, j, h / 2, d2);
+                for (int i = 0; i < 4; i++)
+                    scale = fmax(scale, fabs(J[4 * i + j]));
+                for (int i = 0; i < 4; i++) {
+                    double fd = (4 * d2[i] - d1[i]) / 3;
+                    if (!(fabs(fd - J[4 * i + j]) <= 1e-6 * (scale + 1)))
+                        fail_msg("%s = %g, theta_dot = %g: dF/dy[%d][%d] "
+                                 "analytic %.10g, differences %.10g", nm[c],
+                                 val[c], v[k], i, j, J[4 * i + j], fd);
+                }
+            }
+        }
+    }
+}
+
+/* orbit --model smooth -s W=1e9 gave no answer in 60 s: the section map's
+ * rk8pd crawls at its stability limit over the 300 s transient.  It must
+ * end, within its step budget, with a result or a named reason; and the
+ * stop flag must end it as well.  Counted by the progress callback (every
+ * 4096 steps), not timed. */
+typedef struct orbit_watch {
+    unsigned long calls, last_steps;
+    int stop_after;
+    volatile sig_atomic_t *stop;
+} orbit_watch;
+
+static int orbit_progress(double t, double t_max, unsigned long steps,
+                          void *ctx)
+{
+    orbit_watch *w = ctx;
+    (void)t, (void)t_max;
+    w->calls++;
+    w->last_steps = steps;
+    if (w->stop_after && w->calls >= (unsigned long)w->stop_after)
+        *w->stop = 1;
+    return 0;
+}
+
+static void orbit_bounded(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.W = 1e9;
+    ss_smooth_cycle_opts o;
+    ss_smooth_cycle_opts_default(&o);
+    const unsigned long budget = 20000;
+    o.max_steps = budget;
+    orbit_watch w = {0, 0, 0, NULL};
+    o.on_progress = orbit_progress;
+    o.progress_ctx = &w;
+    ss_smooth_orbit orb;
+    ss_error err = {0, ""};
+    double c0 = cpu_seconds();
+    int st = ss_smooth_orbit_from_attractor(&p, &o, REST_SM, 0, &orb, &err);
+    row *r = table_row("W = 1e9, smooth orbit", "section map, budget 20000");
+    r->seconds = cpu_seconds() - c0;
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+    row_note(r, "%s", err.message);
+    /* a result, or the budget's named reason; never more than the budget */
+    int pass = (st == SS_OK || st == SS_EMAXITER)
+               && w.calls <= budget / 4096 && w.last_steps <= budget;
+    row_finish(r, st == SS_EMAXITER ? (pass ? 2 : 0) : pass);
+    assert_true(st == SS_OK || st == SS_EMAXITER);
+
+    volatile sig_atomic_t stop = 0;
+    o.max_steps = 0; /* the default budget: the stop flag ends it first */
+    w = (orbit_watch){0, 0, 2, &stop};
+    o.stop = &stop;
+    st = ss_smooth_orbit_from_attractor(&p, &o, REST_SM, 0, &orb, &err);
+    assert_int_equal(st, SS_EINTERRUPT);
+    assert_int_equal(w.calls, 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -845,6 +1646,15 @@ int main(void)
         cmocka_unit_test(long_horizon),
         cmocka_unit_test(near_repeated_eigenvalues),
         cmocka_unit_test(huge_weight),
+        cmocka_unit_test(stiff_string_slip),
+        cmocka_unit_test(proportional_drive),
+        cmocka_unit_test(near_tangent_release),
+        cmocka_unit_test(near_tangent_slip_end),
+        cmocka_unit_test(jacobian_stiff_vs_differences),
+        cmocka_unit_test(stiff_smooth_default),
+        cmocka_unit_test(chatter_huge_weight),
+        cmocka_unit_test(chatter_tiny_bit_inertia),
+        cmocka_unit_test(orbit_bounded),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
     table_write();

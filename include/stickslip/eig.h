@@ -14,8 +14,13 @@
  * The modal basis is ill-conditioned near repeated roots.  `condition` is
  * the Frobenius-norm condition number |V|_F |V^{-1}|_F of the matrix V of
  * unit eigenvectors of A (an upper bound on its 2-norm condition number, at
- * most 4 times it); above SS_MODAL_CONDITION_MAX the slip phase switches to
- * the matrix exponential (scaling and squaring), and `modal` is 0.
+ * most 4 times it).  The slip phase leaves the modal form, for a
+ * block-diagonal one of the two pairs of roots (or the matrix exponential
+ * where the pairs are not apart), and `modal` is 0, where the scale-free
+ * condition
+ * rho(|V| |V^{-1}|) (at most `condition`; unchanged by the units of the
+ * state's components, which make cond_F large for a stiff string's fast
+ * mode) exceeds SS_MODAL_CONDITION_MAX: near a repeated root.
  */
 #ifndef STICKSLIP_EIG_H
 #define STICKSLIP_EIG_H
@@ -40,8 +45,10 @@ typedef struct ss_slip_modes {
 /* Eigenvalues by LAPACK (dgeev's dgebal, dgehd2, dlahqr; dgeev itself as
  * the fallback) on the 4x4 first-order matrix, modes by
  * eq. (20) and V^{-1} by the left modes of the symmetric f(lambda) (eig.c).
- * Roots are sorted by real part, then imaginary part.  Fails with SS_EDOMAIN when
- * kappa_i = 0 (no constant particular solution). */
+ * Roots are sorted by real part, then imaginary part.  For kappa_i = 0 (a
+ * proportional drive) one root is exactly 0, the whole string's drift, and
+ * the particular solution is d + e t with e = Omega_0 - W C_f / kappa_p
+ * and d = (0, -W C_f / k); fails with SS_EDOMAIN when kappa_p = 0 too. */
 int ss_slip_modes_compute(const ss_params *p, ss_slip_modes *m, ss_error *err);
 
 /* The first-order slip matrix A (row-major 4x4) of y' = A y + b. */

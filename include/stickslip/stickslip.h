@@ -27,6 +27,7 @@
 #include "smooth_cycles.h"
 #include "opmap.h"
 #include "curve2.h"
+#include "branch_switch.h"
 #include "cycle_model.h"
 #include "shard.h"
 

@@ -5,6 +5,7 @@
 #ifndef SS_CLI_H
 #define SS_CLI_H
 
+#include <signal.h>
 #include <stdio.h>
 #include <getopt.h>
 #include <yajl/yajl_gen.h>
@@ -129,8 +130,18 @@ typedef struct cli_out {
 } cli_out;
 int cli_out_open(cli_out *o, const cli_common *c);
 int cli_out_close(cli_out *o, int ok);    /* rename if ok, else remove */
+/* mkstemp(tmpl), the file's mode then 0666 less the umask (as fopen's),
+ * not mkstemp's 0600; -1 with errno. */
+int cli_mkstemp(char *tmpl);
+/* Why a file cannot be created at path (errno e), in buf: a missing
+ * directory named as such. */
+const char *cli_create_failure(const char *path, int e, char *buf,
+                               size_t n);
 
-/* Number as %.17g; JSON generator writing to a FILE. */
+/* Number as %.17g (on a terminal %.10g: cli_on_screen), then a tab or,
+ * last, a newline; JSON generator writing to a FILE. */
+int cli_on_screen(FILE *f);
+void cli_num(FILE *f, double v);
 void cli_tsv_num(FILE *f, double v, int last);
 yajl_gen cli_json_open(FILE *f);
 void cli_json_num(yajl_gen g, double v);
@@ -153,6 +164,9 @@ typedef struct cli_continue_args {
     double from, to;
     int equilibrium, hopf;
     int max_points, skip;
+    double h0, hmin, hmax;    /* --step, --step-min, --step-max (AUTO's DS,
+                               * DSMIN, DSMAX); 0: the library's */
+    int switch_pd;            /* --switch period-doubling */
 } cli_continue_args;
 
 /* The cycle model behind orbit, poincare and continue (the table's entry
@@ -186,10 +200,34 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
 int cli_continue(cli_common *c, const cli_continue_args *a);
 void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
                       const char *stop_message);
+/* The same with the switch of --switch period-doubling: points from
+ * `at` on are the doubled cycle's (sw NULL: no switch). */
+void cli_write_branch_switched(FILE *f, const ss_cont_result *res,
+                               int stop_status, const char *stop_message,
+                               const ss_pd_switch *sw, double pd_param,
+                               size_t at);
 
 /* The smooth model's simulate (cmd_smooth_simulate.c). */
 int cli_smooth_simulate(cli_common *c, double t_end, double h,
                         int events_only);
+
+/* SIGINT as a stop request (interrupt.c): between begin and end, SIGINT
+ * sets cli_interrupted (cleared by begin), to be passed to the library as
+ * its stop flag; end restores the handler begin replaced. */
+extern volatile sig_atomic_t cli_interrupted;
+typedef struct cli_sigint {
+    struct sigaction old;
+    int active;
+} cli_sigint;
+void cli_sigint_begin(cli_sigint *s);
+void cli_sigint_end(cli_sigint *s);
+#define EXIT_INTERRUPT 130 /* 128 + SIGINT */
+/* Progress lines on stderr: due once a second from the first second on. */
+typedef struct cli_progress {
+    double start, last;
+} cli_progress;
+void cli_progress_init(cli_progress *p);
+int cli_progress_due(cli_progress *p);
 
 int cmd_eig(int argc, char **argv);
 int cmd_curve(int argc, char **argv);

@@ -43,7 +43,8 @@ static const char help[] =
     "phases of the run's last third.  One row per point:\n"
     "  X Y class period stick_duration max_theta_dot bistable_class\n"
     "  bistable_period bistable_stick_duration bistable_max_theta_dot sequence\n"
-    "(X and Y named after the parameters; NaN where a number does not apply).\n"
+    "(X and Y named after the parameters; NaN where a number does not apply;\n"
+    "for class other, sequence is the reason: a status name and its sentence).\n"
     "--bistable: also the attractor reached from the other kind of start,\n"
     "from near the steady rotation when the first is a cycle, else from the\n"
     "cycle of the first neighbouring grid point (x-1, x+1, y-1, y+1) that has\n"
@@ -54,7 +55,7 @@ static const char help[] =
     "      --y NAME:A:B:N     second parameter\n"
     "      --bistable         also the second start (coexisting attractors)\n"
     "      --t-end T          horizon of the approach, s (default 300)\n"
-    "      --shard I/N        only the points k with k %% N == I, as a part\n"
+    "      --shard I/N        only the points k with k % N == I, as a part\n"
     "                         for `stickslip merge`\n";
 
 static const char merge_help[] =
@@ -104,6 +105,22 @@ static double axis_value(const axis *ax, int i)
     if (ax->n == 1)
         return ax->a;
     return ax->a + (ax->b - ax->a) * i / (ax->n - 1);
+}
+
+/* One more point done; from the first thread, a progress line a second. */
+static void map_progress(cli_progress *prog, long *ndone, long ntotal)
+{
+    long d;
+#ifdef _OPENMP
+#pragma omp atomic capture
+#endif
+    d = ++*ndone;
+#ifdef _OPENMP
+    if (omp_get_thread_num() != 0)
+        return;
+#endif
+    if (cli_progress_due(prog))
+        fprintf(stderr, "stickslip map: %ld of %ld points\n", d, ntotal);
 }
 
 /* ---- the computation at one point --------------------------------------- */
@@ -240,7 +257,14 @@ static void write_row(FILE *f, const map_job *jb, int k, const map_row *r,
         cli_tsv_num(f, r->second.max_theta_dot, 0);
     } else
         fprintf(f, "-\tnan\tnan\tnan\t");
-    fprintf(f, "%s\n", r->first.sequence);
+    if (r->first.cls == SS_OPMAP_OTHER) /* the reason, as promised */
+        fprintf(f, "%s: %s\n", ss_status_name(r->first.status),
+                r->first.status == SS_HORIZON || r->first.status == SS_OK
+                    ? "neither a cycle nor the steady rotation reached "
+                      "within the horizon (--t-end)"
+                    : ss_status_message(r->first.status));
+    else
+        fprintf(f, "%s\n", r->first.sequence);
 }
 
 /* Everything a row depends on, as "## " lines (ss_shard_describe). */
@@ -354,6 +378,7 @@ int cmd_map(int argc, char **argv)
         }
     jb.o.rule = c.rule;
     cli_smooth_options_from(&c, &jb.so);
+    jb.so.stop = &cli_interrupted; /* SIGINT ends a long smooth point too */
     jb.o.smooth = &jb.so;
 
     map_row *rows = calloc((size_t)npoints, sizeof *rows);
@@ -374,6 +399,13 @@ int cmd_map(int argc, char **argv)
     /* ss_smooth_run saves and restores GSL's process-wide error handler;
      * with it off already, every thread writes back the same value. */
     gsl_error_handler_t *old = gsl_set_error_handler_off();
+    /* SIGINT: the points not yet begun are skipped, a smooth one running
+     * stops (SS_EINTERRUPT); a progress line a second from one thread. */
+    cli_sigint sig;
+    cli_sigint_begin(&sig);
+    cli_progress prog;
+    cli_progress_init(&prog);
+    long ndone = 0, ntotal = jb.bistable ? 2 * nmine : nmine;
     /* Pass 1: the first start at my points; pass 2: the second start,
      * which may use the neighbours' first results. */
     long m;
@@ -385,9 +417,15 @@ int cmd_map(int argc, char **argv)
         int i = (int)(k % jb.x.n), j = (int)(k / jb.x.n);
         ss_params p;
         map_row *r = &rows[k];
+        if (cli_interrupted) {
+            r->status = ss_error_set(&r->err, SS_EINTERRUPT, "interrupted "
+                                     "before this point");
+            continue;
+        }
         r->status = point_params(&jb, i, j, &p, &r->err);
         if (r->status == SS_OK)
             r->status = classify(&jb, &p, c.ic, &r->first, &r->err);
+        map_progress(&prog, &ndone, ntotal);
     }
     for (long k = shard; k < npoints; k += n)
         own[k] = 2;
@@ -397,12 +435,23 @@ int cmd_map(int argc, char **argv)
 #endif
         for (m = 0; m < nmine; m++) {
             long k = shard + m * n;
+            if (cli_interrupted)
+                continue;
             compute_second(&jb, k, rows, own, &rows[k]);
+            map_progress(&prog, &ndone, ntotal);
         }
     }
     gsl_set_error_handler(old);
+    cli_sigint_end(&sig);
 
     int rc = 0;
+    if (cli_interrupted) {
+        ss_error e;
+        ss_error_set(&e, SS_EINTERRUPT, "interrupted after %ld of %ld grid "
+                     "points: no table written", ndone, ntotal);
+        cli_fail(&c, &e);
+        rc = EXIT_INTERRUPT;
+    }
     for (long k = 0; k < npoints && !rc; k++)
         if (own[k] && rows[k].status < 0) {
             int i = (int)(k % jb.x.n), j = (int)(k / jb.x.n);

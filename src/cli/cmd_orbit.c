@@ -18,8 +18,9 @@ static const char help[] =
     "from the section state --guess (alpha - Omega_0 t, alpha_dot,\n"
     "theta - Omega_0 t).  Prints the period, the stick duration, the phase\n"
     "sequence, max theta_dot, the Floquet multipliers (eigenvalues of the\n"
-    "section map's Jacobian; the trivial one, exactly 0 because releases lie\n"
-    "on |u| = W S_f, is marked) and stability.\n\nOptions:\n"
+    "section map's Jacobian; the trivial one, 0 in exact arithmetic because\n"
+    "releases lie on |u| = W S_f and printed as computed, about 1e-15, is\n"
+    "marked) and stability.\n\nOptions:\n"
     "      --skip N           transient stick onsets before Newton (20)\n"
     "      --guess P,AD,Q     start Newton from this section state\n"
     "      --multiple M       returns per cycle (default 1)\n";
@@ -66,6 +67,28 @@ int cli_write_cycle(FILE *f, int json, const ss_params *p,
         fputc('\n', f);
         return 0;
     }
+    if (cli_on_screen(f)) { /* 17 columns wrap: one field a line */
+        static const char *const name[] = {"period", "stick_duration",
+                                            "max_theta_dot", "alpha_dev",
+                                            "alpha_dot", "theta_dev"};
+        double v[6] = {o->period, o->stick_duration, o->max_theta_dot,
+                       o->x[0], o->x[1], o->x[2]};
+        fprintf(f, "#field\tvalue\n");
+        for (int i = 0; i < 6; i++) {
+            fprintf(f, "%s\t", name[i]);
+            cli_tsv_num(f, v[i], 1);
+            if (i == 2)
+                fprintf(f, "stable\t%d\nsequence\t%s\n", o->stable, seq);
+        }
+        for (int i = 0; i < 3; i++) {
+            fprintf(f, "mult%d_re\t", i + 1);
+            cli_tsv_num(f, o->mult_re[i], 1);
+            fprintf(f, "mult%d_im\t", i + 1);
+            cli_tsv_num(f, o->mult_im[i], 1);
+            fprintf(f, "mult%d_trivial\t%d\n", i + 1, o->trivial[i]);
+        }
+        return 0;
+    }
     fprintf(f, "#period\tstick_duration\tmax_theta_dot\tstable\tsequence\t"
                "alpha_dev\talpha_dot\ttheta_dev");
     for (int i = 1; i <= o->nmult; i++)
@@ -100,12 +123,15 @@ int cli_orbit(const cli_common *c, int skip, int mult, const double *guess)
     ss_error err = {0, ""};
     ss_cycle o;
     int st;
+    cli_sigint sig;
+    cli_sigint_begin(&sig);
     if (guess) {
         double x[SS_CONT_NMAX];
         m->from_state(&c->p, guess, x);
         st = m->newton(&c->p, &mo, x, &o, &err);
     } else
         st = m->from_attractor(&c->p, &mo, c->ic, &o, &err);
+    cli_sigint_end(&sig);
     if (st == SS_NEVER && m->no_cycle)
         fprintf(stderr, "stickslip %s: %s\n", c->cmd, m->no_cycle);
     if (st != SS_OK)

@@ -1,6 +1,7 @@
 /* output.c: tables, JSON and atomic files for the CLI.
  *
- * Numbers leave as %.17g.  A file given with -o is written to a temporary
+ * Numbers leave as %.17g (on a terminal as %.10g: cli_on_screen).  A file
+ * given with -o is written to a temporary
  * name in the same directory (FILE.tmp.XXXXXX) and renamed into place only
  * when the command succeeds, after its data are flushed, checked and synced;
  * SIGINT, SIGTERM and SIGHUP remove the temporary file and then end the
@@ -83,11 +84,9 @@ int cli_out_open(cli_out *o, const cli_common *c)
 
     sigset_t old;
     block_cleanup_signals(&old);
-    int fd = mkstemp(o->tmp_path), e = errno;
+    int fd = cli_mkstemp(o->tmp_path), e = errno;
     if (fd >= 0) {
-        mode_t mask = umask(0);
-        umask(mask);
-        if (fchmod(fd, 0666 & ~mask) != 0 || !(o->f = fdopen(fd, "w"))) {
+        if (!(o->f = fdopen(fd, "w"))) {
             e = errno;
             close(fd);
             unlink(o->tmp_path);
@@ -96,8 +95,11 @@ int cli_out_open(cli_out *o, const cli_common *c)
     }
     if (fd < 0) {
         sigprocmask(SIG_SETMASK, &old, NULL);
+        char why[512];
         int r = cli_usage_error(c, "-o %s: cannot create a file there: %s",
-                                c->output, strerror(e));
+                                c->output,
+                                cli_create_failure(c->output, e, why,
+                                                   sizeof why));
         free(o->final_path);
         free(o->tmp_path);
         memset(o, 0, sizeof *o);
@@ -155,9 +157,72 @@ int cli_out_close(cli_out *o, int ok)
     return r;
 }
 
+int cli_mkstemp(char *tmpl)
+{
+    int fd = mkstemp(tmpl);
+    if (fd < 0)
+        return -1;
+    mode_t mask = umask(0);
+    umask(mask);
+    if (fchmod(fd, 0666 & ~mask) != 0) {
+        int e = errno;
+        close(fd);
+        unlink(tmpl);
+        errno = e;
+        return -1;
+    }
+    return fd;
+}
+
+const char *cli_create_failure(const char *path, int e, char *buf,
+                               size_t n)
+{
+    char dir[4096];
+    const char *slash = strrchr(path, '/');
+    size_t len = slash ? (size_t)(slash - path) : 0;
+    if (slash && len == 0)
+        len = 1; /* "/x": the root */
+    if (len >= sizeof dir)
+        len = sizeof dir - 1;
+    memcpy(dir, slash ? path : ".", slash ? len : 1);
+    dir[slash ? len : 1] = '\0';
+    struct stat sb;
+    if (e == ENOENT && stat(dir, &sb) != 0)
+        snprintf(buf, n, "the directory '%s' does not exist", dir);
+    else if (e == ENOTDIR)
+        snprintf(buf, n, "'%s' is not a directory", dir);
+    else if (e == EACCES || e == EPERM)
+        snprintf(buf, n, "the directory '%s' is not writable (%s)", dir,
+                 strerror(e));
+    else
+        snprintf(buf, n, "%s", strerror(e));
+    return buf;
+}
+
+/* On a terminal numbers are for reading: 10 significant digits, so that
+ * a row fits the screen; files, pipes and -o keep %.17g, every bit.  The
+ * answer is kept for the last descriptor asked about (one isatty per
+ * table, not per number). */
+int cli_on_screen(FILE *f)
+{
+    static int fd = -1, tty;
+    int k = fileno(f);
+    if (k != fd) {
+        fd = k;
+        tty = k >= 0 && isatty(k);
+    }
+    return tty;
+}
+
+void cli_num(FILE *f, double v)
+{
+    fprintf(f, cli_on_screen(f) ? "%.10g" : "%.17g", v);
+}
+
 void cli_tsv_num(FILE *f, double v, int last)
 {
-    fprintf(f, "%.17g%c", v, last ? '\n' : '\t');
+    cli_num(f, v);
+    fputc(last ? '\n' : '\t', f);
 }
 
 static void write_to_file(void *ctx, const char *s, size_t len)
@@ -275,6 +340,11 @@ void cli_json_multiplier(yajl_gen g, double re, double im, int trivial)
     cli_json_key(g, "abs");
     cli_json_num(g, hypot(re, im));
     cli_json_key(g, "trivial");
-    yajl_gen_bool(g, trivial);
+    yajl_gen_bool(g, trivial != 0);
+    if (trivial) { /* why it is exact: 1 a stick's collapse (0), 2 the
+                    * kappa_i = 0 string's drift (1) */
+        cli_json_key(g, "trivial_kind");
+        cli_json_str(g, trivial == 2 ? "drift" : "stick");
+    }
     yajl_gen_map_close(g);
 }

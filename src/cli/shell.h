@@ -34,6 +34,9 @@ typedef struct sh_branch {
     double max_period;
     int max_points;
     char origin[48];            /* "continue" or "from LAB" */
+    int returns;                /* returns per cycle: 1, or 2, 4 on a
+                                 * branch switched at a period doubling
+                                 * (a fixed point of P o P, ...) */
     ss_cont_result res;
     int stop_status;            /* res.stop_reason */
     char stop_message[256];
@@ -53,6 +56,8 @@ typedef struct sh_session {
     cli_model model;
     double ic[4];
     int max_points, skip, returns;
+    double h0, hmin, hmax;      /* continuation steps (ds, dsmin, dsmax;
+                                 * 0: the library's) */
     double t_end, dt_out;
     /* results */
     sh_branch *branches;
@@ -131,6 +136,6 @@ void sh_common(const sh_session *s, cli_common *c, const char *cmd);
 /* Plotting (shell_plot.c). */
 int sh_cmd_plot(sh_session *s, int argc, char **argv);
 /* Install the readline completion (shell_complete.c). */
-void sh_complete_init(void);
+void sh_complete_init(const sh_session *s);
 
 #endif
