@@ -80,6 +80,14 @@ static int pw_newton(const ss_params *p, const ss_cycle_model_opts *o,
     return st;
 }
 
+/* x0 is a stick onset's state (theta_dot = 0 at t = 0): its section
+ * coordinates are its first three. */
+static int pw_through(const ss_params *p, const ss_cycle_model_opts *o,
+                      const double x0[4], ss_cycle *c, ss_error *err)
+{
+    return pw_newton(p, o, x0, c, err);
+}
+
 /* The first stick onset from x0, then the returns to the section. */
 static int pw_returns(const ss_params *p, const ss_cycle_model_opts *o,
                       const double x0[4], long nret, ss_section_fn fn,
@@ -232,10 +240,8 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
                    double *DP, ss_cont_point *info, ss_error *err)
 {
     ss_pw_cycle_ctx *c = vctx;
-    ss_params p = c->base;
-    int st = ss_params_set(&p, ss_param_name(c->index), mu, err);
-    if (st == SS_OK)
-        st = ss_params_check(&p, err);
+    ss_params p;
+    int st = ss_cycle_params_at(&c->base, c->index, mu, &p, err);
     if (st != SS_OK)
         return st;
     ss_piecewise *pw = ss_piecewise_alloc(&p, c->rule, err);
@@ -353,8 +359,10 @@ const ss_cycle_model ss_cycle_piecewise_type = {
     .name = "piecewise",
     .n = 3,
     .max_returns = 64,
+    .exact = 1,
     .max_period = SS_MAX_PERIOD,
     .from_attractor = pw_from_attractor,
+    .through = pw_through,
     .newton = pw_newton,
     .returns = pw_returns,
     .map_init = pw_map_init,

@@ -93,10 +93,16 @@ typedef struct ss_cycle_model {
     const char *name;       /* "piecewise", "smooth" */
     int n;                  /* section dimension */
     int max_returns;        /* returns per cycle it can compose (m) */
+    int exact;              /* its map's values are exact to rounding (a
+                             * closed form), not an integrator's */
     double max_period;      /* default bound on a return (s) */
     /* the attracting cycle reached from the absolute state x0 at t = 0 */
     int (*from_attractor)(const ss_params *p, const ss_cycle_model_opts *o,
                           const double x0[4], ss_cycle *c, ss_error *err);
+    /* the cycle through x0, an absolute state on it at t = 0 (a start
+     * found by simulation: ss_opmap_point.start) */
+    int (*through)(const ss_params *p, const ss_cycle_model_opts *o,
+                   const double x0[4], ss_cycle *c, ss_error *err);
     /* Newton from a guess (the model's section coordinates) */
     int (*newton)(const ss_params *p, const ss_cycle_model_opts *o,
                   const double *guess, ss_cycle *c, ss_error *err);
@@ -168,6 +174,11 @@ int ss_cycle_multipliers(const double *DP, int n, int trivial, ss_cycle *c,
  * SS_SEQ_TEXT_MAX). */
 const char *ss_phases_text(const ss_phase_kind *seq, int nphases, char *buf,
                            size_t size);
+
+/* base with parameter `index` set to mu, checked (SS_EINVAL naming it):
+ * the start of every section map's evaluation. */
+int ss_cycle_params_at(const ss_params *base, int index, double mu,
+                       ss_params *p, ss_error *err);
 
 /* The cycle's description into a continuation point (param mu). */
 void ss_cycle_to_point(const ss_cycle *c, double mu, ss_cont_point *pt);
