@@ -14,13 +14,12 @@
  * The modal basis is ill-conditioned near repeated roots.  `condition` is
  * the Frobenius-norm condition number |V|_F |V^{-1}|_F of the matrix V of
  * unit eigenvectors of A (an upper bound on its 2-norm condition number, at
- * most 4 times it).  The slip phase leaves the modal form, for a
- * block-diagonal one of the two pairs of roots (or the matrix exponential
- * where the pairs are not apart), and `modal` is 0, where the scale-free
- * condition
- * rho(|V| |V^{-1}|) (at most `condition`; unchanged by the units of the
- * state's components, which make cond_F large for a stiff string's fast
- * mode) exceeds SS_MODAL_CONDITION_MAX: near a repeated root.
+ * most 4 times it).  Where the scale-free condition rho(|V| |V^{-1}|)
+ * (at most `condition`; unchanged by the units of the state's components,
+ * which make cond_F large for a stiff string's fast mode) exceeds
+ * SS_MODAL_CONDITION_MAX, near a repeated root, the slip phase leaves the
+ * modal form for a block-diagonal one of the two pairs of roots (or the
+ * matrix exponential where the pairs are not apart), and `modal` is 0.
  */
 #ifndef STICKSLIP_EIG_H
 #define STICKSLIP_EIG_H
