@@ -257,8 +257,10 @@ static void slip_event(const void *ctx, double s, event_value *v)
      * the start, never from z itself, whose terms are huge where dstar is
      * (huge W): g = theta_dot(0) + dz_4, g' = (A z)_4 = f0_4 + (A dz)_4,
      * g'' = (A^2 z)_4 = (A f0)_4 + (A^2 dz)_4. */
-    double dz[4];
-    if (slip_dz(pw, s, dz) != SS_OK) {
+    double dz[4], bn[3] = {INFINITY, INFINITY, INFINITY};
+    if (b->blocks)
+        ss__slip_blocks_eval(b, s, pw->f0, dz, bn);
+    else if (slip_dz(pw, s, dz) != SS_OK) {
         v->g = v->dg = v->d2g = v->d3g = v->m2 = v->m3 = v->m4 = v->scale
             = NAN;
         return;
@@ -280,9 +282,14 @@ static void slip_event(const void *ctx, double s, event_value *v)
     v->scale = 4 * (fabs(pw->p.Omega_0) + fabs(pw->y0[3]) + sdz
                     + (s * sf < sz ? s * sf : sz));
     v->m2 = b->n_g2 * slip_energy_norm(&pw->p, z);
-    /* (neither g''' nor bounds beyond g'' are kept off the modal basis) */
+    /* the blocks' bounds, block by block (slip_blocks.c), forget a decayed
+     * block, the energy's does not: the smaller; g''' is not formed off
+     * the modal basis (its terms, of z itself, are huge where dstar is) */
+    if (bn[0] < v->m2)
+        v->m2 = bn[0];
     v->d3g = NAN;
-    v->m3 = v->m4 = INFINITY;
+    v->m3 = bn[1];
+    v->m4 = bn[2];
 }
 
 /* How far the slip is proven root-free from its start by the scan

@@ -216,6 +216,11 @@ void ss__slip_blocks_change(const slip_basis *b, double s, const double f0[4],
  * block: |e4 Y_k| sup |e^{T_k r}| |z_k(s)|.  Infinite for a block that
  * does not decay. */
 double ss__slip_blocks_bound(const slip_basis *b, double s, const double f0[4]);
+/* The change as ss__slip_blocks_change, and bounds bn[n - 2] >= sup over
+ * s' >= s of |theta_dot^(n)(s')|, n = 2..4, the same way (they forget a
+ * decayed block, as the modal bounds forget a decayed mode). */
+void ss__slip_blocks_eval(const slip_basis *b, double s, const double f0[4],
+                          double dz[4], double bn[3]);
 
 /* exp(M s) for a row-major 4x4 M (GSL, scaling and squaring). */
 int ss__expm(const double M[16], double s, double E[16]);

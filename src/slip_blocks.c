@@ -252,3 +252,49 @@ double ss__slip_blocks_bound(const slip_basis *b, double s, const double f0[4])
     }
     return bound;
 }
+
+void ss__slip_blocks_eval(const slip_basis *b, double s, const double f0[4],
+                          double dz[4], double bn[3])
+{
+    double w[4], u[4], c[4];
+    for (int i = 0; i < 4; i++) {
+        w[i] = 0;
+        for (int j = 0; j < 4; j++)
+            w[i] += b->Yi[4 * i + j] * f0[j];
+    }
+    block_change(b->bkind[0], b->T[0], s, w, u, c);
+    block_change(b->bkind[1], b->T[1], s, w + 2, u + 2, c + 2);
+    for (int i = 0; i < 4; i++) {
+        dz[i] = 0;
+        for (int j = 0; j < 4; j++)
+            dz[i] += b->Y[4 * i + j] * u[j];
+    }
+    bn[0] = bn[1] = bn[2] = 0;
+    for (int k = 0; k < 2; k++) {
+        const double *T = b->T[k];
+        double r0 = b->Y[12 + 2 * k], r1 = b->Y[13 + 2 * k];
+        double c0 = c[2 * k], c1 = c[2 * k + 1];
+        if (b->bkind[k]) {
+            /* S^{-1} T S = a I + om J, |.|_2 = |lambda|: the n-th
+             * derivative's term is at most |r S| |lambda|^n |S^{-1} c| */
+            double rho = sqrt(fabs(T[1] / T[2]));
+            double la = sqrt(T[0] * T[0] - T[1] * T[2]);
+            double amp = sqrt(r0 * r0 * rho * rho + r1 * r1)
+                         * sqrt(c0 * c0 / (rho * rho) + c1 * c1);
+            for (int n = 0; n < 3; n++) {
+                amp *= n ? la : la * la;
+                bn[n] += amp;
+            }
+            continue;
+        }
+        /* r T^n, n = 1..4, times sup |e^{T r}| |c| */
+        double cn = b->sup_exp[k] * sqrt(c0 * c0 + c1 * c1);
+        for (int n = 1; n <= 4; n++) {
+            double t0 = r0 * T[0], t1 = r0 * T[1] + r1 * T[3]; /* r T */
+            r0 = t0;
+            r1 = t1;
+            if (n >= 2)
+                bn[n - 2] += sqrt(r0 * r0 + r1 * r1) * cn;
+        }
+    }
+}

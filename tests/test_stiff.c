@@ -907,7 +907,9 @@ static void stiff_string_slip(void **state)
                    SS_RULE_PAPER, REST, 0.5, 1e-11, 1e-9, NULL);
         /* its slip that never ends: proven by the blocks' bound once the
          * slow block has decayed (at 15 s of the doubling spans), not
-         * followed to 1000 s (main: 52 s, 4e6 expm evaluations) */
+         * followed to 1000 s (8f90564: 52 s, 4e6 expm evaluations; 31623
+         * block evaluations now, the blocks' bounds on theta_dot'' taking
+         * steps of the fast mode's amplitude, not the energy's) */
         pwrun *a = pwrun_new();
         double t0 = now();
         pw_simulate(&q, SS_RULE_PAPER, xs, 1000.0, a);
@@ -917,11 +919,10 @@ static void stiff_string_slip(void **state)
         snprintf(r->status, sizeof r->status, "%s",
                  ss_status_name(a->status));
         r->nev = (long)a->n;
-        row_note(r, "%lu g evals, %lu safe steps (bound 3e6: the fast mode "
-                 "stepped through to 15 s)", a->stats.g_evals,
-                 a->stats.safe_steps);
+        row_note(r, "%lu g evals, %lu safe steps (bound 1e5: proven at "
+                 "15 s)", a->stats.g_evals, a->stats.safe_steps);
         row_finish(r, a->status == SS_OK && a->n == 0 && a->finite
-                          && a->stats.g_evals <= 3000000UL);
+                          && a->stats.g_evals <= 100000UL);
         pwrun_free(a);
     }
     {
