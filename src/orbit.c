@@ -7,6 +7,7 @@
 #include <lapacke.h>
 #include "piecewise_impl.h"
 #include "stickslip/orbit.h"
+#include "stickslip/cycle_model.h"
 
 #define NEWTON_MAX 60
 
@@ -54,24 +55,14 @@ int ss_return_map_m(ss_piecewise *pw, const double x[3], int m,
 
 int ss_orbit_multipliers(const double DP[9], ss_orbit *o, ss_error *err)
 {
-    double a[9], vl[1], vr[1];
-    memcpy(a, DP, sizeof a);
-    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 3, a, 3,
-                                    o->mult_re, o->mult_im, vl, 1, vr, 1);
-    if (info != 0)
-        return ss_error_set(err, SS_ELAPACK, "dgeev on the monodromy failed "
-                            "(info = %d)", (int)info);
-    int tr = 0;
-    for (int i = 1; i < 3; i++)
-        if (hypot(o->mult_re[i], o->mult_im[i])
-            < hypot(o->mult_re[tr], o->mult_im[tr]))
-            tr = i;
-    o->stable = 1;
-    for (int i = 0; i < 3; i++) {
-        o->trivial[i] = (i == tr);
-        if (i != tr && hypot(o->mult_re[i], o->mult_im[i]) >= 1)
-            o->stable = 0;
-    }
+    ss_cycle c;
+    int st = ss_cycle_multipliers(DP, 3, 1, &c, err);
+    if (st != SS_OK)
+        return st;
+    memcpy(o->mult_re, c.mult_re, sizeof o->mult_re);
+    memcpy(o->mult_im, c.mult_im, sizeof o->mult_im);
+    memcpy(o->trivial, c.trivial, sizeof o->trivial);
+    o->stable = c.stable;
     return SS_OK;
 }
 
@@ -261,10 +252,15 @@ int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
             return SS_EMAXITER; /* (the map's own failure says why) */
         memcpy(xr[n + 1], r.x, sizeof r.x);
     }
+    double dq[QMAX + 1];
+    int best = 1;
     for (int q = 1; q <= QMAX && q <= n; q++) {
         double d = 0;
         for (int i = 0; i < 3; i++)
             d = fmax(d, fabs(xr[n][i] - xr[n - q][i]) / (1 + fabs(xr[n][i])));
+        dq[q] = d;
+        if (d < dq[best])
+            best = q;
         if (d < 1e-6) {
             if (q % m == 0 && q > m)
                 return ss_error_set(err, SS_EMAXITER, "%s; the attractor "
@@ -275,6 +271,14 @@ int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
                 break; /* a cycle Newton should have found: no hint */
         }
     }
+    /* not repeating to 1e-6, but far closer after q onsets than after
+     * one: a cycle of q returns still being approached */
+    if (best > m && best % m == 0 && dq[best] < 1e-2 * dq[1])
+        return ss_error_set(err, SS_EMAXITER, "%s; the attractor comes back "
+                            "near itself after %d stick onsets (%.2g "
+                            "relative, %.2g after one): a cycle of %d "
+                            "returns still approached (--multiple %d)", why,
+                            best, dq[best], dq[1], best, best);
     return ss_error_set(err, SS_EMAXITER, "%s; the attractor repeats within "
                         "no %d stick onsets after the transient (chaotic, or "
                         "a longer transient: --skip)", why, QMAX);

@@ -9,6 +9,7 @@
 #include <gsl/gsl_odeiv2.h>
 #include <gsl/gsl_roots.h>
 #include "stickslip/smooth_cycles.h"
+#include "stickslip/cycle_model.h"
 
 #define HMAX 0.5          /* s: at most one extremum of theta_dot a step */
 #define ROOT_MAX 100
@@ -21,6 +22,10 @@ void ss_smooth_cycle_opts_default(ss_smooth_cycle_opts *o)
     o->max_period = 1000.0;
     o->newton_tol = 1e-9;
     o->newton_max = 40;
+    o->max_steps = 0;
+    o->stop = NULL;
+    o->on_progress = NULL;
+    o->progress_ctx = NULL;
 }
 
 static void resolve_opts(const ss_params *p, const ss_smooth_cycle_opts *in,
@@ -42,6 +47,8 @@ static void resolve_opts(const ss_params *p, const ss_smooth_cycle_opts *in,
         o->newton_tol = 1e-9;
     if (o->newton_max <= 0)
         o->newton_max = 40;
+    if (o->max_steps == 0)
+        o->max_steps = SS_SMOOTH_CYCLE_MAX_STEPS;
     if (o->eps_stick == SS_SMOOTH_EPS_STICK_AUTO
         && ss_smooth_friction_peak(p, &o->eps_stick, NULL, NULL) != SS_OK)
         o->eps_stick = SS_SMOOTH_EPS_STICK_FALLBACK;
@@ -62,6 +69,8 @@ typedef struct flow {
     gsl_odeiv2_evolve *ev;
     /* the current accepted step, for re-integration */
     double ta, ya[20], ytmp[20], yerr[20];
+    const ss_smooth_cycle_opts *o;  /* work bounds (resolved) */
+    unsigned long steps;
 } flow;
 
 /* y' = f(y), Phi' = Df(y) Phi (Phi row-major in y[4..19]). */
@@ -289,22 +298,9 @@ static int piece(flow *F, track *k, double s0, double s1, double g0,
     return SS_OK;
 }
 
-static const char *phase_text(ss_phase_kind k)
-{
-    return ss_phase_name(k);
-}
-
 static void sequence_text(ss_smooth_return *r)
 {
-    size_t n = sizeof r->sequence, len = 0;
-    r->sequence[0] = '\0';
-    for (int i = 0; i < r->nphases && len + 1 < n; i++) {
-        int w = snprintf(r->sequence + len, n - len, "%s%s", i ? " " : "",
-                         phase_text(r->seq[i]));
-        if (w < 0)
-            break;
-        len += (size_t)w;
-    }
+    ss_phases_text(r->seq, r->nphases, r->sequence, sizeof r->sequence);
 }
 
 /* Integrate y (F->dim components) from t = 0.  With want_return, stop at
@@ -314,11 +310,26 @@ static int flow_run(flow *F, double *y, double t_max, int want_return,
                     track *k, double *t_end, ss_error *err)
 {
     double t = 0, h = 1e-3;
+    F->steps = 0;
     gsl_odeiv2_evolve_reset(F->ev);
     gsl_odeiv2_step_reset(F->step);
     if (k)
         track_value(k, y[3]);
     while (t < t_max) {
+        const ss_smooth_cycle_opts *o = F->o;
+        if (o && o->stop && *o->stop)
+            return ss_error_set(err, SS_EINTERRUPT, "smooth section map: "
+                                "interrupted at t = %.17g", t);
+        if (o && ++F->steps > o->max_steps)
+            return ss_error_set(err, SS_EMAXITER, "smooth section map: "
+                                "%lu steps by t = %.17g of %g s (rk8pd at "
+                                "its stability limit: the problem is stiff, "
+                                "step %g)", o->max_steps, t, t_max, h);
+        if (o && o->on_progress && F->steps % 4096 == 0 &&
+            o->on_progress(t, t_max, F->steps, o->progress_ctx))
+            return ss_error_set(err, SS_EINTERRUPT, "smooth section map: "
+                                "stopped by the progress callback at "
+                                "t = %.17g", t);
         memcpy(F->ya, y, F->dim * sizeof *y);
         F->ta = t;
         double t1 = fmin(t_max, t + HMAX);
@@ -424,6 +435,7 @@ int ss_smooth_return_map(const ss_params *p, const ss_smooth_cycle_opts *opt,
         gsl_set_error_handler(old);
         return st;
     }
+    F.o = &o;
     double y[20] = {x[0], x[1], x[2], o.level - p->Omega_0};
     if (DP)
         for (int i = 0; i < 4; i++)
@@ -478,6 +490,7 @@ int ss_smooth_flow_to_section(const ss_params *p,
         gsl_set_error_handler(old);
         return st;
     }
+    F.o = &o;
     double y[4];
     memcpy(y, y0, sizeof y);
     double T = 0;
@@ -503,32 +516,14 @@ int ss_smooth_flow_to_section(const ss_params *p,
 int ss_smooth_orbit_multipliers(const double DP[9], ss_smooth_orbit *o,
                                 ss_error *err)
 {
-    double a[9], wr[3], wi[3];
-    memcpy(a, DP, sizeof a);
-    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 3, a, 3, wr,
-                                    wi, NULL, 1, NULL, 1);
-    if (info != 0)
-        return ss_error_set(err, SS_ELAPACK, "dgeev failed on DP (info = "
-                                             "%d)", (int)info);
-    /* by modulus, descending */
-    int ord[3] = {0, 1, 2};
-    for (int i = 1; i < 3; i++)
-        for (int j = i; j > 0 && hypot(wr[ord[j]], wi[ord[j]])
-                                     > hypot(wr[ord[j - 1]], wi[ord[j - 1]]);
-             j--) {
-            int t = ord[j];
-            ord[j] = ord[j - 1], ord[j - 1] = t;
-        }
-    o->max_abs_multiplier = 0;
-    o->stable = 1;
-    for (int i = 0; i < 3; i++) {
-        o->mult_re[i] = wr[ord[i]];
-        o->mult_im[i] = wi[ord[i]];
-        double m = hypot(wr[ord[i]], wi[ord[i]]);
-        o->max_abs_multiplier = fmax(o->max_abs_multiplier, m);
-        if (!(m < 1))
-            o->stable = 0;
-    }
+    ss_cycle c;
+    int st = ss_cycle_multipliers(DP, 3, 0, &c, err);
+    if (st != SS_OK)
+        return st;
+    memcpy(o->mult_re, c.mult_re, sizeof o->mult_re);
+    memcpy(o->mult_im, c.mult_im, sizeof o->mult_im);
+    o->max_abs_multiplier = c.max_abs_multiplier;
+    o->stable = c.stable;
     return SS_OK;
 }
 
@@ -639,27 +634,19 @@ static int sc_eval(void *vctx, double mu, const double *x, double *Px,
                             r.max_theta_dot - o.level);
     }
     if (info) {
-        memset(info, 0, sizeof *info);
-        memcpy(info->x, x, 3 * sizeof *x);
-        info->param = mu;
-        info->period = r.period;
-        info->stick_duration = r.stick_duration;
-        info->max_theta_dot = r.max_theta_dot;
-        info->min_slip_theta_dot = r.min_slip_theta_dot;
-        snprintf(info->sequence, sizeof info->sequence, "%s", r.sequence);
-        info->nmult = 3;
-        if (DP) {
-            ss_smooth_orbit m;
-            if ((st = ss_smooth_orbit_multipliers(DP, &m, err)) != SS_OK)
-                return st;
-            for (int i = 0; i < 3; i++) {
-                info->mult_re[i] = m.mult_re[i];
-                info->mult_im[i] = m.mult_im[i];
-                info->trivial[i] = 0;
-            }
-            info->max_abs_multiplier = m.max_abs_multiplier;
-            info->stable = m.stable;
-        }
+        ss_cycle cy = {0};
+        cy.n = 3;
+        memcpy(cy.x, x, 3 * sizeof *x);
+        cy.period = r.period;
+        cy.stick_duration = r.stick_duration;
+        cy.max_theta_dot = r.max_theta_dot;
+        cy.nphases = r.nphases;
+        memcpy(cy.seq, r.seq, sizeof r.seq);
+        cy.nmult = 3;
+        if (DP && (st = ss_cycle_multipliers(DP, 3, 0, &cy, err)) != SS_OK)
+            return st;
+        ss_cycle_to_point(&cy, mu, info);
+        info->monitor[SS_STALL_SLIP_DIP] = r.min_slip_theta_dot;
     }
     return SS_OK;
 }
@@ -684,6 +671,7 @@ int ss_smooth_cycle_map_init(ss_cycle_map *map, ss_smooth_cycle_ctx *ctx,
     map->eval = sc_eval;
     map->ctx = ctx;
     map->monitor = NULL;
+    map->watch = &ss_grazing_watch; /* (its slip dip only) */
     map->exact = 0;
     return SS_OK;
 }

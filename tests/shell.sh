@@ -154,6 +154,9 @@ awk -F'\t' '$5 == 0 && $2 == 50 && $1 > 130.2576830 && $1 < 130.2576832 {f = 1} 
 [ "$(awk -F'\t' '$5 == -1 || $5 == 1' "$tmp/c.out" | wc -l)" = 6 ] && ok || ko "curve: 3 points each way"
 grep -q 'curve: label 1 is a start point' "$tmp/c.err" && ok || ko "curve: start label refused"
 
+printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\ncurve 2 kappa_p 100 200\n' >"$tmp/c3.in"
+sh_run c3
+[ "$rc" = 1 ] && grep -q 'label 2 lies at kappa_p = 50, outside \[100, 200\]' "$tmp/c3.err" && ok || ko "curve: a start outside the box refused"
 # from LABEL: back from the grazing end (opposite direction), and in
 # another parameter; orbit at a label.
 cat >"$tmp/g.in" <<'EOF'
@@ -178,9 +181,67 @@ lab2=$(awk -F'\t' '$1 == 2 && $4 == "grazing" { print $7 "\t" $8 }' "$tmp/g.out"
 grep -q "^9\.93762547[0-9]*${tab}1\.9992[0-9]*${tab}" "$tmp/g.out" \
     && [ -n "$lab2" ] && grep -q "^$lab2${tab}" "$tmp/g.out" \
     && ok || ko "orbit 2: the grazing cycle"
+printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nfrom 2\n' >"$tmp/g3.in"
+sh_run g3
+[ "$rc" = 1 ] && grep -q 'label 2 is where branch 1 ends, at a grazing (beta_v = 130.2576' "$tmp/g3.err" && grep -q 'curve 2 NAME A B' "$tmp/g3.err" && ! grep -q '^3' "$tmp/g3.out" && ok || ko "from at a grazing end: explained, no one-point branch"
 printf 'from 1\n' >"$tmp/g2.in"
 sh_run g2
 [ "$rc" = 1 ] && grep -q "from: no label '1'" "$tmp/g2.err" && ok || ko "from: no such label"
+
+# from LABEL at a period doubling (issue 24.3): the doubled cycle (two
+# returns, twice the period), on the side where it exists; a target on
+# the other side is refused with the side named; orbit at one of its
+# labels is a cycle of P o P (its period the label's).
+cat >"$tmp/pd.in" <<'EOF'
+set kappa_p 50
+set kappa_i 750
+continue J_B 446 1
+from 2
+orbit 5
+branches
+EOF
+sh_run pd
+[ "$rc" = 0 ] && ok || { ko "from PD: status $rc"; cat "$tmp/pd.err"; }
+awk -F'\t' '$1 == 2 && $4 == "period-doubling" && $6 > 82.651 && $6 < 82.653 { p = $7 }
+    $1 == 4 && $4 == "start" && p { if ($7 > 1.999 * p && $7 < 2.001 * p && $12 == "stick slip+ stick slip+") good = 1 }
+    END { exit !good }' "$tmp/pd.out" && ok || ko "from PD: the doubled cycle starts at twice the period"
+grep -q "from 2 (doubled)\$" "$tmp/pd.out" && ok || ko "from PD: branches names the doubled branch"
+lab5=$(awk -F'\t' '$1 == 5 { print $7 }' "$tmp/pd.out")
+[ -n "$lab5" ] && grep -q "^$lab5${tab}.*${tab}stick slip+ stick slip+${tab}" "$tmp/pd.out" && ok || ko "orbit 5: the doubled cycle's period"
+grep -q 'period doubling (multiplier -1); the doubled cycle (2 returns' "$tmp/pd.err" && ok || ko "from PD: the switch noted"
+printf 'set kappa_p 50\nset kappa_i 750\ncontinue J_B 446 1\nfrom 2 J_B 40\n' >"$tmp/pd2.in"
+sh_run pd2
+[ "$rc" = 1 ] && grep -q 'exists on the side above J_B = 82.65' "$tmp/pd2.err" && ok || ko "from PD toward the wrong side: refused, the side named"
+printf 'set kappa_p 50\nset kappa_i 750\ncontinue J_B 446 1\nfrom 2\ncurve 5 W 1e5 2e5\n' >"$tmp/pd3.in"
+sh_run pd3
+[ "$rc" = 1 ] && grep -q 'cycles of 2 returns' "$tmp/pd3.err" && ok || ko "curve on a doubled branch: refused"
+
+# Step settings ds, dsmin, dsmax (AUTO's DS, DSMIN, DSMAX): shown, used
+# (a larger step reaches further in as many points), checked together.
+cat >"$tmp/ds.in" <<'EOF'
+set kappa_p 50
+set kappa_i 750
+show ds dsmin dsmax
+continue J_B 446 1 4
+set ds 0.2
+set dsmax 0.2
+continue J_B 446 1 4
+branches
+EOF
+sh_run ds
+[ "$rc" = 0 ] && ok || { ko "ds: status $rc"; cat "$tmp/ds.err"; }
+grep -q "^ds${tab}0.050000000000000003$" "$tmp/ds.out" && grep -q "^dsmin${tab}9.9999999999999995e-08$" "$tmp/ds.out" && grep -q "^dsmax${tab}0.5$" "$tmp/ds.out" && ok || ko "show ds dsmin dsmax: the library's defaults"
+awk -F'\t' '$1 == 1 && $2 == "J_B" { a = $6 } $1 == 2 && $2 == "J_B" { b = $6 } END { exit !(a > b + 10) }' "$tmp/ds.out" && ok || ko "set ds: a larger step goes further"
+printf 'set kappa_p 50\nset kappa_i 750\nset dsmax 0.01\ncontinue J_B 446 1 4\n' >"$tmp/ds2.in"
+sh_run ds2
+[ "$rc" = 1 ] && grep -q 'ds = 0.05 is not within \[dsmin, dsmax\]' "$tmp/ds2.err" && ok || ko "ds outside [dsmin, dsmax]: refused"
+printf 'set kappa_p 50\nset kappa_i 750\nmodel smooth\ncontinue beta_v 100 400 3\nset ds 0.2\nset dsmax 0.2\ncontinue beta_v 100 400 3\n' >"$tmp/ds4.in"
+sh_run ds4
+# (smooth branches are kept: their ends are labelled rows, value in column 6)
+[ "$rc" = 0 ] && awk -F'\t' '$4 == "end" { e[$2] = $6 } END { exit !(e[2] > e[1] + 3) }' "$tmp/ds4.out" && ok || ko "set ds: the smooth model's continuation takes the steps too"
+printf 'set ds -1\n' >"$tmp/ds3.in"
+sh_run ds3
+[ "$rc" = 1 ] && grep -q "ds '-1'" "$tmp/ds3.err" && ok || ko "set ds -1: refused"
 
 # save writes a script that replays the session exactly (stdout
 # identical), through a pipe and through load; failed commands are left
@@ -263,6 +324,42 @@ EOF
         [ "$(head -c 4 "$tmp/$f.pdf" 2>/dev/null)" = "%PDF" ] && ok || ko "plot: $f.pdf is no PDF"
     done
     ls "$tmp" | grep -q '\.tmp\.' && ko "plot: temporary file left" || ok
+    # the format from the extension; another refused by name; the files'
+    # mode 0666 less the umask (plots and save); a missing directory named
+    cat >"$tmp/j4.in" <<EOF2
+set J_T 500
+set kappa_p 50
+set kappa_i 750
+continue beta_v 0 300
+plot branch to $tmp/x.png
+plot returnmap 10 to $tmp/r.SVG
+save $tmp/j4.save
+EOF2
+    (umask 022 && sh_run j4)
+    [ "$(od -An -c -N4 "$tmp/x.png" | tr -d ' ')" = '211PNG' ] && ok || ko "plot to x.png: no PNG"
+    head -c 5 "$tmp/r.SVG" | grep -q '<?xml' && grep -q '<svg' "$tmp/r.SVG" && ok || ko "plot to r.SVG: no SVG"
+    grep -q '>τ</tspan><tspan[^>]*>n+1</tspan>' "$tmp/r.SVG" && ! grep -q 'tau_\|_{' "$tmp/r.SVG" && ok || ko "plot returnmap: tau_{n+1} printed literally"
+    [ "$(stat -c %a "$tmp/x.png")" = 644 ] && [ "$(stat -c %a "$tmp/j4.save")" = 644 ] && ok || ko "plot and save: mode $(stat -c %a "$tmp/x.png") $(stat -c %a "$tmp/j4.save") under umask 022"
+    printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nplot branch to %s/u.pdf\nsave %s/u.save\n' "$tmp" "$tmp" >"$tmp/j5.in"
+    (umask 027 && sh_run j5)
+    [ "$(stat -c %a "$tmp/u.pdf")" = 640 ] && [ "$(stat -c %a "$tmp/u.save")" = 640 ] && ok || ko "plot and save: mode under umask 027"
+    printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nplot branch to %s/x.jpg\n' "$tmp" >"$tmp/j6.in"
+    sh_run j6
+    [ "$rc" = 1 ] && grep -q "'$tmp/x.jpg': the format comes from the extension: .pdf, .png or .svg" "$tmp/j6.err" && [ ! -e "$tmp/x.jpg" ] && ok || ko "plot to x.jpg: refused by name"
+    printf 'set J_T 500\nset kappa_p 50\nset kappa_i 750\ncontinue beta_v 0 300\nplot branch to %s/nodir/x.pdf\n' "$tmp" >"$tmp/j7.in"
+    sh_run j7
+    [ "$rc" = 1 ] && grep -q "the directory '$tmp/nodir' does not exist" "$tmp/j7.err" && ok || ko "plot to a missing directory: named"
+    # the legend names each branch once, on a part drawn; labels are
+    # placed one each (set label), stacked where they would overprint
+    printf 'set kappa_p 50\nset kappa_i 750\ncontinue J_B 446 1\nfrom 2\nplot branch to %s/pd.svg\n' "$tmp" >"$tmp/j8.in"
+    sh_run j8
+    [ "$rc" = 0 ] && [ "$(grep -c '<title>branch [0-9]' "$tmp/pd.svg")" = 2 ] && grep -q 'branch 2 (doubled)' "$tmp/pd.svg" && ok || ko "plot branch: one key entry per branch"
+    # labels 4 and 5 (the doubled branch's start and its grazing end, 0.07
+    # apart in J_B) do not overprint: a line apart at least
+    awk '/transform="translate\(/ { t = $0 } />[45]<\/tspan><\/text>/ {
+            match(t, /translate\([0-9.]+,[0-9.]+\)/); split(substr(t, RSTART + 10, RLENGTH - 11), xy, ",")
+            y[++n] = xy[2] }
+        END { d = y[1] - y[2]; if (d < 0) d = -d; exit !(n == 2 && d >= 12) }' "$tmp/pd.svg" && ok || ko "plot branch: labels 4 and 5 overprint"
     printf 'plot trajectory\n' >"$tmp/j2.in"
     sh_run j2
     [ "$rc" = 1 ] && grep -q 'no DISPLAY' "$tmp/j2.err" && ok || ko "plot without DISPLAY or file"
@@ -286,6 +383,29 @@ sh_run k
 [ "$rc" = 0 ] && ok || ko "help/quit: status $rc"
 grep -q '^  continue NAME A B' "$tmp/k.out" && grep -q '^continue NAME A B \[N\]' "$tmp/k.out" && ok || ko "help text"
 grep -q "^k${tab}" "$tmp/k.out" && ko "quit did not stop" || ok
+
+# The smooth model's branches are kept as the piecewise model's are (the
+# cycle-model table behind continue, from and orbit): branches lists it,
+# special labels its fold (AUTO-07p: 258.94104951), orbit LABEL prints
+# that cycle and from LABEL goes on from it.
+cat >"$tmp/sm.in" <<'EOF'
+set kappa_p 50
+set kappa_i 750
+set beta_v 100
+model smooth
+continue beta_v 100 400 80
+branches
+special
+orbit 2
+from 2 beta_v 200 5
+branches
+EOF
+sh_run sm
+[ "$rc" = 0 ] && ok || ko "smooth branch: status $rc"
+grep -q "^1${tab}beta_v${tab}[0-9]*${tab}1${tab}100${tab}" "$tmp/sm.out" && ok || ko "smooth branch: not listed by branches"
+grep -q "^2${tab}1${tab}[0-9]*${tab}fold${tab}beta_v${tab}258\.941049" "$tmp/sm.out" && ok || ko "smooth branch: fold not labelled"
+grep -q "^9\.6519602" "$tmp/sm.out" && ok || ko "smooth branch: orbit 2 (the fold's period)"
+grep -q "^2${tab}beta_v${tab}5${tab}0${tab}258\.941049.*from 2$" "$tmp/sm.out" && ok || ko "smooth branch: from 2"
 
 # ---- through a pseudo-terminal -----------------------------------------
 
@@ -359,6 +479,57 @@ EOF
     pty "$tmp/q.steps" q "$S" shell
     [ "$rc" = 0 ] && ok || { ko "pty: history recall: status $rc"; cat "$tmp/q.tty"; }
 
+    # TAB completes labels after from, orbit and curve (issue 24.5); from
+    # at a grazing end explains instead of a one-point branch
+    cat >"$tmp/lab.steps" <<'EOS'
+expect stickslip> 
+send set J_T 500\n
+expect stickslip> 
+send set kappa_p 50\n
+expect stickslip> 
+send set kappa_i 750\n
+expect stickslip> 
+send continue beta_v 0 300\n
+expect branch 1: 49 points
+expect stickslip> 
+send orbit \t\t
+expect 1 +2
+send 2\n
+expect period\t9\.937625472\r?\n
+expect sequence\tstick slip\+
+expect mult3_trivial\t1
+expect stickslip> 
+send show dsmin\n
+expect dsmin\t1e-07\r?\n
+expect stickslip> 
+send from \t\t
+expect 1 +2
+send 2\n
+expect where branch 1 ends, at a grazing
+expect stickslip> 
+send curve 2 kappa_\t\t
+expect kappa_i +kappa_p
+send \x03
+expect kappa_\^C
+expect stickslip> 
+send \x04
+eof
+EOS
+    pty "$tmp/lab.steps" lab "$S" shell
+    [ "$rc" = 0 ] && ok || { ko "pty: labels completed: status $rc"; cat "$tmp/lab.tty"; }
+    grep -q 'curve 2 kappa_$' "$tmp/lab.tty" && ok || ko "pty: curve LABEL NAME completed"
+
+    # on a terminal, numbers at 10 digits and orbit's 17 fields one a line,
+    # within 80 columns (a pipe keeps %.17g: the tests above)
+    printf 'eof\n' >"$tmp/o.steps"
+    pty "$tmp/o.steps" o "$S" orbit -s kappa_p=50 -s kappa_i=750
+    [ "$rc" = 0 ] && grep -q "^period${tab}10\.55119073$" "$tmp/o.tty" \
+        && grep -q "^mult2_re${tab}-0\.6134380638$" "$tmp/o.tty" \
+        && [ "$(wc -l <"$tmp/o.tty")" = 18 ] \
+        && awk '{ gsub(/\t/, "        "); if (length($0) > 80) exit 1 }' "$tmp/o.tty" \
+        && ok || { ko "pty: orbit on a terminal"; cat "$tmp/o.tty"; }
+    "$S" orbit -s kappa_p=50 -s kappa_i=750 | grep -q "^10\.551190730542791${tab}" && ok || ko "orbit to a pipe: one row, %.17g"
+
     # an unwritable history file is no failure; HOME's default location
     cat >"$tmp/r.steps" <<'EOF'
 expect stickslip> 
@@ -406,8 +577,43 @@ EOF
     grep -q '^continue W 100000 1e12 [0-9][0-9]* interrupted$' "$tmp/s.save" && ok || ko "pty: interrupted continuation logged with its point count"
     "$S" shell <"$tmp/s.save" >"$tmp/s.replay" 2>/dev/null
     sed 's/\^C//g' "$tmp/s.tty" | grep -E '^(#|[0-9])' >"$tmp/s.tty.tab"
-    grep -E '^(#|[0-9])' "$tmp/s.replay" >"$tmp/s.replay.tab"
+    # (the terminal's numbers at 10 digits, the pipe's at 17)
+    grep -E '^(#|[0-9])' "$tmp/s.replay" | awk -F'\t' -v OFS='\t' '{
+        for (i = 1; i <= NF; i++)
+            if ($i ~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) $i = sprintf("%.10g", $i)
+        print }' >"$tmp/s.replay.tab"
     [ -s "$tmp/s.tty.tab" ] && cmp -s "$tmp/s.tty.tab" "$tmp/s.replay.tab" && ok || { ko "pty: replay of the interrupted branch differs"; diff "$tmp/s.tty.tab" "$tmp/s.replay.tab" | head; }
+
+    # a curve stopped by Ctrl-C is logged with the points it kept each
+    # way, and its replay prints exactly those (issue 24.2)
+    cat >"$tmp/cv.steps" <<EOF2
+expect stickslip> 
+send set J_T 500\n
+send set kappa_p 50\n
+send set kappa_i 750\n
+send continue beta_v 0 300\n
+expect branch 1
+expect stickslip> 
+send curve 2 kappa_i 1 1e9 1000000\n
+sleep 1.5
+send \x03
+expect interrupted: [0-9]+ points kept
+expect stickslip> 
+send save $tmp/cv.save\n
+expect stickslip> 
+send quit\n
+eof
+EOF2
+    pty "$tmp/cv.steps" cv "$S" shell
+    [ "$rc" = 0 ] && ok || { ko "pty: interrupted curve: status $rc"; cat "$tmp/cv.tty"; }
+    grep -q '^curve 2 kappa_i 1 1e9 1000000 interrupted [0-9][0-9]* [0-9][0-9]*$' "$tmp/cv.save" && ok || { ko "pty: interrupted curve logged with its point counts"; cat "$tmp/cv.save"; }
+    "$S" shell <"$tmp/cv.save" >"$tmp/cv.replay" 2>/dev/null
+    sed 's/\^C//g' "$tmp/cv.tty" | grep -E '^(#|[0-9])' | awk -F'\t' 'NF == 8' >"$tmp/cv.tty.tab"
+    grep -E '^(#|[0-9])' "$tmp/cv.replay" | awk -F'\t' -v OFS='\t' 'NF == 8 {
+        for (i = 1; i <= NF; i++)
+            if ($i ~ /^-?[0-9.]+(e[-+]?[0-9]+)?$/) $i = sprintf("%.10g", $i)
+        print }' >"$tmp/cv.replay.tab"
+    [ "$(wc -l <"$tmp/cv.tty.tab")" -gt 10 ] && cmp -s "$tmp/cv.tty.tab" "$tmp/cv.replay.tab" && ok || { ko "pty: replay of the interrupted curve differs"; diff "$tmp/cv.tty.tab" "$tmp/cv.replay.tab" | head -5; }
 fi
 
 echo "shell: $pass passed, $fail failed"

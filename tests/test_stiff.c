@@ -33,6 +33,7 @@
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
 #include "stickslip/smooth.h"
+#include "stickslip/smooth_cycles.h"
 #include "support/ref_discontinuous.h"
 
 #define MAXEV 8192
@@ -46,9 +47,10 @@ typedef struct row {
     char name[64], method[48], status[40];
     long nev, nref;
     double ev_err, state_err, ev_bound, state_bound;
-    double secs; /* the method's run time (NaN: not timed) */
     int pass;
     char note[120];
+    long work;          /* right-hand sides + Jacobians, -1: not counted */
+    double seconds;     /* CPU time of the run, shown, never asserted */
 } row;
 
 static row g_rows[TABLE_MAX];
@@ -62,7 +64,8 @@ static row *table_row(const char *name, const char *method)
     snprintf(r->method, sizeof r->method, "%s", method);
     r->nev = r->nref = -1;
     r->ev_err = r->state_err = r->ev_bound = r->state_bound = NAN;
-    r->secs = NAN;
+    r->work = -1;
+    r->seconds = NAN;
     return r;
 }
 
@@ -82,11 +85,12 @@ static int verbose(void)
 
 static void print_row(FILE *f, const row *r)
 {
-    fprintf(f, "%s\t%s\t%s\t%ld\t%ld\t%.3g\t%.3g\t%.3g\t%.3g\t%s\t%s\t%.3g\n",
+    fprintf(f, "%s\t%s\t%s\t%ld\t%ld\t%.3g\t%.3g\t%.3g\t%.3g\t%s\t%s\t"
+               "%ld\t%.3g\n",
             r->name, r->method, r->status, r->nev, r->nref, r->ev_err,
             r->state_err, r->ev_bound, r->state_bound,
             r->pass == 2 ? "named failure" : r->pass ? "pass" : "FAIL",
-            r->note, r->secs);
+            r->note, r->work, r->seconds);
 }
 
 /* Record a verdict, then assert it (so a failure still leaves its row). */
@@ -113,7 +117,8 @@ static void table_write(void)
         return;
     }
     fprintf(f, "# case\tmethod\tstatus\tevents\tref_events\tev_err\t"
-               "state_err\tev_bound\tstate_bound\tverdict\tnote\ttime_s\n");
+               "state_err\tev_bound\tstate_bound\tverdict\tnote\twork\t"
+               "seconds\n");
     for (int i = 0; i < g_nrows; i++)
         print_row(f, &g_rows[i]);
     if (fclose(f) != 0)
@@ -259,7 +264,7 @@ static void check_disc_named(const char *name, const ss_params *p,
     double secs = now() - t0;
     refrun *b = ref_run(p, rule == SS_RULE_PAPER ? 0 : 1, x0, t_end);
     row *r = table_row(name, "closed form vs rk8pd ref");
-    r->secs = secs;
+    r->seconds = secs;
     r->ev_bound = ev_bound;
     r->state_bound = state_bound;
     r->nev = (long)a->n;
@@ -488,6 +493,7 @@ static void steep_friction_A1e4_B1e4(void **state)
 /* ---- the discontinuous model on extreme parameters -------------------- */
 
 static const double REST[4] = {0, 0, 0, 0};
+static const double REST_SM[4] = {0, 0, 0, 0};
 
 static void static_much_above_kinetic(void **state)
 {
@@ -882,7 +888,7 @@ static void stiff_string_slip(void **state)
         pw_simulate(&p, SS_RULE_PAPER, xs, 1000.0, a);
         row *r = table_row("k = 1e7, J_B = 0.01, never-ending slip to 1000 s",
                            "closed form, work");
-        r->secs = now() - t0;
+        r->seconds = now() - t0;
         snprintf(r->status, sizeof r->status, "%s",
                  ss_status_name(a->status));
         r->nev = (long)a->n;
@@ -915,7 +921,7 @@ static void stiff_string_slip(void **state)
         pw_simulate(&q, SS_RULE_PAPER, xs, 1000.0, a);
         row *r = table_row("k = 1e7, near-double pair, never-ending slip to "
                            "1000 s", "closed form (blocks), work");
-        r->secs = now() - t0;
+        r->seconds = now() - t0;
         snprintf(r->status, sizeof r->status, "%s",
                  ss_status_name(a->status));
         r->nev = (long)a->n;
@@ -938,7 +944,7 @@ static void stiff_string_slip(void **state)
         int st = ss_orbit_from_attractor(pw, REST, 20, 1, 1e4, &o, &err);
         row *r = table_row("orbit, k = 1e7, W = 1e8, J_B = 0.01",
                            "orbit from the attractor");
-        r->secs = now() - t0;
+        r->seconds = now() - t0;
         ss_piecewise_stats ps;
         ss_piecewise_get_stats(pw, &ps);
         ss_piecewise_free(pw);
@@ -1012,7 +1018,7 @@ static void proportional_drive(void **state)
     int st = ss_orbit_from_attractor(pw, REST, 20, 1, 1e4, &o, &err);
     row *r = table_row("kappa_i = 0: the relative cycle", "orbit vs "
                        "simulation");
-    r->secs = now() - t0;
+    r->seconds = now() - t0;
     ss_piecewise_free(pw);
     snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
     /* the simulation's last stick onsets, after 12 periods' transient */
@@ -1175,7 +1181,7 @@ static void near_tangent_release(void **state)
         snprintf(name, sizeof name, "near-tangent releases, alpha' = %g",
                  v0s[k]);
         row *r = table_row(name, "closed form vs long double");
-        r->secs = now() - t0;
+        r->seconds = now() - t0;
         snprintf(r->status, sizeof r->status, "SS_OK");
         r->nev = n;
         r->ev_err = worst_t;
@@ -1284,13 +1290,346 @@ static void near_tangent_slip_end(void **state)
         }
     row *r = table_row("near-tangent slip ends (dips 1e-4 to 1e-13 rad/s)",
                        "closed form vs long double");
-    r->secs = now() - t0;
+    r->seconds = now() - t0;
     snprintf(r->status, sizeof r->status, "SS_OK");
     r->nev = n;
     r->ev_err = worst_t;
     row_note(r, "|theta_dot(t)| <= %.2g eps Omega_0 (bound 4); %d grazing",
              worst, ng);
     row_finish(r, bad == 0);
+}
+
+/* ---- the smooth model on stiff settings (issue 23) -------------------- */
+
+/* One smooth run with the phase changes logged: counts of events whose
+ * `from` equals `to`, of reversals, the last threshold events' times. */
+typedef struct smx {
+    int status;
+    char msg[256];
+    size_t n, same, reversals, thresholds;
+    double t_thr[64];          /* the first threshold events */
+    int lev_thr[64];
+    double x_end[4], t_end, seconds;
+    ss_smooth_stats stats;
+    int finite;
+} smx;
+
+static int smx_event(const ss_smooth_event *ev, void *ctx)
+{
+    smx *r = ctx;
+    r->finite &= finite4(ev->x) && isfinite(ev->t);
+    r->n++;
+    r->same += ev->from == ev->to && ev->kind != SS_SMOOTH_REVERSAL;
+    if (ev->kind == SS_SMOOTH_REVERSAL)
+        r->reversals++;
+    else {
+        if (r->thresholds < 64) {
+            r->t_thr[r->thresholds] = ev->t;
+            r->lev_thr[r->thresholds] = ev->direction;
+        }
+        r->thresholds++;
+    }
+    /* a reversal inside the band is stick -> stick by definition; any
+     * other event from a phase to itself is counted in `same` */
+    return r->n > 100000 ? SS_ECASCADE : 0;
+}
+
+static double cpu_seconds(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void smx_run(const ss_params *p, const char *stepper, double tol,
+                    int reversals, double t_end, smx *r)
+{
+    memset(r, 0, sizeof *r);
+    ss_smooth_options o;
+    ss_smooth_result res;
+    ss_error err = {0, ""};
+    ss_smooth_options_default(&o);
+    o.stepper = stepper;
+    if (tol > 0)
+        o.rtol = o.atol = tol;
+    o.report_reversals = reversals;
+    o.max_steps = 2000000;
+    o.on_event = smx_event;
+    o.ctx = r;
+    r->finite = 1;
+    double c0 = cpu_seconds();
+    r->status = ss_smooth_run(p, 0.0, REST_SM, t_end, &o, &res, &err);
+    r->seconds = cpu_seconds() - c0;
+    r->finite &= finite4(res.x);
+    memcpy(r->x_end, res.x, sizeof r->x_end);
+    r->t_end = res.t;
+    r->stats = res.stats;
+    snprintf(r->msg, sizeof r->msg, "%s", err.message);
+}
+
+static long smx_work(const smx *r)
+{
+    return (long)(r->stats.rhs_evals + r->stats.jac_evals
+                  + r->stats.aux_rhs_evals + r->stats.aux_jac_evals);
+}
+
+/* Threshold events of a against b: the same sequence, largest time
+ * difference relative to 1 + |t| (NAN if the sequences differ). */
+static double smx_event_err(const smx *a, const smx *b)
+{
+    if (a->thresholds != b->thresholds || a->thresholds > 64)
+        return NAN;
+    double e = 0;
+    for (size_t i = 0; i < a->thresholds; i++) {
+        if (a->lev_thr[i] != b->lev_thr[i])
+            return NAN;
+        e = fmax(e, fabs(a->t_thr[i] - b->t_thr[i]) / (1 + fabs(b->t_thr[i])));
+    }
+    return e;
+}
+
+/* J_B = 0.01 (|lambda| = W F'(0) / J_B = 7.8e6 /s in quasi-stick), 0-10 s
+ * from rest: rk8pd took 84 s; the default must notice the stiffness and
+ * change to its implicit stepper.  The default at 1e-8 and bsimp at 1e-8
+ * against two implicit references at 1e-12 (bsimp, msbdf: different
+ * methods, whose agreement is checked first).  The default's work (right-
+ * hand sides and Jacobians, polishing included) must be within 3 times
+ * bsimp's: a count, not a time (the time is in the table and in make
+ * bench). */
+static void stiff_smooth_default(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.J_B = 0.01;
+    const double T = 10, ev_bound = 1e-6, state_bound = 1e-5;
+    static smx ref, alt, def, bs;
+    smx_run(&p, "bsimp", 1e-12, 0, T, &ref);
+    smx_run(&p, "msbdf", 1e-12, 0, T, &alt);
+    row *r = table_row("J_B = 0.01, smooth, 0-10 s", "refs bsimp/msbdf 1e-12");
+    snprintf(r->status, sizeof r->status, "%s/%s", ss_status_name(ref.status),
+             ss_status_name(alt.status));
+    r->nev = (long)alt.thresholds;
+    r->nref = (long)ref.thresholds;
+    r->ev_err = smx_event_err(&alt, &ref);
+    r->state_err = state_err(alt.x_end, ref.x_end);
+    r->ev_bound = ev_bound / 10;
+    r->state_bound = state_bound / 10;
+    r->work = smx_work(&ref);
+    r->seconds = ref.seconds;
+    row_note(r, "the two references agree");
+    row_finish(r, ref.status == SS_OK && alt.status == SS_OK && ref.finite
+                      && alt.finite && ref.thresholds >= 2
+                      && r->ev_err <= ev_bound / 10
+                      && r->state_err <= state_bound / 10);
+
+    static smx ms;
+    smx_run(&p, NULL, 0, 0, T, &def);
+    smx_run(&p, "bsimp", 0, 0, T, &bs);
+    /* msbdf stopped at t = 0.704 with "step size underflow": Brent asked
+     * the implicit polisher for a step of one ulp (smooth_run.c,
+     * short_step) */
+    smx_run(&p, "msbdf", 0, 0, T, &ms);
+    const smx *runs[3] = {&def, &bs, &ms};
+    const char *names[3] = {"default (auto) 1e-8", "bsimp 1e-8",
+                            "msbdf 1e-8"};
+    for (int i = 0; i < 3; i++) {
+        const smx *s = runs[i];
+        r = table_row("J_B = 0.01, smooth, 0-10 s", names[i]);
+        snprintf(r->status, sizeof r->status, "%s",
+                 ss_status_name(s->status));
+        r->nev = (long)s->thresholds;
+        r->nref = (long)ref.thresholds;
+        r->ev_err = smx_event_err(s, &ref);
+        r->state_err = state_err(s->x_end, ref.x_end);
+        r->ev_bound = ev_bound;
+        r->state_bound = state_bound;
+        r->work = smx_work(s);
+        r->seconds = s->seconds;
+        int pass = s->status == SS_OK && s->finite && s->same == 0
+                   && r->ev_err <= ev_bound && r->state_err <= state_bound;
+        if (i == 0) {
+            row_note(r, "%lu of %lu steps implicit, %lu/%lu switches; work "
+                     "%.2f of bsimp's", s->stats.implicit_steps,
+                     s->stats.steps, s->stats.to_implicit,
+                     s->stats.to_explicit,
+                     (double)smx_work(s) / (double)smx_work(&bs));
+            pass = pass && s->stats.to_implicit >= 1
+                   && s->stats.implicit_steps > 0
+                   && smx_work(s) <= 3 * smx_work(&bs);
+        } else
+            row_note(r, "%lu steps, %lu Jacobians", s->stats.steps,
+                     s->stats.jac_evals);
+        row_finish(r, pass);
+    }
+}
+
+/* Chattering: W = 1e9 and J_B = 1e-6 from rest, where theta_dot creeps
+ * within the integration's resolution of 0 and crossed it at every step
+ * (24,564 stick -> stick events in 0.14 s; 2.78 million).  The default
+ * with events: a handful, none from a phase to itself, the same threshold
+ * events as bsimp at 1e-12; with reversals requested, their count bounded
+ * by the hysteresis. */
+static void chatter_case(const char *name, const char *param, double value)
+{
+    ss_params p;
+    ss_params_default(&p);
+    assert_int_equal(ss_params_set(&p, param, value, NULL), SS_OK);
+    const double T = 10, ev_bound = 1e-6;
+    static smx ref, def, rev;
+    smx_run(&p, "bsimp", 1e-12, 0, T, &ref);
+    smx_run(&p, NULL, 0, 0, T, &def);
+    smx_run(&p, NULL, 0, 1, T, &rev);
+    row *r = table_row(name, "default (auto) 1e-8, events");
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(def.status));
+    r->nev = (long)def.n;
+    r->nref = (long)ref.thresholds;
+    r->ev_err = smx_event_err(&def, &ref);
+    r->state_err = state_err(def.x_end, ref.x_end);
+    r->ev_bound = ev_bound;
+    r->state_bound = 1e-5;
+    r->work = smx_work(&def);
+    r->seconds = def.seconds;
+    row_note(r, "%zu same-phase events; %lu of %lu steps implicit", def.same,
+             def.stats.implicit_steps, def.stats.steps);
+    row_finish(r, def.status == SS_OK && ref.status == SS_OK && def.finite
+                      && def.same == 0 && def.reversals == 0
+                      && def.n <= 50 && r->ev_err <= ev_bound
+                      && r->state_err <= 1e-5);
+    r = table_row(name, "default, reversals requested");
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(rev.status));
+    r->nev = (long)rev.n;
+    r->nref = (long)ref.thresholds;
+    r->ev_err = smx_event_err(&rev, &ref);
+    r->work = smx_work(&rev);
+    r->seconds = rev.seconds;
+    row_note(r, "%zu reversals (hysteresis), %zu same-phase others",
+             rev.reversals, rev.same);
+    row_finish(r, rev.status == SS_OK && rev.finite && rev.same == 0
+                      && rev.reversals <= 40 && r->ev_err <= ev_bound);
+}
+
+static void chatter_huge_weight(void **state)
+{
+    (void)state;
+    chatter_case("W = 1e9, smooth, 0-10 s", "W", 1e9);
+}
+
+static void chatter_tiny_bit_inertia(void **state)
+{
+    (void)state;
+    chatter_case("J_B = 1e-6, smooth, 0-10 s", "J_B", 1e-6);
+}
+
+/* The analytic Jacobian handed to GSL's implicit steppers, against central
+ * differences, on the stiff settings and near theta_dot = 0 (where (6) is
+ * steepest: F'(0) = beta (1 + A)) and at the friction peak.  The
+ * differences are extrapolated (Richardson) from steps h and h / 2; the
+ * bound allows 1e-6 of the column's scale. */
+static void central(const ss_params *p, const double y[4], int j, double h,
+                    double d[4])
+{
+    double yp[4], ym[4], fp[4], fm[4];
+    memcpy(yp, y, sizeof yp);
+    memcpy(ym, y, sizeof ym);
+    yp[j] += h;
+    ym[j] -= h;
+    assert_int_equal(ss_smooth_rotating_rhs(p, yp, fp), SS_OK);
+    assert_int_equal(ss_smooth_rotating_rhs(p, ym, fm), SS_OK);
+    for (int i = 0; i < 4; i++)
+        d[i] = (fp[i] - fm[i]) / (2 * h);
+}
+
+static void jacobian_stiff_vs_differences(void **state)
+{
+    (void)state;
+    const char *nm[3] = {"J_B", "J_B", "W"};
+    const double val[3] = {0.01, 1e-6, 1e9};
+    const double v[5] = {0.0, 1e-9, -1e-6, 0.2485, 13.09};
+    for (int c = 0; c < 3; c++) {
+        ss_params p;
+        ss_params_default(&p);
+        assert_int_equal(ss_params_set(&p, nm[c], val[c], NULL), SS_OK);
+        for (int k = 0; k < 5; k++) {
+            double y[4] = {-0.3, 0.02, -0.31, v[k] - p.Omega_0}, J[16];
+            ss_smooth_rotating_jacobian(&p, y, J);
+            for (int j = 0; j < 4; j++) {
+                /* Richardson on h and h/2: the truncation error falls to
+                 * h^4, the rounding stays eps |f| / h */
+                double h = 1e-5 * (1 + fabs(y[j])), d1[4], d2[4], scale = 0;
+                central(&p, y, j, h, d1);
+                central(&p, y, j, h / 2, d2);
+                for (int i = 0; i < 4; i++)
+                    scale = fmax(scale, fabs(J[4 * i + j]));
+                for (int i = 0; i < 4; i++) {
+                    double fd = (4 * d2[i] - d1[i]) / 3;
+                    if (!(fabs(fd - J[4 * i + j]) <= 1e-6 * (scale + 1)))
+                        fail_msg("%s = %g, theta_dot = %g: dF/dy[%d][%d] "
+                                 "analytic %.10g, differences %.10g", nm[c],
+                                 val[c], v[k], i, j, J[4 * i + j], fd);
+                }
+            }
+        }
+    }
+}
+
+/* orbit --model smooth -s W=1e9 gave no answer in 60 s: the section map's
+ * rk8pd crawls at its stability limit over the 300 s transient.  It must
+ * end, within its step budget, with a result or a named reason; and the
+ * stop flag must end it as well.  Counted by the progress callback (every
+ * 4096 steps), not timed. */
+typedef struct orbit_watch {
+    unsigned long calls, last_steps;
+    int stop_after;
+    volatile sig_atomic_t *stop;
+} orbit_watch;
+
+static int orbit_progress(double t, double t_max, unsigned long steps,
+                          void *ctx)
+{
+    orbit_watch *w = ctx;
+    (void)t, (void)t_max;
+    w->calls++;
+    w->last_steps = steps;
+    if (w->stop_after && w->calls >= (unsigned long)w->stop_after)
+        *w->stop = 1;
+    return 0;
+}
+
+static void orbit_bounded(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.W = 1e9;
+    ss_smooth_cycle_opts o;
+    ss_smooth_cycle_opts_default(&o);
+    const unsigned long budget = 20000;
+    o.max_steps = budget;
+    orbit_watch w = {0, 0, 0, NULL};
+    o.on_progress = orbit_progress;
+    o.progress_ctx = &w;
+    ss_smooth_orbit orb;
+    ss_error err = {0, ""};
+    double c0 = cpu_seconds();
+    int st = ss_smooth_orbit_from_attractor(&p, &o, REST_SM, 0, &orb, &err);
+    row *r = table_row("W = 1e9, smooth orbit", "section map, budget 20000");
+    r->seconds = cpu_seconds() - c0;
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+    row_note(r, "%s", err.message);
+    /* a result, or the budget's named reason; never more than the budget */
+    int pass = (st == SS_OK || st == SS_EMAXITER)
+               && w.calls <= budget / 4096 && w.last_steps <= budget;
+    row_finish(r, st == SS_EMAXITER ? (pass ? 2 : 0) : pass);
+    assert_true(st == SS_OK || st == SS_EMAXITER);
+
+    volatile sig_atomic_t stop = 0;
+    o.max_steps = 0; /* the default budget: the stop flag ends it first */
+    w = (orbit_watch){0, 0, 2, &stop};
+    o.stop = &stop;
+    st = ss_smooth_orbit_from_attractor(&p, &o, REST_SM, 0, &orb, &err);
+    assert_int_equal(st, SS_EINTERRUPT);
+    assert_int_equal(w.calls, 2);
 }
 
 int main(void)
@@ -1312,6 +1651,11 @@ int main(void)
         cmocka_unit_test(proportional_drive),
         cmocka_unit_test(near_tangent_release),
         cmocka_unit_test(near_tangent_slip_end),
+        cmocka_unit_test(jacobian_stiff_vs_differences),
+        cmocka_unit_test(stiff_smooth_default),
+        cmocka_unit_test(chatter_huge_weight),
+        cmocka_unit_test(chatter_tiny_bit_inertia),
+        cmocka_unit_test(orbit_bounded),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
     table_write();

@@ -37,6 +37,26 @@ extern "C" {
 
 #define SS_CONT_NMAX 4
 
+/* The default guard on a branch's regular points: branches end on their
+ * own (the interval's end, an existence boundary, a stall); this bounds
+ * only a run that would not. */
+#define SS_CONT_MAX_POINTS 2000
+
+/* Why a branch stalls, as the model explains it: the grazing its
+ * monitors see (ss_cont_point.monitor is indexed by these). */
+typedef enum ss_stall {
+    SS_STALL_NONE = 0,      /* nothing the model watches */
+    SS_STALL_SLIP_DIP,      /* theta_dot dips to 0 inside a slip phase */
+    SS_STALL_SLIP_END,      /* a slip's end turns tangent to theta_dot = 0 */
+    SS_STALL_RELEASE,       /* a stick's release turns tangent */
+    SS_STALL_STICK_MARGIN,  /* |u| rises to W S_f inside a stick */
+    SS_STALL_RULE_LIMIT,    /* a slip ends at the rule's |u| limit */
+    SS_STALL_SHOOTING       /* multipliers too large for single shooting:
+                             * the section map is too nonlinear for Newton */
+} ss_stall;
+
+#define SS_CONT_NMON 6
+
 typedef struct ss_cont_point {
     double param;
     double x[SS_CONT_NMAX];
@@ -47,11 +67,10 @@ typedef struct ss_cont_point {
     double max_abs_multiplier;        /* over the non-trivial ones */
     int stable;
     char sequence[SS_SEQ_TEXT_MAX];
-    /* grazing monitors: the piecewise model's ss_return (the slip's dips
-     * and the stick's margin refined only by the map's monitor); 0 in the
-     * smooth model's */
-    double min_slip_theta_dot, min_stick_margin, min_end_margin;
-    double min_release_margin, min_end_slope;
+    /* the model's own monitors, by the stall each watches (the
+     * piecewise model's: its return's margins, ss_return; the smooth
+     * model's: the slip dip only; 0: none), read by its map's watch */
+    double monitor[SS_CONT_NMON];
     const char *label;                /* NULL, or the special point's type */
 } ss_cont_point;
 
@@ -65,20 +84,37 @@ typedef int (*ss_cycle_map_fn)(void *ctx, double mu, const double *x,
                                double *Px, double *DP, ss_cont_point *info,
                                ss_error *err);
 
-/* The grazing monitors of the cycle through x at mu, refined, into info's
- * min_slip_theta_dot, min_stick_margin, min_end_margin and
- * min_release_margin.  They cost as much again as the map, so the
+/* The grazing monitors of the cycle through x at mu, refined, into
+ * info->monitor.  They cost as much again as the map, so the
  * continuation asks for them only where it reads them: where its
  * corrector stalls or creeps (steps near the smallest), and at a
  * sequence change. */
 typedef int (*ss_cycle_monitor_fn)(void *ctx, double mu, const double *x,
                                    ss_cont_point *info, ss_error *err);
 
+/* How a map's monitors are read: the grazing within reach at q (the
+ * first of slip dip, slip end, release, stick margin, rule limit within
+ * 1e-4 of its scale; SS_STALL_NONE), a step from a to b over a tangency
+ * the monitors saw coming, a sequence change that is a grazing, and what
+ * happens beyond a stall k (a sentence, into buf). */
+typedef struct ss_cont_watch {
+    ss_stall (*stall)(const ss_cont_point *q);
+    int (*crossed)(const ss_cont_point *a, const ss_cont_point *b);
+    int (*seq_grazing)(const ss_cont_point *a, const ss_cont_point *sp);
+    void (*describe)(const ss_cont_point *q, ss_stall k, char *buf,
+                     size_t n);
+} ss_cont_watch;
+
+/* The grazing monitors' reading (cycle_piecewise.c): the piecewise
+ * map's, and the smooth map's for its slip dip. */
+extern const ss_cont_watch ss_grazing_watch;
+
 typedef struct ss_cycle_map {
     int n;
     ss_cycle_map_fn eval;
     void *ctx;
     ss_cycle_monitor_fn monitor;   /* NULL: the map's own values stand */
+    const ss_cont_watch *watch;    /* NULL: no monitors */
     int exact;                /* 1: the map's values are exact to rounding
                                * (the closed form), so that difference
                                * quotients in mu may be short; 0: they
@@ -87,7 +123,8 @@ typedef struct ss_cycle_map {
 
 typedef struct ss_cont_opts {
     double from, to;          /* the branch heads from `from` toward `to` */
-    int max_points;           /* regular points, default 200 */
+    int max_points;           /* regular points at most, a guard (0:
+                               * SS_CONT_MAX_POINTS) */
     double h0, hmin, hmax;    /* arclength steps in scaled units (0: default) */
     volatile sig_atomic_t *stop;  /* set asynchronously to stop cleanly */
     /* called for every point (special ones with label set) as computed;
@@ -104,11 +141,67 @@ typedef struct ss_cont_result {
                                * points; SS_EINTERRUPT; or a failure */
 } ss_cont_result;
 
-/* Continue from a cycle x0 at mu0 (a fixed point of P(.; mu0)). */
+/* Continue from a cycle x0 at mu0 (a fixed point of P(.; mu0)):
+ * ss_cont_begin, then ss_cont_run. */
 int ss_continue_cycles(const ss_cycle_map *map, const double *x0, double mu0,
                        const ss_cont_opts *opts, ss_cont_result *res,
                        ss_error *err);
 void ss_cont_result_free(ss_cont_result *res);
+
+/* ---- the continuation in pieces ----------------------------------------
+ * The branch as the continuation holds it between steps, so that a caller
+ * can step it, look at it, and resume it.  Unknowns Z = (x, mu / scale),
+ * scale = ss_cont_scale(from, to, mu0); arclength steps are in Z. */
+
+typedef struct ss_cont_node {
+    double Z[SS_CONT_NMAX + 1];          /* x (n), then mu / scale */
+    double T[SS_CONT_NMAX + 1];          /* unit tangent, the way the
+                                          * branch goes */
+    double DP[SS_CONT_NMAX * SS_CONT_NMAX];  /* the map's Jacobian */
+    ss_cont_point info;                  /* the cycle there */
+} ss_cont_node;
+
+typedef struct ss_cont_state {
+    const ss_cycle_map *map;
+    int n;                    /* section dimension */
+    double scale;             /* mu = scale Z[n] */
+    double lo, hi;            /* [from, to] ordered */
+    double h, hmin, hmax;     /* the next step and its bounds */
+    int regular, max_points;  /* regular points so far, and at most */
+    int iters;                /* the corrector's iterations at `at` */
+    int creep;                /* steps in a row that were very short */
+    ss_cont_node at;          /* the last regular point */
+} ss_cont_state;
+
+/* The scale of mu: a tenth of the interval, at least 1e-6 of mu0. */
+double ss_cont_scale(double from, double to, double mu0);
+
+/* The first point, corrected at fixed mu0, its tangent toward `to`;
+ * emitted (opts->on_point, res).  res is initialised. */
+int ss_cont_begin(const ss_cycle_map *map, const double *x0, double mu0,
+                  const ss_cont_opts *opts, ss_cont_state *s,
+                  ss_cont_result *res, ss_error *err);
+
+/* One step: the special points on it and the next regular point, emitted.
+ * *done = 1 when the branch has ended instead (res->stop_reason; the
+ * return value as ss_continue_cycles's). */
+int ss_cont_step(ss_cont_state *s, const ss_cont_opts *opts,
+                 ss_cont_result *res, int *done, ss_error *err);
+
+/* Steps until the branch ends. */
+int ss_cont_run(ss_cont_state *s, const ss_cont_opts *opts,
+                ss_cont_result *res, ss_error *err);
+
+/* Resume a branch whose last two regular points were a = (xa, mua) and b
+ * = (xb, mub), b the `regular`-th: the state at a (corrected again, not
+ * emitted) with the very step that led from a to b, h = T_a . (Z_b - Z_a),
+ * and its direction of travel (past a fold, toward `from`), so that the
+ * next step recomputes b and the steps go on as an uninterrupted run's.
+ * res is initialised. */
+int ss_cont_resume(const ss_cycle_map *map, const double *xa, double mua,
+                   const double *xb, double mub, int regular,
+                   const ss_cont_opts *opts, ss_cont_state *s,
+                   ss_cont_result *res, ss_error *err);
 
 /* Piecewise model's section map (returnmap.h) with parameter `name`. */
 typedef struct ss_pw_cycle_ctx {

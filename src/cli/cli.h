@@ -5,6 +5,7 @@
 #ifndef SS_CLI_H
 #define SS_CLI_H
 
+#include <signal.h>
 #include <stdio.h>
 #include <getopt.h>
 #include <yajl/yajl_gen.h>
@@ -13,6 +14,7 @@
 #define EXIT_FAIL 1
 #define EXIT_USAGE 2
 
+/* (in the order of the library's table of cycle models, ss_cycle_models) */
 typedef enum { MODEL_PIECEWISE, MODEL_SMOOTH } cli_model;
 
 /* Options every command shares. */
@@ -128,14 +130,30 @@ typedef struct cli_out {
 } cli_out;
 int cli_out_open(cli_out *o, const cli_common *c);
 int cli_out_close(cli_out *o, int ok);    /* rename if ok, else remove */
+/* mkstemp(tmpl), the file's mode then 0666 less the umask (as fopen's),
+ * not mkstemp's 0600; -1 with errno. */
+int cli_mkstemp(char *tmpl);
+/* Why a file cannot be created at path (errno e), in buf: a missing
+ * directory named as such. */
+const char *cli_create_failure(const char *path, int e, char *buf,
+                               size_t n);
 
-/* Number as %.17g; JSON generator writing to a FILE. */
+/* Number as %.17g (on a terminal %.10g: cli_on_screen), then a tab or,
+ * last, a newline; JSON generator writing to a FILE. */
+int cli_on_screen(FILE *f);
+void cli_num(FILE *f, double v);
 void cli_tsv_num(FILE *f, double v, int last);
 yajl_gen cli_json_open(FILE *f);
 void cli_json_num(yajl_gen g, double v);
 void cli_json_str(yajl_gen g, const char *s);
 void cli_json_key(yajl_gen g, const char *key);
 void cli_json_close(yajl_gen g);
+/* The shapes every command writes alike (doc/stickslip.schema.json): a
+ * phase sequence given as text ("stick slip+") as an array of its words,
+ * and a multiplier {re, im, abs, trivial} (trivial: exactly 0 by the
+ * model, a boolean). */
+void cli_json_sequence(yajl_gen g, const char *text);
+void cli_json_multiplier(yajl_gen g, double re, double im, int trivial);
 
 /* Help text of the shared options. */
 extern const char cli_common_help[];
@@ -146,24 +164,70 @@ typedef struct cli_continue_args {
     double from, to;
     int equilibrium, hopf;
     int max_points, skip;
+    double h0, hmin, hmax;    /* --step, --step-min, --step-max (AUTO's DS,
+                               * DSMIN, DSMAX); 0: the library's */
+    int switch_pd;            /* --switch period-doubling */
 } cli_continue_args;
 
-int cli_write_orbit(FILE *f, int json, const ss_orbit *o);
+/* The cycle model behind orbit, poincare and continue (the table's entry
+ * of c->model: cli_model's order is the table's), and its settings from
+ * the common options. */
+const ss_cycle_model *cli_cycle_model(const cli_common *c);
+void cli_cycle_opts(const cli_common *c, ss_cycle_model_opts *o);
+
+/* A cycle as orbit prints it: JSON (doc/stickslip.schema.json, "orbit")
+ * or one TSV row with its header; the section state as the absolute
+ * frame has it (m->to_state). */
+int cli_write_cycle(FILE *f, int json, const ss_params *p,
+                    const ss_cycle_model *m, const ss_cycle *c);
+/* orbit as the CLI and the shell run it: the attracting cycle (after
+ * skip transient returns) or Newton from guess (NULL: none), m returns a
+ * cycle, written to the output (-o) or stdout. */
+int cli_orbit(const cli_common *c, int skip, int m, const double *guess);
 /* One row of the poincare table (n t tau alpha_dev alpha_dot theta_dev),
  * as TSV on f or, when g is non-NULL, as a JSON object; row NULL: the
  * TSV header line naming the columns. */
 void cli_poincare_row(FILE *f, yajl_gen g, const double row[6]);
+/* Run a branch of model m (with its options mo) through map (NULL: the
+ * model's own driver from start), writing it as it comes; with --resume
+ * (cmd_continue.c) start is ignored: the branch goes on from the file. */
 int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
-                         const ss_cycle_map *map, const double *x0);
+                         const ss_cycle_model *m,
+                         const ss_cycle_model_opts *mo,
+                         const ss_cycle_map *map, const ss_cycle *start);
+/* continue as the CLI and the shell run it (the equilibrium branch, the
+ * Hopf start, the attractor), written to the output or stdout. */
+int cli_continue(cli_common *c, const cli_continue_args *a);
 void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
                       const char *stop_message);
+/* The same with the switch of --switch period-doubling: points from
+ * `at` on are the doubled cycle's (sw NULL: no switch). */
+void cli_write_branch_switched(FILE *f, const ss_cont_result *res,
+                               int stop_status, const char *stop_message,
+                               const ss_pd_switch *sw, double pd_param,
+                               size_t at);
 
-/* Smooth-model variants (cmd_smooth*.c). */
+/* The smooth model's simulate (cmd_smooth_simulate.c). */
 int cli_smooth_simulate(cli_common *c, double t_end, double h,
                         int events_only);
-int cli_smooth_poincare(cli_common *c, long returns);
-int cli_smooth_orbit(cli_common *c);
-int cli_smooth_continue(cli_common *c, const cli_continue_args *a);
+
+/* SIGINT as a stop request (interrupt.c): between begin and end, SIGINT
+ * sets cli_interrupted (cleared by begin), to be passed to the library as
+ * its stop flag; end restores the handler begin replaced. */
+extern volatile sig_atomic_t cli_interrupted;
+typedef struct cli_sigint {
+    struct sigaction old;
+    int active;
+} cli_sigint;
+void cli_sigint_begin(cli_sigint *s);
+void cli_sigint_end(cli_sigint *s);
+#define EXIT_INTERRUPT 130 /* 128 + SIGINT */
+/* Progress lines on stderr: due once a second from the first second on. */
+typedef struct cli_progress {
+    double start, last;
+} cli_progress;
+void cli_progress_init(cli_progress *p);
+int cli_progress_due(cli_progress *p);
 
 int cmd_eig(int argc, char **argv);
 int cmd_curve(int argc, char **argv);

@@ -12,17 +12,12 @@
  * x1..xn, the cycle's section state, are what make this possible.
  *
  * The branch is not resumed from its last regular point b but from the one
- * before, a, with the very step that led from a to b: the library then
- * recomputes b (not printed again), and adapts its step from there exactly
- * as the uninterrupted run did, so that the steps fall where they fell
- * (special points, and the end of a branch at an existence boundary,
- * depend on them).  That step is h = T_a . (Z_b - Z_a) in the library's
- * scaled unknowns Z = (x, mu / sigma): a step corrects on the hyperplane
- * through the prediction Z_a + h T_a orthogonal to T_a.  T_a, the unit
- * tangent at a, is read off a probe: a continuation started at a whose
- * first map evaluation after the start point is the prediction (the probe
- * stops there).  The sign of h gives the direction of travel at a, so a
- * resume past a fold goes on away from it. */
+ * before, a, with the very step that led from a to b (ss_cont_resume):
+ * the library then recomputes b (not printed again), and adapts its step
+ * from there exactly as the uninterrupted run did, so that the steps fall
+ * where they fell (special points, and the end of a branch at an existence
+ * boundary, depend on them), and a resume past a fold goes on away from
+ * it. */
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
@@ -33,7 +28,8 @@
 
 enum {
     OPT_PARAM = OPT_FIRST_COMMAND_OPTION, OPT_FROM, OPT_TO, OPT_BRANCH,
-    OPT_START, OPT_MAXPTS, OPT_SKIP, OPT_RESUME
+    OPT_START, OPT_MAXPTS, OPT_SKIP, OPT_RESUME, OPT_STEP, OPT_STEP_MIN,
+    OPT_STEP_MAX, OPT_SWITCH
 };
 
 static const char help[] =
@@ -41,13 +37,17 @@ static const char help[] =
     "         [--model piecewise|smooth] [--rule paper|static] --param NAME\n"
     "         --from A --to B [--branch cycle|equilibrium]\n"
     "         [--start attractor|hopf] [--max-points N] [--json]\n"
-    "         [--resume FILE]\n\n"
+    "         [--step DS] [--step-min DSMIN] [--step-max DSMAX]\n"
+    "         [--switch period-doubling] [--resume FILE]\n\n"
     "Pseudo-arclength continuation in NAME.  The branch starts on the\n"
     "attracting cycle at NAME = A (reached from the initial state after\n"
     "--skip stick onsets; smooth model: or at the Hopf point), heads for B,\n"
-    "follows folds, and stops on leaving [A, B], after N points (default\n"
-    "200), where the branch ends, or on SIGINT (the points computed are\n"
-    "kept).  Rows: param period stick_duration max_theta_dot\n"
+    "follows folds, and ends with its last step on B (or on the parameter's\n"
+    "domain limit 0), where the branch ends (an existence boundary, a\n"
+    "grazing, a Hopf point), where its steps collapse (named: where and the\n"
+    "largest multiplier), after N points (a guard, default 2000), or on\n"
+    "SIGINT (the points computed are kept).  Rows: param period\n"
+    "stick_duration max_theta_dot\n"
     "max_abs_multiplier stable label x1 x2 x3; special points are rows with\n"
     "a label (fold, period-doubling, torus, sequence-change, grazing, hopf),\n"
     "'-' otherwise; x1..x3 is the cycle's section state (alpha - Omega_0 t,\n"
@@ -57,8 +57,18 @@ static const char help[] =
     "      --from A, --to B   the parameter interval and direction\n"
     "      --branch cycle|equilibrium   (equilibrium: smooth model only)\n"
     "      --start attractor|hopf       (hopf: smooth model only)\n"
-    "      --max-points N     regular points at most (default 200)\n"
+    "      --max-points N     regular points at most, a guard (default 2000)\n"
     "      --skip N           transient stick onsets before the first cycle\n"
+    "      --step DS, --step-min DSMIN, --step-max DSMAX\n"
+    "                         the first, smallest and largest arclength step\n"
+    "                         (AUTO's DS, DSMIN, DSMAX; defaults 0.05, 1e-7,\n"
+    "                         0.5), in the scaled unknowns (x1..xn, NAME / s),\n"
+    "                         s = |B - A| / 10\n"
+    "      --switch period-doubling\n"
+    "                         at the branch's first period doubling, go on\n"
+    "                         along the doubled cycle (two returns per\n"
+    "                         period, a fixed point of P o P) toward the side\n"
+    "                         of [A, B] where it exists; JSON: \"switch\"\n"
     "      --resume FILE      go on with the branch in FILE, the table of an\n"
     "                         interrupted run of the same command, appending\n"
     "                         to FILE (or writing all to -o OUT)\n";
@@ -81,6 +91,7 @@ typedef struct printer {
                              * special ones before them (a resume's) */
     const double *again;    /* the last of them as the file has it
                              * (param, x1..xn), to compare */
+    int pd_seen;            /* --switch: the first period doubling came */
 } printer;
 
 static int print_point(const ss_cont_point *p, void *ctx)
@@ -122,6 +133,82 @@ static int print_point(const ss_cont_point *p, void *ctx)
     return 0;
 }
 
+/* --switch period-doubling: print, and stop at the first period doubling
+ * (the branch goes on along the doubled cycle: switch_branch). */
+static int print_until_pd(const ss_cont_point *p, void *ctx)
+{
+    printer *pr = ctx;
+    print_point(p, ctx);
+    if (p->label && strcmp(p->label, "period-doubling") == 0)
+        return pr->pd_seen = 1;
+    return 0;
+}
+
+/* From the period doubling that ends res (res's last point), the doubled
+ * cycle (src/branch_switch.c), followed toward the end of [A, B] on the
+ * side where it exists, its points appended to res and printed.  SS_OK,
+ * or why not (the first part stays in res). */
+static int switch_branch(const cli_continue_args *a, const ss_cycle_map *map,
+                         ss_cont_result *res, ss_cont_opts *opts,
+                         ss_pd_switch *sw, ss_error *err)
+{
+    const ss_cont_point pd = res->points[res->npoints - 1];
+    ss_cycle_map twice;
+    ss_doubled_ctx dctx;
+    int st = ss_cycle_map_doubled(&twice, &dctx, map, err);
+    if (st == SS_OK)
+        st = ss_switch_period_doubling(map, &twice, pd.param, pd.x, 0, sw,
+                                       err);
+    if (st != SS_OK) {
+        char why[sizeof err->message];
+        snprintf(why, sizeof why, "%s", err->message);
+        return ss_error_set(err, st, "--switch period-doubling at %s = "
+                            "%.17g: %s", a->param, pd.param, why);
+    }
+    double lo = fmin(a->from, a->to), hi = fmax(a->from, a->to);
+    double end = sw->side > 0 ? hi : lo;
+    fprintf(stderr, "stickslip continue: period doubling at %s = %.17g "
+                    "(multiplier %.17g): the doubled cycle (two returns, "
+                    "period %.17g) starts at %s = %.17g and is followed "
+                    "toward %.17g%s\n", a->param, pd.param, sw->multiplier,
+            2 * pd.period, a->param, sw->mu, end,
+            (end - pd.param) * (a->to - a->from) < 0
+                ? " (it exists on the side the branch came from)" : "");
+    size_t regular = 0;
+    for (size_t i = 0; i < res->npoints; i++)
+        regular += res->points[i].label == NULL;
+    ss_cont_opts o2 = *opts;
+    o2.from = sw->mu;
+    o2.to = end;
+    o2.on_point = print_point;
+    o2.max_points = a->max_points > (int)regular ? a->max_points
+                                                   - (int)regular : 1;
+    ss_cont_result r2;
+    ss_error e2 = {0, ""};
+    int st2 = ss_continue_cycles(&twice, sw->x, sw->mu, &o2, &r2, &e2);
+    (void)st2;
+    int stop = r2.stop_reason;
+    /* the doubled part after the first */
+    for (size_t i = 0; i < r2.npoints; i++) {
+        if (res->npoints == res->cap) {
+            size_t cap = res->cap ? 2 * res->cap : 64;
+            ss_cont_point *q = realloc(res->points, cap * sizeof *q);
+            if (!q) {
+                ss_cont_result_free(&r2);
+                return ss_error_set(err, SS_ENOMEM, "out of memory");
+            }
+            res->points = q;
+            res->cap = cap;
+        }
+        res->points[res->npoints++] = r2.points[i];
+    }
+    res->nspecial += r2.nspecial;
+    res->stop_reason = stop;
+    ss_cont_result_free(&r2);
+    *err = e2;
+    return stop;
+}
+
 /* The note where --max-points ends the branch (diagnostics, stderr): where
  * its last point is within 1e-4 of a tangency that the exact monitors
  * watch, a grazing is near (a branch that creeps toward a tangent release
@@ -130,15 +217,17 @@ static void note_max_points(const ss_cont_point *q, size_t count)
 {
     fprintf(stderr, "stickslip continue: --max-points reached after %zu "
                     "points, the last at %.17g\n", count, q->param);
-    if (q->min_release_margin > 0 && q->min_release_margin < 1e-4)
+    double release = q->monitor[SS_STALL_RELEASE];
+    double end_slope = q->monitor[SS_STALL_SLIP_END];
+    if (release > 0 && release < 1e-4)
         fprintf(stderr, "stickslip continue: note: there a stick's release "
                         "is within %.3g W S_f of tangent (largest multiplier "
-                        "%.3g): a grazing is near\n", q->min_release_margin,
+                        "%.3g): a grazing is near\n", release,
                 q->max_abs_multiplier);
-    else if (q->min_end_slope > 0 && q->min_end_slope < 1e-4)
+    else if (end_slope > 0 && end_slope < 1e-4)
         fprintf(stderr, "stickslip continue: note: there a slip's end is "
                         "within %.3g W S_f of tangent to theta_dot = 0: a "
-                        "grazing is near\n", q->min_end_slope);
+                        "grazing is near\n", end_slope);
 }
 
 static void json_point(yajl_gen g, const ss_cont_point *p, int special)
@@ -167,25 +256,25 @@ static void json_point(yajl_gen g, const ss_cont_point *p, int special)
             yajl_gen_null(g);
     }
     cli_json_key(g, "sequence");
-    cli_json_str(g, p->sequence);
+    cli_json_sequence(g, p->sequence);
     cli_json_key(g, "multipliers");
     yajl_gen_array_open(g);
-    for (int i = 0; i < p->nmult; i++) {
-        yajl_gen_map_open(g);
-        cli_json_key(g, "re");
-        cli_json_num(g, p->mult_re[i]);
-        cli_json_key(g, "im");
-        cli_json_num(g, p->mult_im[i]);
-        cli_json_key(g, "trivial");
-        yajl_gen_bool(g, p->trivial[i]);
-        yajl_gen_map_close(g);
-    }
+    for (int i = 0; i < p->nmult; i++)
+        cli_json_multiplier(g, p->mult_re[i], p->mult_im[i], p->trivial[i]);
     yajl_gen_array_close(g);
     yajl_gen_map_close(g);
 }
 
 void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
                       const char *stop_message)
+{
+    cli_write_branch_switched(f, res, stop_status, stop_message, NULL, 0, 0);
+}
+
+void cli_write_branch_switched(FILE *f, const ss_cont_result *res,
+                               int stop_status, const char *stop_message,
+                               const ss_pd_switch *sw, double pd_param,
+                               size_t at)
 {
     yajl_gen g = cli_json_open(f);
     yajl_gen_map_open(g);
@@ -200,6 +289,26 @@ void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
         if (res->points[i].label)
             json_point(g, &res->points[i], 1);
     yajl_gen_array_close(g);
+    if (sw) {
+        /* points[at] on: the doubled cycle, from sw's point */
+        cli_json_key(g, "switch");
+        yajl_gen_map_open(g);
+        cli_json_key(g, "type");
+        cli_json_str(g, "period-doubling");
+        cli_json_key(g, "param");
+        cli_json_num(g, pd_param);
+        cli_json_key(g, "multiplier");
+        cli_json_num(g, sw->multiplier);
+        cli_json_key(g, "eps");
+        cli_json_num(g, sw->eps);
+        cli_json_key(g, "start_param");
+        cli_json_num(g, sw->mu);
+        cli_json_key(g, "first_point");
+        yajl_gen_integer(g, (long long)at);
+        cli_json_key(g, "returns");
+        yajl_gen_integer(g, 2);
+        yajl_gen_map_close(g);
+    }
     cli_json_key(g, "stop");
     yajl_gen_map_open(g);
     cli_json_key(g, "status");
@@ -210,6 +319,21 @@ void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
     yajl_gen_map_close(g);
     cli_json_close(g);
     fputc('\n', f);
+}
+
+/* The step settings against each other, the library's defaults standing
+ * for those not given (continuation.c: 0.05, 1e-7, 0.5). */
+static int cli_check_steps(const cli_common *c, const cli_continue_args *a)
+{
+    double h0 = a->h0 > 0 ? a->h0 : 0.05, lo = a->hmin > 0 ? a->hmin : 1e-7,
+           hi = a->hmax > 0 ? a->hmax : 0.5;
+    if (!(lo <= hi))
+        return cli_usage_error(c, "--step-min %g exceeds --step-max %g", lo,
+                               hi);
+    if (!(h0 >= lo && h0 <= hi))
+        return cli_usage_error(c, "--step %g outside [--step-min, "
+                                  "--step-max] = [%g, %g]", h0, lo, hi);
+    return 0;
 }
 
 /* ---- --resume ---------------------------------------------------------- */
@@ -389,85 +513,6 @@ static int resume_verify(const cli_common *c, const ss_cycle_map *map)
     return 0;
 }
 
-/* The probe (see the file's comment): the map, wrapped, records the first
- * evaluation after the start point has been emitted, and stops there. */
-typedef struct probe {
-    const ss_cycle_map *map;
-    volatile sig_atomic_t stop;
-    int started, captured;
-    double mu0, x0[SS_CONT_NMAX];     /* the start point, re-corrected */
-    double mu, x[SS_CONT_NMAX];       /* the prediction */
-} probe;
-
-static int probe_eval(void *ctx, double mu, const double *x, double *Px,
-                      double *DP, ss_cont_point *info, ss_error *err)
-{
-    probe *pb = ctx;
-    if (pb->started && !pb->captured) {
-        pb->captured = 1;
-        pb->mu = mu;
-        memcpy(pb->x, x, (size_t)pb->map->n * sizeof *x);
-        pb->stop = 1;
-        return ss_error_set(err, SS_EINTERRUPT, "probe");
-    }
-    return pb->map->eval(pb->map->ctx, mu, x, Px, DP, info, err);
-}
-
-static int probe_point(const ss_cont_point *p, void *ctx)
-{
-    probe *pb = ctx;
-    if (!pb->started) {
-        pb->started = 1;
-        pb->mu0 = p->param;
-        memcpy(pb->x0, p->x, (size_t)pb->map->n * sizeof *p->x);
-    }
-    return 0;
-}
-
-/* The library's scale of mu (continuation.c: mu = sigma Z[n]). */
-static double mu_scale(double from, double to, double mu0)
-{
-    return fmax(fabs(to - from) / 10, 1e-6 * fmax(1, fabs(mu0)));
-}
-
-/* The step from a = (mu_a, x_a) that reached b, signed: negative when the
- * branch at a runs toward decreasing mu although `to` lies above (and the
- * other way round).  0 on success. */
-static int resume_step(const ss_cycle_map *map, const cli_continue_args *a,
-                       double *h, ss_error *err)
-{
-    int n = map->n;
-    probe pb;
-    memset(&pb, 0, sizeof pb);
-    pb.map = map;
-    ss_cycle_map wrapped = {n, probe_eval, &pb, NULL, map->exact};
-    /* (one step) */
-    const double h0 = 1e-3;
-    ss_cont_opts o = {.from = a->from, .to = a->to, .max_points = 2,
-                      .h0 = h0, .stop = &pb.stop, .on_point = probe_point,
-                      .cb_ctx = &pb};
-    ss_cont_result res;
-    int st = ss_continue_cycles(&wrapped, resume.x2, resume.mu2, &o, &res,
-                                err);
-    ss_cont_result_free(&res);
-    if (!pb.captured)
-        return st < 0 ? st : ss_error_set(err, SS_EMAXITER, "no step");
-    double sigma = mu_scale(a->from, a->to, resume.mu2);
-    double T[SS_CONT_NMAX + 1], norm = 0, dot = 0;
-    for (int i = 0; i < n; i++)
-        T[i] = (pb.x[i] - pb.x0[i]) / h0;
-    T[n] = (pb.mu - pb.mu0) / sigma / h0;
-    for (int i = 0; i <= n; i++)
-        norm += T[i] * T[i];
-    norm = sqrt(norm);
-    for (int i = 0; i < n; i++)
-        dot += T[i] * (resume.x[i] - pb.x0[i]);
-    dot += T[n] * (resume.mu - pb.mu0) / sigma;
-    *h = dot / norm;
-    return isfinite(*h) && *h != 0 ? SS_OK
-                                   : ss_error_set(err, SS_ENUMERIC, "step");
-}
-
 /* Where a resumed run writes: FILE itself, cut after its last regular row
  * and appended to; or, with -o, the atomic output, which gets those rows
  * first. */
@@ -559,6 +604,26 @@ static int continue_option(cli_common *c, int opt, const char *arg,
             return EXIT_USAGE;
         a->skip = (int)v;
         return 0;
+    case OPT_STEP:
+    case OPT_STEP_MIN:
+    case OPT_STEP_MAX: {
+        static const char *const names[] = {"--step", "--step-min",
+                                            "--step-max"};
+        const char *nm = names[opt - OPT_STEP];
+        if (cli_parse_double(arg, &v) || !(v > 0) || !(v <= 1e6))
+            return cli_usage_error(c, "%s '%s': expected a positive number "
+                                      "(a step in the scaled unknowns) up "
+                                      "to 1e6", nm, arg);
+        *(opt == OPT_STEP ? &a->h0 : opt == OPT_STEP_MIN ? &a->hmin
+                                                         : &a->hmax) = v;
+        return 0;
+    }
+    case OPT_SWITCH:
+        if (strcmp(arg, "period-doubling") != 0)
+            return cli_usage_error(c, "--switch '%s': expected "
+                                      "period-doubling", arg);
+        a->switch_pd = 1;
+        return 0;
     case OPT_RESUME:
         if (!*arg)
             return cli_usage_error(c, "--resume: empty file name");
@@ -580,10 +645,14 @@ int cmd_continue(int argc, char **argv)
         {"max-points", required_argument, NULL, OPT_MAXPTS},
         {"skip", required_argument, NULL, OPT_SKIP},
         {"resume", required_argument, NULL, OPT_RESUME},
+        {"step", required_argument, NULL, OPT_STEP},
+        {"step-min", required_argument, NULL, OPT_STEP_MIN},
+        {"step-max", required_argument, NULL, OPT_STEP_MAX},
+        {"switch", required_argument, NULL, OPT_SWITCH},
         {0, 0, 0, 0}};
     cli_common c;
     cli_common_init(&c, "continue");
-    cli_continue_args a = {.param = NULL, .max_points = 200, .skip = 20};
+    cli_continue_args a = {.param = NULL, .max_points = SS_CONT_MAX_POINTS, .skip = 20};
     memset(&resume, 0, sizeof resume);
     continue_opts co = {&a, 0, 0};
     int r = cli_parse(&c, argc, argv, longopts, help, 0, continue_option,
@@ -595,6 +664,15 @@ int cmd_continue(int argc, char **argv)
         return cli_usage_error(&c, "--param, --from and --to are required");
     if (a.from == a.to)
         return cli_usage_error(&c, "--from and --to must differ");
+    if (cli_check_steps(&c, &a))
+        return EXIT_USAGE;
+    if (resume.path && a.switch_pd)
+        return cli_usage_error(&c, "--resume %s with --switch: a switched "
+                                  "branch is not resumed (run it again)",
+                               resume.path);
+    if (a.switch_pd && (a.equilibrium || a.hopf))
+        return cli_usage_error(&c, "--switch period-doubling follows a "
+                                  "branch of cycles from the attractor");
     if (resume.path && c.json)
         return cli_usage_error(&c, "--resume %s with --json: only a table "
                                   "can be resumed (JSON is written at the "
@@ -604,58 +682,174 @@ int cmd_continue(int argc, char **argv)
         return cli_usage_error(&c, "--from: %s", err.message);
     if (cli_common_finish(&c))
         return EXIT_USAGE;
-    if (c.model == MODEL_SMOOTH)
-        return cli_smooth_continue(&c, &a);
-    if (a.equilibrium || a.hopf)
-        return cli_usage_error(&c, "--branch equilibrium and --start hopf "
-                                  "need --model smooth (the piecewise "
-                                  "model's steady rotation is always "
-                                  "stable)");
+    return cli_continue(&c, &a);
+}
 
-    ss_cycle_map map;
-    ss_pw_cycle_ctx ctx;
+/* ---- --branch equilibrium ---------------------------------------------- */
+
+typedef struct eq_printer {
+    FILE *f;
+    int json;
+    ss_cont_result res;
+    ss_error err;
+} eq_printer;
+
+static int eq_point(const ss_cont_point *pt, void *ctx)
+{
+    eq_printer *e = ctx;
+    if (e->json) {
+        if (e->res.npoints == e->res.cap) {
+            size_t cap = e->res.cap ? 2 * e->res.cap : 256;
+            ss_cont_point *q = realloc(e->res.points, cap * sizeof *q);
+            if (!q)
+                return ss_error_set(&e->err, SS_ENOMEM, "out of memory");
+            e->res.points = q;
+            e->res.cap = cap;
+        }
+        e->res.points[e->res.npoints++] = *pt;
+        if (pt->label)
+            e->res.nspecial++;
+        return 0;
+    }
+    double v[5] = {pt->param, pt->period, pt->stick_duration,
+                   pt->max_theta_dot, pt->max_abs_multiplier};
+    for (int i = 0; i < 5; i++)
+        cli_tsv_num(e->f, v[i], 0);
+    fprintf(e->f, "%d\t%s\t", pt->stable, pt->label ? pt->label : "-");
+    for (int i = 0; i < 3; i++)
+        cli_tsv_num(e->f, pt->x[i], i == 2);
+    fflush(e->f);
+    return 0;
+}
+
+/* The steady rotation's branch, swept (the model's equilibrium_sweep). */
+static int equilibrium_branch(const cli_common *c, const cli_continue_args *a,
+                              const ss_cycle_model *m)
+{
+    cli_out out;
+    if (cli_out_open(&out, c))
+        return EXIT_USAGE;
+    eq_printer e = {out.f, c->json, {NULL, 0, 0, 0, 0}, {0, ""}};
+    if (!c->json)
+        fprintf(out.f, "#%s\tperiod\tstick_duration\tmax_theta_dot\t"
+                       "max_abs_multiplier\tstable\tlabel\tx1\tx2\tx3\n",
+                a->param);
+    ss_error err = {0, ""};
+    int nh = 0;
+    int st = m->equilibrium_sweep(&c->p, a->param, a->from, a->to,
+                                  a->max_points, eq_point, &e, NULL, 0, &nh,
+                                  &err);
+    if (st > 0) /* a callback's failure */
+        err = e.err, st = e.err.status ? e.err.status : SS_ENOMEM;
+    if (c->json)
+        cli_write_branch(out.f, &e.res, st, st == SS_OK ? "swept" :
+                         err.message);
+    ss_cont_result_free(&e.res);
+    int rc = st == SS_OK ? 0 : cli_fail(c, &err);
+    if (cli_out_close(&out, st == SS_OK) && rc == 0)
+        rc = EXIT_FAIL;
+    return rc;
+}
+
+/* The model's branch: the equilibrium's, or the cycles' from the file of
+ * --resume, from the cycle born at the first Hopf point, or from the
+ * attracting cycle at --from. */
+int cli_continue(cli_common *c, const cli_continue_args *a)
+{
+    const ss_cycle_model *m = cli_cycle_model(c);
+    if ((a->equilibrium || a->hopf) && !m->equilibrium_sweep)
+        return cli_usage_error(c, "--branch equilibrium and --start hopf "
+                                  "need --model smooth (the %s "
+                                  "model's steady rotation is always "
+                                  "stable)", m->name);
+    if (a->equilibrium) {
+        if (a->hopf)
+            return cli_usage_error(c, "--branch equilibrium with --start "
+                                      "hopf: the equilibrium branch is a "
+                                      "sweep from --from");
+        return equilibrium_branch(c, a, m);
+    }
+    ss_cycle_model_opts mo;
+    cli_cycle_opts(c, &mo);
+    mo.skip = a->skip;
+    ss_error err = {0, ""};
+    ss_cycle_ctx ctx;
+    ss_cycle o;
+    cli_continue_args a2 = *a;
     int st;
     if (resume.path) {
         /* the start is in the file: no attractor to reach */
-        if (resume_load(&c, &a, 3))
+        if (resume_load(c, a, m->n))
             return EXIT_USAGE;
-        if ((st = ss_pw_cycle_map_init(&map, &ctx, &c.p, c.rule, a.param,
-                                       &err)))
-            return cli_fail(&c, &err);
+        resume.loaded = 1;
+        if ((st = m->map_init(&ctx, &c->p, a->param, &mo, &err)))
+            return cli_fail(c, &err);
         if (isfinite(resume.first_period) && resume.first_period > 0)
-            ctx.max_period = 10 * resume.first_period;
-        return cli_run_continuation(&c, &a, &map, resume.x);
+            m->set_bound(&ctx, 10 * resume.first_period);
+        return cli_run_continuation(c, a, m, &mo, &ctx.map, NULL);
     }
-    ss_piecewise *pw = ss_piecewise_alloc(&c.p, c.rule, &err);
-    if (!pw)
-        return cli_fail(&c, &err);
-    ss_orbit o;
-    st = ss_orbit_from_attractor(pw, c.ic, a.skip, 1, 1e4, &o, &err);
-    ss_piecewise_free(pw);
-    if (st != SS_OK)
-        return cli_fail(&c, &err);
-    if ((st = ss_pw_cycle_map_init(&map, &ctx, &c.p, c.rule, a.param, &err)))
-        return cli_fail(&c, &err);
-    ctx.max_period = 10 * o.period;
-    return cli_run_continuation(&c, &a, &map, o.x);
+    cli_sigint sig; /* the start's flows; the continuation has its own */
+    cli_sigint_begin(&sig);
+    if (a->hopf) {
+        ss_smooth_hopf h;
+        double mu;
+        st = m->hopf_start(&c->p, &mo, a->param, a->from, a->to, &h, &mu,
+                           &o, &err);
+        cli_sigint_end(&sig);
+        if (st != SS_OK)
+            return cli_fail(c, &err);
+        fprintf(stderr, "stickslip continue: Hopf point at %s = %.17g "
+                        "(period 2 pi / omega = %.17g); cycle branch from "
+                        "%s = %.17g\n", a->param, h.param, h.period,
+                a->param, mu);
+        a2.from = mu;
+        ss_params_set(&c->p, a->param, mu, NULL);
+    } else {
+        st = m->from_attractor(&c->p, &mo, c->ic, &o, &err);
+        cli_sigint_end(&sig);
+        if (st != SS_OK)
+            return cli_fail(c, &err);
+    }
+    mo.stop = NULL; /* from here on the continuation's flag */
+    mo.on_progress = NULL;
+    if (m->cont)
+        return cli_run_continuation(c, &a2, m, &mo, NULL, &o);
+    if ((st = m->map_init(&ctx, &c->p, a->param, &mo, &err)))
+        return cli_fail(c, &err);
+    m->set_bound(&ctx, 10 * o.period);
+    return cli_run_continuation(c, &a2, m, &mo, &ctx.map, &o);
 }
 
 /* With --resume (resume.path set by cmd_continue), x0 is ignored: the
  * branch goes on from the file's last regular point. */
 int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
-                         const ss_cycle_map *map, const double *x0)
+                         const ss_cycle_model *m,
+                         const ss_cycle_model_opts *mo,
+                         const ss_cycle_map *map, const ss_cycle *start)
 {
+    const double *x0 = start ? start->x : NULL;
+    int n = map ? map->n : m->n;
     ss_cont_opts opts = {.from = a->from, .to = a->to,
-                         .max_points = a->max_points, .stop = &interrupted,
-                         .on_point = print_point};
+                         .max_points = a->max_points, .h0 = a->h0,
+                         .hmin = a->hmin, .hmax = a->hmax,
+                         .stop = &interrupted,
+                         .on_point = a->switch_pd ? print_until_pd
+                                                  : print_point};
     double mu0 = a->from, again[1 + SS_CONT_NMAX];
     double t0 = cli_seconds();
-    printer pr = {NULL, c->json, t0, t0, 0, map->n, 0, NULL};
+    ss_cont_state state;
+    ss_cont_result res;
+    ss_error err = {0, ""};
+    int resumed = 0;
+    printer pr = {NULL, c->json, t0, t0, 0, n, 0, NULL, 0};
     cli_out out;
     if (resume.path) {
         if (c->json)
             return cli_usage_error(c, "--resume with --json: only a table "
                                       "can be resumed");
+        if (!map)
+            return cli_usage_error(c, "--resume: the %s model's branches "
+                                      "are not resumed", m->name);
         if (!resume.loaded && resume_load(c, a, map->n))
             return EXIT_USAGE;
         if (resume.n != map->n)
@@ -672,33 +866,26 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
         }
         if (resume.have_prev_regular) {
             /* from a, the regular point before the last, b, with the step
-             * that reached b; a, the special points between, and b are in
-             * the file already */
-            double h = 0;
-            ss_error e = {0, ""};
-            int st = resume_step(map, a, &h, &e);
+             * that reached b (ss_cont_resume); a, the special points
+             * between, and b are in the file already, and b is computed
+             * again: not printed */
+            int st = ss_cont_resume(map, resume.x2, resume.mu2, resume.x,
+                                    resume.mu, resume.regular, &opts,
+                                    &state, &res, &err);
             if (st != SS_OK) {
                 fprintf(stderr, "stickslip continue: --resume %s: cannot "
                                 "restart the branch at %s = %.17g: %s: %s\n",
                         resume.path, a->param, resume.mu2,
-                        ss_status_name(st), e.message);
+                        ss_status_name(st), err.message);
+                ss_cont_result_free(&res);
                 return EXIT_FAIL;
             }
-            if (h < 0) { /* travelling toward `from` (past a fold) */
-                opts.from = a->to;
-                opts.to = a->from;
-                h = -h;
-            }
-            opts.h0 = h;
-            opts.max_points = a->max_points - resume.regular + 2;
-            mu0 = resume.mu2;
-            x0 = resume.x2;
-            pr.skip = 2;
+            resumed = 1;
+            pr.skip = 1;
             again[0] = resume.mu;
-            memcpy(again + 1, resume.x, (size_t)map->n * sizeof *again);
+            memcpy(again + 1, resume.x, (size_t)n * sizeof *again);
             pr.again = again;
         } else { /* only the start point: start there, as the first run */
-            opts.max_points = a->max_points;
             mu0 = resume.mu;
             x0 = resume.x;
             pr.skip = 1;
@@ -711,7 +898,7 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
         if (!c->json) {
             fprintf(out.f, "#%s\tperiod\tstick_duration\tmax_theta_dot\t"
                            "max_abs_multiplier\tstable\tlabel", a->param);
-            for (int i = 0; i < map->n; i++)
+            for (int i = 0; i < n; i++)
                 fprintf(out.f, "\tx%d", i + 1);
             fputc('\n', out.f);
         }
@@ -727,13 +914,37 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
     sigemptyset(&sa.sa_mask);
     sigaction(SIGINT, &sa, &old_int);
 
-    ss_cont_result res;
-    ss_error err = {0, ""};
-    int st = ss_continue_cycles(map, x0, mu0, &opts, &res, &err);
+    pr.pd_seen = 0;
+    int st = resumed ? ss_cont_run(&state, &opts, &res, &err)
+             : map   ? ss_continue_cycles(map, x0, mu0, &opts, &res, &err)
+                     : m->cont(&c->p, mo, a->param, start, mu0, &opts, &res,
+                               &err);
     int stop = res.stop_reason;
+    ss_pd_switch sw;
+    double pd_param = 0;
+    size_t at = 0;
+    int switched = 0;
+    if (a->switch_pd && !map) {
+        res.stop_reason = stop = ss_error_set(&err, SS_EINVAL,
+            "--switch period-doubling follows the doubled cycle on a "
+            "section map; the %s model's continuation has none", m->name);
+    } else if (a->switch_pd && stop == SS_EINTERRUPT && pr.pd_seen) {
+        pd_param = res.points[res.npoints - 1].param;
+        at = res.npoints;
+        st = switch_branch(a, map, &res, &opts, &sw, &err);
+        stop = st < 0 && st != SS_EINTERRUPT ? st : res.stop_reason;
+        switched = st >= 0 || st == SS_EINTERRUPT;
+        if (!switched) /* why, as a failure of the run */
+            res.stop_reason = stop = st;
+    } else if (a->switch_pd && stop != SS_EINTERRUPT)
+        fprintf(stderr, "stickslip continue: --switch period-doubling: no "
+                        "period doubling on the branch; nothing to switch "
+                        "to\n");
     if (c->json)
-        cli_write_branch(out.f, &res, stop, err.message);
+        cli_write_branch_switched(out.f, &res, stop, err.message,
+                                  switched ? &sw : NULL, pd_param, at);
     ss_cont_point last;
+    memset(&last, 0, sizeof last);
     int have_last = res.npoints > 0;
     if (have_last)
         last = res.points[res.npoints - 1];
@@ -743,12 +954,19 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
         fprintf(stderr, "stickslip continue: interrupted; %zu points kept\n",
                 pr.count);
         rc = 130;
-    } else if (stop == SS_NEVER || stop == SS_EMAXITER)
+    } else if (stop == SS_NEVER || stop == SS_EMAXITER
+               || stop == SS_STALLED)
         fprintf(stderr, "stickslip continue: %s\n", err.message);
     else if (stop == SS_HORIZON && have_last)
         note_max_points(&last, pr.count);
     else if (st < 0)
         rc = cli_fail(c, &err);
+    if (stop == SS_STALLED && have_last && m->explain
+        && m->explain(&last) == SS_STALL_SHOOTING)
+        fprintf(stderr, "stickslip continue: note: the %s model's single "
+                        "shooting: with multipliers of %.3g the section map "
+                        "is too nonlinear there for Newton\n", m->name,
+                last.max_abs_multiplier);
 
     /* Put SIGINT back (to the output's handler, which removes a temporary)
      * with SIGINT blocked until the output is closed: a SIGINT now is

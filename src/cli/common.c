@@ -8,6 +8,7 @@
  * a file can be created, checked by creating and removing a temporary
  * there, so that an unwritable output is reported before a long run, not
  * after it. */
+#include <ctype.h>
 #include <errno.h>
 #include <fcntl.h>
 #include <math.h>
@@ -60,7 +61,8 @@ int cli_fail(const cli_common *c, const ss_error *err)
 {
     fprintf(stderr, "stickslip %s: %s: %s\n", c->cmd,
             ss_status_name(err->status), err->message);
-    return err->status == SS_EINVAL ? EXIT_USAGE : EXIT_FAIL;
+    return err->status == SS_EINVAL ? EXIT_USAGE
+         : err->status == SS_EINTERRUPT ? EXIT_INTERRUPT : EXIT_FAIL;
 }
 
 /* Is the short option ch in the cluster arg ("-xs")? */
@@ -103,6 +105,14 @@ int cli_parse_double(const char *text, double *v)
 {
     char *end;
     if (!text || !*text)
+        return -1;
+    /* decimal only, as parameter values (params.c): no 0x10, nor " 0x10"
+     * (strtod skips leading blanks) */
+    const char *t = text;
+    while (isspace((unsigned char)*t))
+        t++;
+    const char *digits = t + (*t == '+' || *t == '-');
+    if (digits[0] == '0' && (digits[1] == 'x' || digits[1] == 'X'))
         return -1;
     errno = 0;
     *v = strtod(text, &end);
@@ -217,9 +227,11 @@ static int check_output(const cli_common *c)
     }
     sigprocmask(SIG_SETMASK, &old, NULL);
     free(probe);
+    char why[512];
     if (fd < 0)
         return cli_usage_error(c, "-o %s: cannot create a file there: %s",
-                               path, strerror(e));
+                               path, cli_create_failure(path, e, why,
+                                                        sizeof why));
     return 0;
 }
 
@@ -288,4 +300,43 @@ double cli_seconds(void)
     struct timespec ts;
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+const ss_cycle_model *cli_cycle_model(const cli_common *c)
+{
+    return ss_cycle_models[c->model];
+}
+
+/* A progress line a second (stderr) from a cycle search's long flow. */
+typedef struct cycle_progress_ctx {
+    const char *cmd;
+    cli_progress pr;
+} cycle_progress_ctx;
+
+static cycle_progress_ctx cycle_progress_state;
+
+static int cycle_progress(double t, double t_max, unsigned long steps,
+                          void *ctx)
+{
+    cycle_progress_ctx *p = ctx;
+    if (cli_progress_due(&p->pr))
+        fprintf(stderr, "stickslip %s: flow at t = %.6g of %.6g s, %lu "
+                        "steps\n", p->cmd, t, t_max, steps);
+    return 0;
+}
+
+/* The model's settings from the command line, with SIGINT (cli_interrupted,
+ * armed by cli_sigint_begin) and a progress line a second for its flows. */
+void cli_cycle_opts(const cli_common *c, ss_cycle_model_opts *o)
+{
+    ss_cycle_model_opts_default(o);
+    cycle_progress_state.cmd = c->cmd;
+    cli_progress_init(&cycle_progress_state.pr);
+    o->stop = &cli_interrupted;
+    o->on_progress = cycle_progress;
+    o->progress_ctx = &cycle_progress_state;
+    o->rule = c->rule;
+    o->rtol = c->rtol;
+    o->atol = c->atol;
+    o->eps_stick = c->eps_stick;
 }

@@ -263,15 +263,16 @@ int sh_save(sh_session *s, const char *path)
     if (!tmp)
         return sh_error(s, "out of memory");
     snprintf(tmp, n + 16, "%s.tmp.XXXXXX", path);
-    int fd = mkstemp(tmp);
+    int fd = cli_mkstemp(tmp);
     FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
     if (!f) {
         int e = errno;
+        char why[512];
         if (fd >= 0)
             close(fd), unlink(tmp);
         free(tmp);
         return sh_error(s, "SS_EIO: cannot write '%s': %s", path,
-                        strerror(e));
+                        cli_create_failure(path, e, why, sizeof why));
     }
     fprintf(f, "# stickslip shell session (stickslip %s); replay with\n"
                "#   stickslip shell < FILE   or   load FILE\n",
@@ -378,7 +379,7 @@ static int run_tty(sh_session *s)
     sigaction(SIGWINCH, &sa, NULL);
     if (!isatty(1))
         rl_outstream = stderr; /* keep stdout for tables */
-    sh_complete_init();
+    sh_complete_init(s);
     using_history();
     stifle_history(1000);
     if (hist)

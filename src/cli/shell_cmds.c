@@ -12,14 +12,15 @@
 #include "shell.h"
 
 const char *const sh_setting_names[] = {"max_points", "skip", "returns",
-                                        "t_end", "dt_out", NULL};
+                                        "t_end", "dt_out", "ds", "dsmin",
+                                        "dsmax", NULL};
 const char *const sh_model_words[] = {"piecewise", "smooth", NULL};
 const char *const sh_rule_words[] = {"paper", "static", NULL};
 const char *const sh_plot_words[] = {"branch", "orbit", "trajectory",
                                      "returnmap", NULL};
 
 /* The section map's search horizon, as in cmd_orbit.c and cmd_continue.c. */
-#define MAX_PERIOD 1e4
+#define MAX_PERIOD SS_MAX_PERIOD
 
 void sh_session_init(sh_session *s)
 {
@@ -27,11 +28,14 @@ void sh_session_init(sh_session *s)
     ss_params_default(&s->p);
     s->rule = SS_RULE_PAPER;
     s->model = MODEL_PIECEWISE;
-    s->max_points = 200;  /* as stickslip continue */
+    s->max_points = SS_CONT_MAX_POINTS;  /* as stickslip continue */
     s->skip = 20;         /* as stickslip orbit and continue */
     s->returns = 50;      /* as stickslip poincare */
     s->t_end = 30;        /* as stickslip simulate */
     s->dt_out = 0.01;
+    s->h0 = 0.05;         /* the continuation's steps, as the library's */
+    s->hmin = 1e-7;       /* defaults (continuation.c) */
+    s->hmax = 0.5;
 }
 
 void sh_session_free(sh_session *s)
@@ -82,10 +86,13 @@ static int check_params(sh_session *s, const ss_params *p)
 }
 
 /* The CLI's smooth entry points install their own SIGINT handling and
- * restore the default when done: take SIGINT back. */
+ * restore the default when done: take SIGINT back, and pass on a SIGINT
+ * they caught (cli_interrupted), so that a script stops as after any. */
 static int after_cli(int rc)
 {
     sh_sigint_install();
+    if (cli_interrupted)
+        sh_interrupted = 1;
     return rc;
 }
 
@@ -123,11 +130,19 @@ static int set_setting(sh_session *s, const char *name, const char *text)
             return sh_error(s, "t_end '%s': expected a non-negative number "
                                "of seconds", text);
         s->t_end = v;
-    } else {
+    } else if (strcmp(name, "dt_out") == 0) {
         if (cli_parse_double(text, &v) || !(v > 0))
             return sh_error(s, "dt_out '%s': expected a positive number of "
                                "seconds", text);
         s->dt_out = v;
+    } else {
+        if (cli_parse_double(text, &v) || !(v > 0) || !(v <= 1e6))
+            return sh_error(s, "%s '%s': expected a positive number up to "
+                               "1e6 (an arclength step in the scaled "
+                               "unknowns)", name, text);
+        *(strcmp(name, "ds") == 0      ? &s->h0
+          : strcmp(name, "dsmin") == 0 ? &s->hmin
+                                       : &s->hmax) = v;
     }
     return 0;
 }
@@ -152,7 +167,8 @@ static int do_set(sh_session *s, int argc, char **argv)
     if (ss_param_index(name) < 0)
         return sh_error(s, "unknown name '%s' (parameters: J_T J_B k W "
                            "Omega_0 kappa_p kappa_i beta_v C_f S_f beta A B; "
-                           "settings: max_points skip returns t_end dt_out)",
+                           "settings: max_points skip returns t_end dt_out "
+                           "ds dsmin dsmax)",
                         name);
     ss_error err;
     if (ss_params_set_text(&s->p, name, value, &err) != SS_OK)
@@ -165,7 +181,7 @@ static int show_one(const sh_session *s, const char *name)
     if (ss_param_index(name) >= 0) {
         double v;
         ss_params_get(&s->p, name, &v, NULL);
-        printf("%s\t%.17g\n", name, v);
+        printf("%s\t", name), cli_tsv_num(stdout, v, 1);
     } else if (strcmp(name, "max_points") == 0)
         printf("%s\t%d\n", name, s->max_points);
     else if (strcmp(name, "skip") == 0)
@@ -173,17 +189,28 @@ static int show_one(const sh_session *s, const char *name)
     else if (strcmp(name, "returns") == 0)
         printf("%s\t%d\n", name, s->returns);
     else if (strcmp(name, "t_end") == 0)
-        printf("%s\t%.17g\n", name, s->t_end);
+        printf("%s\t", name), cli_tsv_num(stdout, s->t_end, 1);
     else if (strcmp(name, "dt_out") == 0)
-        printf("%s\t%.17g\n", name, s->dt_out);
+        printf("%s\t", name), cli_tsv_num(stdout, s->dt_out, 1);
+    else if (strcmp(name, "ds") == 0)
+        printf("%s\t", name), cli_tsv_num(stdout, s->h0, 1);
+    else if (strcmp(name, "dsmin") == 0)
+        printf("%s\t", name), cli_tsv_num(stdout, s->hmin, 1);
+    else if (strcmp(name, "dsmax") == 0)
+        printf("%s\t", name), cli_tsv_num(stdout, s->hmax, 1);
     else if (strcmp(name, "model") == 0)
         printf("model\t%s\n", s->model == MODEL_SMOOTH ? "smooth"
                                                        : "piecewise");
     else if (strcmp(name, "rule") == 0)
         printf("rule\t%s\n", ss_rule_name(s->rule));
     else if (strcmp(name, "ic") == 0)
-        printf("ic\t%.17g,%.17g,%.17g,%.17g\n", s->ic[0], s->ic[1], s->ic[2],
-               s->ic[3]);
+    {
+        printf("ic\t");
+        for (int i = 0; i < 4; i++) {
+            cli_num(stdout, s->ic[i]);
+            putchar(i < 3 ? ',' : '\n');
+        }
+    }
     else
         return -1;
     return 0;
@@ -406,6 +433,10 @@ int sh_orbit(sh_session *s, const char *label, ss_params *p, ss_rule *rule,
     if (label) {
         if (!(pt = label_point(s, label, &br, p)))
             return 1;
+        if (br->model != ss_cycle_piecewise)
+            return sh_error(s, "label %s is on a %s branch: this needs the "
+                               "piecewise model's return map", label,
+                            br->model->name);
         *rule = br->rule;
         max_period = br->max_period;
     }
@@ -420,7 +451,8 @@ int sh_orbit(sh_session *s, const char *label, ss_params *p, ss_rule *rule,
                * which need not converge at a grazing point */
         double Px[3], DP[9];
         memset(o, 0, sizeof *o);
-        st = ss_return_map_m(pw, pt->x, 1, max_period, o, Px, DP, &err);
+        st = ss_return_map_m(pw, pt->x, br->returns, max_period, o, Px, DP,
+                             &err);
         if (st == SS_NEVER || st == SS_HORIZON)
             st = ss_error_set(&err, SS_NEVER, "no stick onset follows the "
                               "labelled point's section state");
@@ -442,19 +474,49 @@ static int do_orbit(sh_session *s, int argc, char **argv)
 {
     if (argc > 2)
         return sh_error(s, "usage: orbit [LABEL]");
-    if (argc == 1 && s->model == MODEL_SMOOTH) {
-        cli_common c;
+    cli_common c;
+    if (argc == 1) { /* the attracting cycle, as stickslip orbit finds it */
         if (check_params(s, &s->p))
             return 1;
         sh_common(s, &c, "orbit");
-        return after_cli(cli_smooth_orbit(&c)) ? 1 : 0;
+        return after_cli(cli_orbit(&c, s->skip, 1, NULL)) ? 1 : 0;
     }
+    const sh_branch *br;
     ss_params p;
-    ss_rule rule;
-    ss_orbit o;
-    if (sh_orbit(s, argc == 2 ? argv[1] : NULL, &p, &rule, &o))
+    const ss_cont_point *pt = label_point(s, argv[1], &br, &p);
+    if (!pt)
         return 1;
-    cli_write_orbit(stdout, 0, &o);
+    ss_rule rule;
+    ss_cycle o;
+    if (br->model == ss_cycle_piecewise) {
+        ss_orbit po;
+        if (sh_orbit(s, argv[1], &p, &rule, &po))
+            return 1;
+        /* (as the continuation converged it: the return from its point) */
+        memset(&o, 0, sizeof o);
+        o.n = 3;
+        memcpy(o.x, po.x, sizeof po.x);
+        o.m = po.m;
+        o.period = po.period;
+        o.stick_duration = po.stick_duration;
+        o.max_theta_dot = po.max_theta_dot;
+        o.nphases = po.nphases;
+        memcpy(o.seq, po.seq, sizeof po.seq);
+        o.nmult = 3;
+        memcpy(o.mult_re, po.mult_re, sizeof po.mult_re);
+        memcpy(o.mult_im, po.mult_im, sizeof po.mult_im);
+        memcpy(o.trivial, po.trivial, sizeof po.trivial);
+        o.stable = po.stable;
+        o.iterations = po.iterations;
+        o.residual = po.residual;
+    } else { /* Newton from the converged point (converged at once) */
+        ss_error err = {0, ""};
+        if (check_params(s, &p))
+            return 1;
+        if (br->model->newton(&p, &br->mopts, pt->x, &o, &err) != SS_OK)
+            return sh_fail(s, &err);
+    }
+    cli_write_cycle(stdout, 0, &p, br->model, &o);
     return 0;
 }
 
@@ -545,7 +607,9 @@ static const char *stop_text(const sh_branch *b, char *buf, size_t n)
  * only when no point was computed.  as_interrupted: the replay of a branch
  * stopped by Ctrl-C after max_points regular points (save logs it so), which
  * ends the same way. */
-static int run_branch(sh_session *s, const ss_cycle_map *map,
+static int run_branch(sh_session *s, const ss_cycle_ctx *cx,
+                      const ss_cycle_map *map,
+                      const ss_cycle_model_opts *mopts, int returns,
                       const double *x0, const char *param, const ss_params *base,
                       ss_rule rule, double max_period, double from, double to,
                       int max_points, const char *origin, int as_interrupted,
@@ -559,13 +623,20 @@ static int run_branch(sh_session *s, const ss_cycle_map *map,
         s->branches = b;
         s->capb = cap;
     }
+    if (!(s->hmin <= s->h0 && s->h0 <= s->hmax))
+        return sh_error(s, "steps: ds = %g is not within [dsmin, dsmax] = "
+                           "[%g, %g] (set ds, dsmin, dsmax)", s->h0, s->hmin,
+                        s->hmax);
     double t0 = cli_seconds();
     progress pr = {s, t0, t0, 0};
     ss_cont_opts opts = {.from = from, .to = to, .max_points = max_points,
+                         .h0 = s->h0, .hmin = s->hmin, .hmax = s->hmax,
                          .stop = &sh_interrupted, .on_point = on_point,
                          .cb_ctx = &pr};
     ss_cont_result res;
     ss_error err = {0, ""};
+    if (!map) /* the model's own section map (P, not a composition) */
+        map = &cx->map;
     ss_continue_cycles(map, x0, from, &opts, &res, &err);
     if (as_interrupted && res.stop_reason == SS_HORIZON) /* a replay */
         res.stop_reason = ss_error_set(&err, SS_EINTERRUPT, "interrupted "
@@ -583,9 +654,11 @@ static int run_branch(sh_session *s, const ss_cycle_map *map,
     b->rule = rule;
     b->from = from;
     b->to = to;
+    b->model = cx->model;
+    b->mopts = *mopts;
     /* (the bound as the branch raised it: its points' returns fit) */
-    const ss_pw_cycle_ctx *pc = map->ctx;
-    b->max_period = fmax(max_period, pc->max_period);
+    b->returns = returns;
+    b->max_period = fmax(max_period, cx->model->bound(cx));
     b->max_points = max_points;
     snprintf(b->origin, sizeof b->origin, "%s", origin);
     b->res = res;
@@ -624,6 +697,16 @@ static int run_branch(sh_session *s, const ss_cycle_map *map,
  * its branch's range. */
 static int do_curve(sh_session *s, int argc, char **argv)
 {
+    /* (save logs a curve stopped by Ctrl-C as `curve ... N interrupted K1
+     * K2`: the replay keeps K1 points of the -1 direction, K2 of the +1) */
+    long keep[2] = {-1, -1};
+    if (argc == 9 && strcmp(argv[6], "interrupted") == 0) {
+        if (sh_parse_int(argv[7], 0, 1000000, &keep[0])
+            || sh_parse_int(argv[8], 0, 1000000, &keep[1]))
+            return sh_error(s, "interrupted K1 K2: expected the points kept "
+                               "each way");
+        argc = 6;
+    }
     if (argc < 5 || argc > 6)
         return sh_error(s, "usage: curve LABEL NAME A B [N]");
     long lab, n = s->max_points;
@@ -641,6 +724,10 @@ static int do_curve(sh_session *s, int argc, char **argv)
     const sh_branch *br = &s->branches[L->branch];
     const ss_cont_point *pt = &br->res.points[L->point];
     const char *name = argv[2];
+    if (br->returns != 1)
+        return sh_error(s, "label %ld is on a branch of cycles of %d returns "
+                           "(%s): curve follows cycles of one", lab,
+                        br->returns, br->origin);
     if (ss_param_index(name) < 0)
         return sh_error(s, "'%s': unknown parameter", name);
     if (strcmp(name, br->param) == 0)
@@ -656,20 +743,58 @@ static int do_curve(sh_session *s, int argc, char **argv)
     ss_error err;
     if (ss_params_set(&p, br->param, pt->param, &err) != SS_OK)
         return sh_fail(s, &err);
+    double y0;
+    ss_params_get(&p, name, &y0, NULL);
+    if (!(y0 >= a && y0 <= b)) /* as stickslip curve: no start outside */
+        return sh_error(s, "label %ld lies at %s = %.17g, outside [%.17g, "
+                           "%.17g]: give an interval around it", lab, name,
+                        y0, a, b);
     ss_curve_opts o = {{fmin(br->from, br->to), fmax(br->from, br->to), a, b},
                        (int)n, 0, 0, &sh_interrupted};
+    /* a replay computes as far as the interrupted run got each way (one
+     * point more, for a direction that ended there by leaving the box):
+     * the first points of a direction do not depend on max_points */
+    if (keep[0] >= 0)
+        o.max_points = (int)fmin((double)n, fmax(keep[0], keep[1]) + 1);
     ss_curve_result r;
-    int st = ss_curve_continue(&p, 0, br->rule, kind, br->param, name,
+    int smooth = br->model != ss_cycle_piecewise;
+    int st = ss_curve_continue(&p, smooth, br->rule, kind, br->param, name,
                                pt->param, pt->x, &o, &r, &err);
     if (st != SS_OK && st != SS_EINTERRUPT) {
         ss_curve_result_free(&r);
         return sh_fail(s, &err);
     }
+    if (keep[0] >= 0 && st == SS_OK) { /* the replay of an interrupted one */
+        size_t minus = 0, w = 0;
+        long plus = 0;
+        for (size_t i = 0; i < r.npoints; i++)
+            minus += r.points[i].branch < 0;
+        for (size_t i = 0; i < r.npoints; i++) {
+            const ss_curve_point *q = &r.points[i];
+            if (q->branch < 0 ? (long)(minus - i) > keep[0]
+                              : q->branch > 0 && ++plus > keep[1])
+                continue; /* the -1 points come farthest first */
+            r.points[w++] = *q;
+        }
+        r.npoints = w;
+        st = SS_EINTERRUPT;
+    }
     cli_write_curve(stdout, br->param, name, &r);
     fflush(stdout);
     if (st == SS_EINTERRUPT) {
+        long k[2] = {0, 0};
+        for (size_t i = 0; i < r.npoints; i++)
+            if (r.points[i].branch)
+                k[r.points[i].branch > 0]++;
         sh_interrupted = 0;
-        sh_note(s, "interrupted: %zu points kept", r.npoints);
+        if (keep[0] < 0)
+            snprintf(s->record, sizeof s->record, "curve %s %s %s %s %ld "
+                     "interrupted %ld %ld", argv[1], argv[2], argv[3],
+                     argv[4], n, k[0], k[1]);
+        sh_note(s, "interrupted: %zu points kept (%ld and %ld each way)%s%s",
+                r.npoints, k[0], k[1], keep[0] < 0 ? "; logged for save as: "
+                                                    : "",
+                keep[0] < 0 ? s->record : "");
     }
     ss_curve_result_free(&r);
     return 0;
@@ -709,41 +834,52 @@ static int do_continue(sh_session *s, int argc, char **argv)
         return sh_fail(s, &err);
     if (check_params(s, &p))
         return 1;
-    if (s->model == MODEL_SMOOTH) {
-        cli_common c;
-        sh_common(s, &c, "continue");
-        c.p = p;
+    cli_common c;
+    sh_common(s, &c, "continue");
+    c.p = p;
+    const ss_cycle_model *m = cli_cycle_model(&c);
+    if (equilibrium || (hopf && !m->hopf_start)) {
+        /* the steady rotation's branch is swept and printed, not kept */
         cli_continue_args ca = {.param = name, .from = a, .to = b,
                                 .equilibrium = equilibrium, .hopf = hopf,
-                                .max_points = (int)n, .skip = s->skip};
-        int rc = after_cli(cli_smooth_continue(&c, &ca));
-        if (rc == 130)
-            sh_note(s, "the smooth model's branches are printed, not kept: "
-                       "an interrupted one is not replayed exactly");
+                                .max_points = (int)n, .skip = s->skip,
+                                .h0 = s->h0, .hmin = s->hmin,
+                                .hmax = s->hmax};
+        if (!(s->hmin <= s->h0 && s->h0 <= s->hmax))
+            return sh_error(s, "steps: ds = %g is not within [dsmin, dsmax] "
+                               "= [%g, %g] (set ds, dsmin, dsmax)", s->h0,
+                            s->hmin, s->hmax);
+        int rc = after_cli(cli_continue(&c, &ca));
         return rc && rc != 130 ? 1 : 0;
     }
-    if (equilibrium || hopf)
-        return sh_error(s, "equilibrium and hopf need model smooth (the "
-                           "piecewise model's steady rotation is always "
-                           "stable)");
-    /* as cmd_continue.c: the attracting cycle at A, then the branch */
-    ss_piecewise *pw = ss_piecewise_alloc(&p, s->rule, &err);
-    if (!pw)
+    /* as stickslip continue: the cycle at A (the attractor's, or the one
+     * born at the first Hopf point), then the branch, kept */
+    ss_cycle_model_opts mo;
+    cli_cycle_opts(&c, &mo);
+    mo.skip = s->skip;
+    mo.stop = &sh_interrupted; /* the shell's Ctrl-C */
+    ss_cycle o;
+    int st;
+    if (hopf) {
+        ss_smooth_hopf h;
+        double mu;
+        if ((st = m->hopf_start(&p, &mo, name, a, b, &h, &mu, &o, &err))
+            != SS_OK)
+            return sh_fail(s, &err);
+        sh_note(s, "Hopf point at %s = %.17g; cycle branch from %.17g",
+                name, h.param, mu);
+        a = mu;
+        ss_params_set(&p, name, mu, NULL);
+    } else if ((st = m->from_attractor(&p, &mo, s->ic, &o, &err)) != SS_OK)
         return sh_fail(s, &err);
-    ss_orbit o;
-    int st = ss_orbit_from_attractor(pw, s->ic, s->skip, 1, MAX_PERIOD, &o,
-                                     &err);
-    ss_piecewise_free(pw);
-    if (st != SS_OK)
+    ss_cycle_ctx ctx;
+    if (m->map_init(&ctx, &p, name, &mo, &err) != SS_OK)
         return sh_fail(s, &err);
-    ss_cycle_map map;
-    ss_pw_cycle_ctx ctx;
-    if (ss_pw_cycle_map_init(&map, &ctx, &p, s->rule, name, &err) != SS_OK)
-        return sh_fail(s, &err);
-    ctx.max_period = 10 * o.period;
+    m->set_bound(&ctx, 10 * o.period);
     int regular;
-    if (run_branch(s, &map, o.x, name, &p, s->rule, ctx.max_period, a, b,
-                   (int)n, "continue", as_interrupted, &regular))
+    if (run_branch(s, &ctx, NULL, &mo, 1, o.x, name, &p, s->rule,
+                   m->bound(&ctx), a, b, (int)n, "continue", as_interrupted,
+                   &regular))
         return 1;
     if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
         && !as_interrupted) {
@@ -754,6 +890,16 @@ static int do_continue(sh_session *s, int argc, char **argv)
                    "as: %s)", regular, s->record);
     }
     return 0;
+}
+
+/* The type of the label named by text ("" if none). */
+static const char *lab_type(const sh_session *s, const char *text)
+{
+    long lab;
+    const sh_label *l = NULL;
+    if (sh_parse_int(text, 1, 1000000000, &lab) == 0)
+        l = sh_find_label(s, lab);
+    return l ? l->type : "";
 }
 
 static int do_from(sh_session *s, int argc, char **argv)
@@ -792,27 +938,88 @@ static int do_from(sh_session *s, int argc, char **argv)
                                "value (from %s %s B)", name, argv[1],
                             argv[1], name);
     }
+    if (!have_target && strcmp(name, br->param) == 0
+        && strcmp(lab_type(s, argv[1]), "grazing") == 0) {
+        /* the branch ends there: beyond it no cycle of this kind, behind
+         * it branch br itself */
+        const ss_cont_point *first = &br->res.points[0];
+        return sh_error(s, "label %s is where branch %d ends, at a grazing "
+                           "(%s = %.17g): beyond it no cycle of this kind "
+                           "exists, and back toward %.17g lies branch %d "
+                           "itself.  Follow the grazing in two parameters "
+                           "instead (curve %s NAME A B, as stickslip curve "
+                           "grazing), or go back to a value (from %s %s B), "
+                           "or in another parameter (from %s NAME B)",
+                        argv[1], br->id, name, mu0, first->param, br->id,
+                        argv[1], argv[1], name, argv[1]);
+    }
     if (target == mu0)
         return sh_error(s, "label %s is at %s = %.17g already: give another "
                            "target (from %s [NAME] B)", argv[1], name, mu0,
                         argv[1]);
     if (check_params(s, &p))
         return 1;
-    ss_cycle_map map;
-    ss_pw_cycle_ctx ctx;
+    const ss_cycle_model *m = br->model;
+    ss_cycle_model_opts mo = br->mopts;
+    ss_cycle_ctx ctx;
+    ss_cycle_map map[3];
+    ss_doubled_ctx dctx[2];
     ss_error err;
-    if (ss_pw_cycle_map_init(&map, &ctx, &p, br->rule, name, &err) != SS_OK)
+    if (m->map_init(&ctx, &p, name, &mo, &err) != SS_OK)
         return sh_fail(s, &err);
-    ctx.max_period = 10 * pt->period;
-    char origin[48];
-    snprintf(origin, sizeof origin, "from %s", argv[1]);
+    m->set_bound(&ctx, 10 * pt->period);
+    map[0] = ctx.map;
+    /* a branch of doubled cycles is followed on P o P (returns 2), and so
+     * on; at a period doubling the branch switches to the doubled cycle */
+    int pd = strcmp(lab_type(s, argv[1]), "period-doubling") == 0
+             && strcmp(name, br->param) == 0;
+    int returns = br->returns, level = 0;
+    for (int r = 1; r < returns && level < 2; r *= 2, level++)
+        ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
+                             NULL);
+    if (pd && returns >= 4)
+        return sh_error(s, "label %s: a period doubling of a cycle of %d "
+                           "returns is not followed (at most 4 returns)",
+                        argv[1], returns);
     double x0[SS_CONT_NMAX];
     memcpy(x0, pt->x, sizeof x0);
+    char origin[48];
+    snprintf(origin, sizeof origin, "from %s", argv[1]);
+    if (pd) {
+        ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
+                             NULL);
+        ss_pd_switch sw;
+        if (ss_switch_period_doubling(&map[level], &map[level + 1], mu0,
+                                      pt->x, 0, &sw, &err) != SS_OK)
+            return sh_fail(s, &err);
+        double lo = fmin(br->from, br->to), hi = fmax(br->from, br->to);
+        if (have_target && (target - mu0) * sw.side <= 0)
+            return sh_error(s, "label %s: the doubled cycle (%d returns) "
+                               "exists on the side %s %s = %.17g; give a "
+                               "target there (from %s %s %.17g), or none",
+                            argv[1], 2 * returns, sw.side > 0 ? "above"
+                                                              : "below",
+                            name, mu0, argv[1], name,
+                            sw.side > 0 ? hi : lo);
+        if (!have_target)
+            target = sw.side > 0 ? fmax(hi, mu0 + 1e-9 * fabs(mu0))
+                                 : fmin(lo, mu0 - 1e-9 * fabs(mu0));
+        sh_note(s, "label %s: period doubling (multiplier %.10g); the "
+                   "doubled cycle (%d returns, period %.10g) starts at %s = "
+                   "%.17g, toward %.17g", argv[1], sw.multiplier,
+                2 * returns, 2 * pt->period, name, sw.mu, target);
+        memcpy(x0, sw.x, sizeof x0);
+        mu0 = sw.mu;
+        level++;
+        returns *= 2;
+        snprintf(origin, sizeof origin, "from %s (doubled)", argv[1]);
+    }
     ss_params base = p;
     ss_rule rule = br->rule;
     int regular;
-    if (run_branch(s, &map, x0, name, &base, rule, ctx.max_period, mu0,
-                   target, (int)n, origin, as_interrupted, &regular))
+    if (run_branch(s, &ctx, level ? &map[level] : NULL, &mo, returns, x0,
+                   name, &base, rule, m->bound(&ctx), mu0, target, (int)n,
+                   origin, as_interrupted, &regular))
         return 1;
     if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
         && !as_interrupted) {
@@ -940,15 +1147,19 @@ static int do_help(sh_session *s, int argc, char **argv)
 const sh_command sh_commands[] = {
     {"set", "NAME VALUE", "set a parameter or a setting",
      "  Parameters: J_T J_B k W Omega_0 kappa_p kappa_i beta_v C_f S_f beta A"
-     " B\n  (SI units, Table 2 defaults).  Settings: max_points (200), skip"
-     " (20),\n  returns (50), t_end (30), dt_out (0.01).  Relations between"
+     " B\n  (SI units, Table 2 defaults).  Settings: max_points (2000), skip"
+     " (20),\n  returns (50), t_end (30), dt_out (0.01); the continuation's"
+     " first,\n  smallest and largest arclength step ds (0.05), dsmin (1e-7),"
+     " dsmax\n  (0.5), as AUTO's DS, DSMIN, DSMAX, in the scaled unknowns"
+     " (x1..x3,\n  NAME / s, s = |B - A| / 10).  Relations between"
      " values\n  (S_f > C_f) are checked when a computation starts.  NAME=VALUE"
      " works too.\n", do_set},
     {"show", "[NAME]...", "the parameters, model, rule, ic and settings",
      "  A table name/value; with names, only those.\n", do_show},
     {"model", "piecewise|smooth", "the friction model of later commands",
-     "  smooth: simulate, orbit and continue call the smooth model's CLI"
-     " code\n  (its branches are printed, not kept).\n", do_model},
+     "  smooth: simulate, orbit and continue use the smooth model; its"
+     " branches\n  are kept as the piecewise model's (the equilibrium"
+     " branch is printed).\n", do_model},
     {"rule", "paper|static", "the stick rule at theta_dot = 0",
      "  paper: stick iff |u| <= W C_f (eq. 13); static: |u| <= W S_f.\n",
      do_rule},
@@ -1001,16 +1212,17 @@ const sh_command sh_commands[] = {
      " fold,\n  period-doubling, torus, sequence-change, grazing), parameter,"
      " value,\n  period, stick duration, max theta_dot, max |multiplier|,"
      " stable,\n  phase sequence.\n", do_special},
-    {"plot", "WHAT [ARGS] [to FILE.pdf]", "plot with gnuplot",
+    {"plot", "WHAT [ARGS] [to FILE]", "plot with gnuplot",
      "  branch [N] [period|stick_duration|max_theta_dot|max_abs_multiplier]\n"
      "      the branches in the last branch's parameter (or branch N), with"
      "\n      their labels; unstable parts dashed\n"
      "  orbit [LABEL]      the cycle's phase portrait (theta - Omega_0 t,"
      "\n                     theta_dot)\n"
      "  trajectory [T]     alpha_dot and theta_dot from the initial state\n"
-     "  returnmap [N]      stick durations tau_{n+1} against tau_n\n"
-     "  A window when DISPLAY is set; otherwise `to FILE.pdf` is needed"
-     " (pdfcairo).\n", sh_cmd_plot},
+     "  returnmap [N]      stick durations tau_(n+1) against tau_n\n"
+     "  A window when DISPLAY is set; otherwise `to FILE` is needed, its"
+     " format\n  from its extension: .pdf (pdfcairo), .png (pngcairo),"
+     " .svg (svg); the\n  file's mode is 0666 less the umask.\n", sh_cmd_plot},
     {"save", "FILE", "write the session's commands as a script",
      "  Every command that succeeded (load's commands one by one; an"
      " interrupted\n  continuation with its point count), so that"
