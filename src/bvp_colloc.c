@@ -2,6 +2,7 @@
  * the basis, the linearised system solved by condensation of parameters
  * and block elimination, and Newton at fixed parameter. */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <lapacke.h>
@@ -15,6 +16,7 @@ void ss_bvp_opts_default(ss_bvp_opts *o)
     o->tol = SS_BVP_DEFAULT_TOL;
     o->newton_max = 12;
     o->adapt_every = 3;
+    o->mesh_tol = SS_BVP_DEFAULT_MESH_TOL;
 }
 
 /* ---- basis ------------------------------------------------------------- */
@@ -532,6 +534,38 @@ done:
 
 /* ---- Newton at fixed mu -------------------------------------------------- */
 
+/* The collocation residual's 2-norm squared, per unit length of mesh
+ * (R / h: the ODE's defect at the Gauss points). */
+static double residual2(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                        const ss__bvp_basis *b)
+{
+    const int N = o->ntst, m = o->ncol, n = o->n;
+    double s = 0;
+    for (int j = 0; j < N; j++) {
+        double h = o->mesh[j + 1] - o->mesh[j];
+        const double *uj = o->u + (size_t)j * m * n;
+        for (int i = 0; i < m; i++) {
+            double y[SS_BVP_NMAX], f[SS_BVP_NMAX];
+            for (int c = 0; c < n; c++) {
+                double v = 0;
+                for (int k = 0; k <= m; k++)
+                    v += b->L[i][k] * uj[k * n + c];
+                y[c] = v;
+            }
+            if (sys->rhs(sys->ctx, o->mu, y, f))
+                return HUGE_VAL;
+            for (int c = 0; c < n; c++) {
+                double r = 0;
+                for (int k = 0; k <= m; k++)
+                    r += b->D[i][k] * uj[k * n + c];
+                r = r / h - o->T * f[c];
+                s += h * b->w[i] * r * r;
+            }
+        }
+    }
+    return isfinite(s) ? s : HUGE_VAL;
+}
+
 static double max_abs(const double *v, size_t k)
 {
     double s = 0;
@@ -559,8 +593,9 @@ int ss_bvp_newton(const ss_bvp_system *sys, const ss_bvp_opts *opts,
     double *rd = malloc((size_t)Nm * n * sizeof *rd);
     double *row = malloc(nv * sizeof *row);
     double *delta = malloc(nv * sizeof *delta);
+    double *u0 = malloc(((size_t)Nm + 1) * n * sizeof *u0);
     int st = SS_OK;
-    if (!rd || !row || !delta) {
+    if (!rd || !row || !delta || !u0) {
         st = ss_error_set(err, SS_ENOMEM, "collocation: out of memory");
         goto out;
     }
@@ -581,25 +616,45 @@ int ss_bvp_newton(const ss_bvp_system *sys, const ss_bvp_opts *opts,
                            err);
         if (st != SS_OK)
             goto out;
-        /* damp steps that would more than halve or double the period */
+        /* damped: the step halved (at most 12 times) until the defect
+         * decreases, and never more than half the period; a full step
+         * within the tolerance is taken as it is (the defect is at the
+         * rounding level there and need not decrease) */
+        double us0 = max_abs(o->u, (size_t)Nm * n);
+        double dfull = max_abs(delta, nv - 1);
+        int small = dfull <= 1e3 * op.tol * (1 + us0);
         double lam = 1;
         if (fabs(delta[nv - 1]) > 0.5 * fabs(o->T))
             lam = 0.5 * fabs(o->T) / fabs(delta[nv - 1]);
-        for (int g = 0; g < Nm; g++)
-            for (int c = 0; c < n; c++)
-                o->u[(size_t)g * n + c] += lam * delta[(size_t)g * n + c];
-        memcpy(o->u + (size_t)Nm * n, o->u, (size_t)n * sizeof *o->u);
-        o->T += lam * delta[nv - 1];
+        double r0 = small ? 0 : residual2(sys, o, &b), T0 = o->T;
+        memcpy(u0, o->u, (size_t)(Nm + 1) * n * sizeof *u0);
+        for (int k = 0;; k++) {
+            for (int g = 0; g < Nm; g++)
+                for (int c = 0; c < n; c++)
+                    o->u[(size_t)g * n + c] = u0[(size_t)g * n + c]
+                                              + lam * delta[(size_t)g * n + c];
+            memcpy(o->u + (size_t)Nm * n, o->u, (size_t)n * sizeof *o->u);
+            o->T = T0 + lam * delta[nv - 1];
+            if (small || k == 12)
+                break;
+            double r1 = residual2(sys, o, &b);
+            if (r1 <= r0 * (1 - 0.25 * lam))
+                break;
+            lam *= 0.5;
+        }
         double du = max_abs(delta, nv - 1);
         double us = max_abs(o->u, (size_t)Nm * n);
         if (iterations)
             *iterations = it;
+        if (getenv("SS_BVP_DEBUG2"))
+            fprintf(stderr, "  newton(T) %d: ntst %d du %.3g dT %.3g T %.6g "
+                    "lam %.3g\n", it, N, du, delta[nv - 1], o->T, lam);
         if (!(o->T > 0)) {
             st = ss_error_set(err, SS_EMAXITER, "collocation: Newton drove "
                               "the period to %g", o->T);
             goto out;
         }
-        if (lam == 1 && du <= op.tol * (1 + us)
+        if (dfull <= op.tol * (1 + us)
             && fabs(delta[nv - 1]) <= op.tol * (1 + o->T))
             goto out;
     }
@@ -609,5 +664,6 @@ out:
     free(rd);
     free(row);
     free(delta);
+    free(u0);
     return st;
 }

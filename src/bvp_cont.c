@@ -10,8 +10,8 @@
  * when Newton fails, when the correction is longer than the step, or when
  * the tangent turns by more than about 25 degrees: so a narrow fold pair is
  * walked through, not jumped over.  After 3 Newton iterations or fewer (the
- * last one confirms) the step grows by 1.5, after 6 or more it shrinks by
- * 0.6. */
+ * last one confirms) the step grows by 1.5, after 4 or 5 by 1.2, after 8
+ * or more it shrinks by 0.6. */
 #include <float.h>
 #include <stdio.h>
 #include <math.h>
@@ -107,6 +107,7 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
     double us = 0;
     for (size_t i = 0; i < c->nu; i++)
         us = fmax(us, fabs(U->u[i]));
+    double du_prev = HUGE_VAL;
     for (int it = 1; it <= c->bo.newton_max; it++) {
         memset(c->row, 0, 2 * nv * sizeof *c->row);
         double ph = ss__bvp_quad_row(U, &c->b, c->g2, 1, r0) - cph;
@@ -136,18 +137,25 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
         if (!(U->T > 0) || !isfinite(U->mu))
             return ss_error_set(err, SS_EMAXITER, "corrector: the period "
                                 "went to %g", U->T);
-        if (du <= c->bo.tol * (1 + us)
-            && fabs(c->delta[c->nu]) <= c->bo.tol * (1 + U->T)
-            && fabs(c->delta[c->nu + 1]) <= c->bo.tol * (1 + fabs(U->mu)))
+        /* converged when this correction, or the next one as quadratic
+         * convergence predicts it (du^2 / du_prev, once du is small),
+         * is within the tolerance */
+        double next = du < 1e-4 * (1 + us) ? du * du / du_prev : du;
+        double tl = c->bo.tol * (1 + us);
+        if ((du <= tl || next <= tl)
+            && fabs(c->delta[c->nu]) <= 1e3 * c->bo.tol * (1 + U->T)
+            && fabs(c->delta[c->nu + 1]) <= 1e3 * c->bo.tol * (1 + fabs(U->mu)))
             return SS_OK;
+        du_prev = du;
     }
     return ss_error_set(err, SS_EMAXITER, "corrector: no convergence in %d "
                         "Newton iterations", c->bo.newton_max);
 }
 
 /* The unit tangent at U, oriented along t_old (row: <t_old, .> = 1). */
-static int tangent(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *told,
-                   ss_bvp_orbit *t, ss_error *err)
+static int tangent_pq(cont *c, const ss_bvp_orbit *U,
+                      const ss_bvp_orbit *told, ss_bvp_orbit *t, double *P,
+                      double *Q, ss_error *err)
 {
     const size_t nv = c->nu + 2;
     double *r0 = c->row, *r1 = c->row + nv;
@@ -159,8 +167,8 @@ static int tangent(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *told,
     r1[c->nu] = c->wT * told->T;
     r1[c->nu + 1] = c->wmu * told->mu;
     double rhs[2] = {0, 1};
-    int st = ss__bvp_solve(c->sys, U, 2, c->row, rhs, 0, c->delta, NULL,
-                           NULL, NULL, err);
+    int st = ss__bvp_solve(c->sys, U, 2, c->row, rhs, 0, c->delta, P, Q,
+                           NULL, err);
     if (st != SS_OK)
         return st;
     memcpy(t->mesh, U->mesh, (size_t)(U->ntst + 1) * sizeof *t->mesh);
@@ -170,6 +178,12 @@ static int tangent(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *told,
     t->mu = c->delta[c->nu + 1];
     normalize(c, t);
     return SS_OK;
+}
+
+static int tangent(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *told,
+                   ss_bvp_orbit *t, ss_error *err)
+{
+    return tangent_pq(c, U, told, t, NULL, NULL, err);
 }
 
 /* Amplitude of U: the largest range of a component over the period, and
@@ -228,11 +242,13 @@ typedef struct pinfo {
     int npairs;
 } pinfo;
 
-static int point_info(cont *c, const ss_bvp_orbit *U, pinfo *pi,
-                      ss_error *err)
+static int point_info_pq(cont *c, const ss_bvp_orbit *U, const double *P,
+                         const double *Q, pinfo *pi, ss_error *err)
 {
-    int st = ss_bvp_multipliers(c->sys, U, pi->re, pi->im, &pi->trivial,
-                                err);
+    int st = P ? ss__bvp_pencil(U->n, P, Q, pi->re, pi->im, &pi->trivial,
+                                err)
+               : ss_bvp_multipliers(c->sys, U, pi->re, pi->im, &pi->trivial,
+                                    err);
     if (st != SS_OK)
         return st;
     double complex_re = 1, complex_im = 0, tor = 1;
@@ -252,6 +268,12 @@ static int point_info(cont *c, const ss_bvp_orbit *U, pinfo *pi,
     pi->pd = complex_re;
     pi->torus = tor;
     return SS_OK;
+}
+
+static int point_info(cont *c, const ss_bvp_orbit *U, pinfo *pi,
+                      ss_error *err)
+{
+    return point_info_pq(c, U, NULL, NULL, pi, err);
 }
 
 static int emit(cont *c, const ss_bvp_orbit *U, const pinfo *pi,
@@ -448,9 +470,14 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         c.bo.newton_max = 12;
     if (c.bo.adapt_every == 0)
         c.bo.adapt_every = 3;
+    if (c.bo.ntst <= 0)
+        c.bo.ntst = o0->ntst;
+    if (c.bo.mesh_tol == 0)
+        c.bo.mesh_tol = SS_BVP_DEFAULT_MESH_TOL;
     c.n = o0->n, c.m = o0->ncol;
     ss__bvp_basis_init(c.m, &c.b);
-    ss_bvp_orbit U = {0}, t = {0}, V = {0}, tv = {0};
+    ss_bvp_orbit U = {0}, t = {0}, V = {0}, tv = {0}, kv = {0};
+    int have_k = 0;    /* kv: the tangent's change per unit step */
     int st = realloc_work(&c, o0->ntst);
     if (st == SS_OK)
         st = ss_bvp_orbit_copy(&U, o0);
@@ -555,6 +582,8 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         }
         ss_bvp_orbit_copy(&V, &U);
         axpy(&V, hs, &t);
+        if (have_k && !landing)  /* second order: along the curvature */
+            axpy(&V, 0.5 * hs * hs, &kv);
         int its = 0;
         ss_error e2 = {0, ""};
         int cs;
@@ -582,16 +611,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         if (cs != SS_OK)
             why = e2.message;
         double cosang = 1;
-        if (!why) {
-            cs = tangent(&c, &V, &t, &tv, &e2);
-            if (cs != SS_OK)
-                why = e2.message;
-            else {
-                cosang = dotw(&c, &tv, &t);
-                if (cosang < COS_MAX_TURN && hs > 2 * hmin)
-                    why = "the tangent turns too far in one step";
-            }
-        }
+        double PV[SS_BVP_NMAX * SS_BVP_NMAX], QV[SS_BVP_NMAX * SS_BVP_NMAX];
         if (!why && !landing) {
             /* a correction longer than the step itself */
             ss_bvp_orbit_copy(&tv, &V);
@@ -599,8 +619,16 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             double dist = sqrt(dotw(&c, &tv, &tv));
             if (dist > 2 * hs && hs > 2 * hmin)
                 why = "the correction is longer than the step";
-            if (!why) /* tv again: the tangent */
-                cs = tangent(&c, &V, &t, &tv, &e2);
+        }
+        if (!why) {
+            cs = tangent_pq(&c, &V, &t, &tv, PV, QV, &e2);
+            if (cs != SS_OK)
+                why = e2.message;
+            else {
+                cosang = dotw(&c, &tv, &t);
+                if (cosang < COS_MAX_TURN && hs > 2 * hmin)
+                    why = "the tangent turns too far in one step";
+            }
         }
         if (why) {
             h = (landing ? hs : h) * 0.5;
@@ -622,7 +650,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         }
         amax = fmax(amax, aV);
         pinfo pV;
-        if ((st = point_info(&c, &V, &pV, err)) != SS_OK)
+        if ((st = point_info_pq(&c, &V, PV, QV, &pV, err)) != SS_OK)
             break;
         /* special points in this step, located in order of arclength
          * (each search starts at U) */
@@ -640,6 +668,17 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             break;
         if ((st = emit(&c, &V, &pV, NULL, err)) != SS_OK)
             break;
+        /* the curvature, (t_new - t_old) / step, for the next predictor */
+        ss_bvp_orbit_copy(&kv, &tv);
+        axpy(&kv, -1, &t);
+        {
+            size_t k = nvals(&kv) + (size_t)kv.n;
+            for (size_t i = 0; i < k; i++)
+                kv.u[i] /= hs;
+            kv.T /= hs;
+            kv.mu /= hs;
+        }
+        have_k = 1;
         ss_bvp_orbit_copy(&U, &V);
         ss_bvp_orbit_copy(&t, &tv);
         pU = pV;
@@ -652,28 +691,50 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         normalize(&c, &t);
         if (c.bo.adapt_every > 0 && ++since_adapt >= c.bo.adapt_every) {
             since_adapt = 0;
-            if (ss_bvp_adapt(&U, 0, &t) == SS_OK) {
-                /* re-converge on the new mesh at this mu: the point is
-                 * the same to the discretisation error */
-                ss_bvp_orbit W = {0};
-                int ws = ss_bvp_orbit_copy(&W, &U);
-                if (ws == SS_OK)
-                    ws = ss_bvp_newton(sys, &c.bo, &W, NULL, &e2);
-                if (ws == SS_OK) {
-                    ss_bvp_orbit_copy(&U, &W);
-                    normalize(&c, &t);
-                }
-                ss_bvp_orbit_free(&W);
-                ss_bvp_orbit_copy(&V, &U);
-                ss_bvp_orbit_copy(&tv, &t);
+            /* as many intervals as the error estimate asks for, never
+             * fewer than given, at most 16 times as many */
+            int want = c.N;
+            double D = ss_bvp_mesh_density(&U);
+            if (isfinite(D) && c.bo.mesh_tol > 0) {
+                double need = 1.2 * D / pow(c.bo.mesh_tol, 1.0 / (c.m + 1));
+                if (need > c.N)
+                    want = (int)fmin(ceil(need), 16.0 * c.bo.ntst);
             }
+            if (getenv("SS_BVP_DEBUG"))
+                fprintf(stderr, "bvp: mesh density %.4g, ntst %d -> %d\n",
+                        D, c.N, want);
+            if (want != c.N && realloc_work(&c, want) != SS_OK) {
+                st = ss_error_set(err, SS_ENOMEM, "out of memory");
+                break;
+            }
+            /* V and tv hold the point as accepted: re-converged on the
+             * new mesh at this mu (the same point to the discretisation
+             * error), or, where Newton fails there, kept on the old mesh */
+            int ws = ss_bvp_adapt(&U, want, &t);
+            if (ws == SS_OK)
+                ws = ss_bvp_newton(sys, &c.bo, &U, NULL, &e2);
+            if (ws == SS_OK)
+                normalize(&c, &t);
+            else {
+                if (realloc_work(&c, V.ntst) != SS_OK) {
+                    st = ss_error_set(err, SS_ENOMEM, "out of memory");
+                    break;
+                }
+                ss_bvp_orbit_copy(&U, &V);
+                ss_bvp_orbit_copy(&t, &tv);
+            }
+            ss_bvp_orbit_copy(&V, &U);
+            ss_bvp_orbit_copy(&tv, &t);
+            have_k = 0;  /* on the old mesh */
         }
         if (getenv("SS_BVP_DEBUG"))
             fprintf(stderr, "bvp: mu %.10g T %.6g h %.3g its %d cos %.6f "
                     "mudot %.3g\n", U.mu, U.T, h, its, cosang, t.mu);
         if (its <= 3)
             h = fmin(1.5 * h, hmax);
-        else if (its >= 6)
+        else if (its <= 5)
+            h = fmin(1.2 * h, hmax);
+        else if (its >= 8)
             h = fmax(0.6 * h, hmin);
         if (cosang < 0.97)
             h = fmax(0.7 * h, hmin);
@@ -686,6 +747,7 @@ out:
     ss_bvp_orbit_free(&t);
     ss_bvp_orbit_free(&V);
     ss_bvp_orbit_free(&tv);
+    ss_bvp_orbit_free(&kv);
     free(c.g1), free(c.g2), free(c.row), free(c.delta);
     return st;
 }

@@ -43,23 +43,11 @@ static void mth_derivative(const ss_bvp_orbit *o, int j, double *d)
         d[c] *= scale;
 }
 
-int ss_bvp_adapt(ss_bvp_orbit *o, int ntst, ss_bvp_orbit *tan)
+/* The density |u^(m+1)|^(1/(m+1)) (components relative to their ranges)
+ * on each interval into rho; returns its integral over [0, 1]. */
+static double density(const ss_bvp_orbit *o, double *rho, double *dm)
 {
     int N = o->ntst, m = o->ncol, n = o->n;
-    if (ntst <= 0)
-        ntst = N;
-    double *dm = malloc((size_t)N * n * sizeof *dm);
-    double *rho = malloc((size_t)N * sizeof *rho);
-    double *cum = malloc((size_t)(N + 1) * sizeof *cum);
-    ss_bvp_orbit no = {0}, nt = {0};
-    int st = (!dm || !rho || !cum) ? SS_ENOMEM : SS_OK;
-    if (st == SS_OK)
-        st = ss_bvp_orbit_alloc(&no, n, ntst, m);
-    if (st == SS_OK && tan)
-        st = ss_bvp_orbit_alloc(&nt, n, ntst, m);
-    if (st != SS_OK)
-        goto out;
-    /* scale each component by its range, so that units do not matter */
     double range[SS_BVP_NMAX];
     for (int c = 0; c < n; c++) {
         double lo = HUGE_VAL, hi = -HUGE_VAL;
@@ -90,6 +78,36 @@ int ss_bvp_adapt(ss_bvp_orbit *o, int ntst, ss_bvp_orbit *tan)
         rho[j] = pow(e, 1.0 / (m + 1));
         total += rho[j] * h;
     }
+    return total;
+}
+
+double ss_bvp_mesh_density(const ss_bvp_orbit *o)
+{
+    double *dm = malloc((size_t)o->ntst * o->n * sizeof *dm);
+    double *rho = malloc((size_t)o->ntst * sizeof *rho);
+    double total = dm && rho ? density(o, rho, dm) : NAN;
+    free(dm);
+    free(rho);
+    return total;
+}
+
+int ss_bvp_adapt(ss_bvp_orbit *o, int ntst, ss_bvp_orbit *tan)
+{
+    int N = o->ntst, m = o->ncol, n = o->n;
+    if (ntst <= 0)
+        ntst = N;
+    double *dm = malloc((size_t)N * n * sizeof *dm);
+    double *rho = malloc((size_t)N * sizeof *rho);
+    double *cum = malloc((size_t)(N + 1) * sizeof *cum);
+    ss_bvp_orbit no = {0}, nt = {0};
+    int st = (!dm || !rho || !cum) ? SS_ENOMEM : SS_OK;
+    if (st == SS_OK)
+        st = ss_bvp_orbit_alloc(&no, n, ntst, m);
+    if (st == SS_OK && tan)
+        st = ss_bvp_orbit_alloc(&nt, n, ntst, m);
+    if (st != SS_OK)
+        goto out;
+    double total = density(o, rho, dm);
     if (!(total > 0) || !isfinite(total)) {
         for (int j = 0; j < N; j++)
             rho[j] = 1;

@@ -388,6 +388,19 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
                                 ss.lambda_im[3],
                                 r.max_theta_dot - p.Omega_0);
     }
+    /* the cycle closed by shooting where the transient has not yet
+     * converged onto it (a multiplier near 1): Newton on the section map
+     * from the state reached; where that fails, the state as it is */
+    {
+        ss_smooth_orbit so2;
+        ss_error e2;
+        if (ss_smooth_orbit_newton(&p, &so, xs, &so2, &e2) == SS_OK
+            && so2.max_theta_dot - p.Omega_0 > 1e-4 * (1 + p.Omega_0)) {
+            memcpy(xs, so2.x, sizeof so2.x);
+            r.period = so2.period;
+        }
+    }
+    yr[0] = xs[0], yr[1] = xs[1], yr[2] = xs[2];
     /* one period sampled onto the mesh */
     gsl_error_handler_t *old = gsl_set_error_handler_off();
     gsl_odeiv2_system gs = {ode_f, NULL, 4, &p};
@@ -403,6 +416,29 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
         return ss_error_set(err, st, "cannot allocate the orbit");
     }
     st = sm.d ? ss_bvp_orbit_sample(o, sample_fn, &sm) : 1;
+    /* a mesh for the sampled cycle, as many intervals as its error
+     * estimate asks for (at least NTST), sampled again by integration */
+    /* the mesh: as many intervals as the sampled cycle's error estimate
+     * asks for (at least NTST), the density read again off each new
+     * sample (a coarse mesh misses the sharp ends of a long quasi-stick);
+     * Newton first on twice as many intervals (its basin is small on a
+     * coarse mesh of a stiff cycle), then on the mesh wanted */
+    double tol = op.mesh_tol > 0 ? op.mesh_tol : SS_BVP_DEFAULT_MESH_TOL;
+    int want = op.ntst;
+    for (int round = 0; round < 3 && !st; round++) {
+        double D = ss_bvp_mesh_density(o);
+        double need = 1.2 * D / pow(tol, 1.0 / (op.ncol + 1));
+        if (op.mesh_tol >= 0 && isfinite(D) && need > want)
+            want = (int)fmin(ceil(need), 16.0 * op.ntst);
+        int fine = round == 2 ? (int)fmin(2.0 * want, 32.0 * op.ntst) : want;
+        st = ss_bvp_adapt(o, fine, NULL) != SS_OK;
+        if (!st) {
+            gsl_odeiv2_driver_reset(sm.d);
+            sm.t = 0;
+            memcpy(sm.y, yr, sizeof yr);
+            st = ss_bvp_orbit_sample(o, sample_fn, &sm);
+        }
+    }
     gsl_odeiv2_driver_free(sm.d);
     gsl_set_error_handler(old);
     if (st) {
@@ -412,12 +448,27 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     }
     o->T = r.period;
     o->mu = mu;
+    ss_bvp_opts op2 = op;
+    op2.newton_max = 40;
     for (int pass = 0; pass < 3; pass++) {
-        if (pass > 0 && (st = ss_bvp_adapt(o, 0, NULL)) != SS_OK) {
-            ss_bvp_orbit_free(o);
-            return ss_error_set(err, st, "mesh adaptation failed");
-        }
-        st = ss_bvp_newton(sys, &op, o, NULL, err);
+        if (pass > 0) {
+            ss_bvp_orbit keep = {0};
+            if (pass == 1 && ss_bvp_orbit_copy(&keep, o) != SS_OK) {
+                ss_bvp_orbit_free(o);
+                return ss_error_set(err, SS_ENOMEM, "out of memory");
+            }
+            st = ss_bvp_adapt(o, pass == 1 ? want : 0, NULL);
+            if (st == SS_OK)
+                st = ss_bvp_newton(sys, &op2, o, NULL, err);
+            if (pass == 1 && st != SS_OK) {
+                /* the coarse mesh would not do: keep the fine one */
+                ss_bvp_orbit_free(o);
+                *o = keep;
+                st = SS_OK;
+            } else
+                ss_bvp_orbit_free(&keep);
+        } else
+            st = ss_bvp_newton(sys, &op2, o, NULL, err);
         if (st != SS_OK) {
             ss_bvp_orbit_free(o);
             return st;

@@ -43,6 +43,7 @@ extern "C" {
 #define SS_BVP_DEFAULT_NTST 100
 #define SS_BVP_DEFAULT_NCOL 4
 #define SS_BVP_DEFAULT_TOL 1e-10
+#define SS_BVP_DEFAULT_MESH_TOL 1e-3
 
 /* The ODE.  rhs: f(y; mu); jac: df/dy (n x n row-major) and, if dfdmu is
  * not NULL, df/dmu.  Non-zero return: a failure (status code). */
@@ -70,6 +71,10 @@ typedef struct ss_bvp_opts {
     int newton_max;    /* 0: 12 */
     int adapt_every;   /* continuation: mesh adapted every k points; 0: 3,
                           < 0: never */
+    double mesh_tol;   /* continuation: NTST raised (up to 16 times ntst)
+                          until the local error estimate (D / NTST)^(m+1)
+                          is below this; 0: SS_BVP_DEFAULT_MESH_TOL, < 0:
+                          NTST fixed */
 } ss_bvp_opts;
 
 void ss_bvp_opts_default(ss_bvp_opts *o);
@@ -101,6 +106,10 @@ int ss_bvp_multipliers(const ss_bvp_system *sys, const ss_bvp_orbit *o,
  * error estimate; u re-interpolated; tan (may be NULL, same mesh as o)
  * re-interpolated with it. */
 int ss_bvp_adapt(ss_bvp_orbit *o, int ntst, ss_bvp_orbit *tan);
+/* The integral D of the mesh density |u^(m+1)|^(1/(m+1)) (components
+ * relative to their ranges): on an equidistributed mesh of N intervals the
+ * local error estimate is (D / N)^(m+1) of the range. */
+double ss_bvp_mesh_density(const ss_bvp_orbit *o);
 /* Interpolate src onto dst's mesh (dst allocated, same n and ncol). */
 void ss_bvp_interpolate(const ss_bvp_orbit *src, ss_bvp_orbit *dst);
 

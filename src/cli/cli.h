@@ -30,6 +30,11 @@ typedef struct cli_common {
     double eps_stick;       /* --eps-stick; < 0: automatic */
     int stats;              /* --stats */
     int smooth_opts_given;  /* any of the above was given */
+    /* cycles of the smooth model (orbit, continue): collocation */
+    int method_shooting;    /* --method shooting (default collocation) */
+    int ntst, ncol;         /* --ntst, --ncol; 0: the defaults */
+    double bvp_tol;         /* --tol; 0: the default */
+    int cycle_opts_given;
 } cli_common;
 
 /* getopt_long codes of the shared options (values above 255). */
@@ -71,6 +76,16 @@ enum { OPT_STEPPER = 280, OPT_RTOL, OPT_ATOL, OPT_EPS_STICK, OPT_STATS };
     {"eps-stick", required_argument, NULL, OPT_EPS_STICK},                 \
     {"stats", no_argument, NULL, OPT_STATS}
 int cli_smooth_option(cli_common *c, int opt, const char *arg);
+/* The cycle options of orbit and continue (smooth model): --method,
+ * --ntst, --ncol, --tol (flag CLI_CYCLE of cli_parse). */
+enum { OPT_METHOD = 290, OPT_NTST, OPT_NCOL, OPT_BVP_TOL };
+#define CLI_CYCLE_LONGOPTS                                                 \
+    {"method", required_argument, NULL, OPT_METHOD},                       \
+    {"ntst", required_argument, NULL, OPT_NTST},                           \
+    {"ncol", required_argument, NULL, OPT_NCOL},                           \
+    {"tol", required_argument, NULL, OPT_BVP_TOL}
+int cli_cycle_option(cli_common *c, int opt, const char *arg);
+extern const char cli_cycle_help[];
 /* Options of a smooth run from the command line's. */
 void cli_smooth_options_from(const cli_common *c, ss_smooth_options *o);
 extern const char cli_smooth_help[];
@@ -92,7 +107,8 @@ typedef int (*cli_option_fn)(cli_common *c, int opt, const char *arg,
 enum {
     CLI_SMOOTH = 1,      /* the smooth model's options and help */
     CLI_NO_STATS = 2,    /* ... but not --stats */
-    CLI_OPERANDS = 4     /* operands allowed: from argv[optind] on */
+    CLI_OPERANDS = 4,    /* operands allowed: from argv[optind] on */
+    CLI_CYCLE = 8        /* the smooth cycles' options and help */
 };
 /* The option loop every command shares: --help (its text, the shared
  * options' and, with CLI_SMOOTH, the smooth model's), the command's own
@@ -155,6 +171,11 @@ int cli_write_orbit(FILE *f, int json, const ss_orbit *o);
 void cli_poincare_row(FILE *f, yajl_gen g, const double row[6]);
 int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
                          const ss_cycle_map *map, const double *x0);
+/* The same output for a branch computed by run (n: columns x1..xn). */
+typedef int (*cli_branch_fn)(void *ctx, const ss_cont_opts *opts,
+                             ss_cont_result *res, ss_error *err);
+int cli_run_branch(const cli_common *c, const cli_continue_args *a, int n,
+                   cli_branch_fn run, void *ctx);
 void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
                       const char *stop_message);
 

@@ -44,10 +44,12 @@ static const char help[] =
     "         [--resume FILE]\n\n"
     "Pseudo-arclength continuation in NAME.  The branch starts on the\n"
     "attracting cycle at NAME = A (reached from the initial state after\n"
-    "--skip stick onsets; smooth model: or at the Hopf point), heads for B,\n"
-    "follows folds, and stops on leaving [A, B], after N points (default\n"
-    "200), where the branch ends, or on SIGINT (the points computed are\n"
-    "kept).  Rows: param period stick_duration max_theta_dot\n"
+    "--skip stick onsets; smooth model: or at the first Hopf point on\n"
+    "[A, B]), heads for B, follows folds, and stops on reaching an end of\n"
+    "[A, B] (landing on it), after N points (default 200; smooth model\n"
+    "20000, a guard), where the branch ends, or on SIGINT (the points\n"
+    "computed are kept).  Smooth model: the cycles by orthogonal\n"
+    "collocation (see below; --method shooting: the section map).  Rows: param period stick_duration max_theta_dot\n"
     "max_abs_multiplier stable label x1 x2 x3; special points are rows with\n"
     "a label (fold, period-doubling, torus, sequence-change, grazing, hopf),\n"
     "'-' otherwise; x1..x3 is the cycle's section state (alpha - Omega_0 t,\n"
@@ -57,7 +59,8 @@ static const char help[] =
     "      --from A, --to B   the parameter interval and direction\n"
     "      --branch cycle|equilibrium   (equilibrium: smooth model only)\n"
     "      --start attractor|hopf       (hopf: smooth model only)\n"
-    "      --max-points N     regular points at most (default 200)\n"
+    "      --max-points N     regular points at most (default 200; smooth\n"
+    "                         model 20000)\n"
     "      --skip N           transient stick onsets before the first cycle\n"
     "      --resume FILE      go on with the branch in FILE, the table of an\n"
     "                         interrupted run of the same command, appending\n"
@@ -580,13 +583,16 @@ int cmd_continue(int argc, char **argv)
         {"max-points", required_argument, NULL, OPT_MAXPTS},
         {"skip", required_argument, NULL, OPT_SKIP},
         {"resume", required_argument, NULL, OPT_RESUME},
+        CLI_SMOOTH_LONGOPTS,
+        CLI_CYCLE_LONGOPTS,
         {0, 0, 0, 0}};
     cli_common c;
     cli_common_init(&c, "continue");
-    cli_continue_args a = {.param = NULL, .max_points = 200, .skip = 20};
+    cli_continue_args a = {.param = NULL, .max_points = 0, .skip = 20};
     memset(&resume, 0, sizeof resume);
     continue_opts co = {&a, 0, 0};
-    int r = cli_parse(&c, argc, argv, longopts, help, 0, continue_option,
+    int r = cli_parse(&c, argc, argv, longopts, help,
+                      CLI_SMOOTH | CLI_NO_STATS | CLI_CYCLE, continue_option,
                       &co);
     if (r >= 0)
         return r;
@@ -606,6 +612,12 @@ int cmd_continue(int argc, char **argv)
         return EXIT_USAGE;
     if (c.model == MODEL_SMOOTH)
         return cli_smooth_continue(&c, &a);
+    if (c.smooth_opts_given || c.cycle_opts_given)
+        return cli_usage_error(&c, "--rtol, --atol, --eps-stick, --method, "
+                                  "--ntst, --ncol and --tol need --model "
+                                  "smooth");
+    if (a.max_points == 0)
+        a.max_points = 200;
     if (a.equilibrium || a.hopf)
         return cli_usage_error(&c, "--branch equilibrium and --start hopf "
                                   "need --model smooth (the piecewise "
@@ -642,15 +654,36 @@ int cmd_continue(int argc, char **argv)
 
 /* With --resume (resume.path set by cmd_continue), x0 is ignored: the
  * branch goes on from the file's last regular point. */
+static int run_continuation(const cli_common *c, const cli_continue_args *a,
+                            const ss_cycle_map *map, const double *x0,
+                            int n, cli_branch_fn run, void *rctx);
+
 int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
                          const ss_cycle_map *map, const double *x0)
+{
+    return run_continuation(c, a, map, x0, map->n, NULL, NULL);
+}
+
+int cli_run_branch(const cli_common *c, const cli_continue_args *a, int n,
+                   cli_branch_fn run, void *ctx)
+{
+    if (resume.path)
+        return cli_usage_error(c, "--resume %s: only a branch by the "
+                                  "section map resumes (smooth model: "
+                                  "--method shooting)", resume.path);
+    return run_continuation(c, a, NULL, NULL, n, run, ctx);
+}
+
+static int run_continuation(const cli_common *c, const cli_continue_args *a,
+                            const ss_cycle_map *map, const double *x0,
+                            int n, cli_branch_fn run, void *rctx)
 {
     ss_cont_opts opts = {.from = a->from, .to = a->to,
                          .max_points = a->max_points, .stop = &interrupted,
                          .on_point = print_point};
     double mu0 = a->from, again[1 + SS_CONT_NMAX];
     double t0 = cli_seconds();
-    printer pr = {NULL, c->json, t0, t0, 0, map->n, 0, NULL};
+    printer pr = {NULL, c->json, t0, t0, 0, n, 0, NULL};
     cli_out out;
     if (resume.path) {
         if (c->json)
@@ -711,7 +744,7 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
         if (!c->json) {
             fprintf(out.f, "#%s\tperiod\tstick_duration\tmax_theta_dot\t"
                            "max_abs_multiplier\tstable\tlabel", a->param);
-            for (int i = 0; i < map->n; i++)
+            for (int i = 0; i < n; i++)
                 fprintf(out.f, "\tx%d", i + 1);
             fputc('\n', out.f);
         }
@@ -729,7 +762,8 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
 
     ss_cont_result res;
     ss_error err = {0, ""};
-    int st = ss_continue_cycles(map, x0, mu0, &opts, &res, &err);
+    int st = run ? run(rctx, &opts, &res, &err)
+                 : ss_continue_cycles(map, x0, mu0, &opts, &res, &err);
     int stop = res.stop_reason;
     if (c->json)
         cli_write_branch(out.f, &res, stop, err.message);

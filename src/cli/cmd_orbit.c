@@ -131,12 +131,14 @@ int cmd_orbit(int argc, char **argv)
         {"skip", required_argument, NULL, OPT_SKIP},
         {"guess", required_argument, NULL, OPT_GUESS},
         {"multiple", required_argument, NULL, OPT_MULTIPLE},
+        CLI_CYCLE_LONGOPTS,
         {0, 0, 0, 0}};
     cli_common c;
     cli_common_init(&c, "orbit");
     orbit_args oa = {20, 1, {0, 0, 0}, 0};
     int r = cli_parse(&c, argc, argv, longopts, help,
-                      CLI_SMOOTH | CLI_NO_STATS, orbit_option, &oa);
+                      CLI_SMOOTH | CLI_NO_STATS | CLI_CYCLE, orbit_option,
+                      &oa);
     if (r >= 0)
         return r;
     double skip = oa.skip, mult = oa.mult, guess[3];
@@ -144,9 +146,11 @@ int cmd_orbit(int argc, char **argv)
     memcpy(guess, oa.guess, sizeof guess);
     if (cli_common_finish(&c))
         return EXIT_USAGE;
-    if (c.smooth_opts_given && c.model != MODEL_SMOOTH)
-        return cli_usage_error(&c, "--stepper, --rtol, --atol and "
-                                  "--eps-stick need --model smooth");
+    if ((c.smooth_opts_given || c.cycle_opts_given)
+        && c.model != MODEL_SMOOTH)
+        return cli_usage_error(&c, "--stepper, --rtol, --atol, --eps-stick, "
+                                  "--method, --ntst, --ncol and --tol need "
+                                  "--model smooth");
     if (c.model == MODEL_SMOOTH)
         return cli_smooth_orbit(&c);
 

@@ -17,8 +17,9 @@ int cli_parse(cli_common *c, int argc, char **argv,
     while ((opt = getopt_long(argc, argv, CLI_COMMON_SHORTOPTS, longopts,
                               NULL)) != -1) {
         if (opt == OPT_HELP) {
-            printf("%s%s%s", help, cli_common_help,
-                   flags & CLI_SMOOTH ? cli_smooth_help : "");
+            printf("%s%s%s%s", help, cli_common_help,
+                   flags & CLI_SMOOTH ? cli_smooth_help : "",
+                   flags & CLI_CYCLE ? cli_cycle_help : "");
             return 0;
         }
         int r = own ? own(c, opt, optarg, ctx) : 1;
@@ -27,6 +28,8 @@ int cli_parse(cli_common *c, int argc, char **argv,
         if (r == 1 && (flags & CLI_SMOOTH)
             && !((flags & CLI_NO_STATS) && opt == OPT_STATS))
             r = cli_smooth_option(c, opt, optarg);
+        if (r == 1 && (flags & CLI_CYCLE))
+            r = cli_cycle_option(c, opt, optarg);
         if (r == EXIT_USAGE)
             return r;
         if (r != 0)
