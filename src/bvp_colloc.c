@@ -2,7 +2,6 @@
  * the basis, the linearised system solved by condensation of parameters
  * and block elimination, and Newton at fixed parameter. */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <lapacke.h>
@@ -642,13 +641,9 @@ int ss_bvp_newton(const ss_bvp_system *sys, const ss_bvp_opts *opts,
                 break;
             lam *= 0.5;
         }
-        double du = max_abs(delta, nv - 1);
         double us = max_abs(o->u, (size_t)Nm * n);
         if (iterations)
             *iterations = it;
-        if (getenv("SS_BVP_DEBUG2"))
-            fprintf(stderr, "  newton(T) %d: ntst %d du %.3g dT %.3g T %.6g "
-                    "lam %.3g\n", it, N, du, delta[nv - 1], o->T, lam);
         if (!(o->T > 0)) {
             st = ss_error_set(err, SS_EMAXITER, "collocation: Newton drove "
                               "the period to %g", o->T);

@@ -13,7 +13,6 @@
  * last one confirms) the step grows by 1.5, after 4 or 5 by 1.2, after 8
  * or more it shrinks by 0.6. */
 #include <float.h>
-#include <stdio.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -131,9 +130,6 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
         for (size_t i = 0; i < c->nu; i++)
             du = fmax(du, fabs(c->delta[i]));
         *its = it;
-        if (getenv("SS_BVP_DEBUG2"))
-            fprintf(stderr, "  newton %d: du %.3g dT %.3g dmu %.3g\n", it,
-                    du, c->delta[c->nu], c->delta[c->nu + 1]);
         if (!(U->T > 0) || !isfinite(U->mu))
             return ss_error_set(err, SS_EMAXITER, "corrector: the period "
                                 "went to %g", U->T);
@@ -666,8 +662,11 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             break;
         if (tor && (st = locate_emit(&c, &U, &t, hs, 2, err)) != SS_OK)
             break;
-        if ((st = emit(&c, &V, &pV, NULL, err)) != SS_OK)
+        if ((st = emit(&c, &V, &pV, NULL, err)) != SS_OK) {
+            if (st == SS_EINTERRUPT) /* emitted: the branch's last point */
+                ss_bvp_orbit_copy(&U, &V);
             break;
+        }
         /* the curvature, (t_new - t_old) / step, for the next predictor */
         ss_bvp_orbit_copy(&kv, &tv);
         axpy(&kv, -1, &t);
@@ -700,9 +699,6 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                 if (need > c.N)
                     want = (int)fmin(ceil(need), 16.0 * c.bo.ntst);
             }
-            if (getenv("SS_BVP_DEBUG"))
-                fprintf(stderr, "bvp: mesh density %.4g, ntst %d -> %d\n",
-                        D, c.N, want);
             if (want != c.N && realloc_work(&c, want) != SS_OK) {
                 st = ss_error_set(err, SS_ENOMEM, "out of memory");
                 break;
@@ -727,9 +723,6 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             ss_bvp_orbit_copy(&tv, &t);
             have_k = 0;  /* on the old mesh */
         }
-        if (getenv("SS_BVP_DEBUG"))
-            fprintf(stderr, "bvp: mu %.10g T %.6g h %.3g its %d cos %.6f "
-                    "mudot %.3g\n", U.mu, U.T, h, its, cosang, t.mu);
         if (its <= 3)
             h = fmin(1.5 * h, hmax);
         else if (its <= 5)
@@ -741,6 +734,8 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
     }
 restore:
     gsl_set_error_handler(old_handler);
+    if (hooks && hooks->last)
+        ss_bvp_orbit_copy(hooks->last, &U);
 out:
     res->stop_reason = st;
     ss_bvp_orbit_free(&U);

@@ -23,6 +23,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
+#include <lapacke.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
 #include "stickslip/stickslip.h"
 #include "stickslip/bvp.h"
 #include "stickslip/smooth_bvp.h"
@@ -209,6 +212,233 @@ static void adapt_keeps_solution(void **state)
     ss_bvp_orbit_free(&o);
 }
 
+/* Continuation of the normal form in mu: toward mu = 2 it lands on 2
+ * exactly (radius sqrt 2); toward -1 the circle shrinks onto the
+ * equilibrium and the branch ends at the Hopf point mu = 0, labelled. */
+static void normal_form_branch(void **state)
+{
+    (void)state;
+    nf s = {2.0, 0, 2};
+    ss_bvp_system sys = {2, nf_rhs, nf_jac, &s};
+    ss_bvp_hooks hk = {NULL, NULL, NULL, -HUGE_VAL, HUGE_VAL, NULL};
+    ss_bvp_orbit o, last = {0};
+    nf_solve(&s, 0.5, 20, &o);
+    hk.last = &last;
+    ss_cont_opts co = {.from = 0.5, .to = 2, .max_points = 200};
+    ss_cont_result res;
+    ss_error err = {0, ""};
+    int st = ss_bvp_continue(&sys, NULL, &hk, &o, NULL, &co, &res, &err);
+    assert_int_equal(st, SS_OK);
+    ss_cont_point *e = &res.points[res.npoints - 1];
+    print_message("to 2: %zu points, last mu %.17g, radius error %.3g\n",
+                  res.npoints, e->param, radius_error(&last, sqrt(2.0)));
+    assert_true(e->param == 2.0);
+    assert_true(radius_error(&last, sqrt(2.0)) <= 1e-8);
+    /* the non-trivial multiplier exp(-2 mu T) */
+    assert_true(fabs(e->mult_re[0] / exp(-2 * 2.0 * M_PI) - 1) <= 1e-6);
+    ss_cont_result_free(&res);
+    co.to = -1;
+    st = ss_bvp_continue(&sys, NULL, &hk, &o, NULL, &co, &res, &err);
+    e = &res.points[res.npoints - 1];
+    print_message("to -1: %s (%s), %zu points, last %s at mu %.3g\n",
+                  ss_status_name(st), err.message, res.npoints,
+                  e->label ? e->label : "-", e->param);
+    assert_int_equal(st, SS_NEVER);
+    assert_non_null(e->label);
+    assert_string_equal(e->label, "hopf");
+    assert_true(fabs(e->param) <= 1e-3);
+    for (size_t i = 0; i < res.npoints; i++)
+        assert_true(res.points[i].param >= -1e-3);
+    ss_cont_result_free(&res);
+    ss_bvp_orbit_free(&o);
+    ss_bvp_orbit_free(&last);
+}
+
+/* ---- the smooth model -------------------------------------------------- */
+
+/* AUTO-07p 0.9.2 on the same equations (tests/auto/, NTST 300) */
+#define AUTO_FOLD_BETA_V 258.94104951
+#define AUTO_FOLD_PERIOD 9.6519602024
+
+static void slip_stick(ss_params *p, double beta_v)
+{
+    ss_params_default(p);
+    p->kappa_p = 50;
+    p->kappa_i = 750;
+    p->beta_v = beta_v;
+}
+
+static void smooth_start(const ss_params *p, ss_bvp_system *sys,
+                         ss_bvp_hooks *hk, ss_smooth_bvp_ctx *ctx,
+                         ss_bvp_orbit *o)
+{
+    ss_error err = {0, ""};
+    assert_int_equal(ss_smooth_bvp_init(sys, hk, ctx, p, "beta_v", -1, &err),
+                     SS_OK);
+    double x0[4] = {0, 0, 0, 0};
+    int st = ss_smooth_bvp_from_attractor(sys, NULL, 0, 0, x0, 300, o, &err);
+    if (st != SS_OK)
+        print_error("%s\n", err.message);
+    assert_int_equal(st, SS_OK);
+}
+
+/* The slip-stick cycle at beta_v = 100 by collocation and by the shooting
+ * solver (rk8pd at 1e-11 on the section map, smooth_cycles.c). */
+static void smooth_against_shooting(void **state)
+{
+    (void)state;
+    ss_params p;
+    slip_stick(&p, 100);
+    ss_bvp_system sys;
+    ss_bvp_hooks hk;
+    ss_smooth_bvp_ctx ctx;
+    ss_bvp_orbit o;
+    smooth_start(&p, &sys, &hk, &ctx, &o);
+    ss_smooth_orbit so;
+    ss_error err;
+    double x0[4] = {0, 0, 0, 0};
+    assert_int_equal(ss_smooth_orbit_from_attractor(&p, NULL, x0, 300, &so,
+                                                    &err), SS_OK);
+    ss_cont_point pt;
+    memset(&pt, 0, sizeof pt);
+    assert_int_equal(ss_smooth_bvp_describe(&ctx, &o, &pt, &err), SS_OK);
+    double re[4], im[4];
+    int tr;
+    assert_int_equal(ss_bvp_multipliers(&sys, &o, re, im, &tr, &err), SS_OK);
+    print_message("period %.15g (shooting %.15g), max theta_dot %.15g "
+                  "(%.15g), stick %.10g (%.10g), NTST %d\n", o.T, so.period,
+                  pt.max_theta_dot, so.max_theta_dot, pt.stick_duration,
+                  so.stick_duration, o.ntst);
+    assert_true(fabs(o.T / so.period - 1) <= 1e-9);
+    assert_true(fabs(pt.max_theta_dot / so.max_theta_dot - 1) <= 1e-9);
+    assert_true(fabs(pt.stick_duration / so.stick_duration - 1) <= 1e-6);
+    assert_string_equal(pt.sequence, so.ret.sequence);
+    for (int i = 0; i < 3; i++)
+        assert_true(fabs(pt.x[i] - so.x[i]) <= 1e-7 * (1 + fabs(so.x[i])));
+    /* the non-trivial multipliers against the section map's (eig DP) */
+    assert_true(fabs(re[tr] - 1) <= 1e-8 && fabs(im[tr]) <= 1e-8);
+    for (int i = 0, k = 0; i < 4; i++) {
+        if (i == tr)
+            continue;
+        double a = hypot(re[i], im[i]);
+        double b = hypot(so.mult_re[k], so.mult_im[k]);
+        print_message("|multiplier| %.12g, shooting %.12g\n", a, b);
+        assert_true(fabs(a - b) <= 1e-7 * fmax(b, 1e-3));
+        k++;
+    }
+    ss_bvp_orbit_free(&o);
+}
+
+/* The variational equations Phi' = T J(u(t)) Phi along the collocation
+ * polynomial, by rk8pd at 1e-13: the monodromy, independently of the
+ * condensed pencil. */
+typedef struct var_ctx {
+    const ss_bvp_orbit *o;
+    const ss_bvp_system *sys;
+} var_ctx;
+
+static int var_rhs(double t, const double y[], double dy[], void *vc)
+{
+    var_ctx *v = vc;
+    double u[4], J[16];
+    ss_bvp_eval(v->o, t, u);
+    v->sys->jac(v->sys->ctx, v->o->mu, u, J, NULL);
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++) {
+            double s = 0;
+            for (int k = 0; k < 4; k++)
+                s += J[4 * i + k] * y[4 * k + j];
+            dy[4 * i + j] = v->o->T * s;
+        }
+    return GSL_SUCCESS;
+}
+
+static double largest_by_integration(const ss_bvp_system *sys,
+                                     const ss_bvp_orbit *o)
+{
+    var_ctx v = {o, sys};
+    gsl_odeiv2_system gs = {var_rhs, NULL, 16, &v};
+    gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(
+        &gs, gsl_odeiv2_step_rk8pd, 1e-4, 1e-13, 1e-13);
+    double Phi[16] = {0}, t = 0;
+    for (int i = 0; i < 4; i++)
+        Phi[5 * i] = 1;
+    /* mesh point by mesh point: the polynomial is smooth inside each */
+    for (int j = 1; j <= o->ntst; j++)
+        assert_int_equal(gsl_odeiv2_driver_apply(d, &t, o->mesh[j], Phi),
+                         GSL_SUCCESS);
+    gsl_odeiv2_driver_free(d);
+    double wr[4], wi[4];
+    assert_int_equal(LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 4, Phi, 4, wr,
+                                   wi, NULL, 1, NULL, 1), 0);
+    double m = 0;
+    for (int i = 0; i < 4; i++)
+        m = fmax(m, hypot(wr[i], wi[i]));
+    return m;
+}
+
+typedef struct branch_watch {
+    int folds, past_fold;
+    double fold_mu, fold_T, max_mult;
+} branch_watch;
+
+/* stop once past the fold with a multiplier above 1e5 */
+static int watch(const ss_cont_point *pt, void *vw)
+{
+    branch_watch *w = vw;
+    if (pt->label && strcmp(pt->label, "fold") == 0) {
+        w->folds++;
+        w->fold_mu = pt->param;
+        w->fold_T = pt->period;
+    }
+    if (!pt->label && w->folds == 1)
+        w->max_mult = pt->max_abs_multiplier;
+    return w->folds == 1 && !pt->label && pt->max_abs_multiplier > 1e5;
+}
+
+/* The branch from beta_v = 100 up: the fold against AUTO-07p, then down
+ * the unstable side to a cycle whose largest multiplier exceeds 1e5,
+ * checked against the variational equations. */
+static void smooth_fold_and_large_multiplier(void **state)
+{
+    (void)state;
+    ss_params p;
+    slip_stick(&p, 100);
+    ss_bvp_system sys;
+    ss_bvp_hooks hk;
+    ss_smooth_bvp_ctx ctx;
+    ss_bvp_orbit o, last = {0};
+    smooth_start(&p, &sys, &hk, &ctx, &o);
+    hk.last = &last;
+    branch_watch w = {0, 0, 0, 0, 0};
+    ss_cont_opts co = {.from = 100, .to = 300, .max_points = 400,
+                       .hmax = 2.0, .on_point = watch, .cb_ctx = &w};
+    ss_cont_result res;
+    ss_error err = {0, ""};
+    int st = ss_bvp_continue(&sys, NULL, &hk, &o, NULL, &co, &res, &err);
+    print_message("stop %s: %s; %zu points; fold at %.12g (AUTO %.12g), "
+                  "period %.12g (AUTO %.12g)\n", ss_status_name(st),
+                  err.message, res.npoints, w.fold_mu, AUTO_FOLD_BETA_V,
+                  w.fold_T, AUTO_FOLD_PERIOD);
+    assert_int_equal(st, SS_EINTERRUPT); /* stopped by watch */
+    assert_int_equal(w.folds, 1);
+    assert_true(fabs(w.fold_mu / AUTO_FOLD_BETA_V - 1) <= 1e-8);
+    assert_true(fabs(w.fold_T / AUTO_FOLD_PERIOD - 1) <= 1e-7);
+    double re[4], im[4];
+    int tr;
+    assert_int_equal(ss_bvp_multipliers(&sys, &last, re, im, &tr, &err),
+                     SS_OK);
+    double byint = largest_by_integration(&sys, &last);
+    print_message("beta_v %.10g: largest multiplier %.12g, by the "
+                  "variational equations %.12g (relative %.3g)\n", last.mu,
+                  re[0], byint, fabs(re[0] / byint - 1));
+    assert_true(re[0] > 1e5);
+    assert_true(fabs(re[0] / byint - 1) <= 1e-6);
+    ss_cont_result_free(&res);
+    ss_bvp_orbit_free(&o);
+    ss_bvp_orbit_free(&last);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -216,6 +446,9 @@ int main(void)
         cmocka_unit_test(convergence_order),
         cmocka_unit_test(large_multipliers),
         cmocka_unit_test(adapt_keeps_solution),
+        cmocka_unit_test(normal_form_branch),
+        cmocka_unit_test(smooth_against_shooting),
+        cmocka_unit_test(smooth_fold_and_large_multiplier),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -128,6 +128,8 @@ typedef struct ss_bvp_hooks {
     void *ctx;
     double mu_min, mu_max;   /* the parameter's domain (-HUGE_VAL,
                                 HUGE_VAL: none) */
+    ss_bvp_orbit *last;      /* non-NULL: receives the last regular point's
+                                orbit (allocated here; the caller frees) */
 } ss_bvp_hooks;
 
 /* Continue the orbit o0 (converged, at o0->mu) from opts->from toward
