@@ -219,6 +219,10 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
     const int nb = np, mn = m * n, nI = (m - 1) * n;
     const int nrest = 2 * n + np + 1, ncol_loc = nI + nrest;
     const int nv = Nm * n + np;
+    /* LAPACK's workspace: the _work calls skip LAPACKE's NaN scans and
+     * allocations (a fifth of the time on these small blocks) */
+    enum { LWORK = 64 * SS_BVP_NMAX * (SS_BVP_NCOL_MAX + 1) };
+    double work[LWORK];
     ss__bvp_basis b;
     ss__bvp_basis_init(m, &b);
     int st = SS_OK;
@@ -294,9 +298,11 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
         }
         if (nI > 0) {
             double *t = tau + (size_t)j * (nI + 1);
-            if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, mn, nI, a, mn, t) != 0
-                || LAPACKE_dormqr(LAPACK_COL_MAJOR, 'L', 'T', mn, nrest, nI,
-                                  a, mn, t, a + (size_t)nI * mn, mn) != 0) {
+            if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, mn, nI, a, mn, t, work,
+                                    LWORK) != 0
+                || LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', mn, nrest,
+                                       nI, a, mn, t, a + (size_t)nI * mn, mn,
+                                       work, LWORK) != 0) {
                 st = ss_error_set(err, SS_ELAPACK, "collocation: QR of "
                                   "interval %d failed", j);
                 goto done;
@@ -309,8 +315,8 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                         kv[(k - 1) * n + c]
                             = brow[(size_t)q * nv + (j * m + k) * n + c];
                 /* k = g R^-1: solve R^T k^T = g^T */
-                if (LAPACKE_dtrtrs(LAPACK_COL_MAJOR, 'U', 'T', 'N', nI, 1, a,
-                                   mn, kv, nI) != 0) {
+                if (LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'T', 'N', nI,
+                                        1, a, mn, kv, nI) != 0) {
                     st = ss_error_set(err, SS_ELAPACK, "collocation: "
                                       "singular block at interval %d", j);
                     goto done;
@@ -374,10 +380,12 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                 CM(S, rows, n + r, 3 * n + np)
                     = CM(a, mn, nI + r, nI + 2 * n + np);
             }
-            if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, rows, n, S, rows, ts) != 0
-                || LAPACKE_dormqr(LAPACK_COL_MAJOR, 'L', 'T', rows,
-                                  2 * n + np + 1, n, S, rows, ts,
-                                  S + (size_t)n * rows, rows) != 0) {
+            if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, rows, n, S, rows, ts,
+                                    work, LWORK) != 0
+                || LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', rows,
+                                       2 * n + np + 1, n, S, rows, ts,
+                                       S + (size_t)n * rows, rows, work,
+                                       LWORK) != 0) {
                 st = ss_error_set(err, SS_ELAPACK, "collocation: QR at "
                                   "mesh point %d failed", k);
                 goto done;
@@ -402,8 +410,8 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                 double *gk = G + ((size_t)q * (N + 1) + k) * n;
                 double kv[SS_BVP_NMAX];
                 memcpy(kv, gk, (size_t)n * sizeof *kv);
-                if (LAPACKE_dtrtrs(LAPACK_COL_MAJOR, 'U', 'T', 'N', n, 1, S,
-                                   rows, kv, n) != 0) {
+                if (LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'T', 'N', n, 1,
+                                        S, rows, kv, n) != 0) {
                     st = ss_error_set(err, SS_ELAPACK, "collocation: "
                                       "singular block at mesh point %d", k);
                     goto done;

@@ -703,11 +703,12 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                 st = ss_error_set(err, SS_ENOMEM, "out of memory");
                 break;
             }
-            /* V and tv hold the point as accepted: re-converged on the
-             * new mesh at this mu (the same point to the discretisation
-             * error), or, where Newton fails there, kept on the old mesh */
+            /* V and tv hold the point as accepted: interpolated onto the
+             * new mesh (the next corrector converges from there), and
+             * where the number of intervals changes re-converged at this
+             * mu, or, where Newton fails there, kept on the old mesh */
             int ws = ss_bvp_adapt(&U, want, &t);
-            if (ws == SS_OK)
+            if (ws == SS_OK && want != V.ntst)
                 ws = ss_bvp_newton(sys, &c.bo, &U, NULL, &e2);
             if (ws == SS_OK)
                 normalize(&c, &t);

@@ -220,8 +220,14 @@ int ss_smooth_equilibrium_sweep(const ss_params *p, const char *name,
                 else if (nhopf && !hopf)
                     (*nhopf)++;
                 if (on_point) {
+                    /* Omega_0 at the Hopf point itself (the continued
+                     * parameter may be Omega_0) */
                     ss_cont_point pt;
-                    equilibrium_point(&h.steady, h.param, q.Omega_0, &pt);
+                    ss_params qh;
+                    if ((st = set_param(p, index, h.param, &qh, err))
+                        != SS_OK)
+                        return st;
+                    equilibrium_point(&h.steady, h.param, qh.Omega_0, &pt);
                     pt.period = h.period;
                     pt.label = "hopf";
                     if ((st = on_point(&pt, ctx)) != 0)

@@ -166,8 +166,10 @@ int ss_smooth_hopf_locate(const ss_params *p, int index, double mu_a,
 
 /* A point of the equilibrium branch, reported in ss_cont_point form
  * (x = (d[0], 0, d[1]), period = 0, multipliers = the 4 eigenvalues
- * lambda of the linearisation, max_abs_multiplier = max Re lambda,
- * stable = all Re lambda < 0, label "hopf" at a Hopf point). */
+ * lambda of the linearisation, max_abs_multiplier holding max Re lambda
+ * (printed as the column max_re_eigenvalue), max_theta_dot = Omega_0,
+ * stable = all Re lambda < 0, label "hopf" at a Hopf point, where period
+ * is 2 pi / omega). */
 typedef int (*ss_smooth_equilibrium_fn)(const ss_cont_point *pt, void *ctx);
 
 /* Sweep param from `from` to `to` in npoints - 1 equal steps, reporting

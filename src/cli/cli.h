@@ -178,6 +178,11 @@ int cli_run_branch(const cli_common *c, const cli_continue_args *a, int n,
                    cli_branch_fn run, void *ctx);
 void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
                       const char *stop_message);
+/* The same with the fifth column's key (the equilibrium branch's
+ * max_re_eigenvalue). */
+void cli_write_branch_keyed(FILE *f, const ss_cont_result *res,
+                            int stop_status, const char *stop_message,
+                            const char *key5);
 
 /* Smooth-model variants (cmd_smooth*.c). */
 int cli_smooth_simulate(cli_common *c, double t_end, double h,

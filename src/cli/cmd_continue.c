@@ -144,16 +144,16 @@ static void note_max_points(const ss_cont_point *q, size_t count)
                         "grazing is near\n", q->min_end_slope);
 }
 
-static void json_point(yajl_gen g, const ss_cont_point *p, int special)
+static void json_point(yajl_gen g, const ss_cont_point *p, int special,
+                       const char *key5)
 {
     yajl_gen_map_open(g);
     if (special) {
         cli_json_key(g, "type");
         cli_json_str(g, p->label);
     }
-    static const char *const keys[5] = {"param", "period", "stick_duration",
-                                         "max_theta_dot",
-                                         "max_abs_multiplier"};
+    const char *const keys[5] = {"param", "period", "stick_duration",
+                                  "max_theta_dot", key5};
     double v[5] = {p->param, p->period, p->stick_duration, p->max_theta_dot,
                    p->max_abs_multiplier};
     for (int i = 0; i < 5; i++) {
@@ -190,18 +190,26 @@ static void json_point(yajl_gen g, const ss_cont_point *p, int special)
 void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
                       const char *stop_message)
 {
+    cli_write_branch_keyed(f, res, stop_status, stop_message,
+                           "max_abs_multiplier");
+}
+
+void cli_write_branch_keyed(FILE *f, const ss_cont_result *res,
+                            int stop_status, const char *stop_message,
+                            const char *key5)
+{
     yajl_gen g = cli_json_open(f);
     yajl_gen_map_open(g);
     cli_json_key(g, "points");
     yajl_gen_array_open(g);
     for (size_t i = 0; i < res->npoints; i++)
-        json_point(g, &res->points[i], 0);
+        json_point(g, &res->points[i], 0, key5);
     yajl_gen_array_close(g);
     cli_json_key(g, "special");
     yajl_gen_array_open(g);
     for (size_t i = 0; i < res->npoints; i++)
         if (res->points[i].label)
-            json_point(g, &res->points[i], 1);
+            json_point(g, &res->points[i], 1, key5);
     yajl_gen_array_close(g);
     cli_json_key(g, "stop");
     yajl_gen_map_open(g);

@@ -23,7 +23,9 @@ const char cli_cycle_help[] =
     "                         problem by orthogonal collocation (default),\n"
     "                         or Newton on the section map (shooting;\n"
     "                         integration --rtol/--atol default 1e-11)\n"
-    "      --ntst N           collocation mesh intervals (default 100)\n"
+    "      --ntst N           collocation mesh intervals (default 100;\n"
+    "                         raised, up to 16 N, where the mesh's error\n"
+    "                         estimate asks for more)\n"
     "      --ncol M           Gauss points per interval, 1..7 (default 4)\n"
     "      --tol E            collocation Newton tolerance (default 1e-10)\n"
     "      collocation integrates only the first cycle from the attractor\n"
@@ -308,8 +310,8 @@ static int equilibrium_branch(cli_common *c, const cli_continue_args *a)
     if (st > 0) /* a callback's failure */
         err = e.err, st = e.err.status ? e.err.status : SS_ENOMEM;
     if (c->json)
-        cli_write_branch(out.f, &e.res, st, st == SS_OK ? "swept" :
-                         err.message);
+        cli_write_branch_keyed(out.f, &e.res, st, st == SS_OK ? "swept" :
+                               err.message, "max_re_eigenvalue");
     ss_cont_result_free(&e.res);
     int rc = st == SS_OK ? 0 : cli_fail(c, &err);
     if (cli_out_close(&out, st == SS_OK) && rc == 0)
