@@ -34,6 +34,7 @@ typedef struct cli_common {
     int method_shooting;    /* --method shooting (default collocation) */
     int ntst, ncol;         /* --ntst, --ncol; 0: the defaults */
     double bvp_tol;         /* --tol; 0: the default */
+    double mesh_tol;        /* --mesh-tol; 0: the default, < 0: NTST fixed */
     int cycle_opts_given;
 } cli_common;
 
@@ -78,12 +79,13 @@ enum { OPT_STEPPER = 280, OPT_RTOL, OPT_ATOL, OPT_EPS_STICK, OPT_STATS };
 int cli_smooth_option(cli_common *c, int opt, const char *arg);
 /* The cycle options of orbit and continue (smooth model): --method,
  * --ntst, --ncol, --tol (flag CLI_CYCLE of cli_parse). */
-enum { OPT_METHOD = 290, OPT_NTST, OPT_NCOL, OPT_BVP_TOL };
+enum { OPT_METHOD = 290, OPT_NTST, OPT_NCOL, OPT_BVP_TOL, OPT_MESH_TOL };
 #define CLI_CYCLE_LONGOPTS                                                 \
     {"method", required_argument, NULL, OPT_METHOD},                       \
     {"ntst", required_argument, NULL, OPT_NTST},                           \
     {"ncol", required_argument, NULL, OPT_NCOL},                           \
-    {"tol", required_argument, NULL, OPT_BVP_TOL}
+    {"tol", required_argument, NULL, OPT_BVP_TOL},                         \
+    {"mesh-tol", required_argument, NULL, OPT_MESH_TOL}
 int cli_cycle_option(cli_common *c, int opt, const char *arg);
 extern const char cli_cycle_help[];
 /* Options of a smooth run from the command line's. */

@@ -28,6 +28,8 @@ const char cli_cycle_help[] =
     "                         estimate asks for more)\n"
     "      --ncol M           Gauss points per interval, 1..7 (default 4)\n"
     "      --tol E            collocation Newton tolerance (default 1e-10)\n"
+    "      --mesh-tol E       local error estimate above which NTST is\n"
+    "                         raised (default 1e-3; 0: NTST stays N)\n"
     "      collocation integrates only the first cycle from the attractor\n"
     "      (rk8pd, --rtol/--atol default 1e-10, 300 s of transient)\n";
 
@@ -51,6 +53,12 @@ int cli_cycle_option(cli_common *c, int opt, const char *arg)
             return EXIT_USAGE;
         c->ncol = (int)v;
         break;
+    case OPT_MESH_TOL:
+        if (cli_parse_double(arg, &v) || !(v >= 0 && v <= 1))
+            return cli_usage_error(c, "--mesh-tol '%s': expected a number in "
+                                      "[0, 1]", arg);
+        c->mesh_tol = v > 0 ? v : -1;
+        break;
     case OPT_BVP_TOL:
         if (cli_parse_double(arg, &v) || !(v >= 1e-14 && v <= 1e-3))
             return cli_usage_error(c, "--tol '%s': expected a number in "
@@ -73,6 +81,8 @@ static void bvp_opts(const cli_common *c, ss_bvp_opts *o)
         o->ncol = c->ncol;
     if (c->bvp_tol > 0)
         o->tol = c->bvp_tol;
+    if (c->mesh_tol != 0)
+        o->mesh_tol = c->mesh_tol;
 }
 
 static void cycle_opts(const cli_common *c, ss_smooth_cycle_opts *o)
