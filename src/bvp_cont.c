@@ -22,6 +22,8 @@
 
 #define COS_MAX_TURN 0.9       /* cos of the largest turn of the tangent */
 #define AMP_HOPF 1e-7          /* relative amplitude: the equilibrium */
+#define CREEP_STEP 1.0         /* creeping: steps below 1e4 CREEP_STEP hmin */
+#define CREEP_POINTS 200       /* ... this many in a row */
 
 typedef struct cont {
     const ss_bvp_system *sys;
@@ -551,7 +553,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
     if (st != SS_OK)
         goto restore;
     double amax = amplitude(&U);
-    int since_adapt = 0;
+    int since_adapt = 0, creep = 0;
     while (1) {
         if (c.regular >= maxpts) {
             st = SS_HORIZON;
@@ -684,6 +686,15 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         if (landing) {
             st = SS_OK;
             ss_error_set(err, SS_OK, "reached %.17g", U.mu);
+            break;
+        }
+        /* a branch that only creeps (every step near the smallest) ends
+         * here, named, instead of running to max_points */
+        creep = hs < CREEP_STEP * hmin * 1e4 ? creep + 1 : 0;
+        if (creep >= CREEP_POINTS) {
+            st = ss_error_set(err, SS_EMAXITER, "the branch creeps at %.17g "
+                              "(period %.6g): %d steps in a row below %g",
+                              U.mu, U.T, CREEP_POINTS, CREEP_STEP * hmin * 1e4);
             break;
         }
         set_weights(&c, &U);
