@@ -98,7 +98,7 @@ check: $(TEST_BIN) $(CLI)
 	echo "== tests/bad_inputs.sh"; sh tests/bad_inputs.sh $(CLI) || fail=1; \
 	echo "== tests/integrity.sh"; sh tests/integrity.sh $(CLI) || fail=1; \
 	echo "== tests/install.sh"; SAN="$(SAN)" sh tests/install.sh $(B) || fail=1; \
-	echo "== tests/auto.sh"; sh tests/auto.sh $(CLI) || fail=1; \
+	echo "== tests/auto.sh"; $(if $(SAN),echo "auto.sh: run by the native make check (AUTO-07p's reference branches take minutes; the sanitizers' pass is test_bvp's)",sh tests/auto.sh $(CLI) || fail=1); \
 	echo "== tests/map.sh"; sh tests/map.sh $(CLI) || fail=1; \
 	echo "== tests/readme.sh"; sh tests/readme.sh $(CLI) README.md || fail=1; \
 	echo "== tests/json_schema.sh"; sh tests/json_schema.sh $(CLI) || fail=1; \

@@ -15,6 +15,7 @@ void ss_bvp_opts_default(ss_bvp_opts *o)
     o->tol = SS_BVP_DEFAULT_TOL;
     o->newton_max = 12;
     o->adapt_every = 3;
+    o->mesh_tol = SS_BVP_DEFAULT_MESH_TOL;
 }
 
 /* ---- basis ------------------------------------------------------------- */
@@ -218,6 +219,10 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
     const int nb = np, mn = m * n, nI = (m - 1) * n;
     const int nrest = 2 * n + np + 1, ncol_loc = nI + nrest;
     const int nv = Nm * n + np;
+    /* LAPACK's workspace: the _work calls skip LAPACKE's NaN scans and
+     * allocations (a fifth of the time on these small blocks) */
+    enum { LWORK = 64 * SS_BVP_NMAX * (SS_BVP_NCOL_MAX + 1) };
+    double work[LWORK];
     ss__bvp_basis b;
     ss__bvp_basis_init(m, &b);
     int st = SS_OK;
@@ -293,9 +298,11 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
         }
         if (nI > 0) {
             double *t = tau + (size_t)j * (nI + 1);
-            if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, mn, nI, a, mn, t) != 0
-                || LAPACKE_dormqr(LAPACK_COL_MAJOR, 'L', 'T', mn, nrest, nI,
-                                  a, mn, t, a + (size_t)nI * mn, mn) != 0) {
+            if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, mn, nI, a, mn, t, work,
+                                    LWORK) != 0
+                || LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', mn, nrest,
+                                       nI, a, mn, t, a + (size_t)nI * mn, mn,
+                                       work, LWORK) != 0) {
                 st = ss_error_set(err, SS_ELAPACK, "collocation: QR of "
                                   "interval %d failed", j);
                 goto done;
@@ -308,8 +315,8 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                         kv[(k - 1) * n + c]
                             = brow[(size_t)q * nv + (j * m + k) * n + c];
                 /* k = g R^-1: solve R^T k^T = g^T */
-                if (LAPACKE_dtrtrs(LAPACK_COL_MAJOR, 'U', 'T', 'N', nI, 1, a,
-                                   mn, kv, nI) != 0) {
+                if (LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'T', 'N', nI,
+                                        1, a, mn, kv, nI) != 0) {
                     st = ss_error_set(err, SS_ELAPACK, "collocation: "
                                       "singular block at interval %d", j);
                     goto done;
@@ -373,10 +380,12 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                 CM(S, rows, n + r, 3 * n + np)
                     = CM(a, mn, nI + r, nI + 2 * n + np);
             }
-            if (LAPACKE_dgeqrf(LAPACK_COL_MAJOR, rows, n, S, rows, ts) != 0
-                || LAPACKE_dormqr(LAPACK_COL_MAJOR, 'L', 'T', rows,
-                                  2 * n + np + 1, n, S, rows, ts,
-                                  S + (size_t)n * rows, rows) != 0) {
+            if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, rows, n, S, rows, ts,
+                                    work, LWORK) != 0
+                || LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', rows,
+                                       2 * n + np + 1, n, S, rows, ts,
+                                       S + (size_t)n * rows, rows, work,
+                                       LWORK) != 0) {
                 st = ss_error_set(err, SS_ELAPACK, "collocation: QR at "
                                   "mesh point %d failed", k);
                 goto done;
@@ -401,8 +410,8 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                 double *gk = G + ((size_t)q * (N + 1) + k) * n;
                 double kv[SS_BVP_NMAX];
                 memcpy(kv, gk, (size_t)n * sizeof *kv);
-                if (LAPACKE_dtrtrs(LAPACK_COL_MAJOR, 'U', 'T', 'N', n, 1, S,
-                                   rows, kv, n) != 0) {
+                if (LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'T', 'N', n, 1,
+                                        S, rows, kv, n) != 0) {
                     st = ss_error_set(err, SS_ELAPACK, "collocation: "
                                       "singular block at mesh point %d", k);
                     goto done;
@@ -532,6 +541,38 @@ done:
 
 /* ---- Newton at fixed mu -------------------------------------------------- */
 
+/* The collocation residual's 2-norm squared, per unit length of mesh
+ * (R / h: the ODE's defect at the Gauss points). */
+static double residual2(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                        const ss__bvp_basis *b)
+{
+    const int N = o->ntst, m = o->ncol, n = o->n;
+    double s = 0;
+    for (int j = 0; j < N; j++) {
+        double h = o->mesh[j + 1] - o->mesh[j];
+        const double *uj = o->u + (size_t)j * m * n;
+        for (int i = 0; i < m; i++) {
+            double y[SS_BVP_NMAX], f[SS_BVP_NMAX];
+            for (int c = 0; c < n; c++) {
+                double v = 0;
+                for (int k = 0; k <= m; k++)
+                    v += b->L[i][k] * uj[k * n + c];
+                y[c] = v;
+            }
+            if (sys->rhs(sys->ctx, o->mu, y, f))
+                return HUGE_VAL;
+            for (int c = 0; c < n; c++) {
+                double r = 0;
+                for (int k = 0; k <= m; k++)
+                    r += b->D[i][k] * uj[k * n + c];
+                r = r / h - o->T * f[c];
+                s += h * b->w[i] * r * r;
+            }
+        }
+    }
+    return isfinite(s) ? s : HUGE_VAL;
+}
+
 static double max_abs(const double *v, size_t k)
 {
     double s = 0;
@@ -559,8 +600,9 @@ int ss_bvp_newton(const ss_bvp_system *sys, const ss_bvp_opts *opts,
     double *rd = malloc((size_t)Nm * n * sizeof *rd);
     double *row = malloc(nv * sizeof *row);
     double *delta = malloc(nv * sizeof *delta);
+    double *u0 = malloc(((size_t)Nm + 1) * n * sizeof *u0);
     int st = SS_OK;
-    if (!rd || !row || !delta) {
+    if (!rd || !row || !delta || !u0) {
         st = ss_error_set(err, SS_ENOMEM, "collocation: out of memory");
         goto out;
     }
@@ -581,16 +623,32 @@ int ss_bvp_newton(const ss_bvp_system *sys, const ss_bvp_opts *opts,
                            err);
         if (st != SS_OK)
             goto out;
-        /* damp steps that would more than halve or double the period */
+        /* damped: the step halved (at most 12 times) until the defect
+         * decreases, and never more than half the period; a full step
+         * within the tolerance is taken as it is (the defect is at the
+         * rounding level there and need not decrease) */
+        double us0 = max_abs(o->u, (size_t)Nm * n);
+        double dfull = max_abs(delta, nv - 1);
+        int small = dfull <= 1e3 * op.tol * (1 + us0);
         double lam = 1;
         if (fabs(delta[nv - 1]) > 0.5 * fabs(o->T))
             lam = 0.5 * fabs(o->T) / fabs(delta[nv - 1]);
-        for (int g = 0; g < Nm; g++)
-            for (int c = 0; c < n; c++)
-                o->u[(size_t)g * n + c] += lam * delta[(size_t)g * n + c];
-        memcpy(o->u + (size_t)Nm * n, o->u, (size_t)n * sizeof *o->u);
-        o->T += lam * delta[nv - 1];
-        double du = max_abs(delta, nv - 1);
+        double r0 = small ? 0 : residual2(sys, o, &b), T0 = o->T;
+        memcpy(u0, o->u, (size_t)(Nm + 1) * n * sizeof *u0);
+        for (int k = 0;; k++) {
+            for (int g = 0; g < Nm; g++)
+                for (int c = 0; c < n; c++)
+                    o->u[(size_t)g * n + c] = u0[(size_t)g * n + c]
+                                              + lam * delta[(size_t)g * n + c];
+            memcpy(o->u + (size_t)Nm * n, o->u, (size_t)n * sizeof *o->u);
+            o->T = T0 + lam * delta[nv - 1];
+            if (small || k == 12)
+                break;
+            double r1 = residual2(sys, o, &b);
+            if (r1 <= r0 * (1 - 0.25 * lam))
+                break;
+            lam *= 0.5;
+        }
         double us = max_abs(o->u, (size_t)Nm * n);
         if (iterations)
             *iterations = it;
@@ -599,7 +657,7 @@ int ss_bvp_newton(const ss_bvp_system *sys, const ss_bvp_opts *opts,
                               "the period to %g", o->T);
             goto out;
         }
-        if (lam == 1 && du <= op.tol * (1 + us)
+        if (dfull <= op.tol * (1 + us)
             && fabs(delta[nv - 1]) <= op.tol * (1 + o->T))
             goto out;
     }
@@ -609,5 +667,6 @@ out:
     free(rd);
     free(row);
     free(delta);
+    free(u0);
     return st;
 }

@@ -32,4 +32,12 @@ int ss__cycle_start_init(ss__cycle_start *cs, const ss_params *q,
                          const char *name, const double x0[4],
                          ss_error *err);
 
+/* The collocation entry's own pieces (cycle_collocation.c). */
+int ss__colloc_from_attractor(const ss_params *p, const ss_cycle_model_opts *o,
+                              const double x0[4], ss_cycle *c, ss_error *err);
+int ss__colloc_continue(const ss_params *p, const ss_cycle_model_opts *o,
+                        const char *name, const double x0[4], int hopf,
+                        const ss_cont_opts *co, ss_cont_result *res,
+                        ss_error *err);
+
 #endif

@@ -8,8 +8,9 @@
 #include <lapacke.h>
 #include "stickslip/stickslip.h"
 
-const ss_cycle_model *const ss_cycle_models[] = {&ss_cycle_piecewise_type,
-                                                 &ss_cycle_smooth_type, NULL};
+const ss_cycle_model *const ss_cycle_models[] = {
+    &ss_cycle_piecewise_type, &ss_cycle_smooth_type,
+    &ss_cycle_collocation_type, NULL};
 
 const ss_cycle_model *ss_cycle_model_find(const char *name)
 {
@@ -112,8 +113,6 @@ int ss_cycle_continue(const ss_cycle_model *m, const ss_params *p,
                       const ss_cont_opts *co, ss_cont_result *res,
                       ss_error *err)
 {
-    if (m->cont)
-        return m->cont(p, o, name, start, mu0, co, res, err);
     ss_cycle_ctx ctx;
     memset(res, 0, sizeof *res);
     int st = m->map_init(&ctx, p, name, o, err);

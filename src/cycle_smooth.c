@@ -4,6 +4,7 @@
 #include <math.h>
 #include <string.h>
 #include "stickslip/stickslip.h"
+#include "cycle_impl.h"
 
 static void cycle_opts(const ss_cycle_model_opts *o, ss_smooth_cycle_opts *so)
 {
@@ -48,6 +49,14 @@ static int sm_from_attractor(const ss_params *p, const ss_cycle_model_opts *o,
     cycle_opts(o, &so);
     ss_smooth_orbit s;
     int st = ss_smooth_orbit_from_attractor(p, &so, x0, o->t_skip, &s, err);
+    /* a fixed point of the section map whose theta_dot never rises above
+     * Omega_0 is the steady rotation's damped spiral, not a cycle */
+    if (st == SS_OK && !(s.max_theta_dot - p->Omega_0
+                         > 1e-6 * (1 + p->Omega_0)))
+        st = ss_error_set(err, SS_NEVER, "the fixed point found is the "
+                          "steady rotation (theta_dot at most %.3g above "
+                          "Omega_0): no limit cycle",
+                          s.max_theta_dot - p->Omega_0);
     if (st == SS_OK)
         ss__smooth_cycle_of(&s, c);
     return st;
@@ -195,6 +204,32 @@ const ss_cycle_model ss_cycle_smooth_type = {
     .from_state = sm_from_state,
     .explain = sm_explain,
     .cont = NULL,
+    .equilibrium_sweep = ss_smooth_equilibrium_sweep,
+    .hopf_start = sm_hopf_start,
+    .settled = "theta_dot no longer crosses Omega_0 (steady rotation)",
+    .no_cycle = "the motion settles into steady rotation: no limit cycle "
+                "is reached",
+};
+
+/* The same section, returns and Newton from a guess, with the cycles
+ * found and continued by collocation (cycle_collocation.c). */
+const ss_cycle_model ss_cycle_collocation_type = {
+    .name = "collocation",
+    .n = 3,
+    .max_returns = 1,
+    .exact = 0,
+    .max_period = 1000,
+    .from_attractor = ss__colloc_from_attractor,
+    .through = sm_through,
+    .newton = sm_newton,
+    .returns = sm_returns,
+    .map_init = sm_map_init,
+    .bound = sm_bound,
+    .set_bound = sm_set_bound,
+    .to_state = sm_to_state,
+    .from_state = sm_from_state,
+    .explain = sm_explain,
+    .cont = ss__colloc_continue,
     .equilibrium_sweep = ss_smooth_equilibrium_sweep,
     .hopf_start = sm_hopf_start,
     .settled = "theta_dot no longer crosses Omega_0 (steady rotation)",

@@ -61,6 +61,11 @@ typedef struct ss_cycle_model_opts {
      * (the flow's time, its bound and steps; non-zero stops it) for the
      * long flows of from_attractor, newton, returns and hopf_start (not
      * for map_init's map: the continuation keeps its own stop flag) */
+    /* collocation (ss_cycle_collocation): mesh intervals and Gauss points
+     * (0: 100 and 4), Newton's tolerance (0: 1e-10), the mesh's error
+     * estimate above which NTST is raised (0: 1e-3, < 0: NTST fixed) */
+    int ntst, ncol;
+    double bvp_tol, mesh_tol;
     volatile sig_atomic_t *stop;
     int (*on_progress)(double t, double t_max, unsigned long steps,
                        void *ctx);
@@ -123,10 +128,13 @@ typedef struct ss_cycle_model {
     void (*from_state)(const ss_params *p, const double in[3], double *x);
     /* why a branch stalled at q (its monitors, refined) */
     ss_stall (*explain)(const ss_cont_point *q);
-    /* a model whose continuation is its own driver (collocation): NULL,
-     * ss_continue_cycles over map_init's map */
+    /* a model whose continuation is its own driver (collocation): the
+     * branch from its own start, the cycle reached from the absolute
+     * state x0 after o->t_skip seconds (at name = co->from) or, with hopf,
+     * the one born at the first Hopf point on [co->from, co->to]; NULL:
+     * ss_continue_cycles over map_init's map from a cycle found first */
     int (*cont)(const ss_params *p, const ss_cycle_model_opts *o,
-                const char *name, const ss_cycle *start, double mu0,
+                const char *name, const double x0[4], int hopf,
                 const ss_cont_opts *co, ss_cont_result *res, ss_error *err);
     /* the steady rotation's branch and its Hopf points (smooth_hopf.c);
      * NULL: the model's steady rotation is always stable (piecewise) */
@@ -146,17 +154,24 @@ typedef struct ss_cycle_model {
                              * the motion settled (SS_NEVER), or NULL */
 } ss_cycle_model;
 
-extern const ss_cycle_model ss_cycle_piecewise_type, ss_cycle_smooth_type;
+/* ss_cycle_collocation: the smooth model's cycles as a periodic
+ * boundary-value problem (bvp.h, smooth_bvp.h): orthogonal collocation,
+ * its own continuation driver; section, returns and Newton from a guess
+ * as ss_cycle_smooth's. */
+extern const ss_cycle_model ss_cycle_piecewise_type, ss_cycle_smooth_type,
+    ss_cycle_collocation_type;
 #define ss_cycle_piecewise (&ss_cycle_piecewise_type)
 #define ss_cycle_smooth (&ss_cycle_smooth_type)
+#define ss_cycle_collocation (&ss_cycle_collocation_type)
 
 /* Every model, NULL-terminated; by name (NULL when unknown). */
 extern const ss_cycle_model *const ss_cycle_models[];
 const ss_cycle_model *ss_cycle_model_find(const char *name);
 
 /* The branch of cycles of model m in `name` from the cycle `start` at
- * mu0: the model's own driver, or ss_continue_cycles over its section
- * map with the bound raised to ten periods of the start. */
+ * mu0: ss_continue_cycles over its section map with the bound raised to
+ * ten periods of the start (a model with its own driver, cont, is
+ * continued by that from its own start instead). */
 int ss_cycle_continue(const ss_cycle_model *m, const ss_params *p,
                       const ss_cycle_model_opts *o, const char *name,
                       const ss_cycle *start, double mu0,

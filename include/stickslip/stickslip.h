@@ -29,6 +29,8 @@
 #include "curve2.h"
 #include "branch_switch.h"
 #include "cycle_model.h"
+#include "bvp.h"
+#include "smooth_bvp.h"
 #include "shard.h"
 
 #ifdef __cplusplus

@@ -32,6 +32,12 @@ typedef struct cli_common {
     double eps_stick;       /* --eps-stick; < 0: automatic */
     int stats;              /* --stats */
     int smooth_opts_given;  /* any of the above was given */
+    /* cycles of the smooth model (orbit, continue): collocation */
+    int method_shooting;    /* --method shooting (default collocation) */
+    int ntst, ncol;         /* --ntst, --ncol; 0: the defaults */
+    double bvp_tol;         /* --tol; 0: the default */
+    double mesh_tol;        /* --mesh-tol; 0: the default, < 0: NTST fixed */
+    int cycle_opts_given;
 } cli_common;
 
 /* getopt_long codes of the shared options (values above 255). */
@@ -73,6 +79,18 @@ enum { OPT_STEPPER = 280, OPT_RTOL, OPT_ATOL, OPT_EPS_STICK, OPT_STATS };
     {"eps-stick", required_argument, NULL, OPT_EPS_STICK},                 \
     {"stats", no_argument, NULL, OPT_STATS}
 int cli_smooth_option(cli_common *c, int opt, const char *arg);
+/* The cycle options of orbit and continue (smooth model): --method,
+ * --ntst, --ncol, --tol, --mesh-tol (flag CLI_CYCLE of cli_parse;
+ * cycle_opts.c). */
+enum { OPT_METHOD = 290, OPT_NTST, OPT_NCOL, OPT_BVP_TOL, OPT_MESH_TOL };
+#define CLI_CYCLE_LONGOPTS                                                 \
+    {"method", required_argument, NULL, OPT_METHOD},                       \
+    {"ntst", required_argument, NULL, OPT_NTST},                           \
+    {"ncol", required_argument, NULL, OPT_NCOL},                           \
+    {"tol", required_argument, NULL, OPT_BVP_TOL},                         \
+    {"mesh-tol", required_argument, NULL, OPT_MESH_TOL}
+int cli_cycle_option(cli_common *c, int opt, const char *arg);
+extern const char cli_cycle_help[];
 /* Options of a smooth run from the command line's. */
 void cli_smooth_options_from(const cli_common *c, ss_smooth_options *o);
 extern const char cli_smooth_help[];
@@ -94,7 +112,8 @@ typedef int (*cli_option_fn)(cli_common *c, int opt, const char *arg,
 enum {
     CLI_SMOOTH = 1,      /* the smooth model's options and help */
     CLI_NO_STATS = 2,    /* ... but not --stats */
-    CLI_OPERANDS = 4     /* operands allowed: from argv[optind] on */
+    CLI_OPERANDS = 4,    /* operands allowed: from argv[optind] on */
+    CLI_CYCLE = 8        /* the smooth cycles' options and help */
 };
 /* The option loop every command shares: --help (its text, the shared
  * options' and, with CLI_SMOOTH, the smooth model's), the command's own
@@ -167,11 +186,16 @@ typedef struct cli_continue_args {
     double h0, hmin, hmax;    /* --step, --step-min, --step-max (AUTO's DS,
                                * DSMIN, DSMAX); 0: the library's */
     int switch_pd;            /* --switch period-doubling */
+    int max_points_given;     /* --max-points was given */
 } cli_continue_args;
 
-/* The cycle model behind orbit, poincare and continue (the table's entry
- * of c->model: cli_model's order is the table's), and its settings from
- * the common options. */
+/* The guard on a collocation branch's points when --max-points is not
+ * given: the W branch to 1e7 takes 6381 (its seven narrow fold pairs). */
+#define CLI_COLLOCATION_MAX_POINTS 20000
+
+/* The cycle model behind orbit, poincare and continue (piecewise; smooth:
+ * collocation, or with --method shooting the section map), and its
+ * settings from the common options. */
 const ss_cycle_model *cli_cycle_model(const cli_common *c);
 void cli_cycle_opts(const cli_common *c, ss_cycle_model_opts *o);
 

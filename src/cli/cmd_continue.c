@@ -598,6 +598,7 @@ static int continue_option(cli_common *c, int opt, const char *arg,
         if (cli_parse_count(c, "--max-points", arg, 1, 1e6, &v))
             return EXIT_USAGE;
         a->max_points = (int)v;
+        a->max_points_given = 1;
         return 0;
     case OPT_SKIP:
         if (cli_parse_count(c, "--skip", arg, 0, 1e6, &v))
@@ -649,13 +650,16 @@ int cmd_continue(int argc, char **argv)
         {"step-min", required_argument, NULL, OPT_STEP_MIN},
         {"step-max", required_argument, NULL, OPT_STEP_MAX},
         {"switch", required_argument, NULL, OPT_SWITCH},
+        CLI_SMOOTH_LONGOPTS,
+        CLI_CYCLE_LONGOPTS,
         {0, 0, 0, 0}};
     cli_common c;
     cli_common_init(&c, "continue");
     cli_continue_args a = {.param = NULL, .max_points = SS_CONT_MAX_POINTS, .skip = 20};
     memset(&resume, 0, sizeof resume);
     continue_opts co = {&a, 0, 0};
-    int r = cli_parse(&c, argc, argv, longopts, help, 0, continue_option,
+    int r = cli_parse(&c, argc, argv, longopts, help,
+                      CLI_SMOOTH | CLI_NO_STATS | CLI_CYCLE, continue_option,
                       &co);
     if (r >= 0)
         return r;
@@ -777,6 +781,18 @@ int cli_continue(cli_common *c, const cli_continue_args *a)
     ss_cycle o;
     cli_continue_args a2 = *a;
     int st;
+    if (m->cont) { /* collocation: the driver finds its start itself */
+        if (resume.path)
+            return cli_usage_error(c, "--resume continues a section map's "
+                                      "branch: give --method shooting");
+        if (a->switch_pd)
+            return cli_usage_error(c, "--switch period-doubling follows the "
+                                      "doubled cycle on the section map: "
+                                      "give --method shooting");
+        if (!a->max_points_given)
+            a2.max_points = CLI_COLLOCATION_MAX_POINTS;
+        return cli_run_continuation(c, &a2, m, &mo, NULL, NULL);
+    }
     if (resume.path) {
         /* the start is in the file: no attractor to reach */
         if (resume_load(c, a, m->n))
@@ -917,7 +933,7 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
     pr.pd_seen = 0;
     int st = resumed ? ss_cont_run(&state, &opts, &res, &err)
              : map   ? ss_continue_cycles(map, x0, mu0, &opts, &res, &err)
-                     : m->cont(&c->p, mo, a->param, start, mu0, &opts, &res,
+                     : m->cont(&c->p, mo, a->param, c->ic, a->hopf, &opts, &res,
                                &err);
     int stop = res.stop_reason;
     ss_pd_switch sw;

@@ -171,6 +171,7 @@ int cmd_orbit(int argc, char **argv)
     static const struct option longopts[] = {
         CLI_COMMON_LONGOPTS,
         CLI_SMOOTH_LONGOPTS,
+        CLI_CYCLE_LONGOPTS,
         {"skip", required_argument, NULL, OPT_SKIP},
         {"guess", required_argument, NULL, OPT_GUESS},
         {"multiple", required_argument, NULL, OPT_MULTIPLE},
@@ -179,7 +180,8 @@ int cmd_orbit(int argc, char **argv)
     cli_common_init(&c, "orbit");
     orbit_args oa = {20, 1, {0, 0, 0}, 0};
     int r = cli_parse(&c, argc, argv, longopts, help,
-                      CLI_SMOOTH | CLI_NO_STATS, orbit_option, &oa);
+                      CLI_SMOOTH | CLI_NO_STATS | CLI_CYCLE, orbit_option,
+                      &oa);
     if (r >= 0)
         return r;
     double skip = oa.skip, mult = oa.mult, guess[3];
@@ -187,8 +189,10 @@ int cmd_orbit(int argc, char **argv)
     memcpy(guess, oa.guess, sizeof guess);
     if (cli_common_finish(&c))
         return EXIT_USAGE;
-    if (c.smooth_opts_given && c.model != MODEL_SMOOTH)
-        return cli_usage_error(&c, "--stepper, --rtol, --atol and "
-                                  "--eps-stick need --model smooth");
+    if ((c.smooth_opts_given || c.cycle_opts_given)
+        && c.model != MODEL_SMOOTH)
+        return cli_usage_error(&c, "--stepper, --rtol, --atol, --eps-stick, "
+                                  "--method, --ntst, --ncol, --tol and "
+                                  "--mesh-tol need --model smooth");
     return cli_orbit(&c, (int)skip, (int)mult, have_guess ? guess : NULL);
 }

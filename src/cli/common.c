@@ -302,9 +302,13 @@ double cli_seconds(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* The piecewise model, or the smooth one's cycles by collocation (the
+ * default) or by shooting on the section map (--method shooting). */
 const ss_cycle_model *cli_cycle_model(const cli_common *c)
 {
-    return ss_cycle_models[c->model];
+    if (c->model == MODEL_SMOOTH)
+        return c->method_shooting ? ss_cycle_smooth : ss_cycle_collocation;
+    return ss_cycle_piecewise;
 }
 
 /* A progress line a second (stderr) from a cycle search's long flow. */
@@ -332,6 +336,10 @@ void cli_cycle_opts(const cli_common *c, ss_cycle_model_opts *o)
     ss_cycle_model_opts_default(o);
     cycle_progress_state.cmd = c->cmd;
     cli_progress_init(&cycle_progress_state.pr);
+    o->ntst = c->ntst;
+    o->ncol = c->ncol;
+    o->bvp_tol = c->bvp_tol;
+    o->mesh_tol = c->mesh_tol;
     o->stop = &cli_interrupted;
     o->on_progress = cycle_progress;
     o->progress_ctx = &cycle_progress_state;

@@ -607,8 +607,11 @@ static const char *stop_text(const sh_branch *b, char *buf, size_t n)
  * only when no point was computed.  as_interrupted: the replay of a branch
  * stopped by Ctrl-C after max_points regular points (save logs it so), which
  * ends the same way. */
+/* driver: 0, ss_continue_cycles over map (NULL: cx's) from x0; 1 or 2,
+ * the model's own driver (collocation) from the session's initial state
+ * or (2) from the first Hopf point on [from, to]. */
 static int run_branch(sh_session *s, const ss_cycle_ctx *cx,
-                      const ss_cycle_map *map,
+                      const ss_cycle_map *map, int driver,
                       const ss_cycle_model_opts *mopts, int returns,
                       const double *x0, const char *param, const ss_params *base,
                       ss_rule rule, double max_period, double from, double to,
@@ -637,7 +640,15 @@ static int run_branch(sh_session *s, const ss_cycle_ctx *cx,
     ss_error err = {0, ""};
     if (!map) /* the model's own section map (P, not a composition) */
         map = &cx->map;
-    ss_continue_cycles(map, x0, from, &opts, &res, &err);
+    /* the collocation driver's own steps (it scales its arclength
+     * otherwise) unless ds, dsmin or dsmax was set */
+    if (driver && s->h0 == 0.05 && s->hmin == 1e-7 && s->hmax == 0.5)
+        opts.h0 = opts.hmin = opts.hmax = 0;
+    if (driver && cx->model->cont)
+        cx->model->cont(base, mopts, param, s->ic, driver == 2, &opts, &res,
+                        &err);
+    else
+        ss_continue_cycles(map, x0, from, &opts, &res, &err);
     if (as_interrupted && res.stop_reason == SS_HORIZON) /* a replay */
         res.stop_reason = ss_error_set(&err, SS_EINTERRUPT, "interrupted "
                                        "after %zu points", res.npoints);
@@ -859,8 +870,12 @@ static int do_continue(sh_session *s, int argc, char **argv)
     mo.skip = s->skip;
     mo.stop = &sh_interrupted; /* the shell's Ctrl-C */
     ss_cycle o;
+    memset(&o, 0, sizeof o);
     int st;
-    if (hopf) {
+    if (m->cont) {
+        /* collocation: its driver finds the start (attractor or Hopf) */
+        ss_params_set(&p, name, a, NULL);
+    } else if (hopf) {
         ss_smooth_hopf h;
         double mu;
         if ((st = m->hopf_start(&p, &mo, name, a, b, &h, &mu, &o, &err))
@@ -875,9 +890,12 @@ static int do_continue(sh_session *s, int argc, char **argv)
     ss_cycle_ctx ctx;
     if (m->map_init(&ctx, &p, name, &mo, &err) != SS_OK)
         return sh_fail(s, &err);
-    m->set_bound(&ctx, 10 * o.period);
+    ctx.model = m; /* (the collocation entry shares the smooth map) */
+    if (o.period > 0)
+        m->set_bound(&ctx, 10 * o.period);
     int regular;
-    if (run_branch(s, &ctx, NULL, &mo, 1, o.x, name, &p, s->rule,
+    if (run_branch(s, &ctx, NULL, m->cont ? 1 + hopf : 0, &mo, 1, o.x, name,
+                   &p, s->rule,
                    m->bound(&ctx), a, b, (int)n, "continue", as_interrupted,
                    &regular))
         return 1;
@@ -1017,7 +1035,7 @@ static int do_from(sh_session *s, int argc, char **argv)
     ss_params base = p;
     ss_rule rule = br->rule;
     int regular;
-    if (run_branch(s, &ctx, level ? &map[level] : NULL, &mo, returns, x0,
+    if (run_branch(s, &ctx, level ? &map[level] : NULL, 0, &mo, returns, x0,
                    name, &base, rule, m->bound(&ctx), mu0, target, (int)n,
                    origin, as_interrupted, &regular))
         return 1;
