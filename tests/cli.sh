@@ -191,7 +191,7 @@ grep -q 'no period doubling' "$tmp/sw.err" && ok || ko "continue --switch: says 
 # doubled cycle's last point, simulated by the smooth integrator from its
 # section state (theta_dot = Omega_0 there), has stick onsets whose gaps
 # alternate between two values that add up to its period.
-$S continue --model smooth -s kappa_p=50 -s kappa_i=750 -s C_f=0.02 --param k --from 1940 --to 2000 --switch period-doubling --max-points 60 >"$tmp/smsw" 2>"$tmp/smsw.err"
+$S continue --model smooth --method shooting -s kappa_p=50 -s kappa_i=750 -s C_f=0.02 --param k --from 1940 --to 2000 --switch period-doubling --max-points 60 >"$tmp/smsw" 2>"$tmp/smsw.err"
 grep -q 'period doubling at k = 1959\.26' "$tmp/smsw.err" && ok || ko "smooth --switch: the period doubling at k = 1959.27"
 L=$(tail -1 "$tmp/smsw")
 set -- $L

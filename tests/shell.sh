@@ -397,7 +397,7 @@ continue beta_v 100 400 80
 branches
 special
 orbit 2
-from 2 beta_v 200 5
+from 1 beta_v 200 5
 branches
 EOF
 sh_run sm
@@ -405,7 +405,9 @@ sh_run sm
 grep -q "^1${tab}beta_v${tab}[0-9]*${tab}1${tab}100${tab}" "$tmp/sm.out" && ok || ko "smooth branch: not listed by branches"
 grep -q "^2${tab}1${tab}[0-9]*${tab}fold${tab}beta_v${tab}258\.941049" "$tmp/sm.out" && ok || ko "smooth branch: fold not labelled"
 grep -q "^9\.6519602" "$tmp/sm.out" && ok || ko "smooth branch: orbit 2 (the fold's period)"
-grep -q "^2${tab}beta_v${tab}5${tab}0${tab}258\.941049.*from 2$" "$tmp/sm.out" && ok || ko "smooth branch: from 2"
+# (from the start label: at the fold itself Newton at a fixed beta_v is
+# singular, on the section map as on the collocation mesh)
+grep -q "^2${tab}beta_v${tab}5${tab}0${tab}100${tab}.*from 1$" "$tmp/sm.out" && ok || ko "smooth branch: from 1"
 
 # ---- through a pseudo-terminal -----------------------------------------
 

@@ -509,12 +509,31 @@ static int do_orbit(sh_session *s, int argc, char **argv)
         o.stable = po.stable;
         o.iterations = po.iterations;
         o.residual = po.residual;
-    } else { /* Newton from the converged point (converged at once) */
-        ss_error err = {0, ""};
+    } else {
+        /* the cycle as the continuation converged it (its own driver's
+         * record: Newton on the section map is singular at a fold) */
         if (check_params(s, &p))
             return 1;
-        if (br->model->newton(&p, &br->mopts, pt->x, &o, &err) != SS_OK)
-            return sh_fail(s, &err);
+        memset(&o, 0, sizeof o);
+        o.n = br->model->n;
+        memcpy(o.x, pt->x, sizeof o.x);
+        o.m = br->returns > 0 ? br->returns : 1;
+        o.period = pt->period;
+        o.stick_duration = pt->stick_duration;
+        o.max_theta_dot = pt->max_theta_dot;
+        char buf[SS_SEQ_TEXT_MAX], *save = NULL;
+        snprintf(buf, sizeof buf, "%s", pt->sequence);
+        for (char *w = strtok_r(buf, " ", &save);
+             w && o.nphases < SS_SEQ_MAX; w = strtok_r(NULL, " ", &save))
+            o.seq[o.nphases++] = strcmp(w, "stick") == 0 ? SS_STICK
+                                 : strcmp(w, "slip-") == 0 ? SS_SLIP_NEG
+                                                           : SS_SLIP_POS;
+        o.nmult = pt->nmult;
+        memcpy(o.mult_re, pt->mult_re, sizeof o.mult_re);
+        memcpy(o.mult_im, pt->mult_im, sizeof o.mult_im);
+        memcpy(o.trivial, pt->trivial, sizeof o.trivial);
+        o.max_abs_multiplier = pt->max_abs_multiplier;
+        o.stable = pt->stable;
     }
     cli_write_cycle(stdout, 0, &p, br->model, &o);
     return 0;
