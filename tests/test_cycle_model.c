@@ -30,9 +30,14 @@ static void table_and_lookup(void **state)
         assert_non_null(m->from_state);
         assert_non_null(m->settled);
     }
-    assert_int_equal(n, 2);
+    assert_int_equal(n, 3);
     assert_ptr_equal(ss_cycle_models[0], ss_cycle_piecewise);
     assert_ptr_equal(ss_cycle_models[1], ss_cycle_smooth);
+    assert_ptr_equal(ss_cycle_models[2], ss_cycle_collocation);
+    /* collocation continues by its own driver; the others by their map */
+    assert_non_null(ss_cycle_collocation->cont);
+    assert_null(ss_cycle_smooth->cont);
+    assert_null(ss_cycle_piecewise->cont);
     assert_null(ss_cycle_model_find("collocation?"));
     assert_null(ss_cycle_model_find(NULL));
 }
