@@ -116,6 +116,11 @@ static int pw_returns(const ss_params *p, const ss_cycle_model_opts *o,
     long n = 0;
     while (st == SS_OK && n < nret) {
         ss_return r;
+        if (o->stop && *o->stop) { /* (SIGINT: between returns) */
+            st = ss_error_set(err, SS_EINTERRUPT, "interrupted after %ld "
+                              "returns", n);
+            break;
+        }
         st = ss_return_map(pw, xs, horizon, &r, NULL, err);
         if (st != SS_OK)
             break;

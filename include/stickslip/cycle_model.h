@@ -57,10 +57,11 @@ typedef struct ss_cycle_model_opts {
     double rtol, atol;      /* smooth: integration tolerances (0: 1e-11) */
     double eps_stick;       /* smooth: quasi-stick threshold (0: auto) */
     double max_period;      /* the longest return (0: the model's) */
-    /* smooth: a stop flag (SS_EINTERRUPT once set) and a progress call
-     * (the flow's time, its bound and steps; non-zero stops it) for the
-     * long flows of from_attractor, newton, returns and hopf_start (not
-     * for map_init's map: the continuation keeps its own stop flag) */
+    /* a stop flag (SS_EINTERRUPT once set: the smooth model's long flows
+     * of from_attractor, newton, returns and hopf_start, and the piecewise
+     * model's returns between two) and a progress call (smooth: the flow's
+     * time, its bound and steps; non-zero stops it); not for map_init's
+     * map: the continuation keeps its own stop flag */
     volatile sig_atomic_t *stop;
     int (*on_progress)(double t, double t_max, unsigned long steps,
                        void *ctx);
