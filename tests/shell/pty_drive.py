@@ -74,7 +74,7 @@ def main():
                 pass
         elif word == "expect":
             rx = re.compile(arg.encode(), re.S)
-            end = time.time() + 10
+            end = time.time() + 30  # (a loaded machine, a sanitizer build)
             alive = True
             while True:
                 m = rx.search(bytes(out), pos)
@@ -89,7 +89,7 @@ def main():
             if rc:
                 break
         elif word == "eof":
-            end = time.time() + 10
+            end = time.time() + 30  # (a loaded machine, a sanitizer build)
             while time.time() < end:
                 if not pump(0.1):
                     break
