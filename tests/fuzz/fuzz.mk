@@ -26,7 +26,8 @@ FUZZ_CFLAGS  := -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic \
                 $(WERROR) -g -O1 -fno-omit-frame-pointer $(FUZZ_SAN) \
                 -fsanitize=fuzzer-no-link -Iinclude -Isrc -Isrc/cli -MMD -MP
 FUZZ_LIB_OBJ := $(LIB_SRC:src/%.c=$(FUZZ_DIR)/obj/%.o)
-FUZZ_CLI_OBJ := $(FUZZ_DIR)/obj/cli/common.o $(FUZZ_DIR)/obj/cli/output.o
+FUZZ_CLI_OBJ := $(FUZZ_DIR)/obj/cli/common.o $(FUZZ_DIR)/obj/cli/output.o \
+                $(FUZZ_DIR)/obj/cli/interrupt.o
 FUZZ_BIN     := $(FUZZ_TARGETS:%=$(FUZZ_DIR)/fuzz_%)
 
 .PHONY: fuzz-build
