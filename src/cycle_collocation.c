@@ -54,35 +54,25 @@ static int cycle_of(const ss_bvp_system *sys, const ss_bvp_orbit *b,
         st = ss_bvp_multipliers(sys, b, re, im, &tr, err);
     if (st != SS_OK)
         return st;
-    memset(c, 0, sizeof *c);
-    c->n = 3;
-    memcpy(c->x, pt.x, 3 * sizeof *c->x);
-    c->m = 1;
-    c->period = b->T;
-    c->stick_duration = pt.stick_duration;
-    c->max_theta_dot = pt.max_theta_dot;
-    char buf[SS_SEQ_TEXT_MAX], *save = NULL;
-    snprintf(buf, sizeof buf, "%s", pt.sequence);
-    for (char *w = strtok_r(buf, " ", &save); w && c->nphases < SS_SEQ_MAX;
-         w = strtok_r(NULL, " ", &save))
-        c->seq[c->nphases++] = strcmp(w, "stick") == 0 ? SS_STICK
-                               : strcmp(w, "slip-") == 0 ? SS_SLIP_NEG
-                                                         : SS_SLIP_POS;
-    c->stable = 1;
-    for (int i = 0; i < sys->n && c->nmult < 3; i++) {
+    pt.period = b->T;
+    pt.stable = 1;
+    pt.nmult = 0;
+    pt.max_abs_multiplier = 0;
+    for (int i = 0; i < sys->n && pt.nmult < 3; i++) {
         if (i == tr)
             continue;
         double a = hypot(re[i], im[i]);
-        c->mult_re[c->nmult] = re[i];
-        c->mult_im[c->nmult] = im[i];
-        c->nmult++;
-        if (a > c->max_abs_multiplier)
-            c->max_abs_multiplier = a;
+        pt.mult_re[pt.nmult] = re[i];
+        pt.mult_im[pt.nmult] = im[i];
+        pt.trivial[pt.nmult] = 0;
+        pt.nmult++;
+        if (a > pt.max_abs_multiplier)
+            pt.max_abs_multiplier = a;
         if (!(a < 1))
-            c->stable = 0;
+            pt.stable = 0;
     }
-    c->residual = 0; /* Newton's on the mesh converged to opts' tol */
-    return SS_OK;
+    ss_cycle_from_point(&pt, 3, 1, c);
+    return SS_OK; /* (residual 0: Newton on the mesh converged to tol) */
 }
 
 int ss__colloc_from_attractor(const ss_params *p, const ss_cycle_model_opts *o,

@@ -107,6 +107,37 @@ void ss_cycle_to_point(const ss_cycle *c, double mu, ss_cont_point *pt)
     ss_phases_text(c->seq, c->nphases, pt->sequence, sizeof pt->sequence);
 }
 
+void ss_cycle_from_point(const ss_cont_point *pt, int n, int m, ss_cycle *c)
+{
+    memset(c, 0, sizeof *c);
+    c->n = n;
+    memcpy(c->x, pt->x, (size_t)n * sizeof *c->x);
+    c->m = m;
+    c->period = pt->period;
+    c->stick_duration = pt->stick_duration;
+    c->max_theta_dot = pt->max_theta_dot;
+    c->nmult = pt->nmult;
+    for (int i = 0; i < pt->nmult; i++) {
+        c->mult_re[i] = pt->mult_re[i];
+        c->mult_im[i] = pt->mult_im[i];
+        c->trivial[i] = pt->trivial[i];
+    }
+    c->max_abs_multiplier = pt->max_abs_multiplier;
+    c->stable = pt->stable;
+    /* the phases back from ss_phases_text's words */
+    const char *s = pt->sequence;
+    while (*s && c->nphases < SS_SEQ_MAX) {
+        size_t len = strcspn(s, " ");
+        c->seq[c->nphases++] = len == 5 && strncmp(s, "stick", 5) == 0
+                                   ? SS_STICK
+                               : len == 5 && strncmp(s, "slip-", 5) == 0
+                                   ? SS_SLIP_NEG
+                                   : SS_SLIP_POS;
+        s += len;
+        s += strspn(s, " ");
+    }
+}
+
 int ss_cycle_continue(const ss_cycle_model *m, const ss_params *p,
                       const ss_cycle_model_opts *o, const char *name,
                       const ss_cycle *start, double mu0,

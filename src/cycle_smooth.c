@@ -130,6 +130,17 @@ static int sm_map_init(ss_cycle_ctx *ctx, const ss_params *p,
     return st;
 }
 
+/* The same map for the collocation entry (a branch continued from one of
+ * its labels by the map stays the collocation model's). */
+static int colloc_map_init(ss_cycle_ctx *ctx, const ss_params *p,
+                           const char *name, const ss_cycle_model_opts *o,
+                           ss_error *err)
+{
+    int st = sm_map_init(ctx, p, name, o, err);
+    ctx->model = ss_cycle_collocation;
+    return st;
+}
+
 static double sm_bound(const ss_cycle_ctx *ctx)
 {
     return ctx->u.sm.opts.max_period;
@@ -187,52 +198,34 @@ static int sm_hopf_start(const ss_params *p, const ss_cycle_model_opts *o,
     return st;
 }
 
+/* What the two smooth entries share: the section, its returns, Newton
+ * from a section guess, the equilibrium branch and the messages. */
+#define SMOOTH_SECTION_MEMBERS                                             \
+    .n = 3, .max_returns = 1, .exact = 0, .max_period = 1000,              \
+    .through = sm_through, .newton = sm_newton, .returns = sm_returns,     \
+    .bound = sm_bound, .set_bound = sm_set_bound,                          \
+    .to_state = sm_to_state, .from_state = sm_from_state,                  \
+    .explain = sm_explain,                                                 \
+    .equilibrium_sweep = ss_smooth_equilibrium_sweep,                      \
+    .hopf_start = sm_hopf_start,                                           \
+    .settled = "theta_dot no longer crosses Omega_0 (steady rotation)",    \
+    .no_cycle = "the motion settles into steady rotation: no limit cycle " \
+                "is reached"
+
+/* Single shooting on the section map. */
 const ss_cycle_model ss_cycle_smooth_type = {
     .name = "smooth",
-    .n = 3,
-    .max_returns = 1,
-    .exact = 0,
-    .max_period = 1000,
+    SMOOTH_SECTION_MEMBERS,
     .from_attractor = sm_from_attractor,
-    .through = sm_through,
-    .newton = sm_newton,
-    .returns = sm_returns,
     .map_init = sm_map_init,
-    .bound = sm_bound,
-    .set_bound = sm_set_bound,
-    .to_state = sm_to_state,
-    .from_state = sm_from_state,
-    .explain = sm_explain,
     .cont = NULL,
-    .equilibrium_sweep = ss_smooth_equilibrium_sweep,
-    .hopf_start = sm_hopf_start,
-    .settled = "theta_dot no longer crosses Omega_0 (steady rotation)",
-    .no_cycle = "the motion settles into steady rotation: no limit cycle "
-                "is reached",
 };
 
-/* The same section, returns and Newton from a guess, with the cycles
- * found and continued by collocation (cycle_collocation.c). */
+/* The cycles found and continued by collocation (cycle_collocation.c). */
 const ss_cycle_model ss_cycle_collocation_type = {
     .name = "collocation",
-    .n = 3,
-    .max_returns = 1,
-    .exact = 0,
-    .max_period = 1000,
+    SMOOTH_SECTION_MEMBERS,
     .from_attractor = ss__colloc_from_attractor,
-    .through = sm_through,
-    .newton = sm_newton,
-    .returns = sm_returns,
-    .map_init = sm_map_init,
-    .bound = sm_bound,
-    .set_bound = sm_set_bound,
-    .to_state = sm_to_state,
-    .from_state = sm_from_state,
-    .explain = sm_explain,
+    .map_init = colloc_map_init,
     .cont = ss__colloc_continue,
-    .equilibrium_sweep = ss_smooth_equilibrium_sweep,
-    .hopf_start = sm_hopf_start,
-    .settled = "theta_dot no longer crosses Omega_0 (steady rotation)",
-    .no_cycle = "the motion settles into steady rotation: no limit cycle "
-                "is reached",
 };

@@ -196,8 +196,10 @@ const char *ss_phases_text(const ss_phase_kind *seq, int nphases, char *buf,
 int ss_cycle_params_at(const ss_params *base, int index, double mu,
                        ss_params *p, ss_error *err);
 
-/* The cycle's description into a continuation point (param mu). */
+/* The cycle's description into a continuation point (param mu), and
+ * back (a point of a section of dimension n, m returns a cycle). */
 void ss_cycle_to_point(const ss_cycle *c, double mu, ss_cont_point *pt);
+void ss_cycle_from_point(const ss_cont_point *pt, int n, int m, ss_cycle *c);
 
 #ifdef __cplusplus
 }

@@ -514,26 +514,8 @@ static int do_orbit(sh_session *s, int argc, char **argv)
          * record: Newton on the section map is singular at a fold) */
         if (check_params(s, &p))
             return 1;
-        memset(&o, 0, sizeof o);
-        o.n = br->model->n;
-        memcpy(o.x, pt->x, sizeof o.x);
-        o.m = br->returns > 0 ? br->returns : 1;
-        o.period = pt->period;
-        o.stick_duration = pt->stick_duration;
-        o.max_theta_dot = pt->max_theta_dot;
-        char buf[SS_SEQ_TEXT_MAX], *save = NULL;
-        snprintf(buf, sizeof buf, "%s", pt->sequence);
-        for (char *w = strtok_r(buf, " ", &save);
-             w && o.nphases < SS_SEQ_MAX; w = strtok_r(NULL, " ", &save))
-            o.seq[o.nphases++] = strcmp(w, "stick") == 0 ? SS_STICK
-                                 : strcmp(w, "slip-") == 0 ? SS_SLIP_NEG
-                                                           : SS_SLIP_POS;
-        o.nmult = pt->nmult;
-        memcpy(o.mult_re, pt->mult_re, sizeof o.mult_re);
-        memcpy(o.mult_im, pt->mult_im, sizeof o.mult_im);
-        memcpy(o.trivial, pt->trivial, sizeof o.trivial);
-        o.max_abs_multiplier = pt->max_abs_multiplier;
-        o.stable = pt->stable;
+        ss_cycle_from_point(pt, br->model->n,
+                            br->returns > 0 ? br->returns : 1, &o);
     }
     cli_write_cycle(stdout, 0, &p, br->model, &o);
     return 0;
@@ -909,7 +891,6 @@ static int do_continue(sh_session *s, int argc, char **argv)
     ss_cycle_ctx ctx;
     if (m->map_init(&ctx, &p, name, &mo, &err) != SS_OK)
         return sh_fail(s, &err);
-    ctx.model = m; /* (the collocation entry shares the smooth map) */
     if (o.period > 0)
         m->set_bound(&ctx, 10 * o.period);
     int regular;
