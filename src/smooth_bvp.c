@@ -329,6 +329,19 @@ static double qdot_range(const ss_bvp_orbit *o)
     return hi - lo;
 }
 
+/* bo, or the defaults, with the mesh's sizes filled in where 0. */
+static void resolved_opts(const ss_bvp_opts *bo, ss_bvp_opts *op)
+{
+    if (bo)
+        *op = *bo;
+    else
+        ss_bvp_opts_default(op);
+    if (op->ntst <= 0)
+        op->ntst = SS_BVP_DEFAULT_NTST;
+    if (op->ncol <= 0)
+        op->ncol = SS_BVP_DEFAULT_NCOL;
+}
+
 int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
                                  const ss_bvp_opts *bo, double rtol,
                                  double atol, const double x0[4],
@@ -338,14 +351,7 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     const ss_smooth_bvp_ctx *c = sys->ctx;
     ss_params p = c->base;
     ss_bvp_opts op;
-    if (bo)
-        op = *bo;
-    else
-        ss_bvp_opts_default(&op);
-    if (op.ntst <= 0)
-        op.ntst = SS_BVP_DEFAULT_NTST;
-    if (op.ncol <= 0)
-        op.ncol = SS_BVP_DEFAULT_NCOL;
+    resolved_opts(bo, &op);
     if (!(rtol > 0))
         rtol = 1e-10;
     if (!(atol > 0))
@@ -504,14 +510,7 @@ int ss_smooth_bvp_hopf_start(const ss_bvp_system *sys, const ss_bvp_opts *bo,
 {
     (void)sys;
     ss_bvp_opts op;
-    if (bo)
-        op = *bo;
-    else
-        ss_bvp_opts_default(&op);
-    if (op.ntst <= 0)
-        op.ntst = SS_BVP_DEFAULT_NTST;
-    if (op.ncol <= 0)
-        op.ncol = SS_BVP_DEFAULT_NCOL;
+    resolved_opts(bo, &op);
     if (ss_bvp_orbit_alloc(o, 4, op.ntst, op.ncol) != SS_OK)
         return ss_error_set(err, SS_ENOMEM, "cannot allocate the orbit");
     if (ss_bvp_orbit_alloc(tan, 4, op.ntst, op.ncol) != SS_OK) {
