@@ -14,6 +14,7 @@
 # runs them: the GNU parallel line without its hosts (`-S host1,host2`),
 # and the SLURM task line once for each SLURM_ARRAY_TASK_ID from 0 to 31.
 # `make report` and `make check` are not run: they are what runs this test.
+# The README must also be whole: no line of a merge's conflict markers.
 #
 #   sh tests/readme.sh build/stickslip [README.md]
 S=${1:-build/stickslip}
@@ -116,6 +117,11 @@ while IFS= read -r rec <&3; do
 done
 check_pending
 exec 3<&-
+if grep -n -E '^(<<<<<<<|=======|>>>>>>>)( |$)' "$R" >"$tmp/markers"; then
+    ko "README: conflict markers left by a merge: $(tr '\n' ' ' <"$tmp/markers")"
+else
+    ok
+fi
 : "$bin"
 
 echo "readme: $pass passed, $fail failed ($n commands)"
