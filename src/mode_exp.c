@@ -23,7 +23,8 @@
  * (tests/test_stick.c checks every path against long double).
  */
 #include <math.h>
-#include "piecewise_impl.h"
+#include "slip_phase.h"
+#include "stick_phase.h"
 
 #if defined(__x86_64__) && defined(__GLIBC__) && defined(__GLIBC_PREREQ)
 #if __GLIBC_PREREQ(2, 35) /* _ZGVbN2v_expm1 */

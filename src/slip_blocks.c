@@ -25,7 +25,7 @@
 #include <math.h>
 #include <string.h>
 #include <lapacke.h>
-#include "piecewise_impl.h"
+#include "slip_phase.h"
 
 /* The Schur ordering's choice (dgees' select has no context argument):
  * the first cluster's centre and the second's, per thread (maps run the

@@ -40,7 +40,7 @@
  */
 #include <float.h>
 #include <math.h>
-#include "piecewise_impl.h"
+#include "slip_phase.h"
 
 /* The grid step, in units of 1 / max |lambda_j|: long enough that a
  * slip-stick slip takes about thirteen points, short enough that the

@@ -1,0 +1,37 @@
+/* numeric.h: small numerical helpers shared by the piecewise engine's
+ * files: C11's CMPLX where the compiler lacks it, and inline fmax/fmin. */
+#ifndef SS_NUMERIC_H
+#define SS_NUMERIC_H
+
+#include <complex.h>
+
+/* C11's CMPLX, which glibc defines for GCC only; elsewhere (clang) through
+ * the layout C11 gives a complex, two doubles real first (6.2.5), so that
+ * neither multiplies by I. */
+#ifndef CMPLX
+static inline double complex ss__cmplx(double re, double im)
+{
+    union {
+        double complex z;
+        double p[2];
+    } u = {.p = {re, im}};
+    return u.z;
+}
+#define CMPLX(re, im) ss__cmplx((re), (im))
+#endif
+
+/* fmax and fmin as C defines them (a NaN argument yields the other one),
+ * inline: libm's are calls, and a call clobbers every xmm register, so
+ * the hot paths (a slip's start, the set-up's loops) spilled around them.
+ * Only the sign of an equal zero may differ from libm's, which no caller
+ * reads. */
+static inline double ss__fmax(double a, double b)
+{
+    return a > b || b != b ? a : b;
+}
+static inline double ss__fmin(double a, double b)
+{
+    return a < b || b != b ? a : b;
+}
+
+#endif

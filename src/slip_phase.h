@@ -1,0 +1,128 @@
+/* slip_phase.h: the slip phase of the piecewise solution, eq. (18): its
+ * basis (eig.c, slip_blocks.c), its exponentials (mode_exp.c, expm.c) and
+ * the root-free scan of its event function (slip_scan.c). */
+#ifndef SS_SLIP_PHASE_H
+#define SS_SLIP_PHASE_H
+
+#include <complex.h>
+#include <float.h>
+#include "stickslip/stickslip.h"
+#include "event_locate.h"
+#include "numeric.h"
+
+/* Slip phase, eq. (18): y' = A y + b_sigma; z = y - dstar_sigma obeys z' = A z
+ * and does not increase E(z) = z^T Q z / 2 (energy: dE/dt = -kappa_p p'^2 -
+ * beta_v (p' - q')^2).  That bounds every linear functional of z for all
+ * later times, which the event locator uses. */
+typedef struct slip_basis {
+    double A[16];             /* row-major first-order matrix */
+    int modal;                /* 1: z(s) = V e^{Lambda s} V^{-1} z0 */
+    double cond_scaled;       /* rho(|V| |V^{-1}|), which decides modal
+                               * (cond_F, its bound, where that is <= 1e4) */
+    double complex lam[4];
+    double complex V[16];     /* V[4 i + r]: component i of mode r */
+    double complex Vinv[16];
+    /* Modal: the modes kept in sums over modes.  z0 is real, so the terms
+     * of a conjugate pair are conjugate: the pair is summed once, as twice
+     * the real part of its member with Im lambda > 0 (mode[j], wt[j] = 2);
+     * a real root has wt[j] = 1. */
+    int nm, mode[4];
+    double wt[4];
+    double sig[4], om[4];     /* kept lambda = sig + i om */
+    double lam2[4], lamabs[4]; /* |lambda|^2, |lambda| */
+    double lam_max;           /* the largest |lambda| of the kept modes */
+    double ilam_re[4], ilam_im[4]; /* 1 / lambda */
+    double inv_JT, inv_JB;    /* (multiplications on each slip's start) */
+    double d1, d2;            /* dstar for sigma = +1: (d1, c, d2, c) */
+    double drift;             /* c: 0, or for kappa_i = 0 the speed of the
+                               * particular solution y = dstar + c s (1, 0,
+                               * 1, 0), -W C_f / kappa_p */
+    double n_g;               /* dual energy norm of z -> q' */
+    double n_g2;              /* dual energy norm of z -> q''' */
+    double r2[4];             /* the row of z -> q''' (e4 A^2) */
+    int vec;                  /* how ss__mode_expm1 forms e^{lambda s} */
+    /* off the modal basis, the block-diagonal form (slip_blocks.c):
+     * A = Y diag(T[0], T[1]) Y^{-1} (row-major), bkind 0: an upper
+     * triangular real pair's block, 1: a complex pair's [[a, b], [c, a]] */
+    int blocks;
+    double Y[16], Yi[16], T[2][4];
+    int bkind[2];
+    double sup_exp[2];        /* sup_{r >= 0} |e^{T r}|_2 per block */
+    double cond_y;            /* (1 + |X|)^2 >= cond(Y) / cond(D Q) */
+    /* the root-free scan (slip_scan.c): its grid step (0: no scan) and
+     * e^{lambda h} of the kept modes (a second of weight 0 for one) */
+    double scan_h, scan_xr[2], scan_xi[2];
+} slip_basis;
+
+/* e^{lambda s} - 1 (em1r + i em1i) and e^{sig s} (ed) of the kept modes
+ * (mode_exp.c): scalar libm, or glibc's vector math two or four at a time
+ * where the machine has it; ss__mode_exp_kind picks, once per basis. */
+enum { SS_MODE_EXP_SCALAR, SS_MODE_EXP_SSE2, SS_MODE_EXP_AVX2 };
+int ss__mode_exp_kind(int nm);
+void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
+                    double em1i[4], double ed[4]);
+/* The error a step of the scan's recurrence adds to each exponential E_j
+ * (slip_scan.c argues it). */
+#define SS_SCAN_STEP_ERR (32 * DBL_EPSILON)
+
+/* A slip's event function for the scan (slip_scan.c): G = sigma g, g =
+ * g0 + sum_j Re(v_j (e^{lambda_j s} - 1)), g^(n) = sum_j Re(vl[n-1]_j
+ * e^{lambda_j s}) (vl[n-1] = v lambda^n, n = 1..3; dg0 = g'(0)), va = sum
+ * |v_j|, vla = sum |vl[0]_j|, bn[n-2]_j = |v_j| |lambda_j|^n (n = 2..4:
+ * g^(n) from s on is at most sum_j bn_j e^{sig_j s}), m2e >= sup |g''|
+ * from the phase start on (the energy's bound). */
+typedef struct slip_scan_in {
+    int sigma;
+    double g0, dg0, m2e, va, vla;
+    double complex v[2], vl[3][2];
+    double bn[3][2];
+} slip_scan_in;
+/* Once per basis: the grid step h and e^{lambda h}; no scan (h = 0) off
+ * the modal basis, with more than two kept modes or a growing one. */
+void ss__slip_scan_init(slip_basis *b);
+/* The largest grid point s <= s_cap - h up to which G > 0 is proven from
+ * the phase start (0: none), and the points visited.  Where s > 0, *at is
+ * the event function there as slip_event gives it, from the scan's
+ * exponentials, with g and g' moved by their error bound towards zero
+ * (lower bounds of G and G'), or at->g = NaN where the scan cannot vouch
+ * for it (the locator then evaluates). */
+double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
+                     double s_cap, unsigned long *points, event_value *at);
+
+/* The slip basis and the roots of eq. (19) (eig.c). */
+int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
+                        ss_error *err);
+/* The roots of eq. (19) as LAPACK gives them (dgeev's path: as accurate
+ * as dgeev's own; the basis polishes them on the quartic), unsorted. */
+int ss__slip_roots_lapack(const ss_params *p, double wr[4], double wi[4],
+                          ss_error *err);
+
+/* The change (exp(A s) - I) z0 of the slip state without the modal basis,
+ * from f0 = A z0, the vector field at the phase start (eig.c). */
+int ss__slip_expm_change(const slip_basis *b, double s, const double f0[4],
+                         double dz[4]);
+/* The same always by Van Loan's block form (GSL's expm of a 5x5). */
+int ss__slip_vanloan_change(const slip_basis *b, double s, const double f0[4],
+                            double dz[4]);
+
+/* The block-diagonal basis off the modal one, from the sorted roots (1:
+ * set up; 0: none, the Van Loan form is used), and the change int_0^s
+ * e^{A r} f0 dr through it (slip_blocks.c). */
+int ss__slip_blocks_init(slip_basis *b, const double complex lam[4]);
+void ss__slip_blocks_change(const slip_basis *b, double s, const double f0[4],
+                            double dz[4]);
+/* An upper bound of |z_4(s')| = |theta_dot - Omega_0 - c| for all s' >= s
+ * (z = Y e^{D s} Y^{-1} z0, Y^{-1} z0 = D^{-1} Y^{-1} f0), block by
+ * block: |e4 Y_k| sup |e^{T_k r}| |z_k(s)|.  Infinite for a block that
+ * does not decay. */
+double ss__slip_blocks_bound(const slip_basis *b, double s, const double f0[4]);
+/* The change as ss__slip_blocks_change, and bounds bn[n - 2] >= sup over
+ * s' >= s of |theta_dot^(n)(s')|, n = 2..4, the same way (they forget a
+ * decayed block, as the modal bounds forget a decayed mode). */
+void ss__slip_blocks_eval(const slip_basis *b, double s, const double f0[4],
+                          double dz[4], double bn[3]);
+
+/* exp(M s) for a row-major 4x4 M (GSL, scaling and squaring). */
+int ss__expm(const double M[16], double s, double E[16]);
+
+#endif
