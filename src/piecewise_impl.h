@@ -17,6 +17,55 @@
 #include "slip_phase.h"
 #include "stick_phase.h"
 
+/* The solver: its parameters and bases, the current phase and its
+ * per-phase terms (slip_phase.c, piecewise.c's stick half), the pending
+ * event. */
+struct ss_piecewise {
+    ss_params p;
+    ss_rule rule;
+    ss_slip_modes modes;
+    slip_basis slip;
+    stick_basis stick;
+    double rtol;
+
+    /* current phase, started at t0 from deviation state y0 */
+    ss_phase_kind kind;
+    double t0, y0[4];
+    /* slip, modal, per kept mode j (eq. (18)): z_i(s) = z0_i
+     * + sum_j Re(vc[i][j] (e^{lambda_j s} - 1)), vc = wt V c with
+     * c = V^{-1} z0 (slip_start); the event row i = 3 also as vc lambda^n
+     * (g^(n), n = 1..3) and as
+     * |vc| |lambda|^n (n = 0: times |e^{lambda s} - 1| the scale of g;
+     * n = 2..4: the bounds on g^(n) at s = 0, decaying as e^{sigma s}) */
+    double complex vc[4][4];
+    double complex wl[3][4]; /* vc lambda, vc lambda^2, vc lambda^3 */
+    double wabs[4], wln[3][4], dgn0[3];
+    double ez0, m2_energy;   /* slip: |z0|_Q, n_g2 |z0|_Q (slip_event) */
+    double z0[4];            /* slip: y0 - dstar */
+    double f0[4];            /* slip: y0' = A z0, the field at the start */
+    double af0;              /* slip: (A f0)_4, theta''' at the start */
+    double dstar[4];         /* slip: particular solution, eq. (21) */
+    double theta_a;          /* stick: frozen theta, eq. (14)/(24) */
+    double P0, P1, w0[2];    /* stick: particular p = P0 + P1 s, eq. (26) */
+    double U0, U1;           /* stick: particular part of u, linear in s */
+    /* stick: l w(s) = ec(s) a0 + es(s) b0 for l = (k, beta_v), l B, ...,
+     * l B^4, since exp(B s) = ec I + es (B + gamma I) (stick_phase.c) */
+    double sa[5], sb[5];
+    double m2_stick;         /* stick: bound on |u''| for the whole phase */
+    double m3_stick;         /* stick: the same for |u'''| */
+    double amp[3];           /* stick, under-damped: |u^(n)| <= amp[n-2]
+                              * e^{-gamma s}, n = 2..4 (else INFINITY) */
+    double amp0;             /* stick: |u - U0 - U1 s| <= amp0 for all s >= 0 */
+
+    /* event found by find_event, waiting for apply */
+    int pending;
+    double pend_t, pend_y[4];
+
+    int short_run;
+    int no_scan; /* 1: slips without the root-free scan (tests) */
+    ss_piecewise_stats stats;
+};
+
 /* Hooks for the return map (piecewise.c). */
 int ss__phase_deviation(const ss_piecewise *pw, double s, double y[4]);
 void ss__begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
@@ -51,5 +100,21 @@ double ss__stick_min_margin(const ss_piecewise *pw, double dur);
  * where no bound on theta'''' is kept. */
 int ss__slip_extrema(const ss_piecewise *pw, double dur, double *maxv,
                      double *dip);
+
+/* The phases' halves of the solver (slip_phase.c, piecewise.c's stick
+ * half): a phase's start, its event functions for the locator, its state
+ * at relative time s and, from the polish's last evaluation, at a root,
+ * and what the bounds prove about its end. */
+void ss__slip_start(ss_piecewise *pw, int sigma);
+void ss__slip_event(const void *ctx, double s, event_value *v);
+double ss__slip_scan_phase(ss_piecewise *pw, double s_cap, event_value *at);
+int ss__slip_deviation(const ss_piecewise *pw, double s, double y[4]);
+int ss__slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
+                            double y[4]);
+int ss__slip_never_ends(const ss_piecewise *pw, double s);
+double ss__slip_never_after(const ss_piecewise *pw, int exact);
+void ss__stick_torque_cs(const ss_piecewise *pw, double s, double ec,
+                         double es, double e, event_value *v);
+void ss__stick_torque(const ss_piecewise *pw, double s, event_value *v);
 
 #endif
