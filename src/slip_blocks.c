@@ -1,7 +1,7 @@
 /* slip_blocks.c: the slip phase off the modal basis, block by block.
  *
- * Where the modes are ill-conditioned (near a repeated root: eig.c keeps
- * them off the modal form), the roots still fall into two well-separated
+ * Where the modes are ill-conditioned (near a repeated root: slip_basis.c
+ * keeps them off the modal form), the roots still fall into two well-separated
  * pairs: the near-repeated pair, and the other two.  LAPACK's real Schur
  * form of the balanced matrix (dgebal's scaling D, then dgees, ordered so
  * that the first pair comes first), D^{-1} A D = Q T Q^T
@@ -17,7 +17,7 @@
  * cancellation at the double root; a standardised complex block [[a, b],
  * [c, a]] (bc < 0) through cos and sin.  The change of the state
  *     dz(s) = int_0^s e^{A r} f0 dr = Y (e^{D s} - I) D^{-1} Y^{-1} f0
- * comes from f0 = A z0 as in the Van Loan form it replaces (eig.c), so a
+ * comes from f0 = A z0 as in the Van Loan form it replaces (expm.c), so a
  * huge particular solution (huge W) costs no digits, at a few dozen
  * flops and four libm calls instead of a 5x5 scaling and squaring.
  */

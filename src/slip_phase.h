@@ -1,5 +1,5 @@
 /* slip_phase.h: the slip phase of the piecewise solution, eq. (18): its
- * basis (eig.c, slip_blocks.c), its exponentials (mode_exp.c, expm.c) and
+ * basis (slip_basis.c, eig.c, slip_blocks.c), its exponentials (mode_exp.c, expm.c) and
  * the root-free scan of its event function (slip_scan.c). */
 #ifndef SS_SLIP_PHASE_H
 #define SS_SLIP_PHASE_H
@@ -89,16 +89,19 @@ void ss__slip_scan_init(slip_basis *b);
 double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
                      double s_cap, unsigned long *points, event_value *at);
 
-/* The slip basis and the roots of eq. (19) (eig.c). */
+/* The slip basis (slip_basis.c) and the roots of eq. (19) (eig.c). */
 int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
                         ss_error *err);
 /* The roots of eq. (19) as LAPACK gives them (dgeev's path: as accurate
  * as dgeev's own; the basis polishes them on the quartic), unsorted. */
 int ss__slip_roots_lapack(const ss_params *p, double wr[4], double wi[4],
                           ss_error *err);
+/* Newton on the quartic of eq. (19) from those roots: each to a few eps
+ * of its own magnitude (eig.c). */
+void ss__slip_roots_polish(const ss_params *p, double wr[4], double wi[4]);
 
 /* The change (exp(A s) - I) z0 of the slip state without the modal basis,
- * from f0 = A z0, the vector field at the phase start (eig.c). */
+ * from f0 = A z0, the vector field at the phase start (expm.c). */
 int ss__slip_expm_change(const slip_basis *b, double s, const double f0[4],
                          double dz[4]);
 /* The same always by Van Loan's block form (GSL's expm of a 5x5). */
