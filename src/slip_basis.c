@@ -79,22 +79,12 @@ static double scaled_condition(const double complex V[16],
     return bound;
 }
 
-int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
-                        ss_error *err)
+/* The roots of eq. (19): LAPACK's, polished on the quartic (eig.c),
+ * sorted by (re, im); for kappa_i = 0 the one of least modulus is 0. */
+static int slip_roots(const ss_params *p, double complex lam[4],
+                      ss_error *err)
 {
-    /* kappa_i = 0 (a proportional drive) makes lambda = 0 a root, of the
-     * whole string's drift (1, 0, 1, 0); with kappa_p = 0 too it is
-     * double (the top drive is not driven at all), and V singular */
     int ki0 = p->kappa_i == 0;
-    if (ki0 && !(p->kappa_p > 0))
-        return ss_error_set(err, SS_EDOMAIN,
-                            "kappa_i = kappa_p = 0: no drive (lambda = 0 is "
-                            "a double root of eq. (19)); the closed form "
-                            "needs kappa_p > 0 or kappa_i > 0");
-    memset(b, 0, sizeof *b);
-    memset(m, 0, sizeof *m);
-    ss_slip_matrix(p, b->A);
-
     double wr[4], wi[4];
     int st = ss__slip_roots_lapack(p, wr, wi, err);
     if (st != SS_OK)
@@ -115,7 +105,6 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
                                 wi[z]);
         wr[z] = 0;
     }
-    double complex lam[4];
     for (int j = 0; j < 4; j++)
         lam[j] = CMPLX(wr[j], wi[j]);
     /* Sort by (re, im); insertion sort on 4 roots. */
@@ -125,12 +114,23 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
             lam[r] = lam[r - 1];
             lam[r - 1] = t;
         }
-    memcpy(b->lam, lam, sizeof lam);
+    return SS_OK;
+}
 
+/* The kept modes of the sums over modes (slip_basis.nm, mode, wt): a
+ * conjugate pair once, by its member with Im lambda > 0, a real root
+ * alone, the zero root of kappa_i = 0 not at all (its index: *zero_out); conj_of[r], the index of the
+ * conjugate of root r (-1: none).  Returns 1 where a complex root has no
+ * conjugate (V is then taken as singular). */
+static int keep_modes(slip_basis *b, const double complex lam[4],
+                      int conj_of[4], int *zero_out)
+{
     /* Kept modes: dgeev returns a conjugate pair with exactly equal real
      * parts and opposite imaginary parts. */
     b->nm = 0;
-    int unpaired = 0, conj_of[4] = {-1, -1, -1, -1}, zero_mode = -1;
+    int unpaired = 0, zero_mode = -1;
+    for (int r = 0; r < 4; r++)
+        conj_of[r] = -1;
     for (int r = 0; r < 4; r++) {
         for (int q = 0; q < 4; q++)
             if (q != r && lam[q] == conj(lam[r]) && cimag(lam[r]) != 0)
@@ -159,9 +159,18 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         b->ilam_re[j] = creal(lam[b->mode[j]]) / b->lam2[j];
         b->ilam_im[j] = -cimag(lam[b->mode[j]]) / b->lam2[j];
     }
-    b->inv_JT = 1 / p->J_T;
-    b->inv_JB = 1 / p->J_B;
 
+    *zero_out = zero_mode;
+    return unpaired;
+}
+
+/* The unit modes V of eq. (20) and V^{-1} in closed form; *singular
+ * where w^T v vanishes (a double root). */
+static int closed_form_modes(const ss_params *p, const double complex lam[4],
+                             const int conj_of[4], double complex V[16],
+                             double complex Vinv[16], int *singular_out,
+                             ss_error *err)
+{
     /* Modes and V^{-1} in closed form.  f(lambda) = M lambda^2 + C lambda
      * + K of eq. (19) is symmetric (M = diag(J_T, J_B), C = [[kappa_p +
      * beta_v, -beta_v], [-beta_v, beta_v]], K = [[kappa_i + k, -k], [-k,
@@ -173,8 +182,7 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
      * which vanishes at a double root (V singular). */
     double JT = p->J_T, JB = p->J_B, k = p->k, bv = p->beta_v;
     double c11 = p->kappa_p + bv, k11 = p->kappa_i + k;
-    double complex V[16], Vinv[16];
-    int singular = unpaired;
+    int singular = 0;
     for (int r = 0; r < 4; r++) {
         double complex l = lam[r];
         int rc = conj_of[r];
@@ -220,7 +228,16 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
             }
         }
     }
-    memcpy(b->V, V, sizeof V);
+    *singular_out = singular;
+    return SS_OK;
+}
+
+/* One Newton-Schulz step on V^{-1}, and the Frobenius condition
+ * number of the unit modes. */
+static double refine_inverse(const slip_basis *b, const double complex V[16],
+                             double complex Vinv[16], const int conj_of[4],
+                             int zero_mode)
+{
     /* Near a double root the roots' rounding leaves w_r^T v_s of order
      * eps cond^2 for r != s; one Newton-Schulz step X + X (I - V X)
      * takes the residual of the inverse down to that of an LU inverse.
@@ -228,56 +245,61 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
      * V X = sum over the kept modes of wt Re(v_r x_r^T) is real, and so is
      * R = I - V X: the step costs a real 4x4 product per kept row instead
      * of two complex 4x4 products. */
-    double cond = INFINITY;
-    if (!singular) {
-        /* (the kept modes and the zero root's, real, of weight 1) */
-        int nall = b->nm, all[4];
-        double wall[4];
-        for (int j = 0; j < b->nm; j++) {
-            all[j] = b->mode[j];
-            wall[j] = b->wt[j];
-        }
-        if (zero_mode >= 0) {
-            all[nall] = zero_mode;
-            wall[nall++] = 1;
-        }
-        double R[16];
-        for (int i = 0; i < 4; i++)
-            for (int l = 0; l < 4; l++) {
-                double acc = i == l;
-                for (int j = 0; j < nall; j++) { /* wt Re(v_ir x_rl) */
-                    double complex v = V[4 * i + all[j]],
-                                   x = Vinv[4 * all[j] + l];
-                    acc -= wall[j] * (creal(v) * creal(x)
-                                      - cimag(v) * cimag(x));
-                }
-                R[4 * i + l] = acc;
-            }
-        for (int j = 0; j < nall; j++) {
-            int r = all[j], rc = conj_of[r];
-            double complex x[4];
-            for (int l = 0; l < 4; l++) {
-                x[l] = Vinv[4 * r + l];
-                for (int i = 0; i < 4; i++)
-                    x[l] += Vinv[4 * r + i] * R[4 * i + l];
-            }
-            for (int l = 0; l < 4; l++) {
-                Vinv[4 * r + l] = x[l];
-                if (rc >= 0)
-                    Vinv[4 * rc + l] = conj(x[l]);
-            }
-        }
-        /* The Frobenius condition number |V|_F |V^{-1}|_F of the unit
-         * modes (|V|_F = 2): an upper bound on cond_2(V), at most 4 times
-         * it. */
-        double vinv_f2 = 0;
-        for (int i = 0; i < 16; i++)
-            vinv_f2 += creal(Vinv[i]) * creal(Vinv[i])
-                       + cimag(Vinv[i]) * cimag(Vinv[i]);
-        cond = 2 * sqrt(vinv_f2);
-        if (!isfinite(cond))
-            cond = INFINITY;
+    /* (the kept modes and the zero root's, real, of weight 1) */
+    int nall = b->nm, all[4];
+    double wall[4];
+    for (int j = 0; j < b->nm; j++) {
+        all[j] = b->mode[j];
+        wall[j] = b->wt[j];
     }
+    if (zero_mode >= 0) {
+        all[nall] = zero_mode;
+        wall[nall++] = 1;
+    }
+    double R[16];
+    for (int i = 0; i < 4; i++)
+        for (int l = 0; l < 4; l++) {
+            double acc = i == l;
+            for (int j = 0; j < nall; j++) { /* wt Re(v_ir x_rl) */
+                double complex v = V[4 * i + all[j]],
+                               x = Vinv[4 * all[j] + l];
+                acc -= wall[j] * (creal(v) * creal(x)
+                                  - cimag(v) * cimag(x));
+            }
+            R[4 * i + l] = acc;
+        }
+    for (int j = 0; j < nall; j++) {
+        int r = all[j], rc = conj_of[r];
+        double complex x[4];
+        for (int l = 0; l < 4; l++) {
+            x[l] = Vinv[4 * r + l];
+            for (int i = 0; i < 4; i++)
+                x[l] += Vinv[4 * r + i] * R[4 * i + l];
+        }
+        for (int l = 0; l < 4; l++) {
+            Vinv[4 * r + l] = x[l];
+            if (rc >= 0)
+                Vinv[4 * rc + l] = conj(x[l]);
+        }
+    }
+    /* The Frobenius condition number |V|_F |V^{-1}|_F of the unit
+     * modes (|V|_F = 2): an upper bound on cond_2(V), at most 4 times
+     * it. */
+    double vinv_f2 = 0;
+    for (int i = 0; i < 16; i++)
+        vinv_f2 += creal(Vinv[i]) * creal(Vinv[i])
+                   + cimag(Vinv[i]) * cimag(Vinv[i]);
+    double cond = 2 * sqrt(vinv_f2);
+    return isfinite(cond) ? cond : INFINITY;
+}
+
+/* The modal form where the modes are well conditioned, else the
+ * block-diagonal one (slip_blocks.c); then the scan's grid. */
+static void choose_form(slip_basis *b, const double complex lam[4],
+                        const double complex V[16],
+                        const double complex Vinv[16], int singular,
+                        double cond)
+{
     /* The modal form's rounding is componentwise: c = Lambda^{-1} V^{-1}
      * f0 and V c carry eps |V| |Lambda^{-1}| |V^{-1}| |f0|, which a scaling
      * of the state's components (units: a fast string mode's angles are
@@ -291,16 +313,20 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
                                                       : scaled_condition(V, Vinv);
     b->modal = b->cond_scaled <= SS_MODAL_CONDITION_MAX;
     if (b->modal)
-        memcpy(b->Vinv, Vinv, sizeof Vinv);
+        memcpy(b->Vinv, Vinv, sizeof b->Vinv);
     else
         ss__slip_blocks_init(b, lam);
     ss__slip_scan_init(b);
+}
 
+static void particular_solution(const ss_params *p, slip_basis *b)
+{
     /* Corrected particular solution, eq. (21) with ERRATA item 2.  For
      * kappa_i = 0 none is constant: the string drifts at the speed c of
      * J_T p'' = 0 = -kappa_p c - W C_f with u = W C_f (p - q = W C_f / k),
      * y = (c s, c, c s - W C_f / k, c) for slip+ (ss_piecewise adds the
      * ramp c s). */
+    int ki0 = p->kappa_i == 0;
     double wcf = p->W * p->C_f;
     if (ki0) {
         b->drift = -wcf / p->kappa_p;
@@ -311,7 +337,10 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
         b->d1 = -wcf / p->kappa_i;
         b->d2 = -wcf * (1.0 / p->kappa_i + 1.0 / p->k);
     }
+}
 
+static void event_bounds(const ss_params *p, slip_basis *b)
+{
     /* Event functional bounds: g = Omega_0 + q' is e4 . z, g'' = (A^2 z)_4. */
     double e4[4] = {0, 0, 0, 1}, r2[4] = {0, 0, 0, 0};
     for (int j = 0; j < 4; j++)
@@ -320,38 +349,80 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
     b->n_g = slip_dual_norm(p, e4);
     b->n_g2 = slip_dual_norm(p, r2);
     memcpy(b->r2, r2, sizeof r2);
+}
 
-    if (m) {
-        for (int r = 0; r < 4; r++) {
-            m->lambda_re[r] = creal(lam[r]);
-            m->lambda_im[r] = cimag(lam[r]);
-            /* k0 = (alpha, theta) components, unit norm, larger one real > 0 */
-            double complex k1 = V[r], k2 = V[8 + r];
-            /* (components of a unit vector: their squares cannot
-             * overflow; dividing by the unit phase z / |z| of the larger
-             * is multiplying by conj(z) / |z|) */
-            double a1 = creal(k1 * conj(k1)), a2 = creal(k2 * conj(k2));
-            if (a1 >= a2) {
-                double n = sqrt(a1);
-                k2 = k2 * conj(k1) / n;
-                k1 = n; /* (exactly real) */
-            } else {
-                double n = sqrt(a2);
-                k1 = k1 * conj(k2) / n;
-                k2 = n;
-            }
-            double nk = sqrt(creal(k1 * conj(k1)) + creal(k2 * conj(k2)));
-            m->k0_re[r][0] = creal(k1) / nk;
-            m->k0_im[r][0] = cimag(k1) / nk;
-            m->k0_re[r][1] = creal(k2) / nk;
-            m->k0_im[r][1] = cimag(k2) / nk;
+/* The eigen-structure as ss_slip_modes reports it: the roots, the modes'
+ * (alpha, theta) components k0 of eq. (20), d and e of eqs. (21)-(22). */
+static void modes_of(const ss_params *p, const slip_basis *b,
+                     const double complex lam[4], const double complex V[16],
+                     double cond, ss_slip_modes *m)
+{
+    for (int r = 0; r < 4; r++) {
+        m->lambda_re[r] = creal(lam[r]);
+        m->lambda_im[r] = cimag(lam[r]);
+        /* k0 = (alpha, theta) components, unit norm, larger one real > 0 */
+        double complex k1 = V[r], k2 = V[8 + r];
+        /* (components of a unit vector: their squares cannot
+         * overflow; dividing by the unit phase z / |z| of the larger
+         * is multiplying by conj(z) / |z|) */
+        double a1 = creal(k1 * conj(k1)), a2 = creal(k2 * conj(k2));
+        if (a1 >= a2) {
+            double n = sqrt(a1);
+            k2 = k2 * conj(k1) / n;
+            k1 = n; /* (exactly real) */
+        } else {
+            double n = sqrt(a2);
+            k1 = k1 * conj(k2) / n;
+            k2 = n;
         }
-        m->d[0] = b->d1;
-        m->d[1] = b->d2;
-        m->e[0] = m->e[1] = p->Omega_0 + b->drift;
-        m->condition = cond;
-        m->modal = b->modal;
+        double nk = sqrt(creal(k1 * conj(k1)) + creal(k2 * conj(k2)));
+        m->k0_re[r][0] = creal(k1) / nk;
+        m->k0_im[r][0] = cimag(k1) / nk;
+        m->k0_re[r][1] = creal(k2) / nk;
+        m->k0_im[r][1] = cimag(k2) / nk;
     }
+    m->d[0] = b->d1;
+    m->d[1] = b->d2;
+    m->e[0] = m->e[1] = p->Omega_0 + b->drift;
+    m->condition = cond;
+    m->modal = b->modal;
+}
+
+int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
+                        ss_error *err)
+{
+    /* kappa_i = 0 (a proportional drive) makes lambda = 0 a root, of the
+     * whole string's drift (1, 0, 1, 0); with kappa_p = 0 too it is
+     * double (the top drive is not driven at all), and V singular */
+    if (p->kappa_i == 0 && !(p->kappa_p > 0))
+        return ss_error_set(err, SS_EDOMAIN,
+                            "kappa_i = kappa_p = 0: no drive (lambda = 0 is "
+                            "a double root of eq. (19)); the closed form "
+                            "needs kappa_p > 0 or kappa_i > 0");
+    memset(b, 0, sizeof *b);
+    memset(m, 0, sizeof *m);
+    ss_slip_matrix(p, b->A);
+    double complex lam[4], V[16], Vinv[16];
+    int st = slip_roots(p, lam, err);
+    if (st != SS_OK)
+        return st;
+    memcpy(b->lam, lam, sizeof lam);
+    int conj_of[4], zero_mode, singular = 0;
+    int unpaired = keep_modes(b, lam, conj_of, &zero_mode);
+    b->inv_JT = 1 / p->J_T;
+    b->inv_JB = 1 / p->J_B;
+    if ((st = closed_form_modes(p, lam, conj_of, V, Vinv, &singular, err))
+        != SS_OK)
+        return st;
+    singular |= unpaired;
+    memcpy(b->V, V, sizeof V);
+    double cond = singular ? INFINITY
+                           : refine_inverse(b, V, Vinv, conj_of, zero_mode);
+    choose_form(b, lam, V, Vinv, singular, cond);
+    particular_solution(p, b);
+    event_bounds(p, b);
+    if (m)
+        modes_of(p, b, lam, V, cond, m);
     return SS_OK;
 }
 
