@@ -190,6 +190,98 @@ static double slip_slope(const ss_params *p, ss_phase_kind kind, double u)
            / (p->W * p->S_f);
 }
 
+/* The grazing monitors of the phase of `kind` that ended at ev after
+ * dur, into r (start_slope: the current slip's J_B |theta''| / (W S_f)
+ * at its start).  A phase of almost no length ends almost as it began:
+ * at a kink, where a reversal or a stick of zero length appears and the
+ * cycle goes on without a jump, a reversal ends as flat as it starts,
+ * and a stick (under 1e-3 of the return so far) releases where it began.
+ * The tangency monitors leave them out: a slip's end counts only where
+ * it is ten times steeper at its start (a reversal of 0.0067 s near a
+ * kink, J_B |theta''| = 1.5e-3 W S_f at both ends, had read as a tangent
+ * end). */
+static void phase_monitors(ss_piecewise *pw, ss_phase_kind kind,
+                           const ss_event *ev, double dur, int refine,
+                           double start_slope, ss_return *r)
+{
+    const ss_params *p = ss_piecewise_params(pw);
+    double W0 = p->Omega_0;
+    if (kind == SS_STICK) {
+        r->tau = dur;
+        /* the smallest margin 1 - |u| / (W S_f) at a maximum of |u|
+         * inside the stick, every extremum of u located (samples had
+         * missed one within their last interval before the release,
+         * 0.17 s before it: a tangency a random branch's continuation
+         * stalled at, unnamed; test_returnmap) */
+        if (refine)
+            r->min_stick_margin = fmin(r->min_stick_margin,
+                                       ss__stick_min_margin(pw, dur));
+        if (!(dur < 1e-3 * ev->t)) /* (not vanishing) */
+            r->min_release_margin = fmin(r->min_release_margin,
+                                         release_margin(p, ev));
+    } else {
+        slip_extrema(pw, dur, W0, refine, &r->max_theta_dot,
+                     &r->min_slip_theta_dot);
+        /* the slip's end against the rule's limit (W C_f, or W S_f
+         * for the static rule), where the rule switches between
+         * stick and reversal: a reversal of zero length appears */
+        double lim = p->W * (ss_piecewise_rule(pw) == SS_RULE_STATIC
+                                 ? p->S_f
+                                 : p->C_f);
+        if (lim > 0)
+            r->min_end_margin = fmin(r->min_end_margin,
+                                     fabs(fabs(ev->u) - lim) / lim);
+        /* theta'' at the end: J_B theta'' = u - sgn W C_f, 0 where
+         * the end is tangent (beyond, theta_dot stays of one sign and
+         * the slip goes on: the cycle jumps) */
+        double slope = slip_slope(p, kind, ev->u);
+        if (start_slope > 10 * slope)
+            r->min_end_slope = fmin(r->min_end_slope, slope);
+    }
+}
+
+/* The Jacobian through the phase of `kind` that ended at ev after dur:
+ * M <- S Phi M, Phi the phase's transition matrix, S the saltation at the
+ * event (the projection onto the section at the return). */
+static int jacobian_step(ss_piecewise *pw, ss_phase_kind kind,
+                         const ss_event *ev, double dur, double M[16],
+                         ss_error *err)
+{
+    const ss_params *p = ss_piecewise_params(pw);
+    double W0 = p->Omega_0, Phi[16], fm[4], fp[4], g[4], S[16], ye[4];
+    int st;
+    if ((st = ss__phase_stm(pw, dur, Phi)) != SS_OK)
+        return ss_error_set(err, st, "phase transition matrix "
+                            "failed at t = %.17g", ev->t);
+    ye[0] = ev->x[0] - W0 * ev->t;
+    ye[1] = ev->x[1] - W0;
+    ye[2] = ev->x[2] - W0 * ev->t;
+    ye[3] = -W0;
+    ss__field(pw, kind, ye, fm);
+    if (kind == SS_STICK) { /* h = u -+ W S_f */
+        g[0] = p->k, g[1] = p->beta_v, g[2] = -p->k, g[3] = -p->beta_v;
+    } else { /* h = theta_dot */
+        g[0] = g[1] = g[2] = 0, g[3] = 1;
+    }
+    if (ev->to == SS_STICK) /* the return: project onto the section */
+        memset(fp, 0, sizeof fp);
+    else
+        ss__field(pw, ev->to, ye, fp);
+    if (ev->to == SS_STICK && kind != SS_STICK) {
+        /* Poincare projection I - f g^T/(g.f) */
+        if (saltation(fm, fp, g, S) != SS_OK)
+            return ss_error_set(err, SS_EDOMAIN, "the return at "
+                                "t = %.17g is tangent to the section",
+                                ev->t);
+    } else if (saltation(fm, fp, g, S) != SS_OK)
+        return ss_error_set(err, SS_EDOMAIN, "grazing event at "
+                            "t = %.17g: the map is not "
+                            "differentiable there", ev->t);
+    matmul4(Phi, M, M);
+    matmul4(S, M, M);
+    return SS_OK;
+}
+
 static int return_map(ss_piecewise *pw, const double x[3], double max_period,
                       int refine, ss_return *r, double DP[9], ss_error *err)
 {
@@ -220,78 +312,9 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
         r->seq[r->nphases++] = kind;
         r->grazing |= ev.grazing;
         double dur = ev.t - t0;
-        /* A phase of almost no length ends almost as it began: at a kink,
-         * where a reversal or a stick of zero length appears and the cycle
-         * goes on without a jump, a reversal ends as flat as it starts, and
-         * a stick (under 1e-3 of the return so far) releases where it
-         * began.  The tangency monitors below leave them out: a slip's end
-         * counts only where it is ten times steeper at its start (a
-         * reversal of 0.0067 s near a kink, J_B |theta''| = 1.5e-3 W S_f at
-         * both ends, had read as a tangent end). */
-        if (kind == SS_STICK) {
-            r->tau = dur;
-            /* the smallest margin 1 - |u| / (W S_f) at a maximum of |u|
-             * inside the stick, every extremum of u located (samples had
-             * missed one within their last interval before the release,
-             * 0.17 s before it: a tangency a random branch's continuation
-             * stalled at, unnamed; test_returnmap) */
-            if (refine)
-                r->min_stick_margin = fmin(r->min_stick_margin,
-                                           ss__stick_min_margin(pw, dur));
-            if (!(dur < 1e-3 * ev.t)) /* (not vanishing) */
-                r->min_release_margin = fmin(r->min_release_margin,
-                                             release_margin(p, &ev));
-        } else {
-            slip_extrema(pw, dur, W0, refine, &r->max_theta_dot,
-                         &r->min_slip_theta_dot);
-            /* the slip's end against the rule's limit (W C_f, or W S_f
-             * for the static rule), where the rule switches between
-             * stick and reversal: a reversal of zero length appears */
-            double lim = p->W * (ss_piecewise_rule(pw) == SS_RULE_STATIC
-                                     ? p->S_f
-                                     : p->C_f);
-            if (lim > 0)
-                r->min_end_margin = fmin(r->min_end_margin,
-                                         fabs(fabs(ev.u) - lim) / lim);
-            /* theta'' at the end: J_B theta'' = u - sgn W C_f, 0 where
-             * the end is tangent (beyond, theta_dot stays of one sign and
-             * the slip goes on: the cycle jumps) */
-            double slope = slip_slope(p, kind, ev.u);
-            if (start_slope > 10 * slope)
-                r->min_end_slope = fmin(r->min_end_slope, slope);
-        }
-        if (DP) {
-            double Phi[16], fm[4], fp[4], g[4], S[16], ye[4];
-            if ((st = ss__phase_stm(pw, dur, Phi)) != SS_OK)
-                return ss_error_set(err, st, "phase transition matrix "
-                                    "failed at t = %.17g", ev.t);
-            ye[0] = ev.x[0] - W0 * ev.t;
-            ye[1] = ev.x[1] - W0;
-            ye[2] = ev.x[2] - W0 * ev.t;
-            ye[3] = -W0;
-            ss__field(pw, kind, ye, fm);
-            if (kind == SS_STICK) { /* h = u -+ W S_f */
-                g[0] = p->k, g[1] = p->beta_v, g[2] = -p->k, g[3] = -p->beta_v;
-            } else { /* h = theta_dot */
-                g[0] = g[1] = g[2] = 0, g[3] = 1;
-            }
-            if (ev.to == SS_STICK) /* the return: project onto the section */
-                memset(fp, 0, sizeof fp);
-            else
-                ss__field(pw, ev.to, ye, fp);
-            if (ev.to == SS_STICK && kind != SS_STICK) {
-                /* Poincare projection I - f g^T/(g.f) */
-                if (saltation(fm, fp, g, S) != SS_OK)
-                    return ss_error_set(err, SS_EDOMAIN, "the return at "
-                                        "t = %.17g is tangent to the section",
-                                        ev.t);
-            } else if (saltation(fm, fp, g, S) != SS_OK)
-                return ss_error_set(err, SS_EDOMAIN, "grazing event at "
-                                    "t = %.17g: the map is not "
-                                    "differentiable there", ev.t);
-            matmul4(Phi, M, M);
-            matmul4(S, M, M);
-        }
+        phase_monitors(pw, kind, &ev, dur, refine, start_slope, r);
+        if (DP && (st = jacobian_step(pw, kind, &ev, dur, M, err)) != SS_OK)
+            return st;
         if (ev.to == SS_STICK && kind != SS_STICK) {
             ss_section_from_state(p, ev.t, ev.x, r->x);
             r->period = ev.t;
