@@ -119,15 +119,13 @@ double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
     if (!(G + h * G1 > q) || (m2 > 0 && 2 * G1 / m2 > SCAN_WORTH * h))
         return 0;
     double cg = SS_SCAN_STEP_ERR * sa, cg1 = SS_SCAN_STEP_ERR * sl;
-    /* Both modes at once (lanes j = 0, 1), both tests at once (lane 0:
+    /* Both modes at once (lanes j = 0, 1) and both tests at once (lane 0:
      * A = sigma g - err; lane 1: A + h B - q = sigma (g + h g') - err' - q,
-     * one sum with u = v + h vl), and two points a step, E_{i+1} = E_i x
-     * and E_{i+2} = E_i x^2 from the same E_i, so that the chain of
-     * dependent products is half as long (x^2 rounded once more: within
-     * the 32 eps a step that the bound allows it). */
+     * one sum with u = v + h vl), one grid point a step: E_{i+1} = E_i x.
+     * The test at s_i proves [s_i, s_i + h]; the last point, s_n, is
+     * proven by the test before it and not tested itself. */
     v2d XR = {b->scan_xr[0], b->scan_xr[1]};
     v2d XI = {b->scan_xi[0], b->scan_xi[1]};
-    v2d YR = XR * XR - XI * XI, YI = 2 * XR * XI;
     v2d VR = {sg * vr[0], sg * vr[1]}, VI = {sg * vi[0], sg * vi[1]};
     v2d UR = VR + h * (v2d){sg * wr[0], sg * wr[1]};
     v2d UI = VI + h * (v2d){sg * wi[0], sg * wi[1]};
@@ -136,34 +134,19 @@ double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
     v2d DE = {cg, cg + h * cg1}, ERR = {0, 0};
     double n = ss__fmin(SCAN_MAX, s_cap / h - 1);
     int i = 0;
-    while (i + 2 <= n) {
-        v2d AR = ER * XR - EI * XI, AI = ER * XI + EI * XR;
-        v2d BR = ER * YR - EI * YI, BI = ER * YI + EI * YR;
-        v2d GV = VR * AR - VI * AI, PV = UR * AR - UI * AI;
-        v2d W = (v2d){GV[0], PV[0]} + (v2d){GV[1], PV[1]} + C - (ERR + DE);
-        if (!(W[0] > 0 && W[1] > 0)) {
-            ER = AR;
-            EI = AI;
-            i += 1;
-            goto stop;
-        }
-        GV = VR * BR - VI * BI;
-        PV = UR * BR - UI * BI;
-        ERR += 2 * DE;
-        ER = BR;
-        EI = BI;
-        i += 2;
-        W = (v2d){GV[0], PV[0]} + (v2d){GV[1], PV[1]} + C - ERR;
-        if (!(W[0] > 0 && W[1] > 0))
-            goto stop; /* [0, s_i] is proven; [s_i, s_i + h] is not */
-    }
-    if (i + 1 <= n) { /* one point left */
+    while (i + 1 <= n) {
         v2d AR = ER * XR - EI * XI, AI = ER * XI + EI * XR;
         ER = AR;
         EI = AI;
+        ERR += DE;
         i += 1;
+        if (!(i + 1 <= n))
+            break;
+        v2d GV = VR * ER - VI * EI, PV = UR * ER - UI * EI;
+        v2d W = (v2d){GV[0], PV[0]} + (v2d){GV[1], PV[1]} + C - ERR;
+        if (!(W[0] > 0 && W[1] > 0))
+            break; /* [0, s_i] is proven; [s_i, s_i + h] is not */
     }
-stop:;
     double e0r = ER[0], e0i = EI[0], e1r = ER[1], e1i = EI[1];
     double g = c + (vr[0] * e0r - vi[0] * e0i) + (vr[1] * e1r - vi[1] * e1i);
     double d = (wr[0] * e0r - wi[0] * e0i) + (wr[1] * e1r - wi[1] * e1i);
