@@ -129,14 +129,15 @@ int ss__slip_roots_lapack(const ss_params *p, double wr[4], double wi[4],
      * are wanted: dgebal (balance), the Householder reduction to
      * Hessenberg form (dgehd2's, which dgehrd uses for n < 128; here
      * hessenberg4) and dlahqr (the double-shift QR, which dhseqr uses for
-     * n < 75).  Called directly they skip dgeev's ilaenv queries and
-     * workspace logic, a sixth of its time on this 4x4, and hessenberg4
-     * dgehd2's BLAS calls, an eighth of the set-up (make bench); the
-     * roots are dgeev's up to rounding (tests/test_eig.c).  dgeev remains
-     * the fallback, and also covers the matrix norms outside the range
-     * dgeev would rescale.
+     * n < 75), called directly: without dgeev's ilaenv queries and
+     * workspace logic, and without dgehd2's BLAS calls, which on a 4x4
+     * cost more than the arithmetic.  Every slip basis takes this path
+     * once, and a continuation builds one per evaluation (its parameter
+     * changes at each); the roots are dgeev's up to rounding
+     * (tests/test_eig.c).  dgeev remains the fallback, and also covers
+     * the matrix norms outside the range dgeev would rescale.
      * Only the eigenvalues: with them the modes are eq. (20) in closed
-     * form (ss__slip_basis_init), and V^{-1} needs no factorisation. */
+     * form (slip_basis.c), and V^{-1} needs no factorisation. */
     double a0[16], a[16]; /* A column-major; LAPACK's copy */
     double amax = 0;
     for (int i = 0; i < 16; i++) {
