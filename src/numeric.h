@@ -32,10 +32,11 @@ static const double ss__series_inv[9] = {0, 1, 1.0 / 2, 1.0 / 3, 1.0 / 4,
 #endif
 
 /* fmax and fmin as C defines them (a NaN argument yields the other one),
- * inline: libm's are calls, and a call clobbers every xmm register, so
- * the hot paths (a slip's start, the set-up's loops) spilled around them.
- * Only the sign of an equal zero may differ from libm's, which no caller
- * reads. */
+ * inline: the engine's one idiom for a larger or smaller of two doubles.
+ * GCC compiles libm's as calls, and a call clobbers every xmm register,
+ * so the hot paths (a slip's start, the set-up's loops) spilled around
+ * them.  Only the sign of an equal zero may differ from libm's, which no
+ * caller reads. */
 static inline double ss__fmax(double a, double b)
 {
     return a > b || b != b ? a : b;

@@ -42,7 +42,7 @@ int ss_return_map_m(ss_piecewise *pw, const double x[3], int m,
             matmul3(Di, D, D);
         o->period += o->last.period;
         o->stick_duration += o->last.tau;
-        o->max_theta_dot = fmax(o->max_theta_dot, o->last.max_theta_dot);
+        o->max_theta_dot = ss__fmax(o->max_theta_dot, o->last.max_theta_dot);
         for (int i = 0; i < o->last.nphases && o->nphases < SS_SEQ_MAX; i++)
             o->seq[o->nphases++] = o->last.seq[i];
         memcpy(xc, o->last.x, sizeof xc);
@@ -257,7 +257,7 @@ int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
     for (int q = 1; q <= QMAX && q <= n; q++) {
         double d = 0;
         for (int i = 0; i < 3; i++)
-            d = fmax(d, fabs(xr[n][i] - xr[n - q][i]) / (1 + fabs(xr[n][i])));
+            d = ss__fmax(d, fabs(xr[n][i] - xr[n - q][i]) / (1 + fabs(xr[n][i])));
         dq[q] = d;
         if (d < dq[best])
             best = q;

@@ -56,7 +56,7 @@ static void each_extremum(event_eval_fn f, shift_ctx *c, double dur,
             double d = v.m2 > 0 ? sqrt(2 * SS_ROUNDING * DBL_EPSILON * v.scale
                                          / v.m2)
                                 : 0;
-            c->s0 = x + fmax(d, 1e-12 * (pw->t0 + x + 1));
+            c->s0 = x + ss__fmax(d, 1e-12 * (pw->t0 + x + 1));
         } else {
             sigma = -sigma;
             c->s0 = x > c->s0 ? x : nextafter(c->s0, INFINITY);
@@ -99,13 +99,13 @@ static void slip_extremum(const ss_piecewise *pw, double x, int sigma,
     event_value t;
     ss__slip_event(pw, x, &t);
     if (sigma > 0) /* theta'' falls through 0: a maximum of theta_dot */
-        *a->maxv = fmax(*a->maxv, t.g);
+        *a->maxv = ss__fmax(*a->maxv, t.g);
     if (sigma == -a->k)
         a->pending = a->k * t.g;
     else if (a->pending == a->pending) {
         /* |theta_dot| rose again after the dip: the dip lies inside the
          * slip (not its end, tangent to theta_dot = 0) */
-        *a->dip = fmin(*a->dip, fabs(a->pending));
+        *a->dip = ss__fmin(*a->dip, fabs(a->pending));
         a->pending = NAN;
     }
 }
@@ -136,7 +136,7 @@ static void stick_slope(const void *ctx, double s, event_value *v)
     v->dg = t.d2g;
     v->d2g = t.d3g;
     v->d3g = ec * pw->sa[4] + es * pw->sb[4];
-    v->m2 = t.m3 < pw->m3_stick ? t.m3 : pw->m3_stick;
+    v->m2 = ss__fmin(t.m3, pw->m3_stick);
     v->m3 = t.m4;
     v->m4 = INFINITY;
     v->scale = fabs(pw->U1) + fabs(ec * pw->sa[1]) + fabs(es * pw->sb[1]);
@@ -152,7 +152,7 @@ static void stick_extremum(const ss_piecewise *pw, double x, int sigma,
     event_value t;
     ss__stick_torque(pw, x, &t);
     if (sigma * t.g > 0)
-        *best = fmin(*best, 1 - fabs(t.g) / (pw->p.W * pw->p.S_f));
+        *best = ss__fmin(*best, 1 - fabs(t.g) / (pw->p.W * pw->p.S_f));
 }
 
 double ss__stick_min_margin(const ss_piecewise *pw, double dur)

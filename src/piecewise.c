@@ -188,7 +188,7 @@ void ss__stick_torque_cs(const ss_piecewise *pw, double s, double ec,
     v->aux[1] = w2;
     /* (amp is infinite unless under-damped: never inf * 0) */
     double me = isfinite(pw->amp[0]) ? pw->amp[0] * e : INFINITY;
-    v->m2 = me < pw->m2_stick ? me : pw->m2_stick;
+    v->m2 = ss__fmin(me, pw->m2_stick);
     v->m3 = isfinite(pw->amp[1]) ? pw->amp[1] * e : INFINITY;
     v->m4 = isfinite(pw->amp[2]) ? pw->amp[2] * e : INFINITY;
     if (b->d2 > 0) {
@@ -289,7 +289,7 @@ double ss__phase_frequency(const ss_piecewise *pw)
         return pw->stick.d2 < 0 ? pw->stick.delta : 0;
     double om = 0;
     for (int r = 0; r < 4; r++)
-        om = fmax(om, fabs(cimag(pw->slip.lam[r])));
+        om = ss__fmax(om, fabs(cimag(pw->slip.lam[r])));
     return om;
 }
 
@@ -454,7 +454,7 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
         /* the search need not go past the time the modes prove enough;
          * it goes to a lower bound of that time first */
         double s_lo = ss__slip_never_after(pw, 0), s_never = s_lo;
-        double cap0 = s_lo < s_max ? s_lo : s_max;
+        double cap0 = ss__fmin(s_lo, s_max);
         event_value at;
         double s0 = ss__slip_scan_phase(pw, cap0, &at);
         if (pw->slip.blocks && pw->kind == SS_SLIP_POS) {
@@ -484,7 +484,7 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
         if (st == SS_HORIZON && s_lo < s_max) {
             /* root-free up to s_lo: on to the time itself */
             s_never = ss__slip_never_after(pw, 1);
-            double cap = s_never < s_max ? s_never : s_max;
+            double cap = ss__fmin(s_never, s_max);
             if (cap > s_lo)
                 st = ss__locate_first_root_from(ss__slip_event, pw, pw->kind,
                                                 s_lo, cap, pw->t0, pw->rtol,

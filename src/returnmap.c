@@ -86,7 +86,7 @@ static double dip_minimum(double (*f)(double, void *), phase_fn_ctx *c,
         for (int it = 0; it < 100; it++) {
             if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS)
                 break;
-            best = fmin(best, gsl_min_fminimizer_f_minimum(m));
+            best = ss__fmin(best, gsl_min_fminimizer_f_minimum(m));
             if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(m),
                                       gsl_min_fminimizer_x_upper(m), 0,
                                       1e-12) == GSL_SUCCESS)
@@ -105,7 +105,7 @@ static void dip_minima(double (*f)(double, void *), phase_fn_ctx *c,
 {
     for (int i = 2; i < N - 1; i++)
         if (v[i] < v[i - 1] && v[i] < v[i + 1])
-            *minv = fmin(*minv,
+            *minv = ss__fmin(*minv,
                          refine ? dip_minimum(f, c, i * h, h, v[i]) : v[i]);
 }
 
@@ -154,10 +154,10 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
         if (den < 0) {
             double sv = bs + 0.5 * h * (a - c) / den;
             ss__phase_deviation(pw, sv, y);
-            best = fmax(best, W0 + y[3]);
+            best = ss__fmax(best, W0 + y[3]);
         }
     }
-    *maxv = fmax(*maxv, best);
+    *maxv = ss__fmax(*maxv, best);
 }
 
 /* The release's margin against a tangency: with theta frozen (15), u' =
@@ -214,10 +214,10 @@ static void phase_monitors(ss_piecewise *pw, ss_phase_kind kind,
          * 0.17 s before it: a tangency a random branch's continuation
          * stalled at, unnamed; test_returnmap) */
         if (refine)
-            r->min_stick_margin = fmin(r->min_stick_margin,
+            r->min_stick_margin = ss__fmin(r->min_stick_margin,
                                        ss__stick_min_margin(pw, dur));
         if (!(dur < 1e-3 * ev->t)) /* (not vanishing) */
-            r->min_release_margin = fmin(r->min_release_margin,
+            r->min_release_margin = ss__fmin(r->min_release_margin,
                                          release_margin(p, ev));
     } else {
         slip_extrema(pw, dur, W0, refine, &r->max_theta_dot,
@@ -229,14 +229,14 @@ static void phase_monitors(ss_piecewise *pw, ss_phase_kind kind,
                                  ? p->S_f
                                  : p->C_f);
         if (lim > 0)
-            r->min_end_margin = fmin(r->min_end_margin,
+            r->min_end_margin = ss__fmin(r->min_end_margin,
                                      fabs(fabs(ev->u) - lim) / lim);
         /* theta'' at the end: J_B theta'' = u - sgn W C_f, 0 where
          * the end is tangent (beyond, theta_dot stays of one sign and
          * the slip goes on: the cycle jumps) */
         double slope = slip_slope(p, kind, ev->u);
         if (start_slope > 10 * slope)
-            r->min_end_slope = fmin(r->min_end_slope, slope);
+            r->min_end_slope = ss__fmin(r->min_end_slope, slope);
     }
 }
 

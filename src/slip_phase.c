@@ -100,7 +100,7 @@ void ss__slip_event(const void *ctx, double s, event_value *v)
         /* Both bounds hold for all later times; the energy bound is immune
          * to the modal basis' conditioning, the modal one forgets decayed
          * fast modes (stiff settings).  Take the smaller. */
-        v->m2 = mb[0] < pw->m2_energy ? mb[0] : pw->m2_energy;
+        v->m2 = ss__fmin(mb[0], pw->m2_energy);
         v->m3 = mb[1];
         v->m4 = mb[2];
         v->aux[0] = em1r[0];
@@ -136,7 +136,7 @@ void ss__slip_event(const void *ctx, double s, event_value *v)
     /* expm's error grows with the terms it combines: the change along the
      * way, bounded by s |f0| and by |z0| + |z| */
     v->scale = 4 * (fabs(pw->p.Omega_0) + fabs(pw->y0[3]) + sdz
-                    + (s * sf < sz ? s * sf : sz));
+                    + ss__fmin(s * sf, sz));
     v->m2 = b->n_g2 * slip_energy_norm(&pw->p, z);
     /* the blocks' bounds, block by block (slip_blocks.c), forget a decayed
      * block, the energy's does not: the smaller; g''' is not formed off

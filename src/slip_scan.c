@@ -104,7 +104,7 @@ double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
         c -= vr[j]; /* g = g0 + sum Re(v (E - 1)) */
         mb += in->bn[0][j];
     }
-    double sg = in->sigma, m2 = mb < in->m2e ? mb : in->m2e;
+    double sg = in->sigma, m2 = ss__fmin(mb, in->m2e);
     double G = sg * in->g0, G1 = sg * in->dg0;
     /* rounding of the sums: their terms are at most |c| + sum |v| */
     double sc = fabs(in->g0) + 3 * sa;
@@ -174,7 +174,7 @@ double ss__slip_scan(const slip_basis *b, const slip_scan_in *in,
               + (b->nm > 1 ? re_mul(in->vl[1][1], e1r, e1i) : 0);
     at->d3g = re_mul(in->vl[2][0], e0r, e0i)
               + (b->nm > 1 ? re_mul(in->vl[2][1], e1r, e1i) : 0);
-    at->m2 = m[0] < in->m2e ? m[0] : in->m2e;
+    at->m2 = ss__fmin(m[0], in->m2e);
     at->m3 = m[1];
     at->m4 = m[2];
     at->scale = sc;
