@@ -81,7 +81,7 @@ static void slip_curvature(const void *ctx, double s, event_value *v)
     v->m2 = t.m3;
     v->m3 = t.m4;
     v->m4 = INFINITY;
-    v->scale = t.scale * c->pw->slip.lam_max + fabs(c->pw->dgn0[0]);
+    v->scale = t.scale * c->pw->slip.lam_max + fabs(c->pw->dg_start[0]);
 }
 
 typedef struct slip_acc {
@@ -135,11 +135,11 @@ static void stick_slope(const void *ctx, double s, event_value *v)
     v->g = t.dg;
     v->dg = t.d2g;
     v->d2g = t.d3g;
-    v->d3g = ec * pw->sa[4] + es * pw->sb[4];
+    v->d3g = ec * pw->torque_ec[4] + es * pw->torque_es[4];
     v->m2 = ss__fmin(t.m3, pw->m3_stick);
     v->m3 = t.m4;
     v->m4 = INFINITY;
-    v->scale = fabs(pw->U1) + fabs(ec * pw->sa[1]) + fabs(es * pw->sb[1]);
+    v->scale = fabs(pw->U1) + fabs(ec * pw->torque_ec[1]) + fabs(es * pw->torque_es[1]);
 }
 
 /* sigma = +1: u' falls through 0, a maximum of u (a shoulder if grazing,

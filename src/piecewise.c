@@ -103,10 +103,11 @@ int ss_piecewise_set_event_tol(ss_piecewise *pw, double rtol)
 /* ---- stick phase, eqs. (23)-(26) ------------------------------------ */
 
 /* Under-damped, the d-th derivative of l w is e^{-gamma s} (a cos(wd s) +
- * b sin(wd s) / wd) with a = sa[d], b = sb[d]: its amplitude. */
+ * b sin(wd s) / wd) with a = torque_ec[d], b = torque_es[d]: its
+ * amplitude. */
 static double stick_amplitude(const ss_piecewise *pw, int d)
 {
-    double x = pw->sa[d], y = pw->sb[d] * pw->stick.inv_delta;
+    double x = pw->torque_ec[d], y = pw->torque_es[d] * pw->stick.inv_delta;
     return fabs(x) < 1e150 && fabs(y) < 1e150 ? sqrt(x * x + y * y)
                                               : hypot(x, y); /* (slow) */
 }
@@ -139,8 +140,8 @@ static void stick_start(ss_piecewise *pw)
     double l[2] = {p->k, p->beta_v};
     for (int d = 0; d < 5; d++) {
         double g = b->gamma, w1 = pw->w0[0], w2 = pw->w0[1];
-        pw->sa[d] = l[0] * w1 + l[1] * w2;
-        pw->sb[d] = l[0] * (g * w1 + w2) + l[1] * (-b->omega2 * w1 - g * w2);
+        pw->torque_ec[d] = l[0] * w1 + l[1] * w2;
+        pw->torque_es[d] = l[0] * (g * w1 + w2) + l[1] * (-b->omega2 * w1 - g * w2);
         /* l <- l B, B = [[0, 1], [-omega2, -2 gamma]] */
         double l0 = -b->omega2 * l[1], l1 = l[0] - 2 * g * l[1];
         l[0] = l0;
@@ -159,8 +160,8 @@ static void stick_start(ss_piecewise *pw)
     /* u''' and u'''' only certify the last polish step (event_locate.c),
      * where a factor sqrt 2 is nothing: |a| + |b| / wd, without a root */
     for (int n = 1; n < 3; n++)
-        pw->amp[n] = under ? fabs(pw->sa[n + 2])
-                             + fabs(pw->sb[n + 2]) * b->inv_delta
+        pw->amp[n] = under ? fabs(pw->torque_ec[n + 2])
+                             + fabs(pw->torque_es[n + 2]) * b->inv_delta
                            : INFINITY;
     /* u itself: u - U0 - U1 s = l w(s), bounded by the energy of w0 and,
      * under-damped, by the amplitude of e^{-gamma s} (a cos + b sin / wd) */
@@ -180,10 +181,10 @@ void ss__stick_torque_cs(const ss_piecewise *pw, double s, double ec,
     double w1 = ec * pw->w0[0] + es * (b->gamma * pw->w0[0] + pw->w0[1]);
     double w2 = ec * pw->w0[1]
                 + es * (-b->omega2 * pw->w0[0] - b->gamma * pw->w0[1]);
-    v->g = pw->U0 + pw->U1 * s + ec * pw->sa[0] + es * pw->sb[0];
-    v->dg = pw->U1 + ec * pw->sa[1] + es * pw->sb[1];
-    v->d2g = ec * pw->sa[2] + es * pw->sb[2];
-    v->d3g = ec * pw->sa[3] + es * pw->sb[3];
+    v->g = pw->U0 + pw->U1 * s + ec * pw->torque_ec[0] + es * pw->torque_es[0];
+    v->dg = pw->U1 + ec * pw->torque_ec[1] + es * pw->torque_es[1];
+    v->d2g = ec * pw->torque_ec[2] + es * pw->torque_es[2];
+    v->d3g = ec * pw->torque_ec[3] + es * pw->torque_es[3];
     v->aux[0] = w1; /* the state, for stick_deviation_near */
     v->aux[1] = w2;
     /* (amp is infinite unless under-damped: never inf * 0) */

@@ -31,15 +31,19 @@ struct ss_piecewise {
     /* current phase, started at t0 from deviation state y0 */
     ss_phase_kind kind;
     double t0, y0[4];
-    /* slip, modal, per kept mode j (eq. (18)): z_i(s) = z0_i
-     * + sum_j Re(vc[i][j] (e^{lambda_j s} - 1)), vc = wt V c with
-     * c = V^{-1} z0 (slip_start); the event row i = 3 also as vc lambda^n
-     * (g^(n), n = 1..3) and as
-     * |vc| |lambda|^n (n = 0: times |e^{lambda s} - 1| the scale of g;
-     * n = 2..4: the bounds on g^(n) at s = 0, decaying as e^{sigma s}) */
-    double complex vc[4][4];
-    double complex wl[3][4]; /* vc lambda, vc lambda^2, vc lambda^3 */
-    double wabs[4], wln[3][4], dgn0[3];
+    /* slip, modal basis: the terms of eq. (18) per kept mode j
+     * (ss__slip_start), z_i(s) = z0_i + sum_j Re(mode_coef[i][j]
+     * (e^{lambda_j s} - 1)) */
+    double complex mode_coef[4][4]; /* wt V c, c = V^{-1} z0: row i of
+                                     * the state, kept mode j */
+    double complex coef_lam[3][4];  /* mode_coef[3] lambda^n, n = 1..3:
+                                     * the terms of g^(n), g = theta_dot */
+    double coef_abs[4];             /* |mode_coef[3][j]|: times |e^{lambda
+                                     * s} - 1|, the scale of g's terms */
+    double coef_bound[3][4];        /* |mode_coef[3][j]| |lambda_j|^n, n =
+                                     * 2..4: bounds of g^(n) from s = 0
+                                     * on, decaying as e^{sig_j s} */
+    double dg_start[3];             /* g^(n)(0), n = 1..3 */
     double ez0, m2_energy;   /* slip: |z0|_Q, n_g2 |z0|_Q (slip_event) */
     double z0[4];            /* slip: y0 - dstar */
     double f0[4];            /* slip: y0' = A z0, the field at the start */
@@ -48,9 +52,11 @@ struct ss_piecewise {
     double theta_a;          /* stick: frozen theta, eq. (14)/(24) */
     double P0, P1, w0[2];    /* stick: particular p = P0 + P1 s, eq. (26) */
     double U0, U1;           /* stick: particular part of u, linear in s */
-    /* stick: l w(s) = ec(s) a0 + es(s) b0 for l = (k, beta_v), l B, ...,
-     * l B^4, since exp(B s) = ec I + es (B + gamma I) (stick_phase.c) */
-    double sa[5], sb[5];
+    /* stick: u^(d) = l B^d w(s) = ec(s) torque_ec[d] + es(s)
+     * torque_es[d] (l = (k, beta_v), d = 0..4: the d-th derivative of u
+     * less its particular part), since exp(B s) = ec I + es (B + gamma I)
+     * (stick_phase.c) */
+    double torque_ec[5], torque_es[5];
     double m2_stick;         /* stick: bound on |u''| for the whole phase */
     double m3_stick;         /* stick: the same for |u'''| */
     double amp[3];           /* stick, under-damped: |u^(n)| <= amp[n-2]

@@ -31,7 +31,7 @@ static void modal_change(const ss_piecewise *pw, const double em1r[4],
                          const double em1i[4], double dz[4])
 {
     for (int i = 0; i < 4; i++)
-        dz[i] = mode_sum(pw->vc[i], pw->slip.nm, em1r, em1i);
+        dz[i] = mode_sum(pw->mode_coef[i], pw->slip.nm, em1r, em1i);
 }
 
 static int slip_dz(const ss_piecewise *pw, double s, double dz[4])
@@ -73,10 +73,10 @@ void ss__slip_event(const void *ctx, double s, event_value *v)
     double z[4];
     if (b->modal) {
         /* Only the exponentials are costly; every row is a cheap sum.
-         * g = theta_dot(0) + sum Re(vc (e^{lambda s} - 1)): its rounding
+         * g = theta_dot(0) + sum Re(mode_coef (e^{lambda s} - 1)): its rounding
          * is that of theta_dot(0) and of the terms of the change, which
          * vanish with s.  (A scale of the terms of z itself, |Omega_0| +
-         * |vc|, would hide a theta_dot that rises from 0 slower than
+         * |mode_coef|, would hide a theta_dot that rises from 0 slower than
          * eps Omega_0 per step: a slip that starts with J_B theta'' =
          * u - W C_f tiny, which then ended at once, within that
          * rounding; tests/test_events.c.) */
@@ -85,17 +85,17 @@ void ss__slip_event(const void *ctx, double s, event_value *v)
         double mb[3] = {0, 0, 0};
         ss__mode_expm1(b, s, em1r, em1i, ed);
         for (int j = 0; j < b->nm; j++) {
-            sc += pw->wabs[j] * (fabs(em1r[j]) + fabs(em1i[j]));
+            sc += pw->coef_abs[j] * (fabs(em1r[j]) + fabs(em1i[j]));
             /* |v lambda^n e^{lambda h}| <= |v| |lambda|^n for h >= 0, since
              * Re lambda <= 0: bounds on g'', g''', g'''' that decay mode
              * by mode */
             for (int n = 0; n < 3; n++)
-                mb[n] += pw->wln[n][j] * ed[j];
+                mb[n] += pw->coef_bound[n][j] * ed[j];
         }
-        v->g = g0 + mode_sum(pw->vc[3], b->nm, em1r, em1i);
-        v->dg = pw->dgn0[0] + mode_sum(pw->wl[0], b->nm, em1r, em1i);
-        v->d2g = pw->dgn0[1] + mode_sum(pw->wl[1], b->nm, em1r, em1i);
-        v->d3g = pw->dgn0[2] + mode_sum(pw->wl[2], b->nm, em1r, em1i);
+        v->g = g0 + mode_sum(pw->mode_coef[3], b->nm, em1r, em1i);
+        v->dg = pw->dg_start[0] + mode_sum(pw->coef_lam[0], b->nm, em1r, em1i);
+        v->d2g = pw->dg_start[1] + mode_sum(pw->coef_lam[1], b->nm, em1r, em1i);
+        v->d3g = pw->dg_start[2] + mode_sum(pw->coef_lam[2], b->nm, em1r, em1i);
         v->scale = sc;
         /* Both bounds hold for all later times; the energy bound is immune
          * to the modal basis' conditioning, the modal one forgets decayed
@@ -162,17 +162,17 @@ double ss__slip_scan_phase(ss_piecewise *pw, double s_cap, event_value *at)
     slip_scan_in in;
     in.sigma = pw->kind;
     in.g0 = pw->p.Omega_0 + pw->y0[3];
-    in.dg0 = pw->dgn0[0];
+    in.dg0 = pw->dg_start[0];
     in.m2e = pw->m2_energy;
     in.va = in.vla = 0;
     for (int j = 0; j < b->nm; j++) {
-        in.v[j] = pw->vc[3][j];
+        in.v[j] = pw->mode_coef[3][j];
         for (int k = 0; k < 3; k++) {
-            in.vl[k][j] = pw->wl[k][j];
-            in.bn[k][j] = pw->wln[k][j];
+            in.vl[k][j] = pw->coef_lam[k][j];
+            in.bn[k][j] = pw->coef_bound[k][j];
         }
-        in.va += pw->wabs[j];
-        in.vla += pw->wabs[j] * b->lamabs[j];
+        in.va += pw->coef_abs[j];
+        in.vla += pw->coef_abs[j] * b->lamabs[j];
     }
     unsigned long n;
     double s = ss__slip_scan(b, &in, s_cap, &n, at);
@@ -226,10 +226,10 @@ void ss__slip_start(ss_piecewise *pw, int sigma)
     }
     /* The per-mode terms of eq. (18) for this phase, once: c = V^{-1} z0
      * of the kept modes (cr + i ci; the other member of a pair is its
-     * conjugate), folded into vc = wt V c at once.  c is formed as
+     * conjugate), folded into mode_coef = wt V c at once.  c is formed as
      * Lambda^{-1} V^{-1} (A z0): V^{-1} z0 would spread eps cond(V) |z0|
      * into every mode. */
-    pw->dgn0[0] = pw->dgn0[1] = pw->dgn0[2] = 0;
+    pw->dg_start[0] = pw->dg_start[1] = pw->dg_start[2] = 0;
     for (int j = 0; j < b->nm; j++) {
         int r = b->mode[j];
         double wr = 0, wi = 0;
@@ -244,22 +244,22 @@ void ss__slip_start(ss_piecewise *pw, int sigma)
         for (int i = 0; i < 4; i++) {
             double vr = b->wt[j] * creal(b->V[4 * i + r]),
                    vi = b->wt[j] * cimag(b->V[4 * i + r]);
-            pw->vc[i][j] = CMPLX(vr * cr - vi * ci, vr * ci + vi * cr);
+            pw->mode_coef[i][j] = CMPLX(vr * cr - vi * ci, vr * ci + vi * cr);
         }
-        double ar = creal(pw->vc[3][j]), ai = cimag(pw->vc[3][j]);
+        double ar = creal(pw->mode_coef[3][j]), ai = cimag(pw->mode_coef[3][j]);
         double lr = creal(b->lam[r]), li = cimag(b->lam[r]);
         /* (terms of a bounded state: their squares cannot overflow) */
-        pw->wabs[j] = sqrt(ar * ar + ai * ai);
-        for (int n = 0; n < 3; n++) { /* vc lambda^{n+1} */
+        pw->coef_abs[j] = sqrt(ar * ar + ai * ai);
+        for (int n = 0; n < 3; n++) { /* mode_coef lambda^{n+1} */
             double tr = ar * lr - ai * li, ti = ar * li + ai * lr;
             ar = tr;
             ai = ti;
-            pw->wl[n][j] = CMPLX(ar, ai);
-            pw->dgn0[n] += ar;
+            pw->coef_lam[n][j] = CMPLX(ar, ai);
+            pw->dg_start[n] += ar;
         }
-        pw->wln[0][j] = pw->wabs[j] * b->lam2[j];
-        pw->wln[1][j] = pw->wln[0][j] * b->lamabs[j];
-        pw->wln[2][j] = pw->wln[1][j] * b->lamabs[j];
+        pw->coef_bound[0][j] = pw->coef_abs[j] * b->lam2[j];
+        pw->coef_bound[1][j] = pw->coef_bound[0][j] * b->lamabs[j];
+        pw->coef_bound[2][j] = pw->coef_bound[1][j] * b->lamabs[j];
     }
 }
 
@@ -313,7 +313,7 @@ int ss__slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
     /* (y0 + the change row by row, not through an array of the change:
      * its scalar stores, read back in pairs, stall their forwarding) */
     for (int i = 0; i < 4; i++)
-        y[i] = pw->y0[i] + mode_sum(pw->vc[i], b->nm, em1r, em1i);
+        y[i] = pw->y0[i] + mode_sum(pw->mode_coef[i], b->nm, em1r, em1i);
     slip_add_drift(pw, r->s, y);
     return 1;
 }
@@ -358,7 +358,7 @@ double ss__slip_never_after(const ss_piecewise *pw, int exact)
         return INFINITY;
     double sum = 0, sig = -INFINITY, zn = 0;
     for (int j = 0; j < b->nm; j++) {
-        sum += pw->wabs[j];
+        sum += pw->coef_abs[j];
         sig = ss__fmax(sig, b->sig[j]);
     }
     for (int i = 0; i < 4; i++)
