@@ -139,7 +139,8 @@ static void stick_slope(const void *ctx, double s, event_value *v)
     v->m2 = ss__fmin(t.m3, pw->m3_stick);
     v->m3 = t.m4;
     v->m4 = INFINITY;
-    v->scale = fabs(pw->U1) + fabs(ec * pw->torque_ec[1]) + fabs(es * pw->torque_es[1]);
+    v->scale = fabs(pw->U1) + fabs(ec * pw->torque_ec[1])
+               + fabs(es * pw->torque_es[1]);
 }
 
 /* sigma = +1: u' falls through 0, a maximum of u (a shoulder if grazing,

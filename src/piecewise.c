@@ -66,6 +66,7 @@ ss_piecewise *ss_piecewise_alloc(const ss_params *p, ss_rule rule,
     pw->p = *p;
     pw->rule = rule;
     pw->rtol = 1e-15;
+    pw->scan = SS_SLIP_SCAN_ON;
     if (ss__slip_basis_init(p, &pw->slip, &pw->modes, err) != SS_OK) {
         free(pw);
         return NULL;
@@ -141,7 +142,8 @@ static void stick_start(ss_piecewise *pw)
     for (int d = 0; d < 5; d++) {
         double g = b->gamma, w1 = pw->w0[0], w2 = pw->w0[1];
         pw->torque_ec[d] = l[0] * w1 + l[1] * w2;
-        pw->torque_es[d] = l[0] * (g * w1 + w2) + l[1] * (-b->omega2 * w1 - g * w2);
+        pw->torque_es[d] = l[0] * (g * w1 + w2)
+                           + l[1] * (-b->omega2 * w1 - g * w2);
         /* l <- l B, B = [[0, 1], [-omega2, -2 gamma]] */
         double l0 = -b->omega2 * l[1], l1 = l[0] - 2 * g * l[1];
         l[0] = l0;
@@ -275,7 +277,10 @@ void ss__begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
         ss__slip_start(pw, kind == SS_SLIP_POS ? 1 : -1);
 }
 
-void ss__piecewise_set_scan(ss_piecewise *pw, int on) { pw->no_scan = !on; }
+void ss__piecewise_set_scan(ss_piecewise *pw, ss_slip_scan_mode mode)
+{
+    pw->scan = mode;
+}
 
 void ss__start_trajectory(ss_piecewise *pw, ss_phase_kind kind, double t,
                           const double y[4])
@@ -454,7 +459,7 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
             return SS_NEVER;
         /* the search need not go past the time the modes prove enough;
          * it goes to a lower bound of that time first */
-        double s_lo = ss__slip_never_after(pw, 0), s_never = s_lo;
+        double s_lo = ss__slip_never_after_lower(pw), s_never = s_lo;
         double cap0 = ss__fmin(s_lo, s_max);
         event_value at;
         double s0 = ss__slip_scan_phase(pw, cap0, &at);
@@ -484,7 +489,7 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
                                           err);
         if (st == SS_HORIZON && s_lo < s_max) {
             /* root-free up to s_lo: on to the time itself */
-            s_never = ss__slip_never_after(pw, 1);
+            s_never = ss__slip_never_after(pw);
             double cap = ss__fmin(s_never, s_max);
             if (cap > s_lo)
                 st = ss__locate_first_root_from(ss__slip_event, pw, pw->kind,

@@ -17,6 +17,9 @@
 #include "slip_phase.h"
 #include "stick_phase.h"
 
+/* Whether slips start with the root-free scan (slip_scan.c). */
+typedef enum { SS_SLIP_SCAN_OFF = 0, SS_SLIP_SCAN_ON = 1 } ss_slip_scan_mode;
+
 /* The solver: its parameters and bases, the current phase and its
  * per-phase terms (slip_phase.c, piecewise.c's stick half), the pending
  * event. */
@@ -68,7 +71,7 @@ struct ss_piecewise {
     double pend_t, pend_y[4];
 
     int short_run;
-    int no_scan; /* 1: slips without the root-free scan (tests) */
+    ss_slip_scan_mode scan; /* slips with the root-free scan, or not */
     ss_piecewise_stats stats;
 };
 
@@ -81,9 +84,9 @@ void ss__begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
  * must not add up the zero-length sticks of points off its section). */
 void ss__start_trajectory(ss_piecewise *pw, ss_phase_kind kind, double t,
                           const double y[4]);
-/* Slips with (1, the default) or without (0) the root-free scan, which
- * must not change the solution (tests/test_slip_scan.c). */
-void ss__piecewise_set_scan(ss_piecewise *pw, int on);
+/* Slips with the root-free scan (the default) or without, which must not
+ * change the solution (tests/test_slip_scan.c). */
+void ss__piecewise_set_scan(ss_piecewise *pw, ss_slip_scan_mode mode);
 void ss__field(const ss_piecewise *pw, ss_phase_kind kind, const double y[4],
                double f[4]);
 int ss__phase_stm(const ss_piecewise *pw, double s, double Phi[16]);
@@ -118,7 +121,8 @@ int ss__slip_deviation(const ss_piecewise *pw, double s, double y[4]);
 int ss__slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
                             double y[4]);
 int ss__slip_never_ends(const ss_piecewise *pw, double s);
-double ss__slip_never_after(const ss_piecewise *pw, int exact);
+double ss__slip_never_after(const ss_piecewise *pw);
+double ss__slip_never_after_lower(const ss_piecewise *pw);
 void ss__stick_torque_cs(const ss_piecewise *pw, double s, double ec,
                          double es, double e, event_value *v);
 void ss__stick_torque(const ss_piecewise *pw, double s, event_value *v);

@@ -96,17 +96,24 @@ static double dip_minimum(double (*f)(double, void *), phase_fn_ctx *c,
     return best;
 }
 
+/* How far the monitors go: as the map's own path needs them (SAMPLES
+ * samples off the modal basis, the dips as sampled), or refined for the
+ * monitored map (ss_return_map_monitored: samples at the phase's
+ * frequency, the dips minimised, a stick's extrema located). */
+typedef enum { MONITORS_ON_PATH, MONITORS_REFINED } monitor_mode;
+
 /* The dips of f among the N + 1 samples v of a phase (0, dur), h apart,
  * away from its ends: the smallest into *minv, refined by the minimiser
- * when `refine`, else as sampled (an upper bound of it). */
+ * with MONITORS_REFINED, else as sampled (an upper bound of it). */
 static void dip_minima(double (*f)(double, void *), phase_fn_ctx *c,
-                       const double *v, int N, double h, int refine,
-                       double *minv)
+                       const double *v, int N, double h,
+                       monitor_mode mode, double *minv)
 {
     for (int i = 2; i < N - 1; i++)
         if (v[i] < v[i - 1] && v[i] < v[i + 1])
-            *minv = ss__fmin(*minv,
-                         refine ? dip_minimum(f, c, i * h, h, v[i]) : v[i]);
+            *minv = ss__fmin(*minv, mode == MONITORS_REFINED
+                                        ? dip_minimum(f, c, i * h, h, v[i])
+                                        : v[i]);
 }
 
 /* Samples of a slip off the modal basis for its extrema: SAMPLES on the
@@ -116,10 +123,11 @@ static void dip_minima(double (*f)(double, void *), phase_fn_ctx *c,
  * before the stick's extrema were located). */
 enum { SAMPLES = 64, SAMPLES_MAX = 2048 };
 
-static int phase_samples(const ss_piecewise *pw, double dur, int refine)
+static int phase_samples(const ss_piecewise *pw, double dur,
+                         monitor_mode mode)
 {
     double n = 16 * dur * ss__phase_frequency(pw) / (2 * M_PI);
-    if (!refine || !(n > SAMPLES))
+    if (mode != MONITORS_REFINED || !(n > SAMPLES))
         return SAMPLES;
     return n < SAMPLES_MAX ? (int)ceil(n) : SAMPLES_MAX;
 }
@@ -129,13 +137,13 @@ static int phase_samples(const ss_piecewise *pw, double dur, int refine)
  * samples and a parabola through the best had put a dip 4.5e-10 deep at
  * 3e-6, test_returnmap), or off the modal basis from one set of samples,
  * the largest refined by a parabola through the best sample, the dips by
- * the minimiser when `refine`. */
+ * the minimiser with MONITORS_REFINED. */
 static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
-                         int refine, double *maxv, double *minv)
+                         monitor_mode mode, double *maxv, double *minv)
 {
     if (ss__slip_extrema(pw, dur, maxv, minv))
         return;
-    int N = phase_samples(pw, dur, refine);
+    int N = phase_samples(pw, dur, mode);
     double y[4], best = -INFINITY, bs = 0, h = dur / N, v[SAMPLES_MAX + 1];
     v[0] = 0; /* (filled below; for the compiler, which cannot see N > 0) */
     for (int i = 0; i <= N; i++) {
@@ -145,7 +153,7 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
             best = W0 + y[3], bs = i * h;
     }
     phase_fn_ctx ctx = {pw, W0};
-    dip_minima(abs_theta_dot, &ctx, v, N, h, refine, minv);
+    dip_minima(abs_theta_dot, &ctx, v, N, h, mode, minv);
     if (bs > 0 && bs < dur) { /* parabola through bs - h, bs, bs + h */
         double ym[4], yp[4];
         ss__phase_deviation(pw, bs - h, ym);
@@ -201,8 +209,9 @@ static double slip_slope(const ss_params *p, ss_phase_kind kind, double u)
  * kink, J_B |theta''| = 1.5e-3 W S_f at both ends, had read as a tangent
  * end). */
 static void phase_monitors(ss_piecewise *pw, ss_phase_kind kind,
-                           const ss_event *ev, double dur, int refine,
-                           double start_slope, ss_return *r)
+                           const ss_event *ev, double dur,
+                           monitor_mode mode, double start_slope,
+                           ss_return *r)
 {
     const ss_params *p = ss_piecewise_params(pw);
     double W0 = p->Omega_0;
@@ -213,14 +222,14 @@ static void phase_monitors(ss_piecewise *pw, ss_phase_kind kind,
          * missed one within their last interval before the release,
          * 0.17 s before it: a tangency a random branch's continuation
          * stalled at, unnamed; test_returnmap) */
-        if (refine)
+        if (mode == MONITORS_REFINED)
             r->min_stick_margin = ss__fmin(r->min_stick_margin,
                                        ss__stick_min_margin(pw, dur));
         if (!(dur < 1e-3 * ev->t)) /* (not vanishing) */
             r->min_release_margin = ss__fmin(r->min_release_margin,
                                          release_margin(p, ev));
     } else {
-        slip_extrema(pw, dur, W0, refine, &r->max_theta_dot,
+        slip_extrema(pw, dur, W0, mode, &r->max_theta_dot,
                      &r->min_slip_theta_dot);
         /* the slip's end against the rule's limit (W C_f, or W S_f
          * for the static rule), where the rule switches between
@@ -283,7 +292,8 @@ static int jacobian_step(ss_piecewise *pw, ss_phase_kind kind,
 }
 
 static int return_map(ss_piecewise *pw, const double x[3], double max_period,
-                      int refine, ss_return *r, double DP[9], ss_error *err)
+                      monitor_mode mode, ss_return *r, double DP[9],
+                      ss_error *err)
 {
     const ss_params *p = ss_piecewise_params(pw);
     double W0 = p->Omega_0, y[4] = {x[0], x[1] - W0, x[2], -W0};
@@ -312,7 +322,7 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
         r->seq[r->nphases++] = kind;
         r->grazing |= ev.grazing;
         double dur = ev.t - t0;
-        phase_monitors(pw, kind, &ev, dur, refine, start_slope, r);
+        phase_monitors(pw, kind, &ev, dur, mode, start_slope, r);
         if (DP && (st = jacobian_step(pw, kind, &ev, dur, M, err)) != SS_OK)
             return st;
         if (ev.to == SS_STICK && kind != SS_STICK) {
@@ -335,11 +345,11 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
 int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
                   ss_return *r, double DP[9], ss_error *err)
 {
-    return return_map(pw, x, max_period, 0, r, DP, err);
+    return return_map(pw, x, max_period, MONITORS_ON_PATH, r, DP, err);
 }
 
 int ss_return_map_monitored(ss_piecewise *pw, const double x[3],
                             double max_period, ss_return *r, ss_error *err)
 {
-    return return_map(pw, x, max_period, 1, r, NULL, err);
+    return return_map(pw, x, max_period, MONITORS_REFINED, r, NULL, err);
 }

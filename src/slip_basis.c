@@ -119,8 +119,8 @@ static int slip_roots(const ss_params *p, double complex lam[4],
 
 /* The kept modes of the sums over modes (slip_basis.nm, mode, wt): a
  * conjugate pair once, by its member with Im lambda > 0, a real root
- * alone, the zero root of kappa_i = 0 not at all (its index: *zero_out); conj_of[r], the index of the
- * conjugate of root r (-1: none).  Returns 1 where a complex root has no
+ * alone, the zero root of kappa_i = 0 not at all (its index: *zero_out);
+ * conj_of[r], the index of the conjugate of root r (-1: none).  Returns 1 where a complex root has no
  * conjugate (V is then taken as singular). */
 static int keep_modes(slip_basis *b, const double complex lam[4],
                       int conj_of[4], int *zero_out)

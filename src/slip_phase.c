@@ -73,8 +73,9 @@ void ss__slip_event(const void *ctx, double s, event_value *v)
     double z[4];
     if (b->modal) {
         /* Only the exponentials are costly; every row is a cheap sum.
-         * g = theta_dot(0) + sum Re(mode_coef (e^{lambda s} - 1)): its rounding
-         * is that of theta_dot(0) and of the terms of the change, which
+         * g = theta_dot(0) + sum Re(mode_coef (e^{lambda s} - 1)): its
+         * rounding is that of theta_dot(0) and of the terms of the change,
+         * which
          * vanish with s.  (A scale of the terms of z itself, |Omega_0| +
          * |mode_coef|, would hide a theta_dot that rises from 0 slower than
          * eps Omega_0 per step: a slip that starts with J_B theta'' =
@@ -93,9 +94,12 @@ void ss__slip_event(const void *ctx, double s, event_value *v)
                 mb[n] += pw->coef_bound[n][j] * ed[j];
         }
         v->g = g0 + mode_sum(pw->mode_coef[3], b->nm, em1r, em1i);
-        v->dg = pw->dg_start[0] + mode_sum(pw->coef_lam[0], b->nm, em1r, em1i);
-        v->d2g = pw->dg_start[1] + mode_sum(pw->coef_lam[1], b->nm, em1r, em1i);
-        v->d3g = pw->dg_start[2] + mode_sum(pw->coef_lam[2], b->nm, em1r, em1i);
+        v->dg = pw->dg_start[0]
+                + mode_sum(pw->coef_lam[0], b->nm, em1r, em1i);
+        v->d2g = pw->dg_start[1]
+                 + mode_sum(pw->coef_lam[1], b->nm, em1r, em1i);
+        v->d3g = pw->dg_start[2]
+                 + mode_sum(pw->coef_lam[2], b->nm, em1r, em1i);
         v->scale = sc;
         /* Both bounds hold for all later times; the energy bound is immune
          * to the modal basis' conditioning, the modal one forgets decayed
@@ -155,7 +159,7 @@ double ss__slip_scan_phase(ss_piecewise *pw, double s_cap, event_value *at)
 {
     const slip_basis *b = &pw->slip;
     at->g = NAN;
-    if (!(b->scan_h > 0) || pw->no_scan)
+    if (!(b->scan_h > 0) || pw->scan == SS_SLIP_SCAN_OFF)
         return 0;
     /* (only the kept modes' entries are set and read: an initialiser
      * would clear the whole struct, a rep stos on every slip) */
@@ -246,7 +250,8 @@ void ss__slip_start(ss_piecewise *pw, int sigma)
                    vi = b->wt[j] * cimag(b->V[4 * i + r]);
             pw->mode_coef[i][j] = CMPLX(vr * cr - vi * ci, vr * ci + vi * cr);
         }
-        double ar = creal(pw->mode_coef[3][j]), ai = cimag(pw->mode_coef[3][j]);
+        double ar = creal(pw->mode_coef[3][j]),
+               ai = cimag(pw->mode_coef[3][j]);
         double lr = creal(b->lam[r]), li = cimag(b->lam[r]);
         /* (terms of a bounded state: their squares cannot overflow) */
         pw->coef_abs[j] = sqrt(ar * ar + ai * ai);
@@ -343,19 +348,21 @@ int ss__slip_never_ends(const ss_piecewise *pw, double s)
 }
 
 /* A time after which slip+ provably never ends, from the modes: theta_dot
- * = Omega_0 + z_4 with |z_4(s)| <= sum_j |vc_4j| e^{sigma_j s} (eq. (18)),
- * which decays mode by mode and is below Omega_0 from s_never on (all
- * sigma_j < 0; the slowest rate bounds them all).  The margin covers the
- * rounding of the modal coefficients (eps cond(V), cond <= 1e4 here) a
- * thousand times over.  INFINITY when no such time is proven.  With
- * exact = 0 a lower bound of that time, by log x >= 1 - 1/x: the search
- * goes that far first, and a slip phase that ends does so before it
- * (find_event), without the logarithm. */
-double ss__slip_never_after(const ss_piecewise *pw, int exact)
+ * = Omega_0 + z_4 with |z_4(s)| <= sum_j |mode_coef_4j| e^{sigma_j s}
+ * (eq. (18)), which decays mode by mode and is below Omega_0 from s_never
+ * on (all sigma_j < 0; the slowest rate bounds them all).  The margin
+ * covers the rounding of the modal coefficients (eps cond(V), cond <= 1e4
+ * here) a thousand times over.  never_terms gives sum_j |mode_coef_4j|,
+ * the slowest rate and the target below which the sum must fall: NEVER_NO
+ * where no such time is proven, NEVER_AT_ONCE where the sum is below it
+ * already. */
+enum { NEVER_NO, NEVER_AT_ONCE, NEVER_LATER };
+static int never_terms(const ss_piecewise *pw, double *sum_out,
+                       double *sig_out, double *target_out)
 {
     const slip_basis *b = &pw->slip;
     if (pw->kind != SS_SLIP_POS || !b->modal)
-        return INFINITY;
+        return NEVER_NO;
     double sum = 0, sig = -INFINITY, zn = 0;
     for (int j = 0; j < b->nm; j++) {
         sum += pw->coef_abs[j];
@@ -367,13 +374,34 @@ double ss__slip_never_after(const ss_piecewise *pw, int exact)
                     - 1e3 * DBL_EPSILON * ss__fmax(1, pw->modes.condition)
                           * (sum + zn);
     if (!(sig < 0) || !(target > 0) || !isfinite(sum))
-        return INFINITY;
-    if (sum <= target)
-        return 0;
-    if (!exact)
-        return (1 - target / sum) / -sig;
-    /* sum e^{sig s} = target there; log's rounding is covered by a 1e-12
-     * step on (each mode decays at least as fast as sig) */
+        return NEVER_NO;
+    *sum_out = sum;
+    *sig_out = sig;
+    *target_out = target;
+    return sum <= target ? NEVER_AT_ONCE : NEVER_LATER;
+}
+
+/* That time (INFINITY: none proven): sum e^{sig s} = target there. */
+double ss__slip_never_after(const ss_piecewise *pw)
+{
+    double sum, sig, target;
+    int k = never_terms(pw, &sum, &sig, &target);
+    if (k != NEVER_LATER)
+        return k == NEVER_NO ? INFINITY : 0;
+    /* log's rounding is covered by a 1e-12 step on (each mode decays at
+     * least as fast as sig) */
     double s = log(sum / target) / -sig * (1 + 1e-12);
     return isfinite(s) ? s : INFINITY;
+}
+
+/* A lower bound of that time, by log x >= 1 - 1/x, without the
+ * logarithm: the search goes that far first, and a slip phase that ends
+ * does so before it (find_event). */
+double ss__slip_never_after_lower(const ss_piecewise *pw)
+{
+    double sum, sig, target;
+    int k = never_terms(pw, &sum, &sig, &target);
+    if (k != NEVER_LATER)
+        return k == NEVER_NO ? INFINITY : 0;
+    return (1 - target / sum) / -sig;
 }

@@ -1,6 +1,7 @@
 /* slip_phase.h: the slip phase of the piecewise solution, eq. (18): its
- * basis (slip_basis.c, eig.c, slip_blocks.c), its exponentials (mode_exp.c, expm.c) and
- * the root-free scan of its event function (slip_scan.c). */
+ * basis (slip_basis.c, eig.c, slip_blocks.c), its exponentials
+ * (mode_exp.c, expm.c) and the root-free scan of its event function
+ * (slip_scan.c); the phase itself is slip_phase.c. */
 #ifndef SS_SLIP_PHASE_H
 #define SS_SLIP_PHASE_H
 
