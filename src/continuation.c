@@ -101,21 +101,21 @@ static int disagree(const double *dp, const double *dm, int n)
  * the sides agree to a tenth (else the smaller quotient stands, the side
  * without the jump).  Where the larger quotient stays within a factor 10
  * the sides differ in slope, not by a jump (a kink, where a phase of zero
- * length appears; curvature): the central difference stands.  Across
- * such a jump 5e-5 away the central difference of 1e-6 relative had
- * stalled a branch at a slip-end margin of 2e-3, unnamed (test_returnmap). */
+ * length appears; curvature): the central difference stands.  A central
+ * difference across a jump is no derivative at all, and a corrector fed
+ * it stalls short of the grazing, unnamed (test_returnmap). */
 static int jacobian(const cont *c, const double *Z, const double *F,
                     const double *DP, const char *seq, double *J)
 {
     int n = c->n;
     double Fp[NMAX], Fm[NMAX], dp[NMAX], dm[NMAX], np, nm, dF[NMAX];
     /* 1e-6 of mu itself, 1e-6 min(sigma, 1) in mu near mu = 0 (Z_n = mu
-     * / sigma, sigma a tenth of the interval).  1e-6 of sigma, where mu is
-     * small against the interval (k from 2000 to 1e6: sigma 1e5), was 4e-5
-     * of mu, and its 13 % error in dF/dmu where the map curves in mu made
-     * the corrector converge linearly, 4 to 5 iterations at any step, so
-     * that the step never grew back and the branch crept (test_returnmap);
-     * J_T from 500 to 1e12 had differences of 2e5 in J_T. */
+     * / sigma, sigma a tenth of the interval): relative to mu, not to the
+     * interval, because where mu is small against the interval a step of
+     * sigma's scale is a large part of mu, the quotient's error where the
+     * map curves in mu is then large, and a corrector with that Jacobian
+     * converges only linearly, so that the step never grows back
+     * (test_returnmap). */
     double h = 1e-6 * fmax(fabs(Z[n]), fmin(1.0, 1.0 / c->sigma));
     int same, st = quotients(c, Z, F, h, Fp, Fm, dp, dm, &np, &nm, &same,
                              seq);

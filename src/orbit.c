@@ -70,8 +70,8 @@ int ss_orbit_multipliers(const double DP[9], ss_orbit *o, ss_error *err)
  * x -> x + a (1, 0, 1), so DP (1, 0, 1) = (1, 0, 1): the cycles are a
  * line of them and DP - I is singular.  The step is the bordered system's,
  * [[DP - I, e], [e^T, 0]] (d, mu) = (-r, 0), e = (1, 0, 1): d has no
- * component along the line (an LU step had one of 1 / eps, and x went off
- * to 1e14 rad, where its residual read as converged). */
+ * component along the line, where a step of DP - I alone has one of
+ * order 1 / eps that carries x off along it. */
 static int newton_step_drift(const double DP[9], const double r[3],
                              double d[3])
 {

@@ -123,8 +123,8 @@ static void stick_start(ss_piecewise *pw)
      * drift speed pv = P1 + Omega_0 = Omega_0 kappa_i / (kappa_i + k) and
      * p0 - q0, without the cancellations of P1 + Omega_0 and of y0 - P0,
      * P0 - q0: p0, q0 and P0 grow like Omega_0 t where the top drive lags
-     * far behind the ramp, and their rounding, times k, moved the release
-     * (tests/test_piecewise.c, weak_controller_lag). */
+     * far behind the ramp, and their rounding, times k, would move the
+     * release (tests/test_piecewise.c, weak_controller_lag). */
     double pv = W0 * p->kappa_i * b->inv_kk, pq = pw->y0[0] - q0;
     pw->P1 = pv - W0;
     pw->w0[0] = (p->kappa_i * pw->y0[0] + p->k * pq - p->kappa_p * W0

@@ -69,9 +69,9 @@ static double abs_theta_dot(double s, void *vp)
 
 /* The minimum of f in [s - h, s + h] around a sample s below its
  * neighbours, by GSL's Brent minimiser: a dip that comes close to grazing
- * is far narrower than the samples' spacing, and the sample alone
- * overstated its depth by orders of magnitude (the continuation reads it
- * to name an interior grazing). */
+ * is far narrower than the samples' spacing, so the sample alone
+ * overstates its depth, and the continuation reads the depth to name an
+ * interior grazing. */
 static double dip_minimum(double (*f)(double, void *), phase_fn_ctx *c,
                           double s, double h, double fs)
 {
@@ -118,9 +118,8 @@ static void dip_minima(double (*f)(double, void *), phase_fn_ctx *c,
 
 /* Samples of a slip off the modal basis for its extrema: SAMPLES on the
  * map's own path; the monitored map takes 16 a period of the phase's
- * fastest oscillation, up to SAMPLES_MAX (64 had lost a maximum of u 0.6 s
- * before a release, 3e-7 below W S_f, in a stick of ten oscillations,
- * before the stick's extrema were located). */
+ * fastest oscillation, up to SAMPLES_MAX, so that no extremum falls
+ * between two samples of a long, oscillating phase. */
 enum { SAMPLES = 64, SAMPLES_MAX = 2048 };
 
 static int phase_samples(const ss_piecewise *pw, double dur,
@@ -133,11 +132,11 @@ static int phase_samples(const ss_piecewise *pw, double dur,
 }
 
 /* Largest theta_dot and smallest |theta_dot| at a dip inside a slip phase
- * on [0, dur]: located, every root of theta'' (ss__slip_extrema; 64
- * samples and a parabola through the best had put a dip 4.5e-10 deep at
- * 3e-6, test_returnmap), or off the modal basis from one set of samples,
- * the largest refined by a parabola through the best sample, the dips by
- * the minimiser with MONITORS_REFINED. */
+ * on [0, dur]: located, every root of theta'' (ss__slip_extrema: samples
+ * cannot resolve a dip near grazing, test_returnmap), or off the modal
+ * basis from one set of samples, the largest refined by a parabola
+ * through the best sample, the dips by the minimiser with
+ * MONITORS_REFINED. */
 static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
                          monitor_mode mode, double *maxv, double *minv)
 {
@@ -174,9 +173,9 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
  * about u'^2 / (2 |u''|) (u'' constant over the short way to it), which
  * falls to 0 as the maximum comes down to W S_f and the release becomes
  * tangent: just beyond, |u| stays below W S_f there and the stick goes on
- * to a later release, the cycle jumps (a continuation stalled there, with
- * multipliers of 3e4, unnamed; test_returnmap).  INFINITY where |u| is
- * convex at the release. */
+ * to a later release, the cycle jumps (the continuation names that stall
+ * by this margin; test_returnmap).  INFINITY where |u| is convex at the
+ * release. */
 static double release_margin(const ss_params *p, const ss_event *ev)
 {
     double W0 = p->Omega_0, t = ev->t, sgn = ev->u > 0 ? 1 : -1;
@@ -204,10 +203,8 @@ static double slip_slope(const ss_params *p, ss_phase_kind kind, double u)
  * at a kink, where a reversal or a stick of zero length appears and the
  * cycle goes on without a jump, a reversal ends as flat as it starts,
  * and a stick (under 1e-3 of the return so far) releases where it began.
- * The tangency monitors leave them out: a slip's end counts only where
- * it is ten times steeper at its start (a reversal of 0.0067 s near a
- * kink, J_B |theta''| = 1.5e-3 W S_f at both ends, had read as a tangent
- * end). */
+ * The tangency monitors leave them out, since they are no tangency: a
+ * slip's end counts only where it is ten times steeper at its start. */
 static void phase_monitors(ss_piecewise *pw, ss_phase_kind kind,
                            const ss_event *ev, double dur,
                            monitor_mode mode, double start_slope,
@@ -218,10 +215,8 @@ static void phase_monitors(ss_piecewise *pw, ss_phase_kind kind,
     if (kind == SS_STICK) {
         r->tau = dur;
         /* the smallest margin 1 - |u| / (W S_f) at a maximum of |u|
-         * inside the stick, every extremum of u located (samples had
-         * missed one within their last interval before the release,
-         * 0.17 s before it: a tangency a random branch's continuation
-         * stalled at, unnamed; test_returnmap) */
+         * inside the stick, every extremum of u located (samples can miss
+         * one between two of them; test_returnmap) */
         if (mode == MONITORS_REFINED)
             r->min_stick_margin = ss__fmin(r->min_stick_margin,
                                        ss__stick_min_margin(pw, dur));

@@ -11,7 +11,7 @@
  * and on the grid s_i = i h the exponentials obey E_j(s_{i+1}) = E_j(s_i)
  * x_j, x_j = e^{lambda_j h}, once per parameter set (ss__slip_scan_init).
  * A point of the grid costs a complex product per mode and two modal sums,
- * a few nanoseconds.
+ * no transcendental call.
  *
  * At each point the concave Taylor bound
  *     G(s_i + x) >= A + B x - m2 x^2 / 2,  0 <= x <= h,
@@ -34,20 +34,18 @@
  * |v_j lambda_j|.  tests/test_slip_scan.c checks that no scan passes a
  * root located in long double, on dips, tangencies and crossings placed
  * against the grid, and that the value handed on is below G and G' in
- * long double after 256 steps of undamped modes: there the recurrence's
- * error reaches 5 % of this budget (2 eps a step); without the budget the
- * check fails.
+ * long double after 256 steps of undamped modes, which fails without the
+ * budget.
  */
 #include <float.h>
 #include <math.h>
 #include "slip_phase.h"
 
 /* The grid step, in units of 1 / max |lambda_j|: long enough that a
- * slip-stick slip takes about thirteen points, short enough that the
- * bound A + B h - m2 h^2 / 2 stays positive until the end is near, where
- * the locator's first step then brackets it (the slip-stick run: 0.5 to
- * 0.8 take the same 30 evaluations in nineteen events, 0.9 two more, 1.0
- * five more). */
+ * slip-stick slip takes a dozen points or so, short enough that the bound
+ * A + B h - m2 h^2 / 2 stays positive until the end is near, where the
+ * locator's first step then brackets it; longer steps cost the locator
+ * evaluations after the scan. */
 #define SCAN_H 0.7
 /* Points at most: beyond them the locator's safe steps go on. */
 #define SCAN_MAX 256
