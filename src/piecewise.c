@@ -101,142 +101,6 @@ int ss_piecewise_set_event_tol(ss_piecewise *pw, double rtol)
     return SS_OK;
 }
 
-/* ---- stick phase, eqs. (23)-(26) ------------------------------------ */
-
-/* Under-damped, the d-th derivative of l w is e^{-gamma s} (a cos(wd s) +
- * b sin(wd s) / wd) with a = torque_ec[d], b = torque_es[d]: its
- * amplitude. */
-static double stick_amplitude(const ss_piecewise *pw, int d)
-{
-    double x = pw->torque_ec[d], y = pw->torque_es[d] * pw->stick.inv_delta;
-    return fabs(x) < 1e150 && fabs(y) < 1e150 ? sqrt(x * x + y * y)
-                                              : hypot(x, y); /* (slow) */
-}
-
-static void stick_start(ss_piecewise *pw)
-{
-    const ss_params *p = &pw->p;
-    double W0 = p->Omega_0, q0 = pw->y0[2];
-    const stick_basis *b = &pw->stick;
-    /* Particular solution of (15) in deviations: p = P0 + P1 s; the same as
-     * h(t) of eq. (26) with alpha = Omega_0 t + p.  Written through the
-     * drift speed pv = P1 + Omega_0 = Omega_0 kappa_i / (kappa_i + k) and
-     * p0 - q0, without the cancellations of P1 + Omega_0 and of y0 - P0,
-     * P0 - q0: p0, q0 and P0 grow like Omega_0 t where the top drive lags
-     * far behind the ramp, and their rounding, times k, would move the
-     * release (tests/test_piecewise.c, weak_controller_lag). */
-    double pv = W0 * p->kappa_i * b->inv_kk, pq = pw->y0[0] - q0;
-    pw->P1 = pv - W0;
-    pw->w0[0] = (p->kappa_i * pw->y0[0] + p->k * pq - p->kappa_p * W0
-                 + (p->kappa_p + p->beta_v) * pv)
-                * b->inv_kk;
-    pw->P0 = pw->y0[0] - pw->w0[0];
-    pw->w0[1] = (pw->y0[1] + W0) - pv;
-    pw->U0 = p->k * (pq - pw->w0[0]) + p->beta_v * pv;
-    pw->U1 = p->k * pv;
-    pw->theta_a = W0 * pw->t0 + q0;
-
-    /* u - U0 - U1 s = l w, u' - U1 = l B w, u^(n) = l B^n w (eq. (4) with
-     * theta frozen), each as ec a + es b with a = l w0, b = l (B + gamma) w0 */
-    double l[2] = {p->k, p->beta_v};
-    for (int d = 0; d < 5; d++) {
-        double g = b->gamma, w1 = pw->w0[0], w2 = pw->w0[1];
-        pw->torque_ec[d] = l[0] * w1 + l[1] * w2;
-        pw->torque_es[d] = l[0] * (g * w1 + w2)
-                           + l[1] * (-b->omega2 * w1 - g * w2);
-        /* l <- l B, B = [[0, 1], [-omega2, -2 gamma]] */
-        double l0 = -b->omega2 * l[1], l1 = l[0] - 2 * g * l[1];
-        l[0] = l0;
-        l[1] = l1;
-    }
-    /* The energy (kappa_i + k) w1^2 + J_T w2^2 does not increase: its value
-     * at the start bounds u'' for the whole stick. */
-    double ew = sqrt((p->kappa_i + p->k) * pw->w0[0] * pw->w0[0]
-                     + p->J_T * pw->w0[1] * pw->w0[1]);
-    pw->m2_stick = b->n_u2 * ew;
-    pw->m3_stick = b->n_u3 * ew;
-    /* Under-damped, u^(n) = e^{-gamma s} (a cos(wd s) + b sin(wd s) / wd):
-     * its envelope, which decays. */
-    int under = b->d2 < 0 && b->delta > 0;
-    pw->amp[0] = under ? stick_amplitude(pw, 2) : INFINITY;
-    /* u''' and u'''' only certify the last polish step (event_locate.c),
-     * where a factor sqrt 2 is nothing: |a| + |b| / wd, without a root */
-    for (int n = 1; n < 3; n++)
-        pw->amp[n] = under ? fabs(pw->torque_ec[n + 2])
-                             + fabs(pw->torque_es[n + 2]) * b->inv_delta
-                           : INFINITY;
-    /* u itself: u - U0 - U1 s = l w(s), bounded by the energy of w0 and,
-     * under-damped, by the amplitude of e^{-gamma s} (a cos + b sin / wd) */
-    pw->amp0 = b->n_u0 * ew;
-    if (under)
-        pw->amp0 = ss__fmin(pw->amp0, stick_amplitude(pw, 0));
-}
-
-/* u(s) and its first three derivatives in stick, bounds for u'', u''',
- * u'''' (in v: the caller turns u into its event function), from exp(B s)
- * = ec I + es (B + gamma I) and e^{-gamma s} = e (ss__stick_cs). */
-void ss__stick_torque_cs(const ss_piecewise *pw, double s, double ec,
-                            double es, double e, event_value *v)
-{
-    const ss_params *p = &pw->p;
-    const stick_basis *b = &pw->stick;
-    double w1 = ec * pw->w0[0] + es * (b->gamma * pw->w0[0] + pw->w0[1]);
-    double w2 = ec * pw->w0[1]
-                + es * (-b->omega2 * pw->w0[0] - b->gamma * pw->w0[1]);
-    v->g = pw->U0 + pw->U1 * s + ec * pw->torque_ec[0] + es * pw->torque_es[0];
-    v->dg = pw->U1 + ec * pw->torque_ec[1] + es * pw->torque_es[1];
-    v->d2g = ec * pw->torque_ec[2] + es * pw->torque_es[2];
-    v->d3g = ec * pw->torque_ec[3] + es * pw->torque_es[3];
-    v->aux[0] = w1; /* the state, for stick_deviation_near */
-    v->aux[1] = w2;
-    /* (amp is infinite unless under-damped: never inf * 0) */
-    double me = isfinite(pw->amp[0]) ? pw->amp[0] * e : INFINITY;
-    v->m2 = ss__fmin(me, pw->m2_stick);
-    v->m3 = isfinite(pw->amp[1]) ? pw->amp[1] * e : INFINITY;
-    v->m4 = isfinite(pw->amp[2]) ? pw->amp[2] * e : INFINITY;
-    if (b->d2 > 0) {
-        /* over-damped: w = a+ (1, r+) e^{r+ s} + a- (1, r-) e^{r- s} with
-         * real r+- <= 0, and u'' <= sum |a (k + beta_v r)| r^2 e^{r s}
-         * for all later times; once the fast mode has decayed this is far
-         * smaller than the energy bound (stiff damping) */
-        double d = b->delta, rp = b->r_slow, rm = -b->gamma - d;
-        double ap = (w2 - rm * w1) / (rp - rm), am = (rp * w1 - w2) / (rp - rm);
-        double cp = fabs(ap * (p->k + p->beta_v * rp)) * rp * rp,
-               cm = fabs(am * (p->k + p->beta_v * rm)) * rm * rm;
-        if (cp + cm < v->m2)
-            v->m2 = cp + cm;
-        /* the same for u''' and u'''' */
-        v->m3 = cp * fabs(rp) + cm * fabs(rm);
-        v->m4 = cp * rp * rp + cm * rm * rm;
-    }
-    v->scale = fabs(pw->U0) + fabs(pw->U1 * s) + fabs(p->k * w1)
-               + fabs(p->beta_v * w2) + p->W * p->S_f;
-}
-
-void ss__stick_torque(const ss_piecewise *pw, double s, event_value *v)
-{
-    double ec, es, e;
-    ss__stick_cs(&pw->stick, s, &ec, &es, &e);
-    ss__stick_torque_cs(pw, s, ec, es, e, v);
-}
-
-/* Release at |u| = W S_f, either sign (eq. (16), ERRATA item 4). */
-static void stick_event_pos(const void *ctx, double s, event_value *v)
-{
-    const ss_piecewise *pw = ctx;
-    ss__stick_torque(pw, s, v);
-    v->g = pw->p.W * pw->p.S_f - v->g;
-    v->dg = -v->dg;
-    v->d2g = -v->d2g;
-    v->d3g = -v->d3g;
-}
-
-static void stick_event_neg(const void *ctx, double s, event_value *v)
-{
-    const ss_piecewise *pw = ctx;
-    ss__stick_torque(pw, s, v);
-    v->g = pw->p.W * pw->p.S_f + v->g;
-}
 /* ---- phases ----------------------------------------------------------- */
 
 static void deviation_state(const ss_params *p, double t, const double x[4],
@@ -251,15 +115,8 @@ static void deviation_state(const ss_params *p, double t, const double x[4],
 /* Deviation state of the current phase at relative time s. */
 int ss__phase_deviation(const ss_piecewise *pw, double s, double y[4])
 {
-    if (pw->kind == SS_STICK) {
-        double E[4];
-        ss__stick_propagator(&pw->stick, s, E);
-        y[0] = pw->P0 + pw->P1 * s + E[0] * pw->w0[0] + E[1] * pw->w0[1];
-        y[1] = pw->P1 + E[2] * pw->w0[0] + E[3] * pw->w0[1];
-        y[2] = pw->y0[2] - pw->p.Omega_0 * s;
-        y[3] = -pw->p.Omega_0;
-        return SS_OK;
-    }
+    if (pw->kind == SS_STICK)
+        return ss__stick_deviation(pw, s, y);
     return ss__slip_deviation(pw, s, y);
 }
 
@@ -272,7 +129,7 @@ void ss__begin_phase(ss_piecewise *pw, ss_phase_kind kind, double t,
     pw->pending = 0;
     pw->stats.phases++;
     if (kind == SS_STICK)
-        stick_start(pw);
+        ss__stick_start(pw);
     else
         ss__slip_start(pw, kind == SS_SLIP_POS ? 1 : -1);
 }
@@ -401,50 +258,6 @@ int ss_piecewise_state(const ss_piecewise *pw, double t, double x[4])
             return SS_ENUMERIC;
     return SS_OK;
 }
-/* The same in stick: w(r) = exp(B d) w(x) from the state w(x) that the
- * polish's last evaluation formed (ss__stick_torque_cs), by the series of
- * exp(B d) for |B|_inf |d| <= 2^-6. */
-static int stick_deviation_near(const ss_piecewise *pw,
-                                const locate_result *r, double y[4])
-{
-    const stick_basis *b = &pw->stick;
-    double d = r->s - r->s_at;
-    double nb = ss__fmax(1, b->omega2 + 2 * b->gamma), a = nb * fabs(d);
-    if (!(a <= 0x1p-6))
-        return 0;
-    int K = ss__series_terms(a);
-    double t1 = r->at.aux[0], t2 = r->at.aux[1], w1 = t1, w2 = t2;
-    for (int k = 1; k <= K; k++) { /* t <- B t d / k */
-        double f = d * ss__series_inv[k];
-        double n1 = t2 * f, n2 = (-b->omega2 * t1 - 2 * b->gamma * t2) * f;
-        t1 = n1;
-        t2 = n2;
-        w1 += t1;
-        w2 += t2;
-    }
-    double s = r->s;
-    y[0] = pw->P0 + pw->P1 * s + w1;
-    y[1] = pw->P1 + w2;
-    y[2] = pw->y0[2] - pw->p.Omega_0 * s;
-    y[3] = -pw->p.Omega_0;
-    return 1;
-}
-/* What the stick torque's bound proves: u = U0 + U1 s + l w(s) with
- * |l w| <= amp0 (stick_start) and U1 = k Omega_0 kappa_i / (kappa_i + k)
- * >= 0, so u cannot reach +W S_f before the returned time, where U0 + U1 s
- * + amp0 does (INFINITY: never), nor ever reach -W S_f (*neg_never) while
- * U0 - amp0 stays above it.  A margin covers rounding. */
-static double stick_release_bounds(const ss_piecewise *pw, int *neg_never)
-{
-    double ws = pw->p.W * pw->p.S_f;
-    double a = pw->amp0 + 1e3 * DBL_EPSILON * (ws + fabs(pw->U0) + pw->amp0);
-    double room = ws - pw->U0 - a;
-    *neg_never = pw->U1 >= 0 && ws + pw->U0 - a > 0 && isfinite(a);
-    if (!(room > 0) || !isfinite(a))
-        return 0;
-    return pw->U1 > 0 ? room / pw->U1 : INFINITY;
-}
-
 int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
                             ss_error *err)
 {
@@ -503,13 +316,13 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
             return SS_NEVER;
     } else {
         int neg_never;
-        double s_pos = stick_release_bounds(pw, &neg_never);
+        double s_pos = ss__stick_release_bounds(pw, &neg_never);
         r.s = s_max;
         r.found = r.grazing = 0;
         if (s_pos >= s_max)
             st = SS_HORIZON;
         else
-            st = ss__locate_first_root_from(stick_event_pos, pw, 1, s_pos,
+            st = ss__locate_first_root_from(ss__stick_event_pos, pw, 1, s_pos,
                                             s_max, pw->t0, pw->rtol, &r,
                                             &pw->stats, err);
         if (st < 0)
@@ -517,7 +330,7 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
         if (!neg_never) {
             locate_result rn;
             double s2 = st == SS_OK ? r.s : s_max;
-            int st2 = ss__locate_first_root(stick_event_neg, pw, 1, s2,
+            int st2 = ss__locate_first_root(ss__stick_event_neg, pw, 1, s2,
                                             pw->t0, pw->rtol, &rn,
                                             &pw->stats, err);
             if (st2 < 0)
@@ -534,7 +347,7 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
     double y[4];
     /* from the polish's last evaluation where it can, else evaluated */
     int near = pw->kind != SS_STICK ? ss__slip_deviation_near(pw, &r, y)
-                                    : stick_deviation_near(pw, &r, y);
+                                    : ss__stick_deviation_near(pw, &r, y);
     if (!near && (st = ss__phase_deviation(pw, r.s, y)) != SS_OK)
         return ss_error_set(err, st, "cannot evaluate the phase at "
                             "t = %.17g", pw->t0 + r.s);

@@ -21,7 +21,7 @@
 typedef enum { SS_SLIP_SCAN_OFF = 0, SS_SLIP_SCAN_ON = 1 } ss_slip_scan_mode;
 
 /* The solver: its parameters and bases, the current phase and its
- * per-phase terms (slip_phase.c, piecewise.c's stick half), the pending
+ * per-phase terms (slip_phase.c, stick_phase.c), the pending
  * event. */
 struct ss_piecewise {
     ss_params p;
@@ -109,22 +109,5 @@ double ss__stick_min_margin(const ss_piecewise *pw, double dur);
  * where no bound on theta'''' is kept. */
 int ss__slip_extrema(const ss_piecewise *pw, double dur, double *maxv,
                      double *dip);
-
-/* The phases' halves of the solver (slip_phase.c, piecewise.c's stick
- * half): a phase's start, its event functions for the locator, its state
- * at relative time s and, from the polish's last evaluation, at a root,
- * and what the bounds prove about its end. */
-void ss__slip_start(ss_piecewise *pw, int sigma);
-void ss__slip_event(const void *ctx, double s, event_value *v);
-double ss__slip_scan_phase(ss_piecewise *pw, double s_cap, event_value *at);
-int ss__slip_deviation(const ss_piecewise *pw, double s, double y[4]);
-int ss__slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
-                            double y[4]);
-int ss__slip_never_ends(const ss_piecewise *pw, double s);
-double ss__slip_never_after(const ss_piecewise *pw);
-double ss__slip_never_after_lower(const ss_piecewise *pw);
-void ss__stick_torque_cs(const ss_piecewise *pw, double s, double ec,
-                         double es, double e, event_value *v);
-void ss__stick_torque(const ss_piecewise *pw, double s, event_value *v);
 
 #endif

@@ -129,4 +129,19 @@ void ss__slip_blocks_eval(const slip_basis *b, double s, const double f0[4],
 /* exp(M s) for a row-major 4x4 M (GSL, scaling and squaring). */
 int ss__expm(const double M[16], double s, double E[16]);
 
+/* The slip phase of the solver (slip_phase.c; struct ss_piecewise in
+ * piecewise_impl.h): its start, its event function for the locator, the
+ * scan from its start, its state at relative time s and, from the
+ * polish's last evaluation, at a root, and what the modes prove about its
+ * end. */
+void ss__slip_start(ss_piecewise *pw, int sigma);
+void ss__slip_event(const void *ctx, double s, event_value *v);
+double ss__slip_scan_phase(ss_piecewise *pw, double s_cap, event_value *at);
+int ss__slip_deviation(const ss_piecewise *pw, double s, double y[4]);
+int ss__slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
+                            double y[4]);
+int ss__slip_never_ends(const ss_piecewise *pw, double s);
+double ss__slip_never_after(const ss_piecewise *pw);
+double ss__slip_never_after_lower(const ss_piecewise *pw);
+
 #endif

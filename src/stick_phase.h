@@ -1,9 +1,11 @@
 /* stick_phase.h: the stick phase of the piecewise solution, eqs.
- * (23)-(26): its basis and propagator (stick_phase.c). */
+ * (23)-(26): its basis and propagator, and the phase itself
+ * (stick_phase.c). */
 #ifndef SS_STICK_PHASE_H
 #define SS_STICK_PHASE_H
 
 #include "stickslip/stickslip.h"
+#include "event_locate.h"
 
 /* Stick phase, eqs. (23)-(26): theta frozen; w = (p - P0 - P1 s, p' - P1)
  * obeys w' = B w with B = [[0, 1], [-omega2, -2 gamma]], and does not
@@ -32,5 +34,21 @@ void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
 /* sin x and cos x the same way (vec as ss__mode_exp_kind returns), for the
  * stick phase's one oscillation. */
 void ss__sincos(int vec, double x, double *sn, double *cs);
+
+/* The stick phase of the solver (stick_phase.c; struct ss_piecewise in
+ * piecewise_impl.h): its start, its torque u and the release's event
+ * functions (|u| = W S_f, either sign), its state at relative time s and,
+ * from the polish's last evaluation, at a root, and what the torque's
+ * bound proves about the release. */
+void ss__stick_start(ss_piecewise *pw);
+void ss__stick_torque_cs(const ss_piecewise *pw, double s, double ec,
+                         double es, double e, event_value *v);
+void ss__stick_torque(const ss_piecewise *pw, double s, event_value *v);
+void ss__stick_event_pos(const void *ctx, double s, event_value *v);
+void ss__stick_event_neg(const void *ctx, double s, event_value *v);
+int ss__stick_deviation(const ss_piecewise *pw, double s, double y[4]);
+int ss__stick_deviation_near(const ss_piecewise *pw, const locate_result *r,
+                             double y[4]);
+double ss__stick_release_bounds(const ss_piecewise *pw, int *neg_never);
 
 #endif
