@@ -258,101 +258,6 @@ int ss_piecewise_state(const ss_piecewise *pw, double t, double x[4])
             return SS_ENUMERIC;
     return SS_OK;
 }
-/* The slip's end, theta_dot = 0 (sec. 3.1.1), up to s_max: SS_OK with
- * the root in *r, SS_NEVER where the slip+ provably never ends, else the
- * locator's status (SS_HORIZON: none up to s_max). */
-static int slip_search(ss_piecewise *pw, double s_max, locate_result *rp,
-                       ss_error *err)
-{
-    locate_result r;
-    int st;
-    if (ss__slip_never_ends(pw, 0))
-        return SS_NEVER;
-    /* the search need not go past the time the modes prove enough;
-     * it goes to a lower bound of that time first */
-    double s_lo = ss__slip_never_after_lower(pw), s_never = s_lo;
-    double cap0 = ss__fmin(s_lo, s_max);
-    event_value at;
-    double s0 = ss__slip_scan_phase(pw, cap0, &at);
-    if (pw->slip.blocks && pw->kind == SS_SLIP_POS) {
-        /* Off the modal basis no time is proven ahead: the search
-         * goes in doubling spans from 1 s, the blocks' bound tried at
-         * the end of each (a slip that never ends, proven once its
-         * fast block has decayed, is not followed to the horizon) */
-        double from = 0, span = 1;
-        for (int k = 0;; k++) {
-            double cap = k < 64 && from + span < s_max ? from + span
-                                                       : s_max;
-            st = ss__locate_first_root_from(ss__slip_event, pw, pw->kind,
-                                            from, cap, pw->t0, pw->rtol,
-                                            &r, &pw->stats, err);
-            if (st != SS_HORIZON || cap >= s_max)
-                break;
-            if (ss__slip_never_ends(pw, r.s))
-                return SS_NEVER;
-            from = r.s;
-            span *= 2;
-        }
-    } else
-        st = ss__locate_first_root_at(ss__slip_event, pw, pw->kind, s0,
-                                      isnan(at.g) ? NULL : &at, cap0,
-                                      pw->t0, pw->rtol, &r, &pw->stats,
-                                      err);
-    if (st == SS_HORIZON && s_lo < s_max) {
-        /* root-free up to s_lo: on to the time itself */
-        s_never = ss__slip_never_after(pw);
-        double cap = ss__fmin(s_never, s_max);
-        if (cap > s_lo)
-            st = ss__locate_first_root_from(ss__slip_event, pw, pw->kind,
-                                            s_lo, cap, pw->t0, pw->rtol,
-                                            &r, &pw->stats, err);
-    }
-    /* no root up to s_max: a proof at the last point the search
-     * reached (finite even for an infinite horizon) that none follows */
-    if (st == SS_HORIZON
-        && (s_never < s_max || ss__slip_never_ends(pw, r.s)))
-        return SS_NEVER;
-    *rp = r;
-    return st;
-}
-
-/* The stick's release, |u| = W S_f (eq. (16)), the earlier of either
- * sign, up to s_max: SS_OK with the root in *r, else the locator's status
- * (SS_HORIZON: none up to s_max). */
-static int stick_search(ss_piecewise *pw, double s_max, locate_result *rp,
-                        ss_error *err)
-{
-    locate_result r;
-    int st;
-    int neg_never;
-    double s_pos = ss__stick_release_bounds(pw, &neg_never);
-    r.s = s_max;
-    r.found = r.grazing = 0;
-    if (s_pos >= s_max)
-        st = SS_HORIZON;
-    else
-        st = ss__locate_first_root_from(ss__stick_event_pos, pw, 1, s_pos,
-                                        s_max, pw->t0, pw->rtol, &r,
-                                        &pw->stats, err);
-    if (st < 0)
-        return st;
-    if (!neg_never) {
-        locate_result rn;
-        double s2 = st == SS_OK ? r.s : s_max;
-        int st2 = ss__locate_first_root(ss__stick_event_neg, pw, 1, s2,
-                                        pw->t0, pw->rtol, &rn,
-                                        &pw->stats, err);
-        if (st2 < 0)
-            return st2;
-        if (st2 == SS_OK && (st != SS_OK || rn.s < r.s)) {
-            r = rn;
-            st = SS_OK;
-        }
-    }
-    *rp = r;
-    return st;
-}
-
 int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
                             ss_error *err)
 {
@@ -362,17 +267,16 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
                             "phase start %.17g", t_max, pw->t0);
     locate_result r;
     int st;
+    double y[4];
+    int near = 0;
     if (pw->kind != SS_STICK)
-        st = slip_search(pw, s_max, &r, err);
+        st = ss__slip_end(pw, s_max, &r, y, &near, err);
     else
-        st = stick_search(pw, s_max, &r, err);
+        st = ss__stick_end(pw, s_max, &r, y, &near, err);
     if (st != SS_OK)
         return st;
-
-    double y[4];
-    /* from the polish's last evaluation where it can, else evaluated */
-    int near = pw->kind != SS_STICK ? ss__slip_deviation_near(pw, &r, y)
-                                    : ss__stick_deviation_near(pw, &r, y);
+    /* the state from the polish's last evaluation where it can, else
+     * evaluated */
     if (!near && (st = ss__phase_deviation(pw, r.s, y)) != SS_OK)
         return ss_error_set(err, st, "cannot evaluate the phase at "
                             "t = %.17g", pw->t0 + r.s);

@@ -405,3 +405,62 @@ double ss__slip_never_after_lower(const ss_piecewise *pw)
         return k == NEVER_NO ? INFINITY : 0;
     return (1 - target / sum) / -sig;
 }
+
+/* The slip's end, theta_dot = 0 (sec. 3.1.1), up to s_max: SS_OK with
+ * the root in *r and, where the polish's last evaluation gives it, the
+ * state there in y (*near = 1), SS_NEVER where the slip+ provably never
+ * ends, else the locator's status (SS_HORIZON: none up to s_max). */
+int ss__slip_end(ss_piecewise *pw, double s_max, locate_result *r,
+                 double y[4], int *near, ss_error *err)
+{
+    int st;
+    if (ss__slip_never_ends(pw, 0))
+        return SS_NEVER;
+    /* the search need not go past the time the modes prove enough;
+     * it goes to a lower bound of that time first */
+    double s_lo = ss__slip_never_after_lower(pw), s_never = s_lo;
+    double cap0 = ss__fmin(s_lo, s_max);
+    event_value at;
+    double s0 = ss__slip_scan_phase(pw, cap0, &at);
+    if (pw->slip.blocks && pw->kind == SS_SLIP_POS) {
+        /* Off the modal basis no time is proven ahead: the search
+         * goes in doubling spans from 1 s, the blocks' bound tried at
+         * the end of each (a slip that never ends, proven once its
+         * fast block has decayed, is not followed to the horizon) */
+        double from = 0, span = 1;
+        for (int k = 0;; k++) {
+            double cap = k < 64 && from + span < s_max ? from + span
+                                                       : s_max;
+            st = ss__locate_first_root_from(ss__slip_event, pw, pw->kind,
+                                            from, cap, pw->t0, pw->rtol,
+                                            r, &pw->stats, err);
+            if (st != SS_HORIZON || cap >= s_max)
+                break;
+            if (ss__slip_never_ends(pw, r->s))
+                return SS_NEVER;
+            from = r->s;
+            span *= 2;
+        }
+    } else
+        st = ss__locate_first_root_at(ss__slip_event, pw, pw->kind, s0,
+                                      isnan(at.g) ? NULL : &at, cap0,
+                                      pw->t0, pw->rtol, r, &pw->stats,
+                                      err);
+    if (st == SS_HORIZON && s_lo < s_max) {
+        /* root-free up to s_lo: on to the time itself */
+        s_never = ss__slip_never_after(pw);
+        double cap = ss__fmin(s_never, s_max);
+        if (cap > s_lo)
+            st = ss__locate_first_root_from(ss__slip_event, pw, pw->kind,
+                                            s_lo, cap, pw->t0, pw->rtol,
+                                            r, &pw->stats, err);
+    }
+    /* no root up to s_max: a proof at the last point the search
+     * reached (finite even for an infinite horizon) that none follows */
+    if (st == SS_HORIZON
+        && (s_never < s_max || ss__slip_never_ends(pw, r->s)))
+        return SS_NEVER;
+    if (st == SS_OK) /* from the polish's last evaluation */
+        *near = ss__slip_deviation_near(pw, r, y);
+    return st;
+}

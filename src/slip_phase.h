@@ -143,5 +143,10 @@ int ss__slip_deviation_near(const ss_piecewise *pw, const locate_result *r,
 int ss__slip_never_ends(const ss_piecewise *pw, double s);
 double ss__slip_never_after(const ss_piecewise *pw);
 double ss__slip_never_after_lower(const ss_piecewise *pw);
+/* The slip's end up to s_max (the root, the state there where the
+ * polish's last evaluation gives it: *near), or SS_NEVER, or the
+ * locator's status. */
+int ss__slip_end(ss_piecewise *pw, double s_max, locate_result *r,
+                 double y[4], int *near, ss_error *err);
 
 #endif

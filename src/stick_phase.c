@@ -296,3 +296,42 @@ double ss__stick_release_bounds(const ss_piecewise *pw, int *neg_never)
         return 0;
     return pw->U1 > 0 ? room / pw->U1 : INFINITY;
 }
+
+/* The stick's release, |u| = W S_f (eq. (16)), the earlier of either
+ * sign, up to s_max: SS_OK with the root in *r and, where
+ * the polish's last evaluation gives it, the state there in y (*near =
+ * 1), else the locator's status
+ * (SS_HORIZON: none up to s_max). */
+int ss__stick_end(ss_piecewise *pw, double s_max, locate_result *r,
+                  double y[4], int *near, ss_error *err)
+{
+    int st;
+    int neg_never;
+    double s_pos = ss__stick_release_bounds(pw, &neg_never);
+    r->s = s_max;
+    r->found = r->grazing = 0;
+    if (s_pos >= s_max)
+        st = SS_HORIZON;
+    else
+        st = ss__locate_first_root_from(ss__stick_event_pos, pw, 1, s_pos,
+                                        s_max, pw->t0, pw->rtol, r,
+                                        &pw->stats, err);
+    if (st < 0)
+        return st;
+    if (!neg_never) {
+        locate_result rn;
+        double s2 = st == SS_OK ? r->s : s_max;
+        int st2 = ss__locate_first_root(ss__stick_event_neg, pw, 1, s2,
+                                        pw->t0, pw->rtol, &rn,
+                                        &pw->stats, err);
+        if (st2 < 0)
+            return st2;
+        if (st2 == SS_OK && (st != SS_OK || rn.s < r->s)) {
+            *r = rn;
+            st = SS_OK;
+        }
+    }
+    if (st == SS_OK) /* from the polish's last evaluation */
+        *near = ss__stick_deviation_near(pw, r, y);
+    return st;
+}

@@ -50,5 +50,9 @@ int ss__stick_deviation(const ss_piecewise *pw, double s, double y[4]);
 int ss__stick_deviation_near(const ss_piecewise *pw, const locate_result *r,
                              double y[4]);
 double ss__stick_release_bounds(const ss_piecewise *pw, int *neg_never);
+/* The stick's release up to s_max (the root, the state there where the
+ * polish's last evaluation gives it: *near), or the locator's status. */
+int ss__stick_end(ss_piecewise *pw, double s_max, locate_result *r,
+                  double y[4], int *near, ss_error *err);
 
 #endif
