@@ -21,8 +21,7 @@
 typedef enum { SS_SLIP_SCAN_OFF = 0, SS_SLIP_SCAN_ON = 1 } ss_slip_scan_mode;
 
 /* The solver: its parameters and bases, the current phase and its
- * per-phase terms (slip_phase.c, stick_phase.c), the pending
- * event. */
+ * per-phase terms (slip_phase.c, stick_phase.c), the pending event. */
 struct ss_piecewise {
     ss_params p;
     ss_rule rule;
@@ -97,7 +96,8 @@ int ss__phase_stm(const ss_piecewise *pw, double s, double Phi[16]);
 double ss__phase_frequency(const ss_piecewise *pw);
 ss_phase_kind ss__rule_after_slip(const ss_piecewise *pw, double u,
                                   int grazing);
-/* The current stick's smallest margin 1 - |u| / (W S_f) on [0, dur) at an
+/* The monitors' extrema inside the current phase (phase_extrema.c).
+ * The current stick's smallest margin 1 - |u| / (W S_f) on [0, dur) at an
  * extremum of u beyond which |u| falls (a maximum of u > 0, a minimum of
  * u < 0) or at a shoulder of |u| (u' = 0 tangentially); INFINITY where
  * there is none.  Every root of u' is located, none sampled. */
