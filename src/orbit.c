@@ -42,7 +42,7 @@ int ss_return_map_m(ss_piecewise *pw, const double x[3], int m,
             matmul3(Di, D, D);
         o->period += o->last.period;
         o->stick_duration += o->last.tau;
-        o->max_theta_dot = fmax(o->max_theta_dot, o->last.max_theta_dot);
+        o->max_theta_dot = ss__fmax(o->max_theta_dot, o->last.max_theta_dot);
         for (int i = 0; i < o->last.nphases && o->nphases < SS_SEQ_MAX; i++)
             o->seq[o->nphases++] = o->last.seq[i];
         memcpy(xc, o->last.x, sizeof xc);
@@ -70,8 +70,8 @@ int ss_orbit_multipliers(const double DP[9], ss_orbit *o, ss_error *err)
  * x -> x + a (1, 0, 1), so DP (1, 0, 1) = (1, 0, 1): the cycles are a
  * line of them and DP - I is singular.  The step is the bordered system's,
  * [[DP - I, e], [e^T, 0]] (d, mu) = (-r, 0), e = (1, 0, 1): d has no
- * component along the line (an LU step had one of 1 / eps, and x went off
- * to 1e14 rad, where its residual read as converged). */
+ * component along the line, where a step of DP - I alone has one of
+ * order 1 / eps that carries x off along it. */
 static int newton_step_drift(const double DP[9], const double r[3],
                              double d[3])
 {
@@ -257,7 +257,7 @@ int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
     for (int q = 1; q <= QMAX && q <= n; q++) {
         double d = 0;
         for (int i = 0; i < 3; i++)
-            d = fmax(d, fabs(xr[n][i] - xr[n - q][i]) / (1 + fabs(xr[n][i])));
+            d = ss__fmax(d, fabs(xr[n][i] - xr[n - q][i]) / (1 + fabs(xr[n][i])));
         dq[q] = d;
         if (d < dq[best])
             best = q;

@@ -69,9 +69,9 @@ static double abs_theta_dot(double s, void *vp)
 
 /* The minimum of f in [s - h, s + h] around a sample s below its
  * neighbours, by GSL's Brent minimiser: a dip that comes close to grazing
- * is far narrower than the samples' spacing, and the sample alone
- * overstated its depth by orders of magnitude (the continuation reads it
- * to name an interior grazing). */
+ * is far narrower than the samples' spacing, so the sample alone
+ * overstates its depth, and the continuation reads the depth to name an
+ * interior grazing. */
 static double dip_minimum(double (*f)(double, void *), phase_fn_ctx *c,
                           double s, double h, double fs)
 {
@@ -86,7 +86,7 @@ static double dip_minimum(double (*f)(double, void *), phase_fn_ctx *c,
         for (int it = 0; it < 100; it++) {
             if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS)
                 break;
-            best = fmin(best, gsl_min_fminimizer_f_minimum(m));
+            best = ss__fmin(best, gsl_min_fminimizer_f_minimum(m));
             if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(m),
                                       gsl_min_fminimizer_x_upper(m), 0,
                                       1e-12) == GSL_SUCCESS)
@@ -96,46 +96,53 @@ static double dip_minimum(double (*f)(double, void *), phase_fn_ctx *c,
     return best;
 }
 
+/* How far the monitors go: as the map's own path needs them (SAMPLES
+ * samples off the modal basis, the dips as sampled), or refined for the
+ * monitored map (ss_return_map_monitored: samples at the phase's
+ * frequency, the dips minimised, a stick's extrema located). */
+typedef enum { MONITORS_ON_PATH, MONITORS_REFINED } monitor_mode;
+
 /* The dips of f among the N + 1 samples v of a phase (0, dur), h apart,
  * away from its ends: the smallest into *minv, refined by the minimiser
- * when `refine`, else as sampled (an upper bound of it). */
+ * with MONITORS_REFINED, else as sampled (an upper bound of it). */
 static void dip_minima(double (*f)(double, void *), phase_fn_ctx *c,
-                       const double *v, int N, double h, int refine,
-                       double *minv)
+                       const double *v, int N, double h,
+                       monitor_mode mode, double *minv)
 {
     for (int i = 2; i < N - 1; i++)
         if (v[i] < v[i - 1] && v[i] < v[i + 1])
-            *minv = fmin(*minv,
-                         refine ? dip_minimum(f, c, i * h, h, v[i]) : v[i]);
+            *minv = ss__fmin(*minv, mode == MONITORS_REFINED
+                                        ? dip_minimum(f, c, i * h, h, v[i])
+                                        : v[i]);
 }
 
 /* Samples of a slip off the modal basis for its extrema: SAMPLES on the
  * map's own path; the monitored map takes 16 a period of the phase's
- * fastest oscillation, up to SAMPLES_MAX (64 had lost a maximum of u 0.6 s
- * before a release, 3e-7 below W S_f, in a stick of ten oscillations,
- * before the stick's extrema were located). */
+ * fastest oscillation, up to SAMPLES_MAX, so that no extremum falls
+ * between two samples of a long, oscillating phase. */
 enum { SAMPLES = 64, SAMPLES_MAX = 2048 };
 
-static int phase_samples(const ss_piecewise *pw, double dur, int refine)
+static int phase_samples(const ss_piecewise *pw, double dur,
+                         monitor_mode mode)
 {
     double n = 16 * dur * ss__phase_frequency(pw) / (2 * M_PI);
-    if (!refine || !(n > SAMPLES))
+    if (mode != MONITORS_REFINED || !(n > SAMPLES))
         return SAMPLES;
     return n < SAMPLES_MAX ? (int)ceil(n) : SAMPLES_MAX;
 }
 
 /* Largest theta_dot and smallest |theta_dot| at a dip inside a slip phase
- * on [0, dur]: located, every root of theta'' (ss__slip_extrema; 64
- * samples and a parabola through the best had put a dip 4.5e-10 deep at
- * 3e-6, test_returnmap), or off the modal basis from one set of samples,
- * the largest refined by a parabola through the best sample, the dips by
- * the minimiser when `refine`. */
+ * on [0, dur]: located, every root of theta'' (ss__slip_extrema: samples
+ * cannot resolve a dip near grazing, test_returnmap), or off the modal
+ * basis from one set of samples, the largest refined by a parabola
+ * through the best sample, the dips by the minimiser with
+ * MONITORS_REFINED. */
 static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
-                         int refine, double *maxv, double *minv)
+                         monitor_mode mode, double *maxv, double *minv)
 {
     if (ss__slip_extrema(pw, dur, maxv, minv))
         return;
-    int N = phase_samples(pw, dur, refine);
+    int N = phase_samples(pw, dur, mode);
     double y[4], best = -INFINITY, bs = 0, h = dur / N, v[SAMPLES_MAX + 1];
     v[0] = 0; /* (filled below; for the compiler, which cannot see N > 0) */
     for (int i = 0; i <= N; i++) {
@@ -145,7 +152,7 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
             best = W0 + y[3], bs = i * h;
     }
     phase_fn_ctx ctx = {pw, W0};
-    dip_minima(abs_theta_dot, &ctx, v, N, h, refine, minv);
+    dip_minima(abs_theta_dot, &ctx, v, N, h, mode, minv);
     if (bs > 0 && bs < dur) { /* parabola through bs - h, bs, bs + h */
         double ym[4], yp[4];
         ss__phase_deviation(pw, bs - h, ym);
@@ -154,10 +161,10 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
         if (den < 0) {
             double sv = bs + 0.5 * h * (a - c) / den;
             ss__phase_deviation(pw, sv, y);
-            best = fmax(best, W0 + y[3]);
+            best = ss__fmax(best, W0 + y[3]);
         }
     }
-    *maxv = fmax(*maxv, best);
+    *maxv = ss__fmax(*maxv, best);
 }
 
 /* The release's margin against a tangency: with theta frozen (15), u' =
@@ -166,9 +173,9 @@ static void slip_extrema(const ss_piecewise *pw, double dur, double W0,
  * about u'^2 / (2 |u''|) (u'' constant over the short way to it), which
  * falls to 0 as the maximum comes down to W S_f and the release becomes
  * tangent: just beyond, |u| stays below W S_f there and the stick goes on
- * to a later release, the cycle jumps (a continuation stalled there, with
- * multipliers of 3e4, unnamed; test_returnmap).  INFINITY where |u| is
- * convex at the release. */
+ * to a later release, the cycle jumps (the continuation names that stall
+ * by this margin; test_returnmap).  INFINITY where |u| is convex at the
+ * release. */
 static double release_margin(const ss_params *p, const ss_event *ev)
 {
     double W0 = p->Omega_0, t = ev->t, sgn = ev->u > 0 ? 1 : -1;
@@ -190,8 +197,98 @@ static double slip_slope(const ss_params *p, ss_phase_kind kind, double u)
            / (p->W * p->S_f);
 }
 
+/* The grazing monitors of the phase of `kind` that ended at ev after
+ * dur, into r (start_slope: the current slip's J_B |theta''| / (W S_f)
+ * at its start).  A phase of almost no length ends almost as it began:
+ * at a kink, where a reversal or a stick of zero length appears and the
+ * cycle goes on without a jump, a reversal ends as flat as it starts,
+ * and a stick (under 1e-3 of the return so far) releases where it began.
+ * The tangency monitors leave them out, since they are no tangency: a
+ * slip's end counts only where it is ten times steeper at its start. */
+static void phase_monitors(ss_piecewise *pw, ss_phase_kind kind,
+                           const ss_event *ev, double dur,
+                           monitor_mode mode, double start_slope,
+                           ss_return *r)
+{
+    const ss_params *p = ss_piecewise_params(pw);
+    double W0 = p->Omega_0;
+    if (kind == SS_STICK) {
+        r->tau = dur;
+        /* the smallest margin 1 - |u| / (W S_f) at a maximum of |u|
+         * inside the stick, every extremum of u located (samples can miss
+         * one between two of them; test_returnmap) */
+        if (mode == MONITORS_REFINED)
+            r->min_stick_margin = ss__fmin(r->min_stick_margin,
+                                       ss__stick_min_margin(pw, dur));
+        if (!(dur < 1e-3 * ev->t)) /* (not vanishing) */
+            r->min_release_margin = ss__fmin(r->min_release_margin,
+                                         release_margin(p, ev));
+    } else {
+        slip_extrema(pw, dur, W0, mode, &r->max_theta_dot,
+                     &r->min_slip_theta_dot);
+        /* the slip's end against the rule's limit (W C_f, or W S_f
+         * for the static rule), where the rule switches between
+         * stick and reversal: a reversal of zero length appears */
+        double lim = p->W * (ss_piecewise_rule(pw) == SS_RULE_STATIC
+                                 ? p->S_f
+                                 : p->C_f);
+        if (lim > 0)
+            r->min_end_margin = ss__fmin(r->min_end_margin,
+                                     fabs(fabs(ev->u) - lim) / lim);
+        /* theta'' at the end: J_B theta'' = u - sgn W C_f, 0 where
+         * the end is tangent (beyond, theta_dot stays of one sign and
+         * the slip goes on: the cycle jumps) */
+        double slope = slip_slope(p, kind, ev->u);
+        if (start_slope > 10 * slope)
+            r->min_end_slope = ss__fmin(r->min_end_slope, slope);
+    }
+}
+
+/* The Jacobian through the phase of `kind` that ended at ev after dur:
+ * M <- S Phi M, Phi the phase's transition matrix, S the saltation at the
+ * event (the projection onto the section at the return). */
+static int jacobian_step(ss_piecewise *pw, ss_phase_kind kind,
+                         const ss_event *ev, double dur, double M[16],
+                         ss_error *err)
+{
+    const ss_params *p = ss_piecewise_params(pw);
+    double W0 = p->Omega_0, Phi[16], fm[4], fp[4], g[4], S[16], ye[4];
+    int st;
+    if ((st = ss__phase_stm(pw, dur, Phi)) != SS_OK)
+        return ss_error_set(err, st, "phase transition matrix "
+                            "failed at t = %.17g", ev->t);
+    ye[0] = ev->x[0] - W0 * ev->t;
+    ye[1] = ev->x[1] - W0;
+    ye[2] = ev->x[2] - W0 * ev->t;
+    ye[3] = -W0;
+    ss__field(pw, kind, ye, fm);
+    if (kind == SS_STICK) { /* h = u -+ W S_f */
+        g[0] = p->k, g[1] = p->beta_v, g[2] = -p->k, g[3] = -p->beta_v;
+    } else { /* h = theta_dot */
+        g[0] = g[1] = g[2] = 0, g[3] = 1;
+    }
+    if (ev->to == SS_STICK) /* the return: project onto the section */
+        memset(fp, 0, sizeof fp);
+    else
+        ss__field(pw, ev->to, ye, fp);
+    if (ev->to == SS_STICK && kind != SS_STICK) {
+        /* Poincare projection I - f g^T/(g.f) */
+        if (saltation(fm, fp, g, S) != SS_OK)
+            return ss_error_set(err, SS_EDOMAIN, "the return at "
+                                "t = %.17g is tangent to the section",
+                                ev->t);
+    } else if (saltation(fm, fp, g, S) != SS_OK)
+        return ss_error_set(err, SS_EDOMAIN, "grazing event at "
+                            "t = %.17g: the map is not "
+                            "differentiable there", ev->t);
+    matmul4(Phi, M, M);
+    matmul4(S, M, M);
+    return SS_OK;
+}
+
 static int return_map(ss_piecewise *pw, const double x[3], double max_period,
-                      int refine, ss_return *r, double DP[9], ss_error *err)
+                      monitor_mode mode, ss_return *r, double DP[9],
+                      ss_error *err)
 {
     const ss_params *p = ss_piecewise_params(pw);
     double W0 = p->Omega_0, y[4] = {x[0], x[1] - W0, x[2], -W0};
@@ -220,78 +317,9 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
         r->seq[r->nphases++] = kind;
         r->grazing |= ev.grazing;
         double dur = ev.t - t0;
-        /* A phase of almost no length ends almost as it began: at a kink,
-         * where a reversal or a stick of zero length appears and the cycle
-         * goes on without a jump, a reversal ends as flat as it starts, and
-         * a stick (under 1e-3 of the return so far) releases where it
-         * began.  The tangency monitors below leave them out: a slip's end
-         * counts only where it is ten times steeper at its start (a
-         * reversal of 0.0067 s near a kink, J_B |theta''| = 1.5e-3 W S_f at
-         * both ends, had read as a tangent end). */
-        if (kind == SS_STICK) {
-            r->tau = dur;
-            /* the smallest margin 1 - |u| / (W S_f) at a maximum of |u|
-             * inside the stick, every extremum of u located (samples had
-             * missed one within their last interval before the release,
-             * 0.17 s before it: a tangency a random branch's continuation
-             * stalled at, unnamed; test_returnmap) */
-            if (refine)
-                r->min_stick_margin = fmin(r->min_stick_margin,
-                                           ss__stick_min_margin(pw, dur));
-            if (!(dur < 1e-3 * ev.t)) /* (not vanishing) */
-                r->min_release_margin = fmin(r->min_release_margin,
-                                             release_margin(p, &ev));
-        } else {
-            slip_extrema(pw, dur, W0, refine, &r->max_theta_dot,
-                         &r->min_slip_theta_dot);
-            /* the slip's end against the rule's limit (W C_f, or W S_f
-             * for the static rule), where the rule switches between
-             * stick and reversal: a reversal of zero length appears */
-            double lim = p->W * (ss_piecewise_rule(pw) == SS_RULE_STATIC
-                                     ? p->S_f
-                                     : p->C_f);
-            if (lim > 0)
-                r->min_end_margin = fmin(r->min_end_margin,
-                                         fabs(fabs(ev.u) - lim) / lim);
-            /* theta'' at the end: J_B theta'' = u - sgn W C_f, 0 where
-             * the end is tangent (beyond, theta_dot stays of one sign and
-             * the slip goes on: the cycle jumps) */
-            double slope = slip_slope(p, kind, ev.u);
-            if (start_slope > 10 * slope)
-                r->min_end_slope = fmin(r->min_end_slope, slope);
-        }
-        if (DP) {
-            double Phi[16], fm[4], fp[4], g[4], S[16], ye[4];
-            if ((st = ss__phase_stm(pw, dur, Phi)) != SS_OK)
-                return ss_error_set(err, st, "phase transition matrix "
-                                    "failed at t = %.17g", ev.t);
-            ye[0] = ev.x[0] - W0 * ev.t;
-            ye[1] = ev.x[1] - W0;
-            ye[2] = ev.x[2] - W0 * ev.t;
-            ye[3] = -W0;
-            ss__field(pw, kind, ye, fm);
-            if (kind == SS_STICK) { /* h = u -+ W S_f */
-                g[0] = p->k, g[1] = p->beta_v, g[2] = -p->k, g[3] = -p->beta_v;
-            } else { /* h = theta_dot */
-                g[0] = g[1] = g[2] = 0, g[3] = 1;
-            }
-            if (ev.to == SS_STICK) /* the return: project onto the section */
-                memset(fp, 0, sizeof fp);
-            else
-                ss__field(pw, ev.to, ye, fp);
-            if (ev.to == SS_STICK && kind != SS_STICK) {
-                /* Poincare projection I - f g^T/(g.f) */
-                if (saltation(fm, fp, g, S) != SS_OK)
-                    return ss_error_set(err, SS_EDOMAIN, "the return at "
-                                        "t = %.17g is tangent to the section",
-                                        ev.t);
-            } else if (saltation(fm, fp, g, S) != SS_OK)
-                return ss_error_set(err, SS_EDOMAIN, "grazing event at "
-                                    "t = %.17g: the map is not "
-                                    "differentiable there", ev.t);
-            matmul4(Phi, M, M);
-            matmul4(S, M, M);
-        }
+        phase_monitors(pw, kind, &ev, dur, mode, start_slope, r);
+        if (DP && (st = jacobian_step(pw, kind, &ev, dur, M, err)) != SS_OK)
+            return st;
         if (ev.to == SS_STICK && kind != SS_STICK) {
             ss_section_from_state(p, ev.t, ev.x, r->x);
             r->period = ev.t;
@@ -312,11 +340,11 @@ static int return_map(ss_piecewise *pw, const double x[3], double max_period,
 int ss_return_map(ss_piecewise *pw, const double x[3], double max_period,
                   ss_return *r, double DP[9], ss_error *err)
 {
-    return return_map(pw, x, max_period, 0, r, DP, err);
+    return return_map(pw, x, max_period, MONITORS_ON_PATH, r, DP, err);
 }
 
 int ss_return_map_monitored(ss_piecewise *pw, const double x[3],
                             double max_period, ss_return *r, ss_error *err)
 {
-    return return_map(pw, x, max_period, 1, r, NULL, err);
+    return return_map(pw, x, max_period, MONITORS_REFINED, r, NULL, err);
 }
