@@ -367,6 +367,10 @@ static int follow(const problem *pr, const cpoint *a0, int dir,
         }
         if ((st = push(res, pr, &b, dir)) != SS_OK)
             return st;
+        if (o->on_point && o->on_point(&res->points[res->npoints - 1],
+                                       o->cb_ctx))
+            return ss_error_set(pr->err, SS_EINTERRUPT, "stopped by the "
+                                "caller after %zu points", res->npoints);
         if (!inside(o, pr, b.Z))
             return SS_OK;
         a = b;

@@ -54,8 +54,9 @@ static int pw_from_attractor(const ss_params *p, const ss_cycle_model_opts *o,
     if (!pw)
         return err ? err->status : SS_EINVAL;
     ss_orbit orb;
-    int st = ss_orbit_from_attractor(pw, x0, o->skip, o->m, bound_of(o),
-                                     &orb, err);
+    ss_orbit_watch w = {o->stop, o->on_progress, o->progress_ctx};
+    int st = ss_orbit_from_attractor_watched(pw, x0, o->skip, o->m,
+                                             bound_of(o), &w, &orb, err);
     ss_piecewise_free(pw);
     if (st == SS_OK) {
         cycle_of(&orb, orb.x, c);

@@ -202,13 +202,35 @@ int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
                             int m, double max_period, ss_orbit *o,
                             ss_error *err)
 {
+    return ss_orbit_from_attractor_watched(pw, x0, skip, m, max_period, NULL,
+                                           o, err);
+}
+
+int ss_orbit_from_attractor_watched(ss_piecewise *pw, const double x0[4],
+                                    int skip, int m, double max_period,
+                                    const ss_orbit_watch *w, ss_orbit *o,
+                                    ss_error *err)
+{
     int st = ss_piecewise_reset(pw, 0, x0, err), seen = 0;
     if (st != SS_OK)
         return st;
     const ss_params *p = ss_piecewise_params(pw);
     double xs[3], horizon = max_period, onset = NAN, gap = NAN;
-    for (;;) {
+    for (unsigned long nev = 0;; nev++) {
         ss_event ev;
+        /* a transient of many stick onsets (--skip 1e6: seconds) is
+         * watched: SIGINT, a progress line */
+        if (w && w->stop && *w->stop)
+            return ss_error_set(err, SS_EINTERRUPT, "interrupted in the "
+                                "transient at t = %.17g, after %d stick "
+                                "onsets", ss_piecewise_phase_start(pw),
+                                seen);
+        if (w && w->on_progress && nev % 256 == 255
+            && w->on_progress(ss_piecewise_phase_start(pw), horizon,
+                              (unsigned long)seen, w->ctx))
+            return ss_error_set(err, SS_EINTERRUPT, "stopped in the "
+                                "transient at t = %.17g",
+                                ss_piecewise_phase_start(pw));
         st = ss_piecewise_find_event(pw, horizon, &ev, err);
         if (st != SS_OK)
             return ss_error_set(err, st == SS_NEVER || st == SS_HORIZON

@@ -230,5 +230,51 @@ $S map --x Omega_0:0.5:20:3 --y W:2e4:2e5:2 -s kappa_p=50 -s kappa_i=750 --t-end
 awk -F'\t' '!/^#/ { n++; if ($3 != "other" || $NF !~ /^SS_HORIZON: neither a cycle nor the steady rotation reached within the horizon/) bad = 1 } END { exit bad || n != 6 }' "$tmp/mo" && ok || ko "map: other rows name their reason"
 $S map --help | grep -q '%%' && ko "map --help: a stray %%" || ok
 
+# Every command that can run long prints a progress line on stderr once it
+# has run a second, and stops on SIGINT with status 130 and a named reason
+# (issue 23.3).  Each case runs for many seconds uninterrupted (measured on
+# the loaded 2-core machine: simulate 1e9 s for hours, poincare 1e7 returns
+# about 30 s, orbit --skip 1e8 about 40 s, the W branch to 1e12 with 1e6
+# points minutes, the kappa_i grazing curve over a minute, compare and the
+# 600 x 600 map some 20 s); SIGINT comes at 1.6 s.
+long_run() {
+    pat=$1; shift
+    "$@" >/dev/null 2>"$tmp/lr.err" &
+    pid=$!
+    sleep 1.6
+    if ! kill -0 $pid 2>/dev/null; then
+        wait $pid; ko "long run ended before 1.6 s (status $?): $*"; return
+    fi
+    grep -q -- "$pat" "$tmp/lr.err" || { ko "no progress line '$pat' after 1.6 s: $*"; cat "$tmp/lr.err"; }
+    kill -INT $pid
+    wait $pid; st=$?
+    [ "$st" = 130 ] && grep -q 'SS_EINTERRUPT\|interrupted' "$tmp/lr.err" && ok || { ko "SIGINT: status $st, not 130 with a named reason: $*"; tail -2 "$tmp/lr.err"; }
+}
+GL="-s J_T=500 -s kappa_p=50 -s kappa_i=750"
+long_run 'simulate: t = .* phases' $S simulate $GL --t-end 1e9 --events
+long_run 'simulate: t = .* steps' $S simulate --model smooth $GL --t-end 1e9 --events
+long_run 'poincare: .* returns, at t = ' $S poincare $GL --returns 1e7
+long_run 'poincare: .* returns, at t = ' $S poincare --model smooth $GL --returns 1e7
+long_run 'orbit: transient at t = .* stick onsets' $S orbit $GL --skip 100000000
+long_run 'continue: .* points, at ' $S continue $GL --param W --from 1e5 --to 1e12 --max-points 1000000
+long_run 'continue: .* points, at ' $S continue --model smooth $GL --param W --from 2e4 --to 1e7
+long_run 'curve: .* points, at beta_v = ' $S curve grazing --x beta_v:0:300 --y kappa_i:1:1e9 $GL --max-points 1000000
+long_run 'compare: smooth run at t = ' $S compare $GL --t-end 1e5
+long_run 'map: .* of 360000 points' $S map --x Omega_0:2:20:600 --y W:2e4:2e5:600 $GL
+# The smooth model's stiff cycle search is bounded (1e6 steps a flow):
+# about 1.4 s at J_B = 1; where it runs past 1.2 s its progress line is
+# there, and SIGINT at 0.3 s stops it with 130.
+t0=$(date +%s.%N)
+$S orbit --model smooth --method shooting -s J_B=1 >/dev/null 2>"$tmp/so.err"
+t1=$(date +%s.%N)
+if awk -v a="$t0" -v b="$t1" 'BEGIN { exit !(b - a > 1.2) }'; then
+    grep -q 'orbit: flow at t = .* steps' "$tmp/so.err" && ok || ko "smooth orbit: no progress line in a run over 1.2 s"
+fi
+$S orbit --model smooth --method shooting -s J_B=1 >/dev/null 2>"$tmp/so.err" &
+pid=$!
+sleep 0.3
+kill -INT $pid; wait $pid; st=$?
+[ "$st" = 130 ] && grep -q SS_EINTERRUPT "$tmp/so.err" && ok || ko "smooth orbit SIGINT: status $st"
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

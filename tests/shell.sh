@@ -560,7 +560,7 @@ send set kappa_p 50\n
 send set kappa_i 750\n
 send set max_points 1000000\n
 send continue W 100000 1e12\n
-sleep 1.5
+expect continue: [0-9]+ points, at 
 send \x03
 expect interrupted: [0-9]+ regular points kept
 expect stickslip> 
@@ -597,11 +597,16 @@ send continue beta_v 0 300\n
 expect branch 1
 expect stickslip> 
 send curve 2 kappa_i 1 1e9 1000000\n
-sleep 1.5
+expect curve: [0-9]+ points, at \\(
 send \x03
 expect interrupted: [0-9]+ points kept
 expect stickslip> 
 send save $tmp/cv.save\n
+expect stickslip> 
+send simulate 1e9\n
+expect simulate: t = [0-9.e+]+ s, [0-9]+ events \\(Ctrl-C stops\\)
+send \x03
+expect SS_EINTERRUPT: interrupted at t = 
 expect stickslip> 
 send quit\n
 eof

@@ -343,7 +343,7 @@ static void test_refusals(void **state)
     (void)state;
     ss_params p = envelope(2e4);
     double x[3] = {0, 0, 0};
-    ss_curve_opts o = {{1, 40, 5e3, 5e4}, 10, 0, 0, NULL};
+    ss_curve_opts o = {{1, 40, 5e3, 5e4}, 10, 0, 0, NULL, NULL, NULL};
     ss_curve_result r;
     ss_error e;
     assert_int_equal(ss_curve_continue(&p, 0, SS_RULE_PAPER, SS_CURVE_HOPF,

@@ -68,6 +68,10 @@ typedef struct ss_curve_opts {
     int max_points;           /* per direction, default 200 */
     double h0, hmax;          /* scaled arclength steps (0: 0.01, 0.5) */
     volatile sig_atomic_t *stop;
+    /* non-NULL: called with every point as it is accepted (a progress
+     * line's news); a non-zero return stops with SS_EINTERRUPT */
+    int (*on_point)(const struct ss_curve_point *q, void *ctx);
+    void *cb_ctx;
 } ss_curve_opts;
 
 typedef struct ss_curve_result {

@@ -14,6 +14,7 @@
 #ifndef STICKSLIP_ORBIT_H
 #define STICKSLIP_ORBIT_H
 
+#include <signal.h>
 #include "returnmap.h"
 
 #ifdef __cplusplus
@@ -55,6 +56,23 @@ int ss_orbit_multipliers(const double DP[9], ss_orbit *o, ss_error *err);
 int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
                             int m, double max_period, ss_orbit *o,
                             ss_error *err);
+
+/* What a long transient is watched by: a stop flag (SS_EINTERRUPT once
+ * set, read at every event) and a progress call every 256 events with the
+ * time, the search's horizon and the stick onsets seen (non-zero stops
+ * with SS_EINTERRUPT).  Either may be NULL. */
+typedef struct ss_orbit_watch {
+    volatile sig_atomic_t *stop;
+    int (*on_progress)(double t, double horizon, unsigned long onsets,
+                       void *ctx);
+    void *ctx;
+} ss_orbit_watch;
+
+/* ss_orbit_from_attractor, its transient watched by w (NULL: as that). */
+int ss_orbit_from_attractor_watched(ss_piecewise *pw, const double x0[4],
+                                    int skip, int m, double max_period,
+                                    const ss_orbit_watch *w, ss_orbit *o,
+                                    ss_error *err);
 
 #ifdef __cplusplus
 }

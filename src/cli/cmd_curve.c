@@ -53,11 +53,23 @@ static int parse_range(cli_common *c, const char *opt, const char *text,
     return 0;
 }
 
-static volatile sig_atomic_t stop_flag;
-static void on_sigint(int sig)
+/* A progress line a second (stderr) once the run has taken one. */
+typedef struct curve_progress {
+    const char *xname, *yname;
+    size_t count;
+    cli_progress pr;
+} curve_progress;
+
+static int curve_point(const ss_curve_point *q, void *ctx)
 {
-    (void)sig;
-    stop_flag = 1;
+    curve_progress *p = ctx;
+    p->count++;
+    if (cli_progress_due(&p->pr))
+        fprintf(stderr, "stickslip curve: %zu points, at %s = %.9g, %s = "
+                        "%.9g (direction %+d; Ctrl-C stops, keeping "
+                        "them)\n", p->count, p->xname, q->mu1, p->yname,
+                q->mu2, q->branch);
+    return 0;
 }
 
 void cli_write_curve(FILE *f, const char *xname, const char *yname,
@@ -212,15 +224,23 @@ int cmd_curve(int argc, char **argv)
         }
         memcpy(start, pt.start, sizeof start);
     }
+    /* SIGINT: the start's search (bounded: 600 points) is not stopped
+     * inside, but its end is a stop; the curve stops at its next point */
+    cli_sigint sig;
+    cli_sigint_begin(&sig);
     if (ss_curve_start(&c.p, smooth, c.rule, kind, x.name, x.a, x.b, start,
-                       nth, &mu, xs, &err) != SS_OK)
+                       nth, &mu, xs, &err) != SS_OK) {
+        cli_sigint_end(&sig);
         return cli_fail(&c, &err);
-    ss_curve_opts o = {{x.a, x.b, y.a, y.b}, maxpts, 0, 0, &stop_flag};
+    }
+    curve_progress prog = {x.name, y.name, 0, {0, 0}};
+    cli_progress_init(&prog.pr);
+    ss_curve_opts o = {{x.a, x.b, y.a, y.b}, maxpts, 0, 0, &cli_interrupted,
+                       curve_point, &prog};
     ss_curve_result r;
-    signal(SIGINT, on_sigint);
     int st = ss_curve_continue(&c.p, smooth, c.rule, kind, x.name, y.name,
                                mu, xs, &o, &r, &err);
-    signal(SIGINT, SIG_DFL);
+    cli_sigint_end(&sig);
     if (st != SS_OK && st != SS_EINTERRUPT) {
         ss_curve_result_free(&r);
         return cli_fail(&c, &err);

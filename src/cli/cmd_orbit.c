@@ -153,7 +153,7 @@ static int orbit_option(cli_common *c, int opt, const char *arg, void *ctx)
     orbit_args *a = ctx;
     switch (opt) {
     case OPT_SKIP:
-        return cli_parse_count(c, "--skip", arg, 0, 1e6, &a->skip);
+        return cli_parse_count(c, "--skip", arg, 0, 1e9, &a->skip);
     case OPT_MULTIPLE:
         return cli_parse_count(c, "--multiple", arg, 1, 64, &a->mult);
     case OPT_GUESS:

@@ -42,6 +42,8 @@ void cli_poincare_row(FILE *f, yajl_gen g, const double row[6])
 typedef struct poincare_ctx {
     FILE *f;
     yajl_gen g;
+    long nret;
+    cli_progress pr;
 } poincare_ctx;
 
 static int poincare_return(long n, double t, double tau, const double xs[3],
@@ -50,6 +52,9 @@ static int poincare_return(long n, double t, double tau, const double xs[3],
     poincare_ctx *pc = ctx;
     double row[6] = {(double)n, t, tau, xs[0], xs[1], xs[2]};
     cli_poincare_row(pc->f, pc->g, row);
+    if (cli_progress_due(&pc->pr)) /* a line a second, from the first */
+        fprintf(stderr, "stickslip poincare: %ld of %ld returns, at t = "
+                        "%.6g s (Ctrl-C stops)\n", n + 1, pc->nret, t);
     return 0;
 }
 
@@ -94,7 +99,8 @@ int cmd_poincare(int argc, char **argv)
         yajl_gen_array_open(g);
     } else
         cli_poincare_row(o.f, NULL, NULL); /* the header */
-    poincare_ctx pc = {o.f, g};
+    poincare_ctx pc = {o.f, g, (long)nret, {0, 0}};
+    cli_progress_init(&pc.pr);
     long n = 0;
     ss_error err = {0, ""};
     cli_sigint sig;

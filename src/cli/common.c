@@ -314,6 +314,7 @@ const ss_cycle_model *cli_cycle_model(const cli_common *c)
 /* A progress line a second (stderr) from a cycle search's long flow. */
 typedef struct cycle_progress_ctx {
     const char *cmd;
+    int piecewise; /* its calls count stick onsets, not steps */
     cli_progress pr;
 } cycle_progress_ctx;
 
@@ -323,7 +324,12 @@ static int cycle_progress(double t, double t_max, unsigned long steps,
                           void *ctx)
 {
     cycle_progress_ctx *p = ctx;
-    if (cli_progress_due(&p->pr))
+    if (!cli_progress_due(&p->pr))
+        return 0;
+    if (p->piecewise)
+        fprintf(stderr, "stickslip %s: transient at t = %.6g s, %lu stick "
+                        "onsets (Ctrl-C stops)\n", p->cmd, t, steps);
+    else
         fprintf(stderr, "stickslip %s: flow at t = %.6g of %.6g s, %lu "
                         "steps\n", p->cmd, t, t_max, steps);
     return 0;
@@ -335,6 +341,7 @@ void cli_cycle_opts(const cli_common *c, ss_cycle_model_opts *o)
 {
     ss_cycle_model_opts_default(o);
     cycle_progress_state.cmd = c->cmd;
+    cycle_progress_state.piecewise = c->model != MODEL_SMOOTH;
     cli_progress_init(&cycle_progress_state.pr);
     o->ntst = c->ntst;
     o->ncol = c->ncol;

@@ -317,7 +317,9 @@ static int do_params(sh_session *s, int argc, char **argv)
 /* ---- simulate, eig, orbit ---------------------------------------------- */
 
 typedef struct sim_ctx {
+    const sh_session *s;
     unsigned long events;
+    cli_progress pr;
 } sim_ctx;
 
 static int sim_phase(const ss_piecewise *pw, const ss_event *ev,
@@ -333,6 +335,9 @@ static int sim_phase(const ss_piecewise *pw, const ss_event *ev,
         cli_tsv_num(stdout, ev->u, 1);
         c->events++;
     }
+    if (c->s->interactive && cli_progress_due(&c->pr))
+        sh_note(c->s, "t = %.6g s, %lu events (Ctrl-C stops)",
+                ev ? ev->t : t_stop, c->events);
     return 0;
 }
 
@@ -361,7 +366,8 @@ static int do_simulate(sh_session *s, int argc, char **argv)
         return sh_fail(s, &err);
     }
     printf("#t\tfrom\tto\tu\n");
-    sim_ctx c = {0};
+    sim_ctx c = {s, 0, {0, 0}};
+    cli_progress_init(&c.pr);
     int st = ss_piecewise_run(pw, t_end, sim_phase, &c, &err);
     if (st == SS_EINTERRUPT)
         ss_error_set(&err, st, "interrupted at t = %.17g after %lu events",
@@ -703,6 +709,23 @@ static int run_branch(sh_session *s, const ss_cycle_ctx *cx,
     return 0;
 }
 
+/* A note a second (interactive) while a curve runs. */
+typedef struct curve_note {
+    const sh_session *s;
+    size_t count;
+    cli_progress pr;
+} curve_note;
+
+static int curve_note_point(const ss_curve_point *q, void *ctx)
+{
+    curve_note *c = ctx;
+    c->count++;
+    if (c->s->interactive && cli_progress_due(&c->pr))
+        sh_note(c->s, "%zu points, at (%.9g, %.9g) (Ctrl-C stops, keeping "
+                      "them)", c->count, q->mu1, q->mu2);
+    return 0;
+}
+
 /* curve LABEL NAME A B [N]: the fold or grazing of a labelled point of a
  * piecewise branch, followed in two parameters (the branch's and NAME) as
  * stickslip curve follows it; NAME in [A, B], the branch's parameter in
@@ -761,8 +784,11 @@ static int do_curve(sh_session *s, int argc, char **argv)
         return sh_error(s, "label %ld lies at %s = %.17g, outside [%.17g, "
                            "%.17g]: give an interval around it", lab, name,
                         y0, a, b);
+    curve_note note = {s, 0, {0, 0}};
+    cli_progress_init(&note.pr);
     ss_curve_opts o = {{fmin(br->from, br->to), fmax(br->from, br->to), a, b},
-                       (int)n, 0, 0, &sh_interrupted};
+                       (int)n, 0, 0, &sh_interrupted, curve_note_point,
+                       &note};
     /* a replay computes as far as the interrupted run got each way (one
      * point more, for a direction that ended there by leaving the box):
      * the first points of a direction do not depend on max_points */
