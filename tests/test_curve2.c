@@ -78,7 +78,7 @@ static void test_grazing_ray(void **state)
     ss_error e;
     ss_curve_result r;
     trace(&p, 0, SS_CURVE_GRAZING, "Omega_0", "W", 2, 20, start,
-          (ss_curve_opts){{1, 30, 1e4, 6e4}, 300, 0, 0, NULL}, &r, &mu);
+          (ss_curve_opts){{1, 30, 1e4, 6e4}, 300, 0, 0, NULL, NULL, NULL}, &r, &mu);
     assert_true(r.npoints > 20);
     double ratio = mu / 2e4, lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i < r.npoints; i++) {
@@ -119,7 +119,7 @@ static void test_grazing_against_grid(void **state)
     cycle_start(&p, 0, start);
     ss_curve_result r;
     trace(&p, 0, SS_CURVE_GRAZING, "kappa_p", "kappa_i", 10, 300, start,
-          (ss_curve_opts){{1, 300, 150, 400}, 300, 0, 0, NULL}, &r, &mu);
+          (ss_curve_opts){{1, 300, 150, 400}, 300, 0, 0, NULL, NULL, NULL}, &r, &mu);
     double kp = crossing(&r, ki);
     ss_curve_result_free(&r);
     assert_true(isfinite(kp));
@@ -146,7 +146,7 @@ static void test_fold_pw(void **state)
     cycle_start(&p, 0, start);
     ss_curve_result r;
     trace(&p, 0, SS_CURVE_FOLD, "Omega_0", "W", 2, 20, start,
-          (ss_curve_opts){{1, 10, 6e4, 1.2e5}, 200, 0, 0, NULL}, &r, &mu);
+          (ss_curve_opts){{1, 10, 6e4, 1.2e5}, 200, 0, 0, NULL, NULL, NULL}, &r, &mu);
     assert_true(r.npoints > 10);
     /* the same ray to rounding; the one-parameter locator's bisection to
      * 1e-8 relative gives it to that */
@@ -214,7 +214,7 @@ static void test_hopf_smooth(void **state)
     double mu;
     ss_curve_result r;
     trace(&p, 1, SS_CURVE_HOPF, "Omega_0", "W", 2, 40, rest,
-          (ss_curve_opts){{1, 40, 5e3, 5e4}, 200, 0, 0, NULL}, &r, &mu);
+          (ss_curve_opts){{1, 40, 5e3, 5e4}, 200, 0, 0, NULL, NULL, NULL}, &r, &mu);
     assert_true(r.npoints > 5);
     for (size_t i = 0; i < r.npoints; i += r.npoints / 5 + 1) {
         ss_params a = envelope(r.points[i].mu2), b = a;
@@ -238,7 +238,7 @@ static void test_fold_smooth(void **state)
     ss_error e;
     ss_curve_result r;
     trace(&p, 1, SS_CURVE_FOLD, "Omega_0", "W", 20, 40, start,
-          (ss_curve_opts){{15, 45, 1.7e4, 2.3e4}, 60, 0, 0, NULL}, &r, &mu);
+          (ss_curve_opts){{15, 45, 1.7e4, 2.3e4}, 60, 0, 0, NULL, NULL, NULL}, &r, &mu);
     assert_true(mu > 25 && mu < 35);
     size_t k = 0;
     for (size_t i = 1; i < r.npoints; i++)
@@ -286,7 +286,7 @@ static void test_hopf_against_grid(void **state)
     double mu;
     ss_curve_result r;
     trace(&p, 1, SS_CURVE_HOPF, "Omega_0", "W", 2, 40, rest,
-          (ss_curve_opts){{1, 40, 1.5e4, 2.5e4}, 50, 0, 0, NULL}, &r, &mu);
+          (ss_curve_opts){{1, 40, 1.5e4, 2.5e4}, 50, 0, 0, NULL, NULL, NULL}, &r, &mu);
     double hopf = crossing(&r, 2e4);
     ss_curve_result_free(&r);
     double below = h * floor(hopf / h), grow[2];
@@ -326,7 +326,7 @@ static void test_fold_smooth_against_grid(void **state)
     cycle_start(&p, 1, start);
     ss_curve_result r;
     trace(&p, 1, SS_CURVE_FOLD, "Omega_0", "W", 20, 40, start,
-          (ss_curve_opts){{15, 45, 1.9e4, 2.15e4}, 60, 0, 0, NULL}, &r, &mu);
+          (ss_curve_opts){{15, 45, 1.9e4, 2.15e4}, 60, 0, 0, NULL, NULL, NULL}, &r, &mu);
     double fold = crossing(&r, W);
     ss_curve_result_free(&r);
     assert_true(isfinite(fold));
