@@ -237,10 +237,169 @@ static void watch_describe(const ss_cont_point *q, ss_stall k, char *buf,
 const ss_cont_watch ss_grazing_watch = {watch_stall, watch_crossed,
                                         watch_seq_grazing, watch_describe};
 
+/* ---- kappa_i's finite frame (continuation.h) ----------------------- */
+
+int ss_pw_cycle_section_state(const ss_params *base, double c, double mu,
+                              const double y[3], ss_params *p, double x[3],
+                              ss_error *err)
+{
+    int st = ss_cycle_params_at(base, ss_param_index("kappa_i"), mu, p, err);
+    if (st != SS_OK)
+        return st;
+    if (mu == c) { /* the frame is the section state itself */
+        memcpy(x, y, 3 * sizeof *y);
+        return SS_OK;
+    }
+    if (mu > 0) {
+        x[0] = c / mu * y[0];
+        x[1] = y[1];
+        x[2] = y[2] - y[0] + x[0];
+        return SS_OK;
+    }
+    if (!(p->kappa_p > 0))
+        return ss_error_set(err, SS_EDOMAIN, "kappa_i = 0 with kappa_p = 0: "
+                            "no drive holds the integral torque");
+    p->Omega_0 -= c * y[0] / p->kappa_p;
+    if (!(p->Omega_0 > 0) || ss_params_check(p, NULL) != SS_OK)
+        return ss_error_set(err, SS_EDOMAIN, "kappa_i = 0: the integral "
+                            "torque %.17g N m held over kappa_p is a top "
+                            "speed Omega_0' = %.17g rad/s", -c * y[0],
+                            p->Omega_0);
+    x[0] = 0;
+    x[1] = y[1];
+    x[2] = y[2] - y[0];
+    return SS_OK;
+}
+
+/* The residual R = P(x) - x of the section state x in the frame's F
+ * (continuation.h) at mu: at mu = 0, R1 and R3 measured against Omega_0
+ * t, not the model's Omega_0' t (both grow by (Omega_0' - Omega_0) T
+ * more). */
+static void frame_residual(double c, double mu, double dOmega, double T,
+                           const double x[3], const double Px[3], double F[3])
+{
+    double R[3] = {Px[0] - x[0] + dOmega * T, Px[1] - x[1],
+                   Px[2] - x[2] + dOmega * T};
+    F[0] = R[0];
+    F[1] = R[1];
+    F[2] = mu == c ? R[2] : R[2] - (1 - mu / c) * R[0];
+}
+
+/* One evaluation in the frame: F at y (and the section map's own orbit
+ * and Jacobian at x, when DPx is given). */
+static int frame_eval(ss_pw_cycle_ctx *c, double mu, const double y[3],
+                      double F[3], ss_orbit *o, double DPx[9],
+                      double Pxout[3], double xout[3], ss_error *err)
+{
+    ss_params p;
+    double x[3], Px[3];
+    int st = ss_pw_cycle_section_state(&c->base, c->ki_ref, mu, y, &p, x,
+                                       err);
+    if (st != SS_OK)
+        return st;
+    ss_piecewise *pw = ss_piecewise_alloc(&p, c->rule, err);
+    if (!pw)
+        return err ? err->status : SS_EINVAL;
+    st = ss_return_map_m(pw, x, c->m, c->max_period, o, Px, DPx, err);
+    ss_piecewise_free(pw);
+    if (st != SS_OK)
+        return st;
+    frame_residual(c->ki_ref, mu, p.Omega_0 - c->base.Omega_0, o->period, x,
+                   Px, F);
+    if (Pxout)
+        memcpy(Pxout, Px, sizeof Px);
+    if (xout)
+        memcpy(xout, x, sizeof x);
+    return SS_OK;
+}
+
+/* DF in the frame: M (DPx - I) N for mu > 0 (N = dx/dy, M the residual's
+ * rows), central differences at mu = 0, where Omega_0' moves with y1 and
+ * the period enters R1. */
+static int frame_jacobian(ss_pw_cycle_ctx *c, double mu, const double y[3],
+                          const double DPx[9], double DF[9], ss_error *err)
+{
+    if (mu > 0) {
+        double r = c->ki_ref / mu, A[9], N[9] = {r, 0, 0, 0, 1, 0, r - 1, 0,
+                                                1};
+        double w = 1 - mu / c->ki_ref;
+        for (int i = 0; i < 3; i++)
+            for (int j = 0; j < 3; j++) {
+                double a = 0;
+                for (int k = 0; k < 3; k++)
+                    a += (DPx[3 * i + k] - (i == k)) * N[3 * k + j];
+                A[3 * i + j] = a;
+            }
+        for (int j = 0; j < 3; j++) {
+            DF[j] = A[j];
+            DF[3 + j] = A[3 + j];
+            DF[6 + j] = A[6 + j] - w * A[j];
+        }
+        return SS_OK;
+    }
+    for (int j = 0; j < 3; j++) {
+        double yp[3], ym[3], Fp[3], Fm[3], h = 1e-6 * (1 + fabs(y[j]));
+        ss_orbit o;
+        memcpy(yp, y, sizeof yp);
+        memcpy(ym, y, sizeof ym);
+        yp[j] += h;
+        ym[j] -= h;
+        int st = frame_eval(c, mu, yp, Fp, &o, NULL, NULL, NULL, err);
+        if (st == SS_OK)
+            st = frame_eval(c, mu, ym, Fm, &o, NULL, NULL, NULL, err);
+        if (st != SS_OK)
+            return st;
+        for (int i = 0; i < 3; i++)
+            DF[3 * i + j] = (Fp[i] - Fm[i]) / (2 * h);
+    }
+    return SS_OK;
+}
+
+static int pw_eval_frame(ss_pw_cycle_ctx *c, double mu, const double *y,
+                         double *Py, double *DP, ss_cont_point *info,
+                         ss_error *err)
+{
+    ss_orbit o;
+    double F[3], DPx[9], DF[9], x[3], Px[3];
+    int want = DP || info;
+    int st = frame_eval(c, mu, y, F, &o, want ? DPx : NULL, Px, x, err);
+    if (st == SS_OK && 10 * o.period > c->max_period)
+        c->max_period = 10 * o.period;
+    if (st == SS_OK && DP && mu == c->ki_ref)
+        memcpy(DF, DPx, sizeof DF); /* (the identity frame: DP itself) */
+    else if (st == SS_OK && DP
+             && (st = frame_jacobian(c, mu, y, DPx, DF, err)) == SS_OK)
+        for (int i = 0; i < 3; i++)
+            DF[4 * i] += 1;
+    if (st == SS_OK) {
+        for (int i = 0; i < 3; i++)
+            Py[i] = mu == c->ki_ref ? Px[i] : y[i] + F[i];
+        if (DP)
+            memcpy(DP, DF, sizeof DF);
+    }
+    if (st == SS_OK && info) {
+        ss_cycle cy;
+        cycle_of(&o, y, &cy);
+        if ((st = ss_orbit_multipliers(DPx, &o, err)) == SS_OK) {
+            if (mu == 0) /* the held torque's 1 (the string's drift) */
+                ss_orbit_mark_drift(&o);
+            with_multipliers(&o, &cy);
+        }
+        ss_cycle_to_point(&cy, mu, info);
+        monitors_of(&o.last, info);
+    }
+    if (st == SS_NEVER || st == SS_HORIZON)
+        st = ss_error_set(err, SS_NEVER, "no stick onset follows at "
+                          "kappa_i = %.17g", mu);
+    return st;
+}
+
 static int pw_eval(void *vctx, double mu, const double *x, double *Px,
                    double *DP, ss_cont_point *info, ss_error *err)
 {
     ss_pw_cycle_ctx *c = vctx;
+    if (c->ki_ref > 0)
+        return pw_eval_frame(c, mu, x, Px, DP, info, err);
     ss_params p;
     int st = ss_cycle_params_at(&c->base, c->index, mu, &p, err);
     if (st != SS_OK)
@@ -277,14 +436,18 @@ static int pw_monitor(void *vctx, double mu, const double *x,
 {
     ss_pw_cycle_ctx *c = vctx;
     ss_params p = c->base;
-    int st = ss_params_set(&p, ss_param_name(c->index), mu, err);
+    double xc[3];
+    int st = c->ki_ref > 0
+                 ? ss_pw_cycle_section_state(&c->base, c->ki_ref, mu, x, &p,
+                                             xc, err)
+                 : ss_params_set(&p, ss_param_name(c->index), mu, err);
     if (st != SS_OK)
         return st;
     ss_piecewise *pw = ss_piecewise_alloc(&p, c->rule, err);
     if (!pw)
         return err ? err->status : SS_EINVAL;
-    double xc[3];
-    memcpy(xc, x, sizeof xc);
+    if (!(c->ki_ref > 0))
+        memcpy(xc, x, sizeof xc);
     ss_return r;
     for (int leg = 0; leg < c->m && st == SS_OK; leg++) {
         st = leg + 1 < c->m ? ss_return_map(pw, xc, c->max_period, &r, NULL,
@@ -312,6 +475,10 @@ int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
     ctx->index = idx;
     ctx->m = 1;
     ctx->max_period = SS_MAX_PERIOD;
+    /* kappa_i: the frame that stays finite as kappa_i -> 0 (not from
+     * kappa_i = 0 itself, whose attractor holds no integral torque) */
+    ctx->ki_ref = strcmp(name, "kappa_i") == 0 && p->kappa_i > 0
+                      ? p->kappa_i : 0;
     map->n = 3;
     map->eval = pw_eval;
     map->ctx = ctx;

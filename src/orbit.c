@@ -89,7 +89,7 @@ static int newton_step_drift(const double DP[9], const double r[3],
 
 /* The drift's multiplier (kappa_i = 0): the one nearest 1, flagged
  * trivial (2) and left out of the stability. */
-static void drift_multiplier(ss_orbit *o)
+void ss_orbit_mark_drift(ss_orbit *o)
 {
     int dr = -1;
     double best = INFINITY;
@@ -167,7 +167,7 @@ int ss_orbit_newton(ss_piecewise *pw, const double guess[3], int m,
             memcpy(o->x, x, sizeof x);
             st = ss_orbit_multipliers(DP, o, err);
             if (st == SS_OK && drift)
-                drift_multiplier(o);
+                ss_orbit_mark_drift(o);
             return st;
         }
         if ((drift ? newton_step_drift(DP, r, d) : newton_step(DP, r, d))

@@ -213,11 +213,44 @@ typedef struct ss_pw_cycle_ctx {
                                * onset within it: no cycle); raised to ten
                                * times the period of every cycle the map
                                * meets */
+    double ki_ref;            /* > 0: the map in kappa_i, in the frame
+                               * that stays finite as kappa_i -> 0 (see
+                               * ss_pw_cycle_section_state); kappa_i at
+                               * map_init.  0: the section state itself */
 } ss_pw_cycle_ctx;
 
 int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
                          const ss_params *p, ss_rule rule, const char *name,
                          ss_error *err);
+
+/* The map in kappa_i (issue 23.5).  A cycle's section point has alpha -
+ * Omega_0 t of order -(mean torque) / kappa_i (the integral action's
+ * steady lag), which diverges as kappa_i -> 0, so that a branch in the
+ * section state crawls and never reaches 0.  Its coordinates are instead
+ *     y1 = (kappa_i / c) x1,  y2 = x2,  y3 = x3 - x1 + y1,
+ * x = (alpha - Omega_0 t, alpha_dot, theta - Omega_0 t) at the section and
+ * c = ki_ref, kappa_i at map_init (y = x there): y1 is -(the integral
+ * torque at the section) / c, y3 - y1 = theta - alpha.  Both stay finite,
+ * and so does the residual
+ *     F = (R1, R2, R3 - (1 - kappa_i / c) R1),  R = P(x) - x,
+ * whose zeros are the cycles (R1 = 0 is the mean-speed condition, the
+ * integral torque's own return divided by kappa_i).  The map returns
+ * y + F and its Jacobian; the multipliers in info are the section map's
+ * own.  At kappa_i = 0 the integrator holds its torque I = -c y1: the
+ * model is that with kappa_i = 0 and Omega_0' = Omega_0 + I / kappa_p
+ * (kappa_p (Omega_0 - alpha_dot) + I = kappa_p (Omega_0' - alpha_dot)),
+ * and the branch's end there is the cycle of that model whose mean speed
+ * is Omega_0, I the mean torque.  (Not the cycle of the kappa_i = 0 model
+ * with its own Omega_0, whose integrator holds 0 and whose mean speed
+ * falls short of Omega_0 by the mean torque over kappa_p.)
+ *
+ * The parameter set and section state (x, for a model whose kappa_i =
+ * mu; at mu = 0 with Omega_0' and x1 = 0) of the point y at mu, for a map
+ * of ki_ref c made from base.  SS_EDOMAIN where mu = 0 has no drive
+ * (kappa_p = 0) or Omega_0' <= 0. */
+int ss_pw_cycle_section_state(const ss_params *base, double c, double mu,
+                              const double y[3], ss_params *p, double x[3],
+                              ss_error *err);
 
 #ifdef __cplusplus
 }

@@ -51,6 +51,11 @@ int ss_orbit_newton(ss_piecewise *pw, const double guess[3], int m,
 /* Eigenvalues of a 3x3 D(P^m) into o's multiplier fields; sets stable. */
 int ss_orbit_multipliers(const double DP[9], ss_orbit *o, ss_error *err);
 
+/* For kappa_i = 0: the multiplier nearest 1 (the drift of the whole
+ * string, or of the integrator's held torque) flagged trivial (2) and
+ * left out of the stability. */
+void ss_orbit_mark_drift(ss_orbit *o);
+
 /* From the initial state x0 at t0, run `skip` stick onsets (a transient),
  * then Newton from the section state there: the attracting cycle. */
 int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,

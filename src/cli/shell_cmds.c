@@ -428,16 +428,37 @@ static const ss_cont_point *label_point(const sh_session *s, const char *text,
     return pt;
 }
 
+/* The section state of a labelled point pt of branch br, and its
+ * parameters p: a piecewise branch in kappa_i keeps its points in the
+ * frame that stays finite as kappa_i -> 0 (continuation.h); at kappa_i = 0
+ * p has the held torque as Omega_0'. */
+static int label_state(const sh_session *s, const sh_branch *br,
+                       const ss_cont_point *pt, ss_params *p, double x[3])
+{
+    if (br->model == ss_cycle_piecewise && strcmp(br->param, "kappa_i") == 0
+        && br->base.kappa_i > 0) {
+        ss_error err;
+        if (ss_pw_cycle_section_state(&br->base, br->base.kappa_i,
+                                      pt->param, pt->x, p, x, &err)
+            != SS_OK)
+            return sh_fail(s, &err);
+        return 0;
+    }
+    memcpy(x, pt->x, 3 * sizeof *x);
+    return 0;
+}
+
 int sh_orbit(sh_session *s, const char *label, ss_params *p, ss_rule *rule,
              ss_orbit *o)
 {
     const ss_cont_point *pt = NULL;
     const sh_branch *br = NULL;
-    double max_period = MAX_PERIOD;
+    double max_period = MAX_PERIOD, xl[3];
     *p = s->p;
     *rule = s->rule;
     if (label) {
-        if (!(pt = label_point(s, label, &br, p)))
+        if (!(pt = label_point(s, label, &br, p))
+            || label_state(s, br, pt, p, xl))
             return 1;
         if (br->model != ss_cycle_piecewise)
             return sh_error(s, "label %s is on a %s branch: this needs the "
@@ -457,17 +478,19 @@ int sh_orbit(sh_session *s, const char *label, ss_params *p, ss_rule *rule,
                * which need not converge at a grazing point */
         double Px[3], DP[9];
         memset(o, 0, sizeof *o);
-        st = ss_return_map_m(pw, pt->x, br->returns, max_period, o, Px, DP,
+        st = ss_return_map_m(pw, xl, br->returns, max_period, o, Px, DP,
                              &err);
         if (st == SS_NEVER || st == SS_HORIZON)
             st = ss_error_set(&err, SS_NEVER, "no stick onset follows the "
                               "labelled point's section state");
         if (st == SS_OK) {
-            memcpy(o->x, pt->x, sizeof o->x);
+            memcpy(o->x, xl, sizeof o->x);
             o->residual = sqrt((Px[0] - o->x[0]) * (Px[0] - o->x[0])
                                + (Px[1] - o->x[1]) * (Px[1] - o->x[1])
                                + (Px[2] - o->x[2]) * (Px[2] - o->x[2]));
             st = ss_orbit_multipliers(DP, o, &err);
+            if (st == SS_OK && p->kappa_i == 0) /* (the drift's 1) */
+                ss_orbit_mark_drift(o);
         }
     } else
         st = ss_orbit_from_attractor(pw, s->ic, s->skip, 1, MAX_PERIOD, o,
@@ -796,8 +819,11 @@ static int do_curve(sh_session *s, int argc, char **argv)
         o.max_points = (int)fmin((double)n, fmax(keep[0], keep[1]) + 1);
     ss_curve_result r;
     int smooth = br->model != ss_cycle_piecewise;
+    double xl[3];
+    if (label_state(s, br, pt, &p, xl))
+        return 1;
     int st = ss_curve_continue(&p, smooth, br->rule, kind, br->param, name,
-                               pt->param, pt->x, &o, &r, &err);
+                               pt->param, xl, &o, &r, &err);
     if (st != SS_OK && st != SS_EINTERRUPT) {
         ss_curve_result_free(&r);
         return sh_fail(s, &err);
@@ -1001,7 +1027,8 @@ static int do_from(sh_session *s, int argc, char **argv)
         return sh_error(s, "label %s is at %s = %.17g already: give another "
                            "target (from %s [NAME] B)", argv[1], name, mu0,
                         argv[1]);
-    if (check_params(s, &p))
+    double x0[SS_CONT_NMAX] = {0};
+    if (label_state(s, br, pt, &p, x0) || check_params(s, &p))
         return 1;
     const ss_cycle_model *m = br->model;
     ss_cycle_model_opts mo = br->mopts;
@@ -1025,8 +1052,8 @@ static int do_from(sh_session *s, int argc, char **argv)
         return sh_error(s, "label %s: a period doubling of a cycle of %d "
                            "returns is not followed (at most 4 returns)",
                         argv[1], returns);
-    double x0[SS_CONT_NMAX];
-    memcpy(x0, pt->x, sizeof x0);
+    if (m != ss_cycle_piecewise) /* (all n of them) */
+        memcpy(x0, pt->x, sizeof x0);
     char origin[48];
     snprintf(origin, sizeof origin, "from %s", argv[1]);
     if (pd) {
@@ -1034,7 +1061,7 @@ static int do_from(sh_session *s, int argc, char **argv)
                              NULL);
         ss_pd_switch sw;
         if (ss_switch_period_doubling(&map[level], &map[level + 1], mu0,
-                                      pt->x, 0, &sw, &err) != SS_OK)
+                                      x0, 0, &sw, &err) != SS_OK)
             return sh_fail(s, &err);
         double lo = fmin(br->from, br->to), hi = fmax(br->from, br->to);
         if (have_target && (target - mu0) * sw.side <= 0)
