@@ -161,6 +161,12 @@ int ss_cycle_map_doubled(ss_cycle_map *twice, ss_doubled_ctx *ctx,
     if (!base || base->n < 1 || base->n > NMAX || !base->eval)
         return ss_error_set(err, SS_EINVAL, "a section map of dimension "
                             "1 to %d is needed", NMAX);
+    if (ss_pw_cycle_map_is_frame(base))
+        return ss_error_set(err, SS_EINVAL, "the piecewise map in kappa_i "
+                            "works in the frame that stays finite as "
+                            "kappa_i -> 0, whose values are a residual, not "
+                            "the return: period doubling is not followed in "
+                            "kappa_i (switch in another parameter)");
     ctx->base = *base;
     twice->n = base->n;
     twice->eval = twice_eval;

@@ -514,6 +514,13 @@ int ss_curve_start(const ss_params *p, int smooth, ss_rule rule,
     if (c.found) {
         *mu1 = c.mu;
         memcpy(x, c.x, sizeof c.x);
+        /* a branch in kappa_i holds its points in the finite frame
+         * (continuation.h): the curve wants the section state */
+        if (ss_pw_cycle_map_is_frame(&cs.ctx.map)) {
+            ss_params qq;
+            return ss_pw_cycle_section_state(&q, cs.ctx.u.pw.ki_ref, c.mu,
+                                             c.x, &qq, x, err);
+        }
         return SS_OK;
     }
     return st < 0 ? st : ss_error_set(err, SS_NEVER, "no %s point for %s "

@@ -462,6 +462,12 @@ static int pw_monitor(void *vctx, double mu, const double *x,
     return st;
 }
 
+int ss_pw_cycle_map_is_frame(const ss_cycle_map *map)
+{
+    return map && map->eval == pw_eval
+           && ((const ss_pw_cycle_ctx *)map->ctx)->ki_ref > 0;
+}
+
 int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
                          const ss_params *p, ss_rule rule, const char *name,
                          ss_error *err)

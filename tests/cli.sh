@@ -131,6 +131,11 @@ grep -q 'stepper auto: [1-9][0-9]* of [0-9]* steps by bsimp' "$tmp/stfe" && ok |
 $S simulate --model smooth -s J_B=0.01 --t-end 1 --events --json | grep -q '"to_implicit":[1-9]' && ok || ko "stiff smooth: json switch"
 $S simulate --model smooth -s W=1e9 --events --t-end 10 >"$tmp/w9" 2>/dev/null && [ "$(grep -vc '^#' "$tmp/w9")" -le 4 ] && ok || ko "W=1e9: no chatter"
 $S orbit --model smooth -s W=1e9 >/dev/null 2>"$tmp/o9"; [ $? = 1 ] && grep -q SS_EMAXITER "$tmp/o9" && ok || ko "W=1e9 orbit: a named reason"
+# ... and what the attractor is, by the simulation's auto stepper: a
+# slip-stick cycle of 96552.7 s (slip 74.4 s); J_B = 1e-6: 2.66 s, slips
+# of 1.8e-4 s (issue 23.3)
+grep -q 'note: simulated with the default stepper (auto) .* slip-stick: its last stick onsets 96552.7 s apart .* a cycle' "$tmp/o9" && ok || ko "W=1e9 orbit: the attractor named: $(cat "$tmp/o9")"
+$S orbit --model smooth -s J_B=1e-6 >/dev/null 2>"$tmp/o9"; [ $? = 1 ] && grep -q 'SS_EMAXITER.*stiff' "$tmp/o9" && grep -q 'the motion is slip-stick: its last stick onsets 2.66[0-9]* s apart' "$tmp/o9" && ok || ko "J_B=1e-6 orbit: a named reason and the attractor: $(cat "$tmp/o9")"
 expect_status 2 $S simulate --model smooth --stepper euler
 expect_message euler $S simulate --model smooth --stepper euler
 expect_status 2 $S simulate --model smooth --rtol 0
@@ -229,6 +234,19 @@ $S eig -s k=800 --params "$tmp/k900.par" >"$tmp/ord1" && $S eig --params "$tmp/k
 $S map --x Omega_0:0.5:20:3 --y W:2e4:2e5:2 -s kappa_p=50 -s kappa_i=750 --t-end 5 >"$tmp/mo" 2>/dev/null
 awk -F'\t' '!/^#/ { n++; if ($3 != "other" || $NF !~ /^SS_HORIZON: neither a cycle nor the steady rotation reached within the horizon/) bad = 1 } END { exit bad || n != 6 }' "$tmp/mo" && ok || ko "map: other rows name their reason"
 $S map --help | grep -q '%%' && ko "map --help: a stray %%" || ok
+
+# continue in kappa_i reaches 0 (issue 23.5): the last row at kappa_i = 0
+# exactly; its x1 is -(the held integral torque) / kappa_i,start, and the
+# kappa_i = 0 orbit at Omega_0' = Omega_0 + torque / kappa_p has its period
+$S continue --param kappa_i --from 750 --to 0 -s kappa_p=3000 >"$tmp/ki0" 2>/dev/null
+last=$(tail -1 "$tmp/ki0")
+w0=$(echo "$last" | awk -F'\t' '$1 == 0 { printf "%.17g", 13.09 - 750 * $8 / 3000 }')
+if [ -n "$w0" ]; then
+    T=$($S orbit -s kappa_i=0 -s kappa_p=3000 -s Omega_0="$w0" | awk -F'\t' '!/^#/ { print $1 }')
+    echo "$last" | awk -F'\t' -v T="$T" '{ d = ($2 - T) / T; exit !(d * d < 1e-24) }' && ok || ko "kappa_i -> 0: the end's period $(echo "$last" | cut -f2) vs the orbit at Omega_0' $w0: $T"
+else
+    ko "continue kappa_i 750 -> 0 (kappa_p = 3000) does not end at 0: $last"
+fi
 
 # Every command that can run long prints a progress line on stderr once it
 # has run a second, and stops on SIGINT with status 130 and a named reason

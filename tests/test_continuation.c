@@ -352,6 +352,21 @@ static void ref_first_return(const ss_params *p, int rule, const double x[3],
     fail_msg("no return in the reference's run");
 }
 
+/* The section state of a branch's point: a branch in kappa_i keeps its
+ * points in the frame that stays finite as kappa_i -> 0 (continuation.h),
+ * of ki_ref the start's kappa_i, p's. */
+static void state_of(const ss_params *p, const char *param,
+                     const ss_cont_point *pt, double x[3])
+{
+    ss_params q;
+    if (strcmp(param, "kappa_i") == 0 && p->kappa_i > 0)
+        assert_int_equal(ss_pw_cycle_section_state(p, p->kappa_i, pt->param,
+                                                   pt->x, &q, x, NULL),
+                         SS_OK);
+    else
+        memcpy(x, pt->x, 3 * sizeof *x);
+}
+
 /* Just above the grazing (mu + d), the cycle at mu + d (Newton from the
  * branch's end) is the reference's too; just below (mu - d), the
  * reference from that cycle's state returns at a different time: the
@@ -360,10 +375,12 @@ static void check_jump(const ss_params *p, ss_rule rule, const char *param,
                        const ss_cont_point *end, double d)
 {
     ss_params q = *p;
+    double xe[3];
+    state_of(p, param, end, xe);
     assert_int_equal(ss_params_set(&q, param, end->param + d, NULL), SS_OK);
     ss_piecewise *pw = ss_piecewise_alloc(&q, rule, NULL);
     ss_orbit o;
-    assert_int_equal(ss_orbit_newton(pw, end->x, 1, 1e3, &o, NULL), SS_OK);
+    assert_int_equal(ss_orbit_newton(pw, xe, 1, 1e3, &o, NULL), SS_OK);
     ss_piecewise_free(pw);
     double Ta, taua, Tb, taub;
     int r = rule == SS_RULE_STATIC;
@@ -391,14 +408,15 @@ static void check_jump_at(const ss_params *p, ss_rule rule, const char *param,
 {
     ss_params q = *p;
     int r = rule == SS_RULE_STATIC;
-    double T[2];
+    double T[2], xe[3];
+    state_of(p, param, end, xe);
     for (int k = 0; k < 2; k++) {
         double mu = end->param * (1 + (2 * k - 1) * d), tau;
         assert_int_equal(ss_params_set(&q, param, mu, NULL), SS_OK);
-        ref_first_return(&q, r, end->x, 4 * end->period, &T[k], &tau);
+        ref_first_return(&q, r, xe, 4 * end->period, &T[k], &tau);
         ss_piecewise *pw = ss_piecewise_alloc(&q, rule, NULL);
         ss_return ret;
-        assert_int_equal(ss_return_map(pw, end->x, 4 * end->period, &ret,
+        assert_int_equal(ss_return_map(pw, xe, 4 * end->period, &ret,
                                        NULL, NULL), SS_OK);
         ss_piecewise_free(pw);
         assert_true(fabs(ret.period - T[k]) < 1e-7 * end->period);
@@ -614,7 +632,8 @@ static void slip_end_at_the_rule_limit(void **state)
     q.kappa_i = end->param;
     ref_event re[64];
     size_t n;
-    double x0[4] = {end->x[0], end->x[1], end->x[2], 0};
+    double x0[4] = {0, 0, 0, 0};
+    state_of(&p, "kappa_i", end, x0);
     assert_int_equal(ref_simulate(&q, 0, 0, x0, 2 * end->period, 1e-12, re,
                                   64, &n, NULL), 0);
     size_t k = 1;

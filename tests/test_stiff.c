@@ -168,12 +168,14 @@ typedef struct pwrun {
     double x_end[4];
     int finite, grazing;
     ss_piecewise_stats stats;
+    double seconds;     /* the run's wall-clock time (shown) */
 } pwrun;
 
 static void pw_simulate(const ss_params *p, ss_rule rule, const double x0[4],
                         double t_end, pwrun *r)
 {
     ss_error err = {0, ""};
+    double t0 = now();
     r->n = 0;
     r->finite = 1;
     r->grazing = 0;
@@ -202,6 +204,7 @@ static void pw_simulate(const ss_params *p, ss_rule rule, const double x0[4],
         ss_piecewise_get_stats(pw, &r->stats);
     ss_piecewise_free(pw);
     r->status = st;
+    r->seconds = now() - t0;
     if (st != SS_OK)
         snprintf(r->msg, sizeof r->msg, "%s", err.message);
 }
@@ -328,6 +331,7 @@ typedef struct smrun {
     double x_end[4], t_end;
     int finite;
     ss_smooth_stats stats;
+    double seconds;     /* the run's wall-clock time (shown) */
 } smrun;
 
 static int sm_on_event(const ss_smooth_event *ev, void *ctx)
@@ -358,7 +362,9 @@ static smrun *sm_simulate(const ss_params *p, const char *stepper, double tol,
     o.on_event = sm_on_event;
     o.ctx = r;
     r->finite = 1;
+    double t0 = now();
     r->status = ss_smooth_run(p, 0.0, x0, t_end, &o, &res, &err);
+    r->seconds = now() - t0;
     r->finite &= finite4(res.x);
     memcpy(r->x_end, res.x, sizeof r->x_end);
     r->t_end = res.t;
@@ -407,6 +413,7 @@ static void check_steep_smooth(const char *name, double A, double B,
     r->state_err = se;
     r->ev_bound = ev_bound / 10;
     r->state_bound = state_bound / 10;
+    r->seconds = ref->seconds + alt->seconds;
     row_note(r, "A = %g, B = %g, 0-%g s: the two references agree", A, B,
              t_end);
     row_finish(r, ref->status == SS_OK && alt->status == SS_OK && ref->finite
@@ -428,6 +435,7 @@ static void check_steep_smooth(const char *name, double A, double B,
         r->nref = (long)ref->n;
         r->ev_bound = ev_bound;
         r->state_bound = state_bound;
+        r->seconds = s->seconds;
         int pass;
         if (s->status == SS_OK) {
             sm_compare(s, ref, &ee, &se);
@@ -462,6 +470,7 @@ static void check_steep_smooth(const char *name, double A, double B,
         r->state_err = se;
         r->ev_bound = ev_bound;
         r->state_bound = state_bound;
+        r->seconds = s->seconds;
         row_note(r, "implicit, %lu steps, %lu Jacobians", s->stats.steps,
                  s->stats.jac_evals);
         int pass = s->status == SS_OK && s->finite && ee <= ev_bound
@@ -1006,6 +1015,7 @@ static void proportional_drive(void **state)
         r->nref = (long)a->n;
         r->ev_err = same ? e : NAN;
         r->ev_bound = 1e-2 * kis[i] + 1e-13;
+        r->seconds = b->seconds;
         row_note(r, "events move linearly in kappa_i");
         row_finish(r, same && e <= r->ev_bound && e > 1e-4 * kis[i]);
     }
@@ -1045,6 +1055,136 @@ static void proportional_drive(void **state)
     pwrun_free(b);
 }
 
+
+/* ---- issue 23.5: the branch in kappa_i reaches kappa_i = 0 ----------- */
+
+/* The piecewise branch in kappa_i from 50 to 0 (kappa_p = 3000) in the
+ * finite frame (continuation.h): it must land on 0 exactly, in few
+ * points.  Its end there is checked against methods that know nothing of
+ * the frame: the kappa_i = 0 model at Omega_0' = Omega_0 + I / kappa_p (I
+ * the held torque, -c y1) has a cycle from the attractor (from rest, not
+ * from the branch's point) with the same period, alpha_dot and twist at
+ * stick onset; the rk8pd reference from that cycle's state turns the top
+ * at the mean speed Omega_0 (the condition the integral action imposes
+ * at every kappa_i > 0); and the branch's last points before 0 tend to the
+ * end linearly in kappa_i (their extrapolation to 0 agrees to O(h^2)). */
+static void kappa_i_branch_to_zero(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_p = 3000;
+    p.kappa_i = 50;
+    ss_error err = {0, ""};
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
+    assert_non_null(pw);
+    ss_orbit o0;
+    assert_int_equal(ss_orbit_from_attractor(pw, REST, 20, 1, 1e4, &o0,
+                                             &err), SS_OK);
+    ss_piecewise_free(pw);
+    ss_cycle_map map;
+    ss_pw_cycle_ctx ctx;
+    assert_int_equal(ss_pw_cycle_map_init(&map, &ctx, &p, SS_RULE_PAPER,
+                                          "kappa_i", &err), SS_OK);
+    /* its values are a residual, not P: not to be composed */
+    ss_cycle_map twice;
+    ss_doubled_ctx dctx;
+    assert_int_equal(ss_cycle_map_doubled(&twice, &dctx, &map, NULL),
+                     SS_EINVAL);
+    ss_cont_opts co = {.from = 50, .to = 0};
+    ss_cont_result res;
+    double t0 = now();
+    int st = ss_continue_cycles(&map, o0.x, 50, &co, &res, &err);
+    double secs = now() - t0;
+    row *r = table_row("continue kappa_i 50 -> 0, kappa_p = 3000",
+                       "frame vs orbit at Omega_0'");
+    r->seconds = secs;
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+    assert_int_equal(st, SS_OK);
+    const ss_cont_point *end = &res.points[res.npoints - 1];
+    r->nev = (long)res.npoints;
+    /* the independent cycle: kappa_i = 0, the held torque as Omega_0' */
+    double c = ctx.ki_ref, I = -c * end->x[0];
+    ss_params q = p;
+    q.kappa_i = 0;
+    q.Omega_0 = p.Omega_0 + I / p.kappa_p;
+    pw = ss_piecewise_alloc(&q, SS_RULE_PAPER, &err);
+    assert_non_null(pw);
+    ss_orbit o1;
+    int st1 = ss_orbit_from_attractor(pw, REST, 20, 1, 1e4, &o1, &err);
+    ss_piecewise_free(pw);
+    double twist_b = end->x[2] - end->x[0], twist_o = o1.x[2] - o1.x[0];
+    r->ev_err = st1 == SS_OK ? fabs(end->period - o1.period) / o1.period
+                             : NAN;
+    r->state_err = st1 == SS_OK
+                       ? fmax(fabs(end->x[1] - o1.x[1]) / (1 + fabs(o1.x[1])),
+                              fabs(twist_b - twist_o) / (1 + fabs(twist_o)))
+                       : NAN;
+    r->ev_bound = r->state_bound = 1e-10;
+    row_note(r, "%zu points, end at %g; held torque %.6g N m, Omega_0' "
+             "%.9g; orbit -s kappa_i=0 itself: period %.6g", res.npoints,
+             end->param, I, q.Omega_0, 8.0657858173594779);
+    row_finish(r, end->param == 0 && res.npoints < 100 && st1 == SS_OK
+                      && r->ev_err <= r->ev_bound
+                      && r->state_err <= r->state_bound);
+    /* the drift's 1 at the end is marked, the other multipliers < 1 */
+    int drift = 0;
+    for (int i = 0; i < end->nmult; i++)
+        drift += end->trivial[i] && fabs(end->mult_re[i] - 1) < 1e-9;
+    assert_int_equal(drift, 1);
+    assert_true(end->stable);
+
+    /* the mean speed over five periods of that cycle, by the reference */
+    double x0[4] = {o1.x[0], o1.x[1], o1.x[2], 0};
+    refrun *ref = ref_run(&q, 0, x0, 5 * o1.period + 1e-3);
+    double ta = NAN, aa = NAN;
+    int onsets = 0;
+    for (size_t j = 0; j < ref->n && j < MAXEV; j++)
+        if (ref->ev[j].to == 0 && ++onsets == 5) {
+            ta = ref->ev[j].t;
+            aa = ref->ev[j].x[0];
+        }
+    r = table_row("continue kappa_i 50 -> 0, kappa_p = 3000",
+                  "mean speed, rk8pd ref");
+    r->seconds = NAN;
+    snprintf(r->status, sizeof r->status, "%s",
+             ref->status == 0 ? "SS_OK" : "ref failed");
+    double mean = (aa - x0[0]) / ta;
+    r->ev_err = fabs(ta - 5 * o1.period) / (1 + ta);
+    r->state_err = fabs(mean - p.Omega_0) / p.Omega_0;
+    r->ev_bound = 1e-9;
+    r->state_bound = 1e-9;
+    row_note(r, "mean alpha_dot %.12g vs Omega_0 %.12g", mean, p.Omega_0);
+    row_finish(r, ref->status == 0 && onsets >= 5
+                      && r->ev_err <= r->ev_bound
+                      && r->state_err <= r->state_bound);
+    refrun_free(ref);
+
+    /* kappa_i -> 0: the last two points before the end extrapolated to
+     * 0 linearly; the error must be the quadratic term's, estimated by
+     * the second divided difference over the last three points before it,
+     * c2 (0 - a)(0 - b), within a factor 3 */
+    assert_true(res.npoints >= 4);
+    const ss_cont_point *z = &res.points[res.npoints - 4],
+                        *a = &res.points[res.npoints - 3],
+                        *b = &res.points[res.npoints - 2];
+    double dab = (b->period - a->period) / (b->param - a->param),
+           dza = (a->period - z->period) / (a->param - z->param),
+           c2 = (dab - dza) / (b->param - z->param);
+    double ext = b->period + (0 - b->param) * dab;
+    double quad = fabs(c2 * a->param * b->param);
+    r = table_row("continue kappa_i 50 -> 0, kappa_p = 3000",
+                  "kappa_i -> 0, extrapolated");
+    snprintf(r->status, sizeof r->status, "SS_OK");
+    r->ev_err = fabs(ext - end->period) / end->period;
+    r->ev_bound = 3 * quad / end->period + 1e-13;
+    row_note(r, "from kappa_i = %.4g and %.4g: %.12g vs the end %.12g; "
+             "quadratic term %.2g", a->param, b->param, ext, end->period,
+             quad / end->period);
+    row_finish(r, r->ev_err <= r->ev_bound
+                      && r->ev_err >= quad / end->period / 3);
+    ss_cont_result_free(&res);
+}
 
 /* ---- issue 23.6: near-tangent releases ------------------------------- */
 
@@ -1630,6 +1770,25 @@ static void orbit_bounded(void **state)
     st = ss_smooth_orbit_from_attractor(&p, &o, REST_SM, 0, &orb, &err);
     assert_int_equal(st, SS_EINTERRUPT);
     assert_int_equal(w.calls, 2);
+
+    /* J_B = 1e-6 (a slip of 1.8e-4 s in each 2.66 s, by the simulation's
+     * auto stepper): the same bound, the same named reason, in no more
+     * steps (collocation starts from that flow: tests/cli.sh) */
+    ss_params_default(&p);
+    p.J_B = 1e-6;
+    o.stop = NULL;
+    o.max_steps = budget;
+    w = (orbit_watch){0, 0, 0, NULL};
+    c0 = cpu_seconds();
+    st = ss_smooth_orbit_from_attractor(&p, &o, REST_SM, 0, &orb, &err);
+    r = table_row("J_B = 1e-6, smooth orbit", "section map, budget 20000");
+    r->seconds = cpu_seconds() - c0;
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+    row_note(r, "%s", err.message);
+    pass = (st == SS_OK || st == SS_EMAXITER)
+           && w.calls <= budget / 4096 && w.last_steps <= budget;
+    row_finish(r, st == SS_EMAXITER ? (pass ? 2 : 0) : pass);
+    assert_true(st == SS_OK || st == SS_EMAXITER);
 }
 
 int main(void)
@@ -1649,6 +1808,7 @@ int main(void)
         cmocka_unit_test(huge_weight),
         cmocka_unit_test(stiff_string_slip),
         cmocka_unit_test(proportional_drive),
+        cmocka_unit_test(kappa_i_branch_to_zero),
         cmocka_unit_test(near_tangent_release),
         cmocka_unit_test(near_tangent_slip_end),
         cmocka_unit_test(jacobian_stiff_vs_differences),

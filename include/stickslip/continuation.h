@@ -252,6 +252,11 @@ int ss_pw_cycle_section_state(const ss_params *base, double c, double mu,
                               const double y[3], ss_params *p, double x[3],
                               ss_error *err);
 
+/* Whether map is the piecewise map in that frame: its values are y + F, a
+ * residual, not P, so that it cannot be composed (ss_cycle_map_doubled
+ * refuses it). */
+int ss_pw_cycle_map_is_frame(const ss_cycle_map *map);
+
 #ifdef __cplusplus
 }
 #endif

@@ -108,6 +108,64 @@ int cli_write_cycle(FILE *f, int json, const ss_params *p,
     return 0;
 }
 
+/* What the smooth model's attractor is, where the cycle search stopped on
+ * its work bound (issue 23.3: W = 1e9, J_B = 1e-6, whose section map's
+ * rk8pd crawls at its stability limit): the motion by the simulation's
+ * default stepper (auto, bsimp while stiff), to the 20th stick onset or
+ * 1e7 s, named on stderr.  A note, not a result: exit status stays 1. */
+typedef struct onsets {
+    int n;
+    double t[20], slip;
+} onsets;
+
+static int onset_event(const ss_smooth_event *ev, void *ctx)
+{
+    onsets *o = ctx;
+    if (ev->to == SS_STICK && ev->from != SS_STICK) {
+        o->t[o->n++] = ev->t;
+        return o->n == 20;
+    }
+    if (ev->from == SS_STICK && ev->to != SS_STICK)
+        o->slip = ev->t; /* the last release */
+    return 0;
+}
+
+static void smooth_attractor_note(const cli_common *c)
+{
+    ss_smooth_options so;
+    ss_smooth_options_default(&so);
+    if (c->stepper)
+        so.stepper = c->stepper;
+    so.stop = &cli_interrupted;
+    onsets on = {0, {0}, NAN};
+    so.on_event = onset_event;
+    so.ctx = &on;
+    ss_smooth_result res;
+    ss_error err = {0, ""};
+    int st = ss_smooth_run(&c->p, 0, c->ic, 1e7, &so, &res, &err);
+    if (st != SS_OK && st != 1)
+        return;
+    if (on.n >= 3) {
+        double T = on.t[on.n - 1] - on.t[on.n - 2],
+               T0 = on.t[on.n - 2] - on.t[on.n - 3],
+               slip = on.t[on.n - 1] - on.slip;
+        int repeats = fabs(T - T0) <= 1e-3 * T;
+        fprintf(stderr, "stickslip %s: note: simulated with the default "
+                "stepper (%s) to t = %.6g s, the motion is slip-stick: its "
+                "last stick onsets %.6g s apart (the interval before %.6g "
+                "s), the last slip %.3g s long%s; no cycle is reported\n",
+                c->cmd, so.stepper ? so.stepper : "auto", res.t, T, T0,
+                slip, repeats ? ": a cycle, which the section map's "
+                               "explicit integration cannot follow (stiff)"
+                             : ", not yet repeating");
+    } else
+        fprintf(stderr, "stickslip %s: note: simulated with the default "
+                "stepper to t = %.6g s, the motion has %d stick onsets: "
+                "%s\n", c->cmd, res.t, on.n,
+                on.n ? "no cycle seen yet" : "it does not stick (steady "
+                "rotation, or a slip that has not ended)");
+}
+
 int cli_orbit(const cli_common *c, int skip, int mult, const double *guess)
 {
     const ss_cycle_model *m = cli_cycle_model(c);
@@ -134,8 +192,16 @@ int cli_orbit(const cli_common *c, int skip, int mult, const double *guess)
     cli_sigint_end(&sig);
     if (st == SS_NEVER && m->no_cycle)
         fprintf(stderr, "stickslip %s: %s\n", c->cmd, m->no_cycle);
-    if (st != SS_OK)
-        return cli_fail(c, &err);
+    if (st != SS_OK) {
+        int rc = cli_fail(c, &err);
+        if (st == SS_EMAXITER && c->model == MODEL_SMOOTH && !guess
+            && strstr(err.message, "stiff")) {
+            cli_sigint_begin(&sig);
+            smooth_attractor_note(c);
+            cli_sigint_end(&sig);
+        }
+        return rc;
+    }
     cli_out out;
     if (cli_out_open(&out, c))
         return EXIT_USAGE;

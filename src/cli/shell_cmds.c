@@ -1046,8 +1046,9 @@ static int do_from(sh_session *s, int argc, char **argv)
              && strcmp(name, br->param) == 0;
     int returns = br->returns, level = 0;
     for (int r = 1; r < returns && level < 2; r *= 2, level++)
-        ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
-                             NULL);
+        if (ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
+                                 &err) != SS_OK)
+            return sh_fail(s, &err);
     if (pd && returns >= 4)
         return sh_error(s, "label %s: a period doubling of a cycle of %d "
                            "returns is not followed (at most 4 returns)",
@@ -1057,8 +1058,9 @@ static int do_from(sh_session *s, int argc, char **argv)
     char origin[48];
     snprintf(origin, sizeof origin, "from %s", argv[1]);
     if (pd) {
-        ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
-                             NULL);
+        if (ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
+                                 &err) != SS_OK)
+            return sh_fail(s, &err);
         ss_pd_switch sw;
         if (ss_switch_period_doubling(&map[level], &map[level + 1], mu0,
                                       x0, 0, &sw, &err) != SS_OK)
