@@ -1791,6 +1791,45 @@ static void orbit_bounded(void **state)
     assert_true(st == SS_OK || st == SS_EMAXITER);
 }
 
+/* Issue 23.3 for the piecewise orbit: a transient of 1e9 stick onsets
+ * (hours) is watched: its progress calls come every 256 events with the
+ * onsets seen, and the stop flag, set by the third, ends it at once with
+ * SS_EINTERRUPT and no cycle.  Watched but never stopped, the search is
+ * the unwatched one's, bit for bit. */
+static void orbit_transient_watched(void **state)
+{
+    (void)state;
+    ss_params p = slipstick();
+    ss_error err = {0, ""};
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
+    assert_non_null(pw);
+    volatile sig_atomic_t stop = 0;
+    orbit_watch w = {0, 0, 3, &stop};
+    ss_orbit_watch ow = {&stop, orbit_progress, &w};
+    ss_orbit o;
+    double t0 = now();
+    int st = ss_orbit_from_attractor_watched(pw, REST, 1000000000, 1, 1e4,
+                                             &ow, &o, &err);
+    row *r = table_row("orbit, 1e9 stick onsets of transient",
+                       "stop flag at the 3rd progress");
+    r->seconds = now() - t0;
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+    row_note(r, "%lu progress calls, %lu onsets: %s", w.calls, w.last_steps,
+             err.message);
+    row_finish(r, st == SS_EINTERRUPT && w.calls == 3 && w.last_steps > 0);
+    ss_orbit a, b;
+    stop = 0;
+    w = (orbit_watch){0, 0, 0, NULL};
+    assert_int_equal(ss_orbit_from_attractor_watched(pw, REST, 2000, 1, 1e4,
+                                                     &ow, &a, &err), SS_OK);
+    assert_int_equal(ss_orbit_from_attractor(pw, REST, 2000, 1, 1e4, &b,
+                                             &err), SS_OK);
+    assert_true(w.calls > 0);
+    assert_memory_equal(a.x, b.x, sizeof a.x);
+    assert_true(a.period == b.period);
+    ss_piecewise_free(pw);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1816,6 +1855,7 @@ int main(void)
         cmocka_unit_test(chatter_huge_weight),
         cmocka_unit_test(chatter_tiny_bit_inertia),
         cmocka_unit_test(orbit_bounded),
+        cmocka_unit_test(orbit_transient_watched),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
     table_write();
