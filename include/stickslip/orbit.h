@@ -14,6 +14,7 @@
 #ifndef STICKSLIP_ORBIT_H
 #define STICKSLIP_ORBIT_H
 
+#include <signal.h>
 #include "returnmap.h"
 
 #ifdef __cplusplus
@@ -50,11 +51,33 @@ int ss_orbit_newton(ss_piecewise *pw, const double guess[3], int m,
 /* Eigenvalues of a 3x3 D(P^m) into o's multiplier fields; sets stable. */
 int ss_orbit_multipliers(const double DP[9], ss_orbit *o, ss_error *err);
 
+/* For kappa_i = 0: the multiplier nearest 1 (the drift of the whole
+ * string, or of the integrator's held torque) flagged trivial (2) and
+ * left out of the stability. */
+void ss_orbit_mark_drift(ss_orbit *o);
+
 /* From the initial state x0 at t0, run `skip` stick onsets (a transient),
  * then Newton from the section state there: the attracting cycle. */
 int ss_orbit_from_attractor(ss_piecewise *pw, const double x0[4], int skip,
                             int m, double max_period, ss_orbit *o,
                             ss_error *err);
+
+/* What a long transient is watched by: a stop flag (SS_EINTERRUPT once
+ * set, read at every event) and a progress call every 256 events with the
+ * time, the search's horizon and the stick onsets seen (non-zero stops
+ * with SS_EINTERRUPT).  Either may be NULL. */
+typedef struct ss_orbit_watch {
+    volatile sig_atomic_t *stop;
+    int (*on_progress)(double t, double horizon, unsigned long onsets,
+                       void *ctx);
+    void *ctx;
+} ss_orbit_watch;
+
+/* ss_orbit_from_attractor, its transient watched by w (NULL: as that). */
+int ss_orbit_from_attractor_watched(ss_piecewise *pw, const double x0[4],
+                                    int skip, int m, double max_period,
+                                    const ss_orbit_watch *w, ss_orbit *o,
+                                    ss_error *err);
 
 #ifdef __cplusplus
 }

@@ -317,7 +317,9 @@ static int do_params(sh_session *s, int argc, char **argv)
 /* ---- simulate, eig, orbit ---------------------------------------------- */
 
 typedef struct sim_ctx {
+    const sh_session *s;
     unsigned long events;
+    cli_progress pr;
 } sim_ctx;
 
 static int sim_phase(const ss_piecewise *pw, const ss_event *ev,
@@ -333,6 +335,9 @@ static int sim_phase(const ss_piecewise *pw, const ss_event *ev,
         cli_tsv_num(stdout, ev->u, 1);
         c->events++;
     }
+    if (c->s->interactive && cli_progress_due(&c->pr))
+        sh_note(c->s, "t = %.6g s, %lu events (Ctrl-C stops)",
+                ev ? ev->t : t_stop, c->events);
     return 0;
 }
 
@@ -361,7 +366,8 @@ static int do_simulate(sh_session *s, int argc, char **argv)
         return sh_fail(s, &err);
     }
     printf("#t\tfrom\tto\tu\n");
-    sim_ctx c = {0};
+    sim_ctx c = {s, 0, {0, 0}};
+    cli_progress_init(&c.pr);
     int st = ss_piecewise_run(pw, t_end, sim_phase, &c, &err);
     if (st == SS_EINTERRUPT)
         ss_error_set(&err, st, "interrupted at t = %.17g after %lu events",
@@ -422,16 +428,37 @@ static const ss_cont_point *label_point(const sh_session *s, const char *text,
     return pt;
 }
 
+/* The section state of a labelled point pt of branch br, and its
+ * parameters p: a piecewise branch in kappa_i keeps its points in the
+ * frame that stays finite as kappa_i -> 0 (continuation.h); at kappa_i = 0
+ * p has the held torque as Omega_0'. */
+static int label_state(const sh_session *s, const sh_branch *br,
+                       const ss_cont_point *pt, ss_params *p, double x[3])
+{
+    if (br->model == ss_cycle_piecewise && strcmp(br->param, "kappa_i") == 0
+        && br->base.kappa_i > 0) {
+        ss_error err;
+        if (ss_pw_cycle_section_state(&br->base, br->base.kappa_i,
+                                      pt->param, pt->x, p, x, &err)
+            != SS_OK)
+            return sh_fail(s, &err);
+        return 0;
+    }
+    memcpy(x, pt->x, 3 * sizeof *x);
+    return 0;
+}
+
 int sh_orbit(sh_session *s, const char *label, ss_params *p, ss_rule *rule,
              ss_orbit *o)
 {
     const ss_cont_point *pt = NULL;
     const sh_branch *br = NULL;
-    double max_period = MAX_PERIOD;
+    double max_period = MAX_PERIOD, xl[3];
     *p = s->p;
     *rule = s->rule;
     if (label) {
-        if (!(pt = label_point(s, label, &br, p)))
+        if (!(pt = label_point(s, label, &br, p))
+            || label_state(s, br, pt, p, xl))
             return 1;
         if (br->model != ss_cycle_piecewise)
             return sh_error(s, "label %s is on a %s branch: this needs the "
@@ -451,17 +478,19 @@ int sh_orbit(sh_session *s, const char *label, ss_params *p, ss_rule *rule,
                * which need not converge at a grazing point */
         double Px[3], DP[9];
         memset(o, 0, sizeof *o);
-        st = ss_return_map_m(pw, pt->x, br->returns, max_period, o, Px, DP,
+        st = ss_return_map_m(pw, xl, br->returns, max_period, o, Px, DP,
                              &err);
         if (st == SS_NEVER || st == SS_HORIZON)
             st = ss_error_set(&err, SS_NEVER, "no stick onset follows the "
                               "labelled point's section state");
         if (st == SS_OK) {
-            memcpy(o->x, pt->x, sizeof o->x);
+            memcpy(o->x, xl, sizeof o->x);
             o->residual = sqrt((Px[0] - o->x[0]) * (Px[0] - o->x[0])
                                + (Px[1] - o->x[1]) * (Px[1] - o->x[1])
                                + (Px[2] - o->x[2]) * (Px[2] - o->x[2]));
             st = ss_orbit_multipliers(DP, o, &err);
+            if (st == SS_OK && p->kappa_i == 0) /* (the drift's 1) */
+                ss_orbit_mark_drift(o);
         }
     } else
         st = ss_orbit_from_attractor(pw, s->ic, s->skip, 1, MAX_PERIOD, o,
@@ -703,6 +732,23 @@ static int run_branch(sh_session *s, const ss_cycle_ctx *cx,
     return 0;
 }
 
+/* A note a second (interactive) while a curve runs. */
+typedef struct curve_note {
+    const sh_session *s;
+    size_t count;
+    cli_progress pr;
+} curve_note;
+
+static int curve_note_point(const ss_curve_point *q, void *ctx)
+{
+    curve_note *c = ctx;
+    c->count++;
+    if (c->s->interactive && cli_progress_due(&c->pr))
+        sh_note(c->s, "%zu points, at (%.9g, %.9g) (Ctrl-C stops, keeping "
+                      "them)", c->count, q->mu1, q->mu2);
+    return 0;
+}
+
 /* curve LABEL NAME A B [N]: the fold or grazing of a labelled point of a
  * piecewise branch, followed in two parameters (the branch's and NAME) as
  * stickslip curve follows it; NAME in [A, B], the branch's parameter in
@@ -761,8 +807,11 @@ static int do_curve(sh_session *s, int argc, char **argv)
         return sh_error(s, "label %ld lies at %s = %.17g, outside [%.17g, "
                            "%.17g]: give an interval around it", lab, name,
                         y0, a, b);
+    curve_note note = {s, 0, {0, 0}};
+    cli_progress_init(&note.pr);
     ss_curve_opts o = {{fmin(br->from, br->to), fmax(br->from, br->to), a, b},
-                       (int)n, 0, 0, &sh_interrupted};
+                       (int)n, 0, 0, &sh_interrupted, curve_note_point,
+                       &note};
     /* a replay computes as far as the interrupted run got each way (one
      * point more, for a direction that ended there by leaving the box):
      * the first points of a direction do not depend on max_points */
@@ -770,8 +819,11 @@ static int do_curve(sh_session *s, int argc, char **argv)
         o.max_points = (int)fmin((double)n, fmax(keep[0], keep[1]) + 1);
     ss_curve_result r;
     int smooth = br->model != ss_cycle_piecewise;
+    double xl[3];
+    if (label_state(s, br, pt, &p, xl))
+        return 1;
     int st = ss_curve_continue(&p, smooth, br->rule, kind, br->param, name,
-                               pt->param, pt->x, &o, &r, &err);
+                               pt->param, xl, &o, &r, &err);
     if (st != SS_OK && st != SS_EINTERRUPT) {
         ss_curve_result_free(&r);
         return sh_fail(s, &err);
@@ -975,7 +1027,8 @@ static int do_from(sh_session *s, int argc, char **argv)
         return sh_error(s, "label %s is at %s = %.17g already: give another "
                            "target (from %s [NAME] B)", argv[1], name, mu0,
                         argv[1]);
-    if (check_params(s, &p))
+    double x0[SS_CONT_NMAX] = {0};
+    if (label_state(s, br, pt, &p, x0) || check_params(s, &p))
         return 1;
     const ss_cycle_model *m = br->model;
     ss_cycle_model_opts mo = br->mopts;
@@ -993,22 +1046,24 @@ static int do_from(sh_session *s, int argc, char **argv)
              && strcmp(name, br->param) == 0;
     int returns = br->returns, level = 0;
     for (int r = 1; r < returns && level < 2; r *= 2, level++)
-        ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
-                             NULL);
+        if (ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
+                                 &err) != SS_OK)
+            return sh_fail(s, &err);
     if (pd && returns >= 4)
         return sh_error(s, "label %s: a period doubling of a cycle of %d "
                            "returns is not followed (at most 4 returns)",
                         argv[1], returns);
-    double x0[SS_CONT_NMAX];
-    memcpy(x0, pt->x, sizeof x0);
+    if (m != ss_cycle_piecewise) /* (all n of them) */
+        memcpy(x0, pt->x, sizeof x0);
     char origin[48];
     snprintf(origin, sizeof origin, "from %s", argv[1]);
     if (pd) {
-        ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
-                             NULL);
+        if (ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
+                                 &err) != SS_OK)
+            return sh_fail(s, &err);
         ss_pd_switch sw;
         if (ss_switch_period_doubling(&map[level], &map[level + 1], mu0,
-                                      pt->x, 0, &sw, &err) != SS_OK)
+                                      x0, 0, &sw, &err) != SS_OK)
             return sh_fail(s, &err);
         double lo = fmin(br->from, br->to), hi = fmax(br->from, br->to);
         if (have_target && (target - mu0) * sw.side <= 0)
