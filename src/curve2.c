@@ -376,7 +376,7 @@ static int follow(const problem *pr, const cpoint *a0, int dir,
     return SS_HORIZON;
 }
 
-int ss_curve_continue(const ss_params *p, int smooth, ss_rule rule,
+int ss_curve_continue(const ss_params *p, ss_model model, ss_rule rule,
                       ss_curve_kind kind, const char *name1,
                       const char *name2, double mu1, const double x[3],
                       const ss_curve_opts *opts, ss_curve_result *res,
@@ -386,11 +386,13 @@ int ss_curve_continue(const ss_params *p, int smooth, ss_rule rule,
     gsl_set_error_handler_off();
     problem pr = {0};
     pr.kind = kind;
-    pr.model = ss_cycle_models[smooth != 0];
+    pr.model = ss_cycle_model_of(model);
+    if (!pr.model)
+        return ss_error_set(err, SS_EINVAL, "unknown model %d", (int)model);
     pr.rule = rule;
     pr.base = *p;
     pr.err = err;
-    pr.max_period = pr.model->max_period; /* (1e4 s; the smooth map's 1e3) */
+    pr.max_period = pr.model->max_period;
     pr.i1 = ss_param_index(name1);
     pr.i2 = ss_param_index(name2);
     if (pr.i1 < 0 || pr.i2 < 0 || pr.i1 == pr.i2)
@@ -470,7 +472,7 @@ static int catch_special(const ss_cont_point *pt, void *v)
     return 0;
 }
 
-int ss_curve_start(const ss_params *p, int smooth, ss_rule rule,
+int ss_curve_start(const ss_params *p, ss_model model, ss_rule rule,
                    ss_curve_kind kind, const char *name1, double from,
                    double to, const double x0[4], int nth, double *mu1,
                    double x[3], ss_error *err)
@@ -481,7 +483,9 @@ int ss_curve_start(const ss_params *p, int smooth, ss_rule rule,
     if (st != SS_OK)
         return st;
     catch_ctx c = {ss_curve_kind_name(kind), NAN, {0, 0, 0}, 0, nth};
-    const ss_cycle_model *m = ss_cycle_models[smooth != 0];
+    const ss_cycle_model *m = ss_cycle_model_of(model);
+    if (!m)
+        return ss_error_set(err, SS_EINVAL, "unknown model %d", (int)model);
     if (kind == SS_CURVE_HOPF) {
         if (!m->equilibrium_sweep)
             return ss_error_set(err, SS_EINVAL, "Hopf points are the "

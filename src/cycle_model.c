@@ -20,6 +20,13 @@ const ss_cycle_model *ss_cycle_model_find(const char *name)
     return NULL;
 }
 
+const ss_cycle_model *ss_cycle_model_of(ss_model model)
+{
+    return model == SS_MODEL_PIECEWISE ? ss_cycle_piecewise
+           : model == SS_MODEL_SMOOTH  ? ss_cycle_smooth
+                                       : NULL;
+}
+
 void ss_cycle_model_opts_default(ss_cycle_model_opts *o)
 {
     memset(o, 0, sizeof *o);

@@ -201,7 +201,8 @@ static int sm_hopf_start(const ss_params *p, const ss_cycle_model_opts *o,
 /* What the two smooth entries share: the section, its returns, Newton
  * from a section guess, the equilibrium branch and the messages. */
 #define SMOOTH_SECTION_MEMBERS                                             \
-    .n = 3, .max_returns = 1, .exact = 0, .max_period = 1000,              \
+    .n = 3, .max_returns = 1, .exact = 0,                                  \
+    .max_period = SS_SMOOTH_MAX_PERIOD,                                    \
     .through = sm_through, .newton = sm_newton, .returns = sm_returns,     \
     .bound = sm_bound, .set_bound = sm_set_bound,                          \
     .to_state = sm_to_state, .from_state = sm_from_state,                  \

@@ -317,11 +317,17 @@ int ss_opmap_classify_smooth(const ss_params *p, const ss_opmap_opts *o,
     return SS_OK;
 }
 
-int ss_opmap_classify(const ss_params *p, int smooth, const ss_opmap_opts *o,
-                      const double x0[4], ss_opmap_point *pt, ss_error *err)
+int ss_opmap_classify(const ss_params *p, ss_model model,
+                      const ss_opmap_opts *o, const double x0[4],
+                      ss_opmap_point *pt, ss_error *err)
 {
-    return smooth ? ss_opmap_classify_smooth(p, o, x0, pt, err)
-                  : ss_opmap_classify_piecewise(p, o, x0, pt, err);
+    switch (model) {
+    case SS_MODEL_PIECEWISE:
+        return ss_opmap_classify_piecewise(p, o, x0, pt, err);
+    case SS_MODEL_SMOOTH:
+        return ss_opmap_classify_smooth(p, o, x0, pt, err);
+    }
+    return ss_error_set(err, SS_EINVAL, "unknown model %d", (int)model);
 }
 
 /* ---- the edge of existence ---------------------------------------------- */
@@ -350,7 +356,7 @@ int ss__cycle_start_init(ss__cycle_start *cs, const ss_params *q,
 typedef struct edge_watch {
     double edge;
     const char *label;
-    int smooth;
+    int smooth_fold;    /* a fold ends the branch (the smooth model) */
 } edge_watch;
 
 /* The smooth branch ends at its fold (the stable slip-stick cycle meets the
@@ -362,7 +368,7 @@ static int watch_special(const ss_cont_point *pt, void *ctx)
     if (!pt->label)
         return 0;
     if (strcmp(pt->label, "grazing") == 0
-        || (w->smooth && strcmp(pt->label, "fold") == 0)
+        || (w->smooth_fold && strcmp(pt->label, "fold") == 0)
         || strcmp(pt->label, "sequence-change") == 0) {
         w->edge = pt->param;
         w->label = pt->label;
@@ -371,7 +377,7 @@ static int watch_special(const ss_cont_point *pt, void *ctx)
     return 0;
 }
 
-int ss_opmap_edge(const ss_params *p, int smooth, ss_rule rule,
+int ss_opmap_edge(const ss_params *p, ss_model model, ss_rule rule,
                   const char *name, double from, double to,
                   const double x0[4], double *edge, const char **label,
                   ss_error *err)
@@ -383,12 +389,14 @@ int ss_opmap_edge(const ss_params *p, int smooth, ss_rule rule,
     int st = ss_params_set(&q, name, from, err);
     if (st != SS_OK)
         return st;
+    const ss_cycle_model *m = ss_cycle_model_of(model);
+    if (!m)
+        return ss_error_set(err, SS_EINVAL, "unknown model %d", (int)model);
     ss__cycle_start cs;
-    if ((st = ss__cycle_start_init(&cs, &q, ss_cycle_models[smooth != 0],
-                                   rule, name, x0, err))
+    if ((st = ss__cycle_start_init(&cs, &q, m, rule, name, x0, err))
         != SS_OK)
         return st;
-    edge_watch w = {NAN, NULL, smooth};
+    edge_watch w = {NAN, NULL, model == SS_MODEL_SMOOTH};
     ss_cont_opts opts = {.from = from, .to = to, .max_points = 600,
                          .on_point = watch_special, .cb_ctx = &w};
     ss_cont_result res;

@@ -19,7 +19,7 @@ void ss_smooth_cycle_opts_default(ss_smooth_cycle_opts *o)
     o->level = NAN;
     o->rtol = o->atol = 1e-11;
     o->eps_stick = SS_SMOOTH_EPS_STICK_AUTO;
-    o->max_period = 1000.0;
+    o->max_period = SS_SMOOTH_MAX_PERIOD;
     o->newton_tol = 1e-9;
     o->newton_max = 40;
     o->max_steps = 0;
@@ -42,7 +42,7 @@ static void resolve_opts(const ss_params *p, const ss_smooth_cycle_opts *in,
     if (!(o->atol > 0))
         o->atol = 1e-11;
     if (!(o->max_period > 0))
-        o->max_period = 1000.0;
+        o->max_period = SS_SMOOTH_MAX_PERIOD;
     if (!(o->newton_tol > 0))
         o->newton_tol = 1e-9;
     if (o->newton_max <= 0)

@@ -82,7 +82,7 @@ static void last_step_lands_on_the_end(void **state)
     q.kappa_p = 0.3;
     ss_piecewise *pw = ss_piecewise_alloc(&q, SS_RULE_PAPER, NULL);
     ss_orbit ob;
-    assert_int_equal(ss_orbit_newton(pw, end->x, 1, 1e4, &ob, NULL), SS_OK);
+    assert_int_equal(ss_orbit_newton(pw, end->x, 1, SS_MAX_PERIOD, &ob, NULL), SS_OK);
     ss_piecewise_free(pw);
     print_message("    Newton at 0.3: period %.15g, the branch's %.15g\n",
                   ob.period, end->period);

@@ -27,10 +27,10 @@ static ss_params envelope(double W)
 }
 
 /* The first slip-stick state from rest at (name = x). */
-static void cycle_start(const ss_params *p, int smooth, double start[4])
+static void cycle_start(const ss_params *p, ss_model model, double start[4])
 {
     ss_opmap_point pt;
-    assert_int_equal(ss_opmap_classify(p, smooth, NULL, rest, &pt, NULL),
+    assert_int_equal(ss_opmap_classify(p, model, NULL, rest, &pt, NULL),
                      SS_OK);
     assert_int_equal(pt.cls, SS_OPMAP_SLIPSTICK);
     memcpy(start, pt.start, 4 * sizeof *start);
@@ -52,16 +52,16 @@ static double crossing(const ss_curve_result *r, double y)
 /* The curve of `kind` in (name1, name2) through the first such point on
  * the row of p (name1 from `from` toward `to`, the cycle through start);
  * *mu the start's name1. */
-static void trace(const ss_params *p, int smooth, ss_curve_kind kind,
+static void trace(const ss_params *p, ss_model model, ss_curve_kind kind,
                   const char *name1, const char *name2, double from,
                   double to, const double start[4], ss_curve_opts o,
                   ss_curve_result *r, double *mu)
 {
     double x[3];
     ss_error e;
-    assert_int_equal(ss_curve_start(p, smooth, SS_RULE_PAPER, kind, name1,
+    assert_int_equal(ss_curve_start(p, model, SS_RULE_PAPER, kind, name1,
                                      from, to, start, 0, mu, x, &e), SS_OK);
-    assert_int_equal(ss_curve_continue(p, smooth, SS_RULE_PAPER, kind, name1,
+    assert_int_equal(ss_curve_continue(p, model, SS_RULE_PAPER, kind, name1,
                                        name2, *mu, x, &o, r, &e), SS_OK);
 }
 
@@ -74,10 +74,10 @@ static void test_grazing_ray(void **state)
     ss_params p = envelope(2e4);
     p.Omega_0 = 2;
     double start[4], mu;
-    cycle_start(&p, 0, start);
+    cycle_start(&p, SS_MODEL_PIECEWISE, start);
     ss_error e;
     ss_curve_result r;
-    trace(&p, 0, SS_CURVE_GRAZING, "Omega_0", "W", 2, 20, start,
+    trace(&p, SS_MODEL_PIECEWISE, SS_CURVE_GRAZING, "Omega_0", "W", 2, 20, start,
           (ss_curve_opts){{1, 30, 1e4, 6e4}, 300, 0, 0, NULL}, &r, &mu);
     assert_true(r.npoints > 20);
     double ratio = mu / 2e4, lo = INFINITY, hi = -INFINITY;
@@ -92,10 +92,10 @@ static void test_grazing_ray(void **state)
     /* the one-parameter edge at W = 3.5e4, from that row's own cycle */
     ss_params q = envelope(3.5e4);
     q.Omega_0 = 2;
-    cycle_start(&q, 0, start);
+    cycle_start(&q, SS_MODEL_PIECEWISE, start);
     double edge;
     const char *label;
-    assert_int_equal(ss_opmap_edge(&q, 0, SS_RULE_PAPER, "Omega_0", 2, 30,
+    assert_int_equal(ss_opmap_edge(&q, SS_MODEL_PIECEWISE, SS_RULE_PAPER, "Omega_0", 2, 30,
                                    start, &edge, &label, &e), SS_OK);
     assert_string_equal(label, "grazing");
     assert_true(fabs(edge / (ratio * 3.5e4) - 1) < 1e-7);
@@ -116,9 +116,9 @@ static void test_grazing_against_grid(void **state)
     p.kappa_i = 293.75;
     p.kappa_p = 10;
     double start[4], mu;
-    cycle_start(&p, 0, start);
+    cycle_start(&p, SS_MODEL_PIECEWISE, start);
     ss_curve_result r;
-    trace(&p, 0, SS_CURVE_GRAZING, "kappa_p", "kappa_i", 10, 300, start,
+    trace(&p, SS_MODEL_PIECEWISE, SS_CURVE_GRAZING, "kappa_p", "kappa_i", 10, 300, start,
           (ss_curve_opts){{1, 300, 150, 400}, 300, 0, 0, NULL}, &r, &mu);
     double kp = crossing(&r, ki);
     ss_curve_result_free(&r);
@@ -127,8 +127,8 @@ static void test_grazing_against_grid(void **state)
     ss_params_default(&q);
     q.kappa_i = ki;
     q.kappa_p = 10;
-    cycle_start(&q, 0, start);
-    double last = cycle_walk(&q, 0, "kappa_p", 10, 300, h, start);
+    cycle_start(&q, SS_MODEL_PIECEWISE, start);
+    double last = cycle_walk(&q, SS_MODEL_PIECEWISE, "kappa_p", 10, 300, h, start);
     assert_true(last > 10);
     assert_true(kp >= last && kp < last + h);
 }
@@ -143,9 +143,9 @@ static void test_fold_pw(void **state)
     ss_params p = envelope(8e4);
     p.Omega_0 = 2;
     double start[4], mu;
-    cycle_start(&p, 0, start);
+    cycle_start(&p, SS_MODEL_PIECEWISE, start);
     ss_curve_result r;
-    trace(&p, 0, SS_CURVE_FOLD, "Omega_0", "W", 2, 20, start,
+    trace(&p, SS_MODEL_PIECEWISE, SS_CURVE_FOLD, "Omega_0", "W", 2, 20, start,
           (ss_curve_opts){{1, 10, 6e4, 1.2e5}, 200, 0, 0, NULL}, &r, &mu);
     assert_true(r.npoints > 10);
     /* the same ray to rounding; the one-parameter locator's bisection to
@@ -163,7 +163,7 @@ static void test_fold_pw(void **state)
     assert_non_null(pw);
     ss_orbit orb;
     double Px[3], DP[9];
-    assert_int_equal(ss_return_map_m(pw, c->x, 1, 1e4, &orb, Px, DP, NULL),
+    assert_int_equal(ss_return_map_m(pw, c->x, 1, SS_MAX_PERIOD, &orb, Px, DP, NULL),
                      SS_OK);
     assert_int_equal(ss_orbit_multipliers(DP, &orb, NULL), SS_OK);
     double best = INFINITY;
@@ -213,7 +213,7 @@ static void test_hopf_smooth(void **state)
     ss_params p = envelope(2e4);
     double mu;
     ss_curve_result r;
-    trace(&p, 1, SS_CURVE_HOPF, "Omega_0", "W", 2, 40, rest,
+    trace(&p, SS_MODEL_SMOOTH, SS_CURVE_HOPF, "Omega_0", "W", 2, 40, rest,
           (ss_curve_opts){{1, 40, 5e3, 5e4}, 200, 0, 0, NULL}, &r, &mu);
     assert_true(r.npoints > 5);
     for (size_t i = 0; i < r.npoints; i += r.npoints / 5 + 1) {
@@ -234,10 +234,10 @@ static void test_fold_smooth(void **state)
     ss_params p = envelope(2e4);
     p.Omega_0 = 20;
     double start[4], mu;
-    cycle_start(&p, 1, start);
+    cycle_start(&p, SS_MODEL_SMOOTH, start);
     ss_error e;
     ss_curve_result r;
-    trace(&p, 1, SS_CURVE_FOLD, "Omega_0", "W", 20, 40, start,
+    trace(&p, SS_MODEL_SMOOTH, SS_CURVE_FOLD, "Omega_0", "W", 20, 40, start,
           (ss_curve_opts){{15, 45, 1.7e4, 2.3e4}, 60, 0, 0, NULL}, &r, &mu);
     assert_true(mu > 25 && mu < 35);
     size_t k = 0;
@@ -249,10 +249,10 @@ static void test_fold_smooth(void **state)
     assert_true(fabs(c.mu2 - 2.1e4) < 1e3);
     ss_params q = envelope(c.mu2);
     q.Omega_0 = 20;
-    cycle_start(&q, 1, start);
+    cycle_start(&q, SS_MODEL_SMOOTH, start);
     double edge;
     const char *label;
-    assert_int_equal(ss_opmap_edge(&q, 1, SS_RULE_PAPER, "Omega_0", 20, 45,
+    assert_int_equal(ss_opmap_edge(&q, SS_MODEL_SMOOTH, SS_RULE_PAPER, "Omega_0", 20, 45,
                                    start, &edge, &label, &e), SS_OK);
     assert_string_equal(label, "fold");
     assert_true(fabs(c.mu1 / edge - 1) < 1e-7);
@@ -285,7 +285,7 @@ static void test_hopf_against_grid(void **state)
     ss_params p = envelope(2e4);
     double mu;
     ss_curve_result r;
-    trace(&p, 1, SS_CURVE_HOPF, "Omega_0", "W", 2, 40, rest,
+    trace(&p, SS_MODEL_SMOOTH, SS_CURVE_HOPF, "Omega_0", "W", 2, 40, rest,
           (ss_curve_opts){{1, 40, 1.5e4, 2.5e4}, 50, 0, 0, NULL}, &r, &mu);
     double hopf = crossing(&r, 2e4);
     ss_curve_result_free(&r);
@@ -323,17 +323,17 @@ static void test_fold_smooth_against_grid(void **state)
     ss_params p = envelope(2e4);
     p.Omega_0 = 20;
     double start[4], mu;
-    cycle_start(&p, 1, start);
+    cycle_start(&p, SS_MODEL_SMOOTH, start);
     ss_curve_result r;
-    trace(&p, 1, SS_CURVE_FOLD, "Omega_0", "W", 20, 40, start,
+    trace(&p, SS_MODEL_SMOOTH, SS_CURVE_FOLD, "Omega_0", "W", 20, 40, start,
           (ss_curve_opts){{15, 45, 1.9e4, 2.15e4}, 60, 0, 0, NULL}, &r, &mu);
     double fold = crossing(&r, W);
     ss_curve_result_free(&r);
     assert_true(isfinite(fold));
     ss_params q = envelope(W);
     q.Omega_0 = 20;
-    cycle_start(&q, 1, start);
-    double last = cycle_walk(&q, 1, "Omega_0", 20, 45, h, start);
+    cycle_start(&q, SS_MODEL_SMOOTH, start);
+    double last = cycle_walk(&q, SS_MODEL_SMOOTH, "Omega_0", 20, 45, h, start);
     assert_true(last >= 20);
     assert_true(fold >= last && fold < last + h);
 }
@@ -346,13 +346,13 @@ static void test_refusals(void **state)
     ss_curve_opts o = {{1, 40, 5e3, 5e4}, 10, 0, 0, NULL};
     ss_curve_result r;
     ss_error e;
-    assert_int_equal(ss_curve_continue(&p, 0, SS_RULE_PAPER, SS_CURVE_HOPF,
+    assert_int_equal(ss_curve_continue(&p, SS_MODEL_PIECEWISE, SS_RULE_PAPER, SS_CURVE_HOPF,
                                        "Omega_0", "W", 10, x, &o, &r, &e),
                      SS_EINVAL);
-    assert_int_equal(ss_curve_continue(&p, 1, SS_RULE_PAPER, SS_CURVE_FOLD,
+    assert_int_equal(ss_curve_continue(&p, SS_MODEL_SMOOTH, SS_RULE_PAPER, SS_CURVE_FOLD,
                                        "W", "W", 10, x, &o, &r, &e),
                      SS_EINVAL);
-    assert_int_equal(ss_curve_continue(&p, 1, SS_RULE_PAPER, SS_CURVE_FOLD,
+    assert_int_equal(ss_curve_continue(&p, SS_MODEL_SMOOTH, SS_RULE_PAPER, SS_CURVE_FOLD,
                                        "Omega_0", "nonsense", 10, x, &o, &r,
                                        &e), SS_EINVAL);
     ss_curve_kind k;

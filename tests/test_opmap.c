@@ -129,12 +129,12 @@ static void test_edge_against_grid(void **state)
                      SS_OK);
     double edge;
     const char *label;
-    assert_int_equal(ss_opmap_edge(&p, 0, SS_RULE_PAPER, "beta_v", 0, 300,
+    assert_int_equal(ss_opmap_edge(&p, SS_MODEL_PIECEWISE, SS_RULE_PAPER, "beta_v", 0, 300,
                                    pt.start, &edge, &label, NULL), SS_OK);
     assert_string_equal(label, "grazing");
     double start[4];
     memcpy(start, pt.start, sizeof start);
-    double last = cycle_walk(&p, 0, "beta_v", h, 300, h, start);
+    double last = cycle_walk(&p, SS_MODEL_PIECEWISE, "beta_v", h, 300, h, start);
     assert_true(last > 0);
     assert_true(edge >= last && edge < last + h);
 }

@@ -92,14 +92,14 @@ void ss_curve_result_free(ss_curve_result *res);
  *   hopf           the nth sign change of the leading real part between
  *                  from and to (40 sub-intervals), located (x0 unused).
  * SS_NEVER when there is no such point. */
-int ss_curve_start(const ss_params *p, int smooth, ss_rule rule,
+int ss_curve_start(const ss_params *p, ss_model model, ss_rule rule,
                    ss_curve_kind kind, const char *name1, double from,
                    double to, const double x0[4], int nth, double *mu1,
                    double x[3], ss_error *err);
 
 /* Follow the curve of `kind` in (name1, name2) through its point (mu1, x)
  * at name2 = its value in p. */
-int ss_curve_continue(const ss_params *p, int smooth, ss_rule rule,
+int ss_curve_continue(const ss_params *p, ss_model model, ss_rule rule,
                       ss_curve_kind kind, const char *name1,
                       const char *name2, double mu1, const double x[3],
                       const ss_curve_opts *opts, ss_curve_result *res,

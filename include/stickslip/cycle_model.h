@@ -168,6 +168,9 @@ extern const ss_cycle_model ss_cycle_piecewise_type, ss_cycle_smooth_type,
 /* Every model, NULL-terminated; by name (NULL when unknown). */
 extern const ss_cycle_model *const ss_cycle_models[];
 const ss_cycle_model *ss_cycle_model_find(const char *name);
+/* The section-map entry of a friction model: ss_cycle_piecewise or
+ * ss_cycle_smooth (shooting); NULL for a value outside the enum. */
+const ss_cycle_model *ss_cycle_model_of(ss_model model);
 
 /* The branch of cycles of model m in `name` from the cycle `start` at
  * mu0: ss_continue_cycles over its section map with the bound raised to

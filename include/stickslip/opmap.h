@@ -96,8 +96,9 @@ int ss_opmap_classify_piecewise(const ss_params *p, const ss_opmap_opts *o,
 int ss_opmap_classify_smooth(const ss_params *p, const ss_opmap_opts *o,
                              const double x0[4], ss_opmap_point *pt,
                              ss_error *err);
-/* Either: the smooth model when smooth is non-zero, else the piecewise. */
-int ss_opmap_classify(const ss_params *p, int smooth, const ss_opmap_opts *o,
+/* Either, as `model` names. */
+int ss_opmap_classify(const ss_params *p, ss_model model,
+                      const ss_opmap_opts *o,
                       const double x0[4], ss_opmap_point *pt, ss_error *err);
 
 /* The edge of slip-stick existence in parameter `name` (both models): the
@@ -110,7 +111,7 @@ int ss_opmap_classify(const ss_params *p, int smooth, const ss_opmap_opts *o,
  * point in two parameters.
  * SS_OK with the edge; SS_HORIZON when the branch leaves [from, to] or
  * runs out of points without one (*edge NAN); negative on failure. */
-int ss_opmap_edge(const ss_params *p, int smooth, ss_rule rule,
+int ss_opmap_edge(const ss_params *p, ss_model model, ss_rule rule,
                   const char *name, double from, double to,
                   const double x0[4], double *edge, const char **label,
                   ss_error *err);

@@ -29,6 +29,15 @@ extern "C" {
 /* Identified default for the top-drive inertia; see doc/J_T.md. */
 #define SS_DEFAULT_J_T 500.0
 
+/* Which friction model a computation uses: the paper's discontinuous
+ * friction solved piecewise in closed form, or the smoothed friction law
+ * integrated numerically (smooth.h).  Calls that serve both (operating
+ * maps, two-parameter curves) take one of these. */
+typedef enum ss_model {
+    SS_MODEL_PIECEWISE = 0,
+    SS_MODEL_SMOOTH = 1
+} ss_model;
+
 typedef struct ss_params {
     double J_T, J_B, k, W, Omega_0, kappa_p, kappa_i, beta_v, C_f, S_f;
     double beta, A, B;

@@ -55,13 +55,19 @@
 extern "C" {
 #endif
 
+/* The longest return the smooth model's section map looks for by default
+ * (s): a tenth of the piecewise SS_MAX_PERIOD, for every return is an
+ * integration. */
+#define SS_SMOOTH_MAX_PERIOD 1e3
+
 typedef struct ss_smooth_cycle_opts {
     double level;        /* section theta_dot = level (rad/s, absolute);
                             NAN: Omega_0 */
     double rtol, atol;   /* integration tolerances; 0: 1e-11 */
     double eps_stick;    /* quasi-stick threshold; SS_SMOOTH_EPS_STICK_AUTO:
                             v_peak of (6) as in ss_smooth_run */
-    double max_period;   /* SS_NEVER beyond this return time; 0: 1000 s */
+    double max_period;   /* SS_NEVER beyond this return time; 0:
+                            SS_SMOOTH_MAX_PERIOD */
     double newton_tol;   /* |dx| <= tol (1 + |x|) ends Newton; 0: 1e-10 */
     int newton_max;      /* 0: 40 */
     /* Work bounds (issue 23: W = 1e9 is stiff, and rk8pd, the section

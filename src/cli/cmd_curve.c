@@ -172,7 +172,8 @@ int cmd_curve(int argc, char **argv)
     if (strcmp(x.name, y.name) == 0)
         return cli_usage_error(&c, "--x and --y name the same parameter");
     const ss_cycle_model *m = cli_cycle_model(&c);
-    int smooth = m != ss_cycle_piecewise; /* (ss_curve_start's flag) */
+    ss_model model = m == ss_cycle_piecewise ? SS_MODEL_PIECEWISE
+                                             : SS_MODEL_SMOOTH;
     if (kind == SS_CURVE_HOPF && !m->equilibrium_sweep)
         return cli_usage_error(&c, "hopf needs --model smooth (the piecewise "
                                "steady rotation is always stable)");
@@ -201,7 +202,7 @@ int cmd_curve(int argc, char **argv)
         oo.rule = c.rule;
         int st = ss_params_set(&q, x.name, x.a, &err);
         if (st == SS_OK)
-            st = ss_opmap_classify(&q, smooth, &oo, c.ic, &pt, &err);
+            st = ss_opmap_classify(&q, model, &oo, c.ic, &pt, &err);
         if (st != SS_OK)
             return cli_fail(&c, &err);
         if (pt.cls != SS_OPMAP_SLIPSTICK && pt.cls != SS_OPMAP_BACKSPIN) {
@@ -212,13 +213,13 @@ int cmd_curve(int argc, char **argv)
         }
         memcpy(start, pt.start, sizeof start);
     }
-    if (ss_curve_start(&c.p, smooth, c.rule, kind, x.name, x.a, x.b, start,
+    if (ss_curve_start(&c.p, model, c.rule, kind, x.name, x.a, x.b, start,
                        nth, &mu, xs, &err) != SS_OK)
         return cli_fail(&c, &err);
     ss_curve_opts o = {{x.a, x.b, y.a, y.b}, maxpts, 0, 0, &stop_flag};
     ss_curve_result r;
     signal(SIGINT, on_sigint);
-    int st = ss_curve_continue(&c.p, smooth, c.rule, kind, x.name, y.name,
+    int st = ss_curve_continue(&c.p, model, c.rule, kind, x.name, y.name,
                                mu, xs, &o, &r, &err);
     signal(SIGINT, SIG_DFL);
     if (st != SS_OK && st != SS_EINTERRUPT) {

@@ -155,7 +155,9 @@ static int point_params(const map_job *jb, int i, int j, ss_params *p,
 static int classify(const map_job *jb, const ss_params *p, const double x0[4],
                     ss_opmap_point *pt, ss_error *err)
 {
-    return ss_opmap_classify(p, jb->c->model == MODEL_SMOOTH, &jb->o, x0, pt,
+    return ss_opmap_classify(p, jb->c->model == MODEL_SMOOTH ? SS_MODEL_SMOOTH
+                                                            : SS_MODEL_PIECEWISE,
+                             &jb->o, x0, pt,
                              err);
 }
 

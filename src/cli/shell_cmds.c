@@ -769,8 +769,9 @@ static int do_curve(sh_session *s, int argc, char **argv)
     if (keep[0] >= 0)
         o.max_points = (int)fmin((double)n, fmax(keep[0], keep[1]) + 1);
     ss_curve_result r;
-    int smooth = br->model != ss_cycle_piecewise;
-    int st = ss_curve_continue(&p, smooth, br->rule, kind, br->param, name,
+    ss_model model = br->model == ss_cycle_piecewise ? SS_MODEL_PIECEWISE
+                                                     : SS_MODEL_SMOOTH;
+    int st = ss_curve_continue(&p, model, br->rule, kind, br->param, name,
                                pt->param, pt->x, &o, &r, &err);
     if (st != SS_OK && st != SS_EINTERRUPT) {
         ss_curve_result_free(&r);

@@ -339,7 +339,7 @@ static int plot_returnmap(sh_session *s, int argc, char **argv, FILE *g)
     if (!pw)
         return sh_fail(s, &err);
     /* as stickslip poincare: the first stick onset, then N returns */
-    const double horizon = 1e4;
+    const double horizon = SS_MAX_PERIOD;
     double xs[3] = {0, 0, 0}, t = 0, prev = NAN;
     int st = ss_piecewise_reset(pw, 0, s->ic, &err);
     while (st == SS_OK) {

@@ -7,11 +7,11 @@
 #include <stickslip/params.h>
 
 /* Parameter `name` of p set to a, a + h, ... up to b; each point classified
- * (ss_opmap_classify, model by `smooth`) from the start of the previous
+ * (ss_opmap_classify, of `model`) from the start of the previous
  * point's cycle, first from start[].  Returns the last value whose point is
  * a slip-stick or backspin cycle (a - h if the first is not), start[] then
  * its cycle's start; NAN if a classification fails. */
-double cycle_walk(const ss_params *p, int smooth, const char *name, double a,
-                  double b, double h, double start[4]);
+double cycle_walk(const ss_params *p, ss_model model, const char *name,
+                  double a, double b, double h, double start[4]);
 
 #endif
