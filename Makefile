@@ -30,8 +30,13 @@ DEBS_REPORT := gnuplot-nox noweb texlive-latex-base texlive-latex-recommended \
 ALL_CFLAGS := -std=c11 -D_POSIX_C_SOURCE=200809L -Wall -Wextra -Wpedantic \
               $(WERROR) $(SAN) $(CFLAGS) -fno-math-errno -fopenmp -fPIC \
               -Iinclude -Isrc -MMD -MP
-# glibc's vector math (src/mode_exp.c) exists on x86-64 only.
+# glibc's vector math (src/mode_exp.c) exists on x86-64 only.  The slip
+# and stick phases use it only with MODE_EXP=mvec (faster, but its last
+# bits depend on the CPU); the default is src/portable_math.c, the same
+# bits on every host.
 MVEC       := $(if $(filter x86_64,$(shell uname -m)),-lmvec)
+MODE_EXP   ?=
+ALL_CFLAGS += $(if $(filter mvec,$(MODE_EXP)),-DSS_MODE_EXP_MVEC)
 LDLIBS     := -lyajl -lgsl -lgslcblas -llapacke -llapack -lblas $(MVEC) -lm
 ALL_LDFLAGS := $(SAN) $(LDFLAGS) -fopenmp
 
@@ -74,6 +79,9 @@ $(B)/obj/cli/%.o: src/cli/%.c $(FLAGS_STAMP) | $(B)/.deps-build
 $(B)/obj/tests/%.o: tests/%.c $(FLAGS_STAMP) | $(B)/.deps-build
 	@mkdir -p $(dir $@)
 	$(CC) $(ALL_CFLAGS) -Itests -c $< -o $@
+
+# No fused multiply-add contraction: the bits must not depend on -march.
+$(B)/obj/portable_math.o: ALL_CFLAGS += -ffp-contract=off
 
 $(STATIC): $(LIB_OBJ)
 	@rm -f $@

@@ -1,4 +1,5 @@
-/* mode_exp.c: e^{lambda s} - 1 of the kept slip modes, eq. (18).
+/* mode_exp.c: e^{lambda s} - 1 of the kept slip modes, eq. (18), and the
+ * stick phase's cos and sin (omega_d s).
  *
  * Every slip evaluation (event function, state, the locator's steps) needs
  * e^{lambda_j s} for its one or two kept modes, and those exponentials are
@@ -7,23 +8,25 @@
  * h = om s / 2, so that nothing cancels for small |lambda s| (huge W,
  * where z0 nearly cancels the particular solution; tests/test_stiff.c).
  *
- * The two modes' expm1, sin and cos are independent, so where glibc's
- * vector math library (libmvec, x86-64) offers them they are taken two
- * and four at a time: one call of expm1 on (sig_0 s, sig_1 s) and one of
- * sin on (h_0, h_1, h_0 + pi/2, h_1 + pi/2) instead of two expm1 and two
- * sincos.  libmvec's functions are within 4 ulp; the shift by pi/2 adds an
- * absolute error of ulp(h), no more than h itself carries.  The cosine
- * only enters the imaginary part, times sin h, so a real mode (om = 0,
- * sin h = 0) stays exact.  The scalar path is the reference
- * (tests/test_eig.c compares the paths).  ss__sincos gives the stick
- * phase's cos and sin (omega_d s) by libmvec too: with AVX2 one call of
- * sin on (x, x + pi/2) with the shift's rounding corrected (sincos_avx2_1;
- * 22 ns here against 29 ns for the two calls of sin and cos on lane 0 that
- * remain the SSE2 path), for glibc's scalar sincos costs 20-30 ns
- * (tests/test_stick.c checks every path against long double).
+ * The default path (SS_MODE_EXP_SCALAR) takes expm1, sin and cos from
+ * portable_math.c, whose bits do not depend on the CPU: glibc's libm and
+ * libmvec choose their code by the CPU at load time, and a map sharded
+ * over hosts must merge into exactly the unsharded table (README).
+ *
+ * Opt-in (make MODE_EXP=mvec, which defines SS_MODE_EXP_MVEC): glibc's
+ * vector math library (libmvec, x86-64), the two modes' expm1 in one
+ * call and sin on (h_0, h_1, h_0 + pi/2, h_1 + pi/2) in another, faster
+ * but CPU-dependent in the last bits.  libmvec's functions are within
+ * 4 ulp; the shift by pi/2 adds an absolute error of ulp(h), no more than
+ * h itself carries.  The cosine only enters the imaginary part, times
+ * sin h, so a real mode (om = 0, sin h = 0) stays exact.  The vector
+ * paths stay compiled wherever libmvec exists, so that tests/test_eig.c
+ * and tests/test_stick.c compare every path with the default whichever
+ * the build chose (ss__mode_exp_fastest).
  */
 #include <math.h>
 #include "piecewise_impl.h"
+#include "portable_math.h"
 
 #if defined(__x86_64__) && defined(__GLIBC__) && defined(__GLIBC_PREREQ)
 #if __GLIBC_PREREQ(2, 35) /* _ZGVbN2v_expm1 */
@@ -125,11 +128,10 @@ void ss__sincos(int vec, double x, double *sn, double *cs)
     }
 #endif
     (void)vec;
-    *sn = sin(x);
-    *cs = cos(x);
+    ss__pm_sincos(x, sn, cs);
 }
 
-int ss__mode_exp_kind(int nm)
+int ss__mode_exp_fastest(int nm)
 {
 #ifdef SS_HAVE_MVEC
     if (nm <= 2) {
@@ -140,6 +142,16 @@ int ss__mode_exp_kind(int nm)
 #endif
     (void)nm;
     return SS_MODE_EXP_SCALAR;
+}
+
+int ss__mode_exp_kind(int nm)
+{
+#ifdef SS_MODE_EXP_MVEC
+    return ss__mode_exp_fastest(nm);
+#else
+    (void)nm;
+    return SS_MODE_EXP_SCALAR;
+#endif
 }
 
 void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
@@ -159,14 +171,15 @@ void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
     }
 #endif
     for (int j = 0; j < b->nm; j++) {
-        double e1 = expm1(b->sig[j] * s);
+        double e1 = ss__pm_expm1(b->sig[j] * s);
         ed[j] = 1 + e1;
         if (b->om[j] == 0) {
             em1r[j] = e1;
             em1i[j] = 0;
             continue;
         }
-        double h = 0.5 * b->om[j] * s, sh = sin(h), ch = cos(h);
+        double h = 0.5 * b->om[j] * s, sh, ch;
+        ss__pm_sincos(h, &sh, &ch);
         double cm1 = -2 * sh * sh; /* cos(2h) - 1 */
         em1r[j] = e1 * (1 + cm1) + cm1;
         em1i[j] = ed[j] * 2 * sh * ch;

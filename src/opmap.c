@@ -4,6 +4,7 @@
 #include <string.h>
 #include "stickslip/opmap.h"
 #include "cycle_impl.h"
+#include "portable_math.h"
 #include "stickslip/smooth_cycles.h"
 
 const char *ss_opmap_class_name(ss_opmap_class c)
@@ -288,7 +289,7 @@ int ss_opmap_classify_smooth(const ss_params *p, const ss_opmap_opts *o,
          * an approach to a cycle keeps its deviation instead. */
         ss_smooth_steady s;
         if (ss_smooth_steady_state(p, &s, NULL) == SS_OK && s.stable
-            && w.dev_b <= w.dev_a * exp(0.5 * s.lambda_re[3] * t_end / 6)) {
+            && w.dev_b <= w.dev_a * ss__pm_exp(0.5 * s.lambda_re[3] * t_end / 6)) {
             point_steady(pt, p);
             return SS_OK;
         }

@@ -6,6 +6,7 @@
 #include <string.h>
 #include <gsl/gsl_errno.h>
 #include "piecewise_impl.h"
+#include "portable_math.h"
 
 /* Zero-length phases in a row tolerated before SS_ECASCADE. */
 #define CASCADE_MAX 16
@@ -787,8 +788,12 @@ int ss__phase_stm(const ss_piecewise *pw, double s, double Phi[16])
     const slip_basis *b = &pw->slip;
     if (pw->kind != SS_STICK && b->modal) {
         double complex e[4];
-        for (int r = 0; r < 4; r++)
-            e[r] = cexp(b->lam[r] * s);
+        for (int r = 0; r < 4; r++) { /* cexp, host-independent */
+            double complex z = b->lam[r] * s;
+            double ex = ss__pm_exp(creal(z)), sn, cs;
+            ss__pm_sincos(cimag(z), &sn, &cs);
+            e[r] = CMPLX(ex * cs, ex * sn);
+        }
         for (int i = 0; i < 4; i++)
             for (int j = 0; j < 4; j++) {
                 double complex acc = 0;
@@ -1009,7 +1014,7 @@ static double slip_never_after(const ss_piecewise *pw, int exact)
         return (1 - target / sum) / -sig;
     /* sum e^{sig s} = target there; log's rounding is covered by a 1e-12
      * step on (each mode decays at least as fast as sig) */
-    double s = log(sum / target) / -sig * (1 + 1e-12);
+    double s = ss__pm_log(sum / target) / -sig * (1 + 1e-12);
     return isfinite(s) ? s : INFINITY;
 }
 

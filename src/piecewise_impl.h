@@ -93,10 +93,12 @@ typedef struct slip_basis {
 } slip_basis;
 
 /* e^{lambda s} - 1 (em1r + i em1i) and e^{sig s} (ed) of the kept modes
- * (mode_exp.c): scalar libm, or glibc's vector math two or four at a time
- * where the machine has it; ss__mode_exp_kind picks, once per basis. */
+ * (mode_exp.c): the host-independent scalar path, or (make MODE_EXP=mvec)
+ * glibc's vector math; ss__mode_exp_kind picks, once per basis, and
+ * ss__mode_exp_fastest names the vector path the machine has (tests). */
 enum { SS_MODE_EXP_SCALAR, SS_MODE_EXP_SSE2, SS_MODE_EXP_AVX2 };
 int ss__mode_exp_kind(int nm);
+int ss__mode_exp_fastest(int nm);
 void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
                     double em1i[4], double ed[4]);
 /* sin x and cos x the same way (vec as ss__mode_exp_kind returns), for the

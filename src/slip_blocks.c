@@ -26,6 +26,7 @@
 #include <string.h>
 #include <lapacke.h>
 #include "piecewise_impl.h"
+#include "portable_math.h"
 
 /* The Schur ordering's choice (dgees' select has no context argument):
  * the first cluster's centre and the second's, per thread (maps run the
@@ -170,14 +171,14 @@ static void block_change(int kind, const double T[4], double s,
     if (!kind) {
         double l1 = T[0], l2 = T[3], t = T[1];
         double m = 0.5 * (l1 + l2), h = 0.5 * (l1 - l2);
-        E[0] = expm1(l1 * s);
-        E[3] = expm1(l2 * s);
+        E[0] = ss__pm_expm1(l1 * s);
+        E[3] = ss__pm_expm1(l2 * s);
         /* the divided difference (e^{l1 s} - e^{l2 s}) / (l1 - l2):
          * through sinh(h s) / (h s) near the double root, where the
          * difference cancels; directly apart from it (where e^{m s} and
          * sinh(h s) could underflow and overflow) */
-        E[1] = t * (fabs(h * s) < 0.1 ? s * exp(m * s) * sinhc(h * s)
-                                      : (exp(l1 * s) - exp(l2 * s))
+        E[1] = t * (fabs(h * s) < 0.1 ? s * ss__pm_exp(m * s) * sinhc(h * s)
+                                      : (ss__pm_exp(l1 * s) - ss__pm_exp(l2 * s))
                                             / (l1 - l2));
         E[2] = 0;
         /* T^{-1} w, T upper triangular */
@@ -191,9 +192,11 @@ static void block_change(int kind, const double T[4], double s,
         return;
     }
     double a = T[0], bb = T[1], c = T[2], om = sqrt(-bb * c);
-    double x = om * s, sn = sin(x), sh = sin(0.5 * x), ea = exp(a * s);
+    double x = om * s, sn, cx, sh, ch, ea = ss__pm_exp(a * s);
+    ss__pm_sincos(x, &sn, &cx);
+    ss__pm_sincos(0.5 * x, &sh, &ch);
     /* e^{a s} cos(om s) - 1 = expm1(a s) cos x - 2 sin^2(x / 2) */
-    double cm = expm1(a * s) * cos(x) - 2 * sh * sh;
+    double cm = ss__pm_expm1(a * s) * cx - 2 * sh * sh;
     double sw = ea * (om > 0 ? sn / om : s);
     E[0] = E[3] = cm;
     E[1] = sw * bb;

@@ -31,6 +31,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 #include "stickslip/smooth.h"
+#include "portable_math.h"
 
 /* ---- Counted callbacks for GSL ------------------------------------------- */
 
@@ -791,7 +792,7 @@ static int initial_step(run *r, const double y[4], int order, double *h)
     d2 = sqrt(d2 / 4) / ha;
     double m = d1 > d2 ? d1 : d2;
     double hb = m <= 1e-15 ? fmax(1e-6, ha * 1e-3)
-                           : pow(0.01 / m, 1.0 / (order + 1));
+                           : ss__pm_exp(ss__pm_log(0.01 / m) / (order + 1));
     double hh = fmin(100 * ha, hb);
     if (o->h0 > 0)
         hh = o->h0;

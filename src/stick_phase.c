@@ -13,6 +13,7 @@
  */
 #include <math.h>
 #include "piecewise_impl.h"
+#include "portable_math.h"
 
 void ss__stick_basis_init(const ss_params *p, stick_basis *b)
 {
@@ -63,24 +64,24 @@ void ss__stick_cs(const stick_basis *b, double s, double *ec, double *es,
             c += tc;
             sn += ts;
         }
-        e = exp(-g * s);
+        e = ss__pm_exp(-g * s);
         C = e * c;
         S = e * s * sn;
     } else if (d2 > 0) {
         double d = b->delta;
         if (d * s < 20) {
-            e = exp(-g * s);
-            C = e * cosh(d * s);
-            S = e * sinh(d * s) / d;
+            e = ss__pm_exp(-g * s);
+            C = e * ss__pm_cosh(d * s);
+            S = e * ss__pm_sinh(d * s) / d;
         } else { /* split to avoid overflow of cosh on long sticks */
-            double ep = exp(b->r_slow * s), em = exp(-(g + d) * s);
-            e = exp(-g * s);
+            double ep = ss__pm_exp(b->r_slow * s), em = ss__pm_exp(-(g + d) * s);
+            e = ss__pm_exp(-g * s);
             C = 0.5 * (ep + em);
             S = 0.5 * (ep - em) / d;
         }
     } else {
         double sn, cs;
-        e = exp(-g * s);
+        e = ss__pm_exp(-g * s);
         ss__sincos(b->vec, b->delta * s, &sn, &cs);
         C = e * cs;
         S = e * sn * b->inv_delta;

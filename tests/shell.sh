@@ -530,7 +530,7 @@ EOS
         && [ "$(wc -l <"$tmp/o.tty")" = 18 ] \
         && awk '{ gsub(/\t/, "        "); if (length($0) > 80) exit 1 }' "$tmp/o.tty" \
         && ok || { ko "pty: orbit on a terminal"; cat "$tmp/o.tty"; }
-    "$S" orbit -s kappa_p=50 -s kappa_i=750 | grep -q "^10\.551190730542791${tab}" && ok || ko "orbit to a pipe: one row, %.17g"
+    "$S" orbit -s kappa_p=50 -s kappa_i=750 | grep -q "^10\.551190730542789${tab}" && ok || ko "orbit to a pipe: one row, %.17g"
 
     # an unwritable history file is no failure; HOME's default location
     cat >"$tmp/r.steps" <<'EOF'

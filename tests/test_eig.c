@@ -589,12 +589,17 @@ static void mode_exponentials_every_path(void **state)
         ss_slip_modes m;
         assert_int_equal(ss__slip_basis_init(&p, &b, &m, NULL), SS_OK);
         double worst = 0;
-        /* every path up to the one the basis picked */
-        for (int q = SS_MODE_EXP_SCALAR; q <= ss__mode_exp_kind(b.nm); q++) {
+        /* every path the machine has, whichever the build chose; each
+         * also against the default (host-independent) path: within
+         * 16 eps of the scale, the two paths' bounds of 8 eps added */
+        slip_basis bd = b;
+        bd.vec = SS_MODE_EXP_SCALAR;
+        for (int q = SS_MODE_EXP_SCALAR; q <= ss__mode_exp_fastest(b.nm); q++) {
             b.vec = q;
             for (double s = 1e-9; s < 2e4; s *= 1.37) {
-                double er[4], ei[4], ed[4];
+                double er[4], ei[4], ed[4], dr0[4], di0[4], dd0[4];
                 ss__mode_expm1(&b, s, er, ei, ed);
+                ss__mode_expm1(&bd, s, dr0, di0, dd0);
                 for (int j = 0; j < b.nm; j++) {
                     /* (the arguments as the code rounds them) */
                     double x = b.sig[j] * s, hd = 0.5 * b.om[j] * s;
@@ -617,11 +622,15 @@ static void mode_exponentials_every_path(void **state)
                     assert_true(di <= 8 * DBL_EPSILON);
                     assert_true(fabs(ed[j] - (double)(1 + e1))
                                 <= 8 * DBL_EPSILON * (1 + fabs(ed[j] - 1)));
+                    assert_true(fabs(er[j] - dr0[j])
+                                <= 16 * DBL_EPSILON * (double)sc);
+                    assert_true(fabs(ei[j] - di0[j])
+                                <= 16 * DBL_EPSILON * (double)sci);
                 }
             }
         }
         print_message("    case %zu: %d modes, paths 0..%d, worst error "
-                      "%.2g eps\n", c, b.nm, ss__mode_exp_kind(b.nm),
+                      "%.2g eps\n", c, b.nm, ss__mode_exp_fastest(b.nm),
                       worst / DBL_EPSILON);
     }
 }

@@ -53,13 +53,14 @@ static void under_damped(void **state)
 }
 
 /* The under-damped stick's cos and sin (wd s) on every path the machine
- * has (ss__sincos: scalar libm, libmvec), against long double, from tiny
- * arguments to the long sticks of Omega_0 = 0.01 (x up to 1e4): within
- * 4 eps absolute, the size of the rounding of x itself near x ~ 1. */
+ * has (ss__sincos: the default host-independent one, libmvec), against
+ * long double, from tiny arguments to the long sticks of Omega_0 = 0.01
+ * (x up to 1e4): within 4 eps absolute, the size of the rounding of x
+ * itself near x ~ 1; so the paths agree to 8 eps. */
 static void stick_trig_every_path(void **state)
 {
     (void)state;
-    int paths[2] = {SS_MODE_EXP_SCALAR, ss__mode_exp_kind(1)};
+    int paths[2] = {SS_MODE_EXP_SCALAR, ss__mode_exp_fastest(1)};
     for (int k = 0; k < 2; k++) {
         double worst = 0;
         for (double x = 1e-9; x < 1e4; x *= 1.0137) {

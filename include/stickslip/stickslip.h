@@ -5,6 +5,15 @@
  * and its notation are those of "On the modelling of Coulomb friction"
  * (equation numbers in comments refer to it); its defects are listed in the
  * report's errata chapter.
+ *
+ * Results that do not depend on the CPU.  The elementary functions of the
+ * piecewise solution (e^x - 1, e^x, cosh, sinh, log, sin, cos) are the
+ * library's own (src/portable_math.c), not glibc's, whose libm and
+ * libmvec choose their code by the CPU: the same bits on every x86-64
+ * host, so that a map sharded across hosts merges into exactly the
+ * unsharded table.  make MODE_EXP=mvec takes glibc's vector math for the
+ * slip and stick phases instead (faster; the last bits then depend on the
+ * CPU).
  */
 #ifndef STICKSLIP_STICKSLIP_H
 #define STICKSLIP_STICKSLIP_H
