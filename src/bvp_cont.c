@@ -18,6 +18,7 @@
 #include <string.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
+#include "gsl_calls.h"
 #include "stickslip/bvp.h"
 
 #define COS_MAX_TURN 0.9       /* cos of the largest turn of the tangent */
@@ -376,9 +377,11 @@ static int locate_emit(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *t,
     double s = h;
     if (!l.failed && f0 != 0 && f1 != 0 && (f0 > 0) != (f1 > 0)) {
         gsl_root_fsolver *rs = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-        if (rs && gsl_root_fsolver_set(rs, &fn, 0, h) == GSL_SUCCESS) {
+        ss_gsl_fn G;
+        ss__gsl_fn_init(&G, &fn);
+        if (rs && ss__root_set(rs, &G, 0, h) == GSL_SUCCESS) {
             for (int it = 0; it < 60 && !l.failed; it++) {
-                if (gsl_root_fsolver_iterate(rs) != GSL_SUCCESS)
+                if (ss__root_iterate(rs, &G) != GSL_SUCCESS)
                     break;
                 double lo = gsl_root_fsolver_x_lower(rs);
                 double hi = gsl_root_fsolver_x_upper(rs);
@@ -489,7 +492,6 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         st = ss_error_set(err, SS_ENOMEM, "continuation: out of memory");
         goto out;
     }
-    gsl_error_handler_t *old_handler = gsl_set_error_handler_off();
     double lo = fmin(opts->from, opts->to), hi = fmax(opts->from, opts->to);
     if (hooks) {
         lo = fmax(lo, hooks->mu_min);
@@ -745,7 +747,6 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             h = fmax(0.7 * h, hmin);
     }
 restore:
-    gsl_set_error_handler(old_handler);
     if (hooks && hooks->last)
         ss_bvp_orbit_copy(hooks->last, &U);
 out:

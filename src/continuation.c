@@ -12,6 +12,7 @@
 #include <lapacke.h>
 #include "stickslip/continuation.h"
 #include "cycle_impl.h"
+#include "gsl_calls.h"
 
 #define NMAX SS_CONT_NMAX
 #define CORRECTOR_MAX 8
@@ -375,24 +376,23 @@ static int locate(const cont *c, int k, const point *a, const point *b,
     gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!s)
         return ss_error_set(c->err, SS_ENOMEM, "out of memory");
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
-    int st = gsl_root_fsolver_set(s, &F, 0, h);
+    ss_gsl_fn G;
+    ss__gsl_fn_init(&G, &F);
+    int st = ss__root_set(s, &G, 0, h);
     if (st != GSL_SUCCESS) {
         gsl_root_fsolver_free(s);
-        gsl_set_error_handler(old);
         return l.st != SS_OK ? l.st : bisect(&l, flo, 0, h, h, out);
     }
     for (int it = 0; st == GSL_SUCCESS && it < LOCATE_MAX; it++) {
-        if ((st = gsl_root_fsolver_iterate(s)) != GSL_SUCCESS)
+        if ((st = ss__root_iterate(s, &G)) != GSL_SUCCESS)
             break;
         double lo = gsl_root_fsolver_x_lower(s);
         double hi = gsl_root_fsolver_x_upper(s);
-        if (gsl_root_test_interval(lo, hi, 1e-10 * h, 0) == GSL_SUCCESS)
+        if (ss__root_test_interval(lo, hi, 1e-10 * h, 0) == GSL_SUCCESS)
             break;
     }
     double r = gsl_root_fsolver_root(s);
     gsl_root_fsolver_free(s);
-    gsl_set_error_handler(old);
     if (l.st != SS_OK)
         return l.st;
     if (st != GSL_SUCCESS)

@@ -383,7 +383,6 @@ int ss_curve_continue(const ss_params *p, ss_model model, ss_rule rule,
                       ss_error *err)
 {
     memset(res, 0, sizeof *res);
-    gsl_set_error_handler_off();
     problem pr = {0};
     pr.kind = kind;
     pr.model = ss_cycle_model_of(model);
@@ -477,7 +476,6 @@ int ss_curve_start(const ss_params *p, ss_model model, ss_rule rule,
                    double to, const double x0[4], int nth, double *mu1,
                    double x[3], ss_error *err)
 {
-    gsl_set_error_handler_off();
     ss_params q = *p;
     int st = ss_params_set(&q, name1, from, err);
     if (st != SS_OK)

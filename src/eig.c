@@ -594,7 +594,6 @@ int ss__slip_basis_init(const ss_params *p, slip_basis *b, ss_slip_modes *m,
 int ss_slip_modes_compute(const ss_params *p, ss_slip_modes *m, ss_error *err)
 {
     slip_basis b;
-    gsl_set_error_handler_off(); /* GSL must report, never abort */
     int st = ss_params_check(p, err);
     if (st != SS_OK)
         return st;

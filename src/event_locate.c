@@ -28,6 +28,7 @@
 #include <math.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
+#include "gsl_calls.h"
 #include "piecewise_impl.h"
 
 /* safe steps per search: a slip of two nearly undamped modes (sigma ~
@@ -140,7 +141,9 @@ static int polish_dg(event_eval_fn f, const void *ctx, double lo, double hi,
     gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!solver)
         return SS_ENOMEM;
-    int st = gsl_root_fsolver_set(solver, &F, lo, hi);
+    ss_gsl_fn G;
+    ss__gsl_fn_init(&G, &F);
+    int st = ss__root_set(solver, &G, lo, hi);
     if (st != GSL_SUCCESS) {
         gsl_root_fsolver_free(solver);
         return SS_EGSL;
@@ -149,7 +152,7 @@ static int polish_dg(event_eval_fn f, const void *ctx, double lo, double hi,
     st = GSL_CONTINUE;
     while (st == GSL_CONTINUE && it++ < MAX_BRENT_ITERS) {
         stats->root_iters++;
-        if ((st = gsl_root_fsolver_iterate(solver)) != GSL_SUCCESS)
+        if ((st = ss__root_iterate(solver, &G)) != GSL_SUCCESS)
             break;
         lo = gsl_root_fsolver_x_lower(solver);
         hi = gsl_root_fsolver_x_upper(solver);

@@ -4,7 +4,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <gsl/gsl_errno.h>
 #include "piecewise_impl.h"
 #include "portable_math.h"
 
@@ -99,7 +98,6 @@ double ss_transmitted_torque(const ss_params *p, const double x[4])
 ss_piecewise *ss_piecewise_alloc(const ss_params *p, ss_rule rule,
                                  ss_error *err)
 {
-    gsl_set_error_handler_off(); /* GSL must report, never abort */
     if (ss_params_check(p, err) != SS_OK)
         return NULL;
     if (rule != SS_RULE_PAPER && rule != SS_RULE_STATIC) {

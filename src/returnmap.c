@@ -6,6 +6,7 @@
 #include <string.h>
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_min.h>
+#include "gsl_calls.h"
 #include "piecewise_impl.h"
 #include "stickslip/returnmap.h"
 #include "stickslip/cycle_model.h"
@@ -80,14 +81,16 @@ static double dip_minimum(double (*f)(double, void *), phase_fn_ctx *c,
     if (!m)
         return fs;
     double best = fs;
-    if (gsl_min_fminimizer_set_with_values(m, &F, s, fs, s - h, f(s - h, c),
-                                           s + h, f(s + h, c))
+    ss_gsl_fn G;
+    ss__gsl_fn_init(&G, &F);
+    if (ss__min_set_with_values(m, &G, s, fs, s - h, f(s - h, c), s + h,
+                                f(s + h, c))
         == GSL_SUCCESS)
         for (int it = 0; it < 100; it++) {
-            if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS)
+            if (ss__min_iterate(m, &G) != GSL_SUCCESS)
                 break;
             best = fmin(best, gsl_min_fminimizer_f_minimum(m));
-            if (gsl_min_test_interval(gsl_min_fminimizer_x_lower(m),
+            if (ss__min_test_interval(gsl_min_fminimizer_x_lower(m),
                                       gsl_min_fminimizer_x_upper(m), 0,
                                       1e-12) == GSL_SUCCESS)
                 break;

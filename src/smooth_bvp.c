@@ -7,6 +7,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
 #include "stickslip/smooth_bvp.h"
+#include "gsl_calls.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -313,7 +314,7 @@ static int sample_fn(double t, double *y, void *vs)
     sampler *s = vs;
     double target = t * s->T;
     if (target > s->t
-        && gsl_odeiv2_driver_apply(s->d, &s->t, target, s->y) != GSL_SUCCESS)
+        && ss__driver_apply(s->d, &s->t, target, s->y) != GSL_SUCCESS)
         return s->failed = 1;
     memcpy(y, s->y, sizeof s->y);
     return 0;
@@ -408,17 +409,15 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     }
     yr[0] = xs[0], yr[1] = xs[1], yr[2] = xs[2];
     /* one period sampled onto the mesh */
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
     gsl_odeiv2_system gs = {ode_f, NULL, 4, &p};
     sampler sm;
     memset(&sm, 0, sizeof sm);
-    sm.d = gsl_odeiv2_driver_alloc_standard_new(&gs, gsl_odeiv2_step_rk8pd,
-                                                1e-3, atol, rtol, 1, 0);
+    sm.d = ss__driver_alloc_standard_new(&gs, gsl_odeiv2_step_rk8pd, 1e-3,
+                                         atol, rtol, 1, 0);
     sm.T = r.period;
     memcpy(sm.y, yr, sizeof yr);
     if ((st = ss_bvp_orbit_alloc(o, 4, op.ntst, op.ncol)) != SS_OK) {
         gsl_odeiv2_driver_free(sm.d);
-        gsl_set_error_handler(old);
         return ss_error_set(err, st, "cannot allocate the orbit");
     }
     st = sm.d ? ss_bvp_orbit_sample(o, sample_fn, &sm) : 1;
@@ -446,7 +445,6 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
         }
     }
     gsl_odeiv2_driver_free(sm.d);
-    gsl_set_error_handler(old);
     if (st) {
         ss_bvp_orbit_free(o);
         return ss_error_set(err, SS_ESTEP, "integrating the first cycle "

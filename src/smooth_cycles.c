@@ -10,6 +10,7 @@
 #include <gsl/gsl_roots.h>
 #include "stickslip/smooth_cycles.h"
 #include "stickslip/cycle_model.h"
+#include "gsl_calls.h"
 
 #define HMAX 0.5          /* s: at most one extremum of theta_dot a step */
 #define ROOT_MAX 100
@@ -123,7 +124,7 @@ static int flow_init(flow *F, const ss_params *p, size_t dim, double rtol,
     F->sys.params = F;
     F->step = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, dim);
     F->pol = gsl_odeiv2_step_alloc(gsl_odeiv2_step_rk8pd, dim);
-    F->ctl = gsl_odeiv2_control_standard_new(atol, rtol, 1.0, 0.0);
+    F->ctl = ss__control_standard_new(atol, rtol, 1.0, 0.0);
     F->ev = gsl_odeiv2_evolve_alloc(dim);
     if (!F->step || !F->pol || !F->ctl || !F->ev) {
         flow_free(F);
@@ -193,10 +194,12 @@ static int locate(flow *F, int what, double level, double s0, double s1,
     gsl_root_fsolver *rs = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!rs)
         return ss_error_set(err, SS_ENOMEM, "cannot allocate a root solver");
-    int st = gsl_root_fsolver_set(rs, &fn, s0, s1), it = 0;
+    ss_gsl_fn G;
+    ss__gsl_fn_init(&G, &fn);
+    int st = ss__root_set(rs, &G, s0, s1), it = 0;
     double tol = 1e-14 * (fabs(F->ta) + s1) + 4 * DBL_MIN;
     while (st == GSL_SUCCESS && it++ < ROOT_MAX) {
-        st = gsl_root_fsolver_iterate(rs);
+        st = ss__root_iterate(rs, &G);
         if (st != GSL_SUCCESS || r.failed)
             break;
         double lo = gsl_root_fsolver_x_lower(rs);
@@ -333,8 +336,8 @@ static int flow_run(flow *F, double *y, double t_max, int want_return,
         memcpy(F->ya, y, F->dim * sizeof *y);
         F->ta = t;
         double t1 = fmin(t_max, t + HMAX);
-        int st = gsl_odeiv2_evolve_apply(F->ev, F->ctl, F->step, &F->sys, &t,
-                                         t1, &h, y);
+        int st = ss__evolve_apply(F->ev, F->ctl, F->step, &F->sys, &t, t1,
+                                  &h, y);
         if (F->bad || st == GSL_EBADFUNC) {
             memcpy(y, F->ya, F->dim * sizeof *y);
             return ss_error_set(err, SS_ENUMERIC, "smooth section map: "
@@ -428,13 +431,9 @@ int ss_smooth_return_map(const ss_params *p, const ss_smooth_cycle_opts *opt,
     resolve_opts(p, opt, &o);
     ss_smooth_return rloc, *r = rout ? rout : &rloc;
     flow F;
-    /* GSL must report, never abort: off before any GSL allocation */
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
     int st = flow_init(&F, p, DP ? 20 : 4, o.rtol, o.atol, err);
-    if (st != SS_OK) {
-        gsl_set_error_handler(old);
+    if (st != SS_OK)
         return st;
-    }
     F.o = &o;
     double y[20] = {x[0], x[1], x[2], o.level - p->Omega_0};
     if (DP)
@@ -444,7 +443,6 @@ int ss_smooth_return_map(const ss_params *p, const ss_smooth_cycle_opts *opt,
     track_init(&k, p, &o, y, r);
     double T = 0;
     st = flow_run(&F, y, o.max_period, 1, &k, &T, err);
-    gsl_set_error_handler(old);
     r->steps = 0;
     r->rhs_evals = F.nrhs;
     flow_free(&F);
@@ -483,13 +481,9 @@ int ss_smooth_flow_to_section(const ss_params *p,
     ss_smooth_cycle_opts o;
     resolve_opts(p, opt, &o);
     flow F;
-    /* GSL must report, never abort: off before any GSL allocation */
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
     int st = flow_init(&F, p, 4, o.rtol, o.atol, err);
-    if (st != SS_OK) {
-        gsl_set_error_handler(old);
+    if (st != SS_OK)
         return st;
-    }
     F.o = &o;
     double y[4];
     memcpy(y, y0, sizeof y);
@@ -501,7 +495,6 @@ int ss_smooth_flow_to_section(const ss_params *p,
     track_init(&k, p, &o, y, &r);
     if (st == SS_OK)
         st = flow_run(&F, y, o.max_period, 1, &k, &T, err);
-    gsl_set_error_handler(old);
     flow_free(&F);
     if (st != SS_OK)
         return st;

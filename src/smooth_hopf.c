@@ -12,6 +12,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_roots.h>
 #include "stickslip/smooth_cycles.h"
+#include "gsl_calls.h"
 
 static int set_param(const ss_params *p, int index, double mu, ss_params *q,
                      ss_error *err)
@@ -117,17 +118,16 @@ int ss_smooth_hopf_locate(const ss_params *p, int index, double mu_a,
     else if (fb == 0)
         mu = mu_b;
     else {
-        gsl_error_handler_t *old = gsl_set_error_handler_off();
         gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-        if (!s) {
-            gsl_set_error_handler(old);
+        if (!s)
             return ss_error_set(err, SS_ENOMEM, "root solver");
-        }
         gsl_function fn = {lead_eval, &l};
+        ss_gsl_fn G;
+        ss__gsl_fn_init(&G, &fn);
         double lo = fmin(mu_a, mu_b), hi = fmax(mu_a, mu_b);
-        int st = gsl_root_fsolver_set(s, &fn, lo, hi), it = 0;
+        int st = ss__root_set(s, &G, lo, hi), it = 0;
         while (st == GSL_SUCCESS && it++ < 200 && !l.failed) {
-            st = gsl_root_fsolver_iterate(s);
+            st = ss__root_iterate(s, &G);
             lo = gsl_root_fsolver_x_lower(s);
             hi = gsl_root_fsolver_x_upper(s);
             if (hi - lo <= rel_tol * fmax(fabs(lo), fabs(hi)) + DBL_MIN)
@@ -135,7 +135,6 @@ int ss_smooth_hopf_locate(const ss_params *p, int index, double mu_a,
         }
         mu = gsl_root_fsolver_root(s);
         gsl_root_fsolver_free(s);
-        gsl_set_error_handler(old);
         if (l.failed)
             return err ? err->status : SS_EINVAL;
         if (st != GSL_SUCCESS || it > 200)

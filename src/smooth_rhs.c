@@ -8,6 +8,7 @@
 #include <gsl/gsl_roots.h>
 #include "stickslip/friction.h"
 #include "stickslip/smooth.h"
+#include "gsl_calls.h"
 
 /* Transmitted torque (4) from deviations or absolute states alike: both the
  * angle and the speed differences are frame-independent. */
@@ -145,19 +146,18 @@ int ss_smooth_friction_peak(const ss_params *p, double *v_peak,
                             hi, p->A, p->B);
     double v = hi;
     if (fhi < 0) {
-        gsl_error_handler_t *old = gsl_set_error_handler_off();
         gsl_root_fsolver *s = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
-        if (!s) {
-            gsl_set_error_handler(old);
+        if (!s)
             return ss_error_set(err, SS_ENOMEM, "cannot allocate a root solver");
-        }
         gsl_function fn = {friction_slope, (void *)p};
-        int st = gsl_root_fsolver_set(s, &fn, lo, hi), iter = 0;
+        ss_gsl_fn G;
+        ss__gsl_fn_init(&G, &fn);
+        int st = ss__root_set(s, &G, lo, hi), iter = 0;
         while (st == GSL_SUCCESS && iter++ < 200) {
-            st = gsl_root_fsolver_iterate(s);
+            st = ss__root_iterate(s, &G);
             if (st != GSL_SUCCESS)
                 break;
-            st = gsl_root_test_interval(gsl_root_fsolver_x_lower(s),
+            st = ss__root_test_interval(gsl_root_fsolver_x_lower(s),
                                         gsl_root_fsolver_x_upper(s), 0.0,
                                         1e-15);
             if (st == GSL_SUCCESS)
@@ -167,7 +167,6 @@ int ss_smooth_friction_peak(const ss_params *p, double *v_peak,
         }
         v = gsl_root_fsolver_root(s);
         gsl_root_fsolver_free(s);
-        gsl_set_error_handler(old);
         if (st != GSL_SUCCESS)
             return ss_error_set(err, SS_EGSL,
                                 "friction maximum: Brent failed (%s)",

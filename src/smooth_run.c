@@ -32,6 +32,7 @@
 #include <gsl/gsl_roots.h>
 #include "stickslip/smooth.h"
 #include "portable_math.h"
+#include "gsl_calls.h"
 
 /* ---- Counted callbacks for GSL ------------------------------------------- */
 
@@ -281,15 +282,15 @@ static int polish_to(run *r, double t, double y[4])
         return st;
     }
     gsl_odeiv2_driver *d = r->dpol;
-    int gst = gsl_odeiv2_driver_reset_hstart(d, t - tt);
+    int gst = ss__driver_reset_hstart(d, t - tt);
     if (gst != GSL_SUCCESS)
         return gsl_failure(r, gst, &r->caux, "re-integration", tt, t - tt);
     unsigned long n = 0;
     while (tt < t) {
         double t_prev = tt, y_prev[4];
         memcpy(y_prev, y, sizeof y_prev);
-        gst = gsl_odeiv2_evolve_apply(d->e, d->c, d->s, &r->saux, &tt, t,
-                                      &d->h, y);
+        gst = ss__evolve_apply(d->e, d->c, d->s, &r->saux, &tt, t, &d->h,
+                               y);
         if (gst != GSL_SUCCESS || !finite4(y)) {
             if (gst == GSL_SUCCESS)
                 r->caux.nonfinite = 1;
@@ -329,7 +330,9 @@ static int bracket_root(run *r, gsl_function *fn, double tl, double tr,
                         double *lo, double *hi)
 {
     r->search_status = SS_OK;
-    int gst = gsl_root_fsolver_set(r->root, fn, tl, tr);
+    ss_gsl_fn G;
+    ss__gsl_fn_init(&G, fn);
+    int gst = ss__root_set(r->root, &G, tl, tr);
     double epsabs = r->o->event_rtol * (r->tb - r->ta);
     int iter = 0;
     while (gst == GSL_SUCCESS) {
@@ -338,11 +341,11 @@ static int bracket_root(run *r, gsl_function *fn, double tl, double tr,
                                 "root search in [%.17g, %.17g] did not "
                                 "converge in %d iterations",
                                 tl, tr, ROOT_MAX_ITER);
-        gst = gsl_root_fsolver_iterate(r->root);
+        gst = ss__root_iterate(r->root, &G);
         r->stats->root_iters++;
         if (gst != GSL_SUCCESS)
             break;
-        gst = gsl_root_test_interval(gsl_root_fsolver_x_lower(r->root),
+        gst = ss__root_test_interval(gsl_root_fsolver_x_lower(r->root),
                                      gsl_root_fsolver_x_upper(r->root),
                                      epsabs, r->o->event_rtol);
         if (gst == GSL_SUCCESS)
@@ -1012,9 +1015,9 @@ static int switch_mode(run *r, double *h, const double y[4])
         const ss_smooth_stepper *sp =
             ss_smooth_stepper_find(o->polisher ? o->polisher
                                    : SS_SMOOTH_DEFAULT_POLISHER_IMPLICIT);
-        r->dimp = gsl_odeiv2_driver_alloc_y_new(&r->smain, *si->type, *h,
-                                                o->atol, o->rtol);
-        r->dpol_imp = gsl_odeiv2_driver_alloc_y_new(
+        r->dimp = ss__driver_alloc_y_new(&r->smain, *si->type, *h, o->atol,
+                                         o->rtol);
+        r->dpol_imp = ss__driver_alloc_y_new(
             &r->saux, *sp->type, *h, o->atol * 0.01,
             fmax(o->rtol * 0.01, 1e-14));
         if (!r->dimp || !r->dpol_imp)
@@ -1063,7 +1066,6 @@ int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
             *result = res;
         return st;
     }
-    gsl_error_handler_t *old_handler = gsl_set_error_handler_off();
 
     r.p = p;
     r.o = opt;
@@ -1130,11 +1132,10 @@ int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
     }
     if ((st = initial_step(&r, y, sm->order, &h)) != SS_OK)
         goto done;
-    r.dmain = gsl_odeiv2_driver_alloc_y_new(&r.smain, *sm->type, h,
-                                            opt->atol, opt->rtol);
+    r.dmain = ss__driver_alloc_y_new(&r.smain, *sm->type, h, opt->atol,
+                                     opt->rtol);
     double rtol_p = fmax(opt->rtol * 0.01, 1e-14), atol_p = opt->atol * 0.01;
-    r.dpol = gsl_odeiv2_driver_alloc_y_new(&r.saux, *sp->type, h, atol_p,
-                                           rtol_p);
+    r.dpol = ss__driver_alloc_y_new(&r.saux, *sp->type, h, atol_p, rtol_p);
     r.root = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!r.dmain || !r.dpol || !r.root) {
         st = ss_error_set(err, SS_ENOMEM,
@@ -1200,8 +1201,8 @@ int ss_smooth_run(const ss_params *p, double t0, const double x0[4],
         r.ta = t;
         memcpy(r.ya, y, sizeof y);
         memcpy(r.fa, r.fb, sizeof r.fb);
-        int gst = gsl_odeiv2_evolve_apply(d->e, d->c, d->s, &r.smain, &t,
-                                          t_end, &h, y);
+        int gst = ss__evolve_apply(d->e, d->c, d->s, &r.smain, &t, t_end,
+                                   &h, y);
         res.stats.rejected = rejected_before + d->e->failed_steps;
         res.h = h;
         if (gst == GSL_SUCCESS && !finite4(y)) {
@@ -1289,6 +1290,5 @@ done:
         gsl_odeiv2_driver_free(r.dimp);
     if (r.dmain)
         gsl_odeiv2_driver_free(r.dmain);
-    gsl_set_error_handler(old_handler);
     return st;
 }

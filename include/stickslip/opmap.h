@@ -34,10 +34,8 @@
  * shows whether a cycle coexists with the steady rotation reached from x0.
  *
  * Thread safety: every call allocates its own objects, so calls on
- * different threads are independent, with one exception: ss_smooth_run
- * switches GSL's process-wide error handler off and back.  Call
- * gsl_set_error_handler_off() once before running smooth classifications
- * in parallel, so that every thread saves and restores the same value.
+ * different threads are independent; no call touches process-wide state
+ * (GSL's error handler included: stickslip.h).
  *
  * The library never prints; failures are in the point's status, with the
  * message in err when given.

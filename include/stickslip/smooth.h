@@ -81,10 +81,10 @@
  * integration is never restarted at events (the model is smooth), so
  * results at t_end do not depend on dt_out or on the callbacks.
  *
- * Failures.  ss_smooth_run calls gsl_set_error_handler_off() so that GSL
- * never aborts, and restores the previous handler on return (the handler is
- * process-wide: do not change it from another thread during a run).  An
- * integration that cannot proceed returns
+ * Failures.  GSL's error handler is the application's (stickslip.h:
+ * the library never sets it, and GSL's arguments are checked first, so
+ * that GSL reports through status codes).  An integration that cannot
+ * proceed returns
  *   SS_ESTEP      the step size fell below hmin, or GSL could not meet the
  *                 tolerance with a step that still changes t;
  *   SS_ENUMERIC   the right-hand side, its Jacobian or the state became

@@ -19,7 +19,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <gsl/gsl_errno.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -398,9 +397,6 @@ int cmd_map(int argc, char **argv)
         own[k] = 1;
         nmine++;
     }
-    /* ss_smooth_run saves and restores GSL's process-wide error handler;
-     * with it off already, every thread writes back the same value. */
-    gsl_error_handler_t *old = gsl_set_error_handler_off();
     /* SIGINT: the points not yet begun are skipped, a smooth one running
      * stops (SS_EINTERRUPT); a progress line a second from one thread. */
     cli_sigint sig;
@@ -443,7 +439,6 @@ int cmd_map(int argc, char **argv)
             map_progress(&prog, &ndone, ntotal);
         }
     }
-    gsl_set_error_handler(old);
     cli_sigint_end(&sig);
 
     int rc = 0;

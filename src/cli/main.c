@@ -2,6 +2,7 @@
 #include <stdio.h>
 #include <string.h>
 #include <unistd.h>
+#include <gsl/gsl_errno.h>
 #include "cli.h"
 
 static const struct {
@@ -38,6 +39,10 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    /* The application's choice, once before any thread: what GSL cannot
+     * avoid on the library's paths (its own out-of-memory, stickslip.h)
+     * is reported as a status, not an abort. */
+    gsl_set_error_handler_off();
     if (argc < 2) {
         if (isatty(0) && isatty(1)) /* on a terminal: the shell */
             return cmd_shell(argc, argv);
