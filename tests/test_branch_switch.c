@@ -18,13 +18,12 @@
 #include <lapacke.h>
 #include "stickslip/stickslip.h"
 #include "support/ref_discontinuous.h"
+#include "support/fixtures.h"
 
 static ss_params case24(void)
 {
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     p.J_B = 446;
     return p;
 }

@@ -29,6 +29,7 @@
 #include "stickslip/stickslip.h"
 #include "stickslip/bvp.h"
 #include "stickslip/smooth_bvp.h"
+#include "support/fixtures.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -260,14 +261,6 @@ static void normal_form_branch(void **state)
 #define AUTO_FOLD_BETA_V 258.94104951
 #define AUTO_FOLD_PERIOD 9.6519602024
 
-static void slip_stick(ss_params *p, double beta_v)
-{
-    ss_params_default(p);
-    p->kappa_p = 50;
-    p->kappa_i = 750;
-    p->beta_v = beta_v;
-}
-
 static void smooth_start(const ss_params *p, ss_bvp_system *sys,
                          ss_bvp_hooks *hk, ss_smooth_bvp_ctx *ctx,
                          ss_bvp_orbit *o)
@@ -288,7 +281,7 @@ static void smooth_against_shooting(void **state)
 {
     (void)state;
     ss_params p;
-    slip_stick(&p, 100);
+    p = fixture_slip_stick(100);
     ss_bvp_system sys;
     ss_bvp_hooks hk;
     ss_smooth_bvp_ctx ctx;
@@ -403,7 +396,7 @@ static void smooth_fold_and_large_multiplier(void **state)
 {
     (void)state;
     ss_params p;
-    slip_stick(&p, 100);
+    p = fixture_slip_stick(100);
     ss_bvp_system sys;
     ss_bvp_hooks hk;
     ss_smooth_bvp_ctx ctx;

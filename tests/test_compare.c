@@ -38,20 +38,13 @@
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
 #include "stickslip/compare.h"
+#include "support/fixtures.h"
 
 #define T_END 60.0
 #define DT 0.01
 #define NMAX 8192
 
 static const double ZERO[4] = {0, 0, 0, 0};
-
-static void relaxation(ss_params *p, double beta_v)
-{
-    ss_params_default(p);
-    p->kappa_p = 50;
-    p->kappa_i = 750;
-    p->beta_v = beta_v;
-}
 
 /* ---- Direct runs ------------------------------------------------------- */
 
@@ -209,7 +202,7 @@ static void direct_relaxation(void **state)
 {
     (void)state;
     ss_params p;
-    relaxation(&p, 0);
+    p = fixture_slip_stick(0);
     check_against_direct(&p);
 }
 
@@ -217,7 +210,7 @@ static void direct_damped(void **state)
 {
     (void)state;
     ss_params p;
-    relaxation(&p, 150);
+    p = fixture_slip_stick(150);
     check_against_direct(&p);
 }
 
@@ -258,7 +251,7 @@ static void callback_grid(void **state)
 {
     (void)state;
     ss_params p;
-    relaxation(&p, 50);
+    p = fixture_slip_stick(50);
     direct *a = malloc(sizeof *a), *b = malloc(sizeof *b);
     assert_non_null(a);
     assert_non_null(b);
@@ -377,13 +370,13 @@ static void paper_figures_11_15(void **state)
     (void)state;
     ss_params p;
     ss_compare_result r0, r50, r150, r250;
-    relaxation(&p, 0);
+    p = fixture_slip_stick(0);
     compare(&p, &r0);
-    relaxation(&p, 50);
+    p = fixture_slip_stick(50);
     compare(&p, &r50);
-    relaxation(&p, 150);
+    p = fixture_slip_stick(150);
     compare(&p, &r150);
-    relaxation(&p, 250);
+    p = fixture_slip_stick(250);
     compare(&p, &r250);
     /* 11-12 */
     assert_true(slip_sticks(&r0.piecewise));
@@ -399,14 +392,14 @@ static void paper_figures_11_15(void **state)
             fail_msg("model %d: stick ratio beta_v 50/0 = %g", m, ratio);
     }
     /* 14: piecewise damped, smooth still slip-sticks */
-    relaxation(&p, 150);
+    p = fixture_slip_stick(150);
     assert_true(damped(&r150.piecewise, &p));
     assert_true(slip_sticks(&r150.smooth));
     /* ... with shorter sticks than at beta_v = 50 (sec. 5) */
     assert_true(mean_later_stick(&r150.smooth) <
                 mean_later_stick(&r50.smooth));
     /* 15: both damped */
-    relaxation(&p, 250);
+    p = fixture_slip_stick(250);
     assert_true(damped(&r250.piecewise, &p));
     assert_true(damped(&r250.smooth, &p));
     ss_compare_result_free(&r0);

@@ -23,9 +23,7 @@
 static ss_params slip_stick_table2(void)
 {
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     return p;
 }
 
@@ -460,7 +458,7 @@ static void interior_grazing_ends_the_branch(void **state)
 {
     (void)state;
     ss_params p;
-    fixture_dip_set(&p);
+    fixture_random_set(&p, "dip");
     ss_cont_result res;
     const ss_cont_point *end;
     end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, p.kappa_i / 3,
@@ -469,17 +467,7 @@ static void interior_grazing_ends_the_branch(void **state)
     check_jump(&p, SS_RULE_PAPER, "kappa_i", end, 2e-4);
     ss_cont_result_free(&res);
 
-    ss_params_default(&p);
-    p.J_T = 886.18890542184795;
-    p.J_B = 253.79156510920876;
-    p.k = 962.08999416551808;
-    p.W = 115373.75764275556;
-    p.Omega_0 = 1.8171697385108156;
-    p.kappa_p = 24.340079057803798;
-    p.kappa_i = 44.712792267556281;
-    p.beta_v = 1.2823723012809445;
-    p.C_f = 0.042520126022352674;
-    p.S_f = 0.0824187581192488;
+    fixture_random_set(&p, "interior_grazing_ends_the_branch");
     end = grazing_end(&p, SS_RULE_STATIC, "W", p.W, p.W / 3,
                       "stick phase", &res);
     assert_true(end->monitor[SS_STALL_STICK_MARGIN] < 1e-6);
@@ -518,17 +506,7 @@ static void kink_is_crossed(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 199.09074394920717;
-    p.J_B = 1952.8403047979937;
-    p.k = 68.96758571899079;
-    p.W = 44652.800939725967;
-    p.Omega_0 = 2.4355216346580359;
-    p.kappa_p = 1320.751618550036;
-    p.kappa_i = 561.74984014172333;
-    p.beta_v = 256.61102102163613;
-    p.C_f = 0.022107381542520281;
-    p.S_f = 0.12064813565059318;
+    fixture_random_set(&p, "kink_is_crossed");
     ss_cont_result down, up;
     ss_error e;
     assert_int_equal(branch_end(&p, SS_RULE_PAPER, "beta_v", 256.6, 85.5,
@@ -594,17 +572,7 @@ static void slip_end_at_the_rule_limit(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 36.614273992275351;
-    p.J_B = 21.12257415005811;
-    p.k = 536.4061797188732;
-    p.W = 635.76552789285165;
-    p.Omega_0 = 0.25121231258541116;
-    p.kappa_p = 6.2973115993534581;
-    p.kappa_i = 4.2274212831807301;
-    p.beta_v = 422.81162521429991;
-    p.C_f = 0.097603480795570921;
-    p.S_f = 0.97853737276011321;
+    fixture_random_set(&p, "slip_end_at_the_rule_limit");
     ss_cont_result res;
     const ss_cont_point *end;
     end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, 3 * p.kappa_i,
@@ -650,24 +618,14 @@ static void grazings_at_a_phase_end(void **state)
     ss_cont_result res;
     const ss_cont_point *end;
 
-    fixture_shoulder_set(&p);
+    fixture_random_set(&p, "shoulder");
     end = grazing_end(&p, SS_RULE_STATIC, "kappa_i", p.kappa_i, 3 * p.kappa_i,
                       "stick phase", &res);
     assert_true(end->monitor[SS_STALL_STICK_MARGIN] < 1e-6);
     check_jump_at(&p, SS_RULE_STATIC, "kappa_i", end, 1e-7);
     ss_cont_result_free(&res);
 
-    ss_params_default(&p);
-    p.J_T = 677.37008763744643;
-    p.J_B = 172.35462452136696;
-    p.k = 1025.125366611544;
-    p.W = 43027.140866852322;
-    p.Omega_0 = 9.8067063547848843;
-    p.kappa_p = 8.9686628109062774;
-    p.kappa_i = 939.79582892276437;
-    p.beta_v = 93.277590547517363;
-    p.C_f = 0.028285459182025088;
-    p.S_f = 0.2478207165815918;
+    fixture_random_set(&p, "grazings_at_a_phase_end");
     end = grazing_end(&p, SS_RULE_PAPER, "J_B", p.J_B, p.J_B / 3,
                       "tangent to theta_dot = 0", &res);
     assert_true(end->monitor[SS_STALL_SLIP_END] < 1e-5);
@@ -675,7 +633,7 @@ static void grazings_at_a_phase_end(void **state)
     check_jump_at(&p, SS_RULE_PAPER, "J_B", end, 1e-7);
     ss_cont_result_free(&res);
 
-    fixture_tangent_release_set(&p);
+    fixture_random_set(&p, "tangent_release");
     end = grazing_end(&p, SS_RULE_STATIC, "Omega_0", p.Omega_0, p.Omega_0 / 3,
                       "release is tangent", &res);
     assert_true(end->monitor[SS_STALL_RELEASE] < 1e-6);
@@ -698,30 +656,10 @@ static void no_silent_jump_over_a_grazing(void **state)
     ss_cont_result res;
     const ss_cont_point *end;
 
-    ss_params_default(&p);
-    p.J_T = 95.502228166612568;
-    p.J_B = 2.4791718436804877;
-    p.k = 2643.0673217606791;
-    p.W = 8918.4199921531672;
-    p.Omega_0 = 0.061146439695951377;
-    p.kappa_p = 10.259830986055654;
-    p.kappa_i = 56073.138117184229;
-    p.beta_v = 0.22491964267720885;
-    p.C_f = 0.015173930895033065;
-    p.S_f = 0.10373715271467858;
+    fixture_random_set(&p, "no_silent_jump_over_a_grazing");
     for (int k = 0; k < 2; k++) {
         if (k == 1) {
-            ss_params_default(&p);
-            p.J_T = 20620.026460361863;
-            p.J_B = 9872.2952146193747;
-            p.k = 7796.4214859019085;
-            p.W = 228652.64756409684;
-            p.Omega_0 = 0.35568774145439203;
-            p.kappa_p = 96.646478760212418;
-            p.kappa_i = 1020.618002339187;
-            p.beta_v = 0.99792059744996164;
-            p.C_f = 0.0070082171355031206;
-            p.S_f = 0.013411061603416241;
+            fixture_random_set(&p, "no_silent_jump_over_a_grazing_2");
         }
         ss_rule rule = k == 0 ? SS_RULE_STATIC : SS_RULE_PAPER;
         end = grazing_end(&p, rule, "k", p.k, k == 0 ? p.k / 3 : 3 * p.k,
@@ -738,7 +676,7 @@ static void stick_maximum_in_the_last_sample_interval(void **state)
 {
     (void)state;
     ss_params p;
-    fixture_stick_set_49(&p);
+    fixture_random_set(&p, "stick_49");
     p.k = 824.12026713984494;
     const double x[3] = {16.934340637283459, 0.0060378870857130396,
                          17.057926517533318};
@@ -767,7 +705,7 @@ static void stick_maximum_in_the_last_sample_interval(void **state)
     assert_true(fabs(r.min_stick_margin - m) < 1e-10);
 
     ss_cont_result res;
-    fixture_stick_set_49(&p);
+    fixture_random_set(&p, "stick_49");
     const ss_cont_point *end = grazing_end(&p, SS_RULE_PAPER, "k", p.k,
                                            3 * p.k, "stick phase", &res);
     assert_true(end->monitor[SS_STALL_STICK_MARGIN] < 1e-8);
@@ -788,9 +726,7 @@ static void no_creep_where_mu_is_small_against_the_interval(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     p.k = 2000;
     ss_cont_result res;
     const ss_cont_point *end = grazing_end(&p, SS_RULE_PAPER, "k", 2000, 1e6,
@@ -811,10 +747,7 @@ static void bound_on_the_return_follows_the_branch(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 500;
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
     double x0[4] = {0, 0, 0, 0};
     ss_orbit o;
@@ -861,17 +794,7 @@ static void no_creep_at_a_tangent_slip_end(void **state)
     ss_params p;
     ss_cont_result res;
     const ss_cont_point *end;
-    ss_params_default(&p);
-    p.J_T = 1174.5438177847041;
-    p.J_B = 98.660819685802238;
-    p.k = 236.19774440978742;
-    p.W = 51979.275308073535;
-    p.Omega_0 = 3.5450398370667862;
-    p.kappa_p = 43.059622246939469;
-    p.kappa_i = 2411.07331132538;
-    p.beta_v = 0;
-    p.C_f = 0.011415568913130376;
-    p.S_f = 0.10070216691042658;
+    fixture_random_set(&p, "no_creep_at_a_tangent_slip_end");
     end = grazing_end(&p, SS_RULE_PAPER, "kappa_i", p.kappa_i, p.kappa_i / 3,
                       "tangent to theta_dot = 0", &res);
     assert_true(res.npoints < 60);
@@ -879,17 +802,7 @@ static void no_creep_at_a_tangent_slip_end(void **state)
     check_jump_at(&p, SS_RULE_PAPER, "kappa_i", end, 1e-7);
     ss_cont_result_free(&res);
 
-    ss_params_default(&p);
-    p.J_T = 93.046583674553844;
-    p.J_B = 505.1982963533049;
-    p.k = 565.42461843750732;
-    p.W = 190111.35442011163;
-    p.Omega_0 = 10.076727273413715;
-    p.kappa_p = 5.7279619475344354;
-    p.kappa_i = 112.15750316564318;
-    p.beta_v = 18.097214114343249;
-    p.C_f = 0.010554541852130936;
-    p.S_f = 0.060567213656504866;
+    fixture_random_set(&p, "no_creep_at_a_tangent_slip_end_2");
     end = grazing_end(&p, SS_RULE_PAPER, "W", p.W, p.W / 3,
                       "no cycle of this kind", &res);
     assert_true(res.npoints < 60);
@@ -922,17 +835,7 @@ static void no_false_end_of_the_cycle(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 1519.8917301348672;
-    p.J_B = 93.076845307980207;
-    p.k = 1114.9276452377565;
-    p.W = 72835.452572967872;
-    p.Omega_0 = 7.8003543680633571;
-    p.kappa_p = 97.226926052462915;
-    p.kappa_i = 789.6326469559931;
-    p.beta_v = 0;
-    p.C_f = 0.068870648791754932;
-    p.S_f = 0.17401166488035888;
+    fixture_random_set(&p, "no_false_end_of_the_cycle");
     ss_cont_result res;
     const ss_cont_point *end = grazing_end(&p, SS_RULE_STATIC, "Omega_0",
                                            p.Omega_0, p.Omega_0 / 3,

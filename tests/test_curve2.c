@@ -13,15 +13,14 @@
 #include <gsl/gsl_errno.h>
 #include <stickslip/stickslip.h>
 #include "support/cycle_walk.h"
+#include "support/fixtures.h"
 
 static const double rest[4] = {0, 0, 0, 0};
 
 static ss_params envelope(double W)
 {
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     p.W = W;
     return p;
 }

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
+#include "support/fixtures.h"
 
 static void table_and_lookup(void **state)
 {
@@ -96,9 +97,7 @@ static void multipliers_of_known_matrices(void **state)
 static void check_model(const ss_cycle_model *m, double tol)
 {
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     ss_cycle_model_opts o;
     ss_cycle_model_opts_default(&o);
     ss_cycle c;

@@ -19,6 +19,8 @@
 #include "piecewise_impl.h"
 #include "support/ref_discontinuous.h"
 #include "support/rng.h"
+#include "support/fixtures.h"
+#include "support/cycle_sets.h"
 
 /* z(s) = expm(M s) z0 for an n x n row-major M (n <= 5). */
 static void expm_apply(int n, const double *M, double s, const double *z0,
@@ -460,9 +462,7 @@ static void long_horizon(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     double x0[4] = {0, 0, 0, 0}, xr[4], x[4];
     size_t nref;
     static ref_event re[2000];
@@ -502,17 +502,7 @@ static void slow_rise_from_rest(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 3.2898014122249437;
-    p.J_B = 75469.444954364415;
-    p.k = 60.790595309493746;
-    p.W = 23.232673820675611;
-    p.Omega_0 = 64.987845432644406;
-    p.kappa_p = 74505.427103266062;
-    p.kappa_i = 211.49688265723231;
-    p.beta_v = 3636.4785892778409;
-    p.C_f = 0.00057058661911713678;
-    p.S_f = 0.031409388415134722;
+    fixture_random_set(&p, "slow_rise_from_rest");
     double x0[4] = {0, 0, 0, 0}, xr[4], x[4];
     static ref_event re[16];
     size_t nref;
@@ -568,17 +558,7 @@ static void long_nearly_undamped_slip(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 19482.755973156083;
-    p.J_B = 3.6748394494859609;
-    p.k = 7.9514816181648209;
-    p.W = 27.907285389738366;
-    p.Omega_0 = 32.107915721146178;
-    p.kappa_p = 0.12223417435074541;
-    p.kappa_i = 663.14252156904024;
-    p.beta_v = 0;
-    p.C_f = 0.068268007704171171;
-    p.S_f = 0.16393576960764544;
+    fixture_random_set(&p, "long_nearly_undamped_slip");
     const double T = 4e5;
     ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_STATIC, NULL);
     assert_non_null(pw);

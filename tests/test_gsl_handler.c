@@ -16,6 +16,7 @@
 #include <gsl/gsl_errno.h>
 #include <stickslip/stickslip.h>
 #include "gsl_calls.h"
+#include "support/fixtures.h"
 
 static int handler_calls;
 static char last_reason[200];
@@ -52,9 +53,7 @@ static void handler_untouched(void)
 
 static void kp50(ss_params *p)
 {
-    ss_params_default(p);
-    p->kappa_p = 50;
-    p->kappa_i = 750;
+    fixture_controller(p);
 }
 
 static void piecewise_paths(void **state)

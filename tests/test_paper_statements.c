@@ -11,6 +11,7 @@
 #include <setjmp.h>
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
+#include "support/fixtures.h"
 
 typedef struct tally {
     int sticks, releases;
@@ -58,9 +59,7 @@ static void figures_4_5(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, NULL);
     double x0[4] = {0, 0, 0, 0};
     ss_piecewise_reset(pw, 0, x0, NULL);

@@ -16,6 +16,8 @@
 #include "stickslip/stickslip.h"
 #include "support/ref_discontinuous.h"
 #include "support/rng.h"
+#include "support/fixtures.h"
+#include "support/cycle_sets.h"
 
 #define MAXEV 1024
 
@@ -120,9 +122,7 @@ static void slip_stick_gains(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     against_reference(&p, SS_RULE_PAPER, rest, 60, 8);
 }
 
@@ -132,9 +132,7 @@ static void reversal_paper_and_static(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     p.C_f = 0.02;
     static run r;
     closed_form(&p, SS_RULE_PAPER, rest, 60, &r);
@@ -153,9 +151,7 @@ static void nonzero_initial_state(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     double x0[4] = {1.5, 2, -0.5, 1};
     against_reference(&p, SS_RULE_PAPER, x0, 50, 8);
     double x1[4] = {0.3, -2, 0.1, -6}; /* starts in slip- */
@@ -195,9 +191,7 @@ static void real_and_complex_modes(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     p.beta_v = 2000; /* two real roots and a pair */
     ss_slip_modes m;
     assert_int_equal(ss_slip_modes_compute(&p, &m, NULL), SS_OK);
@@ -292,17 +286,7 @@ static void shallow_dip_mid_run(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 1453.6409537691939;
-    p.J_B = 510.19277629815576;
-    p.k = 591.73282075133716;
-    p.W = 28655.898944285927;
-    p.Omega_0 = 1.8851589093284888;
-    p.kappa_p = 4502.1845963088535;
-    p.kappa_i = 12.700635983776225;
-    p.beta_v = 122.99409323129763;
-    p.C_f = 0.011935815868327045;
-    p.S_f = 0.094706975013647096;
+    fixture_random_set(&p, "shallow_dip_mid_run");
     against_reference(&p, SS_RULE_PAPER, rest, 60, 15);
 }
 
@@ -320,17 +304,7 @@ static void weak_controller_lag(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 48904.467331686843;
-    p.J_B = 3.7856956763863789;
-    p.k = 61842.847046024253;
-    p.W = 9802.2548122075204;
-    p.Omega_0 = 49.288348938706335;
-    p.kappa_p = 5.182401834598739;
-    p.kappa_i = 3.6577762029067356;
-    p.beta_v = 14.742704348398586;
-    p.C_f = 0.003551145353714702;
-    p.S_f = 0.35330544181538148;
+    fixture_random_set(&p, "weak_controller_lag");
     /* the first release against the reference at its tightest setting
      * (its own error there: 3e-13 s, against 40-digit arithmetic) */
     ref_event re[2];
@@ -358,17 +332,7 @@ static void slow_mode_long_slip(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 1169.7602967406583;
-    p.J_B = 12.670166575679062;
-    p.k = 42768.721080772128;
-    p.W = 10.493169482782037;
-    p.Omega_0 = 1.7611366593129589;
-    p.kappa_p = 4.4912910519672042;
-    p.kappa_i = 0.52454557082349673;
-    p.beta_v = 2944.5785265547406;
-    p.C_f = 0.010833983653116884;
-    p.S_f = 0.058030105116749296;
+    fixture_random_set(&p, "slow_mode_long_slip");
     static run r;
     closed_form(&p, SS_RULE_STATIC, rest, 50, &r);
     double xr[4];

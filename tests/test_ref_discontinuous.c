@@ -23,6 +23,7 @@
 
 #include "stickslip/params.h"
 #include "support/ref_discontinuous.h"
+#include "support/cycle_sets.h"
 
 #define TOL 1e-12
 
@@ -626,17 +627,7 @@ static void test_hidden_dip_exact(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 1453.6409537691939;
-    p.J_B = 510.19277629815576;
-    p.k = 591.73282075133716;
-    p.W = 28655.898944285927;
-    p.Omega_0 = 1.8851589093284888;
-    p.kappa_p = 4502.1845963088535;
-    p.kappa_i = 12.700635983776225;
-    p.beta_v = 122.99409323129763;
-    p.C_f = 0.011935815868327045;
-    p.S_f = 0.094706975013647096;
+    fixture_random_set(&p, "shallow_dip_mid_run");
     /* a release state at t = 46.2035775483731 s, moved to 6.2... s (the
      * model is invariant under t -> t - T, alpha, theta -> alpha, theta -
      * Omega_0 T; Brent's bracket of 1e-15 needs t < 32), then 2 s into its

@@ -155,9 +155,7 @@ static void release_at_once_off_the_section(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     ss_error e;
     ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, &e);
     assert_non_null(pw);
@@ -215,17 +213,7 @@ static void period_two_is_named(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.J_T = 1041.905708124528;
-    p.J_B = 128.59697837083931;
-    p.k = 131.93427650732798;
-    p.W = 173681.0781265476;
-    p.Omega_0 = 9.7959353901493067;
-    p.kappa_p = 361.02991692961206;
-    p.kappa_i = 49.916036174802421;
-    p.beta_v = 19.190635287076827;
-    p.C_f = 0.0088727112955554969;
-    p.S_f = 0.079023687063171172;
+    fixture_random_set(&p, "period_two_is_named");
     ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_STATIC, NULL);
     double x0[4] = {0, 0, 0, 0};
     ss_orbit o;
@@ -263,7 +251,7 @@ static void stick_maximum_near_the_release(void **state)
 {
     (void)state;
     ss_params p;
-    fixture_shoulder_set(&p);
+    fixture_random_set(&p, "shoulder");
     p.kappa_i = 59.237797978412353;
     const double x[3] = {36.571012157486884, 3.3287136803421364,
                          44.040578740473755};
@@ -311,7 +299,7 @@ static void slip_extrema_against_the_reference(void **state)
 {
     (void)state;
     ss_params p;
-    fixture_dip_set(&p);
+    fixture_random_set(&p, "dip");
     p.kappa_i = 37.25956864424105;
     const double x[3] = {11.569495776329926, 0.18531220581396685,
                          12.36722785251766};
@@ -355,7 +343,7 @@ static void release_margin_against_differences(void **state)
 {
     (void)state;
     ss_params p;
-    fixture_tangent_release_set(&p);
+    fixture_random_set(&p, "tangent_release");
     p.Omega_0 = 1.05 * 0.04540292709035177;
     p.beta_v = 20; /* (0 there; here its terms too) */
     const double x[3] = {-0.31453603843617312, 2.0550163164234797e-05,

@@ -21,6 +21,7 @@
 #include "stickslip/stickslip.h"
 #include "piecewise_impl.h"
 #include "support/rng.h"
+#include "support/fixtures.h"
 
 /* A synthetic slip: G(s) = sigma (g0 + sum_j Re(v_j (e^{lambda_j s} - 1))). */
 typedef struct slip_case {
@@ -332,9 +333,7 @@ static void scan_covers_a_single_slip(void **state)
 {
     (void)state;
     ss_params p;
-    ss_params_default(&p);
-    p.kappa_p = 50;
-    p.kappa_i = 750;
+    fixture_controller(&p);
     ss_error err = {0, ""};
     ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
     assert_non_null(pw);
@@ -358,12 +357,11 @@ static void scan_covers_a_single_slip(void **state)
 static void random_run_params(ss_params *p, unsigned long long *rng, int it,
                               int vary_w)
 {
-    ss_params_default(p);
     if (it == 0) {
-        p->kappa_p = 50;
-        p->kappa_i = 750;
+        fixture_controller(p);
         return;
     }
+    ss_params_default(p);
     p->kappa_p = rng_log_uniform(rng, 1, 1e3);
     p->kappa_i = rng_log_uniform(rng, 10, 1e4);
     p->beta_v = rng_uniform(rng) < 0.3 ? 0 : rng_log_uniform(rng, 1e-2, 1e3);

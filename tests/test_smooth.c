@@ -49,6 +49,7 @@
 #include <gsl/gsl_odeiv2.h>
 #include "stickslip/stickslip.h"
 #include "stickslip/smooth.h"
+#include "support/fixtures.h"
 
 #define T_END 30.0
 
@@ -56,9 +57,7 @@ static void table2(ss_params *p) { ss_params_default(p); }
 
 static void relaxation(ss_params *p)
 {
-    ss_params_default(p);
-    p->kappa_p = 50;
-    p->kappa_i = 750;
+    fixture_controller(p);
 }
 
 /* ---- Stepper table --------------------------------------------------------- */

@@ -25,19 +25,12 @@
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
 #include "stickslip/smooth_cycles.h"
+#include "support/fixtures.h"
 
 /* AUTO-07p 0.9.2 (tests/auto/ss.auto) */
 #define AUTO_HOPF_BETA_V 37.250510535
 #define AUTO_FOLD_BETA_V 258.94104951
 #define AUTO_FOLD_PERIOD 9.6519602024
-
-static void params(ss_params *p, double beta_v)
-{
-    ss_params_default(p);
-    p->kappa_p = 50;
-    p->kappa_i = 750;
-    p->beta_v = beta_v;
-}
 
 static void attractor(const ss_params *p, ss_smooth_orbit *o)
 {
@@ -53,7 +46,7 @@ static void dp_against_differences(void **state)
 {
     (void)state;
     ss_params p;
-    params(&p, 100);
+    p = fixture_slip_stick(100);
     ss_smooth_orbit o;
     attractor(&p, &o);
     /* at the cycle and off it */
@@ -104,7 +97,7 @@ static void period_against_simulation(void **state)
 {
     (void)state;
     ss_params p;
-    params(&p, 100);
+    p = fixture_slip_stick(100);
     ss_smooth_orbit o;
     attractor(&p, &o);
     assert_string_equal(o.ret.sequence, "slip+ stick slip+");
@@ -130,7 +123,7 @@ static void stable_multipliers(void **state)
     double bv[3] = {0, 100, 250};
     for (int k = 0; k < 3; k++) {
         ss_params p;
-        params(&p, bv[k]);
+        p = fixture_slip_stick(bv[k]);
         ss_smooth_orbit o;
         attractor(&p, &o);
         assert_true(o.stable);
@@ -144,7 +137,7 @@ static void hopf_point(void **state)
 {
     (void)state;
     ss_params p;
-    params(&p, 100);
+    p = fixture_slip_stick(100);
     ss_smooth_hopf h[2];
     int nh = 0;
     ss_error err;
@@ -190,7 +183,7 @@ static void cycle_fold_against_auto(void **state)
 {
     (void)state;
     ss_params p;
-    params(&p, 100);
+    p = fixture_slip_stick(100);
     ss_smooth_orbit o;
     attractor(&p, &o);
     ss_cycle_map map;
@@ -229,7 +222,7 @@ static void branch_ends_at_its_hopf_point(void **state)
 {
     (void)state;
     ss_params p;
-    params(&p, 0);
+    p = fixture_slip_stick(0);
     p.W = 23000;
     p.Omega_0 = 2;
     ss_smooth_orbit o;
@@ -261,7 +254,7 @@ static void failures(void **state)
 {
     (void)state;
     ss_params p;
-    params(&p, 300); /* no cycle: the steady rotation attracts (a focus:
+    p = fixture_slip_stick(300); /* no cycle: the steady rotation attracts (a focus:
                       * the damped spiral still returns, once a period) */
     ss_smooth_steady s;
     ss_error err;
