@@ -1,18 +1,21 @@
-/* portable_math.c: e^x - 1, e^x, cosh, sinh, sin and cos that give the
- * same bits on every x86-64 host (portable_math.h).
+/* portable_math.c: e^x - 1, e^x, cosh, sinh, log, sin and cos that give
+ * the same bits on every x86-64 host (portable_math.h).
  *
- * Why not libm: glibc picks exp, sin and cos at load time by the CPU
- * (sysdeps/x86_64/fpu/multiarch: e_exp.c and s_sin.c choose -fma, -fma4,
- * -avx or -sse2 builds of one source, whose contracted multiply-adds round
- * differently), and libmvec's _ZGVbN2v_* likewise (sse4 or sse2).  A map
- * sharded over hosts of different CPUs would then not merge into exactly
- * the unsharded table.  Here every operation is an IEEE-754 double add,
- * subtract or multiply in round-to-nearest (SSE2, the x86-64 ABI's double
- * arithmetic), with contraction into fused multiply-adds switched off for
- * this file (the pragma below, and -ffp-contract=off in the Makefile), and
- * no call to any library: the result is a function of the argument's bits
- * alone.  tests/test_mode_exp.c builds this file a second time with AVX2
- * and FMA enabled and checks the bits agree.
+ * Why not libm: glibc picks exp, log, pow, sin and cos at load time by
+ * the CPU (sysdeps/x86_64/fpu/multiarch: e_exp.c, e_log.c, s_sin.c
+ * choose -fma, -fma4, -avx or -sse2 builds of one source, whose contracted
+ * multiply-adds round differently), and libmvec's _ZGVbN2v_* likewise
+ * (sse4 or sse2).  A map sharded over hosts of different CPUs would then
+ * not merge into exactly the unsharded table.  Here every operation is an
+ * IEEE-754 double add, subtract or multiply in round-to-nearest (SSE2,
+ * the x86-64 ABI's double arithmetic), with contraction into fused
+ * multiply-adds switched off for this file (the pragma below: GCC's holds
+ * against -ffp-contract=fast and -march=haswell, clang's STDC pragma
+ * against its default but not against an explicit -ffp-contract=fast;
+ * and -ffp-contract=off in the Makefile), and no call to any library but
+ * the exact fmod: the result is a function of the argument's bits alone.
+ * tests/test_mode_exp.c builds this file a second time with AVX2 and FMA
+ * enabled and checks the bits agree.
  *
  * Method.  exp: x = (64 k + j) ln2/64 + r, |r| <= ln2/128 (Cody and
  * Waite: ln2/64 as a 36-bit head, exact times |64 k + j| < 2^17, and a
@@ -28,10 +31,14 @@
  * argument's error grows as ulp(x), the rounding x itself carries; from
  * 2^30 on, x is first reduced by fmod (exact, so host-independent) modulo
  * the double nearest 2 pi, a phase no better than x's own.  Measured
- * against long double (tests/test_mode_exp.c): expm1 within 1.4 ulp, sin
- * and cos within 0.8 ulp (|x| < 1.6e6).
+ * against long double (tests/test_mode_exp.c): exp 0.51 ulp, expm1 1.25,
+ * sin and cos 0.76 (|x| < 1.6e6), log 1.41, cosh 1.45, sinh 1.87.
  */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#elif defined(__GNUC__)
 #pragma GCC optimize("fp-contract=off")
+#endif
 #include <math.h>
 #include <stdint.h>
 #include <string.h>

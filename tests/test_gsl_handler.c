@@ -228,7 +228,8 @@ static void root_calls(void **state)
         assert_int_equal(st1, GSL_EBADFUNC);
         assert_int_equal(st1, st2);
         double ra = gsl_root_fsolver_root(a), rb = gsl_root_fsolver_root(b);
-        double la = gsl_root_fsolver_x_lower(a), lb = gsl_root_fsolver_x_lower(b);
+        double la = gsl_root_fsolver_x_lower(a);
+        double lb = gsl_root_fsolver_x_lower(b);
         assert_memory_equal(&ra, &rb, sizeof ra);
         assert_memory_equal(&la, &lb, sizeof la);
     }

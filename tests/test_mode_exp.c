@@ -19,7 +19,7 @@
 /* The same source again, built for AVX2 and FMA with contraction asked
  * for (as -std=gnu11 or -ffp-contract=fast would): fma_expm1, fma_sincos.
  * Only the source's own pragma keeps its multiply-adds unfused. */
-#if defined(__x86_64__) && defined(__GNUC__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
 #define HAVE_FMA_BUILD 1
 #pragma GCC push_options
 #pragma GCC target("avx2,fma")
@@ -61,7 +61,9 @@ static void expm1_accuracy(void **state)
         switch (i % 4) {
         case 0: x = 2 * u - 1; break;
         case 1: x = -40 + 749 * u; break;
-        case 2: x = (u < 0.5 ? -1 : 1) * rng_log_uniform(&rs, 1e-300, 1); break;
+        case 2:
+            x = (u < 0.5 ? -1 : 1) * rng_log_uniform(&rs, 1e-300, 1);
+            break;
         default: x = 60 * u - 30; break;
         }
         double e = ulp_error(ss__pm_expm1(x), expm1l(x));
@@ -87,7 +89,9 @@ static void sincos_accuracy(void **state)
         double u = rng_uniform(&rs), x;
         switch (i % 4) {
         case 0: x = 8 * u - 4; break;
-        case 1: x = (u < 0.5 ? -1 : 1) * rng_log_uniform(&rs, 1e-300, 1.6e6); break;
+        case 1:
+            x = (u < 0.5 ? -1 : 1) * rng_log_uniform(&rs, 1e-300, 1.6e6);
+            break;
         case 2: x = 3.2e6 * u - 1.6e6; break;
         default: /* next to k pi/2 */
             x = floor(1e5 * u) * 1.5707963267948966 + (u - 0.5) * 1e-9;
@@ -101,8 +105,8 @@ static void sincos_accuracy(void **state)
             at = x;
         }
     }
-    print_message("    sin, cos: worst %.3g ulp at %.17g (bound %.2g)\n", worst,
-                  at, bound);
+    print_message("    sin, cos: worst %.3g ulp at %.17g (bound %.2g)\n",
+                  worst, at, bound);
     assert_true(worst <= bound);
 }
 
