@@ -4,8 +4,8 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <gsl/gsl_errno.h>
 #include "piecewise_impl.h"
+#include "portable_math.h"
 
 /* Zero-length phases in a row tolerated before SS_ECASCADE. */
 #define CASCADE_MAX 16
@@ -51,7 +51,6 @@ double ss_transmitted_torque(const ss_params *p, const double x[4])
 ss_piecewise *ss_piecewise_alloc(const ss_params *p, ss_rule rule,
                                  ss_error *err)
 {
-    gsl_set_error_handler_off(); /* GSL must report, never abort */
     if (ss_params_check(p, err) != SS_OK)
         return NULL;
     if (rule != SS_RULE_PAPER && rule != SS_RULE_STATIC) {
@@ -177,8 +176,12 @@ int ss__phase_stm(const ss_piecewise *pw, double s, double Phi[16])
     const slip_basis *b = &pw->slip;
     if (pw->kind != SS_STICK && b->modal) {
         double complex e[4];
-        for (int r = 0; r < 4; r++)
-            e[r] = cexp(b->lam[r] * s);
+        for (int r = 0; r < 4; r++) { /* cexp, host-independent */
+            double complex z = b->lam[r] * s;
+            double ex = ss__pm_exp(creal(z)), sn, cs;
+            ss__pm_sincos(cimag(z), &sn, &cs);
+            e[r] = CMPLX(ex * cs, ex * sn);
+        }
         for (int i = 0; i < 4; i++)
             for (int j = 0; j < 4; j++) {
                 double complex acc = 0;

@@ -4,6 +4,7 @@
 #include <float.h>
 #include <math.h>
 #include "piecewise_impl.h"
+#include "portable_math.h"
 
 static double slip_energy_norm(const ss_params *p, const double z[4])
 {
@@ -390,7 +391,7 @@ double ss__slip_never_after(const ss_piecewise *pw)
         return k == NEVER_NO ? INFINITY : 0;
     /* log's rounding is covered by a 1e-12 step on (each mode decays at
      * least as fast as sig) */
-    double s = log(sum / target) / -sig * (1 + 1e-12);
+    double s = ss__pm_log(sum / target) / -sig * (1 + 1e-12);
     return isfinite(s) ? s : INFINITY;
 }
 
