@@ -19,6 +19,10 @@ SOVER   := 0
 DEBS_BUILD  := pkg-config libgsl-dev liblapacke-dev libcmocka-dev libyajl-dev \
                libreadline-dev auto-07p gfortran parallel python3-jsonschema
 DEBS_BENCH  := libsundials-dev
+# Linked into test programs only: MPFR, the high-precision reference of
+# tests/test_tangent.c (the library does not use it).
+DEBS_TEST   := libmpfr-dev
+TEST_LDLIBS_test_tangent := -lmpfr -lgmp
 BENCH_LDLIBS := -lsundials_cvode -lsundials_nvecserial \
                 -lsundials_sunlinsoldense -lsundials_sunmatrixdense
 DEBS_REPORT := gnuplot-nox noweb texlive-latex-base texlive-latex-recommended \
@@ -55,7 +59,7 @@ all: $(STATIC) $(SHARED) $(CLI)
 
 # Package check, once per build tree (order-only: never forces a rebuild).
 $(B)/.deps-build:
-	@mkdir -p $(B) && sh .ci/deps $(DEBS_BUILD) && touch $@
+	@mkdir -p $(B) && sh .ci/deps $(DEBS_BUILD) $(DEBS_TEST) && touch $@
 $(B)/.deps-report:
 	@mkdir -p $(B) && sh .ci/deps $(DEBS_REPORT) && touch $@
 
@@ -87,7 +91,8 @@ $(CLI): $(CLI_OBJ) $(STATIC)
 
 $(B)/tests/%: $(B)/obj/tests/%.o $(TEST_SUPPORT_OBJ) $(STATIC)
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_LDFLAGS) -o $@ $< $(TEST_SUPPORT_OBJ) $(STATIC) -lcmocka $(LDLIBS)
+	$(CC) $(ALL_LDFLAGS) -o $@ $< $(TEST_SUPPORT_OBJ) $(STATIC) -lcmocka \
+	    $(TEST_LDLIBS_$(notdir $@)) $(LDLIBS)
 
 # Every test program, then the CLI contract tests (shell, against build/).
 check: $(TEST_BIN) $(CLI)

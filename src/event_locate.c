@@ -23,6 +23,20 @@
  * in on the minimum geometrically; once G0 is within rounding of zero with
  * a slope that cannot be told from zero, the root is a grazing (double)
  * root.  No sampling step is ever guessed.
+ *
+ * Near a tangency that is still a crossing (slope beyond the rounding
+ * test sqrt(2 m2 tau)) the double root is only good to tau / |G'|, the
+ * rounding of G over the slope, which no double evaluation betters
+ * (issue 23.6: 5e-10 of the time at overshoots of 1e-13 of the scale).
+ * Where that exceeds graze_rtol (1e-12) of the time, the last steps are
+ * taken on the phase's event function in quad precision (refine_root,
+ * phase_quad.c); a crossing that cannot be placed so is flagged grazing,
+ * so no root leaves unflagged without its time to graze_rtol.
+ *
+ * The locator is an object (locator: its options, the tolerances and
+ * iteration limits, and its own counters of evaluations, safe steps,
+ * polishes, refinements and grazing decisions), which the phase solver
+ * keeps and reads into its public statistics.
  */
 #include <float.h>
 #include <math.h>
@@ -30,20 +44,28 @@
 #include <gsl/gsl_roots.h>
 #include "piecewise_impl.h"
 
-/* safe steps per search: a slip of two nearly undamped modes (sigma ~
- * -1e-9 /s) is stepped through oscillation by oscillation until its end or
- * the horizon, 1.3e5 steps for 3.7e5 s (a random stress case); 1e7 of
- * them take about a second before the named failure */
-#define MAX_SAFE_STEPS 10000000
-#define MAX_BRENT_ITERS 200
-#define MAX_POLISH_ITERS 200 /* Halley or, failing it, bisection */
 #define THIRD (1.0 / 3) /* (products, not divisions, in the hot loop) */
 #define SIXTH (1.0 / 6)
+
+void ss__locator_init(locator *L, double rtol)
+{
+    L->opts.rtol = rtol;
+    L->opts.graze_rtol = 1e-12;
+    /* safe steps per search: a slip of two nearly undamped modes (sigma ~
+     * -1e-9 /s) is stepped through oscillation by oscillation until its
+     * end or the horizon, 1.3e5 steps for 3.7e5 s (a random stress case);
+     * 1e7 of them take about a second before the named failure */
+    L->opts.max_safe_steps = 10000000;
+    L->opts.max_polish_iters = 200; /* Halley or, failing it, bisection */
+    L->opts.max_brent_iters = 200;
+    L->opts.max_refine_iters = 8;
+    L->n = (locate_counters){0};
+}
 
 typedef struct brent_ctx {
     event_eval_fn f;
     const void *ctx;
-    ss_piecewise_stats *stats;
+    locator *L;
 } brent_ctx;
 
 /* First root of L(h) = G0 + G1 h - m2 h^2/2, G0 >= 0, without cancellation. */
@@ -126,16 +148,15 @@ static double brent_dg(double s, void *vp)
     brent_ctx *b = vp;
     event_value v;
     b->f(b->ctx, s, &v);
-    b->stats->g_evals++;
+    b->L->n.evals++;
     return v.dg;
 }
 
 /* Brent's method (GSL) on the simple root of g' in [lo, hi]. */
-static int polish_dg(event_eval_fn f, const void *ctx, double lo, double hi,
-                     double t0, double rtol, double *root,
-                     ss_piecewise_stats *stats)
+static int polish_dg(locator *L, event_eval_fn f, const void *ctx, double lo,
+                     double hi, double t0, double rtol, double *root)
 {
-    brent_ctx bc = {f, ctx, stats};
+    brent_ctx bc = {f, ctx, L};
     gsl_function F = {brent_dg, &bc};
     gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!solver)
@@ -147,8 +168,8 @@ static int polish_dg(event_eval_fn f, const void *ctx, double lo, double hi,
     }
     int it = 0;
     st = GSL_CONTINUE;
-    while (st == GSL_CONTINUE && it++ < MAX_BRENT_ITERS) {
-        stats->root_iters++;
+    while (st == GSL_CONTINUE && it++ < L->opts.max_brent_iters) {
+        L->n.brent_iters++;
         if ((st = gsl_root_fsolver_iterate(solver)) != GSL_SUCCESS)
             break;
         lo = gsl_root_fsolver_x_lower(solver);
@@ -163,10 +184,11 @@ static int polish_dg(event_eval_fn f, const void *ctx, double lo, double hi,
 
 /* A grazing root found at s is only known to within sqrt(tau / m2); the
  * tangency itself is the simple root of g' nearby, located to rounding. */
-static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
-                              double s, double m2, double tau, double t0,
-                              double rtol, ss_piecewise_stats *stats)
+static double refine_tangency(locator *L, event_eval_fn f, const void *ctx,
+                              int sigma, double s, double m2, double tau,
+                              double t0)
 {
+    double rtol = L->opts.rtol;
     if (!(m2 > 0))
         return s;
     double d = 4 * sqrt(2 * tau / m2) + 4 * DBL_EPSILON * s;
@@ -174,10 +196,10 @@ static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
     event_value vlo, vhi;
     f(ctx, lo, &vlo);
     f(ctx, hi, &vhi);
-    stats->g_evals += 2;
+    L->n.evals += 2;
     if (!(sigma * vlo.dg < 0 && sigma * vhi.dg > 0))
         return s;
-    if (polish_dg(f, ctx, lo, hi, t0, rtol, &r, stats) != SS_OK)
+    if (polish_dg(L, f, ctx, lo, hi, t0, rtol, &r) != SS_OK)
         return s;
     return r;
 }
@@ -195,19 +217,20 @@ static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
  * the last.  Returns 1 with the root in *root and the last evaluation in
  * *at, 0 if rounding defeated the bound (G > 0 up to b), or a negative
  * status. */
-static int polish_root(event_eval_fn f, const void *ctx, int sigma,
-                       double a, double b, double x, const double mk[3],
-                       double mu, double t0, double rtol, double *root,
-                       event_value *at, double *at_s,
-                       ss_piecewise_stats *stats, ss_error *err)
+static int polish_root(locator *L, event_eval_fn f, const void *ctx,
+                       int sigma, double a, double b, double x,
+                       const double mk[3], double mu, double t0,
+                       double *root, event_value *at, double *at_s,
+                       ss_error *err)
 {
-    double m2 = mk[0];
+    double m2 = mk[0], rtol = L->opts.rtol;
     int below = 0; /* some value G <= 0 was seen: b is confirmed */
-    for (int it = 0; it < MAX_POLISH_ITERS; it++) {
+    L->n.polishes++;
+    for (int it = 0; it < L->opts.max_polish_iters; it++) {
         f(ctx, x, at);
         *at_s = x;
-        stats->g_evals++;
-        stats->root_iters++;
+        L->n.evals++;
+        L->n.polish_iters++;
         if (!isfinite(at->g) || !isfinite(at->dg) || !isfinite(at->d2g))
             return ss_error_set(err, SS_ENUMERIC, "event function not finite "
                                 "at t = %.17g", t0 + x);
@@ -249,39 +272,93 @@ static int polish_root(event_eval_fn f, const void *ctx, int sigma,
         x = inside ? xn : 0.5 * (a + b);
     }
     return ss_error_set(err, SS_EMAXITER, "root polishing did not converge "
-                        "in %d iterations near t = %.17g", MAX_POLISH_ITERS,
-                        t0 + x);
+                        "in %d iterations near t = %.17g",
+                        L->opts.max_polish_iters, t0 + x);
 }
 
-int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
-                          double s_max, double t0, double rtol,
-                          locate_result *res, ss_piecewise_stats *stats,
-                          ss_error *err)
+/* The last steps to a near-tangent root on the event function in
+ * quadruple precision (phase_quad.c), where the double one cannot place it
+ * to the grazing tolerance: the crossing's slope G1 is so small that the
+ * rounding tau of G over it, tau / |G1|, exceeds graze_rtol of the time.
+ * From the double root r (within tau / |G1| of the true one), steps to the
+ * root of the quadratic model G_hi + G1 d + G2 d^2 / 2 (model_step: G1, G2
+ * in double, accurate to their own rounding, which only slows the
+ * convergence; G_hi carries the cancellation), until a step is below a
+ * thousandth of the tolerance.  The time is then good to tau_hi / |G1| (the
+ * quad rounding over the slope) plus the last step.  Returns 1 with the
+ * refined root in res (res->at, res->s_at: the last double evaluation,
+ * near it), 0 where the bound cannot be met (no quad evaluation, a slope
+ * that is not a crossing's, a step out of the window the double bound
+ * allows, or no convergence): the crossing is not transversal beyond
+ * rounding, a grazing. */
+static int refine_root(locator *L, const event_fns *ev, const void *ctx,
+                       int sigma, double t0, locate_result *res)
 {
-    return ss__locate_first_root_from(f, ctx, sigma, 0, s_max, t0, rtol, res,
-                                      stats, err);
+    if (!ev->hi)
+        return 0;
+    double r = res->s, x = r, window = INFINITY;
+    L->n.refines++;
+    for (int it = 0; it < L->opts.max_refine_iters; it++) {
+        event_value *v = &res->at; /* (the last evaluation and its point
+                                    * stay paired, whatever follows) */
+        ev->f(ctx, x, v);
+        res->s_at = x;
+        L->n.evals++;
+        double tau_hi, gh = sigma * ev->hi(ctx, x, &tau_hi);
+        L->n.hi_evals++;
+        double G1 = sigma * v->dg, G2 = sigma * v->d2g;
+        double tau = SS_ROUNDING * DBL_EPSILON * v->scale;
+        if (!(G1 < 0) || !isfinite(gh))
+            return 0;
+        if (it == 0) /* the double root's own bound, twice */
+            window = 2 * tau / -G1 + 4 * DBL_EPSILON * (fabs(t0) + r);
+        double c, q1, d = model_step(gh, G1, G2, &c, &q1);
+        double xn = x + d, tol = L->opts.graze_rtol * (fabs(t0) + xn);
+        if (!(fabs(xn - r) <= window))
+            return 0;
+        if (fabs(d) <= 1e-3 * tol || fabs(gh) <= tau_hi) {
+            if (!(tau_hi <= 0.5 * tol * -G1))
+                return 0;
+            res->s = xn;
+            return 1;
+        }
+        x = xn;
+    }
+    return 0;
 }
 
-int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
-                               double s_start, double s_max, double t0,
-                               double rtol, locate_result *res,
-                               ss_piecewise_stats *stats, ss_error *err)
+/* A root found (res->found, res->s): the crossing's time to graze_rtol, or
+ * the grazing flag.  A crossing whose double rounding over its slope is
+ * within the tolerance (every transversal one) is left as it is. */
+static void finish_root(locator *L, const event_fns *ev, const void *ctx,
+                        int sigma, double t0, const event_value *v,
+                        locate_result *res)
 {
-    return ss__locate_first_root_at(f, ctx, sigma, s_start, NULL, s_max, t0,
-                                    rtol, res, stats, err);
+    if (res->grazing) {
+        L->n.grazing++;
+        return;
+    }
+    if (!(res->s > 0))
+        return; /* at the phase start: the time is the start's */
+    double tau = SS_ROUNDING * DBL_EPSILON * v->scale, G1 = sigma * v->dg;
+    if (tau <= 0.5 * L->opts.graze_rtol * (fabs(t0) + res->s) * -G1)
+        return;
+    if (!refine_root(L, ev, ctx, sigma, t0, res)) {
+        res->grazing = 1;
+        L->n.grazing++;
+    }
 }
 
-int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
-                             double s_start, const event_value *v0,
-                             double s_max, double t0, double rtol,
-                             locate_result *res, ss_piecewise_stats *stats,
-                             ss_error *err)
+int ss__locate(locator *L, const event_fns *ev, const void *ctx, int sigma,
+               double s_start, const event_value *v0, double s_max,
+               double t0, locate_result *res, ss_error *err)
 {
-    double s = s_start;
+    event_eval_fn f = ev->f;
+    double s = s_start, rtol = L->opts.rtol;
     res->found = res->grazing = 0;
     res->s = s_max;
     res->s_at = NAN;
-    for (int it = 0; it < MAX_SAFE_STEPS; it++) {
+    for (int it = 0; it < L->opts.max_safe_steps; it++) {
         /* (read in place, never copied: a copy's paired loads of the
          * evaluation's scalar stores stall their forwarding) */
         event_value ve;
@@ -290,7 +367,7 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
             pv = v0; /* the caller's, at s_start */
         else {
             f(ctx, s, &ve);
-            stats->g_evals++;
+            L->n.evals++;
         }
         if (!isfinite(pv->g) || !isfinite(pv->dg) || !isfinite(pv->m2))
             return ss_error_set(err, SS_ENUMERIC, "event function not finite "
@@ -326,9 +403,9 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
             res->found = 1;
             res->grazing = G1 > -slope_tol;
             res->s = res->grazing && s > 0
-                         ? refine_tangency(f, ctx, sigma, s, m2, tau, t0,
-                                           rtol, stats)
+                         ? refine_tangency(L, f, ctx, sigma, s, m2, tau, t0)
                          : s;
+            finish_root(L, ev, ctx, sigma, t0, pv, res);
             return SS_OK;
         }
         if (G0 < 0)
@@ -353,9 +430,8 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
             double at_s = s;
             /* (the polish evaluates into res->at: no copy of it after) */
             event_value *at = &res->at;
-            int st = polish_root(f, ctx, sigma, s + hL, s + hU, s + ht, mk,
-                                 sqrt(disc), t0, rtol, &r, at, &at_s, stats,
-                                 err);
+            int st = polish_root(L, f, ctx, sigma, s + hL, s + hU, s + ht,
+                                 mk, sqrt(disc), t0, &r, at, &at_s, err);
             if (st < 0)
                 return st;
             if (st == 1) {
@@ -367,6 +443,7 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
                 /* (the last evaluation: within the tolerance of r) */
                 res->grazing = at->dg * at->dg < 2 * at->m2 * SS_ROUNDING
                                                      * DBL_EPSILON * at->scale;
+                finish_root(L, ev, ctx, sigma, t0, at, res);
                 return SS_OK;
             }
             /* Rounding defeated the bound: keep stepping safely. */
@@ -375,13 +452,56 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
             /* Steps no longer move s: the root is within rounding here. */
             res->found = 1;
             res->grazing = 1;
-            res->s = refine_tangency(f, ctx, sigma, s, m2, tau, t0, rtol,
-                                     stats);
+            res->s = refine_tangency(L, f, ctx, sigma, s, m2, tau, t0);
+            L->n.grazing++;
             return SS_OK;
         }
         s += hL;
-        stats->safe_steps++;
+        L->n.safe_steps++;
     }
     return ss_error_set(err, SS_EMAXITER, "event search exhausted %d safe "
-                        "steps near t = %.17g", MAX_SAFE_STEPS, t0 + s);
+                        "steps near t = %.17g", L->opts.max_safe_steps,
+                        t0 + s);
+}
+
+/* The old entry points, with a default locator whose counters go into
+ * stats (tests). */
+int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
+                             double s_start, const event_value *v0,
+                             double s_max, double t0, double rtol,
+                             locate_result *res, ss_piecewise_stats *stats,
+                             ss_error *err)
+{
+    locator L;
+    ss__locator_init(&L, rtol);
+    const event_fns ev = {f, NULL};
+    int st = ss__locate(&L, &ev, ctx, sigma, s_start, v0, s_max, t0, res,
+                        err);
+    ss__locator_add_stats(&L, stats);
+    return st;
+}
+
+int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
+                          double s_max, double t0, double rtol,
+                          locate_result *res, ss_piecewise_stats *stats,
+                          ss_error *err)
+{
+    return ss__locate_first_root_at(f, ctx, sigma, 0, NULL, s_max, t0, rtol,
+                                    res, stats, err);
+}
+
+int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
+                               double s_start, double s_max, double t0,
+                               double rtol, locate_result *res,
+                               ss_piecewise_stats *stats, ss_error *err)
+{
+    return ss__locate_first_root_at(f, ctx, sigma, s_start, NULL, s_max, t0,
+                                    rtol, res, stats, err);
+}
+
+void ss__locator_add_stats(const locator *L, ss_piecewise_stats *stats)
+{
+    stats->g_evals += L->n.evals + L->n.hi_evals;
+    stats->root_iters += L->n.polish_iters + L->n.brent_iters;
+    stats->safe_steps += L->n.safe_steps;
 }

@@ -16,7 +16,7 @@ struct ss_piecewise {
     ss_slip_modes modes;
     slip_basis slip;
     stick_basis stick;
-    double rtol;
+    locator loc; /* the event locator, its options and counters */
 
     /* current phase, started at t0 from deviation state y0 */
     ss_phase_kind kind;
@@ -112,7 +112,7 @@ ss_piecewise *ss_piecewise_alloc(const ss_params *p, ss_rule rule,
     }
     pw->p = *p;
     pw->rule = rule;
-    pw->rtol = 1e-15;
+    ss__locator_init(&pw->loc, 1e-15);
     if (ss__slip_basis_init(p, &pw->slip, &pw->modes, err) != SS_OK) {
         free(pw);
         return NULL;
@@ -137,13 +137,14 @@ double ss_piecewise_phase_start(const ss_piecewise *pw) { return pw->t0; }
 void ss_piecewise_get_stats(const ss_piecewise *pw, ss_piecewise_stats *s)
 {
     *s = pw->stats;
+    ss__locator_add_stats(&pw->loc, s);
 }
 
 int ss_piecewise_set_event_tol(ss_piecewise *pw, double rtol)
 {
     if (!(rtol >= 1e-16 && rtol <= 1e-2))
         return SS_EINVAL;
-    pw->rtol = rtol;
+    pw->loc.opts.rtol = rtol;
     return SS_OK;
 }
 
@@ -542,6 +543,27 @@ static void stick_event_neg(const void *ctx, double s, event_value *v)
     v->g = pw->p.W * pw->p.S_f + v->g;
 }
 
+/* The event functions in quad precision (phase_quad.c), for the locator's
+ * last steps at a near tangency. */
+static double stick_event_pos_hi(const void *ctx, double s, double *tau)
+{
+    const ss_piecewise *pw = ctx;
+    return ss__phase_event_quad(&pw->p, SS_STICK, 1, pw->y0, s, tau);
+}
+static double stick_event_neg_hi(const void *ctx, double s, double *tau)
+{
+    const ss_piecewise *pw = ctx;
+    return ss__phase_event_quad(&pw->p, SS_STICK, -1, pw->y0, s, tau);
+}
+static double slip_event_hi(const void *ctx, double s, double *tau)
+{
+    const ss_piecewise *pw = ctx;
+    return ss__phase_event_quad(&pw->p, pw->kind, 0, pw->y0, s, tau);
+}
+static const event_fns slip_fns = {slip_event, slip_event_hi};
+static const event_fns stick_pos_fns = {stick_event_pos, stick_event_pos_hi};
+static const event_fns stick_neg_fns = {stick_event_neg, stick_event_neg_hi};
+
 /* ---- extrema of a phase's function (monitors) ------------------------- */
 
 /* A phase's function from s0 on, for the locator: the slope whose roots
@@ -566,7 +588,9 @@ static void each_extremum(event_eval_fn f, shift_ctx *c, double dur,
                           extremum_fn on, void *acc)
 {
     const ss_piecewise *pw = c->pw;
-    ss_piecewise_stats stats = {0};
+    locator L; /* (its own: the monitors' work is not the run's) */
+    ss__locator_init(&L, 1e-15);
+    const event_fns ev = {f, NULL};
     event_value v;
     f(c, 0, &v);
     /* the slope's sign just after the start */
@@ -580,8 +604,8 @@ static void each_extremum(event_eval_fn f, shift_ctx *c, double dur,
             continue;
         }
         locate_result r;
-        if (ss__locate_first_root(f, c, sigma, dur - c->s0, pw->t0 + c->s0,
-                                  1e-15, &r, &stats, NULL)
+        if (ss__locate(&L, &ev, c, sigma, 0, NULL, dur - c->s0,
+                       pw->t0 + c->s0, &r, NULL)
                 != SS_OK
             || !r.found)
             break; /* no extremum before dur (or a failure: none known) */
@@ -1056,9 +1080,8 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
             for (int k = 0;; k++) {
                 double cap = k < 64 && from + span < s_max ? from + span
                                                            : s_max;
-                st = ss__locate_first_root_from(slip_event, pw, pw->kind,
-                                                from, cap, pw->t0, pw->rtol,
-                                                &r, &pw->stats, err);
+                st = ss__locate(&pw->loc, &slip_fns, pw, pw->kind, from,
+                                NULL, cap, pw->t0, &r, err);
                 if (st != SS_HORIZON || cap >= s_max)
                     break;
                 if (slip_never_ends(pw, r.s))
@@ -1067,18 +1090,15 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
                 span *= 2;
             }
         } else
-            st = ss__locate_first_root_at(slip_event, pw, pw->kind, s0,
-                                          isnan(at.g) ? NULL : &at, cap0,
-                                          pw->t0, pw->rtol, &r, &pw->stats,
-                                          err);
+            st = ss__locate(&pw->loc, &slip_fns, pw, pw->kind, s0,
+                            isnan(at.g) ? NULL : &at, cap0, pw->t0, &r, err);
         if (st == SS_HORIZON && s_lo < s_max) {
             /* root-free up to s_lo: on to the time itself */
             s_never = slip_never_after(pw, 1);
             double cap = s_never < s_max ? s_never : s_max;
             if (cap > s_lo)
-                st = ss__locate_first_root_from(slip_event, pw, pw->kind,
-                                                s_lo, cap, pw->t0, pw->rtol,
-                                                &r, &pw->stats, err);
+                st = ss__locate(&pw->loc, &slip_fns, pw, pw->kind, s_lo,
+                                NULL, cap, pw->t0, &r, err);
         }
         /* no root up to s_max: a proof at the last point the search
          * reached (finite even for an infinite horizon) that none follows */
@@ -1093,17 +1113,15 @@ int ss_piecewise_find_event(ss_piecewise *pw, double t_max, ss_event *ev,
         if (s_pos >= s_max)
             st = SS_HORIZON;
         else
-            st = ss__locate_first_root_from(stick_event_pos, pw, 1, s_pos,
-                                            s_max, pw->t0, pw->rtol, &r,
-                                            &pw->stats, err);
+            st = ss__locate(&pw->loc, &stick_pos_fns, pw, 1, s_pos, NULL,
+                            s_max, pw->t0, &r, err);
         if (st < 0)
             return st;
         if (!neg_never) {
             locate_result rn;
             double s2 = st == SS_OK ? r.s : s_max;
-            int st2 = ss__locate_first_root(stick_event_neg, pw, 1, s2,
-                                            pw->t0, pw->rtol, &rn,
-                                            &pw->stats, err);
+            int st2 = ss__locate(&pw->loc, &stick_neg_fns, pw, 1, 0, NULL,
+                                 s2, pw->t0, &rn, err);
             if (st2 < 0)
                 return st2;
             if (st2 == SS_OK && (st != SS_OK || rn.s < r.s)) {

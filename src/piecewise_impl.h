@@ -138,6 +138,49 @@ typedef struct locate_result {
     event_value at; /* that evaluation */
 } locate_result;
 
+/* The event function in quadruple precision where the phase has one
+ * (phase_quad.c): g at s rounded to double, its rounding bound in *tau. */
+typedef double (*event_hi_fn)(const void *ctx, double s, double *tau);
+typedef struct event_fns {
+    event_eval_fn f;
+    event_hi_fn hi; /* NULL: none (near-tangent crossings then grazing) */
+} event_fns;
+
+/* The locator (event_locate.c): its options and its own counters. */
+typedef struct locate_opts {
+    double rtol;       /* time tolerance, relative to |t0| + s */
+    double graze_rtol; /* a crossing not placed to this (relative, by
+                        * rounding over its slope) is flagged grazing */
+    int max_safe_steps, max_polish_iters, max_brent_iters;
+    int max_refine_iters; /* quad-precision steps at a near tangency */
+} locate_opts;
+typedef struct locate_counters {
+    unsigned long evals, hi_evals; /* event-function evaluations */
+    unsigned long safe_steps;      /* root-free steps */
+    unsigned long polishes, polish_iters, brent_iters;
+    unsigned long refines; /* near-tangent roots refined in quad */
+    unsigned long grazing; /* roots flagged grazing */
+} locate_counters;
+typedef struct locator {
+    locate_opts opts;
+    locate_counters n;
+} locator;
+/* Default options (graze_rtol 1e-12) with time tolerance rtol; counters 0. */
+void ss__locator_init(locator *L, double rtol);
+/* Its counters added into a phase solver's public statistics. */
+void ss__locator_add_stats(const locator *L, ss_piecewise_stats *stats);
+/* The first root of sigma g from s_start (v0: the value there, or NULL)
+ * up to s_max; SS_OK with res->found, SS_HORIZON, or a failure. */
+int ss__locate(locator *L, const event_fns *ev, const void *ctx, int sigma,
+               double s_start, const event_value *v0, double s_max,
+               double t0, locate_result *res, ss_error *err);
+/* A phase's event function in quad precision from its start y0
+ * (deviations): kind SS_STICK (side +1: W S_f - u, -1: W S_f + u) or a
+ * slip (theta_dot). */
+double ss__phase_event_quad(const ss_params *p, int kind, int side,
+                            const double y0[4], double s, double *tau);
+
+/* The same with a default locator, its counters into stats (tests). */
 int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
                           double s_max, double t0, double rtol,
                           locate_result *res, ss_piecewise_stats *stats,
