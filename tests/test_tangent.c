@@ -17,7 +17,9 @@
  * one flagged grazing within that rounding.  The worst error by decade of
  * the overshoot is printed (TANGENT_VERBOSE=1: every case).  Main's
  * locator, before the quad refinement, fails both tests (5e-10 at 1e-13;
- * 1.1e-11 at 1e-10). */
+ * 1.1e-11 at 1e-10).  And the locator alone, on a near-tangent quadratic
+ * with injected rounding noise, without a quad evaluation, with one and
+ * with one that fails: a root unflagged is always within 1e-12. */
 #include <float.h>
 #include <math.h>
 #include <stdarg.h>
@@ -29,6 +31,7 @@
 #include <cmocka.h>
 #include <mpfr.h>
 #include "stickslip/stickslip.h"
+#include "piecewise_impl.h" /* (the locator itself, for its flag) */
 
 #define PREC 160
 #define TERMS 32 /* steps of |M h| <= 1/4: (1/4)^32 / 32! < 2^-180 */
@@ -587,12 +590,100 @@ static void near_tangent_slip_ends(void **state)
     assert_int_equal(ta.bad, 0);
 }
 
+/* ---- the locator's flag against its own bound --------------------------- */
+
+/* g(s) = (s - 1)^2 - D with a double evaluation whose value carries a
+ * deterministic error of up to NOISE (the rounding a phase's terms leave,
+ * scale 1: NOISE is 2 eps, within the locator's 64 eps), and the exact
+ * value as the quad evaluation (none, or one that fails, where asked). */
+#define NOISE (2 * DBL_EPSILON)
+typedef struct quad_ctx {
+    double D;
+    int hi; /* 0: no quad evaluation, 1: exact, 2: NaN (a failure) */
+} quad_ctx;
+
+static double noise(double s)
+{
+    double x = sin(1e7 * s) * 43758.5453;
+    return NOISE * (2 * (x - floor(x)) - 1);
+}
+
+static void quad_event(const void *vc, double s, event_value *v)
+{
+    const quad_ctx *c = vc;
+    double d = s - 1;
+    v->g = d * d - c->D + noise(s);
+    v->dg = 2 * d;
+    v->d2g = 2;
+    v->d3g = 0;
+    v->m2 = 2;
+    v->m3 = 0;
+    v->m4 = 0;
+    v->scale = 1;
+}
+
+static double quad_event_hi(const void *vc, double s, double *tau)
+{
+    const quad_ctx *c = vc;
+    double d = s - 1; /* (exact near 1; d^2 - D by fma, to its rounding) */
+    *tau = 4 * DBL_EPSILON * (d * d + c->D);
+    return c->hi == 2 ? NAN : fma(d, d, -c->D);
+}
+
+/* A near-tangent root without a quad evaluation (or with one that fails)
+ * is either within 1e-12 or flagged grazing; with it, every crossing
+ * deeper than the double's rounding test is placed to 1e-12. */
+static void flag_consistent_with_bound(void **state)
+{
+    (void)state;
+    int bad = 0, graz[3] = {0, 0, 0}, n = 0;
+    double worst[3] = {0, 0, 0};
+    for (int k = 0; k < 60; k++) {
+        double D = pow(10, -2 - 13.0 * k / 59), root = 1 - sqrt(D);
+        n++;
+        for (int hi = 0; hi < 3; hi++) {
+            quad_ctx c = {D, hi};
+            locator L;
+            ss__locator_init(&L, 1e-15);
+            const event_fns ev = {quad_event, hi ? quad_event_hi : NULL};
+            locate_result r;
+            ss_error e = {0, ""};
+            int st = ss__locate(&L, &ev, &c, 1, 0, NULL, 10, 0, &r, &e);
+            assert_int_equal(st, SS_OK);
+            assert_true(r.found);
+            assert_true(L.n.grazing == (unsigned long)r.grazing);
+            double err = fabs(r.s - root) / root;
+            if (r.grazing) {
+                graz[hi]++;
+                /* with the quad evaluation, only within the rounding
+                 * test: D <= m2 tau / |g''| = 64 eps */
+                bad += hi == 1 && D > 64 * DBL_EPSILON;
+            } else {
+                worst[hi] = fmax(worst[hi], err);
+                bad += !(err <= 1e-12);
+            }
+            if (verbose() || (!r.grazing && !(err <= 1e-12)))
+                printf("  D %.3g, quad %d: s %.17g, root %.17g, err %.3g%s"
+                       "\n", D, hi, r.s, root, err,
+                       r.grazing ? ", grazing" : "");
+        }
+    }
+    printf("# locator on (s - 1)^2 - D with 2 eps noise, D 1e-2 .. 1e-15 "
+           "(%d): worst error of non-grazing roots %.2g (no quad; %d "
+           "grazing), %.2g (quad; %d), %.2g (failing quad; %d)\n", n,
+           worst[0], graz[0], worst[1], graz[1], worst[2], graz[2]);
+    assert_int_equal(bad, 0);
+    /* the quad evaluation is what places the shallow crossings */
+    assert_true(graz[1] < graz[0] && graz[2] == graz[0]);
+}
+
 int main(void)
 {
     mpfr_inits2(PREC, T1, T2, (mpfr_ptr)0);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(near_tangent_releases),
         cmocka_unit_test(near_tangent_slip_ends),
+        cmocka_unit_test(flag_consistent_with_bound),
     };
     int r = cmocka_run_group_tests(tests, NULL, NULL);
     mpfr_clears(T1, T2, (mpfr_ptr)0);
