@@ -58,7 +58,7 @@ void ss__locator_init(locator *L, double rtol)
     L->opts.max_safe_steps = 10000000;
     L->opts.max_polish_iters = 200; /* Halley or, failing it, bisection */
     L->opts.max_brent_iters = 200;
-    L->opts.max_refine_iters = 8;
+    L->opts.max_refine_iters = 3; /* Newton steps on the local cubic */
     L->n = (locate_counters){0};
 }
 
@@ -276,55 +276,57 @@ static int polish_root(locator *L, event_eval_fn f, const void *ctx,
                         L->opts.max_polish_iters, t0 + x);
 }
 
-/* The last steps to a near-tangent root on the event function in
- * quadruple precision (phase_quad.c), where the double one cannot place it
- * to the grazing tolerance: the crossing's slope G1 is so small that the
- * rounding tau of G over it, tau / |G1|, exceeds graze_rtol of the time.
- * From the double root r (within tau / |G1| of the true one), steps to the
- * root of the quadratic model G_hi + G1 d + G2 d^2 / 2 (model_step: G1, G2
- * in double, accurate to their own rounding, which only slows the
- * convergence; G_hi carries the cancellation), until a step is below a
- * thousandth of the tolerance.  The time is then good to tau_hi / |G1| (the
- * quad rounding over the slope) plus the last step.  Returns 1 with the
- * refined root in res (res->at, res->s_at: the last double evaluation,
- * near it), 0 where the bound cannot be met (no quad evaluation, a slope
- * that is not a crossing's, a step out of the window the double bound
- * allows, or no convergence): the crossing is not transversal beyond
+/* The last step to a near-tangent root on the event function in quad
+ * precision (phase_quad.c), where the double one cannot place it to the
+ * grazing tolerance: the crossing's slope G1 is so small that the rounding
+ * tau of G over it, tau / |G1|, exceeds graze_rtol of the time.  One quad
+ * evaluation at the double root r (within tau / |G1| of the true one)
+ * gives G and its first four derivatives, each to its own rounding; the
+ * step d is the root of the cubic Taylor polynomial P there (model_step's
+ * quadratic root, then Newton on P), and the time r + d is good to
+ * (tau_hi + |P(d)| + m4 d^4 / 24) / |P'(d)|: the quad rounding, the
+ * residual and Taylor's remainder (m4 >= |G''''| from the double
+ * evaluation, or twice |G''''| at r where no bound is known: d is within
+ * a few tau / |G1| of r, where G'''' does not change) over the slope.
+ * Returns 1 with r + d in res->s (res->at, res->s_at: the double
+ * evaluation as it was, near it), 0 where that bound is above half the
+ * tolerance (no quad evaluation, a slope that is not a crossing's, a step
+ * out of the window the double bound allows): not transversal beyond
  * rounding, a grazing. */
 static int refine_root(locator *L, const event_fns *ev, const void *ctx,
-                       int sigma, double t0, locate_result *res)
+                       int sigma, double t0, double tau, double m4,
+                       locate_result *res)
 {
     if (!ev->hi)
         return 0;
-    double r = res->s, x = r, window = INFINITY;
+    double r = res->s, dg[4], tau_hi;
     L->n.refines++;
+    double G = sigma * ev->hi(ctx, r, dg, &tau_hi);
+    L->n.hi_evals++;
+    double G1 = sigma * dg[0], G2 = sigma * dg[1], G3 = sigma * dg[2];
+    double G4 = sigma * dg[3];
+    if (!(G1 < 0) || !isfinite(G) || !isfinite(G2) || !isfinite(G3)
+        || !isfinite(G4) || !(tau_hi >= 0))
+        return 0;
+    double c, q1, d = model_step(G, G1, G2, &c, &q1), P, P1;
     for (int it = 0; it < L->opts.max_refine_iters; it++) {
-        event_value *v = &res->at; /* (the last evaluation and its point
-                                    * stay paired, whatever follows) */
-        ev->f(ctx, x, v);
-        res->s_at = x;
-        L->n.evals++;
-        double tau_hi, gh = sigma * ev->hi(ctx, x, &tau_hi);
-        L->n.hi_evals++;
-        double G1 = sigma * v->dg, G2 = sigma * v->d2g;
-        double tau = SS_ROUNDING * DBL_EPSILON * v->scale;
-        if (!(G1 < 0) || !isfinite(gh))
+        /* Newton on the cubic */
+        P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
+        P1 = G1 + d * (G2 + d * G3 * 0.5);
+        if (!(P1 < 0))
             return 0;
-        if (it == 0) /* the double root's own bound, twice */
-            window = 2 * tau / -G1 + 4 * DBL_EPSILON * (fabs(t0) + r);
-        double c, q1, d = model_step(gh, G1, G2, &c, &q1);
-        double xn = x + d, tol = L->opts.graze_rtol * (fabs(t0) + xn);
-        if (!(fabs(xn - r) <= window))
-            return 0;
-        if (fabs(d) <= 1e-3 * tol || fabs(gh) <= tau_hi) {
-            if (!(tau_hi <= 0.5 * tol * -G1))
-                return 0;
-            res->s = xn;
-            return 1;
-        }
-        x = xn;
+        d -= P / P1;
     }
-    return 0;
+    P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
+    P1 = G1 + d * (G2 + d * G3 * 0.5);
+    double window = 2 * tau / -G1 + 4 * DBL_EPSILON * (fabs(t0) + r);
+    double x = r + d, tol = L->opts.graze_rtol * (fabs(t0) + x);
+    double m = isfinite(m4) ? m4 : 2 * fabs(G4);
+    double bound = (tau_hi + fabs(P) + m * d * d * d * d / 24) / -P1;
+    if (!(fabs(d) <= window) || !(P1 < 0) || !(bound <= 0.5 * tol))
+        return 0;
+    res->s = x;
+    return 1;
 }
 
 /* A root found (res->found, res->s): the crossing's time to graze_rtol, or
@@ -343,7 +345,7 @@ static void finish_root(locator *L, const event_fns *ev, const void *ctx,
     double tau = SS_ROUNDING * DBL_EPSILON * v->scale, G1 = sigma * v->dg;
     if (tau <= 0.5 * L->opts.graze_rtol * (fabs(t0) + res->s) * -G1)
         return;
-    if (!refine_root(L, ev, ctx, sigma, t0, res)) {
+    if (!refine_root(L, ev, ctx, sigma, t0, tau, v->m4, res)) {
         res->grazing = 1;
         L->n.grazing++;
     }

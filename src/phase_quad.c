@@ -18,8 +18,11 @@
  * column of exp([[A, f0], [0, 0]] s), by scaling and squaring with the
  * Taylor series (no transcendental function: only quad +, *, / of libgcc).
  * From the same parameters and the same double state as the closed form,
- * independently of its modal or 2x2 algebra.  The cost (a few thousand
- * quad operations, about 0.2 ms) is paid only at a near-tangent event.
+ * independently of its modal or 2x2 algebra.  The event function's first
+ * four derivatives come from y^(n) = A^(n-1) y', so that the locator
+ * solves its local quartic without a second evaluation.  The cost (a few
+ * thousand quad operations, some 50 us) is paid only at a near-tangent
+ * event.
  */
 #include <math.h>
 #include "piecewise_impl.h"
@@ -73,7 +76,8 @@ static double change_quad(const quad A[16], const quad f0[4], double s,
             for (int i = 0; i < 4; i++) {
                 quad v = 0;
                 for (int l = 0; l < 4; l++)
-                    v += B[4 * i + l] * t[l];
+                    if (B[4 * i + l] != 0) /* (half of A is zeros) */
+                        v += B[4 * i + l] * t[l];
                 u[i] = v / den;
             }
             for (int i = 0; i < 4; i++) {
@@ -114,7 +118,8 @@ static double change_quad(const quad A[16], const quad f0[4], double s,
 }
 
 double ss__phase_event_quad(const ss_params *p, int kind, int side,
-                            const double y0[4], double s, double *tau)
+                            const double y0[4], double s, double dg[4],
+                            double *tau)
 {
     const quad JT = p->J_T, JB = p->J_B, k = p->k, bv = p->beta_v;
     quad A[16] = {0};
@@ -147,17 +152,38 @@ double ss__phase_event_quad(const ss_params *p, int kind, int side,
     quad sc = 0;
     for (int i = 0; i < 4; i++)
         sc += qabs(y[i]) + qabs(dz[i]) + qabs(f0[i]) * s;
-    quad g;
+    /* the state at s and its derivatives y^(n) = A^(n-1) y' (y' = A y +
+     * b), n = 1..4, for the event function's Taylor coefficients there */
+    quad ys[5][4];
+    for (int i = 0; i < 4; i++)
+        ys[0][i] = y[i] + dz[i];
+    for (int n = 1; n < 5; n++)
+        for (int i = 0; i < 4; i++) {
+            quad v = n == 1 && i == 3 && kind != SS_STICK
+                         ? -(quad)kind * p->W * (quad)p->C_f / JB
+                         : 0;
+            for (int j = 0; j < 4; j++)
+                if (A[4 * i + j] != 0)
+                    v += A[4 * i + j] * ys[n - 1][j];
+            ys[n][i] = v;
+        }
+    quad g, d[5];
+    for (int n = 0; n < 5; n++)
+        d[n] = kind == SS_STICK ? k * (ys[n][0] - ys[n][2])
+                                      + bv * (ys[n][1] - ys[n][3])
+                                : ys[n][3];
     if (kind == SS_STICK) {
-        quad u = k * ((y[0] + dz[0]) - (y[2] + dz[2]))
-                 + bv * ((y[1] + dz[1]) - (y[3] + dz[3]));
         quad ws = (quad)p->W * p->S_f; /* (exact: 106 bits) */
-        g = side > 0 ? ws - u : ws + u;
+        g = side > 0 ? ws - d[0] : ws + d[0];
+        for (int n = 1; n < 5; n++)
+            d[n] = side > 0 ? -d[n] : d[n];
         sc = (k + bv) * sc + ws;
     } else {
-        g = (quad)p->Omega_0 + y[3] + dz[3];
+        g = (quad)p->Omega_0 + d[0];
         sc += qabs((quad)p->Omega_0);
     }
+    for (int n = 0; n < 4; n++)
+        dg[n] = (double)d[n + 1];
     /* Each of the k squarings and the series' terms adds a few units of
      * rounding, which the squarings double at most each (|e^{A r}| <= 1
      * in the energy norm, eqs. (18), (23)): 64 (k + 24) 2^k eps of the

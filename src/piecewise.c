@@ -545,20 +545,23 @@ static void stick_event_neg(const void *ctx, double s, event_value *v)
 
 /* The event functions in quad precision (phase_quad.c), for the locator's
  * last steps at a near tangency. */
-static double stick_event_pos_hi(const void *ctx, double s, double *tau)
+static double stick_event_pos_hi(const void *ctx, double s, double dg[4],
+                                 double *tau)
 {
     const ss_piecewise *pw = ctx;
-    return ss__phase_event_quad(&pw->p, SS_STICK, 1, pw->y0, s, tau);
+    return ss__phase_event_quad(&pw->p, SS_STICK, 1, pw->y0, s, dg, tau);
 }
-static double stick_event_neg_hi(const void *ctx, double s, double *tau)
+static double stick_event_neg_hi(const void *ctx, double s, double dg[4],
+                                 double *tau)
 {
     const ss_piecewise *pw = ctx;
-    return ss__phase_event_quad(&pw->p, SS_STICK, -1, pw->y0, s, tau);
+    return ss__phase_event_quad(&pw->p, SS_STICK, -1, pw->y0, s, dg, tau);
 }
-static double slip_event_hi(const void *ctx, double s, double *tau)
+static double slip_event_hi(const void *ctx, double s, double dg[4],
+                            double *tau)
 {
     const ss_piecewise *pw = ctx;
-    return ss__phase_event_quad(&pw->p, pw->kind, 0, pw->y0, s, tau);
+    return ss__phase_event_quad(&pw->p, pw->kind, 0, pw->y0, s, dg, tau);
 }
 static const event_fns slip_fns = {slip_event, slip_event_hi};
 static const event_fns stick_pos_fns = {stick_event_pos, stick_event_pos_hi};

@@ -139,8 +139,10 @@ typedef struct locate_result {
 } locate_result;
 
 /* The event function in quadruple precision where the phase has one
- * (phase_quad.c): g at s rounded to double, its rounding bound in *tau. */
-typedef double (*event_hi_fn)(const void *ctx, double s, double *tau);
+ * (phase_quad.c): g at s rounded to double, its rounding bound in *tau,
+ * g', g'', g''', g'''' there (from quad, rounded) in dg. */
+typedef double (*event_hi_fn)(const void *ctx, double s, double dg[4],
+                              double *tau);
 typedef struct event_fns {
     event_eval_fn f;
     event_hi_fn hi; /* NULL: none (near-tangent crossings then grazing) */
@@ -152,7 +154,8 @@ typedef struct locate_opts {
     double graze_rtol; /* a crossing not placed to this (relative, by
                         * rounding over its slope) is flagged grazing */
     int max_safe_steps, max_polish_iters, max_brent_iters;
-    int max_refine_iters; /* quad-precision steps at a near tangency */
+    int max_refine_iters; /* Newton steps on the quad-precision local
+                           * cubic at a near tangency */
 } locate_opts;
 typedef struct locate_counters {
     unsigned long evals, hi_evals; /* event-function evaluations */
@@ -178,7 +181,8 @@ int ss__locate(locator *L, const event_fns *ev, const void *ctx, int sigma,
  * (deviations): kind SS_STICK (side +1: W S_f - u, -1: W S_f + u) or a
  * slip (theta_dot). */
 double ss__phase_event_quad(const ss_params *p, int kind, int side,
-                            const double y0[4], double s, double *tau);
+                            const double y0[4], double s, double dg[4],
+                            double *tau);
 
 /* The same with a default locator, its counters into stats (tests). */
 int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,

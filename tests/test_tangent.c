@@ -622,11 +622,15 @@ static void quad_event(const void *vc, double s, event_value *v)
     v->scale = 1;
 }
 
-static double quad_event_hi(const void *vc, double s, double *tau)
+static double quad_event_hi(const void *vc, double s, double dg[4],
+                            double *tau)
 {
     const quad_ctx *c = vc;
     double d = s - 1; /* (exact near 1; d^2 - D by fma, to its rounding) */
     *tau = 4 * DBL_EPSILON * (d * d + c->D);
+    dg[0] = 2 * d;
+    dg[1] = 2;
+    dg[2] = dg[3] = 0;
     return c->hi == 2 ? NAN : fma(d, d, -c->D);
 }
 
