@@ -329,20 +329,75 @@ static int refine_root(locator *L, const event_fns *ev, const void *ctx,
     return 1;
 }
 
+/* A root the double evaluation cannot tell from a tangency (its slope
+ * within rounding, sqrt(2 m2 tau)) at x = res->s: one quad evaluation
+ * there tells.  The local quadratic model's minimum, G - G1^2 / (2 G2),
+ * is the depth beyond the surface; where it is more than the rounding tau
+ * below 0, the crossing is transversal by more than rounding and its root
+ * before the minimum is solved on the local cubic (as refine_root, from
+ * the quadratic's root), to graze_rtol; otherwise (within tau of tangent,
+ * or not reaching the surface) the grazing stands.  1 with the root in
+ * res->s, else 0. */
+static int resolve_grazing(locator *L, const event_fns *ev, const void *ctx,
+                           int sigma, double t0, double tau, double m4,
+                           locate_result *res)
+{
+    if (!ev->hi)
+        return 0;
+    double x = res->s, dg[4], tau_hi;
+    L->n.refines++;
+    double G = sigma * ev->hi(ctx, x, dg, &tau_hi);
+    L->n.hi_evals++;
+    double G1 = sigma * dg[0], G2 = sigma * dg[1], G3 = sigma * dg[2];
+    double G4 = sigma * dg[3];
+    if (!(G2 > 0) || !isfinite(G) || !isfinite(G1) || !isfinite(G3)
+        || !isfinite(G4) || !(tau_hi >= 0))
+        return 0;
+    double dm = -G1 / G2, Gm = G + G1 * dm * 0.5;
+    if (!(Gm < -tau))
+        return 0;
+    double w = sqrt(2 * -Gm / G2), d = dm - w, P, P1;
+    for (int it = 0; it < L->opts.max_refine_iters; it++) {
+        P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
+        P1 = G1 + d * (G2 + d * G3 * 0.5);
+        if (!(P1 < 0))
+            return 0;
+        d -= P / P1;
+    }
+    P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
+    P1 = G1 + d * (G2 + d * G3 * 0.5);
+    double xr = x + d, tol = L->opts.graze_rtol * (fabs(t0) + xr);
+    double m = isfinite(m4) ? m4 : 2 * fabs(G4);
+    double bound = (tau_hi + fabs(P) + m * d * d * d * d / 24) / -P1;
+    /* (the root within twice the model's half-width of the minimum) */
+    if (!(fabs(d - dm) <= 2 * w) || !(P1 < 0) || !(bound <= 0.5 * tol)
+        || !(xr >= 0))
+        return 0;
+    res->s = xr;
+    return 1;
+}
+
 /* A root found (res->found, res->s): the crossing's time to graze_rtol, or
  * the grazing flag.  A crossing whose double rounding over its slope is
- * within the tolerance (every transversal one) is left as it is. */
+ * within the tolerance (every transversal one) is left as it is; one the
+ * double evaluation took for a tangency is one only if the quad one finds
+ * it within rounding of tangent. */
 static void finish_root(locator *L, const event_fns *ev, const void *ctx,
                         int sigma, double t0, const event_value *v,
                         locate_result *res)
 {
+    if (!(res->s > 0)) {
+        L->n.grazing += res->grazing;
+        return; /* at the phase start: the time is the start's */
+    }
+    double tau = SS_ROUNDING * DBL_EPSILON * v->scale, G1 = sigma * v->dg;
     if (res->grazing) {
-        L->n.grazing++;
+        if (resolve_grazing(L, ev, ctx, sigma, t0, tau, v->m4, res))
+            res->grazing = 0;
+        else
+            L->n.grazing++;
         return;
     }
-    if (!(res->s > 0))
-        return; /* at the phase start: the time is the start's */
-    double tau = SS_ROUNDING * DBL_EPSILON * v->scale, G1 = sigma * v->dg;
     if (tau <= 0.5 * L->opts.graze_rtol * (fabs(t0) + res->s) * -G1)
         return;
     if (!refine_root(L, ev, ctx, sigma, t0, tau, v->m4, res)) {
@@ -455,7 +510,7 @@ int ss__locate(locator *L, const event_fns *ev, const void *ctx, int sigma,
             res->found = 1;
             res->grazing = 1;
             res->s = refine_tangency(L, f, ctx, sigma, s, m2, tau, t0);
-            L->n.grazing++;
+            finish_root(L, ev, ctx, sigma, t0, pv, res);
             return SS_OK;
         }
         s += hL;

@@ -11,7 +11,7 @@
  *
  * Asserted: an event not flagged grazing is within 1e-12 (relative) of the
  * reference time; the flag is set only where the overshoot is within the
- * double rounding of the event function (GRAZE_REL of its scale), so it
+ * double rounding of the event function (GRAZE_REL of the surface), so it
  * cannot hide a crossing that is transversal beyond rounding; where the
  * extremum does not reach the surface there is no event at it, unless
  * one flagged grazing within that rounding.  The worst error by decade of
@@ -326,11 +326,10 @@ static void tally_print(const char *what, const tally *t)
 }
 
 /* The grazing flag is allowed only where the overshoot is within the
- * double rounding of the event function (64 eps of its scale, the
- * locator's tolerance; times the ratio of its bound m2 on |g''| to |g''|
- * itself, which its slope test sqrt(2 m2 tau) carries): 1e-12 of the
- * scale. */
-#define GRAZE_REL 1e-12
+ * double rounding of the event function: the locator's tolerance, 64 eps
+ * of the scale of its terms, which is within 8 times the surface's value
+ * (W S_f, Omega_0) in these cases. */
+#define GRAZE_REL (8 * 64 * DBL_EPSILON)
 
 typedef struct stick_set {
     const char *name;
