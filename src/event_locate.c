@@ -28,10 +28,13 @@
  * test sqrt(2 m2 tau)) the double root is only good to tau / |G'|, the
  * rounding of G over the slope, which no double evaluation betters
  * (issue 23.6: 5e-10 of the time at overshoots of 1e-13 of the scale).
- * Where that exceeds graze_rtol (1e-12) of the time, the last steps are
+ * Where that exceeds graze_rtol (1e-12) of the time, the last step is
  * taken on the phase's event function in quad precision (refine_root,
  * phase_quad.c); a crossing that cannot be placed so is flagged grazing,
- * so no root leaves unflagged without its time to graze_rtol.
+ * so no root leaves unflagged without its time to graze_rtol.  A root the
+ * double evaluation cannot tell from a tangency is one only where the quad
+ * evaluation finds it within the rounding tau of tangent
+ * (resolve_grazing): the flag means what it says.
  *
  * The locator is an object (locator: its options, the tolerances and
  * iteration limits, and its own counters of evaluations, safe steps,
