@@ -385,28 +385,33 @@ static int resolve_grazing(locator *L, const event_fns *ev, const void *ctx,
  * within the tolerance (every transversal one) is left as it is; one the
  * double evaluation took for a tangency is one only if the quad one finds
  * it within rounding of tangent. */
-static void finish_root(locator *L, const event_fns *ev, const void *ctx,
-                        int sigma, double t0, const event_value *v,
-                        locate_result *res)
+static int finish_root(locator *L, const event_fns *ev, const void *ctx,
+                       int sigma, double t0, const event_value *v,
+                       double s_max, locate_result *res)
 {
     if (!(res->s > 0)) {
         L->n.grazing += res->grazing;
-        return; /* at the phase start: the time is the start's */
+        return SS_OK; /* at the phase start: the time is the start's */
     }
     double tau = SS_ROUNDING * DBL_EPSILON * v->scale, G1 = sigma * v->dg;
+    int moved;
     if (res->grazing) {
-        if (resolve_grazing(L, ev, ctx, sigma, t0, tau, v->m4, res))
-            res->grazing = 0;
-        else
-            L->n.grazing++;
-        return;
+        moved = resolve_grazing(L, ev, ctx, sigma, t0, tau, v->m4, res);
+        res->grazing = !moved;
+    } else if (tau <= 0.5 * L->opts.graze_rtol * (fabs(t0) + res->s) * -G1)
+        return SS_OK;
+    else {
+        moved = refine_root(L, ev, ctx, sigma, t0, tau, v->m4, res);
+        res->grazing = !moved;
     }
-    if (tau <= 0.5 * L->opts.graze_rtol * (fabs(t0) + res->s) * -G1)
-        return;
-    if (!refine_root(L, ev, ctx, sigma, t0, tau, v->m4, res)) {
-        res->grazing = 1;
-        L->n.grazing++;
+    L->n.grazing += res->grazing;
+    if (moved && res->s > s_max) {
+        /* the refined root is past the horizon: none up to it */
+        res->found = res->grazing = 0;
+        res->s = s_max;
+        return SS_HORIZON;
     }
+    return SS_OK;
 }
 
 int ss__locate(locator *L, const event_fns *ev, const void *ctx, int sigma,
@@ -465,8 +470,7 @@ int ss__locate(locator *L, const event_fns *ev, const void *ctx, int sigma,
             res->s = res->grazing && s > 0
                          ? refine_tangency(L, f, ctx, sigma, s, m2, tau, t0)
                          : s;
-            finish_root(L, ev, ctx, sigma, t0, pv, res);
-            return SS_OK;
+            return finish_root(L, ev, ctx, sigma, t0, pv, s_max, res);
         }
         if (G0 < 0)
             G0 = 0; /* rounding at the start of a phase */
@@ -503,8 +507,7 @@ int ss__locate(locator *L, const event_fns *ev, const void *ctx, int sigma,
                 /* (the last evaluation: within the tolerance of r) */
                 res->grazing = at->dg * at->dg < 2 * at->m2 * SS_ROUNDING
                                                      * DBL_EPSILON * at->scale;
-                finish_root(L, ev, ctx, sigma, t0, at, res);
-                return SS_OK;
+                return finish_root(L, ev, ctx, sigma, t0, at, s_max, res);
             }
             /* Rounding defeated the bound: keep stepping safely. */
         }
@@ -513,8 +516,7 @@ int ss__locate(locator *L, const event_fns *ev, const void *ctx, int sigma,
             res->found = 1;
             res->grazing = 1;
             res->s = refine_tangency(L, f, ctx, sigma, s, m2, tau, t0);
-            finish_root(L, ev, ctx, sigma, t0, pv, res);
-            return SS_OK;
+            return finish_root(L, ev, ctx, sigma, t0, pv, s_max, res);
         }
         s += hL;
         L->n.safe_steps++;
