@@ -1,8 +1,10 @@
 /* test_tangent.c: near-tangent events against high-precision arithmetic
  * (issue 23.6).
  *
- * A stick whose torque u peaks at W S_f (1 + eps) and a slip whose
- * theta_dot dips through 0 by a tiny depth: their first crossing is placed
+ * A stick whose torque u peaks at W S_f (1 + eps) (or dips to -W S_f (1 +
+ * eps)) and a slip+ (or slip-) whose theta_dot dips through 0 by a tiny
+ * depth, from the state the phase solver holds: their first crossing is
+ * placed
  * by the closed form and checked against the same linear system (eqs. (10),
  * (11) with theta frozen or in slip+) integrated by its Taylor series in
  * MPFR at 160 bits, independently of the closed form and its locator.  The
@@ -101,8 +103,8 @@ static void sys_step(lsys *s)
 
 /* Stick, theta frozen at 0: J_T alpha'' = -kappa_p (alpha' - Omega_0)
  * - kappa_i (alpha - Omega_0 t) - u, u = k alpha + beta_v alpha'; event
- * u - W S_f (the product exact). */
-static void stick_sys(lsys *s, const ss_params *p)
+ * side u - W S_f (the product exact; side -1: the release at -W S_f). */
+static void stick_sys(lsys *s, const ss_params *p, int side)
 {
     sys_init(s, 2);
     mpfr_set_ui(s->M[0][1], 1, MPFR_RNDN);
@@ -118,8 +120,8 @@ static void stick_sys(lsys *s, const ss_params *p)
     mpfr_set_d(T2, p->kappa_i, MPFR_RNDN);
     mpfr_mul_d(T2, T2, p->Omega_0, MPFR_RNDN);
     mpfr_div_d(s->c1[1], T2, p->J_T, MPFR_RNDN);
-    mpfr_set_d(s->l[0], p->k, MPFR_RNDN);
-    mpfr_set_d(s->l[1], p->beta_v, MPFR_RNDN);
+    mpfr_set_d(s->l[0], side * p->k, MPFR_RNDN);
+    mpfr_set_d(s->l[1], side * p->beta_v, MPFR_RNDN);
     sys_step(s);
 }
 
@@ -129,9 +131,10 @@ static void set_release(lsys *s, const ss_params *p)
     mpfr_mul_d(s->l0, s->l0, -p->S_f, MPFR_RNDN);
 }
 
-/* Slip+: the stick's drive with u = k (alpha - theta) + beta_v (alpha' -
- * theta'), J_B theta'' = u - W C_f; event theta_dot. */
-static void slip_sys(lsys *s, const ss_params *p)
+/* Slip (sigma = +1, -1): the stick's drive with u = k (alpha - theta) +
+ * beta_v (alpha' - theta'), J_B theta'' = u - sigma W C_f; event sigma
+ * theta_dot. */
+static void slip_sys(lsys *s, const ss_params *p, int sigma)
 {
     sys_init(s, 4);
     const double JT = p->J_T, JB = p->J_B, k = p->k, bv = p->beta_v;
@@ -156,9 +159,9 @@ static void slip_sys(lsys *s, const ss_params *p)
     mpfr_mul_d(T2, T2, p->Omega_0, MPFR_RNDN);
     mpfr_div_d(s->c1[1], T2, JT, MPFR_RNDN);
     mpfr_set_d(T2, p->W, MPFR_RNDN);
-    mpfr_mul_d(T2, T2, -p->C_f, MPFR_RNDN);
+    mpfr_mul_d(T2, T2, -sigma * p->C_f, MPFR_RNDN);
     mpfr_div_d(s->c0[3], T2, JB, MPFR_RNDN);
-    mpfr_set_ui(s->l[3], 1, MPFR_RNDN);
+    mpfr_set_si(s->l[3], sigma, MPFR_RNDN);
     sys_step(s);
 }
 
@@ -265,17 +268,33 @@ static int newton(const expansion *e, int d, mpfr_t h)
     return ok;
 }
 
-/* Integrate from t = 0, state x (n components), to the first extremum of
- * the functional (its slope changing sign from sgn to -sgn) before t_max:
- * e is then expanded at the extremum.  1 if found. */
-static int to_extremum(const lsys *s, const double *x, int sgn, double t_max,
-                       expansion *e)
+/* The state the phase solver holds for the absolute x at t = 0: it works
+ * in deviations from the rotating frame (piecewise_impl.h), the rates
+ * alpha' - Omega_0 and theta' - Omega_0 rounded to double once, at the
+ * reset; the reference starts from that state exactly (a slip- state's
+ * theta' - Omega_0 ~ -2 Omega_0 is not exact, and near a tangency its
+ * rounding alone moves the root by 1e-10). */
+static void held_state(const double *x, int n, double W0, mpfr_t *y)
+{
+    for (int i = 0; i < n; i++)
+        if (i % 2) {
+            mpfr_set_d(y[i], x[i] - W0, MPFR_RNDN);
+            mpfr_add_d(y[i], y[i], W0, MPFR_RNDN);
+        } else
+            mpfr_set_d(y[i], x[i], MPFR_RNDN);
+}
+
+/* Integrate from t = 0, state x (n components, as the phase solver holds
+ * it), to the first extremum of the functional (its slope changing sign
+ * from sgn to -sgn) before t_max: e is then expanded at the extremum.  1
+ * if found. */
+static int to_extremum(const lsys *s, const double *x, double W0, int sgn,
+                       double t_max, expansion *e)
 {
     mpfr_t h, v;
     mpfr_inits2(PREC, h, v, (mpfr_ptr)0);
     mpfr_set_zero(e->tc, 1);
-    for (int i = 0; i < s->n; i++)
-        mpfr_set_d(e->y[i], x[i], MPFR_RNDN);
+    held_state(x, s->n, W0, e->y);
     expand(s, e);
     int found = 0;
     while (mpfr_get_d(e->tc, MPFR_RNDN) < t_max) {
@@ -335,6 +354,7 @@ typedef struct stick_set {
     const char *name;
     ss_params p;
     double v0; /* alpha' at the stick's start (theta' = 0) */
+    int side;  /* +1: u peaks at W S_f; -1: its minimum at -W S_f */
 } stick_set;
 
 static ss_params slipstick(void)
@@ -350,18 +370,22 @@ static void one_stick_set(const stick_set *c, tally *ta)
 {
     lsys s;
     expansion e;
-    stick_sys(&s, &c->p);
+    stick_sys(&s, &c->p, c->side);
     exp_init(&e);
     const double x0[4] = {0, c->v0, 0, 0};
-    assert_true(to_extremum(&s, x0, 1, 100, &e)); /* a maximum of u */
+    /* a maximum of side u */
+    assert_true(to_extremum(&s, x0, c->p.Omega_0, 1, 100, &e));
     mpfr_t h, v, d1, d2;
     mpfr_inits2(PREC, h, v, d1, d2, (mpfr_ptr)0);
     mpfr_set_zero(h, 1);
     eval_d(&e, 0, h, v);
-    double upk = mpfr_get_d(v, MPFR_RNDN); /* (l0 = 0 yet) */
+    double upk = mpfr_get_d(v, MPFR_RNDN); /* side u there (l0 = 0 yet) */
     double tpk = mpfr_get_d(e.tc, MPFR_RNDN);
     eval_d(&e, 2, h, d2);
-    double c2 = -mpfr_get_d(d2, MPFR_RNDN); /* |u''| at the peak */
+    double c2 = -mpfr_get_d(d2, MPFR_RNDN); /* |u''| at the extremum */
+    if (verbose())
+        printf("%s: extremum %.17g of side u at t = %.17g\n", c->name, upk,
+               tpk);
     for (int k = 0; k < 80; k++) {
         /* overshoots 1e-5 .. 1e-17 of the peak, log-spaced, then 0 and
          * -1e-13 (no release there) */
@@ -432,16 +456,18 @@ static void one_stick_set(const stick_set *c, tally *ta)
 static void near_tangent_releases(void **state)
 {
     (void)state;
-    stick_set sets[4];
-    sets[0] = (stick_set){"slip-stick, alpha' 20", slipstick(), 20};
-    sets[1] = (stick_set){"slip-stick, alpha' 30", slipstick(), 30};
-    sets[2] = (stick_set){"slip-stick, beta_v 20", slipstick(), 25};
+    stick_set sets[5];
+    sets[0] = (stick_set){"slip-stick, alpha' 20", slipstick(), 20, 1};
+    sets[1] = (stick_set){"slip-stick, alpha' 30", slipstick(), 30, 1};
+    sets[2] = (stick_set){"slip-stick, beta_v 20", slipstick(), 25, 1};
     sets[2].p.beta_v = 20;
-    sets[3] = (stick_set){"stiff string k 3000", slipstick(), 20};
+    sets[3] = (stick_set){"stiff string k 3000", slipstick(), 20, 1};
     sets[3].p.k = 3000;
+    sets[4] = (stick_set){"slip-stick, alpha' -60 (to -W S_f)", slipstick(),
+                          -60, -1};
     tally ta;
     memset(&ta, 0, sizeof ta);
-    for (int i = 0; i < 4; i++)
+    for (int i = 0; i < 5; i++)
         one_stick_set(&sets[i], &ta);
     tally_print("near-tangent releases", &ta);
     assert_int_equal(ta.bad, 0);
@@ -465,13 +491,14 @@ static void integrate_to(const lsys *s, expansion *e, double t)
     mpfr_clear(h);
 }
 
-/* A slip+ start at t = 0 whose theta_dot has, at t = 1, a minimum m
- * (theta'' = 0, theta''' = k (Omega_0 - m) / J_B > 0): the tangency state
- * there (u = W C_f, alpha' = Omega_0, theta = Omega_0, theta' = m)
- * integrated back in MPFR and rounded to double (the reference then takes
- * the rounded state as it is). */
-static void slip_dip_start(const lsys *s, const ss_params *p, double m,
-                           double x0[4])
+/* A slip start at t = 0 (sigma = +1: slip+, -1: slip-) whose sigma
+ * theta_dot has, at t = 1, a minimum m (theta'' = 0, sigma theta''' = k
+ * (Omega_0 - m) / J_B > 0): the tangency state there (u = sigma W C_f,
+ * alpha' = sigma Omega_0, theta = Omega_0, theta' = sigma m) integrated
+ * back in MPFR and rounded to double (the reference then takes the rounded
+ * state as it is). */
+static void slip_dip_start(const lsys *s, const ss_params *p, int sigma,
+                           double m, double x0[4])
 {
     expansion e;
     exp_init(&e);
@@ -479,15 +506,15 @@ static void slip_dip_start(const lsys *s, const ss_params *p, double m,
     mpfr_set_ui(e.tc, 1, MPFR_RNDN);
     mpfr_set_d(e.y[2], W0, MPFR_RNDN); /* theta */
     mpfr_set_d(T1, p->W, MPFR_RNDN);
-    mpfr_mul_d(T1, T1, p->C_f, MPFR_RNDN);
+    mpfr_mul_d(T1, T1, sigma * p->C_f, MPFR_RNDN); /* u = sigma W C_f */
     mpfr_set_d(T2, W0, MPFR_RNDN);
     mpfr_sub_d(T2, T2, m, MPFR_RNDN);
-    mpfr_mul_d(T2, T2, p->beta_v, MPFR_RNDN);
+    mpfr_mul_d(T2, T2, sigma * p->beta_v, MPFR_RNDN);
     mpfr_sub(T1, T1, T2, MPFR_RNDN);
     mpfr_div_d(T1, T1, p->k, MPFR_RNDN);
     mpfr_add_d(e.y[0], T1, W0, MPFR_RNDN); /* alpha */
-    mpfr_set_d(e.y[1], W0, MPFR_RNDN);
-    mpfr_set_d(e.y[3], m, MPFR_RNDN);
+    mpfr_set_d(e.y[1], sigma * W0, MPFR_RNDN);
+    mpfr_set_d(e.y[3], sigma * m, MPFR_RNDN);
     expand(s, &e);
     integrate_to(s, &e, 0);
     for (int i = 0; i < 4; i++)
@@ -495,11 +522,12 @@ static void slip_dip_start(const lsys *s, const ss_params *p, double m,
     exp_clear(&e);
 }
 
-static void one_slip_set(const char *name, const ss_params *p, tally *ta)
+static void one_slip_set(const char *name, const ss_params *p, int sigma,
+                         tally *ta)
 {
     lsys s;
     expansion e;
-    slip_sys(&s, p);
+    slip_sys(&s, p, sigma);
     exp_init(&e);
     mpfr_t h, v, d1;
     mpfr_inits2(PREC, h, v, d1, (mpfr_ptr)0);
@@ -509,16 +537,16 @@ static void one_slip_set(const char *name, const ss_params *p, tally *ta)
         double m = k < 40 ? -W0 * pow(10, -4 - 13.0 * k / 39)
                           : k == 40 ? 0 : W0 * pow(10, -17 + 2.0 * (k - 41));
         double x0[4];
-        slip_dip_start(&s, p, m, x0);
+        slip_dip_start(&s, p, sigma, m, x0);
         /* the reference: the dip of theta_dot from the rounded state */
-        assert_true(to_extremum(&s, x0, -1, 2, &e));
+        assert_true(to_extremum(&s, x0, W0, -1, 2, &e));
         double tmin = mpfr_get_d(e.tc, MPFR_RNDN);
         assert_true(fabs(tmin - 1) < 1e-6);
         mpfr_set_zero(h, 1);
         eval_d(&e, 0, h, v);
-        double dip = mpfr_get_d(v, MPFR_RNDN); /* theta_dot at the dip */
+        double dip = mpfr_get_d(v, MPFR_RNDN); /* sigma theta_dot there */
         eval_d(&e, 2, h, v);
-        double c3 = mpfr_get_d(v, MPFR_RNDN); /* theta''' there */
+        double c3 = mpfr_get_d(v, MPFR_RNDN); /* sigma theta''' there */
         ss_piecewise *pw = ss_piecewise_alloc(p, SS_RULE_PAPER, NULL);
         assert_non_null(pw);
         assert_int_equal(ss_piecewise_reset(pw, 0, x0, NULL), SS_OK);
@@ -577,14 +605,15 @@ static void near_tangent_slip_ends(void **state)
     memset(&ta, 0, sizeof ta);
     ss_params p;
     ss_params_default(&p);
-    one_slip_set("Table 2", &p, &ta);
+    one_slip_set("Table 2", &p, 1, &ta);
     p = slipstick();
-    one_slip_set("slip-stick", &p, &ta);
+    one_slip_set("slip-stick", &p, 1, &ta);
+    one_slip_set("slip-stick, slip-", &p, -1, &ta);
     p.beta_v = 20;
-    one_slip_set("slip-stick, beta_v 20", &p, &ta);
+    one_slip_set("slip-stick, beta_v 20", &p, 1, &ta);
     p = slipstick();
     p.k = 3000;
-    one_slip_set("stiff string k 3000", &p, &ta);
+    one_slip_set("stiff string k 3000", &p, 1, &ta);
     tally_print("near-tangent slip ends (overshoot relative to Omega_0)", &ta);
     assert_int_equal(ta.bad, 0);
 }
