@@ -4,12 +4,11 @@
  * A stick whose torque u peaks at W S_f (1 + eps) (or dips to -W S_f (1 +
  * eps)) and a slip+ (or slip-) whose theta_dot dips through 0 by a tiny
  * depth, from the state the phase solver holds: their first crossing is
- * placed
- * by the closed form and checked against the same linear system (eqs. (10),
- * (11) with theta frozen or in slip+) integrated by its Taylor series in
- * MPFR at 160 bits, independently of the closed form and its locator.  The
- * reference's root is Newton's on the local Taylor series at the extremum
- * (u' = 0, theta'' = 0), itself Newton's on the series.
+ * placed by the closed form and checked against the same linear system
+ * (eqs. (10), (11) with theta frozen or in slip) integrated by its Taylor
+ * series in MPFR at 160 bits, independently of the closed form and its
+ * locator.  The reference's root is Newton's on the local Taylor series at
+ * the extremum (u' = 0, theta'' = 0), itself Newton's on the series.
  *
  * Asserted: an event not flagged grazing is within 1e-12 (relative) of the
  * reference time; the flag is set only where the overshoot is within the
