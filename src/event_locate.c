@@ -23,6 +23,23 @@
  * in on the minimum geometrically; once G0 is within rounding of zero with
  * a slope that cannot be told from zero, the root is a grazing (double)
  * root.  No sampling step is ever guessed.
+ *
+ * Near a tangency that is still a crossing (slope beyond the rounding
+ * test sqrt(2 m2 tau)) the double root is only good to tau / |G'|, the
+ * rounding of G over the slope, which no double evaluation betters
+ * (issue 23.6: 5e-10 of the time at overshoots of 1e-13 of the scale).
+ * Where that exceeds graze_rtol (1e-12) of the time, the last step is
+ * taken on the phase's event function in quad precision (refine_root,
+ * phase_quad.c); a crossing that cannot be placed so is flagged grazing,
+ * so no root leaves unflagged without its time to graze_rtol.  A root the
+ * double evaluation cannot tell from a tangency is one only where the quad
+ * evaluation finds it within the rounding tau of tangent
+ * (resolve_grazing): the flag means what it says.
+ *
+ * The locator is an object (locator: its options, the tolerances and
+ * iteration limits, and its own counters of evaluations, safe steps,
+ * polishes, refinements and grazing decisions), which the phase solver
+ * keeps and reads into its public statistics.
  */
 #include <float.h>
 #include <math.h>
@@ -31,20 +48,28 @@
 #include "gsl_calls.h"
 #include "piecewise_impl.h"
 
-/* safe steps per search: a slip of two nearly undamped modes (sigma ~
- * -1e-9 /s) is stepped through oscillation by oscillation until its end or
- * the horizon, 1.3e5 steps for 3.7e5 s (a random stress case); 1e7 of
- * them take about a second before the named failure */
-#define MAX_SAFE_STEPS 10000000
-#define MAX_BRENT_ITERS 200
-#define MAX_POLISH_ITERS 200 /* Halley or, failing it, bisection */
 #define THIRD (1.0 / 3) /* (products, not divisions, in the hot loop) */
 #define SIXTH (1.0 / 6)
+
+void ss__locator_init(locator *L, double rtol)
+{
+    L->opts.rtol = rtol;
+    L->opts.graze_rtol = 1e-12;
+    /* safe steps per search: a slip of two nearly undamped modes (sigma ~
+     * -1e-9 /s) is stepped through oscillation by oscillation until its
+     * end or the horizon, 1.3e5 steps for 3.7e5 s (a random stress case);
+     * 1e7 of them take about a second before the named failure */
+    L->opts.max_safe_steps = 10000000;
+    L->opts.max_polish_iters = 200; /* Halley or, failing it, bisection */
+    L->opts.max_brent_iters = 200;
+    L->opts.max_refine_iters = 3; /* Newton steps on the local cubic */
+    L->n = (locate_counters){0};
+}
 
 typedef struct brent_ctx {
     event_eval_fn f;
     const void *ctx;
-    ss_piecewise_stats *stats;
+    locator *L;
 } brent_ctx;
 
 /* First root of L(h) = G0 + G1 h - m2 h^2/2, G0 >= 0, without cancellation. */
@@ -127,16 +152,15 @@ static double brent_dg(double s, void *vp)
     brent_ctx *b = vp;
     event_value v;
     b->f(b->ctx, s, &v);
-    b->stats->g_evals++;
+    b->L->n.evals++;
     return v.dg;
 }
 
 /* Brent's method (GSL) on the simple root of g' in [lo, hi]. */
-static int polish_dg(event_eval_fn f, const void *ctx, double lo, double hi,
-                     double t0, double rtol, double *root,
-                     ss_piecewise_stats *stats)
+static int polish_dg(locator *L, event_eval_fn f, const void *ctx, double lo,
+                     double hi, double t0, double rtol, double *root)
 {
-    brent_ctx bc = {f, ctx, stats};
+    brent_ctx bc = {f, ctx, L};
     gsl_function F = {brent_dg, &bc};
     gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
     if (!solver)
@@ -150,8 +174,8 @@ static int polish_dg(event_eval_fn f, const void *ctx, double lo, double hi,
     }
     int it = 0;
     st = GSL_CONTINUE;
-    while (st == GSL_CONTINUE && it++ < MAX_BRENT_ITERS) {
-        stats->root_iters++;
+    while (st == GSL_CONTINUE && it++ < L->opts.max_brent_iters) {
+        L->n.brent_iters++;
         if ((st = ss__root_iterate(solver, &G)) != GSL_SUCCESS)
             break;
         lo = gsl_root_fsolver_x_lower(solver);
@@ -166,10 +190,11 @@ static int polish_dg(event_eval_fn f, const void *ctx, double lo, double hi,
 
 /* A grazing root found at s is only known to within sqrt(tau / m2); the
  * tangency itself is the simple root of g' nearby, located to rounding. */
-static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
-                              double s, double m2, double tau, double t0,
-                              double rtol, ss_piecewise_stats *stats)
+static double refine_tangency(locator *L, event_eval_fn f, const void *ctx,
+                              int sigma, double s, double m2, double tau,
+                              double t0)
 {
+    double rtol = L->opts.rtol;
     if (!(m2 > 0))
         return s;
     double d = 4 * sqrt(2 * tau / m2) + 4 * DBL_EPSILON * s;
@@ -177,10 +202,10 @@ static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
     event_value vlo, vhi;
     f(ctx, lo, &vlo);
     f(ctx, hi, &vhi);
-    stats->g_evals += 2;
+    L->n.evals += 2;
     if (!(sigma * vlo.dg < 0 && sigma * vhi.dg > 0))
         return s;
-    if (polish_dg(f, ctx, lo, hi, t0, rtol, &r, stats) != SS_OK)
+    if (polish_dg(L, f, ctx, lo, hi, t0, rtol, &r) != SS_OK)
         return s;
     return r;
 }
@@ -198,19 +223,20 @@ static double refine_tangency(event_eval_fn f, const void *ctx, int sigma,
  * the last.  Returns 1 with the root in *root and the last evaluation in
  * *at, 0 if rounding defeated the bound (G > 0 up to b), or a negative
  * status. */
-static int polish_root(event_eval_fn f, const void *ctx, int sigma,
-                       double a, double b, double x, const double mk[3],
-                       double mu, double t0, double rtol, double *root,
-                       event_value *at, double *at_s,
-                       ss_piecewise_stats *stats, ss_error *err)
+static int polish_root(locator *L, event_eval_fn f, const void *ctx,
+                       int sigma, double a, double b, double x,
+                       const double mk[3], double mu, double t0,
+                       double *root, event_value *at, double *at_s,
+                       ss_error *err)
 {
-    double m2 = mk[0];
+    double m2 = mk[0], rtol = L->opts.rtol;
     int below = 0; /* some value G <= 0 was seen: b is confirmed */
-    for (int it = 0; it < MAX_POLISH_ITERS; it++) {
+    L->n.polishes++;
+    for (int it = 0; it < L->opts.max_polish_iters; it++) {
         f(ctx, x, at);
         *at_s = x;
-        stats->g_evals++;
-        stats->root_iters++;
+        L->n.evals++;
+        L->n.polish_iters++;
         if (!isfinite(at->g) || !isfinite(at->dg) || !isfinite(at->d2g))
             return ss_error_set(err, SS_ENUMERIC, "event function not finite "
                                 "at t = %.17g", t0 + x);
@@ -252,39 +278,155 @@ static int polish_root(event_eval_fn f, const void *ctx, int sigma,
         x = inside ? xn : 0.5 * (a + b);
     }
     return ss_error_set(err, SS_EMAXITER, "root polishing did not converge "
-                        "in %d iterations near t = %.17g", MAX_POLISH_ITERS,
-                        t0 + x);
+                        "in %d iterations near t = %.17g",
+                        L->opts.max_polish_iters, t0 + x);
 }
 
-int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
-                          double s_max, double t0, double rtol,
-                          locate_result *res, ss_piecewise_stats *stats,
-                          ss_error *err)
+/* The last step to a near-tangent root on the event function in quad
+ * precision (phase_quad.c), where the double one cannot place it to the
+ * grazing tolerance: the crossing's slope G1 is so small that the rounding
+ * tau of G over it, tau / |G1|, exceeds graze_rtol of the time.  One quad
+ * evaluation at the double root r (within tau / |G1| of the true one)
+ * gives G and its first four derivatives, each to its own rounding; the
+ * step d is the root of the cubic Taylor polynomial P there (model_step's
+ * quadratic root, then Newton on P), and the time r + d is good to
+ * (tau_hi + |P(d)| + m4 d^4 / 24) / |P'(d)|: the quad rounding, the
+ * residual and Taylor's remainder (m4 >= |G''''| from the double
+ * evaluation, or twice |G''''| at r where no bound is known: d is within
+ * a few tau / |G1| of r, where G'''' does not change) over the slope.
+ * Returns 1 with r + d in res->s (res->at, res->s_at: the double
+ * evaluation as it was, near it), 0 where that bound is above half the
+ * tolerance (no quad evaluation, a slope that is not a crossing's, a step
+ * out of the window the double bound allows): not transversal beyond
+ * rounding, a grazing. */
+static int refine_root(locator *L, const event_fns *ev, const void *ctx,
+                       int sigma, double t0, double tau, double m4,
+                       locate_result *res)
 {
-    return ss__locate_first_root_from(f, ctx, sigma, 0, s_max, t0, rtol, res,
-                                      stats, err);
+    if (!ev->hi)
+        return 0;
+    double r = res->s, dg[4], tau_hi;
+    L->n.refines++;
+    double G = sigma * ev->hi(ctx, r, dg, &tau_hi);
+    L->n.hi_evals++;
+    double G1 = sigma * dg[0], G2 = sigma * dg[1], G3 = sigma * dg[2];
+    double G4 = sigma * dg[3];
+    if (!(G1 < 0) || !isfinite(G) || !isfinite(G2) || !isfinite(G3)
+        || !isfinite(G4) || !(tau_hi >= 0))
+        return 0;
+    double c, q1, d = model_step(G, G1, G2, &c, &q1), P, P1;
+    for (int it = 0; it < L->opts.max_refine_iters; it++) {
+        /* Newton on the cubic */
+        P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
+        P1 = G1 + d * (G2 + d * G3 * 0.5);
+        if (!(P1 < 0))
+            return 0;
+        d -= P / P1;
+    }
+    P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
+    P1 = G1 + d * (G2 + d * G3 * 0.5);
+    double window = 2 * tau / -G1 + 4 * DBL_EPSILON * (fabs(t0) + r);
+    double x = r + d, tol = L->opts.graze_rtol * (fabs(t0) + x);
+    double m = isfinite(m4) ? m4 : 2 * fabs(G4);
+    double bound = (tau_hi + fabs(P) + m * d * d * d * d / 24) / -P1;
+    if (!(fabs(d) <= window) || !(P1 < 0) || !(bound <= 0.5 * tol))
+        return 0;
+    res->s = x;
+    return 1;
 }
 
-int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
-                               double s_start, double s_max, double t0,
-                               double rtol, locate_result *res,
-                               ss_piecewise_stats *stats, ss_error *err)
+/* A root the double evaluation cannot tell from a tangency (its slope
+ * within rounding, sqrt(2 m2 tau)) at x = res->s: one quad evaluation
+ * there tells.  The local quadratic model's minimum, G - G1^2 / (2 G2),
+ * is the depth beyond the surface; where it is more than the rounding tau
+ * below 0, the crossing is transversal by more than rounding and its root
+ * before the minimum is solved on the local cubic (as refine_root, from
+ * the quadratic's root), to graze_rtol; otherwise (within tau of tangent,
+ * or not reaching the surface) the grazing stands.  1 with the root in
+ * res->s, else 0. */
+static int resolve_grazing(locator *L, const event_fns *ev, const void *ctx,
+                           int sigma, double t0, double tau, double m4,
+                           locate_result *res)
 {
-    return ss__locate_first_root_at(f, ctx, sigma, s_start, NULL, s_max, t0,
-                                    rtol, res, stats, err);
+    if (!ev->hi)
+        return 0;
+    double x = res->s, dg[4], tau_hi;
+    L->n.refines++;
+    double G = sigma * ev->hi(ctx, x, dg, &tau_hi);
+    L->n.hi_evals++;
+    double G1 = sigma * dg[0], G2 = sigma * dg[1], G3 = sigma * dg[2];
+    double G4 = sigma * dg[3];
+    if (!(G2 > 0) || !isfinite(G) || !isfinite(G1) || !isfinite(G3)
+        || !isfinite(G4) || !(tau_hi >= 0))
+        return 0;
+    double dm = -G1 / G2, Gm = G + G1 * dm * 0.5;
+    if (!(Gm < -tau))
+        return 0;
+    double w = sqrt(2 * -Gm / G2), d = dm - w, P, P1;
+    for (int it = 0; it < L->opts.max_refine_iters; it++) {
+        P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
+        P1 = G1 + d * (G2 + d * G3 * 0.5);
+        if (!(P1 < 0))
+            return 0;
+        d -= P / P1;
+    }
+    P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
+    P1 = G1 + d * (G2 + d * G3 * 0.5);
+    double xr = x + d, tol = L->opts.graze_rtol * (fabs(t0) + xr);
+    double m = isfinite(m4) ? m4 : 2 * fabs(G4);
+    double bound = (tau_hi + fabs(P) + m * d * d * d * d / 24) / -P1;
+    /* (the root within twice the model's half-width of the minimum) */
+    if (!(fabs(d - dm) <= 2 * w) || !(P1 < 0) || !(bound <= 0.5 * tol)
+        || !(xr >= 0))
+        return 0;
+    res->s = xr;
+    return 1;
 }
 
-int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
-                             double s_start, const event_value *v0,
-                             double s_max, double t0, double rtol,
-                             locate_result *res, ss_piecewise_stats *stats,
-                             ss_error *err)
+/* A root found (res->found, res->s): the crossing's time to graze_rtol, or
+ * the grazing flag.  A crossing whose double rounding over its slope is
+ * within the tolerance (every transversal one) is left as it is; one the
+ * double evaluation took for a tangency is one only if the quad one finds
+ * it within rounding of tangent. */
+static int finish_root(locator *L, const event_fns *ev, const void *ctx,
+                       int sigma, double t0, const event_value *v,
+                       double s_max, locate_result *res)
 {
-    double s = s_start;
+    if (!(res->s > 0)) {
+        L->n.grazing += res->grazing;
+        return SS_OK; /* at the phase start: the time is the start's */
+    }
+    double tau = SS_ROUNDING * DBL_EPSILON * v->scale, G1 = sigma * v->dg;
+    int moved;
+    if (res->grazing) {
+        moved = resolve_grazing(L, ev, ctx, sigma, t0, tau, v->m4, res);
+        res->grazing = !moved;
+    } else if (tau <= 0.5 * L->opts.graze_rtol * (fabs(t0) + res->s) * -G1)
+        return SS_OK;
+    else {
+        moved = refine_root(L, ev, ctx, sigma, t0, tau, v->m4, res);
+        res->grazing = !moved;
+    }
+    L->n.grazing += res->grazing;
+    if (moved && res->s > s_max) {
+        /* the refined root is past the horizon: none up to it */
+        res->found = res->grazing = 0;
+        res->s = s_max;
+        return SS_HORIZON;
+    }
+    return SS_OK;
+}
+
+int ss__locate(locator *L, const event_fns *ev, const void *ctx, int sigma,
+               double s_start, const event_value *v0, double s_max,
+               double t0, locate_result *res, ss_error *err)
+{
+    event_eval_fn f = ev->f;
+    double s = s_start, rtol = L->opts.rtol;
     res->found = res->grazing = 0;
     res->s = s_max;
     res->s_at = NAN;
-    for (int it = 0; it < MAX_SAFE_STEPS; it++) {
+    for (int it = 0; it < L->opts.max_safe_steps; it++) {
         /* (read in place, never copied: a copy's paired loads of the
          * evaluation's scalar stores stall their forwarding) */
         event_value ve;
@@ -293,7 +435,7 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
             pv = v0; /* the caller's, at s_start */
         else {
             f(ctx, s, &ve);
-            stats->g_evals++;
+            L->n.evals++;
         }
         if (!isfinite(pv->g) || !isfinite(pv->dg) || !isfinite(pv->m2))
             return ss_error_set(err, SS_ENUMERIC, "event function not finite "
@@ -329,10 +471,9 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
             res->found = 1;
             res->grazing = G1 > -slope_tol;
             res->s = res->grazing && s > 0
-                         ? refine_tangency(f, ctx, sigma, s, m2, tau, t0,
-                                           rtol, stats)
+                         ? refine_tangency(L, f, ctx, sigma, s, m2, tau, t0)
                          : s;
-            return SS_OK;
+            return finish_root(L, ev, ctx, sigma, t0, pv, s_max, res);
         }
         if (G0 < 0)
             G0 = 0; /* rounding at the start of a phase */
@@ -356,9 +497,8 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
             double at_s = s;
             /* (the polish evaluates into res->at: no copy of it after) */
             event_value *at = &res->at;
-            int st = polish_root(f, ctx, sigma, s + hL, s + hU, s + ht, mk,
-                                 sqrt(disc), t0, rtol, &r, at, &at_s, stats,
-                                 err);
+            int st = polish_root(L, f, ctx, sigma, s + hL, s + hU, s + ht,
+                                 mk, sqrt(disc), t0, &r, at, &at_s, err);
             if (st < 0)
                 return st;
             if (st == 1) {
@@ -370,7 +510,7 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
                 /* (the last evaluation: within the tolerance of r) */
                 res->grazing = at->dg * at->dg < 2 * at->m2 * SS_ROUNDING
                                                      * DBL_EPSILON * at->scale;
-                return SS_OK;
+                return finish_root(L, ev, ctx, sigma, t0, at, s_max, res);
             }
             /* Rounding defeated the bound: keep stepping safely. */
         }
@@ -378,13 +518,55 @@ int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
             /* Steps no longer move s: the root is within rounding here. */
             res->found = 1;
             res->grazing = 1;
-            res->s = refine_tangency(f, ctx, sigma, s, m2, tau, t0, rtol,
-                                     stats);
-            return SS_OK;
+            res->s = refine_tangency(L, f, ctx, sigma, s, m2, tau, t0);
+            return finish_root(L, ev, ctx, sigma, t0, pv, s_max, res);
         }
         s += hL;
-        stats->safe_steps++;
+        L->n.safe_steps++;
     }
     return ss_error_set(err, SS_EMAXITER, "event search exhausted %d safe "
-                        "steps near t = %.17g", MAX_SAFE_STEPS, t0 + s);
+                        "steps near t = %.17g", L->opts.max_safe_steps,
+                        t0 + s);
+}
+
+/* The old entry points, with a default locator whose counters go into
+ * stats (tests). */
+int ss__locate_first_root_at(event_eval_fn f, const void *ctx, int sigma,
+                             double s_start, const event_value *v0,
+                             double s_max, double t0, double rtol,
+                             locate_result *res, ss_piecewise_stats *stats,
+                             ss_error *err)
+{
+    locator L;
+    ss__locator_init(&L, rtol);
+    const event_fns ev = {f, NULL};
+    int st = ss__locate(&L, &ev, ctx, sigma, s_start, v0, s_max, t0, res,
+                        err);
+    ss__locator_add_stats(&L, stats);
+    return st;
+}
+
+int ss__locate_first_root(event_eval_fn f, const void *ctx, int sigma,
+                          double s_max, double t0, double rtol,
+                          locate_result *res, ss_piecewise_stats *stats,
+                          ss_error *err)
+{
+    return ss__locate_first_root_at(f, ctx, sigma, 0, NULL, s_max, t0, rtol,
+                                    res, stats, err);
+}
+
+int ss__locate_first_root_from(event_eval_fn f, const void *ctx, int sigma,
+                               double s_start, double s_max, double t0,
+                               double rtol, locate_result *res,
+                               ss_piecewise_stats *stats, ss_error *err)
+{
+    return ss__locate_first_root_at(f, ctx, sigma, s_start, NULL, s_max, t0,
+                                    rtol, res, stats, err);
+}
+
+void ss__locator_add_stats(const locator *L, ss_piecewise_stats *stats)
+{
+    stats->g_evals += L->n.evals + L->n.hi_evals;
+    stats->root_iters += L->n.polish_iters + L->n.brent_iters;
+    stats->safe_steps += L->n.safe_steps;
 }

@@ -27,7 +27,9 @@ static void each_extremum(event_eval_fn f, shift_ctx *c, double dur,
                           extremum_fn on, void *acc)
 {
     const ss_piecewise *pw = c->pw;
-    ss_piecewise_stats stats = {0};
+    locator L; /* (its own: the monitors' work is not the run's) */
+    ss__locator_init(&L, 1e-15);
+    const event_fns ev = {f, NULL};
     event_value v;
     f(c, 0, &v);
     /* the slope's sign just after the start */
@@ -41,8 +43,8 @@ static void each_extremum(event_eval_fn f, shift_ctx *c, double dur,
             continue;
         }
         locate_result r;
-        if (ss__locate_first_root(f, c, sigma, dur - c->s0, pw->t0 + c->s0,
-                                  1e-15, &r, &stats, NULL)
+        if (ss__locate(&L, &ev, c, sigma, 0, NULL, dur - c->s0,
+                       pw->t0 + c->s0, &r, NULL)
                 != SS_OK
             || !r.found)
             break; /* no extremum before dur (or a failure: none known) */

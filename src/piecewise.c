@@ -64,7 +64,7 @@ ss_piecewise *ss_piecewise_alloc(const ss_params *p, ss_rule rule,
     }
     pw->p = *p;
     pw->rule = rule;
-    pw->rtol = 1e-15;
+    ss__locator_init(&pw->loc, 1e-15);
     pw->scan = SS_SLIP_SCAN_ON;
     if (ss__slip_basis_init(p, &pw->slip, &pw->modes, err) != SS_OK) {
         free(pw);
@@ -90,13 +90,14 @@ double ss_piecewise_phase_start(const ss_piecewise *pw) { return pw->t0; }
 void ss_piecewise_get_stats(const ss_piecewise *pw, ss_piecewise_stats *s)
 {
     *s = pw->stats;
+    ss__locator_add_stats(&pw->loc, s);
 }
 
 int ss_piecewise_set_event_tol(ss_piecewise *pw, double rtol)
 {
     if (!(rtol >= 1e-16 && rtol <= 1e-2))
         return SS_EINVAL;
-    pw->rtol = rtol;
+    pw->loc.opts.rtol = rtol;
     return SS_OK;
 }
 

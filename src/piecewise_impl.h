@@ -28,7 +28,7 @@ struct ss_piecewise {
     ss_slip_modes modes;
     slip_basis slip;
     stick_basis stick;
-    double rtol;
+    locator loc; /* the event locator, its options and counters */
 
     /* current phase, started at t0 from deviation state y0 */
     ss_phase_kind kind;

@@ -407,6 +407,16 @@ double ss__slip_never_after_lower(const ss_piecewise *pw)
     return (1 - target / sum) / -sig;
 }
 
+/* The slip's event function in quad precision (phase_quad.c), for the
+ * locator's last steps at a near tangency. */
+static double slip_event_hi(const void *ctx, double s, double dg[4],
+                            double *tau)
+{
+    const ss_piecewise *pw = ctx;
+    return ss__phase_event_quad(&pw->p, pw->kind, 0, pw->y0, s, dg, tau);
+}
+static const event_fns slip_fns = {ss__slip_event, slip_event_hi};
+
 /* The slip's end, theta_dot = 0 (sec. 3.1.1), up to s_max: SS_OK with
  * the root in *r and, where the polish's last evaluation gives it, the
  * state there in y (*near = 1), SS_NEVER where the slip+ provably never
@@ -432,9 +442,8 @@ int ss__slip_end(ss_piecewise *pw, double s_max, locate_result *r,
         for (int k = 0;; k++) {
             double cap = k < 64 && from + span < s_max ? from + span
                                                        : s_max;
-            st = ss__locate_first_root_from(ss__slip_event, pw, pw->kind,
-                                            from, cap, pw->t0, pw->rtol,
-                                            r, &pw->stats, err);
+            st = ss__locate(&pw->loc, &slip_fns, pw, pw->kind, from, NULL,
+                            cap, pw->t0, r, err);
             if (st != SS_HORIZON || cap >= s_max)
                 break;
             if (ss__slip_never_ends(pw, r->s))
@@ -443,18 +452,15 @@ int ss__slip_end(ss_piecewise *pw, double s_max, locate_result *r,
             span *= 2;
         }
     } else
-        st = ss__locate_first_root_at(ss__slip_event, pw, pw->kind, s0,
-                                      isnan(at.g) ? NULL : &at, cap0,
-                                      pw->t0, pw->rtol, r, &pw->stats,
-                                      err);
+        st = ss__locate(&pw->loc, &slip_fns, pw, pw->kind, s0,
+                        isnan(at.g) ? NULL : &at, cap0, pw->t0, r, err);
     if (st == SS_HORIZON && s_lo < s_max) {
         /* root-free up to s_lo: on to the time itself */
         s_never = ss__slip_never_after(pw);
         double cap = ss__fmin(s_never, s_max);
         if (cap > s_lo)
-            st = ss__locate_first_root_from(ss__slip_event, pw, pw->kind,
-                                            s_lo, cap, pw->t0, pw->rtol,
-                                            r, &pw->stats, err);
+            st = ss__locate(&pw->loc, &slip_fns, pw, pw->kind, s_lo, NULL,
+                            cap, pw->t0, r, err);
     }
     /* no root up to s_max: a proof at the last point the search
      * reached (finite even for an infinite horizon) that none follows */

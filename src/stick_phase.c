@@ -241,6 +241,25 @@ void ss__stick_event_neg(const void *ctx, double s, event_value *v)
     v->g = pw->p.W * pw->p.S_f + v->g;
 }
 
+/* The release's event functions in quad precision (phase_quad.c), for the
+ * locator's last steps at a near tangency. */
+static double stick_event_pos_hi(const void *ctx, double s, double dg[4],
+                                 double *tau)
+{
+    const ss_piecewise *pw = ctx;
+    return ss__phase_event_quad(&pw->p, SS_STICK, 1, pw->y0, s, dg, tau);
+}
+static double stick_event_neg_hi(const void *ctx, double s, double dg[4],
+                                 double *tau)
+{
+    const ss_piecewise *pw = ctx;
+    return ss__phase_event_quad(&pw->p, SS_STICK, -1, pw->y0, s, dg, tau);
+}
+static const event_fns stick_pos_fns = {ss__stick_event_pos,
+                                        stick_event_pos_hi};
+static const event_fns stick_neg_fns = {ss__stick_event_neg,
+                                        stick_event_neg_hi};
+
 /* The stick's deviation state at relative time s: the particular p = P0
  * + P1 s plus exp(B s) w0, theta frozen (q' = -Omega_0). */
 int ss__stick_deviation(const ss_piecewise *pw, double s, double y[4])
@@ -314,17 +333,15 @@ int ss__stick_end(ss_piecewise *pw, double s_max, locate_result *r,
     if (s_pos >= s_max)
         st = SS_HORIZON;
     else
-        st = ss__locate_first_root_from(ss__stick_event_pos, pw, 1, s_pos,
-                                        s_max, pw->t0, pw->rtol, r,
-                                        &pw->stats, err);
+        st = ss__locate(&pw->loc, &stick_pos_fns, pw, 1, s_pos, NULL, s_max,
+                        pw->t0, r, err);
     if (st < 0)
         return st;
     if (!neg_never) {
         locate_result rn;
         double s2 = st == SS_OK ? r->s : s_max;
-        int st2 = ss__locate_first_root(ss__stick_event_neg, pw, 1, s2,
-                                        pw->t0, pw->rtol, &rn,
-                                        &pw->stats, err);
+        int st2 = ss__locate(&pw->loc, &stick_neg_fns, pw, 1, 0, NULL, s2,
+                             pw->t0, &rn, err);
         if (st2 < 0)
             return st2;
         if (st2 == SS_OK && (st != SS_OK || rn.s < r->s)) {
