@@ -210,6 +210,65 @@ double ss__bvp_quad_row(const ss_bvp_orbit *o, const ss__bvp_basis *b,
 /* column-major helpers */
 #define CM(a, ld, i, j) ((a)[(size_t)(j) * (ld) + (i)])
 
+/* Gaussian elimination with partial pivoting of the first k columns of
+ * the rows x ncols column-major a (leading dimension ld), applied to all
+ * its columns at once: the pivot rows end in rows 0..k-1, upper triangular
+ * U in the first k columns (below it: the multipliers, unused), the other
+ * rows the eliminated equations in the remaining columns.  As AUTO-07p's
+ * condensation of parameters.  Written out because the blocks are small
+ * (16 x 23 for n = 4, m = 4): LAPACK's QR (dgeqrf, dormqr) spent most of
+ * its time in per-column BLAS calls and argument checks, 60 % of a whole
+ * continuation.  Pivoting (|multipliers| <= 1) rather than reflecting
+ * also keeps large Floquet multipliers better: at a mesh point (stage 2)
+ * the two blocks' rows have disjoint v_0 and v_(k+1) columns, and a row
+ * operation adds a multiple of one into the other's zeros there, where a
+ * reflection subtracts nearly equal parts (its lower block is
+ * 1 - tau v v^T, small when the pivot column is mostly in the new rows).
+ * Measured: the multiplier 1e8 of test_bvp's linear direction converges
+ * with NTST to 1e-12 relative (1.5e-9 at NTST 40, 4e-13 at 120), where
+ * the reflections stalled at 1e-8 to 2e-7, 1e8 times the rounding unit.
+ * Returns 0, or c + 1 when column c has no non-zero pivot (singular). */
+static int lu_elim(double *a, int ld, int rows, int k, int ncols)
+{
+    for (int c = 0; c < k; c++) {
+        double *x = a + (size_t)c * ld;
+        int p = c;
+        double amax = fabs(x[c]);
+        for (int r = c + 1; r < rows; r++)
+            if (fabs(x[r]) > amax)
+                amax = fabs(x[r]), p = r;
+        if (!(amax > 0))
+            return c + 1;
+        if (p != c)
+            for (int j = c; j < ncols; j++) {
+                double *y = a + (size_t)j * ld, t = y[c];
+                y[c] = y[p], y[p] = t;
+            }
+        double inv = 1 / x[c];
+        for (int r = c + 1; r < rows; r++)
+            x[r] *= inv;
+        for (int j = c + 1; j < ncols; j++) {
+            double *y = a + (size_t)j * ld, piv = y[c];
+            if (piv != 0)
+                for (int r = c + 1; r < rows; r++)
+                    y[r] -= x[r] * piv;
+        }
+    }
+    return 0;
+}
+
+/* kv := kv R^-1 for R the k x k upper triangle of a (ld): R^T kv^T = kv^T
+ * by forward substitution */
+static void trsv_rt(const double *a, int ld, int k, double *kv)
+{
+    for (int r = 0; r < k; r++) {
+        double s = kv[r];
+        for (int q = 0; q < r; q++)
+            s -= CM(a, ld, q, r) * kv[q];
+        kv[r] = s / CM(a, ld, r, r);
+    }
+}
+
 int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                   const double *brow, const double *brhs, int with_residual,
                   double *delta, double *Pout, double *Qout, double *rnorm,
@@ -219,24 +278,19 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
     const int nb = np, mn = m * n, nI = (m - 1) * n;
     const int nrest = 2 * n + np + 1, ncol_loc = nI + nrest;
     const int nv = Nm * n + np;
-    /* LAPACK's workspace: the _work calls skip LAPACKE's NaN scans and
-     * allocations (a fifth of the time on these small blocks) */
-    enum { LWORK = 64 * SS_BVP_NMAX * (SS_BVP_NCOL_MAX + 1) };
-    double work[LWORK];
     ss__bvp_basis b;
     ss__bvp_basis_init(m, &b);
     int st = SS_OK;
-    /* storage: per interval the QR'd local block and tau; per mesh point
+    /* storage: per interval the QR'd local block; per mesh point
      * of the second stage its top rows */
     size_t loc_sz = (size_t)mn * ncol_loc;
     double *loc = malloc((size_t)N * loc_sz * sizeof *loc);
-    double *tau = malloc((size_t)N * (nI + 1) * sizeof *tau);
     const int ntop = 3 * n + np + 1;
     double *top = malloc((size_t)N * n * ntop * sizeof *top);
     /* border rows reduced onto the mesh points: G[b][j][c], j = 0..N */
     double *G = calloc((size_t)nb * (N + 1) * n, sizeof *G);
     double Gp[2 * 2] = {0}, rb[2] = {0};
-    if (!loc || !tau || !top || !G) {
+    if (!loc || !top || !G) {
         st = ss_error_set(err, SS_ENOMEM, "collocation: out of memory");
         goto done;
     }
@@ -297,14 +351,9 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
             }
         }
         if (nI > 0) {
-            double *t = tau + (size_t)j * (nI + 1);
-            if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, mn, nI, a, mn, t, work,
-                                    LWORK) != 0
-                || LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', mn, nrest,
-                                       nI, a, mn, t, a + (size_t)nI * mn, mn,
-                                       work, LWORK) != 0) {
-                st = ss_error_set(err, SS_ELAPACK, "collocation: QR of "
-                                  "interval %d failed", j);
+            if (lu_elim(a, mn, mn, nI, ncol_loc) != 0) {
+                st = ss_error_set(err, SS_ELAPACK, "collocation: "
+                                  "singular block at interval %d", j);
                 goto done;
             }
             /* border rows: eliminate the interior nodes */
@@ -315,12 +364,7 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                         kv[(k - 1) * n + c]
                             = brow[(size_t)q * nv + (j * m + k) * n + c];
                 /* k = g R^-1: solve R^T k^T = g^T */
-                if (LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'T', 'N', nI,
-                                        1, a, mn, kv, nI) != 0) {
-                    st = ss_error_set(err, SS_ELAPACK, "collocation: "
-                                      "singular block at interval %d", j);
-                    goto done;
-                }
+                trsv_rt(a, mn, nI, kv);
                 for (int col = 0; col < nrest; col++) {
                     double s = 0;
                     for (int r = 0; r < nI; r++)
@@ -356,13 +400,12 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
     {
         const int rows = 2 * n, cols = n + ntop - n; /* v_k | rest */
         double S[4 * SS_BVP_NMAX * (3 * SS_BVP_NMAX + 3) + 64];
-        double ts[SS_BVP_NMAX];
         (void)cols;
         for (int k = 1; k < N; k++) {
             const double *a = loc + (size_t)k * loc_sz;
             /* S column-major, rows 2n, columns: v_k (n), v_0 (n),
              * v_{k+1} (n), p (np), rhs */
-            memset(S, 0, sizeof S);
+            memset(S, 0, (size_t)rows * (3 * n + np + 1) * sizeof *S);
             for (int r = 0; r < n; r++) {
                 for (int c = 0; c < n; c++) {
                     CM(S, rows, r, c) = Qc[r * n + c];
@@ -380,14 +423,9 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                 CM(S, rows, n + r, 3 * n + np)
                     = CM(a, mn, nI + r, nI + 2 * n + np);
             }
-            if (LAPACKE_dgeqrf_work(LAPACK_COL_MAJOR, rows, n, S, rows, ts,
-                                    work, LWORK) != 0
-                || LAPACKE_dormqr_work(LAPACK_COL_MAJOR, 'L', 'T', rows,
-                                       2 * n + np + 1, n, S, rows, ts,
-                                       S + (size_t)n * rows, rows, work,
-                                       LWORK) != 0) {
-                st = ss_error_set(err, SS_ELAPACK, "collocation: QR at "
-                                  "mesh point %d failed", k);
+            if (lu_elim(S, rows, rows, n, 3 * n + np + 1) != 0) {
+                st = ss_error_set(err, SS_ELAPACK, "collocation: "
+                                  "singular block at mesh point %d", k);
                 goto done;
             }
             double *tk = top + (size_t)k * n * ntop;
@@ -410,12 +448,7 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                 double *gk = G + ((size_t)q * (N + 1) + k) * n;
                 double kv[SS_BVP_NMAX];
                 memcpy(kv, gk, (size_t)n * sizeof *kv);
-                if (LAPACKE_dtrtrs_work(LAPACK_COL_MAJOR, 'U', 'T', 'N', n, 1,
-                                        S, rows, kv, n) != 0) {
-                    st = ss_error_set(err, SS_ELAPACK, "collocation: "
-                                      "singular block at mesh point %d", k);
-                    goto done;
-                }
+                trsv_rt(S, rows, n, kv);
                 double *g0 = G + ((size_t)q * (N + 1)) * n;
                 double *g1 = G + ((size_t)q * (N + 1) + k + 1) * n;
                 for (int c = 0; c < n; c++) {
@@ -533,7 +566,6 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
         *rnorm = res_max;
 done:
     free(loc);
-    free(tau);
     free(top);
     free(G);
     return st;
