@@ -22,18 +22,41 @@ void ss_bvp_opts_default(ss_bvp_opts *o)
 
 void ss__bvp_lagrange(int m, double s, double *l, double *dl)
 {
+    /* in x = m s the nodes are the integers 0..m: l_k(x) = prod_{q != k}
+     * (x - q) / prod_{q != k} (k - q), the denominator (-1)^(m-k) k!
+     * (m-k)!, so that no division is left (this is evaluated at every
+     * sample of every described orbit) */
+    double x = m * s, wk = 1;
+    for (int q = 1; q <= m; q++)
+        wk *= -q;          /* k = 0: prod_{q=1..m} (0 - q) */
+    if (!dl) {
+        double pre[SS_BVP_NCOL_MAX + 2], suf[SS_BVP_NCOL_MAX + 2];
+        pre[0] = 1;
+        for (int q = 0; q < m; q++)
+            pre[q + 1] = pre[q] * (x - q);
+        suf[m] = 1;
+        for (int q = m; q > 0; q--)
+            suf[q - 1] = suf[q] * (x - q);
+        for (int k = 0; k <= m; k++) {
+            l[k] = pre[k] * suf[k] / wk;
+            /* next denominator: wk * (k + 1) / (k - m) */
+            if (k < m)
+                wk = wk * (k + 1) / (k - m);
+        }
+        return;
+    }
     for (int k = 0; k <= m; k++) {
-        double sk = (double)k / m, p = 1, dp = 0;
+        double p = 1, dp = 0;
         for (int q = 0; q <= m; q++) {
             if (q == k)
                 continue;
-            double sq = (double)q / m, f = (s - sq) / (sk - sq);
-            dp = dp * f + p / (sk - sq);
-            p *= f;
+            dp = dp * (x - q) + p;
+            p *= x - q;
         }
-        l[k] = p;
-        if (dl)
-            dl[k] = dp;
+        l[k] = p / wk;
+        dl[k] = m * dp / wk;
+        if (k < m)
+            wk = wk * (k + 1) / (k - m);
     }
 }
 
@@ -227,14 +250,18 @@ double ss__bvp_quad_row(const ss_bvp_orbit *o, const ss__bvp_basis *b,
  * Measured: the multiplier 1e8 of test_bvp's linear direction converges
  * with NTST to 1e-12 relative (1.5e-9 at NTST 40, 4e-13 at 120), where
  * the reflections stalled at 1e-8 to 2e-7, 1e8 times the rounding unit.
- * Returns 0, or c + 1 when column c has no non-zero pivot (singular). */
-static int lu_elim(double *a, int ld, int rows, int k, int ncols)
+ * Pivots are sought in the first prows rows only: the rows below them
+ * (the border rows) are eliminated along, in the same vectorised loops,
+ * instead of by a triangular solve of their own.  Returns 0, or c + 1 when
+ * column c has no non-zero pivot (singular). */
+static int lu_elim(double *a, int ld, int prows, int rows, int k,
+                   int ncols)
 {
     for (int c = 0; c < k; c++) {
         double *x = a + (size_t)c * ld;
         int p = c;
         double amax = fabs(x[c]);
-        for (int r = c + 1; r < rows; r++)
+        for (int r = c + 1; r < prows; r++)
             if (fabs(x[r]) > amax)
                 amax = fabs(x[r]), p = r;
         if (!(amax > 0))
@@ -257,18 +284,6 @@ static int lu_elim(double *a, int ld, int rows, int k, int ncols)
     return 0;
 }
 
-/* kv := kv R^-1 for R the k x k upper triangle of a (ld): R^T kv^T = kv^T
- * by forward substitution */
-static void trsv_rt(const double *a, int ld, int k, double *kv)
-{
-    for (int r = 0; r < k; r++) {
-        double s = kv[r];
-        for (int q = 0; q < r; q++)
-            s -= CM(a, ld, q, r) * kv[q];
-        kv[r] = s / CM(a, ld, r, r);
-    }
-}
-
 int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                   const double *brow, const double *brhs, int with_residual,
                   double *delta, double *Pout, double *Qout, double *rnorm,
@@ -283,7 +298,8 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
     int st = SS_OK;
     /* storage: per interval the QR'd local block; per mesh point
      * of the second stage its top rows */
-    size_t loc_sz = (size_t)mn * ncol_loc;
+    const int ld = mn + nb;     /* the interval's rows, then the border's */
+    size_t loc_sz = (size_t)ld * ncol_loc;
     double *loc = malloc((size_t)N * loc_sz * sizeof *loc);
     const int ntop = 3 * n + np + 1;
     double *top = malloc((size_t)N * n * ntop * sizeof *top);
@@ -328,56 +344,54 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                                   o->mesh[j] + h * b.z[i]);
                 goto done;
             }
+            /* D_ik I - h T L_ik J_i, column by column (rows contiguous) */
+            for (int k = 0; k <= m; k++) {
+                int col0 = k == 0 ? nI : k == m ? nI + n : (k - 1) * n;
+                double hTL = h * o->T * b.L[i][k];
+                for (int d = 0; d < n; d++) {
+                    double *col = a + (size_t)(col0 + d) * ld + i * n;
+                    for (int c = 0; c < n; c++)
+                        col[c] = -hTL * J[c * n + d];
+                    col[d] += b.D[i][k];
+                }
+            }
             for (int c = 0; c < n; c++) {
                 int row = i * n + c;
-                for (int k = 0; k <= m; k++) {
-                    int col0 = k == 0 ? nI : k == m ? nI + n : (k - 1) * n;
-                    for (int d = 0; d < n; d++)
-                        CM(a, mn, row, col0 + d)
-                            = (c == d ? b.D[i][k] : 0)
-                              - h * o->T * J[c * n + d] * b.L[i][k];
-                }
-                CM(a, mn, row, nI + 2 * n) = -h * f[c];
+                CM(a, ld, row, nI + 2 * n) = -h * f[c];
                 if (np > 1)
-                    CM(a, mn, row, nI + 2 * n + 1) = -h * o->T * fmu[c];
+                    CM(a, ld, row, nI + 2 * n + 1) = -h * o->T * fmu[c];
                 if (with_residual) {
                     double r = 0;
                     for (int k = 0; k <= m; k++)
                         r += b.D[i][k] * uj[k * n + c];
                     r -= h * o->T * f[c];
                     res_max = fmax(res_max, fabs(r));
-                    CM(a, mn, row, nI + 2 * n + np) = -r;
+                    CM(a, ld, row, nI + 2 * n + np) = -r;
                 }
             }
         }
         if (nI > 0) {
-            if (lu_elim(a, mn, mn, nI, ncol_loc) != 0) {
+            /* the border rows' interior coefficients, eliminated along */
+            for (int q = 0; q < nb; q++)
+                for (int k = 1; k < m; k++)
+                    for (int c = 0; c < n; c++)
+                        CM(a, ld, mn + q, (k - 1) * n + c)
+                            = brow[(size_t)q * nv + (j * m + k) * n + c];
+            if (lu_elim(a, ld, mn, ld, nI, ncol_loc) != 0) {
                 st = ss_error_set(err, SS_ELAPACK, "collocation: "
                                   "singular block at interval %d", j);
                 goto done;
             }
-            /* border rows: eliminate the interior nodes */
             for (int q = 0; q < nb; q++) {
-                double kv[SS_BVP_NMAX * SS_BVP_NCOL_MAX];
-                for (int k = 1; k < m; k++)
-                    for (int c = 0; c < n; c++)
-                        kv[(k - 1) * n + c]
-                            = brow[(size_t)q * nv + (j * m + k) * n + c];
-                /* k = g R^-1: solve R^T k^T = g^T */
-                trsv_rt(a, mn, nI, kv);
-                for (int col = 0; col < nrest; col++) {
-                    double s = 0;
-                    for (int r = 0; r < nI; r++)
-                        s += kv[r] * CM(a, mn, r, nI + col);
-                    if (col < n)
-                        G[((size_t)q * (N + 1) + j) * n + col] -= s;
-                    else if (col < 2 * n)
-                        G[((size_t)q * (N + 1) + j + 1) * n + col - n] -= s;
-                    else if (col < 2 * n + np)
-                        Gp[q * np + col - 2 * n] -= s;
-                    else
-                        rb[q] -= s;
+                double *g0 = G + ((size_t)q * (N + 1) + j) * n;
+                double *g1 = G + ((size_t)q * (N + 1) + j + 1) * n;
+                for (int c = 0; c < n; c++) {
+                    g0[c] += CM(a, ld, mn + q, nI + c);
+                    g1[c] += CM(a, ld, mn + q, nI + n + c);
                 }
+                for (int p = 0; p < np; p++)
+                    Gp[q * np + p] += CM(a, ld, mn + q, nI + 2 * n + p);
+                rb[q] += CM(a, ld, mn + q, nI + 2 * n + np);
             }
         }
     }
@@ -389,41 +403,53 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
         const double *a = loc;
         for (int r = 0; r < n; r++) {
             for (int c = 0; c < n; c++) {
-                Pc[r * n + c] = CM(a, mn, nI + r, nI + c);
-                Qc[r * n + c] = CM(a, mn, nI + r, nI + n + c);
+                Pc[r * n + c] = CM(a, ld, nI + r, nI + c);
+                Qc[r * n + c] = CM(a, ld, nI + r, nI + n + c);
             }
             for (int p = 0; p < np; p++)
-                Cc[r * np + p] = CM(a, mn, nI + r, nI + 2 * n + p);
-            rc[r] = CM(a, mn, nI + r, nI + 2 * n + np);
+                Cc[r * np + p] = CM(a, ld, nI + r, nI + 2 * n + p);
+            rc[r] = CM(a, ld, nI + r, nI + 2 * n + np);
         }
     }
     {
-        const int rows = 2 * n, cols = n + ntop - n; /* v_k | rest */
-        double S[4 * SS_BVP_NMAX * (3 * SS_BVP_NMAX + 3) + 64];
-        (void)cols;
+        /* S column-major, rows: the 2n condensed equations, then the nb
+         * border rows; columns: v_k (n), v_0 (n), v_{k+1} (n), p (np),
+         * rhs */
+        const int rows = 2 * n + nb, ncs = 3 * n + np + 1;
+        double S[(2 * SS_BVP_NMAX + 2) * (3 * SS_BVP_NMAX + 3)];
         for (int k = 1; k < N; k++) {
             const double *a = loc + (size_t)k * loc_sz;
-            /* S column-major, rows 2n, columns: v_k (n), v_0 (n),
-             * v_{k+1} (n), p (np), rhs */
-            memset(S, 0, (size_t)rows * (3 * n + np + 1) * sizeof *S);
+            memset(S, 0, (size_t)rows * ncs * sizeof *S);
             for (int r = 0; r < n; r++) {
                 for (int c = 0; c < n; c++) {
                     CM(S, rows, r, c) = Qc[r * n + c];
                     CM(S, rows, r, n + c) = Pc[r * n + c];
-                    CM(S, rows, n + r, c) = CM(a, mn, nI + r, nI + c);
+                    CM(S, rows, n + r, c) = CM(a, ld, nI + r, nI + c);
                     CM(S, rows, n + r, 2 * n + c)
-                        = CM(a, mn, nI + r, nI + n + c);
+                        = CM(a, ld, nI + r, nI + n + c);
                 }
                 for (int p = 0; p < np; p++) {
                     CM(S, rows, r, 3 * n + p) = Cc[r * np + p];
                     CM(S, rows, n + r, 3 * n + p)
-                        = CM(a, mn, nI + r, nI + 2 * n + p);
+                        = CM(a, ld, nI + r, nI + 2 * n + p);
                 }
                 CM(S, rows, r, 3 * n + np) = rc[r];
                 CM(S, rows, n + r, 3 * n + np)
-                    = CM(a, mn, nI + r, nI + 2 * n + np);
+                    = CM(a, ld, nI + r, nI + 2 * n + np);
             }
-            if (lu_elim(S, rows, rows, n, 3 * n + np + 1) != 0) {
+            for (int q = 0; q < nb; q++) {
+                const double *gq = G + (size_t)q * (N + 1) * n;
+                for (int c = 0; c < n; c++) {
+                    CM(S, rows, 2 * n + q, c) = gq[(size_t)k * n + c];
+                    CM(S, rows, 2 * n + q, n + c) = gq[c];
+                    CM(S, rows, 2 * n + q, 2 * n + c)
+                        = gq[(size_t)(k + 1) * n + c];
+                }
+                for (int p = 0; p < np; p++)
+                    CM(S, rows, 2 * n + q, 3 * n + p) = Gp[q * np + p];
+                CM(S, rows, 2 * n + q, 3 * n + np) = rb[q];
+            }
+            if (lu_elim(S, rows, 2 * n, rows, n, ncs) != 0) {
                 st = ss_error_set(err, SS_ELAPACK, "collocation: "
                                   "singular block at mesh point %d", k);
                 goto done;
@@ -443,34 +469,18 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                     Cc[r * np + p] = CM(S, rows, n + r, 3 * n + p);
                 rc[r] = CM(S, rows, n + r, 3 * n + np);
             }
-            /* border rows: eliminate v_k */
+            /* the border rows with v_k eliminated */
             for (int q = 0; q < nb; q++) {
-                double *gk = G + ((size_t)q * (N + 1) + k) * n;
-                double kv[SS_BVP_NMAX];
-                memcpy(kv, gk, (size_t)n * sizeof *kv);
-                trsv_rt(S, rows, n, kv);
-                double *g0 = G + ((size_t)q * (N + 1)) * n;
-                double *g1 = G + ((size_t)q * (N + 1) + k + 1) * n;
+                double *gq = G + (size_t)q * (N + 1) * n;
                 for (int c = 0; c < n; c++) {
-                    double sx = 0, sy = 0;
-                    for (int r = 0; r < n; r++) {
-                        sx += kv[r] * CM(S, rows, r, n + c);
-                        sy += kv[r] * CM(S, rows, r, 2 * n + c);
-                    }
-                    g0[c] -= sx;
-                    g1[c] -= sy;
+                    gq[(size_t)k * n + c] = 0;
+                    gq[c] = CM(S, rows, 2 * n + q, n + c);
+                    gq[(size_t)(k + 1) * n + c]
+                        = CM(S, rows, 2 * n + q, 2 * n + c);
                 }
-                for (int p = 0; p < np; p++) {
-                    double s = 0;
-                    for (int r = 0; r < n; r++)
-                        s += kv[r] * CM(S, rows, r, 3 * n + p);
-                    Gp[q * np + p] -= s;
-                }
-                double s = 0;
-                for (int r = 0; r < n; r++)
-                    s += kv[r] * CM(S, rows, r, 3 * n + np);
-                rb[q] -= s;
-                memset(gk, 0, (size_t)n * sizeof *gk);
+                for (int p = 0; p < np; p++)
+                    Gp[q * np + p] = CM(S, rows, 2 * n + q, 3 * n + p);
+                rb[q] = CM(S, rows, 2 * n + q, 3 * n + np);
             }
         }
     }
@@ -536,24 +546,25 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
             const double *a = loc + (size_t)j * loc_sz;
             const double *vl = delta + (size_t)j * m * n;
             const double *vr = delta + (size_t)((j + 1) % N) * m * n;
-            double x[SS_BVP_NMAX * SS_BVP_NCOL_MAX];
-            for (int r = 0; r < nI; r++) {
-                double s = CM(a, mn, r, nI + 2 * n + np);
-                for (int c = 0; c < n; c++)
-                    s -= CM(a, mn, r, nI + c) * vl[c]
-                         + CM(a, mn, r, nI + n + c) * vr[c];
-                for (int p = 0; p < np; p++)
-                    s -= CM(a, mn, r, nI + 2 * n + p) * pv[p];
-                x[r] = s;
-            }
-            for (int r = nI - 1; r >= 0; r--) {
-                double s = x[r];
-                for (int c = r + 1; c < nI; c++)
-                    s -= CM(a, mn, r, c) * x[c];
-                x[r] = s / CM(a, mn, r, r);
-            }
-            memcpy(delta + ((size_t)j * m + 1) * n, x,
+            /* by columns (contiguous in a): x = rhs - [X Y C] (vl vr p),
+             * then U x = x from the last row up */
+            double *x = delta + ((size_t)j * m + 1) * n;
+            memcpy(x, a + (size_t)(nI + 2 * n + np) * ld,
                    (size_t)nI * sizeof *x);
+            for (int c = 0; c < 2 * n + np; c++) {
+                double v = c < n ? vl[c] : c < 2 * n ? vr[c - n]
+                                                     : pv[c - 2 * n];
+                const double *col = a + (size_t)(nI + c) * ld;
+                for (int r = 0; r < nI; r++)
+                    x[r] -= col[r] * v;
+            }
+            for (int c = nI - 1; c >= 0; c--) {
+                const double *col = a + (size_t)c * ld;
+                double v = x[c] / col[c];
+                x[c] = v;
+                for (int r = 0; r < c; r++)
+                    x[r] -= col[r] * v;
+            }
         }
     }
     for (int i = 0; i < nv; i++)
