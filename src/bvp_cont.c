@@ -144,6 +144,14 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
             && fabs(c->delta[c->nu]) <= 1e3 * c->bo.tol * (1 + U->T)
             && fabs(c->delta[c->nu + 1]) <= 1e3 * c->bo.tol * (1 + fabs(U->mu)))
             return SS_OK;
+        /* a correction no smaller than the one before: Newton is not
+         * converging from this prediction; the step is refused and halved
+         * at once rather than after newton_max iterations (measured on the
+         * bench's beta_v branch: 12 of 14 such failures ran all 12) */
+        if (it >= 2 && du > du_prev)
+            return ss_error_set(err, SS_EMAXITER, "corrector: the "
+                                "correction grows (%.3g after %.3g)", du,
+                                du_prev);
         du_prev = du;
     }
     return ss_error_set(err, SS_EMAXITER, "corrector: no convergence in %d "

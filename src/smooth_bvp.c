@@ -51,11 +51,42 @@ static int sm_jac(void *vc, double mu, const double *y, double *J,
 
 /* ---- description ------------------------------------------------------- */
 
+/* q' (the fourth component) at t, periodic: only the one component, as
+ * ss_bvp_eval would give it (the description samples it some thousand
+ * times an orbit, a tenth of a continuation's time with all four) */
 static double qdot_at(const ss_bvp_orbit *o, double t)
 {
-    double y[4];
-    ss_bvp_eval(o, t, y);
-    return y[3];
+    t -= floor(t);
+    int lo = 0, hi = o->ntst, m = o->ncol;
+    while (hi - lo > 1) {
+        int mid = (lo + hi) / 2;
+        if (o->mesh[mid] <= t)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    double l[SS_BVP_NCOL_MAX + 1];
+    ss__bvp_lagrange(m, (t - o->mesh[lo]) / (o->mesh[lo + 1] - o->mesh[lo]),
+                     l, NULL);
+    const double *u = o->u + (size_t)lo * m * 4 + 3;
+    double v = 0;
+    for (int k = 0; k <= m; k++)
+        v += l[k] * u[(size_t)k * 4];
+    return v;
+}
+
+/* q' at the sample s = q / SUB of interval j, with the basis at those
+ * samples in L[q] */
+static double qdot_sample(const ss_bvp_orbit *o, int j, const double *L,
+                          int q)
+{
+    int m = o->ncol;
+    const double *u = o->u + (size_t)j * m * 4 + 3;
+    const double *l = L + (size_t)q * (SS_BVP_NCOL_MAX + 1);
+    double v = 0;
+    for (int k = 0; k <= m; k++)
+        v += l[k] * u[(size_t)k * 4];
+    return v;
 }
 
 /* the largest q' on [a, b] by golden section (unimodal there) */
@@ -103,13 +134,16 @@ int ss_smooth_bvp_describe(void *vc, const ss_bvp_orbit *o,
     with_mu(c, o->mu, &q);
     double Om = q.Omega_0, eps = c->eps_stick;
     int N = o->ntst, K = N * SUB;
+    double L[SUB + 1][SS_BVP_NCOL_MAX + 1];
+    for (int q = 0; q <= SUB; q++)
+        ss__bvp_lagrange(o->ncol, (double)q / SUB, L[q], NULL);
     /* the largest theta_dot: the best sample, refined */
     double best = -HUGE_VAL, tb = 0;
     for (int k = 0; k < K; k++) {
         int j = k / SUB;
         double t = o->mesh[j] + (o->mesh[j + 1] - o->mesh[j]) * (k % SUB)
                                     / SUB;
-        double v = qdot_at(o, t);
+        double v = qdot_sample(o, j, L[0], k % SUB);
         if (v > best)
             best = v, tb = t;
     }
@@ -136,7 +170,7 @@ int ss_smooth_bvp_describe(void *vc, const ss_bvp_orbit *o,
                                                    * ((k - 1) % SUB + 1) / SUB;
         if (k % SUB == 0 && k < K)
             t = o->mesh[k / SUB];
-        double v = qdot_at(o, t);
+        double v = qdot_sample(o, j, L[0], (k - 1) % SUB + 1);
         if (prev_v < 0 && v >= 0) {
             ts = bisect_level(o, prev_t, t, 0, 0);
             found = 1;
@@ -163,10 +197,8 @@ int ss_smooth_bvp_describe(void *vc, const ss_bvp_orbit *o,
         if (a < 0 && b < 0)
             stick += t1 - t0;
         else if ((a < 0) != (b < 0)) {
-            double tc = bisect_level(o, t0, t1, eps - Om * 0, 0);
             /* the crossing of |q' + Om| = eps */
-            tc = t0;
-            double lo = t0, hi = t1, fl = a;
+            double tc, lo = t0, hi = t1, fl = a;
             for (int i = 0; i < 60; i++) {
                 double mid = 0.5 * (lo + hi);
                 double fm = fabs(qdot_at(o, mid) + Om) - eps;
