@@ -8,6 +8,10 @@
 #include <gsl/gsl_integration.h>
 #include "stickslip/bvp.h"
 
+/* max without libm's call (fmax is one on plain x86-64, for its NaN
+ * rule, which this keeps: a NaN b leaves a) */
+static inline double maxd(double a, double b) { return b > a ? b : a; }
+
 void ss_bvp_opts_default(ss_bvp_opts *o)
 {
     o->ntst = SS_BVP_DEFAULT_NTST;
@@ -254,8 +258,8 @@ double ss__bvp_quad_row(const ss_bvp_orbit *o, const ss__bvp_basis *b,
  * (the border rows) are eliminated along, in the same vectorised loops,
  * instead of by a triangular solve of their own.  Returns 0, or c + 1 when
  * column c has no non-zero pivot (singular). */
-static int lu_elim(double *a, int ld, int prows, int rows, int k,
-                   int ncols)
+static inline __attribute__((always_inline)) int
+lu_elim_body(double *a, int ld, int prows, int rows, int k, int ncols)
 {
     for (int c = 0; c < k; c++) {
         double *x = a + (size_t)c * ld;
@@ -282,6 +286,18 @@ static int lu_elim(double *a, int ld, int prows, int rows, int k,
         }
     }
     return 0;
+}
+
+/* lu_elim with the sizes of the common case (n = 4, m = 4, two border
+ * rows) known to the compiler, which then unrolls and vectorises the
+ * loops over rows: a quarter of the elimination's time */
+static int lu_elim(double *a, int ld, int prows, int rows, int k, int ncols)
+{
+    if (ld == 18 && prows == 16 && rows == 18 && k == 12 && ncols == 23)
+        return lu_elim_body(a, 18, 16, 18, 12, 23);
+    if (ld == 10 && prows == 8 && rows == 10 && k == 4 && ncols == 15)
+        return lu_elim_body(a, 10, 8, 10, 4, 15);
+    return lu_elim_body(a, ld, prows, rows, k, ncols);
 }
 
 int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
@@ -365,7 +381,7 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                     for (int k = 0; k <= m; k++)
                         r += b.D[i][k] * uj[k * n + c];
                     r -= h * o->T * f[c];
-                    res_max = fmax(res_max, fabs(r));
+                    res_max = maxd(res_max, fabs(r));
                     CM(a, ld, row, nI + 2 * n + np) = -r;
                 }
             }
@@ -620,7 +636,7 @@ static double max_abs(const double *v, size_t k)
 {
     double s = 0;
     for (size_t i = 0; i < k; i++)
-        s = fmax(s, fabs(v[i]));
+        s = maxd(s, fabs(v[i]));
     return s;
 }
 

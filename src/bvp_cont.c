@@ -20,6 +20,11 @@
 #include <gsl/gsl_roots.h>
 #include "stickslip/bvp.h"
 
+/* max and min without libm's call (fmax is one on plain x86-64, for its
+ * NaN rule, which these keep: a NaN b leaves a) */
+static inline double maxd(double a, double b) { return b > a ? b : a; }
+static inline double mind(double a, double b) { return b < a ? b : a; }
+
 #define COS_MAX_TURN 0.9       /* cos of the largest turn of the tangent */
 #define AMP_HOPF 1e-7          /* relative amplitude: the equilibrium */
 #define CREEP_STEP 1.0         /* creeping: steps below 1e4 CREEP_STEP hmin */
@@ -76,7 +81,7 @@ static void set_weights(cont *c, const ss_bvp_orbit *U)
 {
     double su = 0;
     for (size_t i = 0; i < nvals(U); i++)
-        su = fmax(su, fabs(U->u[i]));
+        su = maxd(su, fabs(U->u[i]));
     c->wu = 1 / (su > 1e-12 ? su * su : 1e-24);
 }
 
@@ -107,17 +112,26 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
     double Tp = U->T, mup = U->mu;
     double us = 0;
     for (size_t i = 0; i < c->nu; i++)
-        us = fmax(us, fabs(U->u[i]));
+        us = maxd(us, fabs(U->u[i]));
     double du_prev = HUGE_VAL;
+    /* the border rows' coefficients depend on the mesh, the phase
+     * reference and the tangent only: formed once; each iteration's
+     * values are their products with U (the quadrature is linear in U,
+     * and U's last node is its first) */
+    memset(c->row, 0, 2 * nv * sizeof *c->row);
+    ss__bvp_quad_row(U, &c->b, c->g2, 1, r0);
+    ss__bvp_quad_row(U, &c->b, c->g1, c->wu, r1);
+    r1[c->nu] = c->wT * t->T;
+    r1[c->nu + 1] = c->wmu * t->mu;
     for (int it = 1; it <= c->bo.newton_max; it++) {
-        memset(c->row, 0, 2 * nv * sizeof *c->row);
-        double ph = ss__bvp_quad_row(U, &c->b, c->g2, 1, r0) - cph;
-        double ar = c->wu * (ss__bvp_quad_row(U, &c->b, c->g1, c->wu, r1)
-                             - carc)
-                    + c->wT * t->T * (U->T - Tp)
+        double q0 = 0, q1 = 0;    /* int <U, g2>, wu int <U, g1> */
+        for (size_t i = 0; i < c->nu; i++) {
+            q0 += r0[i] * U->u[i];
+            q1 += r1[i] * U->u[i];
+        }
+        double ph = q0 - cph;
+        double ar = (q1 - c->wu * carc) + c->wT * t->T * (U->T - Tp)
                     + c->wmu * t->mu * (U->mu - mup);
-        r1[c->nu] = c->wT * t->T;
-        r1[c->nu + 1] = c->wmu * t->mu;
         double rhs[2] = {-ph, -ar};
         int st = ss__bvp_solve(c->sys, U, 2, c->row, rhs, 1, c->delta, NULL,
                                NULL, NULL, err);
@@ -130,7 +144,7 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
         U->mu += c->delta[c->nu + 1];
         double du = 0;
         for (size_t i = 0; i < c->nu; i++)
-            du = fmax(du, fabs(c->delta[i]));
+            du = maxd(du, fabs(c->delta[i]));
         *its = it;
         if (!(U->T > 0) || !isfinite(U->mu))
             return ss_error_set(err, SS_EMAXITER, "corrector: the period "
@@ -201,7 +215,7 @@ static double amplitude(const ss_bvp_orbit *U)
         double lo = HUGE_VAL, hi = -HUGE_VAL, s = 0;
         for (int g = 0; g < U->ntst * U->ncol; g++) {
             double v = U->u[(size_t)g * U->n + k];
-            lo = fmin(lo, v), hi = fmax(hi, v), s = fmax(s, fabs(v));
+            lo = mind(lo, v), hi = maxd(hi, v), s = maxd(s, fabs(v));
         }
         a = fmax(a, (hi - lo) / (1 + s));
     }
