@@ -43,6 +43,8 @@ typedef struct cont {
     ss_cont_result *res;
     const ss_cont_opts *opts;
     int regular;
+    int impatient;              /* correct() gives up when a correction
+                                   grows (see there) */
 } cont;
 
 static size_t nvals(const ss_bvp_orbit *o)
@@ -158,11 +160,15 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
             && fabs(c->delta[c->nu]) <= 1e3 * c->bo.tol * (1 + U->T)
             && fabs(c->delta[c->nu + 1]) <= 1e3 * c->bo.tol * (1 + fabs(U->mu)))
             return SS_OK;
-        /* a correction no smaller than the one before: Newton is not
-         * converging from this prediction; the step is refused and halved
-         * at once rather than after newton_max iterations (measured on the
-         * bench's beta_v branch: 12 of 14 such failures ran all 12) */
-        if (it >= 2 && du > du_prev)
+        /* a correction larger than the one before: Newton is probably
+         * not converging from this prediction; on a step's first try it
+         * is refused and halved at once rather than after newton_max
+         * iterations (on the bench's beta_v branch 12 of 14 refused steps
+         * had run all 12).  Only there: the retries, and the searches for
+         * special points, run Newton out, since a correction may grow for
+         * a while before it converges (on the W branch at W = 7.15e5,
+         * after a mesh adaptation, every step size was refused so) */
+        if (c->impatient && it >= 2 && du > du_prev)
             return ss_error_set(err, SS_EMAXITER, "corrector: the "
                                 "correction grows (%.3g after %.3g)", du,
                                 du_prev);
@@ -498,6 +504,9 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
     ss__bvp_basis_init(c.m, &c.b);
     ss_bvp_orbit U = {0}, t = {0}, V = {0}, tv = {0}, kv = {0};
     int have_k = 0;    /* kv: the tangent's change per unit step */
+    ss_bvp_orbit Ua = {0}, ta = {0};
+    int adapted = 0;   /* U, t were just moved to a new mesh; Ua, ta the
+                          point on the mesh before */
     int st = realloc_work(&c, o0->ntst);
     if (st == SS_OK)
         st = ss_bvp_orbit_copy(&U, o0);
@@ -576,6 +585,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         goto restore;
     double amax = amplitude(&U);
     int since_adapt = 0, creep = 0;
+    c.impatient = 1;
     while (1) {
         if (c.regular >= maxpts) {
             st = SS_HORIZON;
@@ -612,6 +622,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             cs = ss_bvp_newton(sys, &c.bo, &V, &its, &e2);
         } else {
             cs = correct(&c, &V, &t, &its, &e2);
+            c.impatient = 0;
             if (cs == SS_OK && (V.mu > hi || V.mu < lo)) {
                 /* the corrector crossed the end: land there, from the
                  * secant between U and the corrected point */
@@ -649,6 +660,29 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                 if (cosang < COS_MAX_TURN && hs > 2 * hmin)
                     why = "the tangent turns too far in one step";
             }
+        }
+        if (why && adapted) {
+            /* the first step from a new mesh failed: the orbit
+             * interpolated onto it (re-converged only where NTST changed)
+             * may be too far from the solution there for the corrector at
+             * any step (on the W branch near 8.4e5 every step down to hmin
+             * failed so).  It is converged there at its mu, and the step
+             * tried again; where that fails too, from the point on its
+             * previous mesh (which, as it was adapted to an orbit three
+             * steps back, may be a poor mesh for this one: near the fold
+             * of beta_v, 1e-5 in the fold's place) */
+            adapted = 0;
+            have_k = 0;
+            ss_error e3 = {0, ""};
+            if (ss_bvp_newton(sys, &c.bo, &U, NULL, &e3) == SS_OK)
+                continue;
+            if (realloc_work(&c, Ua.ntst) != SS_OK) {
+                st = ss_error_set(err, SS_ENOMEM, "out of memory");
+                break;
+            }
+            ss_bvp_orbit_copy(&U, &Ua);
+            ss_bvp_orbit_copy(&t, &ta);
+            continue;
         }
         if (why) {
             h = (landing ? hs : h) * 0.5;
@@ -705,6 +739,8 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         ss_bvp_orbit_copy(&U, &V);
         ss_bvp_orbit_copy(&t, &tv);
         pU = pV;
+        c.impatient = 1;    /* the next step's first try */
+        adapted = 0;
         if (landing) {
             st = SS_OK;
             ss_error_set(err, SS_OK, "reached %.17g", U.mu);
@@ -740,11 +776,18 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
              * new mesh (the next corrector converges from there), and
              * where the number of intervals changes re-converged at this
              * mu, or, where Newton fails there, kept on the old mesh */
+            if (ss_bvp_orbit_copy(&Ua, &U) != SS_OK
+                || ss_bvp_orbit_copy(&ta, &t) != SS_OK) {
+                st = ss_error_set(err, SS_ENOMEM, "out of memory");
+                break;
+            }
             int ws = ss_bvp_adapt(&U, want, &t);
             if (ws == SS_OK && want != V.ntst)
                 ws = ss_bvp_newton(sys, &c.bo, &U, NULL, &e2);
-            if (ws == SS_OK)
+            if (ws == SS_OK) {
                 normalize(&c, &t);
+                adapted = 1;
+            }
             else {
                 if (realloc_work(&c, V.ntst) != SS_OK) {
                     st = ss_error_set(err, SS_ENOMEM, "out of memory");
@@ -777,6 +820,8 @@ out:
     ss_bvp_orbit_free(&V);
     ss_bvp_orbit_free(&tv);
     ss_bvp_orbit_free(&kv);
+    ss_bvp_orbit_free(&Ua);
+    ss_bvp_orbit_free(&ta);
     free(c.g1), free(c.g2), free(c.row), free(c.delta);
     return st;
 }
