@@ -259,7 +259,8 @@ double ss__bvp_quad_row(const ss_bvp_orbit *o, const ss__bvp_basis *b,
  * instead of by a triangular solve of their own.  Returns 0, or c + 1 when
  * column c has no non-zero pivot (singular). */
 static inline __attribute__((always_inline)) int
-lu_elim_body(double *a, int ld, int prows, int rows, int k, int ncols)
+lu_elim_body(double *a, int ld, int prows, int rows, int k, int ncols,
+             int *piv)
 {
     for (int c = 0; c < k; c++) {
         double *x = a + (size_t)c * ld;
@@ -270,6 +271,7 @@ lu_elim_body(double *a, int ld, int prows, int rows, int k, int ncols)
                 amax = fabs(x[r]), p = r;
         if (!(amax > 0))
             return c + 1;
+        piv[c] = p;
         if (p != c)
             for (int j = c; j < ncols; j++) {
                 double *y = a + (size_t)j * ld, t = y[c];
@@ -291,19 +293,172 @@ lu_elim_body(double *a, int ld, int prows, int rows, int k, int ncols)
 /* lu_elim with the sizes of the common case (n = 4, m = 4, two border
  * rows) known to the compiler, which then unrolls and vectorises the
  * loops over rows: a quarter of the elimination's time */
-static int lu_elim(double *a, int ld, int prows, int rows, int k, int ncols)
+static int lu_elim(double *a, int ld, int prows, int rows, int k, int ncols,
+                   int *piv)
 {
     if (ld == 18 && prows == 16 && rows == 18 && k == 12 && ncols == 23)
-        return lu_elim_body(a, 18, 16, 18, 12, 23);
+        return lu_elim_body(a, 18, 16, 18, 12, 23, piv);
     if (ld == 10 && prows == 8 && rows == 10 && k == 4 && ncols == 15)
-        return lu_elim_body(a, 10, 8, 10, 4, 15);
-    return lu_elim_body(a, ld, prows, rows, k, ncols);
+        return lu_elim_body(a, 10, 8, 10, 4, 15, piv);
+    return lu_elim_body(a, ld, prows, rows, k, ncols, piv);
+}
+
+/* The same row operations (pivots piv, multipliers below the diagonal of
+ * a's first k columns) on one more column b of length rows */
+static void lu_apply(const double *a, int ld, int rows, int k,
+                     const int *piv, double *b)
+{
+    for (int c = 0; c < k; c++) {
+        const double *x = a + (size_t)c * ld;
+        int p = piv[c];
+        if (p != c) {
+            double t = b[c];
+            b[c] = b[p], b[p] = t;
+        }
+        double v = b[c];
+        if (v != 0)
+            for (int r = c + 1; r < rows; r++)
+                b[r] -= x[r] * v;
+    }
+}
+
+/* ---- the factorisation, kept ---------------------------------------- */
+
+struct ss__bvp_lu {
+    int N, m, n, np;            /* the system factorised */
+    size_t cap_loc, cap_top, cap_s2, cap_g, cap_p1, cap_p2;
+    double *loc;     /* per interval: pivot rows (U, the other columns),
+                        multipliers below */
+    int *piv1;       /* per interval: nI pivots */
+    double *top;     /* per mesh point: its n pivot rows, row-major */
+    double *S2;      /* per mesh point: the first n columns of its
+                        eliminated block (U and multipliers) */
+    int *piv2;       /* per mesh point: n pivots */
+    double *G;       /* border rows on the mesh points */
+    double F[(SS_BVP_NMAX + 2) * (SS_BVP_NMAX + 2)];   /* final LU */
+    lapack_int ipiv[SS_BVP_NMAX + 2];
+};
+
+ss__bvp_lu *ss__bvp_lu_new(void)
+{
+    return calloc(1, sizeof(ss__bvp_lu));
+}
+
+void ss__bvp_lu_free(ss__bvp_lu *L)
+{
+    if (!L)
+        return;
+    free(L->loc), free(L->piv1), free(L->top), free(L->S2), free(L->piv2);
+    free(L->G);
+    free(L);
+}
+
+static int grow(void **p, size_t *cap, size_t want)
+{
+    if (*cap >= want)
+        return 1;
+    void *q = realloc(*p, want);
+    if (!q)
+        return 0;
+    *p = q;
+    *cap = want;
+    return 1;
+}
+
+static int lu_reserve(ss__bvp_lu *L, int N, int m, int n, int np)
+{
+    const int nb = np, mn = m * n, nI = (m - 1) * n, ld = mn + nb;
+    const int ncol_loc = nI + 2 * n + np + 1, ntop = 3 * n + np + 1;
+    const int rows2 = 2 * n + nb;
+    L->N = N, L->m = m, L->n = n, L->np = np;
+    return grow((void **)&L->loc, &L->cap_loc,
+                (size_t)N * ld * ncol_loc * sizeof *L->loc)
+           && grow((void **)&L->piv1, &L->cap_p1,
+                   (size_t)N * (nI + 1) * sizeof *L->piv1)
+           && grow((void **)&L->top, &L->cap_top,
+                   (size_t)N * n * ntop * sizeof *L->top)
+           && grow((void **)&L->S2, &L->cap_s2,
+                   (size_t)N * rows2 * n * sizeof *L->S2)
+           && grow((void **)&L->piv2, &L->cap_p2,
+                   (size_t)N * n * sizeof *L->piv2)
+           && grow((void **)&L->G, &L->cap_g,
+                   (size_t)nb * (N + 1) * n * sizeof *L->G);
+}
+
+/* Back substitution from v_0 and p (in delta) through the kept pivot rows,
+ * their right-hand sides in place */
+static void back_substitute(const ss__bvp_lu *L, double *delta)
+{
+    const int N = L->N, m = L->m, n = L->n, np = L->np, Nm = N * m;
+    const int nb = np, mn = m * n, nI = (m - 1) * n, ld = mn + nb;
+    const int ncol_loc = nI + 2 * n + np + 1, ntop = 3 * n + np + 1;
+    const size_t loc_sz = (size_t)ld * ncol_loc;
+    const double *pv = delta + Nm * n;
+    for (int k = N - 1; k >= 1; k--) {
+        const double *tk = L->top + (size_t)k * n * ntop;
+        const double *v0 = delta, *v1 = delta + ((k + 1) % N) * m * n;
+        double x[SS_BVP_NMAX];
+        for (int r = 0; r < n; r++) {
+            double s = tk[r * ntop + 3 * n + np];
+            for (int c = 0; c < n; c++)
+                s -= tk[r * ntop + n + c] * v0[c]
+                     + tk[r * ntop + 2 * n + c] * v1[c];
+            for (int p = 0; p < np; p++)
+                s -= tk[r * ntop + 3 * n + p] * pv[p];
+            x[r] = s;
+        }
+        for (int r = n - 1; r >= 0; r--) {
+            double s = x[r];
+            for (int c = r + 1; c < n; c++)
+                s -= tk[r * ntop + c] * x[c];
+            x[r] = s / tk[r * ntop + r];
+        }
+        memcpy(delta + (size_t)k * m * n, x, (size_t)n * sizeof *x);
+    }
+    for (int j = 0; j < N && nI > 0; j++) {
+        const double *a = L->loc + (size_t)j * loc_sz;
+        const double *vl = delta + (size_t)j * m * n;
+        const double *vr = delta + (size_t)((j + 1) % N) * m * n;
+        /* by columns (contiguous in a): x = rhs - [X Y C] (vl vr p),
+         * then U x = x from the last row up */
+        double *x = delta + ((size_t)j * m + 1) * n;
+        memcpy(x, a + (size_t)(nI + 2 * n + np) * ld,
+               (size_t)nI * sizeof *x);
+        for (int c = 0; c < 2 * n + np; c++) {
+            double v = c < n ? vl[c] : c < 2 * n ? vr[c - n] : pv[c - 2 * n];
+            const double *col = a + (size_t)(nI + c) * ld;
+            for (int r = 0; r < nI; r++)
+                x[r] -= col[r] * v;
+        }
+        for (int c = nI - 1; c >= 0; c--) {
+            const double *col = a + (size_t)c * ld;
+            double v = x[c] / col[c];
+            x[c] = v;
+            for (int r = 0; r < c; r++)
+                x[r] -= col[r] * v;
+        }
+    }
 }
 
 int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                   const double *brow, const double *brhs, int with_residual,
                   double *delta, double *Pout, double *Qout, double *rnorm,
                   ss_error *err)
+{
+    ss__bvp_lu L;
+    memset(&L, 0, sizeof L);
+    int st = ss__bvp_solve_lu(sys, o, np, brow, brhs, with_residual, delta,
+                              Pout, Qout, rnorm, &L, err);
+    free(L.loc), free(L.piv1), free(L.top), free(L.S2), free(L.piv2);
+    free(L.G);
+    return st;
+}
+
+int ss__bvp_solve_lu(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                     int np, const double *brow, const double *brhs,
+                     int with_residual, double *delta, double *Pout,
+                     double *Qout, double *rnorm, ss__bvp_lu *L,
+                     ss_error *err)
 {
     const int N = o->ntst, m = o->ncol, n = o->n, Nm = N * m;
     const int nb = np, mn = m * n, nI = (m - 1) * n;
@@ -312,20 +467,18 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
     ss__bvp_basis b;
     ss__bvp_basis_init(m, &b);
     int st = SS_OK;
-    /* storage: per interval the QR'd local block; per mesh point
-     * of the second stage its top rows */
+    /* storage (in L): per interval the eliminated local block; per mesh
+     * point of the second stage its pivot rows and multipliers */
     const int ld = mn + nb;     /* the interval's rows, then the border's */
     size_t loc_sz = (size_t)ld * ncol_loc;
-    double *loc = malloc((size_t)N * loc_sz * sizeof *loc);
     const int ntop = 3 * n + np + 1;
-    double *top = malloc((size_t)N * n * ntop * sizeof *top);
+    if (!lu_reserve(L, N, m, n, np))
+        return ss_error_set(err, SS_ENOMEM, "collocation: out of memory");
+    double *loc = L->loc, *top = L->top;
     /* border rows reduced onto the mesh points: G[b][j][c], j = 0..N */
-    double *G = calloc((size_t)nb * (N + 1) * n, sizeof *G);
+    double *G = L->G;
+    memset(G, 0, (size_t)nb * (N + 1) * n * sizeof *G);
     double Gp[2 * 2] = {0}, rb[2] = {0};
-    if (!loc || !top || !G) {
-        st = ss_error_set(err, SS_ENOMEM, "collocation: out of memory");
-        goto done;
-    }
     for (int q = 0; q < nb; q++) {
         for (int p = 0; p < np; p++)
             Gp[q * np + p] = brow[(size_t)q * nv + Nm * n + p];
@@ -393,7 +546,8 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                     for (int c = 0; c < n; c++)
                         CM(a, ld, mn + q, (k - 1) * n + c)
                             = brow[(size_t)q * nv + (j * m + k) * n + c];
-            if (lu_elim(a, ld, mn, ld, nI, ncol_loc) != 0) {
+            if (lu_elim(a, ld, mn, ld, nI, ncol_loc,
+                        L->piv1 + (size_t)j * (nI + 1)) != 0) {
                 st = ss_error_set(err, SS_ELAPACK, "collocation: "
                                   "singular block at interval %d", j);
                 goto done;
@@ -465,11 +619,14 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                     CM(S, rows, 2 * n + q, 3 * n + p) = Gp[q * np + p];
                 CM(S, rows, 2 * n + q, 3 * n + np) = rb[q];
             }
-            if (lu_elim(S, rows, 2 * n, rows, n, ncs) != 0) {
+            if (lu_elim(S, rows, 2 * n, rows, n, ncs,
+                        L->piv2 + (size_t)k * n) != 0) {
                 st = ss_error_set(err, SS_ELAPACK, "collocation: "
                                   "singular block at mesh point %d", k);
                 goto done;
             }
+            memcpy(L->S2 + (size_t)k * rows * n, S,
+                   (size_t)rows * n * sizeof *S);
             double *tk = top + (size_t)k * n * ntop;
             /* top rows: R (upper), then X, Y, Z, w (row-major n x ntop) */
             for (int r = 0; r < n; r++)
@@ -507,8 +664,8 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
     /* ---- the final system in v_0 and p ---- */
     {
         int nf = n + np;
-        double F[(SS_BVP_NMAX + 2) * (SS_BVP_NMAX + 2)], x[SS_BVP_NMAX + 2];
-        lapack_int ipiv[SS_BVP_NMAX + 2];
+        double *F = L->F, x[SS_BVP_NMAX + 2];
+        lapack_int *ipiv = L->ipiv;
         for (int r = 0; r < n; r++) {
             for (int c = 0; c < n; c++)
                 F[r * nf + c] = Pc[r * n + c] + Qc[r * n + c];
@@ -524,7 +681,9 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                 F[(n + q) * nf + n + p] = Gp[q * np + p];
             x[n + q] = rb[q];
         }
-        if (LAPACKE_dgesv(LAPACK_ROW_MAJOR, nf, 1, F, nf, ipiv, x, 1) != 0) {
+        if (LAPACKE_dgetrf(LAPACK_ROW_MAJOR, nf, nf, F, nf, ipiv) != 0
+            || LAPACKE_dgetrs(LAPACK_ROW_MAJOR, 'N', nf, 1, F, nf, ipiv, x,
+                              1) != 0) {
             st = ss_error_set(err, SS_EDOMAIN, "collocation: the condensed "
                               "system is singular");
             goto done;
@@ -535,54 +694,7 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
             delta[Nm * n + p] = x[n + p];
     }
     /* ---- back substitution ---- */
-    {
-        const double *pv = delta + Nm * n;
-        for (int k = N - 1; k >= 1; k--) {
-            const double *tk = top + (size_t)k * n * ntop;
-            const double *v0 = delta, *v1 = delta + ((k + 1) % N) * m * n;
-            double x[SS_BVP_NMAX];
-            for (int r = 0; r < n; r++) {
-                double s = tk[r * ntop + 3 * n + np];
-                for (int c = 0; c < n; c++)
-                    s -= tk[r * ntop + n + c] * v0[c]
-                         + tk[r * ntop + 2 * n + c] * v1[c];
-                for (int p = 0; p < np; p++)
-                    s -= tk[r * ntop + 3 * n + p] * pv[p];
-                x[r] = s;
-            }
-            for (int r = n - 1; r >= 0; r--) {
-                double s = x[r];
-                for (int c = r + 1; c < n; c++)
-                    s -= tk[r * ntop + c] * x[c];
-                x[r] = s / tk[r * ntop + r];
-            }
-            memcpy(delta + (size_t)k * m * n, x, (size_t)n * sizeof *x);
-        }
-        for (int j = 0; j < N && nI > 0; j++) {
-            const double *a = loc + (size_t)j * loc_sz;
-            const double *vl = delta + (size_t)j * m * n;
-            const double *vr = delta + (size_t)((j + 1) % N) * m * n;
-            /* by columns (contiguous in a): x = rhs - [X Y C] (vl vr p),
-             * then U x = x from the last row up */
-            double *x = delta + ((size_t)j * m + 1) * n;
-            memcpy(x, a + (size_t)(nI + 2 * n + np) * ld,
-                   (size_t)nI * sizeof *x);
-            for (int c = 0; c < 2 * n + np; c++) {
-                double v = c < n ? vl[c] : c < 2 * n ? vr[c - n]
-                                                     : pv[c - 2 * n];
-                const double *col = a + (size_t)(nI + c) * ld;
-                for (int r = 0; r < nI; r++)
-                    x[r] -= col[r] * v;
-            }
-            for (int c = nI - 1; c >= 0; c--) {
-                const double *col = a + (size_t)c * ld;
-                double v = x[c] / col[c];
-                x[c] = v;
-                for (int r = 0; r < c; r++)
-                    x[r] -= col[r] * v;
-            }
-        }
-    }
+    back_substitute(L, delta);
     for (int i = 0; i < nv; i++)
         if (!isfinite(delta[i])) {
             st = ss_error_set(err, SS_ENUMERIC, "collocation: non-finite "
@@ -592,10 +704,102 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
     if (rnorm)
         *rnorm = res_max;
 done:
-    free(loc);
-    free(top);
-    free(G);
     return st;
+}
+
+int ss__bvp_resolve(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                    ss__bvp_lu *L, const double *brhs, double *delta,
+                    ss_error *err)
+{
+    const int N = L->N, m = L->m, n = L->n, np = L->np, Nm = N * m;
+    const int nb = np, mn = m * n, nI = (m - 1) * n, ld = mn + nb;
+    const int ncol_loc = nI + 2 * n + np + 1, ntop = 3 * n + np + 1;
+    const int rows2 = 2 * n + nb, nf = n + np;
+    const size_t loc_sz = (size_t)ld * ncol_loc;
+    if (o->ntst != N || o->ncol != m || o->n != n)
+        return ss_error_set(err, SS_EINVAL, "collocation: re-solve on "
+                            "another mesh");
+    ss__bvp_basis b;
+    ss__bvp_basis_init(m, &b);
+    double rb[2], rc[SS_BVP_NMAX], c0[SS_BVP_NMAX];
+    for (int q = 0; q < nb; q++)
+        rb[q] = brhs[q];
+    /* stage 1: minus the residual at o, through each interval's row
+     * operations; its pivot rows' part replaces the kept right-hand side */
+    for (int j = 0; j < N; j++) {
+        double *a = L->loc + (size_t)j * loc_sz;
+        double h = o->mesh[j + 1] - o->mesh[j];
+        const double *uj = o->u + (size_t)j * m * n;
+        double col[(SS_BVP_NMAX * SS_BVP_NCOL_MAX) + 2];
+        for (int i = 0; i < m; i++) {
+            double y[SS_BVP_NMAX], f[SS_BVP_NMAX];
+            for (int c = 0; c < n; c++) {
+                double v = 0;
+                for (int k = 0; k <= m; k++)
+                    v += b.L[i][k] * uj[k * n + c];
+                y[c] = v;
+            }
+            if (sys->rhs(sys->ctx, o->mu, y, f))
+                return ss_error_set(err, SS_ENUMERIC, "collocation: the "
+                                    "vector field failed at t = %.6g of the "
+                                    "orbit", o->mesh[j] + h * b.z[i]);
+            for (int c = 0; c < n; c++) {
+                double r = 0;
+                for (int k = 0; k <= m; k++)
+                    r += b.D[i][k] * uj[k * n + c];
+                col[i * n + c] = -(r - h * o->T * f[c]);
+            }
+        }
+        for (int q = 0; q < nb; q++)
+            col[mn + q] = 0;
+        if (nI > 0)
+            lu_apply(a, ld, ld, nI, L->piv1 + (size_t)j * (nI + 1), col);
+        memcpy(a + (size_t)(ncol_loc - 1) * ld, col, (size_t)ld * sizeof *col);
+        for (int q = 0; q < nb && nI > 0; q++)
+            rb[q] += col[mn + q];
+        if (j == 0)
+            memcpy(c0, col + nI, (size_t)n * sizeof *c0);
+    }
+    /* stage 2: the condensed right-hand sides through each mesh point's */
+    memcpy(rc, c0, (size_t)n * sizeof *rc);
+    for (int k = 1; k < N; k++) {
+        const double *a = L->loc + (size_t)k * loc_sz;
+        double v[2 * SS_BVP_NMAX + 2];
+        for (int r = 0; r < n; r++) {
+            v[r] = rc[r];
+            v[n + r] = CM(a, ld, nI + r, ncol_loc - 1);
+        }
+        for (int q = 0; q < nb; q++)
+            v[2 * n + q] = rb[q];
+        lu_apply(L->S2 + (size_t)k * rows2 * n, rows2, rows2, n,
+                 L->piv2 + (size_t)k * n, v);
+        double *tk = L->top + (size_t)k * n * ntop;
+        for (int r = 0; r < n; r++) {
+            tk[r * ntop + 3 * n + np] = v[r];
+            rc[r] = v[n + r];
+        }
+        for (int q = 0; q < nb; q++)
+            rb[q] = v[2 * n + q];
+    }
+    double x[SS_BVP_NMAX + 2];
+    for (int r = 0; r < n; r++)
+        x[r] = rc[r];
+    for (int q = 0; q < nb; q++)
+        x[n + q] = rb[q];
+    if (LAPACKE_dgetrs(LAPACK_ROW_MAJOR, 'N', nf, 1, L->F, nf, L->ipiv, x,
+                       1) != 0)
+        return ss_error_set(err, SS_EDOMAIN, "collocation: the condensed "
+                            "system is singular");
+    for (int c = 0; c < n; c++)
+        delta[c] = x[c];
+    for (int p = 0; p < np; p++)
+        delta[Nm * n + p] = x[n + p];
+    back_substitute(L, delta);
+    for (int i = 0; i < Nm * n + np; i++)
+        if (!isfinite(delta[i]))
+            return ss_error_set(err, SS_ENUMERIC, "collocation: non-finite "
+                                "Newton step");
+    return SS_OK;
 }
 
 /* ---- Newton at fixed mu -------------------------------------------------- */

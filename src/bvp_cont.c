@@ -39,6 +39,7 @@ typedef struct cont {
     size_t nu;                  /* Nm n */
     double wu, wT, wmu;
     double *g1, *g2, *row;      /* Gauss-point values, border rows */
+    ss__bvp_lu *lu;             /* the corrector's last factorisation */
     double *delta;
     ss_cont_result *res;
     const ss_cont_opts *opts;
@@ -125,6 +126,7 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
     ss__bvp_quad_row(U, &c->b, c->g1, c->wu, r1);
     r1[c->nu] = c->wT * t->T;
     r1[c->nu + 1] = c->wmu * t->mu;
+    int chord = 0;    /* this iteration re-uses the last factorisation */
     for (int it = 1; it <= c->bo.newton_max; it++) {
         double q0 = 0, q1 = 0;    /* int <U, g2>, wu int <U, g1> */
         for (size_t i = 0; i < c->nu; i++) {
@@ -135,8 +137,10 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
         double ar = (q1 - c->wu * carc) + c->wT * t->T * (U->T - Tp)
                     + c->wmu * t->mu * (U->mu - mup);
         double rhs[2] = {-ph, -ar};
-        int st = ss__bvp_solve(c->sys, U, 2, c->row, rhs, 1, c->delta, NULL,
-                               NULL, NULL, err);
+        int st = chord ? ss__bvp_resolve(c->sys, U, c->lu, rhs, c->delta, err)
+                       : ss__bvp_solve_lu(c->sys, U, 2, c->row, rhs, 1,
+                                          c->delta, NULL, NULL, NULL, c->lu,
+                                          err);
         if (st != SS_OK)
             return st;
         for (size_t i = 0; i < c->nu; i++)
@@ -151,9 +155,10 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
         if (!(U->T > 0) || !isfinite(U->mu))
             return ss_error_set(err, SS_EMAXITER, "corrector: the period "
                                 "went to %g", U->T);
-        /* converged when this correction, or the next one as quadratic
-         * convergence predicts it (du^2 / du_prev, once du is small),
-         * is within the tolerance */
+        /* converged when this correction, or the next one as linear
+         * convergence at the last rate predicts it (du^2 / du_prev, once
+         * du is small: a bound for Newton's, an estimate for chord
+         * steps'), is within the tolerance */
         double next = du < 1e-4 * (1 + us) ? du * du / du_prev : du;
         double tl = c->bo.tol * (1 + us);
         if ((du <= tl || next <= tl)
@@ -168,10 +173,16 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
          * special points, run Newton out, since a correction may grow for
          * a while before it converges (on the W branch at W = 7.15e5,
          * after a mesh adaptation, every step size was refused so) */
-        if (c->impatient && it >= 2 && du > du_prev)
+        if (c->impatient && it >= 2 && du > du_prev && !chord)
             return ss_error_set(err, SS_EMAXITER, "corrector: the "
                                 "correction grows (%.3g after %.3g)", du,
                                 du_prev);
+        /* chord steps (the Jacobian of the last full iteration, only the
+         * right-hand side new: a fifth of the cost) once the correction is
+         * small, for as long as each one shrinks the correction by 0.3 or
+         * more (measured on the bench's branch at NTST 50: 0.111 s ->
+         * 0.099 s; fold and points as with Newton throughout) */
+        chord = du <= 1e-4 * (1 + us) && (!chord || du <= 0.3 * du_prev);
         du_prev = du;
     }
     return ss_error_set(err, SS_EMAXITER, "corrector: no convergence in %d "
@@ -508,6 +519,9 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
     int adapted = 0;   /* U, t were just moved to a new mesh; Ua, ta the
                           point on the mesh before */
     int st = realloc_work(&c, o0->ntst);
+    c.lu = ss__bvp_lu_new();
+    if (!c.lu)
+        st = SS_ENOMEM;
     if (st == SS_OK)
         st = ss_bvp_orbit_copy(&U, o0);
     if (st == SS_OK)
@@ -823,5 +837,6 @@ out:
     ss_bvp_orbit_free(&Ua);
     ss_bvp_orbit_free(&ta);
     free(c.g1), free(c.g2), free(c.row), free(c.delta);
+    ss__bvp_lu_free(c.lu);
     return st;
 }

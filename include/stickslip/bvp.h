@@ -159,6 +159,21 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                   const double *brow, const double *brhs, int with_residual,
                   double *delta, double *P, double *Q, double *rnorm,
                   ss_error *err);
+/* The same, its factorisation kept in L (ss__bvp_lu_new; reused across
+ * calls, grown as needed) for ss__bvp_resolve. */
+typedef struct ss__bvp_lu ss__bvp_lu;
+ss__bvp_lu *ss__bvp_lu_new(void);
+void ss__bvp_lu_free(ss__bvp_lu *L);
+int ss__bvp_solve_lu(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                     int np, const double *brow, const double *brhs,
+                     int with_residual, double *delta, double *P, double *Q,
+                     double *rnorm, ss__bvp_lu *L, ss_error *err);
+/* A chord step: the system last factorised in L (its Jacobian and border
+ * rows) with the right-hand side of o (same mesh): minus its collocation
+ * residual, and brhs for the border rows. */
+int ss__bvp_resolve(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                    ss__bvp_lu *L, const double *brhs, double *delta,
+                    ss_error *err);
 /* Gauss-Legendre points and weights on [0, 1], Lagrange basis values and
  * derivatives (d/ds, s in [0, 1]) at them for m + 1 equispaced nodes. */
 typedef struct ss__bvp_basis {
