@@ -11,9 +11,8 @@
 # converged value; stickslip's fold is within at NTST 45 already, and one
 # run of each side at 45 is shown.  stickslip with its defaults (NTST 100,
 # raised where its error estimate asks) is timed too, not in the headline.
-# Each side's CPU
-# seconds (user + system of the child and its descendants, getrusage) are
-# the median of the rounds.  Both run single-threaded (OMP_NUM_THREADS=1:
+# Each side's CPU seconds (user + system of the child and its descendants,
+# getrusage) are the median of the rounds.  Both run single-threaded (OMP_NUM_THREADS=1:
 # Debian's AUTO is built with OpenMP, and its two threads spin: 20 times
 # the CPU on this 2-core machine).  AUTO's time includes its Python
 # driver's start; its cost alone (an empty script) is printed, and the
