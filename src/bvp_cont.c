@@ -46,6 +46,7 @@ typedef struct cont {
     int regular;
     int impatient;              /* correct() gives up when a correction
                                    grows (see there) */
+    int chords;                 /* correct() may take chord steps */
 } cont;
 
 static size_t nvals(const ss_bvp_orbit *o)
@@ -181,8 +182,12 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
          * right-hand side new: a fifth of the cost) once the correction is
          * small, for as long as each one shrinks the correction by 0.3 or
          * more (measured on the bench's branch at NTST 50: 0.111 s ->
-         * 0.099 s; fold and points as with Newton throughout) */
-        chord = du <= 1e-4 * (1 + us) && (!chord || du <= 0.3 * du_prev);
+         * 0.099 s).  Only for the branch's steps: a chord solution is
+         * within the tolerance, a Newton one far within it, and the
+         * searches for special points (Brent on the tangent's mu or a
+         * test function, evaluated at corrected points) keep the latter */
+        chord = c->chords && du <= 1e-4 * (1 + us)
+                && (!chord || du <= 0.3 * du_prev);
         du_prev = du;
     }
     return ss_error_set(err, SS_EMAXITER, "corrector: no convergence in %d "
@@ -635,8 +640,10 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             V.mu = bound;
             cs = ss_bvp_newton(sys, &c.bo, &V, &its, &e2);
         } else {
+            c.chords = 1;
             cs = correct(&c, &V, &t, &its, &e2);
             c.impatient = 0;
+            c.chords = 0;
             if (cs == SS_OK && (V.mu > hi || V.mu < lo)) {
                 /* the corrector crossed the end: land there, from the
                  * secant between U and the corrected point */
@@ -655,7 +662,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         const char *why = NULL;
         if (cs != SS_OK)
             why = e2.message;
-        double cosang = 1;
+        double cosang = 1, sV = hs;
         double PV[SS_BVP_NMAX * SS_BVP_NMAX], QV[SS_BVP_NMAX * SS_BVP_NMAX];
         if (!why && !landing) {
             /* a correction longer than the step itself */
@@ -664,6 +671,15 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             double dist = sqrt(dotw(&c, &tv, &tv));
             if (dist > 2 * hs && hs > 2 * hmin)
                 why = "the correction is longer than the step";
+            /* V's place along t: the searches for special points correct
+             * from U + s t on the hyperplane orthogonal to t, and at
+             * s = sV that is V's (the step's prediction had the curvature
+             * term too, which moves its hyperplane by hs^2 <t, kv> / 2:
+             * searched on [0, hs] instead, a fold of the shell's
+             * beta_v branch from 100 was not bracketed, and the step's
+             * end was labelled fold, 6e-7 off in the period) */
+            double sv = dotw(&c, &tv, &t);
+            sV = sv > 0 && sv < 2 * hs ? sv : hs;
         }
         if (!why) {
             cs = tangent_pq(&c, &V, &t, &tv, PV, QV, &e2);
@@ -728,11 +744,11 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                   && (pU.torus > 0) != (pV.torus > 0);
         if (landing && fold)
             fold = 0; /* the end is reached first */
-        if (fold && (st = locate_emit(&c, &U, &t, hs, 0, err)) != SS_OK)
+        if (fold && (st = locate_emit(&c, &U, &t, sV, 0, err)) != SS_OK)
             break;
-        if (pd && (st = locate_emit(&c, &U, &t, hs, 1, err)) != SS_OK)
+        if (pd && (st = locate_emit(&c, &U, &t, sV, 1, err)) != SS_OK)
             break;
-        if (tor && (st = locate_emit(&c, &U, &t, hs, 2, err)) != SS_OK)
+        if (tor && (st = locate_emit(&c, &U, &t, sV, 2, err)) != SS_OK)
             break;
         if ((st = emit(&c, &V, &pV, NULL, err)) != SS_OK) {
             if (st == SS_EINTERRUPT) /* emitted: the branch's last point */
