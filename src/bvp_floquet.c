@@ -1,13 +1,14 @@
 /* bvp_floquet.c: Floquet multipliers of a collocation orbit
  * (stickslip/bvp.h).  The linearised collocation equations, condensed onto
- * the mesh points and reduced by one QR after the other (ss__bvp_solve),
+ * the mesh points and reduced by one elimination after the other
+ * (ss__bvp_solve: partial pivoting, multipliers at most 1 in modulus),
  * end as P v(0) + Q v(1) = 0 for the homogeneous variational problem, so
  * that the monodromy is M = -Q^-1 P.  Its eigenvalues are those of the
  * pencil (-P, Q), computed by the QZ algorithm (LAPACK dggev) without
- * forming Q^-1 P or any product of the interval transfer matrices: each
- * block elimination is orthogonal, so no step amplifies rounding by the
- * growth along the orbit, and a multiplier of modulus 1e6 keeps its
- * relative digits (as AUTO-07p's FLOWKM does with its pencil). */
+ * forming Q^-1 P or any product of the interval transfer matrices: no
+ * step amplifies rounding by the growth along the orbit, and a multiplier
+ * of modulus 1e6 keeps its relative digits (as AUTO-07p's FLOWKM does with
+ * its pencil; test_bvp: 1e8 to 1.5e-9 at NTST 40). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -9,9 +9,10 @@
  * m (NCOL = m), given by its values at m + 1 equally spaced nodes (shared
  * at the mesh points), collocated at the m Gauss-Legendre points.  Newton's
  * system is almost block diagonal: it is solved by condensation of
- * parameters (each interval's interior unknowns eliminated by a QR of its
- * block, LAPACK dgeqrf), then by eliminating the mesh-point unknowns one
- * after the other, each with a QR of the two blocks that hold it, down to a
+ * parameters (each interval's interior unknowns eliminated from its block
+ * by Gaussian elimination with partial pivoting, as AUTO-07p's), then by
+ * eliminating the mesh-point unknowns one after the other, each from the
+ * two blocks that hold it, down to a
  * pencil (P, Q) in u(0) and u(1): the Floquet multipliers are its
  * generalised eigenvalues (LAPACK dggev), the eigenvalues of -Q^-1 P
  * without forming that product, so that moduli of 1e6 and more keep their
