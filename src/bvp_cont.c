@@ -110,9 +110,7 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
     const size_t nv = c->nu + 2;
     double *r0 = c->row, *r1 = c->row + nv;
     ss__bvp_at_gauss(U, &c->b, 1, c->g2);           /* phase reference */
-    double cph = ss__bvp_quad_row(U, &c->b, c->g2, 0, NULL);
     ss__bvp_at_gauss(t, &c->b, 0, c->g1);           /* tangent values */
-    double carc = ss__bvp_quad_row(U, &c->b, c->g1, 0, NULL);
     double Tp = U->T, mup = U->mu;
     double us = 0;
     for (size_t i = 0; i < c->nu; i++)
@@ -123,8 +121,8 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
      * values are their products with U (the quadrature is linear in U,
      * and U's last node is its first) */
     memset(c->row, 0, 2 * nv * sizeof *c->row);
-    ss__bvp_quad_row(U, &c->b, c->g2, 1, r0);
-    ss__bvp_quad_row(U, &c->b, c->g1, c->wu, r1);
+    double cph = ss__bvp_quad_row(U, &c->b, c->g2, 1, r0);
+    double carc = ss__bvp_quad_row(U, &c->b, c->g1, c->wu, r1);
     r1[c->nu] = c->wT * t->T;
     r1[c->nu + 1] = c->wmu * t->mu;
     int chord = 0;    /* this iteration re-uses the last factorisation */
