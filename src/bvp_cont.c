@@ -21,6 +21,11 @@
 #include "gsl_calls.h"
 #include "stickslip/bvp.h"
 
+/* max and min without libm's call (fmax is one on plain x86-64, for its
+ * NaN rule, which these keep: a NaN b leaves a) */
+static inline double maxd(double a, double b) { return b > a ? b : a; }
+static inline double mind(double a, double b) { return b < a ? b : a; }
+
 #define COS_MAX_TURN 0.9       /* cos of the largest turn of the tangent */
 #define AMP_HOPF 1e-7          /* relative amplitude: the equilibrium */
 #define CREEP_STEP 1.0         /* creeping: steps below 1e4 CREEP_STEP hmin */
@@ -35,10 +40,14 @@ typedef struct cont {
     size_t nu;                  /* Nm n */
     double wu, wT, wmu;
     double *g1, *g2, *row;      /* Gauss-point values, border rows */
+    ss__bvp_lu *lu;             /* the corrector's last factorisation */
     double *delta;
     ss_cont_result *res;
     const ss_cont_opts *opts;
     int regular;
+    int impatient;              /* correct() gives up when a correction
+                                   grows (see there) */
+    int chords;                 /* correct() may take chord steps */
 } cont;
 
 static size_t nvals(const ss_bvp_orbit *o)
@@ -77,7 +86,7 @@ static void set_weights(cont *c, const ss_bvp_orbit *U)
 {
     double su = 0;
     for (size_t i = 0; i < nvals(U); i++)
-        su = fmax(su, fabs(U->u[i]));
+        su = maxd(su, fabs(U->u[i]));
     c->wu = 1 / (su > 1e-12 ? su * su : 1e-24);
 }
 
@@ -102,26 +111,36 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
     const size_t nv = c->nu + 2;
     double *r0 = c->row, *r1 = c->row + nv;
     ss__bvp_at_gauss(U, &c->b, 1, c->g2);           /* phase reference */
-    double cph = ss__bvp_quad_row(U, &c->b, c->g2, 0, NULL);
     ss__bvp_at_gauss(t, &c->b, 0, c->g1);           /* tangent values */
-    double carc = ss__bvp_quad_row(U, &c->b, c->g1, 0, NULL);
     double Tp = U->T, mup = U->mu;
     double us = 0;
     for (size_t i = 0; i < c->nu; i++)
-        us = fmax(us, fabs(U->u[i]));
+        us = maxd(us, fabs(U->u[i]));
     double du_prev = HUGE_VAL;
+    /* the border rows' coefficients depend on the mesh, the phase
+     * reference and the tangent only: formed once; each iteration's
+     * values are their products with U (the quadrature is linear in U,
+     * and U's last node is its first) */
+    memset(c->row, 0, 2 * nv * sizeof *c->row);
+    double cph = ss__bvp_quad_row(U, &c->b, c->g2, 1, r0);
+    double carc = ss__bvp_quad_row(U, &c->b, c->g1, c->wu, r1);
+    r1[c->nu] = c->wT * t->T;
+    r1[c->nu + 1] = c->wmu * t->mu;
+    int chord = 0;    /* this iteration re-uses the last factorisation */
     for (int it = 1; it <= c->bo.newton_max; it++) {
-        memset(c->row, 0, 2 * nv * sizeof *c->row);
-        double ph = ss__bvp_quad_row(U, &c->b, c->g2, 1, r0) - cph;
-        double ar = c->wu * (ss__bvp_quad_row(U, &c->b, c->g1, c->wu, r1)
-                             - carc)
-                    + c->wT * t->T * (U->T - Tp)
+        double q0 = 0, q1 = 0;    /* int <U, g2>, wu int <U, g1> */
+        for (size_t i = 0; i < c->nu; i++) {
+            q0 += r0[i] * U->u[i];
+            q1 += r1[i] * U->u[i];
+        }
+        double ph = q0 - cph;
+        double ar = (q1 - c->wu * carc) + c->wT * t->T * (U->T - Tp)
                     + c->wmu * t->mu * (U->mu - mup);
-        r1[c->nu] = c->wT * t->T;
-        r1[c->nu + 1] = c->wmu * t->mu;
         double rhs[2] = {-ph, -ar};
-        int st = ss__bvp_solve(c->sys, U, 2, c->row, rhs, 1, c->delta, NULL,
-                               NULL, NULL, err);
+        int st = chord ? ss__bvp_resolve(c->sys, U, c->lu, rhs, c->delta, err)
+                       : ss__bvp_solve_lu(c->sys, U, 2, c->row, rhs, 1,
+                                          c->delta, NULL, NULL, NULL, c->lu,
+                                          err);
         if (st != SS_OK)
             return st;
         for (size_t i = 0; i < c->nu; i++)
@@ -131,20 +150,43 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
         U->mu += c->delta[c->nu + 1];
         double du = 0;
         for (size_t i = 0; i < c->nu; i++)
-            du = fmax(du, fabs(c->delta[i]));
+            du = maxd(du, fabs(c->delta[i]));
         *its = it;
         if (!(U->T > 0) || !isfinite(U->mu))
             return ss_error_set(err, SS_EMAXITER, "corrector: the period "
                                 "went to %g", U->T);
-        /* converged when this correction, or the next one as quadratic
-         * convergence predicts it (du^2 / du_prev, once du is small),
-         * is within the tolerance */
+        /* converged when this correction, or the next one as linear
+         * convergence at the last rate predicts it (du^2 / du_prev, once
+         * du is small: a bound for Newton's, an estimate for chord
+         * steps'), is within the tolerance */
         double next = du < 1e-4 * (1 + us) ? du * du / du_prev : du;
         double tl = c->bo.tol * (1 + us);
         if ((du <= tl || next <= tl)
             && fabs(c->delta[c->nu]) <= 1e3 * c->bo.tol * (1 + U->T)
             && fabs(c->delta[c->nu + 1]) <= 1e3 * c->bo.tol * (1 + fabs(U->mu)))
             return SS_OK;
+        /* a correction larger than the one before: Newton is probably
+         * not converging from this prediction; on a step's first try it
+         * is refused and halved at once rather than after newton_max
+         * iterations (on the bench's beta_v branch 12 of 14 refused steps
+         * had run all 12).  Only there: the retries, and the searches for
+         * special points, run Newton out, since a correction may grow for
+         * a while before it converges (on the W branch at W = 7.15e5,
+         * after a mesh adaptation, every step size was refused so) */
+        if (c->impatient && it >= 2 && du > du_prev && !chord)
+            return ss_error_set(err, SS_EMAXITER, "corrector: the "
+                                "correction grows (%.3g after %.3g)", du,
+                                du_prev);
+        /* chord steps (the Jacobian of the last full iteration, only the
+         * right-hand side new: a fifth of the cost) once the correction is
+         * small, for as long as each one shrinks the correction by 0.3 or
+         * more (measured on the bench's branch at NTST 50: 0.111 s ->
+         * 0.099 s).  Only for the branch's steps: a chord solution is
+         * within the tolerance, a Newton one far within it, and the
+         * searches for special points (Brent on the tangent's mu or a
+         * test function, evaluated at corrected points) keep the latter */
+        chord = c->chords && du <= 1e-4 * (1 + us)
+                && (!chord || du <= 0.3 * du_prev);
         du_prev = du;
     }
     return ss_error_set(err, SS_EMAXITER, "corrector: no convergence in %d "
@@ -194,7 +236,7 @@ static double amplitude(const ss_bvp_orbit *U)
         double lo = HUGE_VAL, hi = -HUGE_VAL, s = 0;
         for (int g = 0; g < U->ntst * U->ncol; g++) {
             double v = U->u[(size_t)g * U->n + k];
-            lo = fmin(lo, v), hi = fmax(hi, v), s = fmax(s, fabs(v));
+            lo = mind(lo, v), hi = maxd(hi, v), s = maxd(s, fabs(v));
         }
         a = fmax(a, (hi - lo) / (1 + s));
     }
@@ -479,7 +521,13 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
     ss__bvp_basis_init(c.m, &c.b);
     ss_bvp_orbit U = {0}, t = {0}, V = {0}, tv = {0}, kv = {0};
     int have_k = 0;    /* kv: the tangent's change per unit step */
+    ss_bvp_orbit Ua = {0}, ta = {0};
+    int adapted = 0;   /* U, t were just moved to a new mesh; Ua, ta the
+                          point on the mesh before */
     int st = realloc_work(&c, o0->ntst);
+    c.lu = ss__bvp_lu_new();
+    if (!c.lu)
+        st = SS_ENOMEM;
     if (st == SS_OK)
         st = ss_bvp_orbit_copy(&U, o0);
     if (st == SS_OK)
@@ -556,6 +604,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         goto restore;
     double amax = amplitude(&U);
     int since_adapt = 0, creep = 0;
+    c.impatient = 1;
     while (1) {
         if (c.regular >= maxpts) {
             st = SS_HORIZON;
@@ -591,7 +640,10 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             V.mu = bound;
             cs = ss_bvp_newton(sys, &c.bo, &V, &its, &e2);
         } else {
+            c.chords = 1;
             cs = correct(&c, &V, &t, &its, &e2);
+            c.impatient = 0;
+            c.chords = 0;
             if (cs == SS_OK && (V.mu > hi || V.mu < lo)) {
                 /* the corrector crossed the end: land there, from the
                  * secant between U and the corrected point */
@@ -610,7 +662,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         const char *why = NULL;
         if (cs != SS_OK)
             why = e2.message;
-        double cosang = 1;
+        double cosang = 1, sV = hs;
         double PV[SS_BVP_NMAX * SS_BVP_NMAX], QV[SS_BVP_NMAX * SS_BVP_NMAX];
         if (!why && !landing) {
             /* a correction longer than the step itself */
@@ -619,6 +671,15 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             double dist = sqrt(dotw(&c, &tv, &tv));
             if (dist > 2 * hs && hs > 2 * hmin)
                 why = "the correction is longer than the step";
+            /* V's place along t: the searches for special points correct
+             * from U + s t on the hyperplane orthogonal to t, and at
+             * s = sV that is V's (the step's prediction had the curvature
+             * term too, which moves its hyperplane by hs^2 <t, kv> / 2:
+             * searched on [0, hs] instead, a fold of the shell's
+             * beta_v branch from 100 was not bracketed, and the step's
+             * end was labelled fold, 6e-7 off in the period) */
+            double sv = dotw(&c, &tv, &t);
+            sV = sv > 0 && sv < 2 * hs ? sv : hs;
         }
         if (!why) {
             cs = tangent_pq(&c, &V, &t, &tv, PV, QV, &e2);
@@ -629,6 +690,29 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                 if (cosang < COS_MAX_TURN && hs > 2 * hmin)
                     why = "the tangent turns too far in one step";
             }
+        }
+        if (why && adapted) {
+            /* the first step from a new mesh failed: the orbit
+             * interpolated onto it (re-converged only where NTST changed)
+             * may be too far from the solution there for the corrector at
+             * any step (on the W branch near 8.4e5 every step down to hmin
+             * failed so).  It is converged there at its mu, and the step
+             * tried again; where that fails too, from the point on its
+             * previous mesh (which, as it was adapted to an orbit three
+             * steps back, may be a poor mesh for this one: near the fold
+             * of beta_v, 1e-5 in the fold's place) */
+            adapted = 0;
+            have_k = 0;
+            ss_error e3 = {0, ""};
+            if (ss_bvp_newton(sys, &c.bo, &U, NULL, &e3) == SS_OK)
+                continue;
+            if (realloc_work(&c, Ua.ntst) != SS_OK) {
+                st = ss_error_set(err, SS_ENOMEM, "out of memory");
+                break;
+            }
+            ss_bvp_orbit_copy(&U, &Ua);
+            ss_bvp_orbit_copy(&t, &ta);
+            continue;
         }
         if (why) {
             h = (landing ? hs : h) * 0.5;
@@ -660,11 +744,11 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                   && (pU.torus > 0) != (pV.torus > 0);
         if (landing && fold)
             fold = 0; /* the end is reached first */
-        if (fold && (st = locate_emit(&c, &U, &t, hs, 0, err)) != SS_OK)
+        if (fold && (st = locate_emit(&c, &U, &t, sV, 0, err)) != SS_OK)
             break;
-        if (pd && (st = locate_emit(&c, &U, &t, hs, 1, err)) != SS_OK)
+        if (pd && (st = locate_emit(&c, &U, &t, sV, 1, err)) != SS_OK)
             break;
-        if (tor && (st = locate_emit(&c, &U, &t, hs, 2, err)) != SS_OK)
+        if (tor && (st = locate_emit(&c, &U, &t, sV, 2, err)) != SS_OK)
             break;
         if ((st = emit(&c, &V, &pV, NULL, err)) != SS_OK) {
             if (st == SS_EINTERRUPT) /* emitted: the branch's last point */
@@ -685,6 +769,8 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         ss_bvp_orbit_copy(&U, &V);
         ss_bvp_orbit_copy(&t, &tv);
         pU = pV;
+        c.impatient = 1;    /* the next step's first try */
+        adapted = 0;
         if (landing) {
             st = SS_OK;
             ss_error_set(err, SS_OK, "reached %.17g", U.mu);
@@ -720,11 +806,18 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
              * new mesh (the next corrector converges from there), and
              * where the number of intervals changes re-converged at this
              * mu, or, where Newton fails there, kept on the old mesh */
+            if (ss_bvp_orbit_copy(&Ua, &U) != SS_OK
+                || ss_bvp_orbit_copy(&ta, &t) != SS_OK) {
+                st = ss_error_set(err, SS_ENOMEM, "out of memory");
+                break;
+            }
             int ws = ss_bvp_adapt(&U, want, &t);
             if (ws == SS_OK && want != V.ntst)
                 ws = ss_bvp_newton(sys, &c.bo, &U, NULL, &e2);
-            if (ws == SS_OK)
+            if (ws == SS_OK) {
                 normalize(&c, &t);
+                adapted = 1;
+            }
             else {
                 if (realloc_work(&c, V.ntst) != SS_OK) {
                     st = ss_error_set(err, SS_ENOMEM, "out of memory");
@@ -756,6 +849,9 @@ out:
     ss_bvp_orbit_free(&V);
     ss_bvp_orbit_free(&tv);
     ss_bvp_orbit_free(&kv);
+    ss_bvp_orbit_free(&Ua);
+    ss_bvp_orbit_free(&ta);
     free(c.g1), free(c.g2), free(c.row), free(c.delta);
+    ss__bvp_lu_free(c.lu);
     return st;
 }

@@ -9,9 +9,10 @@
  * m (NCOL = m), given by its values at m + 1 equally spaced nodes (shared
  * at the mesh points), collocated at the m Gauss-Legendre points.  Newton's
  * system is almost block diagonal: it is solved by condensation of
- * parameters (each interval's interior unknowns eliminated by a QR of its
- * block, LAPACK dgeqrf), then by eliminating the mesh-point unknowns one
- * after the other, each with a QR of the two blocks that hold it, down to a
+ * parameters (each interval's interior unknowns eliminated from its block
+ * by Gaussian elimination with partial pivoting, as AUTO-07p's), then by
+ * eliminating the mesh-point unknowns one after the other, each from the
+ * two blocks that hold it, down to a
  * pencil (P, Q) in u(0) and u(1): the Floquet multipliers are its
  * generalised eigenvalues (LAPACK dggev), the eigenvalues of -Q^-1 P
  * without forming that product, so that moduli of 1e6 and more keep their
@@ -159,6 +160,21 @@ int ss__bvp_solve(const ss_bvp_system *sys, const ss_bvp_orbit *o, int np,
                   const double *brow, const double *brhs, int with_residual,
                   double *delta, double *P, double *Q, double *rnorm,
                   ss_error *err);
+/* The same, its factorisation kept in L (ss__bvp_lu_new; reused across
+ * calls, grown as needed) for ss__bvp_resolve. */
+typedef struct ss__bvp_lu ss__bvp_lu;
+ss__bvp_lu *ss__bvp_lu_new(void);
+void ss__bvp_lu_free(ss__bvp_lu *L);
+int ss__bvp_solve_lu(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                     int np, const double *brow, const double *brhs,
+                     int with_residual, double *delta, double *P, double *Q,
+                     double *rnorm, ss__bvp_lu *L, ss_error *err);
+/* A chord step: the system last factorised in L (its Jacobian and border
+ * rows) with the right-hand side of o (same mesh): minus its collocation
+ * residual, and brhs for the border rows. */
+int ss__bvp_resolve(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                    ss__bvp_lu *L, const double *brhs, double *delta,
+                    ss_error *err);
 /* Gauss-Legendre points and weights on [0, 1], Lagrange basis values and
  * derivatives (d/ds, s in [0, 1]) at them for m + 1 equispaced nodes. */
 typedef struct ss__bvp_basis {
