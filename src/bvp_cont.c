@@ -243,10 +243,11 @@ typedef struct pinfo {
 static int point_info_pq(cont *c, const ss_bvp_orbit *U, const double *P,
                          const double *Q, pinfo *pi, ss_error *err)
 {
-    int st = P ? ss__bvp_pencil(U->n, P, Q, pi->re, pi->im, &pi->trivial,
-                                err)
-               : ss_bvp_multipliers(c->sys, U, pi->re, pi->im, &pi->trivial,
-                                    err);
+    /* on a mesh adapted to U (bvp_floquet.c): the pencil of U's own mesh
+     * (P, Q) is off by up to 4e-3 relative */
+    (void)P, (void)Q;
+    int st = ss_bvp_multipliers_remeshed(c->sys, &c->bo, U, pi->re, pi->im,
+                                         &pi->trivial, err);
     if (st != SS_OK)
         return st;
     double complex_re = 1, complex_im = 0, tor = 1;

@@ -82,3 +82,31 @@ int ss_bvp_multipliers(const ss_bvp_system *sys, const ss_bvp_orbit *o,
     free(delta);
     return st;
 }
+
+/* The multipliers of o computed on a mesh adapted to o itself: o copied,
+ * its mesh re-equidistributed (same NTST), Newton at o->mu on it, then
+ * the pencil.  A continuation's point is converged on a mesh adapted to
+ * an earlier point (every few steps), and while that keeps the period
+ * and the orbit within 1e-9, it puts the multipliers off by up to 4e-3
+ * relative (the beta_v branch next to its fold: 3.6722 for 3.6869) and
+ * 4.5e-4 on the W branch, where the quasi-stick phase's ends move with W
+ * and the variational problem is stiff there (against the variational
+ * equations integrated by rk8pd at 1e-13, tests/auto/monodromy.sh; on
+ * the re-adapted mesh within 1e-6).  Where that Newton fails, the
+ * multipliers of o's own mesh. */
+int ss_bvp_multipliers_remeshed(const ss_bvp_system *sys,
+                                const ss_bvp_opts *opts,
+                                const ss_bvp_orbit *o, double *re,
+                                double *im, int *trivial, ss_error *err)
+{
+    ss_bvp_orbit f = {0};
+    ss_error e2 = {0, ""};
+    if (ss_bvp_orbit_copy(&f, o) == SS_OK && ss_bvp_adapt(&f, 0, NULL) == SS_OK
+        && ss_bvp_newton(sys, opts, &f, NULL, &e2) == SS_OK) {
+        int st = ss_bvp_multipliers(sys, &f, re, im, trivial, err);
+        ss_bvp_orbit_free(&f);
+        return st;
+    }
+    ss_bvp_orbit_free(&f);
+    return ss_bvp_multipliers(sys, o, re, im, trivial, err);
+}

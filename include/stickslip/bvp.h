@@ -101,6 +101,14 @@ int ss_bvp_newton(const ss_bvp_system *sys, const ss_bvp_opts *opts,
  * by modulus, descending; *trivial the index of the one closest to 1. */
 int ss_bvp_multipliers(const ss_bvp_system *sys, const ss_bvp_orbit *o,
                        double *re, double *im, int *trivial, ss_error *err);
+/* The same on a mesh adapted to o itself (o re-converged there by Newton
+ * at o->mu; a continuation's point lies on a mesh adapted to an earlier
+ * one, which puts its multipliers off by up to 4e-3 relative); o's own
+ * where that Newton fails. */
+int ss_bvp_multipliers_remeshed(const ss_bvp_system *sys,
+                                const ss_bvp_opts *opts,
+                                const ss_bvp_orbit *o, double *re,
+                                double *im, int *trivial, ss_error *err);
 
 /* A new mesh of ntst intervals (0: the same number) equidistributing the
  * error estimate; u re-interpolated; tan (may be NULL, same mesh as o)
