@@ -1,14 +1,28 @@
 #!/bin/sh
-# tests/auto.sh STICKSLIP: the smooth model's Hopf point (equilibrium branch
-# in beta_v) and the fold of the cycle branch, stickslip against AUTO-07p
-# on the same rotating-frame ODE (tests/auto/ss.f90), relative: the Hopf
-# point to 1e-7 (AUTO locates it to EPSS = 1e-8 in arclength, c.ss_eq), the
-# fold's beta_v to 2e-9 (stationary there, so arclength errors enter
-# squared; AUTO's Newton tolerance EPSL = 1e-9, c.ss_po) and its period to
-# 1e-7 (linear in arclength, EPSS = 1e-6).  Measured: 4e-9, 2e-11, 8e-10.
+# tests/auto.sh STICKSLIP: the smooth model's whole cycle branches
+# (kappa_p = 50, kappa_i = 750, J_T = 500) by stickslip (continue --model
+# smooth --mesh-tol 1e-5) against AUTO-07p on the same
+# rotating-frame ODE (tests/auto/ss.f90) by collocation, NCOL = 4:
+#   beta_v:  Hopf 37.2505 -> fold 258.941 -> down to beta_v = 0;
+#   Omega_0: Hopf 23.0621 -> fold 93.930 -> down to Omega_0 = 1 (12 folds);
+#   W:       from 1e5 up to 1.4e6 (seven fold pairs).
+# AUTO runs each branch twice, at NTST 800 (the reference) and 400 (the
+# check of its multipliers); at 400 its W branch stops at 1.309e6.
+# Points are compared at stickslip's own parameter values: up to 80 of its
+# rows on each branch are handed to AUTO as UZR values, AUTO stops at each
+# crossing of each, and a row is matched to AUTO's stop on the same
+# monotone piece (the same number of folds passed), so that nothing is
+# interpolated and the folds cause no ambiguity (ss.auto says how AUTO's
+# folds are counted and converged).  tests/auto/compare.awk says what is
+# asserted: Hopf and fold parameters to 1e-8 relative, periods and max
+# theta_dot to 1e-7, the largest multiplier's modulus to 1e-6 where AUTO's
+# is reliable (its NTST 400 and 800 runs agree); 50 or more points on each
+# branch.  No reference data is committed: AUTO runs here, at the
+# parameter values stickslip chose.  tests/auto/README.md has the figures.
+# Run time: about 2 min of CPU (AUTO's W branch at NTST 800 most of it).
+# A branch that stickslip does not follow whole (to the interval's end,
+# with all its folds) is a failure named as such.
 # Skipped (exit 0, with a note) when auto-07p or gfortran is not installed.
-# (The whole-branch comparison, tests/auto_branches.sh, is not yet part of
-# make check: see tests/auto/README.md.)
 set -u
 bin=${1:-build/stickslip}
 case $bin in /*) ;; *) bin=$PWD/$bin ;; esac
@@ -17,25 +31,62 @@ if ! command -v auto-07p >/dev/null 2>&1 || ! command -v gfortran >/dev/null 2>&
     echo "auto.sh: SKIP: auto-07p and gfortran are needed (apt-get install auto-07p gfortran)"
     exit 0
 fi
-dir=$(mktemp -d) || exit 1
-trap 'rm -rf "$dir"' EXIT
-cp "$here/auto/points/ss.f90" "$here/auto/points/c.ss_eq" "$here/auto/points/c.ss_po" "$here/auto/points/ss.auto" "$dir/"
-(cd "$dir" && auto-07p ss.auto >auto.log 2>&1) || {
-    echo "auto.sh: FAIL: AUTO did not run:"; tail -20 "$dir/auto.log"; exit 1; }
-ahopf=$(awk '$1 == "HOPF" {print $2; exit}' "$dir/auto.log")
-afold=$(awk '$1 == "FOLD" {print $2; exit}' "$dir/auto.log")
-aper=$(awk '$1 == "FOLD" {print $3; exit}' "$dir/auto.log")
-set -- -s kappa_p=50 -s kappa_i=750 --model smooth --param beta_v
-shopf=$("$bin" continue "$@" --from 0 --to 100 --branch equilibrium --max-points 11 |
-        awk -F'\t' '$7 == "hopf" {print $1; exit}')
-"$bin" continue "$@" --from 100 --to 300 --max-points 60 >"$dir/cyc.tsv" 2>/dev/null
-sfold=$(awk -F'\t' '$7 == "fold" {print $1; exit}' "$dir/cyc.tsv")
-sper=$(awk -F'\t' '$7 == "fold" {print $2; exit}' "$dir/cyc.tsv")
-echo "auto.sh: Hopf beta_v: AUTO $ahopf stickslip $shopf"
-echo "auto.sh: fold beta_v: AUTO $afold stickslip $sfold; period AUTO $aper stickslip $sper"
-awk -v a="$ahopf" -v b="$shopf" -v c="$afold" -v d="$sfold" -v e="$aper" -v f="$sper" '
-    function rel(x, y) { return (x - y) / y < 0 ? (y - x) / y : (x - y) / y }
-    BEGIN { if (a == "" || b == "" || c == "" || d == "" || e == "" || f == "") exit 1
-            exit !(rel(b, a) <= 1e-7 && rel(d, c) <= 2e-9 && rel(f, e) <= 1e-7) }' || {
-    echo "auto.sh: FAIL: stickslip and AUTO disagree beyond 1e-7 (Hopf), 2e-9 (fold), 1e-7 (period)"; exit 1; }
-echo "auto.sh: OK"
+# SS_AUTO_KEEP=DIR keeps the runs' files in DIR (for work on the test)
+if [ -n "${SS_AUTO_KEEP:-}" ]; then
+    dir=$SS_AUTO_KEEP; mkdir -p "$dir" || exit 1
+else
+    dir=$(mktemp -d) || exit 1
+    trap 'rm -rf "$dir"' EXIT
+fi
+fail=0
+# --mesh-tol 1e-5, not the default 1e-3: at 1e-3 stickslip's periods are
+# off by up to 1.7e-7 relative and max theta_dot by 3.4e-7 in the Omega_0
+# fold cascade (2.65) and between W's seventh fold pair (1.3259e6), and
+# multipliers next to folds by up to 8e-5 (tests/auto/README.md)
+S="$bin continue --model smooth -s kappa_p=50 -s kappa_i=750 --mesh-tol 1e-5"
+
+# stickslip's branches: NAME FROM TO END [options]; whole means that the
+# last point is at END (the Hopf branches come back to FROM)
+branch() {
+    name=$1 from=$2 to=$3 end=$4; shift 4
+    $S --param "$name" --from "$from" --to "$to" "$@" >"$dir/$name.tsv" 2>"$dir/$name.err"
+    st=$?
+    awk -v br="$name" -f "$here/auto/rows.awk" "$dir/$name.tsv" >"$dir/$name.rows"
+    last=$(awk -F'\t' 'END { print $4 }' "$dir/$name.rows")
+    whole=$(awk -v a="$last" -v b="$end" 'BEGIN { d = a - b; d = d < 0 ? -d : d
+            b = b < 0 ? -b : b; print (a != "" && d <= 1e-9 * (b > 1 ? b : 1)) }')
+    if [ $st -ne 0 ] || [ "$whole" != 1 ]; then
+        echo "auto.sh: FAIL: stickslip's $name branch is not whole: it ends at ${last:-(no point)} (exit $st), not at $end: $(tail -1 "$dir/$name.err")"
+        fail=1
+    fi
+    # at most 80 regular rows, evenly by index, and the last (AUTO reads
+    # a UZR list of some hundred values as a bad line of its c. file)
+    awk -F'\t' '$2 == "pt" { n++; p[n] = $4 }
+        END { k = n > 80 ? int((n + 79) / 80) : 1
+              for (i = k; i <= n; i += k) print p[i]; if (n % k) print p[n] }' \
+        "$dir/$name.rows" | sort -u >"$dir/uz.$name"
+}
+branch beta_v 0 300 0 --start hopf
+branch Omega_0 1 100 1 --start hopf
+branch W 1e5 1.4e6 1.4e6
+for p in beta_v:0:100 Omega_0:13.09:100; do
+    name=${p%%:*} r=${p#*:}
+    $S --param "$name" --branch equilibrium --from "${r%:*}" --to "${r#*:}" \
+        --max-points 20 2>/dev/null | awk -v br="$name" -f "$here/auto/rows.awk" |
+        awk -F'\t' '$2 == "hopf"' >>"$dir/$name.rows"
+done
+
+# AUTO at NTST 800 and 400, one thread (Debian's build spins two)
+for n in 800 400; do
+    mkdir -p "$dir/$n" &&
+    cp "$here/auto/ss.f90" "$here/auto/c.ss_eq" "$here/auto/c.ss_po" "$here/auto/ss.auto" "$dir/$n/" &&
+    (cd "$dir/$n" && OMP_NUM_THREADS=1 SS_UZ_DIR=.. SS_NTST=$n SS_W_END=1.4e6 \
+        auto-07p ss.auto >auto.log 2>&1) || {
+        echo "auto.sh: FAIL: AUTO did not run at NTST $n:"; tail -20 "$dir/$n/auto.log"; exit 1; }
+done
+for name in beta_v Omega_0 W; do
+    awk -v br=$name -f "$here/auto/compare.awk" "$dir/800/auto.tsv" "$dir/400/auto.tsv" \
+        "$dir/uz.$name" "$dir/$name.rows" || fail=1
+done
+[ $fail = 0 ] && echo "auto.sh: OK"
+exit $fail
