@@ -84,16 +84,22 @@ int ss_bvp_multipliers(const ss_bvp_system *sys, const ss_bvp_orbit *o,
 }
 
 /* The multipliers of o computed on a mesh adapted to o itself: o copied,
- * its mesh re-equidistributed (same NTST), Newton at o->mu on it, then
- * the pencil.  A continuation's point is converged on a mesh adapted to
- * an earlier point (every few steps), and while that keeps the period
+ * its mesh re-equidistributed (same NTST), one Newton step at o->mu on it,
+ * then the pencil.  A continuation's point is converged on a mesh adapted
+ * to an earlier point (every few steps), and while that keeps the period
  * and the orbit within 1e-9, it puts the multipliers off by up to 4e-3
  * relative (the beta_v branch next to its fold: 3.6722 for 3.6869) and
  * 4.5e-4 on the W branch, where the quasi-stick phase's ends move with W
  * and the variational problem is stiff there (against the variational
  * equations integrated by rk8pd at 1e-13, tests/auto/monodromy.sh; on
- * the re-adapted mesh within 1e-6).  Where that Newton fails, the
- * multipliers of o's own mesh. */
+ * the re-adapted mesh within 1.2e-6 away from folds).  The orbit
+ * interpolated onto the new mesh is off by the local error between mesh
+ * points, and the pencil taken there is off by 2e-4; one Newton step
+ * (quadratic) gives the multipliers of Newton to convergence to 3 digits
+ * of their error (measured on the W branch), at two solves a point
+ * instead of four.  Where that step moves the period by more than 1e-6
+ * relative (Newton far from converging), or fails, the multipliers of o's
+ * own mesh. */
 int ss_bvp_multipliers_remeshed(const ss_bvp_system *sys,
                                 const ss_bvp_opts *opts,
                                 const ss_bvp_orbit *o, double *re,
@@ -101,8 +107,16 @@ int ss_bvp_multipliers_remeshed(const ss_bvp_system *sys,
 {
     ss_bvp_orbit f = {0};
     ss_error e2 = {0, ""};
-    if (ss_bvp_orbit_copy(&f, o) == SS_OK && ss_bvp_adapt(&f, 0, NULL) == SS_OK
-        && ss_bvp_newton(sys, opts, &f, NULL, &e2) == SS_OK) {
+    ss_bvp_opts one = *opts;
+    one.newton_max = 1;
+    int ok = ss_bvp_orbit_copy(&f, o) == SS_OK
+             && ss_bvp_adapt(&f, 0, NULL) == SS_OK;
+    if (ok) {
+        int st = ss_bvp_newton(sys, &one, &f, NULL, &e2);
+        ok = (st == SS_OK || st == SS_EMAXITER)
+             && fabs(f.T - o->T) <= 1e-6 * (1 + fabs(o->T));
+    }
+    if (ok) {
         int st = ss_bvp_multipliers(sys, &f, re, im, trivial, err);
         ss_bvp_orbit_free(&f);
         return st;

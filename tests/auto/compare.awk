@@ -82,10 +82,13 @@ END {
     if (miss > 0.1 * n_sel) fail(sprintf("%d of %d points not found on AUTO's branch:%s", miss, n_sel, missed))
     if (nm < 25) fail(sprintf("%d multipliers compared, 25 or more are needed", nm))
     if (miss) printf "auto.sh: %s: not on AUTO's branch:%s\n", br, missed
-    printf "auto.sh: %s: %d points compared (%d not on AUTO's branch), %d folds, %d multipliers (not: %d where AUTO's two runs disagree, worst %.1e at %s; %d within 1e-3 of 1; %d without)\n", \
-        br, matched, miss, k, nm, unrel, wu, wuat, atone, nodata
+    printf "auto.sh: %s: %d points compared (%d not on AUTO's branch), %d folds, %d multipliers (not compared: %d where AUTO's two runs disagree%s; %d within 1e-3 of 1; %d without)\n", \
+        br, matched, miss, k, nm, unrel, unrel ? sprintf(", by up to %.1e at %s", wu, wuat) : "", atone, nodata
     split("hopf hopf_period fold fold_period period max_theta_dot multiplier multiplier_6_digits", key, " ")
     for (i = 1; i <= 8; i++) if (key[i] in w)
-        printf "auto.sh: %s: worst relative difference, %s: %.2e at %s\n", br, key[i], w[key[i]], wat[key[i]]
+        if (w[key[i]] > 0)
+            printf "auto.sh: %s: worst relative difference, %s: %.2e at %s\n", br, key[i], w[key[i]], wat[key[i]]
+        else
+            printf "auto.sh: %s: worst relative difference, %s: 0 (alike everywhere)\n", br, key[i]
     exit bad
 }
