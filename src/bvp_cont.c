@@ -28,6 +28,7 @@ static inline double mind(double a, double b) { return b < a ? b : a; }
 
 #define COS_MAX_TURN 0.9       /* cos of the largest turn of the tangent */
 #define AMP_HOPF 1e-7          /* relative amplitude: the equilibrium */
+#define FOLD_MU_SHARE 1e-6     /* a fold's tangent: parameter share below */
 #define CREEP_STEP 1.0         /* creeping: steps below 1e4 CREEP_STEP hmin */
 #define CREEP_POINTS 200       /* ... this many in a row */
 
@@ -243,6 +244,30 @@ static double amplitude(const ss_bvp_orbit *U)
     return a;
 }
 
+/* U's size against the branch's largest so far: the largest ratio of a
+ * component's range to that component's largest range on the branch
+ * (rmax, updated).  Linear in the cycle's amplitude near a Hopf point,
+ * where amplitude() is not: a component that oscillates about zero has
+ * a range of order its largest value, and amplitude() stayed near 2 on
+ * the Omega_0 branch down to 0.3 of the distance from the Hopf point to
+ * the steady rotation (issue 22: the passage was taken for a fold). */
+static double rel_size(const ss_bvp_orbit *U, double *rmax)
+{
+    double r = 0;
+    for (int k = 0; k < U->n && k < SS_BVP_NMAX; k++) {
+        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        for (int g = 0; g < U->ntst * U->ncol; g++) {
+            double v = U->u[(size_t)g * U->n + k];
+            lo = mind(lo, v), hi = maxd(hi, v);
+        }
+        double d = hi - lo;
+        rmax[k] = maxd(rmax[k], d);
+        if (rmax[k] > 0)
+            r = maxd(r, d / rmax[k]);
+    }
+    return r;
+}
+
 static double correlation(cont *c, const ss_bvp_orbit *U,
                           const ss_bvp_orbit *A)
 {
@@ -400,9 +425,17 @@ static double locate_eval(double s, void *vl)
     return l->what == 1 ? l->pi.pd : l->pi.torus;
 }
 
-/* The special point `what` between U (s = 0) and s = h; emitted. */
+/* The special point `what` between U (s = 0) and s = h (V's place, V's
+ * parameter muV); emitted.  A fold is emitted only where confirmed: found
+ * (Brent converged), the tangent's parameter component there nought (its
+ * share of the unit tangent below FOLD_MU_SHARE: the bordered system's
+ * null vector has no parameter part) and the parameter there an extremum
+ * of the step (U's and V's on one side of it).  Elsewhere the parameter's
+ * turn is not a fold the branch can name: it ends there, named (issue 22:
+ * the passage through a Hopf point on the Omega_0 branch was labelled a
+ * fold at its start and the branch retraced). */
 static int locate_emit(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *t,
-                       double h, int what, ss_error *err)
+                       double h, int what, double muV, ss_error *err)
 {
     static const char *const names[] = {"fold", "period-doubling", "torus"};
     locate_ctx l = {c, U, t, {0}, {0}, what, 0, err, {{0}, {0}, 0, 0, 0, 0}};
@@ -441,6 +474,23 @@ static int locate_emit(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *t,
         locate_eval(s, &l);
     if (l.failed)
         st = SS_OK; /* not located: reported at the step's end */
+    if (what == 0) {
+        double share = fabs(l.tw.mu) * sqrt(c->wmu);
+        double dU = U->mu - l.W.mu, dV = muV - l.W.mu;
+        double tol = 1e-10 * fmax(1, fabs(l.W.mu));
+        int across = (dU < -tol && dV > tol) || (dU > tol && dV < -tol);
+        if (l.failed || !(share < FOLD_MU_SHARE) || across) {
+            double at = U->mu, sh = l.failed ? NAN : share;
+            ss_bvp_orbit_free(&l.W);
+            ss_bvp_orbit_free(&l.tw);
+            return ss_error_set(err, SS_STALLED, "the parameter turns "
+                                "between %.10g and %.10g but no fold is "
+                                "confirmed there (%s; the tangent's "
+                                "parameter share %.3g)", at, muV,
+                                l.failed ? "not located" : "not an extremum "
+                                "or the tangent not turned", sh);
+        }
+    }
     pinfo pi;
     int st2 = point_info(c, l.failed ? U : &l.W, &pi, err);
     if (st2 == SS_OK)
@@ -602,7 +652,8 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
     }
     if (st != SS_OK)
         goto restore;
-    double amax = amplitude(&U);
+    double rmax[SS_BVP_NMAX] = {0};
+    rel_size(&U, rmax);
     int since_adapt = 0, creep = 0;
     c.impatient = 1;
     while (1) {
@@ -728,11 +779,17 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         double aV = amplitude(&V);
         double corr = correlation(&c, &V, &U);
         double aU = amplitude(&U);
-        if ((corr < 0 && aU < 0.5 * amax) || aV < AMP_HOPF) {
-            st = hopf_end(&c, &U, &V, aU, corr < 0 ? -aV : aV, err);
+        double rU = rel_size(&U, rmax);
+        if (corr < 0 && rU < 0.5) {
+            /* past mu_H: V's oscillation is -corr times U's, mirrored */
+            st = hopf_end(&c, &U, &V, 1, corr, err);
             break;
         }
-        amax = fmax(amax, aV);
+        if (aV < AMP_HOPF) {
+            st = hopf_end(&c, &U, &V, aU, aV, err);
+            break;
+        }
+        rel_size(&V, rmax);
         pinfo pV;
         if ((st = point_info_pq(&c, &V, PV, QV, &pV, err)) != SS_OK)
             break;
@@ -744,11 +801,11 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                   && (pU.torus > 0) != (pV.torus > 0);
         if (landing && fold)
             fold = 0; /* the end is reached first */
-        if (fold && (st = locate_emit(&c, &U, &t, sV, 0, err)) != SS_OK)
+        if (fold && (st = locate_emit(&c, &U, &t, sV, 0, V.mu, err)) != SS_OK)
             break;
-        if (pd && (st = locate_emit(&c, &U, &t, sV, 1, err)) != SS_OK)
+        if (pd && (st = locate_emit(&c, &U, &t, sV, 1, V.mu, err)) != SS_OK)
             break;
-        if (tor && (st = locate_emit(&c, &U, &t, sV, 2, err)) != SS_OK)
+        if (tor && (st = locate_emit(&c, &U, &t, sV, 2, V.mu, err)) != SS_OK)
             break;
         if ((st = emit(&c, &V, &pV, NULL, err)) != SS_OK) {
             if (st == SS_EINTERRUPT) /* emitted: the branch's last point */

@@ -211,6 +211,35 @@ awk -F'\t' -v T="$T" '$2 == "slip+" && $3 == "stick" { if (n++) g[n - 1] = $1 - 
           if (abs(g[2] - g[4]) > 1e-6 * T || abs(g[2] - g[3]) < 1e-3 * T) exit 1 }' "$tmp/smsim" \
     && ok || ko "smooth --switch: the doubled cycle against the smooth simulation (period $T)"
 
+# Issue 22: the smooth model's Omega_0 branch from the attractor at 10
+# rises to the fold at 93.93, falls on its unstable side and ends where
+# the cycle shrinks onto the steady rotation (the Hopf point 23.0621); it
+# passed through that point onto its mirror (the same cycles half a period
+# on), labelled the passage a fold at 23.33 and retraced the branch.  Here:
+# one fold, the parameter monotone on each side of it, the end named and
+# labelled hopf, the cycle there small, the fold and the Hopf point where
+# the branch from the Hopf point (--start hopf) has them.
+$S continue --model smooth --param Omega_0 --from 10 --to 100 -s kappa_p=50 -s kappa_i=750 >"$tmp/om" 2>"$tmp/om.err"
+$S continue --model smooth --start hopf --param Omega_0 --from 20 --to 100 -s kappa_p=50 -s kappa_i=750 >"$tmp/omh" 2>/dev/null
+grep -q 'the branch ends at a Hopf point at 23\.0621' "$tmp/om.err" && ok || ko "Omega_0 from 10: the end named: $(cat "$tmp/om.err")"
+hf=$(awk -F'\t' '$7 == "fold" {print $1; exit}' "$tmp/omh")
+hh=$(awk -F'\t' '$7 == "hopf" {print $1; exit}' "$tmp/omh")
+awk -F'\t' -v hf="$hf" -v hh="$hh" '
+    function abs(x) { return x < 0 ? -x : x }
+    /^#/ { next }
+    { n++ }
+    $7 == "fold" { nf++; f = $1; side = 1; if (abs(f - hf) > 1e-8 * hf) bad = bad "; " "fold " f " vs " hf ; next }
+    $7 == "hopf" { nh++; if (abs($1 - hh) > 1e-8 * hh) bad = bad "; " "hopf " $1 " vs " hh ; if (n != NR - 1) bad = bad "; " "hopf not last" ; next }
+    $7 != "-" { bad = bad "; " "label " $7 }
+    { a = $4 - $1; if (a > amax) amax = a; last = a
+      if (n > 1 && !side && $1 <= p) bad = bad "; " "Omega_0 falls before the fold at " $1
+      if (n > 1 && side && $1 >= p) bad = bad "; Omega_0 rises after the fold at " $1
+      p = $1 }
+    END { if (nf != 1) bad = bad "; " nf " folds"; if (nh != 1) bad = bad "; " nh " hopf rows"
+          if (last > 0.1 * amax) bad = bad "; the last cycle not small: " last
+          if (bad) { print bad; exit 1 } }' "$tmp/om" >"$tmp/om.why" \
+    && ok || ko "Omega_0 from 10: the true branch (fold 93.93, Hopf 23.0621): $(cat "$tmp/om.why")"
+
 # step settings (AUTO's DS, DSMIN, DSMAX): a larger first and largest step
 # reach further in as many points; bad ones refused by name.
 $S continue -s kappa_p=50 -s kappa_i=750 --param J_B --from 446 --to 1 --max-points 4 --step 0.01 --step-max 0.01 >"$tmp/st1" 2>/dev/null
