@@ -246,23 +246,26 @@ static double amplitude(const ss_bvp_orbit *U)
 
 /* U's size against the branch's largest so far: the largest ratio of a
  * component's range to that component's largest range on the branch
- * (rmax, updated).  Linear in the cycle's amplitude near a Hopf point,
- * where amplitude() is not: a component that oscillates about zero has
- * a range of order its largest value, and amplitude() stayed near 2 on
- * the Omega_0 branch down to 0.3 of the distance from the Hopf point to
- * the steady rotation (issue 22: the passage was taken for a fold). */
-static double rel_size(const ss_bvp_orbit *U, double *rmax)
+ * (rmax, updated when upd), over the components that oscillate at all
+ * (a component at rest has a range of rounding errors, and so a ratio of
+ * order one).  Linear in the cycle's amplitude near a Hopf point, where
+ * amplitude() is not: a component that oscillates about zero has a range
+ * of order its largest value, and amplitude() stayed near 2 on the
+ * Omega_0 branch down to 0.04 of its largest size (issue 22: the passage
+ * through the Hopf point was taken for a fold). */
+static double rel_size(const ss_bvp_orbit *U, double *rmax, int upd)
 {
     double r = 0;
     for (int k = 0; k < U->n && k < SS_BVP_NMAX; k++) {
-        double lo = HUGE_VAL, hi = -HUGE_VAL;
+        double lo = HUGE_VAL, hi = -HUGE_VAL, s = 0;
         for (int g = 0; g < U->ntst * U->ncol; g++) {
             double v = U->u[(size_t)g * U->n + k];
-            lo = mind(lo, v), hi = maxd(hi, v);
+            lo = mind(lo, v), hi = maxd(hi, v), s = maxd(s, fabs(v));
         }
         double d = hi - lo;
-        rmax[k] = maxd(rmax[k], d);
-        if (rmax[k] > 0)
+        if (upd)
+            rmax[k] = maxd(rmax[k], d);
+        if (rmax[k] > 1e-9 * s)
             r = maxd(r, d / rmax[k]);
     }
     return r;
@@ -653,7 +656,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
     if (st != SS_OK)
         goto restore;
     double rmax[SS_BVP_NMAX] = {0};
-    rel_size(&U, rmax);
+    rel_size(&U, rmax, 1);
     int since_adapt = 0, creep = 0;
     c.impatient = 1;
     while (1) {
@@ -742,6 +745,14 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                     why = "the tangent turns too far in one step";
             }
         }
+        if (!why && !landing && hs > 2 * hmin
+            && rel_size(&V, rmax, 0) < 1e-3 * rel_size(&U, rmax, 0))
+            /* the cycle shrinks by more than 1e3 in one step: onto the
+             * equilibrium (the trivial branch, any T) past mu_H, where
+             * mu_H cannot be told from the two points, or near it: the
+             * step is shortened until it ends on the cycle or on its
+             * mirror past mu_H (there mu_H from the signed amplitudes) */
+            why = "the cycle shrinks too fast in one step";
         if (why && adapted) {
             /* the first step from a new mesh failed: the orbit
              * interpolated onto it (re-converged only where NTST changed)
@@ -779,7 +790,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         double aV = amplitude(&V);
         double corr = correlation(&c, &V, &U);
         double aU = amplitude(&U);
-        double rU = rel_size(&U, rmax);
+        double rU = rel_size(&U, rmax, 0);
         if (corr < 0 && rU < 0.5) {
             /* past mu_H: V's oscillation is -corr times U's, mirrored */
             st = hopf_end(&c, &U, &V, 1, corr, err);
@@ -789,7 +800,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             st = hopf_end(&c, &U, &V, aU, aV, err);
             break;
         }
-        rel_size(&V, rmax);
+        rel_size(&V, rmax, 1);
         pinfo pV;
         if ((st = point_info_pq(&c, &V, PV, QV, &pV, err)) != SS_OK)
             break;

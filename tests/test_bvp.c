@@ -40,6 +40,7 @@
 typedef struct nf {
     double w, c;     /* frequency; rate of z (0: planar) */
     int n;
+    double z0;       /* z's rest point */
 } nf;
 
 static int nf_rhs(void *ctx, double mu, const double *y, double *f)
@@ -49,7 +50,7 @@ static int nf_rhs(void *ctx, double mu, const double *y, double *f)
     f[0] = mu * y[0] - s->w * y[1] - y[0] * r2;
     f[1] = s->w * y[0] + mu * y[1] - y[1] * r2;
     if (s->n == 3)
-        f[2] = s->c * y[2];
+        f[2] = s->c * (y[2] - s->z0);
     return 0;
 }
 
@@ -92,7 +93,7 @@ static void nf_solve(nf *s, double mu, int ntst, ss_bvp_orbit *o)
     ss_bvp_system sys = {s->n, nf_rhs, nf_jac, s};
     assert_int_equal(ss_bvp_orbit_alloc(o, s->n, ntst, 4), SS_OK);
     /* a guess 20 % off in radius and period, with a z offset */
-    guess g = {1.2 * sqrt(mu), 0.3, 0.05};
+    guess g = {1.2 * sqrt(mu), 0.3, s->z0 + 0.05};
     ss_bvp_orbit_sample(o, nf_sample, &g);
     o->T = 1.2 * 2 * M_PI / s->w;
     o->mu = mu;
@@ -114,7 +115,7 @@ static double radius_error(const ss_bvp_orbit *o, double r)
 static void normal_form_circle(void **state)
 {
     (void)state;
-    nf s = {2.0, -1.5, 3};
+    nf s = {2.0, -1.5, 3, 0};
     double mu = 0.5;
     ss_bvp_orbit o;
     nf_solve(&s, mu, 20, &o);
@@ -154,7 +155,7 @@ static void normal_form_circle(void **state)
 static void convergence_order(void **state)
 {
     (void)state;
-    nf s = {1.0, 0, 2};
+    nf s = {1.0, 0, 2, 0};
     double mu = 1.0, T = 2 * M_PI;
     double e[2];
     for (int i = 0; i < 2; i++) {
@@ -175,7 +176,7 @@ static void large_multipliers(void **state)
     (void)state;
     double want[] = {1e2, 1e4, 1e6, 1e8};
     for (int i = 0; i < 4; i++) {
-        nf s = {1.0, log(want[i]) / (2 * M_PI), 3};
+        nf s = {1.0, log(want[i]) / (2 * M_PI), 3, 0};
         ss_bvp_orbit o;
         nf_solve(&s, 1.0, 40, &o);
         ss_bvp_system sys = {3, nf_rhs, nf_jac, &s};
@@ -199,7 +200,7 @@ static void large_multipliers(void **state)
 static void adapt_keeps_solution(void **state)
 {
     (void)state;
-    nf s = {2.0, 0, 2};
+    nf s = {2.0, 0, 2, 0};
     ss_bvp_orbit o;
     nf_solve(&s, 0.5, 30, &o);
     double T0 = o.T;
@@ -219,7 +220,7 @@ static void adapt_keeps_solution(void **state)
 static void normal_form_branch(void **state)
 {
     (void)state;
-    nf s = {2.0, 0, 2};
+    nf s = {2.0, 0, 2, 0};
     ss_bvp_system sys = {2, nf_rhs, nf_jac, &s};
     ss_bvp_hooks hk = {NULL, NULL, NULL, -HUGE_VAL, HUGE_VAL, NULL};
     ss_bvp_orbit o, last = {0};
@@ -253,6 +254,43 @@ static void normal_form_branch(void **state)
     ss_cont_result_free(&res);
     ss_bvp_orbit_free(&o);
     ss_bvp_orbit_free(&last);
+}
+
+/* Issue 22: a circle of radius 5 (mu = 25) beside a component at rest at
+ * z = 1000, toward mu = -1: the norm weighs u by 1 / max|u| = 1e-3, so a
+ * step passes mu = 0 (onto the mirrored circles, where mu = r^2 turns)
+ * while the radius is still of order one, where amplitude(), 2 r / (1 + r)
+ * for x and y, is near its largest: so the smooth model's Omega_0 branch
+ * passed its Hopf point, labelled the turn a fold and retraced.  The branch
+ * must end at the Hopf point, no fold labelled on the way, mu falling at
+ * every point, mu_H from the last two circles' signed radii. */
+static void normal_form_from_large(void **state)
+{
+    (void)state;
+    nf s = {2.0, -1.0, 3, 1000};
+    ss_bvp_system sys = {3, nf_rhs, nf_jac, &s};
+    ss_bvp_hooks hk = {NULL, NULL, NULL, -HUGE_VAL, HUGE_VAL, NULL};
+    ss_bvp_orbit o;
+    nf_solve(&s, 25, 40, &o);
+    ss_cont_opts co = {.from = 25, .to = -1, .max_points = 400};
+    ss_cont_result res;
+    ss_error err = {0, ""};
+    int st = ss_bvp_continue(&sys, NULL, &hk, &o, NULL, &co, &res, &err);
+    ss_cont_point *e = &res.points[res.npoints - 1];
+    print_message("from 25 to -1: %s (%s), %zu points, last %s at mu "
+                  "%.3g\n", ss_status_name(st), err.message, res.npoints,
+                  e->label ? e->label : "-", e->param);
+    assert_int_equal(st, SS_NEVER);
+    assert_non_null(e->label);
+    assert_string_equal(e->label, "hopf");
+    assert_true(fabs(e->param) <= 1e-8);
+    for (size_t i = 0; i + 1 < res.npoints; i++) {
+        assert_null(res.points[i].label);
+        if (i > 0)
+            assert_true(res.points[i].param < res.points[i - 1].param);
+    }
+    ss_cont_result_free(&res);
+    ss_bvp_orbit_free(&o);
 }
 
 /* ---- the smooth model -------------------------------------------------- */
@@ -440,6 +478,7 @@ int main(void)
         cmocka_unit_test(large_multipliers),
         cmocka_unit_test(adapt_keeps_solution),
         cmocka_unit_test(normal_form_branch),
+        cmocka_unit_test(normal_form_from_large),
         cmocka_unit_test(smooth_against_shooting),
         cmocka_unit_test(smooth_fold_and_large_multiplier),
     };
