@@ -83,7 +83,7 @@ static void slip_curvature(const void *ctx, double s, event_value *v)
     v->m2 = t.m3;
     v->m3 = t.m4;
     v->m4 = INFINITY;
-    v->scale = t.scale * c->pw->slip.lam_max + fabs(c->pw->dg_start[0]);
+    v->scale = t.scale * c->pw->slip.lam_max + fabs(c->pw->gt.dg0[0]);
 }
 
 typedef struct slip_acc {

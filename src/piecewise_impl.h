@@ -38,14 +38,7 @@ struct ss_piecewise {
      * (e^{lambda_j s} - 1)) */
     double complex mode_coef[4][4]; /* wt V c, c = V^{-1} z0: row i of
                                      * the state, kept mode j */
-    double complex coef_lam[3][4];  /* mode_coef[3] lambda^n, n = 1..3:
-                                     * the terms of g^(n), g = theta_dot */
-    double coef_abs[4];             /* |mode_coef[3][j]|: times |e^{lambda
-                                     * s} - 1|, the scale of g's terms */
-    double coef_bound[3][4];        /* |mode_coef[3][j]| |lambda_j|^n, n =
-                                     * 2..4: bounds of g^(n) from s = 0
-                                     * on, decaying as e^{sig_j s} */
-    double dg_start[3];             /* g^(n)(0), n = 1..3 */
+    slip_g_terms gt; /* the terms of g = theta_dot from mode_coef[3] */
     double ez0, m2_energy;   /* slip: |z0|_Q, n_g2 |z0|_Q (slip_event) */
     double z0[4];            /* slip: y0 - dstar */
     double f0[4];            /* slip: y0' = A z0, the field at the start */

@@ -117,6 +117,23 @@ static int slip_roots(const ss_params *p, double complex lam[4],
     return SS_OK;
 }
 
+void ss__slip_mode_keep(slip_basis *b, int r, double complex lam, int pair)
+{
+    int j = b->nm++;
+    b->lam[r] = lam;
+    b->mode[j] = r;
+    b->wt[j] = pair ? 2 : 1;
+    b->sig[j] = creal(lam);
+    b->om[j] = pair ? cimag(lam) : 0;
+    b->lam2[j] = creal(lam * conj(lam));
+    b->lamabs[j] = sqrt(b->lam2[j]);
+    b->lam_max = ss__fmax(b->lam_max, b->lamabs[j]);
+    /* 1 / lambda (a kept lambda != 0) */
+    b->ilam_re[j] = creal(lam) / b->lam2[j];
+    b->ilam_im[j] = -cimag(lam) / b->lam2[j];
+    b->vec = ss__mode_exp_kind(b->nm);
+}
+
 /* The kept modes of the sums over modes (slip_basis.nm, mode, wt): a
  * conjugate pair once, by its member with Im lambda > 0, a real root
  * alone, the zero root of kappa_i = 0 not at all (its index: *zero_out);
@@ -145,21 +162,8 @@ static int keep_modes(slip_basis *b, const double complex lam[4],
             zero_mode = r;
             continue;
         }
-        int j = b->nm++;
-        b->mode[j] = r;
-        b->wt[j] = pair ? 2 : 1;
-        b->sig[j] = creal(lam[r]);
-        b->om[j] = pair ? cimag(lam[r]) : 0;
-        b->lam2[j] = creal(lam[r] * conj(lam[r]));
-        b->lamabs[j] = sqrt(b->lam2[j]);
-        b->lam_max = ss__fmax(b->lam_max, b->lamabs[j]);
+        ss__slip_mode_keep(b, r, lam[r], pair);
     }
-    b->vec = ss__mode_exp_kind(b->nm);
-    for (int j = 0; j < b->nm; j++) { /* 1 / lambda (lambda != 0) */
-        b->ilam_re[j] = creal(lam[b->mode[j]]) / b->lam2[j];
-        b->ilam_im[j] = -cimag(lam[b->mode[j]]) / b->lam2[j];
-    }
-
     *zero_out = zero_mode;
     return unpaired;
 }

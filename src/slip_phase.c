@@ -87,20 +87,20 @@ void ss__slip_event(const void *ctx, double s, event_value *v)
         double mb[3] = {0, 0, 0};
         ss__mode_expm1(b, s, em1r, em1i, ed);
         for (int j = 0; j < b->nm; j++) {
-            sc += pw->coef_abs[j] * (fabs(em1r[j]) + fabs(em1i[j]));
+            sc += pw->gt.abs[j] * (fabs(em1r[j]) + fabs(em1i[j]));
             /* |v lambda^n e^{lambda h}| <= |v| |lambda|^n for h >= 0, since
              * Re lambda <= 0: bounds on g'', g''', g'''' that decay mode
              * by mode */
             for (int n = 0; n < 3; n++)
-                mb[n] += pw->coef_bound[n][j] * ed[j];
+                mb[n] += pw->gt.bound[n][j] * ed[j];
         }
         v->g = g0 + mode_sum(pw->mode_coef[3], b->nm, em1r, em1i);
-        v->dg = pw->dg_start[0]
-                + mode_sum(pw->coef_lam[0], b->nm, em1r, em1i);
-        v->d2g = pw->dg_start[1]
-                 + mode_sum(pw->coef_lam[1], b->nm, em1r, em1i);
-        v->d3g = pw->dg_start[2]
-                 + mode_sum(pw->coef_lam[2], b->nm, em1r, em1i);
+        v->dg = pw->gt.dg0[0]
+                + mode_sum(pw->gt.lam[0], b->nm, em1r, em1i);
+        v->d2g = pw->gt.dg0[1]
+                 + mode_sum(pw->gt.lam[1], b->nm, em1r, em1i);
+        v->d3g = pw->gt.dg0[2]
+                 + mode_sum(pw->gt.lam[2], b->nm, em1r, em1i);
         v->scale = sc;
         /* Both bounds hold for all later times; the energy bound is immune
          * to the modal basis' conditioning, the modal one forgets decayed
@@ -162,23 +162,9 @@ double ss__slip_scan_phase(ss_piecewise *pw, double s_cap, event_value *at)
     at->g = NAN;
     if (!(b->scan_h > 0) || pw->scan == SS_SLIP_SCAN_OFF)
         return 0;
-    /* (only the kept modes' entries are set and read: an initialiser
-     * would clear the whole struct, a rep stos on every slip) */
     slip_scan_in in;
-    in.sigma = pw->kind;
-    in.g0 = pw->p.Omega_0 + pw->y0[3];
-    in.dg0 = pw->dg_start[0];
-    in.m2e = pw->m2_energy;
-    in.va = in.vla = 0;
-    for (int j = 0; j < b->nm; j++) {
-        in.v[j] = pw->mode_coef[3][j];
-        for (int k = 0; k < 3; k++) {
-            in.vl[k][j] = pw->coef_lam[k][j];
-            in.bn[k][j] = pw->coef_bound[k][j];
-        }
-        in.va += pw->coef_abs[j];
-        in.vla += pw->coef_abs[j] * b->lamabs[j];
-    }
+    ss__slip_scan_in_set(b, pw->kind, pw->p.Omega_0 + pw->y0[3],
+                         pw->m2_energy, pw->mode_coef[3], &pw->gt, &in);
     unsigned long n;
     double s = ss__slip_scan(b, &in, s_cap, &n, at);
     pw->stats.scan_points += n;
@@ -234,7 +220,7 @@ void ss__slip_start(ss_piecewise *pw, int sigma)
      * conjugate), folded into mode_coef = wt V c at once.  c is formed as
      * Lambda^{-1} V^{-1} (A z0): V^{-1} z0 would spread eps cond(V) |z0|
      * into every mode. */
-    pw->dg_start[0] = pw->dg_start[1] = pw->dg_start[2] = 0;
+    pw->gt.dg0[0] = pw->gt.dg0[1] = pw->gt.dg0[2] = 0;
     for (int j = 0; j < b->nm; j++) {
         int r = b->mode[j];
         double wr = 0, wi = 0;
@@ -251,21 +237,7 @@ void ss__slip_start(ss_piecewise *pw, int sigma)
                    vi = b->wt[j] * cimag(b->V[4 * i + r]);
             pw->mode_coef[i][j] = CMPLX(vr * cr - vi * ci, vr * ci + vi * cr);
         }
-        double ar = creal(pw->mode_coef[3][j]),
-               ai = cimag(pw->mode_coef[3][j]);
-        double lr = creal(b->lam[r]), li = cimag(b->lam[r]);
-        /* (terms of a bounded state: their squares cannot overflow) */
-        pw->coef_abs[j] = sqrt(ar * ar + ai * ai);
-        for (int n = 0; n < 3; n++) { /* mode_coef lambda^{n+1} */
-            double tr = ar * lr - ai * li, ti = ar * li + ai * lr;
-            ar = tr;
-            ai = ti;
-            pw->coef_lam[n][j] = CMPLX(ar, ai);
-            pw->dg_start[n] += ar;
-        }
-        pw->coef_bound[0][j] = pw->coef_abs[j] * b->lam2[j];
-        pw->coef_bound[1][j] = pw->coef_bound[0][j] * b->lamabs[j];
-        pw->coef_bound[2][j] = pw->coef_bound[1][j] * b->lamabs[j];
+        ss__slip_g_term(b, j, pw->mode_coef[3][j], &pw->gt);
     }
 }
 
@@ -366,7 +338,7 @@ static int never_terms(const ss_piecewise *pw, double *sum_out,
         return NEVER_NO;
     double sum = 0, sig = -INFINITY, zn = 0;
     for (int j = 0; j < b->nm; j++) {
-        sum += pw->coef_abs[j];
+        sum += pw->gt.abs[j];
         sig = ss__fmax(sig, b->sig[j]);
     }
     for (int i = 0; i < 4; i++)

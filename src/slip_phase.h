@@ -7,6 +7,7 @@
 
 #include <complex.h>
 #include <float.h>
+#include <math.h>
 #include "stickslip/stickslip.h"
 #include "event_locate.h"
 #include "numeric.h"
@@ -55,6 +56,14 @@ typedef struct slip_basis {
     double scan_h, scan_xr[2], scan_xi[2];
 } slip_basis;
 
+/* Keeps root r of the basis (lam, stored as b->lam[r]) as kept mode j =
+ * b->nm of the sums over modes: for a conjugate pair (pair: weight 2, om =
+ * Im lambda) or a real root (weight 1, om = 0), its sig, om, |lambda|^2,
+ * |lambda|, 1 / lambda, the largest |lambda| (lam_max) and the path of its
+ * exponentials (vec).  The basis (slip_basis.c) and the scan's tests build
+ * their kept modes only by this. */
+void ss__slip_mode_keep(slip_basis *b, int r, double complex lam, int pair);
+
 /* e^{lambda s} - 1 (em1r + i em1i) and e^{sig s} (ed) of the kept modes
  * (mode_exp.c): the host-independent scalar path, or (make MODE_EXP=mvec)
  * glibc's vector math; ss__mode_exp_kind picks, once per basis, and
@@ -80,6 +89,68 @@ typedef struct slip_scan_in {
     double complex v[2], vl[3][2];
     double bn[3][2];
 } slip_scan_in;
+/* The terms of g = theta_dot = g0 + sum_j Re(v_j (e^{lambda_j s} - 1)) per
+ * kept mode j, from its weight v_j (mode_coef[3][j] of a phase): v_j
+ * lambda_j^n (n = 1..3), |v_j|, bounds |v_j| |lambda_j|^n (n = 2..4) of
+ * the terms of g^(n) from s = 0 on, and g^(n)(0) = sum_j Re(v_j
+ * lambda_j^n) (n = 1..3). */
+typedef struct slip_g_terms {
+    double complex lam[3][4]; /* v lambda^n, n = 1..3 */
+    double abs[4];            /* |v|: times |e^{lambda s} - 1|, the scale
+                               * of g's terms */
+    double bound[3][4];       /* |v| |lambda|^n, n = 2..4, decaying as
+                               * e^{sig s} */
+    double dg0[3];            /* g^(n)(0), n = 1..3 */
+} slip_g_terms;
+
+/* Mode j's terms from its weight v, its g^(n)(0) added to t->dg0 (which
+ * the caller clears before mode 0); inline: every slip's start. */
+static inline void ss__slip_g_term(const slip_basis *b, int j,
+                                   double complex v, slip_g_terms *t)
+{
+    double ar = creal(v), ai = cimag(v);
+    double lr = creal(b->lam[b->mode[j]]), li = cimag(b->lam[b->mode[j]]);
+    /* (terms of a bounded state: their squares cannot overflow) */
+    t->abs[j] = sqrt(ar * ar + ai * ai);
+    for (int n = 0; n < 3; n++) { /* v lambda^{n+1} */
+        double tr = ar * lr - ai * li, ti = ar * li + ai * lr;
+        ar = tr;
+        ai = ti;
+        t->lam[n][j] = CMPLX(ar, ai);
+        t->dg0[n] += ar;
+    }
+    t->bound[0][j] = t->abs[j] * b->lam2[j];
+    t->bound[1][j] = t->bound[0][j] * b->lamabs[j];
+    t->bound[2][j] = t->bound[1][j] * b->lamabs[j];
+}
+
+/* The scan's inputs for a slip of direction sigma from g(0) = g0, the
+ * energy's bound m2e >= sup |g''|, the weights v and their terms t; only
+ * the kept modes' entries are written (an initialiser would clear the
+ * whole struct, a rep stos on every slip).  Needs b->nm <= 2, as the scan
+ * (ss__slip_scan_init sets no grid otherwise). */
+static inline void ss__slip_scan_in_set(const slip_basis *b, int sigma,
+                                        double g0, double m2e,
+                                        const double complex v[],
+                                        const slip_g_terms *t,
+                                        slip_scan_in *in)
+{
+    in->sigma = sigma;
+    in->g0 = g0;
+    in->dg0 = t->dg0[0];
+    in->m2e = m2e;
+    in->va = in->vla = 0;
+    for (int j = 0; j < b->nm && j < 2; j++) {
+        in->v[j] = v[j];
+        for (int k = 0; k < 3; k++) {
+            in->vl[k][j] = t->lam[k][j];
+            in->bn[k][j] = t->bound[k][j];
+        }
+        in->va += t->abs[j];
+        in->vla += t->abs[j] * b->lamabs[j];
+    }
+}
+
 /* Once per basis: the grid step h and e^{lambda h}; no scan (h = 0) off
  * the modal basis, with more than two kept modes or a growing one. */
 void ss__slip_scan_init(slip_basis *b);

@@ -102,40 +102,26 @@ static long double refine_minimum(const slip_case *c, long double s,
     return 0.5L * (a + b);
 }
 
+/* The basis and the scan's inputs by the engine's own constructors
+ * (ss__slip_mode_keep, ss__slip_g_term, ss__slip_scan_in_set), as
+ * slip_basis.c and a slip's start build them: modes lambda_j = sig_j + i
+ * om_j (om_j > 0: each stands for a conjugate pair), weights v_j. */
 static void make_case(slip_case *c, int nm, const double sig[2],
                       const double om[2], const double complex v[2],
                       double g0, int sigma)
 {
     memset(c, 0, sizeof *c);
     slip_basis *b = &c->b;
-    b->modal = 1;
-    b->nm = nm;
-    for (int j = 0; j < nm; j++) {
-        b->sig[j] = sig[j];
-        b->om[j] = om[j];
-        b->lam2[j] = sig[j] * sig[j] + om[j] * om[j];
-        b->lamabs[j] = sqrt(b->lam2[j]);
-        b->lam_max = fmax(b->lam_max, b->lamabs[j]);
-    }
-    b->vec = ss__mode_exp_kind(nm);
+    for (int j = 0; j < nm; j++)
+        ss__slip_mode_keep(b, j, CMPLX(sig[j], om[j]), 1);
+    b->modal = 1; /* (the scan uses no V) */
     ss__slip_scan_init(b);
-    slip_scan_in *in = &c->in;
-    in->sigma = sigma;
-    in->g0 = g0;
-    for (int j = 0; j < nm; j++) {
-        double complex l = CMPLX(sig[j], om[j]);
-        in->v[j] = v[j];
-        in->vl[0][j] = v[j] * l;
-        in->dg0 += creal(v[j] * l);
-        in->va += cabs(v[j]);
-        in->vla += cabs(v[j] * l);
-        in->bn[0][j] = cabs(v[j]) * b->lam2[j]; /* |g''| <= sum, s >= 0 */
-        in->bn[1][j] = in->bn[0][j] * b->lamabs[j];
-        in->bn[2][j] = in->bn[1][j] * b->lamabs[j];
-        in->vl[1][j] = v[j] * l * l;
-        in->vl[2][j] = v[j] * l * l * l;
-        in->m2e = INFINITY;
-    }
+    slip_g_terms t;
+    memset(&t, 0, sizeof t);
+    for (int j = 0; j < nm; j++)
+        ss__slip_g_term(b, j, v[j], &t);
+    /* m2e: no energy's bound, the modal bounds alone */
+    ss__slip_scan_in_set(b, sigma, g0, INFINITY, v, &t, &c->in);
 }
 
 /* A mode's weight: modulus log-uniform on [0.1, 10], phase uniform; and
