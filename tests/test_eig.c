@@ -5,7 +5,19 @@
  * into (10)-(11).  Also the switch from the modal basis to the matrix
  * exponential near a repeated root, and the modal basis' condition number
  * (Frobenius) and inverse (from the left modes of eq. (20)) against
- * LAPACK's zgesvd and zgetri. */
+ * LAPACK's zgesvd and zgetri.
+ *
+ * Public API (stickslip.h): table2_and_others, particular_solution,
+ * modal_switch, kappa_i_zero (ss_slip_modes_compute, ss_slip_quartic,
+ * ss_slip_matrix).  Internal (slip_phase.h), since what they check is not
+ * public: modes_against_dgeev_vectors and modal_basis_against_lapack
+ * (the basis' V and V^{-1} that the slip phase multiplies; ss_slip_modes
+ * has k0 of eq. (20), checked publicly by check_vectors, not V or
+ * V^{-1}); eigenvalues_as_accurate_as_dgeev,
+ * eigenvalues_within_lapack_error_bound and roots_polished_on_the_quartic
+ * (the roots before and after the polish, ss__slip_roots_lapack);
+ * block_form_against_van_loan (the block form off the modal basis against
+ * Van Loan's); mode_exponentials_every_path (mode_exp.c's paths). */
 #include <complex.h>
 #include <float.h>
 #include <math.h>
@@ -17,7 +29,7 @@
 #include <gsl/gsl_poly.h>
 #include <lapacke.h>
 #include "stickslip/stickslip.h"
-#include "piecewise_impl.h"
+#include "slip_phase.h"
 #include "support/rng.h"
 
 static void quartic_roots(const ss_params *p, double complex z[4])

@@ -5,7 +5,15 @@
  * narrow dip that a sampler stepping past the proven radius would skip;
  * the certificate at every tolerance, narrow dips of cosines at both
  * orders, random two-mode phases against sampling and bisection, and a
- * slip whose theta_dot rises from 0 below the rounding of Omega_0. */
+ * slip whose theta_dot rises from 0 below the rounding of Omega_0.
+ *
+ * Public API (stickslip.h): slip_grazing, stick_grazing,
+ * cascade_is_named, long_horizon, slow_rise_from_rest,
+ * long_nearly_undamped_slip.  Internal (event_locate.h): narrow_dip,
+ * certified_at_every_tolerance, narrow_dips_at_every_order,
+ * two_modes_against_sampling, which drive the locator itself
+ * (ss__locate_first_root) on event functions of their own: no public call
+ * takes an event function. */
 #include <complex.h>
 #include <math.h>
 #include <stdarg.h>
@@ -16,7 +24,7 @@
 #include <cmocka.h>
 #include <gsl/gsl_linalg.h>
 #include "stickslip/stickslip.h"
-#include "piecewise_impl.h"
+#include "event_locate.h"
 #include "support/ref_discontinuous.h"
 #include "support/rng.h"
 #include "support/fixtures.h"

@@ -8,7 +8,14 @@
  * not change the solution: a slip-stick run and random runs give the same
  * events with the scan as without it.  And the event's state, which the
  * slip and the stick take from the polish's last evaluation by a short
- * series, must be the state evaluated at the event time. */
+ * series, must be the state evaluated at the event time.
+ *
+ * Public API (stickslip.h): scan_covers_a_single_slip,
+ * event_state_as_a_direct_evaluation.  Internal (piecewise_impl.h):
+ * scan_stops_before_every_root and scan_value_bounds_the_event_function
+ * (the scan on synthetic slips: ss__slip_scan on a basis and inputs made
+ * by the engine's constructors), same_events_without_the_scan (the scan
+ * switched off, ss__piecewise_set_scan, which is not public). */
 #include <complex.h>
 #include <float.h>
 #include <math.h>
@@ -372,7 +379,7 @@ static void same_events_without_the_scan(void **state)
         ss_piecewise *b = ss_piecewise_alloc(&p, SS_RULE_PAPER, &err);
         assert_non_null(a);
         assert_non_null(b);
-        ss__piecewise_set_scan(b, 0);
+        ss__piecewise_set_scan(b, SS_SLIP_SCAN_OFF);
         double x0[4] = {0, 0, 0, 0};
         ss_piecewise_reset(a, 0, x0, &err);
         ss_piecewise_reset(b, 0, x0, &err);

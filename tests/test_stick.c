@@ -1,7 +1,12 @@
 /* test_stick.c: the stick-phase propagator exp(B s) (eqs. (23)-(25)) in its
  * under-, critically and over-damped forms, against GSL's matrix
  * exponential; its cos and sin on every path against long double; and a
- * stick phase's closed form against eq. (26). */
+ * stick phase's closed form against eq. (26).
+ *
+ * Internal (stick_phase.h, slip_phase.h for the exponentials' paths),
+ * every test: the propagator exp(B s) and ss__sincos are the stick
+ * basis', which no public call returns (ss_piecewise_state gives the
+ * state, not the propagator). */
 #include <float.h>
 #include <math.h>
 #include <stdarg.h>
@@ -9,7 +14,8 @@
 #include <setjmp.h>
 #include <cmocka.h>
 #include <gsl/gsl_linalg.h>
-#include "piecewise_impl.h"
+#include "stick_phase.h"
+#include "slip_phase.h"
 
 static void expm2(const stick_basis *b, double s, double E[4])
 {

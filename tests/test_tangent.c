@@ -20,7 +20,11 @@
  * locator, before the quad refinement, fails both tests (5e-10 at 1e-13;
  * 1.1e-11 at 1e-10).  And the locator alone, on a near-tangent quadratic
  * with injected rounding noise, without a quad evaluation, with one and
- * with one that fails: a root unflagged is always within 1e-12. */
+ * with one that fails: a root unflagged is always within 1e-12.
+ *
+ * Public API (stickslip.h): near_tangent_releases, near_tangent_slip_ends.
+ * Internal (event_locate.h): flag_consistent_with_bound, which drives the
+ * locator itself (ss__locate) on an event function of its own. */
 #include <float.h>
 #include <math.h>
 #include <stdarg.h>
@@ -32,7 +36,7 @@
 #include <cmocka.h>
 #include <mpfr.h>
 #include "stickslip/stickslip.h"
-#include "piecewise_impl.h" /* (the locator itself, for its flag) */
+#include "event_locate.h" /* (the locator itself, for its flag) */
 
 #define PREC 160
 #define TERMS 32 /* steps of |M h| <= 1/4: (1/4)^32 / 32! < 2^-180 */
