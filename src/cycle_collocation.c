@@ -8,6 +8,7 @@
  * shooting stall.  The section, its returns and Newton from a section
  * guess are the shooting entry's (cycle_smooth.c). */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 #include "stickslip/stickslip.h"
 #include "stickslip/smooth_bvp.h"
@@ -94,6 +95,56 @@ int ss__colloc_from_attractor(const ss_params *p, const ss_cycle_model_opts *o,
     return st;
 }
 
+/* kappa_i toward 0 (issue 23.5): the branch in kappa_i's frame
+ * (smooth_bvp.h) is followed down to KI_LAND kappa_i,A, where it is within
+ * O(kappa_i) of its limit (the collocation system at kappa_i = 0 is
+ * singular: it holds every torque), and the point at kappa_i = 0 is then
+ * solved as the limit problem, ss_smooth_bvp_ki_zero, and appended. */
+#define KI_LAND 1e-5
+
+static int ki_zero_point(const ss_bvp_system *sys, const ss_bvp_opts *bo,
+                         const ss_bvp_orbit *last, const ss_cont_opts *co,
+                         ss_cont_result *res, ss_error *err)
+{
+    ss_bvp_orbit o0;
+    memset(&o0, 0, sizeof o0);
+    double mre[3], mim[3];
+    int st = ss_smooth_bvp_ki_zero(sys, bo, last, &o0, mre, mim, err);
+    ss_cont_point pt;
+    memset(&pt, 0, sizeof pt);
+    if (st == SS_OK)
+        st = ss_smooth_bvp_describe(sys->ctx, &o0, &pt, err);
+    ss_bvp_orbit_free(&o0);
+    if (st != SS_OK)
+        return st;
+    pt.param = 0;
+    pt.period = o0.T;
+    pt.nmult = 3;
+    pt.stable = 1;
+    for (int i = 0; i < 3; i++) {
+        pt.mult_re[i] = mre[i];
+        pt.mult_im[i] = mim[i];
+        pt.trivial[i] = i == 0 ? 2 : 0;  /* the held torque's: drift */
+        double a = hypot(mre[i], mim[i]);
+        if (i > 0 && a > pt.max_abs_multiplier)
+            pt.max_abs_multiplier = a;
+        if (i > 0 && !(a < 1))
+            pt.stable = 0;
+    }
+    if (res->npoints == res->cap) {
+        size_t cap = res->cap ? 2 * res->cap : 16;
+        ss_cont_point *q = realloc(res->points, cap * sizeof *q);
+        if (!q)
+            return ss_error_set(err, SS_ENOMEM, "out of memory");
+        res->points = q;
+        res->cap = cap;
+    }
+    res->points[res->npoints++] = pt;
+    if (co->on_point && co->on_point(&pt, co->cb_ctx) != 0)
+        res->stop_reason = SS_EINTERRUPT;
+    return SS_OK;
+}
+
 int ss__colloc_continue(const ss_params *p, const ss_cycle_model_opts *o,
                         const char *name, const double x0[4], int hopf,
                         const ss_cont_opts *co, ss_cont_result *res,
@@ -126,11 +177,28 @@ int ss__colloc_continue(const ss_params *p, const ss_cycle_model_opts *o,
             st = ss_smooth_bvp_hopf_start(&sys, &bo, &h, &b, &tan, err);
     } else if (st == SS_OK)
         st = first_cycle(&sys, &bo, o, x0, &b, err);
+    /* kappa_i down to 0: the branch to KI_LAND kappa_i,A, then its limit */
+    ss_cont_opts co2 = *co;
+    ss_bvp_orbit last;
+    memset(&last, 0, sizeof last);
+    int ki0 = st == SS_OK && !hopf && ctx.ki_ref > 0 && co->to <= 0
+              && co->from > KI_LAND * ctx.ki_ref;
+    if (ki0) {
+        co2.to = KI_LAND * ctx.ki_ref;
+        hk.last = &last;
+    }
     if (st == SS_OK)
-        st = ss_bvp_continue(&sys, &bo, &hk, &b, hopf ? &tan : NULL, co, res,
-                             err);
+        st = ss_bvp_continue(&sys, &bo, &hk, &b, hopf ? &tan : NULL, &co2,
+                             res, err);
     else
         res->stop_reason = st;
+    if (ki0 && st == SS_OK && res->stop_reason == SS_OK && last.n == 4
+        && last.mu == co2.to) {
+        int s0 = ki_zero_point(&sys, &bo, &last, co, res, err);
+        if (s0 != SS_OK)
+            res->stop_reason = st = s0;
+    }
+    ss_bvp_orbit_free(&last);
     ss_bvp_orbit_free(&b);
     ss_bvp_orbit_free(&tan);
     return st;

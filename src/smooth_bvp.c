@@ -22,32 +22,110 @@ static void with_mu(const ss_smooth_bvp_ctx *c, double mu, ss_params *q)
     ((double *)q)[c->index] = mu;
 }
 
+/* kappa_i's frame (ctx->ki_ref = c > 0, e = kappa_i / c): z = (e p, p',
+ * e p + q - p, q').  The lag p = alpha - Omega_0 t ~ -(torque) / kappa_i
+ * diverges as kappa_i -> 0 (the branch crept there, its unknowns 1e9
+ * rad at 4e-6); e p = kappa_i p / c is minus the integral torque over c
+ * and stays finite, and z1 - z3 = p - q.  At e = 1 (the start) z = y.
+ * The field: z1' = e z2, z2' = -(kappa_p z2 + c z1 + u) / J_T, z3' =
+ * e z2 + z4 - z2, z4' as q'' (u = k (z1 - z3) + beta_v (z2 - z4)): at
+ * kappa_i = 0 the integrator holds the torque -c z1. */
+static void frame_surrogate(const double *z, double *ys)
+{
+    /* the physical field at kappa_i = 0 sees only p - q, p', q' */
+    ys[0] = z[0] - z[2];
+    ys[1] = z[1];
+    ys[2] = 0;
+    ys[3] = z[3];
+}
+
+static int frame_rhs(const ss_smooth_bvp_ctx *c, const ss_params *q,
+                     const double *z, double *f)
+{
+    ss_params q0 = *q;
+    q0.kappa_i = 0;
+    double ys[4], fs[4], e = q->kappa_i / c->ki_ref;
+    frame_surrogate(z, ys);
+    int st = ss_smooth_rotating_rhs(&q0, ys, fs);
+    f[0] = e * z[1];
+    f[1] = fs[1] - c->ki_ref * z[0] / q->J_T;
+    f[2] = e * z[1] + z[3] - z[1];
+    f[3] = fs[3];
+    return st;
+}
+
+static void frame_jacobian(const ss_smooth_bvp_ctx *c, const ss_params *q,
+                           const double *z, double *J)
+{
+    ss_params q0 = *q;
+    q0.kappa_i = 0;
+    double ys[4], Js[16], e = q->kappa_i / c->ki_ref;
+    frame_surrogate(z, ys);
+    ss_smooth_rotating_jacobian(&q0, ys, Js);
+    memset(J, 0, 16 * sizeof *J);
+    J[1] = e;
+    for (int r = 1; r < 4; r += 2) { /* d ys / dz: columns 0, 1, -0, 3 */
+        J[4 * r + 0] = Js[4 * r + 0];
+        J[4 * r + 1] = Js[4 * r + 1];
+        J[4 * r + 2] = -Js[4 * r + 0];
+        J[4 * r + 3] = Js[4 * r + 3];
+    }
+    J[4] -= c->ki_ref / q->J_T;
+    J[9] = e - 1;
+    J[11] = 1;
+}
+
+static int field(const ss_smooth_bvp_ctx *c, const ss_params *q,
+                 const double *y, double *f)
+{
+    return c->ki_ref > 0 ? frame_rhs(c, q, y, f)
+                         : ss_smooth_rotating_rhs(q, y, f);
+}
+
 static int sm_rhs(void *vc, double mu, const double *y, double *f)
 {
     ss_params q;
     with_mu(vc, mu, &q);
-    return ss_smooth_rotating_rhs(&q, y, f) != SS_OK;
+    return field(vc, &q, y, f) != SS_OK;
 }
 
 static int sm_jac(void *vc, double mu, const double *y, double *J,
                   double *fmu)
 {
+    const ss_smooth_bvp_ctx *c = vc;
     ss_params q;
     with_mu(vc, mu, &q);
-    ss_smooth_rotating_jacobian(&q, y, J);
+    if (c->ki_ref > 0)
+        frame_jacobian(c, &q, y, J);
+    else
+        ss_smooth_rotating_jacobian(&q, y, J);
     if (fmu) {
         /* central difference: the field is smooth in every parameter, and
          * the error h^2 f''' / 6 is below 1e-13 relative at this h */
         double h = 1e-6 * (fabs(mu) + 1e-3), fp[4], fm[4];
         with_mu(vc, mu + h, &q);
-        int st = ss_smooth_rotating_rhs(&q, y, fp);
+        int st = field(c, &q, y, fp);
         with_mu(vc, mu - h, &q);
-        st |= ss_smooth_rotating_rhs(&q, y, fm);
+        st |= field(c, &q, y, fm);
         for (int i = 0; i < 4; i++)
             fmu[i] = (fp[i] - fm[i]) / (2 * h);
         return st != SS_OK;
     }
     return 0;
+}
+
+void ss_smooth_bvp_to_frame(const ss_smooth_bvp_ctx *c, double mu,
+                            const double y[4], double z[4])
+{
+    if (!(c->ki_ref > 0) || mu == c->ki_ref) {
+        memcpy(z, y, 4 * sizeof *y);
+        return;
+    }
+    double e = mu / c->ki_ref;
+    z[0] = e * y[0];
+    z[1] = y[1];
+    z[2] = e * y[0] + y[2] - y[0];
+    z[3] = y[3];
 }
 
 /* ---- description ------------------------------------------------------- */
@@ -311,6 +389,8 @@ int ss_smooth_bvp_init(ss_bvp_system *sys, ss_bvp_hooks *hk,
         && ss_smooth_friction_peak(p, &eps_stick, NULL, NULL) != SS_OK)
         eps_stick = SS_SMOOTH_EPS_STICK_FALLBACK;
     ctx->eps_stick = eps_stick;
+    ctx->ki_ref = strcmp(ss_param_name(idx), "kappa_i") == 0
+                      && p->kappa_i > 0 ? p->kappa_i : 0;
     sys->n = 4;
     sys->rhs = sm_rhs;
     sys->jac = sm_jac;
@@ -522,6 +602,7 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
 typedef struct mode {
     const ss_smooth_hopf *h;
     int what;   /* 0 the equilibrium, 1 the mode */
+    const ss_smooth_bvp_ctx *c;   /* its frame (linear: the mode's too) */
 } mode;
 
 static int mode_fn(double t, double *y, void *vm)
@@ -531,6 +612,9 @@ static int mode_fn(double t, double *y, void *vm)
     double eq[4] = {m->h->steady.d[0], 0, m->h->steady.d[1], 0};
     for (int i = 0; i < 4; i++)
         y[i] = m->what ? m->h->v_re[i] * c - m->h->v_im[i] * s : eq[i];
+    double z[4];
+    ss_smooth_bvp_to_frame(m->c, m->h->param, y, z);
+    memcpy(y, z, sizeof z);
     return 0;
 }
 
@@ -538,7 +622,6 @@ int ss_smooth_bvp_hopf_start(const ss_bvp_system *sys, const ss_bvp_opts *bo,
                              const ss_smooth_hopf *h, ss_bvp_orbit *o,
                              ss_bvp_orbit *tan, ss_error *err)
 {
-    (void)sys;
     ss_bvp_opts op;
     resolved_opts(bo, &op);
     if (ss_bvp_orbit_alloc(o, 4, op.ntst, op.ncol) != SS_OK)
@@ -547,7 +630,7 @@ int ss_smooth_bvp_hopf_start(const ss_bvp_system *sys, const ss_bvp_opts *bo,
         ss_bvp_orbit_free(o);
         return ss_error_set(err, SS_ENOMEM, "cannot allocate the orbit");
     }
-    mode m0 = {h, 0}, m1 = {h, 1};
+    mode m0 = {h, 0, sys->ctx}, m1 = {h, 1, sys->ctx};
     ss_bvp_orbit_sample(o, mode_fn, &m0);
     ss_bvp_orbit_sample(tan, mode_fn, &m1);
     o->T = h->period;
@@ -555,4 +638,165 @@ int ss_smooth_bvp_hopf_start(const ss_bvp_system *sys, const ss_bvp_opts *bo,
     tan->T = 0;
     tan->mu = 0;
     return SS_OK;
+}
+
+/* ---- kappa_i = 0 in kappa_i's frame -------------------------------------- */
+
+/* At kappa_i = 0 the frame's z1 is constant, a: the integrator holds the
+ * torque -c a, and every a has its cycle (the model at Omega_0' = Omega_0
+ * - c a / kappa_p).  The collocation system at mu = 0 is singular there
+ * (z1's periodicity is implied by z1' = 0, and the branch meets that
+ * family of cycles transversally), so the point is solved as its own
+ * problem: the reduced field in w = (z2, z3, z4) with a fixed, and a the
+ * root of the mean-speed condition int_0^1 z2 dt = 0 (z1's periodicity
+ * divided by e, the limit of the branch's condition). */
+typedef struct held {
+    const ss_smooth_bvp_ctx *c;
+    double a;
+} held;
+
+static int held_rhs(void *vh, double mu, const double *w, double *f)
+{
+    (void)mu;
+    const held *h = vh;
+    ss_params q;
+    with_mu(h->c, 0, &q);
+    double z[4] = {h->a, w[0], w[1], w[2]}, fz[4];
+    int st = frame_rhs(h->c, &q, z, fz);
+    memcpy(f, fz + 1, 3 * sizeof *f);
+    return st != SS_OK;
+}
+
+static int held_jac(void *vh, double mu, const double *w, double *J,
+                    double *fmu)
+{
+    (void)mu;
+    const held *h = vh;
+    ss_params q;
+    with_mu(h->c, 0, &q);
+    double z[4] = {h->a, w[0], w[1], w[2]}, Jz[16];
+    frame_jacobian(h->c, &q, z, Jz);
+    for (int r = 0; r < 3; r++)
+        for (int k = 0; k < 3; k++)
+            J[3 * r + k] = Jz[4 * (r + 1) + k + 1];
+    if (fmu)
+        memset(fmu, 0, 3 * sizeof *fmu);
+    return 0;
+}
+
+/* int_0^1 w[0] dt by the Gauss points (exact on the collocation
+ * polynomial of degree m against m points) */
+static double mean_speed(const ss_bvp_orbit *o)
+{
+    ss__bvp_basis b;
+    ss__bvp_basis_init(o->ncol, &b);
+    int m = o->ncol, n = o->n;
+    double *v = malloc((size_t)o->ntst * m * n * sizeof *v), s = 0;
+    if (!v)
+        return NAN;
+    ss__bvp_at_gauss(o, &b, 0, v);
+    for (int j = 0; j < o->ntst; j++) {
+        double sj = 0;
+        for (int i = 0; i < m; i++)
+            sj += b.w[i] * v[((size_t)j * m + i) * n];
+        s += (o->mesh[j + 1] - o->mesh[j]) * sj;
+    }
+    free(v);
+    return s;
+}
+
+/* The reduced cycle at a (o3 its guess, replaced on success) and its
+ * mean speed. */
+static int held_solve(held *h, double a, const ss_bvp_opts *bo,
+                      ss_bvp_orbit *o3, double *g, ss_error *err)
+{
+    ss_bvp_system s3 = {3, held_rhs, held_jac, h};
+    ss_bvp_orbit t = {0};
+    if (ss_bvp_orbit_copy(&t, o3) != SS_OK)
+        return ss_error_set(err, SS_ENOMEM, "out of memory");
+    h->a = a;
+    ss_bvp_opts op = *bo;
+    op.newton_max = 40;
+    int st = ss_bvp_newton(&s3, &op, &t, NULL, err);
+    if (st == SS_OK) {
+        ss_bvp_orbit_free(o3);
+        *o3 = t;
+        *g = mean_speed(o3);
+    } else
+        ss_bvp_orbit_free(&t);
+    return st;
+}
+
+int ss_smooth_bvp_ki_zero(const ss_bvp_system *sys, const ss_bvp_opts *bo,
+                          const ss_bvp_orbit *near, ss_bvp_orbit *o,
+                          double mult_re[3], double mult_im[3],
+                          ss_error *err)
+{
+    const ss_smooth_bvp_ctx *c = sys->ctx;
+    if (!(c->ki_ref > 0) || near->n != 4)
+        return ss_error_set(err, SS_EINVAL, "kappa_i = 0: not in kappa_i's "
+                            "frame");
+    ss_bvp_opts op;
+    resolved_opts(bo, &op);
+    ss_bvp_orbit o3 = {0};
+    if (ss_bvp_orbit_alloc(&o3, 3, near->ntst, near->ncol) != SS_OK)
+        return ss_error_set(err, SS_ENOMEM, "out of memory");
+    size_t nn = (size_t)near->ntst * near->ncol + 1;
+    double a = 0;
+    memcpy(o3.mesh, near->mesh, (size_t)(near->ntst + 1) * sizeof *o3.mesh);
+    for (size_t g = 0; g < nn; g++) {
+        memcpy(o3.u + 3 * g, near->u + 4 * g + 1, 3 * sizeof *o3.u);
+        if (g + 1 < nn)
+            a += near->u[4 * g] / (double)(nn - 1);
+    }
+    o3.T = near->T;
+    o3.mu = 0;
+    held h = {c, a};
+    double g0, g1, a0 = a, a1 = a + 1e-7 * (1 + fabs(a));
+    int st = held_solve(&h, a0, &op, &o3, &g0, err);
+    if (st == SS_OK)
+        st = held_solve(&h, a1, &op, &o3, &g1, err);
+    /* the secant on a: g is smooth in a (the held torque moves the
+     * model's top speed) */
+    int it = 0;
+    for (; st == SS_OK && it < 30; it++) {
+        if (!(g1 != g0))
+            break;
+        double a2 = a1 - g1 * (a1 - a0) / (g1 - g0), g2;
+        st = held_solve(&h, a2, &op, &o3, &g2, err);
+        a0 = a1, g0 = g1, a1 = a2, g1 = g2;
+        if (fabs(a1 - a0) <= 1e-13 * (1 + fabs(a1)))
+            break;
+    }
+    if (st == SS_OK && !(fabs(g1) <= 1e-9 * (1 + fabs(c->base.Omega_0))))
+        st = ss_error_set(err, SS_EMAXITER, "kappa_i = 0: the mean-speed "
+                          "condition left at %.3g rad/s after %d secant "
+                          "steps on the held torque", g1, it);
+    double re[3], im[3];
+    int tr = -1;
+    if (st == SS_OK) {
+        ss_bvp_system s3 = {3, held_rhs, held_jac, &h};
+        h.a = a1;
+        st = ss_bvp_multipliers(&s3, &o3, re, im, &tr, err);
+    }
+    if (st == SS_OK && (st = ss_bvp_orbit_alloc(o, 4, o3.ntst, o3.ncol))
+                           != SS_OK)
+        st = ss_error_set(err, SS_ENOMEM, "out of memory");
+    if (st == SS_OK) {
+        memcpy(o->mesh, o3.mesh, (size_t)(o3.ntst + 1) * sizeof *o->mesh);
+        for (size_t g = 0; g < nn; g++) {
+            o->u[4 * g] = a1;
+            memcpy(o->u + 4 * g + 1, o3.u + 3 * g, 3 * sizeof *o->u);
+        }
+        o->T = o3.T;
+        o->mu = 0;
+        /* the monodromy is block triangular (z1' = 0): the held torque's
+         * 1 first, then the reduced cycle's two less its flow's 1 */
+        mult_re[0] = 1, mult_im[0] = 0;
+        for (int i = 0, k = 1; i < 3; i++)
+            if (i != tr)
+                mult_re[k] = re[i], mult_im[k] = im[i], k++;
+    }
+    ss_bvp_orbit_free(&o3);
+    return st;
 }

@@ -21,12 +21,21 @@ typedef struct ss_smooth_bvp_ctx {
     ss_params base;
     int index;            /* the parameter that is mu */
     double eps_stick;     /* quasi-stick threshold (resolved) */
+    double ki_ref;        /* > 0: mu is kappa_i and the unknowns are the
+                             frame z = (e p, p', e p + q - p, q'), e =
+                             kappa_i / ki_ref (ki_ref = kappa_i at init),
+                             finite as kappa_i -> 0; 0: z = y */
 } ss_smooth_bvp_ctx;
 
 /* The system and hooks in parameter `name` (mu = that parameter). */
 int ss_smooth_bvp_init(ss_bvp_system *sys, ss_bvp_hooks *hk,
                        ss_smooth_bvp_ctx *ctx, const ss_params *p,
                        const char *name, double eps_stick, ss_error *err);
+
+/* The frame's z at mu from the rotating frame's y (y itself unless
+ * ctx->ki_ref > 0 and mu != ki_ref). */
+void ss_smooth_bvp_to_frame(const ss_smooth_bvp_ctx *ctx, double mu,
+                            const double y[4], double z[4]);
 
 /* Describe orbit o (pt's max_theta_dot, stick_duration, sequence, x). */
 int ss_smooth_bvp_describe(void *ctx, const ss_bvp_orbit *o,
@@ -47,6 +56,19 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
 int ss_smooth_bvp_hopf_start(const ss_bvp_system *sys, const ss_bvp_opts *bo,
                              const ss_smooth_hopf *h, ss_bvp_orbit *o,
                              ss_bvp_orbit *tan, ss_error *err);
+
+/* In kappa_i's frame (ctx->ki_ref > 0): the cycle at kappa_i = 0 that
+ * the branch ends on, from near (an orbit of the branch at small
+ * kappa_i): the integrator holds the torque -ki_ref a (z1 = a), a the
+ * root of the mean-speed condition int z2 = 0 (alpha's mean speed
+ * Omega_0), the rest the cycle of the model at kappa_i = 0 and Omega_0'
+ * = Omega_0 - ki_ref a / kappa_p.  o is allocated (mu = 0); mult: the
+ * held torque's multiplier 1 (the drift) first, then the two
+ * non-trivial ones. */
+int ss_smooth_bvp_ki_zero(const ss_bvp_system *sys, const ss_bvp_opts *bo,
+                          const ss_bvp_orbit *near, ss_bvp_orbit *o,
+                          double mult_re[3], double mult_im[3],
+                          ss_error *err);
 
 #ifdef __cplusplus
 }
