@@ -248,6 +248,20 @@ else
     ko "continue kappa_i 750 -> 0 (kappa_p = 3000) does not end at 0: $last"
 fi
 
+# the smooth model's branch (collocation) lands on kappa_i = 0 too, its
+# held torque's multiplier 1 of kind drift, not an instability (the cycle
+# there against rk8pd: tests/test_smooth_ki.c)
+$S continue --model smooth --param kappa_i --from 750 --to 0 -s kappa_p=3000 --json >"$tmp/ki0s" 2>/dev/null
+if ! command -v python3 >/dev/null 2>&1; then
+    grep -q '"trivial_kind":"drift"' "$tmp/ki0s" && ok || ko "smooth continue kappa_i 750 -> 0: no drift multiplier"
+else python3 - "$tmp/ki0s" <<'PY' && ok || ko "smooth continue kappa_i 750 -> 0: no stable end at 0 with a drift multiplier"
+import json, sys
+p = json.load(open(sys.argv[1]))["points"][-1]
+kinds = [m.get("trivial_kind") for m in p["multipliers"]]
+sys.exit(not (p["param"] == 0 and p["stable"] and kinds.count("drift") == 1))
+PY
+fi
+
 # Every command that can run long prints a progress line on stderr once it
 # has run a second, and stops on SIGINT with status 130 and a named reason
 # (issue 23.3).  Each case runs for many seconds uninterrupted (measured on
