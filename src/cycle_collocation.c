@@ -114,11 +114,12 @@ static int ki_zero_point(const ss_bvp_system *sys, const ss_bvp_opts *bo,
     memset(&pt, 0, sizeof pt);
     if (st == SS_OK)
         st = ss_smooth_bvp_describe(sys->ctx, &o0, &pt, err);
+    double T = o0.T;
     ss_bvp_orbit_free(&o0);
     if (st != SS_OK)
         return st;
     pt.param = 0;
-    pt.period = o0.T;
+    pt.period = T;
     pt.nmult = 3;
     pt.stable = 1;
     for (int i = 0; i < 3; i++) {

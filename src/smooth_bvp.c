@@ -258,6 +258,15 @@ int ss_smooth_bvp_describe(void *vc, const ss_bvp_orbit *o,
     }
     double y[4];
     ss_bvp_eval(o, ts, y);
+    if (c->ki_ref > 0 && o->mu > 0 && o->mu != c->ki_ref) {
+        /* x is the section state (p, p', q) as the shooting solver's,
+         * which the shell's labels hand on; only at kappa_i = 0, where p
+         * is unbounded, the frame's (z1 = a, the held torque over
+         * -kappa_i,A) */
+        double e = o->mu / c->ki_ref, p0 = y[0] / e;
+        y[2] = y[2] - y[0] + p0;
+        y[0] = p0;
+    }
     pt->x[0] = y[0], pt->x[1] = y[1], pt->x[2] = y[2];
     /* quasi-stick time and the phases from the section */
     double stick = 0;

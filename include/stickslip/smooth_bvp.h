@@ -5,7 +5,8 @@
  * critical mode), and the description of an orbit in ss_cont_point form
  * (max theta_dot, quasi-stick time, phase sequence from the section
  * theta_dot = Omega_0 crossed upward, the section state x = (p, p', q)
- * there, as the shooting solver's).
+ * there, as the shooting solver's; in kappa_i's frame at kappa_i = 0 the
+ * frame's (z1, z2, z3), z1 = a the held torque over -ki_ref).
  */
 #ifndef STICKSLIP_SMOOTH_BVP_H
 #define STICKSLIP_SMOOTH_BVP_H
