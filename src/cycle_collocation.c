@@ -8,6 +8,7 @@
  * shooting stall.  The section, its returns and Newton from a section
  * guess are the shooting entry's (cycle_smooth.c). */
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "stickslip/stickslip.h"
@@ -198,6 +199,16 @@ int ss__colloc_continue(const ss_params *p, const ss_cycle_model_opts *o,
         int s0 = ki_zero_point(&sys, &bo, &last, co, res, err);
         if (s0 != SS_OK)
             res->stop_reason = st = s0;
+    }
+    if (ctx.ki_ref > 0 && res->stop_reason < 0 && res->npoints > 0
+        && res->points[res->npoints - 1].param < 10 * KI_LAND * ctx.ki_ref
+        && err) {
+        /* a positive end below the landing: say why it stops short */
+        size_t len = strlen(err->message);
+        snprintf(err->message + len, sizeof err->message - len,
+                 "; toward kappa_i = 0 the collocation system turns "
+                 "singular (every held torque has its cycle there): "
+                 "--to 0 gives the limit");
     }
     ss_bvp_orbit_free(&last);
     ss_bvp_orbit_free(&b);
