@@ -32,48 +32,74 @@ size() { if [ -f "$1" ]; then wc -c <"$1"; else echo 0; fi; }
 tmpname() { ls -d "$1".tmp.* 2>/dev/null | head -1; }
 leftovers() { ls -d "$1" "$1".tmp.* 2>/dev/null; }
 
-# wait_for FILE-OR-PREFIX LINES PID: until the file (or, for -o, its
-# temporary) has LINES lines; 1 if the process ended first.  The process
-# runs in bursts of about a millisecond and is counted while stopped
-# (SIGSTOP), so that a fast run cannot outpace the polling: it is left
-# stopped with LINES lines or more, and interrupt sends its signal and lets
-# it go on (a stopped process acts on the signal when continued).
-wait_for() {
-    _w=$1 _n=$2 _p=$3 _i=0
-    while [ $_i -lt 100000 ]; do
-        kill -STOP "$_p" 2>/dev/null || return 1
-        if [ -f "$_w" ]; then _f=$_w; else _f=$(tmpname "$_w"); fi
-        [ -n "$_f" ] && [ "$(rows "$_f")" -ge "$_n" ] && return 0
-        # an ended but unreaped process (state Z) still takes signals
-        [ "$(cut -d' ' -f3 "/proc/$_p/stat" 2>/dev/null)" = Z ] && return 1
-        kill -CONT "$_p" 2>/dev/null
-        sleep 0.001
+# state PID: the process's state letter (R, S, T stopped, Z ended but not
+# reaped), empty once it is gone.
+state() { cut -d' ' -f3 "/proc/$1/stat" 2>/dev/null; }
+
+# started N CMD...: CMD in the background (pid in $pid), stopping itself
+# (SIGSTOP) once it has printed and flushed its Nth row: the CLI's test
+# hook STICKSLIP_TEST_STOP_AT (src/cli/cmd_continue.c).  So the signals
+# below land at a known row however fast the run or loaded the machine.
+started() {
+    _n=$1; shift
+    STICKSLIP_TEST_STOP_AT=$_n "$@" &
+    pid=$!
+}
+# stopped PID: wait until PID has stopped itself; 1 if it ended instead
+# (or had not stopped after some minutes).
+stopped() {
+    _i=0
+    while [ $_i -lt 30000 ]; do
+        case $(state "$1") in
+        T|t) return 0 ;;
+        Z|'') return 1 ;;
+        esac
+        sleep 0.01
         _i=$((_i + 1))
     done
-    kill -CONT "$_p" 2>/dev/null
     return 1
 }
-# interrupt SIG PID: the signal, then SIGCONT (the process may be stopped)
+# interrupt SIG PID: the signal, then SIGCONT (a stopped process acts on
+# the signal when continued)
 interrupt() { kill -s "$1" "$2" 2>/dev/null; kill -CONT "$2" 2>/dev/null; }
 
+# writing FILE PID: wait until PID has begun FILE's temporary and written to
+# it again since (the run is writing, whatever the machine's load); the
+# temporary's name in $t, its sizes in $s1 and $s2.  1 if PID ended first
+# or nothing grew for some minutes.
+writing() {
+    _i=0 t= s1=0 s2=0
+    while [ $_i -lt 30000 ]; do
+        [ -n "$(state "$2")" ] && [ "$(state "$2")" != Z ] || return 1
+        if [ -z "$t" ]; then
+            t=$(tmpname "$1")
+            [ -n "$t" ] && s1=$(size "$t")
+            [ "$s1" -gt 0 ] || t=
+        else
+            s2=$(size "$t")
+            [ "$s2" -gt "$s1" ] && return 0
+        fi
+        sleep 0.01
+        _i=$((_i + 1))
+    done
+    return 1
+}
+
 # ---- 1. -o is atomic -----------------------------------------------------
-# sig NAME STATUS DELAY CMD...: start CMD -o $T/out.tsv, check that its
-# temporary is being written after DELAY seconds, send NAME, check.
+# atomic NAME STATUS CMD...: start CMD -o $T/out.tsv, wait until its
+# temporary is being written, send NAME, check.
 atomic() {
-    sig=$1 want=$2 delay=$3; shift 3
+    sig=$1 want=$2; shift 2
     out=$T/out.tsv
     rm -f "$out" "$out".tmp.*
     "$S" "$@" -o "$out" 2>"$T/err" &
     pid=$!
-    sleep "$delay"
-    t=$(tmpname "$out") s1=$(size "$t")
-    sleep 0.05
-    s2=$(size "$t")
+    writing "$out" $pid; w=$?
     kill -s "$sig" $pid
     wait $pid 2>/dev/null
     st=$?
-    desc="$sig after ${delay}s: $*"
-    if [ -z "$t" ] || [ "$s2" -le "$s1" ] || [ "$s1" = 0 ]; then
+    desc="$sig: $*"
+    if [ "$w" != 0 ]; then
         ko "$desc: not caught while writing (temporary '$t', $s1 -> $s2 bytes)"
     elif [ "$st" != "$want" ]; then
         ko "$desc: status $st, not $want"
@@ -84,22 +110,23 @@ atomic() {
     fi
 }
 SIM="simulate --t-end 1e5 --dt-out 1e-3"
-atomic INT 130 0.2 $SIM
-atomic TERM 143 0.2 $SIM
-atomic HUP 129 0.2 $SIM
-atomic TERM 143 0.5 $SIM --json
-atomic INT 130 0.3 poincare -s J_T=500 -s kappa_p=50 -s kappa_i=750 --returns 1e7
+atomic INT 130 $SIM
+atomic TERM 143 $SIM
+atomic HUP 129 $SIM
+atomic TERM 143 $SIM --json
+atomic INT 130 poincare -s J_T=500 -s kappa_p=50 -s kappa_i=750 --returns 1e7
 # (1e7 s: some 2e6 events, seconds of output, long after the signal)
-atomic TERM 143 0.3 simulate --t-end 1e7 --events -s J_T=500 -s kappa_p=50 -s kappa_i=750
+atomic TERM 143 simulate --t-end 1e7 --events -s J_T=500 -s kappa_p=50 -s kappa_i=750
 
 # an existing FILE keeps its contents when the run that replaces it dies
 echo "old contents" >"$T/keep.tsv"
 "$S" $SIM -o "$T/keep.tsv" 2>/dev/null &
 pid=$!
-sleep 0.3
+writing "$T/keep.tsv" $pid; w=$?
 kill -TERM $pid
 wait $pid 2>/dev/null
-[ "$(cat "$T/keep.tsv")" = "old contents" ] && [ -z "$(tmpname "$T/keep.tsv")" ] &&
+[ "$w" = 0 ] && [ "$(cat "$T/keep.tsv")" = "old contents" ] &&
+    [ -z "$(tmpname "$T/keep.tsv")" ] &&
     ok || ko "SIGTERM: an existing -o file was changed or a temporary left"
 
 # a finished run: FILE is the stdout output, mode as with `>`, no temporary
@@ -163,21 +190,17 @@ branch() {
 
     # SIGINT, -o FILE: stops cleanly, the points so far kept in FILE.  (A
     # SIGINT during the localisation of the branch's end is acted on only
-    # once it is found: the run then ends normally, with the whole branch.)
+    # once it is found; the signals here land at row k1, long before.)
     f=$T/$name.int
     rm -f "$f"
-    "$S" $A -o "$f" 2>/dev/null &
-    pid=$!
-    if wait_for "$f" $k1 $pid; then
+    started $k1 "$S" $A -o "$f" 2>/dev/null
+    if stopped $pid; then
         interrupt INT $pid; wait $pid 2>/dev/null; st=$?
-        if [ "$st" = 0 ] && cmp -s "$ref" "$f"; then
-            # a race, not a fault: the whole branch was done before the
-            # signal landed (a loaded machine); the other branches and
-            # signals still test the interruption
-            echo "SKIP: $name SIGINT: the run finished before the signal"
-        elif [ "$st" != 130 ]; then ko "$name SIGINT: status $st, not 130"
+        if [ "$st" != 130 ]; then ko "$name SIGINT: status $st, not 130"
         elif [ ! -f "$f" ] || [ -n "$(tmpname "$f")" ]; then
             ko "$name SIGINT: no kept file, or a temporary left"
+        elif [ "$(rows "$f")" -le "$k1" ] || [ "$(rows "$f")" -ge "$total" ]; then
+            ko "$name SIGINT at row $k1: $(rows "$f") rows kept of $total"
         elif [ "$(tail -c 1 "$f" | od -An -c | tr -d ' ')" != '\n' ] ||
              [ "$(tail -n 1 "$f" | cut -f7)" != - ]; then
             ko "$name SIGINT: the kept file does not end with a whole regular row"
@@ -212,9 +235,8 @@ branch() {
     for sig in TERM KILL; do
         f=$T/$name.$sig
         rm -f "$f"
-        "$S" $A >"$f" 2>/dev/null &
-        pid=$!
-        if wait_for "$f" $k1 $pid; then
+        started $k1 "$S" $A >"$f" 2>/dev/null
+        if stopped $pid; then
             interrupt $sig $pid; wait $pid 2>/dev/null
             cp "$f" "$f.kept"
             "$S" $A --resume "$f" 2>/dev/null; st=$?
@@ -226,16 +248,29 @@ branch() {
         fi
     done
 
+    # a torn last line (a kill in the middle of a write): the kept rows and
+    # the first 40 bytes of the next one; the resume drops the torn part
+    f=$T/$name.torn
+    if [ -f "$T/$name.KILL.kept" ]; then
+        cp "$T/$name.KILL.kept" "$f"
+        sed -n "$(($(rows "$f") + 1))p" "$ref" | cut -c1-40 | tr -d '\n' >>"$f"
+        cp "$f" "$f.kept"
+        "$S" $A --resume "$f" 2>/dev/null; st=$?
+        [ "$st" = 0 ] && ok || ko "$name: resume of a torn line: status $st"
+        same_branch "$ref" "$f" "$name: a torn line then --resume"
+        prefix_kept "$f.kept" "$f" "$name: a torn line then --resume"
+    fi
+
     # killed, resumed, killed again while resuming, resumed again
     f=$T/$name.twice
-    "$S" $A >"$f" 2>/dev/null &
-    pid=$!
-    if wait_for "$f" $k1 $pid; then
+    started $k1 "$S" $A >"$f" 2>/dev/null
+    if stopped $pid; then
         interrupt TERM $pid; wait $pid 2>/dev/null
-        "$S" $A --resume "$f" 2>/dev/null &
-        pid=$!
-        if wait_for "$f" $k2 $pid; then
+        started $((k2 - k1)) "$S" $A --resume "$f" 2>/dev/null
+        if stopped $pid; then
             interrupt TERM $pid; wait $pid 2>/dev/null
+            [ "$(rows "$f")" -ge "$k2" ] && [ "$(rows "$f")" -lt "$total" ] &&
+                ok || ko "$name: killed while resuming at $(rows "$f") rows, not $k2..$total"
             "$S" $A --resume "$f" 2>/dev/null; st=$?
             [ "$st" = 0 ] && ok || ko "$name: second resume: status $st"
             same_branch "$ref" "$f" "$name: killed twice, resumed twice"
@@ -246,18 +281,14 @@ branch() {
         ko "$name twice: the run ended before $k1 rows"
     fi
 
-    # SIGTERM, -o FILE: no file, no temporary (or, if the signal came after
-    # the rename, the whole file)
+    # SIGTERM, -o FILE, mid-run: no file, no temporary
     f=$T/$name.o
-    "$S" $A -o "$f" 2>/dev/null &
-    pid=$!
-    if wait_for "$f" $k1 $pid; then
+    started $k1 "$S" $A -o "$f" 2>/dev/null
+    if stopped $pid; then
+        [ "$(rows "$(tmpname "$f")")" -gt "$k1" ] && ok ||
+            ko "$name SIGTERM -o: the temporary has not $k1 rows"
         interrupt TERM $pid; wait $pid 2>/dev/null; st=$?
-        if [ "$st" = 0 ] && cmp -s "$f" "$ref" && [ -z "$(tmpname "$f")" ]; then
-            # the same race as with SIGINT above: the branch was done
-            echo "SKIP: $name SIGTERM -o: the run finished before the signal"
-        elif [ "$st" = 143 ] && [ -z "$(tmpname "$f")" ] &&
-           { [ ! -e "$f" ] || cmp -s "$f" "$ref"; }; then
+        if [ "$st" = 143 ] && [ -z "$(leftovers "$f")" ]; then
             ok
         else
             ko "$name SIGTERM -o: status $st, left $(leftovers "$f")"
@@ -267,10 +298,9 @@ branch() {
     fi
 }
 
-# folds (W); folds and a branch end at a grazing (S_f).  The branches must
-# last long enough for the polling above to land its signals mid-run: at
-# Omega_0 = 5 the S_f branch (66 rows, no grazing) took some 40 ms, too
-# short once the closed form got faster; at Omega_0 = 2 it has 107 rows.
+# folds (W); folds and a branch end at a grazing (S_f).  (The signals land
+# at rows k1 and k2 through STICKSLIP_TEST_STOP_AT, so that a branch of
+# tens of milliseconds is as good as a long one.)
 branch W --param W --from 1e5 --to 1e6
 branch S_f -s Omega_0=2 --param S_f --from 0.1 --to 0.5
 

@@ -95,7 +95,23 @@ typedef struct printer {
     const double *again;    /* the last of them as the file has it
                              * (param, x1..xn), to compare */
     int pd_seen;            /* --switch: the first period doubling came */
+    size_t stop_at;         /* STICKSLIP_TEST_STOP_AT (test_stop_at) */
 } printer;
+
+/* For tests only (tests/integrity.sh): STICKSLIP_TEST_STOP_AT=N makes the
+ * process stop itself (SIGSTOP) once it has printed and flushed its Nth
+ * row, so that a test can signal it at a known point of a run however fast
+ * the run or loaded the machine; SIGCONT lets it go on.  Unset, empty or
+ * not a positive count: no effect. */
+static size_t test_stop_at(void)
+{
+    const char *v = getenv("STICKSLIP_TEST_STOP_AT");
+    char *end;
+    if (!v || !*v)
+        return 0;
+    unsigned long long k = strtoull(v, &end, 10);
+    return *end || *v == '-' ? 0 : (size_t)k;
+}
 
 static int print_point(const ss_cont_point *p, void *ctx)
 {
@@ -126,6 +142,8 @@ static int print_point(const ss_cont_point *p, void *ctx)
             cli_tsv_num(pr->f, p->x[i], i == pr->n - 1);
         fflush(pr->f);
     }
+    if (pr->count == pr->stop_at)
+        raise(SIGSTOP);
     /* a progress line a second at most, once the run has taken one */
     double now = cli_seconds();
     if (now - pr->start >= 1 && now - pr->last >= 1) {
@@ -860,7 +878,7 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
     ss_cont_result res;
     ss_error err = {0, ""};
     int resumed = 0;
-    printer pr = {NULL, c->json, t0, t0, 0, n, 0, NULL, 0};
+    printer pr = {NULL, c->json, t0, t0, 0, n, 0, NULL, 0, test_stop_at()};
     cli_out out;
     if (resume.path) {
         if (c->json)
