@@ -483,6 +483,9 @@ EOF
 
     # TAB completes labels after from, orbit and curve (issue 24.5); from
     # at a grazing end explains instead of a one-point branch
+    # (before Ctrl-C, each TAB's list and the line redrawn after it are
+    # awaited: Ctrl-C sent while the second TAB was still being answered
+    # raced with it, and the expect for "kappa_^C" then waited in vain)
     cat >"$tmp/lab.steps" <<'EOS'
 expect stickslip> 
 send set J_T 500\n
@@ -509,10 +512,12 @@ expect 1 +2
 send 2\n
 expect where branch 1 ends, at a grazing
 expect stickslip> 
-send curve 2 kappa_\t\t
-expect kappa_i +kappa_p
+send curve 2 kappa_\t
+expect kappa_i +kappa_p *\r?\nstickslip> curve 2 kappa_
+send \t
+expect kappa_i +kappa_p *\r?\nstickslip> curve 2 kappa_
 send \x03
-expect kappa_\^C
+expect \^C
 expect stickslip> 
 send \x04
 eof
@@ -520,6 +525,7 @@ EOS
     pty "$tmp/lab.steps" lab "$S" shell
     [ "$rc" = 0 ] && ok || { ko "pty: labels completed: status $rc"; cat "$tmp/lab.tty"; }
     grep -q 'curve 2 kappa_$' "$tmp/lab.tty" && ok || ko "pty: curve LABEL NAME completed"
+    grep -q '^stickslip> curve 2 kappa_^C$' "$tmp/lab.tty" && ok || ko "pty: Ctrl-C after completions"
 
     # on a terminal, numbers at 10 digits and orbit's 17 fields one a line,
     # within 80 columns (a pipe keeps %.17g: the tests above)

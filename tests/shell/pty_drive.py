@@ -12,7 +12,10 @@ STEPS is a file of lines
 Everything the program writes to the terminal goes to TRANSCRIPT.  Exit
 status: the program's, 124 when an expect or eof times out (the unmatched
 REGEX on stderr), 125 on a bad STEPS file.  The terminal is 80x24, TERM
-as given in the environment.
+as given in the environment, with NOFLSH set: the kernel does not discard
+the output not yet read (nor the input not yet read) when a signal
+character (Ctrl-C) is sent, so that the transcript has everything the
+program wrote, however late this reader gets to it on a loaded machine.
 """
 import codecs
 import os
@@ -41,6 +44,10 @@ def main():
     pid, fd = pty.fork()
     if pid == 0:
         try:
+            if termios:
+                attrs = termios.tcgetattr(0)
+                attrs[3] |= termios.NOFLSH
+                termios.tcsetattr(0, termios.TCSANOW, attrs)
             os.execvp(argv[0], argv)
         finally:
             os._exit(127)
