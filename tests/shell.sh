@@ -415,12 +415,17 @@ PY=$(command -v python3)
 if [ -z "$PY" ]; then
     echo "SKIP: pseudo-terminal tests (no python3)"
 else
-    # pty STEPS NAME [ARGS...]: transcript in $tmp/NAME.tty (CR removed).
+    # pty STEPS NAME [ARGS...]: transcript in $tmp/NAME.tty, each line as
+    # the terminal shows it: what follows its last CR.  (Readline echoes
+    # keys one by one or, when several are waiting, redraws the whole line
+    # after a CR, as the keys happen to arrive: "stickslip> show kappa_"
+    # either way on the screen.)
+    cr=$(printf '\r')
     pty() {
         steps=$1 name=$2; shift 2
         "$PY" "$here/shell/pty_drive.py" "$steps" "$tmp/$name.raw" "$@"
         rc=$?
-        tr -d '\r' <"$tmp/$name.raw" >"$tmp/$name.tty"
+        sed "s/$cr*\$//; s/.*$cr//" <"$tmp/$name.raw" >"$tmp/$name.tty"
     }
     cat >"$tmp/p.steps" <<'EOF'
 expect stickslip> 
