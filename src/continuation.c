@@ -643,6 +643,14 @@ int ss_cont_resume(const ss_cycle_map *map, const double *xa, double mua,
     }
     s->h = h;
     s->regular = regular > 1 ? regular - 1 : 1;
+    /* b exactly at an end of [lo, hi] (or at the domain's limit 0) is
+     * where the step from a landed (land_at_end), which the plain step of
+     * length h need not reach again: it may stop a rounding short, and the
+     * branch then land a second time (a table with b twice) */
+    if (mub == s->lo || mub == s->hi || mub == 0) {
+        s->landing = 1;
+        s->land = mub;
+    }
     return SS_OK;
 }
 
@@ -1016,6 +1024,16 @@ static int attempt(const cont *c, ss_cont_state *s, const ss_cont_opts *opts,
         *rc = res->stop_reason = ss_error_set(err, SS_EINTERRUPT,
               "interrupted after %zu points", res->npoints);
         return STEP_END;
+    }
+    if (s->landing) { /* (ss_cont_resume: the step lands, as it did) */
+        s->landing = 0;
+        double hl = (s->land / c->sigma - s->at.Z[n]) / s->at.T[n];
+        if (hl > 0) {
+            s->h = fmax(s->h, hl);
+            if ((r = land_at_end(c, s, s->land, opts, res, rc))
+                != STEP_ACCEPT)
+                return r;
+        }
     }
     point b;
     double Zp[NMAX + 1];

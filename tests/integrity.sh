@@ -188,6 +188,14 @@ branch() {
     total=$(rows "$ref")
     k1=$((total / 4)) k2=$((total * 2 / 3))
 
+    # the uninterrupted run's own table resumed: the same branch (W ends
+    # where its last step landed on --to: resumed, the step from the point
+    # before once stopped a rounding short and landed again, a row twice)
+    cp "$ref" "$ref.resumed"
+    "$S" $A --resume "$ref.resumed" 2>/dev/null &&
+        same_branch "$ref" "$ref.resumed" "$name: --resume of the uninterrupted table" ||
+        ko "$name: --resume of the uninterrupted table failed"
+
     # SIGINT, -o FILE: stops cleanly, the points so far kept in FILE.  (A
     # SIGINT during the localisation of the branch's end is acted on only
     # once it is found; the signals here land at row k1, long before.)

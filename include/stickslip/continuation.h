@@ -171,6 +171,9 @@ typedef struct ss_cont_state {
     int iters;                /* the corrector's iterations at `at` */
     int creep;                /* steps in a row that were very short */
     ss_cont_node at;          /* the last regular point */
+    int landing;              /* resumed toward a branch end that the step
+                               * landed on: the next step lands there */
+    double land;              /* that end */
 } ss_cont_state;
 
 /* The scale of mu: a tenth of the interval, at least 1e-6 of mu0. */
