@@ -84,9 +84,32 @@ for n in 800 400; do
         auto-07p ss.auto >auto.log 2>&1) || {
         echo "auto.sh: FAIL: AUTO did not run at NTST $n:"; tail -20 "$dir/$n/auto.log"; exit 1; }
 done
+: >"$dir/disputes"
 for name in beta_v Omega_0 W; do
-    awk -v br=$name -f "$here/auto/compare.awk" "$dir/800/auto.tsv" "$dir/400/auto.tsv" \
-        "$dir/uz.$name" "$dir/$name.rows" || fail=1
+    awk -v br=$name -v disp="$dir/disputes" -f "$here/auto/compare.awk" "$dir/800/auto.tsv" \
+        "$dir/400/auto.tsv" "$dir/uz.$name" "$dir/$name.rows" || fail=1
 done
+# A point's value outside its tolerance of AUTO's is decided by a third
+# method, the cycle by shooting with the variational equations (rk8pd at
+# 1e-13, tests/auto/shoot.sh): stickslip must be within the same tolerance
+# of it, or the row fails; no row is left out.  AUTO has been the side off
+# so (tests/auto/README.md): max theta_dot 4e-5 from the Omega_0 fold,
+# where the state's slope 1/sqrt(mu_fold - mu) amplifies a discretisation
+# error that moves the fold, and multipliers on the W branch where AUTO's
+# NTST 400 and 800 runs print the same wrong six digits.
+while IFS='	' read -r br q p pc v a tol; do
+    set -- $(sh "$here/auto/shoot.sh" "$bin" "$br" "$dir/$br.tsv" "$p")
+    if [ $# != 3 ]; then
+        echo "auto.sh: FAIL: $br: $q at $p (piece $pc): stickslip $v, AUTO $a, and shooting did not converge"
+        fail=1; continue
+    fi
+    case $q in period) x=$1 ;; max_theta_dot) x=$2 ;; *) x=$3 ;; esac
+    awk -v br="$br" -v q="$q" -v p="$p" -v pc="$pc" -v v="$v" -v a="$a" -v x="$x" -v tol="$tol" 'BEGIN {
+        ds = v - x; ds = ds < 0 ? -ds : ds; da = a - x; da = da < 0 ? -da : da; ax = x < 0 ? -x : x
+        ok = ds <= tol * ax
+        printf "auto.sh: %s%s: %s at %s (piece %d): stickslip %.17g, AUTO %s, shooting %.17g: stickslip off by %.1e, AUTO by %.1e\n",
+            ok ? "" : "FAIL: ", br, q, p, pc, v, a, x, ds / ax, da / ax
+        exit !ok }' || fail=1
+done <"$dir/disputes"
 [ $fail = 0 ] && echo "auto.sh: OK"
 exit $fail

@@ -15,6 +15,12 @@
 #         of 1 (next to a fold a second multiplier nears the trivial one,
 #         and which of the two is "trivial", the one nearest 1, is within
 #         either side's error).
+# A point's value outside its tolerance is not a failure yet when -v
+# disp=FILE is given: it is written to FILE as a dispute (branch, quantity,
+# parameter, piece, stickslip's value, AUTO's, the relative tolerance), and
+# auto.sh has a third method decide it (tests/auto/shoot.sh: the cycle by
+# shooting, rk8pd at 1e-13): stickslip must be within the same tolerance of
+# that.  Hopf points, folds and counts are never disputed.
 # Prints the counts and the worst of each; exit status 1 on a failure.
 function abs(x) { return x < 0 ? -x : x }
 function rel(x, y) { return abs(y) > 0 ? abs(x - y) / abs(y) : abs(x - y) }
@@ -22,6 +28,9 @@ function unit6(x,   u) { x = abs(x); if (x == 0) return 0
     for (u = 1; u * 10 <= x; u *= 10) ; for (; u > x; u /= 10) ; return 1e-5 * u }
 function worst(key, r, where) { if (!(key in w) || r > w[key]) { w[key] = r; wat[key] = where } }
 function fail(msg) { print "auto.sh: FAIL: " br ": " msg; bad = 1 }
+function dispute(q, p, pc, v, a, tol, msg) {
+    if (disp == "") { fail(msg); return }
+    printf "%s\t%s\t%s\t%d\t%.17g\t%s\t%g\n", br, q, p, pc, v, a, tol >>disp; ndisp++ }
 function near(a, b) { return abs(a - b) <= 1e-9 * (abs(b) > 1 ? abs(b) : 1) }
 BEGIN { FS = "\t" }
 FNR == 1 { f++ }
@@ -57,9 +66,9 @@ $2 == "pt" && ($4 in sel) && !(($3, $4) in done) { done[$3, $4] = 1
     if (!j) { miss++; if (miss <= 5) missed = missed sprintf(" %.10g(piece %d)", $4, $3); next }
     matched++
     r = rel($5, ut[$3, j]); worst("period", r, $4)
-    if (r > 1e-7) fail(sprintf("period at %.17g (piece %d): %.17g, AUTO %s (%.1e)", $4, $3, $5, ut[$3, j], r))
+    if (r > 1e-7) dispute("period", $4, $3, $5, ut[$3, j], 1e-7, sprintf("period at %.17g (piece %d): %.17g, AUTO %s (%.1e)", $4, $3, $5, ut[$3, j], r))
     r = rel($6, um[$3, j]); worst("max_theta_dot", r, $4)
-    if (r > 1e-7) fail(sprintf("max theta_dot at %.17g (piece %d): %.17g, AUTO %s (%.1e)", $4, $3, $6, um[$3, j], r))
+    if (r > 1e-7) dispute("max_theta_dot", $4, $3, $6, um[$3, j], 1e-7, sprintf("max theta_dot at %.17g (piece %d): %.17g, AUTO %s (%.1e)", $4, $3, $6, um[$3, j], r))
     m = umu[$3, j]
     if (m == "-" || m == "inf") { nodata++; next }
     if (abs(m - 1) <= 1e-3) { atone++; next }
@@ -74,13 +83,14 @@ $2 == "pt" && ($4 in sel) && !(($3, $4) in done) { done[$3, $4] = 1
     r = rel($7, m); worst("multiplier", r, $4 " (" $7 " against " m ")")
     # the same, stickslip's value rounded to AUTO's six digits
     r = rel(sprintf("%.6g", $7), m); worst("multiplier_6_digits", r, $4 " (" $7 " against " m ")")
-    if (abs($7 - m) > tol) fail(sprintf("max |multiplier| at %.17g (piece %d): %.17g, AUTO %s", $4, $3, $7, m))
+    if (abs($7 - m) > tol) dispute("max_abs_multiplier", $4, $3, $7, m, 1e-6, sprintf("max |multiplier| at %.17g (piece %d): %.17g, AUTO %s", $4, $3, $7, m))
     next }
 END {
     if (k != nf) fail(sprintf("%d folds, AUTO %d", k, nf))
     if (matched < 50) fail(sprintf("%d points compared (of %d asked), 50 or more are needed", matched, n_sel))
     if (miss > 0.1 * n_sel) fail(sprintf("%d of %d points not found on AUTO's branch:%s", miss, n_sel, missed))
     if (nm < 25) fail(sprintf("%d multipliers compared, 25 or more are needed", nm))
+    if (ndisp) printf "auto.sh: %s: %d values outside the tolerance of AUTO's, for the third method to decide\n", br, ndisp
     if (miss) printf "auto.sh: %s: not on AUTO's branch:%s\n", br, missed
     printf "auto.sh: %s: %d points compared (%d not on AUTO's branch), %d folds, %d multipliers (not compared: %d where AUTO's two runs disagree%s; %d within 1e-3 of 1; %d without)\n", \
         br, matched, miss, k, nm, unrel, unrel ? sprintf(", by up to %.1e at %s", wu, wuat) : "", atone, nodata
