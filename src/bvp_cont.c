@@ -49,6 +49,7 @@ typedef struct cont {
     int impatient;              /* correct() gives up when a correction
                                    grows (see there) */
     int chords;                 /* correct() may take chord steps */
+    int unlocated;              /* the last fold search did not converge */
 } cont;
 
 static size_t nvals(const ss_bvp_orbit *o)
@@ -302,6 +303,15 @@ static double correlation(cont *c, const ss_bvp_orbit *U,
     return na > 0 ? s / na : 0;
 }
 
+/* x interpolated onto the mesh of m (same NTST), through tmp */
+static int onto(ss_bvp_orbit *x, const ss_bvp_orbit *m, ss_bvp_orbit *tmp)
+{
+    if (ss_bvp_orbit_copy(tmp, m) != SS_OK)
+        return SS_ENOMEM;
+    ss_bvp_interpolate(x, tmp);
+    return ss_bvp_orbit_copy(x, tmp);
+}
+
 /* ---- points ---------------------------------------------------------- */
 
 typedef struct pinfo {
@@ -314,11 +324,15 @@ typedef struct pinfo {
 static int point_info_pq(cont *c, const ss_bvp_orbit *U, const double *P,
                          const double *Q, pinfo *pi, ss_error *err)
 {
-    /* on a mesh adapted to U (bvp_floquet.c): the pencil of U's own mesh
-     * (P, Q) is off by up to 4e-3 relative */
-    (void)P, (void)Q;
-    int st = ss_bvp_multipliers_remeshed(c->sys, &c->bo, U, pi->re, pi->im,
-                                         &pi->trivial, err);
+    /* the multipliers on a mesh adapted to U: P, Q where U was converged
+     * on such a mesh (the branch's points, the mesh adapted to the step's
+     * prediction), else by ss_bvp_multipliers_remeshed (bvp_floquet.c);
+     * on a mesh adapted to an earlier point they are off by up to 4e-3
+     * relative */
+    int st = P && Q ? ss__bvp_pencil(U->n, P, Q, pi->re, pi->im,
+                                     &pi->trivial, err)
+                    : ss_bvp_multipliers_remeshed(c->sys, &c->bo, U, pi->re,
+                                                  pi->im, &pi->trivial, err);
     if (st != SS_OK)
         return st;
     double complex_re = 1, complex_im = 0, tor = 1;
@@ -483,6 +497,7 @@ static int locate_emit(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *t,
         double dU = U->mu - l.W.mu, dV = muV - l.W.mu;
         double tol = 1e-10 * fmax(1, fabs(l.W.mu));
         int across = (dU < -tol && dV > tol) || (dU > tol && dV < -tol);
+        c->unlocated = l.failed;
         if (l.failed || !(share < FOLD_MU_SHARE) || across) {
             double at = U->mu, sh = l.failed ? NAN : share;
             ss_bvp_orbit_free(&l.W);
@@ -578,6 +593,12 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
     ss_bvp_orbit Ua = {0}, ta = {0};
     int adapted = 0;   /* U, t were just moved to a new mesh; Ua, ta the
                           point on the mesh before */
+    /* each step's mesh re-equidistributed for the point it aims at (the
+     * prediction's density), U, t, kv interpolated onto it; Ub, tb, kb
+     * the step's start on its own mesh, restored where the step fails */
+    ss_bvp_orbit Ub = {0}, tb = {0}, kb = {0}, tmp = {0}, Uc = {0}, tc = {0};
+    const int track = c.bo.adapt_every > 0;
+    int tracked = 0, track_fails = 0;
     int st = realloc_work(&c, o0->ntst);
     c.lu = ss__bvp_lu_new();
     if (!c.lu)
@@ -684,6 +705,39 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                 landing = 1;
             }
         }
+        /* The mesh for this step: re-equidistributed for its prediction,
+         * so that the point is converged on a mesh adapted (to within the
+         * prediction's error) to itself, and its multipliers come from
+         * the pencil of its tangent's solve.  The alternative, the point
+         * converged on an earlier point's mesh and its multipliers
+         * computed again on a mesh adapted to it (an interpolation, one
+         * Newton step and a solve: ss_bvp_multipliers_remeshed), cost two
+         * solves a point (25% of the branch).  After two failed tries of
+         * a step the mesh is kept for the rest of it (the failure may be
+         * the interpolation's).  Not from the equilibrium (the first
+         * step from a Hopf point: interpolated, its constants would take
+         * rounding noise, whose correlation with V's oscillation has a
+         * random sign), nor where the cycle has shrunk below half the
+         * branch's largest, where the passage through a Hopf point is
+         * told by that correlation's sign: there the interpolated U's
+         * correlation with V turned negative at mu = 6e-8 on test_bvp's
+         * normal form, not past its Hopf point at 0 (the branch ended at
+         * 1.5e-8).  There the multipliers are remeshed. */
+        int fresh = 0;
+        if (track && track_fails < 2 && amplitude(&U) >= AMP_HOPF
+            && rel_size(&U, rmax, 0) >= 0.5) {
+            ss_bvp_orbit_copy(&V, &U);
+            axpy(&V, hs, &t);
+            if (have_k && !landing)
+                axpy(&V, 0.5 * hs * hs, &kv);
+            if (ss_bvp_adapt(&V, 0, NULL) == SS_OK
+                && ss_bvp_orbit_copy(&Ub, &U) == SS_OK
+                && ss_bvp_orbit_copy(&tb, &t) == SS_OK
+                && (!have_k || ss_bvp_orbit_copy(&kb, &kv) == SS_OK)
+                && onto(&U, &V, &tmp) == SS_OK && onto(&t, &V, &tmp) == SS_OK
+                && (!have_k || onto(&kv, &V, &tmp) == SS_OK))
+                tracked = fresh = 1;
+        }
         ss_bvp_orbit_copy(&V, &U);
         axpy(&V, hs, &t);
         if (have_k && !landing)  /* second order: along the curvature */
@@ -754,6 +808,15 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
              * step is shortened until it ends on the cycle or on its
              * mirror past mu_H (there mu_H from the signed amplitudes) */
             why = "the cycle shrinks too fast in one step";
+        if (why && tracked) {
+            /* back to the step's start on its own mesh */
+            ss_bvp_orbit_copy(&U, &Ub);
+            ss_bvp_orbit_copy(&t, &tb);
+            if (have_k)
+                ss_bvp_orbit_copy(&kv, &kb);
+            tracked = 0;
+            track_fails++;
+        }
         if (why && adapted) {
             /* the first step from a new mesh failed: the orbit
              * interpolated onto it (re-converged only where NTST changed)
@@ -803,7 +866,8 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         }
         rel_size(&V, rmax, 1);
         pinfo pV;
-        if ((st = point_info_pq(&c, &V, PV, QV, &pV, err)) != SS_OK)
+        if ((st = point_info_pq(&c, &V, fresh ? PV : NULL, fresh ? QV : NULL,
+                                &pV, err)) != SS_OK)
             break;
         /* special points in this step, located in order of arclength
          * (each search starts at U) */
@@ -813,11 +877,51 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                   && (pU.torus > 0) != (pV.torus > 0);
         if (landing && fold)
             fold = 0; /* the end is reached first */
-        if (fold && (st = locate_emit(&c, &U, &t, sV, 0, V.mu, err)) != SS_OK)
+        /* the searches start from a solution on this step's mesh: U
+         * interpolated onto it is not one (from it, and from U on its own
+         * mesh, the searches failed at the W branch's seventh fold pair,
+         * W = 1325897, default mesh tolerance), so it is converged there
+         * at its mu and its tangent computed again; where that fails,
+         * from U on its own mesh */
+        const ss_bvp_orbit *Us = &U, *ts = &t;
+        double sVs = sV;
+        if (fresh && (fold || pd || tor)) {
+            ss_error e3 = {0, ""};
+            Us = &Ub, ts = &tb;
+            if (ss_bvp_orbit_copy(&Uc, &U) == SS_OK
+                && ss_bvp_orbit_copy(&tc, &t) == SS_OK
+                && ss_bvp_newton(sys, &c.bo, &Uc, NULL, &e3) == SS_OK
+                && tangent(&c, &Uc, &t, &tc, &e3) == SS_OK) {
+                Us = &Uc, ts = &tc;
+                ss_bvp_orbit_copy(&tmp, &V);
+                axpy(&tmp, -1, &Uc);
+                double sv = dotw(&c, &tmp, &tc);
+                sVs = sv > 0 && sv < 2 * sV ? sv : sV;
+            }
+        }
+        if (fold && (st = locate_emit(&c, Us, ts, sVs, 0, V.mu, err)) != SS_OK) {
+            /* the search did not converge (the step across a sharp fold
+             * too long for Newton from U + s t, without the prediction's
+             * curvature term: the W branch's seventh fold pair, 1325894
+             * to 1325897, where the parameter turns within 3 of 1.3e6):
+             * the step is tried again, halved, down to the smallest */
+            if (c.unlocated && hs > 2 * hmin) {
+                if (tracked) {
+                    ss_bvp_orbit_copy(&U, &Ub);
+                    ss_bvp_orbit_copy(&t, &tb);
+                    if (have_k)
+                        ss_bvp_orbit_copy(&kv, &kb);
+                    tracked = 0;
+                }
+                h = hs * 0.5;
+                st = SS_OK;
+                continue;
+            }
             break;
-        if (pd && (st = locate_emit(&c, &U, &t, sV, 1, V.mu, err)) != SS_OK)
+        }
+        if (pd && (st = locate_emit(&c, Us, ts, sVs, 1, V.mu, err)) != SS_OK)
             break;
-        if (tor && (st = locate_emit(&c, &U, &t, sV, 2, V.mu, err)) != SS_OK)
+        if (tor && (st = locate_emit(&c, Us, ts, sVs, 2, V.mu, err)) != SS_OK)
             break;
         if ((st = emit(&c, &V, &pV, NULL, err)) != SS_OK) {
             if (st == SS_EINTERRUPT) /* emitted: the branch's last point */
@@ -840,6 +944,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         pU = pV;
         c.impatient = 1;    /* the next step's first try */
         adapted = 0;
+        tracked = track_fails = 0;
         if (landing) {
             st = SS_OK;
             ss_error_set(err, SS_OK, "reached %.17g", U.mu);
@@ -867,6 +972,8 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                 if (need > c.N)
                     want = (int)fmin(ceil(need), 16.0 * c.bo.ntst);
             }
+            if (fresh && want == c.N)
+                goto adapted_done; /* this step adapted its own mesh */
             if (want != c.N && realloc_work(&c, want) != SS_OK) {
                 st = ss_error_set(err, SS_ENOMEM, "out of memory");
                 break;
@@ -899,6 +1006,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             ss_bvp_orbit_copy(&tv, &t);
             have_k = 0;  /* on the old mesh */
         }
+    adapted_done:
         if (its <= 3)
             h = fmin(1.5 * h, hmax);
         else if (its <= 5)
@@ -920,6 +1028,12 @@ out:
     ss_bvp_orbit_free(&kv);
     ss_bvp_orbit_free(&Ua);
     ss_bvp_orbit_free(&ta);
+    ss_bvp_orbit_free(&Ub);
+    ss_bvp_orbit_free(&tb);
+    ss_bvp_orbit_free(&kb);
+    ss_bvp_orbit_free(&tmp);
+    ss_bvp_orbit_free(&Uc);
+    ss_bvp_orbit_free(&tc);
     free(c.g1), free(c.g2), free(c.row), free(c.delta);
     ss__bvp_lu_free(c.lu);
     return st;

@@ -55,7 +55,12 @@ static double density(const ss_bvp_orbit *o, double *rho, double *dm)
             lo = fmin(lo, o->u[(size_t)g * n + c]);
             hi = fmax(hi, o->u[(size_t)g * n + c]);
         }
-        range[c] = hi - lo > 0 ? hi - lo : 1;
+        /* a component at rest (its range rounding errors, 1e-9 of its
+         * size or less) is left out: relative to that range its rounding
+         * noise would place the mesh (test_bvp: the normal form beside a
+         * component at rest at z = 1000, adapted every step) */
+        double big = fmax(fabs(hi), fabs(lo));
+        range[c] = hi - lo > 1e-9 * big ? hi - lo : hi - lo > 0 ? HUGE_VAL : 1;
     }
     for (int j = 0; j < N; j++)
         mth_derivative(o, j, dm + (size_t)j * n);
