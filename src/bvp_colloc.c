@@ -171,7 +171,9 @@ static void eval_d(const ss_bvp_orbit *o, double t, double *y, int d)
     double s, l[SS_BVP_NCOL_MAX + 1], dl[SS_BVP_NCOL_MAX + 1];
     int j = locate_interval(o, t, &s), m = o->ncol, n = o->n;
     double h = o->mesh[j + 1] - o->mesh[j];
-    ss__bvp_lagrange(m, s, l, dl);
+    /* the values alone by the cheaper product form (the continuation
+     * interpolates three orbits onto each step's mesh) */
+    ss__bvp_lagrange(m, s, l, d ? dl : NULL);
     for (int c = 0; c < n; c++) {
         double v = 0;
         for (int k = 0; k <= m; k++)

@@ -730,7 +730,11 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             axpy(&V, hs, &t);
             if (have_k && !landing)
                 axpy(&V, 0.5 * hs * hs, &kv);
-            if (ss_bvp_adapt(&V, 0, NULL) == SS_OK
+            /* V carries the new mesh (its values are recomputed below) */
+            if (ss_bvp_orbit_copy(&tmp, &V) == SS_OK
+                && ss__bvp_mesh_for(&V, tmp.mesh) == SS_OK
+                && memcpy(V.mesh, tmp.mesh, (size_t)(V.ntst + 1)
+                                                * sizeof *V.mesh)
                 && ss_bvp_orbit_copy(&Ub, &U) == SS_OK
                 && ss_bvp_orbit_copy(&tb, &t) == SS_OK
                 && (!have_k || ss_bvp_orbit_copy(&kb, &kv) == SS_OK)

@@ -100,7 +100,10 @@ int ss_bvp_multipliers(const ss_bvp_system *sys, const ss_bvp_orbit *o,
  * of their error (measured on the W branch), at two solves a point
  * instead of four.  Where that step moves the period by more than 1e-6
  * relative (Newton far from converging), or fails, the multipliers of o's
- * own mesh. */
+ * own mesh.  The continuation's regular points no longer need it (each
+ * is converged on a mesh adapted to its prediction, bvp_cont.c): its
+ * special points, its first point and the steps where that mesh is not
+ * adapted do. */
 int ss_bvp_multipliers_remeshed(const ss_bvp_system *sys,
                                 const ss_bvp_opts *opts,
                                 const ss_bvp_orbit *o, double *re,

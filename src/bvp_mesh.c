@@ -96,22 +96,12 @@ double ss_bvp_mesh_density(const ss_bvp_orbit *o)
     return total;
 }
 
-int ss_bvp_adapt(ss_bvp_orbit *o, int ntst, ss_bvp_orbit *tan)
+/* The mesh of ntst intervals that equidistributes o's density, into
+ * mesh[0..ntst]. */
+static int new_mesh(const ss_bvp_orbit *o, int ntst, double *mesh, double *dm,
+                    double *rho, double *cum)
 {
-    int N = o->ntst, m = o->ncol, n = o->n;
-    if (ntst <= 0)
-        ntst = N;
-    double *dm = malloc((size_t)N * n * sizeof *dm);
-    double *rho = malloc((size_t)N * sizeof *rho);
-    double *cum = malloc((size_t)(N + 1) * sizeof *cum);
-    ss_bvp_orbit no = {0}, nt = {0};
-    int st = (!dm || !rho || !cum) ? SS_ENOMEM : SS_OK;
-    if (st == SS_OK)
-        st = ss_bvp_orbit_alloc(&no, n, ntst, m);
-    if (st == SS_OK && tan)
-        st = ss_bvp_orbit_alloc(&nt, n, ntst, m);
-    if (st != SS_OK)
-        goto out;
+    int N = o->ntst;
     double total = density(o, rho, dm);
     if (!(total > 0) || !isfinite(total)) {
         for (int j = 0; j < N; j++)
@@ -128,20 +118,53 @@ int ss_bvp_adapt(ss_bvp_orbit *o, int ntst, ss_bvp_orbit *tan)
         total += rho[j] * (o->mesh[j + 1] - o->mesh[j]);
         cum[j + 1] = total;
     }
-    no.mesh[0] = 0;
+    mesh[0] = 0;
     int j = 0;
     for (int i = 1; i < ntst; i++) {
         double target = total * i / ntst;
         while (j < N - 1 && cum[j + 1] < target)
             j++;
-        no.mesh[i] = o->mesh[j] + (target - cum[j]) / rho[j];
+        mesh[i] = o->mesh[j] + (target - cum[j]) / rho[j];
     }
-    no.mesh[ntst] = 1;
+    mesh[ntst] = 1;
     for (int i = 1; i <= ntst; i++)
-        if (!(no.mesh[i] > no.mesh[i - 1])) {
-            st = SS_ENUMERIC;
-            goto out;
-        }
+        if (!(mesh[i] > mesh[i - 1]))
+            return SS_ENUMERIC;
+    return SS_OK;
+}
+
+int ss__bvp_mesh_for(const ss_bvp_orbit *o, double *mesh)
+{
+    int N = o->ntst;
+    double *dm = malloc((size_t)N * o->n * sizeof *dm);
+    double *rho = malloc((size_t)N * sizeof *rho);
+    double *cum = malloc((size_t)(N + 1) * sizeof *cum);
+    int st = dm && rho && cum ? new_mesh(o, N, mesh, dm, rho, cum)
+                              : SS_ENOMEM;
+    free(dm);
+    free(rho);
+    free(cum);
+    return st;
+}
+
+int ss_bvp_adapt(ss_bvp_orbit *o, int ntst, ss_bvp_orbit *tan)
+{
+    int N = o->ntst, m = o->ncol, n = o->n;
+    if (ntst <= 0)
+        ntst = N;
+    double *dm = malloc((size_t)N * n * sizeof *dm);
+    double *rho = malloc((size_t)N * sizeof *rho);
+    double *cum = malloc((size_t)(N + 1) * sizeof *cum);
+    ss_bvp_orbit no = {0}, nt = {0};
+    int st = (!dm || !rho || !cum) ? SS_ENOMEM : SS_OK;
+    if (st == SS_OK)
+        st = ss_bvp_orbit_alloc(&no, n, ntst, m);
+    if (st == SS_OK && tan)
+        st = ss_bvp_orbit_alloc(&nt, n, ntst, m);
+    if (st != SS_OK)
+        goto out;
+    if ((st = new_mesh(o, ntst, no.mesh, dm, rho, cum)) != SS_OK)
+        goto out;
     ss_bvp_interpolate(o, &no);
     if (tan) {
         memcpy(nt.mesh, no.mesh, (size_t)(ntst + 1) * sizeof *nt.mesh);

@@ -70,8 +70,10 @@ typedef struct ss_bvp_opts {
     int ncol;          /* collocation points per interval, 1..7; 0: 4 */
     double tol;        /* Newton: max |du| <= tol (1 + max |u|); 0: 1e-10 */
     int newton_max;    /* 0: 12 */
-    int adapt_every;   /* continuation: mesh adapted every k points; 0: 3,
-                          < 0: never */
+    int adapt_every;   /* continuation: NTST re-estimated (and the mesh
+                          adapted) every k points; 0: 3, < 0: never;
+                          when > 0, each step's mesh is also
+                          re-equidistributed for its prediction */
     double mesh_tol;   /* continuation: NTST raised (up to 16 times ntst)
                           until the local error estimate (D / NTST)^(m+1)
                           is below this; 0: SS_BVP_DEFAULT_MESH_TOL, < 0:
@@ -194,6 +196,9 @@ typedef struct ss__bvp_basis {
 void ss__bvp_basis_init(int m, ss__bvp_basis *b);
 /* Lagrange basis of the m + 1 equispaced nodes at s: l[k], and l'[k]. */
 void ss__bvp_lagrange(int m, double s, double *l, double *dl);
+/* The mesh (same NTST) that ss_bvp_adapt would give o, into
+ * mesh[0..o->ntst], o itself unchanged (bvp_mesh.c). */
+int ss__bvp_mesh_for(const ss_bvp_orbit *o, double *mesh);
 /* Add weight * int <v, r> dt (quadrature at the Gauss points: r given there,
  * ntst m n values) to row's node coefficients; returns int <o, r>. */
 double ss__bvp_quad_row(const ss_bvp_orbit *o, const ss__bvp_basis *b,

@@ -5,8 +5,9 @@
 # by stickslip and by AUTO-07p (tests/auto/bench.auto, its fold converged by
 # one fold-continuation step), in turns, ROUNDS times (default 3).  Both
 # sides at the same discretisation, NTST = 50 intervals, NCOL = 4 Gauss
-# points, the mesh re-equidistributed every 3 points at a fixed NTST
-# (stickslip --ntst 50 --mesh-tol 0; AUTO IAD = 3), Newton to 1e-10: the
+# points, the mesh re-equidistributed at a fixed NTST (stickslip --ntst 50
+# --mesh-tol 0: each step's mesh for its prediction, which costs no solve;
+# AUTO IAD = 3: every 3 points), Newton to 1e-10: the
 # smallest NTST (in steps of 5) that puts AUTO's fold within 1e-8 of the
 # converged value; stickslip's fold is within at NTST 45 already, and one
 # run of each side at 45 is shown.  stickslip with its defaults (NTST 100,
