@@ -163,9 +163,14 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
          * steps'), is within the tolerance */
         double next = du < 1e-4 * (1 + us) ? du * du / du_prev : du;
         double tl = c->bo.tol * (1 + us);
+        /* the period's and the parameter's corrections within the same
+         * tolerance (at 1e3 times it, a point next to the Omega_0 fold
+         * had its period 1e-9 off, and its multipliers, taken from the
+         * tangent solve there, 1.4e-5 off: the fixed-mu problem is near
+         * singular next to a fold; no measurable cost on the bench) */
         if ((du <= tl || next <= tl)
-            && fabs(c->delta[c->nu]) <= 1e3 * c->bo.tol * (1 + U->T)
-            && fabs(c->delta[c->nu + 1]) <= 1e3 * c->bo.tol * (1 + fabs(U->mu)))
+            && fabs(c->delta[c->nu]) <= c->bo.tol * (1 + U->T)
+            && fabs(c->delta[c->nu + 1]) <= c->bo.tol * (1 + fabs(U->mu)))
             return SS_OK;
         /* a correction larger than the one before: Newton is probably
          * not converging from this prediction; on a step's first try it
