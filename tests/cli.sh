@@ -228,7 +228,7 @@ awk -F'\t' -v hf="$hf" -v hh="$hh" '
     function abs(x) { return x < 0 ? -x : x }
     /^#/ { next }
     { n++ }
-    $7 == "fold" { nf++; f = $1; side = 1; if (abs(f - hf) > 1e-8 * hf) bad = bad "; " "fold " f " vs " hf ; next }
+    $7 == "fold" { nf++; f = $1; side = 1; p = f; if (abs(f - hf) > 1e-8 * hf) bad = bad "; " "fold " f " vs " hf ; next }
     $7 == "hopf" { nh++; if (abs($1 - hh) > 1e-8 * hh) bad = bad "; " "hopf " $1 " vs " hh ; if (n != NR - 1) bad = bad "; " "hopf not last" ; next }
     $7 != "-" { bad = bad "; " "label " $7 }
     { a = $4 - $1; if (a > amax) amax = a; last = a
