@@ -864,7 +864,11 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         double corr = correlation(&c, &V, &U);
         double aU = amplitude(&U);
         double rU = rel_size(&U, rmax, 0);
-        if (corr < 0 && rU < 0.5) {
+        /* (not from the equilibrium, the first step from a Hopf point:
+         * U's constants carry rounding noise whose correlation with V
+         * has any sign; it ended the J_T = 300 beta_v branch at its
+         * Hopf point after one step, and the bench's at NTST 45) */
+        if (corr < 0 && rU < 0.5 && aU >= AMP_HOPF) {
             /* past mu_H: V's oscillation is -corr times U's, mirrored */
             st = hopf_end(&c, &U, &V, 1, corr, err);
             break;
