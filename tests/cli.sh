@@ -211,6 +211,19 @@ awk -F'\t' -v T="$T" '$2 == "slip+" && $3 == "stick" { if (n++) g[n - 1] = $1 - 
           if (abs(g[2] - g[4]) > 1e-6 * T || abs(g[2] - g[3]) < 1e-3 * T) exit 1 }' "$tmp/smsim" \
     && ok || ko "smooth --switch: the doubled cycle against the smooth simulation (period $T)"
 
+# Issue 22.6: a continuation whose start fails (at beta_v = 250 the smooth
+# model settles into the steady rotation: no cycle to start from) exits 1
+# with that reason, in TSV and in JSON (no points, the stop named); it had
+# printed the reason and exited 0.
+$S continue --model smooth -s kappa_p=50 -s kappa_i=750 --param beta_v --from 250 --to 270 >"$tmp/fs" 2>"$tmp/fs.err"
+st=$?
+[ "$st" = 1 ] && grep -q 'SS_NEVER: at beta_v = 250 the motion settles into the steady rotation' "$tmp/fs.err" &&
+    [ "$(grep -vc '^#' "$tmp/fs")" = 0 ] && ok || ko "failed smooth start: exit $st: $(cat "$tmp/fs.err")"
+$S continue --model smooth -s kappa_p=50 -s kappa_i=750 --param beta_v --from 250 --to 270 --json >"$tmp/fs.json" 2>/dev/null
+st=$?
+[ "$st" = 1 ] && python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(not (d["points"] == [] and d["stop"]["status"] == "SS_NEVER"))' "$tmp/fs.json" &&
+    ok || ko "failed smooth start --json: exit $st: $(cat "$tmp/fs.json")"
+
 # Issue 22: the smooth model's Omega_0 branch from the attractor at 10
 # rises to the fold at 93.93, falls on its unstable side and ends where
 # the cycle shrinks onto the steady rotation (the Hopf point 23.0621); it

@@ -991,6 +991,11 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
         fprintf(stderr, "stickslip continue: interrupted; %zu points kept\n",
                 pr.count);
         rc = 130;
+    } else if (!have_last && stop != SS_OK) {
+        /* a start that failed: no branch, exit 1 with the reason */
+        if (err.status == SS_OK)
+            err.status = stop;
+        rc = cli_fail(c, &err);
     } else if (stop == SS_NEVER || stop == SS_EMAXITER
                || stop == SS_STALLED)
         fprintf(stderr, "stickslip continue: %s\n", err.message);
