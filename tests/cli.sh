@@ -224,6 +224,17 @@ st=$?
 [ "$st" = 1 ] && python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); sys.exit(not (d["points"] == [] and d["stop"]["status"] == "SS_NEVER"))' "$tmp/fs.json" &&
     ok || ko "failed smooth start --json: exit $st: $(cat "$tmp/fs.json")"
 
+# Issue 22.8: the steady rotation's branch names its stability column for
+# what it holds, the largest real part of the eigenvalues (the Hopf row's
+# is 0 to rounding), and its hopf row's max_theta_dot is Omega_0 (13.09).
+$S continue --model smooth -s kappa_p=50 -s kappa_i=750 --branch equilibrium --param beta_v --from 0 --to 100 --max-points 20 >"$tmp/eq" 2>/dev/null
+awk -F'\t' 'NR == 1 { ok = $5 == "max_real_eigenvalue"; next }
+    $7 == "hopf" { h++; if ($4 != 13.09 || ($5 < 0 ? -$5 : $5) > 1e-9) ok = 0 }
+    END { exit !(ok && h == 1) }' "$tmp/eq" && ok || ko "equilibrium branch: column 5 named max_real_eigenvalue, hopf row at Omega_0: $(head -1 "$tmp/eq")"
+$S continue --model smooth -s kappa_p=50 -s kappa_i=750 --branch equilibrium --param beta_v --from 0 --to 100 --max-points 5 --json >"$tmp/eq.json" 2>/dev/null
+python3 -c 'import json,sys; p=json.load(open(sys.argv[1]))["points"][0]; sys.exit(not ("max_real_eigenvalue" in p and "eigenvalues" in p and "multipliers" not in p and "max_abs_multiplier" not in p))' "$tmp/eq.json" &&
+    ok || ko "equilibrium branch --json: eigenvalues named as such"
+
 # Issue 22: the smooth model's Omega_0 branch from the attractor at 10
 # rises to the fold at 93.93, falls on its unstable side and ends where
 # the cycle shrinks onto the steady rotation (the Hopf point 23.0621); it

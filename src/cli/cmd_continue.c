@@ -48,7 +48,10 @@ static const char help[] =
     "largest multiplier), after N points (a guard, default 2000), or on\n"
     "SIGINT (the points computed are kept).  Rows: param period\n"
     "stick_duration max_theta_dot\n"
-    "max_abs_multiplier stable label x1 x2 x3; special points are rows with\n"
+    "max_abs_multiplier stable label x1 x2 x3 (--branch equilibrium:\n"
+    "max_real_eigenvalue, the largest real part of the steady rotation's\n"
+    "eigenvalues, and in JSON \"eigenvalues\" for \"multipliers\");\n"
+    "special points are rows with\n"
     "a label (fold, period-doubling, torus, sequence-change, grazing, hopf),\n"
     "'-' otherwise; x1..x3 is the cycle's section state (alpha - Omega_0 t,\n"
     "alpha_dot, theta - Omega_0 t), from which --resume goes on (in\n"
@@ -251,16 +254,21 @@ static void note_max_points(const ss_cont_point *q, size_t count)
                         "grazing is near\n", end_slope);
 }
 
-static void json_point(yajl_gen g, const ss_cont_point *p, int special)
+/* A branch point in JSON.  On the steady rotation's branch (eq) the
+ * stability column is the largest real part of the eigenvalues and the
+ * list holds the eigenvalues, so they are named for that. */
+static void json_point(yajl_gen g, const ss_cont_point *p, int special,
+                       int eq)
 {
     yajl_gen_map_open(g);
     if (special) {
         cli_json_key(g, "type");
         cli_json_str(g, p->label);
     }
-    static const char *const keys[5] = {"param", "period", "stick_duration",
-                                         "max_theta_dot",
-                                         "max_abs_multiplier"};
+    const char *const keys[5] = {"param", "period", "stick_duration",
+                                 "max_theta_dot",
+                                 eq ? "max_real_eigenvalue"
+                                    : "max_abs_multiplier"};
     double v[5] = {p->param, p->period, p->stick_duration, p->max_theta_dot,
                    p->max_abs_multiplier};
     for (int i = 0; i < 5; i++) {
@@ -278,7 +286,7 @@ static void json_point(yajl_gen g, const ss_cont_point *p, int special)
     }
     cli_json_key(g, "sequence");
     cli_json_sequence(g, p->sequence);
-    cli_json_key(g, "multipliers");
+    cli_json_key(g, eq ? "eigenvalues" : "multipliers");
     yajl_gen_array_open(g);
     for (int i = 0; i < p->nmult; i++)
         cli_json_multiplier(g, p->mult_re[i], p->mult_im[i], p->trivial[i]);
@@ -286,10 +294,15 @@ static void json_point(yajl_gen g, const ss_cont_point *p, int special)
     yajl_gen_map_close(g);
 }
 
+static void write_branch(FILE *f, const ss_cont_result *res,
+                         int stop_status, const char *stop_message,
+                         const ss_pd_switch *sw, double pd_param, size_t at,
+                         int eq);
+
 void cli_write_branch(FILE *f, const ss_cont_result *res, int stop_status,
                       const char *stop_message)
 {
-    cli_write_branch_switched(f, res, stop_status, stop_message, NULL, 0, 0);
+    write_branch(f, res, stop_status, stop_message, NULL, 0, 0, 0);
 }
 
 void cli_write_branch_switched(FILE *f, const ss_cont_result *res,
@@ -297,18 +310,26 @@ void cli_write_branch_switched(FILE *f, const ss_cont_result *res,
                                const ss_pd_switch *sw, double pd_param,
                                size_t at)
 {
+    write_branch(f, res, stop_status, stop_message, sw, pd_param, at, 0);
+}
+
+static void write_branch(FILE *f, const ss_cont_result *res,
+                         int stop_status, const char *stop_message,
+                         const ss_pd_switch *sw, double pd_param, size_t at,
+                         int eq)
+{
     yajl_gen g = cli_json_open(f);
     yajl_gen_map_open(g);
     cli_json_key(g, "points");
     yajl_gen_array_open(g);
     for (size_t i = 0; i < res->npoints; i++)
-        json_point(g, &res->points[i], 0);
+        json_point(g, &res->points[i], 0, eq);
     yajl_gen_array_close(g);
     cli_json_key(g, "special");
     yajl_gen_array_open(g);
     for (size_t i = 0; i < res->npoints; i++)
         if (res->points[i].label)
-            json_point(g, &res->points[i], 1);
+            json_point(g, &res->points[i], 1, eq);
     yajl_gen_array_close(g);
     if (sw) {
         /* points[at] on: the doubled cycle, from sw's point */
@@ -757,7 +778,7 @@ static int equilibrium_branch(const cli_common *c, const cli_continue_args *a,
     eq_printer e = {out.f, c->json, {NULL, 0, 0, 0, 0}, {0, ""}};
     if (!c->json)
         fprintf(out.f, "#%s\tperiod\tstick_duration\tmax_theta_dot\t"
-                       "max_abs_multiplier\tstable\tlabel\tx1\tx2\tx3\n",
+                       "max_real_eigenvalue\tstable\tlabel\tx1\tx2\tx3\n",
                 a->param);
     ss_error err = {0, ""};
     int nh = 0;
@@ -767,8 +788,8 @@ static int equilibrium_branch(const cli_common *c, const cli_continue_args *a,
     if (st > 0) /* a callback's failure */
         err = e.err, st = e.err.status ? e.err.status : SS_ENOMEM;
     if (c->json)
-        cli_write_branch(out.f, &e.res, st, st == SS_OK ? "swept" :
-                         err.message);
+        write_branch(out.f, &e.res, st, st == SS_OK ? "swept" : err.message,
+                     NULL, 0, 0, 1);
     ss_cont_result_free(&e.res);
     int rc = st == SS_OK ? 0 : cli_fail(c, &err);
     if (cli_out_close(&out, st == SS_OK) && rc == 0)
