@@ -282,6 +282,48 @@ static int polish_root(locator *L, event_eval_fn f, const void *ctx,
                         L->opts.max_polish_iters, t0 + x);
 }
 
+/* One quad evaluation at x for refine_root and resolve_grazing: g[0..4] =
+ * sigma (G, G', G'', G''', G''''), its rounding bound in *tau_hi; 0 where
+ * a value or the bound is not finite. */
+static int quad_eval(locator *L, const event_fns *ev, const void *ctx,
+                     int sigma, double x, double g[5], double *tau_hi)
+{
+    double dg[4];
+    L->n.refines++;
+    g[0] = sigma * ev->hi(ctx, x, dg, tau_hi);
+    L->n.hi_evals++;
+    for (int i = 0; i < 4; i++)
+        g[i + 1] = sigma * dg[i];
+    for (int i = 0; i < 5; i++)
+        if (!isfinite(g[i]))
+            return 0;
+    return *tau_hi >= 0;
+}
+
+/* Newton on the local cubic P(d) = G + G' d + G'' d^2 / 2 + G''' d^3 / 6
+ * from *d: 0 where its slope P' is not a crossing's (P' < 0), else 1 with
+ * the root in *d and its error bound in time in *bound: the quad
+ * rounding, the residual and Taylor's remainder over the slope (m4 >=
+ * |G''''|, or twice |g[4]| where no bound is known). */
+static int cubic_root(const locator *L, const double g[5], double tau_hi,
+                      double m4, double *d, double *bound)
+{
+    double G = g[0], G1 = g[1], G2 = g[2], G3 = g[3], x = *d, P, P1;
+    for (int it = 0; it < L->opts.max_refine_iters; it++) {
+        P = G + x * (G1 + x * (G2 * 0.5 + x * G3 * SIXTH));
+        P1 = G1 + x * (G2 + x * G3 * 0.5);
+        if (!(P1 < 0))
+            return 0;
+        x -= P / P1;
+    }
+    P = G + x * (G1 + x * (G2 * 0.5 + x * G3 * SIXTH));
+    P1 = G1 + x * (G2 + x * G3 * 0.5);
+    double m = isfinite(m4) ? m4 : 2 * fabs(g[4]);
+    *d = x;
+    *bound = (tau_hi + fabs(P) + m * x * x * x * x / 24) / -P1;
+    return P1 < 0;
+}
+
 /* The last step to a near-tangent root on the event function in quad
  * precision (phase_quad.c), where the double one cannot place it to the
  * grazing tolerance: the crossing's slope G1 is so small that the rounding
@@ -305,31 +347,15 @@ static int refine_root(locator *L, const event_fns *ev, const void *ctx,
 {
     if (!ev->hi)
         return 0;
-    double r = res->s, dg[4], tau_hi;
-    L->n.refines++;
-    double G = sigma * ev->hi(ctx, r, dg, &tau_hi);
-    L->n.hi_evals++;
-    double G1 = sigma * dg[0], G2 = sigma * dg[1], G3 = sigma * dg[2];
-    double G4 = sigma * dg[3];
-    if (!(G1 < 0) || !isfinite(G) || !isfinite(G2) || !isfinite(G3)
-        || !isfinite(G4) || !(tau_hi >= 0))
+    double r = res->s, g[5], tau_hi;
+    if (!quad_eval(L, ev, ctx, sigma, r, g, &tau_hi) || !(g[1] < 0))
         return 0;
-    double c, q1, d = model_step(G, G1, G2, &c, &q1), P, P1;
-    for (int it = 0; it < L->opts.max_refine_iters; it++) {
-        /* Newton on the cubic */
-        P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
-        P1 = G1 + d * (G2 + d * G3 * 0.5);
-        if (!(P1 < 0))
-            return 0;
-        d -= P / P1;
-    }
-    P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
-    P1 = G1 + d * (G2 + d * G3 * 0.5);
-    double window = 2 * tau / -G1 + 4 * DBL_EPSILON * (fabs(t0) + r);
+    double c, q1, d = model_step(g[0], g[1], g[2], &c, &q1), bound;
+    if (!cubic_root(L, g, tau_hi, m4, &d, &bound))
+        return 0;
+    double window = 2 * tau / -g[1] + 4 * DBL_EPSILON * (fabs(t0) + r);
     double x = r + d, tol = L->opts.graze_rtol * (fabs(t0) + x);
-    double m = isfinite(m4) ? m4 : 2 * fabs(G4);
-    double bound = (tau_hi + fabs(P) + m * d * d * d * d / 24) / -P1;
-    if (!(fabs(d) <= window) || !(P1 < 0) || !(bound <= 0.5 * tol))
+    if (!(fabs(d) <= window) || !(bound <= 0.5 * tol))
         return 0;
     res->s = x;
     return 1;
@@ -350,34 +376,18 @@ static int resolve_grazing(locator *L, const event_fns *ev, const void *ctx,
 {
     if (!ev->hi)
         return 0;
-    double x = res->s, dg[4], tau_hi;
-    L->n.refines++;
-    double G = sigma * ev->hi(ctx, x, dg, &tau_hi);
-    L->n.hi_evals++;
-    double G1 = sigma * dg[0], G2 = sigma * dg[1], G3 = sigma * dg[2];
-    double G4 = sigma * dg[3];
-    if (!(G2 > 0) || !isfinite(G) || !isfinite(G1) || !isfinite(G3)
-        || !isfinite(G4) || !(tau_hi >= 0))
+    double x = res->s, g[5], tau_hi;
+    if (!quad_eval(L, ev, ctx, sigma, x, g, &tau_hi) || !(g[2] > 0))
         return 0;
-    double dm = -G1 / G2, Gm = G + G1 * dm * 0.5;
+    double dm = -g[1] / g[2], Gm = g[0] + g[1] * dm * 0.5;
     if (!(Gm < -tau))
         return 0;
-    double w = sqrt(2 * -Gm / G2), d = dm - w, P, P1;
-    for (int it = 0; it < L->opts.max_refine_iters; it++) {
-        P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
-        P1 = G1 + d * (G2 + d * G3 * 0.5);
-        if (!(P1 < 0))
-            return 0;
-        d -= P / P1;
-    }
-    P = G + d * (G1 + d * (G2 * 0.5 + d * G3 * SIXTH));
-    P1 = G1 + d * (G2 + d * G3 * 0.5);
+    double w = sqrt(2 * -Gm / g[2]), d = dm - w, bound;
+    if (!cubic_root(L, g, tau_hi, m4, &d, &bound))
+        return 0;
     double xr = x + d, tol = L->opts.graze_rtol * (fabs(t0) + xr);
-    double m = isfinite(m4) ? m4 : 2 * fabs(G4);
-    double bound = (tau_hi + fabs(P) + m * d * d * d * d / 24) / -P1;
     /* (the root within twice the model's half-width of the minimum) */
-    if (!(fabs(d - dm) <= 2 * w) || !(P1 < 0) || !(bound <= 0.5 * tol)
-        || !(xr >= 0))
+    if (!(fabs(d - dm) <= 2 * w) || !(bound <= 0.5 * tol) || !(xr >= 0))
         return 0;
     res->s = xr;
     return 1;
