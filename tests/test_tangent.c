@@ -353,6 +353,26 @@ static void tally_print(const char *what, const tally *t)
  * (W S_f, Omega_0) in these cases. */
 #define GRAZE_REL (8 * 64 * DBL_EPSILON)
 
+/* One located event in decade dc of overshoot rel: a grazing one is
+ * allowed within GRAZE_REL of the surface, any other must be within
+ * 1e-12 of the reference time (err_t, relative); counted, and whether it
+ * passes returned. */
+static int tally_event(tally *ta, int dc, int grazing, double rel,
+                       double err_t)
+{
+    int ok;
+    ta->n[dc]++;
+    if (grazing) {
+        ta->ngraz[dc]++;
+        ok = rel <= GRAZE_REL;
+    } else {
+        ta->worst[dc] = fmax(ta->worst[dc], err_t);
+        ok = err_t <= 1e-12;
+    }
+    ta->bad += !ok;
+    return ok;
+}
+
 typedef struct stick_set {
     const char *name;
     ss_params p;
@@ -435,16 +455,7 @@ static void one_stick_set(const stick_set *c, tally *ta)
         mpfr_set_d(d1, ev.t, MPFR_RNDN);
         mpfr_sub(d1, d1, v, MPFR_RNDN);
         double err_t = fabs(mpfr_get_d(d1, MPFR_RNDN)) / tref;
-        ta->n[dc]++;
-        int ok;
-        if (ev.grazing) {
-            ta->ngraz[dc]++;
-            ok = rel <= GRAZE_REL;
-        } else {
-            ta->worst[dc] = fmax(ta->worst[dc], err_t);
-            ok = err_t <= 1e-12;
-        }
-        ta->bad += !ok;
+        int ok = tally_event(ta, dc, ev.grazing, rel, err_t);
         if (!ok || verbose())
             printf("%s %s: overshoot %.3g: t %.17g, ref %.17g, rel err "
                    "%.3g%s (slope %.3g, rounding bound's %.3g)\n",
@@ -581,16 +592,7 @@ static void one_slip_set(const char *name, const ss_params *p, int sigma,
         mpfr_set_d(d1, ev.t, MPFR_RNDN);
         mpfr_sub(d1, d1, v, MPFR_RNDN);
         double err_t = fabs(mpfr_get_d(d1, MPFR_RNDN)) / tref;
-        int dc = decade(rel), ok;
-        ta->n[dc]++;
-        if (ev.grazing) {
-            ta->ngraz[dc]++;
-            ok = rel <= GRAZE_REL;
-        } else {
-            ta->worst[dc] = fmax(ta->worst[dc], err_t);
-            ok = err_t <= 1e-12;
-        }
-        ta->bad += !ok;
+        int ok = tally_event(ta, decade(rel), ev.grazing, rel, err_t);
         if (!ok || verbose())
             printf("%s %s: dip %.3g: t %.17g, ref %.17g, rel err %.3g%s\n",
                    ok ? "  " : "BAD", name, -rel, ev.t, tref, err_t,
