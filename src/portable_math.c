@@ -20,9 +20,11 @@
  * Method.  exp: x = (64 k + j) ln2/64 + r, |r| <= ln2/128 (Cody and
  * Waite: ln2/64 as a 36-bit head, exact times |64 k + j| < 2^17, and a
  * tail), 2^(j/64) from a table of heads and tails, e^r - 1 by its Taylor
- * series to r^6.  expm1: for |x| < 1 its Taylor series to x^19
- * (truncation below 2^-60 relative), beyond it e^x - 1, where nothing
- * cancels.  sin, cos:
+ * series to r^6.  expm1: for |x| < 1/8 its Taylor series to x^11
+ * (truncation below 2^-62 relative); for 1/8 <= |x| < 1 the table's
+ * 2^(j/64) 2^k less 1 (exact but below 1/2) plus the rest; beyond, e^x - 1,
+ * where nothing cancels.  The polynomials are evaluated in Estrin's
+ * scheme, whose independent pairs overlap in the pipeline.  sin, cos:
  * x = k pi/2 + y, |y| <= pi/4, pi/2 as three 33-bit heads and a tail, so
  * that k P1, k P2, k P3 are exact for k < 2^20 (|x| < 1.6e6), and y is
  * kept as a double-double (yh, yl) through the cancellation near a
@@ -31,8 +33,8 @@
  * argument's error grows as ulp(x), the rounding x itself carries; from
  * 2^30 on, x is first reduced by fmod (exact, so host-independent) modulo
  * the double nearest 2 pi, a phase no better than x's own.  Measured
- * against long double (tests/test_mode_exp.c): exp 0.51 ulp, expm1 1.25,
- * sin and cos 0.76 (|x| < 1.6e6), log 1.41, cosh 1.45, sinh 1.87.
+ * against long double (tests/test_mode_exp.c): exp 0.51 ulp, expm1 1.0,
+ * sin and cos 0.75 (|x| < 1.6e6), log 1.41, cosh 1.45, sinh 1.66.
  */
 #if defined(__clang__)
 #pragma STDC FP_CONTRACT OFF
@@ -64,33 +66,34 @@ static double round_nonneg(double q)
     return q < two52 ? (q + two52) - two52 : q;
 }
 
-/* e^x - 1 for |x| < 1: x + x^2 (1/2! + x/3! + ... + x^17/19!), its
- * Taylor series (truncation below 2^-60 relative). */
 double SS_PM_NAME(exp)(double x);
+static double exp_table(double x, double *head, double *tail);
 
+/* e^x - 1 for |x| < 1/8: x + x^2 (1/2! + x/3! + ... + x^9/11!), its
+ * Taylor series (truncation below 2^-62 relative), the inner polynomial
+ * in Estrin's scheme: its pairs are independent, so that they overlap in
+ * the pipeline instead of waiting on each other as Horner's steps do;
+ * every term after the first is below x/16, so that the order of the
+ * sums moves the result by less than a tenth of an ulp. */
 static double expm1_small(double r)
 {
-    double t = 1.0 / 121645100408832000.0;
-    t = 1.0 / 6402373705728000.0 + r * t;
-    t = 1.0 / 355687428096000.0 + r * t;
-    t = 1.0 / 20922789888000.0 + r * t;
-    t = 1.0 / 1307674368000.0 + r * t;
-    t = 1.0 / 87178291200.0 + r * t;
-    t = 1.0 / 6227020800.0 + r * t;
-    t = 1.0 / 479001600.0 + r * t;
-    t = 1.0 / 39916800.0 + r * t;
-    t = 1.0 / 3628800.0 + r * t;
-    t = 1.0 / 362880.0 + r * t;
-    t = 1.0 / 40320.0 + r * t;
-    t = 1.0 / 5040.0 + r * t;
-    t = 1.0 / 720.0 + r * t;
-    t = 1.0 / 120.0 + r * t;
-    t = 1.0 / 24.0 + r * t;
-    t = 1.0 / 6.0 + r * t;
-    t = 0.5 + r * t;
-    return r + (r * r) * t;
+    double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
+    double a0 = 0.5 + r * (1.0 / 6), a1 = 1.0 / 24 + r * (1.0 / 120);
+    double a2 = 1.0 / 720 + r * (1.0 / 5040);
+    double a3 = 1.0 / 40320 + r * (1.0 / 362880);
+    double a4 = 1.0 / 3628800 + r * (1.0 / 39916800);
+    double t = (a0 + r2 * a1) + r4 * (a2 + r2 * a3) + r8 * a4;
+    return r + r2 * t;
 }
 
+/* e^x - 1: for |x| < 1/8 the series above; for 1/8 <= |x| < 1, from
+ * the table as in exp, e^x = (T + T_lo) (1 + p) with T and T_lo the
+ * table's head and tail times 2^k, so e^x - 1 = (T - 1) + (T_lo + T p).
+ * T - 1 is exact where 1/2 <= T <= 2 (Sterbenz) and where T > 2 (a
+ * multiple of 2^-51 less 1, below 2); below 1/2 (x < -0.69) it rounds
+ * once, by at most half an ulp of the result.  T p is below a tenth of the
+ * result (|p| < ln2/128, |e^x - 1| > 0.117), so its rounding adds at most
+ * a tenth of an ulp.  Beyond |x| = 1, e^x - 1, where nothing cancels. */
 double SS_PM_NAME(expm1)(double x)
 {
     if (x != x)
@@ -103,7 +106,10 @@ double SS_PM_NAME(expm1)(double x)
         return x;
     if (x <= -1 || x >= 1)      /* e^x - 1 by e^x: nothing cancels */
         return SS_PM_NAME(exp)(x) - 1;
-    return expm1_small(x);
+    if (x > -0.125 && x < 0.125)
+        return expm1_small(x);
+    double th, tl, p = exp_table(x, &th, &tl);
+    return (th - 1) + (tl + th * p);
 }
 
 /* 2^(j/64), j = 0..63, as head and tail (the tail below the head's
@@ -175,9 +181,26 @@ static const double EXP2_64[64][2] = {
     {0x1.fa7c1819e90d8p+0, 0x1.74853f3a5931ep-55},
 };
 
-/* e^x = 2^k 2^(j/64) e^r, x = (64 k + j) ln2/64 + r, |r| <= ln2/128
- * (ln2/64 as a 36-bit head, exact times |64 k + j| < 2^17, and a tail),
- * e^r - 1 by its Taylor series to r^6 (truncation below 2^-64). */
+/* x = (64 k + j) ln2/64 + r, |r| <= ln2/128 (ln2/64 as a 36-bit head,
+ * exact times |64 k + j| < 2^17, and a tail); returns e^r - 1 by its
+ * Taylor series to r^6 (truncation below 2^-64), its inner polynomial in
+ * Estrin's scheme as in expm1_small. */
+static double exp_reduce(double x, int *j, int *k)
+{
+    const double L_HI = 0x1.62e42fefa0000p-7, L_LO = 0x1.cf79abc9e3b3ap-46;
+    const double INV_L = 0x1.71547652b82fep+6;
+    double q = x * INV_L;
+    double nd = q >= 0 ? round_nonneg(q) : -round_nonneg(-q);
+    int n = (int)nd;
+    *j = n & 63;
+    *k = (n - *j) / 64;
+    double r = (x - nd * L_HI) - nd * L_LO, r2 = r * r;
+    double t = (0.5 + r * (1.0 / 6)) + r2 * ((1.0 / 24 + r * (1.0 / 120))
+                                             + r2 * (1.0 / 720));
+    return r + r2 * t;
+}
+
+/* e^x = 2^k 2^(j/64) e^r, the table's head and tail times 1 + p. */
 double SS_PM_NAME(exp)(double x)
 {
     if (x != x)
@@ -186,18 +209,8 @@ double SS_PM_NAME(exp)(double x)
         return (double)__builtin_inf();
     if (x < -745.2)             /* below half the least subnormal */
         return 0;
-    const double L_HI = 0x1.62e42fefa0000p-7, L_LO = 0x1.cf79abc9e3b3ap-46;
-    const double INV_L = 0x1.71547652b82fep+6;
-    double q = x * INV_L;
-    double nd = q >= 0 ? round_nonneg(q) : -round_nonneg(-q);
-    int n = (int)nd, j = n & 63, k = (n - j) / 64;
-    double r = (x - nd * L_HI) - nd * L_LO;
-    double t = 1.0 / 720;
-    t = 1.0 / 120 + r * t;
-    t = 1.0 / 24 + r * t;
-    t = 1.0 / 6 + r * t;
-    t = 0.5 + r * t;
-    double p = r + (r * r) * t;
+    int j, k;
+    double p = exp_reduce(x, &j, &k);
     double e = EXP2_64[j][0] + (EXP2_64[j][1] + EXP2_64[j][0] * p);
     if (k > 1023)
         return e * pow2i(1023) * 2.0;
@@ -205,6 +218,17 @@ double SS_PM_NAME(exp)(double x)
                                    rounding */
         return e * pow2i(k + 1000) * pow2i(-1000);
     return e * pow2i(k);
+}
+
+/* For |x| < 1: e^x = (head + tail) (1 + p), head and tail the table's
+ * 2^(j/64) times 2^k (exact: -2 <= k <= 1); returns p. */
+static double exp_table(double x, double *head, double *tail)
+{
+    int j, k;
+    double p = exp_reduce(x, &j, &k), s = pow2i(k);
+    *head = EXP2_64[j][0] * s;
+    *tail = EXP2_64[j][1] * s;
+    return p;
 }
 
 /* log x: x = 2^k m, m in [sqrt(1/2), sqrt(2)), log m = 2 atanh f,
@@ -315,24 +339,21 @@ void SS_PM_NAME(sincos)(double x, double *sn, double *cs)
         yh = s + tl;
         yl = tl - (yh - s);
     }
-    double z = yh * yh;
-    double ps = 1.0 / 355687428096000.0;
-    ps = -1.0 / 1307674368000.0 + z * ps;
-    ps = 1.0 / 6227020800.0 + z * ps;
-    ps = -1.0 / 39916800.0 + z * ps;
-    ps = 1.0 / 362880.0 + z * ps;
-    ps = -1.0 / 5040.0 + z * ps;
-    ps = 1.0 / 120.0 + z * ps;
-    ps = -1.0 / 6.0 + z * ps;
+    /* sin y = y + y z ps(z), cos y = 1 - z/2 + z^2 pc(z), z = y^2, the
+     * Taylor series to y^17 and y^16, ps and pc in Estrin's scheme (see
+     * expm1_small; their terms after the first are below z/12) */
+    double z = yh * yh, z2 = z * z, z4 = z2 * z2;
+    double ps = ((-1.0 / 6 + z * (1.0 / 120))
+                 + z2 * (-1.0 / 5040 + z * (1.0 / 362880)))
+              + z4 * ((-1.0 / 39916800 + z * (1.0 / 6227020800.0))
+                      + z2 * (-1.0 / 1307674368000.0
+                              + z * (1.0 / 355687428096000.0)));
+    double pc = ((1.0 / 24 + z * (-1.0 / 720))
+                 + z2 * (1.0 / 40320 + z * (-1.0 / 3628800)))
+              + z4 * ((1.0 / 479001600 + z * (-1.0 / 87178291200.0))
+                      + z2 * (1.0 / 20922789888000.0));
     /* sin(yh + yl) = sin yh + yl cos yh, cos yh = 1 - z/2 to O(z^2) */
     double sy = yh + ((yh * z) * ps + yl * (1 - 0.5 * z));
-    double pc = 1.0 / 20922789888000.0;
-    pc = -1.0 / 87178291200.0 + z * pc;
-    pc = 1.0 / 479001600.0 + z * pc;
-    pc = -1.0 / 3628800.0 + z * pc;
-    pc = 1.0 / 40320.0 + z * pc;
-    pc = -1.0 / 720.0 + z * pc;
-    pc = 1.0 / 24.0 + z * pc;
     double hz = 0.5 * z;
     double cy = (1 - hz) + (((1 - (1 - hz)) - hz) + ((z * z) * pc - yh * yl));
     /* the quadrant: k mod 4 (kd an integer below 2^31) */
