@@ -178,8 +178,9 @@ static int eval(const problem *pr, const double *Z, double *H, double *DP,
     pr->model->set_bound(&cx, pr->max_period);
     double Px[3], D[9];
     ss_cont_point info;
-    if ((st = cx.map.eval(cx.map.ctx, mu1, Z, Px, D, &info, pr->err))
-        != SS_OK)
+    st = cx.map.eval(cx.map.ctx, mu1, Z, Px, D, &info, pr->err);
+    ss_cycle_ctx_release(&cx);
+    if (st != SS_OK)
         return st;
     for (int i = 0; i < 3; i++)
         H[i] = Px[i] - Z[i];
@@ -513,6 +514,7 @@ int ss_curve_start(const ss_params *p, ss_model model, ss_rule rule,
     ss_cont_result r;
     st = ss_continue_cycles(&cs.ctx.map, cs.x, from, &o, &r, err);
     ss_cont_result_free(&r);
+    ss_cycle_ctx_release(&cs.ctx);
     if (c.found) {
         *mu1 = c.mu;
         memcpy(x, c.x, sizeof c.x);

@@ -157,7 +157,15 @@ int ss_cycle_continue(const ss_cycle_model *m, const ss_params *p,
     if (st != SS_OK)
         return st;
     m->set_bound(&ctx, 10 * start->period);
-    return ss_continue_cycles(&ctx.map, start->x, mu0, co, res, err);
+    st = ss_continue_cycles(&ctx.map, start->x, mu0, co, res, err);
+    ss_cycle_ctx_release(&ctx);
+    return st;
+}
+
+void ss_cycle_ctx_release(ss_cycle_ctx *ctx)
+{
+    if (ctx && ctx->model && ctx->model->release)
+        ctx->model->release(ctx);
 }
 
 int ss_cycle_params_at(const ss_params *base, int index, double mu,

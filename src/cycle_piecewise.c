@@ -271,6 +271,24 @@ int ss_pw_cycle_section_state(const ss_params *base, double c, double mu,
     return SS_OK;
 }
 
+/* The context's solver at p: allocated once, then moved to each
+ * evaluation's parameters, whose change (every evaluation of a
+ * continuation step) rebuilds the bases but not the allocation. */
+static ss_piecewise *solver_at(ss_pw_cycle_ctx *c, const ss_params *p,
+                               ss_error *err)
+{
+    if (!c->solver)
+        return c->solver = ss_piecewise_alloc(p, c->rule, err);
+    return ss_piecewise_set_params(c->solver, p, err) == SS_OK ? c->solver
+                                                               : NULL;
+}
+
+void ss_pw_cycle_ctx_release(ss_pw_cycle_ctx *ctx)
+{
+    ss_piecewise_free(ctx->solver);
+    ctx->solver = NULL;
+}
+
 /* The residual R = P(x) - x of the section state x in the frame's F
  * (continuation.h) at mu: at mu = 0, R1 and R3 measured against Omega_0
  * t, not the model's Omega_0' t (both grow by (Omega_0' - Omega_0) T
@@ -297,11 +315,10 @@ static int frame_eval(ss_pw_cycle_ctx *c, double mu, const double y[3],
                                        err);
     if (st != SS_OK)
         return st;
-    ss_piecewise *pw = ss_piecewise_alloc(&p, c->rule, err);
+    ss_piecewise *pw = solver_at(c, &p, err);
     if (!pw)
         return err ? err->status : SS_EINVAL;
     st = ss_return_map_m(pw, x, c->m, c->max_period, o, Px, DPx, err);
-    ss_piecewise_free(pw);
     if (st != SS_OK)
         return st;
     frame_residual(c->ki_ref, mu, p.Omega_0 - c->base.Omega_0, o->period, x,
@@ -404,7 +421,7 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
     int st = ss_cycle_params_at(&c->base, c->index, mu, &p, err);
     if (st != SS_OK)
         return st;
-    ss_piecewise *pw = ss_piecewise_alloc(&p, c->rule, err);
+    ss_piecewise *pw = solver_at(c, &p, err);
     if (!pw)
         return err ? err->status : SS_EINVAL;
     ss_orbit o;
@@ -423,7 +440,6 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
         ss_cycle_to_point(&cy, mu, info);
         monitors_of(&o.last, info);
     }
-    ss_piecewise_free(pw);
     if (st == SS_NEVER || st == SS_HORIZON)
         st = ss_error_set(err, SS_NEVER, "no stick onset follows at "
                           "%s = %.17g", ss_param_name(c->index), mu);
@@ -443,7 +459,7 @@ static int pw_monitor(void *vctx, double mu, const double *x,
                  : ss_params_set(&p, ss_param_name(c->index), mu, err);
     if (st != SS_OK)
         return st;
-    ss_piecewise *pw = ss_piecewise_alloc(&p, c->rule, err);
+    ss_piecewise *pw = solver_at(c, &p, err);
     if (!pw)
         return err ? err->status : SS_EINVAL;
     if (!(c->ki_ref > 0))
@@ -458,7 +474,6 @@ static int pw_monitor(void *vctx, double mu, const double *x,
     }
     if (st == SS_OK)
         monitors_of(&r, info);
-    ss_piecewise_free(pw);
     return st;
 }
 
@@ -485,6 +500,7 @@ int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
      * kappa_i = 0 itself, whose attractor holds no integral torque) */
     ctx->ki_ref = strcmp(name, "kappa_i") == 0 && p->kappa_i > 0
                       ? p->kappa_i : 0;
+    ctx->solver = NULL;
     map->n = 3;
     map->eval = pw_eval;
     map->ctx = ctx;
@@ -505,6 +521,11 @@ static int pw_map_init(ss_cycle_ctx *ctx, const ss_params *p,
         ctx->u.pw.max_period = o->max_period;
     ctx->map.ctx = &ctx->u.pw;
     return st;
+}
+
+static void pw_release(ss_cycle_ctx *ctx)
+{
+    ss_pw_cycle_ctx_release(&ctx->u.pw);
 }
 
 static double pw_bound(const ss_cycle_ctx *ctx)
@@ -540,6 +561,7 @@ const ss_cycle_model ss_cycle_piecewise_type = {
     .newton = pw_newton,
     .returns = pw_returns,
     .map_init = pw_map_init,
+    .release = pw_release,
     .bound = pw_bound,
     .set_bound = pw_set_bound,
     .to_state = pw_to_state,

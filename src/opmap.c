@@ -346,8 +346,10 @@ int ss__cycle_start_init(ss__cycle_start *cs, const ss_params *q,
         return st;
     ss_cycle c;
     mo.max_period = 1e3; /* (the search for the start's cycle) */
-    if ((st = m->through(q, &mo, x0, &c, err)) != SS_OK)
+    if ((st = m->through(q, &mo, x0, &c, err)) != SS_OK) {
+        ss_cycle_ctx_release(&cs->ctx);
         return st;
+    }
     memcpy(cs->x, c.x, sizeof cs->x);
     if (m->exact) /* (the smooth map keeps its default bound) */
         m->set_bound(&cs->ctx, 10 * c.period);
@@ -403,6 +405,7 @@ int ss_opmap_edge(const ss_params *p, ss_model model, ss_rule rule,
     ss_cont_result res;
     st = ss_continue_cycles(&cs.ctx.map, cs.x, from, &opts, &res, err);
     ss_cont_result_free(&res);
+    ss_cycle_ctx_release(&cs.ctx);
     if (w.label) {
         *edge = w.edge;
         if (label)

@@ -76,6 +76,27 @@ ss_piecewise *ss_piecewise_alloc(const ss_params *p, ss_rule rule,
     return pw;
 }
 
+int ss_piecewise_set_params(ss_piecewise *pw, const ss_params *p,
+                            ss_error *err)
+{
+    int st = ss_params_check(p, err);
+    if (st != SS_OK)
+        return st;
+    /* (bitwise: a -0 for a 0 only costs a rebuild) */
+    if (memcmp(&pw->p, p, sizeof *p) != 0) {
+        slip_basis slip;
+        ss_slip_modes modes;
+        if ((st = ss__slip_basis_init(p, &slip, &modes, err)) != SS_OK)
+            return st; /* pw keeps its parameters */
+        pw->slip = slip;
+        pw->modes = modes;
+        ss__stick_basis_init(p, &pw->stick);
+        pw->p = *p;
+    }
+    double x0[4] = {0, 0, 0, 0};
+    return ss_piecewise_reset(pw, 0.0, x0, err);
+}
+
 void ss_piecewise_free(ss_piecewise *pw) { free(pw); }
 
 const ss_params *ss_piecewise_params(const ss_piecewise *pw) { return &pw->p; }

@@ -205,6 +205,7 @@ static void doubled_cycle_at_the_period_doubling(void **state)
     assert_true(fabs((t[12] - t[11]) - d2) < 1e-7 * q->period);
     ss_piecewise_free(pw);
     ss_cont_result_free(&res);
+    ss_pw_cycle_ctx_release(&ctx);
 }
 
 /* A map that is not at a period doubling is refused, by name. */
@@ -230,6 +231,7 @@ static void no_switch_without_multiplier_minus_one(void **state)
                                                &sw, &e), SS_EDOMAIN);
     print_message("    %s\n", e.message);
     assert_non_null(strstr(e.message, "near -1"));
+    ss_pw_cycle_ctx_release(&ctx);
 }
 
 /* The smooth model's doubled map is its map applied twice: the state, the

@@ -105,6 +105,8 @@ static void last_step_lands_on_the_end(void **state)
     assert_true(r2.points[r2.npoints - 1].param == 0.3);
     ss_cont_result_free(&r);
     ss_cont_result_free(&r2);
+    ss_pw_cycle_ctx_release(&ctx);
+    ss_pw_cycle_ctx_release(&ctx2);
 }
 
 /* Toward kappa_p = -1, past the parameter's domain: the branch lands on
@@ -129,6 +131,7 @@ static void last_step_lands_on_the_domain_limit(void **state)
     assert_true(end->param == 0);
     assert_non_null(strstr(e.message, "domain"));
     ss_cont_result_free(&r);
+    ss_pw_cycle_ctx_release(&ctx);
 }
 
 /* The smooth model's shooting from the stable side of its fold (beta_v =
@@ -218,6 +221,7 @@ static void resume_goes_on_as_the_run(void **state)
     assert_true(worst <= 1e-9);
     ss_cont_result_free(&full);
     ss_cont_result_free(&rest);
+    ss_pw_cycle_ctx_release(&ctx);
 }
 
 /* Attractor-following sweep: from the cycle at beta_v, does the simulator
@@ -256,7 +260,9 @@ static int branch_from_rest(const ss_params *p, const char *param,
     ctx.max_period = 10 * o->period;
     ss_cont_opts opts = {.from = from, .to = to, .max_points = max_points};
     ss_error e;
-    return ss_continue_cycles(&map, o->x, from, &opts, res, &e);
+    int st = ss_continue_cycles(&map, o->x, from, &opts, res, &e);
+    ss_pw_cycle_ctx_release(&ctx);
+    return st;
 }
 
 static void end_of_branch_against_sweep(void **state)
@@ -445,7 +451,9 @@ static int branch_end(const ss_params *p, ss_rule rule, const char *param,
                      SS_OK);
     ctx.max_period = 10 * o.period;
     ss_cont_opts opts = {.from = from, .to = to, .max_points = 300};
-    return ss_continue_cycles(&map, o.x, from, &opts, res, e);
+    int st = ss_continue_cycles(&map, o.x, from, &opts, res, e);
+    ss_pw_cycle_ctx_release(&ctx);
+    return st;
 }
 
 /* The branch ends at a grazing (SS_NEVER), labelled so, with the phrase
@@ -579,6 +587,7 @@ static void kink_is_crossed(void **state)
     assert_string_not_equal(below, above);
     ss_cont_result_free(&down);
     ss_cont_result_free(&up);
+    ss_pw_cycle_ctx_release(&ctx);
 }
 
 /* A slip whose end comes to |u| = W C_f (paper rule) as kappa_i grows (a
@@ -795,6 +804,7 @@ static void bound_on_the_return_follows_the_branch(void **state)
     assert_true(end->period > 20 * o.period);
     assert_true(fabs(T - end->period) < 1e-7 * end->period);
     ss_cont_result_free(&res);
+    ss_pw_cycle_ctx_release(&ctx);
 }
 
 /* Near a slip's end that turns tangent to theta_dot = 0 the map curves in

@@ -134,6 +134,7 @@ static void check_model(const ss_cycle_model *m, double tol)
     char text[SS_SEQ_TEXT_MAX];
     ss_phases_text(c.seq, c.nphases, text, sizeof text);
     assert_string_equal(text, info.sequence);
+    ss_cycle_ctx_release(&ctx);
 }
 
 static void each_model_cycle_against_its_map(void **state)

@@ -418,6 +418,84 @@ static void random_parameters_against_reference(void **state)
     assert_true(worst_x <= 1e-8);
 }
 
+/* The events and final state of 0-60 s from rest on pw (reset first). */
+typedef struct run60 {
+    size_t n;
+    double t[64];
+    int to[64];
+    double x[4];
+} run60;
+
+static int run60_run(ss_piecewise *pw, run60 *r)
+{
+    double x0[4] = {0, 0, 0, 0};
+    ss_event ev;
+    int st = ss_piecewise_reset(pw, 0, x0, NULL);
+    r->n = 0;
+    while (st == SS_OK
+           && (st = ss_piecewise_find_event(pw, 60, &ev, NULL)) == SS_OK) {
+        if (r->n < 64) {
+            r->t[r->n] = ev.t;
+            r->to[r->n] = (int)ev.to;
+        }
+        r->n++;
+        st = ss_piecewise_apply(pw, &ev, NULL);
+    }
+    if (st == SS_HORIZON || st == SS_NEVER) /* (the last phase's end) */
+        st = ss_piecewise_state(pw, 60, r->x);
+    return st;
+}
+
+static int run60_same(const run60 *a, const run60 *b)
+{
+    if (a->n != b->n)
+        return 0;
+    for (size_t i = 0; i < a->n && i < 64; i++)
+        if (a->t[i] != b->t[i] || a->to[i] != b->to[i])
+            return 0;
+    return memcmp(a->x, b->x, sizeof a->x) == 0;
+}
+
+/* A solver moved to other parameters (ss_piecewise_set_params, as the
+ * section map reuses one across its evaluations) runs bit for bit as one
+ * allocated at them; refused parameters leave it as it was. */
+static void set_params_is_a_new_solver(void **state)
+{
+    (void)state;
+    ss_params p = fixture_slip_stick(0), q = p, bad = p;
+    q.beta_v = 50;
+    bad.S_f = bad.C_f; /* S_f <= C_f: refused */
+    ss_error e;
+    ss_piecewise *pw = ss_piecewise_alloc(&p, SS_RULE_PAPER, &e);
+    ss_piecewise *fq = ss_piecewise_alloc(&q, SS_RULE_PAPER, &e);
+    ss_piecewise *fp = ss_piecewise_alloc(&p, SS_RULE_PAPER, &e);
+    assert_non_null(pw);
+    assert_non_null(fq);
+    assert_non_null(fp);
+    run60 a, b, c;
+    assert_int_equal(run60_run(fp, &a), SS_OK);
+    assert_int_equal(run60_run(fq, &b), SS_OK);
+    assert_false(run60_same(&a, &b)); /* (the test can tell them apart) */
+    assert_true(a.n > 4 && b.n > 4);
+    assert_int_equal(ss_piecewise_set_params(pw, &q, &e), SS_OK);
+    assert_int_equal(run60_run(pw, &c), SS_OK);
+    assert_true(run60_same(&c, &b));
+    assert_int_equal(ss_piecewise_set_params(pw, &bad, &e), SS_EINVAL);
+    print_message("    refused: %s\n", e.message);
+    assert_true(ss_piecewise_params(pw)->S_f == q.S_f);
+    assert_int_equal(run60_run(pw, &c), SS_OK);
+    assert_true(run60_same(&c, &b));
+    assert_int_equal(ss_piecewise_set_params(pw, &p, &e), SS_OK);
+    assert_int_equal(ss_piecewise_set_params(pw, &p, &e), SS_OK); /* same */
+    assert_int_equal(run60_run(pw, &c), SS_OK);
+    assert_true(run60_same(&c, &a));
+    print_message("    %zu and %zu events, each bit for bit as a new "
+                  "solver's\n", a.n, b.n);
+    ss_piecewise_free(pw);
+    ss_piecewise_free(fq);
+    ss_piecewise_free(fp);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -433,6 +511,7 @@ int main(void)
         cmocka_unit_test(weak_controller_lag),
         cmocka_unit_test(slow_mode_long_slip),
         cmocka_unit_test(random_parameters_against_reference),
+        cmocka_unit_test(set_params_is_a_new_solver),
     };
     return cmocka_run_group_tests_name("piecewise vs rk8pd", tests, NULL, NULL);
 }

@@ -1184,6 +1184,7 @@ static void kappa_i_branch_to_zero(void **state)
     row_finish(r, r->ev_err <= r->ev_bound
                       && r->ev_err >= quad / end->period / 3);
     ss_cont_result_free(&res);
+    ss_pw_cycle_ctx_release(&ctx);
 }
 
 /* ---- issue 23.6: near-tangent releases ------------------------------- */

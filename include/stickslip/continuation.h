@@ -220,11 +220,20 @@ typedef struct ss_pw_cycle_ctx {
                                * that stays finite as kappa_i -> 0 (see
                                * ss_pw_cycle_section_state); kappa_i at
                                * map_init.  0: the section state itself */
+    ss_piecewise *solver;     /* the closed form's solver, allocated at the
+                               * first evaluation and moved to each
+                               * evaluation's parameters
+                               * (ss_piecewise_set_params): owned, freed by
+                               * ss_pw_cycle_ctx_release; so one context
+                               * serves one thread at a time */
 } ss_pw_cycle_ctx;
 
 int ss_pw_cycle_map_init(ss_cycle_map *map, ss_pw_cycle_ctx *ctx,
                          const ss_params *p, ss_rule rule, const char *name,
                          ss_error *err);
+/* Frees the context's solver (the map can be evaluated again: it then
+ * allocates another). */
+void ss_pw_cycle_ctx_release(ss_pw_cycle_ctx *ctx);
 
 /* The map in kappa_i (issue 23.5).  A cycle's section point has alpha -
  * Omega_0 t of order -(mean torque) / kappa_i (the integral action's

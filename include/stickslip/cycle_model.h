@@ -123,6 +123,8 @@ typedef struct ss_cycle_model {
     /* the section map in `name` (ctx->map, ctx->u) */
     int (*map_init)(ss_cycle_ctx *ctx, const ss_params *p, const char *name,
                     const ss_cycle_model_opts *o, ss_error *err);
+    /* frees what map_init's context holds (NULL: nothing) */
+    void (*release)(ss_cycle_ctx *ctx);
     /* the bound on a return behind ctx's map, read and raised */
     double (*bound)(const ss_cycle_ctx *ctx);
     void (*set_bound)(ss_cycle_ctx *ctx, double max_period);
@@ -167,6 +169,10 @@ extern const ss_cycle_model ss_cycle_piecewise_type, ss_cycle_smooth_type,
 #define ss_cycle_piecewise (&ss_cycle_piecewise_type)
 #define ss_cycle_smooth (&ss_cycle_smooth_type)
 #define ss_cycle_collocation (&ss_cycle_collocation_type)
+
+/* Frees what ctx's map_init allocated (ss_cycle_model.release); ctx can
+ * be initialised again.  Every ctx that map_init filled must be released. */
+void ss_cycle_ctx_release(ss_cycle_ctx *ctx);
 
 /* Every model, NULL-terminated; by name (NULL when unknown). */
 extern const ss_cycle_model *const ss_cycle_models[];

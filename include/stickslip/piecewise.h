@@ -79,6 +79,14 @@ typedef struct ss_piecewise ss_piecewise;
 ss_piecewise *ss_piecewise_alloc(const ss_params *p, ss_rule rule,
                                  ss_error *err);
 void ss_piecewise_free(ss_piecewise *pw);                /* NULL is a no-op */
+/* The same solver for other parameters, without a new allocation: the
+ * eigen-structure and bases are rebuilt (nothing is redone when p equals
+ * the solver's parameters bit for bit), the rule, event tolerance and
+ * options are kept, and the state is the zero state as after
+ * ss_piecewise_alloc.  On failure (p refused, or no closed form) the
+ * solver keeps its previous parameters. */
+int ss_piecewise_set_params(ss_piecewise *pw, const ss_params *p,
+                            ss_error *err);
 
 const ss_params *ss_piecewise_params(const ss_piecewise *pw);
 const ss_slip_modes *ss_piecewise_modes(const ss_piecewise *pw);

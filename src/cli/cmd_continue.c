@@ -844,7 +844,9 @@ int cli_continue(cli_common *c, const cli_continue_args *a)
             return cli_fail(c, &err);
         if (isfinite(resume.first_period) && resume.first_period > 0)
             m->set_bound(&ctx, 10 * resume.first_period);
-        return cli_run_continuation(c, a, m, &mo, &ctx.map, NULL);
+        st = cli_run_continuation(c, a, m, &mo, &ctx.map, NULL);
+        ss_cycle_ctx_release(&ctx);
+        return st;
     }
     cli_sigint sig; /* the start's flows; the continuation has its own */
     cli_sigint_begin(&sig);
@@ -875,7 +877,9 @@ int cli_continue(cli_common *c, const cli_continue_args *a)
     if ((st = m->map_init(&ctx, &c->p, a->param, &mo, &err)))
         return cli_fail(c, &err);
     m->set_bound(&ctx, 10 * o.period);
-    return cli_run_continuation(c, &a2, m, &mo, &ctx.map, &o);
+    st = cli_run_continuation(c, &a2, m, &mo, &ctx.map, &o);
+    ss_cycle_ctx_release(&ctx);
+    return st;
 }
 
 /* With --resume (resume.path set by cmd_continue), x0 is ignored: the

@@ -947,10 +947,11 @@ static int do_continue(sh_session *s, int argc, char **argv)
     if (o.period > 0)
         m->set_bound(&ctx, 10 * o.period);
     int regular;
-    if (run_branch(s, &ctx, NULL, m->cont ? 1 + hopf : 0, &mo, 1, o.x, name,
-                   &p, s->rule,
-                   m->bound(&ctx), a, b, (int)n, "continue", as_interrupted,
-                   &regular))
+    int failed = run_branch(s, &ctx, NULL, m->cont ? 1 + hopf : 0, &mo, 1,
+                            o.x, name, &p, s->rule, m->bound(&ctx), a, b,
+                            (int)n, "continue", as_interrupted, &regular);
+    ss_cycle_ctx_release(&ctx);
+    if (failed)
         return 1;
     if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
         && !as_interrupted) {
@@ -1039,6 +1040,7 @@ static int do_from(sh_session *s, int argc, char **argv)
     ss_error err;
     if (m->map_init(&ctx, &p, name, &mo, &err) != SS_OK)
         return sh_fail(s, &err);
+    int rc = 0; /* (out: the ctx's release) */
     m->set_bound(&ctx, 10 * pt->period);
     map[0] = ctx.map;
     /* a branch of doubled cycles is followed on P o P (returns 2), and so
@@ -1048,33 +1050,42 @@ static int do_from(sh_session *s, int argc, char **argv)
     int returns = br->returns, level = 0;
     for (int r = 1; r < returns && level < 2; r *= 2, level++)
         if (ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
-                                 &err) != SS_OK)
-            return sh_fail(s, &err);
-    if (pd && returns >= 4)
-        return sh_error(s, "label %s: a period doubling of a cycle of %d "
-                           "returns is not followed (at most 4 returns)",
-                        argv[1], returns);
+                                 &err) != SS_OK) {
+            rc = sh_fail(s, &err);
+            goto out;
+        }
+    if (pd && returns >= 4) {
+        rc = sh_error(s, "label %s: a period doubling of a cycle of %d "
+                         "returns is not followed (at most 4 returns)",
+                      argv[1], returns);
+        goto out;
+    }
     if (m != ss_cycle_piecewise) /* (all n of them) */
         memcpy(x0, pt->x, sizeof x0);
     char origin[48];
     snprintf(origin, sizeof origin, "from %s", argv[1]);
     if (pd) {
         if (ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
-                                 &err) != SS_OK)
-            return sh_fail(s, &err);
+                                 &err) != SS_OK) {
+            rc = sh_fail(s, &err);
+            goto out;
+        }
         ss_pd_switch sw;
         if (ss_switch_period_doubling(&map[level], &map[level + 1], mu0,
-                                      x0, 0, &sw, &err) != SS_OK)
-            return sh_fail(s, &err);
+                                      x0, 0, &sw, &err) != SS_OK) {
+            rc = sh_fail(s, &err);
+            goto out;
+        }
         double lo = fmin(br->from, br->to), hi = fmax(br->from, br->to);
-        if (have_target && (target - mu0) * sw.side <= 0)
-            return sh_error(s, "label %s: the doubled cycle (%d returns) "
-                               "exists on the side %s %s = %.17g; give a "
-                               "target there (from %s %s %.17g), or none",
-                            argv[1], 2 * returns, sw.side > 0 ? "above"
-                                                              : "below",
-                            name, mu0, argv[1], name,
-                            sw.side > 0 ? hi : lo);
+        if (have_target && (target - mu0) * sw.side <= 0) {
+            rc = sh_error(s, "label %s: the doubled cycle (%d returns) "
+                             "exists on the side %s %s = %.17g; give a "
+                             "target there (from %s %s %.17g), or none",
+                          argv[1], 2 * returns, sw.side > 0 ? "above"
+                                                            : "below",
+                          name, mu0, argv[1], name, sw.side > 0 ? hi : lo);
+            goto out;
+        }
         if (!have_target)
             target = sw.side > 0 ? fmax(hi, mu0 + 1e-9 * fabs(mu0))
                                  : fmin(lo, mu0 - 1e-9 * fabs(mu0));
@@ -1093,8 +1104,10 @@ static int do_from(sh_session *s, int argc, char **argv)
     int regular;
     if (run_branch(s, &ctx, level ? &map[level] : NULL, 0, &mo, returns, x0,
                    name, &base, rule, m->bound(&ctx), mu0, target, (int)n,
-                   origin, as_interrupted, &regular))
-        return 1;
+                   origin, as_interrupted, &regular)) {
+        rc = 1;
+        goto out;
+    }
     if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
         && !as_interrupted) {
         snprintf(s->record, sizeof s->record, "from %s %s %.17g %d "
@@ -1102,7 +1115,9 @@ static int do_from(sh_session *s, int argc, char **argv)
         sh_note(s, "interrupted: %d regular points kept (logged for save "
                    "as: %s)", regular, s->record);
     }
-    return 0;
+out:
+    ss_cycle_ctx_release(&ctx);
+    return rc;
 }
 
 static const sh_branch *find_branch(const sh_session *s, const char *text)
