@@ -11,7 +11,9 @@
  * The default path (SS_MODE_EXP_SCALAR) takes expm1, sin and cos from
  * portable_math.c, whose bits do not depend on the CPU: glibc's libm and
  * libmvec choose their code by the CPU at load time, and a map sharded
- * over hosts must merge into exactly the unsharded table (README).
+ * over hosts must merge into exactly the unsharded table (README).  Two
+ * oscillating modes take both lanes of its two-lane functions at once,
+ * whose lanes have the scalar calls' bits.
  *
  * Opt-in (make MODE_EXP=mvec, which defines SS_MODE_EXP_MVEC): glibc's
  * vector math library (libmvec, x86-64), the two modes' expm1 in one
@@ -171,16 +173,29 @@ void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
         return;
     }
 #endif
+    /* two oscillating modes (the slip-stick case): both lanes of the
+     * portable functions at once, each lane the bits of its scalar call */
+    double x2[2], e2[2], h2[2], sh2[2], ch2[2];
+    int pair = b->nm == 2 && b->om[0] != 0 && b->om[1] != 0;
+    if (pair) {
+        for (int j = 0; j < 2; j++) {
+            x2[j] = b->sig[j] * s;
+            h2[j] = 0.5 * b->om[j] * s;
+        }
+        ss__pm_expm1_2(x2, e2);
+        ss__pm_sincos_2(h2, sh2, ch2);
+    }
     for (int j = 0; j < b->nm; j++) {
-        double e1 = ss__pm_expm1(b->sig[j] * s);
+        double e1 = pair ? e2[j] : ss__pm_expm1(b->sig[j] * s);
         ed[j] = 1 + e1;
         if (b->om[j] == 0) {
             em1r[j] = e1;
             em1i[j] = 0;
             continue;
         }
-        double h = 0.5 * b->om[j] * s, sh, ch;
-        ss__pm_sincos(h, &sh, &ch);
+        double sh = sh2[j], ch = ch2[j];
+        if (!pair)
+            ss__pm_sincos(0.5 * b->om[j] * s, &sh, &ch);
         double cm1 = -2 * sh * sh; /* cos(2h) - 1 */
         em1r[j] = e1 * (1 + cm1) + cm1;
         em1i[j] = ed[j] * 2 * sh * ch;

@@ -69,21 +69,35 @@ static double round_nonneg(double q)
 double SS_PM_NAME(exp)(double x);
 static double exp_table(double x, double *head, double *tail);
 
+/* The polynomials and reductions below are written once for a double and
+ * for both lanes of a vector of two (GCC's and clang's vector types: SSE2
+ * on x86-64): the same IEEE operations lane by lane in the same order, so
+ * that a lane of ss__pm_expm1_2 or ss__pm_sincos_2 has the bits of the
+ * scalar call, which tests/test_mode_exp.c checks. */
+typedef double v2d __attribute__((vector_size(16)));
+
 /* e^x - 1 for |x| < 1/8: x + x^2 (1/2! + x/3! + ... + x^9/11!), its
  * Taylor series (truncation below 2^-62 relative), the inner polynomial
  * in Estrin's scheme: its pairs are independent, so that they overlap in
  * the pipeline instead of waiting on each other as Horner's steps do;
  * every term after the first is below x/16, so that the order of the
  * sums moves the result by less than a tenth of an ulp. */
+#define SS_PM_EXPM1_SMALL(T, r, out)                                         \
+    do {                                                                     \
+        T r2 = (r) * (r), r4 = r2 * r2, r8 = r4 * r4;                        \
+        T a0 = 0.5 + (r) * (1.0 / 6), a1 = 1.0 / 24 + (r) * (1.0 / 120);      \
+        T a2 = 1.0 / 720 + (r) * (1.0 / 5040);                                \
+        T a3 = 1.0 / 40320 + (r) * (1.0 / 362880);                            \
+        T a4 = 1.0 / 3628800 + (r) * (1.0 / 39916800);                        \
+        T t = (a0 + r2 * a1) + r4 * (a2 + r2 * a3) + r8 * a4;                \
+        out = (r) + r2 * t;                                                  \
+    } while (0)
+
 static double expm1_small(double r)
 {
-    double r2 = r * r, r4 = r2 * r2, r8 = r4 * r4;
-    double a0 = 0.5 + r * (1.0 / 6), a1 = 1.0 / 24 + r * (1.0 / 120);
-    double a2 = 1.0 / 720 + r * (1.0 / 5040);
-    double a3 = 1.0 / 40320 + r * (1.0 / 362880);
-    double a4 = 1.0 / 3628800 + r * (1.0 / 39916800);
-    double t = (a0 + r2 * a1) + r4 * (a2 + r2 * a3) + r8 * a4;
-    return r + r2 * t;
+    double e;
+    SS_PM_EXPM1_SMALL(double, r, e);
+    return e;
 }
 
 /* e^x - 1: for |x| < 1/8 the series above; for 1/8 <= |x| < 1, from
@@ -185,19 +199,32 @@ static const double EXP2_64[64][2] = {
  * exact times |64 k + j| < 2^17, and a tail); returns e^r - 1 by its
  * Taylor series to r^6 (truncation below 2^-64), its inner polynomial in
  * Estrin's scheme as in expm1_small. */
-static double exp_reduce(double x, int *j, int *k)
+#define SS_PM_EXP_POLY(T, x, nd, p)                                          \
+    do {                                                                     \
+        const T L_HI = (T){0} + 0x1.62e42fefa0000p-7;                         \
+        const T L_LO = (T){0} + 0x1.cf79abc9e3b3ap-46;                        \
+        T r = ((x) - (nd) * L_HI) - (nd) * L_LO, r2 = r * r;                 \
+        T t = (0.5 + r * (1.0 / 6)) + r2 * ((1.0 / 24 + r * (1.0 / 120))      \
+                                           + r2 * (1.0 / 720));               \
+        p = r + r2 * t;                                                      \
+    } while (0)
+
+/* n = 64 k + j, the integer nearest x 64 / ln2, as a double */
+static double exp_n(double x, int *j, int *k)
 {
-    const double L_HI = 0x1.62e42fefa0000p-7, L_LO = 0x1.cf79abc9e3b3ap-46;
-    const double INV_L = 0x1.71547652b82fep+6;
-    double q = x * INV_L;
+    double q = x * 0x1.71547652b82fep+6;
     double nd = q >= 0 ? round_nonneg(q) : -round_nonneg(-q);
     int n = (int)nd;
     *j = n & 63;
     *k = (n - *j) / 64;
-    double r = (x - nd * L_HI) - nd * L_LO, r2 = r * r;
-    double t = (0.5 + r * (1.0 / 6)) + r2 * ((1.0 / 24 + r * (1.0 / 120))
-                                             + r2 * (1.0 / 720));
-    return r + r2 * t;
+    return nd;
+}
+
+static double exp_reduce(double x, int *j, int *k)
+{
+    double nd = exp_n(x, j, k), p;
+    SS_PM_EXP_POLY(double, x, nd, p);
+    return p;
 }
 
 /* e^x = 2^k 2^(j/64) e^r, the table's head and tail times 1 + p. */
@@ -229,6 +256,41 @@ static double exp_table(double x, double *head, double *tail)
     *head = EXP2_64[j][0] * s;
     *tail = EXP2_64[j][1] * s;
     return p;
+}
+
+/* expm1's ranges: 1 for 2^-54 <= |x| < 1/8 (the series), 2 for
+ * 1/8 <= |x| < 1 (the table), 0 otherwise. */
+static int expm1_range(double x)
+{
+    double a = x < 0 ? -x : x;
+    return a >= 0x1p-54 && a < 0.125 ? 1 : a >= 0.125 && a < 1 ? 2 : 0;
+}
+
+/* Both lanes at once where both lie in one of expm1's ranges 1 and 2;
+ * otherwise lane by lane. */
+void SS_PM_NAME(expm1_2)(const double x[2], double out[2])
+{
+    int c = expm1_range(x[0]);
+    if (c == 0 || c != expm1_range(x[1])) {
+        out[0] = SS_PM_NAME(expm1)(x[0]);
+        out[1] = SS_PM_NAME(expm1)(x[1]);
+        return;
+    }
+    v2d X = {x[0], x[1]}, E;
+    if (c == 1)
+        SS_PM_EXPM1_SMALL(v2d, X, E);
+    else {
+        int j0, k0, j1, k1;
+        double nd0 = exp_n(x[0], &j0, &k0), nd1 = exp_n(x[1], &j1, &k1);
+        double s0 = pow2i(k0), s1 = pow2i(k1);
+        v2d ND = {nd0, nd1}, P;
+        SS_PM_EXP_POLY(v2d, X, ND, P);
+        v2d TH = {EXP2_64[j0][0] * s0, EXP2_64[j1][0] * s1};
+        v2d TL = {EXP2_64[j0][1] * s0, EXP2_64[j1][1] * s1};
+        E = (TH - 1) + (TL + TH * P);
+    }
+    out[0] = E[0];
+    out[1] = E[1];
 }
 
 /* log x: x = 2^k m, m in [sqrt(1/2), sqrt(2)), log m = 2 atanh f,
@@ -311,6 +373,62 @@ double SS_PM_NAME(sinh)(double x)
     return x < 0 ? -v : v;
 }
 
+
+/* y = a - k pi/2 as yh + yl, |y| <= pi/4, and k, for 0 <= a < 2^30
+ * (the same for k = 0: every product by k is then 0).  pi/2 as three
+ * 33-bit heads and a tail: k P1 is exact for k < 2^20. */
+#define SS_PM_REDUCE_PI2(T, a, kd, yh, yl)                                   \
+    do {                                                                     \
+        const T P1 = (T){0} + 0x1.921fb54400000p+0;                           \
+        const T P2 = (T){0} + 0x1.0b4611a600000p-34;                          \
+        const T P3 = (T){0} + 0x1.3198a2e000000p-69;                          \
+        const T P3T = (T){0} + 0x1.b839a252049c1p-104;                        \
+        const T TWO52 = (T){0} + 0x1p52;                                      \
+        kd = ((a) * 0x1.45f306dc9c883p-1 + TWO52) - TWO52;                    \
+        T r1 = (a) - kd * P1, b = kd * P2, s = r1 - b, bb = s - r1;          \
+        T e = (r1 - (s - bb)) - (b + bb); /* two-sum: r1 - b = s + e */      \
+        T tl = (e - kd * P3) - kd * P3T;                                     \
+        yh = s + tl;                                                         \
+        yl = tl - (yh - s);                                                  \
+    } while (0)
+
+/* sin y = y + y z ps(z), cos y = 1 - z/2 + z^2 pc(z), z = y^2, the
+ * Taylor series to y^17 and y^16, ps and pc in Estrin's scheme (see
+ * expm1_small; their terms after the first are below z/12); y = yh + yl:
+ * sin(yh + yl) = sin yh + yl cos yh, cos yh = 1 - z/2 to O(z^2). */
+#define SS_PM_SINCOS_KERNEL(T, yh, yl, sy, cy)                               \
+    do {                                                                     \
+        T z = yh * yh, z2 = z * z, z4 = z2 * z2;                             \
+        T ps = ((-1.0 / 6 + z * (1.0 / 120))                                  \
+                + z2 * (-1.0 / 5040 + z * (1.0 / 362880)))                    \
+             + z4 * ((-1.0 / 39916800 + z * (1.0 / 6227020800.0))             \
+                     + z2 * (-1.0 / 1307674368000.0                           \
+                             + z * (1.0 / 355687428096000.0)));               \
+        T pc = ((1.0 / 24 + z * (-1.0 / 720))                                 \
+                + z2 * (1.0 / 40320 + z * (-1.0 / 3628800)))                  \
+             + z4 * ((1.0 / 479001600 + z * (-1.0 / 87178291200.0))           \
+                     + z2 * (1.0 / 20922789888000.0));                        \
+        sy = yh + ((yh * z) * ps + yl * (1 - 0.5 * z));                      \
+        T hz = 0.5 * z;                                                      \
+        cy = (1 - hz) + (((1 - (1 - hz)) - hz) + ((z * z) * pc - yh * yl));  \
+    } while (0)
+
+/* sin and cos of x from those of y = |x| - k pi/2 (k mod 4). */
+static void quadrant(double x, double kd, double sy, double cy, double *sn,
+                     double *cs)
+{
+    int n = (int)((long long)kd & 3); /* (kd an integer below 2^31) */
+    double sv, cv;
+    switch (n) {
+    case 0: sv = sy; cv = cy; break;
+    case 1: sv = cy; cv = -sy; break;
+    case 2: sv = -sy; cv = -cy; break;
+    default: sv = -cy; cv = sy; break;
+    }
+    *sn = x < 0 ? -sv : sv;
+    *cs = cv;
+}
+
 void SS_PM_NAME(sincos)(double x, double *sn, double *cs)
 {
     double a = x < 0 ? -x : x;
@@ -325,46 +443,25 @@ void SS_PM_NAME(sincos)(double x, double *sn, double *cs)
     }
     if (a >= 0x1p30) /* (fmod is exact, so the same bits everywhere) */
         a = fmod(a, 0x1.921fb54442d18p+2);
-    const double P1 = 0x1.921fb54400000p+0, P2 = 0x1.0b4611a600000p-34,
-                 P3 = 0x1.3198a2e000000p-69, P3T = 0x1.b839a252049c1p-104;
-    const double TWO_OVER_PI = 0x1.45f306dc9c883p-1;
-    double kd = round_nonneg(a * TWO_OVER_PI), yh = a, yl = 0;
-    if (kd > 0) { /* y = a - k pi/2 as yh + yl */
-        double r1 = a - kd * P1;        /* exact for kd < 2^20 */
-        double b = kd * P2;
-        double s = r1 - b;
-        double bb = s - r1;             /* two-sum: s + e = r1 - b exactly */
-        double e = (r1 - (s - bb)) - (b + bb);
-        double tl = (e - kd * P3) - kd * P3T;
-        yh = s + tl;
-        yl = tl - (yh - s);
+    double kd, yh, yl, sy, cy;
+    SS_PM_REDUCE_PI2(double, a, kd, yh, yl);
+    SS_PM_SINCOS_KERNEL(double, yh, yl, sy, cy);
+    quadrant(x, kd, sy, cy, sn, cs);
+}
+
+/* Both lanes at once where both lie in 2^-27 <= |x| < 2^30, the scalar
+ * path's main range; otherwise lane by lane. */
+void SS_PM_NAME(sincos_2)(const double x[2], double sn[2], double cs[2])
+{
+    double a0 = x[0] < 0 ? -x[0] : x[0], a1 = x[1] < 0 ? -x[1] : x[1];
+    if (!(a0 >= 0x1p-27 && a0 < 0x1p30 && a1 >= 0x1p-27 && a1 < 0x1p30)) {
+        SS_PM_NAME(sincos)(x[0], &sn[0], &cs[0]);
+        SS_PM_NAME(sincos)(x[1], &sn[1], &cs[1]);
+        return;
     }
-    /* sin y = y + y z ps(z), cos y = 1 - z/2 + z^2 pc(z), z = y^2, the
-     * Taylor series to y^17 and y^16, ps and pc in Estrin's scheme (see
-     * expm1_small; their terms after the first are below z/12) */
-    double z = yh * yh, z2 = z * z, z4 = z2 * z2;
-    double ps = ((-1.0 / 6 + z * (1.0 / 120))
-                 + z2 * (-1.0 / 5040 + z * (1.0 / 362880)))
-              + z4 * ((-1.0 / 39916800 + z * (1.0 / 6227020800.0))
-                      + z2 * (-1.0 / 1307674368000.0
-                              + z * (1.0 / 355687428096000.0)));
-    double pc = ((1.0 / 24 + z * (-1.0 / 720))
-                 + z2 * (1.0 / 40320 + z * (-1.0 / 3628800)))
-              + z4 * ((1.0 / 479001600 + z * (-1.0 / 87178291200.0))
-                      + z2 * (1.0 / 20922789888000.0));
-    /* sin(yh + yl) = sin yh + yl cos yh, cos yh = 1 - z/2 to O(z^2) */
-    double sy = yh + ((yh * z) * ps + yl * (1 - 0.5 * z));
-    double hz = 0.5 * z;
-    double cy = (1 - hz) + (((1 - (1 - hz)) - hz) + ((z * z) * pc - yh * yl));
-    /* the quadrant: k mod 4 (kd an integer below 2^31) */
-    int n = (int)((long long)kd & 3);
-    double sv, cv;
-    switch (n) {
-    case 0: sv = sy; cv = cy; break;
-    case 1: sv = cy; cv = -sy; break;
-    case 2: sv = -sy; cv = -cy; break;
-    default: sv = -cy; cv = sy; break;
-    }
-    *sn = x < 0 ? -sv : sv;
-    *cs = cv;
+    v2d a = {a0, a1}, kd, yh, yl, sy, cy;
+    SS_PM_REDUCE_PI2(v2d, a, kd, yh, yl);
+    SS_PM_SINCOS_KERNEL(v2d, yh, yl, sy, cy);
+    quadrant(x[0], kd[0], sy[0], cy[0], &sn[0], &cs[0]);
+    quadrant(x[1], kd[1], sy[1], cy[1], &sn[1], &cs[1]);
 }

@@ -15,5 +15,9 @@ double ss__pm_sinh(double x);
 double ss__pm_log(double x);
 /* sin x and cos x, within 2 ulp for |x| < 1.6e6 (NaN for inf, NaN). */
 void ss__pm_sincos(double x, double *sn, double *cs);
+/* Two arguments at once (the slip's two modes), each lane the same bits
+ * as the scalar call's. */
+void ss__pm_expm1_2(const double x[2], double out[2]);
+void ss__pm_sincos_2(const double x[2], double sn[2], double cs[2]);
 
 #endif

@@ -211,6 +211,62 @@ static void same_bits_with_fma(void **state)
 #endif
 }
 
+/* The two-lane functions (the slip's two modes at once): each lane the
+ * bits of the scalar call, where both lanes share a range (the vector
+ * path) and where they do not (lane by lane), for the AVX2 and FMA build
+ * as well. */
+static double lane_arg(unsigned long long *rs, int kind)
+{
+    double u = rng_uniform(rs), sg = rng_uniform(rs) < 0.5 ? -1 : 1;
+    switch (kind) {
+    case 0: return sg * rng_log_uniform(rs, 0x1p-54, 0.125); /* series */
+    case 1: return sg * (0.125 + 0.875 * u);               /* table */
+    case 2: return sg * rng_log_uniform(rs, 1e-300, 700);  /* any */
+    default: return sg * rng_log_uniform(rs, 0x1p-27, 1e6); /* sincos */
+    }
+}
+
+static void two_lanes_as_one(void **state)
+{
+    (void)state;
+    unsigned long long rs = 30;
+    long vec_e = 0, vec_s = 0, n = 0;
+    for (int i = 0; i < 60000; i++) {
+        int k0 = i % 4, k1 = (i / 4) % 4;
+        double x[2] = {lane_arg(&rs, k0), lane_arg(&rs, k1)};
+        double e[2], sn[2], cs[2];
+        ss__pm_expm1_2(x, e);
+        ss__pm_sincos_2(x, sn, cs);
+        for (int j = 0; j < 2; j++) {
+            double e1 = ss__pm_expm1(x[j]), s1, c1;
+            ss__pm_sincos(x[j], &s1, &c1);
+            assert_memory_equal(&e[j], &e1, sizeof e1);
+            assert_memory_equal(&sn[j], &s1, sizeof s1);
+            assert_memory_equal(&cs[j], &c1, sizeof c1);
+#ifdef HAVE_FMA_BUILD
+            double ef[2], sf[2], cf[2];
+            fma_expm1_2(x, ef);
+            fma_sincos_2(x, sf, cf);
+            assert_memory_equal(&ef[j], &e1, sizeof e1);
+            assert_memory_equal(&sf[j], &s1, sizeof s1);
+            assert_memory_equal(&cf[j], &c1, sizeof c1);
+#endif
+            n += 3;
+        }
+        /* the ranges of the vector paths (portable_math.c) */
+        double a0 = fabs(x[0]), a1 = fabs(x[1]);
+        int r0 = a0 >= 0x1p-54 && a0 < 0.125 ? 1 : a0 >= 0.125 && a0 < 1 ? 2
+                                                                       : 0;
+        int r1 = a1 >= 0x1p-54 && a1 < 0.125 ? 1 : a1 >= 0.125 && a1 < 1 ? 2
+                                                                       : 0;
+        vec_e += r0 != 0 && r0 == r1;
+        vec_s += a0 >= 0x1p-27 && a0 < 0x1p30 && a1 >= 0x1p-27 && a1 < 0x1p30;
+    }
+    print_message("    %ld values, the same bits; %ld expm1 and %ld sincos "
+                  "pairs on the vector path\n", n, vec_e, vec_s);
+    assert_true(vec_e > 5000 && vec_s > 20000);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -219,6 +275,7 @@ int main(void)
         cmocka_unit_test(others_accuracy),
         cmocka_unit_test(special_values),
         cmocka_unit_test(same_bits_with_fma),
+        cmocka_unit_test(two_lanes_as_one),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
