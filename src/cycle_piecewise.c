@@ -426,10 +426,10 @@ static int pw_eval(void *vctx, double mu, const double *x, double *Px,
         return err ? err->status : SS_EINVAL;
     ss_orbit o;
     st = ss_return_map_m(pw, x, c->m, c->max_period, &o, Px, DP, err);
-    /* The bound follows the branch: ten periods of every cycle met.  A
-     * branch whose period grows (W from 1e5 to 2.6e6, the stick twenty
-     * times longer) had reached the first bound and ended there, as if at
-     * an existence boundary ("no stick onset follows"). */
+    /* The bound follows the branch: ten periods of every cycle met, so
+     * that a branch whose period grows (W from 1e5 to 2.6e6, the stick
+     * twenty times longer) does not end at the first bound as if at an
+     * existence boundary ("no stick onset follows"). */
     if (st == SS_OK && 10 * o.period > c->max_period)
         c->max_period = 10 * o.period;
     if (st == SS_OK && info) {

@@ -613,8 +613,8 @@ static int sc_eval(void *vctx, double mu, const double *x, double *Px,
     /* A cycle whose theta_dot rises less than 1e-7 of the level above it
      * is the steady rotation itself, to the integrator's accuracy: a
      * branch that runs into a Hopf point (the unstable cycle of a
-     * subcritical one) had crept on such cycles, theta_dot 1e-10 above
-     * Omega_0, to --max-points.  It ends there. */
+     * subcritical one) ends there, instead of creeping on such cycles,
+     * theta_dot 1e-10 above Omega_0, to --max-points. */
     if (!(r.max_theta_dot - o.level > SMALL_CYCLE * fabs(o.level))) {
         if (info)
             info->label = "hopf"; /* (ss_cycle_map_fn) */
