@@ -193,8 +193,11 @@ void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
             em1i[j] = 0;
             continue;
         }
-        double sh = sh2[j], ch = ch2[j];
-        if (!pair)
+        double sh, ch;
+        if (pair) {
+            sh = sh2[j];
+            ch = ch2[j];
+        } else
             ss__pm_sincos(0.5 * b->om[j] * s, &sh, &ch);
         double cm1 = -2 * sh * sh; /* cos(2h) - 1 */
         em1r[j] = e1 * (1 + cm1) + cm1;
