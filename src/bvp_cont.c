@@ -567,10 +567,113 @@ static int hopf_end(cont *c, const ss_bvp_orbit *A, const ss_bvp_orbit *B,
                         "%.10g (period %.10g)", pt.param, pt.period);
 }
 
+static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
+                    const ss_bvp_hooks *hooks, const ss_bvp_orbit *o0,
+                    const ss_bvp_orbit *tan0, const ss_bvp_restart *rs,
+                    const ss_cont_opts *opts, ss_cont_result *res,
+                    ss_error *err);
+
 int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                     const ss_bvp_hooks *hooks, const ss_bvp_orbit *o0,
                     const ss_bvp_orbit *tan0, const ss_cont_opts *opts,
                     ss_cont_result *res, ss_error *err)
+{
+    return cont_run(sys, bopts, hooks, o0, tan0, NULL, opts, res, err);
+}
+
+int ss_bvp_continue_restart(const ss_bvp_system *sys,
+                            const ss_bvp_opts *bopts,
+                            const ss_bvp_hooks *hooks, const ss_bvp_orbit *o0,
+                            const ss_bvp_restart *rs,
+                            const ss_cont_opts *opts, ss_cont_result *res,
+                            ss_error *err)
+{
+    if (rs->solve && !rs->prev) {
+        memset(res, 0, sizeof *res);
+        return res->stop_reason = ss_error_set(err, SS_EINVAL, "a restart "
+                                               "from a guess needs the "
+                                               "point before it");
+    }
+    return cont_run(sys, bopts, hooks, o0, NULL, rs, opts, res, err);
+}
+
+/* The start of a restarted branch (ss_bvp_restart): U (o0) corrected
+ * where it is a guess, its tangent t along the secant from rs->prev (or
+ * toward opts->to), the first step *h, U's multipliers into pU, and U
+ * emitted or counted.  c->regular < 0 on return: U is on the end of [lo,
+ * hi] and the branch heads out of it (nothing to do). */
+static int restart(cont *c, ss_bvp_orbit *U, ss_bvp_orbit *t,
+                   const ss_bvp_restart *rs, const ss_cont_opts *opts,
+                   double lo, double hi, double hmin, double hmax, double *h,
+                   double *rmax, pinfo *pU, ss_error *err)
+{
+    ss_bvp_orbit e = {0};
+    int st = ss_bvp_orbit_copy(&e, U);
+    if (st != SS_OK) {
+        ss_bvp_orbit_free(&e);
+        return ss_error_set(err, SS_ENOMEM, "out of memory");
+    }
+    if (rs->prev) {
+        /* the secant prev -> U, prev on U's mesh (both orbits begin at
+         * the same section, so that their phases agree) */
+        ss_bvp_interpolate(rs->prev, &e);
+        rel_size(&e, rmax, 1);
+        double Tp = e.T, mup = e.mu;
+        size_t k = nvals(&e) + (size_t)e.n;
+        for (size_t i = 0; i < k; i++)
+            e.u[i] = U->u[i] - e.u[i];
+        e.T = U->T - Tp;
+        e.mu = U->mu - mup;
+        double len = sqrt(dotw(c, &e, &e));
+        if (!(len > 0)) {
+            ss_bvp_orbit_free(&e);
+            return ss_error_set(err, SS_EINVAL, "the point before the "
+                                "restart is the restart's own");
+        }
+        *h = fmin(fmax(len, hmin), hmax);
+        normalize(c, &e);
+        if (rs->solve) {
+            int its;
+            c->impatient = c->chords = 0;
+            st = correct(c, U, &e, &its, err);
+            if (st == SS_OK)
+                set_weights(c, U);
+        }
+    } else {
+        /* the tangent with mu' of the sign of to - from */
+        double sigma = 1 / sqrt(c->wmu);
+        memset(e.u, 0, (nvals(&e) + (size_t)e.n) * sizeof *e.u);
+        e.T = 0;
+        e.mu = (opts->to > opts->from ? 1 : -1) / (c->wmu * sigma);
+    }
+    if (st == SS_OK)
+        st = tangent(c, U, &e, t, err);
+    ss_bvp_orbit_free(&e);
+    if (st != SS_OK)
+        return st;
+    if (rs->at_fold)
+        t->mu = 0;
+    double tol = 1e-12 * fmax(1, fabs(U->mu));
+    if ((t->mu > 0 && U->mu >= hi - tol) || (t->mu < 0 && U->mu <= lo + tol)) {
+        c->regular = -1;
+        return SS_OK;
+    }
+    st = point_info(c, U, pU, err);
+    if (st != SS_OK)
+        return st;
+    if (!rs->emit) {
+        c->regular = rs->regular;
+        return SS_OK;
+    }
+    c->regular = rs->regular > 0 ? rs->regular - 1 : 0;
+    return emit(c, U, pU, NULL, err);
+}
+
+static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
+                    const ss_bvp_hooks *hooks, const ss_bvp_orbit *o0,
+                    const ss_bvp_orbit *tan0, const ss_bvp_restart *rs,
+                    const ss_cont_opts *opts, ss_cont_result *res,
+                    ss_error *err)
 {
     memset(res, 0, sizeof *res);
     res->stop_reason = SS_OK;
@@ -625,18 +728,30 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         lo = fmax(lo, hooks->mu_min);
         hi = fmin(hi, hooks->mu_max);
     }
+    /* (a restart scales as the branch's first point did) */
+    double mu_first = rs && rs->mu0 != 0 ? rs->mu0 : o0->mu;
+    double T_first = rs && rs->T0 > 0 ? rs->T0 : o0->T;
     double sigma = fmax(fabs(opts->to - opts->from) / 10,
-                        1e-6 * fmax(1, fabs(o0->mu)));
+                        1e-6 * fmax(1, fabs(mu_first)));
     c.wmu = 1 / (sigma * sigma);
-    c.wT = 1 / (o0->T * o0->T);
+    c.wT = 1 / (T_first * T_first);
     set_weights(&c, &U);
     int maxpts = opts->max_points > 0 ? opts->max_points : 200;
     double h = opts->h0 > 0 ? opts->h0 : 0.05;
     double hmin = opts->hmin > 0 ? opts->hmin : 1e-7;
     double hmax = opts->hmax > 0 ? opts->hmax : 0.5;
     pinfo pU;
+    double rmax[SS_BVP_NMAX] = {0};
     int from_hopf = tan0 != NULL;
-    if (from_hopf) {
+    if (rs) {
+        st = restart(&c, &U, &t, rs, opts, lo, hi, hmin, hmax, &h, rmax,
+                     &pU, err);
+        if (st == SS_OK && c.regular < 0) { /* at the end already */
+            c.regular = rs->regular;
+            ss_error_set(err, SS_OK, "reached %.17g", U.mu);
+            goto restore;
+        }
+    } else if (from_hopf) {
         /* the scale of u from the mode's size, not the equilibrium's */
         ss_bvp_orbit_copy(&t, tan0);
         normalize(&c, &t);
@@ -682,7 +797,6 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
     }
     if (st != SS_OK)
         goto restore;
-    double rmax[SS_BVP_NMAX] = {0};
     rel_size(&U, rmax, 1);
     int since_adapt = 0, creep = 0;
     c.impatient = 1;

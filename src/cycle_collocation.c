@@ -147,6 +147,48 @@ static int ki_zero_point(const ss_bvp_system *sys, const ss_bvp_opts *bo,
     return SS_OK;
 }
 
+/* The branch from b (tan: from a Hopf point; rs: a restart; neither: a
+ * new branch), and in kappa_i's frame toward 0 its limit appended: the
+ * branch to KI_LAND kappa_i,A, then the point at kappa_i = 0. */
+static int run_branch(const ss_bvp_system *sys, const ss_bvp_opts *bo,
+                      ss_bvp_hooks *hk, const ss_bvp_orbit *b,
+                      const ss_bvp_orbit *tan, const ss_bvp_restart *rs,
+                      const ss_cont_opts *co, ss_cont_result *res,
+                      ss_error *err)
+{
+    const ss_smooth_bvp_ctx *ctx = sys->ctx;
+    ss_cont_opts co2 = *co;
+    ss_bvp_orbit last;
+    memset(&last, 0, sizeof last);
+    int ki0 = !tan && ctx->ki_ref > 0 && co->to <= 0
+              && co->from > KI_LAND * ctx->ki_ref;
+    if (ki0) {
+        co2.to = KI_LAND * ctx->ki_ref;
+        hk->last = &last;
+    }
+    int st = rs ? ss_bvp_continue_restart(sys, bo, hk, b, rs, &co2, res, err)
+                : ss_bvp_continue(sys, bo, hk, b, tan, &co2, res, err);
+    hk->last = NULL;
+    if (ki0 && st == SS_OK && res->stop_reason == SS_OK && last.n == 4
+        && last.mu == co2.to) {
+        int s0 = ki_zero_point(sys, bo, &last, co, res, err);
+        if (s0 != SS_OK)
+            res->stop_reason = st = s0;
+    }
+    if (ctx->ki_ref > 0 && res->stop_reason < 0 && res->npoints > 0
+        && res->points[res->npoints - 1].param < 10 * KI_LAND * ctx->ki_ref
+        && err) {
+        /* a positive end below the landing: say why it stops short */
+        size_t len = strlen(err->message);
+        snprintf(err->message + len, sizeof err->message - len,
+                 "; toward kappa_i = 0 the collocation system turns "
+                 "singular (every held torque has its cycle there): "
+                 "--to 0 gives the limit");
+    }
+    ss_bvp_orbit_free(&last);
+    return st;
+}
+
 int ss__colloc_continue(const ss_params *p, const ss_cycle_model_opts *o,
                         const char *name, const double x0[4], int hopf,
                         const ss_cont_opts *co, ss_cont_result *res,
@@ -179,39 +221,119 @@ int ss__colloc_continue(const ss_params *p, const ss_cycle_model_opts *o,
             st = ss_smooth_bvp_hopf_start(&sys, &bo, &h, &b, &tan, err);
     } else if (st == SS_OK)
         st = first_cycle(&sys, &bo, o, x0, &b, err);
-    /* kappa_i down to 0: the branch to KI_LAND kappa_i,A, then its limit */
-    ss_cont_opts co2 = *co;
-    ss_bvp_orbit last;
-    memset(&last, 0, sizeof last);
-    int ki0 = st == SS_OK && !hopf && ctx.ki_ref > 0 && co->to <= 0
-              && co->from > KI_LAND * ctx.ki_ref;
-    if (ki0) {
-        co2.to = KI_LAND * ctx.ki_ref;
-        hk.last = &last;
-    }
     if (st == SS_OK)
-        st = ss_bvp_continue(&sys, &bo, &hk, &b, hopf ? &tan : NULL, &co2,
-                             res, err);
+        st = run_branch(&sys, &bo, &hk, &b, hopf ? &tan : NULL, NULL, co,
+                        res, err);
     else
         res->stop_reason = st;
-    if (ki0 && st == SS_OK && res->stop_reason == SS_OK && last.n == 4
-        && last.mu == co2.to) {
-        int s0 = ki_zero_point(&sys, &bo, &last, co, res, err);
-        if (s0 != SS_OK)
-            res->stop_reason = st = s0;
-    }
-    if (ctx.ki_ref > 0 && res->stop_reason < 0 && res->npoints > 0
-        && res->points[res->npoints - 1].param < 10 * KI_LAND * ctx.ki_ref
-        && err) {
-        /* a positive end below the landing: say why it stops short */
-        size_t len = strlen(err->message);
-        snprintf(err->message + len, sizeof err->message - len,
-                 "; toward kappa_i = 0 the collocation system turns "
-                 "singular (every held torque has its cycle there): "
-                 "--to 0 gives the limit");
-    }
-    ss_bvp_orbit_free(&last);
     ss_bvp_orbit_free(&b);
     ss_bvp_orbit_free(&tan);
+    return st;
+}
+
+/* The Hopf point of the steady rotation near mu (a branch's "hopf" label:
+ * its parameter as the hook refined it), by a sweep of the equilibrium's
+ * eigenvalues over mu +- 1e-3 |mu|. */
+static int hopf_near(const ss_params *q, const char *name, double mu,
+                     ss_smooth_hopf *h, ss_error *err)
+{
+    double d = 1e-3 * fmax(fabs(mu), 1e-3);
+    int nh = 0;
+    int st = ss_smooth_equilibrium_sweep(q, name, fmax(mu - d, 0), mu + d,
+                                         201, NULL, NULL, h, 1, &nh, err);
+    if (st == SS_OK && nh == 0)
+        st = ss_error_set(err, SS_NEVER, "no Hopf point of the steady "
+                          "rotation near %s = %.17g", name, mu);
+    return st;
+}
+
+/* How far the orbit o's description is from a table's row (section
+ * state x, period T): the largest relative difference. */
+static double row_distance(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                           const double *x, double T)
+{
+    ss_cont_point pt;
+    memset(&pt, 0, sizeof pt);
+    ss_error e2 = {0, ""};
+    if (ss_smooth_bvp_describe(sys->ctx, o, &pt, &e2) != SS_OK)
+        return HUGE_VAL;
+    double d = T > 0 ? fabs(o->T - T) / T : 0;
+    for (int i = 0; i < 3; i++)
+        d = fmax(d, fabs(pt.x[i] - x[i]) / fmax(1.0, fabs(x[i])));
+    return d;
+}
+
+/* A row's cycle recomputed is taken for the table's within this (the
+ * mesh it is solved on differs from the driver's: up to 7e-8 measured on
+ * the beta_v branch); a table of other -s values is off by far more (k =
+ * 400 for 446: 0.34). */
+#define ROW_MATCH 1e-4
+
+int ss__colloc_resume(const ss_params *p, const ss_cycle_model_opts *o,
+                      const char *name, const ss_cycle_restart *r,
+                      const ss_cont_opts *co, ss_cont_result *res,
+                      ss_error *err)
+{
+    memset(res, 0, sizeof *res);
+    ss_params q = *p;
+    int st = ss_params_set(&q, name, co->from, err);
+    ss_bvp_system sys;
+    ss_bvp_hooks hk;
+    ss_smooth_bvp_ctx ctx;
+    ss_bvp_opts bo;
+    bvp_opts(o, &bo);
+    if (st == SS_OK)
+        st = ss_smooth_bvp_init(&sys, &hk, &ctx, &q, name,
+                                o->eps_stick > 0 ? o->eps_stick : -1, err);
+    if (st != SS_OK)
+        return res->stop_reason = st;
+    int hopf = r->kind && strcmp(r->kind, "hopf") == 0;
+    int fold = r->kind && strcmp(r->kind, "fold") == 0;
+    if (fold && !r->have_a)
+        return res->stop_reason = ss_error_set(err, SS_EINVAL, "a fold is "
+                                               "restarted from the point "
+                                               "before it, not given");
+    if (ctx.ki_ref > 0 && !(r->mub > 0))
+        /* kappa_i = 0, the limit appended to the branch: its end */
+        return res->stop_reason = ss_error_set(err, SS_OK, "the branch "
+                                               "ends at kappa_i = 0");
+    ss_bvp_orbit b, a, tan;
+    memset(&b, 0, sizeof b);
+    memset(&a, 0, sizeof a);
+    memset(&tan, 0, sizeof tan);
+    if (hopf) {
+        ss_smooth_hopf h;
+        st = hopf_near(&q, name, r->mub, &h, err);
+        if (st == SS_OK)
+            st = ss_smooth_bvp_hopf_start(&sys, &bo, &h, &b, &tan, err);
+        if (st == SS_OK) {
+            ss_cont_opts co2 = *co;
+            co2.from = h.param;
+            st = run_branch(&sys, &bo, &hk, &b, &tan, NULL, &co2, res, err);
+        } else
+            res->stop_reason = st;
+        ss_bvp_orbit_free(&b);
+        ss_bvp_orbit_free(&tan);
+        return st;
+    }
+    st = ss_smooth_bvp_through(&sys, &bo, r->mub, r->xb, !fold, &b, err);
+    if (st == SS_OK && r->have_a)
+        st = ss_smooth_bvp_through(&sys, &bo, r->mua, r->xa, 1, &a, err);
+    if (st == SS_OK && !fold && !r->emit) {
+        double d = row_distance(&sys, &b, r->xb, r->Tb);
+        if (!(d <= ROW_MATCH))
+            st = ss_error_set(err, SS_EINVAL, "its point at %s = %.17g is "
+                              "not a cycle of these parameters (solved "
+                              "again, it lies %.3g away, relative)", name,
+                              r->mub, d);
+    }
+    if (st == SS_OK) {
+        ss_bvp_restart rs = {r->have_a ? &a : NULL, fold, fold, r->T0,
+                             r->mu0, r->regular, r->emit};
+        st = run_branch(&sys, &bo, &hk, &b, NULL, &rs, co, res, err);
+    } else
+        res->stop_reason = st;
+    ss_bvp_orbit_free(&a);
+    ss_bvp_orbit_free(&b);
     return st;
 }

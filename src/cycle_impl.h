@@ -39,5 +39,9 @@ int ss__colloc_continue(const ss_params *p, const ss_cycle_model_opts *o,
                         const char *name, const double x0[4], int hopf,
                         const ss_cont_opts *co, ss_cont_result *res,
                         ss_error *err);
+int ss__colloc_resume(const ss_params *p, const ss_cycle_model_opts *o,
+                      const char *name, const ss_cycle_restart *r,
+                      const ss_cont_opts *co, ss_cont_result *res,
+                      ss_error *err);
 
 #endif

@@ -229,4 +229,5 @@ const ss_cycle_model ss_cycle_collocation_type = {
     .from_attractor = ss__colloc_from_attractor,
     .map_init = colloc_map_init,
     .cont = ss__colloc_continue,
+    .resume = ss__colloc_resume,
 };

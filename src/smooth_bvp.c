@@ -464,6 +464,106 @@ static void resolved_opts(const ss_bvp_opts *bo, ss_bvp_opts *op)
         op->ncol = SS_BVP_DEFAULT_NCOL;
 }
 
+/* One period T of the flow at p from the rotating-frame state yr sampled
+ * onto the mesh of o (allocated here): as many intervals as the sampled
+ * cycle's error estimate asks for (at least NTST), the density read again
+ * off each new sample (a coarse mesh misses the sharp ends of a long
+ * quasi-stick), the last round on twice as many intervals (Newton's basin
+ * is small on a coarse mesh of a stiff cycle); *want the mesh wanted.  In
+ * kappa_i's frame the samples are put into it (ss_smooth_bvp_to_frame). */
+static int sample_period(const ss_bvp_system *sys, const ss_bvp_opts *bo,
+                         const ss_params *pp, const double yr[4], double T,
+                         double mu, double rtol, double atol, ss_bvp_orbit *o,
+                         int *want_out, ss_error *err)
+{
+    ss_bvp_opts op = *bo;
+    ss_params p = *pp;
+    int st;
+    gsl_odeiv2_system gs = {ode_f, NULL, 4, &p};
+    sampler sm;
+    memset(&sm, 0, sizeof sm);
+    sm.d = ss__driver_alloc_standard_new(&gs, gsl_odeiv2_step_rk8pd, 1e-3,
+                                         atol, rtol, 1, 0);
+    sm.T = T;
+    memcpy(sm.y, yr, sizeof sm.y);
+    if ((st = ss_bvp_orbit_alloc(o, 4, op.ntst, op.ncol)) != SS_OK) {
+        gsl_odeiv2_driver_free(sm.d);
+        return ss_error_set(err, st, "cannot allocate the orbit");
+    }
+    st = sm.d ? ss_bvp_orbit_sample(o, sample_fn, &sm) : 1;
+    double tol = op.mesh_tol > 0 ? op.mesh_tol : SS_BVP_DEFAULT_MESH_TOL;
+    int want = op.ntst;
+    for (int round = 0; round < 3 && !st; round++) {
+        double D = ss_bvp_mesh_density(o);
+        double need = 1.2 * D / pow(tol, 1.0 / (op.ncol + 1));
+        if (op.mesh_tol >= 0 && isfinite(D) && need > want)
+            want = (int)fmin(ceil(need), 16.0 * op.ntst);
+        int fine = round == 2 ? (int)fmin(2.0 * want, 32.0 * op.ntst) : want;
+        st = ss_bvp_adapt(o, fine, NULL) != SS_OK;
+        if (!st) {
+            gsl_odeiv2_driver_reset(sm.d);
+            sm.t = 0;
+            memcpy(sm.y, yr, sizeof sm.y);
+            st = ss_bvp_orbit_sample(o, sample_fn, &sm);
+        }
+    }
+    gsl_odeiv2_driver_free(sm.d);
+    if (st) {
+        ss_bvp_orbit_free(o);
+        return ss_error_set(err, SS_ESTEP, "integrating the first cycle "
+                            "failed");
+    }
+    o->T = T;
+    o->mu = mu;
+    const ss_smooth_bvp_ctx *c = sys->ctx;
+    if (c->ki_ref > 0 && mu != c->ki_ref) {
+        size_t nodes = (size_t)o->ntst * o->ncol + 1;
+        for (size_t i = 0; i < nodes; i++) {
+            double y[4];
+            memcpy(y, o->u + 4 * i, sizeof y);
+            ss_smooth_bvp_to_frame(c, mu, y, o->u + 4 * i);
+        }
+    }
+    *want_out = want;
+    return SS_OK;
+}
+
+/* Newton at o->mu on the sampled cycle's fine mesh, then on the mesh
+ * wanted (kept on the fine one where that fails), then once more on a mesh
+ * adapted to the solution.  o is freed on failure. */
+static int newton_passes(const ss_bvp_system *sys, const ss_bvp_opts *op,
+                         ss_bvp_orbit *o, int want, ss_error *err)
+{
+    int st;
+    ss_bvp_opts op2 = *op;
+    op2.newton_max = 40;
+    for (int pass = 0; pass < 3; pass++) {
+        if (pass > 0) {
+            ss_bvp_orbit keep = {0};
+            if (pass == 1 && ss_bvp_orbit_copy(&keep, o) != SS_OK) {
+                ss_bvp_orbit_free(o);
+                return ss_error_set(err, SS_ENOMEM, "out of memory");
+            }
+            st = ss_bvp_adapt(o, pass == 1 ? want : 0, NULL);
+            if (st == SS_OK)
+                st = ss_bvp_newton(sys, &op2, o, NULL, err);
+            if (pass == 1 && st != SS_OK) {
+                /* the coarse mesh would not do: keep the fine one */
+                ss_bvp_orbit_free(o);
+                *o = keep;
+                st = SS_OK;
+            } else
+                ss_bvp_orbit_free(&keep);
+        } else
+            st = ss_bvp_newton(sys, &op2, o, NULL, err);
+        if (st != SS_OK) {
+            ss_bvp_orbit_free(o);
+            return st;
+        }
+    }
+    return SS_OK;
+}
+
 int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
                                  const ss_bvp_opts *bo, double rtol,
                                  double atol, const double x0[4],
@@ -529,76 +629,11 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
         }
     }
     yr[0] = xs[0], yr[1] = xs[1], yr[2] = xs[2];
-    /* one period sampled onto the mesh */
-    gsl_odeiv2_system gs = {ode_f, NULL, 4, &p};
-    sampler sm;
-    memset(&sm, 0, sizeof sm);
-    sm.d = ss__driver_alloc_standard_new(&gs, gsl_odeiv2_step_rk8pd, 1e-3,
-                                         atol, rtol, 1, 0);
-    sm.T = r.period;
-    memcpy(sm.y, yr, sizeof yr);
-    if ((st = ss_bvp_orbit_alloc(o, 4, op.ntst, op.ncol)) != SS_OK) {
-        gsl_odeiv2_driver_free(sm.d);
-        return ss_error_set(err, st, "cannot allocate the orbit");
-    }
-    st = sm.d ? ss_bvp_orbit_sample(o, sample_fn, &sm) : 1;
-    /* a mesh for the sampled cycle, as many intervals as its error
-     * estimate asks for (at least NTST), sampled again by integration */
-    /* the mesh: as many intervals as the sampled cycle's error estimate
-     * asks for (at least NTST), the density read again off each new
-     * sample (a coarse mesh misses the sharp ends of a long quasi-stick);
-     * Newton first on twice as many intervals (its basin is small on a
-     * coarse mesh of a stiff cycle), then on the mesh wanted */
-    double tol = op.mesh_tol > 0 ? op.mesh_tol : SS_BVP_DEFAULT_MESH_TOL;
-    int want = op.ntst;
-    for (int round = 0; round < 3 && !st; round++) {
-        double D = ss_bvp_mesh_density(o);
-        double need = 1.2 * D / pow(tol, 1.0 / (op.ncol + 1));
-        if (op.mesh_tol >= 0 && isfinite(D) && need > want)
-            want = (int)fmin(ceil(need), 16.0 * op.ntst);
-        int fine = round == 2 ? (int)fmin(2.0 * want, 32.0 * op.ntst) : want;
-        st = ss_bvp_adapt(o, fine, NULL) != SS_OK;
-        if (!st) {
-            gsl_odeiv2_driver_reset(sm.d);
-            sm.t = 0;
-            memcpy(sm.y, yr, sizeof yr);
-            st = ss_bvp_orbit_sample(o, sample_fn, &sm);
-        }
-    }
-    gsl_odeiv2_driver_free(sm.d);
-    if (st) {
-        ss_bvp_orbit_free(o);
-        return ss_error_set(err, SS_ESTEP, "integrating the first cycle "
-                            "failed");
-    }
-    o->T = r.period;
-    o->mu = mu;
-    ss_bvp_opts op2 = op;
-    op2.newton_max = 40;
-    for (int pass = 0; pass < 3; pass++) {
-        if (pass > 0) {
-            ss_bvp_orbit keep = {0};
-            if (pass == 1 && ss_bvp_orbit_copy(&keep, o) != SS_OK) {
-                ss_bvp_orbit_free(o);
-                return ss_error_set(err, SS_ENOMEM, "out of memory");
-            }
-            st = ss_bvp_adapt(o, pass == 1 ? want : 0, NULL);
-            if (st == SS_OK)
-                st = ss_bvp_newton(sys, &op2, o, NULL, err);
-            if (pass == 1 && st != SS_OK) {
-                /* the coarse mesh would not do: keep the fine one */
-                ss_bvp_orbit_free(o);
-                *o = keep;
-                st = SS_OK;
-            } else
-                ss_bvp_orbit_free(&keep);
-        } else
-            st = ss_bvp_newton(sys, &op2, o, NULL, err);
-        if (st != SS_OK) {
-            ss_bvp_orbit_free(o);
-            return st;
-        }
-    }
+    int want;
+    if ((st = sample_period(sys, &op, &p, yr, r.period, mu, rtol, atol, o,
+                            &want, err)) != SS_OK
+        || (st = newton_passes(sys, &op, o, want, err)) != SS_OK)
+        return st;
     if (!(qdot_range(o) > 1e-6 * (1 + p.Omega_0))) {
         ss_bvp_orbit_free(o);
         return ss_error_set(err, SS_NEVER, "at %s = %.10g the cycle found "
@@ -606,6 +641,42 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
                             "%.3g): no cycle", name, mu, qdot_range(o));
     }
     return SS_OK;
+}
+
+int ss_smooth_bvp_through(const ss_bvp_system *sys, const ss_bvp_opts *bo,
+                          double mu, const double xs[3], int solve,
+                          ss_bvp_orbit *o, ss_error *err)
+{
+    const ss_smooth_bvp_ctx *c = sys->ctx;
+    ss_params p;
+    with_mu(c, mu, &p);
+    ss_bvp_opts op;
+    resolved_opts(bo, &op);
+    ss_smooth_cycle_opts so;
+    ss_smooth_cycle_opts_default(&so);
+    so.rtol = so.atol = 1e-10;
+    double Px[3];
+    ss_smooth_return r;
+    int st = ss_smooth_return_map(&p, &so, xs, Px, NULL, &r, err);
+    if (st == SS_NEVER)
+        return ss_error_set(err, SS_NEVER, "at %s = %.17g the section state "
+                            "(%.17g, %.17g, %.17g) does not return to the "
+                            "section: not a cycle of these parameters",
+                            ss_param_name(c->index), mu, xs[0], xs[1],
+                            xs[2]);
+    if (st != SS_OK)
+        return st;
+    double yr[4] = {xs[0], xs[1], xs[2], 0};
+    int want;
+    if ((st = sample_period(sys, &op, &p, yr, r.period, mu, so.rtol, so.atol,
+                            o, &want, err)) != SS_OK)
+        return st;
+    if (!solve)
+        return ss_bvp_adapt(o, want, NULL) == SS_OK
+                   ? SS_OK
+                   : (ss_bvp_orbit_free(o),
+                      ss_error_set(err, SS_ENOMEM, "out of memory"));
+    return newton_passes(sys, &op, o, want, err);
 }
 
 typedef struct mode {

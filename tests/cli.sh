@@ -361,5 +361,67 @@ sleep 0.3
 kill -INT $pid; wait $pid; st=$?
 [ "$st" = 130 ] && grep -q SS_EINTERRUPT "$tmp/so.err" && ok || ko "smooth orbit SIGINT: status $st"
 
+# --resume of the smooth model's branch by collocation (the default
+# method): interrupted (STICKSLIP_TEST_STOP_AT stops the run at a known
+# row, then SIGINT) before and after its fold and resumed, the table is the
+# uninterrupted run's: its rows kept, the branch going on the same way
+# (after the fold, down in beta_v, no second fold), no row twice, the
+# fold (AUTO-07p: 258.94104951) within 1e-8 and the last row (the landing
+# on beta_v = 100) within 1e-9 of the uninterrupted run's, as many rows
+# give or take 3 (the resumed steps start from the last one, not from the
+# driver's own step).  A table of other parameters is refused (status 2)
+# and left as it was.
+SMR="continue --model smooth -s kappa_p=50 -s kappa_i=750 --param beta_v --from 100 --to 400"
+$S $SMR >"$tmp/smr.ref" 2>/dev/null
+nref=$(grep -vc '^#' "$tmp/smr.ref")
+for k in 20 60; do
+    f=$tmp/smr.$k
+    STICKSLIP_TEST_STOP_AT=$k $S $SMR >"$f" 2>/dev/null &
+    pid=$!
+    i=0
+    while [ $i -lt 3000 ]; do
+        case $(ps -o stat= -p $pid 2>/dev/null) in T*|t*|Z*|'') break ;; esac
+        sleep 0.01; i=$((i + 1))
+    done
+    kill -INT $pid 2>/dev/null; kill -CONT $pid 2>/dev/null; wait $pid; st=$?
+    cp "$f" "$f.kept"
+    $S $SMR --resume "$f" 2>"$f.err"; st2=$?
+    nk=$(grep -vc '^#' "$f.kept")
+    if [ "$st" != 130 ] || [ "$nk" -lt "$k" ] || [ "$nk" -ge "$nref" ]; then
+        ko "smooth --resume at row $k: the interrupted run (status $st, $nk rows)"
+    elif [ "$st2" != 0 ]; then
+        ko "smooth --resume at row $k: status $st2: $(cat "$f.err")"
+    elif ! head -n "$((nk + 1))" "$f" | cmp -s - "$f.kept"; then
+        ko "smooth --resume at row $k: the kept rows changed"
+    else
+        awk -F'\t' -v nk="$nk" -v nref="$nref" '
+            FNR == 1 { file++; next }
+            file == 1 { if ($7 == "fold") rf = $1; rl = $1; rT = $2; next }
+            $7 == "fold" { nf++; gf = $1 }
+            { n++; if (n > 1 && $1 == pp && $2 == pT) dup = n
+              if (n == nk + 1) { step = $1 - pp; back = ppp - pp }
+              ppp = pp; pp = $1; pT = $2 }
+            END {
+                rel = (gf - rf) / rf; if (rel < 0) rel = -rel
+                el = (pT - rT) / rT; if (el < 0) el = -el
+                d = n - nref; if (d < 0) d = -d
+                # past the fold the branch goes down in beta_v: so does
+                # the first resumed step, as the last kept one did
+                if (nf != 1) { print "folds " nf; exit 1 }
+                if (rel > 1e-8) { print "fold off by " rel; exit 1 }
+                if (pp != rl || el > 1e-9) { print "end " pp " " pT; exit 1 }
+                if (dup) { print "row " dup " twice"; exit 1 }
+                if (d > 3) { print n " rows, uninterrupted " nref; exit 1 }
+                if (step * back >= 0) { print "turned back: step " step; exit 1 }
+            }' "$tmp/smr.ref" "$f" >"$f.why" && ok ||
+            ko "smooth --resume at row $k: $(cat "$f.why")"
+    fi
+done
+head -n 31 "$tmp/smr.ref" >"$tmp/smr.bad"
+cp "$tmp/smr.bad" "$tmp/smr.bad0"
+expect_status 2 $S $SMR -s k=400 --resume "$tmp/smr.bad"
+cmp -s "$tmp/smr.bad" "$tmp/smr.bad0" && ok || ko "smooth --resume refused: the file was changed"
+expect_message 'is not a cycle of these parameters' $S $SMR -s k=400 --resume "$tmp/smr.bad"
+
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

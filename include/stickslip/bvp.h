@@ -157,6 +157,37 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                     const ss_bvp_orbit *tan0, const ss_cont_opts *opts,
                     ss_cont_result *res, ss_error *err);
 
+/* A branch restarted at a point o0 of it, as a table or a session holds
+ * it (a resumed run, the shell's `from LABEL`), without the driver's own
+ * state: prev, the branch's point before o0 (converged, any mesh), orients
+ * the new branch along the secant prev -> o0, the way the branch went
+ * (past a fold, away from it), and its length is the first step; without
+ * prev the branch heads toward opts->to.  With solve, o0 is a guess (at a
+ * fold, where Newton at fixed mu is singular) corrected first on the
+ * hyperplane through it orthogonal to that secant (prev required).
+ * at_fold: o0 is a fold, whose tangent's mu component is nought (so that
+ * the first step does not find it again).  T0 and mu0 are the branch's
+ * first point's period and parameter, which scale its norm (0: o0's).
+ * regular: the regular points the branch has, o0 the last (max_points
+ * counts them).  emit: o0 is the new branch's first point (emitted,
+ * unlabelled); else it is not emitted (a resume: it is in the table
+ * already), and a restart at the end of [from, to] heading out of it ends
+ * at once (SS_OK, no points). */
+typedef struct ss_bvp_restart {
+    const ss_bvp_orbit *prev;
+    int solve, at_fold;
+    double T0, mu0;
+    int regular;
+    int emit;
+} ss_bvp_restart;
+
+int ss_bvp_continue_restart(const ss_bvp_system *sys,
+                            const ss_bvp_opts *bopts,
+                            const ss_bvp_hooks *hooks, const ss_bvp_orbit *o0,
+                            const ss_bvp_restart *rs,
+                            const ss_cont_opts *opts, ss_cont_result *res,
+                            ss_error *err);
+
 /* ---- internals shared by the bvp_*.c files ------------------------------ */
 
 /* Linearised collocation system at o: np = 1 (T free, mu fixed) or 2 (T,

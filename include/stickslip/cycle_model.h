@@ -98,6 +98,31 @@ typedef struct ss_cycle_ctx {
 typedef int (*ss_section_fn)(long n, double t, double tau,
                              const double xs[3], void *ctx);
 
+/* Where a branch of a model's own driver (ss_cycle_model.cont) is taken
+ * up again from what a table or a session keeps of it: rows (parameter,
+ * section state x1..xn as `continue` prints them), not the driver's
+ * state.  b is the point to go on from; a, the regular point before it
+ * (have_a), orients the branch: it goes on from b the way it went from a
+ * (past a fold, away from it); without a, toward co->to.  T0, mu0: the
+ * branch's first point's period and parameter, which scale the driver's
+ * norm as they did (0: b's).  regular: the regular points the branch
+ * has, b the last (co->max_points counts them).  Tb: b's period as the
+ * table has it (0: not checked).  emit: b is the new branch's first point
+ * (the shell's `from LABEL`); 0: a resume, b is in the table and not
+ * emitted again.  kind: what b is, "fold" (solved on the hyperplane
+ * across the branch, not at fixed mu, where Newton is singular; needs a),
+ * "hopf" (the branch starts at the Hopf point near b from its critical
+ * mode, as --start hopf), NULL (a regular point, a torus point). */
+typedef struct ss_cycle_restart {
+    double mub, xb[SS_CONT_NMAX], Tb;
+    int have_a;
+    double mua, xa[SS_CONT_NMAX];
+    double T0, mu0;
+    int regular;
+    int emit;
+    const char *kind;
+} ss_cycle_restart;
+
 typedef struct ss_cycle_model {
     const char *name;       /* "piecewise", "smooth" */
     int n;                  /* section dimension */
@@ -140,6 +165,16 @@ typedef struct ss_cycle_model {
     int (*cont)(const ss_params *p, const ss_cycle_model_opts *o,
                 const char *name, const double x0[4], int hopf,
                 const ss_cont_opts *co, ss_cont_result *res, ss_error *err);
+    /* the branch of cont taken up again at a point of it (a resumed
+     * table, a labelled point): b re-solved from its section state by a
+     * short integration and Newton, then continued as r says; NULL: the
+     * model's branches are continued on its section map instead
+     * (ss_cont_resume).  SS_EINVAL where b is not a cycle of p (other
+     * parameters than the table's) */
+    int (*resume)(const ss_params *p, const ss_cycle_model_opts *o,
+                  const char *name, const ss_cycle_restart *r,
+                  const ss_cont_opts *co, ss_cont_result *res,
+                  ss_error *err);
     /* the steady rotation's branch and its Hopf points (smooth_hopf.c);
      * NULL: the model's steady rotation is always stable (piecewise) */
     int (*equilibrium_sweep)(const ss_params *p, const char *name,

@@ -52,6 +52,18 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
                                  double t_skip, ss_bvp_orbit *o,
                                  ss_error *err);
 
+/* The cycle through the section state xs = (p, p', q) at mu (a row of a
+ * branch's table: theta_dot = Omega_0 crossed upward there): one return
+ * of the flow from it integrated (rk8pd, 1e-10) for its period, that
+ * period sampled onto a mesh adapted to it (in kappa_i's frame, put into
+ * the frame), and, with solve, Newton at fixed mu as for the attractor's
+ * cycle.  Without solve o is that sample, a guess: at a fold Newton at
+ * fixed mu is singular, and the guess is corrected by the continuation
+ * (ss_bvp_continue_restart).  o is allocated. */
+int ss_smooth_bvp_through(const ss_bvp_system *sys, const ss_bvp_opts *bo,
+                          double mu, const double xs[3], int solve,
+                          ss_bvp_orbit *o, ss_error *err);
+
 /* At the Hopf point h: o the equilibrium with T = 2 pi / omega, tan the
  * critical mode Re(v e^{2 pi i t}) (both allocated). */
 int ss_smooth_bvp_hopf_start(const ss_bvp_system *sys, const ss_bvp_opts *bo,

@@ -77,7 +77,10 @@ static const char help[] =
     "                         of [A, B] where it exists; JSON: \"switch\"\n"
     "      --resume FILE      go on with the branch in FILE, the table of an\n"
     "                         interrupted run of the same command, appending\n"
-    "                         to FILE (or writing all to -o OUT)\n";
+    "                         to FILE (or writing all to -o OUT); smooth\n"
+    "                         model by collocation: from its last two\n"
+    "                         regular rows, solved again (the rows that\n"
+    "                         follow fall where the new steps do)\n";
 
 static volatile sig_atomic_t interrupted;
 static void on_sigint(int sig)
@@ -99,7 +102,28 @@ typedef struct printer {
                              * (param, x1..xn), to compare */
     int pd_seen;            /* --switch: the first period doubling came */
     size_t stop_at;         /* STICKSLIP_TEST_STOP_AT (test_stop_at) */
+    const cli_common *c;    /* f NULL: the output is opened at the first
+                             * point (resume_open into *out), so that a
+                             * resume refused by the library leaves its
+                             * file as it was */
+    cli_out *out;
+    int open_failed;
 } printer;
+
+static int resume_open(const cli_common *c, cli_out *out);
+
+/* The lazily opened output (see printer.c); 0, or 1 when it failed. */
+static int printer_open(printer *pr)
+{
+    if (pr->f)
+        return 0;
+    if (pr->open_failed || resume_open(pr->c, pr->out)) {
+        pr->open_failed = 1;
+        return 1;
+    }
+    pr->f = pr->out->f;
+    return 0;
+}
 
 /* For tests only (tests/integrity.sh): STICKSLIP_TEST_STOP_AT=N makes the
  * process stop itself (SIGSTOP) once it has printed and flushed its Nth
@@ -119,6 +143,8 @@ static size_t test_stop_at(void)
 static int print_point(const ss_cont_point *p, void *ctx)
 {
     printer *pr = ctx;
+    if (printer_open(pr))
+        return 1;
     if (pr->skip > 0) {
         if (!p->label && --pr->skip == 0 && pr->again) {
             double d = fabs(p->param - pr->again[0])
@@ -390,6 +416,7 @@ typedef struct resume_state {
     int n;                    /* section dimension */
     double first_param, first_period, first_x[SS_CONT_NMAX];
     double mu, x[SS_CONT_NMAX];           /* the last regular point, b */
+    double period;                        /* b's period */
     double mu2, x2[SS_CONT_NMAX];         /* the regular point before, a */
     int have_prev_regular;
 } resume_state;
@@ -489,11 +516,21 @@ static int resume_load(const cli_common *c, const cli_continue_args *a,
             period = NAN;
         int regular = strcmp(field[6], "-") == 0;
         if (rows == 0) {
-            if (!regular
-                || !(fabs(param - a->from)
-                     <= 1e-12 * fmax(1.0, fabs(a->from)))) {
-                r = cli_usage_error(c, "--resume %s: its branch starts at "
-                                       "%s = %.17g, not at --from %.17g",
+            /* (--start hopf: at the Hopf point found in [--from, --to],
+             * labelled hopf by the collocation driver) */
+            double lo = fmin(a->from, a->to), hi = fmax(a->from, a->to);
+            if (a->hopf ? !(param >= lo && param <= hi)
+                        : !regular
+                              || !(fabs(param - a->from)
+                                   <= 1e-12 * fmax(1.0, fabs(a->from)))) {
+                r = cli_usage_error(c, a->hopf
+                                           ? "--resume %s: its branch starts "
+                                             "at %s = %.17g, outside "
+                                             "[--from, --to] (--from "
+                                             "%.17g)"
+                                           : "--resume %s: its branch starts "
+                                             "at %s = %.17g, not at --from "
+                                             "%.17g",
                                     path, a->param, param, a->from);
                 break;
             }
@@ -509,6 +546,7 @@ static int resume_load(const cli_common *c, const cli_continue_args *a,
                 resume.have_prev_regular = 1;
             }
             resume.mu = param;
+            resume.period = period;
             memcpy(resume.x, x, (size_t)n * sizeof *x);
             resume.regular++;
             resume.keep = pos;
@@ -824,9 +862,6 @@ int cli_continue(cli_common *c, const cli_continue_args *a)
     cli_continue_args a2 = *a;
     int st;
     if (m->cont) { /* collocation: the driver finds its start itself */
-        if (resume.path)
-            return cli_usage_error(c, "--resume continues a section map's "
-                                      "branch: give --method shooting");
         if (a->switch_pd)
             return cli_usage_error(c, "--switch period-doubling follows the "
                                       "doubled cycle on the section map: "
@@ -899,15 +934,45 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
     ss_cont_result res;
     ss_error err = {0, ""};
     int resumed = 0;
-    printer pr = {NULL, c->json, t0, t0, 0, n, 0, NULL, 0, test_stop_at()};
     cli_out out;
-    if (resume.path) {
+    printer pr = {NULL, c->json, t0, t0, 0, n, 0, NULL, 0, test_stop_at(),
+                  c, &out, 0};
+    int colloc = 0;    /* a branch of the model's own driver, resumed */
+    ss_cycle_restart rr;
+    memset(&out, 0, sizeof out);
+    if (resume.path && !map) {
         if (c->json)
             return cli_usage_error(c, "--resume with --json: only a table "
                                       "can be resumed");
-        if (!map)
+        if (!m->resume)
             return cli_usage_error(c, "--resume: the %s model's branches "
                                       "are not resumed", m->name);
+        if (!resume.loaded && resume_load(c, a, m->n))
+            return EXIT_USAGE;
+        if (resume.regular >= a->max_points) {
+            fprintf(stderr, "stickslip continue: %s already has %d regular "
+                            "points (--max-points %d)\n", resume.path,
+                    resume.regular, a->max_points);
+            return 0;
+        }
+        /* from the last regular row b, the way the branch went from the
+         * one before, a (the library re-solves both from their section
+         * states; b is in the file: not printed again) */
+        memset(&rr, 0, sizeof rr);
+        rr.mub = resume.mu;
+        memcpy(rr.xb, resume.x, sizeof rr.xb);
+        rr.Tb = isfinite(resume.period) ? resume.period : 0;
+        rr.have_a = resume.have_prev_regular;
+        rr.mua = resume.mu2;
+        memcpy(rr.xa, resume.x2, sizeof rr.xa);
+        rr.T0 = isfinite(resume.first_period) ? resume.first_period : 0;
+        rr.mu0 = resume.first_param;
+        rr.regular = resume.regular;
+        colloc = 1;
+    } else if (resume.path) {
+        if (c->json)
+            return cli_usage_error(c, "--resume with --json: only a table "
+                                      "can be resumed");
         if (!resume.loaded && resume_load(c, a, map->n))
             return EXIT_USAGE;
         if (resume.n != map->n)
@@ -961,7 +1026,8 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
             fputc('\n', out.f);
         }
     }
-    pr.f = out.f;
+    if (!colloc)
+        pr.f = out.f;
     opts.cb_ctx = &pr;
 
     /* SIGINT stops the continuation cleanly (the points are kept) */
@@ -974,10 +1040,33 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
 
     pr.pd_seen = 0;
     int st = resumed ? ss_cont_run(&state, &opts, &res, &err)
+             : colloc ? m->resume(&c->p, mo, a->param, &rr, &opts, &res,
+                                  &err)
              : map   ? ss_continue_cycles(map, x0, mu0, &opts, &res, &err)
                      : m->cont(&c->p, mo, a->param, c->ic, a->hopf, &opts, &res,
                                &err);
     int stop = res.stop_reason;
+    if (colloc && !pr.f) {
+        /* nothing printed: the file is left as it was where the resume
+         * failed; else it is cut after its last regular row */
+        int failed = stop != SS_OK && stop != SS_HORIZON
+                     && stop != SS_EINTERRUPT;
+        if (failed || pr.open_failed || printer_open(&pr)) {
+            ss_cont_result_free(&res);
+            sigaction(SIGINT, &old_int, NULL);
+            if (pr.open_failed)
+                return EXIT_USAGE;
+            if (stop == SS_EINVAL)
+                return cli_usage_error(c, "--resume %s: %s (other -s, "
+                                          "--params or --method?)",
+                                       resume.path, err.message);
+            fprintf(stderr, "stickslip continue: --resume %s: cannot "
+                            "restart the branch at %s = %.17g: %s: %s\n",
+                    resume.path, a->param, resume.mu, ss_status_name(stop),
+                    err.message);
+            return EXIT_FAIL;
+        }
+    }
     ss_pd_switch sw;
     double pd_param = 0;
     size_t at = 0;
