@@ -405,8 +405,8 @@ sh_run sm
 grep -q "^1${tab}beta_v${tab}[0-9]*${tab}1${tab}100${tab}" "$tmp/sm.out" && ok || ko "smooth branch: not listed by branches"
 grep -q "^2${tab}1${tab}[0-9]*${tab}fold${tab}beta_v${tab}258\.941049" "$tmp/sm.out" && ok || ko "smooth branch: fold not labelled"
 grep -q "^9\.6519602" "$tmp/sm.out" && ok || ko "smooth branch: orbit 2 (the fold's period)"
-# (from the start label: at the fold itself Newton at a fixed beta_v is
-# singular, on the section map as on the collocation mesh)
+# (from the start label; from the fold itself, where Newton at a fixed
+# beta_v is singular, the pseudo-terminal tests below)
 grep -q "^2${tab}beta_v${tab}5${tab}0${tab}100${tab}.*from 1$" "$tmp/sm.out" && ok || ko "smooth branch: from 1"
 
 # ---- through a pseudo-terminal -----------------------------------------
@@ -531,6 +531,49 @@ EOS
     [ "$rc" = 0 ] && ok || { ko "pty: labels completed: status $rc"; cat "$tmp/lab.tty"; }
     grep -q 'curve 2 kappa_$' "$tmp/lab.tty" && ok || ko "pty: curve LABEL NAME completed"
     grep -q '^stickslip> curve 2 kappa_^C$' "$tmp/lab.tty" && ok || ko "pty: Ctrl-C after completions"
+
+    # from LABEL on the smooth model's branch (collocation) at its fold
+    # and at its Hopf point: the driver restarted there (the model's
+    # resume), not Newton at the label's beta_v, which is singular at the
+    # fold (it failed with SS_EMAXITER) and has no cycle at the Hopf
+    # point.  From the fold the new branch goes on past it, down to 0, as
+    # branch 1 did (no fold found again, its end branch 1's: period
+    # 10.68768922); from the Hopf point it rises to the same fold
+    # (AUTO-07p: 258.94104951); a target beyond the fold, where no cycle
+    # of the branch exists, is refused with the reason.
+    cat >"$tmp/fc.steps" <<'EOS'
+expect stickslip> 
+send set kappa_p 50\n
+expect stickslip> 
+send set kappa_i 750\n
+expect stickslip> 
+send model smooth\n
+expect stickslip> 
+send continue beta_v 0 300 hopf\n
+expect branch 1: [0-9]+ points
+expect stickslip> 
+send from 2\n
+expect label 2: fold; the branch goes on past it, toward 0
+expect branch 2: [0-9]+ points
+expect stickslip> 
+send from 1 beta_v 300\n
+expect branch 3: [0-9]+ points
+expect stickslip> 
+send from 2 beta_v 300\n
+expect past the fold the branch goes on below
+expect stickslip> 
+send \x04
+eof
+EOS
+    pty "$tmp/fc.steps" fc "$S" shell
+    [ "$rc" = 0 ] && ok || { ko "pty: from a smooth fold and Hopf point: status $rc"; cat "$tmp/fc.tty"; }
+    grep -q "^2${tab}1${tab}[0-9]*${tab}fold${tab}beta_v${tab}258\.9410495${tab}9\.65196021${tab}" "$tmp/fc.tty" && ok || ko "pty: smooth branch 1's fold"
+    grep -q "^4${tab}2${tab}1${tab}start${tab}beta_v${tab}258\.9410495${tab}9\.65196021${tab}" "$tmp/fc.tty" && ok || ko "pty: from the fold: branch 2 starts at the fold"
+    grep -q "^[0-9]*${tab}2${tab}[0-9]*${tab}fold${tab}" "$tmp/fc.tty" && ko "pty: from the fold: the fold found again" || ok
+    grep -q "^5${tab}2${tab}[0-9]*${tab}end${tab}beta_v${tab}0${tab}10\.68768922${tab}" "$tmp/fc.tty" && ok || ko "pty: from the fold: branch 2 not down to 0 past it"
+    grep -q "^6${tab}3${tab}1${tab}start${tab}beta_v${tab}37\.25051038${tab}" "$tmp/fc.tty" &&
+        grep -q "^7${tab}3${tab}[0-9]*${tab}fold${tab}beta_v${tab}258\.9410495${tab}9\.65196021${tab}" "$tmp/fc.tty" &&
+        ok || ko "pty: from the Hopf point: branch 3 to the fold"
 
     # on a terminal, numbers at 10 digits and orbit's 17 fields one a line,
     # within 80 columns (a pipe keeps %.17g: the tests above)

@@ -639,14 +639,15 @@ static const char *stop_text(const sh_branch *b, char *buf, size_t n)
  * ends the same way. */
 /* driver: 0, ss_continue_cycles over map (NULL: cx's) from x0; 1 or 2,
  * the model's own driver (collocation) from the session's initial state
- * or (2) from the first Hopf point on [from, to]. */
+ * or (2) from the first Hopf point on [from, to]; 3, that driver restarted
+ * at a point of one of its branches as rr says (the model's resume). */
 static int run_branch(sh_session *s, const ss_cycle_ctx *cx,
                       const ss_cycle_map *map, int driver,
                       const ss_cycle_model_opts *mopts, int returns,
                       const double *x0, const char *param, const ss_params *base,
                       ss_rule rule, double max_period, double from, double to,
                       int max_points, const char *origin, int as_interrupted,
-                      int *regular)
+                      int *regular, const ss_cycle_restart *rr)
 {
     if (s->nbranches == s->capb) {
         size_t cap = s->capb ? 2 * s->capb : 8;
@@ -674,7 +675,9 @@ static int run_branch(sh_session *s, const ss_cycle_ctx *cx,
      * otherwise) unless ds, dsmin or dsmax was set */
     if (driver && s->h0 == 0.05 && s->hmin == 1e-7 && s->hmax == 0.5)
         opts.h0 = opts.hmin = opts.hmax = 0;
-    if (driver && cx->model->cont)
+    if (driver == 3)
+        cx->model->resume(base, mopts, param, rr, &opts, &res, &err);
+    else if (driver && cx->model->cont)
         cx->model->cont(base, mopts, param, s->ic, driver == 2, &opts, &res,
                         &err);
     else
@@ -950,7 +953,7 @@ static int do_continue(sh_session *s, int argc, char **argv)
     if (run_branch(s, &ctx, NULL, m->cont ? 1 + hopf : 0, &mo, 1, o.x, name,
                    &p, s->rule,
                    m->bound(&ctx), a, b, (int)n, "continue", as_interrupted,
-                   &regular))
+                   &regular, NULL))
         return 1;
     if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
         && !as_interrupted) {
@@ -971,6 +974,77 @@ static const char *lab_type(const sh_session *s, const char *text)
     if (sh_parse_int(text, 1, 1000000000, &lab) == 0)
         l = sh_find_label(s, lab);
     return l ? l->type : "";
+}
+
+/* from LABEL on a branch of the model's own driver (collocation), in the
+ * branch's parameter: the driver restarted there (the model's resume), as
+ * AUTO-07p restarts at a labelled point with its stored solution, not by
+ * Newton at the label's parameter on the section map.  At a fold, where
+ * that Newton is singular, the cycle is solved on the hyperplane across
+ * the branch (the secant from the regular point before it) and the new
+ * branch goes on the way the branch went, past the fold, toward the
+ * target on that side (the fold's other side has no cycle of it); at a
+ * Hopf point it starts from the critical mode (as continue ... hopf);
+ * elsewhere (start, end, torus) from the label's cycle toward the
+ * target.  target NAN: none given, the branch's start value (at a Hopf
+ * point the end of the branch's interval farther from it: the cycles
+ * lie on the side of the branch, not back on the equilibrium). */
+static int from_colloc(sh_session *s, const sh_branch *br,
+                       const ss_cont_point *pt, const ss_cycle_ctx *ctx,
+                       const ss_cycle_model_opts *mo, const ss_params *p,
+                       const char *name, double mu0, double target, int n,
+                       const char *label, const char *origin,
+                       int as_interrupted)
+{
+    ss_cycle_restart rr;
+    memset(&rr, 0, sizeof rr);
+    int hopf = pt->label && strcmp(pt->label, "hopf") == 0;
+    if (isnan(target))
+        target = !hopf ? br->from
+                 : fabs(br->from - mu0) > fabs(br->to - mu0) ? br->from
+                                                              : br->to;
+    rr.mub = pt->param;
+    memcpy(rr.xb, pt->x, sizeof rr.xb);
+    rr.emit = 1;
+    rr.kind = pt->label && (strcmp(pt->label, "fold") == 0
+                            || strcmp(pt->label, "hopf") == 0)
+                  ? pt->label : NULL;
+    if (rr.kind && strcmp(rr.kind, "fold") == 0) {
+        const ss_cont_point *a = NULL;
+        for (const ss_cont_point *q = pt; q > br->res.points && !a; q--)
+            if (!q[-1].label)
+                a = q - 1;
+        if (!a)
+            return sh_error(s, "label %s: no regular point before the fold "
+                               "on branch %d", label, br->id);
+        /* the branch past the fold lies on the side of the point before */
+        if ((target - mu0) * (a->param - mu0) <= 0)
+            return sh_error(s, "label %s: past the fold the branch goes on "
+                               "%s %s = %.17g, where the target %.17g is not "
+                               "(from %s %s B with B %s it)", label,
+                            a->param < mu0 ? "below" : "above", name, mu0,
+                            target, label, name,
+                            a->param < mu0 ? "below" : "above");
+        rr.have_a = 1;
+        rr.mua = a->param;
+        memcpy(rr.xa, a->x, sizeof rr.xa);
+        sh_note(s, "label %s: fold; the branch goes on past it, toward "
+                   "%.17g", label, target);
+    }
+    ss_params base = *p;
+    int regular;
+    if (run_branch(s, ctx, NULL, 3, mo, 1, pt->x, name, &base, br->rule,
+                   ctx->model->bound(ctx), mu0, target, n, origin,
+                   as_interrupted, &regular, &rr))
+        return 1;
+    if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
+        && !as_interrupted) {
+        snprintf(s->record, sizeof s->record, "from %s %s %.17g %d "
+                 "interrupted", label, name, target, regular);
+        sh_note(s, "interrupted: %d regular points kept (logged for save "
+                   "as: %s)", regular, s->record);
+    }
+    return 0;
 }
 
 static int do_from(sh_session *s, int argc, char **argv)
@@ -1058,6 +1132,10 @@ static int do_from(sh_session *s, int argc, char **argv)
         memcpy(x0, pt->x, sizeof x0);
     char origin[48];
     snprintf(origin, sizeof origin, "from %s", argv[1]);
+    if (m->resume && returns == 1 && !pd && strcmp(name, br->param) == 0)
+        return from_colloc(s, br, pt, &ctx, &mo, &p, name, mu0,
+                           have_target ? target : NAN, (int)n, argv[1],
+                           origin, as_interrupted);
     if (pd) {
         if (ss_cycle_map_doubled(&map[level + 1], &dctx[level], &map[level],
                                  &err) != SS_OK)
@@ -1093,7 +1171,7 @@ static int do_from(sh_session *s, int argc, char **argv)
     int regular;
     if (run_branch(s, &ctx, level ? &map[level] : NULL, 0, &mo, returns, x0,
                    name, &base, rule, m->bound(&ctx), mu0, target, (int)n,
-                   origin, as_interrupted, &regular))
+                   origin, as_interrupted, &regular, NULL))
         return 1;
     if (s->branches[s->nbranches - 1].stop_status == SS_EINTERRUPT
         && !as_interrupted) {
@@ -1267,7 +1345,11 @@ const sh_command sh_commands[] = {
      "  Newton from the point's section state at its parameters, then a new"
      " branch:\n  in the same parameter back toward its branch's start"
      " value (from a\n  grazing or fold end: the opposite direction), or"
-     " toward B; or in\n  another parameter NAME toward B.\n", do_from},
+     " toward B; or in\n  another parameter NAME toward B.  On a smooth"
+     " branch (collocation), in its\n  parameter: its own driver restarted"
+     " there; at a fold (where that Newton\n  is singular) the branch goes"
+     " on past it, toward B on that side; at a Hopf\n  point it starts"
+     " from the critical mode (B default: the far end).\n", do_from},
     {"curve", "LABEL NAME A B [N]", "a labelled fold or grazing in two "
      "parameters",
      "  As stickslip curve: the fold or grazing at LABEL (a piecewise"
