@@ -417,6 +417,9 @@ for k in 20 60; do
             ko "smooth --resume at row $k: $(cat "$f.why")"
     fi
 done
+# the uninterrupted table resumed: it ends on beta_v = 100, left as it is
+cp "$tmp/smr.ref" "$tmp/smr.done"
+$S $SMR --resume "$tmp/smr.done" 2>/dev/null && cmp -s "$tmp/smr.ref" "$tmp/smr.done" && ok || ko "smooth --resume of a finished table changed it"
 head -n 31 "$tmp/smr.ref" >"$tmp/smr.bad"
 cp "$tmp/smr.bad" "$tmp/smr.bad0"
 expect_status 2 $S $SMR -s k=400 --resume "$tmp/smr.bad"
