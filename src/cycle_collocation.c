@@ -269,12 +269,171 @@ static double row_distance(const ss_bvp_system *sys, const ss_bvp_orbit *o,
  * 400 for 446: 0.34). */
 #define ROW_MATCH 1e-4
 
+/* b's cycle at a fold of the branch in `along` (system sys1, hooks hk1),
+ * solved on the hyperplane across that branch through the sample from the
+ * fold's section state (the restart's own correction, one point: the
+ * restart emits it and stops), into *out (allocated). */
+static int fold_cycle(const ss_bvp_system *sys1, const ss_bvp_opts *bo,
+                      ss_bvp_hooks *hk1, const ss_cycle_restart *r,
+                      ss_bvp_orbit *out, ss_bvp_orbit *a, ss_error *err)
+{
+    ss_bvp_orbit b;
+    memset(&b, 0, sizeof b);
+    int st = ss_smooth_bvp_through(sys1, bo, r->mub, r->xb, 0, &b, err);
+    if (st == SS_OK)
+        st = ss_smooth_bvp_through(sys1, bo, r->mua, r->xa, 1, a, err);
+    if (st == SS_OK) {
+        ss_bvp_restart rs = {a, 1, 1, 0, 0, 0, 1};
+        ss_cont_opts o1;
+        memset(&o1, 0, sizeof o1);
+        /* (the interval scales mu in the norm: a tenth of it, as a
+         * branch over mub +- mub / 2 has; the fold's neighbourhood, a
+         * step's width, would weigh mu so that the hyperplane across the
+         * branch were mu = mub, where Newton is singular) */
+        double d = r->mub != 0 ? 0.5 * fabs(r->mub) : 1;
+        o1.from = r->mub - d;
+        o1.to = r->mub + d;
+        o1.max_points = 1;
+        ss_cont_result r1;
+        hk1->last = out;
+        st = ss_bvp_continue_restart(sys1, bo, hk1, &b, &rs, &o1, &r1, err);
+        hk1->last = NULL;
+        if (st == SS_HORIZON && r1.npoints == 1)
+            st = SS_OK;
+        else if (st == SS_OK || st == SS_HORIZON)
+            st = ss_error_set(err, SS_EMAXITER, "the fold's cycle was not "
+                              "solved");
+        ss_cont_result_free(&r1);
+    }
+    ss_bvp_orbit_free(&b);
+    return st;
+}
+
+/* Which side of b's parameter the branch from b lies on, where it leaves
+ * b with the parameter at rest (from a Hopf point, tan; from a fold, rs):
+ * two regular points of it over b's parameter +- half of it; +1 or -1
+ * into *side. */
+static int probe_side(const ss_bvp_system *sys, const ss_bvp_opts *bo,
+                      const ss_bvp_hooks *hk, const ss_bvp_orbit *b,
+                      const ss_bvp_orbit *tan, const ss_bvp_restart *rs,
+                      int *side, ss_error *err)
+{
+    ss_cont_opts o1;
+    memset(&o1, 0, sizeof o1);
+    double d = b->mu != 0 ? 0.5 * fabs(b->mu) : 1;
+    o1.from = b->mu - d;
+    o1.to = b->mu + d;
+    o1.max_points = 2;
+    ss_cont_result r1;
+    int st = rs ? ss_bvp_continue_restart(sys, bo, hk, b, rs, &o1, &r1, err)
+                : ss_bvp_continue(sys, bo, hk, b, tan, &o1, &r1, err);
+    const ss_cont_point *q = r1.npoints ? &r1.points[r1.npoints - 1] : NULL;
+    if (q && !q->label && q->param != b->mu)
+        *side = q->param > b->mu ? 1 : -1, st = SS_OK;
+    else if (st == SS_OK || st == SS_HORIZON)
+        st = ss_error_set(err, SS_EMAXITER, "no step from %.17g", b->mu);
+    ss_cont_result_free(&r1);
+    return st;
+}
+
+/* SS_EINVAL, named, where the target lies on the side of b without the
+ * branch (what: "fold", "Hopf point") */
+static int check_side(const char *name, double mu, int side, double to,
+                      const char *what, ss_error *err)
+{
+    if ((to - mu) * side > 0)
+        return SS_OK;
+    return ss_error_set(err, SS_EINVAL, "from the %s at %s = %.17g the "
+                        "branch in %s lies %s it, where the target %.17g "
+                        "is not", what, name, mu, name,
+                        side > 0 ? "above" : "below", to);
+}
+
+/* The restart continued in another parameter than the branch's (r->along):
+ * b's cycle (at a fold solved in r->along first; the mesh's values are
+ * the rotating frame's in both systems, each made at b's parameters, so
+ * that a frame's e is 1 there) or its Hopf point, then a new branch in
+ * name from name's value in p toward co->to. */
+static int resume_across(const ss_params *p, const ss_cycle_model_opts *o,
+                         const char *name, const ss_cycle_restart *r,
+                         const ss_cont_opts *co, ss_cont_result *res,
+                         ss_error *err)
+{
+    int fold = r->kind && strcmp(r->kind, "fold") == 0;
+    int hopf = r->kind && strcmp(r->kind, "hopf") == 0;
+    double eps = o->eps_stick > 0 ? o->eps_stick : -1;
+    ss_params q1 = *p, q2 = *p;
+    int st = ss_params_set(&q1, r->along, r->mub, err);
+    if (st == SS_OK)
+        st = ss_params_set(&q2, r->along, r->mub, err);
+    if (st == SS_OK)
+        st = ss_params_set(&q2, name, co->from, err);
+    ss_bvp_system sys1, sys2;
+    ss_bvp_hooks hk1, hk2;
+    ss_smooth_bvp_ctx c1, c2;
+    ss_bvp_opts bo;
+    bvp_opts(o, &bo);
+    if (st == SS_OK)
+        st = ss_smooth_bvp_init(&sys1, &hk1, &c1, &q1, r->along, eps, err);
+    if (st == SS_OK)
+        st = ss_smooth_bvp_init(&sys2, &hk2, &c2, &q2, name, eps, err);
+    if (st == SS_OK && fold && !r->have_a)
+        st = ss_error_set(err, SS_EINVAL, "a fold is restarted from the "
+                          "point before it, not given");
+    ss_bvp_orbit b, tan;
+    memset(&b, 0, sizeof b);
+    memset(&tan, 0, sizeof tan);
+    ss_bvp_orbit a;
+    memset(&a, 0, sizeof a);
+    /* a fold of the branch is one in name too (the cycle's Jacobian is
+     * singular there, whichever parameter is free): the branch in name
+     * leaves it along the same null direction, the parameter at rest,
+     * and goes on (as the branch went: oriented by the point before, a)
+     * to one side only, as from a Hopf point; that side is found by a
+     * probe of two points */
+    ss_bvp_restart rs = {&a, 0, 1, 0, 0, 0, 1};
+    int side = 0;
+    if (st == SS_OK && hopf) {
+        ss_smooth_hopf h;
+        st = hopf_near(&q2, name, co->from, &h, err);
+        if (st == SS_OK)
+            st = ss_smooth_bvp_hopf_start(&sys2, &bo, &h, &b, &tan, err);
+        if (st == SS_OK)
+            st = probe_side(&sys2, &bo, &hk2, &b, &tan, NULL, &side, err);
+        if (st == SS_OK)
+            st = check_side(name, b.mu, side, co->to, "Hopf point", err);
+    } else if (st == SS_OK && fold) {
+        st = fold_cycle(&sys1, &bo, &hk1, r, &b, &a, err);
+        if (st == SS_OK) {
+            b.mu = a.mu = co->from;
+            st = probe_side(&sys2, &bo, &hk2, &b, NULL, &rs, &side, err);
+        }
+        if (st == SS_OK)
+            st = check_side(name, b.mu, side, co->to, "fold", err);
+    } else if (st == SS_OK)
+        st = ss_smooth_bvp_through(&sys2, &bo, co->from, r->xb, 1, &b, err);
+    if (st == SS_OK) {
+        ss_cont_opts co2 = *co;
+        if (hopf)
+            co2.from = b.mu;
+        st = run_branch(&sys2, &bo, &hk2, &b, hopf ? &tan : NULL,
+                        fold ? &rs : NULL, &co2, res, err);
+    } else
+        res->stop_reason = st;
+    ss_bvp_orbit_free(&a);
+    ss_bvp_orbit_free(&b);
+    ss_bvp_orbit_free(&tan);
+    return st;
+}
+
 int ss__colloc_resume(const ss_params *p, const ss_cycle_model_opts *o,
                       const char *name, const ss_cycle_restart *r,
                       const ss_cont_opts *co, ss_cont_result *res,
                       ss_error *err)
 {
     memset(res, 0, sizeof *res);
+    if (r->along && strcmp(r->along, name) != 0)
+        return resume_across(p, o, name, r, co, res, err);
     ss_params q = *p;
     int st = ss_params_set(&q, name, co->from, err);
     ss_bvp_system sys;
@@ -306,6 +465,11 @@ int ss__colloc_resume(const ss_params *p, const ss_cycle_model_opts *o,
         st = hopf_near(&q, name, r->mub, &h, err);
         if (st == SS_OK)
             st = ss_smooth_bvp_hopf_start(&sys, &bo, &h, &b, &tan, err);
+        int side = 0;
+        if (st == SS_OK)
+            st = probe_side(&sys, &bo, &hk, &b, &tan, NULL, &side, err);
+        if (st == SS_OK)
+            st = check_side(name, b.mu, side, co->to, "Hopf point", err);
         if (st == SS_OK) {
             ss_cont_opts co2 = *co;
             co2.from = h.param;

@@ -409,6 +409,26 @@ grep -q "^9\.6519602" "$tmp/sm.out" && ok || ko "smooth branch: orbit 2 (the fol
 # beta_v is singular, the pseudo-terminal tests below)
 grep -q "^2${tab}beta_v${tab}5${tab}0${tab}100${tab}.*from 1$" "$tmp/sm.out" && ok || ko "smooth branch: from 1"
 
+# from LABEL NAME B at a smooth fold, in another parameter: a fold of the
+# beta_v branch is one in k too (the cycle's Jacobian is singular there
+# whichever parameter is free; on main Newton at fixed k failed with
+# SS_EMAXITER), so the k branch leaves it to one side only, found first:
+# toward k = 500 it starts on the fold's cycle (its period 9.6519602099
+# to 5e-11) and reaches 500; toward 300, below it, it is refused, named.
+cat >"$tmp/fk.in" <<'EOF'
+set kappa_p 50
+set kappa_i 750
+model smooth
+continue beta_v 0 300 hopf
+from 2 k 500
+from 2 k 300
+EOF
+sh_run fk --keep-going
+[ "$rc" = 1 ] && ok || ko "smooth fold in k: status $rc (one refusal)"
+grep -q "^4${tab}2${tab}1${tab}start${tab}k${tab}315${tab}9\.65196021" "$tmp/fk.out" && ok || ko "smooth fold in k: branch 2 not from the fold's cycle"
+grep -q "^5${tab}2${tab}[0-9]*${tab}end${tab}k${tab}500${tab}" "$tmp/fk.out" && ok || ko "smooth fold in k: branch 2 not to 500"
+grep -q "from the fold at k = 315 the branch in k lies above it, where the target 300 is not" "$tmp/fk.err" && ok || ko "smooth fold in k: toward 300 not refused: $(cat "$tmp/fk.err")"
+
 # ---- through a pseudo-terminal -----------------------------------------
 
 PY=$(command -v python3)

@@ -112,8 +112,14 @@ typedef int (*ss_section_fn)(long n, double t, double tau,
  * emitted again.  kind: what b is, "fold" (solved on the hyperplane
  * across the branch, not at fixed mu, where Newton is singular; needs a),
  * "hopf" (the branch starts at the Hopf point near b from its critical
- * mode, as --start hopf), NULL (a regular point, a torus point). */
+ * mode, as --start hopf), NULL (a regular point, a torus point).
+ * along: the branch's parameter, of which mub and mua are values, where
+ * the new branch is continued in another (the name resume is given, from
+ * its value in p); NULL: the same.  In another parameter the new branch
+ * starts at b's cycle (at a fold solved first in `along`, from a) or at
+ * the Hopf point, toward co->to, as a new branch (emit). */
 typedef struct ss_cycle_restart {
+    const char *along;
     double mub, xb[SS_CONT_NMAX], Tb;
     int have_a;
     double mua, xa[SS_CONT_NMAX];

@@ -986,7 +986,9 @@ static const char *lab_type(const sh_session *s, const char *text)
  * target on that side (the fold's other side has no cycle of it); at a
  * Hopf point it starts from the critical mode (as continue ... hopf);
  * elsewhere (start, end, torus) from the label's cycle toward the
- * target.  target NAN: none given, the branch's start value (at a Hopf
+ * target.  In another parameter NAME (the model's resume `along` the
+ * branch's) the new branch starts at the label's cycle (at a fold solved
+ * across the branch first) or Hopf point and heads for the target.  target NAN: none given, the branch's start value (at a Hopf
  * point the end of the branch's interval farther from it: the cycles
  * lie on the side of the branch, not back on the equilibrium). */
 static int from_colloc(sh_session *s, const sh_branch *br,
@@ -1009,6 +1011,9 @@ static int from_colloc(sh_session *s, const sh_branch *br,
     rr.kind = pt->label && (strcmp(pt->label, "fold") == 0
                             || strcmp(pt->label, "hopf") == 0)
                   ? pt->label : NULL;
+    int across = strcmp(name, br->param) != 0;
+    if (across)
+        rr.along = br->param;
     if (rr.kind && strcmp(rr.kind, "fold") == 0) {
         const ss_cont_point *a = NULL;
         for (const ss_cont_point *q = pt; q > br->res.points && !a; q--)
@@ -1018,7 +1023,7 @@ static int from_colloc(sh_session *s, const sh_branch *br,
             return sh_error(s, "label %s: no regular point before the fold "
                                "on branch %d", label, br->id);
         /* the branch past the fold lies on the side of the point before */
-        if ((target - mu0) * (a->param - mu0) <= 0)
+        if (!across && (target - mu0) * (a->param - mu0) <= 0)
             return sh_error(s, "label %s: past the fold the branch goes on "
                                "%s %s = %.17g, where the target %.17g is not "
                                "(from %s %s B with B %s it)", label,
@@ -1028,8 +1033,9 @@ static int from_colloc(sh_session *s, const sh_branch *br,
         rr.have_a = 1;
         rr.mua = a->param;
         memcpy(rr.xa, a->x, sizeof rr.xa);
-        sh_note(s, "label %s: fold; the branch goes on past it, toward "
-                   "%.17g", label, target);
+        if (!across)
+            sh_note(s, "label %s: fold; the branch goes on past it, toward "
+                       "%.17g", label, target);
     }
     ss_params base = *p;
     int regular;
@@ -1132,7 +1138,7 @@ static int do_from(sh_session *s, int argc, char **argv)
         memcpy(x0, pt->x, sizeof x0);
     char origin[48];
     snprintf(origin, sizeof origin, "from %s", argv[1]);
-    if (m->resume && returns == 1 && !pd && strcmp(name, br->param) == 0)
+    if (m->resume && returns == 1 && !pd)
         return from_colloc(s, br, pt, &ctx, &mo, &p, name, mu0,
                            have_target ? target : NAN, (int)n, argv[1],
                            origin, as_interrupted);
@@ -1349,7 +1355,9 @@ const sh_command sh_commands[] = {
      " branch (collocation), in its\n  parameter: its own driver restarted"
      " there; at a fold (where that Newton\n  is singular) the branch goes"
      " on past it, toward B on that side; at a Hopf\n  point it starts"
-     " from the critical mode (B default: the far end).\n", do_from},
+     " from the critical mode (B default: the far end).  In\n  another"
+     " parameter too: from a fold or Hopf point the branch lies on one"
+     " side,\n  found first (B on the other refused).\n", do_from},
     {"curve", "LABEL NAME A B [N]", "a labelled fold or grazing in two "
      "parameters",
      "  As stickslip curve: the fold or grazing at LABEL (a piecewise"
