@@ -362,6 +362,12 @@ static int resume_across(const ss_params *p, const ss_cycle_model_opts *o,
     int fold = r->kind && strcmp(r->kind, "fold") == 0;
     int hopf = r->kind && strcmp(r->kind, "hopf") == 0;
     double eps = o->eps_stick > 0 ? o->eps_stick : -1;
+    if (strcmp(r->along, "kappa_i") == 0 && !(r->mub > 0))
+        return res->stop_reason = ss_error_set(err, SS_EINVAL, "the "
+                                               "branch's end at kappa_i = 0 "
+                                               "(the limit with the "
+                                               "integral torque held) is not "
+                                               "restarted");
     ss_params q1 = *p, q2 = *p;
     int st = ss_params_set(&q1, r->along, r->mub, err);
     if (st == SS_OK)
@@ -452,10 +458,16 @@ int ss__colloc_resume(const ss_params *p, const ss_cycle_model_opts *o,
         return res->stop_reason = ss_error_set(err, SS_EINVAL, "a fold is "
                                                "restarted from the point "
                                                "before it, not given");
-    if (ctx.ki_ref > 0 && !(r->mub > 0))
-        /* kappa_i = 0, the limit appended to the branch: its end */
-        return res->stop_reason = ss_error_set(err, SS_OK, "the branch "
-                                               "ends at kappa_i = 0");
+    if (strcmp(ss_param_name(ctx.index), "kappa_i") == 0 && !(r->mub > 0))
+        /* kappa_i = 0, the limit appended to the branch: its end (its
+         * row holds the frame's state, not a section state there) */
+        return res->stop_reason =
+                   r->emit ? ss_error_set(err, SS_EINVAL, "the branch's "
+                                          "end at kappa_i = 0 (the limit "
+                                          "with the integral torque held) "
+                                          "is not restarted")
+                           : ss_error_set(err, SS_OK, "the branch ends at "
+                                          "kappa_i = 0");
     ss_bvp_orbit b, a, tan;
     memset(&b, 0, sizeof b);
     memset(&a, 0, sizeof a);
