@@ -374,7 +374,11 @@ kill -INT $pid; wait $pid; st=$?
 SMR="continue --model smooth -s kappa_p=50 -s kappa_i=750 --param beta_v --from 100 --to 400"
 $S $SMR >"$tmp/smr.ref" 2>/dev/null
 nref=$(grep -vc '^#' "$tmp/smr.ref")
-for k in 20 60; do
+# (SIGKILL at row 40, stdout to the file, and its last row torn, 40
+# bytes of the next one: the resume drops the torn part)
+for run in "INT 20 130" "INT 60 130" "KILL 40 137"; do
+    set -- $run
+    sig=$1 k=$2 want=$3
     f=$tmp/smr.$k
     STICKSLIP_TEST_STOP_AT=$k $S $SMR >"$f" 2>/dev/null &
     pid=$!
@@ -383,16 +387,19 @@ for k in 20 60; do
         case $(ps -o stat= -p $pid 2>/dev/null) in T*|t*|Z*|'') break ;; esac
         sleep 0.01; i=$((i + 1))
     done
-    kill -INT $pid 2>/dev/null; kill -CONT $pid 2>/dev/null; wait $pid; st=$?
+    kill -s $sig $pid 2>/dev/null; kill -CONT $pid 2>/dev/null
+    wait $pid 2>/dev/null; st=$?
+    nk=$(($(wc -l <"$f") - 1))
+    [ "$sig" = KILL ] && sed -n "$((nk + 2))p" "$tmp/smr.ref" | cut -c1-40 | tr -d '\n' >>"$f"
     cp "$f" "$f.kept"
     $S $SMR --resume "$f" 2>"$f.err"; st2=$?
-    nk=$(grep -vc '^#' "$f.kept")
-    if [ "$st" != 130 ] || [ "$nk" -lt "$k" ] || [ "$nk" -ge "$nref" ]; then
-        ko "smooth --resume at row $k: the interrupted run (status $st, $nk rows)"
+    if [ "$st" != "$want" ] || [ "$nk" -lt "$k" ] || [ "$nk" -ge "$nref" ]; then
+        ko "smooth --resume after SIG$sig at row $k: the interrupted run (status $st, $nk rows)"
     elif [ "$st2" != 0 ]; then
-        ko "smooth --resume at row $k: status $st2: $(cat "$f.err")"
-    elif ! head -n "$((nk + 1))" "$f" | cmp -s - "$f.kept"; then
-        ko "smooth --resume at row $k: the kept rows changed"
+        ko "smooth --resume after SIG$sig at row $k: status $st2: $(cat "$f.err")"
+    elif head -n "$((nk + 1))" "$f.kept" >"$f.k1" &&
+         ! head -n "$((nk + 1))" "$f" | cmp -s - "$f.k1"; then
+        ko "smooth --resume after SIG$sig at row $k: the kept rows changed"
     else
         awk -F'\t' -v nk="$nk" -v nref="$nref" '
             FNR == 1 { file++; next }
@@ -414,7 +421,7 @@ for k in 20 60; do
                 if (d > 3) { print n " rows, uninterrupted " nref; exit 1 }
                 if (step * back >= 0) { print "turned back: step " step; exit 1 }
             }' "$tmp/smr.ref" "$f" >"$f.why" && ok ||
-            ko "smooth --resume at row $k: $(cat "$f.why")"
+            ko "smooth --resume after SIG$sig at row $k: $(cat "$f.why")"
     fi
 done
 # the uninterrupted table resumed: it ends on beta_v = 100, left as it is
@@ -425,6 +432,7 @@ cp "$tmp/smr.bad" "$tmp/smr.bad0"
 expect_status 2 $S $SMR -s k=400 --resume "$tmp/smr.bad"
 cmp -s "$tmp/smr.bad" "$tmp/smr.bad0" && ok || ko "smooth --resume refused: the file was changed"
 expect_message 'is not a cycle of these parameters' $S $SMR -s k=400 --resume "$tmp/smr.bad"
+expect_status 2 $S continue --model smooth -s kappa_p=50 -s kappa_i=750 --branch equilibrium --param beta_v --from 0 --to 100 --resume "$tmp/smr.bad"
 
 echo "cli: $pass passed, $fail failed"
 [ "$fail" = 0 ]

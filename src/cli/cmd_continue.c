@@ -757,6 +757,10 @@ int cmd_continue(int argc, char **argv)
     if (a.switch_pd && (a.equilibrium || a.hopf))
         return cli_usage_error(&c, "--switch period-doubling follows a "
                                   "branch of cycles from the attractor");
+    if (resume.path && a.equilibrium)
+        return cli_usage_error(&c, "--resume %s with --branch equilibrium: "
+                                  "the steady rotation's branch is a sweep, "
+                                  "not resumed (run it again)", resume.path);
     if (resume.path && c.json)
         return cli_usage_error(&c, "--resume %s with --json: only a table "
                                   "can be resumed (JSON is written at the "
