@@ -117,7 +117,11 @@ typedef int (*ss_section_fn)(long n, double t, double tau,
  * the new branch is continued in another (the name resume is given, from
  * its value in p); NULL: the same.  In another parameter the new branch
  * starts at b's cycle (at a fold solved first in `along`, from a) or at
- * the Hopf point, toward co->to, as a new branch (emit). */
+ * the Hopf point, toward co->to, as a new branch (emit).  Where the new
+ * branch leaves b with its parameter at rest (from a Hopf point; from a
+ * fold in another parameter, a fold there too) it lies on one side of b,
+ * found by two points first: a co->to on the other side is SS_EINVAL,
+ * named. */
 typedef struct ss_cycle_restart {
     const char *along;
     double mub, xb[SS_CONT_NMAX], Tb;
