@@ -147,6 +147,48 @@ static int ki_zero_point(const ss_bvp_system *sys, const ss_bvp_opts *bo,
     return SS_OK;
 }
 
+/* The branch from b (tan: from a Hopf point; rs: a restart; neither: a
+ * new branch), and in kappa_i's frame toward 0 its limit appended: the
+ * branch to KI_LAND kappa_i,A, then the point at kappa_i = 0. */
+static int run_branch(const ss_bvp_system *sys, const ss_bvp_opts *bo,
+                      ss_bvp_hooks *hk, const ss_bvp_orbit *b,
+                      const ss_bvp_orbit *tan, const ss_bvp_restart *rs,
+                      const ss_cont_opts *co, ss_cont_result *res,
+                      ss_error *err)
+{
+    const ss_smooth_bvp_ctx *ctx = sys->ctx;
+    ss_cont_opts co2 = *co;
+    ss_bvp_orbit last;
+    memset(&last, 0, sizeof last);
+    int ki0 = !tan && ctx->ki_ref > 0 && co->to <= 0
+              && co->from > KI_LAND * ctx->ki_ref;
+    if (ki0) {
+        co2.to = KI_LAND * ctx->ki_ref;
+        hk->last = &last;
+    }
+    int st = rs ? ss_bvp_continue_restart(sys, bo, hk, b, rs, &co2, res, err)
+                : ss_bvp_continue(sys, bo, hk, b, tan, &co2, res, err);
+    hk->last = NULL;
+    if (ki0 && st == SS_OK && res->stop_reason == SS_OK && last.n == 4
+        && last.mu == co2.to) {
+        int s0 = ki_zero_point(sys, bo, &last, co, res, err);
+        if (s0 != SS_OK)
+            res->stop_reason = st = s0;
+    }
+    if (ctx->ki_ref > 0 && res->stop_reason < 0 && res->npoints > 0
+        && res->points[res->npoints - 1].param < 10 * KI_LAND * ctx->ki_ref
+        && err) {
+        /* a positive end below the landing: say why it stops short */
+        size_t len = strlen(err->message);
+        snprintf(err->message + len, sizeof err->message - len,
+                 "; toward kappa_i = 0 the collocation system turns "
+                 "singular (every held torque has its cycle there): "
+                 "--to 0 gives the limit");
+    }
+    ss_bvp_orbit_free(&last);
+    return st;
+}
+
 int ss__colloc_continue(const ss_params *p, const ss_cycle_model_opts *o,
                         const char *name, const double x0[4], int hopf,
                         const ss_cont_opts *co, ss_cont_result *res,
@@ -179,39 +221,295 @@ int ss__colloc_continue(const ss_params *p, const ss_cycle_model_opts *o,
             st = ss_smooth_bvp_hopf_start(&sys, &bo, &h, &b, &tan, err);
     } else if (st == SS_OK)
         st = first_cycle(&sys, &bo, o, x0, &b, err);
-    /* kappa_i down to 0: the branch to KI_LAND kappa_i,A, then its limit */
-    ss_cont_opts co2 = *co;
-    ss_bvp_orbit last;
-    memset(&last, 0, sizeof last);
-    int ki0 = st == SS_OK && !hopf && ctx.ki_ref > 0 && co->to <= 0
-              && co->from > KI_LAND * ctx.ki_ref;
-    if (ki0) {
-        co2.to = KI_LAND * ctx.ki_ref;
-        hk.last = &last;
-    }
     if (st == SS_OK)
-        st = ss_bvp_continue(&sys, &bo, &hk, &b, hopf ? &tan : NULL, &co2,
-                             res, err);
+        st = run_branch(&sys, &bo, &hk, &b, hopf ? &tan : NULL, NULL, co,
+                        res, err);
     else
         res->stop_reason = st;
-    if (ki0 && st == SS_OK && res->stop_reason == SS_OK && last.n == 4
-        && last.mu == co2.to) {
-        int s0 = ki_zero_point(&sys, &bo, &last, co, res, err);
-        if (s0 != SS_OK)
-            res->stop_reason = st = s0;
-    }
-    if (ctx.ki_ref > 0 && res->stop_reason < 0 && res->npoints > 0
-        && res->points[res->npoints - 1].param < 10 * KI_LAND * ctx.ki_ref
-        && err) {
-        /* a positive end below the landing: say why it stops short */
-        size_t len = strlen(err->message);
-        snprintf(err->message + len, sizeof err->message - len,
-                 "; toward kappa_i = 0 the collocation system turns "
-                 "singular (every held torque has its cycle there): "
-                 "--to 0 gives the limit");
-    }
-    ss_bvp_orbit_free(&last);
     ss_bvp_orbit_free(&b);
     ss_bvp_orbit_free(&tan);
+    return st;
+}
+
+/* The Hopf point of the steady rotation near mu (a branch's "hopf" label:
+ * its parameter as the hook refined it), by a sweep of the equilibrium's
+ * eigenvalues over mu +- 1e-3 |mu|. */
+static int hopf_near(const ss_params *q, const char *name, double mu,
+                     ss_smooth_hopf *h, ss_error *err)
+{
+    double d = 1e-3 * fmax(fabs(mu), 1e-3);
+    int nh = 0;
+    int st = ss_smooth_equilibrium_sweep(q, name, fmax(mu - d, 0), mu + d,
+                                         201, NULL, NULL, h, 1, &nh, err);
+    if (st == SS_OK && nh == 0)
+        st = ss_error_set(err, SS_NEVER, "no Hopf point of the steady "
+                          "rotation near %s = %.17g", name, mu);
+    return st;
+}
+
+/* How far the orbit o's description is from a table's row (section
+ * state x, period T): the largest relative difference. */
+static double row_distance(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                           const double *x, double T)
+{
+    ss_cont_point pt;
+    memset(&pt, 0, sizeof pt);
+    ss_error e2 = {0, ""};
+    if (ss_smooth_bvp_describe(sys->ctx, o, &pt, &e2) != SS_OK)
+        return HUGE_VAL;
+    double d = T > 0 ? fabs(o->T - T) / T : 0;
+    for (int i = 0; i < 3; i++)
+        d = fmax(d, fabs(pt.x[i] - x[i]) / fmax(1.0, fabs(x[i])));
+    return d;
+}
+
+/* A row's cycle recomputed is taken for the table's within this (the
+ * mesh it is solved on differs from the driver's: up to 7e-8 measured on
+ * the beta_v branch); a table of other -s values is off by far more (k =
+ * 400 for 446: 0.34). */
+#define ROW_MATCH 1e-4
+
+/* b's cycle at a fold of the branch in `along` (system sys1, hooks hk1),
+ * solved on the hyperplane across that branch through the sample from the
+ * fold's section state (the restart's own correction, one point: the
+ * restart emits it and stops), into *out (allocated). */
+static int fold_cycle(const ss_bvp_system *sys1, const ss_bvp_opts *bo,
+                      ss_bvp_hooks *hk1, const ss_cycle_restart *r,
+                      ss_bvp_orbit *out, ss_bvp_orbit *a, ss_error *err)
+{
+    ss_bvp_orbit b;
+    memset(&b, 0, sizeof b);
+    int st = ss_smooth_bvp_through(sys1, bo, r->mub, r->xb, 0, &b, err);
+    if (st == SS_OK)
+        st = ss_smooth_bvp_through(sys1, bo, r->mua, r->xa, 1, a, err);
+    if (st == SS_OK) {
+        ss_bvp_restart rs = {a, 1, 1, 0, 0, 0, 1};
+        ss_cont_opts o1;
+        memset(&o1, 0, sizeof o1);
+        /* (the interval scales mu in the norm: a tenth of it, as a
+         * branch over mub +- mub / 2 has; the fold's neighbourhood, a
+         * step's width, would weigh mu so that the hyperplane across the
+         * branch were mu = mub, where Newton is singular) */
+        double d = r->mub != 0 ? 0.5 * fabs(r->mub) : 1;
+        o1.from = r->mub - d;
+        o1.to = r->mub + d;
+        o1.max_points = 1;
+        ss_cont_result r1;
+        hk1->last = out;
+        st = ss_bvp_continue_restart(sys1, bo, hk1, &b, &rs, &o1, &r1, err);
+        hk1->last = NULL;
+        if (st == SS_HORIZON && r1.npoints == 1)
+            st = SS_OK;
+        else if (st == SS_OK || st == SS_HORIZON)
+            st = ss_error_set(err, SS_EMAXITER, "the fold's cycle was not "
+                              "solved");
+        ss_cont_result_free(&r1);
+    }
+    ss_bvp_orbit_free(&b);
+    return st;
+}
+
+/* Which side of b's parameter the branch from b lies on, where it leaves
+ * b with the parameter at rest (from a Hopf point, tan; from a fold, rs):
+ * two regular points of it over b's parameter +- half of it; +1 or -1
+ * into *side. */
+static int probe_side(const ss_bvp_system *sys, const ss_bvp_opts *bo,
+                      const ss_bvp_hooks *hk, const ss_bvp_orbit *b,
+                      const ss_bvp_orbit *tan, const ss_bvp_restart *rs,
+                      int *side, ss_error *err)
+{
+    ss_cont_opts o1;
+    memset(&o1, 0, sizeof o1);
+    double d = b->mu != 0 ? 0.5 * fabs(b->mu) : 1;
+    o1.from = b->mu - d;
+    o1.to = b->mu + d;
+    o1.max_points = 2;
+    ss_cont_result r1;
+    int st = rs ? ss_bvp_continue_restart(sys, bo, hk, b, rs, &o1, &r1, err)
+                : ss_bvp_continue(sys, bo, hk, b, tan, &o1, &r1, err);
+    const ss_cont_point *q = r1.npoints ? &r1.points[r1.npoints - 1] : NULL;
+    if (q && !q->label && q->param != b->mu)
+        *side = q->param > b->mu ? 1 : -1, st = SS_OK;
+    else if (st == SS_OK || st == SS_HORIZON)
+        st = ss_error_set(err, SS_EMAXITER, "no step from %.17g", b->mu);
+    ss_cont_result_free(&r1);
+    return st;
+}
+
+/* SS_EINVAL, named, where the target lies on the side of b without the
+ * branch (what: "fold", "Hopf point") */
+static int check_side(const char *name, double mu, int side, double to,
+                      const char *what, ss_error *err)
+{
+    if ((to - mu) * side > 0)
+        return SS_OK;
+    return ss_error_set(err, SS_EINVAL, "from the %s at %s = %.17g the "
+                        "branch in %s lies %s it, where the target %.17g "
+                        "is not", what, name, mu, name,
+                        side > 0 ? "above" : "below", to);
+}
+
+/* The restart continued in another parameter than the branch's (r->along):
+ * b's cycle (at a fold solved in r->along first; the mesh's values are
+ * the rotating frame's in both systems, each made at b's parameters, so
+ * that a frame's e is 1 there) or its Hopf point, then a new branch in
+ * name from name's value in p toward co->to. */
+static int resume_across(const ss_params *p, const ss_cycle_model_opts *o,
+                         const char *name, const ss_cycle_restart *r,
+                         const ss_cont_opts *co, ss_cont_result *res,
+                         ss_error *err)
+{
+    int fold = r->kind && strcmp(r->kind, "fold") == 0;
+    int hopf = r->kind && strcmp(r->kind, "hopf") == 0;
+    double eps = o->eps_stick > 0 ? o->eps_stick : -1;
+    if (strcmp(r->along, "kappa_i") == 0 && !(r->mub > 0))
+        return res->stop_reason = ss_error_set(err, SS_EINVAL, "the "
+                                               "branch's end at kappa_i = 0 "
+                                               "(the limit with the "
+                                               "integral torque held) is not "
+                                               "restarted");
+    ss_params q1 = *p, q2 = *p;
+    int st = ss_params_set(&q1, r->along, r->mub, err);
+    if (st == SS_OK)
+        st = ss_params_set(&q2, r->along, r->mub, err);
+    if (st == SS_OK)
+        st = ss_params_set(&q2, name, co->from, err);
+    ss_bvp_system sys1, sys2;
+    ss_bvp_hooks hk1, hk2;
+    ss_smooth_bvp_ctx c1, c2;
+    ss_bvp_opts bo;
+    bvp_opts(o, &bo);
+    if (st == SS_OK)
+        st = ss_smooth_bvp_init(&sys1, &hk1, &c1, &q1, r->along, eps, err);
+    if (st == SS_OK)
+        st = ss_smooth_bvp_init(&sys2, &hk2, &c2, &q2, name, eps, err);
+    if (st == SS_OK && fold && !r->have_a)
+        st = ss_error_set(err, SS_EINVAL, "a fold is restarted from the "
+                          "point before it, not given");
+    ss_bvp_orbit b, tan;
+    memset(&b, 0, sizeof b);
+    memset(&tan, 0, sizeof tan);
+    ss_bvp_orbit a;
+    memset(&a, 0, sizeof a);
+    /* a fold of the branch is one in name too (the cycle's Jacobian is
+     * singular there, whichever parameter is free): the branch in name
+     * leaves it along the same null direction, the parameter at rest,
+     * and goes on (as the branch went: oriented by the point before, a)
+     * to one side only, as from a Hopf point; that side is found by a
+     * probe of two points */
+    ss_bvp_restart rs = {&a, 0, 1, 0, 0, 0, 1};
+    int side = 0;
+    if (st == SS_OK && hopf) {
+        ss_smooth_hopf h;
+        st = hopf_near(&q2, name, co->from, &h, err);
+        if (st == SS_OK)
+            st = ss_smooth_bvp_hopf_start(&sys2, &bo, &h, &b, &tan, err);
+        if (st == SS_OK)
+            st = probe_side(&sys2, &bo, &hk2, &b, &tan, NULL, &side, err);
+        if (st == SS_OK)
+            st = check_side(name, b.mu, side, co->to, "Hopf point", err);
+    } else if (st == SS_OK && fold) {
+        st = fold_cycle(&sys1, &bo, &hk1, r, &b, &a, err);
+        if (st == SS_OK) {
+            b.mu = a.mu = co->from;
+            st = probe_side(&sys2, &bo, &hk2, &b, NULL, &rs, &side, err);
+        }
+        if (st == SS_OK)
+            st = check_side(name, b.mu, side, co->to, "fold", err);
+    } else if (st == SS_OK)
+        st = ss_smooth_bvp_through(&sys2, &bo, co->from, r->xb, 1, &b, err);
+    if (st == SS_OK) {
+        ss_cont_opts co2 = *co;
+        if (hopf)
+            co2.from = b.mu;
+        st = run_branch(&sys2, &bo, &hk2, &b, hopf ? &tan : NULL,
+                        fold ? &rs : NULL, &co2, res, err);
+    } else
+        res->stop_reason = st;
+    ss_bvp_orbit_free(&a);
+    ss_bvp_orbit_free(&b);
+    ss_bvp_orbit_free(&tan);
+    return st;
+}
+
+int ss__colloc_resume(const ss_params *p, const ss_cycle_model_opts *o,
+                      const char *name, const ss_cycle_restart *r,
+                      const ss_cont_opts *co, ss_cont_result *res,
+                      ss_error *err)
+{
+    memset(res, 0, sizeof *res);
+    if (r->along && strcmp(r->along, name) != 0)
+        return resume_across(p, o, name, r, co, res, err);
+    ss_params q = *p;
+    int st = ss_params_set(&q, name, co->from, err);
+    ss_bvp_system sys;
+    ss_bvp_hooks hk;
+    ss_smooth_bvp_ctx ctx;
+    ss_bvp_opts bo;
+    bvp_opts(o, &bo);
+    if (st == SS_OK)
+        st = ss_smooth_bvp_init(&sys, &hk, &ctx, &q, name,
+                                o->eps_stick > 0 ? o->eps_stick : -1, err);
+    if (st != SS_OK)
+        return res->stop_reason = st;
+    int hopf = r->kind && strcmp(r->kind, "hopf") == 0;
+    int fold = r->kind && strcmp(r->kind, "fold") == 0;
+    if (fold && !r->have_a)
+        return res->stop_reason = ss_error_set(err, SS_EINVAL, "a fold is "
+                                               "restarted from the point "
+                                               "before it, not given");
+    if (strcmp(ss_param_name(ctx.index), "kappa_i") == 0 && !(r->mub > 0))
+        /* kappa_i = 0, the limit appended to the branch: its end (its
+         * row holds the frame's state, not a section state there) */
+        return res->stop_reason =
+                   r->emit ? ss_error_set(err, SS_EINVAL, "the branch's "
+                                          "end at kappa_i = 0 (the limit "
+                                          "with the integral torque held) "
+                                          "is not restarted")
+                           : ss_error_set(err, SS_OK, "the branch ends at "
+                                          "kappa_i = 0");
+    ss_bvp_orbit b, a, tan;
+    memset(&b, 0, sizeof b);
+    memset(&a, 0, sizeof a);
+    memset(&tan, 0, sizeof tan);
+    if (hopf) {
+        ss_smooth_hopf h;
+        st = hopf_near(&q, name, r->mub, &h, err);
+        if (st == SS_OK)
+            st = ss_smooth_bvp_hopf_start(&sys, &bo, &h, &b, &tan, err);
+        int side = 0;
+        if (st == SS_OK)
+            st = probe_side(&sys, &bo, &hk, &b, &tan, NULL, &side, err);
+        if (st == SS_OK)
+            st = check_side(name, b.mu, side, co->to, "Hopf point", err);
+        if (st == SS_OK) {
+            ss_cont_opts co2 = *co;
+            co2.from = h.param;
+            st = run_branch(&sys, &bo, &hk, &b, &tan, NULL, &co2, res, err);
+        } else
+            res->stop_reason = st;
+        ss_bvp_orbit_free(&b);
+        ss_bvp_orbit_free(&tan);
+        return st;
+    }
+    st = ss_smooth_bvp_through(&sys, &bo, r->mub, r->xb, !fold, &b, err);
+    if (st == SS_OK && r->have_a)
+        st = ss_smooth_bvp_through(&sys, &bo, r->mua, r->xa, 1, &a, err);
+    if (st == SS_OK && !fold && !r->emit) {
+        double d = row_distance(&sys, &b, r->xb, r->Tb);
+        if (!(d <= ROW_MATCH))
+            st = ss_error_set(err, SS_EINVAL, "its point at %s = %.17g is "
+                              "not a cycle of these parameters (solved "
+                              "again, it lies %.3g away, relative)", name,
+                              r->mub, d);
+    }
+    if (st == SS_OK) {
+        ss_bvp_restart rs = {r->have_a ? &a : NULL, fold, fold, r->T0,
+                             r->mu0, r->regular, r->emit};
+        st = run_branch(&sys, &bo, &hk, &b, NULL, &rs, co, res, err);
+    } else
+        res->stop_reason = st;
+    ss_bvp_orbit_free(&a);
+    ss_bvp_orbit_free(&b);
     return st;
 }
