@@ -14,6 +14,7 @@
  * or more it shrinks by 0.6. */
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <gsl/gsl_errno.h>
@@ -29,6 +30,9 @@ static inline double mind(double a, double b) { return b < a ? b : a; }
 #define COS_MAX_TURN 0.9       /* cos of the largest turn of the tangent */
 #define AMP_HOPF 1e-7          /* relative amplitude: the equilibrium */
 #define FOLD_MU_SHARE 1e-6     /* a fold's tangent: parameter share below */
+#define STAIR_RES 1e-7         /* a parameter turn this small (relative):
+                                  below the discretisation's resolution */
+#define STAIR_BAND 1e-6        /* the stair's points: within this of it */
 #define CREEP_STEP 1.0         /* creeping: steps below 1e4 CREEP_STEP hmin */
 #define CREEP_POINTS 200       /* ... this many in a row */
 
@@ -448,6 +452,57 @@ static double locate_eval(double s, void *vl)
     return l->what == 1 ? l->pi.pd : l->pi.torus;
 }
 
+/* A turn of the parameter within a step whose parameter change is below
+ * STAIR_RES of it: the branch runs vertical there, the period and the
+ * cycle's shape changing at one parameter value to within the
+ * discretisation's resolution (the step's mesh, re-equidistributed at
+ * every step, moves the parameter of the discrete cycle by some 1e-8
+ * relative: the smooth kappa_i branch with kappa_p = 50 at 1.18407780
+ * jittered so, over 1.2e-8, while its period rose 477.41 -> 477.53 s).
+ * Such a turn is not a fold the branch can name, nor one to walk
+ * through: past it the multipliers, from a monodromy whose stable part
+ * is below 1e-300 there, jumped between 0.98 and 4e5 from step to step,
+ * and "folds" and "period doublings" came two a step.  The branch ends,
+ * named: where, the points within STAIR_BAND of it and their periods,
+ * and the folds located before it (the cascade that led there). */
+static int stair_stop(cont *c, double muU, double muV, ss_error *err)
+{
+    const ss_cont_result *r = c->res;
+    size_t n = 0, nf = 0;
+    double tlo = HUGE_VAL, thi = -HUGE_VAL, fhi = NAN, flo = NAN;
+    int inband = 1;
+    for (size_t i = r->npoints; i-- > 0;) {
+        const ss_cont_point *q = &r->points[i];
+        if (q->label && strcmp(q->label, "fold") == 0) {
+            if (!nf)
+                flo = q->param;
+            fhi = q->param, nf++;
+        }
+        if (!inband || q->label)
+            continue;
+        if (fabs(q->param - muU) <= STAIR_BAND * fabs(muU)) {
+            n++;
+            tlo = mind(tlo, q->period), thi = maxd(thi, q->period);
+        } else
+            inband = 0;
+    }
+    /* the message holds 255 characters: kept short */
+    if (nf)
+        return ss_error_set(err, SS_STALLED, "the branch turns vertical at "
+                            "%.10g (a turn of %.1g, below the resolution): "
+                            "%zu points within %.1g of it, period %.7g to "
+                            "%.7g s, a stair not resolved; %zu folds before "
+                            "it, %.7g to %.7g", muV, fabs(muV - muU) /
+                            fabs(muU), n, STAIR_BAND * fabs(muU), tlo, thi,
+                            nf, fhi, flo);
+    return ss_error_set(err, SS_STALLED, "the branch turns vertical at "
+                        "%.10g (a turn of %.1g, below the resolution): %zu "
+                        "points within %.1g of it, period %.7g to %.7g s, "
+                        "a stair not resolved; no fold before it", muV,
+                        fabs(muV - muU) / fabs(muU), n,
+                        STAIR_BAND * fabs(muU), tlo, thi);
+}
+
 /* The special point `what` between U (s = 0) and s = h (V's place, V's
  * parameter muV); emitted.  A fold is emitted only where confirmed: found
  * (Brent converged), the tangent's parameter component there nought (its
@@ -503,6 +558,13 @@ static int locate_emit(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *t,
         double tol = 1e-10 * fmax(1, fabs(l.W.mu));
         int across = (dU < -tol && dV > tol) || (dU > tol && dV < -tol);
         c->unlocated = l.failed;
+        if ((l.failed || !(share < FOLD_MU_SHARE) || across)
+            && fabs(muV - U->mu) <= STAIR_RES * fabs(U->mu)) {
+            ss_bvp_orbit_free(&l.W);
+            ss_bvp_orbit_free(&l.tw);
+            c->unlocated = 0;
+            return stair_stop(c, U->mu, muV, err);
+        }
         if (l.failed || !(share < FOLD_MU_SHARE) || across) {
             double at = U->mu, sh = l.failed ? NAN : share;
             ss_bvp_orbit_free(&l.W);
@@ -717,9 +779,10 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
          * converged on an earlier point's mesh and its multipliers
          * computed again on a mesh adapted to it (an interpolation, one
          * Newton step and a solve: ss_bvp_multipliers_remeshed), cost two
-         * solves a point (25% of the branch).  After two failed tries of
-         * a step the mesh is kept for the rest of it (the failure may be
-         * the interpolation's).  Not from the equilibrium (the first
+         * solves a point (25% of the branch).  After a failed try the
+         * step is tried again, as long, on its start's own mesh, which is
+         * then kept for the rest of it (the failure may be the
+         * interpolation's, see below).  Not from the equilibrium (the first
          * step from a Hopf point: interpolated, its constants would take
          * rounding noise, whose correlation with V's oscillation has a
          * random sign), nor where the cycle has shrunk below half the
@@ -818,13 +881,25 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
              * mirror past mu_H (there mu_H from the signed amplitudes) */
             why = "the cycle shrinks too fast in one step";
         if (why && tracked) {
-            /* back to the step's start on its own mesh */
+            /* back to the step's start on its own mesh, and the same step
+             * tried there, not halved: the failure is the interpolation's
+             * (a step's mesh re-equidistributed for its prediction moves
+             * the nodes about a sharp layer by an amount that does not
+             * shrink with the step, and the interpolated U is off there
+             * by as much: on the smooth kappa_i branch with kappa_p = 50
+             * near kappa_i = 1.18697 and 1.18408, the stairs of the
+             * quasi-stick's release, the first correction was 0.27-0.42
+             * at any step down to 3e-7, against 3e-7 on the step's own
+             * mesh; halved for it, every step was refused twice and the
+             * steps collapsed there, from 1.19 and from 1.186).  Once per
+             * step: a second failure on the old mesh halves it. */
             ss_bvp_orbit_copy(&U, &Ub);
             ss_bvp_orbit_copy(&t, &tb);
             if (have_k)
                 ss_bvp_orbit_copy(&kv, &kb);
             tracked = 0;
-            track_fails++;
+            track_fails = 2;
+            continue;
         }
         if (why && adapted) {
             /* the first step from a new mesh failed: the orbit
