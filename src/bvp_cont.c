@@ -33,6 +33,7 @@ static inline double mind(double a, double b) { return b < a ? b : a; }
 #define STAIR_RES 1e-7         /* a parameter turn this small (relative):
                                   below the discretisation's resolution */
 #define STAIR_BAND 1e-6        /* the stair's points: within this of it */
+#define STAIR_MIN 8            /* a collapse after this many: on a stair */
 #define CREEP_STEP 1.0         /* creeping: steps below 1e4 CREEP_STEP hmin */
 #define CREEP_POINTS 200       /* ... this many in a row */
 
@@ -465,7 +466,8 @@ static double locate_eval(double s, void *vl)
  * and "folds" and "period doublings" came two a step.  The branch ends,
  * named: where, the points within STAIR_BAND of it and their periods,
  * and the folds located before it (the cascade that led there). */
-static int stair_stop(cont *c, double muU, double muV, ss_error *err)
+static int stair_stop(cont *c, double muU, double muV, const char *why,
+                      ss_error *err)
 {
     const ss_cont_result *r = c->res;
     size_t n = 0, nf = 0;
@@ -487,20 +489,38 @@ static int stair_stop(cont *c, double muU, double muV, ss_error *err)
             inband = 0;
     }
     /* the message holds 255 characters: kept short */
+    char w[48];
+    if (why)
+        snprintf(w, sizeof w, "%s", why);
+    else
+        snprintf(w, sizeof w, "a turn of %.1g, below the resolution",
+                 fabs(muV - muU) / fabs(muU));
     if (nf)
         return ss_error_set(err, SS_STALLED, "the branch turns vertical at "
-                            "%.10g (a turn of %.1g, below the resolution): "
-                            "%zu points within %.1g of it, period %.7g to "
-                            "%.7g s, a stair not resolved; %zu folds before "
-                            "it, %.7g to %.7g", muV, fabs(muV - muU) /
-                            fabs(muU), n, STAIR_BAND * fabs(muU), tlo, thi,
-                            nf, fhi, flo);
+                            "%.10g (%s): %zu points within %.1g of it, "
+                            "period %.7g to %.7g s, a stair not resolved; "
+                            "%zu folds before it, %.7g to %.7g", muV, w, n,
+                            STAIR_BAND * fabs(muU), tlo, thi, nf, fhi, flo);
     return ss_error_set(err, SS_STALLED, "the branch turns vertical at "
-                        "%.10g (a turn of %.1g, below the resolution): %zu "
-                        "points within %.1g of it, period %.7g to %.7g s, "
-                        "a stair not resolved; no fold before it", muV,
-                        fabs(muV - muU) / fabs(muU), n,
-                        STAIR_BAND * fabs(muU), tlo, thi);
+                        "%.10g (%s): %zu points within %.1g of it, period "
+                        "%.7g to %.7g s, a stair not resolved; no fold "
+                        "before it", muV, w, n, STAIR_BAND * fabs(muU), tlo,
+                        thi);
+}
+
+/* the regular points at the branch's end within STAIR_BAND of mu */
+static size_t stair_points(const cont *c, double mu)
+{
+    size_t n = 0;
+    for (size_t i = c->res->npoints; i-- > 0;) {
+        const ss_cont_point *q = &c->res->points[i];
+        if (q->label)
+            continue;
+        if (!(fabs(q->param - mu) <= STAIR_BAND * fabs(mu)))
+            break;
+        n++;
+    }
+    return n;
 }
 
 /* The special point `what` between U (s = 0) and s = h (V's place, V's
@@ -563,7 +583,7 @@ static int locate_emit(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *t,
             ss_bvp_orbit_free(&l.W);
             ss_bvp_orbit_free(&l.tw);
             c->unlocated = 0;
-            return stair_stop(c, U->mu, muV, err);
+            return stair_stop(c, U->mu, muV, NULL, err);
         }
         if (l.failed || !(share < FOLD_MU_SHARE) || across) {
             double at = U->mu, sh = l.failed ? NAN : share;
@@ -926,6 +946,14 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         }
         if (why) {
             h = (landing ? hs : h) * 0.5;
+            if (h < hmin && stair_points(&c, U.mu) >= STAIR_MIN) {
+                /* collapsed on a stair (the smooth kappa_i branch with
+                 * kappa_p = 50 from 1.1875, at 1.18407784: Newton failed
+                 * at every step down to 1e-7 after 15 points within 1e-6
+                 * of it): named as one */
+                st = stair_stop(&c, U.mu, U.mu, "the steps collapsed", err);
+                break;
+            }
             if (h < hmin) {
                 st = ss_error_set(err, SS_EMAXITER, "the steps collapsed at "
                                   "%.17g (period %.6g, below %g): %s", U.mu,

@@ -123,6 +123,37 @@ static void simulate_cycle(const ss_params *p, double level, double *T,
     *mean_ad = p->Omega_0 + (pc[1] - pc[0]) / *T;
 }
 
+/* The attractor's period at p by rk8pd at 1e-13 from rest: after t_skip
+ * of transient, the time between two upward crossings of theta_dot =
+ * level, each located by bisection. */
+static double attractor_period(const ss_params *p, double level,
+                               double t_skip, double t_max)
+{
+    ivp v;
+    v.p = *p;
+    v.sys = (gsl_odeiv2_system){rot_rhs, NULL, 4, &v.p};
+    double x0[4] = {0, 0, 0, 0}, y[4];
+    ss_smooth_to_rotating(p, 0, x0, y);
+    gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(
+        &v.sys, gsl_odeiv2_step_rk8pd, 1e-4, 1e-13, 1e-13);
+    double t = 0, h = 0.05, tc[2];
+    assert_int_equal(gsl_odeiv2_driver_apply(d, &t, t_skip, y), GSL_SUCCESS);
+    int nc = 0;
+    while (nc < 2 && t < t_max) {
+        double y0[4], t0 = t;
+        memcpy(y0, y, sizeof y0);
+        assert_int_equal(gsl_odeiv2_driver_apply(d, &t, t0 + h, y),
+                         GSL_SUCCESS);
+        if (event(&v, y0, 0, level) < 0 && event(&v, y, 0, level) >= 0) {
+            double yc[4];
+            tc[nc++] = bisect(&v, t0, y0, t, 0, level, yc);
+        }
+    }
+    gsl_odeiv2_driver_free(d);
+    assert_int_equal(nc, 2);
+    return tc[1] - tc[0];
+}
+
 static ss_params kp3000(void)
 {
     ss_params p;
@@ -243,12 +274,58 @@ static void frame_jacobian(void **state)
     }
 }
 
+/* kappa_p = 50 from kappa_i = 1.186 down: the cycles' stair at 1.1840778,
+ * where the period rises from 477.45 s at one parameter value to within
+ * the discretisation's resolution (some 1e-8 relative), ends the branch
+ * named, there (main before: the steps collapsed at 1.184078243, every
+ * step refused on its re-equidistributed mesh and halved for it).  The
+ * stair checked by rk8pd: the attractor's period just above it below the
+ * stair's periods, just below it above them. */
+static void stair_named(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.kappa_p = 50;
+    p.kappa_i = 1.186;
+    ss_cycle_model_opts mo;
+    ss_cycle_model_opts_default(&mo);
+    ss_cont_opts co;
+    memset(&co, 0, sizeof co);
+    co.from = 1.186;
+    co.to = 1.18;
+    co.max_points = 400;
+    ss_error err = {0, ""};
+    const double x0[4] = {0, 0, 0, 0};
+    ss_cont_result res;
+    int st = ss_cycle_collocation->cont(&p, &mo, "kappa_i", x0, 0, &co, &res,
+                                        &err);
+    const ss_cont_point *z = &res.points[res.npoints - 1];
+    print_message("%zu points, stop %d: %s\n", res.npoints, res.stop_reason,
+                  err.message);
+    assert_int_equal(st, SS_STALLED);
+    assert_int_equal(res.stop_reason, SS_STALLED);
+    assert_non_null(strstr(err.message, "turns vertical"));
+    assert_true(fabs(z->param - 1.1840778) <= 1e-6);
+    assert_true(res.npoints < 200);
+    ss_params q = p;
+    q.kappa_i = 1.1845;
+    double Ta = attractor_period(&q, 1.0, 3000, 4500);
+    q.kappa_i = 1.1837;
+    double Tb = attractor_period(&q, 1.0, 3000, 4500);
+    print_message("stair at %.10g, period %.10g; rk8pd: %.10g at 1.1845, "
+                  "%.10g at 1.1837\n", z->param, z->period, Ta, Tb);
+    assert_true(Ta < z->period && z->period < Tb);
+    ss_cont_result_free(&res);
+}
+
 int main(void)
 {
     gsl_set_error_handler_off();
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(frame_jacobian),
         cmocka_unit_test(lands_on_zero),
+        cmocka_unit_test(stair_named),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
