@@ -34,6 +34,9 @@ static inline double mind(double a, double b) { return b < a ? b : a; }
                                   below the discretisation's resolution */
 #define STAIR_BAND 1e-6        /* the stair's points: within this of it */
 #define STAIR_MIN 8            /* a collapse after this many: on a stair */
+#define TRACK_STREAK 2         /* after this many steps in a row whose new
+                                  mesh failed, a failure there is the
+                                  interpolation's: the step is not halved */
 #define CREEP_STEP 1.0         /* creeping: steps below 1e4 CREEP_STEP hmin */
 #define CREEP_POINTS 200       /* ... this many in a row */
 
@@ -685,7 +688,7 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
      * the step's start on its own mesh, restored where the step fails */
     ss_bvp_orbit Ub = {0}, tb = {0}, kb = {0}, tmp = {0}, Uc = {0}, tc = {0};
     const int track = c.bo.adapt_every > 0;
-    int tracked = 0, track_fails = 0;
+    int tracked = 0, track_fails = 0, track_streak = 0;
     int st = realloc_work(&c, o0->ntst);
     c.lu = ss__bvp_lu_new();
     if (!c.lu)
@@ -901,8 +904,9 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
              * mirror past mu_H (there mu_H from the signed amplitudes) */
             why = "the cycle shrinks too fast in one step";
         if (why && tracked) {
-            /* back to the step's start on its own mesh, and the same step
-             * tried there, not halved: the failure is the interpolation's
+            /* back to the step's start on its own mesh.  Where the
+             * corrector failed, the same step is tried there, not halved:
+             * the failure may be the interpolation's
              * (a step's mesh re-equidistributed for its prediction moves
              * the nodes about a sharp layer by an amount that does not
              * shrink with the step, and the interpolated U is off there
@@ -911,15 +915,21 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
              * quasi-stick's release, the first correction was 0.27-0.42
              * at any step down to 3e-7, against 3e-7 on the step's own
              * mesh; halved for it, every step was refused twice and the
-             * steps collapsed there, from 1.19 and from 1.186).  Once per
-             * step: a second failure on the old mesh halves it. */
+             * steps collapsed there, from 1.19 and from 1.186); a second
+             * failure, on the old mesh, halves it.  A step refused for its
+             * geometry (the tangent's turn, a correction longer than the
+             * step) is halved as before, and may try a new mesh once
+             * more. */
             ss_bvp_orbit_copy(&U, &Ub);
             ss_bvp_orbit_copy(&t, &tb);
             if (have_k)
                 ss_bvp_orbit_copy(&kv, &kb);
             tracked = 0;
-            track_fails = 2;
-            continue;
+            if (cs != SS_OK && track_streak >= TRACK_STREAK) {
+                track_fails = 2;
+                continue;
+            }
+            track_fails++;
         }
         if (why && adapted) {
             /* the first step from a new mesh failed: the orbit
@@ -1060,6 +1070,8 @@ int ss_bvp_continue(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         pU = pV;
         c.impatient = 1;    /* the next step's first try */
         adapted = 0;
+        /* steps in a row whose try on a new mesh failed */
+        track_streak = track_fails ? track_streak + 1 : 0;
         tracked = track_fails = 0;
         if (landing) {
             st = SS_OK;

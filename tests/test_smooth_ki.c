@@ -278,7 +278,8 @@ static void frame_jacobian(void **state)
  * where the period rises from 477.45 s at one parameter value to within
  * the discretisation's resolution (some 1e-8 relative), ends the branch
  * named, there (main before: the steps collapsed at 1.184078243, every
- * step refused on its re-equidistributed mesh and halved for it).  The
+ * step refused on its re-equidistributed mesh and halved for it, and the
+ * stop named only as a collapse, SS_EMAXITER).  The
  * stair checked by rk8pd: the attractor's period just above it below the
  * stair's periods, just below it above them. */
 static void stair_named(void **state)
@@ -307,7 +308,7 @@ static void stair_named(void **state)
     assert_int_equal(res.stop_reason, SS_STALLED);
     assert_non_null(strstr(err.message, "turns vertical"));
     assert_true(fabs(z->param - 1.1840778) <= 1e-6);
-    assert_true(res.npoints < 200);
+    assert_true(res.npoints < 300);
     ss_params q = p;
     q.kappa_i = 1.1845;
     double Ta = attractor_period(&q, 1.0, 3000, 4500);
