@@ -274,12 +274,12 @@ static void frame_jacobian(void **state)
     }
 }
 
-/* kappa_p = 50 from kappa_i = 1.186 down: the cycles' stair at 1.1840778,
+/* kappa_p = 50 from kappa_i = 1.185 down: the cycles' stair at 1.1840778,
  * where the period rises from 477.45 s at one parameter value to within
  * the discretisation's resolution (some 1e-8 relative), ends the branch
- * named, there (main before: the steps collapsed at 1.184078243, every
- * step refused on its re-equidistributed mesh and halved for it, and the
- * stop named only as a collapse, SS_EMAXITER).  The
+ * named, there as a stair (main before: SS_EMAXITER, "the steps
+ * collapsed at 1.18407811", every step refused on its re-equidistributed
+ * mesh and halved for it).  The
  * stair checked by rk8pd: the attractor's period just above it below the
  * stair's periods, just below it above them. */
 static void stair_named(void **state)
@@ -288,12 +288,12 @@ static void stair_named(void **state)
     ss_params p;
     ss_params_default(&p);
     p.kappa_p = 50;
-    p.kappa_i = 1.186;
+    p.kappa_i = 1.185;
     ss_cycle_model_opts mo;
     ss_cycle_model_opts_default(&mo);
     ss_cont_opts co;
     memset(&co, 0, sizeof co);
-    co.from = 1.186;
+    co.from = 1.185;
     co.to = 1.18;
     co.max_points = 400;
     ss_error err = {0, ""};
