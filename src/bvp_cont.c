@@ -14,6 +14,7 @@
  * or more it shrinks by 0.6. */
 #include <float.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <gsl/gsl_errno.h>
@@ -29,6 +30,13 @@ static inline double mind(double a, double b) { return b < a ? b : a; }
 #define COS_MAX_TURN 0.9       /* cos of the largest turn of the tangent */
 #define AMP_HOPF 1e-7          /* relative amplitude: the equilibrium */
 #define FOLD_MU_SHARE 1e-6     /* a fold's tangent: parameter share below */
+#define STAIR_RES 1e-7         /* a parameter turn this small (relative):
+                                  below the discretisation's resolution */
+#define STAIR_BAND 1e-6        /* the stair's points: within this of it */
+#define STAIR_MIN 8            /* a collapse after this many: on a stair */
+#define TRACK_STREAK 2         /* after this many steps in a row whose new
+                                  mesh failed, a failure there is the
+                                  interpolation's: the step is not halved */
 #define CREEP_STEP 1.0         /* creeping: steps below 1e4 CREEP_STEP hmin */
 #define CREEP_POINTS 200       /* ... this many in a row */
 
@@ -448,6 +456,76 @@ static double locate_eval(double s, void *vl)
     return l->what == 1 ? l->pi.pd : l->pi.torus;
 }
 
+/* A turn of the parameter within a step whose parameter change is below
+ * STAIR_RES of it: the branch runs vertical there, the period and the
+ * cycle's shape changing at one parameter value to within the
+ * discretisation's resolution (the step's mesh, re-equidistributed at
+ * every step, moves the parameter of the discrete cycle by some 1e-8
+ * relative: the smooth kappa_i branch with kappa_p = 50 at 1.18407780
+ * jittered so, over 1.2e-8, while its period rose 477.41 -> 477.53 s).
+ * Such a turn is not a fold the branch can name, nor one to walk
+ * through: past it the multipliers, from a monodromy whose stable part
+ * is below 1e-300 there, jumped between 0.98 and 4e5 from step to step,
+ * and "folds" and "period doublings" came two a step.  The branch ends,
+ * named: where, the points within STAIR_BAND of it and their periods,
+ * and the folds located before it (the cascade that led there). */
+static int stair_stop(cont *c, double muU, double muV, const char *why,
+                      ss_error *err)
+{
+    const ss_cont_result *r = c->res;
+    size_t n = 0, nf = 0;
+    double tlo = HUGE_VAL, thi = -HUGE_VAL, fhi = NAN, flo = NAN;
+    int inband = 1;
+    for (size_t i = r->npoints; i-- > 0;) {
+        const ss_cont_point *q = &r->points[i];
+        if (q->label && strcmp(q->label, "fold") == 0) {
+            if (!nf)
+                flo = q->param;
+            fhi = q->param, nf++;
+        }
+        if (!inband || q->label)
+            continue;
+        if (fabs(q->param - muU) <= STAIR_BAND * fabs(muU)) {
+            n++;
+            tlo = mind(tlo, q->period), thi = maxd(thi, q->period);
+        } else
+            inband = 0;
+    }
+    /* the message holds 255 characters: kept short */
+    char w[48];
+    if (why)
+        snprintf(w, sizeof w, "%s", why);
+    else
+        snprintf(w, sizeof w, "a turn of %.1g, below the resolution",
+                 fabs(muV - muU) / fabs(muU));
+    if (nf)
+        return ss_error_set(err, SS_STALLED, "the branch turns vertical at "
+                            "%.10g (%s): %zu points within %.1g of it, "
+                            "period %.7g to %.7g s, a stair not resolved; "
+                            "%zu folds before it, %.7g to %.7g", muV, w, n,
+                            STAIR_BAND * fabs(muU), tlo, thi, nf, fhi, flo);
+    return ss_error_set(err, SS_STALLED, "the branch turns vertical at "
+                        "%.10g (%s): %zu points within %.1g of it, period "
+                        "%.7g to %.7g s, a stair not resolved; no fold "
+                        "before it", muV, w, n, STAIR_BAND * fabs(muU), tlo,
+                        thi);
+}
+
+/* the regular points at the branch's end within STAIR_BAND of mu */
+static size_t stair_points(const cont *c, double mu)
+{
+    size_t n = 0;
+    for (size_t i = c->res->npoints; i-- > 0;) {
+        const ss_cont_point *q = &c->res->points[i];
+        if (q->label)
+            continue;
+        if (!(fabs(q->param - mu) <= STAIR_BAND * fabs(mu)))
+            break;
+        n++;
+    }
+    return n;
+}
+
 /* The special point `what` between U (s = 0) and s = h (V's place, V's
  * parameter muV); emitted.  A fold is emitted only where confirmed: found
  * (Brent converged), the tangent's parameter component there nought (its
@@ -503,6 +581,13 @@ static int locate_emit(cont *c, const ss_bvp_orbit *U, const ss_bvp_orbit *t,
         double tol = 1e-10 * fmax(1, fabs(l.W.mu));
         int across = (dU < -tol && dV > tol) || (dU > tol && dV < -tol);
         c->unlocated = l.failed;
+        if ((l.failed || !(share < FOLD_MU_SHARE) || across)
+            && fabs(muV - U->mu) <= STAIR_RES * fabs(U->mu)) {
+            ss_bvp_orbit_free(&l.W);
+            ss_bvp_orbit_free(&l.tw);
+            c->unlocated = 0;
+            return stair_stop(c, U->mu, muV, NULL, err);
+        }
         if (l.failed || !(share < FOLD_MU_SHARE) || across) {
             double at = U->mu, sh = l.failed ? NAN : share;
             ss_bvp_orbit_free(&l.W);
@@ -706,7 +791,7 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
      * the step's start on its own mesh, restored where the step fails */
     ss_bvp_orbit Ub = {0}, tb = {0}, kb = {0}, tmp = {0}, Uc = {0}, tc = {0};
     const int track = c.bo.adapt_every > 0;
-    int tracked = 0, track_fails = 0;
+    int tracked = 0, track_fails = 0, track_streak = 0;
     int st = realloc_work(&c, o0->ntst);
     c.lu = ss__bvp_lu_new();
     if (!c.lu)
@@ -831,9 +916,10 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
          * converged on an earlier point's mesh and its multipliers
          * computed again on a mesh adapted to it (an interpolation, one
          * Newton step and a solve: ss_bvp_multipliers_remeshed), cost two
-         * solves a point (25% of the branch).  After two failed tries of
-         * a step the mesh is kept for the rest of it (the failure may be
-         * the interpolation's).  Not from the equilibrium (the first
+         * solves a point (25% of the branch).  After a failed try the
+         * step is tried again, as long, on its start's own mesh, which is
+         * then kept for the rest of it (the failure may be the
+         * interpolation's, see below).  Not from the equilibrium (the first
          * step from a Hopf point: interpolated, its constants would take
          * rounding noise, whose correlation with V's oscillation has a
          * random sign), nor where the cycle has shrunk below half the
@@ -932,12 +1018,31 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
              * mirror past mu_H (there mu_H from the signed amplitudes) */
             why = "the cycle shrinks too fast in one step";
         if (why && tracked) {
-            /* back to the step's start on its own mesh */
+            /* back to the step's start on its own mesh.  Where the
+             * corrector failed, the same step is tried there, not halved:
+             * the failure may be the interpolation's
+             * (a step's mesh re-equidistributed for its prediction moves
+             * the nodes about a sharp layer by an amount that does not
+             * shrink with the step, and the interpolated U is off there
+             * by as much: on the smooth kappa_i branch with kappa_p = 50
+             * near kappa_i = 1.18697 and 1.18408, the stairs of the
+             * quasi-stick's release, the first correction was 0.27-0.42
+             * at any step down to 3e-7, against 3e-7 on the step's own
+             * mesh; halved for it, every step was refused twice and the
+             * steps collapsed there, from 1.19 and from 1.186); a second
+             * failure, on the old mesh, halves it.  A step refused for its
+             * geometry (the tangent's turn, a correction longer than the
+             * step) is halved as before, and may try a new mesh once
+             * more. */
             ss_bvp_orbit_copy(&U, &Ub);
             ss_bvp_orbit_copy(&t, &tb);
             if (have_k)
                 ss_bvp_orbit_copy(&kv, &kb);
             tracked = 0;
+            if (cs != SS_OK && track_streak >= TRACK_STREAK) {
+                track_fails = 2;
+                continue;
+            }
             track_fails++;
         }
         if (why && adapted) {
@@ -965,6 +1070,14 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         }
         if (why) {
             h = (landing ? hs : h) * 0.5;
+            if (h < hmin && stair_points(&c, U.mu) >= STAIR_MIN) {
+                /* collapsed on a stair (the smooth kappa_i branch with
+                 * kappa_p = 50 from 1.1875, at 1.18407784: Newton failed
+                 * at every step down to 1e-7 after 15 points within 1e-6
+                 * of it): named as one */
+                st = stair_stop(&c, U.mu, U.mu, "the steps collapsed", err);
+                break;
+            }
             if (h < hmin) {
                 st = ss_error_set(err, SS_EMAXITER, "the steps collapsed at "
                                   "%.17g (period %.6g, below %g): %s", U.mu,
@@ -1071,6 +1184,8 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
         pU = pV;
         c.impatient = 1;    /* the next step's first try */
         adapted = 0;
+        /* steps in a row whose try on a new mesh failed */
+        track_streak = track_fails ? track_streak + 1 : 0;
         tracked = track_fails = 0;
         if (landing) {
             st = SS_OK;
