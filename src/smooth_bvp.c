@@ -8,6 +8,7 @@
 #include <gsl/gsl_odeiv2.h>
 #include "stickslip/smooth_bvp.h"
 #include "gsl_calls.h"
+#include "smooth_bvp_stiff.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -485,15 +486,28 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     ss_smooth_cycle_opts so;
     ss_smooth_cycle_opts_default(&so);
     so.rtol = rtol, so.atol = atol;
-    double y[4], xs[3];
+    double y[4], xs[3] = {0, 0, 0};
     ss_smooth_to_rotating(&p, 0, x0, y);
     int st = ss_smooth_flow_to_section(&p, &so, y, t_skip > 0 ? t_skip : 300,
                                        xs, NULL, err);
     ss_smooth_return r;
     double Px[3];
+    memset(&r, 0, sizeof r);
     if (st == SS_OK)
         st = ss_smooth_return_map(&p, &so, xs, Px, NULL, &r, err);
-    if (st == SS_NEVER)
+    /* stiff (W = 1e9, J_B = 1e-6): rk8pd stopped at its stability limit;
+     * the attractor by the auto stepper, one period by bsimp
+     * (smooth_bvp_stiff.c) */
+    ss__stiff_flow *sf = NULL;
+    double yr[4] = {xs[0], xs[1], xs[2], 0};
+    if (st == SS_EMAXITER) {
+        int k = 1;
+        st = ss__smooth_stiff_attractor(&p, x0, t_skip > 0 ? t_skip : 300,
+                                        yr, &r.period, &k, err);
+        if (st == SS_OK && !(sf = ss__stiff_flow_new(&p, yr, r.period)))
+            st = ss_error_set(err, SS_ENOMEM, "out of memory");
+    }
+    if (st == SS_NEVER && !sf)
         return ss_error_set(err, SS_NEVER, "at %s = %.10g the motion settles "
                             "into the steady rotation (theta_dot no longer "
                             "crosses Omega_0): no cycle is reached", name, mu);
@@ -502,8 +516,7 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     /* the oscillation left after the transient: a damped spiral into a
      * stable steady rotation still crosses the section, but its excursion
      * keeps shrinking */
-    double yr[4] = {xs[0], xs[1], xs[2], 0};
-    if (have_steady && ss.stable) {
+    if (!sf && have_steady && ss.stable) {
         double dev = fmax(fabs(yr[0] - ss.d[0]), fabs(yr[2] - ss.d[1]));
         double scale = fabs(ss.d[0]) + fabs(ss.d[1]) + 1;
         if (r.max_theta_dot - p.Omega_0 < 1e-4 * (1 + p.Omega_0)
@@ -519,7 +532,7 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     /* the cycle closed by shooting where the transient has not yet
      * converged onto it (a multiplier near 1): Newton on the section map
      * from the state reached; where that fails, the state as it is */
-    {
+    if (!sf) {
         ss_smooth_orbit so2;
         ss_error e2;
         if (ss_smooth_orbit_newton(&p, &so, xs, &so2, &e2) == SS_OK
@@ -527,23 +540,38 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
             memcpy(xs, so2.x, sizeof so2.x);
             r.period = so2.period;
         }
+        yr[0] = xs[0], yr[1] = xs[1], yr[2] = xs[2];
     }
-    yr[0] = xs[0], yr[1] = xs[1], yr[2] = xs[2];
-    /* one period sampled onto the mesh */
+    /* one period sampled onto the mesh: rk8pd, or the stiff flow (bsimp)
+     * on a first mesh from its own steps */
     gsl_odeiv2_system gs = {ode_f, NULL, 4, &p};
     sampler sm;
     memset(&sm, 0, sizeof sm);
-    sm.d = ss__driver_alloc_standard_new(&gs, gsl_odeiv2_step_rk8pd, 1e-3,
-                                         atol, rtol, 1, 0);
+    if (!sf)
+        sm.d = ss__driver_alloc_standard_new(&gs, gsl_odeiv2_step_rk8pd,
+                                             1e-3, atol, rtol, 1, 0);
     sm.T = r.period;
     memcpy(sm.y, yr, sizeof yr);
+    int (*sample)(double, double *, void *) = sf ? ss__stiff_flow_sample
+                                                  : sample_fn;
+    void *sctx = sf ? (void *)sf : (void *)&sm;
     if ((st = ss_bvp_orbit_alloc(o, 4, op.ntst, op.ncol)) != SS_OK) {
-        gsl_odeiv2_driver_free(sm.d);
+        if (sm.d)
+            gsl_odeiv2_driver_free(sm.d);
+        ss__stiff_flow_free(sf);
         return ss_error_set(err, st, "cannot allocate the orbit");
     }
-    st = sm.d ? ss_bvp_orbit_sample(o, sample_fn, &sm) : 1;
-    /* a mesh for the sampled cycle, as many intervals as its error
-     * estimate asks for (at least NTST), sampled again by integration */
+    ss_error es = {0, ""};
+    if (sf && ss__stiff_flow_mesh(sf, o->ntst, o->mesh, &es) != SS_OK) {
+        if (sm.d)
+            gsl_odeiv2_driver_free(sm.d);
+        ss__stiff_flow_free(sf);
+        ss_bvp_orbit_free(o);
+        if (err)
+            *err = es;
+        return es.status;
+    }
+    st = sf || sm.d ? ss_bvp_orbit_sample(o, sample, sctx) : 1;
     /* the mesh: as many intervals as the sampled cycle's error estimate
      * asks for (at least NTST), the density read again off each new
      * sample (a coarse mesh misses the sharp ends of a long quasi-stick);
@@ -559,13 +587,20 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
         int fine = round == 2 ? (int)fmin(2.0 * want, 32.0 * op.ntst) : want;
         st = ss_bvp_adapt(o, fine, NULL) != SS_OK;
         if (!st) {
-            gsl_odeiv2_driver_reset(sm.d);
-            sm.t = 0;
-            memcpy(sm.y, yr, sizeof yr);
-            st = ss_bvp_orbit_sample(o, sample_fn, &sm);
+            if (sf)
+                ss__stiff_flow_rewind(sf);
+            else {
+                gsl_odeiv2_driver_reset(sm.d);
+                sm.t = 0;
+                memcpy(sm.y, yr, sizeof yr);
+            }
+            st = ss_bvp_orbit_sample(o, sample, sctx);
         }
     }
-    gsl_odeiv2_driver_free(sm.d);
+    int stiff = sf != NULL;
+    ss__stiff_flow_free(sf);
+    if (sm.d)
+        gsl_odeiv2_driver_free(sm.d);
     if (st) {
         ss_bvp_orbit_free(o);
         return ss_error_set(err, SS_ESTEP, "integrating the first cycle "
@@ -578,14 +613,18 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     for (int pass = 0; pass < 3; pass++) {
         if (pass > 0) {
             ss_bvp_orbit keep = {0};
-            if (pass == 1 && ss_bvp_orbit_copy(&keep, o) != SS_OK) {
+            /* (stiff: the last re-equidistribution may leave Newton's
+             * basin, as may the coarse mesh; the orbit converged before
+             * it is kept) */
+            int fallback = pass == 1 || stiff;
+            if (fallback && ss_bvp_orbit_copy(&keep, o) != SS_OK) {
                 ss_bvp_orbit_free(o);
                 return ss_error_set(err, SS_ENOMEM, "out of memory");
             }
             st = ss_bvp_adapt(o, pass == 1 ? want : 0, NULL);
             if (st == SS_OK)
                 st = ss_bvp_newton(sys, &op2, o, NULL, err);
-            if (pass == 1 && st != SS_OK) {
+            if (fallback && st != SS_OK) {
                 /* the coarse mesh would not do: keep the fine one */
                 ss_bvp_orbit_free(o);
                 *o = keep;

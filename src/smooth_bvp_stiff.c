@@ -1,0 +1,302 @@
+/* smooth_bvp_stiff.c: the first cycle of a stiff smooth model (see
+ * smooth_bvp_stiff.h): the attractor reached by simulation with the
+ * stiff-capable auto stepper (ss_smooth_run: rk8pd, bsimp while stiff),
+ * and one period integrated by bsimp with the analytic Jacobian, whose
+ * accepted steps give the collocation its first mesh and whose dense
+ * re-integration gives the mesh's nodes.
+ *
+ * Why.  At W = 1e9 the quasi-stick's creep is a damper of rate
+ * W F'(0) / J_B = 1.7e6 /s (eq. (2) with (6): F'(0) = beta (1 + A)); at
+ * J_B = 1e-6, 7.8e10 /s.  rk8pd, the section map's integrator, is held to
+ * steps of 3 / rate by stability: 3e10 steps for one 96,553 s period at
+ * W = 1e9, 7e10 for one 2.66 s period at J_B = 1e-6.  bsimp, being
+ * implicit, takes its steps by accuracy: about 300 and 200 a period.
+ * Collocation at Gauss points is A-stable itself, so the cycle is then a
+ * boundary-value problem like any other, once the mesh sees its sharp
+ * transitions (J_B = 1e-6: theta_dot from 0.25 to 2.8e5 rad/s in 5e-8 s,
+ * a slip of 1.8e-4 s in the 2.66 s period). */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+#include "smooth_bvp_stiff.h"
+#include "gsl_calls.h"
+
+/* ---- the attractor ------------------------------------------------------- */
+
+#define HIST 8   /* section crossings kept: cycles of up to HIST / 2 returns */
+
+typedef struct crossings {
+    const ss_params *p;
+    double t_skip, level;
+    long n;                   /* upward crossings after t_skip */
+    double t[HIST], y[HIST][4];
+    int returns;              /* > 0: repeating with this many returns */
+    double agree;             /* how well, relative, at the last crossing */
+    long max_n;
+} crossings;
+
+/* relative difference of crossings i and j (ring indices), in the section
+ * state (p, p', q) and in the return times */
+static double diff_at(const crossings *c, long a, long b, long k)
+{
+    int ia = (int)(a % HIST), ib = (int)(b % HIST);
+    int ia1 = (int)((a - k + HIST) % HIST), ib1 = (int)((b - k + HIST) % HIST);
+    double d = 0, s = 1;
+    for (int i = 0; i < 3; i++) {
+        d = fmax(d, fabs(c->y[ia][i] - c->y[ib][i]));
+        s = fmax(s, fabs(c->y[ia][i]));
+    }
+    double Ta = c->t[ia] - c->t[ia1], Tb = c->t[ib] - c->t[ib1];
+    return fmax(d / s, fabs(Ta - Tb) / fabs(Ta));
+}
+
+static int on_crossing(const ss_smooth_event *ev, void *vc)
+{
+    crossings *c = vc;
+    if (ev->direction <= 0 || ev->t < c->t_skip
+        || (ev->kind == SS_SMOOTH_THRESHOLD && !(ev->level > 0)))
+        return 0;
+    int i = (int)(c->n % HIST);
+    c->t[i] = ev->t;
+    ss_smooth_to_rotating(c->p, ev->t, ev->x, c->y[i]);
+    c->n++;
+    /* the smallest number of returns k after which the section state and
+     * the return time repeat (k and 2k back: a k-return cycle) */
+    c->returns = 0;
+    for (int k = 1; k <= HIST / 2 && c->n > 2 * k; k++) {
+        long last = c->n - 1;
+        double d = fmax(diff_at(c, last, last - k, k),
+                        diff_at(c, last - k, last - 2 * k, k));
+        if (k == 1 || d < c->agree)
+            c->agree = d;
+        if (d <= SS_STIFF_REPEAT) {
+            c->returns = k;
+            c->agree = d;
+            return 1;
+        }
+    }
+    return c->n >= c->max_n;
+}
+
+int ss__smooth_stiff_attractor(const ss_params *p, const double x0[4],
+                               double t_skip, double y_sec[4], double *T,
+                               int *returns, ss_error *err)
+{
+    ss_smooth_options so;
+    ss_smooth_options_default(&so);
+    so.rtol = so.atol = SS_STIFF_TOL;
+    so.max_steps = SS_STIFF_MAX_STEPS;
+    /* the section theta_dot = Omega_0 as the threshold level: its upward
+     * crossings are the events (at Omega_0 = 0 they are the reversals) */
+    so.eps_stick = p->Omega_0;
+    crossings c;
+    memset(&c, 0, sizeof c);
+    c.p = p;
+    c.t_skip = t_skip > 0 ? t_skip : 0;
+    c.max_n = SS_STIFF_MAX_RETURNS;
+    c.agree = HUGE_VAL;
+    so.on_event = on_crossing;
+    so.ctx = &c;
+    ss_smooth_result res;
+    int st = ss_smooth_run(p, 0, x0, SS_STIFF_HORIZON, &so, &res, err);
+    if (st < 0)
+        return st;   /* a named failure of the simulation (err says) */
+    if (c.n < 3)
+        return ss_error_set(err, SS_NEVER, "simulated (stepper auto) to t = "
+                            "%.6g s: %ld upward crossings of theta_dot = "
+                            "Omega_0 after t = %g s, no cycle (steady "
+                            "rotation)", res.t, c.n, c.t_skip);
+    int k = c.returns;
+    if (k == 0) {
+        /* not repeating to SS_STIFF_REPEAT by the bound: close enough for
+         * Newton on the mesh (which decides), or a named reason */
+        if (!(c.agree <= SS_STIFF_REPEAT_LOOSE))
+            return ss_error_set(err, SS_EMAXITER, "simulated (stepper auto)"
+                                " to t = %.6g s, %ld returns to theta_dot = "
+                                "Omega_0: the returns do not repeat (best "
+                                "agreement %.3g relative): no cycle to start "
+                                "the collocation from", res.t, c.n,
+                                c.agree);
+        k = 1;
+    }
+    long last = c.n - 1;
+    int il = (int)(last % HIST), ik = (int)((last - k) % HIST);
+    memcpy(y_sec, c.y[il], 4 * sizeof *y_sec);
+    y_sec[3] = 0;   /* on the section (the event's bracket: 1e-12 s) */
+    *T = c.t[il] - c.t[ik];
+    *returns = k;
+    return SS_OK;
+}
+
+/* ---- one period by bsimp ------------------------------------------------- */
+
+static int ode_f(double t, const double y[], double f[], void *vp)
+{
+    (void)t;
+    return ss_smooth_rotating_rhs(vp, y, f) == SS_OK ? GSL_SUCCESS
+                                                     : GSL_EBADFUNC;
+}
+
+static int ode_j(double t, const double y[], double *J, double *dfdt,
+                 void *vp)
+{
+    (void)t;
+    ss_smooth_rotating_jacobian(vp, y, J);
+    for (int i = 0; i < 4; i++)
+        dfdt[i] = 0;
+    for (int i = 0; i < 16; i++)
+        if (!isfinite(J[i]))
+            return GSL_EBADFUNC;
+    return GSL_SUCCESS;
+}
+
+struct ss__stiff_flow {
+    ss_params p;
+    gsl_odeiv2_system sys;
+    gsl_odeiv2_driver *d;
+    double y0[4], T, t, y[4];
+};
+
+ss__stiff_flow *ss__stiff_flow_new(const ss_params *p, const double y0[4],
+                                   double T)
+{
+    ss__stiff_flow *f = calloc(1, sizeof *f);
+    if (!f)
+        return NULL;
+    f->p = *p;
+    f->sys = (gsl_odeiv2_system){ode_f, ode_j, 4, &f->p};
+    f->d = ss__driver_alloc_standard_new(&f->sys, gsl_odeiv2_step_bsimp,
+                                         1e-6 * T, SS_STIFF_TOL, SS_STIFF_TOL,
+                                         1, 0);
+    if (!f->d) {
+        free(f);
+        return NULL;
+    }
+    gsl_odeiv2_driver_set_nmax(f->d, SS_STIFF_MAX_STEPS);
+    memcpy(f->y0, y0, sizeof f->y0);
+    f->T = T;
+    ss__stiff_flow_rewind(f);
+    /* the orbit starts half a period after the section: the section lies
+     * in the release (theta_dot through Omega_0 a few 1e-9 s after the
+     * fold of the quasi-stick's slow manifold at v*, where F' = 0), and
+     * there the periodicity joins the two ends of the sampled period,
+     * whose mismatch the fold amplifies (J_B = 1e-6: Newton on the mesh
+     * diverged from the section, from half a period on it converges in
+     * 3 iterations); half a period on, the motion creeps in stick, which
+     * contracts every mismatch */
+    if (ss__stiff_flow_sample(0.5, f->y0, f)) {
+        ss__stiff_flow_free(f);
+        return NULL;
+    }
+    ss__stiff_flow_rewind(f);
+    return f;
+}
+
+void ss__stiff_flow_free(ss__stiff_flow *f)
+{
+    if (!f)
+        return;
+    gsl_odeiv2_driver_free(f->d);
+    free(f);
+}
+
+void ss__stiff_flow_rewind(ss__stiff_flow *f)
+{
+    gsl_odeiv2_driver_reset(f->d);
+    f->t = 0;
+    memcpy(f->y, f->y0, sizeof f->y);
+}
+
+int ss__stiff_flow_sample(double s, double *y, void *vf)
+{
+    ss__stiff_flow *f = vf;
+    double target = s * f->T;
+    if (target > f->t
+        && ss__driver_apply(f->d, &f->t, target, f->y) != GSL_SUCCESS)
+        return 1;
+    memcpy(y, f->y, sizeof f->y);
+    return 0;
+}
+
+/* The accepted steps of bsimp over one period, equidistributed: a mesh
+ * point every (nsteps / ntst) steps, nine tenths of the points so placed
+ * and one tenth uniformly in time, so that the long creep keeps some. */
+int ss__stiff_flow_mesh(ss__stiff_flow *f, int ntst, double *mesh,
+                        ss_error *err)
+{
+    size_t cap = 1024, n = 0;
+    double *ts = malloc(cap * sizeof *ts);
+    gsl_odeiv2_step *s = gsl_odeiv2_step_alloc(gsl_odeiv2_step_bsimp, 4);
+    gsl_odeiv2_control *c = ss__control_standard_new(SS_STIFF_TOL,
+                                                     SS_STIFF_TOL, 1, 0);
+    gsl_odeiv2_evolve *e = gsl_odeiv2_evolve_alloc(4);
+    int st = ts && s && c && e ? SS_OK : SS_ENOMEM;
+    double t = 0, h = 1e-6 * f->T, y[4];
+    memcpy(y, f->y0, sizeof y);
+    if (st == SS_OK)
+        ts[n++] = 0;
+    while (st == SS_OK && t < f->T) {
+        double t0 = t;
+        int gs = ss__evolve_apply(e, c, s, &f->sys, &t, f->T, &h, y);
+        if (gs != GSL_SUCCESS || !(t > t0)) {
+            st = ss_error_set(err, SS_ESTEP, "stiff cycle: bsimp failed at "
+                              "t = %.17g of the period %.17g (h = %g): %s",
+                              t0, f->T, h, gsl_strerror(gs));
+            break;
+        }
+        if (n == cap) {
+            double *q = realloc(ts, 2 * cap * sizeof *ts);
+            if (!q) {
+                st = SS_ENOMEM;
+                break;
+            }
+            ts = q, cap *= 2;
+        }
+        ts[n++] = t;
+        if (n > SS_STIFF_MAX_STEPS)
+            st = ss_error_set(err, SS_EMAXITER, "stiff cycle: %lu bsimp "
+                              "steps by t = %.17g of the period %.17g",
+                              SS_STIFF_MAX_STEPS, t, f->T);
+    }
+    if (st == SS_ENOMEM)
+        ss_error_set(err, SS_ENOMEM, "out of memory");
+    if (st == SS_OK) {
+        /* cum(t) = 0.9 (steps before t) / nsteps + 0.1 t / T, piecewise
+         * linear between the step ends, inverted at i / ntst */
+        size_t K = n - 1;
+        size_t j = 0;
+        mesh[0] = 0;
+        for (int i = 1; i < ntst; i++) {
+            double target = (double)i / ntst;
+            for (;;) {
+                double cj1 = 0.9 * (double)(j + 1) / K + 0.1 * ts[j + 1] / f->T;
+                if (cj1 >= target || j + 1 >= K)
+                    break;
+                j++;
+            }
+            double cj = 0.9 * (double)j / K + 0.1 * ts[j] / f->T;
+            double cj1 = 0.9 * (double)(j + 1) / K + 0.1 * ts[j + 1] / f->T;
+            double a = cj1 > cj ? (target - cj) / (cj1 - cj) : 0;
+            a = fmin(1, fmax(0, a));
+            mesh[i] = (ts[j] + a * (ts[j + 1] - ts[j])) / f->T;
+        }
+        mesh[ntst] = 1;
+        for (int i = 1; i <= ntst; i++)
+            if (!(mesh[i] > mesh[i - 1])) {
+                st = ss_error_set(err, SS_ENUMERIC, "stiff cycle: the mesh "
+                                  "from the steps is not increasing at %d",
+                                  i);
+                break;
+            }
+    }
+    if (e)
+        gsl_odeiv2_evolve_free(e);
+    if (c)
+        gsl_odeiv2_control_free(c);
+    if (s)
+        gsl_odeiv2_step_free(s);
+    free(ts);
+    return st;
+}
