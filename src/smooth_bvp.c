@@ -488,8 +488,19 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     so.rtol = rtol, so.atol = atol;
     double y[4], xs[3] = {0, 0, 0};
     ss_smooth_to_rotating(&p, 0, x0, y);
-    int st = ss_smooth_flow_to_section(&p, &so, y, t_skip > 0 ? t_skip : 300,
-                                       xs, NULL, err);
+    /* rk8pd's steps in quasi-stick are held by stability to about 3.5 /
+     * lambda_s, lambda_s = (beta_v + W F'(0)) / J_B the creep's damping
+     * rate (eqs. (2), (6): F'(0) = beta (1 + A)); where the transient alone
+     * would take more steps than the section map's budget the problem is
+     * stiff from the start, and the explicit attempt (1e6 steps, a second)
+     * is skipped */
+    double t_tr = t_skip > 0 ? t_skip : 300;
+    double lam_s = (p.beta_v + p.W * p.beta * (1 + p.A)) / p.J_B;
+    int st = lam_s * t_tr / 3.5 > (double)SS_SMOOTH_CYCLE_MAX_STEPS
+                 ? ss_error_set(err, SS_EMAXITER, "stiff: creep damping "
+                                "rate %.3g /s", lam_s)
+                 : ss_smooth_flow_to_section(&p, &so, y, t_tr, xs, NULL,
+                                             err);
     ss_smooth_return r;
     double Px[3];
     memset(&r, 0, sizeof r);

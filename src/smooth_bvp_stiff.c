@@ -101,6 +101,18 @@ int ss__smooth_stiff_attractor(const ss_params *p, const double x0[4],
     so.ctx = &c;
     ss_smooth_result res;
     int st = ss_smooth_run(p, 0, x0, SS_STIFF_HORIZON, &so, &res, err);
+    if (st == SS_EMAXITER) {
+        /* auto kept rk8pd where its steps were near the stability limit
+         * but not yet past its switching test (W = 1e7: 2e6 steps by
+         * t = 2756 s); bsimp throughout (W = 1e7: 0.2 s) */
+        memset(&c, 0, sizeof c);
+        c.p = p;
+        c.t_skip = t_skip > 0 ? t_skip : 0;
+        c.max_n = SS_STIFF_MAX_RETURNS;
+        c.agree = HUGE_VAL;
+        so.stepper = SS_SMOOTH_AUTO_IMPLICIT;
+        st = ss_smooth_run(p, 0, x0, SS_STIFF_HORIZON, &so, &res, err);
+    }
     if (st < 0)
         return st;   /* a named failure of the simulation (err says) */
     if (c.n < 3)

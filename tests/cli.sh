@@ -130,12 +130,21 @@ awk '!/^#/ && $2 == $3 {bad = 1} END{exit bad}' "$tmp/stf" && ok || ko "stiff sm
 grep -q 'stepper auto: [1-9][0-9]* of [0-9]* steps by bsimp' "$tmp/stfe" && ok || ko "stiff smooth: --stats names the switch"
 $S simulate --model smooth -s J_B=0.01 --t-end 1 --events --json | grep -q '"to_implicit":[1-9]' && ok || ko "stiff smooth: json switch"
 $S simulate --model smooth -s W=1e9 --events --t-end 10 >"$tmp/w9" 2>/dev/null && [ "$(grep -vc '^#' "$tmp/w9")" -le 4 ] && ok || ko "W=1e9: no chatter"
-$S orbit --model smooth -s W=1e9 >/dev/null 2>"$tmp/o9"; [ $? = 1 ] && grep -q SS_EMAXITER "$tmp/o9" && ok || ko "W=1e9 orbit: a named reason"
-# ... and what the attractor is, by the simulation's auto stepper: a
-# slip-stick cycle of 96552.7 s (slip 74.4 s); J_B = 1e-6: 2.66 s, slips
-# of 1.8e-4 s (issue 23.3)
+# orbit --model smooth at W = 1e9 and J_B = 1e-6: the collocation (the
+# default) finds the cycle from the auto stepper's attractor and bsimp's
+# period (tests/test_stiff.c checks it against msbdf): W = 1e9, a 96552.7 s
+# cycle, stable; J_B = 1e-6, 2.649 s, multipliers 0.819 and 0.0231
+$S orbit --model smooth -s W=1e9 >"$tmp/o9c" 2>"$tmp/o9" && awk -F'\t' '!/^#/ {ok = $1 > 96552.6 && $1 < 96552.8 && $4 == 1} END{exit !ok}' "$tmp/o9c" && ok || ko "W=1e9 orbit: the cycle by collocation: $(cat "$tmp/o9c" "$tmp/o9")"
+$S orbit --model smooth -s J_B=1e-6 >"$tmp/o9c" 2>"$tmp/o9" && awk -F'\t' '!/^#/ {ok = $1 > 2.649 && $1 < 2.6492 && $4 == 1 && $9 > 0.818 && $9 < 0.820} END{exit !ok}' "$tmp/o9c" && ok || ko "J_B=1e-6 orbit: the cycle by collocation: $(cat "$tmp/o9c" "$tmp/o9")"
+# shooting on the section map (rk8pd) still stops on its budget, with a
+# named reason and what the attractor is, by the simulation's auto
+# stepper: a slip-stick cycle of 96552.7 s (slip 74.4 s); J_B = 1e-6:
+# 2.66 s, slips of 1.8e-4 s (issue 23.3)
+$S orbit --model smooth --method shooting -s W=1e9 >/dev/null 2>"$tmp/o9"; [ $? = 1 ] && grep -q SS_EMAXITER "$tmp/o9" && ok || ko "W=1e9 orbit --method shooting: a named reason"
 grep -q 'note: simulated with the default stepper (auto) .* slip-stick: its last stick onsets 96552.7 s apart .* a cycle' "$tmp/o9" && ok || ko "W=1e9 orbit: the attractor named: $(cat "$tmp/o9")"
-$S orbit --model smooth -s J_B=1e-6 >/dev/null 2>"$tmp/o9"; [ $? = 1 ] && grep -q 'SS_EMAXITER.*stiff' "$tmp/o9" && grep -q 'the motion is slip-stick: its last stick onsets 2.66[0-9]* s apart' "$tmp/o9" && ok || ko "J_B=1e-6 orbit: a named reason and the attractor: $(cat "$tmp/o9")"
+$S orbit --model smooth --method shooting -s J_B=1e-6 >/dev/null 2>"$tmp/o9"; [ $? = 1 ] && grep -q 'SS_EMAXITER.*stiff' "$tmp/o9" && grep -q 'the motion is slip-stick: its last stick onsets 2.66[0-9]* s apart' "$tmp/o9" && ok || ko "J_B=1e-6 orbit --method shooting: a named reason and the attractor: $(cat "$tmp/o9")"
+# beyond what the stiff start reaches: a named reason, in bounded time
+$S orbit --model smooth -s W=1e10 >/dev/null 2>"$tmp/o9"; [ $? = 1 ] && grep -q 'SS_EMAXITER' "$tmp/o9" && ok || ko "W=1e10 orbit: a named reason: $(cat "$tmp/o9")"
 expect_status 2 $S simulate --model smooth --stepper euler
 expect_message euler $S simulate --model smooth --stepper euler
 expect_status 2 $S simulate --model smooth --rtol 0

@@ -31,6 +31,10 @@
 #include <string.h>
 #include <time.h>
 #include <cmocka.h>
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_odeiv2.h>
+#include <lapacke.h>
+#undef I /* (complex.h's, from lapacke.h: a variable below is I) */
 #include "stickslip/stickslip.h"
 #include "stickslip/smooth.h"
 #include "stickslip/smooth_cycles.h"
@@ -1830,6 +1834,189 @@ static void orbit_transient_watched(void **state)
     ss_piecewise_free(pw);
 }
 
+
+/* ---- the stiff smooth cycle, by collocation, against msbdf ------------- */
+
+/* The reference: GSL's msbdf (variable-order BDF, the analytic Jacobian;
+ * not the bsimp and auto that the library's stiff route uses) at 1e-12
+ * from the section state x (q' = 0) to the next upward crossing of
+ * q' = 0, located by bisection on re-integrations from the step's start
+ * to 1e-13 of the step.  P: the section state there, T: the return time,
+ * vmax: the largest theta_dot at the step ends (a lower bound). */
+static int ref_ode_f(double t, const double y[], double f[], void *vp)
+{
+    (void)t;
+    return ss_smooth_rotating_rhs(vp, y, f) == SS_OK ? GSL_SUCCESS
+                                                     : GSL_EBADFUNC;
+}
+
+static int ref_ode_j(double t, const double y[], double *J, double *dfdt,
+                     void *vp)
+{
+    (void)t;
+    ss_smooth_rotating_jacobian(vp, y, J);
+    memset(dfdt, 0, 4 * sizeof *dfdt);
+    return GSL_SUCCESS;
+}
+
+static int ref_return(const ss_params *p, const double x[3], double P[3],
+                      double *T, double *vmax)
+{
+    ss_params q = *p;
+    gsl_odeiv2_system sys = {ref_ode_f, ref_ode_j, 4, &q};
+    const double tol = 1e-12;
+    /* the stepping driver's own step, control and evolve (msbdf wants
+     * its driver set) */
+    gsl_odeiv2_driver *dm = gsl_odeiv2_driver_alloc_y_new(
+        &sys, gsl_odeiv2_step_msbdf, 1e-9, tol, tol);
+    gsl_odeiv2_step *s = dm->s;
+    gsl_odeiv2_control *c = dm->c;
+    gsl_odeiv2_evolve *e = dm->e;
+    gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(
+        &sys, gsl_odeiv2_step_msbdf, 1e-9, tol, tol);
+    double y[4] = {x[0], x[1], x[2], 0}, t = 0, h = 1e-9;
+    int st = -1, left = 0;
+    unsigned long steps = 0;
+    *vmax = -HUGE_VAL;
+    while (t < 1e7 && steps++ < 5000000UL) {
+        double ya[4], ta = t;
+        memcpy(ya, y, sizeof ya);
+        if (gsl_odeiv2_evolve_apply(e, c, s, &sys, &t, 1e7, &h, y)
+            != GSL_SUCCESS)
+            break;
+        *vmax = fmax(*vmax, y[3] + p->Omega_0);
+        if (y[3] < 0)
+            left = 1;   /* below the section: the return is the next rise */
+        if (!(left && ya[3] < 0 && y[3] >= 0))
+            continue;
+        double lo = 0, hi = t - ta, yb[4];
+        while (hi - lo > 1e-13 * (t - ta)) {
+            double mid = 0.5 * (lo + hi), tm = 0;
+            memcpy(yb, ya, sizeof yb);
+            gsl_odeiv2_driver_reset(d);
+            if (gsl_odeiv2_driver_apply(d, &tm, mid, yb) != GSL_SUCCESS)
+                goto out;
+            if (yb[3] < 0)
+                lo = mid;
+            else
+                hi = mid;
+        }
+        double tm = 0;
+        memcpy(yb, ya, sizeof yb);
+        gsl_odeiv2_driver_reset(d);
+        if (gsl_odeiv2_driver_apply(d, &tm, hi, yb) != GSL_SUCCESS)
+            goto out;
+        memcpy(P, yb, 3 * sizeof *P);
+        *T = ta + hi;
+        st = 0;
+        break;
+    }
+out:
+    gsl_odeiv2_driver_free(d);
+    gsl_odeiv2_driver_free(dm);
+    return st;
+}
+
+/* orbit --model smooth at W = 1e9 and J_B = 1e-6 ended in SS_EMAXITER
+ * (rk8pd at its stability limit; issue 23.3).  Collocation, started from
+ * the auto stepper's attractor and one period by bsimp, must find the
+ * cycle; msbdf from its section state must return to it (closure), in
+ * its period, with its max theta_dot, and the multipliers of the
+ * reference return map by central differences must be the collocation's.
+ * The bounds: closure and period 1e-7 relative (the mesh's error
+ * estimate 1e-3 of the range, Newton 1e-10), theta_dot's peak 1e-4
+ * (the reference samples step ends only), multipliers 2e-3 absolute
+ * (the differences' step 1e-5 of the state: their truncation ~1e-10 x
+ * the map's curvature, their noise 1e-12 / 1e-5). */
+static void stiff_cycle_case(const char *name, const char *param, double v)
+{
+    ss_params p;
+    ss_params_default(&p);
+    assert_int_equal(ss_params_set(&p, param, v, NULL), SS_OK);
+    ss_cycle_model_opts mo;
+    ss_cycle_model_opts_default(&mo);
+    ss_cycle cy;
+    ss_error err = {0, ""};
+    double t0 = now();
+    int st = ss_cycle_collocation->from_attractor(&p, &mo, REST_SM, &cy,
+                                                  &err);
+    row *r = table_row(name, "collocation vs msbdf 1e-12");
+    r->seconds = now() - t0;
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+    if (st != SS_OK) {
+        row_note(r, "%s", err.message);
+        row_finish(r, 0);
+        return;
+    }
+    double P[3], T, vmax;
+    int rs = ref_return(&p, cy.x, P, &T, &vmax);
+    double scale = 1;
+    for (int i = 0; i < 3; i++)
+        scale = fmax(scale, fabs(cy.x[i]));
+    double clo = 0;
+    for (int i = 0; i < 3; i++)
+        clo = fmax(clo, fabs(P[i] - cy.x[i]) / scale);
+    double Terr = fabs(T - cy.period) / cy.period;
+    double verr = (cy.max_theta_dot - vmax) / cy.max_theta_dot;
+    /* the return map's Jacobian by central differences */
+    double DP[9];
+    int ok = rs == 0;
+    for (int j = 0; j < 3 && ok; j++) {
+        double xp[3], xm[3], Pp[3], Pm[3], Tj, vj;
+        double hj = 1e-5 * (1 + fabs(cy.x[j]));
+        memcpy(xp, cy.x, sizeof xp);
+        memcpy(xm, cy.x, sizeof xm);
+        xp[j] += hj;
+        xm[j] -= hj;
+        ok = ref_return(&p, xp, Pp, &Tj, &vj) == 0
+             && ref_return(&p, xm, Pm, &Tj, &vj) == 0;
+        for (int i = 0; i < 3 && ok; i++)
+            DP[3 * i + j] = (Pp[i] - Pm[i]) / (2 * hj);
+    }
+    double wr[3] = {0}, wi[3] = {0}, vl[9], vr[9];
+    if (ok)
+        ok = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 3, DP, 3, wr, wi, vl,
+                           3, vr, 3) == 0;
+    /* moduli, descending, both sides */
+    double a[3], b[3];
+    for (int i = 0; i < 3; i++) {
+        a[i] = hypot(cy.mult_re[i], cy.mult_im[i]);
+        b[i] = hypot(wr[i], wi[i]);
+    }
+    for (int i = 0; i < 3; i++)
+        for (int j = i + 1; j < 3; j++) {
+            if (a[j] > a[i]) { double z = a[i]; a[i] = a[j]; a[j] = z; }
+            if (b[j] > b[i]) { double z = b[i]; b[i] = b[j]; b[j] = z; }
+        }
+    double merr = 0;
+    for (int i = 0; i < 3; i++)
+        merr = fmax(merr, fabs(a[i] - b[i]));
+    r->ev_err = Terr;
+    r->state_err = clo;
+    r->ev_bound = 1e-7;
+    r->state_bound = 1e-7;
+    row_note(r, "T %.12g (ref %.12g), max theta_dot %.9g (ref >= %.9g), "
+             "|mult| %.5g %.3g %.3g (ref %.5g %.3g %.3g)", cy.period, T,
+             cy.max_theta_dot, vmax, a[0], a[1], a[2], b[0], b[1], b[2]);
+    if (verbose())
+        fprintf(stderr, "%s: period err %.3g, closure %.3g, peak %.3g, "
+                "multipliers %.3g\n", name, Terr, clo, verr, merr);
+    row_finish(r, ok && cy.stable && Terr <= 1e-7 && clo <= 1e-7
+                      && verr >= -1e-9 && verr <= 1e-4 && merr <= 2e-3);
+}
+
+static void stiff_cycle_huge_weight(void **state)
+{
+    (void)state;
+    stiff_cycle_case("W = 1e9, smooth orbit", "W", 1e9);
+}
+
+static void stiff_cycle_tiny_bit_inertia(void **state)
+{
+    (void)state;
+    stiff_cycle_case("J_B = 1e-6, smooth orbit", "J_B", 1e-6);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1855,6 +2042,8 @@ int main(void)
         cmocka_unit_test(chatter_huge_weight),
         cmocka_unit_test(chatter_tiny_bit_inertia),
         cmocka_unit_test(orbit_bounded),
+        cmocka_unit_test(stiff_cycle_huge_weight),
+        cmocka_unit_test(stiff_cycle_tiny_bit_inertia),
         cmocka_unit_test(orbit_transient_watched),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
