@@ -44,7 +44,11 @@ int ss_smooth_bvp_describe(void *ctx, const ss_bvp_orbit *o,
 
 /* The attracting cycle from the absolute state x0: t_skip seconds of
  * transient (rk8pd, rtol/atol on y; 0: 1e-10), one period sampled onto the
- * mesh, Newton, the mesh adapted twice.  o is allocated (bo's NTST, NCOL).
+ * mesh, Newton, the mesh adapted twice.  Stiff settings (rk8pd's transient
+ * past its step budget at the creep's damping rate, or stopped by it):
+ * the attractor by ss_smooth_run's auto stepper, one period from half a
+ * period past the section by bsimp, the first mesh from bsimp's steps
+ * (src/smooth_bvp_stiff.c).  o is allocated (bo's NTST, NCOL).
  * SS_NEVER, naming the steady rotation, when the motion settles into it. */
 int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
                                  const ss_bvp_opts *bo, double rtol,

@@ -110,7 +110,10 @@ int cli_write_cycle(FILE *f, int json, const ss_params *p,
 
 /* What the smooth model's attractor is, where the cycle search stopped on
  * its work bound (issue 23.3: W = 1e9, J_B = 1e-6, whose section map's
- * rk8pd crawls at its stability limit): the motion by the simulation's
+ * rk8pd crawls at its stability limit; since the collocation starts such
+ * cycles from the auto stepper's attractor, --method shooting and what
+ * the collocation's stiff start does not reach): the motion by the
+ * simulation's
  * default stepper (auto, bsimp while stiff), to the 20th stick onset or
  * 1e7 s, named on stderr.  A note, not a result: exit status stays 1. */
 typedef struct onsets {
