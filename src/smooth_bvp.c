@@ -465,6 +465,49 @@ static void resolved_opts(const ss_bvp_opts *bo, ss_bvp_opts *op)
         op->ncol = SS_BVP_DEFAULT_NCOL;
 }
 
+/* The non-trivial multipliers' moduli of o, descending (n - 1 of them). */
+static int moduli(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                  double *a, ss_error *err)
+{
+    double re[SS_BVP_NMAX], im[SS_BVP_NMAX];
+    int tr = -1, k = 0;
+    int st = ss_bvp_multipliers(sys, o, re, im, &tr, err);
+    for (int i = 0; st == SS_OK && i < sys->n; i++)
+        if (i != tr)
+            a[k++] = hypot(re[i], im[i]);
+    return st;
+}
+
+/* A stiff cycle's answer, on the mesh kept, against the cycle converged
+ * on the finer mesh before it (twice the intervals, or the same orbit
+ * where the coarser mesh failed): periods within 1e-7 relative, the
+ * multipliers' moduli within 1e-3 (1 + |mu|).  Started from the section
+ * itself (in the release's fold), W = 1e9 had converged on 253 intervals
+ * to a multiplier of -1649, which 506 put at 4e-10: a false instability
+ * that the comparison names instead. */
+static int mesh_independent(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                            const ss_bvp_orbit *fine, ss_error *err)
+{
+    double a[SS_BVP_NMAX], b[SS_BVP_NMAX];
+    int st = moduli(sys, o, a, err);
+    if (st == SS_OK)
+        st = moduli(sys, fine, b, err);
+    if (st != SS_OK)
+        return st;
+    double d = 0;
+    for (int i = 0; i + 1 < sys->n; i++)
+        d = fmax(d, fabs(a[i] - b[i]) / (1 + fmax(a[i], b[i])));
+    double dT = fabs(o->T - fine->T) / o->T;
+    if (d <= 1e-3 && dT <= 1e-7)
+        return SS_OK;
+    return ss_error_set(err, SS_EMAXITER, "collocation: on %d and %d mesh "
+                        "intervals the periods differ by %.3g relative and "
+                        "the multipliers' moduli by %.3g (largest %.6g "
+                        "against %.6g): not resolved by the mesh, no cycle "
+                        "reported (--ntst, --mesh-tol)", o->ntst, fine->ntst,
+                        dT, d, a[0], b[0]);
+}
+
 int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
                                  const ss_bvp_opts *bo, double rtol,
                                  double atol, const double x0[4],
@@ -621,6 +664,7 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     o->mu = mu;
     ss_bvp_opts op2 = op;
     op2.newton_max = 40;
+    ss_bvp_orbit fine0 = {0};
     for (int pass = 0; pass < 3; pass++) {
         if (pass > 0) {
             ss_bvp_orbit keep = {0};
@@ -642,12 +686,23 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
                 st = SS_OK;
             } else
                 ss_bvp_orbit_free(&keep);
-        } else
+        } else {
             st = ss_bvp_newton(sys, &op2, o, NULL, err);
+            if (st == SS_OK && stiff && ss_bvp_orbit_copy(&fine0, o) != SS_OK)
+                st = ss_error_set(err, SS_ENOMEM, "out of memory");
+        }
         if (st != SS_OK) {
             ss_bvp_orbit_free(o);
+            ss_bvp_orbit_free(&fine0);
             return st;
         }
+    }
+    if (stiff)
+        st = mesh_independent(sys, o, &fine0, err);
+    ss_bvp_orbit_free(&fine0);
+    if (st != SS_OK) {
+        ss_bvp_orbit_free(o);
+        return st;
     }
     if (!(qdot_range(o) > 1e-6 * (1 + p.Omega_0))) {
         ss_bvp_orbit_free(o);

@@ -253,7 +253,7 @@ int ss__stiff_flow_mesh(ss__stiff_flow *f, int ntst, double *mesh,
         double t0 = t;
         int gs = ss__evolve_apply(e, c, s, &f->sys, &t, f->T, &h, y);
         if (gs != GSL_SUCCESS || !(t > t0)) {
-            st = ss_error_set(err, SS_ESTEP, "stiff cycle: bsimp failed at "
+            st = ss_error_set(err, SS_ESTEP, "collocation's start: bsimp failed at "
                               "t = %.17g of the period %.17g (h = %g): %s",
                               t0, f->T, h, gsl_strerror(gs));
             break;
@@ -268,7 +268,7 @@ int ss__stiff_flow_mesh(ss__stiff_flow *f, int ntst, double *mesh,
         }
         ts[n++] = t;
         if (n > SS_STIFF_MAX_STEPS)
-            st = ss_error_set(err, SS_EMAXITER, "stiff cycle: %lu bsimp "
+            st = ss_error_set(err, SS_EMAXITER, "collocation's start: %lu bsimp "
                               "steps by t = %.17g of the period %.17g",
                               SS_STIFF_MAX_STEPS, t, f->T);
     }
@@ -297,7 +297,7 @@ int ss__stiff_flow_mesh(ss__stiff_flow *f, int ntst, double *mesh,
         mesh[ntst] = 1;
         for (int i = 1; i <= ntst; i++)
             if (!(mesh[i] > mesh[i - 1])) {
-                st = ss_error_set(err, SS_ENUMERIC, "stiff cycle: the mesh "
+                st = ss_error_set(err, SS_ENUMERIC, "collocation's start: the mesh "
                                   "from the steps is not increasing at %d",
                                   i);
                 break;

@@ -1928,7 +1928,8 @@ out:
  * (the reference samples step ends only), multipliers 2e-3 absolute
  * (the differences' step 1e-5 of the state: their truncation ~1e-10 x
  * the map's curvature, their noise 1e-12 / 1e-5). */
-static void stiff_cycle_case(const char *name, const char *param, double v)
+static void stiff_cycle_case(const char *name, const char *param, double v,
+                             int named_ok)
 {
     ss_params p;
     ss_params_default(&p);
@@ -1944,8 +1945,10 @@ static void stiff_cycle_case(const char *name, const char *param, double v)
     r->seconds = now() - t0;
     snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
     if (st != SS_OK) {
+        /* beyond the stiff start's reach: a named reason, no cycle */
         row_note(r, "%s", err.message);
-        row_finish(r, 0);
+        row_finish(r, named_ok && (st == SS_EMAXITER || st == SS_ESTEP)
+                          && err.message[0] ? 2 : 0);
         return;
     }
     double P[3], T, vmax;
@@ -2008,13 +2011,23 @@ static void stiff_cycle_case(const char *name, const char *param, double v)
 static void stiff_cycle_huge_weight(void **state)
 {
     (void)state;
-    stiff_cycle_case("W = 1e9, smooth orbit", "W", 1e9);
+    stiff_cycle_case("W = 1e9, smooth orbit", "W", 1e9, 0);
 }
 
 static void stiff_cycle_tiny_bit_inertia(void **state)
 {
     (void)state;
-    stiff_cycle_case("J_B = 1e-6, smooth orbit", "J_B", 1e-6);
+    stiff_cycle_case("J_B = 1e-6, smooth orbit", "J_B", 1e-6, 0);
+}
+
+/* W = 1e10 (a creep damping rate of 1.7e7 /s, a period near 1e6 s):
+ * the cycle, as checked above, or a named reason (today Newton on the
+ * mesh does not converge: SS_EMAXITER), never a cycle the reference
+ * does not confirm. */
+static void stiff_cycle_beyond(void **state)
+{
+    (void)state;
+    stiff_cycle_case("W = 1e10, smooth orbit", "W", 1e10, 1);
 }
 
 int main(void)
@@ -2044,6 +2057,7 @@ int main(void)
         cmocka_unit_test(orbit_bounded),
         cmocka_unit_test(stiff_cycle_huge_weight),
         cmocka_unit_test(stiff_cycle_tiny_bit_inertia),
+        cmocka_unit_test(stiff_cycle_beyond),
         cmocka_unit_test(orbit_transient_watched),
     };
     int failed = cmocka_run_group_tests(tests, NULL, NULL);
