@@ -8,6 +8,7 @@
 #include <gsl/gsl_odeiv2.h>
 #include "stickslip/smooth_bvp.h"
 #include "gsl_calls.h"
+#include "smooth_bvp_stiff.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -465,16 +466,19 @@ static void resolved_opts(const ss_bvp_opts *bo, ss_bvp_opts *op)
 }
 
 /* One period T of the flow at p from the rotating-frame state yr sampled
- * onto the mesh of o (allocated here): as many intervals as the sampled
- * cycle's error estimate asks for (at least NTST), the density read again
- * off each new sample (a coarse mesh misses the sharp ends of a long
- * quasi-stick), the last round on twice as many intervals (Newton's basin
- * is small on a coarse mesh of a stiff cycle); *want the mesh wanted.  In
- * kappa_i's frame the samples are put into it (ss_smooth_bvp_to_frame). */
+ * onto the mesh of o (allocated here): by rk8pd, or where sf is given by
+ * the stiff flow (bsimp, smooth_bvp_stiff.c) on a first mesh from its own
+ * steps; as many intervals as the sampled cycle's error estimate asks for
+ * (at least NTST), the density read again off each new sample (a coarse
+ * mesh misses the sharp ends of a long quasi-stick), the last round on
+ * twice as many intervals (Newton's basin is small on a coarse mesh of a
+ * stiff cycle); *want the mesh wanted.  In kappa_i's frame the samples are
+ * put into it (ss_smooth_bvp_to_frame). */
 static int sample_period(const ss_bvp_system *sys, const ss_bvp_opts *bo,
                          const ss_params *pp, const double yr[4], double T,
-                         double mu, double rtol, double atol, ss_bvp_orbit *o,
-                         int *want_out, ss_error *err)
+                         double mu, double rtol, double atol,
+                         ss__stiff_flow *sf, ss_bvp_orbit *o, int *want_out,
+                         ss_error *err)
 {
     ss_bvp_opts op = *bo;
     ss_params p = *pp;
@@ -482,15 +486,27 @@ static int sample_period(const ss_bvp_system *sys, const ss_bvp_opts *bo,
     gsl_odeiv2_system gs = {ode_f, NULL, 4, &p};
     sampler sm;
     memset(&sm, 0, sizeof sm);
-    sm.d = ss__driver_alloc_standard_new(&gs, gsl_odeiv2_step_rk8pd, 1e-3,
-                                         atol, rtol, 1, 0);
+    if (!sf)
+        sm.d = ss__driver_alloc_standard_new(&gs, gsl_odeiv2_step_rk8pd,
+                                             1e-3, atol, rtol, 1, 0);
     sm.T = T;
     memcpy(sm.y, yr, sizeof sm.y);
+    int (*sample)(double, double *, void *) = sf ? ss__stiff_flow_sample
+                                                  : sample_fn;
+    void *sctx = sf ? (void *)sf : (void *)&sm;
     if ((st = ss_bvp_orbit_alloc(o, 4, op.ntst, op.ncol)) != SS_OK) {
-        gsl_odeiv2_driver_free(sm.d);
+        if (sm.d)
+            gsl_odeiv2_driver_free(sm.d);
         return ss_error_set(err, st, "cannot allocate the orbit");
     }
-    st = sm.d ? ss_bvp_orbit_sample(o, sample_fn, &sm) : 1;
+    ss_error es = {0, ""};
+    if (sf && ss__stiff_flow_mesh(sf, o->ntst, o->mesh, &es) != SS_OK) {
+        ss_bvp_orbit_free(o);
+        if (err)
+            *err = es;
+        return es.status;
+    }
+    st = sf || sm.d ? ss_bvp_orbit_sample(o, sample, sctx) : 1;
     double tol = op.mesh_tol > 0 ? op.mesh_tol : SS_BVP_DEFAULT_MESH_TOL;
     int want = op.ntst;
     for (int round = 0; round < 3 && !st; round++) {
@@ -501,13 +517,18 @@ static int sample_period(const ss_bvp_system *sys, const ss_bvp_opts *bo,
         int fine = round == 2 ? (int)fmin(2.0 * want, 32.0 * op.ntst) : want;
         st = ss_bvp_adapt(o, fine, NULL) != SS_OK;
         if (!st) {
-            gsl_odeiv2_driver_reset(sm.d);
-            sm.t = 0;
-            memcpy(sm.y, yr, sizeof sm.y);
-            st = ss_bvp_orbit_sample(o, sample_fn, &sm);
+            if (sf)
+                ss__stiff_flow_rewind(sf);
+            else {
+                gsl_odeiv2_driver_reset(sm.d);
+                sm.t = 0;
+                memcpy(sm.y, yr, sizeof sm.y);
+            }
+            st = ss_bvp_orbit_sample(o, sample, sctx);
         }
     }
-    gsl_odeiv2_driver_free(sm.d);
+    if (sm.d)
+        gsl_odeiv2_driver_free(sm.d);
     if (st) {
         ss_bvp_orbit_free(o);
         return ss_error_set(err, SS_ESTEP, "integrating the first cycle "
@@ -528,40 +549,97 @@ static int sample_period(const ss_bvp_system *sys, const ss_bvp_opts *bo,
     return SS_OK;
 }
 
+/* The non-trivial multipliers' moduli of o, descending (n - 1 of them). */
+static int moduli(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                  double *a, ss_error *err)
+{
+    double re[SS_BVP_NMAX], im[SS_BVP_NMAX];
+    int tr = -1, k = 0;
+    int st = ss_bvp_multipliers(sys, o, re, im, &tr, err);
+    for (int i = 0; st == SS_OK && i < sys->n; i++)
+        if (i != tr)
+            a[k++] = hypot(re[i], im[i]);
+    return st;
+}
+
+/* A stiff cycle's answer, on the mesh kept, against the cycle converged
+ * on the finer mesh before it (twice the intervals, or the same orbit
+ * where the coarser mesh failed): periods within 1e-7 relative, the
+ * multipliers' moduli within 1e-3 (1 + |mu|), so that a cycle the mesh
+ * does not resolve (a multiplier of -1649 on 253 intervals at W = 1e9,
+ * started from the section itself, where 506 give 4e-10) is named instead
+ * of reported. */
+static int mesh_independent(const ss_bvp_system *sys, const ss_bvp_orbit *o,
+                            const ss_bvp_orbit *fine, ss_error *err)
+{
+    double a[SS_BVP_NMAX], b[SS_BVP_NMAX];
+    int st = moduli(sys, o, a, err);
+    if (st == SS_OK)
+        st = moduli(sys, fine, b, err);
+    if (st != SS_OK)
+        return st;
+    double d = 0;
+    for (int i = 0; i + 1 < sys->n; i++)
+        d = fmax(d, fabs(a[i] - b[i]) / (1 + fmax(a[i], b[i])));
+    double dT = fabs(o->T - fine->T) / o->T;
+    if (d <= 1e-3 && dT <= 1e-7)
+        return SS_OK;
+    return ss_error_set(err, SS_EMAXITER, "collocation: on %d and %d mesh "
+                        "intervals the periods differ by %.3g relative and "
+                        "the multipliers' moduli by %.3g (largest %.6g "
+                        "against %.6g): not resolved by the mesh, no cycle "
+                        "reported (--ntst, --mesh-tol)", o->ntst, fine->ntst,
+                        dT, d, a[0], b[0]);
+}
+
 /* Newton at o->mu on the sampled cycle's fine mesh, then on the mesh
  * wanted (kept on the fine one where that fails), then once more on a mesh
- * adapted to the solution.  o is freed on failure. */
+ * adapted to the solution (stiff: kept before it where that fails, and
+ * the answer checked against the fine mesh's, mesh_independent).  o is
+ * freed on failure. */
 static int newton_passes(const ss_bvp_system *sys, const ss_bvp_opts *op,
-                         ss_bvp_orbit *o, int want, ss_error *err)
+                         ss_bvp_orbit *o, int want, int stiff, ss_error *err)
 {
     int st;
     ss_bvp_opts op2 = *op;
     op2.newton_max = 40;
+    ss_bvp_orbit fine0 = {0};
     for (int pass = 0; pass < 3; pass++) {
         if (pass > 0) {
             ss_bvp_orbit keep = {0};
-            if (pass == 1 && ss_bvp_orbit_copy(&keep, o) != SS_OK) {
+            int fallback = pass == 1 || stiff;
+            if (fallback && ss_bvp_orbit_copy(&keep, o) != SS_OK) {
                 ss_bvp_orbit_free(o);
+                ss_bvp_orbit_free(&fine0);
                 return ss_error_set(err, SS_ENOMEM, "out of memory");
             }
             st = ss_bvp_adapt(o, pass == 1 ? want : 0, NULL);
             if (st == SS_OK)
                 st = ss_bvp_newton(sys, &op2, o, NULL, err);
-            if (pass == 1 && st != SS_OK) {
+            if (fallback && st != SS_OK) {
                 /* the coarse mesh would not do: keep the fine one */
                 ss_bvp_orbit_free(o);
                 *o = keep;
                 st = SS_OK;
             } else
                 ss_bvp_orbit_free(&keep);
-        } else
+        } else {
             st = ss_bvp_newton(sys, &op2, o, NULL, err);
+            if (st == SS_OK && stiff && ss_bvp_orbit_copy(&fine0, o) != SS_OK)
+                st = ss_error_set(err, SS_ENOMEM, "out of memory");
+        }
         if (st != SS_OK) {
             ss_bvp_orbit_free(o);
+            ss_bvp_orbit_free(&fine0);
             return st;
         }
     }
-    return SS_OK;
+    if (stiff)
+        st = mesh_independent(sys, o, &fine0, err);
+    ss_bvp_orbit_free(&fine0);
+    if (st != SS_OK)
+        ss_bvp_orbit_free(o);
+    return st;
 }
 
 int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
@@ -585,15 +663,39 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     ss_smooth_cycle_opts so;
     ss_smooth_cycle_opts_default(&so);
     so.rtol = rtol, so.atol = atol;
-    double y[4], xs[3];
+    double y[4], xs[3] = {0, 0, 0};
     ss_smooth_to_rotating(&p, 0, x0, y);
-    int st = ss_smooth_flow_to_section(&p, &so, y, t_skip > 0 ? t_skip : 300,
-                                       xs, NULL, err);
+    /* rk8pd's steps in quasi-stick are held by stability to about 3.5 /
+     * lambda_s, lambda_s = (beta_v + W F'(0)) / J_B the creep's damping
+     * rate (eqs. (2), (6): F'(0) = beta (1 + A)); where the transient alone
+     * would take more steps than the section map's budget the problem is
+     * stiff from the start, and the explicit attempt (1e6 steps, a second)
+     * is skipped */
+    double t_tr = t_skip > 0 ? t_skip : 300;
+    double lam_s = (p.beta_v + p.W * p.beta * (1 + p.A)) / p.J_B;
+    int st = lam_s * t_tr / 3.5 > (double)SS_SMOOTH_CYCLE_MAX_STEPS
+                 ? ss_error_set(err, SS_EMAXITER, "stiff: creep damping "
+                                "rate %.3g /s", lam_s)
+                 : ss_smooth_flow_to_section(&p, &so, y, t_tr, xs, NULL,
+                                             err);
     ss_smooth_return r;
     double Px[3];
+    memset(&r, 0, sizeof r);
     if (st == SS_OK)
         st = ss_smooth_return_map(&p, &so, xs, Px, NULL, &r, err);
-    if (st == SS_NEVER)
+    /* stiff (W = 1e9, J_B = 1e-6): rk8pd stopped at its stability limit;
+     * the attractor by the auto stepper, one period by bsimp
+     * (smooth_bvp_stiff.c) */
+    ss__stiff_flow *sf = NULL;
+    double yr[4] = {xs[0], xs[1], xs[2], 0};
+    if (st == SS_EMAXITER) {
+        int k = 1;
+        st = ss__smooth_stiff_attractor(&p, x0, t_skip > 0 ? t_skip : 300,
+                                        yr, &r.period, &k, err);
+        if (st == SS_OK && !(sf = ss__stiff_flow_new(&p, yr, r.period)))
+            st = ss_error_set(err, SS_ENOMEM, "out of memory");
+    }
+    if (st == SS_NEVER && !sf)
         return ss_error_set(err, SS_NEVER, "at %s = %.10g the motion settles "
                             "into the steady rotation (theta_dot no longer "
                             "crosses Omega_0): no cycle is reached", name, mu);
@@ -602,8 +704,7 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     /* the oscillation left after the transient: a damped spiral into a
      * stable steady rotation still crosses the section, but its excursion
      * keeps shrinking */
-    double yr[4] = {xs[0], xs[1], xs[2], 0};
-    if (have_steady && ss.stable) {
+    if (!sf && have_steady && ss.stable) {
         double dev = fmax(fabs(yr[0] - ss.d[0]), fabs(yr[2] - ss.d[1]));
         double scale = fabs(ss.d[0]) + fabs(ss.d[1]) + 1;
         if (r.max_theta_dot - p.Omega_0 < 1e-4 * (1 + p.Omega_0)
@@ -619,7 +720,7 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     /* the cycle closed by shooting where the transient has not yet
      * converged onto it (a multiplier near 1): Newton on the section map
      * from the state reached; where that fails, the state as it is */
-    {
+    if (!sf) {
         ss_smooth_orbit so2;
         ss_error e2;
         if (ss_smooth_orbit_newton(&p, &so, xs, &so2, &e2) == SS_OK
@@ -627,12 +728,16 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
             memcpy(xs, so2.x, sizeof so2.x);
             r.period = so2.period;
         }
+        yr[0] = xs[0], yr[1] = xs[1], yr[2] = xs[2];
     }
-    yr[0] = xs[0], yr[1] = xs[1], yr[2] = xs[2];
-    int want;
-    if ((st = sample_period(sys, &op, &p, yr, r.period, mu, rtol, atol, o,
-                            &want, err)) != SS_OK
-        || (st = newton_passes(sys, &op, o, want, err)) != SS_OK)
+    /* one period sampled onto the mesh: rk8pd, or the stiff flow (bsimp)
+     * on a first mesh from its own steps */
+    int want, stiff = sf != NULL;
+    st = sample_period(sys, &op, &p, yr, r.period, mu, rtol, atol, sf, o,
+                       &want, err);
+    ss__stiff_flow_free(sf);
+    if (st != SS_OK || (st = newton_passes(sys, &op, o, want, stiff, err))
+                           != SS_OK)
         return st;
     if (!(qdot_range(o) > 1e-6 * (1 + p.Omega_0))) {
         ss_bvp_orbit_free(o);
@@ -669,14 +774,14 @@ int ss_smooth_bvp_through(const ss_bvp_system *sys, const ss_bvp_opts *bo,
     double yr[4] = {xs[0], xs[1], xs[2], 0};
     int want;
     if ((st = sample_period(sys, &op, &p, yr, r.period, mu, so.rtol, so.atol,
-                            o, &want, err)) != SS_OK)
+                            NULL, o, &want, err)) != SS_OK)
         return st;
     if (!solve)
         return ss_bvp_adapt(o, want, NULL) == SS_OK
                    ? SS_OK
                    : (ss_bvp_orbit_free(o),
                       ss_error_set(err, SS_ENOMEM, "out of memory"));
-    return newton_passes(sys, &op, o, want, err);
+    return newton_passes(sys, &op, o, want, 0, err);
 }
 
 typedef struct mode {
