@@ -928,8 +928,31 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
          * correlation with V turned negative at mu = 6e-8 on test_bvp's
          * normal form, not past its Hopf point at 0 (the branch ended at
          * 1.5e-8).  There the multipliers are remeshed. */
-        int fresh = 0;
-        if (track && track_fails < 2 && amplitude(&U) >= AMP_HOPF
+        int fresh = 0, flow = 0, flow_st = SS_OK;
+        ss_error ef = {0, ""};
+        if (hooks && hooks->predict) {
+            /* the system's own prediction (a stiff flow's: its layers
+             * placed by the flow, which the secant cannot move; see
+             * ss__smooth_stiff_predict), on its own mesh, U, t, kv
+             * interpolated onto it as for a mesh of the secant's */
+            flow_st = ss_bvp_orbit_copy(&V, &U);
+            if (flow_st == SS_OK)
+                flow_st = hooks->predict(hooks->ctx,
+                                         landing ? bound : U.mu + hs * t.mu,
+                                         &U, &V, &ef);
+            if (flow_st == SS_OK && V.ntst == U.ntst
+                && ss_bvp_orbit_copy(&Ub, &U) == SS_OK
+                && ss_bvp_orbit_copy(&tb, &t) == SS_OK
+                && (!have_k || ss_bvp_orbit_copy(&kb, &kv) == SS_OK)
+                && onto(&U, &V, &tmp) == SS_OK && onto(&t, &V, &tmp) == SS_OK
+                && (!have_k || onto(&kv, &V, &tmp) == SS_OK))
+                tracked = fresh = flow = 1;
+            else if (flow_st == SS_EDOMAIN)
+                flow_st = SS_OK;        /* the secant predicts */
+            else if (flow_st == SS_OK)
+                flow_st = ss_error_set(&ef, SS_ENOMEM, "out of memory");
+        }
+        if (!flow && track && track_fails < 2 && amplitude(&U) >= AMP_HOPF
             && rel_size(&U, rmax, 0) >= 0.5) {
             ss_bvp_orbit_copy(&V, &U);
             axpy(&V, hs, &t);
@@ -947,14 +970,20 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                 && (!have_k || onto(&kv, &V, &tmp) == SS_OK))
                 tracked = fresh = 1;
         }
-        ss_bvp_orbit_copy(&V, &U);
-        axpy(&V, hs, &t);
-        if (have_k && !landing)  /* second order: along the curvature */
-            axpy(&V, 0.5 * hs * hs, &kv);
+        if (!flow) {
+            ss_bvp_orbit_copy(&V, &U);
+            axpy(&V, hs, &t);
+            if (have_k && !landing)  /* second order: along the curvature */
+                axpy(&V, 0.5 * hs * hs, &kv);
+        }
         int its = 0;
         ss_error e2 = {0, ""};
         int cs;
-        if (landing) {
+        if (flow_st != SS_OK) {
+            /* the system's prediction failed: the step is refused, named */
+            cs = flow_st;
+            e2 = ef;
+        } else if (landing) {
             V.mu = bound;
             cs = ss_bvp_newton(sys, &c.bo, &V, &its, &e2);
         } else {
@@ -974,7 +1003,10 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                 V.mu = bound;
                 hs *= f;
                 landing = 1;
-                cs = ss_bvp_newton(sys, &c.bo, &V, &its, &e2);
+                if (flow)   /* (the flow's prediction there) */
+                    cs = hooks->predict(hooks->ctx, bound, &U, &V, &e2);
+                if (cs == SS_OK)
+                    cs = ss_bvp_newton(sys, &c.bo, &V, &its, &e2);
             }
         }
         const char *why = NULL;

@@ -412,6 +412,7 @@ int ss_smooth_bvp_init(ss_bvp_system *sys, ss_bvp_hooks *hk,
         hk->ctx = ctx;
         hk->mu_min = 0;  /* every parameter is non-negative */
         hk->mu_max = HUGE_VAL;
+        hk->predict = ss__smooth_stiff_predict;
     }
     return SS_OK;
 }

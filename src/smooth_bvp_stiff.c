@@ -174,6 +174,13 @@ struct ss__stiff_flow {
 ss__stiff_flow *ss__stiff_flow_new(const ss_params *p, const double y0[4],
                                    double T)
 {
+    return ss__stiff_flow_new_lead(p, y0, T, 0.5);
+}
+
+ss__stiff_flow *ss__stiff_flow_new_lead(const ss_params *p,
+                                        const double y0[4], double T,
+                                        double lead)
+{
     ss__stiff_flow *f = calloc(1, sizeof *f);
     if (!f)
         return NULL;
@@ -198,7 +205,7 @@ ss__stiff_flow *ss__stiff_flow_new(const ss_params *p, const double y0[4],
      * diverged from the section, from half a period on it converges in
      * 3 iterations); half a period on, the motion creeps in stick, which
      * contracts every mismatch */
-    if (ss__stiff_flow_sample(0.5, f->y0, f)) {
+    if (lead > 0 && ss__stiff_flow_sample(lead, f->y0, f)) {
         ss__stiff_flow_free(f);
         return NULL;
     }
@@ -310,5 +317,73 @@ int ss__stiff_flow_mesh(ss__stiff_flow *f, int ntst, double *mesh,
     if (s)
         gsl_odeiv2_step_free(s);
     free(ts);
+    return st;
+}
+
+/* ---- a continuation step's prediction ------------------------------------ */
+
+/* The collocation continuation's predictor on a stiff cycle (ss_bvp_hooks'
+ * predict, bvp_cont.c).  Why.  The cycle's transitions are layers of width
+ * 1 / lambda_s in time (W = 1e9: 6e-7 s at each end of the slip, in a
+ * 96,553 s period), and with the parameter they move against each other
+ * and, through the period, in the orbit's time s = t / T: at W = 1e9 the
+ * stick onset moves by 7e-8 s per unit of W against the release, and a
+ * period off by dT puts the release dT / 2 off.  The secant's U + h U'
+ * does not move a layer, it adds a dipole to it, and Newton on the mesh
+ * cannot move a layer by many of its widths: measured at W = 1e9 on the
+ * converged orbit's own mesh, Newton at fixed W converged from W - 100
+ * only with full steps (8 iterations), from W - 1000 not at all, and from
+ * a sample of the exact flow at W (1 - 1e-3) whose period was 0.19 s off
+ * (so that its ends missed each other by 2 rad in the creep) not in 40
+ * iterations.  The flow places its layers itself: the attractor at the
+ * predicted parameter, reached from the branch's last point (its
+ * multipliers below 1e-9 close it within three returns), one period of
+ * it by bsimp from half a period past the section, sampled onto a mesh
+ * of from's NTST equidistributed for it; Newton on that converges in a few
+ * iterations.  Only where the flow is stiff, by from_attractor's measure
+ * (rk8pd's steps for one period held by stability, 3.5 / lambda_s, more
+ * than the section map's budget), and not in kappa_i's frame:
+ * SS_EDOMAIN otherwise (the secant serves; no AUTO-compared branch comes
+ * near: lambda_s T <= 3e5 on them, 3.5e6 here). */
+int ss__smooth_stiff_predict(void *vc, double mu, const ss_bvp_orbit *from,
+                             ss_bvp_orbit *out, ss_error *err)
+{
+    const ss_smooth_bvp_ctx *c = vc;
+    ss_params p0 = c->base, p = c->base;
+    ((double *)&p0)[c->index] = from->mu;
+    ((double *)&p)[c->index] = mu;
+    double lam = (p.beta_v + p.W * p.beta * (1 + p.A)) / p.J_B;
+    if (c->ki_ref > 0 || from->n != 4 || out->ntst != from->ntst
+        || !(lam * from->T / 3.5 > (double)SS_SMOOTH_CYCLE_MAX_STEPS))
+        return ss_error_set(err, SS_EDOMAIN, "not stiff: the secant "
+                            "predicts");
+    /* from's first node, in the absolute frame at t = 0 */
+    const double *y = from->u;
+    double x0[4] = {y[0], y[1] + p0.Omega_0, y[2], y[3] + p0.Omega_0};
+    double ys[4], T = 0;
+    int k = 1;
+    int st = ss__smooth_stiff_attractor(&p, x0, 0, ys, &T, &k, err);
+    if (st != SS_OK)
+        return st;
+    if (k != 1)
+        return ss_error_set(err, SS_EMAXITER, "the attractor at %.10g has "
+                            "%d returns a period: not this branch's cycle",
+                            mu, k);
+    ss__stiff_flow *sf = ss__stiff_flow_new(&p, ys, T);
+    if (!sf)
+        return ss_error_set(err, SS_ESTEP, "the stiff flow at %.10g failed "
+                            "(out of memory or bsimp)", mu);
+    st = ss__stiff_flow_mesh(sf, out->ntst, out->mesh, err);
+    for (int round = 0; st == SS_OK && round < 3; round++) {
+        if (round > 0 && ss_bvp_adapt(out, from->ntst, NULL) != SS_OK)
+            st = ss_error_set(err, SS_ENOMEM, "out of memory");
+        ss__stiff_flow_rewind(sf);
+        if (st == SS_OK && ss_bvp_orbit_sample(out, ss__stiff_flow_sample, sf))
+            st = ss_error_set(err, SS_ESTEP, "bsimp failed over the period "
+                              "at %.10g", mu);
+    }
+    ss__stiff_flow_free(sf);
+    out->T = T;
+    out->mu = mu;
     return st;
 }

@@ -6,6 +6,7 @@
 #define SS_SMOOTH_BVP_STIFF_H
 
 #include "stickslip/smooth.h"
+#include "stickslip/smooth_bvp.h"
 
 #define SS_STIFF_TOL 1e-10            /* rtol = atol on y */
 #define SS_STIFF_MAX_STEPS 2000000UL  /* the simulation's, and one period's */
@@ -33,10 +34,22 @@ int ss__smooth_stiff_attractor(const ss_params *p, const double x0[4],
 typedef struct ss__stiff_flow ss__stiff_flow;
 ss__stiff_flow *ss__stiff_flow_new(const ss_params *p, const double y0[4],
                                    double T);
+/* The same, the orbit starting lead T after y0 (ss__stiff_flow_new: lead
+ * 0.5, from the section into the creep) */
+ss__stiff_flow *ss__stiff_flow_new_lead(const ss_params *p,
+                                        const double y0[4], double T,
+                                        double lead);
 void ss__stiff_flow_free(ss__stiff_flow *f);
 void ss__stiff_flow_rewind(ss__stiff_flow *f);
 int ss__stiff_flow_sample(double s, double *y, void *f);
 int ss__stiff_flow_mesh(ss__stiff_flow *f, int ntst, double *mesh,
                         ss_error *err);
+
+/* ss_bvp_hooks' predict for the smooth model (ctx: ss_smooth_bvp_ctx):
+ * the cycle at mu from the stiff flow, sampled onto out's NTST (from's),
+ * where the flow is stiff; SS_EDOMAIN where it is not (the secant
+ * predicts), or the flow's named failure. */
+int ss__smooth_stiff_predict(void *ctx, double mu, const ss_bvp_orbit *from,
+                             ss_bvp_orbit *out, ss_error *err);
 
 #endif

@@ -141,6 +141,12 @@ typedef struct ss_bvp_hooks {
                                 HUGE_VAL: none) */
     ss_bvp_orbit *last;      /* non-NULL: receives the last regular point's
                                 orbit (allocated here; the caller frees) */
+    /* may be NULL: a step's prediction at mu from the point `from`, into
+     * out (allocated with from's NTST, NCOL: its mesh, values, T, mu), for
+     * a system whose sharp layers the secant cannot move (a stiff flow);
+     * SS_EDOMAIN: the secant predicts this step */
+    int (*predict)(void *ctx, double mu, const ss_bvp_orbit *from,
+                   ss_bvp_orbit *out, ss_error *err);
 } ss_bvp_hooks;
 
 /* Continue the orbit o0 (converged, at o0->mu) from opts->from toward
