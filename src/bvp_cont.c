@@ -58,6 +58,8 @@ typedef struct cont {
                                    grows (see there) */
     int chords;                 /* correct() may take chord steps */
     int unlocated;              /* the last fold search did not converge */
+    int fix_mu;                 /* correct() at the prediction's mu (a
+                                   flow's prediction: see the step) */
 } cont;
 
 static size_t nvals(const ss_bvp_orbit *o)
@@ -114,14 +116,14 @@ static int realloc_work(cont *c, int N)
 }
 
 /* Newton from U (the prediction, also the phase reference) on the
- * hyperplane <t, U - Up> = 0.  *its: iterations used. */
+ * hyperplane <t, U - Up> = 0, or with c->fix_mu at U's mu (t unused).
+ * *its: iterations used. */
 static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
                    int *its, ss_error *err)
 {
     const size_t nv = c->nu + 2;
     double *r0 = c->row, *r1 = c->row + nv;
     ss__bvp_at_gauss(U, &c->b, 1, c->g2);           /* phase reference */
-    ss__bvp_at_gauss(t, &c->b, 0, c->g1);           /* tangent values */
     double Tp = U->T, mup = U->mu;
     double us = 0;
     for (size_t i = 0; i < c->nu; i++)
@@ -132,10 +134,15 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
      * values are their products with U (the quadrature is linear in U,
      * and U's last node is its first) */
     memset(c->row, 0, 2 * nv * sizeof *c->row);
-    double cph = ss__bvp_quad_row(U, &c->b, c->g2, 1, r0);
-    double carc = ss__bvp_quad_row(U, &c->b, c->g1, c->wu, r1);
-    r1[c->nu] = c->wT * t->T;
-    r1[c->nu + 1] = c->wmu * t->mu;
+    double cph = ss__bvp_quad_row(U, &c->b, c->g2, 1, r0), carc = 0;
+    if (c->fix_mu)
+        r1[c->nu + 1] = 1;
+    else {
+        ss__bvp_at_gauss(t, &c->b, 0, c->g1);       /* tangent values */
+        carc = ss__bvp_quad_row(U, &c->b, c->g1, c->wu, r1);
+        r1[c->nu] = c->wT * t->T;
+        r1[c->nu + 1] = c->wmu * t->mu;
+    }
     int chord = 0;    /* this iteration re-uses the last factorisation */
     for (int it = 1; it <= c->bo.newton_max; it++) {
         double q0 = 0, q1 = 0;    /* int <U, g2>, wu int <U, g1> */
@@ -144,8 +151,9 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
             q1 += r1[i] * U->u[i];
         }
         double ph = q0 - cph;
-        double ar = (q1 - c->wu * carc) + c->wT * t->T * (U->T - Tp)
-                    + c->wmu * t->mu * (U->mu - mup);
+        double ar = c->fix_mu ? U->mu - mup
+                              : (q1 - c->wu * carc) + c->wT * t->T * (U->T - Tp)
+                                    + c->wmu * t->mu * (U->mu - mup);
         double rhs[2] = {-ph, -ar};
         int st = chord ? ss__bvp_resolve(c->sys, U, c->lu, rhs, c->delta, err)
                        : ss__bvp_solve_lu(c->sys, U, 2, c->row, rhs, 1,
@@ -983,6 +991,19 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             /* the system's prediction failed: the step is refused, named */
             cs = flow_st;
             e2 = ef;
+        } else if (flow) {
+            /* Newton at the prediction's mu, full steps: with mu free on
+             * the hyperplane it held the period and moved mu instead, and
+             * moving mu at a fixed period moves the layers against each
+             * other (J_B = 1e-6, beta_v from 0.0128 to 0.0284: the first
+             * correction 1.18, the second 2.47, where at fixed mu they
+             * were 0.094, 0.018, 9e-4, 2e-6; ss_bvp_newton's damping,
+             * by the residual, which the layers dominate, cut that
+             * first step to 1/128 and crawled) */
+            c.fix_mu = c.chords = 1;
+            c.impatient = 0;
+            cs = correct(&c, &V, NULL, &its, &e2);
+            c.fix_mu = c.impatient = c.chords = 0;
         } else if (landing) {
             V.mu = bound;
             cs = ss_bvp_newton(sys, &c.bo, &V, &its, &e2);
@@ -1003,10 +1024,7 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                 V.mu = bound;
                 hs *= f;
                 landing = 1;
-                if (flow)   /* (the flow's prediction there) */
-                    cs = hooks->predict(hooks->ctx, bound, &U, &V, &e2);
-                if (cs == SS_OK)
-                    cs = ss_bvp_newton(sys, &c.bo, &V, &its, &e2);
+                cs = ss_bvp_newton(sys, &c.bo, &V, &its, &e2);
             }
         }
         const char *why = NULL;
@@ -1049,7 +1067,15 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
              * step is shortened until it ends on the cycle or on its
              * mirror past mu_H (there mu_H from the signed amplitudes) */
             why = "the cycle shrinks too fast in one step";
-        if (why && tracked) {
+        if (why && flow) {
+            /* a flow's step failed: back to its start, halved (the next
+             * prediction is the flow's again, from nearer) */
+            ss_bvp_orbit_copy(&U, &Ub);
+            ss_bvp_orbit_copy(&t, &tb);
+            if (have_k)
+                ss_bvp_orbit_copy(&kv, &kb);
+            tracked = 0;
+        } else if (why && tracked) {
             /* back to the step's start on its own mesh.  Where the
              * corrector failed, the same step is tried there, not halved:
              * the failure may be the interpolation's
@@ -1077,7 +1103,7 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             }
             track_fails++;
         }
-        if (why && adapted) {
+        if (why && adapted && !flow) {
             /* the first step from a new mesh failed: the orbit
              * interpolated onto it (re-converged only where NTST changed)
              * may be too far from the solution there for the corrector at
@@ -1262,7 +1288,13 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
                 break;
             }
             int ws = ss_bvp_adapt(&U, want, &t);
-            if (ws == SS_OK && want != V.ntst)
+            if (ws == SS_OK && want != V.ntst && flow) {
+                /* (a flow's point: full steps, as for its step) */
+                int its2;
+                c.fix_mu = 1;
+                ws = correct(&c, &U, NULL, &its2, &e2);
+                c.fix_mu = 0;
+            } else if (ws == SS_OK && want != V.ntst)
                 ws = ss_bvp_newton(sys, &c.bo, &U, NULL, &e2);
             if (ws == SS_OK) {
                 normalize(&c, &t);
@@ -1281,7 +1313,11 @@ static int cont_run(const ss_bvp_system *sys, const ss_bvp_opts *bopts,
             have_k = 0;  /* on the old mesh */
         }
     adapted_done:
-        if (its <= 3)
+        /* a flow's prediction is as good at any step (the attractor at
+         * its mu: at J_B = 1e-6, multiplier 0.91, its period 7.5e-8 s off
+         * at every step down to 3e-7, Newton's 6 iterations at each): the
+         * iterations do not measure the step, which grows */
+        if (its <= 3 || flow)
             h = fmin(1.5 * h, hmax);
         else if (its <= 5)
             h = fmin(1.2 * h, hmax);
