@@ -2015,6 +2015,81 @@ static void stiff_cycle_huge_weight(void **state)
     stiff_cycle_case("W = 1e9, smooth orbit", "W", 1e9, 0);
 }
 
+/* The branch from the W = 1e9 cycle toward 8e8 (continue --model smooth
+ * -s W=1e9 --param W): on main its steps collapsed after 11 points, at
+ * 999921852, the secant's predictions beyond Newton's reach on the mesh
+ * (the cycle's layers, 6e-7 s wide, move with W; src/bvp_cont.c).  It
+ * must reach 8e8, and its points must be msbdf's cycles: each section
+ * state returns to itself within 1e-7 relative, in the point's period
+ * within 1e-7, with the return map's multipliers (central differences,
+ * as above) within 2e-3 of the point's.  Long steps (h0 2, hmax 5: a
+ * few points), so that the program stays quick under valgrind. */
+static void stiff_branch_huge_weight(void **state)
+{
+    (void)state;
+    ss_params p;
+    ss_params_default(&p);
+    p.W = 1e9;
+    ss_cycle_model_opts mo;
+    ss_cycle_model_opts_default(&mo);
+    ss_cont_opts co;
+    memset(&co, 0, sizeof co);
+    co.from = 1e9, co.to = 8e8, co.h0 = 2, co.hmax = 5;
+    ss_cont_result res;
+    ss_error err = {0, ""};
+    double t0 = now();
+    int st = ss_cycle_collocation->cont(&p, &mo, "W", REST_SM, 0, &co, &res,
+                                        &err);
+    row *r = table_row("W = 1e9 -> 8e8, smooth branch",
+                       "collocation vs msbdf 1e-12");
+    r->seconds = now() - t0;
+    snprintf(r->status, sizeof r->status, "%s", ss_status_name(st));
+    int pass = st == SS_OK && res.npoints >= 3
+               && res.points[res.npoints - 1].param == 8e8;
+    double worst_T = 0, worst_c = 0, worst_m = 0;
+    for (size_t k = 1; pass && k < res.npoints; k++) {
+        const ss_cont_point *pt = &res.points[k];
+        ss_params q = p;
+        q.W = pt->param;
+        double P[3], T, vmax, scale = 1, clo = 0;
+        pass = ref_return(&q, pt->x, P, &T, &vmax) == 0;
+        for (int i = 0; i < 3; i++)
+            scale = fmax(scale, fabs(pt->x[i]));
+        for (int i = 0; i < 3; i++)
+            clo = fmax(clo, fabs(P[i] - pt->x[i]) / scale);
+        double DP[9];
+        for (int j = 0; j < 3 && pass; j++) {
+            double xp[3], xm[3], Pp[3], Pm[3], Tj, vj;
+            double hj = 1e-5 * (1 + fabs(pt->x[j]));
+            memcpy(xp, pt->x, sizeof xp);
+            memcpy(xm, pt->x, sizeof xm);
+            xp[j] += hj;
+            xm[j] -= hj;
+            pass = ref_return(&q, xp, Pp, &Tj, &vj) == 0
+                   && ref_return(&q, xm, Pm, &Tj, &vj) == 0;
+            for (int i = 0; i < 3 && pass; i++)
+                DP[3 * i + j] = (Pp[i] - Pm[i]) / (2 * hj);
+        }
+        double wr[3] = {0}, wi[3] = {0}, vl[9], vr[9], amax = 0;
+        if (pass)
+            pass = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', 3, DP, 3, wr, wi,
+                                 vl, 3, vr, 3) == 0;
+        for (int i = 0; i < 3; i++)
+            amax = fmax(amax, hypot(wr[i], wi[i]));
+        worst_T = fmax(worst_T, fabs(T - pt->period) / pt->period);
+        worst_c = fmax(worst_c, clo);
+        worst_m = fmax(worst_m, fabs(amax - pt->max_abs_multiplier));
+    }
+    pass = pass && worst_T <= 1e-7 && worst_c <= 1e-7 && worst_m <= 2e-3;
+    row_note(r, "%zu points, last at %.10g: period %.2g, closure %.2g, "
+             "largest multiplier %.2g off; %s", res.npoints,
+             res.npoints ? res.points[res.npoints - 1].param : NAN, worst_T,
+             worst_c, worst_m, err.message);
+    row_finish(r, pass);
+    ss_cont_result_free(&res);
+    assert_true(pass);
+}
+
 static void stiff_cycle_tiny_bit_inertia(void **state)
 {
     (void)state;
@@ -2057,6 +2132,7 @@ int main(void)
         cmocka_unit_test(chatter_tiny_bit_inertia),
         cmocka_unit_test(orbit_bounded),
         cmocka_unit_test(stiff_cycle_huge_weight),
+        cmocka_unit_test(stiff_branch_huge_weight),
         cmocka_unit_test(stiff_cycle_tiny_bit_inertia),
         cmocka_unit_test(stiff_cycle_beyond),
         cmocka_unit_test(orbit_transient_watched),
