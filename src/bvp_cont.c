@@ -176,8 +176,13 @@ static int correct(cont *c, ss_bvp_orbit *U, const ss_bvp_orbit *t,
         /* converged when this correction, or the next one as linear
          * convergence at the last rate predicts it (du^2 / du_prev, once
          * du is small: a bound for Newton's, an estimate for chord
-         * steps'), is within the tolerance */
-        double next = du < 1e-4 * (1 + us) ? du * du / du_prev : du;
+         * steps'), is within the tolerance; a first correction has no
+         * rate yet (taken as 0, it accepted the stiff W = 1e9 branch's
+         * points after one correction of 5.3, 2.5e4 times the tolerance,
+         * and their multipliers drifted to 0.89; the AUTO-compared
+         * branches' tables are unchanged bit for bit) */
+        double next = it > 1 && du < 1e-4 * (1 + us) ? du * du / du_prev
+                                                      : du;
         double tl = c->bo.tol * (1 + us);
         /* the period's and the parameter's corrections within the same
          * tolerance (at 1e3 times it, a point next to the Omega_0 fold
