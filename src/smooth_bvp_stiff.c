@@ -174,13 +174,6 @@ struct ss__stiff_flow {
 ss__stiff_flow *ss__stiff_flow_new(const ss_params *p, const double y0[4],
                                    double T)
 {
-    return ss__stiff_flow_new_lead(p, y0, T, 0.5);
-}
-
-ss__stiff_flow *ss__stiff_flow_new_lead(const ss_params *p,
-                                        const double y0[4], double T,
-                                        double lead)
-{
     ss__stiff_flow *f = calloc(1, sizeof *f);
     if (!f)
         return NULL;
@@ -205,7 +198,7 @@ ss__stiff_flow *ss__stiff_flow_new_lead(const ss_params *p,
      * diverged from the section, from half a period on it converges in
      * 3 iterations); half a period on, the motion creeps in stick, which
      * contracts every mismatch */
-    if (lead > 0 && ss__stiff_flow_sample(lead, f->y0, f)) {
+    if (ss__stiff_flow_sample(0.5, f->y0, f)) {
         ss__stiff_flow_free(f);
         return NULL;
     }
@@ -336,8 +329,9 @@ int ss__stiff_flow_mesh(ss__stiff_flow *f, int ntst, double *mesh,
  * a sample of the exact flow at W (1 - 1e-3) whose period was 0.19 s off
  * (so that its ends missed each other by 2 rad in the creep) not in 40
  * iterations.  The flow places its layers itself: the attractor at the
- * predicted parameter, reached from the branch's last point (its
- * multipliers below 1e-9 close it within three returns), one period of
+ * predicted parameter, reached from the branch's last point (within
+ * three returns at W = 1e9, multipliers below 1e-9; some 90 at J_B =
+ * 1e-6, multiplier 0.82: 0.4 s a step), one period of
  * it by bsimp from half a period past the section, sampled onto a mesh
  * of from's NTST equidistributed for it; Newton on that converges in a few
  * iterations.  Only where the flow is stiff, by from_attractor's measure

@@ -34,11 +34,6 @@ int ss__smooth_stiff_attractor(const ss_params *p, const double x0[4],
 typedef struct ss__stiff_flow ss__stiff_flow;
 ss__stiff_flow *ss__stiff_flow_new(const ss_params *p, const double y0[4],
                                    double T);
-/* The same, the orbit starting lead T after y0 (ss__stiff_flow_new: lead
- * 0.5, from the section into the creep) */
-ss__stiff_flow *ss__stiff_flow_new_lead(const ss_params *p,
-                                        const double y0[4], double T,
-                                        double lead);
 void ss__stiff_flow_free(ss__stiff_flow *f);
 void ss__stiff_flow_rewind(ss__stiff_flow *f);
 int ss__stiff_flow_sample(double s, double *y, void *f);

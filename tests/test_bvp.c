@@ -222,7 +222,7 @@ static void normal_form_branch(void **state)
     (void)state;
     nf s = {2.0, 0, 2, 0};
     ss_bvp_system sys = {2, nf_rhs, nf_jac, &s};
-    ss_bvp_hooks hk = {NULL, NULL, NULL, -HUGE_VAL, HUGE_VAL, NULL};
+    ss_bvp_hooks hk = {NULL, NULL, NULL, -HUGE_VAL, HUGE_VAL, NULL, NULL};
     ss_bvp_orbit o, last = {0};
     nf_solve(&s, 0.5, 20, &o);
     hk.last = &last;
@@ -269,7 +269,7 @@ static void normal_form_from_large(void **state)
     (void)state;
     nf s = {2.0, -1.0, 3, 1000};
     ss_bvp_system sys = {3, nf_rhs, nf_jac, &s};
-    ss_bvp_hooks hk = {NULL, NULL, NULL, -HUGE_VAL, HUGE_VAL, NULL};
+    ss_bvp_hooks hk = {NULL, NULL, NULL, -HUGE_VAL, HUGE_VAL, NULL, NULL};
     ss_bvp_orbit o;
     nf_solve(&s, 25, 40, &o);
     ss_cont_opts co = {.from = 25, .to = -1, .max_points = 400};
