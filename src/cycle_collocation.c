@@ -36,9 +36,10 @@ static int first_cycle(const ss_bvp_system *sys, const ss_bvp_opts *bo,
                        const ss_cycle_model_opts *o, const double x0[4],
                        ss_bvp_orbit *b, ss_error *err)
 {
-    return ss_smooth_bvp_from_attractor(
+    ss_smooth_bvp_watch w = {o->stop, o->on_progress, o->progress_ctx};
+    return ss_smooth_bvp_from_attractor_watched(
         sys, bo, o->rtol > 0 ? o->rtol : FIRST_CYCLE_TOL,
-        o->atol > 0 ? o->atol : FIRST_CYCLE_TOL, x0, o->t_skip, b, err);
+        o->atol > 0 ? o->atol : FIRST_CYCLE_TOL, x0, o->t_skip, &w, b, err);
 }
 
 /* The table's cycle record from a collocation orbit: the description at

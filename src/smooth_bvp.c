@@ -422,6 +422,9 @@ typedef struct sampler {
     gsl_odeiv2_driver *d;
     double t, T, y[4];
     int failed;
+    const ss_smooth_bvp_watch *w;
+    unsigned long steps;   /* rk8pd's since the last rewind */
+    int stopped;           /* by w, at t */
 } sampler;
 
 static int ode_f(double t, const double y[], double f[], void *vc)
@@ -435,9 +438,14 @@ static int sample_fn(double t, double *y, void *vs)
 {
     sampler *s = vs;
     double target = t * s->T;
-    if (target > s->t
-        && ss__driver_apply(s->d, &s->t, target, s->y) != GSL_SUCCESS)
-        return s->failed = 1;
+    if (ss__watch_stops(s->w, s->t, s->T, s->steps))
+        return s->stopped = 1;
+    if (target > s->t) {
+        int gs = ss__driver_apply(s->d, &s->t, target, s->y);
+        s->steps += s->d->n;  /* (the driver counts from 0 each call) */
+        if (gs != GSL_SUCCESS)
+            return s->failed = 1;
+    }
     memcpy(y, s->y, sizeof s->y);
     return 0;
 }
@@ -473,12 +481,13 @@ static void resolved_opts(const ss_bvp_opts *bo, ss_bvp_opts *op)
  * mesh misses the sharp ends of a long quasi-stick), the last round on
  * twice as many intervals (Newton's basin is small on a coarse mesh of a
  * stiff cycle); *want the mesh wanted.  In kappa_i's frame the samples are
- * put into it (ss_smooth_bvp_to_frame). */
+ * put into it (ss_smooth_bvp_to_frame).  w (NULL: none) is asked before
+ * every sample (sf carries its own) and checked between the rounds. */
 static int sample_period(const ss_bvp_system *sys, const ss_bvp_opts *bo,
                          const ss_params *pp, const double yr[4], double T,
                          double mu, double rtol, double atol,
-                         ss__stiff_flow *sf, ss_bvp_orbit *o, int *want_out,
-                         ss_error *err)
+                         ss__stiff_flow *sf, const ss_smooth_bvp_watch *w,
+                         ss_bvp_orbit *o, int *want_out, ss_error *err)
 {
     ss_bvp_opts op = *bo;
     ss_params p = *pp;
@@ -486,6 +495,7 @@ static int sample_period(const ss_bvp_system *sys, const ss_bvp_opts *bo,
     gsl_odeiv2_system gs = {ode_f, NULL, 4, &p};
     sampler sm;
     memset(&sm, 0, sizeof sm);
+    sm.w = w;
     if (!sf)
         sm.d = ss__driver_alloc_standard_new(&gs, gsl_odeiv2_step_rk8pd,
                                              1e-3, atol, rtol, 1, 0);
@@ -508,8 +518,12 @@ static int sample_period(const ss_bvp_system *sys, const ss_bvp_opts *bo,
     }
     st = sf || sm.d ? ss_bvp_orbit_sample(o, sample, sctx) : 1;
     double tol = op.mesh_tol > 0 ? op.mesh_tol : SS_BVP_DEFAULT_MESH_TOL;
-    int want = op.ntst;
-    for (int round = 0; round < 3 && !st; round++) {
+    int want = op.ntst, round = 0, between = 0;
+    for (; round < 3 && !st; round++) {
+        if (w && w->stop && *w->stop) {
+            st = between = 1;
+            break;
+        }
         double D = ss_bvp_mesh_density(o);
         double need = 1.2 * D / pow(tol, 1.0 / (op.ncol + 1));
         if (op.mesh_tol >= 0 && isfinite(D) && need > want)
@@ -522,6 +536,7 @@ static int sample_period(const ss_bvp_system *sys, const ss_bvp_opts *bo,
             else {
                 gsl_odeiv2_driver_reset(sm.d);
                 sm.t = 0;
+                sm.steps = 0;
                 memcpy(sm.y, yr, sizeof sm.y);
             }
             st = ss_bvp_orbit_sample(o, sample, sctx);
@@ -529,11 +544,25 @@ static int sample_period(const ss_bvp_system *sys, const ss_bvp_opts *bo,
     }
     if (sm.d)
         gsl_odeiv2_driver_free(sm.d);
-    if (st) {
+    double ts = sm.t;
+    int stopped = between || sm.stopped || (sf && ss__stiff_flow_stopped(sf,
+                                                                     &ts));
+    if (st)
         ss_bvp_orbit_free(o);
+    if (st && stopped)
+        return between ? ss_error_set(err, SS_EINTERRUPT, "collocation's "
+                                      "start: interrupted after %d of the "
+                                      "period's 4 samplings onto the mesh",
+                                      round + 1)
+                       : ss_error_set(err, SS_EINTERRUPT, "collocation's "
+                                      "start: the period's integration (%s,"
+                                      " sampling %d of 4) interrupted at "
+                                      "t = %.17g of %.17g s",
+                                      sf ? "bsimp" : "rk8pd", round + 1, ts,
+                                      T);
+    if (st)
         return ss_error_set(err, SS_ESTEP, "integrating the first cycle "
                             "failed");
-    }
     o->T = T;
     o->mu = mu;
     const ss_smooth_bvp_ctx *c = sys->ctx;
@@ -598,13 +627,22 @@ static int mesh_independent(const ss_bvp_system *sys, const ss_bvp_orbit *o,
  * the answer checked against the fine mesh's, mesh_independent).  o is
  * freed on failure. */
 static int newton_passes(const ss_bvp_system *sys, const ss_bvp_opts *op,
-                         ss_bvp_orbit *o, int want, int stiff, ss_error *err)
+                         ss_bvp_orbit *o, int want, int stiff,
+                         const ss_smooth_bvp_watch *w, ss_error *err)
 {
     int st;
     ss_bvp_opts op2 = *op;
     op2.newton_max = 40;
     ss_bvp_orbit fine0 = {0};
     for (int pass = 0; pass < 3; pass++) {
+        if (w && w->stop && *w->stop) {
+            ss_bvp_orbit_free(o);
+            ss_bvp_orbit_free(&fine0);
+            return ss_error_set(err, SS_EINTERRUPT, "collocation's start: "
+                                "interrupted before Newton's pass %d of 3 "
+                                "on the mesh (%d intervals)", pass + 1,
+                                o->ntst);
+        }
         if (pass > 0) {
             ss_bvp_orbit keep = {0};
             int fallback = pass == 1 || stiff;
@@ -648,6 +686,28 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
                                  double t_skip, ss_bvp_orbit *o,
                                  ss_error *err)
 {
+    return ss_smooth_bvp_from_attractor_watched(sys, bo, rtol, atol, x0,
+                                                t_skip, NULL, o, err);
+}
+
+/* A flow of the section map (smooth_cycles.c) stopped: SS_EINTERRUPT,
+ * its message (in *err) put after where in the start it was */
+static int flow_interrupted(const char *where, ss_error *err)
+{
+    char m[sizeof err->message] = "";
+    if (err)
+        snprintf(m, sizeof m, "%s", err->message);
+    return ss_error_set(err, SS_EINTERRUPT, "collocation's start, %s: %s",
+                        where, m);
+}
+
+int ss_smooth_bvp_from_attractor_watched(const ss_bvp_system *sys,
+                                         const ss_bvp_opts *bo, double rtol,
+                                         double atol, const double x0[4],
+                                         double t_skip,
+                                         const ss_smooth_bvp_watch *w,
+                                         ss_bvp_orbit *o, ss_error *err)
+{
     const ss_smooth_bvp_ctx *c = sys->ctx;
     ss_params p = c->base;
     ss_bvp_opts op;
@@ -663,6 +723,11 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     ss_smooth_cycle_opts so;
     ss_smooth_cycle_opts_default(&so);
     so.rtol = rtol, so.atol = atol;
+    if (w) {
+        so.stop = w->stop;
+        so.on_progress = w->on_progress;
+        so.progress_ctx = w->progress_ctx;
+    }
     double y[4], xs[3] = {0, 0, 0};
     ss_smooth_to_rotating(&p, 0, x0, y);
     /* rk8pd's steps in quasi-stick are held by stability to about 3.5 /
@@ -678,11 +743,15 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
                                 "rate %.3g /s", lam_s)
                  : ss_smooth_flow_to_section(&p, &so, y, t_tr, xs, NULL,
                                              err);
+    if (st == SS_EINTERRUPT)
+        return flow_interrupted("the transient (rk8pd)", err);
     ss_smooth_return r;
     double Px[3];
     memset(&r, 0, sizeof r);
     if (st == SS_OK)
         st = ss_smooth_return_map(&p, &so, xs, Px, NULL, &r, err);
+    if (st == SS_EINTERRUPT)
+        return flow_interrupted("the first return (rk8pd)", err);
     /* stiff (W = 1e9, J_B = 1e-6): rk8pd stopped at its stability limit;
      * the attractor by the auto stepper, one period by bsimp
      * (smooth_bvp_stiff.c) */
@@ -691,9 +760,14 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     if (st == SS_EMAXITER) {
         int k = 1;
         st = ss__smooth_stiff_attractor(&p, x0, t_skip > 0 ? t_skip : 300,
-                                        yr, &r.period, &k, err);
-        if (st == SS_OK && !(sf = ss__stiff_flow_new(&p, yr, r.period)))
-            st = ss_error_set(err, SS_ENOMEM, "out of memory");
+                                        w, yr, &r.period, &k, err);
+        int stopped = 0;
+        if (st == SS_OK
+            && !(sf = ss__stiff_flow_new(&p, yr, r.period, w, &stopped)))
+            st = stopped ? ss_error_set(err, SS_EINTERRUPT, "collocation's "
+                                        "start: the stiff period's first "
+                                        "half (bsimp) interrupted")
+                         : ss_error_set(err, SS_ENOMEM, "out of memory");
     }
     if (st == SS_NEVER && !sf)
         return ss_error_set(err, SS_NEVER, "at %s = %.10g the motion settles "
@@ -723,7 +797,14 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     if (!sf) {
         ss_smooth_orbit so2;
         ss_error e2;
-        if (ss_smooth_orbit_newton(&p, &so, xs, &so2, &e2) == SS_OK
+        int st2 = ss_smooth_orbit_newton(&p, &so, xs, &so2, &e2);
+        if (st2 == SS_EINTERRUPT) {
+            if (err)
+                *err = e2;
+            return flow_interrupted("Newton on the section map (rk8pd)",
+                                    err);
+        }
+        if (st2 == SS_OK
             && so2.max_theta_dot - p.Omega_0 > 1e-4 * (1 + p.Omega_0)) {
             memcpy(xs, so2.x, sizeof so2.x);
             r.period = so2.period;
@@ -733,10 +814,10 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
     /* one period sampled onto the mesh: rk8pd, or the stiff flow (bsimp)
      * on a first mesh from its own steps */
     int want, stiff = sf != NULL;
-    st = sample_period(sys, &op, &p, yr, r.period, mu, rtol, atol, sf, o,
+    st = sample_period(sys, &op, &p, yr, r.period, mu, rtol, atol, sf, w, o,
                        &want, err);
     ss__stiff_flow_free(sf);
-    if (st != SS_OK || (st = newton_passes(sys, &op, o, want, stiff, err))
+    if (st != SS_OK || (st = newton_passes(sys, &op, o, want, stiff, w, err))
                            != SS_OK)
         return st;
     if (!(qdot_range(o) > 1e-6 * (1 + p.Omega_0))) {
@@ -774,14 +855,14 @@ int ss_smooth_bvp_through(const ss_bvp_system *sys, const ss_bvp_opts *bo,
     double yr[4] = {xs[0], xs[1], xs[2], 0};
     int want;
     if ((st = sample_period(sys, &op, &p, yr, r.period, mu, so.rtol, so.atol,
-                            NULL, o, &want, err)) != SS_OK)
+                            NULL, NULL, o, &want, err)) != SS_OK)
         return st;
     if (!solve)
         return ss_bvp_adapt(o, want, NULL) == SS_OK
                    ? SS_OK
                    : (ss_bvp_orbit_free(o),
                       ss_error_set(err, SS_ENOMEM, "out of memory"));
-    return newton_passes(sys, &op, o, want, 0, err);
+    return newton_passes(sys, &op, o, want, 0, NULL, err);
 }
 
 typedef struct mode {

@@ -23,6 +23,16 @@
 #include "smooth_bvp_stiff.h"
 #include "gsl_calls.h"
 
+int ss__watch_stops(const ss_smooth_bvp_watch *w, double t, double t_max,
+                    unsigned long steps)
+{
+    if (!w)
+        return 0;
+    if (w->stop && *w->stop)
+        return 1;
+    return w->on_progress && w->on_progress(t, t_max, steps, w->progress_ctx);
+}
+
 /* ---- the attractor ------------------------------------------------------- */
 
 #define HIST 8   /* section crossings kept: cycles of up to HIST / 2 returns */
@@ -35,6 +45,8 @@ typedef struct crossings {
     int returns;              /* > 0: repeating with this many returns */
     double agree;             /* how well, relative, at the last crossing */
     long max_n;
+    const ss_smooth_bvp_watch *w;
+    int stopped;              /* by w's progress call */
 } crossings;
 
 /* relative difference of crossings i and j (ring indices), in the section
@@ -80,9 +92,49 @@ static int on_crossing(const ss_smooth_event *ev, void *vc)
     return c->n >= c->max_n;
 }
 
+/* The watch's progress call as ss_smooth_run's: its non-zero return
+ * stops the run (which returns it, as an event callback's 1 would be:
+ * c->stopped tells them apart) */
+static int on_progress(double t, double t_end, const ss_smooth_stats *s,
+                       void *vc)
+{
+    crossings *c = vc;
+    const ss_smooth_bvp_watch *w = c->w;
+    if (w->on_progress(t, t_end, s->steps, w->progress_ctx))
+        c->stopped = 1;
+    return c->stopped;
+}
+
+static void crossings_init(crossings *c, const ss_params *p, double t_skip,
+                           const ss_smooth_bvp_watch *w)
+{
+    memset(c, 0, sizeof *c);
+    c->p = p;
+    c->t_skip = t_skip > 0 ? t_skip : 0;
+    c->max_n = SS_STIFF_MAX_RETURNS;
+    c->agree = HUGE_VAL;
+    c->w = w;
+}
+
+/* SS_EINTERRUPT from the run (its flag) or from the watch's progress
+ * call, named as the attractor search's */
+static int search_stopped(int st, const crossings *c,
+                          const ss_smooth_result *res, const char *stepper,
+                          ss_error *err)
+{
+    if (st != SS_EINTERRUPT && !c->stopped)
+        return 0;
+    return ss_error_set(err, SS_EINTERRUPT, "collocation's start: the stiff "
+                        "attractor search (stepper %s) interrupted at t = "
+                        "%.17g s, %ld upward crossings of theta_dot = "
+                        "Omega_0 after t = %g s", stepper, res->t, c->n,
+                        c->t_skip);
+}
+
 int ss__smooth_stiff_attractor(const ss_params *p, const double x0[4],
-                               double t_skip, double y_sec[4], double *T,
-                               int *returns, ss_error *err)
+                               double t_skip, const ss_smooth_bvp_watch *w,
+                               double y_sec[4], double *T, int *returns,
+                               ss_error *err)
 {
     ss_smooth_options so;
     ss_smooth_options_default(&so);
@@ -92,26 +144,31 @@ int ss__smooth_stiff_attractor(const ss_params *p, const double x0[4],
      * crossings are the events (at Omega_0 = 0 they are the reversals) */
     so.eps_stick = p->Omega_0;
     crossings c;
-    memset(&c, 0, sizeof c);
-    c.p = p;
-    c.t_skip = t_skip > 0 ? t_skip : 0;
-    c.max_n = SS_STIFF_MAX_RETURNS;
-    c.agree = HUGE_VAL;
+    crossings_init(&c, p, t_skip, w);
     so.on_event = on_crossing;
     so.ctx = &c;
+    if (w) {
+        so.stop = w->stop;
+        /* every 16 steps: a bsimp step with its event location takes up
+         * to 12 ms at W = 1e11 (the run's own 256: a line after 3 s) */
+        if (w->on_progress) {
+            so.on_progress = on_progress;
+            so.progress_steps = 16;
+        }
+    }
     ss_smooth_result res;
     int st = ss_smooth_run(p, 0, x0, SS_STIFF_HORIZON, &so, &res, err);
+    if (search_stopped(st, &c, &res, "auto", err))
+        return SS_EINTERRUPT;
     if (st == SS_EMAXITER) {
         /* auto kept rk8pd where its steps were near the stability limit
          * but not yet past its switching test (W = 1e7: 2e6 steps by
          * t = 2756 s); bsimp throughout (W = 1e7: 0.2 s) */
-        memset(&c, 0, sizeof c);
-        c.p = p;
-        c.t_skip = t_skip > 0 ? t_skip : 0;
-        c.max_n = SS_STIFF_MAX_RETURNS;
-        c.agree = HUGE_VAL;
+        crossings_init(&c, p, t_skip, w);
         so.stepper = SS_SMOOTH_AUTO_IMPLICIT;
         st = ss_smooth_run(p, 0, x0, SS_STIFF_HORIZON, &so, &res, err);
+        if (search_stopped(st, &c, &res, so.stepper, err))
+            return SS_EINTERRUPT;
     }
     if (st < 0)
         return st;   /* a named failure of the simulation (err says) */
@@ -169,14 +226,38 @@ struct ss__stiff_flow {
     gsl_odeiv2_system sys;
     gsl_odeiv2_driver *d;
     double y0[4], T, t, y[4];
+    const ss_smooth_bvp_watch *w;
+    unsigned long steps;      /* bsimp's, since the last rewind */
+    int stopped;              /* by w, at t_stop */
+    double t_stop;
 };
 
-ss__stiff_flow *ss__stiff_flow_new(const ss_params *p, const double y0[4],
-                                   double T)
+/* w's verdict before a stretch of f's flow from t */
+static int flow_stops(ss__stiff_flow *f, double t, unsigned long steps)
 {
+    if (!f->stopped && ss__watch_stops(f->w, t, f->T, steps)) {
+        f->stopped = 1;
+        f->t_stop = t;
+    }
+    return f->stopped;
+}
+
+int ss__stiff_flow_stopped(const ss__stiff_flow *f, double *t)
+{
+    if (f->stopped && t)
+        *t = f->t_stop;
+    return f->stopped;
+}
+
+ss__stiff_flow *ss__stiff_flow_new(const ss_params *p, const double y0[4],
+                                   double T, const ss_smooth_bvp_watch *w,
+                                   int *stopped)
+{
+    *stopped = 0;
     ss__stiff_flow *f = calloc(1, sizeof *f);
     if (!f)
         return NULL;
+    f->w = w;
     f->p = *p;
     f->sys = (gsl_odeiv2_system){ode_f, ode_j, 4, &f->p};
     f->d = ss__driver_alloc_standard_new(&f->sys, gsl_odeiv2_step_bsimp,
@@ -199,6 +280,7 @@ ss__stiff_flow *ss__stiff_flow_new(const ss_params *p, const double y0[4],
      * 3 iterations); half a period on, the motion creeps in stick, which
      * contracts every mismatch */
     if (ss__stiff_flow_sample(0.5, f->y0, f)) {
+        *stopped = f->stopped;
         ss__stiff_flow_free(f);
         return NULL;
     }
@@ -218,6 +300,7 @@ void ss__stiff_flow_rewind(ss__stiff_flow *f)
 {
     gsl_odeiv2_driver_reset(f->d);
     f->t = 0;
+    f->steps = 0;
     memcpy(f->y, f->y0, sizeof f->y);
 }
 
@@ -225,9 +308,14 @@ int ss__stiff_flow_sample(double s, double *y, void *vf)
 {
     ss__stiff_flow *f = vf;
     double target = s * f->T;
-    if (target > f->t
-        && ss__driver_apply(f->d, &f->t, target, f->y) != GSL_SUCCESS)
+    if (flow_stops(f, f->t, f->steps))
         return 1;
+    if (target > f->t) {
+        int gs = ss__driver_apply(f->d, &f->t, target, f->y);
+        f->steps += f->d->n;  /* (the driver counts from 0 each call) */
+        if (gs != GSL_SUCCESS)
+            return 1;
+    }
     memcpy(y, f->y, sizeof f->y);
     return 0;
 }
@@ -251,6 +339,12 @@ int ss__stiff_flow_mesh(ss__stiff_flow *f, int ntst, double *mesh,
         ts[n++] = 0;
     while (st == SS_OK && t < f->T) {
         double t0 = t;
+        if (flow_stops(f, t, n - 1)) {
+            st = ss_error_set(err, SS_EINTERRUPT, "collocation's start: the "
+                              "period's mesh (bsimp) interrupted at t = "
+                              "%.17g of the period %.17g s", t, f->T);
+            break;
+        }
         int gs = ss__evolve_apply(e, c, s, &f->sys, &t, f->T, &h, y);
         if (gs != GSL_SUCCESS || !(t > t0)) {
             st = ss_error_set(err, SS_ESTEP, "collocation's start: bsimp failed at "

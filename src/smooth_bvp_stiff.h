@@ -5,7 +5,7 @@
 #ifndef SS_SMOOTH_BVP_STIFF_H
 #define SS_SMOOTH_BVP_STIFF_H
 
-#include "stickslip/smooth.h"
+#include "stickslip/smooth_bvp.h"
 
 #define SS_STIFF_TOL 1e-10            /* rtol = atol on y */
 #define SS_STIFF_MAX_STEPS 2000000UL  /* the simulation's, and one period's */
@@ -21,22 +21,35 @@
  * crossing's rotating-frame state (q' = 0), T the time of `returns`
  * returns.  SS_NEVER when the crossings stop (steady rotation),
  * SS_EMAXITER when they do not repeat to SS_STIFF_REPEAT_LOOSE, or the
- * simulation's own failure. */
+ * simulation's own failure; SS_EINTERRUPT when w stops it (every step). */
 int ss__smooth_stiff_attractor(const ss_params *p, const double x0[4],
-                               double t_skip, double y_sec[4], double *T,
-                               int *returns, ss_error *err);
+                               double t_skip, const ss_smooth_bvp_watch *w,
+                               double y_sec[4], double *T, int *returns,
+                               ss_error *err);
 
 /* The flow from y0 over [0, T] by bsimp (analytic Jacobian, SS_STIFF_TOL):
  * sampled at s T for s in [0, 1] increasing (ss__stiff_flow_sample, as
  * ss_bvp_orbit_sample wants; rewind to start again), and a mesh of ntst
- * intervals on [0, 1] equidistributing its accepted steps. */
+ * intervals on [0, 1] equidistributing its accepted steps.  Watched by w
+ * (NULL: not) before every sample and every step of the mesh's
+ * integration: once it stops, sample returns 1 and mesh SS_EINTERRUPT,
+ * and ss__stiff_flow_stopped says so.  new: NULL when out of memory or
+ * stopped in the half period it integrates (then *stopped = 1, else 0). */
 typedef struct ss__stiff_flow ss__stiff_flow;
 ss__stiff_flow *ss__stiff_flow_new(const ss_params *p, const double y0[4],
-                                   double T);
+                                   double T, const ss_smooth_bvp_watch *w,
+                                   int *stopped);
 void ss__stiff_flow_free(ss__stiff_flow *f);
 void ss__stiff_flow_rewind(ss__stiff_flow *f);
 int ss__stiff_flow_sample(double s, double *y, void *f);
 int ss__stiff_flow_mesh(ss__stiff_flow *f, int ntst, double *mesh,
                         ss_error *err);
+/* Non-zero once w stopped the flow (*t: where, in its time). */
+int ss__stiff_flow_stopped(const ss__stiff_flow *f, double *t);
+
+/* w's verdict at a flow's time t of t_max after `steps` steps: non-zero
+ * (stop) once *w->stop is set or w->on_progress returns non-zero. */
+int ss__watch_stops(const ss_smooth_bvp_watch *w, double t, double t_max,
+                    unsigned long steps);
 
 #endif

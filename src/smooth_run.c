@@ -298,6 +298,15 @@ static int polish_to(run *r, double t, double y[4])
             return gsl_failure(r, gst, &r->caux, "re-integration", t_prev,
                                d->h);
         }
+        /* a stiff re-integration can take seconds (W = 1e11: 1e5 steps,
+         * 2.5 s): the stop flag and the progress call are heard in it */
+        if (r->o->stop && *r->o->stop)
+            return ss_error_set(r->err, SS_EINTERRUPT, "smooth run "
+                                "interrupted at t = %.17g, re-integrating "
+                                "toward an event by t = %.17g", tt, t);
+        if (r->o->on_progress && (n + 1) % 4096 == 0
+            && (st = r->o->on_progress(tt, r->t_end, r->stats, r->o->ctx)))
+            return st;
         if (++n > POLISH_MAX_STEPS)
             return ss_error_set(r->err, SS_EMAXITER,
                                 "re-integration from t = %.17g to %.17g took "

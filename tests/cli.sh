@@ -330,7 +330,9 @@ fi
 # the loaded 2-core machine: simulate 1e9 s for hours, poincare 1e7 returns
 # about 30 s, orbit --skip 1e8 about 40 s, the W branch to 1e12 with 1e6
 # points minutes, the kappa_i grazing curve over a minute, compare and the
-# 600 x 600 map some 20 s); SIGINT comes at 1.6 s.
+# 600 x 600 map some 20 s, the smooth orbit by collocation at W = 1e11 9 s,
+# its stiff attractor search, whose events' re-integrations take seconds);
+# SIGINT comes at 1.6 s.
 long_run() {
     pat=$1; shift
     "$@" >/dev/null 2>"$tmp/lr.err" &
@@ -350,6 +352,7 @@ long_run 'simulate: t = .* steps' $S simulate --model smooth $GL --t-end 1e9 --e
 long_run 'poincare: .* returns, at t = ' $S poincare $GL --returns 1e7
 long_run 'poincare: .* returns, at t = ' $S poincare --model smooth $GL --returns 1e7
 long_run 'orbit: transient at t = .* stick onsets' $S orbit $GL --skip 100000000
+long_run 'orbit: flow at t = .* steps' $S orbit --model smooth -s W=1e11
 long_run 'continue: .* points, at ' $S continue $GL --param W --from 1e5 --to 1e12 --max-points 1000000
 long_run 'continue: .* points, at ' $S continue --model smooth $GL --param W --from 2e4 --to 1e7
 long_run 'curve: .* points, at beta_v = ' $S curve grazing --x beta_v:0:300 --y kappa_i:1:1e9 $GL --max-points 1000000

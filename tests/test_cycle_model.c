@@ -2,12 +2,14 @@
  * the entries and their lookup, the shared multipliers against matrices
  * whose eigenvalues are known exactly, and each model's cycle against its
  * own section map evaluated afresh (a fixed point, the same multipliers),
- * its section state to the absolute frame and back. */
+ * its section state to the absolute frame and back; the collocation's
+ * start stopped by the flag and the progress call where asked. */
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <cmocka.h>
 #include "stickslip/stickslip.h"
@@ -144,6 +146,142 @@ static void each_model_cycle_against_its_map(void **state)
     check_model(ss_cycle_smooth, 1e-8);
 }
 
+/* The collocation's start (ss_cycle_collocation's from_attractor) heard
+ * through ss_cycle_model_opts' stop flag and progress call.  A recording
+ * call logs each call's (t, t_max); it may set the flag at call flag_at
+ * (returning 0) or return non-zero at call stop_at.  The calls come every
+ * so many steps and samples, not by the clock, so their indices repeat
+ * from run to run. */
+typedef struct watch_log {
+    long n, cap, flag_at, stop_at;
+    double *t, *t_max;
+    volatile sig_atomic_t *flag;
+} watch_log;
+
+static int log_progress(double t, double t_max, unsigned long steps,
+                        void *ctx)
+{
+    (void)steps;
+    watch_log *w = ctx;
+    if (w->n < w->cap)
+        w->t[w->n] = t, w->t_max[w->n] = t_max;
+    long i = w->n++;
+    if (i == w->flag_at)
+        *w->flag = 1;
+    return i == w->stop_at;
+}
+
+/* from_attractor at p under the log (cleared; flag_at, stop_at as
+ * given), the flag first set to preset */
+static int watched_run(const ss_params *p, watch_log *w, long flag_at,
+                       long stop_at, int preset, ss_cycle *c, ss_error *err)
+{
+    static volatile sig_atomic_t flag;
+    flag = (sig_atomic_t)preset;
+    w->n = 0, w->flag_at = flag_at, w->stop_at = stop_at, w->flag = &flag;
+    ss_cycle_model_opts o;
+    ss_cycle_model_opts_default(&o);
+    o.stop = &flag;
+    o.on_progress = log_progress;
+    o.progress_ctx = w;
+    double x0[4] = {0, 0, 0, 0};
+    memset(err, 0, sizeof *err);
+    return ss_cycle_collocation->from_attractor(p, &o, x0, c, err);
+}
+
+static void expect_stop(int st, const ss_error *err, const char *where)
+{
+    print_message("    stopped: %s\n", err->message);
+    assert_int_equal(st, SS_EINTERRUPT);
+    assert_int_equal(err->status, SS_EINTERRUPT);
+    assert_non_null(strstr(err->message, where));
+}
+
+/* The watched run's cycle is the unwatched one's, to the bit; where the
+ * log says each stretch begins (a stretch's calls share t_max: the stiff
+ * attractor search's is its horizon, 1e9 s, the period's integration's
+ * the period; each of its four samplings starts at t = 0), a stop there
+ * is named as that stretch's. */
+static void check_watch(const ss_params *p, int stiff)
+{
+    watch_log w = {0, 1 << 20, -1, -1, NULL, NULL, NULL};
+    w.t = malloc((size_t)w.cap * sizeof *w.t);
+    w.t_max = malloc((size_t)w.cap * sizeof *w.t_max);
+    assert_non_null(w.t);
+    assert_non_null(w.t_max);
+    ss_cycle c0, c;
+    ss_error err;
+    ss_cycle_model_opts o;
+    ss_cycle_model_opts_default(&o);
+    double x0[4] = {0, 0, 0, 0};
+    assert_int_equal(ss_cycle_collocation->from_attractor(p, &o, x0, &c0,
+                                                          &err), SS_OK);
+    assert_int_equal(watched_run(p, &w, -1, -1, 0, &c, &err), SS_OK);
+    assert_memory_equal(&c, &c0, sizeof c);
+    long calls = w.n;
+    assert_true(calls > 0 && calls <= w.cap);
+    /* the flows from t = 0 over the period (each first call of a run of
+     * calls at t = 0, the first two samples of a sampling being at 0):
+     * the four samplings, and in the stiff start before them the half
+     * period and the mesh's integration (their calls at 0 adjacent) */
+    long first_search = -1, from0[8];
+    int n0 = 0;
+    for (long i = 0; i < calls; i++) {
+        if (w.t_max[i] == 1e9 && first_search < 0)
+            first_search = i;
+        if (w.t_max[i] != 1e9 && w.t[i] == 0 && (i == 0 || w.t[i - 1] != 0)
+            && n0 < 8)
+            from0[n0++] = i;
+    }
+    print_message("    %s: %ld progress calls, the search's first %ld, %d "
+                  "flows from t = 0 (the last from %ld)\n",
+                  stiff ? "stiff" : "rk8pd", calls, first_search, n0,
+                  n0 ? from0[n0 - 1] : -1);
+    assert_true(stiff ? first_search >= 0 : first_search < 0);
+    assert_int_equal(n0, stiff ? 5 : 4);
+    const long *sampling = from0 + n0 - 4;
+    /* the flag set before the start: the first flow stops at once */
+    expect_stop(watched_run(p, &w, -1, -1, 1, &c, &err), &err,
+                stiff ? "stiff attractor search" : "the transient (rk8pd)");
+    assert_int_equal(w.n, 0);
+    if (stiff) {
+        expect_stop(watched_run(p, &w, -1, first_search, 0, &c, &err), &err,
+                    "stiff attractor search (stepper auto)");
+        /* the half period's one call, the mesh's first at t = 0, then
+         * its steps */
+        expect_stop(watched_run(p, &w, -1, from0[0], 0, &c, &err), &err,
+                    "stiff period's first half (bsimp)");
+        expect_stop(watched_run(p, &w, -1, from0[0] + 2, 0, &c, &err), &err,
+                    "period's mesh (bsimp) interrupted at t = ");
+        assert_int_equal(w.n, from0[0] + 3);
+    }
+    expect_stop(watched_run(p, &w, -1, sampling[1], 0, &c, &err), &err,
+                "period's integration");
+    assert_int_equal(w.n, sampling[1] + 1);
+    /* the flag raised at the last call of the first sampling: heard
+     * between the rounds; at the very last call: before Newton */
+    expect_stop(watched_run(p, &w, sampling[1] - 1, -1, 0, &c, &err), &err,
+                "after 1 of the period's 4 samplings");
+    assert_int_equal(w.n, sampling[1]);
+    expect_stop(watched_run(p, &w, calls - 1, -1, 0, &c, &err), &err,
+                "before Newton's pass 1 of 3");
+    assert_int_equal(w.n, calls);
+    free(w.t);
+    free(w.t_max);
+}
+
+/* kappa_p = 50, kappa_i = 750: rk8pd's start (0.02 s); with W = 1e7 the
+ * stiff one, the auto stepper's attractor and bsimp's period (0.2 s) */
+static void collocation_start_stops_when_asked(void **state)
+{
+    (void)state;
+    ss_params p;
+    fixture_controller(&p);
+    check_watch(&p, 0);
+    p.W = 1e7;
+    check_watch(&p, 1);
+}
+
 /* The longest sequence fits whole. */
 static void phases_text_holds_every_phase(void **state)
 {
@@ -163,6 +301,7 @@ int main(void)
         cmocka_unit_test(multipliers_of_known_matrices),
         cmocka_unit_test(each_model_cycle_against_its_map),
         cmocka_unit_test(phases_text_holds_every_phase),
+        cmocka_unit_test(collocation_start_stops_when_asked),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -264,7 +264,9 @@ typedef struct ss_smooth_options {
                                     0 crossings (stick -> stick, with
                                     hysteresis); 0: phase changes only */
     ss_smooth_progress_fn on_progress; /* NULL: none; else called about
-                                    every progress_steps steps */
+                                    every progress_steps steps, and every
+                                    4096 steps of an event's
+                                    re-integration */
     unsigned long progress_steps;   /* 0: 1000 */
 } ss_smooth_options;
 

@@ -56,6 +56,31 @@ int ss_smooth_bvp_from_attractor(const ss_bvp_system *sys,
                                  double t_skip, ss_bvp_orbit *o,
                                  ss_error *err);
 
+/* What a long start is watched by (the fields of ss_cycle_model_opts of
+ * the same names; NULL: none): a stop flag, and a progress call with a
+ * flow's time, its bound and its steps so far (the transient, the stiff
+ * attractor search, the period's integration), whose non-zero return
+ * stops as the flag does. */
+typedef struct ss_smooth_bvp_watch {
+    volatile sig_atomic_t *stop;
+    int (*on_progress)(double t, double t_max, unsigned long steps,
+                       void *ctx);
+    void *progress_ctx;
+} ss_smooth_bvp_watch;
+
+/* ss_smooth_bvp_from_attractor watched by w (NULL: as that): SS_EINTERRUPT
+ * once *w->stop is set or w->on_progress returns non-zero, checked at
+ * every step of its flows (every sample of the period by rk8pd), between
+ * the mesh rounds of the period's sampling and between Newton's passes
+ * (not within one), err naming where it stopped; o is then not
+ * allocated. */
+int ss_smooth_bvp_from_attractor_watched(const ss_bvp_system *sys,
+                                         const ss_bvp_opts *bo, double rtol,
+                                         double atol, const double x0[4],
+                                         double t_skip,
+                                         const ss_smooth_bvp_watch *w,
+                                         ss_bvp_orbit *o, ss_error *err);
+
 /* The cycle through the section state xs = (p, p', q) at mu (a row of a
  * branch's table: theta_dot = Omega_0 crossed upward there): one return
  * of the flow from it integrated (rk8pd, 1e-10) for its period, that
