@@ -32,11 +32,13 @@ static void bvp_opts(const ss_cycle_model_opts *o, ss_bvp_opts *b)
         b->mesh_tol = o->mesh_tol;
 }
 
+/* stop: the flag the start hears (o's, or a continuation's own) */
 static int first_cycle(const ss_bvp_system *sys, const ss_bvp_opts *bo,
-                       const ss_cycle_model_opts *o, const double x0[4],
+                       const ss_cycle_model_opts *o,
+                       volatile sig_atomic_t *stop, const double x0[4],
                        ss_bvp_orbit *b, ss_error *err)
 {
-    ss_smooth_bvp_watch w = {o->stop, o->on_progress, o->progress_ctx};
+    ss_smooth_bvp_watch w = {stop, o->on_progress, o->progress_ctx};
     return ss_smooth_bvp_from_attractor_watched(
         sys, bo, o->rtol > 0 ? o->rtol : FIRST_CYCLE_TOL,
         o->atol > 0 ? o->atol : FIRST_CYCLE_TOL, x0, o->t_skip, &w, b, err);
@@ -90,7 +92,7 @@ int ss__colloc_from_attractor(const ss_params *p, const ss_cycle_model_opts *o,
     ss_bvp_orbit b;
     memset(&b, 0, sizeof b);
     if (st == SS_OK)
-        st = first_cycle(&sys, &bo, o, x0, &b, err);
+        st = first_cycle(&sys, &bo, o, o->stop, x0, &b, err);
     if (st == SS_OK)
         st = cycle_of(&sys, &b, c, err);
     ss_bvp_orbit_free(&b);
@@ -220,8 +222,9 @@ int ss__colloc_continue(const ss_params *p, const ss_cycle_model_opts *o,
                               co->to);
         if (st == SS_OK)
             st = ss_smooth_bvp_hopf_start(&sys, &bo, &h, &b, &tan, err);
-    } else if (st == SS_OK)
-        st = first_cycle(&sys, &bo, o, x0, &b, err);
+    } else if (st == SS_OK) /* the start is the branch's: its flag */
+        st = first_cycle(&sys, &bo, o, co->stop ? co->stop : o->stop, x0, &b,
+                         err);
     if (st == SS_OK)
         st = run_branch(&sys, &bo, &hk, &b, hopf ? &tan : NULL, NULL, co,
                         res, err);

@@ -331,7 +331,8 @@ fi
 # about 30 s, orbit --skip 1e8 about 40 s, the W branch to 1e12 with 1e6
 # points minutes, the kappa_i grazing curve over a minute, compare and the
 # 600 x 600 map some 20 s, the smooth orbit by collocation at W = 1e11 9 s,
-# its stiff attractor search, whose events' re-integrations take seconds);
+# its stiff attractor search, whose events' re-integrations take seconds,
+# and the collocation's branch from it);
 # SIGINT comes at 1.6 s.
 long_run() {
     pat=$1; shift
@@ -353,6 +354,7 @@ long_run 'poincare: .* returns, at t = ' $S poincare $GL --returns 1e7
 long_run 'poincare: .* returns, at t = ' $S poincare --model smooth $GL --returns 1e7
 long_run 'orbit: transient at t = .* stick onsets' $S orbit $GL --skip 100000000
 long_run 'orbit: flow at t = .* steps' $S orbit --model smooth -s W=1e11
+long_run 'continue: flow at t = .* steps' $S continue --model smooth -s W=1e11 --param W --from 1e11 --to 2e11
 long_run 'continue: .* points, at ' $S continue $GL --param W --from 1e5 --to 1e12 --max-points 1000000
 long_run 'continue: .* points, at ' $S continue --model smooth $GL --param W --from 2e4 --to 1e7
 long_run 'curve: .* points, at beta_v = ' $S curve grazing --x beta_v:0:300 --y kappa_i:1:1e9 $GL --max-points 1000000

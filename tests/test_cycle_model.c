@@ -198,10 +198,9 @@ static void expect_stop(int st, const ss_error *err, const char *where)
 }
 
 /* The watched run's cycle is the unwatched one's, to the bit; where the
- * log says each stretch begins (a stretch's calls share t_max: the stiff
- * attractor search's is its horizon, 1e9 s, the period's integration's
- * the period; each of its four samplings starts at t = 0), a stop there
- * is named as that stretch's. */
+ * log says each stretch begins (the stiff attractor search's calls have
+ * its horizon, 1e9 s, as t_max; the flows over the period start at
+ * t = 0), a stop there is named as that stretch's. */
 static void check_watch(const ss_params *p, int stiff)
 {
     watch_log w = {0, 1 << 20, -1, -1, NULL, NULL, NULL};
@@ -259,13 +258,16 @@ static void check_watch(const ss_params *p, int stiff)
                 "period's integration");
     assert_int_equal(w.n, sampling[1] + 1);
     /* the flag raised at the last call of the first sampling: heard
-     * between the rounds; at the very last call: before Newton */
-    expect_stop(watched_run(p, &w, sampling[1] - 1, -1, 0, &c, &err), &err,
-                "after 1 of the period's 4 samplings");
-    assert_int_equal(w.n, sampling[1]);
-    expect_stop(watched_run(p, &w, calls - 1, -1, 0, &c, &err), &err,
-                "before Newton's pass 1 of 3");
-    assert_int_equal(w.n, calls);
+     * between the rounds; at the very last call: before Newton (the same
+     * code after either flow: once, for valgrind's time) */
+    if (!stiff) {
+        expect_stop(watched_run(p, &w, sampling[1] - 1, -1, 0, &c, &err),
+                    &err, "after 1 of the period's 4 samplings");
+        assert_int_equal(w.n, sampling[1]);
+        expect_stop(watched_run(p, &w, calls - 1, -1, 0, &c, &err), &err,
+                    "before Newton's pass 1 of 3");
+        assert_int_equal(w.n, calls);
+    }
     free(w.t);
     free(w.t_max);
 }

@@ -63,13 +63,15 @@ typedef struct ss_cycle_model_opts {
     int ntst, ncol;
     double bvp_tol, mesh_tol;
     /* a stop flag (SS_EINTERRUPT once set: the smooth model's long flows
-     * of from_attractor, newton, returns and hopf_start, and the piecewise
-     * model's returns between two and its from_attractor's transient at
-     * every event) and a progress call (smooth: the flow's time, its bound
-     * and steps; piecewise: from_attractor's transient, every 256 events,
-     * its time, horizon and stick onsets; non-zero stops it); not for
-     * map_init's
-     * map: the continuation keeps its own stop flag */
+     * of from_attractor, newton, returns and hopf_start, collocation's
+     * from_attractor and its branch's start (which hears the branch's own
+     * flag where it has one) between Newton's passes too, and the
+     * piecewise model's returns between two and its from_attractor's
+     * transient at every event) and a progress call (smooth: the flow's
+     * time, its bound and steps; piecewise: from_attractor's transient,
+     * every 256 events, its time, horizon and stick onsets; non-zero stops
+     * it); not for map_init's map: the continuation keeps its own stop
+     * flag */
     volatile sig_atomic_t *stop;
     int (*on_progress)(double t, double t_max, unsigned long steps,
                        void *ctx);
