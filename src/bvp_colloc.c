@@ -150,8 +150,7 @@ int ss_bvp_orbit_sample(ss_bvp_orbit *o,
     return SS_OK;
 }
 
-/* interval of t (wrapped into [0, 1)) and the local coordinate s */
-static int locate_interval(const ss_bvp_orbit *o, double t, double *s)
+int ss__bvp_locate(const ss_bvp_orbit *o, double t, double *s)
 {
     t -= floor(t);
     int lo = 0, hi = o->ntst;
@@ -169,7 +168,7 @@ static int locate_interval(const ss_bvp_orbit *o, double t, double *s)
 static void eval_d(const ss_bvp_orbit *o, double t, double *y, int d)
 {
     double s, l[SS_BVP_NCOL_MAX + 1], dl[SS_BVP_NCOL_MAX + 1];
-    int j = locate_interval(o, t, &s), m = o->ncol, n = o->n;
+    int j = ss__bvp_locate(o, t, &s), m = o->ncol, n = o->n;
     double h = o->mesh[j + 1] - o->mesh[j];
     /* the values alone by the cheaper product form (the continuation
      * interpolates three orbits onto each step's mesh) */

@@ -136,18 +136,9 @@ void ss_smooth_bvp_to_frame(const ss_smooth_bvp_ctx *c, double mu,
  * times an orbit, a tenth of a continuation's time with all four) */
 static double qdot_at(const ss_bvp_orbit *o, double t)
 {
-    t -= floor(t);
-    int lo = 0, hi = o->ntst, m = o->ncol;
-    while (hi - lo > 1) {
-        int mid = (lo + hi) / 2;
-        if (o->mesh[mid] <= t)
-            lo = mid;
-        else
-            hi = mid;
-    }
-    double l[SS_BVP_NCOL_MAX + 1];
-    ss__bvp_lagrange(m, (t - o->mesh[lo]) / (o->mesh[lo + 1] - o->mesh[lo]),
-                     l, NULL);
+    double s, l[SS_BVP_NCOL_MAX + 1];
+    int lo = ss__bvp_locate(o, t, &s), m = o->ncol;
+    ss__bvp_lagrange(m, s, l, NULL);
     const double *u = o->u + (size_t)lo * m * 4 + 3;
     double v = 0;
     for (int k = 0; k <= m; k++)

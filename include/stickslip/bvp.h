@@ -233,6 +233,9 @@ typedef struct ss__bvp_basis {
 void ss__bvp_basis_init(int m, ss__bvp_basis *b);
 /* Lagrange basis of the m + 1 equispaced nodes at s: l[k], and l'[k]. */
 void ss__bvp_lagrange(int m, double s, double *l, double *dl);
+/* The mesh interval of t (wrapped into [0, 1)) and its local coordinate
+ * s in [0, 1] (bvp_colloc.c). */
+int ss__bvp_locate(const ss_bvp_orbit *o, double t, double *s);
 /* The mesh (same NTST) that ss_bvp_adapt would give o, into
  * mesh[0..o->ntst], o itself unchanged (bvp_mesh.c). */
 int ss__bvp_mesh_for(const ss_bvp_orbit *o, double *mesh);
