@@ -921,6 +921,18 @@ int cli_continue(cli_common *c, const cli_continue_args *a)
     return st;
 }
 
+/* The table to resume has its --max-points regular rows already: said,
+ * and nothing to do. */
+static int resume_full(const cli_continue_args *a)
+{
+    if (resume.regular < a->max_points)
+        return 0;
+    fprintf(stderr, "stickslip continue: %s already has %d regular points "
+                    "(--max-points %d)\n", resume.path, resume.regular,
+            a->max_points);
+    return 1;
+}
+
 /* With --resume (resume.path set by cmd_continue), x0 is ignored: the
  * branch goes on from the file's last regular point. */
 int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
@@ -948,21 +960,17 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
     int colloc = 0;    /* a branch of the model's own driver, resumed */
     ss_cycle_restart rr;
     memset(&out, 0, sizeof out);
+    if (resume.path && c->json)
+        return cli_usage_error(c, "--resume with --json: only a table can "
+                                  "be resumed");
     if (resume.path && !map) {
-        if (c->json)
-            return cli_usage_error(c, "--resume with --json: only a table "
-                                      "can be resumed");
         if (!m->resume)
             return cli_usage_error(c, "--resume: the %s model's branches "
                                       "are not resumed", m->name);
         if (!resume.loaded && resume_load(c, a, m->n))
             return EXIT_USAGE;
-        if (resume.regular >= a->max_points) {
-            fprintf(stderr, "stickslip continue: %s already has %d regular "
-                            "points (--max-points %d)\n", resume.path,
-                    resume.regular, a->max_points);
+        if (resume_full(a))
             return 0;
-        }
         /* from the last regular row b, the way the branch went from the
          * one before, a (the library re-solves both from their section
          * states; b is in the file: not printed again) */
@@ -978,9 +986,6 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
         rr.regular = resume.regular;
         colloc = 1;
     } else if (resume.path) {
-        if (c->json)
-            return cli_usage_error(c, "--resume with --json: only a table "
-                                      "can be resumed");
         if (!resume.loaded && resume_load(c, a, map->n))
             return EXIT_USAGE;
         if (resume.n != map->n)
@@ -989,12 +994,8 @@ int cli_run_continuation(const cli_common *c, const cli_continue_args *a,
                                    resume.n, map->n);
         if (resume_verify(c, map))
             return EXIT_USAGE;
-        if (resume.regular >= a->max_points) {
-            fprintf(stderr, "stickslip continue: %s already has %d regular "
-                            "points (--max-points %d)\n", resume.path,
-                    resume.regular, a->max_points);
+        if (resume_full(a))
             return 0;
-        }
         if (resume.have_prev_regular) {
             /* from a, the regular point before the last, b, with the step
              * that reached b (ss_cont_resume); a, the special points
