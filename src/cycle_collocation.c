@@ -273,6 +273,19 @@ static double row_distance(const ss_bvp_system *sys, const ss_bvp_orbit *o,
  * 400 for 446: 0.34). */
 #define ROW_MATCH 1e-4
 
+/* Options for a few points over mu +- |mu| / 2 (+- 1 at mu = 0): an
+ * interval wide enough that mu is scaled as on a whole branch. */
+static ss_cont_opts around(double mu, int max_points)
+{
+    ss_cont_opts o;
+    memset(&o, 0, sizeof o);
+    double d = mu != 0 ? 0.5 * fabs(mu) : 1;
+    o.from = mu - d;
+    o.to = mu + d;
+    o.max_points = max_points;
+    return o;
+}
+
 /* b's cycle at a fold of the branch in `along` (system sys1, hooks hk1),
  * solved on the hyperplane across that branch through the sample from the
  * fold's section state (the restart's own correction, one point: the
@@ -288,16 +301,11 @@ static int fold_cycle(const ss_bvp_system *sys1, const ss_bvp_opts *bo,
         st = ss_smooth_bvp_through(sys1, bo, r->mua, r->xa, 1, a, err);
     if (st == SS_OK) {
         ss_bvp_restart rs = {a, 1, 1, 0, 0, 0, 1};
-        ss_cont_opts o1;
-        memset(&o1, 0, sizeof o1);
         /* (the interval scales mu in the norm: a tenth of it, as a
          * branch over mub +- mub / 2 has; the fold's neighbourhood, a
          * step's width, would weigh mu so that the hyperplane across the
          * branch were mu = mub, where Newton is singular) */
-        double d = r->mub != 0 ? 0.5 * fabs(r->mub) : 1;
-        o1.from = r->mub - d;
-        o1.to = r->mub + d;
-        o1.max_points = 1;
+        ss_cont_opts o1 = around(r->mub, 1);
         ss_cont_result r1;
         hk1->last = out;
         st = ss_bvp_continue_restart(sys1, bo, hk1, &b, &rs, &o1, &r1, err);
@@ -322,12 +330,7 @@ static int probe_side(const ss_bvp_system *sys, const ss_bvp_opts *bo,
                       const ss_bvp_orbit *tan, const ss_bvp_restart *rs,
                       int *side, ss_error *err)
 {
-    ss_cont_opts o1;
-    memset(&o1, 0, sizeof o1);
-    double d = b->mu != 0 ? 0.5 * fabs(b->mu) : 1;
-    o1.from = b->mu - d;
-    o1.to = b->mu + d;
-    o1.max_points = 2;
+    ss_cont_opts o1 = around(b->mu, 2);
     ss_cont_result r1;
     int st = rs ? ss_bvp_continue_restart(sys, bo, hk, b, rs, &o1, &r1, err)
                 : ss_bvp_continue(sys, bo, hk, b, tan, &o1, &r1, err);
