@@ -173,34 +173,30 @@ void ss__mode_expm1(const slip_basis *b, double s, double em1r[4],
         return;
     }
 #endif
-    /* two oscillating modes (the slip-stick case): both lanes of the
+    /* e^{sig s} - 1 and sin, cos of h = om s / 2 for each mode; two
+     * oscillating modes (the slip-stick case) in both lanes of the
      * portable functions at once, each lane the bits of its scalar call */
-    double x2[2], e2[2], h2[2], sh2[2], ch2[2];
-    int pair = b->nm == 2 && b->om[0] != 0 && b->om[1] != 0;
-    if (pair) {
-        for (int j = 0; j < 2; j++) {
-            x2[j] = b->sig[j] * s;
-            h2[j] = 0.5 * b->om[j] * s;
+    double e1[4], sh[4], ch[4];
+    if (b->nm == 2 && b->om[0] != 0 && b->om[1] != 0) {
+        double x2[2] = {b->sig[0] * s, b->sig[1] * s};
+        double h2[2] = {0.5 * b->om[0] * s, 0.5 * b->om[1] * s};
+        ss__pm_expm1_2(x2, e1);
+        ss__pm_sincos_2(h2, sh, ch);
+    } else
+        for (int j = 0; j < b->nm; j++) {
+            e1[j] = ss__pm_expm1(b->sig[j] * s);
+            if (b->om[j] != 0)
+                ss__pm_sincos(0.5 * b->om[j] * s, &sh[j], &ch[j]);
         }
-        ss__pm_expm1_2(x2, e2);
-        ss__pm_sincos_2(h2, sh2, ch2);
-    }
     for (int j = 0; j < b->nm; j++) {
-        double e1 = pair ? e2[j] : ss__pm_expm1(b->sig[j] * s);
-        ed[j] = 1 + e1;
+        ed[j] = 1 + e1[j];
         if (b->om[j] == 0) {
-            em1r[j] = e1;
+            em1r[j] = e1[j];
             em1i[j] = 0;
             continue;
         }
-        double sh, ch;
-        if (pair) {
-            sh = sh2[j];
-            ch = ch2[j];
-        } else
-            ss__pm_sincos(0.5 * b->om[j] * s, &sh, &ch);
-        double cm1 = -2 * sh * sh; /* cos(2h) - 1 */
-        em1r[j] = e1 * (1 + cm1) + cm1;
-        em1i[j] = ed[j] * 2 * sh * ch;
+        double cm1 = -2 * sh[j] * sh[j]; /* cos(2h) - 1 */
+        em1r[j] = e1[j] * (1 + cm1) + cm1;
+        em1i[j] = ed[j] * 2 * sh[j] * ch[j];
     }
 }
