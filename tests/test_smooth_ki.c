@@ -84,10 +84,13 @@ static double bisect(ivp *v, double a, const double ya[4], double b,
     return lo;
 }
 
-/* From rest, 150 s, then over two returns to theta_dot = level (upward):
- * the period, the largest theta_dot and alpha's mean speed. */
-static void simulate_cycle(const ss_params *p, double level, double *T,
-                           double *max_td, double *mean_ad)
+/* By rk8pd at 1e-13 from rest: after t_skip of transient, steps of h up
+ * to t_max over two upward crossings of theta_dot = level, each located
+ * by bisection: the period; and where asked (max_td, mean_ad not NULL),
+ * the largest theta_dot between them and alpha's mean speed. */
+static double cycle_by_rk8pd(const ss_params *p, double level, double t_skip,
+                             double t_max, double h, double *max_td,
+                             double *mean_ad)
 {
     ivp v;
     v.p = *p;
@@ -96,11 +99,11 @@ static void simulate_cycle(const ss_params *p, double level, double *T,
     ss_smooth_to_rotating(p, 0, x0, y);
     gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(
         &v.sys, gsl_odeiv2_step_rk8pd, 1e-4, 1e-13, 1e-13);
-    double t = 0, h = 0.01;
-    assert_int_equal(gsl_odeiv2_driver_apply(d, &t, 150, y), GSL_SUCCESS);
+    double t = 0;
+    assert_int_equal(gsl_odeiv2_driver_apply(d, &t, t_skip, y), GSL_SUCCESS);
     double tc[2], pc[2], best = -HUGE_VAL;
     int nc = 0;
-    while (nc < 2 && t < 200) {
+    while (nc < 2 && t < t_max) {
         double y0[4], t0 = t;
         memcpy(y0, y, sizeof y0);
         assert_int_equal(gsl_odeiv2_driver_apply(d, &t, t0 + h, y),
@@ -110,7 +113,8 @@ static void simulate_cycle(const ss_params *p, double level, double *T,
             tc[nc] = bisect(&v, t0, y0, t, 0, level, yc);
             pc[nc++] = yc[0];
         }
-        if (nc == 1 && event(&v, y0, 1, 0) > 0 && event(&v, y, 1, 0) <= 0) {
+        if (max_td && nc == 1 && event(&v, y0, 1, 0) > 0
+            && event(&v, y, 1, 0) <= 0) {
             double yc[4];
             bisect(&v, t0, y0, t, 1, 0, yc);
             best = fmax(best, yc[3] + p->Omega_0);
@@ -118,40 +122,12 @@ static void simulate_cycle(const ss_params *p, double level, double *T,
     }
     gsl_odeiv2_driver_free(d);
     assert_int_equal(nc, 2);
-    *T = tc[1] - tc[0];
-    *max_td = best;
-    *mean_ad = p->Omega_0 + (pc[1] - pc[0]) / *T;
-}
-
-/* The attractor's period at p by rk8pd at 1e-13 from rest: after t_skip
- * of transient, the time between two upward crossings of theta_dot =
- * level, each located by bisection. */
-static double attractor_period(const ss_params *p, double level,
-                               double t_skip, double t_max)
-{
-    ivp v;
-    v.p = *p;
-    v.sys = (gsl_odeiv2_system){rot_rhs, NULL, 4, &v.p};
-    double x0[4] = {0, 0, 0, 0}, y[4];
-    ss_smooth_to_rotating(p, 0, x0, y);
-    gsl_odeiv2_driver *d = gsl_odeiv2_driver_alloc_y_new(
-        &v.sys, gsl_odeiv2_step_rk8pd, 1e-4, 1e-13, 1e-13);
-    double t = 0, h = 0.05, tc[2];
-    assert_int_equal(gsl_odeiv2_driver_apply(d, &t, t_skip, y), GSL_SUCCESS);
-    int nc = 0;
-    while (nc < 2 && t < t_max) {
-        double y0[4], t0 = t;
-        memcpy(y0, y, sizeof y0);
-        assert_int_equal(gsl_odeiv2_driver_apply(d, &t, t0 + h, y),
-                         GSL_SUCCESS);
-        if (event(&v, y0, 0, level) < 0 && event(&v, y, 0, level) >= 0) {
-            double yc[4];
-            tc[nc++] = bisect(&v, t0, y0, t, 0, level, yc);
-        }
-    }
-    gsl_odeiv2_driver_free(d);
-    assert_int_equal(nc, 2);
-    return tc[1] - tc[0];
+    double T = tc[1] - tc[0];
+    if (max_td)
+        *max_td = best;
+    if (mean_ad)
+        *mean_ad = p->Omega_0 + (pc[1] - pc[0]) / T;
+    return T;
 }
 
 static ss_params kp3000(void)
@@ -213,8 +189,8 @@ static void lands_on_zero(void **state)
     ss_params q = p;
     q.kappa_i = 0;
     q.Omega_0 = p.Omega_0 + I / p.kappa_p;
-    double T, mx, mean;
-    simulate_cycle(&q, p.Omega_0, &T, &mx, &mean);
+    double mx, mean;
+    double T = cycle_by_rk8pd(&q, p.Omega_0, 150, 200, 0.01, &mx, &mean);
     print_message("kappa_i = 0: held torque %.12g N m, Omega_0' %.15g; "
                   "period %.15g (rk8pd %.15g), max theta_dot %.15g (%.15g), "
                   "alpha's mean speed %.15g; %zu points\n", I, q.Omega_0,
@@ -311,9 +287,9 @@ static void stair_named(void **state)
     assert_true(res.npoints < 300);
     ss_params q = p;
     q.kappa_i = 1.1845;
-    double Ta = attractor_period(&q, 1.0, 3000, 4500);
+    double Ta = cycle_by_rk8pd(&q, 1.0, 3000, 4500, 0.05, NULL, NULL);
     q.kappa_i = 1.1837;
-    double Tb = attractor_period(&q, 1.0, 3000, 4500);
+    double Tb = cycle_by_rk8pd(&q, 1.0, 3000, 4500, 0.05, NULL, NULL);
     print_message("stair at %.10g, period %.10g; rk8pd: %.10g at 1.1845, "
                   "%.10g at 1.1837\n", z->param, z->period, Ta, Tb);
     assert_true(Ta < z->period && z->period < Tb);

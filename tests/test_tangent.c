@@ -271,6 +271,24 @@ static int newton(const expansion *e, int d, mpfr_t h)
     return ok;
 }
 
+/* The reference root tc + h of the expansion, h by Newton from h0 (in
+ * *tref), and the relative error of the located time t against it. */
+static double root_error(const expansion *e, double h0, double t,
+                         double *tref)
+{
+    mpfr_t h, v;
+    mpfr_inits2(PREC, h, v, (mpfr_ptr)0);
+    mpfr_set_d(h, h0, MPFR_RNDN);
+    assert_true(newton(e, 0, h));
+    mpfr_add(v, e->tc, h, MPFR_RNDN);
+    *tref = mpfr_get_d(v, MPFR_RNDN);
+    mpfr_set_d(h, t, MPFR_RNDN);
+    mpfr_sub(h, h, v, MPFR_RNDN);
+    double err = fabs(mpfr_get_d(h, MPFR_RNDN)) / *tref;
+    mpfr_clears(h, v, (mpfr_ptr)0);
+    return err;
+}
+
 /* The state the phase solver holds for the absolute x at t = 0: it works
  * in deviations from the rotating frame (piecewise_impl.h), the rates
  * alpha' - Omega_0 and theta' - Omega_0 rounded to double once, at the
@@ -398,8 +416,8 @@ static void one_stick_set(const stick_set *c, tally *ta)
     const double x0[4] = {0, c->v0, 0, 0};
     /* a maximum of side u */
     assert_true(to_extremum(&s, x0, c->p.Omega_0, 1, 100, &e));
-    mpfr_t h, v, d1, d2;
-    mpfr_inits2(PREC, h, v, d1, d2, (mpfr_ptr)0);
+    mpfr_t h, v, d2;
+    mpfr_inits2(PREC, h, v, d2, (mpfr_ptr)0);
     mpfr_set_zero(h, 1);
     eval_d(&e, 0, h, v);
     double upk = mpfr_get_d(v, MPFR_RNDN); /* side u there (l0 = 0 yet) */
@@ -448,13 +466,8 @@ static void one_stick_set(const stick_set *c, tally *ta)
             continue;
         }
         /* the reference root before the peak */
-        mpfr_set_d(h, -sqrt(2 * over / c2), MPFR_RNDN);
-        assert_true(newton(&e, 0, h));
-        mpfr_add(v, e.tc, h, MPFR_RNDN);
-        double tref = mpfr_get_d(v, MPFR_RNDN);
-        mpfr_set_d(d1, ev.t, MPFR_RNDN);
-        mpfr_sub(d1, d1, v, MPFR_RNDN);
-        double err_t = fabs(mpfr_get_d(d1, MPFR_RNDN)) / tref;
+        double tref, err_t = root_error(&e, -sqrt(2 * over / c2), ev.t,
+                                        &tref);
         int ok = tally_event(ta, dc, ev.grazing, rel, err_t);
         if (!ok || verbose())
             printf("%s %s: overshoot %.3g: t %.17g, ref %.17g, rel err "
@@ -462,7 +475,7 @@ static void one_stick_set(const stick_set *c, tally *ta)
                    ok ? "  " : "BAD", c->name, rel, ev.t, tref, err_t,
                    ev.grazing ? ", grazing" : "", slope, need);
     }
-    mpfr_clears(h, v, d1, d2, (mpfr_ptr)0);
+    mpfr_clears(h, v, d2, (mpfr_ptr)0);
     exp_clear(&e);
     sys_clear(&s);
 }
@@ -543,8 +556,8 @@ static void one_slip_set(const char *name, const ss_params *p, int sigma,
     expansion e;
     slip_sys(&s, p, sigma);
     exp_init(&e);
-    mpfr_t h, v, d1;
-    mpfr_inits2(PREC, h, v, d1, (mpfr_ptr)0);
+    mpfr_t h, v;
+    mpfr_inits2(PREC, h, v, (mpfr_ptr)0);
     double W0 = p->Omega_0;
     for (int k = 0; k < 46; k++) {
         /* dips below 0 by 1e-4 .. 1e-17 of Omega_0, then 0 and above */
@@ -585,20 +598,15 @@ static void one_slip_set(const char *name, const ss_params *p, int sigma,
             continue;
         }
         assert_int_equal(st, SS_OK);
-        mpfr_set_d(h, -sqrt(2 * -dip / c3), MPFR_RNDN);
-        assert_true(newton(&e, 0, h));
-        mpfr_add(v, e.tc, h, MPFR_RNDN);
-        double tref = mpfr_get_d(v, MPFR_RNDN);
-        mpfr_set_d(d1, ev.t, MPFR_RNDN);
-        mpfr_sub(d1, d1, v, MPFR_RNDN);
-        double err_t = fabs(mpfr_get_d(d1, MPFR_RNDN)) / tref;
+        double tref, err_t = root_error(&e, -sqrt(2 * -dip / c3), ev.t,
+                                        &tref);
         int ok = tally_event(ta, decade(rel), ev.grazing, rel, err_t);
         if (!ok || verbose())
             printf("%s %s: dip %.3g: t %.17g, ref %.17g, rel err %.3g%s\n",
                    ok ? "  " : "BAD", name, -rel, ev.t, tref, err_t,
                    ev.grazing ? ", grazing" : "");
     }
-    mpfr_clears(h, v, d1, (mpfr_ptr)0);
+    mpfr_clears(h, v, (mpfr_ptr)0);
     exp_clear(&e);
     sys_clear(&s);
 }
